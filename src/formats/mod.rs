@@ -1,0 +1,1 @@
+//! Text formats shared by outputs and analysis (C printf-style number formatting, dump files).

@@ -1,0 +1,2 @@
+//! The LAMMPS input language: logical lines, comments, quotes, `$` substitution, words with spans, formulas.
+//! Knows no physics. Mirrors `src/input.cpp` and `src/variable.cpp` of LAMMPS.
