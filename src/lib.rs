@@ -5,3 +5,4 @@
 
 pub mod formats;
 pub mod script;
+pub mod engine;

@@ -1,0 +1,351 @@
+//! `pair_style granular`: Hooke normal spring, damping models, linear tangential spring with
+//! history and Coulomb limit. The kernel follows LAMMPS 29Sep2021's floating-point operation
+//! order so single contacts agree bit for bit (`PairGranular::compute`).
+
+use crate::engine::atoms::Atoms;
+use crate::engine::neighbor::PairList;
+
+/// `damping` keyword of pair_coeff.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+pub enum Damping {
+    Velocity,
+    MassVelocity,
+    Viscoelastic,
+    Tsuji,
+}
+
+impl Damping {
+    pub fn name(self) -> &'static str {
+        match self {
+            Damping::Velocity => "velocity",
+            Damping::MassVelocity => "mass_velocity",
+            Damping::Viscoelastic => "viscoelastic",
+            Damping::Tsuji => "tsuji",
+        }
+    }
+}
+
+/// Tangential model. `ForceHistory` is LAMMPS 29Sep2021's path for a pair whose own model is
+/// `linear_nohistory` while another pair turned history on: it integrates the force instead of
+/// the displacement (same physics, other rounding).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+pub enum Tangential {
+    NoHistory,
+    History,
+    ForceHistory,
+}
+
+/// Coefficients of one type pair.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct PairCoeff {
+    pub kn: f64,
+    pub eta_n: f64,
+    pub damping: Damping,
+    pub tangential: Tangential,
+    pub kt: f64,
+    pub x_gamma_t: f64,
+    pub mu: f64,
+    pub limit_damping: bool,
+}
+
+/// The pair style: a coefficient table over type pairs (1-based, square, symmetric).
+#[derive(Clone, Debug)]
+pub struct PairGranular {
+    pub ntypes: usize,
+    coeff: Vec<Option<PairCoeff>>,
+    /// Which entries were set explicitly by pair_coeff (the rest are mixed at init).
+    explicit: Vec<bool>,
+    /// True when any pair keeps tangential history (LAMMPS's global `use_history`).
+    pub use_history: bool,
+}
+
+/// How an unset i-j entry was resolved, for the warning the interpreter prints.
+#[derive(Clone, Debug)]
+pub struct MixedPair {
+    pub i: usize,
+    pub j: usize,
+    pub coeff: PairCoeff,
+}
+
+#[derive(Debug, thiserror::Error, PartialEq)]
+pub enum PairInitError {
+    #[error("All pair coeffs are not set")]
+    NotAllSet,
+    #[error("Granular pair style functional forms are different, cannot mix coefficients for types {0} and {1}. This combination must be set explicitly via a pair_coeff command")]
+    CannotMix(usize, usize),
+}
+
+impl PairGranular {
+    pub fn new(ntypes: usize) -> PairGranular {
+        let n = (ntypes + 1) * (ntypes + 1);
+        PairGranular { ntypes, coeff: vec![None; n], explicit: vec![false; n], use_history: false }
+    }
+
+    fn at(&self, i: usize, j: usize) -> usize {
+        i * (self.ntypes + 1) + j
+    }
+
+    /// Sets i-j and j-i, as one pair_coeff loop iteration does.
+    pub fn set(&mut self, i: usize, j: usize, c: PairCoeff) {
+        let (a, b) = (self.at(i, j), self.at(j, i));
+        self.coeff[a] = Some(c);
+        self.coeff[b] = Some(c);
+        self.explicit[a] = true;
+        self.explicit[b] = true;
+    }
+
+    pub fn get(&self, i: usize, j: usize) -> Option<&PairCoeff> {
+        self.coeff[self.at(i, j)].as_ref()
+    }
+
+    pub fn is_explicit(&self, i: usize, j: usize) -> bool {
+        self.explicit[self.at(i, j)]
+    }
+
+    /// `init_one` for every pair: checks i-i are set, mixes unset i-j as current LAMMPS does
+    /// (geometric means, models copied from i-i when i-i and j-j agree) and returns the mixed
+    /// pairs so the caller can warn. LAMMPS 29Sep2021 instead leaves the mixed models
+    /// uninitialised (see lammps-subset.md, finding 2); we deliberately do not reproduce that.
+    pub fn init(&mut self) -> Result<Vec<MixedPair>, PairInitError> {
+        let n = self.ntypes;
+        for i in 1..=n {
+            if !self.is_explicit(i, i) {
+                return Err(PairInitError::NotAllSet);
+            }
+        }
+        let mut mixed = Vec::new();
+        for i in 1..=n {
+            for j in (i + 1)..=n {
+                if self.is_explicit(i, j) {
+                    continue;
+                }
+                let (a, b) = (self.coeff[self.at(i, i)].unwrap_or_else(|| unreachable_coeff()), self.coeff[self.at(j, j)].unwrap_or_else(|| unreachable_coeff()));
+                if a.damping != b.damping || a.tangential != b.tangential || a.limit_damping != b.limit_damping {
+                    return Err(PairInitError::CannotMix(i, j));
+                }
+                let gm = |p: f64, q: f64| (p * q).sqrt();
+                let c = PairCoeff {
+                    kn: gm(a.kn, b.kn),
+                    eta_n: gm(a.eta_n, b.eta_n),
+                    damping: a.damping,
+                    tangential: a.tangential,
+                    kt: gm(a.kt, b.kt),
+                    x_gamma_t: gm(a.x_gamma_t, b.x_gamma_t),
+                    mu: gm(a.mu, b.mu),
+                    limit_damping: a.limit_damping,
+                };
+                let (p, q) = (self.at(i, j), self.at(j, i));
+                self.coeff[p] = Some(c);
+                self.coeff[q] = Some(c);
+                mixed.push(MixedPair { i, j, coeff: c });
+            }
+        }
+        self.use_history = self.coeff.iter().flatten().any(|c| c.tangential != Tangential::NoHistory);
+        // LAMMPS quirk: with history on globally, a linear_nohistory pair takes the force-history path.
+        if self.use_history {
+            for c in self.coeff.iter_mut().flatten() {
+                if c.tangential == Tangential::NoHistory {
+                    c.tangential = Tangential::ForceHistory;
+                }
+            }
+        }
+        Ok(mixed)
+    }
+
+    /// Dense copy of the resolved table for the kernel (index `i*(n+1)+j`).
+    fn table(&self) -> Vec<PairCoeff> {
+        let zero = PairCoeff {
+            kn: 0.0,
+            eta_n: 0.0,
+            damping: Damping::Velocity,
+            tangential: Tangential::NoHistory,
+            kt: 0.0,
+            x_gamma_t: 0.0,
+            mu: 0.0,
+            limit_damping: false,
+        };
+        self.coeff.iter().map(|c| c.unwrap_or(zero)).collect()
+    }
+
+    /// Pair forces and torques for every listed pair; returns the virial trace Σ d·F.
+    /// `history_update` is false at run setup (LAMMPS's `update->setupflag`).
+    pub fn compute(&self, atoms: &mut Atoms, list: &mut PairList, dt: f64, history_update: bool) -> f64 {
+        let table = self.table();
+        let stride = self.ntypes + 1;
+        let Atoms { x, v, f, omega, torque, radius, rmass, kind, .. } = atoms;
+        let mut virial = 0.0;
+        let n = x.len();
+        for i in 0..n {
+            let (xtmp, ytmp, ztmp) = (x[i][0], x[i][1], x[i][2]);
+            let radi = radius[i];
+            let itype = kind[i];
+            for p in list.start[i]..list.start[i + 1] {
+                let j = list.j[p] as usize;
+                let sh = list.shifts[list.shift[p] as usize];
+                let xj0 = x[j][0] + sh[0];
+                let xj1 = x[j][1] + sh[1];
+                let xj2 = x[j][2] + sh[2];
+                let delx = xtmp - xj0;
+                let dely = ytmp - xj1;
+                let delz = ztmp - xj2;
+                let rsq = delx * delx + dely * dely + delz * delz;
+                let radj = radius[j];
+                let radsum = radi + radj;
+                if rsq >= radsum * radsum {
+                    list.touch[p] = false;
+                    list.history[p] = [0.0; 3];
+                    continue;
+                }
+                let c = &table[itype * stride + kind[j]];
+                let r = rsq.sqrt();
+                let rinv = 1.0 / r;
+                let nx = delx * rinv;
+                let ny = dely * rinv;
+                let nz = delz * rinv;
+                let vr1 = v[i][0] - v[j][0];
+                let vr2 = v[i][1] - v[j][1];
+                let vr3 = v[i][2] - v[j][2];
+                let vnnr = vr1 * nx + vr2 * ny + vr3 * nz;
+                let vn1 = nx * vnnr;
+                let vn2 = ny * vnnr;
+                let vn3 = nz * vnnr;
+                let mi = rmass[i];
+                let mj = rmass[j];
+                let meff = mi * mj / (mi + mj);
+                let delta = radsum - r;
+                let reff = radi * radj / radsum;
+                let dr = delta * reff;
+                let knfac = c.kn;
+                let fne = knfac * delta;
+                let damp_normal = match c.damping {
+                    Damping::Velocity => 1.0,
+                    Damping::MassVelocity => meff,
+                    Damping::Viscoelastic => dr.sqrt() * meff,
+                    Damping::Tsuji => (meff * knfac).sqrt(),
+                };
+                let damp_normal_prefactor = c.eta_n * damp_normal;
+                let fdamp = -damp_normal_prefactor * vnnr;
+                let mut fntot = fne + fdamp;
+                if c.limit_damping && fntot < 0.0 {
+                    fntot = 0.0;
+                }
+                let vt1 = vr1 - vn1;
+                let vt2 = vr2 - vn2;
+                let vt3 = vr3 - vn3;
+                let wr1 = radi * omega[i][0] + radj * omega[j][0];
+                let wr2 = radi * omega[i][1] + radj * omega[j][1];
+                let wr3 = radi * omega[i][2] + radj * omega[j][2];
+                let vtr1 = vt1 - (nz * wr2 - ny * wr3);
+                let vtr2 = vt2 - (nx * wr3 - nz * wr1);
+                let vtr3 = vt3 - (ny * wr1 - nx * wr2);
+                let fncrit = fntot.abs();
+                let fscrit = c.mu * fncrit;
+                let k_t = c.kt;
+                let damp_t = c.x_gamma_t * damp_normal_prefactor;
+                let (fs1, fs2, fs3);
+                if self.use_history {
+                    list.touch[p] = true;
+                    let h = &mut list.history[p];
+                    let force_hist = c.tangential == Tangential::ForceHistory;
+                    if history_update {
+                        let rsht = h[0] * nx + h[1] * ny + h[2] * nz;
+                        let frame = if force_hist { rsht.abs() > 1e-10 * fscrit } else { rsht.abs() * k_t > 1e-10 * fscrit };
+                        if frame {
+                            let shrmag = (h[0] * h[0] + h[1] * h[1] + h[2] * h[2]).sqrt();
+                            h[0] -= rsht * nx;
+                            h[1] -= rsht * ny;
+                            h[2] -= rsht * nz;
+                            let prjmag = (h[0] * h[0] + h[1] * h[1] + h[2] * h[2]).sqrt();
+                            let scalefac = if prjmag > 0.0 { shrmag / prjmag } else { 0.0 };
+                            h[0] *= scalefac;
+                            h[1] *= scalefac;
+                            h[2] *= scalefac;
+                        }
+                        if force_hist {
+                            h[0] -= k_t * vtr1 * dt;
+                            h[1] -= k_t * vtr2 * dt;
+                            h[2] -= k_t * vtr3 * dt;
+                        } else {
+                            h[0] += vtr1 * dt;
+                            h[1] += vtr2 * dt;
+                            h[2] += vtr3 * dt;
+                        }
+                    }
+                    let (mut a1, mut a2, mut a3) = if force_hist {
+                        (h[0] - damp_t * vtr1, h[1] - damp_t * vtr2, h[2] - damp_t * vtr3)
+                    } else {
+                        (-k_t * h[0] - damp_t * vtr1, -k_t * h[1] - damp_t * vtr2, -k_t * h[2] - damp_t * vtr3)
+                    };
+                    let fs = (a1 * a1 + a2 * a2 + a3 * a3).sqrt();
+                    if fs > fscrit {
+                        let shrmag = (h[0] * h[0] + h[1] * h[1] + h[2] * h[2]).sqrt();
+                        if shrmag != 0.0 {
+                            if force_hist {
+                                h[0] = fscrit * a1 / fs + damp_t * vtr1;
+                                h[1] = fscrit * a2 / fs + damp_t * vtr2;
+                                h[2] = fscrit * a3 / fs + damp_t * vtr3;
+                            } else {
+                                h[0] = -1.0 / k_t * (fscrit * a1 / fs + damp_t * vtr1);
+                                h[1] = -1.0 / k_t * (fscrit * a2 / fs + damp_t * vtr2);
+                                h[2] = -1.0 / k_t * (fscrit * a3 / fs + damp_t * vtr3);
+                            }
+                            a1 *= fscrit / fs;
+                            a2 *= fscrit / fs;
+                            a3 *= fscrit / fs;
+                        } else {
+                            a1 = 0.0;
+                            a2 = 0.0;
+                            a3 = 0.0;
+                        }
+                    }
+                    fs1 = a1;
+                    fs2 = a2;
+                    fs3 = a3;
+                } else {
+                    let vrel = (vtr1 * vtr1 + vtr2 * vtr2 + vtr3 * vtr3).sqrt();
+                    let fs = damp_t * vrel;
+                    let ft = if vrel != 0.0 { fscrit.min(fs) / vrel } else { 0.0 };
+                    fs1 = -ft * vtr1;
+                    fs2 = -ft * vtr2;
+                    fs3 = -ft * vtr3;
+                }
+                let fx = nx * fntot + fs1;
+                let fy = ny * fntot + fs2;
+                let fz = nz * fntot + fs3;
+                f[i][0] += fx;
+                f[i][1] += fy;
+                f[i][2] += fz;
+                let tor1 = ny * fs3 - nz * fs2;
+                let tor2 = nz * fs1 - nx * fs3;
+                let tor3 = nx * fs2 - ny * fs1;
+                let di = radi - 0.5 * delta;
+                torque[i][0] -= di * tor1;
+                torque[i][1] -= di * tor2;
+                torque[i][2] -= di * tor3;
+                f[j][0] -= fx;
+                f[j][1] -= fy;
+                f[j][2] -= fz;
+                let dj = radj - 0.5 * delta;
+                torque[j][0] -= dj * tor1;
+                torque[j][1] -= dj * tor2;
+                torque[j][2] -= dj * tor3;
+                virial += delx * fx + dely * fy + delz * fz;
+            }
+        }
+        virial
+    }
+}
+
+fn unreachable_coeff() -> PairCoeff {
+    // `init` checked every i-i is explicit before mixing; this keeps the code panic-free.
+    PairCoeff {
+        kn: 0.0,
+        eta_n: 0.0,
+        damping: Damping::Velocity,
+        tangential: Tangential::NoHistory,
+        kt: 0.0,
+        x_gamma_t: 0.0,
+        mu: 0.0,
+        limit_damping: false,
+    }
+}

@@ -1,0 +1,6 @@
+//! Contact laws between grains: `pair_style granular` with Hooke normal force
+//! (`src/GRANULAR/pair_granular.cpp`, doc `pair_granular.rst`).
+
+pub mod granular;
+
+pub use granular::{Damping, PairCoeff, PairGranular, Tangential};

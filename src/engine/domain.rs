@@ -1,0 +1,190 @@
+//! The simulation box and its boundaries (`src/domain.cpp`): periodic wrap, shrink-wrap with
+//! minimum (`m`), and which atoms a fixed (`f`) side loses.
+
+use super::atoms::Atoms;
+use super::Vec3;
+
+/// One side of one axis, as the `boundary` command spells it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Side {
+    Periodic,
+    Fixed,
+    Shrink,
+    ShrinkMin,
+}
+
+impl Side {
+    pub fn letter(self) -> char {
+        match self {
+            Side::Periodic => 'p',
+            Side::Fixed => 'f',
+            Side::Shrink => 's',
+            Side::ShrinkMin => 'm',
+        }
+    }
+    pub fn from_letter(c: char) -> Option<Side> {
+        Some(match c {
+            'p' => Side::Periodic,
+            'f' => Side::Fixed,
+            's' => Side::Shrink,
+            'm' => Side::ShrinkMin,
+            _ => return None,
+        })
+    }
+    fn shrinks(self) -> bool {
+        matches!(self, Side::Shrink | Side::ShrinkMin)
+    }
+}
+
+/// LAMMPS's `SMALL` for shrink-wrap padding, relative to the initial box length.
+const SMALL: f64 = 1.0e-4;
+
+#[derive(Clone, Debug)]
+pub struct Domain {
+    pub boundary: [[Side; 2]; 3],
+    pub lo: Vec3,
+    pub hi: Vec3,
+    /// Box of `set_initial_box` (after read_data), the floor of `m` sides.
+    min_lo: Vec3,
+    min_hi: Vec3,
+    small: Vec3,
+}
+
+impl Domain {
+    pub fn new(boundary: [[Side; 2]; 3], lo: Vec3, hi: Vec3) -> Domain {
+        let mut d = Domain { boundary, lo, hi, min_lo: lo, min_hi: hi, small: Vec3::zeros() };
+        d.set_initial_box();
+        d
+    }
+
+    /// `Domain::set_initial_box`: remember the `m` floor and pad `s` sides.
+    fn set_initial_box(&mut self) {
+        for k in 0..3 {
+            self.small[k] = SMALL * (self.hi[k] - self.lo[k]);
+            if self.boundary[k][0] == Side::Shrink {
+                self.lo[k] -= self.small[k];
+            }
+            if self.boundary[k][1] == Side::Shrink {
+                self.hi[k] += self.small[k];
+            }
+            self.min_lo[k] = self.lo[k];
+            self.min_hi[k] = self.hi[k];
+        }
+    }
+
+    pub fn periodic(&self, k: usize) -> bool {
+        self.boundary[k][0] == Side::Periodic
+    }
+
+    pub fn any_periodic(&self) -> bool {
+        (0..3).any(|k| self.periodic(k))
+    }
+
+    pub fn prd(&self) -> Vec3 {
+        self.hi - self.lo
+    }
+
+    pub fn volume(&self) -> f64 {
+        let p = self.prd();
+        p[0] * p[1] * p[2]
+    }
+
+    /// True when any side is shrink-wrapped, so the box changes during a run (`box_change`).
+    pub fn box_changes(&self) -> bool {
+        self.boundary.iter().any(|s| s[0].shrinks() || s[1].shrinks())
+    }
+
+    /// The `pp pp fm` text of dump headers.
+    pub fn boundary_string(&self) -> String {
+        self.boundary
+            .iter()
+            .map(|s| format!("{}{}", s[0].letter(), s[1].letter()))
+            .collect::<Vec<_>>()
+            .join(" ")
+    }
+
+    /// `Domain::pbc`: wrap periodic coordinates into the box and count images.
+    pub fn pbc(&self, atoms: &mut Atoms) {
+        for k in 0..3 {
+            if !self.periodic(k) {
+                continue;
+            }
+            let (lo, hi, period) = (self.lo[k], self.hi[k], self.hi[k] - self.lo[k]);
+            for i in 0..atoms.len() {
+                let x = &mut atoms.x[i][k];
+                if *x < lo {
+                    *x += period;
+                    atoms.image[i][k] -= 1;
+                }
+                if *x >= hi {
+                    *x -= period;
+                    *x = x.max(lo);
+                    atoms.image[i][k] += 1;
+                }
+            }
+        }
+    }
+
+    /// `Domain::reset_box`: shrink-wrap to atom centres (+ small), never below the initial box for `m`.
+    pub fn reset_box(&mut self, atoms: &Atoms) {
+        if atoms.is_empty() || !self.box_changes() {
+            return;
+        }
+        let mut emin = Vec3::repeat(f64::INFINITY);
+        let mut emax = Vec3::repeat(f64::NEG_INFINITY);
+        for x in &atoms.x {
+            for k in 0..3 {
+                emin[k] = emin[k].min(x[k]);
+                emax[k] = emax[k].max(x[k]);
+            }
+        }
+        for k in 0..3 {
+            if self.periodic(k) {
+                continue;
+            }
+            match self.boundary[k][0] {
+                Side::Shrink => self.lo[k] = emin[k] - self.small[k],
+                Side::ShrinkMin => self.lo[k] = (emin[k] - self.small[k]).min(self.min_lo[k]),
+                _ => {}
+            }
+            match self.boundary[k][1] {
+                Side::Shrink => self.hi[k] = emax[k] + self.small[k],
+                Side::ShrinkMin => self.hi[k] = (emax[k] + self.small[k]).max(self.min_hi[k]),
+                _ => {}
+            }
+        }
+    }
+
+    /// Atoms an exchange would drop: outside the box along a non-periodic axis
+    /// (only possible through a fixed side, since shrink-wrapped sides follow the atoms).
+    pub fn outside(&self, x: &Vec3) -> bool {
+        (0..3).any(|k| !self.periodic(k) && (x[k] < self.lo[k] || x[k] >= self.hi[k]))
+    }
+
+    /// Unwrapped coordinate (`Domain::unmap`).
+    pub fn unmap(&self, x: &Vec3, image: &[i32; 3]) -> Vec3 {
+        let p = self.prd();
+        Vec3::new(
+            x[0] + image[0] as f64 * p[0],
+            x[1] + image[1] as f64 * p[1],
+            x[2] + image[2] as f64 * p[2],
+        )
+    }
+
+    /// `Domain::remap_near`: put `x` in the periodic image closest to `near`.
+    pub fn remap_near(&self, x: &mut Vec3, near: &Vec3) {
+        for k in 0..3 {
+            if !self.periodic(k) {
+                continue;
+            }
+            let p = self.hi[k] - self.lo[k];
+            let half = 0.5 * p;
+            while x[k] - near[k] > half {
+                x[k] -= p;
+            }
+            while near[k] - x[k] > half {
+                x[k] += p;
+            }
+        }
+    }
+}

@@ -1,0 +1,41 @@
+//! Fixes that act on the dynamics, called in LAMMPS's hook order by `system.rs`.
+//! Output fixes (`fix print`) belong to the interpreter, which owns text.
+
+pub mod gravity;
+pub mod move_variable;
+pub mod nve_sphere;
+pub mod wall_gran_region;
+
+pub use gravity::Gravity;
+pub use move_variable::MoveVariable;
+pub use nve_sphere::NveSphere;
+pub use wall_gran_region::{WallGranRegion, WallModel};
+
+/// The closed set of dynamics fixes this engine implements.
+#[derive(Clone, Debug)]
+pub enum FixKind {
+    NveSphere(NveSphere),
+    Gravity(Gravity),
+    Move(MoveVariable),
+    WallGranRegion(WallGranRegion),
+}
+
+impl FixKind {
+    pub fn style(&self) -> &'static str {
+        match self {
+            FixKind::NveSphere(_) => "nve/sphere",
+            FixKind::Gravity(_) => "gravity",
+            FixKind::Move(_) => "move",
+            FixKind::WallGranRegion(_) => "wall/gran/region",
+        }
+    }
+}
+
+/// A fix as defined in the deck: its ID, group and behaviour.
+#[derive(Clone, Debug)]
+pub struct Fix {
+    pub id: String,
+    pub group: String,
+    pub groupbit: u32,
+    pub kind: FixKind,
+}

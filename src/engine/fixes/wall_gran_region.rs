@@ -1,0 +1,274 @@
+//! `fix wall/gran/region` with the old-style `hooke` and `hooke/history` laws
+//! (`src/GRANULAR/fix_wall_gran.cpp`, `fix_wall_gran_region.cpp`): a static region's surfaces push
+//! on particles whose centre is inside the region, with per-particle, per-face shear history.
+//! Operation order follows LAMMPS so single contacts agree bit for bit.
+
+use crate::engine::atoms::Atoms;
+use crate::engine::region::{Contact, Region};
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum WallModel {
+    Hooke,
+    HookeHistory,
+}
+
+#[derive(Clone, Debug)]
+pub struct WallGranRegion {
+    pub model: WallModel,
+    pub kn: f64,
+    pub kt: f64,
+    pub gamman: f64,
+    pub gammat: f64,
+    pub xmu: f64,
+    pub limit_damping: bool,
+    pub region: Region,
+    /// Per atom (storage order): number of live contacts, their face ids and histories.
+    ncontact: Vec<usize>,
+    walls: Vec<[usize; 3]>,
+    history: Vec<[[f64; 3]; 3]>,
+    scratch: Vec<Contact>,
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum WallError {
+    #[error("Too many wall/gran/region contacts for one particle")]
+    TooManyContacts,
+}
+
+impl WallGranRegion {
+    #[allow(clippy::too_many_arguments)]
+    pub fn new(model: WallModel, kn: f64, kt: f64, gamman: f64, gammat: f64, xmu: f64, limit_damping: bool, region: Region, natoms: usize) -> Self {
+        WallGranRegion {
+            model,
+            kn,
+            kt,
+            gamman,
+            gammat,
+            xmu,
+            limit_damping,
+            region,
+            ncontact: vec![0; natoms],
+            walls: vec![[0; 3]; natoms],
+            history: vec![[[0.0; 3]; 3]; natoms],
+            scratch: Vec::with_capacity(3),
+        }
+    }
+
+    /// Keeps per-atom history aligned with the atoms after a reorder or removal.
+    pub fn permute(&mut self, order: &[usize]) {
+        self.ncontact = order.iter().map(|&i| self.ncontact[i]).collect();
+        self.walls = order.iter().map(|&i| self.walls[i]).collect();
+        self.history = order.iter().map(|&i| self.history[i]).collect();
+    }
+
+    pub fn post_force(&mut self, atoms: &mut Atoms, groupbit: u32, dt: f64, history_update: bool) -> Result<(), WallError> {
+        let tmax = self.region.tmax();
+        let use_history = self.model == WallModel::HookeHistory;
+        let mut c2r = [0usize; 3];
+        for i in 0..atoms.len() {
+            if atoms.mask[i] & groupbit == 0 {
+                continue;
+            }
+            let x = atoms.x[i];
+            if !self.region.matches(&x) {
+                continue;
+            }
+            let mut contacts = std::mem::take(&mut self.scratch);
+            self.region.surface_interior(&x, atoms.radius[i], &mut contacts);
+            let nc = contacts.len();
+            if nc > tmax {
+                self.scratch = contacts;
+                return Err(WallError::TooManyContacts);
+            }
+            if use_history {
+                if nc == 0 {
+                    self.ncontact[i] = 0;
+                    self.scratch = contacts;
+                    continue;
+                }
+                if nc == 1 {
+                    c2r[0] = 0;
+                    let iwall = contacts[0].iwall;
+                    if self.ncontact[i] == 0 {
+                        self.ncontact[i] = 1;
+                        self.walls[i][0] = iwall;
+                        self.history[i][0] = [0.0; 3];
+                    } else if self.ncontact[i] > 1 || iwall != self.walls[i][0] {
+                        self.update_contacts(i, &contacts, &mut c2r);
+                    }
+                } else {
+                    self.update_contacts(i, &contacts, &mut c2r);
+                }
+            }
+            for (ic, c) in contacts.iter().enumerate() {
+                let rsq = c.r * c.r;
+                let meff = atoms.rmass[i];
+                match self.model {
+                    WallModel::HookeHistory => {
+                        // LAMMPS fills c2r as slot -> contact but reads it as contact -> slot; for the
+                        // at most 2 contacts of a cylinder the map is its own inverse, for a block
+                        // corner (3 faces) it is not. We read it the way LAMMPS does.
+                        let slot = c2r[ic].min(2);
+                        let mut h = self.history[i][slot];
+                        self.hooke_history(rsq, c.del.into(), atoms, i, meff, &mut h, dt, history_update);
+                        self.history[i][slot] = h;
+                    }
+                    WallModel::Hooke => self.hooke(rsq, c.del.into(), atoms, i, meff),
+                }
+            }
+            self.scratch = contacts;
+        }
+        Ok(())
+    }
+
+    /// `FixWallGranRegion::update_contacts`: drop faces no longer touched (last slot copied
+    /// over), add new ones with zeroed history, and map slots to current contacts.
+    fn update_contacts(&mut self, i: usize, contacts: &[Contact], c2r: &mut [usize; 3]) {
+        let nc = contacts.len();
+        let mut iold = 0;
+        while iold < self.ncontact[i] {
+            let found = contacts.iter().any(|c| c.iwall == self.walls[i][iold]);
+            if !found {
+                let ilast = self.ncontact[i] - 1;
+                self.history[i][iold] = self.history[i][ilast];
+                self.walls[i][iold] = self.walls[i][ilast];
+                self.ncontact[i] -= 1;
+            } else {
+                iold += 1;
+            }
+        }
+        let nold = self.ncontact[i];
+        for (inew, c) in contacts.iter().enumerate().take(nc) {
+            match (0..nold).find(|&m| self.walls[i][m] == c.iwall) {
+                Some(m) => c2r[m] = inew,
+                None => {
+                    let iadd = self.ncontact[i];
+                    c2r[iadd] = inew;
+                    self.history[i][iadd] = [0.0; 3];
+                    self.walls[i][iadd] = c.iwall;
+                    self.ncontact[i] += 1;
+                }
+            }
+        }
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn hooke_history(&self, rsq: f64, d: [f64; 3], atoms: &mut Atoms, i: usize, meff: f64, h: &mut [f64; 3], dt: f64, update: bool) {
+        let (dx, dy, dz) = (d[0], d[1], d[2]);
+        let radius = atoms.radius[i];
+        let v = atoms.v[i];
+        let omega = atoms.omega[i];
+        let r = rsq.sqrt();
+        let rinv = 1.0 / r;
+        let rsqinv = 1.0 / rsq;
+        // Static region: the wall velocity is zero.
+        let vr1 = v[0] - 0.0;
+        let vr2 = v[1] - 0.0;
+        let vr3 = v[2] - 0.0;
+        let vnnr = vr1 * dx + vr2 * dy + vr3 * dz;
+        let vn1 = dx * vnnr * rsqinv;
+        let vn2 = dy * vnnr * rsqinv;
+        let vn3 = dz * vnnr * rsqinv;
+        let vt1 = vr1 - vn1;
+        let vt2 = vr2 - vn2;
+        let vt3 = vr3 - vn3;
+        let wr1 = radius * omega[0] * rinv;
+        let wr2 = radius * omega[1] * rinv;
+        let wr3 = radius * omega[2] * rinv;
+        let damp = meff * self.gamman * vnnr * rsqinv;
+        let mut ccel = self.kn * (radius - r) * rinv - damp;
+        if self.limit_damping && ccel < 0.0 {
+            ccel = 0.0;
+        }
+        let vtr1 = vt1 - (dz * wr2 - dy * wr3);
+        let vtr2 = vt2 - (dx * wr3 - dz * wr1);
+        let vtr3 = vt3 - (dy * wr1 - dx * wr2);
+        if update {
+            h[0] += vtr1 * dt;
+            h[1] += vtr2 * dt;
+            h[2] += vtr3 * dt;
+        }
+        let shrmag = (h[0] * h[0] + h[1] * h[1] + h[2] * h[2]).sqrt();
+        let mut rsht = h[0] * dx + h[1] * dy + h[2] * dz;
+        rsht *= rsqinv;
+        if update {
+            h[0] -= rsht * dx;
+            h[1] -= rsht * dy;
+            h[2] -= rsht * dz;
+        }
+        let (kt, gammat) = (self.kt, self.gammat);
+        let mut fs1 = -(kt * h[0] + meff * gammat * vtr1);
+        let mut fs2 = -(kt * h[1] + meff * gammat * vtr2);
+        let mut fs3 = -(kt * h[2] + meff * gammat * vtr3);
+        let fs = (fs1 * fs1 + fs2 * fs2 + fs3 * fs3).sqrt();
+        let fnn = self.xmu * (ccel * r).abs();
+        if fs > fnn {
+            if shrmag != 0.0 {
+                h[0] = (fnn / fs) * (h[0] + meff * gammat * vtr1 / kt) - meff * gammat * vtr1 / kt;
+                h[1] = (fnn / fs) * (h[1] + meff * gammat * vtr2 / kt) - meff * gammat * vtr2 / kt;
+                h[2] = (fnn / fs) * (h[2] + meff * gammat * vtr3 / kt) - meff * gammat * vtr3 / kt;
+                fs1 *= fnn / fs;
+                fs2 *= fnn / fs;
+                fs3 *= fnn / fs;
+            } else {
+                fs1 = 0.0;
+                fs2 = 0.0;
+                fs3 = 0.0;
+            }
+        }
+        apply(atoms, i, d, ccel, rinv, radius, [fs1, fs2, fs3]);
+    }
+
+    fn hooke(&self, rsq: f64, d: [f64; 3], atoms: &mut Atoms, i: usize, meff: f64) {
+        let (dx, dy, dz) = (d[0], d[1], d[2]);
+        let radius = atoms.radius[i];
+        let v = atoms.v[i];
+        let omega = atoms.omega[i];
+        let r = rsq.sqrt();
+        let rinv = 1.0 / r;
+        let rsqinv = 1.0 / rsq;
+        let vr1 = v[0] - 0.0;
+        let vr2 = v[1] - 0.0;
+        let vr3 = v[2] - 0.0;
+        let vnnr = vr1 * dx + vr2 * dy + vr3 * dz;
+        let vn1 = dx * vnnr * rsqinv;
+        let vn2 = dy * vnnr * rsqinv;
+        let vn3 = dz * vnnr * rsqinv;
+        let vt1 = vr1 - vn1;
+        let vt2 = vr2 - vn2;
+        let vt3 = vr3 - vn3;
+        let wr1 = radius * omega[0] * rinv;
+        let wr2 = radius * omega[1] * rinv;
+        let wr3 = radius * omega[2] * rinv;
+        let damp = meff * self.gamman * vnnr * rsqinv;
+        let mut ccel = self.kn * (radius - r) * rinv - damp;
+        if self.limit_damping && ccel < 0.0 {
+            ccel = 0.0;
+        }
+        let vtr1 = vt1 - (dz * wr2 - dy * wr3);
+        let vtr2 = vt2 - (dx * wr3 - dz * wr1);
+        let vtr3 = vt3 - (dy * wr1 - dx * wr2);
+        let vrel = (vtr1 * vtr1 + vtr2 * vtr2 + vtr3 * vtr3).sqrt();
+        let fnn = self.xmu * (ccel * r).abs();
+        let fs = meff * self.gammat * vrel;
+        let ft = if vrel != 0.0 { fnn.min(fs) / vrel } else { 0.0 };
+        apply(atoms, i, d, ccel, rinv, radius, [-ft * vtr1, -ft * vtr2, -ft * vtr3]);
+    }
+}
+
+fn apply(atoms: &mut Atoms, i: usize, d: [f64; 3], ccel: f64, rinv: f64, radius: f64, fs: [f64; 3]) {
+    let (dx, dy, dz) = (d[0], d[1], d[2]);
+    let [fs1, fs2, fs3] = fs;
+    let fx = dx * ccel + fs1;
+    let fy = dy * ccel + fs2;
+    let fz = dz * ccel + fs3;
+    atoms.f[i][0] += fx;
+    atoms.f[i][1] += fy;
+    atoms.f[i][2] += fz;
+    let tor1 = rinv * (dy * fs3 - dz * fs2);
+    let tor2 = rinv * (dz * fs1 - dx * fs3);
+    let tor3 = rinv * (dx * fs2 - dy * fs1);
+    atoms.torque[i][0] -= radius * tor1;
+    atoms.torque[i][1] -= radius * tor2;
+    atoms.torque[i][2] -= radius * tor3;
+}

@@ -1,0 +1,15 @@
+//! The DEM engine: atoms, box, neighbor lists, contact laws, fixes and the phases of one timestep.
+//! It never sees script text: the interpreter hands it typed settings and drives the step phases
+//! in LAMMPS's hook order (`src/verlet.cpp`).
+
+pub mod atoms;
+pub mod contact;
+pub mod domain;
+pub mod fixes;
+pub mod neighbor;
+pub mod region;
+pub mod system;
+
+/// One vector type for the whole engine. Kernels spell out component arithmetic where the
+/// operation order must match LAMMPS bit for bit.
+pub type Vec3 = nalgebra::Vector3<f64>;

@@ -1,0 +1,335 @@
+//! Binned half neighbor lists of the granular "size" kind (`src/npair_half_size_bin_newtoff.cpp`)
+//! and the rebuild decision (`Neighbor::decide`, `check_distance`).
+//!
+//! Periodic images are not ghost atoms: each pair stores which of the 27 image shifts of `j`
+//! it interacts with, so a pair across a periodic face is computed once, with equal and
+//! opposite forces. LAMMPS computes such a pair twice (once per owner), which differs only
+//! in rounding. Contact history lives in arrays parallel to the pair list and is carried over
+//! rebuilds by atom tags, as `fix NEIGH_HISTORY` does.
+
+use std::collections::HashMap;
+
+use super::atoms::Atoms;
+use super::domain::Domain;
+use super::Vec3;
+
+/// Index of the "no shift" image in the 27-entry shift table.
+pub const NO_SHIFT: u8 = 13;
+
+/// `neighbor` and `neigh_modify` settings.
+#[derive(Clone, Debug)]
+pub struct NeighborSettings {
+    pub skin: f64,
+    pub every: u64,
+    pub delay: u64,
+    pub check: bool,
+    /// Type pairs (1-based, stored both ways) that never enter the pair list.
+    pub exclude: Vec<(usize, usize)>,
+}
+
+impl Default for NeighborSettings {
+    fn default() -> Self {
+        // LAMMPS 29Sep2021 defaults: every 1 delay 10 check yes; the si skin is 0.001.
+        NeighborSettings { skin: 0.001, every: 1, delay: 10, check: true, exclude: Vec::new() }
+    }
+}
+
+impl NeighborSettings {
+    pub fn excluded(&self, a: usize, b: usize) -> bool {
+        self.exclude.iter().any(|&(p, q)| (p == a && q == b) || (p == b && q == a))
+    }
+}
+
+/// One stored tangential history: the displacement vector and whether the pair touched.
+pub type History = [f64; 3];
+
+/// The half list in compressed rows: pairs of owner `i` are `start[i]..start[i+1]`.
+#[derive(Clone, Debug, Default)]
+pub struct PairList {
+    pub start: Vec<usize>,
+    pub j: Vec<u32>,
+    pub shift: Vec<u8>,
+    pub history: Vec<History>,
+    pub touch: Vec<bool>,
+    /// Image shift vectors for the current box (only periodic axes are non-zero).
+    pub shifts: [Vec3; 27],
+}
+
+impl PairList {
+    pub fn len(&self) -> usize {
+        self.j.len()
+    }
+    pub fn is_empty(&self) -> bool {
+        self.j.is_empty()
+    }
+}
+
+fn shift_index(s: [i32; 3]) -> u8 {
+    ((s[2] + 1) * 9 + (s[1] + 1) * 3 + (s[0] + 1)) as u8
+}
+
+fn shift_of(idx: u8) -> [i32; 3] {
+    let i = idx as i32;
+    [i % 3 - 1, (i / 3) % 3 - 1, i / 9 - 1]
+}
+
+fn opposite(idx: u8) -> u8 {
+    26 - idx
+}
+
+/// The neighbor machinery: settings, the list, and what the rebuild check remembers.
+#[derive(Clone, Debug, Default)]
+pub struct Neighbor {
+    pub settings: NeighborSettings,
+    pub list: PairList,
+    /// Largest radius sum per type pair plus skin, for binning.
+    pub cutneighmax: f64,
+    xhold: Vec<Vec3>,
+    boxlo_hold: Vec3,
+    boxhi_hold: Vec3,
+    pub ago: u64,
+    /// Rebuilds during the current run (the setup build is not counted, as in LAMMPS).
+    pub nbuilds: u64,
+    pub ndanger: u64,
+    /// Pair types that can interact at all (no pair style means no list).
+    pub pair_active: bool,
+}
+
+impl Neighbor {
+    /// `Neighbor::decide` (called after initial_integrate each step).
+    pub fn decide(&mut self, atoms: &Atoms, domain: &Domain) -> bool {
+        self.ago += 1;
+        let s = &self.settings;
+        if self.ago >= s.delay && self.ago % s.every == 0 {
+            if !s.check {
+                return true;
+            }
+            self.check_distance(atoms, domain)
+        } else {
+            false
+        }
+    }
+
+    fn check_distance(&mut self, atoms: &Atoms, domain: &Domain) -> bool {
+        let skin = self.settings.skin;
+        let deltasq = if domain.box_changes() && domain.any_periodic() {
+            let d1 = (domain.lo - self.boxlo_hold).norm_squared().sqrt();
+            let d2 = (domain.hi - self.boxhi_hold).norm_squared().sqrt();
+            let delta = (0.5 * (skin - (d1 + d2))).max(0.0);
+            delta * delta
+        } else {
+            0.25 * skin * skin
+        };
+        let mut flag = false;
+        for (x, h) in atoms.x.iter().zip(&self.xhold) {
+            let dx = x[0] - h[0];
+            let dy = x[1] - h[1];
+            let dz = x[2] - h[2];
+            if dx * dx + dy * dy + dz * dz > deltasq {
+                flag = true;
+                break;
+            }
+        }
+        if flag && self.ago == self.settings.every.max(self.settings.delay) {
+            self.ndanger += 1;
+        }
+        flag
+    }
+
+    /// Builds the list from scratch, carrying contact history over by atom tags.
+    pub fn build(&mut self, atoms: &Atoms, domain: &Domain) {
+        let old = self.collect_history(atoms);
+        self.ago = 0;
+        self.xhold.clear();
+        self.xhold.extend_from_slice(&atoms.x);
+        self.boxlo_hold = domain.lo;
+        self.boxhi_hold = domain.hi;
+        let prd = domain.prd();
+        for idx in 0..27u8 {
+            let s = shift_of(idx);
+            let mut v = Vec3::zeros();
+            for k in 0..3 {
+                if domain.periodic(k) {
+                    v[k] = s[k] as f64 * prd[k];
+                }
+            }
+            self.list.shifts[idx as usize] = v;
+        }
+        let mut rows: Vec<Vec<(u32, u8)>> = vec![Vec::new(); atoms.len()];
+        if self.pair_active && !atoms.is_empty() {
+            self.find_pairs(atoms, domain, &mut rows);
+        }
+        let list = &mut self.list;
+        list.start.clear();
+        list.j.clear();
+        list.shift.clear();
+        list.history.clear();
+        list.touch.clear();
+        list.start.push(0);
+        for (i, row) in rows.iter_mut().enumerate() {
+            // Stable order within a row keeps sums reproducible across runs.
+            row.sort_unstable();
+            for &(j, s) in row.iter() {
+                list.j.push(j);
+                list.shift.push(s);
+                let ti = atoms.tag[i];
+                let tj = atoms.tag[j as usize];
+                let (h, t) = if let Some(&(h, t)) = old.get(&(ti, tj, s)) {
+                    (h, t)
+                } else if let Some(&(h, t)) = old.get(&(tj, ti, opposite(s))) {
+                    ([-h[0], -h[1], -h[2]], t)
+                } else {
+                    ([0.0; 3], false)
+                };
+                list.history.push(h);
+                list.touch.push(t);
+            }
+            list.start.push(list.j.len());
+        }
+    }
+
+    fn collect_history(&self, atoms: &Atoms) -> HashMap<(i64, i64, u8), (History, bool)> {
+        let mut map = HashMap::new();
+        let l = &self.list;
+        if l.start.len() != atoms.len() + 1 {
+            return map;
+        }
+        for i in 0..atoms.len() {
+            for p in l.start[i]..l.start[i + 1] {
+                if l.touch[p] {
+                    let j = l.j[p] as usize;
+                    map.insert((atoms.tag[i], atoms.tag[j], l.shift[p]), (l.history[p], true));
+                }
+            }
+        }
+        map
+    }
+
+    fn find_pairs(&self, atoms: &Atoms, domain: &Domain, rows: &mut [Vec<(u32, u8)>]) {
+        let skin = self.settings.skin;
+        let binsize = self.cutneighmax.max(1e-300);
+        let prd = domain.prd();
+        let mut nb = [1usize; 3];
+        for k in 0..3 {
+            nb[k] = ((prd[k] / binsize).floor() as usize).max(1);
+        }
+        // With fewer than 3 bins along a periodic axis the 27-bin stencil would visit the
+        // same bin twice; such tiny boxes fall back to testing every image of every pair.
+        let small_periodic = (0..3).any(|k| domain.periodic(k) && nb[k] < 3);
+        let cand = |i: usize, j: usize, s: u8, rows_i: &mut Vec<(u32, u8)>| {
+            let (ti, tj) = (atoms.kind[i], atoms.kind[j]);
+            if self.settings.excluded(ti, tj) {
+                return;
+            }
+            let xj = atoms.x[j] + self.list_shift(domain, s);
+            let xi = atoms.x[i];
+            let dx = xi[0] - xj[0];
+            let dy = xi[1] - xj[1];
+            let dz = xi[2] - xj[2];
+            let rsq = dx * dx + dy * dy + dz * dz;
+            let radsum = atoms.radius[i] + atoms.radius[j];
+            let cut = radsum + skin;
+            if rsq <= cut * cut {
+                rows_i.push((j as u32, s));
+            }
+        };
+        let n = atoms.len();
+        if small_periodic {
+            for i in 0..n {
+                let mut row = Vec::new();
+                for j in i..n {
+                    for s in 0..27u8 {
+                        let sh = shift_of(s);
+                        if (0..3).any(|k| sh[k] != 0 && !domain.periodic(k)) {
+                            continue;
+                        }
+                        if j == i && s <= NO_SHIFT {
+                            continue;
+                        }
+                        cand(i, j, s, &mut row);
+                    }
+                }
+                rows[i] = row;
+            }
+            return;
+        }
+        let bin_of = |x: &Vec3| -> [usize; 3] {
+            let mut b = [0usize; 3];
+            for k in 0..3 {
+                let c = ((x[k] - domain.lo[k]) / prd[k] * nb[k] as f64).floor();
+                b[k] = (c.max(0.0) as usize).min(nb[k] - 1);
+            }
+            b
+        };
+        let nbins = nb[0] * nb[1] * nb[2];
+        let mut head = vec![usize::MAX; nbins];
+        let mut next = vec![usize::MAX; n];
+        let mut bins = vec![[0usize; 3]; n];
+        // Insert in reverse so each bin lists atoms in increasing index order.
+        for i in (0..n).rev() {
+            let b = bin_of(&atoms.x[i]);
+            bins[i] = b;
+            let id = (b[2] * nb[1] + b[1]) * nb[0] + b[0];
+            next[i] = head[id];
+            head[id] = i;
+        }
+        for i in 0..n {
+            let b = bins[i];
+            let mut row = Vec::new();
+            for dz in -1i32..=1 {
+                for dy in -1i32..=1 {
+                    for dx in -1i32..=1 {
+                        let d = [dx, dy, dz];
+                        let mut nbr = [0usize; 3];
+                        let mut sh = [0i32; 3];
+                        let mut ok = true;
+                        for k in 0..3 {
+                            let c = b[k] as i32 + d[k];
+                            if c < 0 || c >= nb[k] as i32 {
+                                if domain.periodic(k) {
+                                    // Wrapping to the far side means j's image across the face.
+                                    if c < 0 {
+                                        nbr[k] = (c + nb[k] as i32) as usize;
+                                        sh[k] = -1;
+                                    } else {
+                                        nbr[k] = (c - nb[k] as i32) as usize;
+                                        sh[k] = 1;
+                                    }
+                                } else {
+                                    ok = false;
+                                }
+                            } else {
+                                nbr[k] = c as usize;
+                            }
+                        }
+                        if !ok {
+                            continue;
+                        }
+                        let s = shift_index(sh);
+                        let mut j = head[(nbr[2] * nb[1] + nbr[1]) * nb[0] + nbr[0]];
+                        while j != usize::MAX {
+                            // Half list: each unordered (i, j, image) once.
+                            if j > i || (j == i && s > NO_SHIFT) {
+                                cand(i, j, s, &mut row);
+                            }
+                            j = next[j];
+                        }
+                    }
+                }
+            }
+            rows[i] = row;
+        }
+    }
+
+    fn list_shift(&self, domain: &Domain, s: u8) -> Vec3 {
+        let sh = shift_of(s);
+        let prd = domain.prd();
+        let mut v = Vec3::zeros();
+        for k in 0..3 {
+            if domain.periodic(k) {
+                v[k] = sh[k] as f64 * prd[k];
+            }
+        }
+        v
+    }
+}

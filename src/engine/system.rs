@@ -1,0 +1,264 @@
+//! The whole simulated state and the phases of one timestep, in LAMMPS's order
+//! (`Verlet::setup`, `Verlet::run`). The interpreter calls these phases and does the text
+//! work (variables, prints, dumps, thermo) between them.
+
+use super::atoms::Atoms;
+use super::contact::granular::{MixedPair, PairInitError};
+use super::contact::PairGranular;
+use super::domain::Domain;
+use super::fixes::{Fix, FixKind};
+use super::neighbor::Neighbor;
+use super::Vec3;
+
+#[derive(Debug, thiserror::Error)]
+pub enum EngineError {
+    #[error(transparent)]
+    Pair(#[from] PairInitError),
+    #[error("{0}")]
+    Wall(#[from] super::fixes::wall_gran_region::WallError),
+    #[error("Non-numeric atom coords - simulation unstable")]
+    NonNumeric,
+    #[error("Fix nve/sphere requires extended particles")]
+    NotExtended,
+}
+
+/// Unit-system constants that enter thermo output (`src/update.cpp`).
+#[derive(Clone, Copy, Debug)]
+pub struct Units {
+    pub name: &'static str,
+    pub boltz: f64,
+    pub default_dt: f64,
+    pub default_skin: f64,
+}
+
+impl Units {
+    pub const SI: Units = Units { name: "si", boltz: 1.3806504e-23, default_dt: 1.0e-8, default_skin: 0.001 };
+    pub const LJ: Units = Units { name: "lj", boltz: 1.0, default_dt: 0.005, default_skin: 0.3 };
+}
+
+#[derive(Clone, Debug)]
+pub struct System {
+    pub units: Units,
+    pub atoms: Atoms,
+    pub domain: Domain,
+    pub ntypes: usize,
+    pub step: i64,
+    pub dt: f64,
+    /// Elapsed simulated time up to `atimestep` (`Update::update_time`).
+    pub atime: f64,
+    pub atimestep: i64,
+    pub pair: Option<PairGranular>,
+    pub neighbor: Neighbor,
+    pub fixes: Vec<Fix>,
+    /// Virial trace of the last pair computation (Σ d·F), for pressure.
+    pub virial: f64,
+    /// Atom count when the box was read; fewer now means atoms were lost through `f` sides.
+    pub natoms_read: usize,
+    /// Group names by bit index (bit 0 = all).
+    pub groups: Vec<String>,
+}
+
+impl System {
+    pub fn new(units: Units, atoms: Atoms, domain: Domain, ntypes: usize) -> System {
+        let n = atoms.len();
+        let mut neighbor = Neighbor::default();
+        neighbor.settings.skin = units.default_skin;
+        System {
+            units,
+            atoms,
+            domain,
+            ntypes,
+            step: 0,
+            dt: units.default_dt,
+            atime: 0.0,
+            atimestep: 0,
+            pair: None,
+            neighbor,
+            fixes: Vec::new(),
+            virial: 0.0,
+            natoms_read: n,
+            groups: vec!["all".to_string()],
+        }
+    }
+
+    pub fn group_bit(&self, name: &str) -> Option<u32> {
+        self.groups.iter().position(|g| g == name).map(|b| 1u32 << b)
+    }
+
+    /// `time` thermo keyword: exact across timestep changes.
+    pub fn time(&self) -> f64 {
+        self.atime + (self.step - self.atimestep) as f64 * self.dt
+    }
+
+    /// End-of-run bookkeeping (`Update::update_time`).
+    pub fn update_time(&mut self) {
+        self.atime += (self.step - self.atimestep) as f64 * self.dt;
+        self.atimestep = self.step;
+    }
+
+    /// Largest radius per type among present atoms (0 for absent types).
+    fn maxrad_per_type(&self) -> Vec<f64> {
+        let mut m = vec![0.0f64; self.ntypes + 1];
+        for (&t, &r) in self.atoms.kind.iter().zip(&self.atoms.radius) {
+            if t < m.len() {
+                m[t] = m[t].max(r);
+            }
+        }
+        m
+    }
+
+    /// `run` init + `Verlet::setup`: resolve the pair table, wrap, shrink-wrap, drop lost atoms,
+    /// build the list and compute forces without history updates. Returns mixed pairs.
+    pub fn setup(&mut self) -> Result<Vec<MixedPair>, EngineError> {
+        let mixed = match &mut self.pair {
+            Some(p) => p.init()?,
+            None => Vec::new(),
+        };
+        if self.fixes.iter().any(|f| matches!(f.kind, FixKind::NveSphere(_))) {
+            for i in 0..self.atoms.len() {
+                if self.atoms.radius[i] <= 0.0 {
+                    return Err(EngineError::NotExtended);
+                }
+            }
+        }
+        let maxrad = self.maxrad_per_type();
+        let global_max = maxrad.iter().cloned().fold(0.0, f64::max);
+        // Cutoff per type pair = max radius sum of present atoms (2 * largest radius for an
+        // empty type, as `PairGranular::init_one`), plus the skin.
+        let mut cutmax: f64 = 0.0;
+        for i in 1..=self.ntypes {
+            for j in i..=self.ntypes {
+                let ri = if maxrad[i] > 0.0 { maxrad[i] } else { global_max };
+                let rj = if maxrad[j] > 0.0 { maxrad[j] } else { global_max };
+                cutmax = cutmax.max(ri + rj);
+            }
+        }
+        self.neighbor.cutneighmax = cutmax + self.neighbor.settings.skin;
+        self.neighbor.pair_active = self.pair.is_some();
+        self.rebuild()?;
+        self.neighbor.nbuilds = 0;
+        self.neighbor.ndanger = 0;
+        self.compute_forces(true)?;
+        Ok(mixed)
+    }
+
+    /// The re-neighbor sequence: pbc, reset box, exchange (lose atoms outside `f` sides), build.
+    fn rebuild(&mut self) -> Result<(), EngineError> {
+        if self.atoms.x.iter().any(|x| !(x[0].is_finite() && x[1].is_finite() && x[2].is_finite())) {
+            return Err(EngineError::NonNumeric);
+        }
+        self.domain.pbc(&mut self.atoms);
+        self.domain.reset_box(&self.atoms);
+        let keep: Vec<usize> = (0..self.atoms.len()).filter(|&i| !self.domain.outside(&self.atoms.x[i])).collect();
+        if keep.len() != self.atoms.len() {
+            self.atoms.permute(&keep);
+            for f in &mut self.fixes {
+                if let FixKind::WallGranRegion(w) = &mut f.kind {
+                    w.permute(&keep);
+                }
+            }
+        }
+        self.neighbor.build(&self.atoms, &self.domain);
+        Ok(())
+    }
+
+    /// initial_integrate of fix `k` (definition order is the caller's loop). `values` are the
+    /// six evaluated variables of a `fix move variable`.
+    pub fn initial_integrate_fix(&mut self, k: usize, values: Option<&[f64; 6]>) {
+        let dt = self.dt;
+        let f = &self.fixes[k];
+        let bit = f.groupbit;
+        match &f.kind {
+            FixKind::NveSphere(n) => n.initial_integrate(&mut self.atoms, bit, dt),
+            FixKind::Move(m) => {
+                let zero = [0.0; 6];
+                m.initial_integrate(&mut self.atoms, &self.domain, bit, dt, values.unwrap_or(&zero))
+            }
+            _ => {}
+        }
+    }
+
+    /// Neighbor decision after initial_integrate; rebuilds when needed. Returns whether it did.
+    pub fn neighbor_step(&mut self) -> Result<bool, EngineError> {
+        if self.neighbor.decide(&self.atoms, &self.domain) {
+            self.rebuild()?;
+            self.neighbor.nbuilds += 1;
+            Ok(true)
+        } else {
+            Ok(false)
+        }
+    }
+
+    /// force_clear, pair, then post_force fixes in definition order.
+    pub fn compute_forces(&mut self, setup: bool) -> Result<(), EngineError> {
+        for f in self.atoms.f.iter_mut() {
+            *f = Vec3::zeros();
+        }
+        for t in self.atoms.torque.iter_mut() {
+            *t = Vec3::zeros();
+        }
+        let dt = self.dt;
+        self.virial = match &self.pair {
+            Some(p) => p.compute(&mut self.atoms, &mut self.neighbor.list, dt, !setup),
+            None => 0.0,
+        };
+        for f in &mut self.fixes {
+            let bit = f.groupbit;
+            match &mut f.kind {
+                FixKind::Gravity(g) => g.post_force(&mut self.atoms, bit),
+                FixKind::WallGranRegion(w) => w.post_force(&mut self.atoms, bit, dt, !setup)?,
+                _ => {}
+            }
+        }
+        Ok(())
+    }
+
+    pub fn final_integrate(&mut self) {
+        let dt = self.dt;
+        for f in &self.fixes {
+            let bit = f.groupbit;
+            match &f.kind {
+                FixKind::NveSphere(n) => n.final_integrate(&mut self.atoms, bit, dt),
+                FixKind::Move(m) => m.final_integrate(&mut self.atoms, bit, dt),
+                _ => {}
+            }
+        }
+    }
+
+    /// Σ m v² over all atoms, the sum behind temp, ke and press.
+    pub fn sum_mv2(&self) -> f64 {
+        let mut s = 0.0;
+        for (v, m) in self.atoms.v.iter().zip(&self.atoms.rmass) {
+            s += (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]) * m;
+        }
+        s
+    }
+
+    /// Degrees of freedom of `compute temp` on group all: 3N - 3.
+    pub fn dof(&self) -> f64 {
+        3.0 * self.atoms.len() as f64 - 3.0
+    }
+
+    /// `temp` thermo keyword.
+    pub fn temperature(&self) -> f64 {
+        let dof = self.dof();
+        if dof <= 0.0 {
+            return 0.0;
+        }
+        let tfactor = 1.0 / (dof * self.units.boltz);
+        self.sum_mv2() * tfactor
+    }
+
+    /// `ke` thermo keyword: via the temperature, as LAMMPS computes it (0 when dof <= 0).
+    pub fn ke(&self) -> f64 {
+        let t = self.temperature();
+        t * (0.5 * self.dof() * self.units.boltz)
+    }
+
+    /// `press` thermo keyword (granular virial only, fixes contribute none).
+    pub fn pressure(&self) -> f64 {
+        let t = self.temperature();
+        let inv_volume = 1.0 / self.domain.volume();
+        (self.dof() * self.units.boltz * t + self.virial) / 3.0 * inv_volume
+    }
+}
