@@ -3,6 +3,8 @@
 //! Data flows one way: `script` (text) -> `interpreter` (typed commands) -> `engine` (DEM)
 //! -> `outputs` (dumps, prints, log); `formats` and `analysis` work on plain snapshot data.
 
-pub mod formats;
-pub mod script;
 pub mod engine;
+pub mod formats;
+pub mod interpreter;
+pub mod outputs;
+pub mod script;

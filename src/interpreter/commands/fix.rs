@@ -1,0 +1,262 @@
+//! `fix` and `unfix` (`src/modify.cpp`): the fix style table, group lookup, replacement of a
+//! fix with the same ID in place, and each style's arguments.
+
+use crate::engine::fixes::{Fix, FixKind, Gravity, MoveVariable, NveSphere, WallGranRegion, WallModel};
+use crate::engine::Vec3;
+use crate::interpreter::args::Args;
+use crate::interpreter::error::DeckError;
+use crate::interpreter::{FixPrint, Interpreter};
+
+/// Fix styles sablier implements (for "Unrecognized fix style" help).
+pub const FIX_STYLES: &[&str] = &["gravity", "move", "nve/sphere", "print", "wall/gran/region"];
+
+pub fn fix(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
+    a.require(4)?;
+    if it.sys.is_none() {
+        return Err(DeckError::illegal("Fix command before simulation box is defined").at_word(0));
+    }
+    let id = a.word(1).to_string();
+    let group = a.word(2).to_string();
+    let style = a.word(3);
+    let sys = it.sys.as_ref().ok_or_else(|| a.illegal(0))?;
+    let Some(groupbit) = sys.group_bit(&group) else {
+        let help = crate::interpreter::error::did_you_mean(&group, sys.groups.iter().map(|s| s.as_str())).unwrap_or_else(|| format!("defined groups: {}", sys.groups.join(", ")));
+        return Err(DeckError::illegal("Could not find fix group ID").at_word(2).with_help(help));
+    };
+    if !FIX_STYLES.contains(&style) {
+        let mut e = DeckError::illegal(format!("Unrecognized fix style '{}'", style)).at_word(3);
+        if let Some(h) = crate::interpreter::error::did_you_mean(style, FIX_STYLES.iter().copied()) {
+            e = e.with_help(h);
+        } else {
+            e = e.with_help(format!("sablier implements fix {}", FIX_STYLES.join(", ")));
+        }
+        return Err(e);
+    }
+    // A fix re-using an ID must keep its style; it then replaces the old one in place.
+    let existing_engine = sys.fixes.iter().position(|f| f.id == id);
+    let existing_print = it.prints.iter().position(|p| p.id == id);
+    if let Some(k) = existing_engine {
+        if sys.fixes[k].kind.style() != style && !(style == "move" && sys.fixes[k].kind.style() == "move") {
+            return Err(DeckError::illegal("Replacing a fix, but new style != old style").at_word(3));
+        }
+    }
+    if existing_print.is_some() && style != "print" {
+        return Err(DeckError::illegal("Replacing a fix, but new style != old style").at_word(3));
+    }
+    if style == "print" {
+        let p = parse_print(it, a, id)?;
+        match existing_print {
+            Some(k) => it.prints[k] = p,
+            None => it.prints.push(p),
+        }
+        return Ok(());
+    }
+    let kind = match style {
+        "nve/sphere" => {
+            if a.len() > 4 {
+                return Err(DeckError::unsupported(format!("fix nve/sphere keyword {}", a.word(4))).at_word(4));
+            }
+            FixKind::NveSphere(NveSphere)
+        }
+        "gravity" => {
+            a.require(5)?;
+            if a.word(4).starts_with("v_") {
+                return Err(DeckError::unsupported("fix gravity with a variable magnitude").at_word(4));
+            }
+            let g = a.num(4)?;
+            match a.word(5) {
+                "vector" => {
+                    if a.len() != 9 {
+                        return Err(DeckError::illegal("Illegal fix gravity command").at_word(a.len().min(9) - 1));
+                    }
+                    let d = Vec3::new(a.num(6)?, a.num(7)?, a.num(8)?);
+                    if d.norm() == 0.0 {
+                        return Err(DeckError::illegal("Illegal fix gravity command").at_word(6).with_help("the direction vector is zero"));
+                    }
+                    FixKind::Gravity(Gravity::new(g, d))
+                }
+                "chute" | "spherical" => return Err(DeckError::unsupported(format!("fix gravity {}", a.word(5))).at_word(5)),
+                _ => return Err(DeckError::illegal("Illegal fix gravity command").at_word(5)),
+            }
+        }
+        "move" => {
+            a.require(5)?;
+            match a.word(4) {
+                "variable" => {
+                    if a.len() < 11 {
+                        return Err(DeckError::illegal("Illegal fix move command").at_word(a.len() - 1));
+                    }
+                    let mut names: [Option<String>; 6] = Default::default();
+                    for k in 0..6 {
+                        let w = a.word(5 + k);
+                        if w == "NULL" {
+                            continue;
+                        }
+                        let Some(n) = w.strip_prefix("v_") else {
+                            return Err(DeckError::illegal("Illegal fix move command").at_word(5 + k).with_help("each of the six arguments is NULL or v_name"));
+                        };
+                        names[k] = Some(n.to_string());
+                    }
+                    let mut i = 11;
+                    while i < a.len() {
+                        if a.word(i) == "units" && matches!(a.word(i + 1), "box" | "lattice") {
+                            i += 2;
+                        } else {
+                            return Err(DeckError::illegal("Illegal fix move command")
+                                .at_word(i)
+                                .with_help("only `units box|lattice` may follow the six variables; a lost `#` often turns a comment into arguments here"));
+                        }
+                    }
+                    let given = [0, 1, 2, 3, 4, 5].map(|k| names[k].is_some());
+                    let sys = it.sys.as_ref().ok_or_else(|| a.illegal(0))?;
+                    let m = MoveVariable::new(given, &sys.atoms, &sys.domain, groupbit);
+                    it.move_vars.insert(id.clone(), names);
+                    FixKind::Move(m)
+                }
+                "linear" | "wiggle" | "rotate" | "transrot" => return Err(DeckError::unsupported(format!("fix move {}", a.word(4))).at_word(4).with_help("sablier implements fix move variable")),
+                _ => return Err(DeckError::illegal("Illegal fix move command").at_word(4)),
+            }
+        }
+        "wall/gran/region" => parse_wall(it, a)?,
+        _ => return Err(a.illegal(3)),
+    };
+    let order = it.fix_counter;
+    it.fix_counter += 1;
+    let sys = it.sys.as_mut().ok_or_else(|| a.illegal(0))?;
+    let f = Fix { id: id.clone(), group, groupbit, kind };
+    match existing_engine {
+        Some(k) => sys.fixes[k] = f,
+        None => sys.fixes.push(f),
+    }
+    it.fix_order.retain(|x| x != &id);
+    it.fix_order.push(id);
+    let _ = order;
+    Ok(())
+}
+
+fn parse_wall(it: &mut Interpreter, a: &Args) -> Result<FixKind, DeckError> {
+    let model = match a.word(4) {
+        "hooke" => WallModel::Hooke,
+        "hooke/history" => WallModel::HookeHistory,
+        "hertz/history" | "granular" => return Err(DeckError::unsupported(format!("fix wall/gran/region {}", a.word(4))).at_word(4)),
+        _ => return Err(DeckError::illegal("Invalid fix wall/gran interaction style").at_word(4)),
+    };
+    if a.len() < 11 {
+        return Err(DeckError::illegal("Illegal fix wall/gran command").at_word(a.len() - 1));
+    }
+    let kn = a.num(5)?;
+    let kt = if a.word(6) == "NULL" { kn * 2.0 / 7.0 } else { a.num(6)? };
+    let gamman = a.num(7)?;
+    let mut gammat = if a.word(8) == "NULL" { 0.5 * gamman } else { a.num(8)? };
+    let xmu = a.num(9)?;
+    let dampflag = a.int(10)?;
+    if dampflag == 0 {
+        gammat = 0.0;
+    }
+    if kn < 0.0 || kt < 0.0 || gamman < 0.0 || gammat < 0.0 || !(0.0..=10000.0).contains(&xmu) || !(0..=1).contains(&dampflag) {
+        return Err(DeckError::illegal("Illegal fix wall/gran command").at_word(5));
+    }
+    let mut i = 11;
+    let mut limit_damping = false;
+    if a.word(i) == "limit_damping" {
+        limit_damping = true;
+        i += 1;
+    }
+    if a.word(i) != "region" || !a.has(i + 1) {
+        return Err(DeckError::unsupported(format!("fix wall/gran/region wall style {}", a.word(i))).at_word(i.min(a.len() - 1)));
+    }
+    let rid = a.word(i + 1);
+    let Some(region) = it.regions.iter().find(|r| r.id == rid).cloned() else {
+        return Err(DeckError::illegal("Region ID for fix wall/gran/region does not exist").at_word(i + 1));
+    };
+    if !region.interior || region.open_any() {
+        return Err(DeckError::unsupported("fix wall/gran/region on a `side out` or `open` region").at_word(i + 1));
+    }
+    i += 2;
+    if i < a.len() {
+        return Err(DeckError::unsupported(format!("fix wall/gran/region keyword {}", a.word(i))).at_word(i));
+    }
+    let n = it.sys.as_ref().map(|s| s.atoms.len()).unwrap_or(0);
+    if dampflag == 0 {
+        it.plan.notes.push(format!("fix {}: dampflag 0 sets gamma_t = 0 (the tangential spring remains)", a.word(1)));
+    }
+    Ok(FixKind::WallGranRegion(WallGranRegion::new(model, kn, kt, gamman, gammat, xmu, limit_damping, region, n)))
+}
+
+fn parse_print(it: &mut Interpreter, a: &Args, id: String) -> Result<FixPrint, DeckError> {
+    a.require(6)?;
+    let every_word = a.word(4);
+    if every_word.starts_with("v_") {
+        return Err(DeckError::unsupported("fix print with a variable interval").at_word(4));
+    }
+    let every = a.int(4)?;
+    if every <= 0 {
+        return Err(DeckError::illegal("Illegal fix print command").at_word(4));
+    }
+    let text = a.word(5).to_string();
+    let mut file = None;
+    let mut append = false;
+    let mut screen = true;
+    let mut title: Option<String> = None;
+    let mut i = 6;
+    while i < a.len() {
+        match a.word(i) {
+            "file" | "append" if a.has(i + 1) => {
+                append = a.word(i) == "append";
+                file = Some(std::path::PathBuf::from(a.word(i + 1)));
+                i += 2;
+            }
+            "screen" if a.has(i + 1) => {
+                screen = a.yes_no(i + 1)?;
+                i += 2;
+            }
+            "title" if a.has(i + 1) => {
+                title = Some(a.word(i + 1).to_string());
+                i += 2;
+            }
+            _ => return Err(DeckError::illegal("Illegal fix print command").at_word(i)),
+        }
+    }
+    if let Some(f) = &file {
+        if !it.check_only() {
+            use std::io::Write;
+            // The header is written at creation, even in append mode (every time the fix is defined).
+            let mut fh = std::fs::OpenOptions::new()
+                .create(true)
+                .write(true)
+                .append(append)
+                .truncate(!append)
+                .open(f)
+                .map_err(|e| DeckError::illegal(format!("Cannot open fix print file {}: {}", f.display(), e)).at_word(7.min(a.len() - 1)))?;
+            let head = title.unwrap_or_else(|| format!("# Fix print output for fix {}", id));
+            writeln!(fh, "{}", head).map_err(|e| DeckError::runtime(e.to_string()))?;
+        }
+    }
+    let order = it.fix_counter;
+    it.fix_counter += 1;
+    it.fix_order.retain(|x| x != &id);
+    it.fix_order.push(id.clone());
+    Ok(FixPrint { id, every, text, file, screen, order })
+}
+
+pub fn unfix(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
+    if a.len() != 2 {
+        return Err(a.illegal(1));
+    }
+    let id = a.word(1);
+    let mut found = false;
+    if let Some(s) = &mut it.sys {
+        let before = s.fixes.len();
+        s.fixes.retain(|f| f.id != id);
+        found |= s.fixes.len() != before;
+    }
+    let before = it.prints.len();
+    it.prints.retain(|p| p.id != id);
+    found |= it.prints.len() != before;
+    it.move_vars.remove(id);
+    it.fix_order.retain(|x| x != id);
+    if !found {
+        return Err(DeckError::illegal("Could not find fix ID to delete").at_word(1));
+    }
+    Ok(())
+}

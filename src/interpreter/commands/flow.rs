@@ -1,0 +1,371 @@
+//! Script control: variable, next, label, jump, include, if, print, shell, log, echo
+//! (`src/input.cpp`, `src/variable.cpp`).
+
+use std::rc::Rc;
+
+use crate::interpreter::args::Args;
+use crate::interpreter::error::DeckError;
+use crate::interpreter::variables::{parse_formula, VarStyle};
+use crate::interpreter::Interpreter;
+use crate::outputs::console::Echo;
+use crate::script::reader::LogicalLine;
+
+pub fn variable(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
+    a.require(3)?;
+    let name = a.word(1).to_string();
+    let style = a.word(2);
+    if style == "delete" {
+        it.vars.remove(&name);
+        return Ok(());
+    }
+    let mut vals: Vec<String> = (3..a.len()).map(|i| a.word(i).to_string()).collect();
+    if let Some(ov) = it.take_override(&name) {
+        it.plan.overrides_applied.push(format!("{} = {} (was `{}`)", name, ov, vals.join(" ")));
+        vals = match style {
+            "loop" => {
+                let pad = vals.last().map(|s| s == "pad").unwrap_or(false);
+                let mut v = vec![ov];
+                if pad {
+                    v.push("pad".into());
+                }
+                v
+            }
+            _ => vec![ov],
+        };
+    }
+    if let Some(existing) = it.vars.get(&name) {
+        let ex = existing.style_name();
+        if ex != style && !(ex == "index" && style == "loop") && !(ex == "loop" && style == "index") {
+            return Err(DeckError::illegal("Cannot redefine variable as a different style").at_word(2));
+        }
+    }
+    match style {
+        "index" => {
+            if vals.is_empty() {
+                return Err(a.illegal(2));
+            }
+            if it.vars.contains(&name) {
+                return Ok(());
+            }
+            it.vars.insert(&name, VarStyle::Index { values: vals, which: 0 });
+        }
+        "loop" => {
+            if it.vars.contains(&name) {
+                return Ok(());
+            }
+            let mut v = vals.clone();
+            let pad = v.last().map(|s| s == "pad").unwrap_or(false);
+            if pad {
+                v.pop();
+            }
+            let parse = |s: &str, k: usize| s.parse::<i64>().map_err(|_| DeckError::illegal(format!("Expected integer parameter instead of '{}' in input script or data file", s)).at_word(k));
+            let (first, last) = match v.len() {
+                1 => (1, parse(&v[0], 3)?),
+                2 => (parse(&v[0], 3)?, parse(&v[1], 4)?),
+                _ => return Err(a.illegal(3)),
+            };
+            if last < first || (v.len() == 1 && last <= 0) {
+                return Err(DeckError::illegal("Illegal variable command").at_word(3));
+            }
+            it.vars.insert(&name, VarStyle::Loop { first, last, which: 0, pad: usize::from(pad) });
+        }
+        "equal" | "atom" => {
+            if vals.len() != 1 {
+                return Err(DeckError::illegal("Illegal variable command").at_word(4.min(a.len() - 1)).with_help("a formula with spaces must be one quoted word"));
+            }
+            let text = vals[0].clone();
+            let expr = parse_formula(&text).map(Rc::new);
+            if let Err(m) = &expr {
+                if it.check_only() {
+                    it.warn_at(3, format!("variable {}: {} (LAMMPS reports it only when the variable is used)", name, m));
+                }
+            }
+            let v = if style == "equal" { VarStyle::Equal { text, expr } } else { VarStyle::Atom { text, expr } };
+            it.vars.insert(&name, v);
+        }
+        "string" => {
+            if vals.len() != 1 {
+                return Err(DeckError::illegal("Illegal variable command").at_word(4.min(a.len() - 1)));
+            }
+            let s = it.substitute_all(&vals[0])?;
+            it.vars.insert(&name, VarStyle::Str(s));
+        }
+        "internal" => {
+            if vals.len() != 1 {
+                return Err(a.illegal(3));
+            }
+            let x = a.num(3)?;
+            it.vars.insert(&name, VarStyle::Internal(x));
+        }
+        other => {
+            return Err(DeckError::unsupported(format!("Variable style {}", other)).at_word(2).with_help("sablier supports index, loop, equal, string, atom and internal variables"));
+        }
+    }
+    Ok(())
+}
+
+pub fn next(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
+    a.require(2)?;
+    let names: Vec<String> = (1..a.len()).map(|i| a.word(i).to_string()).collect();
+    match it.vars.next(&names) {
+        Ok(true) => {
+            it.set_jump_skip();
+            Ok(())
+        }
+        Ok(false) => Ok(()),
+        Err(m) => Err(DeckError::illegal(m).at_word(1)),
+    }
+}
+
+pub fn label(_it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
+    if a.len() != 2 {
+        return Err(a.illegal(a.len().min(2)));
+    }
+    Ok(())
+}
+
+pub fn jump(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
+    if a.len() < 2 || a.len() > 3 {
+        return Err(a.illegal(1));
+    }
+    let label = if a.has(2) { Some(a.word(2).to_string()) } else { None };
+    let file = a.word(1).to_string();
+    it.jump(&file, label.as_deref()).map_err(|e| e.at_word(1))
+}
+
+pub fn include(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
+    if a.len() != 2 {
+        return Err(a.illegal(1));
+    }
+    it.include(a.word(1)).map_err(|e| e.at_word(1))
+}
+
+/// `if "cond" then "cmd" ... [elif "cond" "cmd" ...] [else "cmd" ...]`: conditions are substituted
+/// and evaluated in order, lazily; the first true branch runs its commands as lines.
+pub fn if_command(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
+    a.require(4)?;
+    if a.word(2) != "then" {
+        return Err(a.illegal(2));
+    }
+    let mut branches: Vec<(Option<(String, usize)>, Vec<String>, usize)> = Vec::new();
+    let mut cond = Some((a.word(1).to_string(), 1));
+    let mut cmds = Vec::new();
+    let mut start = 3;
+    let mut i = 3;
+    while i < a.len() {
+        match a.word(i) {
+            "elif" => {
+                if !a.has(i + 1) {
+                    return Err(a.illegal(i));
+                }
+                branches.push((cond.take(), std::mem::take(&mut cmds), start));
+                cond = Some((a.word(i + 1).to_string(), i + 1));
+                i += 2;
+                start = i;
+            }
+            "else" => {
+                branches.push((cond.take(), std::mem::take(&mut cmds), start));
+                i += 1;
+                start = i;
+            }
+            w => {
+                cmds.push(w.to_string());
+                i += 1;
+            }
+        }
+    }
+    branches.push((cond, cmds, start));
+    for (c, cmds, at) in branches {
+        let test = match c {
+            None => true,
+            Some((text, k)) => {
+                let cond = it.substitute_all(&text)?;
+                evaluate_boolean(it, &cond).map_err(|e| e.at_word(k))?
+            }
+        };
+        if test {
+            if cmds.is_empty() {
+                return Err(a.illegal(at));
+            }
+            for c in cmds {
+                run_one(it, &c)?;
+            }
+            return Ok(());
+        }
+    }
+    Ok(())
+}
+
+/// `Variable::evaluate_boolean`: numbers with comparison and logic operators, or string (in)equality.
+fn evaluate_boolean(it: &mut Interpreter, cond: &str) -> Result<bool, DeckError> {
+    match crate::script::formula::parse(cond) {
+        Ok(e) => Ok(it.eval_expr(&e)? != 0.0),
+        Err(pe) => {
+            for op in ["==", "!="] {
+                if let Some((l, r)) = cond.split_once(op) {
+                    let eq = l.trim() == r.trim();
+                    return Ok(if op == "==" { eq } else { !eq });
+                }
+            }
+            Err(DeckError::illegal(format!("Invalid Boolean syntax in if command: {}", pe)))
+        }
+    }
+}
+
+/// Executes a command string as one line (`Input::one`), keeping the caller's location.
+pub fn run_one(it: &mut Interpreter, text: &str) -> Result<(), DeckError> {
+    let saved = it.cur.clone();
+    let line = LogicalLine::single(text, saved.line.as_ref().map(|l| l.first_line).unwrap_or(1));
+    it.console.echo_line(text);
+    let path = saved.file.clone();
+    let physical = saved.physical.clone();
+    let r = it.execute_line(&path, &line, &physical);
+    it.cur = saved;
+    r
+}
+
+pub fn print(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
+    a.require(2)?;
+    let text = it.substitute_all(a.word(1))?;
+    let mut screen = true;
+    let mut file: Option<(String, bool)> = None;
+    let mut i = 2;
+    while i < a.len() {
+        match a.word(i) {
+            "file" | "append" if a.has(i + 1) => {
+                file = Some((a.word(i + 1).to_string(), a.word(i) == "append"));
+                i += 2;
+            }
+            "screen" if a.has(i + 1) => {
+                screen = a.yes_no(i + 1)?;
+                i += 2;
+            }
+            "universe" if a.has(i + 1) => {
+                a.yes_no(i + 1)?;
+                i += 2;
+            }
+            _ => return Err(a.illegal(i)),
+        }
+    }
+    if screen {
+        it.console.message(&format!("{}\n", text));
+    }
+    if let Some((f, append)) = file {
+        if !it.check_only() {
+            use std::io::Write;
+            let mut fh = std::fs::OpenOptions::new()
+                .create(true)
+                .write(true)
+                .append(append)
+                .truncate(!append)
+                .open(&f)
+                .map_err(|e| DeckError::illegal(format!("Cannot open print file {}: {}", f, e)))?;
+            writeln!(fh, "{}", text).map_err(|e| DeckError::runtime(format!("Cannot write print file {}: {}", f, e)))?;
+        }
+    }
+    Ok(())
+}
+
+/// `shell`: the sub-commands LAMMPS runs itself; a failure is only a warning, as in LAMMPS.
+pub fn shell(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
+    a.require(2)?;
+    if it.check_only() {
+        return Ok(());
+    }
+    let sub = a.word(1);
+    let rest: Vec<String> = (2..a.len()).map(|i| a.word(i).to_string()).collect();
+    let fail = |it: &mut Interpreter, what: &str, e: std::io::Error| {
+        let msg = match e.kind() {
+            std::io::ErrorKind::AlreadyExists => "File exists".to_string(),
+            std::io::ErrorKind::NotFound => "No such file or directory".to_string(),
+            _ => e.to_string(),
+        };
+        it.warn(format!("Shell command '{}' failed with error '{}'", what, msg));
+    };
+    match sub {
+        "mkdir" => {
+            for d in &rest {
+                let mut b = std::fs::DirBuilder::new();
+                #[cfg(unix)]
+                {
+                    use std::os::unix::fs::DirBuilderExt;
+                    b.mode(0o750);
+                }
+                if let Err(e) = b.create(d) {
+                    fail(it, "mkdir", e);
+                }
+            }
+        }
+        "rmdir" => {
+            for d in &rest {
+                if let Err(e) = std::fs::remove_dir(d) {
+                    fail(it, "rmdir", e);
+                }
+            }
+        }
+        "rm" => {
+            for d in &rest {
+                if let Err(e) = std::fs::remove_file(d) {
+                    fail(it, "rm", e);
+                }
+            }
+        }
+        "mv" => {
+            if rest.len() != 2 {
+                return Err(a.illegal(2));
+            }
+            if let Err(e) = std::fs::rename(&rest[0], &rest[1]) {
+                fail(it, "mv", e);
+            }
+        }
+        "cd" => {
+            if rest.len() != 1 {
+                return Err(a.illegal(2));
+            }
+            if let Err(e) = std::env::set_current_dir(&rest[0]) {
+                fail(it, "cd", e);
+            }
+        }
+        "putenv" => {
+            for kv in &rest {
+                let (k, v) = kv.split_once('=').unwrap_or((kv.as_str(), ""));
+                std::env::set_var(k, v);
+            }
+        }
+        _ => {
+            let cmd: Vec<String> = (1..a.len()).map(|i| a.word(i).to_string()).collect();
+            let status = std::process::Command::new("sh").arg("-c").arg(cmd.join(" ")).status();
+            match status {
+                Ok(s) if s.success() => {}
+                Ok(s) => it.warn(format!("Shell command returned with non-zero status {}", s.code().unwrap_or(-1))),
+                Err(e) => it.warn(format!("Shell command failed with error '{}'", e)),
+            }
+        }
+    }
+    Ok(())
+}
+
+pub fn log(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
+    a.require(2)?;
+    if it.check_only() {
+        return Ok(());
+    }
+    let append = a.word(2) == "append";
+    let f = a.word(1);
+    let path = if f == "none" { None } else { Some(std::path::PathBuf::from(f)) };
+    it.console.set_log(path.as_deref(), append).map_err(|e| DeckError::illegal(format!("Cannot open logfile {}: {}", f, e)).at_word(1))
+}
+
+pub fn echo(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
+    if a.len() != 2 {
+        return Err(a.illegal(1));
+    }
+    it.console.echo = match a.word(1) {
+        "none" => Echo::None,
+        "screen" => Echo::Screen,
+        "log" => Echo::Log,
+        "both" => Echo::Both,
+        _ => return Err(a.illegal(1)),
+    };
+    Ok(())
+}

@@ -1,0 +1,88 @@
+//! One table from command name to handler (LAMMPS's command map in `src/input.cpp` plus the style
+//! factories), so "Unknown command" errors and the supported list come from one place.
+
+mod flow;
+mod output;
+mod pair;
+mod setup;
+mod fix;
+
+use super::args::Args;
+use super::error::{did_you_mean, DeckError, ErrorKind};
+use super::Interpreter;
+use crate::script::line::Word;
+
+type Handler = fn(&mut Interpreter, &Args) -> Result<(), DeckError>;
+
+/// Every command sablier understands, with its handler.
+pub const COMMANDS: &[(&str, Handler)] = &[
+    ("atom_modify", setup::atom_modify),
+    ("atom_style", setup::atom_style),
+    ("boundary", setup::boundary),
+    ("comm_modify", setup::comm_modify),
+    ("dimension", setup::dimension),
+    ("dump", output::dump),
+    ("dump_modify", output::dump_modify),
+    ("echo", flow::echo),
+    ("fix", fix::fix),
+    ("group", setup::group),
+    ("if", flow::if_command),
+    ("include", flow::include),
+    ("jump", flow::jump),
+    ("label", flow::label),
+    ("log", flow::log),
+    ("neigh_modify", setup::neigh_modify),
+    ("neighbor", setup::neighbor),
+    ("newton", setup::newton),
+    ("next", flow::next),
+    ("pair_coeff", pair::pair_coeff),
+    ("pair_style", pair::pair_style),
+    ("print", flow::print),
+    ("processors", setup::processors),
+    ("read_data", setup::read_data),
+    ("region", setup::region),
+    ("run", super::run::run_command),
+    ("shell", flow::shell),
+    ("thermo", output::thermo),
+    ("thermo_modify", output::thermo_modify),
+    ("thermo_style", output::thermo_style),
+    ("timestep", setup::timestep),
+    ("undump", output::undump),
+    ("unfix", fix::unfix),
+    ("units", setup::units),
+    ("variable", flow::variable),
+];
+
+/// LAMMPS commands we know exist but do not implement: a clearer error than "Unknown command".
+const KNOWN_UNSUPPORTED: &[&str] = &[
+    "angle_coeff", "angle_style", "atom_style", "balance", "bond_coeff", "bond_style", "change_box", "clear", "compute", "compute_modify", "create_atoms",
+    "create_bonds", "create_box", "delete_atoms", "delete_bonds", "dielectric", "dihedral_style", "displace_atoms", "fix_modify", "group2ndx", "improper_style",
+    "kspace_style", "lattice", "mass", "min_style", "minimize", "molecule", "partition", "plugin", "python", "quit", "read_dump", "read_restart", "replicate",
+    "rerun", "reset_timestep", "restart", "run_style", "set", "special_bonds", "suffix", "uncompute", "velocity", "write_coeff", "write_data", "write_dump",
+    "write_restart",
+];
+
+pub fn dispatch(it: &mut Interpreter, words: &[Word]) -> Result<(), DeckError> {
+    let args = Args::new(words);
+    let name = args.command();
+    if let Some((_, h)) = COMMANDS.iter().find(|(n, _)| *n == name) {
+        return h(it, &args);
+    }
+    if KNOWN_UNSUPPORTED.contains(&name) {
+        return Err(DeckError::unsupported(format!("Command {}", name)).at_word(0).with_help("this LAMMPS command is not implemented by sablier yet; run this deck with `lmp`"));
+    }
+    // LAMMPS prints the whole line after "Unknown command:".
+    let whole = words.iter().map(|w| w.text.as_str()).collect::<Vec<_>>().join(" ");
+    let mut e = DeckError::new(ErrorKind::UnknownCommand(whole)).at_word(0);
+    if let Some(h) = did_you_mean(name, COMMANDS.iter().map(|(n, _)| *n)) {
+        e = e.with_help(h);
+    } else if words.len() == 1 && name.len() <= 2 {
+        e = e.with_help("a lone short word often is the first letters of a command split over two lines (e.g. `f` + `ix ...` = `fix ...`)");
+    }
+    Err(e)
+}
+
+/// The names of supported commands (for `--help` style listings and the README).
+pub fn supported() -> Vec<&'static str> {
+    COMMANDS.iter().map(|(n, _)| *n).collect()
+}

@@ -1,0 +1,265 @@
+//! Output commands: dump custom, dump_modify, undump, thermo, thermo_style, thermo_modify
+//! (`src/output.cpp`, `dump_custom.cpp`, `thermo.cpp`).
+
+use crate::interpreter::args::Args;
+use crate::interpreter::error::DeckError;
+use crate::interpreter::Interpreter;
+use crate::outputs::dump::{DumpCustom, Field};
+use crate::outputs::thermo::{self, column};
+
+pub fn dump(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
+    a.require(6)?;
+    if it.sys.is_none() {
+        return Err(DeckError::illegal("Dump command before simulation box is defined").at_word(0));
+    }
+    let id = a.word(1).to_string();
+    if it.dumps.iter().any(|d| d.id == id) {
+        return Err(DeckError::illegal(format!("Reuse of dump ID '{}'", id)).at_word(1));
+    }
+    let group = a.word(2).to_string();
+    if it.sys.as_ref().and_then(|s| s.group_bit(&group)).is_none() {
+        return Err(DeckError::illegal("Could not find dump group ID").at_word(2));
+    }
+    if a.word(3) != "custom" {
+        return Err(DeckError::unsupported(format!("dump style {}", a.word(3))).at_word(3).with_help("sablier writes dump custom"));
+    }
+    let every = a.int(4)?;
+    if every <= 0 {
+        return Err(DeckError::illegal("Illegal dump command").at_word(4));
+    }
+    let file = a.word(5).to_string();
+    if file.ends_with(".gz") || file.ends_with(".zst") || file.ends_with(".bin") || file.contains('%') {
+        return Err(DeckError::unsupported(format!("dump file name {} (compressed, binary or multi-processor)", file)).at_word(5));
+    }
+    if a.len() < 7 {
+        return Err(DeckError::illegal("Illegal dump custom command").at_word(5).with_help("list the per-atom fields after the file name"));
+    }
+    let mut fields = Vec::new();
+    for i in 6..a.len() {
+        match Field::parse(a.word(i)) {
+            Some(f) => fields.push(f),
+            None => {
+                let mut e = DeckError::illegal(format!("Invalid attribute {} in dump custom command", a.word(i))).at_word(i);
+                if let Some(h) = crate::interpreter::error::did_you_mean(a.word(i), Field::NAMES.iter().copied()) {
+                    e = e.with_help(h);
+                }
+                return Err(e);
+            }
+        }
+    }
+    let columns = (6..a.len()).map(|i| a.word(i)).collect::<Vec<_>>().join(" ");
+    it.dumps.push(DumpCustom::new(id, group, every, file, fields, columns));
+    Ok(())
+}
+
+pub fn dump_modify(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
+    a.require(3)?;
+    let id = a.word(1);
+    let Some(k) = it.dumps.iter().position(|d| d.id == id) else {
+        return Err(DeckError::illegal("Could not find dump_modify ID").at_word(1));
+    };
+    let mut i = 2;
+    while i < a.len() {
+        let d = &mut it.dumps[k];
+        match a.word(i) {
+            "format" => {
+                match a.word(i + 1) {
+                    "none" => {
+                        d.format_line = None;
+                        d.format_float = None;
+                        d.format_int = None;
+                        d.format_column.iter_mut().for_each(|c| *c = None);
+                        i += 2;
+                    }
+                    "line" => {
+                        if !a.has(i + 2) {
+                            return Err(a.illegal(i + 1));
+                        }
+                        d.format_line = Some(a.word(i + 2).split_whitespace().map(|s| s.to_string()).collect());
+                        i += 3;
+                    }
+                    "float" => {
+                        d.format_float = Some(a.word(i + 2).to_string());
+                        i += 3;
+                    }
+                    "int" => {
+                        d.format_int = Some(a.word(i + 2).to_string());
+                        i += 3;
+                    }
+                    w => {
+                        let n: usize = w.parse().map_err(|_| DeckError::illegal("Illegal dump_modify command").at_word(i + 1))?;
+                        if n == 0 || n > d.format_column.len() {
+                            return Err(DeckError::illegal("Illegal dump_modify command").at_word(i + 1));
+                        }
+                        d.format_column[n - 1] = Some(a.word(i + 2).to_string());
+                        i += 3;
+                    }
+                }
+                if i > a.len() {
+                    return Err(a.illegal(a.len() - 1));
+                }
+                // Validate the formats now so a bad one fails at the command, not mid-run.
+                for f in d.format_float.iter().chain(d.format_int.iter()) {
+                    if !f.contains('%') {
+                        return Err(DeckError::illegal(format!("Invalid dump_modify format '{}'", f)).at_word(i - 1));
+                    }
+                }
+            }
+            "sort" => {
+                match a.word(i + 1) {
+                    "id" => d.sort_id = true,
+                    "off" => d.sort_id = false,
+                    _ => return Err(DeckError::unsupported(format!("dump_modify sort {}", a.word(i + 1))).at_word(i + 1)),
+                }
+                i += 2;
+            }
+            "first" => {
+                d.first = a.yes_no(i + 1)?;
+                i += 2;
+            }
+            "pad" => {
+                let p = a.int(i + 1)?;
+                if p < 0 {
+                    return Err(a.illegal(i + 1));
+                }
+                d.pad = p as usize;
+                i += 2;
+            }
+            "flush" => {
+                a.yes_no(i + 1)?;
+                i += 2;
+            }
+            "every" => {
+                let n = a.int(i + 1)?;
+                if n <= 0 {
+                    return Err(a.illegal(i + 1));
+                }
+                d.every = n;
+                i += 2;
+            }
+            other => return Err(DeckError::unsupported(format!("dump_modify keyword {}", other)).at_word(i)),
+        }
+    }
+    Ok(())
+}
+
+pub fn undump(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
+    if a.len() != 2 {
+        return Err(a.illegal(1));
+    }
+    let before = it.dumps.len();
+    let id = a.word(1);
+    if let Some(d) = it.dumps.iter_mut().find(|d| d.id == id) {
+        d.flush();
+    }
+    it.dumps.retain(|d| d.id != id);
+    if it.dumps.len() == before {
+        return Err(DeckError::illegal("Could not find undump ID").at_word(1));
+    }
+    Ok(())
+}
+
+pub fn thermo(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
+    if a.len() != 2 {
+        return Err(a.illegal(1));
+    }
+    if a.word(1).starts_with("v_") {
+        return Err(DeckError::unsupported("thermo with a variable interval").at_word(1));
+    }
+    let n = a.int(1)?;
+    if n < 0 {
+        return Err(a.illegal(1));
+    }
+    it.thermo.every = n;
+    Ok(())
+}
+
+pub fn thermo_style(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
+    a.require(2)?;
+    match a.word(1) {
+        "one" => {
+            if a.len() != 2 {
+                return Err(a.illegal(2));
+            }
+            it.thermo.style_one = true;
+            it.thermo.columns = thermo::one_columns(false);
+        }
+        "custom" => {
+            a.require(3)?;
+            let mut cols = Vec::new();
+            for i in 2..a.len() {
+                match column(a.word(i)) {
+                    Some(c) => cols.push(c),
+                    None => {
+                        let w = a.word(i);
+                        let msg = if w.starts_with("c_") || w.starts_with("f_") {
+                            return Err(DeckError::unsupported(format!("thermo keyword {} (computes and fix outputs)", w)).at_word(i));
+                        } else {
+                            format!("Unknown keyword '{}' in thermo_style custom command", w)
+                        };
+                        return Err(DeckError::illegal(msg).at_word(i));
+                    }
+                }
+            }
+            it.thermo.style_one = false;
+            it.thermo.columns = cols;
+        }
+        "multi" | "yaml" => return Err(DeckError::unsupported(format!("thermo_style {}", a.word(1))).at_word(1)),
+        _ => return Err(a.illegal(1)),
+    }
+    // thermo_style resets thermo_modify formats, as in LAMMPS.
+    it.thermo.format_float = None;
+    it.thermo.format_int = None;
+    it.thermo.format_line = None;
+    it.thermo.format_column.clear();
+    Ok(())
+}
+
+pub fn thermo_modify(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
+    a.require(3)?;
+    let mut i = 1;
+    while i < a.len() {
+        match a.word(i) {
+            "norm" => {
+                it.thermo.norm = Some(a.yes_no(i + 1)?);
+                i += 2;
+            }
+            "format" => {
+                match a.word(i + 1) {
+                    "float" => it.thermo.format_float = Some(a.word(i + 2).to_string()),
+                    "int" => it.thermo.format_int = Some(a.word(i + 2).to_string()),
+                    "line" => it.thermo.format_line = Some(a.word(i + 2).split_whitespace().map(|s| s.to_string()).collect()),
+                    "none" => {
+                        it.thermo.format_float = None;
+                        it.thermo.format_int = None;
+                        it.thermo.format_line = None;
+                        it.thermo.format_column.clear();
+                        i += 2;
+                        continue;
+                    }
+                    w => {
+                        let n: usize = w.parse().map_err(|_| DeckError::illegal("Illegal thermo_modify command").at_word(i + 1))?;
+                        it.thermo.format_column.push((n, a.word(i + 2).to_string()));
+                    }
+                }
+                if !a.has(i + 2) {
+                    return Err(a.illegal(i + 1));
+                }
+                i += 3;
+            }
+            "flush" => {
+                a.yes_no(i + 1)?;
+                i += 2;
+            }
+            "lost" => {
+                if a.word(i + 1) != "error" {
+                    return Err(DeckError::unsupported(format!("thermo_modify lost {}", a.word(i + 1))).at_word(i + 1));
+                }
+                i += 2;
+            }
+            "temp" | "press" | "lost/bond" | "warn" | "line" => return Err(DeckError::unsupported(format!("thermo_modify {}", a.word(i))).at_word(i)),
+            _ => return Err(a.illegal(i)),
+        }
+    }
+    Ok(())
+}

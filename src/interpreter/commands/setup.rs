@@ -1,0 +1,569 @@
+//! Box, atoms and neighbor settings: units, dimension, newton, boundary, atom_style,
+//! atom_modify, comm_modify, processors, read_data, group, region, neighbor, neigh_modify,
+//! timestep (`src/domain.cpp`, `read_data.cpp`, `group.cpp`, `region*.cpp`, `neighbor.cpp`).
+
+use crate::engine::atoms::Atoms;
+use crate::engine::domain::{Domain, Side};
+use crate::engine::region::{Region, Shape};
+use crate::engine::system::{System, Units};
+use crate::engine::Vec3;
+use crate::formats::{cfmt, data_file};
+use crate::interpreter::args::Args;
+use crate::interpreter::error::DeckError;
+use crate::interpreter::Interpreter;
+
+fn before_box(it: &Interpreter, a: &Args) -> Result<(), DeckError> {
+    if it.sys.is_some() {
+        return Err(DeckError::illegal(format!("{} command after simulation box is defined", capitalised(a.command()))).at_word(0));
+    }
+    Ok(())
+}
+
+fn need_box(it: &Interpreter, a: &Args) -> Result<(), DeckError> {
+    if it.sys.is_none() {
+        return Err(DeckError::illegal(format!("{} command before simulation box is defined", capitalised(a.command())))
+            .at_word(0)
+            .with_help("move this command after `read_data`"));
+    }
+    Ok(())
+}
+
+fn capitalised(s: &str) -> String {
+    let mut c = s.chars();
+    match c.next() {
+        Some(f) => f.to_uppercase().collect::<String>() + c.as_str(),
+        None => String::new(),
+    }
+}
+
+pub fn units(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
+    if a.len() != 2 {
+        return Err(a.illegal(1));
+    }
+    before_box(it, a)?;
+    it.units = match a.word(1) {
+        "si" => Units::SI,
+        "lj" => Units::LJ,
+        "real" | "metal" | "cgs" | "electron" | "micro" | "nano" => {
+            return Err(DeckError::unsupported(format!("units {}", a.word(1))).at_word(1).with_help("sablier supports units si and lj"))
+        }
+        _ => return Err(a.illegal(1)),
+    };
+    Ok(())
+}
+
+pub fn dimension(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
+    if a.len() != 2 {
+        return Err(a.illegal(1));
+    }
+    before_box(it, a)?;
+    match a.word(1) {
+        "3" => Ok(()),
+        "2" => Err(DeckError::unsupported("dimension 2").at_word(1)),
+        _ => Err(a.illegal(1)),
+    }
+}
+
+pub fn newton(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
+    if !(2..=3).contains(&a.len()) {
+        return Err(a.illegal(1));
+    }
+    for i in 1..a.len() {
+        if !matches!(a.word(i), "on" | "off") {
+            return Err(a.illegal(i));
+        }
+    }
+    // On one process newton only changes how ghost pairs are stored; we store each pair once.
+    it.plan.newton = a.word(1).to_string();
+    Ok(())
+}
+
+pub fn boundary(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
+    if a.len() != 4 {
+        return Err(a.illegal(a.len().min(4)));
+    }
+    before_box(it, a)?;
+    let mut b = [[Side::Periodic; 2]; 3];
+    for k in 0..3 {
+        let w: Vec<char> = a.word(k + 1).chars().collect();
+        let (lo, hi) = match w.len() {
+            1 => (w[0], w[0]),
+            2 => (w[0], w[1]),
+            _ => return Err(a.illegal(k + 1)),
+        };
+        let (Some(l), Some(h)) = (Side::from_letter(lo), Side::from_letter(hi)) else { return Err(a.illegal(k + 1)) };
+        if (l == Side::Periodic) != (h == Side::Periodic) {
+            return Err(DeckError::illegal("Both sides of boundary must be periodic").at_word(k + 1));
+        }
+        b[k] = [l, h];
+    }
+    it.boundary = b;
+    Ok(())
+}
+
+pub fn atom_style(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
+    a.require(2)?;
+    before_box(it, a)?;
+    if a.word(1) != "sphere" {
+        return Err(DeckError::unsupported(format!("atom_style {}", a.word(1))).at_word(1).with_help("sablier is a granular engine: use atom_style sphere"));
+    }
+    if a.has(2) && a.word(2) != "0" {
+        return Err(DeckError::unsupported("atom_style sphere with dynamic radius").at_word(2));
+    }
+    it.atom_style = Some("sphere".into());
+    Ok(())
+}
+
+pub fn atom_modify(_it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
+    a.require(3)?;
+    let mut i = 1;
+    while i < a.len() {
+        match a.word(i) {
+            // The atom map is how LAMMPS finds atoms by ID; we always have one.
+            "map" if matches!(a.word(i + 1), "array" | "hash" | "yes") => i += 2,
+            "first" if a.has(i + 1) => i += 2,
+            "sort" if a.has(i + 2) => {
+                a.num(i + 1)?;
+                a.num(i + 2)?;
+                i += 3
+            }
+            "id" if a.has(i + 1) => {
+                a.yes_no(i + 1)?;
+                i += 2
+            }
+            _ => return Err(a.illegal(i)),
+        }
+    }
+    Ok(())
+}
+
+pub fn comm_modify(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
+    a.require(3)?;
+    let mut i = 1;
+    while i < a.len() {
+        match a.word(i) {
+            "vel" => {
+                it.comm_vel = a.yes_no(i + 1)?;
+                i += 2;
+            }
+            "cutoff" | "mode" | "group" => i += 2,
+            _ => return Err(a.illegal(i)),
+        }
+    }
+    Ok(())
+}
+
+pub fn processors(_it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
+    // One process: any processor grid is 1x1x1; accept the layout words LAMMPS accepts.
+    a.require(4)?;
+    for i in 1..4 {
+        if a.word(i) != "*" {
+            a.int(i)?;
+        }
+    }
+    Ok(())
+}
+
+pub fn read_data(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
+    a.require(2)?;
+    if it.sys.is_some() {
+        return Err(DeckError::unsupported("read_data when a box already exists (add)").at_word(0));
+    }
+    if a.len() > 2 {
+        return Err(DeckError::unsupported(format!("read_data keyword {}", a.word(2))).at_word(2));
+    }
+    if it.atom_style.is_none() {
+        it.warn_at(0, "no atom_style before read_data: LAMMPS would use atom_style atomic and fail on this granular deck; assuming sphere");
+    }
+    let path = std::path::PathBuf::from(a.word(1));
+    let d = data_file::read(&path).map_err(|e| {
+        let mut err = DeckError::illegal(e.to_string()).at_word(1);
+        if e.line == 0 {
+            err = DeckError::illegal(format!("Cannot open file {}: No such file or directory", a.word(1))).at_word(1).with_help("the data file path is relative to the directory sablier runs in");
+        }
+        err
+    })?;
+    let lo = Vec3::new(d.lo[0], d.lo[1], d.lo[2]);
+    let hi = Vec3::new(d.hi[0], d.hi[1], d.hi[2]);
+    let mut domain = Domain::new(it.boundary, lo, hi);
+    let mut atoms = Atoms::default();
+    let mut reset_image = false;
+    for row in &d.atoms {
+        let mut x = Vec3::new(row.x[0], row.x[1], row.x[2]);
+        let mut image = row.image;
+        for k in 0..3 {
+            if !domain.periodic(k) {
+                if image[k] != 0 {
+                    reset_image = true;
+                    image[k] = 0;
+                }
+                if it.boundary[k][0] == Side::Fixed && x[k] < lo[k] || it.boundary[k][1] == Side::Fixed && x[k] >= hi[k] {
+                    return Err(DeckError::illegal("Did not assign all atoms correctly")
+                        .at_word(1)
+                        .with_help(format!("atom {} (data file line {}) lies outside the box along a fixed (f) axis", row.id, row.line)));
+                }
+            } else {
+                let p = hi[k] - lo[k];
+                while x[k] < lo[k] {
+                    x[k] += p;
+                    image[k] -= 1;
+                }
+                while x[k] >= hi[k] {
+                    x[k] -= p;
+                    image[k] += 1;
+                }
+            }
+        }
+        let radius = 0.5 * row.diameter;
+        atoms.push(row.id, row.kind, x, radius, Atoms::sphere_mass(row.diameter, row.density), image);
+    }
+    if !d.velocities.is_empty() {
+        let idx = atoms.index_of_tag();
+        for v in &d.velocities {
+            let Some(&i) = idx.get(&v.id) else {
+                return Err(DeckError::illegal(format!("Invalid atom ID {} in Velocities section of data file (line {})", v.id, v.line)).at_word(1));
+            };
+            atoms.v[i] = Vec3::new(v.v[0], v.v[1], v.v[2]);
+            atoms.omega[i] = Vec3::new(v.omega[0], v.omega[1], v.omega[2]);
+        }
+    }
+    domain.reset_box(&atoms);
+    let g = |v: f64| cfmt::format_f64("%#.8g", v).unwrap_or_else(|_| v.to_string());
+    let mut msg = String::from("Reading data file ...\n");
+    msg += &format!("  orthogonal box = ({} {} {}) to ({} {} {})\n", g(lo[0]), g(lo[1]), g(lo[2]), g(hi[0]), g(hi[1]), g(hi[2]));
+    msg += "  1 by 1 by 1 MPI processor grid\n  reading atoms ...\n";
+    msg += &format!("  {} atoms\n", atoms.len());
+    if !d.velocities.is_empty() {
+        msg += &format!("  reading velocities ...\n  {} velocities\n", d.velocities.len());
+    }
+    it.console.message(&msg);
+    if reset_image {
+        it.warn("Non-zero imageflag(s) in Atoms section of data file in non-periodic dimension(s) were reset to zero");
+    }
+    if let (Some(hint), Some(style)) = (&d.style_hint, &it.atom_style) {
+        // LAMMPS's style_match compares only lengths when they are equal (a quirk we keep).
+        if hint.len() != style.len() {
+            it.warn("Atom style in data file differs from currently defined atom style");
+        }
+    }
+    let mut sys = System::new(it.units, atoms, domain, d.ntypes.max(1));
+    sys.natoms_read = d.atoms.len();
+    it.plan.data_file = Some(a.word(1).to_string());
+    it.sys = Some(sys);
+    apply_pending(it);
+    Ok(())
+}
+
+pub fn group(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
+    a.require(3)?;
+    if it.sys.is_none() {
+        return Err(DeckError::illegal("Group command before simulation box is defined").at_word(0).with_help("move the `group` lines after `read_data`"));
+    }
+    let name = a.word(1).to_string();
+    let style = a.word(2);
+    if style == "delete" {
+        return Err(DeckError::unsupported("group delete").at_word(2));
+    }
+    let regions = it.regions.clone();
+    let sys = it.sys.as_mut().ok_or_else(|| a.illegal(0))?;
+    let bit = match sys.group_bit(&name) {
+        Some(b) => b,
+        None => {
+            if sys.groups.len() >= 32 {
+                return Err(DeckError::illegal("Too many groups").at_word(1));
+            }
+            sys.groups.push(name.clone());
+            1u32 << (sys.groups.len() - 1)
+        }
+    };
+    let n = sys.atoms.len();
+    let mut sel = vec![false; n];
+    match style {
+        "type" | "id" => {
+            a.require(4)?;
+            let mut ranges = Vec::new();
+            for i in 3..a.len() {
+                let w = a.word(i);
+                let parts: Vec<&str> = w.split(':').collect();
+                let p = |s: &str| s.parse::<i64>().map_err(|_| DeckError::illegal(format!("Expected integer parameter instead of '{}' in input script or data file", w)).at_word(i));
+                let r = match parts.len() {
+                    1 => (p(parts[0])?, p(parts[0])?, 1),
+                    2 => (p(parts[0])?, p(parts[1])?, 1),
+                    3 => (p(parts[0])?, p(parts[1])?, p(parts[2])?),
+                    _ => return Err(a.illegal(i)),
+                };
+                if r.2 <= 0 {
+                    return Err(a.illegal(i));
+                }
+                ranges.push(r);
+            }
+            for (k, s) in sel.iter_mut().enumerate() {
+                let v = if style == "type" { sys.atoms.kind[k] as i64 } else { sys.atoms.tag[k] };
+                *s = ranges.iter().any(|&(lo, hi, st)| v >= lo && v <= hi && (v - lo) % st == 0);
+            }
+        }
+        "region" => {
+            if a.len() != 4 {
+                return Err(a.illegal(3));
+            }
+            let r = regions.iter().find(|r| r.id == a.word(3)).ok_or_else(|| DeckError::illegal("Group region ID does not exist").at_word(3))?;
+            for (k, s) in sel.iter_mut().enumerate() {
+                *s = r.matches(&sys.atoms.x[k]);
+            }
+        }
+        "subtract" | "union" | "intersect" => {
+            a.require(4)?;
+            let mut bits = Vec::new();
+            for i in 3..a.len() {
+                bits.push(sys.group_bit(a.word(i)).ok_or_else(|| DeckError::illegal("Group ID does not exist").at_word(i))?);
+            }
+            for (k, s) in sel.iter_mut().enumerate() {
+                let m = sys.atoms.mask[k];
+                *s = match style {
+                    "subtract" => m & bits[0] != 0 && bits[1..].iter().all(|b| m & b == 0),
+                    "union" => bits.iter().any(|b| m & b != 0),
+                    _ => bits.iter().all(|b| m & b != 0),
+                };
+            }
+        }
+        "empty" => {}
+        other => return Err(DeckError::unsupported(format!("group style {}", other)).at_word(2)),
+    }
+    let mut count = 0;
+    for (k, s) in sel.iter().enumerate() {
+        if *s {
+            sys.atoms.mask[k] |= bit;
+        }
+        if sys.atoms.mask[k] & bit != 0 {
+            count += 1;
+        }
+    }
+    it.console.message(&format!("{} atoms in group {}\n", count, name));
+    Ok(())
+}
+
+pub fn region(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
+    a.require(3)?;
+    let id = a.word(1).to_string();
+    if it.regions.iter().any(|r| r.id == id) {
+        return Err(DeckError::illegal("Reuse of region ID").at_word(1));
+    }
+    let (lo_box, hi_box) = match &it.sys {
+        Some(s) => (s.domain.lo, s.domain.hi),
+        None => (Vec3::repeat(f64::NAN), Vec3::repeat(f64::NAN)),
+    };
+    let bound = |i: usize, k: usize, hi: bool| -> Result<f64, DeckError> {
+        match a.word(i) {
+            "INF" | "EDGE" if it.sys.is_none() && a.word(i) == "EDGE" => Err(DeckError::illegal("Cannot use region INF or EDGE when box does not exist").at_word(i)),
+            "INF" => Ok(if hi { 1.0e20 } else { -1.0e20 }),
+            "EDGE" => Ok(if hi { hi_box[k] } else { lo_box[k] }),
+            _ => a.num(i),
+        }
+    };
+    let (shape, mut i) = match a.word(2) {
+        "block" => {
+            a.require(9)?;
+            let lo = Vec3::new(bound(3, 0, false)?, bound(5, 1, false)?, bound(7, 2, false)?);
+            let hi = Vec3::new(bound(4, 0, true)?, bound(6, 1, true)?, bound(8, 2, true)?);
+            for k in 0..3 {
+                if lo[k] > hi[k] {
+                    return Err(DeckError::illegal("Illegal region block command").at_word(3 + 2 * k));
+                }
+            }
+            (Shape::Block { lo, hi }, 9)
+        }
+        "cylinder" => {
+            a.require(9)?;
+            let axis = match a.word(3) {
+                "x" => 0,
+                "y" => 1,
+                "z" => 2,
+                _ => return Err(a.illegal(3)),
+            };
+            if a.word(4).starts_with("v_") || a.word(5).starts_with("v_") || a.word(6).starts_with("v_") {
+                return Err(DeckError::unsupported("region cylinder with variable centre or radius").at_word(4));
+            }
+            let c1 = a.num(4)?;
+            let c2 = a.num(5)?;
+            let radius = a.num(6)?;
+            if radius <= 0.0 {
+                return Err(DeckError::illegal("Illegal region cylinder command").at_word(6));
+            }
+            let lo = bound(7, axis, false)?;
+            let hi = bound(8, axis, true)?;
+            (Shape::Cylinder { axis, c1, c2, radius, lo, hi }, 9)
+        }
+        other => return Err(DeckError::unsupported(format!("region style {}", other)).at_word(2).with_help("sablier supports region block and cylinder")),
+    };
+    let mut r = Region { id, shape, interior: true, open: [false; 6] };
+    while i < a.len() {
+        match a.word(i) {
+            "units" => {
+                match a.word(i + 1) {
+                    "box" => {}
+                    // Without a `lattice` command the lattice scale is 1: lattice units equal box units.
+                    "lattice" => {}
+                    _ => return Err(a.illegal(i + 1)),
+                }
+                i += 2;
+            }
+            "side" => {
+                r.interior = match a.word(i + 1) {
+                    "in" => true,
+                    "out" => false,
+                    _ => return Err(a.illegal(i + 1)),
+                };
+                i += 2;
+            }
+            "open" => {
+                let f = a.int(i + 1)?;
+                let nmax = if matches!(r.shape, Shape::Cylinder { .. }) { 3 } else { 6 };
+                if f < 1 || f > nmax {
+                    return Err(a.illegal(i + 1));
+                }
+                r.open[(f - 1) as usize] = true;
+                i += 2;
+            }
+            "move" | "rotate" => return Err(DeckError::unsupported(format!("region keyword {}", a.word(i))).at_word(i)),
+            _ => return Err(a.illegal(i)),
+        }
+    }
+    if r.volume() == 0.0 {
+        it.warn_at(2, format!("region {} has zero volume: no atom can be inside it", r.id));
+    }
+    it.regions.push(r);
+    Ok(())
+}
+
+pub fn neighbor(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
+    if a.len() != 3 {
+        return Err(a.illegal(a.len().min(3)));
+    }
+    let skin = a.num(1)?;
+    if skin < 0.0 {
+        return Err(a.illegal(1));
+    }
+    match a.word(2) {
+        "bin" | "nsq" => {}
+        "multi" | "multi/old" => return Err(DeckError::unsupported(format!("neighbor style {}", a.word(2))).at_word(2)),
+        _ => return Err(a.illegal(2)),
+    }
+    it.plan.neighbor_skin = Some(skin);
+    if let Some(s) = &mut it.sys {
+        s.neighbor.settings.skin = skin;
+    }
+    Ok(())
+}
+
+pub fn neigh_modify(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
+    a.require(2)?;
+    let mut i = 1;
+    let mut settings = it.pending_neigh();
+    while i < a.len() {
+        match a.word(i) {
+            "delay" => {
+                settings.delay = nonneg(a, i + 1)?;
+                i += 2
+            }
+            "every" => {
+                settings.every = nonneg(a, i + 1)?.max(1);
+                if a.int(i + 1)? <= 0 {
+                    return Err(a.illegal(i + 1));
+                }
+                i += 2
+            }
+            "check" => {
+                settings.check = a.yes_no(i + 1)?;
+                i += 2
+            }
+            "once" => {
+                a.yes_no(i + 1)?;
+                return Err(DeckError::unsupported("neigh_modify once").at_word(i));
+            }
+            "one" | "page" | "binsize" => {
+                a.num(i + 1)?;
+                i += 2
+            }
+            "cluster" => {
+                a.yes_no(i + 1)?;
+                i += 2
+            }
+            "exclude" => {
+                if a.word(i + 1) == "type" {
+                    let p = a.int(i + 2)?;
+                    let q = a.int(i + 3)?;
+                    if p < 1 || q < 1 {
+                        return Err(a.illegal(i + 2));
+                    }
+                    settings.exclude.push((p as usize, q as usize));
+                    i += 4;
+                } else if a.word(i + 1) == "none" {
+                    settings.exclude.clear();
+                    i += 2;
+                } else {
+                    return Err(DeckError::unsupported(format!("neigh_modify exclude {}", a.word(i + 1))).at_word(i + 1));
+                }
+            }
+            _ => return Err(a.illegal(i)),
+        }
+    }
+    it.set_neigh(settings);
+    Ok(())
+}
+
+fn nonneg(a: &Args, i: usize) -> Result<u64, DeckError> {
+    let v = a.int(i)?;
+    if v < 0 {
+        return Err(a.illegal(i));
+    }
+    Ok(v as u64)
+}
+
+pub fn timestep(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
+    if a.len() != 2 {
+        return Err(a.illegal(1));
+    }
+    let dt = a.num(1)?;
+    it.plan.timestep = Some(dt);
+    match &mut it.sys {
+        Some(s) => s.dt = dt,
+        None => it.plan.pending_dt = Some(dt),
+    }
+    Ok(())
+}
+
+impl Interpreter {
+    /// Neighbor settings in force (those of the system once it exists).
+    pub fn pending_neigh(&self) -> crate::engine::neighbor::NeighborSettings {
+        match &self.sys {
+            Some(s) => s.neighbor.settings.clone(),
+            None => self.plan.pending_neigh.clone().unwrap_or_else(|| crate::engine::neighbor::NeighborSettings { skin: self.units.default_skin, ..Default::default() }),
+        }
+    }
+    pub fn set_neigh(&mut self, s: crate::engine::neighbor::NeighborSettings) {
+        match &mut self.sys {
+            Some(sys) => sys.neighbor.settings = s,
+            None => self.plan.pending_neigh = Some(s),
+        }
+    }
+}
+
+/// Settings given before the box existed take effect when it is created.
+pub fn apply_pending(it: &mut Interpreter) {
+    let skin = it.plan.neighbor_skin;
+    let dt = it.plan.pending_dt.take();
+    let neigh = it.plan.pending_neigh.take();
+    if let Some(s) = &mut it.sys {
+        if let Some(mut n) = neigh {
+            if let Some(sk) = skin {
+                n.skin = sk;
+            }
+            s.neighbor.settings = n;
+        } else if let Some(sk) = skin {
+            s.neighbor.settings.skin = sk;
+        }
+        if let Some(d) = dt {
+            s.dt = d;
+        }
+    }
+}

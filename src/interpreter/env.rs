@@ -1,0 +1,300 @@
+//! The bridge from formulas to the simulation: `v_` references (with LAMMPS's `%.15g` round
+//! trip), thermo keywords (`Thermo::evaluate_keyword`) and group functions (`Group::count` ...).
+
+use crate::engine::region::Region;
+use crate::engine::system::System;
+use crate::formats::cfmt;
+use crate::script::formula::{self, EvalError, FormulaEnv, StepClock};
+
+use super::variables::{VarStyle, Variables};
+
+/// Where the current `run` stands, for elapsed, elaplong, swiggle and friends.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct RunClock {
+    pub running: bool,
+    pub firststep: i64,
+    pub beginstep: i64,
+    pub endstep: i64,
+}
+
+/// A small seeded generator for `random()`/`normal()` in formulas (Park-Miller minimal standard,
+/// the generator LAMMPS's `RanPark` uses); distributions, not bits, are what we promise.
+#[derive(Clone, Debug)]
+pub struct Rng {
+    seed: i64,
+    started: bool,
+}
+
+impl Default for Rng {
+    fn default() -> Self {
+        Rng { seed: 1, started: false }
+    }
+}
+
+impl Rng {
+    pub fn uniform(&mut self, seed: i64) -> f64 {
+        if !self.started {
+            self.seed = seed.max(1);
+            self.started = true;
+        }
+        const IA: i64 = 16807;
+        const IM: i64 = 2147483647;
+        const IQ: i64 = 127773;
+        const IR: i64 = 2836;
+        let k = self.seed / IQ;
+        self.seed = IA * (self.seed - k * IQ) - IR * k;
+        if self.seed < 0 {
+            self.seed += IM;
+        }
+        self.seed as f64 / IM as f64
+    }
+}
+
+pub struct Env<'a> {
+    pub vars: &'a Variables,
+    pub sys: Option<&'a System>,
+    pub regions: &'a [Region],
+    pub clock: RunClock,
+    pub rng: &'a mut Rng,
+    pub depth: usize,
+}
+
+fn err(msg: impl Into<String>) -> EvalError {
+    EvalError::new(msg.into())
+}
+
+impl Env<'_> {
+    /// Value of a variable as a number, the way `v_name` in a formula sees it.
+    pub fn numeric_value(&mut self, name: &str) -> Result<f64, EvalError> {
+        let v = self.vars.get(name).ok_or_else(|| err(format!("Invalid variable reference v_{} in variable formula", name)))?;
+        match v {
+            VarStyle::Equal { expr, .. } => {
+                if self.depth > 64 {
+                    return Err(err(format!("Variable {} references itself", name)));
+                }
+                let expr = expr.clone().map_err(err)?;
+                self.depth += 1;
+                let val = formula::eval(&expr, self);
+                self.depth -= 1;
+                // LAMMPS retrieves equal variables as text (%.15g) and re-reads them with atof.
+                Ok(atof(&cfmt::g(val?, 15)))
+            }
+            VarStyle::Internal(x) => Ok(*x),
+            VarStyle::Atom { .. } => Err(err(format!("Atom-style variable {} in equal-style variable formula", name))),
+            other => Ok(atof(&string_value(other))),
+        }
+    }
+
+    fn sys(&self) -> Result<&System, EvalError> {
+        self.sys.ok_or_else(|| err("Variable evaluation before simulation box is defined"))
+    }
+
+    fn group_bit(&self, g: &str) -> Result<u32, EvalError> {
+        self.sys()?.group_bit(g).ok_or_else(|| err(format!("Group ID '{}' in variable formula does not exist", g)))
+    }
+}
+
+/// The text `${name}` gives for non-equal styles.
+pub fn string_value(v: &VarStyle) -> String {
+    match v {
+        VarStyle::Index { values, which } => values.get(*which).cloned().unwrap_or_default(),
+        VarStyle::Loop { first, last, which, pad } => {
+            let val = first + *which as i64;
+            if *pad > 0 {
+                let width = last.to_string().len();
+                format!("{:0width$}", val, width = width)
+            } else {
+                val.to_string()
+            }
+        }
+        VarStyle::Str(s) => s.clone(),
+        VarStyle::Internal(x) => cfmt::g(*x, 15),
+        VarStyle::Equal { text, .. } | VarStyle::Atom { text, .. } => text.clone(),
+    }
+}
+
+/// C `atof`: the longest numeric prefix, 0 when there is none.
+pub fn atof(s: &str) -> f64 {
+    let t = s.trim_start();
+    let b = t.as_bytes();
+    let mut end = 0;
+    let mut i = 0;
+    if i < b.len() && (b[i] == b'+' || b[i] == b'-') {
+        i += 1;
+    }
+    let lower = t.to_ascii_lowercase();
+    let rest = &lower[i..];
+    if rest.starts_with("inf") || rest.starts_with("nan") {
+        let v = if rest.starts_with("inf") { f64::INFINITY } else { f64::NAN };
+        return if b.first() == Some(&b'-') { -v } else { v };
+    }
+    let mut digits = false;
+    while i < b.len() && b[i].is_ascii_digit() {
+        i += 1;
+        digits = true;
+    }
+    if i < b.len() && b[i] == b'.' {
+        i += 1;
+        while i < b.len() && b[i].is_ascii_digit() {
+            i += 1;
+            digits = true;
+        }
+    }
+    if digits {
+        end = i;
+        if i < b.len() && (b[i] == b'e' || b[i] == b'E') {
+            let mut k = i + 1;
+            if k < b.len() && (b[k] == b'+' || b[k] == b'-') {
+                k += 1;
+            }
+            let ds = k;
+            while k < b.len() && b[k].is_ascii_digit() {
+                k += 1;
+            }
+            if k > ds {
+                end = k;
+            }
+        }
+    }
+    t[..end].parse().unwrap_or(0.0)
+}
+
+impl FormulaEnv for Env<'_> {
+    fn variable(&mut self, name: &str) -> Result<f64, EvalError> {
+        self.numeric_value(name)
+    }
+
+    fn keyword(&mut self, word: &str) -> Result<f64, EvalError> {
+        let clock = self.clock;
+        let sys = self.sys()?;
+        let d = &sys.domain;
+        Ok(match word {
+            "step" => sys.step as f64,
+            "elapsed" => {
+                if !clock.running {
+                    return Err(err("This variable thermo keyword cannot be used between runs"));
+                }
+                (sys.step - clock.firststep) as f64
+            }
+            "elaplong" => {
+                if !clock.running {
+                    return Err(err("This variable thermo keyword cannot be used between runs"));
+                }
+                (sys.step - clock.beginstep) as f64
+            }
+            "dt" => sys.dt,
+            "time" => sys.time(),
+            "atoms" => sys.atoms.len() as f64,
+            "temp" => sys.temperature(),
+            "ke" => sys.ke(),
+            "pe" | "evdwl" | "ecoul" | "epair" | "emol" | "ebond" | "eangle" | "edihed" | "eimp" | "elong" | "etail" => 0.0,
+            "etotal" => sys.ke(),
+            "press" => sys.pressure(),
+            "vol" => d.volume(),
+            "lx" => d.hi[0] - d.lo[0],
+            "ly" => d.hi[1] - d.lo[1],
+            "lz" => d.hi[2] - d.lo[2],
+            "xlo" => d.lo[0],
+            "xhi" => d.hi[0],
+            "ylo" => d.lo[1],
+            "yhi" => d.hi[1],
+            "zlo" => d.lo[2],
+            "zhi" => d.hi[2],
+            "nbuild" => sys.neighbor.nbuilds as f64,
+            "ndanger" => sys.neighbor.ndanger as f64,
+            _ => return Err(err(format!("Invalid thermo keyword '{}' in variable formula", word))),
+        })
+    }
+
+    fn group_function(&mut self, func: &str, args: &[String]) -> Result<f64, EvalError> {
+        let g = args.first().ok_or_else(|| err(format!("Invalid group function {}() in variable formula", func)))?;
+        let bit = self.group_bit(g)?;
+        let region = match (func, args.len()) {
+            ("count" | "mass" | "ke", 2) => {
+                let r = self.regions.iter().find(|r| r.id == args[1]).ok_or_else(|| err(format!("Region ID '{}' in variable formula does not exist", args[1])))?;
+                Some(r)
+            }
+            _ => None,
+        };
+        let sys = self.sys()?;
+        let a = &sys.atoms;
+        let sel = |i: usize| a.mask[i] & bit != 0 && region.is_none_or(|r| r.matches(&a.x[i]));
+        let dim = |k: usize| -> Result<usize, EvalError> {
+            match args.get(k).map(|s| s.as_str()) {
+                Some("x") => Ok(0),
+                Some("y") => Ok(1),
+                Some("z") => Ok(2),
+                _ => Err(err(format!("Invalid group function {}() in variable formula", func))),
+            }
+        };
+        let n = a.len();
+        Ok(match func {
+            "count" => (0..n).filter(|&i| sel(i)).count() as f64,
+            "mass" => (0..n).filter(|&i| sel(i)).map(|i| a.rmass[i]).sum(),
+            "ke" => 0.5 * (0..n).filter(|&i| sel(i)).map(|i| a.rmass[i] * a.v[i].norm_squared()).sum::<f64>(),
+            "xcm" | "vcm" | "fcm" => {
+                let k = dim(1)?;
+                let mut s = 0.0;
+                let mut m = 0.0;
+                for i in (0..n).filter(|&i| sel(i)) {
+                    match func {
+                        "xcm" => {
+                            let u = sys.domain.unmap(&a.x[i], &a.image[i]);
+                            s += u[k] * a.rmass[i];
+                            m += a.rmass[i];
+                        }
+                        "vcm" => {
+                            s += a.v[i][k] * a.rmass[i];
+                            m += a.rmass[i];
+                        }
+                        _ => {
+                            s += a.f[i][k];
+                            m = 1.0;
+                        }
+                    }
+                }
+                if m > 0.0 {
+                    s / m
+                } else {
+                    0.0
+                }
+            }
+            "bound" => {
+                let which = args.get(1).map(|s| s.as_str()).unwrap_or("");
+                let (k, hi) = match which {
+                    "xmin" => (0, false),
+                    "xmax" => (0, true),
+                    "ymin" => (1, false),
+                    "ymax" => (1, true),
+                    "zmin" => (2, false),
+                    "zmax" => (2, true),
+                    _ => return Err(err("Invalid group function bound() in variable formula")),
+                };
+                let it = (0..n).filter(|&i| sel(i)).map(|i| a.x[i][k]);
+                if hi {
+                    it.fold(-1.0e20, f64::max)
+                } else {
+                    it.fold(1.0e20, f64::min)
+                }
+            }
+            _ => return Err(err(format!("Invalid group function {}() in variable formula", func))),
+        })
+    }
+
+    fn step_clock(&self) -> Result<StepClock, EvalError> {
+        let sys = self.sys()?;
+        if !self.clock.running {
+            return Err(err("between runs"));
+        }
+        Ok(StepClock { step: sys.step, beginstep: self.clock.beginstep, endstep: self.clock.endstep, dt: sys.dt })
+    }
+
+    fn random_uniform(&mut self, seed: i64) -> f64 {
+        self.rng.uniform(seed)
+    }
+
+    fn compute_or_fix(&mut self, kind: char, id: &str, _index: Option<usize>) -> Result<f64, EvalError> {
+        let what = if kind == 'c' { "Compute" } else { "Fix" };
+        Err(err(format!("Invalid {} ID '{}' in variable formula", what.to_lowercase(), id)))
+    }
+}

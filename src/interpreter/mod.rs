@@ -1,0 +1,431 @@
+//! The interpreter: reads a deck line by line as `Input::file` does (labels, jumps, includes,
+//! `$` substitution), turns each command into typed settings on the engine and outputs, and runs.
+//! The only module that wires script text to physics.
+
+pub mod args;
+pub mod commands;
+pub mod env;
+pub mod error;
+pub mod plan;
+pub mod run;
+pub mod variables;
+
+use std::collections::{HashMap, HashSet};
+use std::path::{Path, PathBuf};
+
+use crate::engine::domain::Side;
+use crate::engine::region::Region;
+use crate::engine::system::{System, Units};
+use crate::outputs::console::Console;
+use crate::outputs::dump::DumpCustom;
+use crate::outputs::thermo::Thermo;
+use crate::script::error::ScriptError;
+use crate::script::line::{self, SubstRef, Word};
+use crate::script::reader::{self, LogicalLine};
+
+use env::{Env, Rng, RunClock};
+use error::{DeckError, ErrorKind, Location};
+use variables::Variables;
+
+/// Command-line choices that shape a run.
+#[derive(Clone, Debug, Default)]
+pub struct Options {
+    /// `-var name v1 v2 ...`: index variables defined before the deck runs.
+    pub vars: Vec<(String, Vec<String>)>,
+    /// `--override NAME=VALUE`: replaces the definition of a variable of any style.
+    pub overrides: Vec<(String, String)>,
+    /// Parse and validate only (`sablier check`): collect every problem, run no dynamics.
+    pub check_only: bool,
+    /// Show a progress bar on a terminal.
+    pub progress: bool,
+}
+
+/// One open input file with its logical lines and read position (for `jump SELF`).
+struct InputFile {
+    path: PathBuf,
+    lines: Vec<LogicalLine>,
+    physical: Vec<String>,
+    pos: usize,
+}
+
+/// `fix print`: text printed every N steps, substituted at print time.
+pub struct FixPrint {
+    pub id: String,
+    pub every: i64,
+    pub text: String,
+    pub file: Option<PathBuf>,
+    pub screen: bool,
+    /// Definition position among all fixes (end_of_step order).
+    pub order: usize,
+}
+
+/// The current command, for locating errors raised while executing it.
+#[derive(Clone, Debug, Default)]
+pub struct Current {
+    pub file: PathBuf,
+    pub line: Option<LogicalLine>,
+    pub physical: Vec<String>,
+    pub words: Vec<Word>,
+    pub raw: String,
+}
+
+pub struct Interpreter {
+    pub console: Console,
+    pub opts: Options,
+    pub vars: Variables,
+    overrides: HashMap<String, String>,
+    used_overrides: HashSet<String>,
+    files: Vec<InputFile>,
+    label_search: Option<String>,
+    jump_skip: bool,
+    pub units: Units,
+    pub boundary: [[Side; 2]; 3],
+    pub atom_style: Option<String>,
+    pub comm_vel: bool,
+    pub sys: Option<System>,
+    pub regions: Vec<Region>,
+    pub pair_style: Option<String>,
+    pub dumps: Vec<DumpCustom>,
+    pub prints: Vec<FixPrint>,
+    /// The six variable names of each `fix move variable`, by fix ID.
+    pub move_vars: HashMap<String, [Option<String>; 6]>,
+    /// Fix IDs in definition order (engine fixes and prints together).
+    pub fix_order: Vec<String>,
+    /// Running counter of fix definitions, for hook order between engine fixes and prints.
+    pub fix_counter: usize,
+    pub thermo: Thermo,
+    pub clock: RunClock,
+    pub rng: Rng,
+    pub cur: Current,
+    /// In check mode: every problem found, in deck order.
+    pub problems: Vec<DeckError>,
+    pub warnings: Vec<String>,
+    /// In check mode: jumps already taken once (file, line), so loops are walked once.
+    jumps_taken: HashSet<(PathBuf, usize)>,
+    pub plan: plan::PlanNotes,
+    pub start_time: std::time::Instant,
+}
+
+impl Interpreter {
+    pub fn new(console: Console, opts: Options) -> Interpreter {
+        let mut vars = Variables::default();
+        for (name, values) in &opts.vars {
+            vars.insert(name, variables::VarStyle::Index { values: values.clone(), which: 0 });
+        }
+        let overrides = opts.overrides.iter().cloned().collect();
+        Interpreter {
+            console,
+            opts,
+            vars,
+            overrides,
+            used_overrides: HashSet::new(),
+            files: Vec::new(),
+            label_search: None,
+            jump_skip: false,
+            units: Units::LJ,
+            boundary: [[Side::Periodic; 2]; 3],
+            atom_style: None,
+            comm_vel: false,
+            sys: None,
+            regions: Vec::new(),
+            pair_style: None,
+            dumps: Vec::new(),
+            prints: Vec::new(),
+            move_vars: HashMap::new(),
+            fix_order: Vec::new(),
+            fix_counter: 0,
+            thermo: Thermo::default(),
+            clock: RunClock::default(),
+            rng: Rng::default(),
+            cur: Current::default(),
+            problems: Vec::new(),
+            warnings: Vec::new(),
+            jumps_taken: HashSet::new(),
+            plan: plan::PlanNotes::default(),
+            start_time: std::time::Instant::now(),
+        }
+    }
+
+    pub fn check_only(&self) -> bool {
+        self.opts.check_only
+    }
+
+    /// LAMMPS warning: to screen and log, remembered for `check`.
+    pub fn warn(&mut self, text: impl Into<String>) {
+        let t = text.into();
+        self.console.warning(&t);
+        self.warnings.push(t);
+    }
+
+    /// A warning located at a word of the current command.
+    pub fn warn_at(&mut self, word: usize, text: impl Into<String>) {
+        let t = text.into();
+        let loc = self.word_location(word);
+        let where_ = loc.map(|l| format!(" ({}:{}:{})", l.file.display(), l.line, l.col)).unwrap_or_default();
+        self.warn(format!("{}{}", t, where_));
+    }
+
+    /// Runs a deck file to its end (or the first error).
+    pub fn run_file(&mut self, path: &Path) -> Result<(), DeckError> {
+        self.open_file(path)?;
+        self.main_loop()
+    }
+
+    fn open_file(&mut self, path: &Path) -> Result<(), DeckError> {
+        let text = std::fs::read_to_string(path).map_err(|e| DeckError::new(ErrorKind::CannotOpenScript(path.display().to_string(), e.to_string())))?;
+        let physical: Vec<String> = text.split('\n').map(|s| s.to_string()).collect();
+        let lines = reader::split_logical_lines(&text);
+        self.files.push(InputFile { path: path.to_path_buf(), lines, physical, pos: 0 });
+        Ok(())
+    }
+
+    fn main_loop(&mut self) -> Result<(), DeckError> {
+        loop {
+            let Some(f) = self.files.last_mut() else { return Ok(()) };
+            if f.pos >= f.lines.len() {
+                if let Some(label) = self.label_search.take() {
+                    let e = DeckError::illegal("Label wasn't found in input script").with_help(format!("no `label {}` after the `jump` in this file", label));
+                    return Err(self.locate_current(e));
+                }
+                self.files.pop();
+                continue;
+            }
+            let line = f.lines[f.pos].clone();
+            f.pos += 1;
+            let path = f.path.clone();
+            let physical = f.physical.clone();
+            if let Some(label) = &self.label_search {
+                // During a label search lines are neither echoed nor substituted.
+                let body = &line.text[..line::comment_start(&line.text)];
+                let mut w = body.split_whitespace();
+                if w.next() == Some("label") && w.next() == Some(label.as_str()) {
+                    self.label_search = None;
+                } else {
+                    continue;
+                }
+            }
+            self.console.echo_line(&line.text);
+            let r = self.execute_line(&path, &line, &physical);
+            if let Err(e) = r {
+                if self.check_only() {
+                    self.problems.push(e);
+                    continue;
+                }
+                return Err(e);
+            }
+        }
+    }
+
+    /// Parses and executes one logical line: comment strip, `$` substitution, words, command.
+    pub fn execute_line(&mut self, path: &Path, line: &LogicalLine, physical: &[String]) -> Result<(), DeckError> {
+        let body_len = line::comment_start(&line.text);
+        let body = line.text[..body_len].to_string();
+        self.cur = Current { file: path.to_path_buf(), line: Some(line.clone()), physical: physical.to_vec(), words: Vec::new(), raw: line.text.trim_end().to_string() };
+        let subst = self.substitute(&body)?;
+        for e in &subst.echoes {
+            self.console.echo_line(e);
+        }
+        let words = line::split_words(&subst).map_err(|e| self.script_error(e))?;
+        if words.is_empty() {
+            return Ok(());
+        }
+        self.cur.words = words.clone();
+        let r = commands::dispatch(self, &words);
+        r.map_err(|e| self.locate_current(e))
+    }
+
+    /// `$` substitution of a line at parse time, resolving against our variables.
+    pub fn substitute(&mut self, text: &str) -> Result<line::Substituted, DeckError> {
+        let mut failure: Option<DeckError> = None;
+        let r = {
+            let mut resolve = |r: SubstRef<'_>, offset: usize| -> Result<String, ScriptError> {
+                match self.resolve(r) {
+                    Ok(s) => Ok(s),
+                    Err(e) => {
+                        let msg = e.kind.to_string();
+                        failure = Some(e);
+                        Err(ScriptError::Other { message: msg, offset })
+                    }
+                }
+            };
+            line::substitute(text, &mut resolve)
+        };
+        match r {
+            Ok(s) => Ok(s),
+            Err(se) => {
+                let off = se.offset();
+                let e = failure.unwrap_or_else(|| DeckError::new(ErrorKind::Script(se.to_string())));
+                Err(self.locate_offset(e, off, 1))
+            }
+        }
+    }
+
+    /// Substitution at execution time (`print`, `fix print`, `if`): quotes are not protected.
+    pub fn substitute_all(&mut self, text: &str) -> Result<String, DeckError> {
+        let mut failure: Option<DeckError> = None;
+        let r = {
+            let mut resolve = |r: SubstRef<'_>, offset: usize| -> Result<String, ScriptError> {
+                match self.resolve(r) {
+                    Ok(s) => Ok(s),
+                    Err(e) => {
+                        let msg = e.kind.to_string();
+                        failure = Some(e);
+                        Err(ScriptError::Other { message: msg, offset })
+                    }
+                }
+            };
+            line::substitute_all(text, &mut resolve)
+        };
+        match r {
+            Ok(s) => Ok(s.text),
+            Err(se) => Err(failure.unwrap_or_else(|| DeckError::new(ErrorKind::Script(se.to_string())))),
+        }
+    }
+
+    fn resolve(&mut self, r: SubstRef<'_>) -> Result<String, DeckError> {
+        match r {
+            SubstRef::Name(name) => {
+                let v = self.vars.get(name).cloned().ok_or_else(|| {
+                    let help = error::did_you_mean(name, self.vars.names()).unwrap_or_else(|| "define it with `variable` before this line, or pass `-var`".into());
+                    DeckError::new(ErrorKind::IllegalVariable(name.to_string())).with_help(help)
+                })?;
+                match v {
+                    variables::VarStyle::Equal { .. } => {
+                        let x = self.eval_variable(name)?;
+                        Ok(crate::formats::cfmt::g(x, 15))
+                    }
+                    variables::VarStyle::Atom { .. } => Err(DeckError::illegal(format!("Variable {}: atom-style variable in substitution", name))),
+                    other => Ok(env::string_value(&other)),
+                }
+            }
+            SubstRef::Immediate { expr, format } => {
+                let e = crate::script::formula::parse(expr).map_err(|e| DeckError::new(ErrorKind::Script(e.to_string())))?;
+                let x = self.eval_expr(&e)?;
+                line::format_immediate(x, format, 0).map_err(|e| DeckError::new(ErrorKind::Script(e.to_string())))
+            }
+        }
+    }
+
+    /// Evaluates a parsed formula against the current state.
+    pub fn eval_expr(&mut self, e: &crate::script::formula::Expr) -> Result<f64, DeckError> {
+        let mut env = Env { vars: &self.vars, sys: self.sys.as_ref(), regions: &self.regions, clock: self.clock, rng: &mut self.rng, depth: 0 };
+        crate::script::formula::eval(e, &mut env).map_err(|e| DeckError::new(ErrorKind::Script(e.to_string())))
+    }
+
+    /// Value of an equal-style (or numeric) variable, full precision (no %.15g round trip).
+    pub fn eval_variable(&mut self, name: &str) -> Result<f64, DeckError> {
+        match self.vars.get(name) {
+            Some(variables::VarStyle::Equal { expr, .. }) => {
+                let expr = expr.clone().map_err(|m| DeckError::new(ErrorKind::Script(m)))?;
+                self.eval_expr(&expr)
+            }
+            Some(other) => Ok(env::atof(&env::string_value(other))),
+            None => Err(DeckError::new(ErrorKind::IllegalVariable(name.to_string()))),
+        }
+    }
+
+    pub fn take_override(&mut self, name: &str) -> Option<String> {
+        let v = self.overrides.get(name).cloned();
+        if v.is_some() {
+            self.used_overrides.insert(name.to_string());
+        }
+        v
+    }
+
+    /// Overrides never matched by a `variable` command (probably a typo on the command line).
+    pub fn unused_overrides(&self) -> Vec<String> {
+        self.overrides.keys().filter(|k| !self.used_overrides.contains(*k)).cloned().collect()
+    }
+
+    // ----- flow control used by commands -----
+
+    pub fn jump(&mut self, file: &str, label: Option<&str>) -> Result<(), DeckError> {
+        if self.jump_skip {
+            self.jump_skip = false;
+            return Ok(());
+        }
+        if self.check_only() {
+            let key = (self.cur.file.clone(), self.cur.line.as_ref().map(|l| l.first_line).unwrap_or(0));
+            if !self.jumps_taken.insert(key) {
+                return Ok(());
+            }
+        }
+        if file == "SELF" {
+            if let Some(f) = self.files.last_mut() {
+                f.pos = 0;
+            }
+        } else {
+            self.files.pop();
+            self.open_file(Path::new(file))?;
+        }
+        self.label_search = label.map(|s| s.to_string());
+        Ok(())
+    }
+
+    pub fn include(&mut self, file: &str) -> Result<(), DeckError> {
+        self.open_file(Path::new(file))
+    }
+
+    pub fn set_jump_skip(&mut self) {
+        self.jump_skip = true;
+    }
+
+    // ----- locating errors -----
+
+    pub fn script_error(&self, e: ScriptError) -> DeckError {
+        let off = e.offset();
+        self.locate_offset(DeckError::new(ErrorKind::Script(e.to_string())), off, 1)
+    }
+
+    /// Location of byte `offset` of the current logical line.
+    pub fn location_at(&self, offset: usize, len: usize) -> Option<Location> {
+        let line = self.cur.line.as_ref()?;
+        let (ln, col) = line.loc(offset);
+        let source_line = self.cur.physical.get(ln.wrapping_sub(1)).cloned().unwrap_or_default();
+        Some(Location { file: self.cur.file.clone(), line: ln, col, len, source_line })
+    }
+
+    pub fn word_location(&self, word: usize) -> Option<Location> {
+        let w = self.cur.words.get(word)?;
+        let len = self.cur.line.as_ref().map(|l| l.text.get(w.start..w.end).map(|s| s.chars().count()).unwrap_or(1)).unwrap_or(1);
+        self.location_at(w.start, len.max(1))
+    }
+
+    fn locate_offset(&self, mut e: DeckError, offset: usize, len: usize) -> DeckError {
+        if e.location.is_none() {
+            e.location = self.location_at(offset, len);
+        }
+        if e.last_command.is_none() {
+            e.last_command = Some(self.cur.raw.clone());
+        }
+        e
+    }
+
+    /// Fills in location (first word unless the command already chose one) and `Last command`.
+    pub fn locate_current(&self, mut e: DeckError) -> DeckError {
+        if e.location.is_none() {
+            e.location = self.word_location(e.word.unwrap_or(0)).or_else(|| self.word_location(0));
+        }
+        if e.last_command.is_none() && !self.cur.raw.is_empty() {
+            e.last_command = Some(self.cur.raw.clone());
+        }
+        e
+    }
+
+    /// An error located at word `i` of the current command.
+    pub fn err_at(&self, i: usize, e: DeckError) -> DeckError {
+        let mut e = e;
+        if e.location.is_none() {
+            e.location = self.word_location(i).or_else(|| self.word_location(0));
+        }
+        e
+    }
+
+    /// Flush everything written so far (before exiting on an error).
+    pub fn flush_outputs(&mut self) {
+        for d in &mut self.dumps {
+            d.flush();
+        }
+        self.console.flush();
+    }
+}

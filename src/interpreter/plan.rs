@@ -1,0 +1,170 @@
+//! The scene plan: what a deck's runs really use (contact terms, walls, boundaries, fixes,
+//! outputs) and what they leave out, as `sablier check` reports it. Collected at every `run`.
+
+use serde::Serialize;
+
+use crate::engine::contact::{Damping, Tangential};
+use crate::engine::fixes::FixKind;
+use crate::engine::neighbor::NeighborSettings;
+
+use super::Interpreter;
+
+/// Facts gathered while the deck is interpreted.
+#[derive(Clone, Debug, Default)]
+pub struct PlanNotes {
+    pub overrides_applied: Vec<String>,
+    pub newton: String,
+    pub data_file: Option<String>,
+    pub neighbor_skin: Option<f64>,
+    pub pending_neigh: Option<NeighborSettings>,
+    pub timestep: Option<f64>,
+    pub pending_dt: Option<f64>,
+    /// (i, j, "file:line") for every entry a pair_coeff line set.
+    pub pair_lines: Vec<(usize, usize, String)>,
+    pub notes: Vec<String>,
+    pub mixed_warned: bool,
+    pub runs: Vec<RunPlan>,
+}
+
+/// One distinct scene a `run` executes.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct RunPlan {
+    pub atoms: usize,
+    pub types: usize,
+    pub boundary: String,
+    pub timestep: f64,
+    pub skin: f64,
+    pub pairs: Vec<PairPlan>,
+    pub excluded: Vec<String>,
+    pub fixes: Vec<String>,
+    pub outputs: Vec<String>,
+    pub left_out: Vec<String>,
+    /// How many `run` commands had exactly this scene.
+    pub count: usize,
+    pub steps: i64,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct PairPlan {
+    pub types: String,
+    pub source: String,
+    pub terms: String,
+}
+
+pub fn describe_run(it: &Interpreter, steps: i64) -> Option<RunPlan> {
+    let sys = it.sys.as_ref()?;
+    let mut pairs = Vec::new();
+    let mut left_out = Vec::new();
+    let mut any_friction = false;
+    let mut any_history = false;
+    if let Some(p) = &sys.pair {
+        for i in 1..=sys.ntypes {
+            for j in i..=sys.ntypes {
+                let Some(c) = p.get(i, j) else { continue };
+                let excluded = sys.neighbor.settings.excluded(i, j);
+                let source = if p.is_explicit(i, j) {
+                    it.plan.pair_lines.iter().rev().find(|(a, b, _)| (*a, *b) == (i, j)).map(|(_, _, l)| format!("pair_coeff at {}", l)).unwrap_or_default()
+                } else {
+                    "mixed (geometric means; see warning)".to_string()
+                };
+                let damping = match c.damping {
+                    Damping::MassVelocity => "eta_n*m_eff",
+                    Damping::Velocity => "eta_n",
+                    Damping::Viscoelastic => "eta_n*m_eff*sqrt(delta*R_eff)",
+                    Damping::Tsuji => "eta_n*sqrt(m_eff*kn)",
+                };
+                let tang = match c.tangential {
+                    Tangential::History => format!("tangential spring kt={} + dashpot x_gamma_t={} + Coulomb mu={}", c.kt, c.x_gamma_t, c.mu),
+                    Tangential::ForceHistory => format!("tangential force history kt={} x_gamma_t={} mu={}", c.kt, c.x_gamma_t, c.mu),
+                    Tangential::NoHistory => format!("tangential dashpot x_gamma_t={} capped by mu={}", c.x_gamma_t, c.mu),
+                };
+                if c.mu > 0.0 {
+                    any_friction = true;
+                }
+                if c.tangential != Tangential::NoHistory {
+                    any_history = true;
+                }
+                let terms = if excluded {
+                    "excluded by neigh_modify exclude: never computed".to_string()
+                } else {
+                    format!("hooke kn={} damping {}={}; {}", c.kn, damping, c.eta_n, tang)
+                };
+                pairs.push(PairPlan { types: format!("{}-{}", i, j), source, terms });
+            }
+        }
+    } else {
+        left_out.push("pair forces (no pair_style)".to_string());
+    }
+    if !any_friction {
+        left_out.push("friction (mu = 0 for every pair)".into());
+    }
+    if !any_history {
+        left_out.push("tangential history".into());
+    }
+    let mut fixes = Vec::new();
+    let mut walls = false;
+    for f in &sys.fixes {
+        let d = match &f.kind {
+            FixKind::NveSphere(_) => format!("fix {} {} nve/sphere: velocity Verlet of x, v, omega", f.id, f.group),
+            FixKind::Gravity(g) => format!("fix {} {} gravity: a = ({}, {}, {})", f.id, f.group, g.acc[0], g.acc[1], g.acc[2]),
+            FixKind::Move(m) => {
+                let names = it.move_vars.get(&f.id).cloned().unwrap_or_default();
+                let labels = ["x", "y", "z", "vx", "vy", "vz"];
+                let set: Vec<String> = (0..6).filter(|&k| m.given[k]).map(|k| format!("{}=v_{}", labels[k], names[k].clone().unwrap_or_default())).collect();
+                format!("fix {} {} move variable: {}", f.id, f.group, set.join(" "))
+            }
+            FixKind::WallGranRegion(w) => {
+                walls = true;
+                format!(
+                    "fix {} {} wall/gran/region {:?} on region {}: kn={} kt={} gamma_n={} gamma_t={} mu={}",
+                    f.id, f.group, w.model, w.region.id, w.kn, w.kt, w.gamman, w.gammat, w.xmu
+                )
+            }
+        };
+        fixes.push(d);
+    }
+    for p in &it.prints {
+        fixes.push(format!("fix {} print every {}: \"{}\"{}", p.id, p.every, p.text, p.file.as_ref().map(|f| format!(" -> {}", f.display())).unwrap_or_default()));
+    }
+    if !walls {
+        left_out.push("region walls".into());
+    }
+    if !sys.domain.any_periodic() {
+        left_out.push("periodic images".into());
+    }
+    let mut outputs: Vec<String> = it.dumps.iter().map(|d| format!("dump {} every {} -> {} ({})", d.id, d.every, d.file, d.columns)).collect();
+    outputs.push(format!("thermo every {} ({})", it.thermo.every, it.thermo.columns.iter().map(|c| c.keyword.clone()).collect::<Vec<_>>().join(" ")));
+    let excluded = sys.neighbor.settings.exclude.iter().map(|(a, b)| format!("{}-{}", a, b)).collect();
+    Some(RunPlan {
+        atoms: sys.atoms.len(),
+        types: sys.ntypes,
+        boundary: sys.domain.boundary_string(),
+        timestep: sys.dt,
+        skin: sys.neighbor.settings.skin,
+        pairs,
+        excluded,
+        fixes,
+        outputs,
+        left_out,
+        count: 1,
+        steps,
+    })
+}
+
+/// Adds a run's plan, merging it with an identical earlier one.
+pub fn record(it: &mut Interpreter, steps: i64) {
+    if let Some(mut p) = describe_run(it, steps) {
+        for q in &mut it.plan.runs {
+            p.count = q.count;
+            p.steps = q.steps;
+            if *q == p {
+                q.count += 1;
+                q.steps += steps;
+                return;
+            }
+        }
+        p.count = 1;
+        p.steps = steps;
+        it.plan.runs.push(p);
+    }
+}

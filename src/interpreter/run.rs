@@ -1,0 +1,279 @@
+//! `run N`: setup exactly as `Verlet::setup` (forces recomputed, prints and dumps at setup,
+//! thermo header), then the step loop in LAMMPS's hook order, then the run summary.
+
+use std::time::Instant;
+
+use crate::engine::fixes::FixKind;
+use crate::formats::cfmt;
+use crate::outputs::thermo;
+
+use super::args::Args;
+use super::env::{Env, RunClock};
+use super::error::DeckError;
+use super::variables::VarStyle;
+use super::Interpreter;
+
+pub fn run_command(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
+    a.require(2)?;
+    if a.len() > 2 {
+        return Err(DeckError::unsupported(format!("run keyword {}", a.word(2))).at_word(2));
+    }
+    let n = a.word(1).parse::<i64>().map_err(|_| DeckError::illegal(format!("Expected integer parameter instead of '{}' in input script or data file", a.word(1))).at_word(1))?;
+    if n < 0 {
+        return Err(DeckError::illegal("Invalid run command N value").at_word(1));
+    }
+    if it.sys.is_none() {
+        return Err(DeckError::illegal("Run command before simulation box is defined").at_word(0));
+    }
+    if it.pair_style.is_some() && !it.comm_vel {
+        return Err(DeckError::illegal("Pair granular requires ghost atoms store velocity").at_word(0).with_help("add `comm_modify vel yes` before the run"));
+    }
+    check_move_variables(it)?;
+    if it.check_only() {
+        let first = !it.plan.mixed_warned;
+        if first {
+            setup_pair(it)?;
+        }
+        super::plan::record(it, n);
+        return Ok(());
+    }
+    run_steps(it, n)
+}
+
+/// Every `fix move variable` names equal-style variables that exist (`FixMove::init`).
+fn check_move_variables(it: &mut Interpreter) -> Result<(), DeckError> {
+    for (id, names) in &it.move_vars {
+        for n in names.iter().flatten() {
+            match it.vars.get(n) {
+                Some(VarStyle::Equal { .. }) => {}
+                Some(_) => return Err(DeckError::illegal(format!("Variable {} for fix move is invalid style", n)).with_help(format!("fix {} needs an equal-style variable", id))),
+                None => return Err(DeckError::illegal(format!("Variable name {} for fix move does not exist", n)).with_help(format!("fix {} refers to v_{}", id, n))),
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Resolves the pair table and prints the mixed-pair warning once.
+fn setup_pair(it: &mut Interpreter) -> Result<(), DeckError> {
+    let Some(sys) = it.sys.as_mut() else { return Ok(()) };
+    let Some(pair) = sys.pair.as_mut() else { return Ok(()) };
+    let mixed = pair.init().map_err(|e| DeckError::illegal(e.to_string()))?;
+    warn_mixed(it, &mixed);
+    Ok(())
+}
+
+fn warn_mixed(it: &mut Interpreter, mixed: &[crate::engine::contact::granular::MixedPair]) {
+    if it.plan.mixed_warned || mixed.is_empty() {
+        return;
+    }
+    it.plan.mixed_warned = true;
+    for m in mixed {
+        let lines: Vec<String> = it.plan.pair_lines.iter().filter(|(a, b, _)| *a == m.j && *b == m.j || *a == m.i && *b == m.i).map(|(a, b, l)| format!("{}-{} at {}", a, b, l)).collect();
+        let c = &m.coeff;
+        it.warn(format!(
+            "pair {}-{} is not set by any pair_coeff line (set: {}); `pair_coeff {} *` only sets j >= i. Resolved as current LAMMPS mixes it: kn={} eta_n={} kt={} x_gamma_t={} mu={} damping {} (geometric means of {}-{} and {}-{}). LAMMPS 29Sep2021 reads uninitialised memory for this pair (velocity damping without m_eff in practice), so its results for this deck are not reproducible; write `pair_coeff {} {} ...` explicitly",
+            m.i,
+            m.j,
+            lines.join(", "),
+            m.j,
+            cfmt::g(c.kn, 15),
+            cfmt::g(c.eta_n, 15),
+            cfmt::g(c.kt, 15),
+            cfmt::g(c.x_gamma_t, 15),
+            cfmt::g(c.mu, 15),
+            c.damping.name(),
+            m.i,
+            m.i,
+            m.j,
+            m.j,
+            m.i,
+            m.j
+        ));
+    }
+}
+
+fn clock(it: &Interpreter) -> RunClock {
+    it.clock
+}
+
+/// Values of the six variables of each `fix move variable`, evaluated at the current step.
+fn move_values(it: &mut Interpreter, fix_id: &str) -> Result<[f64; 6], DeckError> {
+    let names = it.move_vars.get(fix_id).cloned().unwrap_or_default();
+    let mut out = [0.0; 6];
+    for k in 0..6 {
+        if let Some(n) = &names[k] {
+            out[k] = it.eval_variable(n)?;
+        }
+    }
+    Ok(out)
+}
+
+fn run_steps(it: &mut Interpreter, n: i64) -> Result<(), DeckError> {
+    let t0 = Instant::now();
+    let step0 = it.sys.as_ref().map(|s| s.step).unwrap_or(0);
+    it.clock = RunClock { running: true, firststep: step0, beginstep: step0, endstep: step0 + n };
+    for d in &mut it.dumps {
+        d.init().map_err(|e| DeckError::runtime(e.to_string()).with_help("create the dump's directory first (e.g. `shell mkdir dir`)"))?;
+    }
+    let mixed = it.sys.as_mut().map(|s| s.setup()).transpose().map_err(|e| DeckError::runtime(e.to_string()))?.unwrap_or_default();
+    warn_mixed(it, &mixed);
+    let (units, dt) = {
+        let s = it.sys.as_ref().ok_or_else(|| DeckError::runtime("no box"))?;
+        (s.units.name, s.dt)
+    };
+    it.console.screen_only(&format!("Setting up Verlet run ...\n  Unit style    : {}\n  Current step  : {}\n  Time step     : {}\n", units, step0, cfmt::g(dt, 6)));
+    // Setup: fix prints (end_of_step via setup), then dumps, then thermo header and first line.
+    end_of_step_prints(it, true)?;
+    write_dumps(it)?;
+    if it.thermo.style_one {
+        let vol = it.sys.as_ref().map(|s| s.domain.box_changes()).unwrap_or(false);
+        it.thermo.columns = thermo::one_columns(vol);
+    }
+    it.console.message(&format!("Per MPI rank memory allocation (min/avg/max) = {} | {} | {} Mbytes\n", mem_mb(it), mem_mb(it), mem_mb(it)));
+    let header = it.thermo.header();
+    it.console.message(&header);
+    thermo_line(it)?;
+    let progress = make_progress(it, n);
+    let move_fixes: Vec<(usize, String)> = it
+        .sys
+        .as_ref()
+        .map(|s| s.fixes.iter().enumerate().filter(|(_, f)| matches!(f.kind, FixKind::Move(_))).map(|(k, f)| (k, f.id.clone())).collect())
+        .unwrap_or_default();
+    let nfix = it.sys.as_ref().map(|s| s.fixes.len()).unwrap_or(0);
+    for _ in 0..n {
+        if let Some(s) = it.sys.as_mut() {
+            s.step += 1;
+        }
+        for k in 0..nfix {
+            let values = match move_fixes.iter().find(|(m, _)| *m == k) {
+                Some((_, id)) => Some(move_values(it, id)?),
+                None => None,
+            };
+            if let Some(s) = it.sys.as_mut() {
+                s.initial_integrate_fix(k, values.as_ref());
+            }
+        }
+        let sys = it.sys.as_mut().ok_or_else(|| DeckError::runtime("no box"))?;
+        sys.neighbor_step().map_err(|e| DeckError::runtime(e.to_string()))?;
+        sys.compute_forces(false).map_err(|e| DeckError::runtime(e.to_string()))?;
+        sys.final_integrate();
+        let step = sys.step;
+        end_of_step_prints(it, false)?;
+        write_dumps(it)?;
+        let every = it.thermo.every;
+        if (every > 0 && step % every == 0) || step == it.clock.endstep {
+            thermo_line(it)?;
+        }
+        if let Some(p) = &progress {
+            p.inc(1);
+            if step % 1000 == 0 {
+                p.set_message(loop_vars(it));
+            }
+        }
+    }
+    if let Some(p) = progress {
+        p.finish_and_clear();
+    }
+    let elapsed = t0.elapsed().as_secs_f64();
+    let sys = it.sys.as_mut().ok_or_else(|| DeckError::runtime("no box"))?;
+    sys.update_time();
+    let natoms = sys.atoms.len();
+    let (nb, nd) = (sys.neighbor.nbuilds, sys.neighbor.ndanger);
+    it.clock.running = false;
+    let loop_line = format!("Loop time of {} on 1 procs for {} steps with {} atoms\n\n", cfmt::g(elapsed, 6), n, natoms);
+    it.console.message(&loop_line);
+    it.console.message(&format!("Neighbor list builds = {}\nDangerous builds = {}\n\n", nb, nd));
+    let _ = clock(it);
+    Ok(())
+}
+
+fn mem_mb(it: &Interpreter) -> String {
+    let n = it.sys.as_ref().map(|s| s.atoms.len()).unwrap_or(0) as f64;
+    cfmt::g(n * 400.0 / 1.0e6 + 4.0, 4)
+}
+
+fn loop_vars(it: &Interpreter) -> String {
+    let mut parts = Vec::new();
+    for name in it.vars.names() {
+        if let Some(v) = it.vars.get(name) {
+            if matches!(v, VarStyle::Loop { .. } | VarStyle::Index { .. }) {
+                parts.push(format!("{}={}", name, super::env::string_value(v)));
+            }
+        }
+    }
+    parts.join(" ")
+}
+
+fn make_progress(it: &Interpreter, n: i64) -> Option<indicatif::ProgressBar> {
+    use std::io::IsTerminal;
+    if !it.opts.progress || n < 2000 || !std::io::stderr().is_terminal() {
+        return None;
+    }
+    let p = indicatif::ProgressBar::new(n as u64);
+    p.set_style(indicatif::ProgressStyle::with_template("{bar:30} {pos}/{len} steps  {per_sec}  ETA {eta}  {msg}").unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()));
+    p.set_message(loop_vars(it));
+    Some(p)
+}
+
+/// `fix print` at setup (`setup()` calls `end_of_step`) or at the end of a step.
+fn end_of_step_prints(it: &mut Interpreter, _setup: bool) -> Result<(), DeckError> {
+    let step = it.sys.as_ref().map(|s| s.step).unwrap_or(0);
+    let due: Vec<usize> = (0..it.prints.len()).filter(|&k| step % it.prints[k].every == 0).collect();
+    for k in due {
+        let text = it.prints[k].text.clone();
+        let line = it.substitute_all(&text)?;
+        let p = &it.prints[k];
+        if p.screen {
+            let s = format!("{}\n", line);
+            it.console.message(&s);
+        }
+        if let Some(f) = &p.file {
+            use std::io::Write;
+            let mut fh = std::fs::OpenOptions::new().append(true).create(true).open(f).map_err(|e| DeckError::runtime(format!("Cannot open fix print file {}: {}", f.display(), e)))?;
+            writeln!(fh, "{}", line).map_err(|e| DeckError::runtime(format!("Cannot write fix print file {}: {}", f.display(), e)))?;
+        }
+    }
+    Ok(())
+}
+
+fn write_dumps(it: &mut Interpreter) -> Result<(), DeckError> {
+    let Some(sys) = it.sys.as_ref() else { return Ok(()) };
+    let step = sys.step;
+    for d in &mut it.dumps {
+        if d.due(step) {
+            let bit = sys.group_bit(&d.group).unwrap_or(1);
+            d.write(sys, bit).map_err(|e| DeckError::runtime(e.to_string()))?;
+        }
+    }
+    Ok(())
+}
+
+fn thermo_line(it: &mut Interpreter) -> Result<(), DeckError> {
+    let Some(sys) = it.sys.as_ref() else { return Ok(()) };
+    if sys.atoms.len() != sys.natoms_read {
+        return Err(DeckError::runtime(format!("Lost atoms: original {} current {}", sys.natoms_read, sys.atoms.len()))
+            .with_help("atoms crossed a fixed (f) boundary; use m or s boundaries or walls"));
+    }
+    let norm = it.thermo.normflag(sys.units.name == "lj");
+    let natoms = sys.atoms.len().max(1) as f64;
+    let cols = it.thermo.columns.clone();
+    let mut vals = Vec::with_capacity(cols.len());
+    for c in &cols {
+        let v = if let Some(name) = c.keyword.strip_prefix("v_") {
+            it.eval_variable(name)?
+        } else {
+            let mut env = Env { vars: &it.vars, sys: it.sys.as_ref(), regions: &it.regions, clock: it.clock, rng: &mut it.rng, depth: 0 };
+            let x = crate::script::formula::FormulaEnv::keyword(&mut env, &c.keyword).map_err(|e| DeckError::runtime(e.to_string()))?;
+            if norm && c.extensive {
+                x / natoms
+            } else {
+                x
+            }
+        };
+        vals.push(v);
+    }
+    let line = it.thermo.line(&vals).map_err(|e| DeckError::runtime(e.to_string()))?;
+    it.console.message(&line);
+    Ok(())
+}

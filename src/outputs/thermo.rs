@@ -1,0 +1,139 @@
+//! Thermo lines (`src/thermo.cpp`, 29Sep2021 formats): header of keywords each followed by a
+//! space, values `%8d` / `%12.8g` each followed by a space, `thermo_modify norm/format`.
+
+use crate::formats::cfmt;
+
+/// Value kinds decide the default format, as `vtype` in LAMMPS.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Kind {
+    Int,
+    Float,
+}
+
+#[derive(Clone, Debug)]
+pub struct Column {
+    /// The keyword as written (`step`, `ke`, `v_kine`, ...).
+    pub keyword: String,
+    pub header: String,
+    pub kind: Kind,
+    /// Extensive energies are divided by the atom count when `norm` is on.
+    pub extensive: bool,
+}
+
+/// Thermo keyword table: keyword -> (header, kind, extensive).
+pub fn column(keyword: &str) -> Option<Column> {
+    let (h, k, e) = match keyword {
+        "step" => ("Step", Kind::Int, false),
+        "elapsed" => ("Elapsed", Kind::Int, false),
+        "elaplong" => ("Elaplong", Kind::Int, false),
+        "dt" => ("Dt", Kind::Float, false),
+        "time" => ("Time", Kind::Float, false),
+        "cpu" => ("CPU", Kind::Float, false),
+        "atoms" => ("Atoms", Kind::Int, false),
+        "temp" => ("Temp", Kind::Float, false),
+        "press" => ("Press", Kind::Float, false),
+        "pe" => ("PotEng", Kind::Float, true),
+        "ke" => ("KinEng", Kind::Float, true),
+        "etotal" => ("TotEng", Kind::Float, true),
+        "evdwl" => ("E_vdwl", Kind::Float, true),
+        "ecoul" => ("E_coul", Kind::Float, true),
+        "epair" => ("E_pair", Kind::Float, true),
+        "emol" => ("E_mol", Kind::Float, true),
+        "vol" => ("Volume", Kind::Float, false),
+        "lx" => ("Lx", Kind::Float, false),
+        "ly" => ("Ly", Kind::Float, false),
+        "lz" => ("Lz", Kind::Float, false),
+        "xlo" => ("Xlo", Kind::Float, false),
+        "xhi" => ("Xhi", Kind::Float, false),
+        "ylo" => ("Ylo", Kind::Float, false),
+        "yhi" => ("Yhi", Kind::Float, false),
+        "zlo" => ("Zlo", Kind::Float, false),
+        "zhi" => ("Zhi", Kind::Float, false),
+        "nbuild" => ("Nbuild", Kind::Int, false),
+        "ndanger" => ("Ndanger", Kind::Int, false),
+        _ => {
+            if let Some(name) = keyword.strip_prefix("v_") {
+                return Some(Column { keyword: keyword.to_string(), header: format!("v_{}", name), kind: Kind::Float, extensive: false });
+            }
+            return None;
+        }
+    };
+    Some(Column { keyword: keyword.to_string(), header: h.to_string(), kind: k, extensive: e })
+}
+
+#[derive(Clone, Debug)]
+pub struct Thermo {
+    pub every: i64,
+    pub columns: Vec<Column>,
+    /// `thermo_style one` (gets a Volume column when the box changes).
+    pub style_one: bool,
+    pub norm: Option<bool>,
+    pub format_float: Option<String>,
+    pub format_int: Option<String>,
+    pub format_line: Option<Vec<String>>,
+    pub format_column: Vec<(usize, String)>,
+}
+
+impl Default for Thermo {
+    fn default() -> Self {
+        Thermo {
+            every: 0,
+            columns: one_columns(false),
+            style_one: true,
+            norm: None,
+            format_float: None,
+            format_int: None,
+            format_line: None,
+            format_column: Vec::new(),
+        }
+    }
+}
+
+pub fn one_columns(with_volume: bool) -> Vec<Column> {
+    let mut k = vec!["step", "temp", "epair", "emol", "etotal", "press"];
+    if with_volume {
+        k.push("vol");
+    }
+    k.into_iter().filter_map(column).collect()
+}
+
+impl Thermo {
+    /// Whether `norm` is on: default yes for lj units only.
+    pub fn normflag(&self, units_lj: bool) -> bool {
+        self.norm.unwrap_or(units_lj)
+    }
+
+    pub fn header(&self) -> String {
+        let mut s = String::new();
+        for c in &self.columns {
+            s.push_str(&c.header);
+            s.push(' ');
+        }
+        s.push('\n');
+        s
+    }
+
+    /// Formats one line from the evaluated values (same order as the columns).
+    pub fn line(&self, values: &[f64]) -> Result<String, cfmt::FormatError> {
+        let mut s = String::new();
+        for (i, (c, &v)) in self.columns.iter().zip(values).enumerate() {
+            let col_fmt = self.format_column.iter().find(|(k, _)| *k == i + 1).map(|(_, f)| f.clone());
+            let line_fmt = self.format_line.as_ref().and_then(|w| w.get(i).cloned());
+            let fmt = match c.kind {
+                Kind::Float => col_fmt.or(self.format_float.clone()).or(line_fmt).unwrap_or_else(|| "%12.8g".into()),
+                Kind::Int => col_fmt.or(self.format_int.clone()).or(line_fmt).unwrap_or_else(|| "%8d".into()),
+            };
+            let text = match c.kind {
+                Kind::Float => cfmt::format_f64(&fmt, v)?,
+                Kind::Int => {
+                    let fmt = if fmt == "%8d" { "%8ld".to_string() } else { fmt };
+                    cfmt::format_i64(&fmt, v as i64)?
+                }
+            };
+            s.push_str(&text);
+            s.push(' ');
+        }
+        s.push('\n');
+        Ok(s)
+    }
+}
