@@ -1,0 +1,447 @@
+//! C printf formatting of single numbers, byte-identical to glibc, plus the `{}` default of the
+//! {fmt} library (shortest round-trip digits) that LAMMPS's `write_data` uses.
+//! LAMMPS counterparts: every `fprintf`/`snprintf` of `dump custom`, `thermo`, `$(…:%fmt)`, and `fmt::format("{}")`.
+//!
+//! Built on Rust's `{:.*e}` / `{:.*}`, which are exact (correctly rounded, ties to even on the
+//! exact binary value) just like glibc's printf; only the layout rules of C are added here.
+
+use std::fmt::Write as _;
+
+/// A malformed or unsupported conversion specification, or values that do not fit a template.
+#[derive(thiserror::Error, Debug, Clone, PartialEq, Eq)]
+pub enum FormatError {
+    #[error("invalid conversion specification `{0}`")]
+    BadSpec(String),
+    #[error("format `{template}` has {specs} conversions but {values} values were given")]
+    ValueCount { template: String, specs: usize, values: usize },
+    #[error("conversion `{spec}` cannot print a floating-point value")]
+    FloatForInteger { spec: String },
+}
+
+/// One value for [`format_line`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Value {
+    Int(i64),
+    Float(f64),
+}
+
+/// A parsed `%[flags][width][.prec][length]conv`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+struct Spec {
+    left: bool,
+    plus: bool,
+    space: bool,
+    zero: bool,
+    alt: bool,
+    width: usize,
+    precision: Option<usize>,
+    conv: u8,
+}
+
+/// Parses one conversion starting at `s[0] == '%'`; returns it and the bytes consumed.
+fn parse_spec(s: &str) -> Result<(Spec, usize), FormatError> {
+    let b = s.as_bytes();
+    let bad = || FormatError::BadSpec(s.to_string());
+    if b.first() != Some(&b'%') {
+        return Err(bad());
+    }
+    let mut spec = Spec { left: false, plus: false, space: false, zero: false, alt: false, width: 0, precision: None, conv: 0 };
+    let mut i = 1;
+    while let Some(&c) = b.get(i) {
+        match c {
+            b'-' => spec.left = true,
+            b'+' => spec.plus = true,
+            b' ' => spec.space = true,
+            b'0' => spec.zero = true,
+            b'#' => spec.alt = true,
+            _ => break,
+        }
+        i += 1;
+    }
+    let digits = |i: &mut usize| -> Result<usize, FormatError> {
+        let mut n: usize = 0;
+        while let Some(&c) = b.get(*i) {
+            if !c.is_ascii_digit() {
+                break;
+            }
+            // glibc refuses absurd widths too; cap to keep allocation bounded on any input.
+            n = n.checked_mul(10).and_then(|n| n.checked_add((c - b'0') as usize)).filter(|&n| n <= 100_000).ok_or_else(bad)?;
+            *i += 1;
+        }
+        Ok(n)
+    };
+    spec.width = digits(&mut i)?;
+    if b.get(i) == Some(&b'.') {
+        i += 1;
+        spec.precision = Some(digits(&mut i)?);
+    }
+    // Length modifiers change nothing for our two value types (`%lf`, `%ld`, `%lld`, `%Lg`).
+    while let Some(&c) = b.get(i) {
+        if matches!(c, b'l' | b'L' | b'h' | b'q' | b'j' | b'z' | b't') {
+            i += 1;
+        } else {
+            break;
+        }
+    }
+    match b.get(i) {
+        Some(&c) if b"eEfFgGdi".contains(&c) => {
+            spec.conv = c;
+            Ok((spec, i + 1))
+        }
+        _ => Err(bad()),
+    }
+}
+
+/// Parses a string that must be exactly one conversion of one of the `allowed` kinds.
+fn whole_spec(s: &str, allowed: &[u8]) -> Result<Spec, FormatError> {
+    let (spec, used) = parse_spec(s)?;
+    if used != s.len() || !allowed.contains(&spec.conv) {
+        return Err(FormatError::BadSpec(s.to_string()));
+    }
+    Ok(spec)
+}
+
+/// Formats `v` with one floating-point conversion `%[flags][width][.prec](e|E|f|F|g|G)`, as glibc does
+/// (`inf`, `-nan`, `+0.000000e+00`, …). Length modifiers `l`/`L` are accepted and ignored.
+pub fn format_f64(spec: &str, v: f64) -> Result<String, FormatError> {
+    let s = whole_spec(spec, b"eEfFgG")?;
+    Ok(float(&s, v))
+}
+
+/// Formats `v` with one integer conversion `%[flags][width][.prec](d|i)`, also `%ld`, `%lld`.
+pub fn format_i64(spec: &str, v: i64) -> Result<String, FormatError> {
+    let s = whole_spec(spec, b"di")?;
+    Ok(int(&s, v))
+}
+
+/// `%.{precision}g`, e.g. `g(x, 6)` is C's `%g` of dumps and `g(x, 15)` the `%.15g` of `${eq}`.
+pub fn g(v: f64, precision: usize) -> String {
+    let s = Spec { left: false, plus: false, space: false, zero: false, alt: false, width: 0, precision: Some(precision), conv: b'g' };
+    float(&s, v)
+}
+
+/// Applies a printf template (literal text, `%%`, and conversions) to `values` in order, as
+/// `dump_modify format line` does. Integers are accepted by float conversions (converted exactly as
+/// C's `(double)` cast); floats given to `%d` are refused rather than printing C's garbage.
+pub fn format_line(template: &str, values: &[Value]) -> Result<String, FormatError> {
+    let mut out = String::with_capacity(template.len() + 16 * values.len());
+    let mut rest = template;
+    let mut n = 0;
+    let count_err = |specs: usize| FormatError::ValueCount { template: template.to_string(), specs, values: values.len() };
+    while let Some(p) = rest.find('%') {
+        out.push_str(&rest[..p]);
+        rest = &rest[p..];
+        if rest.starts_with("%%") {
+            out.push('%');
+            rest = &rest[2..];
+            continue;
+        }
+        let (spec, used) = parse_spec(rest)?;
+        let text = &rest[..used];
+        let Some(value) = values.get(n) else {
+            return Err(count_err(n + 1 + count_specs(&rest[used..])));
+        };
+        match (spec.conv, *value) {
+            (b'd' | b'i', Value::Int(i)) => out.push_str(&int(&spec, i)),
+            (b'd' | b'i', Value::Float(_)) => return Err(FormatError::FloatForInteger { spec: text.to_string() }),
+            (_, Value::Int(i)) => out.push_str(&float(&spec, i as f64)),
+            (_, Value::Float(x)) => out.push_str(&float(&spec, x)),
+        }
+        n += 1;
+        rest = &rest[used..];
+    }
+    out.push_str(rest);
+    if n != values.len() {
+        return Err(count_err(n));
+    }
+    Ok(out)
+}
+
+/// Number of conversions in a template tail (for error messages only; stops at the first bad one).
+fn count_specs(mut rest: &str) -> usize {
+    let mut n = 0;
+    while let Some(p) = rest.find('%') {
+        rest = &rest[p..];
+        if rest.starts_with("%%") {
+            rest = &rest[2..];
+            continue;
+        }
+        match parse_spec(rest) {
+            Ok((_, used)) => {
+                n += 1;
+                rest = &rest[used..];
+            }
+            Err(_) => break,
+        }
+    }
+    n
+}
+
+/// Mantissa digits and decimal exponent of `a >= 0` rounded to `prec` digits after the point.
+fn sci(a: f64, prec: usize) -> (String, i32) {
+    let s = format!("{:.*e}", prec, a);
+    match s.split_once('e') {
+        Some((m, e)) => (m.to_string(), e.parse().unwrap_or(0)),
+        None => (s, 0),
+    }
+}
+
+fn push_exponent(out: &mut String, e: i32, upper: bool) {
+    out.push(if upper { 'E' } else { 'e' });
+    out.push(if e < 0 { '-' } else { '+' });
+    // C prints at least two exponent digits.
+    let _ = write!(out, "{:02}", e.unsigned_abs());
+}
+
+/// Removes trailing zeros of the fraction and a bare trailing point (`%g` without `#`).
+fn strip_zeros(m: &mut String) {
+    if m.contains('.') {
+        while m.ends_with('0') {
+            m.pop();
+        }
+        if m.ends_with('.') {
+            m.pop();
+        }
+    }
+}
+
+fn float(s: &Spec, v: f64) -> String {
+    let upper = s.conv.is_ascii_uppercase();
+    let neg = v.is_sign_negative();
+    let sign = if neg {
+        "-"
+    } else if s.plus {
+        "+"
+    } else if s.space {
+        " "
+    } else {
+        ""
+    };
+    let a = v.abs();
+    if !a.is_finite() {
+        let body = match (a.is_nan(), upper) {
+            (true, false) => "nan",
+            (true, true) => "NAN",
+            (false, false) => "inf",
+            (false, true) => "INF",
+        };
+        // glibc ignores the `0` flag for inf/nan: it pads with blanks.
+        return pad(sign, body, s.width, s.left, false);
+    }
+    let prec = s.precision.unwrap_or(6);
+    let body = match s.conv.to_ascii_lowercase() {
+        b'f' => {
+            let mut m = format!("{:.*}", prec, a);
+            if s.alt && prec == 0 {
+                m.push('.');
+            }
+            m
+        }
+        b'e' => {
+            let (mut m, e) = sci(a, prec);
+            if s.alt && prec == 0 {
+                m.push('.');
+            }
+            push_exponent(&mut m, e, upper);
+            m
+        }
+        _ => {
+            // C99 7.21.6.1: P = precision (0 means 1); X = exponent of the %e form with P-1 digits.
+            let p = if prec == 0 { 1 } else { prec };
+            let (m, x) = sci(a, p - 1);
+            if (x as i64) < (p as i64) && x >= -4 {
+                let fprec = (p as i64 - 1 - x as i64) as usize;
+                let mut m = format!("{:.*}", fprec, a);
+                if !s.alt {
+                    strip_zeros(&mut m);
+                } else if !m.contains('.') {
+                    m.push('.');
+                }
+                m
+            } else {
+                let mut m = m;
+                if !s.alt {
+                    strip_zeros(&mut m);
+                } else if !m.contains('.') {
+                    m.push('.');
+                }
+                push_exponent(&mut m, x, upper);
+                m
+            }
+        }
+    };
+    pad(sign, &body, s.width, s.left, s.zero)
+}
+
+fn int(s: &Spec, v: i64) -> String {
+    let sign = if v < 0 {
+        "-"
+    } else if s.plus {
+        "+"
+    } else if s.space {
+        " "
+    } else {
+        ""
+    };
+    let mut digits = v.unsigned_abs().to_string();
+    if let Some(p) = s.precision {
+        // C: the precision is the minimum number of digits; `%.0d` of 0 prints nothing.
+        if p == 0 && v == 0 {
+            digits.clear();
+        }
+        if digits.len() < p {
+            digits.insert_str(0, &"0".repeat(p - digits.len()));
+        }
+    }
+    // With a precision the `0` flag is ignored for integers.
+    pad(sign, &digits, s.width, s.left, s.zero && s.precision.is_none())
+}
+
+fn pad(sign: &str, body: &str, width: usize, left: bool, zero: bool) -> String {
+    let len = sign.len() + body.len();
+    if len >= width {
+        return format!("{sign}{body}");
+    }
+    let fill = width - len;
+    if left {
+        format!("{sign}{body}{}", " ".repeat(fill))
+    } else if zero {
+        format!("{sign}{}{body}", "0".repeat(fill))
+    } else {
+        format!("{}{sign}{body}", " ".repeat(fill))
+    }
+}
+
+/// The `{}` default of the {fmt} library for a double, as LAMMPS's `write_data` prints it:
+/// the shortest digits that round-trip, in fixed notation when the decimal exponent of the
+/// first digit is in [-4, 16), else in exponent notation with a sign and at least two exponent
+/// digits (`-8.45006e-18`, `0.0020000000000000013`, `1e+16`). Integral values have no `.0`;
+/// `-0.0` is `-0`; non-finite values are `inf`, `-inf`, `nan`, `-nan`.
+pub fn shortest(v: f64) -> String {
+    let sign = if v.is_sign_negative() { "-" } else { "" };
+    let a = v.abs();
+    if a.is_nan() {
+        return format!("{sign}nan");
+    }
+    if a.is_infinite() {
+        return format!("{sign}inf");
+    }
+    // Rust's `{:e}` without precision gives the shortest round-trip digits (like Dragonbox).
+    let s = format!("{:e}", a);
+    let (m, e) = match s.split_once('e') {
+        Some((m, e)) => (m, e.parse::<i32>().unwrap_or(0)),
+        None => (s.as_str(), 0),
+    };
+    let digits: String = m.chars().filter(|c| c.is_ascii_digit()).collect();
+    let mut out = String::from(sign);
+    if !(-4..16).contains(&e) {
+        out.push_str(&digits[..1]);
+        if digits.len() > 1 {
+            out.push('.');
+            out.push_str(&digits[1..]);
+        }
+        push_exponent(&mut out, e, false);
+    } else if e < 0 {
+        out.push_str("0.");
+        out.push_str(&"0".repeat((-e - 1) as usize));
+        out.push_str(&digits);
+    } else {
+        let int_len = e as usize + 1;
+        if digits.len() <= int_len {
+            out.push_str(&digits);
+            out.push_str(&"0".repeat(int_len - digits.len()));
+        } else {
+            out.push_str(&digits[..int_len]);
+            out.push('.');
+            out.push_str(&digits[int_len..]);
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn lammps_examples() {
+        // lammps-subset §1.2 (verified): `$(1/3)` at `%.20g`.
+        assert_eq!(format_f64("%.20g", 1.0 / 3.0).unwrap(), "0.33333333333333331483");
+        // §12: dump `%g` and `%-1.16e` box bounds.
+        assert_eq!(g(-8.45006e-18, 6), "-8.45006e-18");
+        assert_eq!(format_f64("%-1.16e", -0.06).unwrap(), "-5.9999999999999998e-02");
+        // §14: thermo `%12.8g` and `%8d`.
+        assert_eq!(format_f64("%12.8g", 0.001152).unwrap(), "    0.001152");
+        assert_eq!(format_i64("%8d", 0).unwrap(), "       0");
+        // §4.4: write_data.
+        assert_eq!(shortest(-8.45006e-18), "-8.45006e-18");
+        assert_eq!(shortest(0.0020000000000000013), "0.0020000000000000013");
+    }
+
+    #[test]
+    fn flags_and_specials() {
+        assert_eq!(format_f64("%+.2e", 0.0).unwrap(), "+0.00e+00");
+        assert_eq!(format_f64("% f", 1.5).unwrap(), " 1.500000");
+        assert_eq!(format_f64("%010.3f", -3.14159).unwrap(), "-00003.142");
+        assert_eq!(format_f64("%-8.1f", 2.25).unwrap(), "2.2     ");
+        assert_eq!(format_f64("%#.0f", 3.0).unwrap(), "3.");
+        assert_eq!(format_f64("%#g", 1.0).unwrap(), "1.00000");
+        assert_eq!(format_f64("%05f", f64::INFINITY).unwrap(), "  inf");
+        assert_eq!(format_f64("%f", -f64::NAN).unwrap(), "-nan");
+        assert_eq!(format_f64("%E", f64::NEG_INFINITY).unwrap(), "-INF");
+        assert_eq!(format_f64("%G", 1e-10).unwrap(), "1E-10");
+        assert_eq!(format_f64("%g", 100000.0).unwrap(), "100000");
+        assert_eq!(format_f64("%g", 1000000.0).unwrap(), "1e+06");
+        assert_eq!(format_f64("%g", 0.0001).unwrap(), "0.0001");
+        assert_eq!(format_f64("%.0g", 0.0).unwrap(), "0");
+        assert_eq!(format_f64("%lf", 1.0).unwrap(), "1.000000");
+        assert_eq!(format_f64("%e", 1e300 * 10.0).unwrap(), "1.000000e+301");
+        assert_eq!(format_f64("%e", 5e-324).unwrap(), "4.940656e-324");
+    }
+
+    #[test]
+    fn integers() {
+        assert_eq!(format_i64("%-5d|", 3), Err(FormatError::BadSpec("%-5d|".into())));
+        assert_eq!(format_i64("%-5d", 3).unwrap(), "3    ");
+        assert_eq!(format_i64("%05d", -42).unwrap(), "-0042");
+        assert_eq!(format_i64("%+d", 7).unwrap(), "+7");
+        assert_eq!(format_i64("%.3d", 7).unwrap(), "007");
+        assert_eq!(format_i64("%08.3d", 7).unwrap(), "     007");
+        assert_eq!(format_i64("%.0d", 0).unwrap(), "");
+        assert_eq!(format_i64("%ld", i64::MIN).unwrap(), "-9223372036854775808");
+        assert_eq!(format_i64("%lld", 12).unwrap(), "12");
+    }
+
+    #[test]
+    fn bad_specs() {
+        for s in ["", "%", "%q", "%.3", "g", "%*d", "%.3f ", "%s", "%99999999999f"] {
+            assert!(format_f64(s, 1.0).is_err(), "{s}");
+        }
+        assert!(format_i64("%f", 1).is_err());
+    }
+
+    #[test]
+    fn templates() {
+        let v = [Value::Int(7), Value::Int(1), Value::Float(0.5)];
+        assert_eq!(format_line("%d %d %.17g 100%%", &v).unwrap(), "7 1 0.5 100%");
+        assert_eq!(format_line("%d %g %g", &v).unwrap(), "7 1 0.5");
+        assert!(matches!(format_line("%d %d", &v), Err(FormatError::ValueCount { specs: 2, values: 3, .. })));
+        assert!(matches!(format_line("%d %d %g %g", &v), Err(FormatError::ValueCount { specs: 4, values: 3, .. })));
+        assert!(format_line("%d", &[Value::Float(1.0)]).is_err());
+    }
+
+    #[test]
+    fn shortest_layout() {
+        assert_eq!(shortest(0.0), "0");
+        assert_eq!(shortest(-0.0), "-0");
+        assert_eq!(shortest(100.0), "100");
+        assert_eq!(shortest(1e15), "1000000000000000");
+        assert_eq!(shortest(1e16), "1e+16");
+        assert_eq!(shortest(0.0001), "0.0001");
+        assert_eq!(shortest(0.00001), "1e-05");
+        assert_eq!(shortest(1.5e300), "1.5e+300");
+        assert_eq!(shortest(0.1), "0.1");
+        assert_eq!(shortest(-f64::NAN), "-nan");
+        assert_eq!(shortest(f64::INFINITY), "inf");
+    }
+}
