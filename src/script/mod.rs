@@ -5,3 +5,5 @@ pub mod error;
 pub mod line;
 pub mod reader;
 pub mod formula;
+pub mod eval;
+pub mod random;
