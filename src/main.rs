@@ -1,3 +1,178 @@
-fn main() {
-    std::process::exit(0);
+//! The `sablier` binary: arguments, run, report, exit code. Everything else lives in the library.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use clap::Parser;
+use sablier::cli::{self, Cli, Command};
+use sablier::interpreter::{Interpreter, Options};
+use sablier::outputs::console::{Console, Echo};
+
+fn main() -> ExitCode {
+    let raw: Vec<String> = std::env::args().collect();
+    let (args, vars) = match cli::prescan(raw) {
+        Ok(v) => v,
+        Err(e) => {
+            eprintln!("error: {}", e);
+            return ExitCode::from(1);
+        }
+    };
+    let mut cli = match Cli::try_parse_from(args) {
+        Ok(c) => c,
+        Err(e) => {
+            let _ = e.print();
+            return if e.use_stderr() { ExitCode::from(1) } else { ExitCode::SUCCESS };
+        }
+    };
+    cli.run.vars = vars;
+    match cli.command {
+        Some(Command::Check(c)) => check(c),
+        None => run(cli.run),
+    }
+}
+
+const BANNER: &str = "LAMMPS (29 Sep 2021 - Update 2)";
+
+fn run(args: cli::RunArgs) -> ExitCode {
+    let overrides = match cli::parse_overrides(&args.overrides) {
+        Ok(o) => o,
+        Err(e) => {
+            eprintln!("error: {}", e);
+            return ExitCode::from(1);
+        }
+    };
+    if let Some(n) = args.threads {
+        if let Err(e) = rayon::ThreadPoolBuilder::new().num_threads(n.max(1)).build_global() {
+            eprintln!("error: --threads {}: {}", n, e);
+            return ExitCode::from(1);
+        }
+    }
+    let screen: Option<Box<dyn Write>> = match args.screen.as_deref() {
+        Some("none") => None,
+        Some(f) => match std::fs::File::create(f) {
+            Ok(fh) => Some(Box::new(std::io::BufWriter::new(fh))),
+            Err(e) => {
+                eprintln!("error: Cannot open screen file {}: {}", f, e);
+                return ExitCode::from(1);
+            }
+        },
+        None => Some(Box::new(LineStdout)),
+    };
+    let log: Option<PathBuf> = match args.log.as_deref() {
+        Some("none") => None,
+        Some(f) => Some(PathBuf::from(f)),
+        None => Some(PathBuf::from("log.lammps")),
+    };
+    let mut console = match Console::new(screen, log.as_deref(), false) {
+        Ok(c) => c,
+        Err(e) => {
+            eprintln!("error: Cannot open logfile {}: {}", log.map(|p| p.display().to_string()).unwrap_or_default(), e);
+            return ExitCode::from(1);
+        }
+    };
+    console.echo = match args.echo.as_deref() {
+        None | Some("log") => Echo::Log,
+        Some("none") => Echo::None,
+        Some("screen") => Echo::Screen,
+        Some("both") => Echo::Both,
+        Some(other) => {
+            eprintln!("error: Invalid command-line argument: -echo {}", other);
+            return ExitCode::from(1);
+        }
+    };
+    console.message(&format!("{}\n  sablier {} native engine\n", BANNER, env!("CARGO_PKG_VERSION")));
+    let opts = Options { vars: args.vars, overrides, check_only: false, progress: !args.no_progress };
+    let mut it = Interpreter::new(console, opts);
+    let input = match &args.input {
+        Some(p) => p.clone(),
+        None => {
+            // LAMMPS reads stdin when -in is absent; `jump SELF` then cannot rewind, as in LAMMPS.
+            let mut text = String::new();
+            if std::io::Read::read_to_string(&mut std::io::stdin(), &mut text).is_err() {
+                eprintln!("error: cannot read the deck from standard input");
+                return ExitCode::from(1);
+            }
+            let p = std::env::temp_dir().join(format!("sablier-stdin-{}.in", std::process::id()));
+            if std::fs::write(&p, text).is_err() {
+                eprintln!("error: cannot buffer standard input");
+                return ExitCode::from(1);
+            }
+            p
+        }
+    };
+    let result = it.run_file(&input);
+    for name in it.unused_overrides() {
+        it.warn(format!("--override {} matched no variable command in the deck", name));
+    }
+    let code = match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            it.console.message(&e.lammps_lines());
+            it.flush_outputs();
+            eprint!("{}", e.located_report());
+            ExitCode::from(1)
+        }
+    };
+    let secs = it.start_time.elapsed().as_secs();
+    it.console.message(&format!("Total wall time: {}:{:02}:{:02}\n", secs / 3600, (secs / 60) % 60, secs % 60));
+    it.flush_outputs();
+    code
+}
+
+/// Stdout flushed at each newline, so screen output interleaves sensibly with stderr.
+struct LineStdout;
+
+impl Write for LineStdout {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        let mut o = std::io::stdout().lock();
+        o.write_all(buf)?;
+        if buf.contains(&b'\n') {
+            o.flush()?;
+        }
+        Ok(buf.len())
+    }
+    fn flush(&mut self) -> std::io::Result<()> {
+        std::io::stdout().flush()
+    }
+}
+
+fn check(c: cli::CheckArgs) -> ExitCode {
+    let overrides = match cli::parse_overrides(&c.overrides) {
+        Ok(o) => o,
+        Err(e) => {
+            eprintln!("error: {}", e);
+            return ExitCode::from(1);
+        }
+    };
+    let mut vars = Vec::new();
+    for v in &c.vars {
+        match v.split_once('=') {
+            Some((n, vals)) => vars.push((n.to_string(), vals.split(',').map(|s| s.to_string()).collect())),
+            None => {
+                eprintln!("error: --var expects NAME=V1[,V2...], got `{}`", v);
+                return ExitCode::from(1);
+            }
+        }
+    }
+    let opts = Options { vars, overrides, check_only: true, progress: false };
+    let mut it = Interpreter::new(Console::silent(), opts);
+    let r = it.run_file(Path::new(&c.deck));
+    if let Err(e) = r {
+        it.problems.push(e);
+    }
+    let report = sablier::interpreter::check::Report::from_interpreter(&it, &c.deck);
+    if c.json {
+        println!("{}", serde_json::to_string_pretty(&report).unwrap_or_else(|e| format!("{{\"error\": \"{}\"}}", e)));
+    } else {
+        print!("{}", report.text());
+        for p in &it.problems {
+            eprint!("{}", p.located_report());
+        }
+    }
+    if it.problems.is_empty() {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    }
 }

@@ -1,3 +1,4 @@
 //! Text formats shared by outputs and analysis (C printf-style number formatting, dump files).
 
 pub mod cfmt;
+pub mod data_file;

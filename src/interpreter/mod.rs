@@ -3,6 +3,7 @@
 //! The only module that wires script text to physics.
 
 pub mod args;
+pub mod check;
 pub mod commands;
 pub mod env;
 pub mod error;

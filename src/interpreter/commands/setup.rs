@@ -19,15 +19,6 @@ fn before_box(it: &Interpreter, a: &Args) -> Result<(), DeckError> {
     Ok(())
 }
 
-fn need_box(it: &Interpreter, a: &Args) -> Result<(), DeckError> {
-    if it.sys.is_none() {
-        return Err(DeckError::illegal(format!("{} command before simulation box is defined", capitalised(a.command())))
-            .at_word(0)
-            .with_help("move this command after `read_data`"));
-    }
-    Ok(())
-}
-
 fn capitalised(s: &str) -> String {
     let mut c = s.chars();
     match c.next() {

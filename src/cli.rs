@@ -1,0 +1,103 @@
+//! Command line: LAMMPS's own options (`-in`, `-var`, `-log`, `-echo`, `-screen`, with their
+//! abbreviations) for the run mode, and sablier's subcommands. LAMMPS-style single-dash options
+//! are rewritten to long options before clap sees them (otherwise `-in` parses as `-i n`), and
+//! `-var` is taken apart by hand because its first value is always taken, even when it starts
+//! with `-`.
+
+use clap::{Args, Parser, Subcommand};
+use std::path::PathBuf;
+
+#[derive(Parser, Debug)]
+#[command(name = "sablier", version, about = "Runs LAMMPS granular decks unchanged on a native DEM engine", disable_help_subcommand = true)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Option<Command>,
+    #[command(flatten)]
+    pub run: RunArgs,
+}
+
+#[derive(Args, Debug, Default)]
+pub struct RunArgs {
+    /// Input deck (LAMMPS `-in`); standard input when absent.
+    #[arg(long = "in")]
+    pub input: Option<PathBuf>,
+    /// Log file (LAMMPS `-log`); `none` for no log. Default log.lammps.
+    #[arg(long)]
+    pub log: Option<String>,
+    /// Where input lines are echoed: none, screen, log (default) or both.
+    #[arg(long)]
+    pub echo: Option<String>,
+    /// Screen output file, or `none`.
+    #[arg(long)]
+    pub screen: Option<String>,
+    /// Replace the definition of a variable of any style: NAME=VALUE (repeatable).
+    #[arg(long = "override", value_name = "NAME=VALUE")]
+    pub overrides: Vec<String>,
+    /// Worker threads for the force loop.
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// No progress bar even on a terminal.
+    #[arg(long)]
+    pub no_progress: bool,
+    /// Filled in from `-var NAME V1 V2 ...` by the pre-scan.
+    #[arg(skip)]
+    pub vars: Vec<(String, Vec<String>)>,
+}
+
+#[derive(Subcommand, Debug)]
+pub enum Command {
+    /// Parse and validate a deck without running it: every unsupported command at once, and the scene plan.
+    Check(CheckArgs),
+}
+
+#[derive(Args, Debug)]
+pub struct CheckArgs {
+    pub deck: PathBuf,
+    /// Machine-readable report.
+    #[arg(long)]
+    pub json: bool,
+    #[arg(long = "override", value_name = "NAME=VALUE")]
+    pub overrides: Vec<String>,
+    /// `NAME=V1[,V2...]`: like `-var NAME V1 V2`.
+    #[arg(long = "var", value_name = "NAME=VALUES")]
+    pub vars: Vec<String>,
+}
+
+/// Splits LAMMPS-style arguments: returns the rewritten argument list and the `-var` groups.
+pub fn prescan(args: Vec<String>) -> Result<(Vec<String>, Vec<(String, Vec<String>)>), String> {
+    let mut out = Vec::with_capacity(args.len());
+    let mut vars = Vec::new();
+    let mut it = args.into_iter().peekable();
+    if let Some(prog) = it.next() {
+        out.push(prog);
+    }
+    while let Some(a) = it.next() {
+        match a.as_str() {
+            "-var" | "-v" | "--var" if out.len() == 1 || !out.iter().any(|s| s == "check") => {
+                let name = it.next().ok_or("-var needs a name and at least one value")?;
+                let first = it.next().ok_or(format!("-var {} needs at least one value", name))?;
+                let mut values = vec![first];
+                while let Some(n) = it.peek() {
+                    if n.starts_with('-') {
+                        break;
+                    }
+                    values.push(it.next().unwrap_or_default());
+                }
+                vars.push((name, values));
+            }
+            "-in" | "-i" => out.push("--in".into()),
+            "-log" | "-l" => out.push("--log".into()),
+            "-echo" | "-e" => out.push("--echo".into()),
+            "-screen" | "-sc" => out.push("--screen".into()),
+            "-nocite" | "-nc" => {}
+            _ => out.push(a),
+        }
+    }
+    Ok((out, vars))
+}
+
+pub fn parse_overrides(v: &[String]) -> Result<Vec<(String, String)>, String> {
+    v.iter()
+        .map(|s| s.split_once('=').map(|(a, b)| (a.to_string(), b.to_string())).ok_or_else(|| format!("--override expects NAME=VALUE, got `{}`", s)))
+        .collect()
+}
