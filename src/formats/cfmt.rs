@@ -186,6 +186,13 @@ fn sci(a: f64, prec: usize) -> (String, i32) {
     }
 }
 
+/// Decimal exponent of the first significant digit of `a > 0`, before any rounding to a precision
+/// (the shortest round-trip digits never cross a power of ten the value itself does not reach).
+fn exponent_of(a: f64) -> i32 {
+    let s = format!("{:e}", a);
+    s.split_once('e').and_then(|(_, e)| e.parse().ok()).unwrap_or(0)
+}
+
 fn push_exponent(out: &mut String, e: i32, upper: bool) {
     out.push(if upper { 'E' } else { 'e' });
     out.push(if e < 0 { '-' } else { '+' });
@@ -257,6 +264,12 @@ fn float(s: &Spec, v: f64) -> String {
                 } else if !m.contains('.') {
                     m.push('.');
                 }
+                m
+            } else if s.alt && x as i64 == p as i64 && exponent_of(a) as i64 == p as i64 - 1 {
+                // glibc quirk, reproduced: with `#`, when rounding carries a value just below 10^P up
+                // to 10^P (999999.5 at `%#g`), glibc prints the mantissa as a bare `1.` ("1.e+06").
+                let mut m = String::from("1.");
+                push_exponent(&mut m, x, upper);
                 m
             } else {
                 let mut m = m;
@@ -386,6 +399,10 @@ mod tests {
         assert_eq!(format_f64("%-8.1f", 2.25).unwrap(), "2.2     ");
         assert_eq!(format_f64("%#.0f", 3.0).unwrap(), "3.");
         assert_eq!(format_f64("%#g", 1.0).unwrap(), "1.00000");
+        // glibc's carry quirk (checked with glibc 2.36 snprintf): 999999.5 -> "1.e+06", 1e6 -> "1.00000e+06".
+        assert_eq!(format_f64("%#g", 999999.5).unwrap(), "1.e+06");
+        assert_eq!(format_f64("%#g", 1e6).unwrap(), "1.00000e+06");
+        assert_eq!(format_f64("%#.3g", 9996.0).unwrap(), "1.00e+04");
         assert_eq!(format_f64("%05f", f64::INFINITY).unwrap(), "  inf");
         assert_eq!(format_f64("%f", -f64::NAN).unwrap(), "-nan");
         assert_eq!(format_f64("%E", f64::NEG_INFINITY).unwrap(), "-INF");
