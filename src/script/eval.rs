@@ -332,9 +332,9 @@ fn math(f: MathFn, v: [f64; 3], offset: usize, env: &mut dyn FormulaEnv) -> Resu
             let step = step_now(env, offset)?;
             let lower = step / x * x;
             if step - lower < y {
-                (lower + y) as f64
+                lower.saturating_add(y) as f64
             } else {
-                (lower + x) as f64
+                lower.saturating_add(x) as f64
             }
         }
         MathFn::Logfreq => {
@@ -352,9 +352,9 @@ fn math(f: MathFn, v: [f64; 3], offset: usize, env: &mut dyn FormulaEnv) -> Resu
                 }
                 let multiple = step / lower;
                 if multiple < y {
-                    ((multiple + 1) * lower) as f64
+                    (multiple + 1).saturating_mul(lower) as f64
                 } else {
-                    (lower * z) as f64
+                    lower.saturating_mul(z) as f64
                 }
             }
         }
