@@ -205,6 +205,9 @@ const DECKS: &[&str] = &[
      print \"$(version) $(atan2(1,2):%.17g) $(sin(1)*cos(2)/tan(3):%.17g) $(exp(-2.5)^0.3:%.17g) $(asin(0.3)+acos(-0.2)+atan(7):%.17g)\"\n",
     // The shared Marsaglia generator.
     "print \"$(random(0,1,12345)) $(random(-3,5,1)) $(normal(0,1,1)) $(normal(2,0.5,1)) $(normal(0,1,7))\"\n",
+    // Reader corners: blank lines inside triple quotes, CRLF, `&` inside triple quotes, `&` then blank.
+    "print \"\"\"a\n\n  b\n\"\"\"\nprint \"\"\"x\r\ny\"\"\"\r\nprint \"\"\"a &\nb\"\"\"\nprint \"u\" &\n   \n\nprint \"a&&\n&\nb\"\n",
+    "variable a string A\r\nprint \"$a\" # c\r\nprint '$a'\t\r\n",
     // Blank lines and a dangling `&` at end of file.
     "\n\nprint \"x\" &",
     // One error per deck, LAMMPS's wording.

@@ -143,6 +143,41 @@ pub fn eval(e: &Expr, env: &mut dyn FormulaEnv) -> Result<f64, EvalError> {
     }
 }
 
+/// An environment with nothing in it: no variables, no box, no run, no generator.
+struct Empty;
+
+impl FormulaEnv for Empty {
+    fn variable(&mut self, name: &str) -> Result<f64, EvalError> {
+        Err(EvalError::new(format!("Invalid variable reference v_{name} in variable formula")))
+    }
+    fn keyword(&mut self, _: &str) -> Result<f64, EvalError> {
+        Err(EvalError::new("Variable evaluation before simulation box is defined"))
+    }
+    fn group_function(&mut self, _: &str, _: &[String]) -> Result<f64, EvalError> {
+        Err(EvalError::new("Variable evaluation before simulation box is defined"))
+    }
+    fn step_clock(&self) -> Result<StepClock, EvalError> {
+        Err(EvalError::new("between runs"))
+    }
+    fn random_uniform(&mut self, _: i64) -> f64 {
+        0.0
+    }
+    fn compute_or_fix(&mut self, _: char, _: &str, _: Option<usize>) -> Result<f64, EvalError> {
+        Err(EvalError::new("Variable evaluation before simulation box is defined"))
+    }
+}
+
+/// Evaluates a formula that may only use numbers, constants and math functions (no variables,
+/// keywords, groups, computes, run clock or random numbers), e.g. to fold constants or in tests.
+pub fn eval_constant(e: &Expr) -> Result<f64, EvalError> {
+    if let Some(r) = crate::script::formula::references(e).first() {
+        if r.kind == crate::script::formula::ReferenceKind::Random {
+            return Err(EvalError::at("random() and normal() are not constant", r.offset));
+        }
+    }
+    eval(e, &mut Empty)
+}
+
 /// The value of `[i]` or `[v_name]`: `static_cast<tagint>(atof(…))`, which must be positive.
 fn index_value(ix: &Index, env: &mut dyn FormulaEnv) -> Result<f64, EvalError> {
     match ix {

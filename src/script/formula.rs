@@ -11,7 +11,7 @@ use nom::character::complete::one_of;
 use nom::combinator::{opt, recognize};
 use nom::{IResult, Parser};
 
-pub use crate::script::eval::{eval, EvalError, FormulaEnv, StepClock};
+pub use crate::script::eval::{eval, eval_constant, EvalError, FormulaEnv, StepClock};
 
 /// A parse error in a formula, with a byte offset into the formula string.
 #[derive(thiserror::Error, Debug, Clone, PartialEq)]
