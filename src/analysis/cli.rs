@@ -1,0 +1,1 @@
+//! Command-line entry points of `sablier analyze`, `sablier voronoi` and `sablier plot`.

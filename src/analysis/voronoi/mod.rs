@@ -1,0 +1,373 @@
+//! Voronoi and radical (Laguerre) cells of a packing, per particle: volume and number of faces, as LAMMPS's
+//! `compute voronoi/atom` (`src/VORONOI/compute_voronoi_atom.cpp`, which calls voro++) reports them, but truly
+//! periodic along periodic axes (LAMMPS pads a non-periodic container instead, lammps-subset.md §15).
+//!
+//! Each cell is built on its own (voro++'s approach, our code): start from the container's box around the
+//! particle (the box faces on non-periodic axes, the planes halfway to the particle's own periodic images on
+//! periodic ones), cut by a vertical cylinder wall if there is one, then by the planes of the neighbours taken
+//! from a cell grid in shells of increasing distance, until no unvisited neighbour can reach the cell: a plane at
+//! distance s from the particle cuts only if some vertex is farther than s, and for a neighbour at distance D the
+//! radical plane is at s = (D² + r_i² - r_j²) / 2D ≥ (D² - (r_max² - r_i²)) / 2D.
+//!
+//! The cylinder wall is curved; it is approximated by tangent planes: first 16 around the axis, then, after the
+//! neighbours, the tangent plane at the angle of the vertex farthest outside, repeatedly, until no vertex is more
+//! than `cylinder_tol`·R outside. The cell is then a slight over-estimate (by at most its wall area times that
+//! distance); all those planes count as one face.
+
+pub mod cell;
+
+use cell::{Cell, Cut};
+use rayon::prelude::*;
+
+#[derive(Debug, thiserror::Error)]
+pub enum VoronoiError {
+    #[error("particles {i} and {j} (0-based rows) are at the same position {pos:?}")]
+    Coincident { i: usize, j: usize, pos: [f64; 3] },
+    #[error("the container is empty or inverted: lo {lo:?}, hi {hi:?}")]
+    BadContainer { lo: [f64; 3], hi: [f64; 3] },
+    #[error("particle {i} (0-based row) at {pos:?} is outside the cylinder wall of radius {r}")]
+    OutsideCylinder { i: usize, pos: [f64; 3], r: f64 },
+}
+
+/// A vertical cylinder wall `(x - cx)² + (y - cy)² <= r²`.
+pub use crate::analysis::summary::VerticalCylinder;
+
+/// Where the cells live.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Container {
+    pub lo: [f64; 3],
+    pub hi: [f64; 3],
+    pub periodic: [bool; 3],
+    pub cylinder: Option<VerticalCylinder>,
+    /// How far (relative to R) a vertex may stay outside the cylinder.
+    pub cylinder_tol: f64,
+}
+
+impl Container {
+    pub fn new(lo: [f64; 3], hi: [f64; 3], periodic: [bool; 3]) -> Self {
+        Container { lo, hi, periodic, cylinder: None, cylinder_tol: 1e-6 }
+    }
+
+    /// The volume the cells tile (the box, or its intersection with the cylinder if that lies inside the box).
+    pub fn volume(&self) -> f64 {
+        let l: Vec<f64> = (0..3).map(|a| self.hi[a] - self.lo[a]).collect();
+        match self.cylinder {
+            Some(c) => std::f64::consts::PI * c.r * c.r * l[2],
+            None => l[0] * l[1] * l[2],
+        }
+    }
+}
+
+/// Per-particle result.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CellInfo {
+    pub volume: f64,
+    pub faces: u32,
+}
+
+/// Labels of the planes: box walls 0..6, the cylinder 6, neighbours `FIRST_NEIGHBOUR + j`.
+const WALL_CYL: u32 = 6;
+const FIRST_NEIGHBOUR: u32 = 8;
+
+/// Bins of the particles over the container, periodic where the container is.
+struct Grid {
+    n: [i64; 3],
+    h: [f64; 3],
+    start: Vec<u32>,
+    items: Vec<u32>,
+}
+
+impl Grid {
+    fn new(pos: &[[f64; 3]], c: &Container) -> Self {
+        let l = [c.hi[0] - c.lo[0], c.hi[1] - c.lo[1], c.hi[2] - c.lo[2]];
+        // About 2 particles per bin.
+        let target = (l[0] * l[1] * l[2] / (pos.len().max(1) as f64) * 2.0).cbrt();
+        let mut n = [1i64; 3];
+        let mut h = [0.0; 3];
+        for a in 0..3 {
+            n[a] = ((l[a] / target).floor() as i64).clamp(1, 1 << 10);
+            h[a] = l[a] / n[a] as f64;
+        }
+        let nb = (n[0] * n[1] * n[2]) as usize;
+        let mut count = vec![0u32; nb + 1];
+        let bins: Vec<usize> = pos.iter().map(|p| Self::bin_of(&n, &h, c, p)).collect();
+        for &b in &bins {
+            count[b + 1] += 1;
+        }
+        for b in 0..nb {
+            count[b + 1] += count[b];
+        }
+        let mut fill = count.clone();
+        let mut items = vec![0u32; pos.len()];
+        for (i, &b) in bins.iter().enumerate() {
+            items[fill[b] as usize] = i as u32;
+            fill[b] += 1;
+        }
+        Grid { n, h, start: count, items }
+    }
+
+    fn coords(n: &[i64; 3], h: &[f64; 3], c: &Container, p: &[f64; 3]) -> [i64; 3] {
+        let mut b = [0i64; 3];
+        for a in 0..3 {
+            b[a] = (((p[a] - c.lo[a]) / h[a]).floor() as i64).clamp(0, n[a] - 1);
+        }
+        b
+    }
+
+    fn bin_of(n: &[i64; 3], h: &[f64; 3], c: &Container, p: &[f64; 3]) -> usize {
+        let b = Self::coords(n, h, c, p);
+        ((b[2] * n[1] + b[1]) * n[0] + b[0]) as usize
+    }
+}
+
+/// Cells of all particles. `radii` switches to the radical (power) tessellation. Positions on periodic axes
+/// are wrapped into the box first; on other axes a particle slightly outside the box is fine (its cell is clipped
+/// by the box like the others).
+pub fn compute_cells(pos: &[[f64; 3]], radii: Option<&[f64]>, c: &Container) -> Result<Vec<CellInfo>, VoronoiError> {
+    if (0..3).any(|a| !(c.hi[a] > c.lo[a])) {
+        return Err(VoronoiError::BadContainer { lo: c.lo, hi: c.hi });
+    }
+    let l = [c.hi[0] - c.lo[0], c.hi[1] - c.lo[1], c.hi[2] - c.lo[2]];
+    let pos: Vec<[f64; 3]> = pos
+        .iter()
+        .map(|p| {
+            let mut q = *p;
+            for a in 0..3 {
+                if c.periodic[a] {
+                    q[a] = c.lo[a] + (q[a] - c.lo[a]).rem_euclid(l[a]);
+                    if q[a] >= c.hi[a] {
+                        q[a] = c.lo[a];
+                    }
+                }
+            }
+            q
+        })
+        .collect();
+    if let Some(cy) = c.cylinder {
+        for (i, p) in pos.iter().enumerate() {
+            if (p[0] - cy.cx).hypot(p[1] - cy.cy) > cy.r {
+                return Err(VoronoiError::OutsideCylinder { i, pos: *p, r: cy.r });
+            }
+        }
+    }
+    let grid = Grid::new(&pos, c);
+    let r2max = radii.map_or(0.0, |r| r.iter().map(|r| r * r).fold(0.0, f64::max));
+    (0..pos.len())
+        .into_par_iter()
+        .map_init(|| (Cell::default(), Vec::new()), |(cell, cand), i| build_cell(i, &pos, radii, r2max, c, &grid, cell, cand))
+        .collect()
+}
+
+#[allow(clippy::too_many_arguments)]
+fn build_cell(
+    i: usize,
+    pos: &[[f64; 3]],
+    radii: Option<&[f64]>,
+    r2max: f64,
+    c: &Container,
+    g: &Grid,
+    cell: &mut Cell,
+    cand: &mut Vec<(f64, u32, [f64; 3])>,
+) -> Result<CellInfo, VoronoiError> {
+    let p = pos[i];
+    let l = [c.hi[0] - c.lo[0], c.hi[1] - c.lo[1], c.hi[2] - c.lo[2]];
+    let (mut lo, mut hi) = ([0.0; 3], [0.0; 3]);
+    for a in 0..3 {
+        if c.periodic[a] {
+            lo[a] = -0.5 * l[a];
+            hi[a] = 0.5 * l[a];
+        } else {
+            lo[a] = c.lo[a] - p[a];
+            hi[a] = c.hi[a] - p[a];
+        }
+    }
+    cell.init_box(lo, hi, [0, 1, 2, 3, 4, 5]);
+    let ri2 = radii.map_or(0.0, |r| r[i] * r[i]);
+    if let Some(cy) = c.cylinder {
+        for k in 0..16 {
+            let phi = 2.0 * std::f64::consts::PI * k as f64 / 16.0;
+            cut_tangent(cell, cy, p, phi);
+        }
+    }
+    let bi = Grid::coords(&g.n, &g.h, c, &p);
+    let hmin = g.h.iter().copied().fold(f64::INFINITY, f64::min);
+    let mut emptied = false;
+    let mut k: i64 = 0;
+    'shells: loop {
+        // Offsets whose largest component is k, within range on non-periodic axes.
+        let mut range = [(0i64, 0i64); 3];
+        let mut more = false;
+        for a in 0..3 {
+            range[a] = if c.periodic[a] { (-k, k) } else { ((-k).max(-bi[a]), k.min(g.n[a] - 1 - bi[a])) };
+            // Will a later shell still find bins along this axis?
+            more |= c.periodic[a] || -(k + 1) >= -bi[a] || k < g.n[a] - 1 - bi[a];
+        }
+        cand.clear();
+        for dz in range[2].0..=range[2].1 {
+            for dy in range[1].0..=range[1].1 {
+                for dx in range[0].0..=range[0].1 {
+                    if dx.abs().max(dy.abs()).max(dz.abs()) != k {
+                        continue;
+                    }
+                    let d = [dx, dy, dz];
+                    let mut b = [0i64; 3];
+                    let mut shift = [0.0; 3];
+                    for a in 0..3 {
+                        let t = bi[a] + d[a];
+                        b[a] = t.rem_euclid(g.n[a]);
+                        shift[a] = t.div_euclid(g.n[a]) as f64 * l[a];
+                    }
+                    let bin = ((b[2] * g.n[1] + b[1]) * g.n[0] + b[0]) as usize;
+                    for &j in &g.items[g.start[bin] as usize..g.start[bin + 1] as usize] {
+                        let q = pos[j as usize];
+                        let rel = [q[0] + shift[0] - p[0], q[1] + shift[1] - p[1], q[2] + shift[2] - p[2]];
+                        let d2 = rel[0] * rel[0] + rel[1] * rel[1] + rel[2] * rel[2];
+                        if j as usize == i && shift == [0.0; 3] {
+                            continue;
+                        }
+                        if d2 == 0.0 {
+                            return Err(VoronoiError::Coincident { i, j: j as usize, pos: p });
+                        }
+                        cand.push((d2, j, rel));
+                    }
+                }
+            }
+        }
+        cand.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let delta = r2max - ri2;
+        for &(d2, j, rel) in cand.iter() {
+            let rmax = cell.max_radius_sq().sqrt();
+            let dist = d2.sqrt();
+            if (d2 - delta) / (2.0 * dist) > rmax {
+                break; // neither this nor any farther candidate can reach the cell
+            }
+            let rj2 = radii.map_or(0.0, |r| r[j as usize] * r[j as usize]);
+            let s = (d2 + ri2 - rj2) / (2.0 * dist);
+            if s >= rmax {
+                continue;
+            }
+            let n = [rel[0] / dist, rel[1] / dist, rel[2] / dist];
+            if cell.cut(n, s, FIRST_NEIGHBOUR + j) == Cut::Emptied {
+                emptied = true;
+                break 'shells;
+            }
+        }
+        if !more {
+            break;
+        }
+        // Anything not yet seen is at least k·h away.
+        let dmin = k as f64 * hmin;
+        if dmin > 0.0 && (dmin * dmin - delta) / (2.0 * dmin) > cell.max_radius_sq().sqrt() {
+            break;
+        }
+        k += 1;
+    }
+    if emptied {
+        return Ok(CellInfo { volume: 0.0, faces: 0 });
+    }
+    if let Some(cy) = c.cylinder {
+        for _ in 0..10_000 {
+            // Vertex farthest outside the wall.
+            let (mut worst, mut phi) = (0.0, 0.0);
+            for v in &cell.verts {
+                let (x, y) = (v[0] + p[0] - cy.cx, v[1] + p[1] - cy.cy);
+                let rho = x.hypot(y);
+                if rho - cy.r > worst {
+                    worst = rho - cy.r;
+                    phi = y.atan2(x);
+                }
+            }
+            if worst <= c.cylinder_tol * cy.r {
+                break;
+            }
+            if cut_tangent(cell, cy, p, phi) == Cut::Emptied {
+                return Ok(CellInfo { volume: 0.0, faces: 0 });
+            }
+        }
+    }
+    Ok(CellInfo { volume: cell.volume(), faces: cell.face_count() as u32 })
+}
+
+/// Cuts by the plane tangent to the cylinder at angle `phi`.
+fn cut_tangent(cell: &mut Cell, cy: VerticalCylinder, p: [f64; 3], phi: f64) -> Cut {
+    let n = [phi.cos(), phi.sin(), 0.0];
+    let s = cy.r - (n[0] * (p[0] - cy.cx) + n[1] * (p[1] - cy.cy));
+    cell.cut(n, s, WALL_CYL)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    pub(crate) fn random_points(n: usize, l: [f64; 3], seed: u64) -> Vec<[f64; 3]> {
+        let mut s = seed;
+        let mut rnd = move || {
+            s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (s >> 11) as f64 / (1u64 << 53) as f64
+        };
+        (0..n).map(|_| [rnd() * l[0], rnd() * l[1], rnd() * l[2]]).collect()
+    }
+
+    #[test]
+    fn cells_tile_walled_and_periodic_boxes() {
+        // The sum of the cell volumes is the container volume up to rounding (1e-9 relative is ~1e5 times the
+        // double rounding of a few hundred cells of ~50 faces).
+        for periodic in [[false; 3], [true; 3], [true, true, false]] {
+            let l = [1.0, 1.3, 0.7];
+            let pts = random_points(300, l, 7);
+            let radii: Vec<f64> = (0..300).map(|k| 0.02 + 0.03 * ((k * 37 % 11) as f64 / 10.0)).collect();
+            let c = Container::new([0.0; 3], l, periodic);
+            for rad in [None, Some(radii.as_slice())] {
+                let cells = compute_cells(&pts, rad, &c).unwrap();
+                let sum: f64 = cells.iter().map(|c| c.volume).sum();
+                assert!((sum - c.volume()).abs() < 1e-9 * c.volume(), "{periodic:?} {}: {sum}", rad.is_some());
+                assert!(cells.iter().all(|c| c.volume > 0.0 && c.faces >= 4));
+            }
+        }
+    }
+
+    #[test]
+    fn simple_cubic_lattice_cells_are_cubes() {
+        let mut pts = vec![];
+        for i in 0..4 {
+            for j in 0..4 {
+                for k in 0..4 {
+                    pts.push([i as f64 + 0.5, j as f64 + 0.5, k as f64 + 0.5]);
+                }
+            }
+        }
+        let c = Container::new([0.0; 3], [4.0; 3], [true; 3]);
+        for cell in compute_cells(&pts, None, &c).unwrap() {
+            assert!((cell.volume - 1.0).abs() < 1e-12);
+            assert_eq!(cell.faces, 6);
+        }
+    }
+
+    #[test]
+    fn radical_planes_follow_the_radii() {
+        // Two particles on a line in a unit periodic box... walled box: plane where |x-a|²-ra² = |x-b|²-rb².
+        // a at x=0.25 (r=0.1), b at x=0.75 (r=0.3): plane at x = 0.5 - (0.09-0.01)/(2·0.5) = 0.42.
+        let c = Container::new([0.0; 3], [1.0; 3], [false; 3]);
+        let cells = compute_cells(&[[0.25, 0.5, 0.5], [0.75, 0.5, 0.5]], Some(&[0.1, 0.3]), &c).unwrap();
+        assert!((cells[0].volume - 0.42).abs() < 1e-14 && (cells[1].volume - 0.58).abs() < 1e-14, "{cells:?}");
+        assert_eq!(cells[0].faces, 6);
+    }
+
+    #[test]
+    fn cylinder_cells_tile_the_cylinder() {
+        // Tangent-plane approximation: each wall cell over-estimates by at most (its wall area)·tol·R, so the
+        // total is within (lateral area)·tol·R of πR²H, i.e. 2·tol relative; checked at 3·tol.
+        let (r, h) = (2.0, 1.5);
+        let pts: Vec<[f64; 3]> = random_points(2000, [2.0 * r, 2.0 * r, h], 3)
+            .into_iter()
+            .map(|p| [p[0] - r, p[1] - r, p[2]])
+            .filter(|p| p[0].hypot(p[1]) < r)
+            .collect();
+        let mut c = Container::new([-r, -r, 0.0], [r, r, h], [false; 3]);
+        c.cylinder = Some(VerticalCylinder { cx: 0.0, cy: 0.0, r });
+        let cells = compute_cells(&pts, None, &c).unwrap();
+        let sum: f64 = cells.iter().map(|c| c.volume).sum();
+        let want = std::f64::consts::PI * r * r * h;
+        assert!(sum >= want * (1.0 - 1e-12) && sum - want < 3.0 * c.cylinder_tol * want, "{sum} vs {want}");
+    }
+}
