@@ -291,7 +291,7 @@ pub fn draw_map(fig: &MapFigure, path: &Path) -> Result<(), PlotError> {
 fn map_on<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, fig: &MapFigure, v0: f64, v1: f64) -> Result<(), String> {
     let e = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
     root.fill(&WHITE).map_err(e)?;
-    let (main, bar) = root.split_horizontally(SIZE.0 - 110);
+    let (main, bar) = root.split_horizontally(SIZE.0 - 130);
     let mut chart = ChartBuilder::on(&main)
         .caption(&fig.title, ("sans-serif", 22))
         .margin(15)
@@ -324,7 +324,7 @@ fn map_on<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, fig: &MapFigure, v0:
         .margin_top(45)
         .margin_bottom(65)
         .margin_right(10)
-        .y_label_area_size(60)
+        .y_label_area_size(80)
         .build_cartesian_2d(0.0..1.0, v0..v0 + span)
         .map_err(e)?;
     cb.configure_mesh().disable_mesh().disable_x_axis().label_style(("sans-serif", 14)).draw().map_err(e)?;
