@@ -77,13 +77,43 @@ fn run_lmp(boundary: &str, l: [f64; 3], pos: &[[f64; 3]], rad: &[f64]) -> LmpCel
     }
 }
 
+/// A dense, nearly crystalline packing: FCC with a = 0.2 in the 1 x 1.2 x 0.8 box, centres jittered by up to
+/// `jitter`, radii 0.06..0.075 (touching spheres of an FCC lattice with a = 0.2 have r = 0.0707). Near-degenerate
+/// vertices (four cells meeting almost at a point) are where face counts are fragile.
+fn jittered_fcc(jitter: f64, seed: u64) -> (Vec<[f64; 3]>, Vec<f64>) {
+    let mut s = seed;
+    let mut rnd = move || {
+        s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        (s >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let a = 0.2;
+    let mut pos = vec![];
+    let mut rad = vec![];
+    for k in 0..4 {
+        for j in 0..6 {
+            for i in 0..5 {
+                for b in [[0.25, 0.25, 0.25], [0.75, 0.75, 0.25], [0.75, 0.25, 0.75], [0.25, 0.75, 0.75]] {
+                    let p = [(i as f64 + b[0]) * a, (j as f64 + b[1]) * a, (k as f64 + b[2]) * a];
+                    pos.push([p[0] + jitter * (rnd() - 0.5), p[1] + jitter * (rnd() - 0.5), p[2] + jitter * (rnd() - 0.5)]);
+                    rad.push(0.06 + 0.015 * rnd());
+                }
+            }
+        }
+    }
+    (pos, rad)
+}
+
 fn compare(boundary: &str, periodic: [bool; 3], seed: u64) {
+    let l = [1.0, 1.3, 0.7];
+    let (pos, rad) = packing(300, l, seed);
+    compare_packing(boundary, periodic, l, pos, rad);
+}
+
+fn compare_packing(boundary: &str, periodic: [bool; 3], l: [f64; 3], pos: Vec<[f64; 3]>, rad: Vec<f64>) {
     if !lmp_on_path() {
         println!("note: `lmp` is not on PATH; skipping the comparison with LAMMPS compute voronoi/atom ({boundary})");
         return;
     }
-    let l = [1.0, 1.3, 0.7];
-    let (pos, rad) = packing(300, l, seed);
     let lmp = run_lmp(boundary, l, &pos, &rad);
     let c = Container::new([0.0; 3], l, periodic);
     for (name, radii, theirs) in [("plain", None, &lmp.plain), ("radical", Some(lmp.rad.as_slice()), &lmp.radical)] {
@@ -116,4 +146,20 @@ fn periodic_box_matches_lmp() {
 #[test]
 fn thesis_geometry_periodic_xy_matches_lmp() {
     compare("p p f", [true, true, false], 13);
+}
+
+#[test]
+fn dense_nearly_crystalline_packing_matches_lmp() {
+    let (pos, rad) = jittered_fcc(0.02, 14);
+    compare_packing("p p f", [true, true, false], [1.0, 1.2, 0.8], pos, rad);
+}
+
+/// A perfect FCC lattice: every cell has vertices where four or more planes meet exactly (the degenerate case
+/// for the clipping); volumes and face counts must still agree. Between perfect and 0.02 jitter, at jitters near
+/// 1e-7 a, the face counts of the two codes can differ by a face of vanishing area (each code merges
+/// near-coincident vertices at its own tolerance), so that range is not asserted.
+#[test]
+fn perfect_fcc_lattice_matches_lmp() {
+    let (pos, rad) = jittered_fcc(0.0, 15);
+    compare_packing("p p f", [true, true, false], [1.0, 1.2, 0.8], pos, rad);
 }

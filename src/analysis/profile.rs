@@ -207,6 +207,27 @@ mod tests {
     }
 
     #[test]
+    fn single_sphere_cut_by_bins_gives_cap_differences() {
+        // A sphere of radius 0.5 at z = 1.23 in bins of 0.1 from 0: each bin holds the difference of two caps
+        // (cap of height h: π h² (3R - h) / 3), and the bins sum to the whole sphere.
+        let (zc, r) = (1.23, 0.5);
+        let p = phi_z(&[(zc, r)], 2.0, 0.0, 2.0, 0.1);
+        let cap_below = |z: f64| {
+            let h = (z - (zc - r)).clamp(0.0, 2.0 * r);
+            PI * h * h * (3.0 * r - h) / 3.0
+        };
+        let mut total = 0.0;
+        for (k, phi) in p.phi.iter().enumerate() {
+            let (a, b) = (k as f64 * 0.1, (k + 1) as f64 * 0.1);
+            let want = (cap_below(b) - cap_below(a)) / (2.0 * 0.1);
+            assert!((phi - want).abs() < 1e-13, "bin {k}: {phi} vs {want}");
+            total += phi * 2.0 * 0.1;
+        }
+        assert!((total - ball(r)).abs() < 1e-14);
+        assert!(p.phi[7] > 0.0 && p.phi[17] > 0.0 && p.phi[7] < p.phi[12] && p.phi[6] == 0.0 && p.phi[18] == 0.0);
+    }
+
+    #[test]
     fn lens_limits() {
         assert!((disk_overlap_area(1.0, 2.0, 0.5) - PI).abs() < 1e-15);
         assert_eq!(disk_overlap_area(1.0, 1.0, 2.0), 0.0);
