@@ -48,6 +48,12 @@ pub struct RunArgs {
 pub enum Command {
     /// Parse and validate a deck without running it: every unsupported command at once, and the scene plan.
     Check(CheckArgs),
+    /// Barycentre, Φ(z), bulk <Φ>, free surface (and Φ(r)) per dump snapshot.
+    Analyze(crate::analysis::cli::AnalyzeArgs),
+    /// Per-grain Voronoi / radical cells: volume, local Φ, faces.
+    Voronoi(crate::analysis::cli::VoronoiArgs),
+    /// Figures from the CSV files of analyze and voronoi.
+    Plot(crate::analysis::cli::PlotArgs),
 }
 
 #[derive(Args, Debug)]

@@ -28,7 +28,20 @@ fn main() -> ExitCode {
     cli.run.vars = vars;
     match cli.command {
         Some(Command::Check(c)) => check(c),
+        Some(Command::Analyze(a)) => analysis_result(sablier::analysis::cli::run_analyze(&a)),
+        Some(Command::Voronoi(a)) => analysis_result(sablier::analysis::cli::run_voronoi(&a)),
+        Some(Command::Plot(a)) => analysis_result(sablier::analysis::cli::run_plot(&a)),
         None => run(cli.run),
+    }
+}
+
+fn analysis_result(r: Result<(), sablier::analysis::AnalysisError>) -> ExitCode {
+    match r {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(1)
+        }
     }
 }
 
