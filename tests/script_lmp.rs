@@ -172,8 +172,10 @@ fn lmp(deck: &str) -> Option<Vec<String>> {
     Some(lines)
 }
 
+mod common;
+
 fn lmp_available() -> bool {
-    Command::new("lmp").arg("-h").output().is_ok()
+    common::lmp_available()
 }
 
 const DECKS: &[&str] = &[

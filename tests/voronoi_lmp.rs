@@ -16,10 +16,10 @@ use sablier::analysis::voronoi::{compute_cells, Container};
 use sablier::formats::dump_text::DumpReader;
 use std::process::Command;
 
+mod common;
+
 fn lmp_on_path() -> bool {
-    std::env::var_os("PATH")
-        .map(|p| std::env::split_paths(&p).any(|d| d.join("lmp").is_file()))
-        .unwrap_or(false)
+    common::lmp_available()
 }
 
 fn packing(n: usize, l: [f64; 3], seed: u64) -> (Vec<[f64; 3]>, Vec<f64>) {

@@ -73,9 +73,6 @@ fn shift_of(idx: u8) -> [i32; 3] {
     [i % 3 - 1, (i / 3) % 3 - 1, i / 9 - 1]
 }
 
-fn opposite(idx: u8) -> u8 {
-    26 - idx
-}
 
 /// The neighbor machinery: settings, the list, and what the rebuild check remembers.
 #[derive(Clone, Debug, Default)]
@@ -174,9 +171,11 @@ impl Neighbor {
                 list.shift.push(s);
                 let ti = atoms.tag[i];
                 let tj = atoms.tag[j as usize];
-                let (h, t) = if let Some(&(h, t)) = old.get(&(ti, tj, s)) {
+                // Keyed by the partner's tag only, as LAMMPS's fix neigh/history does: a pair keeps its
+                // history when one atom is wrapped across a periodic boundary and the image changes.
+                let (h, t) = if let Some(&(h, t)) = old.get(&(ti, tj)) {
                     (h, t)
-                } else if let Some(&(h, t)) = old.get(&(tj, ti, opposite(s))) {
+                } else if let Some(&(h, t)) = old.get(&(tj, ti)) {
                     ([-h[0], -h[1], -h[2]], t)
                 } else {
                     ([0.0; 3], false)
@@ -188,7 +187,9 @@ impl Neighbor {
         }
     }
 
-    fn collect_history(&self, atoms: &Atoms) -> HashMap<(i64, i64, u8), (History, bool)> {
+    /// The touching pairs' history by (tag i, tag j). When a pair touches through two images at once
+    /// (a box shorter than two diameters) the first one in list order wins, like LAMMPS's first partner match.
+    fn collect_history(&self, atoms: &Atoms) -> HashMap<(i64, i64), (History, bool)> {
         let mut map = HashMap::new();
         let l = &self.list;
         if l.start.len() != atoms.len() + 1 {
@@ -198,7 +199,7 @@ impl Neighbor {
             for p in l.start[i]..l.start[i + 1] {
                 if l.touch[p] {
                     let j = l.j[p] as usize;
-                    map.insert((atoms.tag[i], atoms.tag[j], l.shift[p]), (l.history[p], true));
+                    map.entry((atoms.tag[i], atoms.tag[j])).or_insert((l.history[p], true));
                 }
             }
         }
