@@ -44,6 +44,11 @@ impl NeighborSettings {
 pub type History = [f64; 3];
 
 /// The half list in compressed rows: pairs of owner `i` are `start[i]..start[i+1]`.
+///
+/// A pair inside the box (shift `NO_SHIFT`) is listed once and acts on both atoms. A pair through a
+/// periodic image is listed in both atoms' rows and each entry acts on its row's atom only, with its own
+/// tangential history: that is how LAMMPS computes it with `newton off` (i with j's ghost, j with i's
+/// ghost, each ghost at x + L rounded), so sablier adds the same numbers in the same way.
 #[derive(Clone, Debug, Default)]
 pub struct PairList {
     pub start: Vec<usize>,
@@ -238,13 +243,13 @@ impl Neighbor {
         if small_periodic {
             for i in 0..n {
                 let mut row = Vec::new();
-                for j in i..n {
+                for j in 0..n {
                     for s in 0..27u8 {
                         let sh = shift_of(s);
                         if (0..3).any(|k| sh[k] != 0 && !domain.periodic(k)) {
                             continue;
                         }
-                        if j == i && s <= NO_SHIFT {
+                        if s == NO_SHIFT && j <= i {
                             continue;
                         }
                         cand(i, j, s, &mut row);
@@ -309,8 +314,9 @@ impl Neighbor {
                         let s = shift_index(sh);
                         let mut j = head[(nbr[2] * nb[1] + nbr[1]) * nb[0] + nbr[0]];
                         while j != usize::MAX {
-                            // Half list: each unordered (i, j, image) once.
-                            if j > i || (j == i && s > NO_SHIFT) {
+                            // In-box pairs once (j > i); pairs through a periodic image once from each
+                            // side, as LAMMPS's newton-off half list holds them with ghost atoms.
+                            if s != NO_SHIFT || j > i {
                                 cand(i, j, s, &mut row);
                             }
                             j = next[j];

@@ -3,7 +3,7 @@
 //! order so single contacts agree bit for bit (`PairGranular::compute`).
 
 use crate::engine::atoms::Atoms;
-use crate::engine::neighbor::PairList;
+use crate::engine::neighbor::{PairList, NO_SHIFT};
 
 /// `damping` keyword of pair_coeff.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
@@ -322,14 +322,19 @@ impl PairGranular {
                 torque[i][0] -= di * tor1;
                 torque[i][1] -= di * tor2;
                 torque[i][2] -= di * tor3;
-                f[j][0] -= fx;
-                f[j][1] -= fy;
-                f[j][2] -= fz;
-                let dj = radj - 0.5 * delta;
-                torque[j][0] -= dj * tor1;
-                torque[j][1] -= dj * tor2;
-                torque[j][2] -= dj * tor3;
-                virial += delx * fx + dely * fy + delz * fz;
+                if list.shift[p] == NO_SHIFT {
+                    f[j][0] -= fx;
+                    f[j][1] -= fy;
+                    f[j][2] -= fz;
+                    let dj = radj - 0.5 * delta;
+                    torque[j][0] -= dj * tor1;
+                    torque[j][1] -= dj * tor2;
+                    torque[j][2] -= dj * tor3;
+                    virial += delx * fx + dely * fy + delz * fz;
+                } else {
+                    // Image pair: j's side is its own list entry (LAMMPS tallies half the virial per side).
+                    virial += 0.5 * (delx * fx + dely * fy + delz * fz);
+                }
             }
         }
         virial
