@@ -9,13 +9,24 @@
 //! * short horizon (steps <= 500): sablier within 1e-12 d of lmp per atom. LAMMPS's own envelope there is
 //!   below 5e-15 d (reference/envelope.md); 1e-12 still catches any wrong force, which moves an atom by
 //!   F dt^2 / m >= 1e-8 d for a force error of 1e-0 over one step.
-//! * whole run: at every snapshot, sablier's largest per-atom deviation from lmp (skin 0.2) is at most
-//!   10 x the running maximum of the LAMMPS envelope, plus a floor of 1e-13 d (at the first snapshots the two
-//!   lmp runs may agree to the last bit). The factor 10 allows for the envelope being one sample of a chaotic
-//!   growth; a real difference (a lost contact history, a missed pair) shows up as a jump of 1e-6 d or more
-//!   within a few steps, orders of magnitude above it.
+//! * whole run: at every snapshot, sablier's largest per-atom deviation from lmp (skin 0.2) in position, velocity
+//!   and spin is at most 10 x the running maximum of the LAMMPS envelope of the same quantity, plus a floor of
+//!   1e-13 (at the first snapshots the two lmp runs may agree to the last bit). The factor 10 allows for the
+//!   envelope being one sample of a chaotic growth; a real difference (a lost contact history, a missed pair)
+//!   shows up as a jump of 1e-6 or more within a few steps, orders of magnitude above it (a history lost at a
+//!   periodic wrap gave 1e-4 d within 1000 steps).
 //! * statistics at the end: the grains' barycentre height differs from lmp's by at most 10 x the envelope
 //!   difference + 1e-12.
+//!
+//! `two_cycles_*`: two full tap cycles (162,002 steps) of the thesis schedule, by which time the trajectories of
+//! any two runs have fully decorrelated (measured: lmp skin 0.3 vs 0.2 differ by 1e-5 to 5e-3 d in z_g, at random),
+//! so one LAMMPS run against another is a single sample and the envelope must be an ensemble: six `lmp` runs
+//! with skins 0.15 to 0.4. The grains' barycentre z_g and bulk volume fraction ⟨Φ⟩ (from `sablier analyze` of
+//! the thesis' own `rpack*` dumps, the same analysis for both programs) after each cycle must lie within the
+//! ensemble mean ± 1.5 x its range (+1e-9). If sablier were a seventh sample of the same distribution (normal,
+//! σ), the range of six is about 2.5σ, so the bound is about 3.8σ. Four samples were not enough: on the smooth
+//! cylinder four lmp runs spanned 2.6e-3 d in z_g after two cycles while sablier under 1e-13 relative changes of
+//! dt spans 1.2e-2 d (sablier's results do not depend on the skin: its pair sums are in a fixed order).
 
 mod common;
 
@@ -25,8 +36,8 @@ use std::path::Path;
 struct Snapshot {
     periodic: [bool; 3],
     length: [f64; 3],
-    /// id -> (type, x, y, z)
-    atoms: HashMap<i64, (i64, [f64; 3])>,
+    /// id -> (type, [x, v, omega])
+    atoms: HashMap<i64, (i64, [[f64; 3]; 3])>,
 }
 
 fn read_dump(path: &Path) -> Snapshot {
@@ -46,11 +57,12 @@ fn read_dump(path: &Path) -> Snapshot {
         } else if lines[i].starts_with("ITEM: ATOMS") {
             let cols: Vec<&str> = lines[i].split_whitespace().skip(2).collect();
             let at = |n: &str| cols.iter().position(|c| *c == n).unwrap_or_else(|| panic!("no column {n}"));
-            let (ci, ct, cx, cy, cz) = (at("id"), at("type"), at("x"), at("y"), at("z"));
+            let (ci, ct) = (at("id"), at("type"));
+            let c = [["x", "y", "z"], ["vx", "vy", "vz"], ["omegax", "omegay", "omegaz"]].map(|g| g.map(|n| at(n)));
             for l in &lines[i + 1..] {
                 let w: Vec<&str> = l.split_whitespace().collect();
                 let f = |c: usize| w[c].parse::<f64>().unwrap();
-                s.atoms.insert(w[ci].parse().unwrap(), (w[ct].parse().unwrap(), [f(cx), f(cy), f(cz)]));
+                s.atoms.insert(w[ci].parse().unwrap(), (w[ct].parse().unwrap(), c.map(|g| g.map(f))));
             }
             break;
         } else {
@@ -60,43 +72,42 @@ fn read_dump(path: &Path) -> Snapshot {
     s
 }
 
-/// Largest per-atom Euclidean position difference (minimum image on periodic axes), and the
-/// difference of the type-1 grains' mean height.
-fn compare(a: &Snapshot, b: &Snapshot) -> (f64, f64) {
+/// Largest per-atom Euclidean difference of position (minimum image on periodic axes), velocity and spin,
+/// and the difference of the type-1 grains' mean height.
+fn compare(a: &Snapshot, b: &Snapshot) -> ([f64; 3], f64) {
     assert_eq!(a.atoms.len(), b.atoms.len(), "atom counts differ");
-    let mut worst: f64 = 0.0;
+    let mut worst = [0.0f64; 3];
     let (mut za, mut zb, mut n) = (0.0, 0.0, 0.0);
-    for (id, (ta, xa)) in &a.atoms {
-        let (tb, xb) = b.atoms.get(id).unwrap_or_else(|| panic!("atom {id} missing"));
+    for (id, (ta, qa)) in &a.atoms {
+        let (tb, qb) = b.atoms.get(id).unwrap_or_else(|| panic!("atom {id} missing"));
         assert_eq!(ta, tb, "atom {id} type");
-        let mut d2 = 0.0;
-        for k in 0..3 {
-            let mut d = xa[k] - xb[k];
-            if a.periodic[k] {
-                d -= a.length[k] * (d / a.length[k]).round();
+        for q in 0..3 {
+            let mut d2 = 0.0;
+            for k in 0..3 {
+                let mut d = qa[q][k] - qb[q][k];
+                if q == 0 && a.periodic[k] {
+                    d -= a.length[k] * (d / a.length[k]).round();
+                }
+                d2 += d * d;
             }
-            d2 += d * d;
+            worst[q] = worst[q].max(d2.sqrt());
         }
-        worst = worst.max(d2.sqrt());
         if *ta == 1 {
-            za += xa[2];
-            zb += xb[2];
+            za += qa[0][2];
+            zb += qb[0][2];
             n += 1.0;
         }
     }
     (worst, ((za - zb) / n).abs())
 }
 
-fn run(prog: std::process::Command, deck: &str, data: &str, out: &Path, skin: &str) {
+fn run(prog: std::process::Command, deck: &str, data: &str, out: &Path, skin: &str, extra: &[&str]) {
     let root = common::root();
     let deck = root.join("tests/decks").join(deck);
     let data = root.join("reference/configs").join(data);
-    let o = common::run_in(
-        prog,
-        out.parent().unwrap(),
-        deck.to_str().unwrap(),
-        &["-var", "data", data.to_str().unwrap(), "-var", "out", out.to_str().unwrap(), "-var", "skin", skin, "-var", "relaxSteps", "2000", "-var", "thermoEvery", "100000"],
-    );
+    let mut args = vec!["-var", "data", data.to_str().unwrap(), "-var", "out", out.to_str().unwrap(), "-var", "skin", skin, "-var", "thermoEvery", "100000"];
+    args.extend_from_slice(extra);
+    let o = common::run_in(prog, out.parent().unwrap(), deck.to_str().unwrap(), &args);
     assert!(o.status.success(), "{} failed on {}:\n{}", out.display(), deck.display(), common::text(&o));
 }
 
@@ -108,30 +119,35 @@ fn scene(deck: &str, data: &str) {
     let sab = dir.path().join("sab");
     let lmp = dir.path().join("lmp");
     let env = dir.path().join("lmp_skin03");
-    run(common::sablier(), deck, data, &sab, "0.2");
-    run(common::lmp(), deck, data, &lmp, "0.2");
-    run(common::lmp(), deck, data, &env, "0.3");
-    let mut envelope_max: f64 = 0.0;
-    let mut report = String::from("step   sablier-lmp   lmp-lmp(skin)   ratio\n");
+    let relax = ["-var", "relaxSteps", "2000"];
+    run(common::sablier(), deck, data, &sab, "0.2", &relax);
+    run(common::lmp(), deck, data, &lmp, "0.2", &relax);
+    run(common::lmp(), deck, data, &env, "0.3", &relax);
+    let mut envelope_max = [0.0f64; 3];
+    let mut report = String::from("step   |dx| sablier-lmp  lmp-lmp   |dv| sablier-lmp  lmp-lmp   |dw| sablier-lmp  lmp-lmp\n");
     let mut failures = Vec::new();
-    let mut last = (0.0, 0.0, 0.0, 0.0);
+    let mut last = (0.0, 0.0);
     for step in (100..=10100).step_by(100) {
         let name = format!("dump.{step}.txt");
         let (a, b, c) = (read_dump(&sab.join(&name)), read_dump(&lmp.join(&name)), read_dump(&env.join(&name)));
         let (d_sab, z_sab) = compare(&a, &b);
         let (d_env, z_env) = compare(&c, &b);
-        envelope_max = envelope_max.max(d_env);
-        let bound = 10.0 * envelope_max + 1e-13;
-        report += &format!("{step:6} {d_sab:12.3e} {d_env:14.3e} {:9.2}\n", d_sab / envelope_max.max(1e-16));
-        if step <= 500 && d_sab > 1e-12 {
-            failures.push(format!("step {step}: {d_sab:.3e} > 1e-12 (short horizon)"));
+        report += &format!("{step:6}");
+        for q in 0..3 {
+            envelope_max[q] = envelope_max[q].max(d_env[q]);
+            let bound = 10.0 * envelope_max[q] + 1e-13;
+            report += &format!(" {:16.3e} {:9.3e}", d_sab[q], d_env[q]);
+            if d_sab[q] > bound {
+                failures.push(format!("step {step}, {}: {:.3e} > 10 x envelope {:.3e} + 1e-13", ["x", "v", "omega"][q], d_sab[q], envelope_max[q]));
+            }
         }
-        if d_sab > bound {
-            failures.push(format!("step {step}: {d_sab:.3e} > 10 x envelope {envelope_max:.3e} + 1e-13"));
+        report += "\n";
+        if step <= 500 && d_sab[0] > 1e-12 {
+            failures.push(format!("step {step}: |dx| {:.3e} > 1e-12 (short horizon)", d_sab[0]));
         }
-        last = (d_sab, d_env, z_sab, z_env);
+        last = (z_sab, z_env);
     }
-    let (_, _, z_sab, z_env) = last;
+    let (z_sab, z_env) = last;
     report += &format!("final barycentre |dz|: sablier-lmp {z_sab:.3e}, lmp-lmp {z_env:.3e}\n");
     if z_sab > 10.0 * z_env + 1e-12 {
         failures.push(format!("barycentre: {z_sab:.3e} > 10 x {z_env:.3e} + 1e-12"));
@@ -158,4 +174,105 @@ fn smooth_cylinder() {
 #[test]
 fn rough_cylinder() {
     scene("rough_cyl.in", "rough_cyl.data");
+}
+
+/// z_g and ⟨Φ⟩ per snapshot, from `sablier analyze` of the thesis' rpack dumps in `dir`.
+fn summary(dir: &Path, cylinder: Option<&str>) -> Vec<(i64, f64, f64)> {
+    let dumps: Vec<_> = walk(dir).into_iter().filter(|p| p.file_name().map_or(false, |n| n.to_string_lossy().starts_with("rpack"))).collect();
+    assert!(dumps.len() >= 3, "expected the rpack dumps of steps 0, 81000, 162000 in {}", dir.display());
+    let out = dir.join("analysis");
+    let mut cmd = common::sablier();
+    cmd.arg("analyze").args(&dumps).arg("--out").arg(&out);
+    // The small scenes are 6-7 d high: a bulk window 1 d from the base and from the surface.
+    cmd.args(["--above-base", "1", "--below-surface", "1"]);
+    if let Some(r) = cylinder {
+        cmd.args(["--cylinder", r]);
+    }
+    let o = cmd.output().unwrap();
+    assert!(o.status.success(), "analyze failed: {}", common::text(&o));
+    let csv = std::fs::read_to_string(out.join("summary.csv")).unwrap();
+    let mut lines = csv.lines();
+    let head: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |n: &str| head.iter().position(|h| *h == n).unwrap();
+    let (cs, cz, cp) = (col("step"), col("zg"), col("phi_mean"));
+    lines
+        .map(|l| {
+            let w: Vec<&str> = l.split(',').collect();
+            (w[cs].parse().unwrap(), w[cz].parse().unwrap(), w[cp].parse().unwrap())
+        })
+        .collect()
+}
+
+fn walk(dir: &Path) -> Vec<std::path::PathBuf> {
+    let mut v = Vec::new();
+    for e in std::fs::read_dir(dir).unwrap() {
+        let p = e.unwrap().path();
+        if p.is_dir() {
+            v.extend(walk(&p));
+        } else {
+            v.push(p);
+        }
+    }
+    v.sort();
+    v
+}
+
+const SKINS: [&str; 6] = ["0.15", "0.2", "0.25", "0.3", "0.35", "0.4"];
+
+fn two_cycles(deck: &str, data: &str, cylinder: Option<&str>) {
+    if !common::lmp_available() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let args = ["-var", "nCyc", "2", "-var", "dumpEvery", "100000000"];
+    let sab = dir.path().join("sab");
+    run(common::sablier(), deck, data, &sab, "0.2", &args);
+    let a = summary(&sab, cylinder);
+    let ensemble: Vec<Vec<(i64, f64, f64)>> = SKINS
+        .iter()
+        .map(|skin| {
+            let out = dir.path().join(format!("lmp_skin{skin}"));
+            run(common::lmp(), deck, data, &out, skin, &args);
+            summary(&out, cylinder)
+        })
+        .collect();
+    let mut report = String::from("step   z_g: sablier  lmp mean  lmp range   <phi>: sablier  lmp mean  lmp range\n");
+    let mut failures = Vec::new();
+    for (k, (step, za, pa)) in a.iter().enumerate() {
+        let mut stats = [(0.0, 0.0); 2];
+        for (q, v) in [*za, *pa].into_iter().enumerate() {
+            let xs: Vec<f64> = ensemble.iter().map(|e| if q == 0 { e[k].1 } else { e[k].2 }).collect();
+            assert!(ensemble.iter().all(|e| e[k].0 == *step), "snapshot steps differ");
+            assert!(xs.iter().all(|x| x.is_finite()) && v.is_finite(), "non-finite observable at step {step}");
+            let mean = xs.iter().sum::<f64>() / xs.len() as f64;
+            let range = xs.iter().cloned().fold(f64::MIN, f64::max) - xs.iter().cloned().fold(f64::MAX, f64::min);
+            stats[q] = (mean, range);
+            if (v - mean).abs() > 1.5 * range + 1e-9 {
+                failures.push(format!("step {step}, {}: sablier {v:.6} outside lmp {mean:.6} +- 1.5 x {range:.3e}", ["z_g", "<phi>"][q]));
+            }
+        }
+        report += &format!("{step:7} {za:12.6} {:9.6} {:10.3e} {pa:14.6} {:9.6} {:10.3e}\n", stats[0].0, stats[0].1, stats[1].0, stats[1].1);
+    }
+    println!("{deck} on {data}, two tap cycles\n{report}");
+    assert!(failures.is_empty(), "{deck} on {data}:\n{}\n{report}", failures.join("\n"));
+}
+
+#[test]
+fn two_cycles_periodic_box_monodisperse() {
+    two_cycles("box.in", "box_mono.data", None);
+}
+
+#[test]
+fn two_cycles_periodic_box_polydisperse() {
+    two_cycles("box.in", "box_poly.data", None);
+}
+
+#[test]
+fn two_cycles_smooth_cylinder() {
+    two_cycles("smooth_cyl.in", "smooth_cyl.data", Some("3"));
+}
+
+#[test]
+fn two_cycles_rough_cylinder() {
+    two_cycles("rough_cyl.in", "rough_cyl.data", Some("3"));
 }
