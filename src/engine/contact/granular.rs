@@ -15,6 +15,28 @@ pub enum Damping {
 }
 
 impl Damping {
+    /// `damping tsuji` reads the second hooke coefficient as a restitution coefficient `cor` and
+    /// stores Tsuji's damping ratio alpha(cor) in its place (`PairGranular::coeff`); this is that
+    /// polynomial, with LAMMPS's operation order (`square`, `cube`, `powint` of math_special.h).
+    pub fn tsuji_alpha(cor: f64) -> f64 {
+        let powint = |x: f64, n: u32| -> f64 {
+            if x == 0.0 {
+                return 0.0;
+            }
+            let (mut yy, mut ww, mut nn) = (1.0, x, n);
+            while nn != 0 {
+                if nn & 1 != 0 {
+                    yy *= ww;
+                }
+                nn >>= 1;
+                ww *= ww;
+            }
+            yy
+        };
+        1.2728 - 4.2783 * cor + 11.087 * (cor * cor) - 22.348 * (cor * cor * cor) + 27.467 * powint(cor, 4) - 18.022 * powint(cor, 5)
+            + 4.8218 * powint(cor, 6)
+    }
+
     pub fn name(self) -> &'static str {
         match self {
             Damping::Velocity => "velocity",

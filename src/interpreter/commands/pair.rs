@@ -137,5 +137,7 @@ fn parse_model(a: &Args) -> Result<PairCoeff, DeckError> {
     if kn < 0.0 || eta_n < 0.0 || kt < 0.0 || x_gamma_t < 0.0 || mu < 0.0 {
         return Err(DeckError::illegal("Illegal pair_coeff command: coefficients must be non-negative").at_word(3));
     }
+    // With tsuji the coefficient given is a restitution coefficient; LAMMPS stores alpha(cor) instead.
+    let eta_n = if damping == Damping::Tsuji { Damping::tsuji_alpha(eta_n) } else { eta_n };
     Ok(PairCoeff { kn, eta_n, damping, tangential: tang, kt, x_gamma_t, mu, limit_damping })
 }
