@@ -1,0 +1,221 @@
+//! The DEM engine against closed-form contact mechanics; no `lmp` needed. Each case is a tiny deck run by the
+//! sablier binary in a temporary folder, dumping every step with `%.17g`, read back with our dump reader.
+//!
+//! Normal contact, `pair_style granular` hooke + `damping mass_velocity` (lammps-subset.md §6.3): with overlap
+//! δ = R_i + R_j − r and normal relative velocity δ' = −v_n, the force along the line of centres is
+//! F = k_n δ − η_n m_eff v_n, so the overlap obeys the damped oscillator
+//!
+//!     m_eff δ'' = −k_n δ − γ δ',   γ = η_n m_eff        (mass_velocity: the dashpot is η_n times m_eff)
+//!
+//! Write β = γ / (2 m_eff) = η_n / 2 and ω_0² = k_n / m_eff. For β < ω_0 and δ(0) = 0, δ'(0) = v_0 the solution is
+//! δ(t) = (v_0/ω_d) e^{−βt} sin(ω_d t) with ω_d = sqrt(ω_0² − β²). The overlap returns to zero (the contact test
+//! r < R_i + R_j ends) at
+//!
+//!     t_col = π / ω_d = π / sqrt(k_n/m_eff − (η_n/2)²),
+//!
+//! where δ'(t_col) = −v_0 e^{−β t_col}: the normal restitution coefficient is
+//!
+//!     e_n = exp(−β t_col) = exp(−π (η_n/2) / sqrt(k_n/m_eff − (η_n/2)²)).
+//!
+//! (The dashpot pulls near the end, F < 0 for a while, since limit_damping is off; the formulas include that.)
+//! fix wall/gran/region hooke has the same law with m_eff = m and γ = m γ_n (§7.3), so there β = γ_n / 2.
+//!
+//! Discretisation, with β dt and ω dt as the small numbers (dt = t_col/50 gives ω dt = π/50 = 0.063):
+//! * velocity Verlet's phase error lengthens nothing but shifts the frequency by (ω dt)²/24 = 1.6e-4 relative;
+//! * the force at step n+1 sees the half-kicked velocity v_{n+1/2}, i.e. the dashpot lags by dt/2. To first order
+//!   that adds γ (dt/2) ω² δ to the spring: k_eff = k (1 + β dt), so t_col shrinks by β dt / 2 relative;
+//! * the contact starts and ends between steps, yet the dashpot acts on the whole first and last step with the
+//!   full approach speed: up to β dt extra dissipation at each end, so ln e_n is off by at most ~2 β dt;
+//! * counting whole steps in contact quantises t_col by ±dt (2 %).
+//! Hence: the step count to ±1, the duration measured between the free-flight lines on both sides of the contact
+//! (exact outside it) to (ω dt)²/12 + β dt, and e_n to 2 β dt relative. Measured figures are given per test.
+
+mod common;
+
+use sablier::formats::dump_text::{DumpReader, Snapshot};
+
+/// Mass of a d = 1, density 1.91 sphere, in LAMMPS's operation order (`AtomVecSphere::data_atom_post`).
+fn sphere_mass(d: f64, density: f64) -> f64 {
+    let r = 0.5 * d;
+    density * (((4.0 * std::f64::consts::PI / 3.0) * r) * r) * r
+}
+
+const DUMP: &str = "dump d all custom 1 dump.out id x y z vx vy vz omegax omegay omegaz fx fy fz\n\
+                    dump_modify d format float %.17g sort id\n";
+
+/// Runs `deck` (with `data` as data.in) with sablier and returns every snapshot.
+fn run(deck: &str, data: &str) -> Vec<Snapshot> {
+    let dir = tempfile::tempdir().expect("tempdir");
+    std::fs::write(dir.path().join("in.deck"), deck).expect("write deck");
+    std::fs::write(dir.path().join("data.in"), data).expect("write data");
+    let out = common::run_in(common::sablier(), dir.path(), "in.deck", &[]);
+    assert!(out.status.success(), "sablier failed on\n{}\n{}", deck, common::text(&out));
+    DumpReader::open(dir.path().join("dump.out")).expect("open dump").map(|s| s.expect("dump snapshot")).collect()
+}
+
+fn col(s: &Snapshot, name: &str, atom: usize) -> f64 {
+    s.column(name).unwrap_or_else(|| panic!("no column {}", name))[atom]
+}
+
+/// Atoms `(x, v, omega)`, d = 1, density 1.91, one type.
+fn data_file(lo: [f64; 3], hi: [f64; 3], atoms: &[([f64; 3], [f64; 3], [f64; 3])]) -> String {
+    let mut s = format!(
+        "analytic test\n\n{} atoms\n1 atom types\n\n{:?} {:?} xlo xhi\n{:?} {:?} ylo yhi\n{:?} {:?} zlo zhi\n\nAtoms # sphere\n\n",
+        atoms.len(),
+        lo[0],
+        hi[0],
+        lo[1],
+        hi[1],
+        lo[2],
+        hi[2]
+    );
+    for (i, (x, _, _)) in atoms.iter().enumerate() {
+        s += &format!("{} 1 1.0 1.91 {:?} {:?} {:?}\n", i + 1, x[0], x[1], x[2]);
+    }
+    s += "\nVelocities\n\n";
+    for (i, (_, v, w)) in atoms.iter().enumerate() {
+        s += &format!("{} {:?} {:?} {:?} {:?} {:?} {:?}\n", i + 1, v[0], v[1], v[2], w[0], w[1], w[2]);
+    }
+    s
+}
+
+/// Analytic (t_col, e_n) of the damped linear spring: β = η/2 (mass_velocity), ω_0² = k/m_eff.
+fn analytic(kn: f64, eta: f64, meff: f64) -> (f64, f64) {
+    let beta = 0.5 * eta;
+    let wd = (kn / meff - beta * beta).sqrt();
+    let tcol = std::f64::consts::PI / wd;
+    (tcol, (-beta * tcol).exp())
+}
+
+/// What one collision measured.
+#[derive(Debug)]
+struct Collision {
+    /// Steps with δ > 0, times dt.
+    counted: f64,
+    steps_in_contact: usize,
+    /// From the free-flight lines before and after the contact.
+    duration: f64,
+    restitution: f64,
+    /// Kinetic energy (translational + rotational) after / before − 1.
+    energy_change: f64,
+}
+
+/// Measures a collision from a dump; `overlap(s)` is δ at a snapshot, `vn(s)` the normal approach speed
+/// (positive when approaching), `energy(s)` the kinetic energy.
+fn measure(snaps: &[Snapshot], dt: f64, overlap: impl Fn(&Snapshot) -> f64, vn: impl Fn(&Snapshot) -> f64, energy: impl Fn(&Snapshot) -> f64) -> Collision {
+    let d: Vec<f64> = snaps.iter().map(&overlap).collect();
+    let first = d.iter().position(|&x| x > 0.0).expect("the spheres never touch");
+    let last = first + d[first..].iter().position(|&x| x <= 0.0).expect("the contact never ends");
+    assert!(first >= 2 && last + 1 < d.len(), "start the run earlier or make it longer");
+    assert!(d[last..].iter().all(|&x| x <= 0.0), "a second contact");
+    let steps_in_contact = last - first;
+    // Outside the contact the motion is free, so each pair of steps lies on the exact straight line.
+    let t = |k: usize| snaps[k].step as f64 * dt;
+    let t_start = t(first - 1) - d[first - 1] / ((d[first - 1] - d[first - 2]) / dt);
+    let t_end = t(last) - d[last] / ((d[last + 1] - d[last]) / dt);
+    let end = snaps.last().expect("snapshots");
+    Collision {
+        counted: steps_in_contact as f64 * dt,
+        steps_in_contact,
+        duration: t_end - t_start,
+        restitution: -vn(end) / vn(&snaps[0]),
+        energy_change: energy(end) / energy(&snaps[0]) - 1.0,
+    }
+}
+
+/// Two spheres head-on along x, approaching at 2u, contact after ~5.5 steps; no gravity, no friction (mu = 0).
+/// dt defaults to t_col/50. The skin (0.1) holds the pair in the list from the setup build: with the si default
+/// (0.001, delay 10) the soft springs' long steps would start the contact before the first rebuild, which
+/// LAMMPS misses the same way (a "dangerous build").
+fn head_on(kn: f64, eta: f64, u: f64, dt: Option<f64>) -> (Collision, f64, f64, f64) {
+    let m = sphere_mass(1.0, 1.91);
+    let meff = m * m / (m + m);
+    let (tcol, e) = analytic(kn, eta, meff);
+    let dt = dt.unwrap_or(tcol / 50.0);
+    let gap = 2.0 * u * 5.5 * dt;
+    let steps = (tcol / dt * 1.5).ceil() as i64 + 10;
+    let data = data_file(
+        [-5.0; 3],
+        [5.0; 3],
+        &[([-0.5 - gap / 2.0, 0.0, 0.0], [u, 0.0, 0.0], [0.0; 3]), ([0.5 + gap / 2.0, 0.0, 0.0], [-u, 0.0, 0.0], [0.0; 3])],
+    );
+    let deck = format!(
+        "units si\natom_style sphere\nboundary f f f\nnewton off\ncomm_modify vel yes\nread_data data.in\n\
+         pair_style granular\npair_coeff * * hooke {kn:?} {eta:?} tangential linear_nohistory 0 0 damping mass_velocity\n\
+         neighbor 0.1 bin\nneigh_modify delay 0\ntimestep {dt:?}\nfix 1 all nve/sphere\n{DUMP}run {steps}\n"
+    );
+    let snaps = run(&deck, &data);
+    let c = measure(
+        &snaps,
+        dt,
+        |s| 1.0 - (col(s, "x", 1) - col(s, "x", 0)),
+        |s| col(s, "vx", 0) - col(s, "vx", 1),
+        |s| 0.5 * m * (col(s, "vx", 0).powi(2) + col(s, "vx", 1).powi(2)),
+    );
+    (c, tcol, e, dt)
+}
+
+/// Tolerances from the time discretisation, shared by the damped cases (see the module comment): the duration to
+/// (ω dt)²/12 + β dt, e_n to 2 β dt relative, with β = η/2; the step count to one step.
+fn check_collision(what: &str, c: &Collision, tcol: f64, e: f64, dt: f64, beta: f64) {
+    let w = std::f64::consts::PI / tcol;
+    let dur = c.duration / tcol - 1.0;
+    let de = c.restitution / e - 1.0;
+    eprintln!(
+        "{}: {} steps in contact (t_col/dt = {:.2}), t_col {:.6e} s vs {:.6e} s (rel {:.2e}); e_n {:.6} vs {:.6} (rel {:.2e})",
+        what, c.steps_in_contact, tcol / dt, c.duration, tcol, dur, c.restitution, e, de
+    );
+    assert!((c.steps_in_contact as f64 - tcol / dt).abs() <= 1.0, "{}: {} steps in contact", what, c.steps_in_contact);
+    assert!((c.counted - tcol).abs() <= dt);
+    assert!(dur.abs() <= (w * dt).powi(2) / 12.0 + beta * dt, "{}: duration off by {:e}", what, dur);
+    assert!(de.abs() <= (2.0 * beta * dt).max(1e-12), "{}: restitution off by {:e}", what, de);
+}
+
+/// k_n from 1e3 to 1e9 with dt = t_col/50. η_n is chosen per k_n for a damping ratio β/ω_0 = 0.05 (e_n = 0.8545),
+/// so every stiffness is really damped. Measured, the same for every k_n (the problem is scale-free once dt follows
+/// t_col): 50 steps in contact, duration −1.74e-3 relative (predicted −(ω dt)²/24 − β dt/2 = −1.73e-3), e_n
+/// 0.853796 vs 0.854468 (−7.9e-4); tolerances 3.5e-3 and 6.3e-3 (β dt = 0.05 ω dt = 3.1e-3).
+#[test]
+fn head_on_collision_time_and_restitution_kn_1e3_to_1e9() {
+    let meff = 0.5 * sphere_mass(1.0, 1.91);
+    for p in 3..=9 {
+        let kn = 10f64.powi(p);
+        let eta = 2.0 * 0.05 * (kn / meff).sqrt();
+        let (c, tcol, e, dt) = head_on(kn, eta, 0.1, None);
+        check_collision(&format!("kn {:e}", kn), &c, tcol, e, dt, 0.5 * eta);
+    }
+}
+
+/// Without damping the energy after the collision equals the energy before to 1e-6 (measured 2.67e-7 for every
+/// k_n: velocity Verlet is symplectic, its error is the (ω dt)² of the contact's phase plus the force jump at the
+/// contact onset between steps), and the duration is off by the integrator's phase error alone, (ω dt)²/24 =
+/// 1.64e-4 (measured −1.64e-4).
+#[test]
+fn undamped_collision_conserves_energy() {
+    for p in 3..=9 {
+        let kn = 10f64.powi(p);
+        let (c, tcol, _, dt) = head_on(kn, 0.0, 0.1, None);
+        let w = std::f64::consts::PI / tcol;
+        let dur = c.duration / tcol - 1.0;
+        eprintln!("kn {:e} undamped: energy change {:.2e}, duration rel {:.2e}, e_n {:.12}", kn, c.energy_change, dur, c.restitution);
+        assert!(c.energy_change.abs() <= 1e-6, "kn {:e}: energy changed by {:e}", kn, c.energy_change);
+        assert!(dur.abs() <= (w * dt).powi(2) / 12.0, "kn {:e}: duration off by {:e}", kn, dur);
+    }
+}
+
+/// The thesis' grain-grain pair as its deck writes it (Annex 1: kn 2e5, η_n 5.717, d = 1, density 1.91,
+/// mass_velocity, timestep 1e-4), at a typical 0.5 m/s: t_col = 4.967e-3 s (49.7 steps) and e_n = 0.9859, not the
+/// 0.972 of the thesis' Table 1, which would take the same η_n as an absolute dashpot (finding 3 of
+/// lammps-subset.md). Measured: 50 steps in contact, t_col 4.9660e-3 s (−3.1e-4 relative), e_n 0.98548 (−4.3e-4);
+/// the e_n tolerance, 2 β dt = 5.7e-4 relative, separates 0.986 from 0.972 by twenty widths.
+#[test]
+fn thesis_grain_grain_contact() {
+    let (kn, eta) = (2e5, 5.717);
+    let (c, tcol, e, dt) = head_on(kn, eta, 0.5, Some(1e-4));
+    check_collision("thesis grain-grain", &c, tcol, e, dt, 0.5 * eta);
+    assert!((tcol - 4.967e-3).abs() < 1e-6 && (e - 0.9859).abs() < 1e-4, "analytic values: {} s, {}", tcol, e);
+    // What an absolute dashpot (damping velocity: γ = η_n) would give: e = exp(−π (η/2m_eff) / ω_d).
+    let meff = 0.5 * sphere_mass(1.0, 1.91);
+    let (_, e_velocity) = analytic(kn, eta / meff, meff);
+    assert!((e_velocity - 0.9720).abs() < 1e-3 && (c.restitution - e_velocity).abs() > 0.01);
+}
