@@ -219,3 +219,78 @@ fn thesis_grain_grain_contact() {
     let (_, e_velocity) = analytic(kn, eta / meff, meff);
     assert!((e_velocity - 0.9720).abs() < 1e-3 && (c.restitution - e_velocity).abs() > 0.01);
 }
+
+/// A sphere dropped (no gravity) on the bottom cap of a cylinder with the thesis' grain-wall dashpot:
+/// fix wall/gran/region hooke/history 2e5 NULL 44.809 NULL 0.596 1, so m_eff = m and β = γ_n/2 = 22.4 s⁻¹:
+/// t_col = π/sqrt(k_n/m − β²) = 7.03e-3 s (70.3 steps at 1e-4) and e_n = 0.8542. Measured: 70 steps,
+/// t_col −1.2e-3 relative, e_n 0.85498 (+9.1e-4); tolerances 2.4e-3 and 4.5e-3.
+#[test]
+fn wall_normal_restitution() {
+    let (kn, gamma_n, dt) = (2e5, 44.809, 1e-4);
+    let m = sphere_mass(1.0, 1.91);
+    let (tcol, e) = analytic(kn, gamma_n, m);
+    let u = 0.5;
+    let z0 = 0.5 + u * 5.5 * dt;
+    let data = data_file([-4.0, -4.0, -1.0], [4.0, 4.0, 11.0], &[([0.0, 0.0, z0], [0.0, 0.0, -u], [0.0; 3])]);
+    let deck = format!(
+        "units si\natom_style sphere\nboundary f f f\nnewton off\ncomm_modify vel yes\nread_data data.in\n\
+         region R cylinder z 0 0 3 0 10 units box\ntimestep {dt:?}\nfix 1 all nve/sphere\n\
+         fix 3 all wall/gran/region hooke/history {kn:?} NULL {gamma_n:?} NULL 0.596 1 region R\n{DUMP}run 120\n"
+    );
+    let snaps = run(&deck, &data);
+    let c = measure(&snaps, dt, |s| 0.5 - col(s, "z", 0), |s| -col(s, "vz", 0), |s| 0.5 * m * col(s, "vz", 0).powi(2));
+    check_collision("wall", &c, tcol, e, dt, 0.5 * gamma_n);
+}
+
+/// Coulomb's law on a flat wall: a sphere resting on the bottom cap under gravity (at its equilibrium overlap
+/// m g / k_n) is launched at v_0 = 1 m/s without spin. While it slips, |F_t| = μ F_n (to rounding) and it decelerates
+/// at μ g while its spin grows at (μ m g R)/(0.4 m R²); at no step may |F_t| exceed μ F_n. Whatever the friction law
+/// does in between, the wall force acts at the contact point (lever arm R in this model, §7.3), so the angular
+/// momentum about that point, m v R + 0.4 m R² ω, is conserved and the sphere ends rolling at v = 5/7 v_0, R ω = v.
+/// Slip ends near t = v_0/(3.5 μ g) = 0.058 s (583 steps); the run lasts 3000. Measured: 579 Coulomb-limited
+/// steps (the last at 579), max |F_t|/(μ F_n) − 1 = 2.2e-16; at mid-slip v within 2.5e-4 and ω within 1.7e-3
+/// relative of the rigid-body values (the tangential dashpot, not Coulomb, takes over in the last steps of slip);
+/// final v = 0.714285 against 5/7 = 0.714286, R ω = v to 3e-6.
+#[test]
+fn sliding_on_a_wall_obeys_coulomb_and_ends_rolling() {
+    let (kn, mu, g, dt, v0) = (2e5, 0.5, 9.81, 1e-4, 1.0);
+    let m = sphere_mass(1.0, 1.91);
+    let z0 = 0.5 - m * g / kn;
+    let data = data_file([-4.0, -4.0, -1.0], [4.0, 4.0, 11.0], &[([-2.0, 0.0, z0], [v0, 0.0, 0.0], [0.0; 3])]);
+    let deck = format!(
+        "units si\natom_style sphere\nboundary f f f\nnewton off\ncomm_modify vel yes\nread_data data.in\n\
+         region R cylinder z 0 0 3.5 0 10 units box\ntimestep {dt:?}\nfix 1 all nve/sphere\n\
+         fix 2 all gravity {g:?} vector 0 0 -1\n\
+         fix 3 all wall/gran/region hooke/history {kn:?} NULL 44.8 NULL {mu:?} 1 region R\n{DUMP}run 3000\n"
+    );
+    let snaps = run(&deck, &data);
+    let (mut slipping, mut worst) = (0usize, 0.0f64);
+    let mut last_slip = 0;
+    for s in &snaps[1..] {
+        // Dumped forces are the totals after post_force: wall + gravity.
+        let fn_ = col(s, "fz", 0) + m * g;
+        let ft = col(s, "fx", 0).hypot(col(s, "fy", 0));
+        let ratio = ft / (mu * fn_);
+        worst = worst.max(ratio);
+        if (ratio - 1.0).abs() <= 1e-12 {
+            slipping += 1;
+            last_slip = s.step;
+        }
+    }
+    eprintln!("wall slip: {} Coulomb-limited steps, the last at step {}, max |F_t|/(mu F_n) - 1 = {:.2e}", slipping, last_slip, worst - 1.0);
+    assert!(worst <= 1.0 + 1e-12, "|F_t| exceeded mu F_n by {:e}", worst - 1.0);
+    let t_roll = v0 / (3.5 * mu * g);
+    assert!(slipping as f64 >= 0.5 * t_roll / dt && (last_slip as f64) < t_roll / dt, "slip phase: {} steps, last {}", slipping, last_slip);
+    // Mid-slip kinematics: v = v_0 − μ g t, ω = 2.5 μ g t / R (the normal force is m g to ~1e-3 here).
+    let mid = &snaps[(0.5 * t_roll / dt) as usize];
+    let t = mid.step as f64 * dt;
+    let (v, w) = (col(mid, "vx", 0), col(mid, "omegay", 0));
+    eprintln!("mid-slip t = {:.4} s: v {:.6} vs {:.6}, omega {:.6} vs {:.6}", t, v, v0 - mu * g * t, w, 2.5 * mu * g * t / 0.5);
+    assert!((v - (v0 - mu * g * t)).abs() < 2e-3 * v0);
+    assert!((w - 2.5 * mu * g * t / 0.5).abs() < 2e-3 * v0 / 0.5);
+    let end = snaps.last().expect("snapshots");
+    let (v, w) = (col(end, "vx", 0), col(end, "omegay", 0));
+    eprintln!("final: v {:.6} (5/7 v0 = {:.6}), R omega {:.6}", v, 5.0 / 7.0 * v0, 0.5 * w);
+    assert!((v / (5.0 / 7.0 * v0) - 1.0).abs() < 1e-3, "final speed {}", v);
+    assert!((0.5 * w - v).abs() < 1e-3 * v, "not rolling: v {} R omega {}", v, 0.5 * w);
+}
