@@ -27,6 +27,7 @@
 //! * the contact starts and ends between steps, yet the dashpot acts on the whole first and last step with the
 //!   full approach speed: up to β dt extra dissipation at each end, so ln e_n is off by at most ~2 β dt;
 //! * counting whole steps in contact quantises t_col by ±dt (2 %).
+//!
 //! Hence: the step count to ±1, the duration measured between the free-flight lines on both sides of the contact
 //! (exact outside it) to (ω dt)²/12 + β dt, and e_n to 2 β dt relative. Measured figures are given per test.
 

@@ -123,9 +123,7 @@ fn contact_stats(snaps: &[Snap], mu: f64, period: Option<f64>) -> (usize, usize,
         let (a, b) = (&s.rows[0], &s.rows[1]);
         let mut d = sub(&a[2..5], &b[2..5]);
         if let Some(l) = period {
-            for k in 0..2 {
-                d[k] -= l * (d[k] / l).round();
-            }
+            min_image_xy(&mut d, l);
         }
         let r = norm(&d);
         if r >= 1.0 {
@@ -145,12 +143,22 @@ fn contact_stats(snaps: &[Snap], mu: f64, period: Option<f64>) -> (usize, usize,
     (contact, slide, stick)
 }
 
+/// Nearest image of a separation along periodic x and y of length `l`.
+fn min_image_xy(d: &mut [f64; 3], l: f64) {
+    for c in d.iter_mut().take(2) {
+        *c -= l * (*c / l).round();
+    }
+}
+
 fn box_lines(lo: [f64; 3], hi: [f64; 3]) -> String {
     format!("{} {} xlo xhi\n{} {} ylo yhi\n{} {} zlo zhi\n", lo[0], hi[0], lo[1], hi[1], lo[2], hi[2])
 }
 
-/// Data file; atoms are `(type, x, y, z, v, omega)`, d = 1, density 1.91, image flags 0.
-fn data_file(ntypes: usize, lo: [f64; 3], hi: [f64; 3], atoms: &[(usize, [f64; 3], [f64; 3], [f64; 3])]) -> String {
+/// One atom of a data file: type, position, velocity, spin.
+type AtomSpec = (usize, [f64; 3], [f64; 3], [f64; 3]);
+
+/// Data file; d = 1, density 1.91, image flags 0.
+fn data_file(ntypes: usize, lo: [f64; 3], hi: [f64; 3], atoms: &[AtomSpec]) -> String {
     let mut s = format!("sablier probe\n\n{} atoms\n{} atom types\n\n{}\nAtoms # sphere\n\n", atoms.len(), ntypes, box_lines(lo, hi));
     for (i, (t, x, _, _)) in atoms.iter().enumerate() {
         s += &format!("{} {} 1.0 1.91 {:?} {:?} {:?} 0 0 0\n", i + 1, t, x[0], x[1], x[2]);
@@ -375,9 +383,7 @@ fn periodic_contact_survives_wraps() {
         let ft = |k: usize| {
             let r = &ss[k].rows[0];
             let mut d = sub(&r[2..5], &ss[k].rows[1][2..5]);
-            for q in 0..2 {
-                d[q] -= 4.0 * (d[q] / 4.0).round();
-            }
+            min_image_xy(&mut d, 4.0);
             let n = norm(&d);
             let f = &r[11..14];
             let fnn = (f[0] * d[0] + f[1] * d[1] + f[2] * d[2]) / n;
