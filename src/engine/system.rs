@@ -170,10 +170,12 @@ impl System {
         let bit = f.groupbit;
         match &f.kind {
             FixKind::NveSphere(n) => n.initial_integrate(&mut self.atoms, bit, dt),
-            FixKind::Move(m) => {
+            FixKind::MoveVariable(m) => {
                 let zero = [0.0; 6];
                 m.initial_integrate(&mut self.atoms, &self.domain, bit, dt, values.unwrap_or(&zero))
             }
+            FixKind::MoveLinear(m) => m.initial_integrate(&mut self.atoms, &self.domain, bit, dt, self.step),
+            FixKind::MoveWiggle(m) => m.initial_integrate(&mut self.atoms, &self.domain, bit, dt, self.step),
             _ => {}
         }
     }
@@ -219,7 +221,9 @@ impl System {
             let bit = f.groupbit;
             match &f.kind {
                 FixKind::NveSphere(n) => n.final_integrate(&mut self.atoms, bit, dt),
-                FixKind::Move(m) => m.final_integrate(&mut self.atoms, bit, dt),
+                FixKind::MoveVariable(m) => m.final_integrate(&mut self.atoms, bit, dt),
+                FixKind::MoveLinear(m) => m.final_integrate(&mut self.atoms, bit, dt),
+                FixKind::MoveWiggle(m) => m.final_integrate(&mut self.atoms, bit, dt),
                 _ => {}
             }
         }

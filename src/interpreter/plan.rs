@@ -107,7 +107,15 @@ pub fn describe_run(it: &Interpreter, steps: i64) -> Option<RunPlan> {
         let d = match &f.kind {
             FixKind::NveSphere(_) => format!("fix {} {} nve/sphere: velocity Verlet of x, v, omega", f.id, f.group),
             FixKind::Gravity(g) => format!("fix {} {} gravity: a = ({}, {}, {})", f.id, f.group, g.acc[0], g.acc[1], g.acc[2]),
-            FixKind::Move(m) => {
+            FixKind::MoveLinear(m) => {
+                let v: Vec<String> = m.velocity.iter().map(|c| c.map(|x| x.to_string()).unwrap_or_else(|| "free".into())).collect();
+                format!("fix {} {} move linear: v = ({}) from step {}; free components integrated by the fix, spin left unchanged", f.id, f.group, v.join(", "), m.origin.time_origin)
+            }
+            FixKind::MoveWiggle(m) => {
+                let a: Vec<String> = m.amplitude.iter().map(|c| c.map(|x| x.to_string()).unwrap_or_else(|| "free".into())).collect();
+                format!("fix {} {} move wiggle: A = ({}), period {} from step {}; free components integrated by the fix, spin left unchanged", f.id, f.group, a.join(", "), m.period, m.origin.time_origin)
+            }
+            FixKind::MoveVariable(m) => {
                 let names = it.move_vars.get(&f.id).cloned().unwrap_or_default();
                 let labels = ["x", "y", "z", "vx", "vy", "vz"];
                 let set: Vec<String> = (0..6).filter(|&k| m.given[k]).map(|k| format!("{}=v_{}", labels[k], names[k].clone().unwrap_or_default())).collect();

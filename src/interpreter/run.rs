@@ -138,7 +138,7 @@ fn run_steps(it: &mut Interpreter, n: i64) -> Result<(), DeckError> {
     let move_fixes: Vec<(usize, String)> = it
         .sys
         .as_ref()
-        .map(|s| s.fixes.iter().enumerate().filter(|(_, f)| matches!(f.kind, FixKind::Move(_))).map(|(k, f)| (k, f.id.clone())).collect())
+        .map(|s| s.fixes.iter().enumerate().filter(|(_, f)| matches!(f.kind, FixKind::MoveVariable(_))).map(|(k, f)| (k, f.id.clone())).collect())
         .unwrap_or_default();
     let nfix = it.sys.as_ref().map(|s| s.fixes.len()).unwrap_or(0);
     for _ in 0..n {

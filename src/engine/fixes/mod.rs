@@ -2,12 +2,18 @@
 //! Output fixes (`fix print`) belong to the interpreter, which owns text.
 
 pub mod gravity;
+pub mod move_free;
+pub mod move_linear;
+pub mod move_origin;
 pub mod move_variable;
+pub mod move_wiggle;
 pub mod nve_sphere;
 pub mod wall_gran_region;
 
 pub use gravity::Gravity;
+pub use move_linear::MoveLinear;
 pub use move_variable::MoveVariable;
+pub use move_wiggle::MoveWiggle;
 pub use nve_sphere::NveSphere;
 pub use wall_gran_region::{WallGranRegion, WallModel};
 
@@ -16,7 +22,9 @@ pub use wall_gran_region::{WallGranRegion, WallModel};
 pub enum FixKind {
     NveSphere(NveSphere),
     Gravity(Gravity),
-    Move(MoveVariable),
+    MoveVariable(MoveVariable),
+    MoveLinear(MoveLinear),
+    MoveWiggle(MoveWiggle),
     WallGranRegion(WallGranRegion),
 }
 
@@ -25,7 +33,7 @@ impl FixKind {
         match self {
             FixKind::NveSphere(_) => "nve/sphere",
             FixKind::Gravity(_) => "gravity",
-            FixKind::Move(_) => "move",
+            FixKind::MoveVariable(_) | FixKind::MoveLinear(_) | FixKind::MoveWiggle(_) => "move",
             FixKind::WallGranRegion(_) => "wall/gran/region",
         }
     }

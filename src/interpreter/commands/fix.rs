@@ -1,7 +1,7 @@
 //! `fix` and `unfix` (`src/modify.cpp`): the fix style table, group lookup, replacement of a
 //! fix with the same ID in place, and each style's arguments.
 
-use crate::engine::fixes::{Fix, FixKind, Gravity, MoveVariable, NveSphere, WallGranRegion, WallModel};
+use crate::engine::fixes::{Fix, FixKind, Gravity, MoveLinear, MoveVariable, MoveWiggle, NveSphere, WallGranRegion, WallModel};
 use crate::engine::Vec3;
 use crate::interpreter::args::Args;
 use crate::interpreter::error::DeckError;
@@ -79,44 +79,7 @@ pub fn fix(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
                 _ => return Err(DeckError::illegal("Illegal fix gravity command").at_word(5)),
             }
         }
-        "move" => {
-            a.require(5)?;
-            match a.word(4) {
-                "variable" => {
-                    if a.len() < 11 {
-                        return Err(DeckError::illegal("Illegal fix move command").at_word(a.len() - 1));
-                    }
-                    let mut names: [Option<String>; 6] = Default::default();
-                    for k in 0..6 {
-                        let w = a.word(5 + k);
-                        if w == "NULL" {
-                            continue;
-                        }
-                        let Some(n) = w.strip_prefix("v_") else {
-                            return Err(DeckError::illegal("Illegal fix move command").at_word(5 + k).with_help("each of the six arguments is NULL or v_name"));
-                        };
-                        names[k] = Some(n.to_string());
-                    }
-                    let mut i = 11;
-                    while i < a.len() {
-                        if a.word(i) == "units" && matches!(a.word(i + 1), "box" | "lattice") {
-                            i += 2;
-                        } else {
-                            return Err(DeckError::illegal("Illegal fix move command")
-                                .at_word(i)
-                                .with_help("only `units box|lattice` may follow the six variables; a lost `#` often turns a comment into arguments here"));
-                        }
-                    }
-                    let given = [0, 1, 2, 3, 4, 5].map(|k| names[k].is_some());
-                    let sys = it.sys.as_ref().ok_or_else(|| a.illegal(0))?;
-                    let m = MoveVariable::new(given, &sys.atoms, &sys.domain, groupbit);
-                    it.move_vars.insert(id.clone(), names);
-                    FixKind::Move(m)
-                }
-                "linear" | "wiggle" | "rotate" | "transrot" => return Err(DeckError::unsupported(format!("fix move {}", a.word(4))).at_word(4).with_help("sablier implements fix move variable")),
-                _ => return Err(DeckError::illegal("Illegal fix move command").at_word(4)),
-            }
-        }
+        "move" => parse_move(it, a, &id, groupbit)?,
         "wall/gran/region" => parse_wall(it, a)?,
         _ => return Err(a.illegal(3)),
     };
@@ -131,6 +94,93 @@ pub fn fix(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     it.fix_order.retain(|x| x != &id);
     it.fix_order.push(id);
     let _ = order;
+    Ok(())
+}
+
+/// `fix ID group move linear|wiggle|variable ...` with LAMMPS's argument counts (`FixMove::FixMove`).
+/// Words here count from `fix` = 0, so LAMMPS's `arg[k]` is word k + 1.
+fn parse_move(it: &mut Interpreter, a: &Args, id: &str, groupbit: u32) -> Result<FixKind, DeckError> {
+    let illegal = |i: usize| DeckError::illegal("Illegal fix move command").at_word(i.min(a.len().saturating_sub(1)));
+    a.require(5)?;
+    // A number or NULL for each of three components (`utils::numeric` on anything but NULL).
+    let triple = |first: usize| -> Result<[Option<f64>; 3], DeckError> {
+        let mut out = [None; 3];
+        for (k, o) in out.iter_mut().enumerate() {
+            if a.word(first + k) != "NULL" {
+                *o = Some(a.num(first + k)?);
+            }
+        }
+        Ok(out)
+    };
+    let sys = it.sys.as_ref().ok_or_else(|| a.illegal(0))?;
+    let step = sys.step;
+    let kind = match a.word(4) {
+        "linear" => {
+            if a.len() < 8 {
+                return Err(illegal(a.len()).with_help("fix move linear needs Vx Vy Vz (each a number or NULL)"));
+            }
+            let v = triple(5)?;
+            move_units(a, 8)?;
+            FixKind::MoveLinear(MoveLinear::new(v, &sys.atoms, &sys.domain, groupbit, step))
+        }
+        "wiggle" => {
+            if a.len() < 9 {
+                return Err(illegal(a.len()).with_help("fix move wiggle needs Ax Ay Az period (amplitudes a number or NULL)"));
+            }
+            let amp = triple(5)?;
+            let period = a.num(8)?;
+            if period <= 0.0 {
+                return Err(illegal(8).with_help("the period must be positive"));
+            }
+            move_units(a, 9)?;
+            FixKind::MoveWiggle(MoveWiggle::new(amp, period, &sys.atoms, &sys.domain, groupbit, step))
+        }
+        "variable" => {
+            if a.len() < 11 {
+                return Err(illegal(a.len()));
+            }
+            let mut names: [Option<String>; 6] = Default::default();
+            for (k, name) in names.iter_mut().enumerate() {
+                let w = a.word(5 + k);
+                if w == "NULL" {
+                    continue;
+                }
+                let Some(n) = w.strip_prefix("v_") else {
+                    return Err(illegal(5 + k).with_help("each of the six arguments is NULL or v_name"));
+                };
+                *name = Some(n.to_string());
+            }
+            move_units(a, 11)?;
+            let given = [0, 1, 2, 3, 4, 5].map(|k| names[k].is_some());
+            let m = MoveVariable::new(given, &sys.atoms, &sys.domain, groupbit, step);
+            it.move_vars.insert(id.to_string(), names);
+            return Ok(FixKind::MoveVariable(m));
+        }
+        "rotate" | "trans/rot" | "transrot" => {
+            return Err(DeckError::unsupported(format!("fix move {}", a.word(4))).at_word(4).with_help("sablier implements fix move linear, wiggle and variable"))
+        }
+        _ => return Err(illegal(4).with_help("the styles are linear, wiggle, rotate and variable")),
+    };
+    // A replaced `fix move variable` must not keep evaluating its old variables.
+    it.move_vars.remove(id);
+    Ok(kind)
+}
+
+/// The optional `units box|lattice` of fix move, from word `i` on. The lattice scale is 1 (sablier has
+/// no `lattice` command and LAMMPS's default lattice is `none 1.0`), so both mean box units.
+fn move_units(a: &Args, mut i: usize) -> Result<(), DeckError> {
+    while i < a.len() {
+        if a.word(i) == "units" && a.has(i + 1) {
+            if !matches!(a.word(i + 1), "box" | "lattice") {
+                return Err(DeckError::illegal("Illegal fix move command").at_word(i + 1).with_help("units is box or lattice"));
+            }
+            i += 2;
+        } else {
+            return Err(DeckError::illegal("Illegal fix move command")
+                .at_word(i)
+                .with_help("only `units box|lattice` may follow the motion arguments; a lost `#` often turns a comment into arguments here"));
+        }
+    }
     Ok(())
 }
 

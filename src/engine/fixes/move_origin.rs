@@ -1,0 +1,40 @@
+//! What every `fix move` style remembers from the moment it was defined (`FixMove::FixMove` in
+//! `src/fix_move.cpp`): the unwrapped position of each group atom, kept by atom tag so it survives
+//! re-sorting and lost atoms, and the timestep of creation (`time_origin`).
+
+use std::collections::HashMap;
+
+use crate::engine::atoms::Atoms;
+use crate::engine::domain::Domain;
+use crate::engine::Vec3;
+
+#[derive(Clone, Debug)]
+pub struct MoveOrigin {
+    xoriginal: HashMap<i64, Vec3>,
+    /// Step at which the fix was defined; `linear` and `wiggle` measure their time from it.
+    pub time_origin: i64,
+}
+
+impl MoveOrigin {
+    pub fn capture(atoms: &Atoms, domain: &Domain, groupbit: u32, step: i64) -> MoveOrigin {
+        let mut xoriginal = HashMap::new();
+        for i in 0..atoms.len() {
+            if atoms.mask[i] & groupbit != 0 {
+                xoriginal.insert(atoms.tag[i], domain.unmap(&atoms.x[i], &atoms.image[i]));
+            }
+        }
+        MoveOrigin { xoriginal, time_origin: step }
+    }
+
+    /// The creation position of atom `tag`. Group membership is fixed and atoms are never created
+    /// during a run, so a group atom always has one; `fallback` only keeps this total.
+    pub fn x0(&self, tag: i64, fallback: Vec3) -> Vec3 {
+        self.xoriginal.get(&tag).copied().unwrap_or(fallback)
+    }
+
+    /// `delta` of `FixMove::initial_integrate`: elapsed time since creation, with the current dt
+    /// for every step (LAMMPS multiplies the step difference by today's dt).
+    pub fn elapsed(&self, step: i64, dt: f64) -> f64 {
+        (step - self.time_origin) as f64 * dt
+    }
+}
