@@ -4,7 +4,7 @@
 //! Operation order follows LAMMPS so single contacts agree bit for bit.
 
 use crate::engine::atoms::Atoms;
-use crate::engine::region::{Contact, Region};
+use crate::engine::region::{Contact, Region, CMAX};
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum WallModel {
@@ -26,7 +26,8 @@ pub struct WallGranRegion {
     ncontact: Vec<usize>,
     walls: Vec<[usize; 3]>,
     history: Vec<[[f64; 3]; 3]>,
-    scratch: Vec<Contact>,
+    /// `Region::contact`: written from slot 0 by each surface query and kept between them.
+    contacts: [Contact; CMAX],
 }
 
 #[derive(Debug, thiserror::Error)]
@@ -50,7 +51,7 @@ impl WallGranRegion {
             ncontact: vec![0; natoms],
             walls: vec![[0; 3]; natoms],
             history: vec![[[0.0; 3]; 3]; natoms],
-            scratch: Vec::with_capacity(3),
+            contacts: [Contact::default(); CMAX],
         }
     }
 
@@ -73,17 +74,15 @@ impl WallGranRegion {
             if !self.region.matches(&x) {
                 continue;
             }
-            let mut contacts = std::mem::take(&mut self.scratch);
-            self.region.surface_interior(&x, atoms.radius[i], &mut contacts);
-            let nc = contacts.len();
+            let nc = self.region.surface(&x, atoms.radius[i], &mut self.contacts);
             if nc > tmax {
-                self.scratch = contacts;
                 return Err(WallError::TooManyContacts);
             }
+            let contacts = self.contacts;
+            let contacts = &contacts[..nc.min(CMAX)];
             if use_history {
                 if nc == 0 {
                     self.ncontact[i] = 0;
-                    self.scratch = contacts;
                     continue;
                 }
                 if nc == 1 {
@@ -94,10 +93,10 @@ impl WallGranRegion {
                         self.walls[i][0] = iwall;
                         self.history[i][0] = [0.0; 3];
                     } else if self.ncontact[i] > 1 || iwall != self.walls[i][0] {
-                        self.update_contacts(i, &contacts, &mut c2r);
+                        self.update_contacts(i, contacts, &mut c2r);
                     }
                 } else {
-                    self.update_contacts(i, &contacts, &mut c2r);
+                    self.update_contacts(i, contacts, &mut c2r);
                 }
             }
             for (ic, c) in contacts.iter().enumerate() {
@@ -116,7 +115,6 @@ impl WallGranRegion {
                     WallModel::Hooke => self.hooke(rsq, c.del.into(), atoms, i, meff),
                 }
             }
-            self.scratch = contacts;
         }
         Ok(())
     }

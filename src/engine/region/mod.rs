@@ -1,7 +1,14 @@
-//! Geometric regions (`src/region.cpp`, `region_cylinder.cpp`, `region_block.cpp`): inside tests
-//! for groups and counts, and the surface contacts `fix wall/gran/region` uses.
+//! Geometric regions (`src/region.cpp`): the shapes, inside tests for groups and counts, and
+//! `Region::surface`, which hands out to the shape modules (`block.rs`, `cylinder.rs`) the
+//! surface contacts `fix wall/gran/region` uses.
 
 use super::Vec3;
+
+mod block;
+mod cylinder;
+
+/// Size of the contact buffer: a block can be near all six planes (`cmax` in LAMMPS).
+pub const CMAX: usize = 6;
 
 #[derive(Clone, Debug, PartialEq)]
 pub enum Shape {
@@ -23,7 +30,7 @@ pub struct Region {
 
 /// One wall contact: distance `r` from the surface, vector from the surface point to the
 /// centre, and which face (`iwall`), as `Region::contact` in LAMMPS.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Contact {
     pub r: f64,
     pub del: Vec3,
@@ -57,59 +64,36 @@ impl Region {
         self.inside(x) != !self.interior
     }
 
-    /// Surfaces within `cutoff` of `x`, for `side in` regions without open-face exterior
-    /// checks (`surface_interior`). Returns None for configurations we do not implement.
-    pub fn surface_interior(&self, x: &Vec3, cutoff: f64, out: &mut Vec<Contact>) {
-        out.clear();
-        match &self.shape {
+    /// `Region::surface`: the surfaces within `cutoff` of `x`, written into `buf` from index 0;
+    /// returns how many. Interior regions see their inner faces, `side out` regions the outer
+    /// surface. With open faces LAMMPS calls `surface_exterior` and then `surface_interior`, both
+    /// writing from slot 0, and returns the sum: a particle inside sees the inner faces, one that
+    /// left through an open face sees the outside of the closed faces and the rims of the open
+    /// ones. `buf` persists between calls as `Region::contact` does, so the count and slots agree
+    /// with LAMMPS even in the on-the-surface case where both report a contact.
+    pub fn surface(&self, x: &Vec3, cutoff: f64, buf: &mut [Contact; CMAX]) -> usize {
+        let open = self.open_any();
+        let exterior = |buf: &mut [Contact; CMAX]| match &self.shape {
+            Shape::Block { lo, hi } => block::surface_exterior(lo, hi, &self.open, x, cutoff, buf),
             Shape::Cylinder { axis, c1, c2, radius, lo, hi } => {
-                let ax = *axis;
-                let (a, b) = other_axes(ax);
-                let del1 = x[a] - c1;
-                let del2 = x[b] - c2;
-                let r = (del1 * del1 + del2 * del2).sqrt();
-                if r > *radius || x[ax] < *lo || x[ax] > *hi {
-                    return;
-                }
-                let delta = radius - r;
-                if delta < cutoff && r > 0.0 && !self.open[2] {
-                    let mut d = Vec3::zeros();
-                    d[a] = del1 * (1.0 - radius / r);
-                    d[b] = del2 * (1.0 - radius / r);
-                    out.push(Contact { r: delta, del: d, iwall: 2 });
-                }
-                let delta = x[ax] - lo;
-                if delta < cutoff && !self.open[0] {
-                    let mut d = Vec3::zeros();
-                    d[ax] = delta;
-                    out.push(Contact { r: delta, del: d, iwall: 0 });
-                }
-                let delta = hi - x[ax];
-                if delta < cutoff && !self.open[1] {
-                    let mut d = Vec3::zeros();
-                    d[ax] = -delta;
-                    out.push(Contact { r: delta, del: d, iwall: 1 });
-                }
+                cylinder::surface_exterior(&cylinder::Cyl { axis: *axis, c1: *c1, c2: *c2, radius: *radius, lo: *lo, hi: *hi }, &self.open, x, cutoff, buf)
             }
-            Shape::Block { lo, hi } => {
-                if (0..3).any(|k| x[k] < lo[k] || x[k] > hi[k]) {
-                    return;
-                }
-                for k in 0..3 {
-                    let delta = x[k] - lo[k];
-                    if delta < cutoff && !self.open[2 * k] {
-                        let mut d = Vec3::zeros();
-                        d[k] = delta;
-                        out.push(Contact { r: delta, del: d, iwall: 2 * k });
-                    }
-                    let delta = hi[k] - x[k];
-                    if delta < cutoff && !self.open[2 * k + 1] {
-                        let mut d = Vec3::zeros();
-                        d[k] = -delta;
-                        out.push(Contact { r: delta, del: d, iwall: 2 * k + 1 });
-                    }
-                }
+        };
+        let interior = |buf: &mut [Contact; CMAX]| match &self.shape {
+            Shape::Block { lo, hi } => block::surface_interior(lo, hi, &self.open, x, cutoff, buf),
+            Shape::Cylinder { axis, c1, c2, radius, lo, hi } => {
+                cylinder::surface_interior(&cylinder::Cyl { axis: *axis, c1: *c1, c2: *c2, radius: *radius, lo: *lo, hi: *hi }, &self.open, x, cutoff, buf)
             }
+        };
+        if !open {
+            if self.interior {
+                interior(buf)
+            } else {
+                exterior(buf)
+            }
+        } else {
+            let n = exterior(buf);
+            n + interior(buf)
         }
     }
 
@@ -129,6 +113,12 @@ impl Region {
             Shape::Block { lo, hi } => (0..3).map(|k| (hi[k] - lo[k]).max(0.0)).product(),
         }
     }
+}
+
+/// `Region::add_contact`: the contact with surface point `p`, del = x - p.
+fn contact_from_point(x: &Vec3, p: &Vec3, iwall: usize) -> Contact {
+    let del = Vec3::new(x[0] - p[0], x[1] - p[1], x[2] - p[2]);
+    Contact { r: (del[0] * del[0] + del[1] * del[1] + del[2] * del[2]).sqrt(), del, iwall }
 }
 
 fn other_axes(axis: usize) -> (usize, usize) {
