@@ -219,9 +219,6 @@ fn parse_wall(it: &mut Interpreter, a: &Args) -> Result<FixKind, DeckError> {
     let Some(region) = it.regions.iter().find(|r| r.id == rid).cloned() else {
         return Err(DeckError::illegal("Region ID for fix wall/gran/region does not exist").at_word(i + 1));
     };
-    if !region.interior {
-        return Err(DeckError::unsupported("fix wall/gran/region on a `side out` region").at_word(i + 1).with_help("sablier implements walls on the inside of a block or cylinder, with or without open faces"));
-    }
     i += 2;
     if i < a.len() {
         return Err(DeckError::unsupported(format!("fix wall/gran/region keyword {}", a.word(i))).at_word(i));
