@@ -1,6 +1,7 @@
 //! `fix wall/gran/region` with the old-style `hooke` and `hooke/history` laws
 //! (`src/GRANULAR/fix_wall_gran.cpp`, `fix_wall_gran_region.cpp`): a static region's surfaces push
-//! on particles whose centre is inside the region, with per-particle, per-face shear history.
+//! on particles whose centre matches the region (inside for `side in`, outside for `side out`,
+//! anywhere with open faces; see `Region::surface`), with per-particle, per-face shear history.
 //! Operation order follows LAMMPS so single contacts agree bit for bit.
 
 use crate::engine::atoms::Atoms;

@@ -128,3 +128,77 @@ fn other_axes(axis: usize) -> (usize, usize) {
         _ => (0, 1),
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn block(open: &[usize], interior: bool) -> Region {
+        let mut o = [false; 6];
+        for &f in open {
+            o[f] = true;
+        }
+        Region { id: "b".into(), shape: Shape::Block { lo: Vec3::repeat(-1.0), hi: Vec3::repeat(1.0) }, interior, open: o }
+    }
+
+    fn cylinder(open: &[usize]) -> Region {
+        let mut o = [false; 6];
+        for &f in open {
+            o[f] = true;
+        }
+        Region { id: "c".into(), shape: Shape::Cylinder { axis: 2, c1: 0.0, c2: 0.0, radius: 1.0, lo: -1.0, hi: 1.0 }, interior: true, open: o }
+    }
+
+    #[test]
+    fn block_corner_touches_three_faces() {
+        let mut buf = [Contact::default(); CMAX];
+        let n = block(&[], true).surface(&Vec3::new(0.9, 0.95, -0.9), 0.2, &mut buf);
+        assert_eq!(n, 3);
+        assert_eq!([buf[0].iwall, buf[1].iwall, buf[2].iwall], [1, 3, 4]);
+        assert!((buf[1].del[1] + 0.05).abs() < 1e-15);
+    }
+
+    #[test]
+    fn open_block_top_lets_a_particle_out_and_its_rim_is_an_edge() {
+        let b = block(&[5], true);
+        let mut buf = [Contact::default(); CMAX];
+        // Above the open top, beyond the xhi face: the nearest closed surface is the edge x = 1, z = 1.
+        let n = b.surface(&Vec3::new(1.06, 0.0, 1.08), 0.2, &mut buf);
+        assert_eq!(n, 1);
+        assert!((buf[0].del - Vec3::new(0.06, 0.0, 0.08)).norm() < 1e-15);
+        assert!((buf[0].r - 0.1).abs() < 1e-15);
+        // Right above the open face, nothing is near.
+        assert_eq!(b.surface(&Vec3::new(0.0, 0.0, 1.1), 0.2, &mut buf), 0);
+        // Inside, the top face is not a wall.
+        assert_eq!(b.surface(&Vec3::new(0.0, 0.0, 0.95), 0.2, &mut buf), 0);
+        // With open faces every point matches the region.
+        assert!(b.matches(&Vec3::new(5.0, 5.0, 5.0)));
+    }
+
+    #[test]
+    fn open_bottom_cylinder_rim_from_below() {
+        let c = cylinder(&[0]);
+        let mut buf = [Contact::default(); CMAX];
+        // Below the open bottom, just inside the radius: the rim point (1, 0, -1).
+        let n = c.surface(&Vec3::new(0.9, 0.0, -1.05), 0.2, &mut buf);
+        assert_eq!(n, 1);
+        assert!((buf[0].del - Vec3::new(-0.1, 0.0, -0.05)).norm() < 1e-15);
+        // Outside the side wall: the closest point is on the side.
+        let n = c.surface(&Vec3::new(1.1, 0.0, 0.0), 0.2, &mut buf);
+        assert_eq!(n, 1);
+        assert!((buf[0].del - Vec3::new(0.1, 0.0, 0.0)).norm() < 1e-15);
+        // Inside near the bottom: only the side is near enough, the open cap is not a wall.
+        let n = c.surface(&Vec3::new(0.85, 0.0, -0.95), 0.2, &mut buf);
+        assert_eq!((n, buf[0].iwall), (1, 2));
+    }
+
+    #[test]
+    fn side_out_block_sees_one_contact_at_the_nearest_point() {
+        let b = block(&[], false);
+        let mut buf = [Contact::default(); CMAX];
+        let n = b.surface(&Vec3::new(1.1, 1.1, 0.0), 0.2, &mut buf);
+        assert_eq!(n, 1);
+        assert!((buf[0].del - Vec3::new(0.1, 0.1, 0.0)).norm() < 1e-15);
+        assert_eq!(b.surface(&Vec3::new(0.0, 0.0, 0.0), 0.2, &mut buf), 0);
+    }
+}
