@@ -30,10 +30,8 @@ pub fn final_integrate(atoms: &mut Atoms, groupbit: u32, dt: f64, free: [bool; 3
         if atoms.mask[i] & groupbit == 0 {
             continue;
         }
-        for k in 0..3 {
-            if free[k] {
-                kick(atoms, i, k, dtf);
-            }
+        for (k, _) in free.iter().enumerate().filter(|(_, &f)| f) {
+            kick(atoms, i, k, dtf);
         }
     }
 }

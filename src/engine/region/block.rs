@@ -56,10 +56,7 @@ pub fn surface_exterior(lo: &Vec3, hi: &Vec3, open: &[bool; 6], x: &Vec3, cutoff
     } else {
         let mut mindist = BIG;
         let mut found = false;
-        for face in 0..6 {
-            if open[face] {
-                continue;
-            }
+        for face in (0..6).filter(|&f| !open[f]) {
             let (dist, c) = closest_point(lo, hi, face, x);
             if dist < mindist {
                 p = c;
@@ -83,7 +80,7 @@ pub fn surface_exterior(lo: &Vec3, hi: &Vec3, open: &[bool; 6], x: &Vec3, cutoff
 /// Outward normal of face `i` (`face[i]` in `RegBlock`).
 fn normal(i: usize) -> Vec3 {
     let mut n = Vec3::zeros();
-    n[i / 2] = if i % 2 == 0 { -1.0 } else { 1.0 };
+    n[i / 2] = if i.is_multiple_of(2) { -1.0 } else { 1.0 };
     n
 }
 
