@@ -109,11 +109,11 @@ pub fn describe_run(it: &Interpreter, steps: i64) -> Option<RunPlan> {
             FixKind::Gravity(g) => format!("fix {} {} gravity: a = ({}, {}, {})", f.id, f.group, g.acc[0], g.acc[1], g.acc[2]),
             FixKind::MoveLinear(m) => {
                 let v: Vec<String> = m.velocity.iter().map(|c| c.map(|x| x.to_string()).unwrap_or_else(|| "free".into())).collect();
-                format!("fix {} {} move linear: v = ({}) from step {}; free components integrated by the fix, spin left unchanged", f.id, f.group, v.join(", "), m.origin.time_origin)
+                format!("fix {} {} move linear: v = ({}) from the fix's creation; free components integrated by the fix, spin left unchanged", f.id, f.group, v.join(", "))
             }
             FixKind::MoveWiggle(m) => {
                 let a: Vec<String> = m.amplitude.iter().map(|c| c.map(|x| x.to_string()).unwrap_or_else(|| "free".into())).collect();
-                format!("fix {} {} move wiggle: A = ({}), period {} from step {}; free components integrated by the fix, spin left unchanged", f.id, f.group, a.join(", "), m.period, m.origin.time_origin)
+                format!("fix {} {} move wiggle: A = ({}), period {} from the fix's creation (not per run); free components integrated by the fix, spin left unchanged", f.id, f.group, a.join(", "), m.period)
             }
             FixKind::MoveVariable(m) => {
                 let names = it.move_vars.get(&f.id).cloned().unwrap_or_default();
