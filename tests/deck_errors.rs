@@ -1,0 +1,613 @@
+//! Malformed decks and data files through the real binary, as a user would meet them: each must end with
+//! exit status 1 (never a panic's 101), LAMMPS's wording on the `error:` line, `--> file:LINE:COL` naming the
+//! physical line the user wrote, and a caret line under the offending word. When `lmp` is on PATH the same
+//! deck is run through it too, and its verdict is asserted: the same ERROR text where LAMMPS fails, success
+//! where sablier is deliberately stricter (duplicate atom ids, negative diameters, ...).
+//!
+//! Every deck below starts with `HEAD` (lines 1-5), so its first own line is line 6. The expected messages
+//! and LAMMPS verdicts were read from `lmp` (29 Sep 2021 - Update 2) on these very decks.
+
+mod common;
+
+use std::path::Path;
+use std::sync::OnceLock;
+
+/// Lines 1-5 of every deck.
+const HEAD: &str = "units si\natom_style sphere\natom_modify map array\nboundary p p f\ncomm_modify vel yes\n";
+
+/// Three unit spheres in a 4x4x4 box; atom 2 is on line 13, atom 3 on line 14.
+const DATA: &str = "tiny
+
+3 atoms
+2 atom types
+
+0 4 xlo xhi
+0 4 ylo yhi
+0 4 zlo zhi
+
+Atoms # sphere
+
+1 1 1.0 1.0 1.0 1.0 1.0
+2 1 1.0 1.0 2.5 1.0 1.0
+3 2 1.0 1.0 1.0 2.5 1.0
+";
+
+/// A granular pair, an integrator: what a deck needs after read_data to run.
+const PHYSICS: &str = "pair_style granular\npair_coeff * * hooke 1000 0.5 tangential linear_history 300 0.5 0.3\nfix 1 all nve/sphere\n";
+
+/// What `lmp` does with the same deck.
+enum Lmp {
+    /// Exits 1 with this text in its ERROR line.
+    Fails(&'static str),
+    /// Runs to the end: sablier is stricter on purpose (the reason is in the test's comment).
+    Accepts,
+}
+
+/// What sablier must report.
+struct Expect {
+    /// Must appear on the `error:` line of stderr (and after `ERROR:` on stdout).
+    message: &'static str,
+    file: &'static str,
+    line: usize,
+    col: usize,
+    /// The text the carets underline, exactly.
+    word: &'static str,
+    lmp: Lmp,
+}
+
+fn lmp_here() -> bool {
+    static OK: OnceLock<bool> = OnceLock::new();
+    *OK.get_or_init(common::lmp_available)
+}
+
+fn write_files(dir: &Path, deck: &str, files: &[(&str, &str)]) {
+    std::fs::write(dir.join("deck.in"), deck).unwrap();
+    for (name, text) in files {
+        std::fs::write(dir.join(name), text).unwrap();
+    }
+}
+
+/// The `--> file:line:col` report of stderr: (file, line, col, source line, caret column (1-based), caret count).
+fn parse_report(stderr: &str) -> (String, usize, usize, String, usize, usize) {
+    let lines: Vec<&str> = stderr.lines().collect();
+    let k = lines.iter().position(|l| l.trim_start().starts_with("--> ")).unwrap_or_else(|| panic!("no `-->` line in stderr:\n{stderr}"));
+    let loc = lines[k].trim_start().trim_start_matches("--> ");
+    let mut parts = loc.rsplitn(3, ':');
+    let col: usize = parts.next().and_then(|s| s.parse().ok()).unwrap_or_else(|| panic!("bad location `{loc}`"));
+    let line: usize = parts.next().and_then(|s| s.parse().ok()).unwrap_or_else(|| panic!("bad location `{loc}`"));
+    let file = parts.next().unwrap_or_default().to_string();
+    let num = line.to_string();
+    let src_prefix = format!("{num} | ");
+    let src = lines.get(k + 2).and_then(|l| l.strip_prefix(&src_prefix)).unwrap_or_else(|| panic!("no source line `{src_prefix}...` after the location:\n{stderr}"));
+    let caret_prefix = format!("{} | ", " ".repeat(num.len()));
+    let carets = lines.get(k + 3).and_then(|l| l.strip_prefix(&caret_prefix)).unwrap_or_else(|| panic!("no caret line after the source line:\n{stderr}"));
+    let start = carets.chars().take_while(|c| *c == ' ' || *c == '\t').count();
+    let count = carets.chars().skip(start).take_while(|c| *c == '^').count();
+    assert!(count > 0 && carets.trim_end().len() == start + count, "caret line is not a single run of `^`: `{carets}`");
+    (file, line, col, src.to_string(), start + 1, count)
+}
+
+/// Runs `deck` (plus `files`) through sablier and, when present, lmp; asserts `e`. Returns sablier's folder
+/// (for checks of what was written before the error) and its stdout.
+fn fails(deck: &str, files: &[(&str, &str)], e: Expect) -> (tempfile::TempDir, String) {
+    let dir = tempfile::tempdir().unwrap();
+    write_files(dir.path(), deck, files);
+    let out = common::run_in(common::sablier(), dir.path(), "deck.in", &[]);
+    let stdout = String::from_utf8_lossy(&out.stdout).into_owned();
+    let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
+    let all = format!("--- stdout\n{stdout}--- stderr\n{stderr}");
+    assert_eq!(out.status.code(), Some(1), "exit status (101 is a panic)\n{all}");
+    assert!(!stderr.contains("panicked"), "{all}");
+    let first = stderr.lines().find(|l| l.starts_with("error: ")).unwrap_or_else(|| panic!("no `error:` line\n{all}"));
+    assert!(first.contains(e.message), "expected `{}` in `{first}`\n{all}", e.message);
+    assert!(stdout.lines().any(|l| l.starts_with("ERROR: ") && l.contains(e.message)), "LAMMPS-style ERROR line missing on stdout\n{all}");
+    assert!(stdout.contains("Last command: "), "no `Last command:` on stdout\n{all}");
+    let (file, line, col, src, caret_col, carets) = parse_report(&stderr);
+    assert_eq!((file.as_str(), line, col), (e.file, e.line, e.col), "location\n{all}");
+    assert_eq!(caret_col, col, "the caret starts under column {col}\n{all}");
+    let underlined: String = src.chars().skip(col - 1).take(carets).collect();
+    assert_eq!(underlined, e.word, "underlined text\n{all}");
+
+    if lmp_here() {
+        let ldir = tempfile::tempdir().unwrap();
+        write_files(ldir.path(), deck, files);
+        let lo = common::run_in(common::lmp(), ldir.path(), "deck.in", &[]);
+        let ltext = common::text(&lo);
+        match e.lmp {
+            Lmp::Fails(msg) => {
+                assert_eq!(lo.status.code(), Some(1), "lmp exit status\n{ltext}");
+                assert!(ltext.lines().any(|l| l.starts_with("ERROR") && l.contains(msg)), "lmp's ERROR line should contain `{msg}`\n{ltext}");
+            }
+            Lmp::Accepts => assert!(lo.status.success(), "lmp was expected to accept this deck\n{ltext}"),
+        }
+    }
+    (dir, stdout)
+}
+
+fn deck(body: &str) -> String {
+    format!("{HEAD}{body}")
+}
+
+// ----- commands and keywords -----
+
+#[test]
+fn unknown_command_alone_on_a_line() {
+    // The thesis' wrapped comment: `grain/grain` left alone on its line.
+    fails(&deck("grain/grain\nread_data data\n"), &[], Expect {
+        message: "Unknown command: grain/grain",
+        file: "deck.in", line: 6, col: 1, word: "grain/grain",
+        lmp: Lmp::Fails("Unknown command: grain/grain"),
+    });
+}
+
+#[test]
+fn lone_first_letter_of_a_split_command() {
+    // Annex 3's `f` / `ix 1 libre nve/sphere`.
+    fails(&deck("f\nix 1 all nve/sphere\n"), &[], Expect {
+        message: "Unknown command: f",
+        file: "deck.in", line: 6, col: 1, word: "f",
+        lmp: Lmp::Fails("Unknown command: f"),
+    });
+}
+
+#[test]
+fn misspelt_pair_coeff_keyword() {
+    fails(&deck("read_data data\npair_style granular\npair_coeff * * hooke 1000 0.5 tangentiel linear_history 300 0.5 0.3\n"), &[("data", DATA)], Expect {
+        message: "Illegal pair_coeff command",
+        file: "deck.in", line: 8, col: 31, word: "tangentiel",
+        lmp: Lmp::Fails("Illegal pair_coeff command"),
+    });
+}
+
+#[test]
+fn misspelt_tangential_model() {
+    fails(&deck("read_data data\npair_style granular\npair_coeff * * hooke 1000 0.5 tangential linear_histor 300 0.5 0.3\n"), &[("data", DATA)], Expect {
+        message: "Illegal pair_coeff command, tangential model not recognized",
+        file: "deck.in", line: 8, col: 42, word: "linear_histor",
+        lmp: Lmp::Fails("Illegal pair_coeff command, tangential model not recognized"),
+    });
+}
+
+#[test]
+fn pair_coeff_split_over_two_lines() {
+    // Annex 1/3: the tangential arguments wrapped onto the next line.
+    fails(&deck("read_data data\npair_style granular\npair_coeff 1 1 hooke 1000 0.5 tangential linear_history 300\n0.5 0.3 damping mass_velocity\n"), &[("data", DATA)], Expect {
+        message: "Illegal pair_coeff command, not enough parameters provided for tangential model",
+        file: "deck.in", line: 8, col: 42, word: "linear_history",
+        lmp: Lmp::Fails("Illegal pair_coeff command, not enough parameters provided for tangential model"),
+    });
+}
+
+#[test]
+fn misspelt_fix_gravity_keyword() {
+    fails(&deck("read_data data\nfix 2 all gravity 1.0 vectr 0 0 -1\n"), &[("data", DATA)], Expect {
+        message: "Illegal fix gravity command",
+        file: "deck.in", line: 7, col: 23, word: "vectr",
+        lmp: Lmp::Fails("Illegal fix gravity command"),
+    });
+}
+
+#[test]
+fn misspelt_fix_style() {
+    fails(&deck("read_data data\nfix 1 all nve/spher\n"), &[("data", DATA)], Expect {
+        message: "Unrecognized fix style 'nve/spher'",
+        file: "deck.in", line: 7, col: 11, word: "nve/spher",
+        lmp: Lmp::Fails("Unrecognized fix style 'nve/spher'"),
+    });
+}
+
+#[test]
+fn fix_on_a_missing_group() {
+    // Annex 3's `parrois`.
+    fails(&deck("read_data data\ngroup parois type 2\nfix 1 parrois nve/sphere\n"), &[("data", DATA)], Expect {
+        message: "Could not find fix group ID",
+        file: "deck.in", line: 8, col: 7, word: "parrois",
+        lmp: Lmp::Fails("Could not find fix group ID"),
+    });
+}
+
+#[test]
+fn misspelt_dump_attribute() {
+    fails(&deck("read_data data\ndump d all custom 10 d.txt id type x y z radus\n"), &[("data", DATA)], Expect {
+        message: "Invalid attribute radus in dump custom command",
+        file: "deck.in", line: 7, col: 42, word: "radus",
+        lmp: Lmp::Fails("Invalid attribute radus in dump custom command"),
+    });
+}
+
+#[test]
+fn misspelt_dump_modify_keyword() {
+    fails(&deck("read_data data\ndump d all custom 10 d.txt id x y z\ndump_modify d sortt id\n"), &[("data", DATA)], Expect {
+        message: "Illegal dump_modify command",
+        file: "deck.in", line: 8, col: 15, word: "sortt",
+        lmp: Lmp::Fails("Illegal dump_modify command"),
+    });
+}
+
+#[test]
+fn unsupported_pair_style() {
+    // lmp runs it (there is nothing to run); sablier is a granular engine only.
+    fails(&deck("read_data data\npair_style lj/cut 2.5\n"), &[("data", DATA)], Expect {
+        message: "pair_style lj/cut (not supported by sablier)",
+        file: "deck.in", line: 7, col: 12, word: "lj/cut",
+        lmp: Lmp::Accepts,
+    });
+}
+
+#[test]
+fn fix_move_linear_with_too_few_arguments() {
+    fails(&deck("read_data data\nfix m all move linear 1 0\n"), &[("data", DATA)], Expect {
+        message: "Illegal fix move command",
+        file: "deck.in", line: 7, col: 25, word: "0",
+        lmp: Lmp::Fails("Illegal fix move command"),
+    });
+}
+
+#[test]
+fn fix_move_variable_with_units_wrapped_away() {
+    // Annex 1's `units` / `box` split.
+    let body = "read_data data\nvariable z equal 0\nfix m all move variable NULL NULL v_z NULL NULL NULL units\nbox\n";
+    fails(&deck(body), &[("data", DATA)], Expect {
+        message: "Illegal fix move command",
+        file: "deck.in", line: 8, col: 54, word: "units",
+        lmp: Lmp::Fails("Illegal fix move command"),
+    });
+}
+
+#[test]
+fn run_before_the_box() {
+    fails(&deck("run 10\n"), &[], Expect {
+        message: "Run command before simulation box is defined",
+        file: "deck.in", line: 6, col: 1, word: "run",
+        lmp: Lmp::Fails("Run command before simulation box is defined"),
+    });
+}
+
+#[test]
+fn group_before_the_box() {
+    // Annex 2 as printed.
+    fails(&deck("group libre type 1\nread_data data\n"), &[("data", DATA)], Expect {
+        message: "Group command before simulation box is defined",
+        file: "deck.in", line: 6, col: 1, word: "group",
+        lmp: Lmp::Fails("Group command before simulation box is defined"),
+    });
+}
+
+// ----- quotes, variables, formulas, substitution -----
+
+#[test]
+fn unbalanced_quotes() {
+    fails(&deck("print \"hello\n"), &[], Expect {
+        message: "Unbalanced quotes in input line",
+        file: "deck.in", line: 6, col: 7, word: "\"",
+        lmp: Lmp::Fails("Unbalanced quotes in input line"),
+    });
+}
+
+#[test]
+fn quote_not_followed_by_white_space() {
+    fails(&deck("print \"abc\"def\n"), &[], Expect {
+        message: "Input line quote not followed by white-space",
+        file: "deck.in", line: 6, col: 12, word: "d",
+        lmp: Lmp::Fails("Input line quote not followed by white-space"),
+    });
+}
+
+#[test]
+fn undefined_variable_at_parse_time() {
+    fails(&deck("variable n equal 5\nrun ${steps}\n"), &[], Expect {
+        message: "Substitution for illegal variable steps",
+        file: "deck.in", line: 7, col: 5, word: "$",
+        lmp: Lmp::Fails("Substitution for illegal variable steps"),
+    });
+}
+
+#[test]
+fn undefined_variable_inside_quotes_of_print() {
+    // Quoted text is substituted when print runs; the caret still points into the quotes.
+    fails(&deck("print \"x ${undefined_v} y\"\n"), &[], Expect {
+        message: "Substitution for illegal variable undefined_v",
+        file: "deck.in", line: 6, col: 10, word: "$",
+        lmp: Lmp::Fails("Substitution for illegal variable undefined_v"),
+    });
+}
+
+#[test]
+fn dollar_at_end_of_line() {
+    // Annex 2's `$` / `{gammat_gg}` split: an empty variable name.
+    fails(&deck("variable a equal 1\nprint ${a} $\n{a}\n"), &[], Expect {
+        message: "Substitution for illegal variable ",
+        file: "deck.in", line: 7, col: 12, word: "$",
+        lmp: Lmp::Fails("Substitution for illegal variable  "),
+    });
+}
+
+#[test]
+fn missing_closing_brace() {
+    fails(&deck("print ${abc\n"), &[], Expect {
+        message: "Invalid variable name",
+        file: "deck.in", line: 6, col: 7, word: "$",
+        lmp: Lmp::Fails("Invalid variable name"),
+    });
+}
+
+#[test]
+fn bad_formula_reported_when_the_variable_is_used() {
+    // LAMMPS stores the formula as text and parses it at first use: the error is on the `print` line.
+    fails(&deck("variable a equal 1+*2\nprint \"$a\"\n"), &[], Expect {
+        message: "Variable a: Invalid syntax in variable formula",
+        file: "deck.in", line: 7, col: 8, word: "$",
+        lmp: Lmp::Fails("Variable a: Invalid syntax in variable formula"),
+    });
+}
+
+#[test]
+fn divide_by_zero_in_a_variable() {
+    fails(&deck("variable n equal 1/0\nvariable m equal v_n+1\nvariable s string ${m}\n"), &[], Expect {
+        message: "Variable n: Divide by 0 in variable formula",
+        file: "deck.in", line: 8, col: 19, word: "$",
+        lmp: Lmp::Fails("Variable n: Divide by 0 in variable formula"),
+    });
+}
+
+#[test]
+fn bad_immediate_formula() {
+    fails(&deck("print $(2+*3)\n"), &[], Expect {
+        message: "Invalid syntax in variable formula",
+        file: "deck.in", line: 6, col: 7, word: "$",
+        lmp: Lmp::Fails("Invalid syntax in variable formula"),
+    });
+}
+
+#[test]
+fn reference_to_an_undefined_variable_in_a_formula() {
+    fails(&deck("variable a equal v_b+1\nvariable x equal $a\n"), &[], Expect {
+        message: "Invalid variable reference v_b in variable formula",
+        file: "deck.in", line: 7, col: 18, word: "$",
+        lmp: Lmp::Fails("Invalid variable reference v_b in variable formula"),
+    });
+}
+
+#[test]
+fn error_after_substitution_points_at_the_reference() {
+    // The bad keyword comes from `${kw}`: the caret underlines the reference the user wrote.
+    let body = "variable kw string tangentiel\nread_data data\npair_style granular\npair_coeff * * hooke 1000 0.5 ${kw} linear_history 300 0.5 0.3\n";
+    fails(&deck(body), &[("data", DATA)], Expect {
+        message: "Illegal pair_coeff command",
+        file: "deck.in", line: 9, col: 31, word: "${kw}",
+        lmp: Lmp::Fails("Illegal pair_coeff command"),
+    });
+}
+
+#[test]
+fn error_on_a_continued_line_points_at_the_physical_line() {
+    let body = "read_data data\npair_style granular\npair_coeff * * hooke 1000 0.5 &\n    tangential linear_hist 300 0.5 0.3\n";
+    fails(&deck(body), &[("data", DATA)], Expect {
+        message: "Illegal pair_coeff command, tangential model not recognized",
+        file: "deck.in", line: 9, col: 16, word: "linear_hist",
+        lmp: Lmp::Fails("Illegal pair_coeff command, tangential model not recognized"),
+    });
+}
+
+#[test]
+fn error_after_several_continuations() {
+    let body = "read_data data\ndump d all custom &\n  10 d.txt &\n  id x y zz\n";
+    fails(&deck(body), &[("data", DATA)], Expect {
+        message: "Invalid attribute zz in dump custom command",
+        file: "deck.in", line: 9, col: 10, word: "zz",
+        lmp: Lmp::Fails("Invalid attribute zz in dump custom command"),
+    });
+}
+
+// ----- labels, jumps, loops, includes -----
+
+#[test]
+fn jump_to_a_missing_label() {
+    fails(&deck("jump SELF nowhere\nprint after\n"), &[], Expect {
+        message: "Label wasn't found in input script",
+        file: "deck.in", line: 6, col: 11, word: "nowhere",
+        lmp: Lmp::Fails("Label wasn't found in input script"),
+    });
+}
+
+#[test]
+fn next_on_an_exhausted_loop_skips_the_next_jump_only() {
+    // lmp: after the exhausting `next`, the next `jump` executed is skipped (here not the line right after
+    // `next`), once: the following `jump` is taken, and its label is missing.
+    let body = "variable i loop 2\nlabel top\nprint \"iter $i\"\nnext i\nprint \"after next\"\njump SELF top\nprint \"after jump\"\njump SELF nolabel\nprint end\n";
+    let (_dir, stdout) = fails(&deck(body), &[], Expect {
+        message: "Label wasn't found in input script",
+        file: "deck.in", line: 13, col: 11, word: "nolabel",
+        lmp: Lmp::Fails("Label wasn't found in input script"),
+    });
+    let printed: Vec<&str> = stdout.lines().filter(|l| l.starts_with("iter") || l.starts_with("after")).collect();
+    assert_eq!(printed, ["iter 1", "after next", "iter 2", "after next", "after jump"], "{stdout}");
+}
+
+#[test]
+fn exhausted_loop_variable_is_deleted() {
+    fails(&deck("variable i loop 1\nnext i\nprint \"i is $i\"\n"), &[], Expect {
+        message: "Substitution for illegal variable i",
+        file: "deck.in", line: 8, col: 13, word: "$",
+        lmp: Lmp::Fails("Substitution for illegal variable i"),
+    });
+}
+
+#[test]
+fn include_of_a_missing_file() {
+    let (_dir, stdout) = fails(&deck("include nothere.in\n"), &[], Expect {
+        message: "Cannot open input script nothere.in: No such file or directory",
+        file: "deck.in", line: 6, col: 9, word: "nothere.in",
+        lmp: Lmp::Fails("Cannot open input script nothere.in: No such file or directory"),
+    });
+    assert!(!stdout.contains("os error"), "LAMMPS's wording, not Rust's: {stdout}");
+}
+
+#[test]
+fn error_inside_an_included_file_names_that_file() {
+    fails(&deck("include inc.in\nprint after\n"), &[("inc.in", "print ok\n\nbogus_cmd 1 2\n")], Expect {
+        message: "Unknown command: bogus_cmd 1 2",
+        file: "inc.in", line: 3, col: 1, word: "bogus_cmd",
+        lmp: Lmp::Fails("Unknown command: bogus_cmd 1 2"),
+    });
+}
+
+#[test]
+fn error_on_a_continued_line_of_an_included_file() {
+    let inc = "variable a equal 1\nprint &\n  \"${a} ${b}\"\n";
+    fails(&deck("include inc.in\n"), &[("inc.in", inc)], Expect {
+        message: "Substitution for illegal variable b",
+        file: "inc.in", line: 3, col: 9, word: "$",
+        lmp: Lmp::Fails("Substitution for illegal variable b"),
+    });
+}
+
+// ----- data files -----
+
+#[test]
+fn read_data_of_a_missing_file() {
+    fails(&deck("read_data missing.data\n"), &[], Expect {
+        message: "Cannot open file missing.data: No such file or directory",
+        file: "deck.in", line: 6, col: 11, word: "missing.data",
+        lmp: Lmp::Fails("Cannot open file missing.data: No such file or directory"),
+    });
+}
+
+#[test]
+fn truncated_data_file() {
+    let cut: String = DATA.lines().take(12).map(|l| format!("{l}\n")).collect();
+    fails(&deck("read_data cut.data\n"), &[("cut.data", &cut)], Expect {
+        message: "Incorrect atom format in data file",
+        file: "deck.in", line: 6, col: 11, word: "cut.data",
+        lmp: Lmp::Fails("Incorrect atom format in data file"),
+    });
+}
+
+#[test]
+fn data_file_ending_at_its_atoms_keyword() {
+    let cut: String = DATA.lines().take(11).map(|l| format!("{l}\n")).collect();
+    fails(&deck("read_data cut.data\n"), &[("cut.data", &cut)], Expect {
+        message: "Unexpected end of data file",
+        file: "deck.in", line: 6, col: 11, word: "cut.data",
+        lmp: Lmp::Fails("Unexpected end of data file"),
+    });
+}
+
+#[test]
+fn data_file_declares_more_atoms_than_it_has() {
+    let d = DATA.replace("3 atoms", "4 atoms");
+    fails(&deck("read_data count.data\n"), &[("count.data", &d)], Expect {
+        message: "Incorrect atom format in data file",
+        file: "deck.in", line: 6, col: 11, word: "count.data",
+        lmp: Lmp::Fails("Incorrect atom format in data file"),
+    });
+}
+
+#[test]
+fn data_file_declares_fewer_atoms_than_it_has() {
+    // lmp reads two atoms and silently ignores the third row; sablier refuses the mismatch.
+    let d = DATA.replace("3 atoms", "2 atoms");
+    fails(&deck("read_data count.data\n"), &[("count.data", &d)], Expect {
+        message: "(data file count.data, line 14)",
+        file: "deck.in", line: 6, col: 11, word: "count.data",
+        lmp: Lmp::Accepts,
+    });
+}
+
+#[test]
+fn duplicate_atom_ids() {
+    // lmp 2021 accepts duplicate ids in read_data (its atom map keeps one); sablier refuses them.
+    let d = DATA.replace("2 1 1.0 1.0 2.5", "1 1 1.0 1.0 2.5");
+    fails(&deck(&format!("read_data dup.data\n{PHYSICS}run 1\n")), &[("dup.data", &d)], Expect {
+        message: "Duplicate atom ID 1 in data file (data file dup.data, line 13)",
+        file: "deck.in", line: 6, col: 11, word: "dup.data",
+        lmp: Lmp::Accepts,
+    });
+}
+
+#[test]
+fn negative_diameter() {
+    // lmp 2021 reads and runs a negative diameter; sablier refuses it.
+    let d = DATA.replace("2 1 1.0 1.0 2.5", "2 1 -1.0 1.0 2.5");
+    fails(&deck(&format!("read_data neg.data\n{PHYSICS}run 1\n")), &[("neg.data", &d)], Expect {
+        message: "Invalid diameter in Atoms section of data file (data file neg.data, line 13)",
+        file: "deck.in", line: 6, col: 11, word: "neg.data",
+        lmp: Lmp::Accepts,
+    });
+}
+
+#[test]
+fn nan_coordinate() {
+    let d = DATA.replace("2 1 1.0 1.0 2.5 1.0 1.0", "2 1 1.0 1.0 2.5 nan 1.0");
+    fails(&deck("read_data nan.data\n"), &[("nan.data", &d)], Expect {
+        message: "Expected floating point parameter instead of 'nan' in input script or data file",
+        file: "deck.in", line: 6, col: 11, word: "nan.data",
+        lmp: Lmp::Fails("Expected floating point parameter instead of 'nan' in input script or data file"),
+    });
+}
+
+#[test]
+fn atom_outside_a_non_periodic_box() {
+    let d = DATA.replace("3 2 1.0 1.0 1.0 2.5 1.0", "3 2 1.0 1.0 1.0 2.5 7.0");
+    fails(&deck("read_data out.data\n"), &[("out.data", &d)], Expect {
+        message: "Did not assign all atoms correctly",
+        file: "deck.in", line: 6, col: 11, word: "out.data",
+        lmp: Lmp::Fails("Did not assign all atoms correctly"),
+    });
+}
+
+// ----- outputs -----
+
+#[test]
+fn unwritable_dump_folder() {
+    let body = format!("read_data data\n{PHYSICS}dump d all custom 10 nodir/sub/d.*.txt id x y z\nrun 10\n");
+    fails(&deck(&body), &[("data", DATA)], Expect {
+        message: "Cannot open dump file",
+        file: "deck.in", line: 11, col: 1, word: "run",
+        lmp: Lmp::Fails("Cannot open dump file"),
+    });
+}
+
+#[test]
+fn output_written_before_an_error_is_complete() {
+    // A dump of steps 0, 10 and 20, a fix print file and a print file, then an unknown command.
+    let body = format!(
+        "read_data data\n{PHYSICS}dump d all custom 10 dump.*.txt id type x y z\nfix p all print 10 \"step $(step)\" file fp.txt\nprint \"before\" file pr.txt\nrun 20\nbogus\n"
+    );
+    let (dir, _) = fails(&deck(&body), &[("data", DATA)], Expect {
+        message: "Unknown command: bogus",
+        file: "deck.in", line: 14, col: 1, word: "bogus",
+        lmp: Lmp::Fails("Unknown command: bogus"),
+    });
+    for step in [0, 10, 20] {
+        let t = std::fs::read_to_string(dir.path().join(format!("dump.{step}.txt"))).unwrap();
+        let l: Vec<&str> = t.lines().collect();
+        assert_eq!(l.len(), 9 + 3, "dump.{step}.txt has its header and 3 atoms:\n{t}");
+        assert_eq!((l[0], l[1], l[3]), ("ITEM: TIMESTEP", step.to_string().as_str(), "3"));
+        assert_eq!(l[8], "ITEM: ATOMS id type x y z");
+        assert!(t.ends_with('\n'));
+    }
+    let fp = std::fs::read_to_string(dir.path().join("fp.txt")).unwrap();
+    assert_eq!(fp, "# Fix print output for fix p\nstep 0\nstep 10\nstep 20\n");
+    assert_eq!(std::fs::read_to_string(dir.path().join("pr.txt")).unwrap(), "before\n");
+}
+
+#[test]
+fn output_written_before_an_error_inside_a_run_is_complete() {
+    // Atom 1 leaves the fixed z boundary; LAMMPS notices at the last thermo line (step 20).
+    let d = format!("{DATA}\nVelocities\n\n1 0 0 -200 0 0 0\n2 0 0 0 0 0 0\n3 0 0 0 0 0 0\n");
+    let body = format!("read_data v.data\n{PHYSICS}timestep 1e-3\ndump d all custom 1 dump.*.txt id type x y z\nfix p all print 2 \"step $(step)\" file fp.txt\nrun 20\n");
+    let (dir, _) = fails(&deck(&body), &[("v.data", &d)], Expect {
+        message: "Lost atoms: original 3 current 2",
+        file: "deck.in", line: 13, col: 1, word: "run",
+        lmp: Lmp::Fails("Lost atoms: original 3 current 2"),
+    });
+    for step in 0..=20 {
+        let t = std::fs::read_to_string(dir.path().join(format!("dump.{step}.txt"))).unwrap();
+        let n: usize = t.lines().nth(3).unwrap().parse().unwrap();
+        assert_eq!(t.lines().count(), 9 + n, "dump.{step}.txt is complete:\n{t}");
+    }
+    let fp = std::fs::read_to_string(dir.path().join("fp.txt")).unwrap();
+    assert_eq!(fp.lines().last(), Some("step 20"), "{fp}");
+    assert_eq!(fp.lines().count(), 1 + 11);
+}
