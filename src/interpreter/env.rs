@@ -72,9 +72,9 @@ impl Env<'_> {
                 if self.depth > 64 {
                     return Err(err(format!("Variable {} references itself", name)));
                 }
-                let expr = expr.clone().map_err(err)?;
+                let expr = expr.clone().map_err(|m| err(name_variable_error(name, m)))?;
                 self.depth += 1;
-                let val = formula::eval(&expr, self);
+                let val = formula::eval(&expr, self).map_err(|e| err(name_variable_error(name, e.to_string())));
                 self.depth -= 1;
                 // LAMMPS retrieves equal variables as text (%.15g) and re-reads them with atof.
                 Ok(atof(&cfmt::g(val?, 15)))
@@ -91,6 +91,16 @@ impl Env<'_> {
 
     fn group_bit(&self, g: &str) -> Result<u32, EvalError> {
         self.sys()?.group_bit(g).ok_or_else(|| err(format!("Group ID '{}' in variable formula does not exist", g)))
+    }
+}
+
+/// LAMMPS names the variable whose formula failed (`Variable a: Divide by 0 ...`), the innermost one when
+/// formulas nest, except for a reference to a missing variable, which it reports bare (checked with lmp).
+pub fn name_variable_error(name: &str, message: String) -> String {
+    if message.starts_with("Variable ") || message.starts_with("Invalid variable reference") {
+        message
+    } else {
+        format!("Variable {}: {}", name, message)
     }
 }
 

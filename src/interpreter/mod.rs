@@ -317,8 +317,10 @@ impl Interpreter {
     pub fn eval_variable(&mut self, name: &str) -> Result<f64, DeckError> {
         match self.vars.get(name) {
             Some(variables::VarStyle::Equal { expr, .. }) => {
-                let expr = expr.clone().map_err(|m| DeckError::new(ErrorKind::Script(m)))?;
-                self.eval_expr(&expr)
+                let prefixed = |m: String| DeckError::new(ErrorKind::Script(env::name_variable_error(name, m)));
+                let expr = expr.clone().map_err(prefixed)?;
+                let mut env = Env { vars: &self.vars, sys: self.sys.as_ref(), regions: &self.regions, clock: self.clock, rng: &mut self.rng, depth: 0 };
+                crate::script::formula::eval(&expr, &mut env).map_err(|e| prefixed(e.to_string()))
             }
             Some(other) => Ok(env::atof(&env::string_value(other))),
             None => Err(DeckError::new(ErrorKind::IllegalVariable(name.to_string()))),
