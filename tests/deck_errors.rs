@@ -611,3 +611,12 @@ fn output_written_before_an_error_inside_a_run_is_complete() {
     assert_eq!(fp.lines().last(), Some("step 20"), "{fp}");
     assert_eq!(fp.lines().count(), 1 + 11);
 }
+
+#[test]
+fn undefined_variable_in_an_if_condition() {
+    fails(&deck("variable a equal 1\nif \"${a} > ${c}\" then \"print yes\"\n"), &[], Expect {
+        message: "Substitution for illegal variable c",
+        file: "deck.in", line: 7, col: 12, word: "$",
+        lmp: Lmp::Fails("Substitution for illegal variable c"),
+    });
+}

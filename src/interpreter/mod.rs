@@ -263,6 +263,39 @@ impl Interpreter {
 
     /// Substitution at execution time (`print`, `fix print`, `if`): quotes are not protected.
     pub fn substitute_all(&mut self, text: &str) -> Result<String, DeckError> {
+        self.substitute_all_at(text).map_err(|(e, _)| e)
+    }
+
+    /// Execution-time substitution of word `i` of the current command (`print`, `if`, `variable string`).
+    /// A failure is located at its `$` inside the word when the word's bytes are the user's own (quoted
+    /// text is not substituted at parse time), otherwise at the word.
+    pub fn substitute_word(&mut self, i: usize) -> Result<String, DeckError> {
+        let text = self.cur.words.get(i).map(|w| w.text.clone()).unwrap_or_default();
+        self.substitute_all_at(&text).map_err(|(e, off)| {
+            let inside = self.verbatim_word_start(i).and_then(|start| self.location_at(start + off, 1));
+            let e = match inside {
+                Some(loc) => e.at(loc),
+                None => e,
+            };
+            self.err_at(i, e)
+        })
+    }
+
+    /// Byte offset in the current line where the text of word `i` begins, if the word was written as is
+    /// (optionally in quotes) rather than produced by substitution.
+    fn verbatim_word_start(&self, i: usize) -> Option<usize> {
+        let w = self.cur.words.get(i)?;
+        let raw = self.cur.line.as_ref()?.text.get(w.start..w.end)?;
+        if !w.quoted {
+            return (raw == w.text).then_some(w.start);
+        }
+        ["\"\"\"", "\"", "'"].iter().find_map(|q| {
+            let inner = raw.strip_prefix(q)?.strip_suffix(q)?;
+            (inner == w.text).then_some(w.start + q.len())
+        })
+    }
+
+    fn substitute_all_at(&mut self, text: &str) -> Result<String, (DeckError, usize)> {
         let mut failure: Option<DeckError> = None;
         let r = {
             let mut resolve = |r: SubstRef<'_>, offset: usize| -> Result<String, ScriptError> {
@@ -279,7 +312,7 @@ impl Interpreter {
         };
         match r {
             Ok(s) => Ok(s.text),
-            Err(se) => Err(failure.unwrap_or_else(|| DeckError::new(ErrorKind::Script(se.to_string())))),
+            Err(se) => Err((failure.unwrap_or_else(|| DeckError::new(ErrorKind::Script(se.to_string()))), se.offset())),
         }
     }
 

@@ -19,7 +19,8 @@ pub fn variable(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
         return Ok(());
     }
     let mut vals: Vec<String> = (3..a.len()).map(|i| a.word(i).to_string()).collect();
-    if let Some(ov) = it.take_override(&name) {
+    let overridden = it.take_override(&name);
+    if let Some(ov) = overridden.clone() {
         it.plan.overrides_applied.push(format!("{} = {} (was `{}`)", name, ov, vals.join(" ")));
         vals = match style {
             "loop" => {
@@ -87,7 +88,8 @@ pub fn variable(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
             if vals.len() != 1 {
                 return Err(DeckError::illegal("Illegal variable command").at_word(4.min(a.len() - 1)));
             }
-            let s = it.substitute_all(&vals[0])?;
+            // The deck's own word is located on errors; an --override value has no place in the deck.
+            let s = if overridden.is_some() { it.substitute_all(&vals[0])? } else { it.substitute_word(3)? };
             it.vars.insert(&name, VarStyle::Str(s));
         }
         "internal" => {
@@ -178,8 +180,8 @@ pub fn if_command(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     for (c, cmds, at) in branches {
         let test = match c {
             None => true,
-            Some((text, k)) => {
-                let cond = it.substitute_all(&text)?;
+            Some((_, k)) => {
+                let cond = it.substitute_word(k)?;
                 evaluate_boolean(it, &cond).map_err(|e| e.at_word(k))?
             }
         };
@@ -226,7 +228,7 @@ pub fn run_one(it: &mut Interpreter, text: &str) -> Result<(), DeckError> {
 
 pub fn print(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     a.require(2)?;
-    let text = it.substitute_all(a.word(1))?;
+    let text = it.substitute_word(1)?;
     let mut screen = true;
     let mut file: Option<(String, bool)> = None;
     let mut i = 2;
