@@ -620,3 +620,13 @@ fn undefined_variable_in_an_if_condition() {
         lmp: Lmp::Fails("Substitution for illegal variable c"),
     });
 }
+
+#[test]
+fn print_to_a_file_in_a_missing_folder() {
+    let (_dir, stdout) = fails(&deck("print \"x\" file nodir/f.txt\n"), &[], Expect {
+        message: "Cannot open print file nodir/f.txt: No such file or directory",
+        file: "deck.in", line: 6, col: 16, word: "nodir/f.txt",
+        lmp: Lmp::Fails("Cannot open print file nodir/f.txt: No such file or directory"),
+    });
+    assert!(!stdout.contains("os error"), "{stdout}");
+}

@@ -116,6 +116,16 @@ impl DeckError {
     }
 }
 
+/// The C library's text for an I/O error (`No such file or directory`), as LAMMPS prints it, without
+/// Rust's ` (os error 2)` suffix.
+pub fn io_reason(e: &std::io::Error) -> String {
+    let s = e.to_string();
+    match s.find(" (os error ") {
+        Some(k) if s.ends_with(')') => s[..k].to_string(),
+        _ => s,
+    }
+}
+
 /// The closest candidate by edit distance, for "did you mean" help lines.
 pub fn did_you_mean<'a>(word: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<String> {
     let mut best: Option<(usize, &str)> = None;

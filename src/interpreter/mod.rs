@@ -173,7 +173,7 @@ impl Interpreter {
     }
 
     fn open_file(&mut self, path: &Path) -> Result<(), DeckError> {
-        let text = std::fs::read_to_string(path).map_err(|e| DeckError::new(ErrorKind::CannotOpenScript(path.display().to_string(), e.to_string())))?;
+        let text = std::fs::read_to_string(path).map_err(|e| DeckError::new(ErrorKind::CannotOpenScript(path.display().to_string(), error::io_reason(&e))))?;
         let physical: Vec<String> = text.split('\n').map(|s| s.to_string()).collect();
         let lines = reader::split_logical_lines(&text);
         self.files.push(InputFile { path: path.to_path_buf(), lines, physical, pos: 0 });
@@ -185,7 +185,8 @@ impl Interpreter {
             let Some(f) = self.files.last_mut() else { return Ok(()) };
             if f.pos >= f.lines.len() {
                 if let Some(label) = self.label_search.take() {
-                    let e = DeckError::illegal("Label wasn't found in input script").with_help(format!("no `label {}` after the `jump` in this file", label));
+                    // Nothing ran during the search, so the current command is still the `jump`: point at its label.
+                    let e = DeckError::illegal("Label wasn't found in input script").with_help(format!("no `label {}` after the `jump` in this file", label)).at_word(2);
                     return Err(self.locate_current(e));
                 }
                 self.files.pop();

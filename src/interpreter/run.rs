@@ -230,8 +230,8 @@ fn end_of_step_prints(it: &mut Interpreter, _setup: bool) -> Result<(), DeckErro
         }
         if let Some(f) = &p.file {
             use std::io::Write;
-            let mut fh = std::fs::OpenOptions::new().append(true).create(true).open(f).map_err(|e| DeckError::runtime(format!("Cannot open fix print file {}: {}", f.display(), e)))?;
-            writeln!(fh, "{}", line).map_err(|e| DeckError::runtime(format!("Cannot write fix print file {}: {}", f.display(), e)))?;
+            let mut fh = std::fs::OpenOptions::new().append(true).create(true).open(f).map_err(|e| DeckError::runtime(format!("Cannot open fix print file {}: {}", f.display(), crate::interpreter::error::io_reason(&e))))?;
+            writeln!(fh, "{}", line).map_err(|e| DeckError::runtime(format!("Cannot write fix print file {}: {}", f.display(), crate::interpreter::error::io_reason(&e))))?;
         }
     }
     Ok(())

@@ -227,7 +227,7 @@ fn parse_print(it: &mut Interpreter, a: &Args, id: String) -> Result<FixPrint, D
                 .append(append)
                 .truncate(!append)
                 .open(f)
-                .map_err(|e| DeckError::illegal(format!("Cannot open fix print file {}: {}", f.display(), e)).at_word(7.min(a.len() - 1)))?;
+                .map_err(|e| DeckError::illegal(format!("Cannot open fix print file {}: {}", f.display(), crate::interpreter::error::io_reason(&e))).at_word(7.min(a.len() - 1)))?;
             let head = title.unwrap_or_else(|| format!("# Fix print output for fix {}", id));
             writeln!(fh, "{}", head).map_err(|e| DeckError::runtime(e.to_string()))?;
         }

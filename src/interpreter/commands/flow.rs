@@ -230,12 +230,12 @@ pub fn print(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     a.require(2)?;
     let text = it.substitute_word(1)?;
     let mut screen = true;
-    let mut file: Option<(String, bool)> = None;
+    let mut file: Option<(String, bool, usize)> = None;
     let mut i = 2;
     while i < a.len() {
         match a.word(i) {
             "file" | "append" if a.has(i + 1) => {
-                file = Some((a.word(i + 1).to_string(), a.word(i) == "append"));
+                file = Some((a.word(i + 1).to_string(), a.word(i) == "append", i + 1));
                 i += 2;
             }
             "screen" if a.has(i + 1) => {
@@ -252,7 +252,7 @@ pub fn print(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     if screen {
         it.console.message(&format!("{}\n", text));
     }
-    if let Some((f, append)) = file {
+    if let Some((f, append, at)) = file {
         if !it.check_only() {
             use std::io::Write;
             let mut fh = std::fs::OpenOptions::new()
@@ -261,8 +261,8 @@ pub fn print(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
                 .append(append)
                 .truncate(!append)
                 .open(&f)
-                .map_err(|e| DeckError::illegal(format!("Cannot open print file {}: {}", f, e)))?;
-            writeln!(fh, "{}", text).map_err(|e| DeckError::runtime(format!("Cannot write print file {}: {}", f, e)))?;
+                .map_err(|e| DeckError::illegal(format!("Cannot open print file {}: {}", f, crate::interpreter::error::io_reason(&e))).at_word(at))?;
+            writeln!(fh, "{}", text).map_err(|e| DeckError::runtime(format!("Cannot write print file {}: {}", f, crate::interpreter::error::io_reason(&e))))?;
         }
     }
     Ok(())
@@ -355,7 +355,7 @@ pub fn log(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     let append = a.word(2) == "append";
     let f = a.word(1);
     let path = if f == "none" { None } else { Some(std::path::PathBuf::from(f)) };
-    it.console.set_log(path.as_deref(), append).map_err(|e| DeckError::illegal(format!("Cannot open logfile {}: {}", f, e)).at_word(1))
+    it.console.set_log(path.as_deref(), append).map_err(|e| DeckError::illegal(format!("Cannot open logfile {}: {}", f, crate::interpreter::error::io_reason(&e))).at_word(1))
 }
 
 pub fn echo(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
