@@ -113,6 +113,10 @@ pub fn fix(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
                     it.move_vars.insert(id.clone(), names);
                     FixKind::Move(m)
                 }
+                // Too few values is LAMMPS's "Illegal fix move command" before it is our "not supported".
+                "linear" | "wiggle" | "rotate" | "transrot" if a.len() < 5 + move_values_needed(a.word(4)) => {
+                    return Err(DeckError::illegal("Illegal fix move command").at_word(a.len() - 1).with_help(format!("fix move {} takes {} values", a.word(4), move_values_needed(a.word(4)))))
+                }
                 "linear" | "wiggle" | "rotate" | "transrot" => return Err(DeckError::unsupported(format!("fix move {}", a.word(4))).at_word(4).with_help("sablier implements fix move variable")),
                 _ => return Err(DeckError::illegal("Illegal fix move command").at_word(4)),
             }
@@ -237,6 +241,16 @@ fn parse_print(it: &mut Interpreter, a: &Args, id: String) -> Result<FixPrint, D
     it.fix_order.retain(|x| x != &id);
     it.fix_order.push(id.clone());
     Ok(FixPrint { id, every, text, file, screen, order })
+}
+
+/// Number of values after `fix ID group move STYLE` (fix_move.cpp's argument checks; doc page fix_move).
+fn move_values_needed(style: &str) -> usize {
+    match style {
+        "linear" => 3,
+        "wiggle" => 4,
+        "rotate" => 7,
+        _ => 10, // transrot
+    }
 }
 
 pub fn unfix(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
