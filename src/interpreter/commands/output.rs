@@ -52,6 +52,14 @@ pub fn dump(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     Ok(())
 }
 
+/// dump_modify keywords handled below.
+const DUMP_MODIFY_OURS: &[&str] = &["every", "first", "flush", "format", "pad", "sort"];
+/// dump_modify keywords LAMMPS has that sablier does not implement: "not supported", not "Illegal".
+const DUMP_MODIFY_ELSEWHERE: &[&str] = &[
+    "append", "buffer", "delay", "element", "fileper", "image", "label", "maxfiles", "nfile", "pbc", "precision", "region", "refresh", "scale", "skip",
+    "thermo", "thresh", "time", "units", "unwrap",
+];
+
 pub fn dump_modify(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     a.require(3)?;
     let id = a.word(1);
@@ -137,7 +145,14 @@ pub fn dump_modify(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
                 d.every = n;
                 i += 2;
             }
-            other => return Err(DeckError::unsupported(format!("dump_modify keyword {}", other)).at_word(i)),
+            other if DUMP_MODIFY_ELSEWHERE.contains(&other) => return Err(DeckError::unsupported(format!("dump_modify keyword {}", other)).at_word(i)),
+            other => {
+                let mut e = DeckError::illegal("Illegal dump_modify command").at_word(i);
+                if let Some(h) = crate::interpreter::error::did_you_mean(other, DUMP_MODIFY_OURS.iter().chain(DUMP_MODIFY_ELSEWHERE).copied()) {
+                    e = e.with_help(h);
+                }
+                return Err(e);
+            }
         }
     }
     Ok(())
