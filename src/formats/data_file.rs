@@ -117,14 +117,20 @@ pub fn parse(text: &str, file: &str) -> Result<DataFile, DataError> {
             "Atoms" | "Velocities" => d.natoms,
             _ => return Err(err(at, format!("Unknown identifier in data file: {}", name))),
         };
+        // LAMMPS's words: "Unexpected end of data file" when a section has no rows at all, else the
+        // short chunk fails its format check ("Incorrect atom format in data file"); we add the count.
+        let short = if name == "Atoms" { "Incorrect atom format in data file" } else { "Incorrect velocity format in data file" };
         while rows.len() < expected {
             if i >= lines.len() {
-                return Err(err(i, format!("Unexpected end of data file while reading section {} ({} of {} lines)", name, rows.len(), expected)));
+                if rows.is_empty() {
+                    return Err(err(i, format!("Unexpected end of data file while reading section {} (0 of {} lines)", name, expected)));
+                }
+                return Err(err(i, format!("{}: the file ends after {} of {} lines of section {}", short, rows.len(), expected, name)));
             }
             let body = lines[i].split('#').next().unwrap_or("");
             let w: Vec<&str> = body.split_whitespace().collect();
             if w.is_empty() {
-                return Err(err(i + 1, format!("Unexpected blank line in section {} ({} of {} lines read)", name, rows.len(), expected)));
+                return Err(err(i + 1, format!("{}: blank line after {} of {} lines of section {}", short, rows.len(), expected, name)));
             }
             rows.push((i + 1, w));
             i += 1;
@@ -146,7 +152,7 @@ pub fn parse(text: &str, file: &str) -> Result<DataFile, DataError> {
                     if kind == 0 || kind > d.ntypes {
                         return Err(err(ln, format!("Invalid atom type {} in Atoms section of data file", kind)));
                     }
-                    let fl = |k: usize| float(w[k]).filter(|v| v.is_finite()).ok_or_else(|| err(ln, format!("Expected floating point parameter instead of '{}' in data file", w[k])));
+                    let fl = |k: usize| float(w[k]).filter(|v| v.is_finite()).ok_or_else(|| err(ln, format!("Expected floating point parameter instead of '{}' in input script or data file", w[k])));
                     let diameter = fl(2)?;
                     let density = fl(3)?;
                     if diameter < 0.0 {
@@ -171,7 +177,7 @@ pub fn parse(text: &str, file: &str) -> Result<DataFile, DataError> {
                         return Err(err(ln, "Incorrect velocity format in data file".into()));
                     }
                     let id: i64 = num(w[0]).ok_or_else(|| err(ln, format!("Invalid atom ID '{}' in Velocities section of data file", w[0])))?;
-                    let fl = |k: usize| float(w[k]).filter(|v| v.is_finite()).ok_or_else(|| err(ln, format!("Expected floating point parameter instead of '{}' in data file", w[k])));
+                    let fl = |k: usize| float(w[k]).filter(|v| v.is_finite()).ok_or_else(|| err(ln, format!("Expected floating point parameter instead of '{}' in input script or data file", w[k])));
                     d.velocities.push(VelocityRow { id, v: [fl(1)?, fl(2)?, fl(3)?], omega: [fl(4)?, fl(5)?, fl(6)?], line: ln });
                 }
             }
