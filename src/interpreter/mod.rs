@@ -210,7 +210,10 @@ impl Interpreter {
             let r = self.execute_line(&path, &line, &physical);
             if let Err(e) = r {
                 if self.check_only() {
-                    self.problems.push(e);
+                    // check walks each loop body twice (a jump is taken once): report a problem once.
+                    if !self.problems.iter().any(|p| p.kind == e.kind && p.location == e.location) {
+                        self.problems.push(e);
+                    }
                     continue;
                 }
                 return Err(e);
