@@ -12,6 +12,8 @@ mod common;
 use std::path::Path;
 use std::sync::OnceLock;
 
+use serde_json::Value;
+
 /// Lines 1-5 of every deck.
 const HEAD: &str = "units si\natom_style sphere\natom_modify map array\nboundary p p f\ncomm_modify vel yes\n";
 
@@ -629,4 +631,60 @@ fn print_to_a_file_in_a_missing_folder() {
         lmp: Lmp::Fails("Cannot open print file nodir/f.txt: No such file or directory"),
     });
     assert!(!stdout.contains("os error"), "{stdout}");
+}
+
+// ----- the thesis decks as printed -----
+
+/// LAMMPS's message without `ERROR: ` / `ERROR on proc 0: ` and the `(src/...)` suffix.
+fn lammps_message(error_line: &str) -> &str {
+    let m = error_line.strip_prefix("ERROR on proc 0: ").or_else(|| error_line.strip_prefix("ERROR: ")).unwrap_or(error_line);
+    match m.rfind(" (src/") {
+        Some(k) => &m[..k],
+        None => m,
+    }
+}
+
+#[test]
+fn as_printed_thesis_decks_fail_where_lmp_fails() {
+    // reference/as-printed-verdicts.json records, per deck, the data file lmp was given, its exit status,
+    // its ERROR line and `Last command:`. The first error line is the physical line of that last command.
+    let root = common::root();
+    let verdicts: Value = serde_json::from_str(&std::fs::read_to_string(root.join("reference/as-printed-verdicts.json")).unwrap()).unwrap();
+    let decks = verdicts["decks"].as_object().unwrap();
+    assert_eq!(decks.len(), 3);
+    for (name, v) in decks {
+        let v = &v["as_printed"];
+        let (data, source) = v["data_file"].as_str().unwrap().split_once(" (copy of ").unwrap();
+        let source = source.trim_end_matches(')');
+        let dir = tempfile::tempdir().unwrap();
+        let text = std::fs::read_to_string(root.join("inputs/as-printed").join(name)).unwrap();
+        std::fs::write(dir.path().join(name), &text).unwrap();
+        std::fs::copy(root.join(source), dir.path().join(data)).unwrap();
+
+        let last = v["last_command"].as_str().unwrap();
+        let lines: Vec<usize> = text.lines().enumerate().filter(|(_, l)| l.trim_end() == last).map(|(k, _)| k + 1).collect();
+        assert_eq!(lines.len(), 1, "{name}: `{last}` should be one physical line, found at {lines:?}");
+        let line = lines[0];
+        let message = lammps_message(v["error"].as_str().unwrap());
+        assert_eq!(v["exit_status"].as_i64(), Some(1));
+
+        let o = common::run_in(common::sablier(), dir.path(), name, &[]);
+        let all = common::text(&o);
+        assert_eq!(o.status.code(), Some(1), "{name}\n{all}");
+        let stdout = String::from_utf8_lossy(&o.stdout);
+        assert!(stdout.contains(&format!("ERROR: {message}\nLast command: {last}\n")), "{name}: lmp said `{message}` after `{last}`\n{all}");
+        let stderr = String::from_utf8_lossy(&o.stderr);
+        let (file, l, _, src, _, _) = parse_report(&stderr);
+        assert_eq!((file.as_str(), l), (name.as_str(), line), "{name}: first error line\n{all}");
+        assert_eq!(src.trim_end(), last);
+        assert_eq!(stderr.matches("error: ").count(), 1, "one error, the first:\n{stderr}");
+
+        if lmp_here() {
+            // The recorded verdict still holds for this lmp.
+            let lo = common::run_in(common::lmp(), dir.path(), name, &[]);
+            let lt = common::text(&lo);
+            assert_eq!(lo.status.code(), Some(1), "{name}\n{lt}");
+            assert!(lt.contains(&format!("{message} (src/")) && lt.contains(&format!("Last command: {last}")), "{name}\n{lt}");
+        }
+    }
 }
