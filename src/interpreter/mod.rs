@@ -173,7 +173,7 @@ impl Interpreter {
     }
 
     fn open_file(&mut self, path: &Path) -> Result<(), DeckError> {
-        let text = std::fs::read_to_string(path).map_err(|e| DeckError::new(ErrorKind::CannotOpenScript(path.display().to_string(), e.to_string())))?;
+        let text = std::fs::read_to_string(path).map_err(|e| DeckError::new(ErrorKind::CannotOpenScript(path.display().to_string(), error::io_reason(&e))))?;
         let physical: Vec<String> = text.split('\n').map(|s| s.to_string()).collect();
         let lines = reader::split_logical_lines(&text);
         self.files.push(InputFile { path: path.to_path_buf(), lines, physical, pos: 0 });
@@ -185,7 +185,8 @@ impl Interpreter {
             let Some(f) = self.files.last_mut() else { return Ok(()) };
             if f.pos >= f.lines.len() {
                 if let Some(label) = self.label_search.take() {
-                    let e = DeckError::illegal("Label wasn't found in input script").with_help(format!("no `label {}` after the `jump` in this file", label));
+                    // Nothing ran during the search, so the current command is still the `jump`: point at its label.
+                    let e = DeckError::illegal("Label wasn't found in input script").with_help(format!("no `label {}` after the `jump` in this file", label)).at_word(2);
                     return Err(self.locate_current(e));
                 }
                 self.files.pop();
@@ -209,7 +210,10 @@ impl Interpreter {
             let r = self.execute_line(&path, &line, &physical);
             if let Err(e) = r {
                 if self.check_only() {
-                    self.problems.push(e);
+                    // check walks each loop body twice (a jump is taken once): report a problem once.
+                    if !self.problems.iter().any(|p| p.kind == e.kind && p.location == e.location) {
+                        self.problems.push(e);
+                    }
                     continue;
                 }
                 return Err(e);
@@ -263,6 +267,39 @@ impl Interpreter {
 
     /// Substitution at execution time (`print`, `fix print`, `if`): quotes are not protected.
     pub fn substitute_all(&mut self, text: &str) -> Result<String, DeckError> {
+        self.substitute_all_at(text).map_err(|(e, _)| e)
+    }
+
+    /// Execution-time substitution of word `i` of the current command (`print`, `if`, `variable string`).
+    /// A failure is located at its `$` inside the word when the word's bytes are the user's own (quoted
+    /// text is not substituted at parse time), otherwise at the word.
+    pub fn substitute_word(&mut self, i: usize) -> Result<String, DeckError> {
+        let text = self.cur.words.get(i).map(|w| w.text.clone()).unwrap_or_default();
+        self.substitute_all_at(&text).map_err(|(e, off)| {
+            let inside = self.verbatim_word_start(i).and_then(|start| self.location_at(start + off, 1));
+            let e = match inside {
+                Some(loc) => e.at(loc),
+                None => e,
+            };
+            self.err_at(i, e)
+        })
+    }
+
+    /// Byte offset in the current line where the text of word `i` begins, if the word was written as is
+    /// (optionally in quotes) rather than produced by substitution.
+    fn verbatim_word_start(&self, i: usize) -> Option<usize> {
+        let w = self.cur.words.get(i)?;
+        let raw = self.cur.line.as_ref()?.text.get(w.start..w.end)?;
+        if !w.quoted {
+            return (raw == w.text).then_some(w.start);
+        }
+        ["\"\"\"", "\"", "'"].iter().find_map(|q| {
+            let inner = raw.strip_prefix(q)?.strip_suffix(q)?;
+            (inner == w.text).then_some(w.start + q.len())
+        })
+    }
+
+    fn substitute_all_at(&mut self, text: &str) -> Result<String, (DeckError, usize)> {
         let mut failure: Option<DeckError> = None;
         let r = {
             let mut resolve = |r: SubstRef<'_>, offset: usize| -> Result<String, ScriptError> {
@@ -279,7 +316,7 @@ impl Interpreter {
         };
         match r {
             Ok(s) => Ok(s.text),
-            Err(se) => Err(failure.unwrap_or_else(|| DeckError::new(ErrorKind::Script(se.to_string())))),
+            Err(se) => Err((failure.unwrap_or_else(|| DeckError::new(ErrorKind::Script(se.to_string()))), se.offset())),
         }
     }
 
@@ -317,8 +354,10 @@ impl Interpreter {
     pub fn eval_variable(&mut self, name: &str) -> Result<f64, DeckError> {
         match self.vars.get(name) {
             Some(variables::VarStyle::Equal { expr, .. }) => {
-                let expr = expr.clone().map_err(|m| DeckError::new(ErrorKind::Script(m)))?;
-                self.eval_expr(&expr)
+                let prefixed = |m: String| DeckError::new(ErrorKind::Script(env::name_variable_error(name, m)));
+                let expr = expr.clone().map_err(prefixed)?;
+                let mut env = Env { vars: &self.vars, sys: self.sys.as_ref(), regions: &self.regions, clock: self.clock, rng: &mut self.rng, depth: 0 };
+                crate::script::formula::eval(&expr, &mut env).map_err(|e| prefixed(e.to_string()))
             }
             Some(other) => Ok(env::atof(&env::string_value(other))),
             None => Err(DeckError::new(ErrorKind::IllegalVariable(name.to_string()))),

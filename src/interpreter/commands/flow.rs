@@ -19,7 +19,8 @@ pub fn variable(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
         return Ok(());
     }
     let mut vals: Vec<String> = (3..a.len()).map(|i| a.word(i).to_string()).collect();
-    if let Some(ov) = it.take_override(&name) {
+    let overridden = it.take_override(&name);
+    if let Some(ov) = overridden.clone() {
         it.plan.overrides_applied.push(format!("{} = {} (was `{}`)", name, ov, vals.join(" ")));
         vals = match style {
             "loop" => {
@@ -87,7 +88,8 @@ pub fn variable(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
             if vals.len() != 1 {
                 return Err(DeckError::illegal("Illegal variable command").at_word(4.min(a.len() - 1)));
             }
-            let s = it.substitute_all(&vals[0])?;
+            // The deck's own word is located on errors; an --override value has no place in the deck.
+            let s = if overridden.is_some() { it.substitute_all(&vals[0])? } else { it.substitute_word(3)? };
             it.vars.insert(&name, VarStyle::Str(s));
         }
         "internal" => {
@@ -178,8 +180,8 @@ pub fn if_command(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     for (c, cmds, at) in branches {
         let test = match c {
             None => true,
-            Some((text, k)) => {
-                let cond = it.substitute_all(&text)?;
+            Some((_, k)) => {
+                let cond = it.substitute_word(k)?;
                 evaluate_boolean(it, &cond).map_err(|e| e.at_word(k))?
             }
         };
@@ -226,14 +228,14 @@ pub fn run_one(it: &mut Interpreter, text: &str) -> Result<(), DeckError> {
 
 pub fn print(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     a.require(2)?;
-    let text = it.substitute_all(a.word(1))?;
+    let text = it.substitute_word(1)?;
     let mut screen = true;
-    let mut file: Option<(String, bool)> = None;
+    let mut file: Option<(String, bool, usize)> = None;
     let mut i = 2;
     while i < a.len() {
         match a.word(i) {
             "file" | "append" if a.has(i + 1) => {
-                file = Some((a.word(i + 1).to_string(), a.word(i) == "append"));
+                file = Some((a.word(i + 1).to_string(), a.word(i) == "append", i + 1));
                 i += 2;
             }
             "screen" if a.has(i + 1) => {
@@ -250,7 +252,7 @@ pub fn print(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     if screen {
         it.console.message(&format!("{}\n", text));
     }
-    if let Some((f, append)) = file {
+    if let Some((f, append, at)) = file {
         if !it.check_only() {
             use std::io::Write;
             let mut fh = std::fs::OpenOptions::new()
@@ -259,8 +261,8 @@ pub fn print(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
                 .append(append)
                 .truncate(!append)
                 .open(&f)
-                .map_err(|e| DeckError::illegal(format!("Cannot open print file {}: {}", f, e)))?;
-            writeln!(fh, "{}", text).map_err(|e| DeckError::runtime(format!("Cannot write print file {}: {}", f, e)))?;
+                .map_err(|e| DeckError::illegal(format!("Cannot open print file {}: {}", f, crate::interpreter::error::io_reason(&e))).at_word(at))?;
+            writeln!(fh, "{}", text).map_err(|e| DeckError::runtime(format!("Cannot write print file {}: {}", f, crate::interpreter::error::io_reason(&e))))?;
         }
     }
     Ok(())
@@ -353,7 +355,7 @@ pub fn log(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     let append = a.word(2) == "append";
     let f = a.word(1);
     let path = if f == "none" { None } else { Some(std::path::PathBuf::from(f)) };
-    it.console.set_log(path.as_deref(), append).map_err(|e| DeckError::illegal(format!("Cannot open logfile {}: {}", f, e)).at_word(1))
+    it.console.set_log(path.as_deref(), append).map_err(|e| DeckError::illegal(format!("Cannot open logfile {}: {}", f, crate::interpreter::error::io_reason(&e))).at_word(1))
 }
 
 pub fn echo(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
