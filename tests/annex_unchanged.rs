@@ -40,3 +40,48 @@ fn annex1_runs_unchanged_for_one_cycle_and_warns_about_the_mixed_pair() {
     assert!(times.windows(2).all(|w| (w[1] - w[0] - 0.1).abs() < 1e-9), "one print per 1000 steps");
     assert!(std::fs::read_to_string(dir.path().join("log.lammps")).unwrap().contains("WARNING: pair 1-2"));
 }
+
+/// LAMMPS's own output formats on a scene where the two programs compute the same bits for 2,000 steps (the
+/// rough cylinder has no periodic axis): the thermo rows (`%8d`/`%12.8g`, `thermo_style one`) are byte-identical,
+/// and so are the thesis' unsorted `rpack*` dumps (default `%g` formats) as sets of lines. Their row order differs
+/// once LAMMPS has spatially sorted its atoms (`atom_modify sort`, every 1000 steps by default), which sablier
+/// does not do yet: the first snapshot, written before any sort, is byte-identical as a whole.
+#[test]
+fn thermo_rows_and_default_dump_format_match_lmp() {
+    if !common::lmp_available() {
+        return;
+    }
+    let root = common::root();
+    let dir = tempfile::tempdir().unwrap();
+    let mut screens = Vec::new();
+    for (name, prog) in [("sab", common::sablier()), ("lmp", common::lmp())] {
+        let out = dir.path().join(name);
+        let data = root.join("reference/configs/rough_cyl.data");
+        let deck = root.join("tests/decks/rough_cyl.in");
+        let o = common::run_in(
+            prog,
+            dir.path(),
+            deck.to_str().unwrap(),
+            &["-var", "data", data.to_str().unwrap(), "-var", "out", out.to_str().unwrap(), "-var", "tapSteps", "1000", "-var", "relaxSteps", "1000", "-var", "thermoEvery", "250", "-var", "dumpEvery", "100000"],
+        );
+        assert!(o.status.success(), "{name}: {}", common::text(&o));
+        let rows: Vec<String> = String::from_utf8_lossy(&o.stdout)
+            .lines()
+            .filter(|l| l.split_whitespace().next().is_some_and(|w| w.parse::<i64>().is_ok()) && l.split_whitespace().count() == 7)
+            .map(str::to_string)
+            .collect();
+        screens.push(rows);
+    }
+    assert_eq!(screens[0].len(), 10, "thermo rows at 0, 250, ..., 1000 and 1000, ..., 2000: {:?}", screens[0]);
+    assert_eq!(screens[0], screens[1], "thermo rows");
+    let rpack = |who: &str, step: i64| {
+        std::fs::read_to_string(dir.path().join(who).join(format!("kick_periodic_cylinder_A0.1_T0.81/rpack{step}."))).unwrap()
+    };
+    assert_eq!(rpack("sab", 0), rpack("lmp", 0), "rpack0. byte for byte");
+    let sorted = |t: String| {
+        let mut v: Vec<String> = t.lines().map(str::to_string).collect();
+        v.sort();
+        v
+    };
+    assert_eq!(sorted(rpack("sab", 1999)), sorted(rpack("lmp", 1999)), "rpack1999. as a set of lines");
+}
