@@ -79,7 +79,23 @@ pub struct PairGranular {
     explicit: Vec<bool>,
     /// True when any pair keeps tangential history (LAMMPS's global `use_history`).
     pub use_history: bool,
+    /// The resolved table for the kernel (index `i*(n+1)+j`), rebuilt by `init` at each run's setup so
+    /// the per-step force loop reads it without allocating.
+    dense: Vec<PairCoeff>,
 }
+
+/// A pair that exerts no force: row and column 0 of the 1-based type table, and the placeholder for
+/// i-i entries that `init` has already checked are set.
+const ZERO_COEFF: PairCoeff = PairCoeff {
+    kn: 0.0,
+    eta_n: 0.0,
+    damping: Damping::Velocity,
+    tangential: Tangential::NoHistory,
+    kt: 0.0,
+    x_gamma_t: 0.0,
+    mu: 0.0,
+    limit_damping: false,
+};
 
 /// How an unset i-j entry was resolved, for the warning the interpreter prints.
 #[derive(Clone, Debug)]
@@ -100,7 +116,7 @@ pub enum PairInitError {
 impl PairGranular {
     pub fn new(ntypes: usize) -> PairGranular {
         let n = (ntypes + 1) * (ntypes + 1);
-        PairGranular { ntypes, coeff: vec![None; n], explicit: vec![false; n], use_history: false }
+        PairGranular { ntypes, coeff: vec![None; n], explicit: vec![false; n], use_history: false, dense: vec![ZERO_COEFF; n] }
     }
 
     fn at(&self, i: usize, j: usize) -> usize {
@@ -141,7 +157,7 @@ impl PairGranular {
                 if self.is_explicit(i, j) {
                     continue;
                 }
-                let (a, b) = (self.coeff[self.at(i, i)].unwrap_or_else(|| unreachable_coeff()), self.coeff[self.at(j, j)].unwrap_or_else(|| unreachable_coeff()));
+                let (a, b) = (self.coeff[self.at(i, i)].unwrap_or(ZERO_COEFF), self.coeff[self.at(j, j)].unwrap_or(ZERO_COEFF));
                 if a.damping != b.damping || a.tangential != b.tangential || a.limit_damping != b.limit_damping {
                     return Err(PairInitError::CannotMix(i, j));
                 }
@@ -171,28 +187,14 @@ impl PairGranular {
                 }
             }
         }
+        self.dense = self.coeff.iter().map(|c| c.unwrap_or(ZERO_COEFF)).collect();
         Ok(mixed)
-    }
-
-    /// Dense copy of the resolved table for the kernel (index `i*(n+1)+j`).
-    fn table(&self) -> Vec<PairCoeff> {
-        let zero = PairCoeff {
-            kn: 0.0,
-            eta_n: 0.0,
-            damping: Damping::Velocity,
-            tangential: Tangential::NoHistory,
-            kt: 0.0,
-            x_gamma_t: 0.0,
-            mu: 0.0,
-            limit_damping: false,
-        };
-        self.coeff.iter().map(|c| c.unwrap_or(zero)).collect()
     }
 
     /// Pair forces and torques for every listed pair; returns the virial trace Σ d·F.
     /// `history_update` is false at run setup (LAMMPS's `update->setupflag`).
     pub fn compute(&self, atoms: &mut Atoms, list: &mut PairList, dt: f64, history_update: bool) -> f64 {
-        let table = self.table();
+        let table = &self.dense;
         let stride = self.ntypes + 1;
         let Atoms { x, v, f, omega, torque, radius, rmass, kind, .. } = atoms;
         let mut virial = 0.0;
@@ -360,19 +362,5 @@ impl PairGranular {
             }
         }
         virial
-    }
-}
-
-fn unreachable_coeff() -> PairCoeff {
-    // `init` checked every i-i is explicit before mixing; this keeps the code panic-free.
-    PairCoeff {
-        kn: 0.0,
-        eta_n: 0.0,
-        damping: Damping::Velocity,
-        tangential: Tangential::NoHistory,
-        kt: 0.0,
-        x_gamma_t: 0.0,
-        mu: 0.0,
-        limit_damping: false,
     }
 }
