@@ -151,8 +151,9 @@ impl WallGranRegion {
         }
     }
 
-    #[allow(clippy::too_many_arguments)]
-    fn hooke_history(&self, rsq: f64, d: [f64; 3], atoms: &mut Atoms, i: usize, meff: f64, h: &mut [f64; 3], dt: f64, update: bool) {
+    /// What both wall models share (`FixWallGranRegion::hooke` and `hooke_history` up to the tangential
+    /// force): the normal force per unit distance and the relative tangential velocity at the contact.
+    fn normal(&self, rsq: f64, d: [f64; 3], atoms: &Atoms, i: usize, meff: f64) -> Normal {
         let (dx, dy, dz) = (d[0], d[1], d[2]);
         let radius = atoms.radius[i];
         let v = atoms.v[i];
@@ -182,6 +183,13 @@ impl WallGranRegion {
         let vtr1 = vt1 - (dz * wr2 - dy * wr3);
         let vtr2 = vt2 - (dx * wr3 - dz * wr1);
         let vtr3 = vt3 - (dy * wr1 - dx * wr2);
+        Normal { r, rinv, rsqinv, radius, ccel, vtr: [vtr1, vtr2, vtr3] }
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn hooke_history(&self, rsq: f64, d: [f64; 3], atoms: &mut Atoms, i: usize, meff: f64, h: &mut [f64; 3], dt: f64, update: bool) {
+        let Normal { r, rinv, rsqinv, radius, ccel, vtr: [vtr1, vtr2, vtr3] } = self.normal(rsq, d, atoms, i, meff);
+        let (dx, dy, dz) = (d[0], d[1], d[2]);
         if update {
             h[0] += vtr1 * dt;
             h[1] += vtr2 * dt;
@@ -219,40 +227,25 @@ impl WallGranRegion {
     }
 
     fn hooke(&self, rsq: f64, d: [f64; 3], atoms: &mut Atoms, i: usize, meff: f64) {
-        let (dx, dy, dz) = (d[0], d[1], d[2]);
-        let radius = atoms.radius[i];
-        let v = atoms.v[i];
-        let omega = atoms.omega[i];
-        let r = rsq.sqrt();
-        let rinv = 1.0 / r;
-        let rsqinv = 1.0 / rsq;
-        let vr1 = v[0] - 0.0;
-        let vr2 = v[1] - 0.0;
-        let vr3 = v[2] - 0.0;
-        let vnnr = vr1 * dx + vr2 * dy + vr3 * dz;
-        let vn1 = dx * vnnr * rsqinv;
-        let vn2 = dy * vnnr * rsqinv;
-        let vn3 = dz * vnnr * rsqinv;
-        let vt1 = vr1 - vn1;
-        let vt2 = vr2 - vn2;
-        let vt3 = vr3 - vn3;
-        let wr1 = radius * omega[0] * rinv;
-        let wr2 = radius * omega[1] * rinv;
-        let wr3 = radius * omega[2] * rinv;
-        let damp = meff * self.gamman * vnnr * rsqinv;
-        let mut ccel = self.kn * (radius - r) * rinv - damp;
-        if self.limit_damping && ccel < 0.0 {
-            ccel = 0.0;
-        }
-        let vtr1 = vt1 - (dz * wr2 - dy * wr3);
-        let vtr2 = vt2 - (dx * wr3 - dz * wr1);
-        let vtr3 = vt3 - (dy * wr1 - dx * wr2);
+        let Normal { r, rinv, radius, ccel, vtr: [vtr1, vtr2, vtr3], .. } = self.normal(rsq, d, atoms, i, meff);
         let vrel = (vtr1 * vtr1 + vtr2 * vtr2 + vtr3 * vtr3).sqrt();
         let fnn = self.xmu * (ccel * r).abs();
         let fs = meff * self.gammat * vrel;
         let ft = if vrel != 0.0 { fnn.min(fs) / vrel } else { 0.0 };
         apply(atoms, i, d, ccel, rinv, radius, [-ft * vtr1, -ft * vtr2, -ft * vtr3]);
     }
+}
+
+/// The normal part of a wall contact, in LAMMPS's variables.
+struct Normal {
+    r: f64,
+    rinv: f64,
+    rsqinv: f64,
+    radius: f64,
+    /// Normal force divided by the distance r (LAMMPS's `ccel`), after `limit_damping`.
+    ccel: f64,
+    /// Relative tangential velocity at the contact point.
+    vtr: [f64; 3],
 }
 
 fn apply(atoms: &mut Atoms, i: usize, d: [f64; 3], ccel: f64, rinv: f64, radius: f64, fs: [f64; 3]) {
