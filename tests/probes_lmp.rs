@@ -259,19 +259,19 @@ fn pair_nohistory_under_global_history_is_byte_identical() {
 // ---------------------------------------------------------------------------------------------------------------
 // (c): one sphere under gravity in a closed cylinder.
 
-#[test]
-fn wall_gran_region_cylinder_is_byte_identical() {
+/// A sphere close to the side wall and the bottom cap of a cylinder, heading for both, spinning, under gravity;
+/// `model` is the wall model with its coefficients.
+fn wall_cylinder_identical(what: &str, model: &str) {
     // Doc order (fix_wall_gran_region.rst): Kn Kt gamma_n gamma_t xmu dampflag; Kt NULL = 2/7 Kn, gamma_t NULL = gamma_n/2.
     let deck = format!(
         "{PREAMBLE}boundary f f f\nnewton off\ncomm_modify vel yes\nread_data data.one\n\
          region R cylinder z 0 0 3 0 10 units box\ntimestep 1e-4\nfix 1 all nve/sphere\n\
-         fix 2 all gravity 1.0 vector 0 0 -1\nfix 3 all wall/gran/region hooke/history 2e5 NULL 44.8 NULL 0.5 1 region R\n\
+         fix 2 all gravity 1.0 vector 0 0 -1\nfix 3 all wall/gran/region {model} region R\n\
          {DUMP}run 3000\n"
     );
-    // Close to the side wall and the bottom cap, heading for both, spinning.
     let data = data_file(1, [-4.0, -4.0, -1.0], [4.0, 4.0, 11.0], &[(1, [2.47, 0.0, 0.53], [0.5, 0.0, -0.5], [0.0, 4.0, 1.0])]);
     let Some((l, s)) = run_both(&deck, &[("data.one", data)]) else { return };
-    assert_identical("wall/gran/region", &l, &s);
+    assert_identical(what, &l, &s);
     let (mut side, mut bottom, mut both) = (0, 0, 0);
     for snap in parse_dump(&l) {
         let x = &snap.rows[0];
@@ -281,8 +281,19 @@ fn wall_gran_region_cylinder_is_byte_identical() {
         bottom += on_bottom as usize;
         both += (on_side && on_bottom) as usize;
     }
-    eprintln!("wall: byte-identical; side/bottom/both contact steps {} {} {}", side, bottom, both);
+    eprintln!("{what}: byte-identical; side/bottom/both contact steps {} {} {}", side, bottom, both);
     assert!(both > 0 && side > both && bottom > both, "the probe must touch each face alone and both at once");
+}
+
+#[test]
+fn wall_gran_region_cylinder_is_byte_identical() {
+    wall_cylinder_identical("wall/gran/region hooke/history", "hooke/history 2e5 NULL 44.8 NULL 0.5 1");
+}
+
+/// The history-free wall model (velocity-limited Coulomb friction) on the same probe.
+#[test]
+fn wall_gran_region_hooke_cylinder_is_byte_identical() {
+    wall_cylinder_identical("wall/gran/region hooke", "hooke 2e5 NULL 44.8 NULL 0.5 1");
 }
 
 // ---------------------------------------------------------------------------------------------------------------
