@@ -241,28 +241,7 @@ impl Interpreter {
 
     /// `$` substitution of a line at parse time, resolving against our variables.
     pub fn substitute(&mut self, text: &str) -> Result<line::Substituted, DeckError> {
-        let mut failure: Option<DeckError> = None;
-        let r = {
-            let mut resolve = |r: SubstRef<'_>, offset: usize| -> Result<String, ScriptError> {
-                match self.resolve(r) {
-                    Ok(s) => Ok(s),
-                    Err(e) => {
-                        let msg = e.kind.to_string();
-                        failure = Some(e);
-                        Err(ScriptError::Other { message: msg, offset })
-                    }
-                }
-            };
-            line::substitute(text, &mut resolve)
-        };
-        match r {
-            Ok(s) => Ok(s),
-            Err(se) => {
-                let off = se.offset();
-                let e = failure.unwrap_or_else(|| DeckError::new(ErrorKind::Script(se.to_string())));
-                Err(self.locate_offset(e, off, 1))
-            }
-        }
+        self.substitute_with(text, line::substitute).map_err(|(e, off)| self.locate_offset(e, off, 1))
     }
 
     /// Substitution at execution time (`print`, `fix print`, `if`): quotes are not protected.
@@ -300,24 +279,29 @@ impl Interpreter {
     }
 
     fn substitute_all_at(&mut self, text: &str) -> Result<String, (DeckError, usize)> {
+        self.substitute_with(text, line::substitute_all).map(|s| s.text)
+    }
+
+    /// Runs one of the script layer's substitution passes with our variables as the resolver. On failure,
+    /// the error is the resolver's own (an undefined variable, a bad formula) when it was one, else the
+    /// script layer's, with its byte offset in `text`.
+    fn substitute_with(
+        &mut self,
+        text: &str,
+        pass: fn(&str, &mut dyn FnMut(SubstRef<'_>, usize) -> Result<String, ScriptError>) -> Result<line::Substituted, ScriptError>,
+    ) -> Result<line::Substituted, (DeckError, usize)> {
         let mut failure: Option<DeckError> = None;
         let r = {
             let mut resolve = |r: SubstRef<'_>, offset: usize| -> Result<String, ScriptError> {
-                match self.resolve(r) {
-                    Ok(s) => Ok(s),
-                    Err(e) => {
-                        let msg = e.kind.to_string();
-                        failure = Some(e);
-                        Err(ScriptError::Other { message: msg, offset })
-                    }
-                }
+                self.resolve(r).map_err(|e| {
+                    let message = e.kind.to_string();
+                    failure = Some(e);
+                    ScriptError::Other { message, offset }
+                })
             };
-            line::substitute_all(text, &mut resolve)
+            pass(text, &mut resolve)
         };
-        match r {
-            Ok(s) => Ok(s.text),
-            Err(se) => Err((failure.unwrap_or_else(|| DeckError::new(ErrorKind::Script(se.to_string()))), se.offset())),
-        }
+        r.map_err(|se| (failure.unwrap_or_else(|| DeckError::new(ErrorKind::Script(se.to_string()))), se.offset()))
     }
 
     fn resolve(&mut self, r: SubstRef<'_>) -> Result<String, DeckError> {
