@@ -23,7 +23,7 @@ impl Console {
     pub fn new(screen: Option<Box<dyn Write>>, log: Option<&Path>, append: bool) -> std::io::Result<Console> {
         let log = match log {
             Some(p) => {
-                let f = std::fs::OpenOptions::new().create(true).write(true).append(append).truncate(!append).open(p)?;
+                let f = super::open_text(p, append)?;
                 Some(BufWriter::new(f))
             }
             None => None,
@@ -74,7 +74,7 @@ impl Console {
     pub fn set_log(&mut self, path: Option<&Path>, append: bool) -> std::io::Result<()> {
         self.flush();
         self.log = match path {
-            Some(p) => Some(BufWriter::new(std::fs::OpenOptions::new().create(true).write(true).append(append).truncate(!append).open(p)?)),
+            Some(p) => Some(BufWriter::new(super::open_text(p, append)?)),
             None => None,
         };
         Ok(())

@@ -268,12 +268,7 @@ fn parse_print(it: &mut Interpreter, a: &Args, id: String) -> Result<FixPrint, D
         if !it.check_only() {
             use std::io::Write;
             // The header is written at creation, even in append mode (every time the fix is defined).
-            let mut fh = std::fs::OpenOptions::new()
-                .create(true)
-                .write(true)
-                .append(append)
-                .truncate(!append)
-                .open(f)
+            let mut fh = crate::outputs::open_text(f, append)
                 .map_err(|e| DeckError::illegal(format!("Cannot open fix print file {}: {}", f.display(), crate::interpreter::error::io_reason(&e))).at_word(7.min(a.len() - 1)))?;
             let head = title.unwrap_or_else(|| format!("# Fix print output for fix {}", id));
             writeln!(fh, "{}", head).map_err(|e| DeckError::runtime(e.to_string()))?;

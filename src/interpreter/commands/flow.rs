@@ -255,12 +255,7 @@ pub fn print(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     if let Some((f, append, at)) = file {
         if !it.check_only() {
             use std::io::Write;
-            let mut fh = std::fs::OpenOptions::new()
-                .create(true)
-                .write(true)
-                .append(append)
-                .truncate(!append)
-                .open(&f)
+            let mut fh = crate::outputs::open_text(std::path::Path::new(&f), append)
                 .map_err(|e| DeckError::illegal(format!("Cannot open print file {}: {}", f, crate::interpreter::error::io_reason(&e))).at_word(at))?;
             writeln!(fh, "{}", text).map_err(|e| DeckError::runtime(format!("Cannot write print file {}: {}", f, crate::interpreter::error::io_reason(&e))))?;
         }
