@@ -15,6 +15,11 @@
 //!   envelope being one sample of a chaotic growth; a real difference (a lost contact history, a missed pair)
 //!   shows up as a jump of 1e-6 or more within a few steps, orders of magnitude above it (a history lost at a
 //!   periodic wrap gave 1e-4 d within 1000 steps).
+//! * the cylinders (no periodic axis) must agree with lmp to the last bit over all 10,100 steps: every force sum
+//!   is in LAMMPS's order once the storage order follows its spatial sort (atom_modify sort, every 1000 steps),
+//!   so any nonzero deviation there is a change of arithmetic, not chaos. The periodic boxes differ from the
+//!   first steps at 1e-15 (LAMMPS's ghost images are summed in its communication order) and are held to the
+//!   envelope only.
 //! * statistics at the end: the grains' barycentre height differs from lmp's by at most 10 x the envelope
 //!   difference + 1e-12.
 //!
@@ -111,7 +116,7 @@ fn run(prog: std::process::Command, deck: &str, data: &str, out: &Path, skin: &s
     assert!(o.status.success(), "{} failed on {}:\n{}", out.display(), deck.display(), common::text(&o));
 }
 
-fn scene(deck: &str, data: &str) {
+fn scene(deck: &str, data: &str, bit_identical: bool) {
     if !common::lmp_available() {
         return;
     }
@@ -142,6 +147,9 @@ fn scene(deck: &str, data: &str) {
             }
         }
         report += "\n";
+        if bit_identical && d_sab.iter().any(|&d| d != 0.0) {
+            failures.push(format!("step {step}: not bit-identical to lmp (|dx| {:.3e}, |dv| {:.3e}, |dw| {:.3e})", d_sab[0], d_sab[1], d_sab[2]));
+        }
         if step <= 500 && d_sab[0] > 1e-12 {
             failures.push(format!("step {step}: |dx| {:.3e} > 1e-12 (short horizon)", d_sab[0]));
         }
@@ -158,22 +166,22 @@ fn scene(deck: &str, data: &str) {
 
 #[test]
 fn periodic_box_monodisperse() {
-    scene("box.in", "box_mono.data");
+    scene("box.in", "box_mono.data", false);
 }
 
 #[test]
 fn periodic_box_polydisperse() {
-    scene("box.in", "box_poly.data");
+    scene("box.in", "box_poly.data", false);
 }
 
 #[test]
 fn smooth_cylinder() {
-    scene("smooth_cyl.in", "smooth_cyl.data");
+    scene("smooth_cyl.in", "smooth_cyl.data", true);
 }
 
 #[test]
 fn rough_cylinder() {
-    scene("rough_cyl.in", "rough_cyl.data");
+    scene("rough_cyl.in", "rough_cyl.data", true);
 }
 
 /// z_g and ⟨Φ⟩ per snapshot, from `sablier analyze` of the thesis' rpack dumps in `dir`.

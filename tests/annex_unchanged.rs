@@ -43,9 +43,9 @@ fn annex1_runs_unchanged_for_one_cycle_and_warns_about_the_mixed_pair() {
 
 /// LAMMPS's own output formats on a scene where the two programs compute the same bits for 2,000 steps (the
 /// rough cylinder has no periodic axis): the thermo rows (`%8d`/`%12.8g`, `thermo_style one`) are byte-identical,
-/// and so are the thesis' unsorted `rpack*` dumps (default `%g` formats) as sets of lines. Their row order differs
-/// once LAMMPS has spatially sorted its atoms (`atom_modify sort`, every 1000 steps by default), which sablier
-/// does not do yet: the first snapshot, written before any sort, is byte-identical as a whole.
+/// and so are the thesis' unsorted `rpack*` dumps (default `%g` formats), row order included: sablier keeps its
+/// atoms in LAMMPS's storage order, which LAMMPS changes by its spatial sort (`atom_modify sort`, at setup and then
+/// every 1000 steps), so the snapshot at step 1999 checks two sorts as well as the numbers.
 #[test]
 fn thermo_rows_and_default_dump_format_match_lmp() {
     if !common::lmp_available() {
@@ -78,10 +78,43 @@ fn thermo_rows_and_default_dump_format_match_lmp() {
         std::fs::read_to_string(dir.path().join(who).join(format!("kick_periodic_cylinder_A0.1_T0.81/rpack{step}."))).unwrap()
     };
     assert_eq!(rpack("sab", 0), rpack("lmp", 0), "rpack0. byte for byte");
-    let sorted = |t: String| {
-        let mut v: Vec<String> = t.lines().map(str::to_string).collect();
-        v.sort();
-        v
-    };
-    assert_eq!(sorted(rpack("sab", 1999)), sorted(rpack("lmp", 1999)), "rpack1999. as a set of lines");
+    assert_eq!(rpack("sab", 1999), rpack("lmp", 1999), "rpack1999. byte for byte, row order included");
+}
+
+/// `atom_modify sort N binsize` (period, bin size) decides the storage order and so the row order of unsorted
+/// dumps: LAMMPS's default (every 1000 steps, bins of half the neighbor cutoff), no sorting at all, and an odd
+/// period with a user bin size must each give the same rpack rows, in the same order, as lmp. Without sorting
+/// the rows stay in data-file order; with bins of 0.45 they follow other bins than the data file's (lmp wrote it
+/// after its own default sort), so the last two must differ or the test would be vacuous.
+#[test]
+fn atom_modify_sort_orders_rows_as_lmp() {
+    if !common::lmp_available() {
+        return;
+    }
+    let root = common::root();
+    let dir = tempfile::tempdir().unwrap();
+    let data = root.join("reference/configs/rough_cyl.data");
+    let deck = root.join("tests/decks/rough_cyl.in");
+    let mut last = Vec::new();
+    for (k, (every, bin)) in [("1000", "0.0"), ("0", "0.0"), ("137", "0.45")].into_iter().enumerate() {
+        let mut texts = Vec::new();
+        for (name, prog) in [("sab", common::sablier()), ("lmp", common::lmp())] {
+            let out = dir.path().join(format!("{name}{k}"));
+            let o = common::run_in(
+                prog,
+                dir.path(),
+                deck.to_str().unwrap(),
+                &[
+                    "-var", "data", data.to_str().unwrap(), "-var", "out", out.to_str().unwrap(), "-var", "tapSteps", "600", "-var",
+                    "relaxSteps", "600", "-var", "dumpEvery", "100000", "-var", "sortEvery", every, "-var", "sortBin", bin,
+                ],
+            );
+            assert!(o.status.success(), "{name} sort {every} {bin}: {}", common::text(&o));
+            let rpack = out.join("kick_periodic_cylinder_A0.1_T0.81/rpack1199.");
+            texts.push(std::fs::read_to_string(&rpack).unwrap());
+        }
+        assert_eq!(texts[0], texts[1], "rpack1199. with atom_modify sort {every} {bin}: sablier vs lmp");
+        last.push(texts.pop().unwrap());
+    }
+    assert!(last[1] != last[2], "the sort settings did not change the row order: the test is vacuous");
 }

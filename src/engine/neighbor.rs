@@ -95,6 +95,8 @@ pub struct Neighbor {
     pub ndanger: u64,
     /// Pair types that can interact at all (no pair style means no list).
     pub pair_active: bool,
+    /// History taken by tags before the atoms were reordered (sort, lost atoms), for the next build.
+    stash: Option<HashMap<(i64, i64), (History, bool)>>,
 }
 
 impl Neighbor {
@@ -140,7 +142,10 @@ impl Neighbor {
 
     /// Builds the list from scratch, carrying contact history over by atom tags.
     pub fn build(&mut self, atoms: &Atoms, domain: &Domain) {
-        let old = self.collect_history(atoms);
+        let old = match self.stash.take() {
+            Some(m) => m,
+            None => self.collect_history(atoms),
+        };
         self.ago = 0;
         self.xhold.clear();
         self.xhold.extend_from_slice(&atoms.x);
@@ -189,6 +194,14 @@ impl Neighbor {
                 list.touch.push(t);
             }
             list.start.push(list.j.len());
+        }
+    }
+
+    /// Takes the contact history by atom tags while the list still indexes the current storage order;
+    /// call before the atoms are reordered (the next `build` uses it).
+    pub fn stash_history(&mut self, atoms: &Atoms) {
+        if self.stash.is_none() {
+            self.stash = Some(self.collect_history(atoms));
         }
     }
 

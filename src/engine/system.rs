@@ -8,6 +8,7 @@ use super::contact::PairGranular;
 use super::domain::Domain;
 use super::fixes::{Fix, FixKind};
 use super::neighbor::Neighbor;
+use super::sort::{self, SpatialSort};
 use super::Vec3;
 
 #[derive(Debug, thiserror::Error)]
@@ -56,6 +57,8 @@ pub struct System {
     pub natoms_read: usize,
     /// Group names by bit index (bit 0 = all).
     pub groups: Vec<String>,
+    /// `atom_modify sort`: LAMMPS's periodic spatial sort of the storage order.
+    pub sort: SpatialSort,
 }
 
 impl System {
@@ -78,6 +81,7 @@ impl System {
             virial: 0.0,
             natoms_read: n,
             groups: vec!["all".to_string()],
+            sort: SpatialSort::default(),
         }
     }
 
@@ -135,31 +139,44 @@ impl System {
         }
         self.neighbor.cutneighmax = cutmax + self.neighbor.settings.skin;
         self.neighbor.pair_active = self.pair.is_some();
-        self.rebuild()?;
+        let sort = self.sort.every > 0;
+        self.rebuild(sort)?;
         self.neighbor.nbuilds = 0;
         self.neighbor.ndanger = 0;
         self.compute_forces(true)?;
         Ok(mixed)
     }
 
-    /// The re-neighbor sequence: pbc, reset box, exchange (lose atoms outside `f` sides), build.
-    fn rebuild(&mut self) -> Result<(), EngineError> {
+    /// The re-neighbor sequence: pbc, reset box, exchange (lose atoms outside `f` sides), spatial sort
+    /// when `sort` (Verlet: always at setup, then at the first re-neighboring at or after `nextsort`), build.
+    fn rebuild(&mut self, sort: bool) -> Result<(), EngineError> {
         if self.atoms.x.iter().any(|x| !(x[0].is_finite() && x[1].is_finite() && x[2].is_finite())) {
             return Err(EngineError::NonNumeric);
         }
         self.domain.pbc(&mut self.atoms);
         self.domain.reset_box(&self.atoms);
-        let keep: Vec<usize> = (0..self.atoms.len()).filter(|&i| !self.domain.outside(&self.atoms.x[i])).collect();
-        if keep.len() != self.atoms.len() {
-            self.atoms.permute(&keep);
-            for f in &mut self.fixes {
-                if let FixKind::WallGranRegion(w) = &mut f.kind {
-                    w.permute(&keep);
-                }
+        if let Some(keep) = sort::exchange_order(&self.atoms, &self.domain) {
+            self.reorder(&keep);
+        }
+        if sort {
+            let cut = self.neighbor.cutneighmax;
+            if let Some(order) = self.sort.order(self.step, &self.atoms, &self.domain, cut) {
+                self.reorder(&order);
             }
         }
         self.neighbor.build(&self.atoms, &self.domain);
         Ok(())
+    }
+
+    /// Moves atom `order[k]` to slot k (dropping the others) with everything kept per atom slot.
+    fn reorder(&mut self, order: &[usize]) {
+        self.neighbor.stash_history(&self.atoms);
+        self.atoms.permute(order);
+        for f in &mut self.fixes {
+            if let FixKind::WallGranRegion(w) = &mut f.kind {
+                w.permute(order);
+            }
+        }
     }
 
     /// initial_integrate of fix `k` (definition order is the caller's loop). `values` are the
@@ -183,7 +200,8 @@ impl System {
     /// Neighbor decision after initial_integrate; rebuilds when needed. Returns whether it did.
     pub fn neighbor_step(&mut self) -> Result<bool, EngineError> {
         if self.neighbor.decide(&self.atoms, &self.domain) {
-            self.rebuild()?;
+            let sort = self.sort.due(self.step);
+            self.rebuild(sort)?;
             self.neighbor.nbuilds += 1;
             Ok(true)
         } else {

@@ -83,6 +83,8 @@ pub struct Interpreter {
     pub boundary: [[Side; 2]; 3],
     pub atom_style: Option<String>,
     pub comm_vel: bool,
+    /// `atom_modify sort` given before the box exists.
+    pub sort: crate::engine::sort::SpatialSort,
     pub sys: Option<System>,
     pub regions: Vec<Region>,
     pub pair_style: Option<String>,
@@ -127,6 +129,7 @@ impl Interpreter {
             boundary: [[Side::Periodic; 2]; 3],
             atom_style: None,
             comm_vel: false,
+            sort: Default::default(),
             sys: None,
             regions: Vec::new(),
             pair_style: None,

@@ -105,20 +105,42 @@ pub fn atom_style(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     Ok(())
 }
 
-pub fn atom_modify(_it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
+pub fn atom_modify(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     a.require(3)?;
     let mut i = 1;
     while i < a.len() {
         match a.word(i) {
             // The atom map is how LAMMPS finds atoms by ID; we always have one.
-            "map" if matches!(a.word(i + 1), "array" | "hash" | "yes") => i += 2,
-            "first" if a.has(i + 1) => i += 2,
+            "map" if a.has(i + 1) => {
+                if it.sys.is_some() {
+                    return Err(DeckError::illegal("Atom_modify map command after simulation box is defined").at_word(i));
+                }
+                if !matches!(a.word(i + 1), "array" | "hash" | "yes") {
+                    return Err(a.illegal(i + 1));
+                }
+                i += 2
+            }
+            // `first all` is LAMMPS's default order; a named group changes the storage order, which we do not do.
+            "first" if a.word(i + 1) == "all" => i += 2,
+            "first" if a.has(i + 1) => return Err(DeckError::unsupported("atom_modify first with a group").at_word(i + 1)),
             "sort" if a.has(i + 2) => {
-                a.num(i + 1)?;
-                a.num(i + 2)?;
+                let every = a.int(i + 1)?;
+                let binsize = a.num(i + 2)?;
+                if every < 0 || binsize < 0.0 {
+                    return Err(a.illegal(i));
+                }
+                it.sort.every = every;
+                it.sort.user_binsize = binsize;
+                if let Some(sys) = it.sys.as_mut() {
+                    sys.sort.every = every;
+                    sys.sort.user_binsize = binsize;
+                }
                 i += 3
             }
             "id" if a.has(i + 1) => {
+                if it.sys.is_some() {
+                    return Err(DeckError::illegal("Atom_modify id command after simulation box is defined").at_word(i));
+                }
                 a.yes_no(i + 1)?;
                 i += 2
             }
@@ -238,6 +260,7 @@ pub fn read_data(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
         }
     }
     let mut sys = System::new(it.units, atoms, domain, d.ntypes.max(1));
+    sys.sort = it.sort.clone();
     sys.natoms_read = d.atoms.len();
     it.plan.data_file = Some(a.word(1).to_string());
     it.sys = Some(sys);
