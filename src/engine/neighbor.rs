@@ -58,9 +58,35 @@ pub struct PairList {
     pub touch: Vec<bool>,
     /// Image shift vectors for the current box (only periodic axes are non-zero).
     pub shifts: [Vec3; 27],
+    /// For each atom, the in-box pairs where it is the partner `j`, by increasing pair index (= owner):
+    /// `incoming[incoming_start[j]..incoming_start[j+1]]`. The parallel force pass sums them per atom.
+    pub incoming_start: Vec<usize>,
+    pub incoming: Vec<u32>,
 }
 
 impl PairList {
+    fn build_incoming(&mut self, n: usize) {
+        self.incoming_start.clear();
+        self.incoming_start.resize(n + 1, 0);
+        for (p, &j) in self.j.iter().enumerate() {
+            if self.shift[p] == NO_SHIFT {
+                self.incoming_start[j as usize + 1] += 1;
+            }
+        }
+        for k in 0..n {
+            self.incoming_start[k + 1] += self.incoming_start[k];
+        }
+        let mut fill = self.incoming_start.clone();
+        self.incoming.clear();
+        self.incoming.resize(self.incoming_start[n], 0);
+        for (p, &j) in self.j.iter().enumerate() {
+            if self.shift[p] == NO_SHIFT {
+                self.incoming[fill[j as usize]] = p as u32;
+                fill[j as usize] += 1;
+            }
+        }
+    }
+
     pub fn len(&self) -> usize {
         self.j.len()
     }
@@ -195,6 +221,7 @@ impl Neighbor {
             }
             list.start.push(list.j.len());
         }
+        list.build_incoming(atoms.len());
     }
 
     /// Takes the contact history by atom tags while the list still indexes the current storage order;

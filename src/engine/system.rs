@@ -3,7 +3,7 @@
 //! work (variables, prints, dumps, thermo) between them.
 
 use super::atoms::Atoms;
-use super::contact::granular::{MixedPair, PairInitError};
+use super::contact::granular::{MixedPair, PairInitError, PairScratch};
 use super::contact::PairGranular;
 use super::domain::Domain;
 use super::fixes::{Fix, FixKind};
@@ -59,6 +59,7 @@ pub struct System {
     pub groups: Vec<String>,
     /// `atom_modify sort`: LAMMPS's periodic spatial sort of the storage order.
     pub sort: SpatialSort,
+    pub pair_scratch: PairScratch,
 }
 
 impl System {
@@ -82,6 +83,7 @@ impl System {
             natoms_read: n,
             groups: vec!["all".to_string()],
             sort: SpatialSort::default(),
+            pair_scratch: PairScratch::default(),
         }
     }
 
@@ -219,7 +221,7 @@ impl System {
         }
         let dt = self.dt;
         self.virial = match &self.pair {
-            Some(p) => p.compute(&mut self.atoms, &mut self.neighbor.list, dt, !setup),
+            Some(p) => p.compute(&mut self.atoms, &mut self.neighbor.list, &mut self.pair_scratch, dt, !setup),
             None => 0.0,
         };
         for f in &mut self.fixes {

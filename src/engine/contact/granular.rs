@@ -3,7 +3,38 @@
 //! order so single contacts agree bit for bit (`PairGranular::compute`).
 
 use crate::engine::atoms::Atoms;
-use crate::engine::neighbor::{PairList, NO_SHIFT};
+use crate::engine::neighbor::{History, PairList, NO_SHIFT};
+use crate::engine::Vec3;
+
+/// Below this many atoms the parallel pass costs more in scheduling than it saves (the two-sphere
+/// probes); every test scene is above it, so the tests against lmp run the parallel pass.
+const PARALLEL_MIN_ATOMS: usize = 64;
+
+/// The per-atom arrays a contact reads.
+struct State<'a> {
+    x: &'a [Vec3],
+    v: &'a [Vec3],
+    omega: &'a [Vec3],
+    radius: &'a [f64],
+    rmass: &'a [f64],
+    kind: &'a [usize],
+}
+
+/// What one touching pair adds: force on i (minus on j), the torque terms subtracted from i and j,
+/// and the virial term d·F.
+#[derive(Clone, Copy, Debug)]
+pub struct ContactOut {
+    f: [f64; 3],
+    ti: [f64; 3],
+    tj: [f64; 3],
+    virial: f64,
+}
+
+/// Per-pair results of the parallel force pass, kept between steps to avoid reallocating.
+#[derive(Clone, Debug, Default)]
+pub struct PairScratch {
+    out: Vec<Option<ContactOut>>,
+}
 
 /// `damping` keyword of pair_coeff.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
@@ -191,176 +222,284 @@ impl PairGranular {
         Ok(mixed)
     }
 
-    /// Pair forces and torques for every listed pair; returns the virial trace Σ d·F.
-    /// `history_update` is false at run setup (LAMMPS's `update->setupflag`).
-    pub fn compute(&self, atoms: &mut Atoms, list: &mut PairList, dt: f64, history_update: bool) -> f64 {
-        let table = &self.dense;
-        let stride = self.ntypes + 1;
+    /// Pair forces and torques for every listed pair, added to `atoms.f` and `atoms.torque`; returns the
+    /// virial trace Σ d·F. `history_update` is false at run setup (LAMMPS's `update->setupflag`).
+    ///
+    /// With one rayon thread the pairs are computed and added in one pass. With more, the contacts are
+    /// computed in parallel into `scratch` (one slot per listed pair; history is per pair, so rows are
+    /// independent) and each atom then sums its slots in parallel, in exactly the order of the serial pass
+    /// (first the pairs where it is the partner `j`, by increasing owner, then its own row): every force is
+    /// the same sum of the same terms, so the results are bit-identical for any thread count.
+    pub fn compute(&self, atoms: &mut Atoms, list: &mut PairList, scratch: &mut PairScratch, dt: f64, history_update: bool) -> f64 {
+        if rayon::current_num_threads() <= 1 || atoms.len() < PARALLEL_MIN_ATOMS {
+            self.compute_serial(atoms, list, dt, history_update)
+        } else {
+            self.compute_parallel(atoms, list, scratch, dt, history_update)
+        }
+    }
+
+    fn compute_serial(&self, atoms: &mut Atoms, list: &mut PairList, dt: f64, history_update: bool) -> f64 {
         let Atoms { x, v, f, omega, torque, radius, rmass, kind, .. } = atoms;
+        let state = State { x, v, omega, radius, rmass, kind };
         let mut virial = 0.0;
-        let n = x.len();
-        for i in 0..n {
-            let (xtmp, ytmp, ztmp) = (x[i][0], x[i][1], x[i][2]);
-            let radi = radius[i];
-            let itype = kind[i];
+        for i in 0..x.len() {
             for p in list.start[i]..list.start[i + 1] {
                 let j = list.j[p] as usize;
                 let sh = list.shifts[list.shift[p] as usize];
-                let xj0 = x[j][0] + sh[0];
-                let xj1 = x[j][1] + sh[1];
-                let xj2 = x[j][2] + sh[2];
-                let delx = xtmp - xj0;
-                let dely = ytmp - xj1;
-                let delz = ztmp - xj2;
-                let rsq = delx * delx + dely * dely + delz * delz;
-                let radj = radius[j];
-                let radsum = radi + radj;
-                if rsq >= radsum * radsum {
-                    list.touch[p] = false;
-                    list.history[p] = [0.0; 3];
+                let Some(c) = self.contact(&state, i, j, &sh, &mut list.history[p], &mut list.touch[p], dt, history_update) else {
                     continue;
-                }
-                let c = &table[itype * stride + kind[j]];
-                let r = rsq.sqrt();
-                let rinv = 1.0 / r;
-                let nx = delx * rinv;
-                let ny = dely * rinv;
-                let nz = delz * rinv;
-                let vr1 = v[i][0] - v[j][0];
-                let vr2 = v[i][1] - v[j][1];
-                let vr3 = v[i][2] - v[j][2];
-                let vnnr = vr1 * nx + vr2 * ny + vr3 * nz;
-                let vn1 = nx * vnnr;
-                let vn2 = ny * vnnr;
-                let vn3 = nz * vnnr;
-                let mi = rmass[i];
-                let mj = rmass[j];
-                let meff = mi * mj / (mi + mj);
-                let delta = radsum - r;
-                let reff = radi * radj / radsum;
-                let dr = delta * reff;
-                let knfac = c.kn;
-                let fne = knfac * delta;
-                let damp_normal = match c.damping {
-                    Damping::Velocity => 1.0,
-                    Damping::MassVelocity => meff,
-                    Damping::Viscoelastic => dr.sqrt() * meff,
-                    Damping::Tsuji => (meff * knfac).sqrt(),
                 };
-                let damp_normal_prefactor = c.eta_n * damp_normal;
-                let fdamp = -damp_normal_prefactor * vnnr;
-                let mut fntot = fne + fdamp;
-                if c.limit_damping && fntot < 0.0 {
-                    fntot = 0.0;
-                }
-                let vt1 = vr1 - vn1;
-                let vt2 = vr2 - vn2;
-                let vt3 = vr3 - vn3;
-                let wr1 = radi * omega[i][0] + radj * omega[j][0];
-                let wr2 = radi * omega[i][1] + radj * omega[j][1];
-                let wr3 = radi * omega[i][2] + radj * omega[j][2];
-                let vtr1 = vt1 - (nz * wr2 - ny * wr3);
-                let vtr2 = vt2 - (nx * wr3 - nz * wr1);
-                let vtr3 = vt3 - (ny * wr1 - nx * wr2);
-                let fncrit = fntot.abs();
-                let fscrit = c.mu * fncrit;
-                let k_t = c.kt;
-                let damp_t = c.x_gamma_t * damp_normal_prefactor;
-                let (fs1, fs2, fs3);
-                if self.use_history {
-                    list.touch[p] = true;
-                    let h = &mut list.history[p];
-                    let force_hist = c.tangential == Tangential::ForceHistory;
-                    if history_update {
-                        let rsht = h[0] * nx + h[1] * ny + h[2] * nz;
-                        let frame = if force_hist { rsht.abs() > 1e-10 * fscrit } else { rsht.abs() * k_t > 1e-10 * fscrit };
-                        if frame {
-                            let shrmag = (h[0] * h[0] + h[1] * h[1] + h[2] * h[2]).sqrt();
-                            h[0] -= rsht * nx;
-                            h[1] -= rsht * ny;
-                            h[2] -= rsht * nz;
-                            let prjmag = (h[0] * h[0] + h[1] * h[1] + h[2] * h[2]).sqrt();
-                            let scalefac = if prjmag > 0.0 { shrmag / prjmag } else { 0.0 };
-                            h[0] *= scalefac;
-                            h[1] *= scalefac;
-                            h[2] *= scalefac;
-                        }
-                        if force_hist {
-                            h[0] -= k_t * vtr1 * dt;
-                            h[1] -= k_t * vtr2 * dt;
-                            h[2] -= k_t * vtr3 * dt;
-                        } else {
-                            h[0] += vtr1 * dt;
-                            h[1] += vtr2 * dt;
-                            h[2] += vtr3 * dt;
-                        }
-                    }
-                    let (mut a1, mut a2, mut a3) = if force_hist {
-                        (h[0] - damp_t * vtr1, h[1] - damp_t * vtr2, h[2] - damp_t * vtr3)
-                    } else {
-                        (-k_t * h[0] - damp_t * vtr1, -k_t * h[1] - damp_t * vtr2, -k_t * h[2] - damp_t * vtr3)
-                    };
-                    let fs = (a1 * a1 + a2 * a2 + a3 * a3).sqrt();
-                    if fs > fscrit {
-                        let shrmag = (h[0] * h[0] + h[1] * h[1] + h[2] * h[2]).sqrt();
-                        if shrmag != 0.0 {
-                            if force_hist {
-                                h[0] = fscrit * a1 / fs + damp_t * vtr1;
-                                h[1] = fscrit * a2 / fs + damp_t * vtr2;
-                                h[2] = fscrit * a3 / fs + damp_t * vtr3;
-                            } else {
-                                h[0] = -1.0 / k_t * (fscrit * a1 / fs + damp_t * vtr1);
-                                h[1] = -1.0 / k_t * (fscrit * a2 / fs + damp_t * vtr2);
-                                h[2] = -1.0 / k_t * (fscrit * a3 / fs + damp_t * vtr3);
-                            }
-                            a1 *= fscrit / fs;
-                            a2 *= fscrit / fs;
-                            a3 *= fscrit / fs;
-                        } else {
-                            a1 = 0.0;
-                            a2 = 0.0;
-                            a3 = 0.0;
-                        }
-                    }
-                    fs1 = a1;
-                    fs2 = a2;
-                    fs3 = a3;
-                } else {
-                    let vrel = (vtr1 * vtr1 + vtr2 * vtr2 + vtr3 * vtr3).sqrt();
-                    let fs = damp_t * vrel;
-                    let ft = if vrel != 0.0 { fscrit.min(fs) / vrel } else { 0.0 };
-                    fs1 = -ft * vtr1;
-                    fs2 = -ft * vtr2;
-                    fs3 = -ft * vtr3;
-                }
-                let fx = nx * fntot + fs1;
-                let fy = ny * fntot + fs2;
-                let fz = nz * fntot + fs3;
-                f[i][0] += fx;
-                f[i][1] += fy;
-                f[i][2] += fz;
-                let tor1 = ny * fs3 - nz * fs2;
-                let tor2 = nz * fs1 - nx * fs3;
-                let tor3 = nx * fs2 - ny * fs1;
-                let di = radi - 0.5 * delta;
-                torque[i][0] -= di * tor1;
-                torque[i][1] -= di * tor2;
-                torque[i][2] -= di * tor3;
+                f[i][0] += c.f[0];
+                f[i][1] += c.f[1];
+                f[i][2] += c.f[2];
+                torque[i][0] -= c.ti[0];
+                torque[i][1] -= c.ti[1];
+                torque[i][2] -= c.ti[2];
                 if list.shift[p] == NO_SHIFT {
-                    f[j][0] -= fx;
-                    f[j][1] -= fy;
-                    f[j][2] -= fz;
-                    let dj = radj - 0.5 * delta;
-                    torque[j][0] -= dj * tor1;
-                    torque[j][1] -= dj * tor2;
-                    torque[j][2] -= dj * tor3;
-                    virial += delx * fx + dely * fy + delz * fz;
+                    f[j][0] -= c.f[0];
+                    f[j][1] -= c.f[1];
+                    f[j][2] -= c.f[2];
+                    torque[j][0] -= c.tj[0];
+                    torque[j][1] -= c.tj[1];
+                    torque[j][2] -= c.tj[2];
+                    virial += c.virial;
                 } else {
                     // Image pair: j's side is its own list entry (LAMMPS tallies half the virial per side).
-                    virial += 0.5 * (delx * fx + dely * fy + delz * fz);
+                    virial += 0.5 * c.virial;
                 }
             }
         }
         virial
+    }
+
+    fn compute_parallel(&self, atoms: &mut Atoms, list: &mut PairList, scratch: &mut PairScratch, dt: f64, history_update: bool) -> f64 {
+        use rayon::prelude::*;
+        let npairs = list.len();
+        scratch.out.resize(npairs, None);
+        let Atoms { x, v, f, omega, torque, radius, rmass, kind, .. } = atoms;
+        let n = x.len();
+        let state = State { x, v, omega, radius, rmass, kind };
+        // Phase 1: contacts, in row chunks of about equal pair counts (any chunking gives the same bits).
+        let nchunks = (rayon::current_num_threads() * 8).min(n).max(1);
+        let mut bounds = Vec::with_capacity(nchunks + 1);
+        bounds.push(0usize);
+        for c in 1..nchunks {
+            let target = npairs * c / nchunks;
+            let row = list.start.partition_point(|&s| s < target).min(n);
+            if row > *bounds.last().unwrap_or(&0) {
+                bounds.push(row);
+            }
+        }
+        bounds.push(n);
+        {
+            let mut jobs = Vec::with_capacity(bounds.len());
+            let (mut hist, mut touch, mut out) = (&mut list.history[..], &mut list.touch[..], &mut scratch.out[..]);
+            for w in bounds.windows(2) {
+                let len = list.start[w[1]] - list.start[w[0]];
+                let (h0, h1) = std::mem::take(&mut hist).split_at_mut(len);
+                let (t0, t1) = std::mem::take(&mut touch).split_at_mut(len);
+                let (o0, o1) = std::mem::take(&mut out).split_at_mut(len);
+                jobs.push((w[0], w[1], h0, t0, o0));
+                hist = h1;
+                touch = t1;
+                out = o1;
+            }
+            let (start, jl, shl, shifts) = (&list.start, &list.j, &list.shift, &list.shifts);
+            jobs.into_par_iter().for_each(|(r0, r1, hist, touch, out)| {
+                let base = start[r0];
+                for i in r0..r1 {
+                    for p in start[i]..start[i + 1] {
+                        let k = p - base;
+                        let j = jl[p] as usize;
+                        let sh = shifts[shl[p] as usize];
+                        out[k] = self.contact(&state, i, j, &sh, &mut hist[k], &mut touch[k], dt, history_update);
+                    }
+                }
+            });
+        }
+        // Phase 2: each atom adds its terms in the serial pass's order.
+        let chunk = n.div_ceil(rayon::current_num_threads() * 8).max(1);
+        let (start, shl, inc_start, inc) = (&list.start, &list.shift, &list.incoming_start, &list.incoming);
+        let out = &scratch.out;
+        f.par_chunks_mut(chunk).zip(torque.par_chunks_mut(chunk)).enumerate().for_each(|(c, (fc, tc))| {
+            for (k, (fi, ti)) in fc.iter_mut().zip(tc.iter_mut()).enumerate() {
+                let i = c * chunk + k;
+                for &p in &inc[inc_start[i]..inc_start[i + 1]] {
+                    if let Some(o) = &out[p as usize] {
+                        fi[0] -= o.f[0];
+                        fi[1] -= o.f[1];
+                        fi[2] -= o.f[2];
+                        ti[0] -= o.tj[0];
+                        ti[1] -= o.tj[1];
+                        ti[2] -= o.tj[2];
+                    }
+                }
+                for o in out[start[i]..start[i + 1]].iter().flatten() {
+                    fi[0] += o.f[0];
+                    fi[1] += o.f[1];
+                    fi[2] += o.f[2];
+                    ti[0] -= o.ti[0];
+                    ti[1] -= o.ti[1];
+                    ti[2] -= o.ti[2];
+                }
+            }
+        });
+        // The virial in pair order, as the serial pass sums it.
+        let mut virial = 0.0;
+        for (o, &s) in out.iter().zip(shl.iter()) {
+            if let Some(o) = o {
+                virial += if s == NO_SHIFT { o.virial } else { 0.5 * o.virial };
+            }
+        }
+        virial
+    }
+
+    /// One listed pair: None when apart (and its history is cleared), else the force on i, the torque
+    /// terms subtracted from i and j, and d·F. Operation order is LAMMPS's (`PairGranular::compute`).
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    fn contact(&self, s: &State, i: usize, j: usize, sh: &Vec3, h: &mut History, touch: &mut bool, dt: f64, history_update: bool) -> Option<ContactOut> {
+        let (x, v, omega, radius, rmass) = (s.x, s.v, s.omega, s.radius, s.rmass);
+        let xj0 = x[j][0] + sh[0];
+        let xj1 = x[j][1] + sh[1];
+        let xj2 = x[j][2] + sh[2];
+        let delx = x[i][0] - xj0;
+        let dely = x[i][1] - xj1;
+        let delz = x[i][2] - xj2;
+        let rsq = delx * delx + dely * dely + delz * delz;
+        let radi = radius[i];
+        let radj = radius[j];
+        let radsum = radi + radj;
+        if rsq >= radsum * radsum {
+            *touch = false;
+            *h = [0.0; 3];
+            return None;
+        }
+        let c = &self.dense[s.kind[i] * (self.ntypes + 1) + s.kind[j]];
+        let r = rsq.sqrt();
+        let rinv = 1.0 / r;
+        let nx = delx * rinv;
+        let ny = dely * rinv;
+        let nz = delz * rinv;
+        let vr1 = v[i][0] - v[j][0];
+        let vr2 = v[i][1] - v[j][1];
+        let vr3 = v[i][2] - v[j][2];
+        let vnnr = vr1 * nx + vr2 * ny + vr3 * nz;
+        let vn1 = nx * vnnr;
+        let vn2 = ny * vnnr;
+        let vn3 = nz * vnnr;
+        let mi = rmass[i];
+        let mj = rmass[j];
+        let meff = mi * mj / (mi + mj);
+        let delta = radsum - r;
+        let reff = radi * radj / radsum;
+        let dr = delta * reff;
+        let knfac = c.kn;
+        let fne = knfac * delta;
+        let damp_normal = match c.damping {
+            Damping::Velocity => 1.0,
+            Damping::MassVelocity => meff,
+            Damping::Viscoelastic => dr.sqrt() * meff,
+            Damping::Tsuji => (meff * knfac).sqrt(),
+        };
+        let damp_normal_prefactor = c.eta_n * damp_normal;
+        let fdamp = -damp_normal_prefactor * vnnr;
+        let mut fntot = fne + fdamp;
+        if c.limit_damping && fntot < 0.0 {
+            fntot = 0.0;
+        }
+        let vt1 = vr1 - vn1;
+        let vt2 = vr2 - vn2;
+        let vt3 = vr3 - vn3;
+        let wr1 = radi * omega[i][0] + radj * omega[j][0];
+        let wr2 = radi * omega[i][1] + radj * omega[j][1];
+        let wr3 = radi * omega[i][2] + radj * omega[j][2];
+        let vtr1 = vt1 - (nz * wr2 - ny * wr3);
+        let vtr2 = vt2 - (nx * wr3 - nz * wr1);
+        let vtr3 = vt3 - (ny * wr1 - nx * wr2);
+        let fncrit = fntot.abs();
+        let fscrit = c.mu * fncrit;
+        let k_t = c.kt;
+        let damp_t = c.x_gamma_t * damp_normal_prefactor;
+        let (fs1, fs2, fs3);
+        if self.use_history {
+            *touch = true;
+            let force_hist = c.tangential == Tangential::ForceHistory;
+            if history_update {
+                let rsht = h[0] * nx + h[1] * ny + h[2] * nz;
+                let frame = if force_hist { rsht.abs() > 1e-10 * fscrit } else { rsht.abs() * k_t > 1e-10 * fscrit };
+                if frame {
+                    let shrmag = (h[0] * h[0] + h[1] * h[1] + h[2] * h[2]).sqrt();
+                    h[0] -= rsht * nx;
+                    h[1] -= rsht * ny;
+                    h[2] -= rsht * nz;
+                    let prjmag = (h[0] * h[0] + h[1] * h[1] + h[2] * h[2]).sqrt();
+                    let scalefac = if prjmag > 0.0 { shrmag / prjmag } else { 0.0 };
+                    h[0] *= scalefac;
+                    h[1] *= scalefac;
+                    h[2] *= scalefac;
+                }
+                if force_hist {
+                    h[0] -= k_t * vtr1 * dt;
+                    h[1] -= k_t * vtr2 * dt;
+                    h[2] -= k_t * vtr3 * dt;
+                } else {
+                    h[0] += vtr1 * dt;
+                    h[1] += vtr2 * dt;
+                    h[2] += vtr3 * dt;
+                }
+            }
+            let (mut a1, mut a2, mut a3) = if force_hist {
+                (h[0] - damp_t * vtr1, h[1] - damp_t * vtr2, h[2] - damp_t * vtr3)
+            } else {
+                (-k_t * h[0] - damp_t * vtr1, -k_t * h[1] - damp_t * vtr2, -k_t * h[2] - damp_t * vtr3)
+            };
+            let fs = (a1 * a1 + a2 * a2 + a3 * a3).sqrt();
+            if fs > fscrit {
+                let shrmag = (h[0] * h[0] + h[1] * h[1] + h[2] * h[2]).sqrt();
+                if shrmag != 0.0 {
+                    if force_hist {
+                        h[0] = fscrit * a1 / fs + damp_t * vtr1;
+                        h[1] = fscrit * a2 / fs + damp_t * vtr2;
+                        h[2] = fscrit * a3 / fs + damp_t * vtr3;
+                    } else {
+                        h[0] = -1.0 / k_t * (fscrit * a1 / fs + damp_t * vtr1);
+                        h[1] = -1.0 / k_t * (fscrit * a2 / fs + damp_t * vtr2);
+                        h[2] = -1.0 / k_t * (fscrit * a3 / fs + damp_t * vtr3);
+                    }
+                    a1 *= fscrit / fs;
+                    a2 *= fscrit / fs;
+                    a3 *= fscrit / fs;
+                } else {
+                    a1 = 0.0;
+                    a2 = 0.0;
+                    a3 = 0.0;
+                }
+            }
+            fs1 = a1;
+            fs2 = a2;
+            fs3 = a3;
+        } else {
+            let vrel = (vtr1 * vtr1 + vtr2 * vtr2 + vtr3 * vtr3).sqrt();
+            let fs = damp_t * vrel;
+            let ft = if vrel != 0.0 { fscrit.min(fs) / vrel } else { 0.0 };
+            fs1 = -ft * vtr1;
+            fs2 = -ft * vtr2;
+            fs3 = -ft * vtr3;
+        }
+        let fx = nx * fntot + fs1;
+        let fy = ny * fntot + fs2;
+        let fz = nz * fntot + fs3;
+        let tor1 = ny * fs3 - nz * fs2;
+        let tor2 = nz * fs1 - nx * fs3;
+        let tor3 = nx * fs2 - ny * fs1;
+        let di = radi - 0.5 * delta;
+        let dj = radj - 0.5 * delta;
+        Some(ContactOut {
+            f: [fx, fy, fz],
+            ti: [di * tor1, di * tor2, di * tor3],
+            tj: [dj * tor1, dj * tor2, dj * tor3],
+            virial: delx * fx + dely * fy + delz * fz,
+        })
     }
 }
