@@ -10,7 +10,7 @@ use crate::engine::Vec3;
 /// probes); every test scene is above it, so the tests against lmp run the parallel pass.
 const PARALLEL_MIN_ATOMS: usize = 64;
 
-/// The per-atom arrays a contact reads.
+/// The per-atom arrays a contact reads, all of the same length n.
 struct State<'a> {
     x: &'a [Vec3],
     v: &'a [Vec3],
@@ -18,6 +18,18 @@ struct State<'a> {
     radius: &'a [f64],
     rmass: &'a [f64],
     kind: &'a [usize],
+}
+
+impl State<'_> {
+    /// Element `k` of a per-atom array without a bounds check: one check per array and pair was 15 % of
+    /// the kernel's instructions (callgrind). Callers pass an owner `i < n` or a partner `j` from a list
+    /// that `compute` has checked against n.
+    #[inline(always)]
+    fn get<T: Copy>(a: &[T], k: usize) -> T {
+        debug_assert!(k < a.len());
+        // SAFETY: k < a.len() by the callers' contract above (owners from 0..n, partners checked in `compute`).
+        unsafe { *a.get_unchecked(k) }
+    }
 }
 
 /// What one touching pair adds: force on i (minus on j), the torque terms subtracted from i and j,
@@ -231,6 +243,13 @@ impl PairGranular {
     /// (first the pairs where it is the partner `j`, by increasing owner, then its own row): every force is
     /// the same sum of the same terms, so the results are bit-identical for any thread count.
     pub fn compute(&self, atoms: &mut Atoms, list: &mut PairList, scratch: &mut PairScratch, dt: f64, history_update: bool) -> f64 {
+        let n = atoms.len();
+        // The kernel reads partners without bounds checks: the list must index these atoms (it does when
+        // built from them; a stale list is a bug, stopped here rather than read out of bounds).
+        assert!(
+            list.start.len() == n + 1 && list.j.iter().all(|&j| (j as usize) < n) && [atoms.x.len(), atoms.v.len(), atoms.omega.len(), atoms.radius.len(), atoms.rmass.len(), atoms.kind.len()].iter().all(|&l| l == n),
+            "pair list out of step with the atoms"
+        );
         if rayon::current_num_threads() <= 1 || atoms.len() < PARALLEL_MIN_ATOMS {
             self.compute_serial(atoms, list, dt, history_update)
         } else {
@@ -359,47 +378,52 @@ impl PairGranular {
     #[allow(clippy::too_many_arguments)]
     #[inline(always)]
     fn contact(&self, s: &State, i: usize, j: usize, sh: &Vec3, h: &mut History, touch: &mut bool, dt: f64, history_update: bool) -> Option<ContactOut> {
-        let (x, v, omega, radius, rmass) = (s.x, s.v, s.omega, s.radius, s.rmass);
-        let xj0 = x[j][0] + sh[0];
-        let xj1 = x[j][1] + sh[1];
-        let xj2 = x[j][2] + sh[2];
-        let delx = x[i][0] - xj0;
-        let dely = x[i][1] - xj1;
-        let delz = x[i][2] - xj2;
+        let g3 = |a: &[Vec3], k: usize| -> [f64; 3] {
+            let v = State::get(a, k);
+            [v[0], v[1], v[2]]
+        };
+        let (xi, xj) = (g3(s.x, i), g3(s.x, j));
+        let xj0 = xj[0] + sh[0];
+        let xj1 = xj[1] + sh[1];
+        let xj2 = xj[2] + sh[2];
+        let delx = xi[0] - xj0;
+        let dely = xi[1] - xj1;
+        let delz = xi[2] - xj2;
         let rsq = delx * delx + dely * dely + delz * delz;
-        let radi = radius[i];
-        let radj = radius[j];
+        let radi = State::get(s.radius, i);
+        let radj = State::get(s.radius, j);
         let radsum = radi + radj;
         if rsq >= radsum * radsum {
             *touch = false;
             *h = [0.0; 3];
             return None;
         }
-        let c = &self.dense[s.kind[i] * (self.ntypes + 1) + s.kind[j]];
+        let c = &self.dense[State::get(s.kind, i) * (self.ntypes + 1) + State::get(s.kind, j)];
+        let (vi, vj) = (g3(s.v, i), g3(s.v, j));
+        let (oi, oj) = (g3(s.omega, i), g3(s.omega, j));
         let r = rsq.sqrt();
         let rinv = 1.0 / r;
         let nx = delx * rinv;
         let ny = dely * rinv;
         let nz = delz * rinv;
-        let vr1 = v[i][0] - v[j][0];
-        let vr2 = v[i][1] - v[j][1];
-        let vr3 = v[i][2] - v[j][2];
+        let vr1 = vi[0] - vj[0];
+        let vr2 = vi[1] - vj[1];
+        let vr3 = vi[2] - vj[2];
         let vnnr = vr1 * nx + vr2 * ny + vr3 * nz;
         let vn1 = nx * vnnr;
         let vn2 = ny * vnnr;
         let vn3 = nz * vnnr;
-        let mi = rmass[i];
-        let mj = rmass[j];
+        let mi = State::get(s.rmass, i);
+        let mj = State::get(s.rmass, j);
         let meff = mi * mj / (mi + mj);
         let delta = radsum - r;
-        let reff = radi * radj / radsum;
-        let dr = delta * reff;
         let knfac = c.kn;
         let fne = knfac * delta;
         let damp_normal = match c.damping {
             Damping::Velocity => 1.0,
             Damping::MassVelocity => meff,
-            Damping::Viscoelastic => dr.sqrt() * meff,
+            // Only this model needs the effective radius (one division saved for the others).
+            Damping::Viscoelastic => (delta * (radi * radj / radsum)).sqrt() * meff,
             Damping::Tsuji => (meff * knfac).sqrt(),
         };
         let damp_normal_prefactor = c.eta_n * damp_normal;
@@ -411,9 +435,9 @@ impl PairGranular {
         let vt1 = vr1 - vn1;
         let vt2 = vr2 - vn2;
         let vt3 = vr3 - vn3;
-        let wr1 = radi * omega[i][0] + radj * omega[j][0];
-        let wr2 = radi * omega[i][1] + radj * omega[j][1];
-        let wr3 = radi * omega[i][2] + radj * omega[j][2];
+        let wr1 = radi * oi[0] + radj * oj[0];
+        let wr2 = radi * oi[1] + radj * oj[1];
+        let wr3 = radi * oi[2] + radj * oj[2];
         let vtr1 = vt1 - (nz * wr2 - ny * wr3);
         let vtr2 = vt2 - (nx * wr3 - nz * wr1);
         let vtr3 = vt3 - (ny * wr1 - nx * wr2);
