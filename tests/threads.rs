@@ -1,0 +1,60 @@
+//! The force loop's promise: the same bits for any thread count (README, "Command line"). Each scene is run with
+//! `--threads 1` (the one-pass serial loop) and `--threads 2` (the two-pass parallel loop) and every file the deck
+//! writes (%.17g dumps of x, v, omega every 100 steps, the thesis' rpack dumps, the kinetic-energy print) must be
+//! byte-identical. A periodic box and a walled cylinder cover image pairs, walls and the spatial sort (2,500 steps
+//! cross two sorts). No lmp needed: the two sablier runs are each other's oracle.
+
+mod common;
+
+use std::path::{Path, PathBuf};
+
+fn files(dir: &Path) -> Vec<PathBuf> {
+    let mut v = Vec::new();
+    for e in std::fs::read_dir(dir).unwrap() {
+        let p = e.unwrap().path();
+        if p.is_dir() {
+            v.extend(files(&p));
+        } else {
+            v.push(p);
+        }
+    }
+    v.sort();
+    v
+}
+
+fn same_bits(deck: &str, data: &str) {
+    let root = common::root();
+    let dir = tempfile::tempdir().unwrap();
+    let mut outs = Vec::new();
+    for t in ["1", "2"] {
+        let out = dir.path().join(format!("t{t}"));
+        let mut cmd = common::sablier();
+        cmd.args(["--threads", t]);
+        let data = root.join("reference/configs").join(data);
+        let o = common::run_in(
+            cmd,
+            dir.path(),
+            root.join("tests/decks").join(deck).to_str().unwrap(),
+            &["-var", "data", data.to_str().unwrap(), "-var", "out", out.to_str().unwrap(), "-var", "tapSteps", "1500", "-var", "relaxSteps", "1000"],
+        );
+        assert!(o.status.success(), "--threads {t}: {}", common::text(&o));
+        outs.push(out);
+    }
+    let (a, b) = (files(&outs[0]), files(&outs[1]));
+    let rel = |v: &[PathBuf], base: &Path| v.iter().map(|p| p.strip_prefix(base).unwrap().to_path_buf()).collect::<Vec<_>>();
+    assert_eq!(rel(&a, &outs[0]), rel(&b, &outs[1]), "the two runs wrote different files");
+    assert!(a.len() >= 26, "expected 26 dumps and more, got {}", a.len());
+    for (x, y) in a.iter().zip(&b) {
+        assert!(std::fs::read(x).unwrap() == std::fs::read(y).unwrap(), "{} differs between 1 and 2 threads", x.display());
+    }
+}
+
+#[test]
+fn periodic_box_is_bit_identical_on_one_and_two_threads() {
+    same_bits("box.in", "box_poly.data");
+}
+
+#[test]
+fn rough_cylinder_is_bit_identical_on_one_and_two_threads() {
+    same_bits("rough_cyl.in", "rough_cyl.data");
+}
