@@ -184,6 +184,41 @@ fn rough_cylinder() {
     scene("rough_cyl.in", "rough_cyl.data", true);
 }
 
+/// The full-size periodic box (`inputs/configuration.box`, 10,625 atoms: every parallel per-atom loop, not only the
+/// force loop, runs in chunks there, and the small scenes are below their thresholds) against lmp over a short
+/// horizon, 300 tap + 300 relaxation steps: per-atom position within 10 x LAMMPS's own envelope (skin 0.3 vs 0.2)
+/// + 1e-13, as for the small scenes, and at step 300 within 1e-12 d. Measured: sablier-lmp 5.3e-15 / 4.9e-13 at
+/// steps 300 / 600, lmp-lmp the same 5.3e-15 / 4.9e-13.
+#[test]
+fn full_size_box_short_horizon() {
+    if !common::lmp_available() {
+        return;
+    }
+    let root = common::root();
+    let dir = tempfile::tempdir().unwrap();
+    let data = root.join("inputs/configuration.box");
+    let deck = root.join("tests/decks/box.in");
+    for (name, prog, skin) in [("sab", common::sablier(), "0.2"), ("lmp", common::lmp(), "0.2"), ("env", common::lmp(), "0.3")] {
+        let out = dir.path().join(name);
+        let args = [
+            "-var", "data", data.to_str().unwrap(), "-var", "out", out.to_str().unwrap(), "-var", "tapSteps", "300", "-var", "relaxSteps",
+            "300", "-var", "dumpEvery", "300", "-var", "thermoEvery", "100000", "-var", "skin", skin,
+        ];
+        let o = common::run_in(prog, dir.path(), deck.to_str().unwrap(), &args);
+        assert!(o.status.success(), "{name}: {}", common::text(&o));
+    }
+    for step in [300, 600] {
+        let name = format!("dump.{step}.txt");
+        let snap = |who: &str| read_dump(&dir.path().join(who).join(&name));
+        let (a, b, c) = (snap("sab"), snap("lmp"), snap("env"));
+        assert_eq!(a.atoms.len(), 10625);
+        let ((d, _), (e, _)) = (compare(&a, &b), compare(&c, &b));
+        println!("full box step {step}: |dx| sablier-lmp {:.3e}, lmp-lmp {:.3e}", d[0], e[0]);
+        assert!(d[0] <= 10.0 * e[0] + 1e-13, "step {step}: |dx| {:.3e} > 10 x envelope {:.3e} + 1e-13", d[0], e[0]);
+        assert!(step > 300 || d[0] <= 1e-12, "step {step}: |dx| {:.3e} > 1e-12", d[0]);
+    }
+}
+
 /// z_g and ⟨Φ⟩ per snapshot, from `sablier analyze` of the thesis' rpack dumps in `dir`.
 fn summary(dir: &Path, cylinder: Option<&str>) -> Vec<(i64, f64, f64)> {
     let dumps: Vec<_> = walk(dir).into_iter().filter(|p| p.file_name().map_or(false, |n| n.to_string_lossy().starts_with("rpack"))).collect();

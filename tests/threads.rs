@@ -2,7 +2,7 @@
 //! `--threads 1` (the one-pass serial loop) and `--threads 2` (the two-pass parallel loop) and every file the deck
 //! writes (%.17g dumps of x, v, omega every 100 steps, the thesis' rpack dumps, the kinetic-energy print) must be
 //! byte-identical. A periodic box and a walled cylinder cover image pairs, walls and the spatial sort (2,500 steps
-//! cross two sorts). No lmp needed: the two sablier runs are each other's oracle.
+//! cross two sorts); the full-size box covers the parallel per-atom loops. No lmp needed: the two sablier runs are each other's oracle.
 
 mod common;
 
@@ -22,7 +22,7 @@ fn files(dir: &Path) -> Vec<PathBuf> {
     v
 }
 
-fn same_bits(deck: &str, data: &str) {
+fn same_bits(deck: &str, data: &str, steps: &str, min_files: usize) {
     let root = common::root();
     let dir = tempfile::tempdir().unwrap();
     let mut outs = Vec::new();
@@ -30,12 +30,12 @@ fn same_bits(deck: &str, data: &str) {
         let out = dir.path().join(format!("t{t}"));
         let mut cmd = common::sablier();
         cmd.args(["--threads", t]);
-        let data = root.join("reference/configs").join(data);
+        let data = root.join(data);
         let o = common::run_in(
             cmd,
             dir.path(),
             root.join("tests/decks").join(deck).to_str().unwrap(),
-            &["-var", "data", data.to_str().unwrap(), "-var", "out", out.to_str().unwrap(), "-var", "tapSteps", "1500", "-var", "relaxSteps", "1000"],
+            &["-var", "data", data.to_str().unwrap(), "-var", "out", out.to_str().unwrap(), "-var", "tapSteps", steps, "-var", "relaxSteps", steps, "-var", "dumpEvery", "100"],
         );
         assert!(o.status.success(), "--threads {t}: {}", common::text(&o));
         outs.push(out);
@@ -43,7 +43,7 @@ fn same_bits(deck: &str, data: &str) {
     let (a, b) = (files(&outs[0]), files(&outs[1]));
     let rel = |v: &[PathBuf], base: &Path| v.iter().map(|p| p.strip_prefix(base).unwrap().to_path_buf()).collect::<Vec<_>>();
     assert_eq!(rel(&a, &outs[0]), rel(&b, &outs[1]), "the two runs wrote different files");
-    assert!(a.len() >= 26, "expected 26 dumps and more, got {}", a.len());
+    assert!(a.len() >= min_files, "expected {min_files} files and more, got {}", a.len());
     for (x, y) in a.iter().zip(&b) {
         assert!(std::fs::read(x).unwrap() == std::fs::read(y).unwrap(), "{} differs between 1 and 2 threads", x.display());
     }
@@ -51,10 +51,17 @@ fn same_bits(deck: &str, data: &str) {
 
 #[test]
 fn periodic_box_is_bit_identical_on_one_and_two_threads() {
-    same_bits("box.in", "box_poly.data");
+    same_bits("box.in", "reference/configs/box_poly.data", "1250", 26);
 }
 
 #[test]
 fn rough_cylinder_is_bit_identical_on_one_and_two_threads() {
-    same_bits("rough_cyl.in", "rough_cyl.data");
+    same_bits("rough_cyl.in", "reference/configs/rough_cyl.data", "1250", 26);
+}
+
+/// Full size: above the thresholds of the parallel per-atom loops (nve/sphere, the rebuild check), which the
+/// small scenes run serially.
+#[test]
+fn full_size_box_is_bit_identical_on_one_and_two_threads() {
+    same_bits("box.in", "inputs/configuration.box", "200", 5);
 }

@@ -7,6 +7,7 @@ pub mod contact;
 pub mod domain;
 pub mod fixes;
 pub mod neighbor;
+pub mod parallel;
 pub mod region;
 pub mod sort;
 pub mod system;

@@ -150,16 +150,20 @@ impl Neighbor {
         } else {
             0.25 * skin * skin
         };
-        let mut flag = false;
-        for (x, h) in atoms.x.iter().zip(&self.xhold) {
+        let moved = |(x, h): (&Vec3, &Vec3)| {
             let dx = x[0] - h[0];
             let dy = x[1] - h[1];
             let dz = x[2] - h[2];
-            if dx * dx + dy * dy + dz * dz > deltasq {
-                flag = true;
-                break;
-            }
-        }
+            dx * dx + dy * dy + dz * dz > deltasq
+        };
+        // Every step on every atom: shared between threads on large systems (a yes/no answer, so any
+        // split gives the same one).
+        let flag = if atoms.len() >= 4096 && rayon::current_num_threads() > 1 {
+            use rayon::prelude::*;
+            atoms.x.par_iter().zip(self.xhold.par_iter()).with_min_len(1024).any(moved)
+        } else {
+            atoms.x.iter().zip(&self.xhold).any(moved)
+        };
         if flag && self.ago == self.settings.every.max(self.settings.delay) {
             self.ndanger += 1;
         }
