@@ -171,6 +171,25 @@ impl Domain {
         )
     }
 
+    /// `Domain::remap`: wrap `x` into the box along periodic axes, counting the images crossed.
+    pub fn remap(&self, x: &mut Vec3, image: &mut [i32; 3]) {
+        for k in 0..3 {
+            if !self.periodic(k) {
+                continue;
+            }
+            let (lo, hi, period) = (self.lo[k], self.hi[k], self.hi[k] - self.lo[k]);
+            while x[k] < lo {
+                x[k] += period;
+                image[k] -= 1;
+            }
+            while x[k] >= hi {
+                x[k] -= period;
+                image[k] += 1;
+            }
+            x[k] = x[k].max(lo);
+        }
+    }
+
     /// `Domain::remap_near`: put `x` in the periodic image closest to `near`.
     pub fn remap_near(&self, x: &mut Vec3, near: &Vec3) {
         for k in 0..3 {

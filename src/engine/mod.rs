@@ -9,6 +9,7 @@ pub mod fixes;
 pub mod neighbor;
 pub mod parallel;
 pub mod region;
+pub mod replicate;
 pub mod sort;
 pub mod system;
 

@@ -4,6 +4,7 @@
 mod flow;
 mod output;
 mod pair;
+mod replicate;
 mod setup;
 mod fix;
 
@@ -41,6 +42,7 @@ pub const COMMANDS: &[(&str, Handler)] = &[
     ("processors", setup::processors),
     ("read_data", setup::read_data),
     ("region", setup::region),
+    ("replicate", replicate::replicate),
     ("run", super::run::run_command),
     ("shell", flow::shell),
     ("thermo", output::thermo),
@@ -57,7 +59,7 @@ pub const COMMANDS: &[(&str, Handler)] = &[
 const KNOWN_UNSUPPORTED: &[&str] = &[
     "angle_coeff", "angle_style", "atom_style", "balance", "bond_coeff", "bond_style", "change_box", "clear", "compute", "compute_modify", "create_atoms",
     "create_bonds", "create_box", "delete_atoms", "delete_bonds", "dielectric", "dihedral_style", "displace_atoms", "fix_modify", "group2ndx", "improper_style",
-    "kspace_style", "lattice", "mass", "min_style", "minimize", "molecule", "partition", "plugin", "python", "quit", "read_dump", "read_restart", "replicate",
+    "kspace_style", "lattice", "mass", "min_style", "minimize", "molecule", "partition", "plugin", "python", "quit", "read_dump", "read_restart",
     "rerun", "reset_timestep", "restart", "run_style", "set", "special_bonds", "suffix", "uncompute", "velocity", "write_coeff", "write_data", "write_dump",
     "write_restart",
 ];
