@@ -65,15 +65,20 @@ fn thermo_rows_and_default_dump_format_match_lmp() {
             &["-var", "data", data.to_str().unwrap(), "-var", "out", out.to_str().unwrap(), "-var", "tapSteps", "1000", "-var", "relaxSteps", "1000", "-var", "thermoEvery", "250", "-var", "dumpEvery", "100000"],
         );
         assert!(o.status.success(), "{name}: {}", common::text(&o));
+        // Thermo rows, and the neighbor-list statistics LAMMPS prints after each run (list size, builds).
+        let stats = ["Total # of neighbors", "Ave neighs/atom", "Neighbor list builds", "Dangerous builds"];
         let rows: Vec<String> = String::from_utf8_lossy(&o.stdout)
             .lines()
-            .filter(|l| l.split_whitespace().next().is_some_and(|w| w.parse::<i64>().is_ok()) && l.split_whitespace().count() == 7)
+            .filter(|l| {
+                (l.split_whitespace().next().is_some_and(|w| w.parse::<i64>().is_ok()) && l.split_whitespace().count() == 7)
+                    || stats.iter().any(|s| l.starts_with(s))
+            })
             .map(str::to_string)
             .collect();
         screens.push(rows);
     }
-    assert_eq!(screens[0].len(), 10, "thermo rows at 0, 250, ..., 1000 and 1000, ..., 2000: {:?}", screens[0]);
-    assert_eq!(screens[0], screens[1], "thermo rows");
+    assert_eq!(screens[0].len(), 18, "thermo rows at 0, 250, ..., 1000 and 1000, ..., 2000 and 2 x 4 list statistics: {:?}", screens[0]);
+    assert_eq!(screens[0], screens[1], "thermo rows and neighbor-list statistics");
     let rpack = |who: &str, step: i64| {
         std::fs::read_to_string(dir.path().join(who).join(format!("kick_periodic_cylinder_A0.1_T0.81/rpack{step}."))).unwrap()
     };

@@ -183,7 +183,11 @@ fn run_steps(it: &mut Interpreter, n: i64) -> Result<(), DeckError> {
     it.clock.running = false;
     let loop_line = format!("Loop time of {} on 1 procs for {} steps with {} atoms\n\n", cfmt::g(elapsed, 6), n, natoms);
     it.console.message(&loop_line);
-    it.console.message(&format!("Neighbor list builds = {}\nDangerous builds = {}\n\n", nb, nd));
+    // LAMMPS's list statistics (Finish::end): pairs through periodic images count once per side, as its ghosts do.
+    let nneigh = sys.neighbor.list.len();
+    // `{:.8}` in LAMMPS 2021's {fmt} keeps trailing zeros (1.0625000): %#.8g.
+    let ave = if natoms > 0 { cfmt::format_f64("%#.8g", nneigh as f64 / natoms as f64).unwrap_or_default() } else { "0".to_string() };
+    it.console.message(&format!("Total # of neighbors = {nneigh}\nAve neighs/atom = {ave}\nNeighbor list builds = {nb}\nDangerous builds = {nd}\n\n"));
     let _ = clock(it);
     Ok(())
 }
