@@ -7,7 +7,8 @@
 //! periodic ones), cut by a vertical cylinder wall if there is one, then by the planes of the neighbours taken
 //! from a cell grid in shells of increasing distance, until no unvisited neighbour can reach the cell: a plane at
 //! distance s from the particle cuts only if some vertex is farther than s, and for a neighbour at distance D the
-//! radical plane is at s = (D² + r_i² - r_j²) / 2D ≥ (D² - (r_max² - r_i²)) / 2D.
+//! radical plane is at s = (D² + r_i² - r_j²) / 2D ≥ (D² - (r_max² - r_i²)) / 2D. The same bound, with D the
+//! distance to a bin, skips most bins of the wide shells that the tall cells under an empty lid need.
 //!
 //! The cylinder wall is curved; it is approximated by tangent planes: first 16 around the axis, then, after the
 //! neighbours, the tangent plane at the angle of the vertex farthest outside, repeatedly, until no vertex is more
@@ -203,19 +204,48 @@ fn build_cell(
             more |= c.periodic[a] || -(k + 1) >= -bi[a] || k < g.n[a] - 1 - bi[a];
         }
         cand.clear();
+        let delta = r2max - ri2;
+        // The cell only shrinks, so the reach it has now bounds every later test.
+        let reach = cell.max_radius_sq().sqrt();
         for dz in range[2].0..=range[2].1 {
             for dy in range[1].0..=range[1].1 {
-                for dx in range[0].0..=range[0].1 {
-                    if dx.abs().max(dy.abs()).max(dz.abs()) != k {
-                        continue;
-                    }
+                // Only the shell's surface: inside it, just the two ends of each x row (if in range).
+                let (x0, x1) = range[0];
+                let full_row = dz.abs() == k || dy.abs() == k;
+                let ends = [-k, k];
+                let row: &mut dyn Iterator<Item = i64> = if full_row {
+                    &mut (x0..=x1)
+                } else {
+                    &mut ends.iter().copied().filter(|dx| (x0..=x1).contains(dx))
+                };
+                for dx in row {
                     let d = [dx, dy, dz];
                     let mut b = [0i64; 3];
                     let mut shift = [0.0; 3];
+                    // Nearest distance from the particle to the bin (an edge bin of a walled axis also holds the
+                    // particles beyond the wall): in a tall shell most bins are out of the cell's reach.
+                    let mut gap2 = 0.0;
                     for a in 0..3 {
                         let t = bi[a] + d[a];
                         b[a] = t.rem_euclid(g.n[a]);
                         shift[a] = t.div_euclid(g.n[a]) as f64 * l[a];
+                        let open_lo = !c.periodic[a] && t == 0;
+                        let open_hi = !c.periodic[a] && t == g.n[a] - 1;
+                        let below = c.lo[a] + t as f64 * g.h[a] - p[a];
+                        let above = p[a] - (c.lo[a] + (t + 1) as f64 * g.h[a]);
+                        let gap = if below > 0.0 && !open_lo {
+                            below
+                        } else if above > 0.0 && !open_hi {
+                            above
+                        } else {
+                            0.0
+                        };
+                        // Margin for the rounding of the binning (a particle on a bin boundary).
+                        let gap = (gap - 1e-9 * g.h[a]).max(0.0);
+                        gap2 += gap * gap;
+                    }
+                    if gap2 > 0.0 && (gap2 - delta) / (2.0 * gap2.sqrt()) > reach {
+                        continue;
                     }
                     let bin = ((b[2] * g.n[1] + b[1]) * g.n[0] + b[0]) as usize;
                     for &j in &g.items[g.start[bin] as usize..g.start[bin + 1] as usize] {
@@ -228,15 +258,17 @@ fn build_cell(
                         if d2 == 0.0 {
                             return Err(VoronoiError::Coincident { i, j: j as usize, pos: p });
                         }
+                        if (d2 - delta) / (2.0 * d2.sqrt()) > reach {
+                            continue;
+                        }
                         cand.push((d2, j, rel));
                     }
                 }
             }
         }
-        cand.sort_by(|a, b| a.0.total_cmp(&b.0));
-        let delta = r2max - ri2;
+        cand.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        let mut rmax = reach;
         for &(d2, j, rel) in cand.iter() {
-            let rmax = cell.max_radius_sq().sqrt();
             let dist = d2.sqrt();
             if (d2 - delta) / (2.0 * dist) > rmax {
                 break; // neither this nor any farther candidate can reach the cell
@@ -247,9 +279,13 @@ fn build_cell(
                 continue;
             }
             let n = [rel[0] / dist, rel[1] / dist, rel[2] / dist];
-            if cell.cut(n, s, FIRST_NEIGHBOUR + j) == Cut::Emptied {
-                emptied = true;
-                break 'shells;
+            match cell.cut(n, s, FIRST_NEIGHBOUR + j) {
+                Cut::Emptied => {
+                    emptied = true;
+                    break 'shells;
+                }
+                Cut::Cut => rmax = cell.max_radius_sq().sqrt(),
+                Cut::Unchanged => {}
             }
         }
         if !more {
@@ -257,7 +293,7 @@ fn build_cell(
         }
         // Anything not yet seen is at least k·h away.
         let dmin = k as f64 * hmin;
-        if dmin > 0.0 && (dmin * dmin - delta) / (2.0 * dmin) > cell.max_radius_sq().sqrt() {
+        if dmin > 0.0 && (dmin * dmin - delta) / (2.0 * dmin) > rmax {
             break;
         }
         k += 1;
@@ -324,6 +360,24 @@ mod tests {
                 assert!(cells.iter().all(|c| c.volume > 0.0 && c.faces >= 4));
             }
         }
+    }
+
+    #[test]
+    fn particles_just_outside_a_wall_still_tile_the_box() {
+        // A dump's `m`/`s` axes can hold a grain slightly beyond the box face it was written with; it is binned
+        // into the edge bin, which the neighbour search treats as reaching past the wall. The cells still tile the
+        // box (same 1e-9 as above) and none is empty. (Taking the edge bin as bounded happens to give the same
+        // cells here too: the cells themselves stay inside the box; the open edge is the bound we can prove.)
+        let l = [1.0, 1.0, 2.0];
+        let mut pts = random_points(400, l, 21);
+        pts[0][2] = -0.01;
+        pts[1][2] = 2.003;
+        pts[2][1] = 1.002;
+        let c = Container::new([0.0; 3], l, [true, false, false]);
+        let cells = compute_cells(&pts, None, &c).unwrap();
+        let sum: f64 = cells.iter().map(|c| c.volume).sum();
+        assert!((sum - c.volume()).abs() < 1e-9 * c.volume(), "{sum}");
+        assert!(cells.iter().all(|c| c.volume > 0.0 && c.faces >= 4));
     }
 
     #[test]
