@@ -1,7 +1,8 @@
 //! Reader of LAMMPS text dumps (`dump custom`/`atom`, plain or gzipped), one snapshot at a time.
 //! Mirrors the writer in LAMMPS `src/dump_custom.cpp` / `src/dump.cpp` (format in lammps-subset.md §12), so it
-//! reads LAMMPS's dumps and ours alike. A snapshot cut off at the end of a file is a distinct error
-//! ([`DumpError::Truncated`]) so callers can report it and keep the snapshots before it.
+//! reads LAMMPS's dumps and ours alike. A snapshot cut off at the end of a file (inside a line, at a line with no
+//! newline, or where a gzip stream stops short) is a distinct error ([`DumpError::Truncated`]) so callers can
+//! report it and keep the snapshots before it.
 
 use std::fs::File;
 use std::io::{self, BufRead, BufReader, Read};
@@ -14,8 +15,8 @@ pub enum DumpError {
     Io { file: PathBuf, source: io::Error },
     #[error("{}:{line}: {message}", file.display())]
     Malformed { file: PathBuf, line: usize, message: String },
-    #[error("{}:{line}: snapshot of step {} is cut off at the end of the file ({message})",
-            file.display(), step.map_or("?".to_string(), |s| s.to_string()))]
+    #[error("{}:{line}: {} is cut off at the end of the file ({message})",
+            file.display(), step.map_or("a snapshot".to_string(), |s| format!("snapshot of step {s}")))]
     Truncated { file: PathBuf, line: usize, step: Option<i64>, message: String },
 }
 
@@ -140,6 +141,11 @@ pub struct DumpReader {
     /// A line read ahead (to tell a cut-off last line from a bad one in the middle).
     peeked: Option<(usize, String)>,
     done: bool,
+    /// The gzip stream ended before its end marker (a run killed while writing): the data read so far is good,
+    /// the file is treated as ending there, and the snapshot it cuts is reported as truncated.
+    gz_cut: bool,
+    /// The last line read had no end-of-line: the file ends inside it.
+    unterminated: bool,
 }
 
 /// Outcome of reading one line: `None` at the end of the file.
@@ -153,22 +159,42 @@ impl DumpReader {
 
     /// Reads from any buffered input; `name` is used in messages.
     pub fn from_reader(name: impl AsRef<Path>, input: Box<dyn BufRead>) -> Self {
-        DumpReader { file: name.as_ref().to_path_buf(), input, line_no: 0, buf: String::new(), peeked: None, done: false }
+        DumpReader {
+            file: name.as_ref().to_path_buf(),
+            input,
+            line_no: 0,
+            buf: String::new(),
+            peeked: None,
+            done: false,
+            gz_cut: false,
+            unterminated: false,
+        }
     }
 
     fn next_line(&mut self) -> Result<Line, DumpError> {
         if let Some(p) = self.peeked.take() {
             return Ok(Some(p));
         }
+        if self.gz_cut {
+            return Ok(None);
+        }
         self.buf.clear();
-        let n = self
-            .input
-            .read_line(&mut self.buf)
-            .map_err(|source| DumpError::Io { file: self.file.clone(), source })?;
+        let n = match self.input.read_line(&mut self.buf) {
+            Ok(n) => n,
+            // flate2's word for a stream cut short; what was decoded before it (maybe half a line) is kept.
+            Err(e) if e.kind() == io::ErrorKind::UnexpectedEof => {
+                self.gz_cut = true;
+                self.buf.len()
+            }
+            Err(source) => {
+                return Err(DumpError::Io { file: self.file.clone(), source });
+            }
+        };
         if n == 0 {
             return Ok(None);
         }
         self.line_no += 1;
+        self.unterminated = !self.buf.ends_with('\n');
         let s = self.buf.trim_end_matches(['\n', '\r']).to_string();
         Ok(Some((self.line_no, s)))
     }
@@ -186,7 +212,11 @@ impl DumpReader {
     }
 
     fn truncated(&self, step: Option<i64>, message: impl Into<String>) -> DumpError {
-        DumpError::Truncated { file: self.file.clone(), line: self.line_no, step, message: message.into() }
+        let mut message = message.into();
+        if self.gz_cut {
+            message += "; the gzip stream is incomplete";
+        }
+        DumpError::Truncated { file: self.file.clone(), line: self.line_no, step, message }
     }
 
     /// Next line, which must exist (else the snapshot is truncated).
@@ -215,6 +245,8 @@ impl DumpReader {
         // Skip blank lines between snapshots; optional `ITEM: UNITS` / `ITEM: TIME` (dump_modify units/time).
         let (ln, first) = loop {
             match self.next_line()? {
+                // A gzip stream cut right after a complete snapshot may still have lost whole snapshots.
+                None if self.gz_cut => return Err(self.truncated(None, format!("nothing after line {}", self.line_no))),
                 None => return Ok(None),
                 Some((_, l)) if l.trim().is_empty() => continue,
                 Some((ln, l)) if l.trim() == "ITEM: UNITS" || l.trim() == "ITEM: TIME" => {
@@ -298,6 +330,12 @@ impl DumpReader {
                     }
                 }
                 k += 1;
+            }
+            // LAMMPS ends every line with a newline: a last row without one may have lost digits, even if
+            // its numbers parse ("0.5" cut to "0.").
+            let cut_in_row = self.unterminated && self.at_eof()?;
+            if cut_in_row && k == nc && bad.is_none() {
+                return Err(self.truncated(st, format!("atom row {} of {n} has no end of line: `{l}`", i + 1)));
             }
             if k != nc || bad.is_some() {
                 if self.at_eof()? {
@@ -486,6 +524,46 @@ mod tests {
         let e = read_str(&text).pop().unwrap().unwrap_err();
         assert!(e.is_truncation());
         assert!(e.to_string().starts_with("t.dump:10: snapshot of step 100 is cut off"), "{e}");
+    }
+
+    #[test]
+    fn last_row_without_end_of_line_is_truncation() {
+        // "0.5" cut to "0.": every value parses, but the line has no newline, which LAMMPS always writes.
+        let text = format!("{SNAP}{}", &SNAP.replace("\n100\n", "\n200\n")[..SNAP.len() - 2]);
+        let v = read_str(&text);
+        assert!(v[0].is_ok());
+        let e = v[1].as_ref().unwrap_err();
+        assert!(e.is_truncation(), "{e}");
+        assert_eq!(e.to_string(), "t.dump:22: snapshot of step 200 is cut off at the end of the file (atom row 2 of 2 has no end of line: `1 1 -8.45006e-18 0.00522475 1 0.`)");
+        // The same file with its last newline is two complete snapshots.
+        assert!(read_str(&format!("{SNAP}{}", SNAP.replace("\n100\n", "\n200\n"))).iter().all(|s| s.is_ok()));
+    }
+
+    #[test]
+    fn cut_gzip_stream_keeps_the_complete_snapshots() {
+        // A gzip file cut short (a run killed while writing it): flate2 reports UnexpectedEof. The snapshots
+        // decoded before the cut are kept, the one in progress is a truncation that says the stream is incomplete.
+        use std::io::Write;
+        let mut plain = String::new();
+        for step in 0..40 {
+            plain += &SNAP.replace("\n100\n", &format!("\n{step}\n"));
+        }
+        let mut e = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::fast());
+        e.write_all(plain.as_bytes()).unwrap();
+        let gz = e.finish().unwrap();
+        let cut = gz[..gz.len() * 2 / 3].to_vec();
+        let input = Box::new(io::BufReader::new(flate2::read::MultiGzDecoder::new(io::Cursor::new(cut))));
+        let v: Vec<_> = DumpReader::from_reader("t.dump.gz", input).collect();
+        let (last, good) = v.split_last().unwrap();
+        assert!(good.len() >= 5 && good.iter().all(|s| s.is_ok()), "{} snapshots before the cut", good.len());
+        for (k, s) in good.iter().enumerate() {
+            assert_eq!(s.as_ref().unwrap().step, k as i64);
+        }
+        let e = last.as_ref().unwrap_err();
+        assert!(e.is_truncation() && e.to_string().ends_with("; the gzip stream is incomplete)"), "{e}");
+        // The whole stream reads as 40 snapshots.
+        let input = Box::new(io::BufReader::new(flate2::read::MultiGzDecoder::new(io::Cursor::new(gz))));
+        assert_eq!(DumpReader::from_reader("t.dump.gz", input).filter(|s| s.is_ok()).count(), 40);
     }
 
     #[test]
