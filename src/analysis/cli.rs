@@ -264,9 +264,14 @@ pub fn run_analyze(args: &AnalyzeArgs) -> Result<(), AnalysisError> {
             plotting::draw_lines(&LineFigure { title: "barycentre".into(), x_label: x_label.into(), y_label: "z_g / z_0".into(), markers: true, series: vec![Series { label: String::new(), x: cycles.clone(), y: zg.clone() }], ..Default::default() }, p)
         })?;
         let phi: Vec<f64> = sums.iter().map(|s| s.phi_mean).collect();
-        both(&args.out.join("phi_mean.png"), |p| {
-            plotting::draw_lines(&LineFigure { title: "bulk volume fraction".into(), x_label: x_label.into(), y_label: "<Φ>".into(), markers: true, series: vec![Series { label: String::new(), x: cycles.clone(), y: phi.clone() }], ..Default::default() }, p)
-        })?;
+        if phi.iter().any(|p| p.is_finite()) {
+            both(&args.out.join("phi_mean.png"), |p| {
+                plotting::draw_lines(&LineFigure { title: "bulk volume fraction".into(), x_label: x_label.into(), y_label: "<Φ>".into(), markers: true, series: vec![Series { label: String::new(), x: cycles.clone(), y: phi.clone() }], ..Default::default() }, p)
+            })?;
+        } else {
+            // Already warned per snapshot above; the other figures are still worth drawing.
+            eprintln!("warning: no snapshot has a bulk window, so phi_mean.png is not drawn");
+        }
         if let (Some(r0), Some(r1)) = (&first.radial, &last.radial) {
             let mut s = vec![profile_series(r0, d, &format!("step {}", first.step))];
             if sums.len() > 1 {

@@ -154,10 +154,12 @@ pub fn solid_volume_between(spheres: &[(f64, f64)], a: f64, b: f64) -> f64 {
     spheres.iter().map(|&(z, r)| sphere_slab_volume(z, r, a, b)).sum()
 }
 
-/// Φ(r) in annuli of `width` from the axis out to `rmax`, counting only the part of each sphere between `zlo` and
-/// `zhi`. `spheres` are `(distance from axis, z, radius)`.
+/// Φ(r) in annuli from the axis out to `rmax`, counting only the part of each sphere between `zlo` and `zhi`.
+/// `spheres` are `(distance from axis, z, radius)`. The annuli are `rmax / n` wide with n = ⌈rmax / width⌉, so
+/// the last one ends at the wall: an annulus reaching past it would count empty space outside the container.
 pub fn phi_r(spheres: &[(f64, f64, f64)], rmax: f64, zlo: f64, zhi: f64, width: f64) -> Profile {
-    let nb = (((rmax) / width).ceil() as usize).max(1);
+    let nb = ((rmax / width).ceil() as usize).max(1);
+    let width = rmax / nb as f64;
     let mut vol = vec![0.0; nb];
     for &(d, z, r) in spheres {
         if z + r <= zlo || z - r >= zhi {
