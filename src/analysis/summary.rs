@@ -202,7 +202,9 @@ mod tests {
         assert!((s2.z_free - 20.0).abs() < 1e-12 && s2.z_base.abs() < 1e-12);
         assert_eq!(s2.window, (3.0, 17.0));
         assert!((s2.phi_mean - PI / 6.0).abs() < 1e-12, "{}", s2.phi_mean);
-        assert!((PI / 6.0 - 0.5236).abs() < 1e-4);
+        #[allow(clippy::approx_constant)] // the issue's 4-digit figure, checked on purpose
+        let issue_figure = 0.5236;
+        assert!((PI / 6.0 - issue_figure).abs() < 1e-4);
         assert!((s2.zg - 10.0).abs() < 1e-12);
         // The profile integrates to the total sphere volume over the area (exact volumes, rounding only).
         let integral: f64 = s2.profile.phi.iter().sum::<f64>() * s2.profile.width * s2.area;
