@@ -10,12 +10,12 @@
 //! radical plane is at s = (D² + r_i² - r_j²) / 2D ≥ (D² - (r_max² - r_i²)) / 2D. The same bound, with D the
 //! distance to a bin, skips most bins of the wide shells that the tall cells under an empty lid need.
 //!
-//! The cylinder wall is curved; it is approximated by tangent planes: first 16 around the axis, then, after the
-//! neighbours, the tangent plane at the angle of the vertex farthest outside, repeatedly, until no vertex is more
-//! than `cylinder_tol`·R outside. The cell is then a slight over-estimate (by at most its wall area times that
-//! distance); all those planes count as one face.
+//! The cylinder wall is curved: 16 tangent planes around the axis bound the cells (they contain the cylinder, so
+//! they change nothing inside it), and the volume and faces of a cell that reaches the wall are those of its part
+//! inside the cylinder, computed exactly by `cylinder` (slices integrated over height).
 
 pub mod cell;
+pub mod cylinder;
 
 use cell::{Cell, Cut};
 use rayon::prelude::*;
@@ -40,13 +40,11 @@ pub struct Container {
     pub hi: [f64; 3],
     pub periodic: [bool; 3],
     pub cylinder: Option<VerticalCylinder>,
-    /// How far (relative to R) a vertex may stay outside the cylinder.
-    pub cylinder_tol: f64,
 }
 
 impl Container {
     pub fn new(lo: [f64; 3], hi: [f64; 3], periodic: [bool; 3]) -> Self {
-        Container { lo, hi, periodic, cylinder: None, cylinder_tol: 1e-6 }
+        Container { lo, hi, periodic, cylinder: None }
     }
 
     /// The volume the cells tile (the box, or its intersection with the cylinder if that lies inside the box).
@@ -302,23 +300,12 @@ fn build_cell(
         return Ok(CellInfo { volume: 0.0, faces: 0 });
     }
     if let Some(cy) = c.cylinder {
-        for _ in 0..10_000 {
-            // Vertex farthest outside the wall.
-            let (mut worst, mut phi) = (0.0, 0.0);
-            for v in &cell.verts {
-                let (x, y) = (v[0] + p[0] - cy.cx, v[1] + p[1] - cy.cy);
-                let rho = x.hypot(y);
-                if rho - cy.r > worst {
-                    worst = rho - cy.r;
-                    phi = y.atan2(x);
-                }
-            }
-            if worst <= c.cylinder_tol * cy.r {
-                break;
-            }
-            if cut_tangent(cell, cy, p, phi) == Cut::Emptied {
-                return Ok(CellInfo { volume: 0.0, faces: 0 });
-            }
+        let wall = cylinder::Wall { ax: cy.cx - p[0], ay: cy.cy - p[1], r: cy.r };
+        // A cell poking out by less than 1e-12 R keeps its polyhedral volume (the sliver is ~1e-12 of a cell);
+        // faces count only if they reach 1e-9 R into the cylinder (or the cell 1e-9 R out of it).
+        if wall.reached_by(cell, 1e-12) {
+            let volume = cylinder::volume_inside(cell, &wall);
+            return Ok(CellInfo { volume, faces: cylinder::faces_inside(cell, &wall, WALL_CYL, 1e-9) as u32 });
         }
     }
     Ok(CellInfo { volume: cell.volume(), faces: cell.face_count() as u32 })
@@ -409,8 +396,8 @@ mod tests {
 
     #[test]
     fn cylinder_cells_tile_the_cylinder() {
-        // Tangent-plane approximation: each wall cell over-estimates by at most (its wall area)·tol·R, so the
-        // total is within (lateral area)·tol·R of πR²H, i.e. 2·tol relative; checked at 3·tol.
+        // The wall cells are integrated exactly (to ~1e-14 each), so the cells tile the cylinder to 1e-9 like the
+        // boxes; and every cell has at least 4 faces.
         let (r, h) = (2.0, 1.5);
         let pts: Vec<[f64; 3]> = random_points(2000, [2.0 * r, 2.0 * r, h], 3)
             .into_iter()
@@ -422,6 +409,30 @@ mod tests {
         let cells = compute_cells(&pts, None, &c).unwrap();
         let sum: f64 = cells.iter().map(|c| c.volume).sum();
         let want = std::f64::consts::PI * r * r * h;
-        assert!(sum >= want * (1.0 - 1e-12) && sum - want < 3.0 * c.cylinder_tol * want, "{sum} vs {want}");
+        assert!((sum - want).abs() < 1e-9 * want, "{sum} vs {want}");
+        assert!(cells.iter().all(|c| c.volume > 0.0 && c.faces >= 4));
+    }
+
+    #[test]
+    fn cells_in_a_cylinder_split_by_a_plane() {
+        // One particle on the axis: its cell is the whole cylinder (3 faces). Two particles on a diameter, at
+        // x = -0.9 and x = 0.5 from the axis: the bisector x = -0.2 splits the disk into two segments, each cell
+        // is a segment times the height (R² acos(d/R) - d √(R² - d²), d = 0.2), with 4 faces.
+        let (r, h): (f64, f64) = (1.5, 2.0);
+        let mut c = Container::new([-r, -r, 0.0], [r, r, h], [false; 3]);
+        c.cylinder = Some(VerticalCylinder { cx: 0.0, cy: 0.0, r });
+        let one = compute_cells(&[[0.0, 0.0, 1.0]], None, &c).unwrap();
+        let full = std::f64::consts::PI * r * r * h;
+        assert!((one[0].volume - full).abs() < 1e-13 * full, "{:?}", one[0]);
+        assert_eq!(one[0].faces, 3);
+        let two = compute_cells(&[[-0.9, 0.0, 0.7], [0.5, 0.0, 0.7]], None, &c).unwrap();
+        let d: f64 = 0.2;
+        let small = (r * r * (d / r).acos() - d * (r * r - d * d).sqrt()) * h;
+        // The bisector is x = -0.2, so the first cell is the smaller segment beyond x = -0.2.
+        let want = [small, full - small];
+        for k in 0..2 {
+            assert!((two[k].volume - want[k]).abs() < 1e-13 * full, "cell {k}: {:?} vs {}", two[k], want[k]);
+            assert_eq!(two[k].faces, 4);
+        }
     }
 }
