@@ -249,7 +249,7 @@ fn kinetic_energy_of_fix_print_files() {
 /// (Σ Φ_k · annulus volume = the exact volume of the spheres between the window's planes, computed here from
 /// the cap formula), and the same volume over πR²·h is the summary's ⟨Φ⟩. Grains: a loose random column
 /// (overlaps do not matter to volume accounting) around the axis (1, -2). The CSVs carry 10 decimals, so
-/// 1e-8 relative.
+/// 1e-8 relative. The same dump through `voronoi --cylinder`: its cells tile the cylinder.
 #[test]
 fn radial_profile_in_a_cylinder_holds_the_window_volume() {
     use std::f64::consts::PI;
@@ -304,5 +304,20 @@ fn radial_profile_in_a_cylinder_holds_the_window_volume() {
     assert!((rr.last().unwrap() + w / 2.0 - rc).abs() < 1e-9);
     for fig in ["phi_r.png", "phi_r.svg"] {
         assert!(dir.path().join("an").join(fig).is_file(), "{fig}");
+    }
+    // The same column tessellated inside the same wall: the cells tile the cylinder between the box's floor and
+    // lid, πR²·14 (volumes written with 13 digits, summed over 300 cells: 1e-10).
+    for radical in [false, true] {
+        let mut args = vec!["voronoi", "cyl.dump", "--out", "v.csv", "--cylinder", "3", "--centre", "1", "-2"];
+        if radical {
+            args.push("--radical");
+        }
+        let out = run(&args, dir.path());
+        assert!(out.status.success(), "{}", text_of(&out));
+        let v = read_csv(&dir.path().join("v.csv"));
+        let total: f64 = col(&v, "volume").iter().sum();
+        let want = PI * rc * rc * 14.0;
+        assert!((total - want).abs() < 1e-10 * want, "radical {radical}: {total} vs {want}");
+        assert!(col(&v, "faces").iter().all(|f| *f >= 4.0));
     }
 }
