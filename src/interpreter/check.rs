@@ -3,6 +3,7 @@
 
 use serde::Serialize;
 
+use super::contacts::{self, ContactReport};
 use super::plan::RunPlan;
 use super::Interpreter;
 
@@ -25,6 +26,8 @@ pub struct Report {
     pub overrides: Vec<String>,
     pub notes: Vec<String>,
     pub runs: Vec<RunPlan>,
+    /// The contacts of every scene (each distinct one once), for scripts that want the physics only.
+    pub pairs: Vec<ContactReport>,
 }
 
 impl Report {
@@ -49,6 +52,7 @@ impl Report {
             overrides: it.plan.overrides_applied.clone(),
             notes: it.plan.notes.clone(),
             runs: it.plan.runs.clone(),
+            pairs: distinct_contacts(&it.plan.runs),
         }
     }
 
@@ -98,10 +102,23 @@ impl Report {
             for o in &r.outputs {
                 s += &format!("  output: {}\n", o);
             }
+            for c in &r.contacts {
+                s += &contacts::describe(c);
+            }
             if !r.left_out.is_empty() {
                 s += &format!("  left out: {}\n", r.left_out.join(", "));
             }
         }
         s
     }
+}
+
+fn distinct_contacts(runs: &[RunPlan]) -> Vec<ContactReport> {
+    let mut out: Vec<ContactReport> = Vec::new();
+    for c in runs.iter().flat_map(|r| &r.contacts) {
+        if !out.contains(c) {
+            out.push(c.clone());
+        }
+    }
+    out
 }

@@ -5,6 +5,7 @@
 pub mod args;
 pub mod check;
 pub mod commands;
+pub mod contacts;
 pub mod env;
 pub mod error;
 pub mod plan;

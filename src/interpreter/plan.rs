@@ -42,6 +42,8 @@ pub struct RunPlan {
     /// How many `run` commands had exactly this scene.
     pub count: usize,
     pub steps: i64,
+    /// Every contact kind the scene can make, analysed as one collision at this timestep.
+    pub contacts: Vec<super::contacts::ContactReport>,
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -156,6 +158,7 @@ pub fn describe_run(it: &Interpreter, steps: i64) -> Option<RunPlan> {
         left_out,
         count: 1,
         steps,
+        contacts: super::contacts::analyse(sys),
     })
 }
 

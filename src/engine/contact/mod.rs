@@ -2,5 +2,6 @@
 //! (`src/GRANULAR/pair_granular.cpp`, doc `pair_granular.rst`).
 
 pub mod granular;
+pub mod stability;
 
 pub use granular::{Damping, PairCoeff, PairGranular, Tangential};
