@@ -155,10 +155,12 @@ impl Domain {
         }
     }
 
-    /// Atoms an exchange would drop: outside the box along a non-periodic axis
-    /// (only possible through a fixed side, since shrink-wrapped sides follow the atoms).
+    /// Atoms an exchange would drop: outside the box along any axis (through a fixed side, or further
+    /// than one period along a periodic one; shrink-wrapped sides follow the atoms).
     pub fn outside(&self, x: &Vec3) -> bool {
-        (0..3).any(|k| !self.periodic(k) && (x[k] < self.lo[k] || x[k] >= self.hi[k]))
+        // Periodic axes too, as `CommBrick::exchange`: `pbc` wraps by one period only, so an atom that
+        // moved more than a box length in one step is still outside and LAMMPS drops it ("Lost atoms").
+        (0..3).any(|k| x[k] < self.lo[k] || x[k] >= self.hi[k])
     }
 
     /// Unwrapped coordinate (`Domain::unmap`).

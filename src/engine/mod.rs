@@ -6,6 +6,7 @@ pub mod atoms;
 pub mod contact;
 pub mod domain;
 pub mod fixes;
+pub mod guard;
 pub mod neighbor;
 pub mod region;
 pub mod system;

@@ -4,6 +4,7 @@
 use std::time::Instant;
 
 use crate::engine::fixes::FixKind;
+use crate::engine::guard::{Guard, Instability};
 use crate::formats::cfmt;
 use crate::outputs::thermo;
 
@@ -134,6 +135,7 @@ fn run_steps(it: &mut Interpreter, n: i64) -> Result<(), DeckError> {
     let header = it.thermo.header();
     it.console.message(&header);
     thermo_line(it)?;
+    let mut guard = it.sys.as_ref().map(Guard::start).transpose().map_err(unstable)?;
     let progress = make_progress(it, n);
     let move_fixes: Vec<(usize, String)> = it
         .sys
@@ -155,9 +157,12 @@ fn run_steps(it: &mut Interpreter, n: i64) -> Result<(), DeckError> {
             }
         }
         let sys = it.sys.as_mut().ok_or_else(|| DeckError::runtime("no box"))?;
-        sys.neighbor_step().map_err(|e| DeckError::runtime(e.to_string()))?;
+        let rebuilt = sys.neighbor_step().map_err(|e| DeckError::runtime(e.to_string()))?;
         sys.compute_forces(false).map_err(|e| DeckError::runtime(e.to_string()))?;
         sys.final_integrate();
+        if let Some(g) = guard.as_mut() {
+            g.after_step(sys, rebuilt).map_err(unstable)?;
+        }
         let step = sys.step;
         end_of_step_prints(it, false)?;
         write_dumps(it)?;
@@ -186,6 +191,11 @@ fn run_steps(it: &mut Interpreter, n: i64) -> Result<(), DeckError> {
     it.console.message(&format!("Neighbor list builds = {}\nDangerous builds = {}\n\n", nb, nd));
     let _ = clock(it);
     Ok(())
+}
+
+/// A guard's finding as a deck error at the `run` line: the diagnosis goes in the help text.
+fn unstable(e: Instability) -> DeckError {
+    DeckError::runtime(e.headline).with_help(e.detail)
 }
 
 fn mem_mb(it: &Interpreter) -> String {

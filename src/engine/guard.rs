@@ -1,0 +1,234 @@
+//! The runtime stability guard: stops a run whose state has gone unphysical (non-finite numbers,
+//! an atom moving a sizeable part of its radius per step, a contact overlapping beyond half the
+//! smaller radius) with a diagnosis, where LAMMPS only says "Non-numeric atom coords - simulation
+//! unstable" (`src/domain.cpp`) or "Lost atoms" (`src/thermo.cpp`) once the numbers are garbage.
+//!
+//! Cost: one pass over the atoms per step (speed, finiteness, Σ m v²), no work per pair in the force
+//! loop; contacts are scanned only at neighbor rebuilds (which an unstable run triggers every step,
+//! since its atoms move more than half the skin) and when a per-step check has already failed.
+
+use super::system::System;
+use super::Vec3;
+
+/// An atom moving more than this fraction of its radius in one step cannot have its contacts resolved:
+/// a collision at that speed lasts a few steps at most. Normal granular flow moves ~1e-4 R per step.
+pub const MAX_STEP_FRACTION: f64 = 0.2;
+/// A Hooke contact overlapping more than this fraction of the smaller radius is far outside the
+/// model's validity (typical overlaps are 1e-4..1e-2 R).
+pub const MAX_OVERLAP_FRACTION: f64 = 0.5;
+/// Steps of Σ m v² kept to locate where the growth began.
+const HISTORY: usize = 64;
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum Trouble {
+    NonFinite,
+    Runaway,
+    DeepOverlap,
+}
+
+/// What the guard found, ready for the user.
+#[derive(Debug, Clone, thiserror::Error)]
+#[error("{headline}")]
+pub struct Instability {
+    pub trouble: Trouble,
+    pub step: i64,
+    /// The last step that passed every check.
+    pub last_healthy: i64,
+    pub headline: String,
+    /// Multi-line detail: atoms, contact, energy history, what to change.
+    pub detail: String,
+    /// Atom ids involved, for tests and scripts.
+    pub atoms: Vec<i64>,
+}
+
+/// The deepest contact found by a scan.
+#[derive(Debug, Clone, Copy)]
+struct Deepest {
+    i: usize,
+    j: usize,
+    overlap: f64,
+    fraction: f64,
+}
+
+#[derive(Debug, Clone)]
+pub struct Guard {
+    last_healthy: i64,
+    /// Σ m v² of the last steps, with their step numbers (ring buffer).
+    mv2: Vec<(i64, f64)>,
+    overlap_limit: f64,
+}
+
+impl Guard {
+    /// Starts guarding a run whose setup has computed forces: checks the initial state once. A data file
+    /// that already overlaps deeply raises this run's overlap limit to 1.5 x its deepest contact.
+    pub fn start(sys: &System) -> Result<Guard, Instability> {
+        let mut g = Guard { last_healthy: sys.step - 1, mv2: Vec::with_capacity(HISTORY), overlap_limit: MAX_OVERLAP_FRACTION };
+        if let Some(d) = deepest_contact(sys) {
+            g.overlap_limit = MAX_OVERLAP_FRACTION.max(1.5 * d.fraction);
+        }
+        g.after_step(sys, false)?;
+        Ok(g)
+    }
+
+    /// Checks the state at the end of a step; `rebuilt` tells whether the neighbor list was rebuilt
+    /// this step (then contacts are scanned too).
+    pub fn after_step(&mut self, sys: &System, rebuilt: bool) -> Result<(), Instability> {
+        let a = &sys.atoms;
+        let inv_dt2 = 1.0 / (sys.dt * sys.dt);
+        let mut sum = 0.0;
+        let mut bad = false;
+        for i in 0..a.len() {
+            let v = a.v[i];
+            let s = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+            let lim = MAX_STEP_FRACTION * MAX_STEP_FRACTION * a.radius[i] * a.radius[i] * inv_dt2;
+            let x = a.x[i];
+            // Written so that NaN fails the test.
+            if !(s <= lim) || !(x[0] + x[1] + x[2]).is_finite() {
+                bad = true;
+            }
+            sum += a.rmass[i] * s;
+        }
+        if self.mv2.len() == HISTORY {
+            self.mv2.remove(0);
+        }
+        self.mv2.push((sys.step, sum));
+        if bad {
+            return Err(self.diagnose(sys));
+        }
+        if rebuilt {
+            if let Some(d) = deepest_contact(sys) {
+                if d.fraction > self.overlap_limit {
+                    return Err(self.diagnose(sys));
+                }
+            }
+        }
+        self.last_healthy = sys.step;
+        Ok(())
+    }
+
+    /// The step where Σ m v² began its run-away growth: going back from the last entry, the earliest
+    /// step of an uninterrupted growth by more than 1.5x per step.
+    fn growth_onset(&self) -> Option<i64> {
+        let mut k = self.mv2.len().checked_sub(1)?;
+        while k > 0 {
+            let (prev, cur) = (self.mv2[k - 1].1, self.mv2[k].1);
+            if !(cur > 1.5 * prev) && cur.is_finite() {
+                break;
+            }
+            k -= 1;
+        }
+        (k + 1 < self.mv2.len()).then(|| self.mv2[k].0)
+    }
+
+    fn diagnose(&self, sys: &System) -> Instability {
+        let a = &sys.atoms;
+        let step = sys.step;
+        let finite = |v: &Vec3| v.iter().all(|c| c.is_finite());
+        let nonfinite: Vec<usize> = (0..a.len()).filter(|&i| !(finite(&a.x[i]) && finite(&a.v[i]) && finite(&a.f[i]))).collect();
+        let g = |x: f64| crate::formats::cfmt::g(x, 4);
+        let mut detail = String::new();
+        let mut ids = Vec::new();
+        let (trouble, headline);
+        let deepest = deepest_contact(sys);
+        if !nonfinite.is_empty() {
+            trouble = Trouble::NonFinite;
+            headline = format!(
+                "Non-numeric atom coords - simulation unstable: {} atom(s) with non-finite position, velocity or force at step {}",
+                nonfinite.len(),
+                step
+            );
+            for &i in nonfinite.iter().take(5) {
+                ids.push(a.tag[i]);
+                detail += &format!("atom {} (type {}): x {:?} v {:?} f {:?}\n", a.tag[i], a.kind[i], a.x[i].as_slice(), a.v[i].as_slice(), a.f[i].as_slice());
+            }
+        } else {
+            // The fastest atom relative to its radius.
+            let ratio = |i: usize| a.v[i].norm() * sys.dt / a.radius[i];
+            let fastest = (0..a.len()).max_by(|&p, &q| ratio(p).total_cmp(&ratio(q)));
+            match fastest {
+                Some(i) if ratio(i) > MAX_STEP_FRACTION => {
+                    trouble = Trouble::Runaway;
+                    headline = format!(
+                        "Simulation unstable: runaway kinetic energy at step {}, atom {} moves {} of its radius per step",
+                        step,
+                        a.tag[i],
+                        g(ratio(i))
+                    );
+                    ids.push(a.tag[i]);
+                    detail += &format!(
+                        "atom {} (type {}, radius {}): speed {} (limit {} R/dt), x {:?}\n",
+                        a.tag[i],
+                        a.kind[i],
+                        g(a.radius[i]),
+                        g(a.v[i].norm()),
+                        MAX_STEP_FRACTION,
+                        a.x[i].as_slice()
+                    );
+                }
+                _ => {
+                    trouble = Trouble::DeepOverlap;
+                    let d = deepest.unwrap_or(Deepest { i: 0, j: 0, overlap: 0.0, fraction: 0.0 });
+                    headline = format!(
+                        "Simulation unstable: atoms {} and {} overlap by {} of the smaller radius at step {} (limit {})",
+                        a.tag[d.i],
+                        a.tag[d.j],
+                        g(d.fraction),
+                        step,
+                        g(self.overlap_limit)
+                    );
+                }
+            }
+        }
+        if let Some(d) = deepest {
+            ids.push(a.tag[d.i]);
+            ids.push(a.tag[d.j]);
+            detail += &format!(
+                "deepest contact: atoms {} (type {}) and {} (type {}), overlap {} = {} of the smaller radius\n",
+                a.tag[d.i],
+                a.kind[d.i],
+                a.tag[d.j],
+                a.kind[d.j],
+                g(d.overlap),
+                g(d.fraction)
+            );
+        }
+        let ke: Vec<String> = self.mv2.iter().rev().take(6).rev().map(|(s, e)| format!("{}: {}", s, g(0.5 * e))).collect();
+        detail += &format!("kinetic energy (step: 1/2 sum m v^2): {}\n", ke.join(", "));
+        match self.growth_onset() {
+            Some(s) => detail += &format!("last healthy step: {} (guard passed); kinetic energy grows > 1.5x per step since step {}\n", self.last_healthy, s),
+            None => detail += &format!("last healthy step: {} (guard passed)\n", self.last_healthy),
+        }
+        detail += &format!("timestep {}: run `sablier check` on the deck for the contacts' stable timesteps", g(sys.dt));
+        ids.dedup();
+        let detail = detail.replace('\n', "\n    ");
+        Instability { trouble, step, last_healthy: self.last_healthy, headline, detail, atoms: ids }
+    }
+}
+
+/// The deepest listed contact relative to the smaller radius (O(pairs); not for every step).
+fn deepest_contact(sys: &System) -> Option<Deepest> {
+    let a = &sys.atoms;
+    let list = &sys.neighbor.list;
+    if list.start.len() != a.len() + 1 {
+        return None;
+    }
+    let mut best: Option<Deepest> = None;
+    for i in 0..a.len() {
+        for p in list.start[i]..list.start[i + 1] {
+            let j = list.j[p] as usize;
+            let sh = list.shifts[list.shift[p] as usize];
+            let d = a.x[i] - (a.x[j] + sh);
+            let radsum = a.radius[i] + a.radius[j];
+            let r = d.norm();
+            if r >= radsum {
+                continue;
+            }
+            let overlap = radsum - r;
+            let fraction = overlap / a.radius[i].min(a.radius[j]);
+            if best.is_none_or(|b| fraction > b.fraction || !fraction.is_finite()) {
+                best = Some(Deepest { i, j, overlap, fraction });
+            }
+        }
+    }
+    best
+}
