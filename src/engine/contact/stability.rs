@@ -66,9 +66,12 @@ pub enum TangentialDashpot {
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Coulomb {
     pub mu: f64,
-    /// Tangential over normal approach speed above which the tangential dashpot alone exceeds
-    /// μ F_n at the peak normal force: such impacts slide for the whole contact.
+    /// Tangential over normal approach speed above which the sliding force available (see
+    /// `sliding_force_per_slip`) exceeds μ F_n at the peak normal force: such impacts slide at μ F_n throughout.
     pub sliding_above_vt_over_vn: f64,
+    /// Largest sustained tangential force per unit slip velocity: kt / c_t with a tangential spring,
+    /// the dashpot coefficient without one.
+    pub sliding_force_per_slip: f64,
     pub regime: String,
 }
 
@@ -191,17 +194,24 @@ pub fn analyse(law: &Law, a: Side, b: Option<Side>, dt: f64, v_ref: f64) -> Opti
     let dt_max_tangential = h_max(law.kt / m_t, c_t);
     // Peak normal force per unit approach speed, undamped: sqrt(k M) (the dashpot lowers it slightly).
     let peak_fn = (law.kn * m_dyn).sqrt();
-    let sliding = if gamma_t > 0.0 { law.mu * peak_fn / gamma_t } else { f64::INFINITY };
+    // With a tangential spring, LAMMPS resets the stored spring at the Coulomb cap net of the dashpot force
+    // (`PairGranular::compute`, `FixWallGran::hooke_history`), so while sliding the force can only build up
+    // through the spring, and the dashpot's response to the slip's own deceleration (c_t F per unit time)
+    // pulls it back: the sliding force levels off at kt v_slip / c_t whatever mu. Without a spring the
+    // force is min(mu F_n, gamma_t v_slip).
+    let sliding_force_per_slip = if law.kt > 0.0 && c_t > 0.0 { law.kt / c_t } else { gamma_t };
+    let sliding = if sliding_force_per_slip > 0.0 { law.mu * peak_fn / sliding_force_per_slip } else { f64::INFINITY };
+    let limit = if law.kt > 0.0 { format!("the sliding force levels off at kt/c_t v_slip = {} v_slip", g3(sliding_force_per_slip)) } else { format!("the dashpot gives at most {} v_slip", g3(gamma_t)) };
     let regime = if law.mu == 0.0 {
         "frictionless: no tangential force survives the Coulomb cap".to_string()
     } else if gamma_t == 0.0 && law.kt == 0.0 {
         "no tangential force".to_string()
     } else if sliding < 0.1 {
-        format!("dashpot-saturated: impacts with v_t/v_n above {} slide for the whole contact (the tangential dashpot alone exceeds mu F_n)", g3(sliding))
+        format!("Coulomb: impacts with v_t/v_n above {} slide at mu F_n for the whole contact ({})", g3(sliding), limit)
     } else if sliding > 100.0 {
-        format!("sticking: the Coulomb cap is reached only for v_t/v_n above {}", g3(sliding))
+        format!("sticking: the Coulomb cap is reached only for v_t/v_n above {} ({})", g3(sliding), limit)
     } else {
-        format!("mixed: impacts with v_t/v_n above {} slide for the whole contact", g3(sliding))
+        format!("rate-limited: friction reaches mu F_n throughout only for v_t/v_n above {}; below, {}", g3(sliding), limit)
     };
     Some(Analysis {
         m_eff,
@@ -214,7 +224,7 @@ pub fn analyse(law: &Law, a: Side, b: Option<Side>, dt: f64, v_ref: f64) -> Opti
         dt_max_normal,
         dt_max_tangential,
         tangential_damping_per_step: c_t * dt,
-        coulomb: Coulomb { mu: law.mu, sliding_above_vt_over_vn: sliding, regime },
+        coulomb: Coulomb { mu: law.mu, sliding_above_vt_over_vn: sliding, sliding_force_per_slip, regime },
         v_ref: nonlinear.then_some(v_ref),
     })
 }
