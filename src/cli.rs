@@ -54,6 +54,8 @@ pub enum Command {
     Voronoi(crate::analysis::cli::VoronoiArgs),
     /// Figures from the CSV files of analyze and voronoi.
     Plot(crate::analysis::cli::PlotArgs),
+    /// Per-snapshot deviation between two dump series, or (--run DECK) sablier against lmp and lmp's own envelope.
+    Compare(crate::compare::CompareArgs),
 }
 
 #[derive(Args, Debug)]
@@ -79,7 +81,7 @@ pub fn prescan(args: Vec<String>) -> Result<(Vec<String>, Vec<(String, Vec<Strin
     }
     while let Some(a) = it.next() {
         match a.as_str() {
-            "-var" | "-v" | "--var" if out.len() == 1 || !out.iter().any(|s| s == "check") => {
+            "-var" | "-v" | "--var" if out.len() == 1 || !out.iter().any(|s| s == "check" || s == "compare") => {
                 let name = it.next().ok_or("-var needs a name and at least one value")?;
                 let first = it.next().ok_or(format!("-var {} needs at least one value", name))?;
                 let mut values = vec![first];

@@ -5,6 +5,7 @@
 
 pub mod analysis;
 pub mod cli;
+pub mod compare;
 pub mod engine;
 pub mod formats;
 pub mod interpreter;

@@ -31,6 +31,13 @@ fn main() -> ExitCode {
         Some(Command::Analyze(a)) => analysis_result(sablier::analysis::cli::run_analyze(&a)),
         Some(Command::Voronoi(a)) => analysis_result(sablier::analysis::cli::run_voronoi(&a)),
         Some(Command::Plot(a)) => analysis_result(sablier::analysis::cli::run_plot(&a)),
+        Some(Command::Compare(a)) => match sablier::compare::run(&a) {
+            Ok(()) => ExitCode::SUCCESS,
+            Err(e) => {
+                eprintln!("error: {e}");
+                ExitCode::from(1)
+            }
+        },
         None => run(cli.run),
     }
 }

@@ -44,6 +44,9 @@ pub struct RunPlan {
     pub steps: i64,
     /// Every contact kind the scene can make, analysed as one collision at this timestep.
     pub contacts: Vec<super::contacts::ContactReport>,
+    /// The file names of the scene's dumps, as their `dump` commands give them (`*` kept), the most
+    /// frequent first.
+    pub dump_files: Vec<String>,
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -159,6 +162,11 @@ pub fn describe_run(it: &Interpreter, steps: i64) -> Option<RunPlan> {
         count: 1,
         steps,
         contacts: super::contacts::analyse(sys),
+        dump_files: {
+            let mut d: Vec<_> = it.dumps.iter().map(|d| (d.every, d.file.clone())).collect();
+            d.sort_by_key(|(every, _)| *every);
+            d.into_iter().map(|(_, f)| f).collect()
+        },
     })
 }
 
