@@ -189,3 +189,16 @@ pub fn run_deck(deck: &Path, a: &CompareArgs) -> Result<RunReport, CompareError>
     let worst_ratio = steps.iter().map(|s| s.ratio).fold(0.0, f64::max);
     Ok(RunReport { deck: deck.display().to_string(), dump, skin, alt_skin, runs, steps, worst_ratio })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rewrite_keeps_style_and_replaces_skin() {
+        let deck = "variable delT equal 1e-4 # dt\nneighbor ${skin} bin\nvariable a index 1\nrun 10\n";
+        let out = rewrite_deck(deck, &[("delT".into(), "5e-4".into())], Some(0.3)).unwrap();
+        assert_eq!(out, "variable delT equal 5e-4\nneighbor 0.3 bin\nvariable a index 1\nrun 10\n");
+        assert!(rewrite_deck(deck, &[("nope".into(), "1".into())], None).is_err(), "an override that matches nothing is an error");
+    }
+}
