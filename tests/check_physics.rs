@@ -110,3 +110,23 @@ fn check_prediction_matches_measured_collision_in_sablier_and_lmp() {
         assert!((e / e_n - 1.0).abs() <= 2.0 * beta * dt + w_dt * w_dt / 4.0, "{}: e {} vs {}", name, e, e_n);
     }
 }
+
+/// The smooth-cylinder differential deck's `fix wall/gran/region hooke/history`: a wall has infinite mass, so
+/// m_eff = m (1.91 pi/6) and the damping is m gamma_n (LAMMPS's `meff * gamman`): beta = gamma_n / 2 = 22.40,
+/// omega_0^2 = kn / m, against the closed form computed here from the deck's values (kn 2e5, gamma_n 44.809).
+#[test]
+fn region_wall_contact_uses_the_wall_law() {
+    let dir = common::root();
+    let out = common::sablier().current_dir(&dir).args(["check", "tests/decks/smooth_cyl.in", "--json"]).output().unwrap();
+    assert!(out.status.success(), "{}", common::text(&out));
+    let report: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let w = report["pairs"].as_array().unwrap().iter().find(|p| p["kind"] == "grain-region-wall").expect("a wall contact");
+    let m = 1.91 * std::f64::consts::PI / 6.0;
+    let beta = 44.809 / 2.0;
+    let wd = (2e5 / m - beta * beta).sqrt();
+    let (t, e) = (std::f64::consts::PI / wd, (-beta * std::f64::consts::PI / wd).exp());
+    eprintln!("wall: t_col {} vs {t}, e_n {} vs {e}", w["t_col"], w["e_n"]);
+    assert!((w["m_eff"].as_f64().unwrap() / m - 1.0).abs() < 1e-12);
+    assert!((w["t_col"].as_f64().unwrap() / t - 1.0).abs() < 1e-12);
+    assert!((w["e_n"].as_f64().unwrap() / e - 1.0).abs() < 1e-12);
+}
