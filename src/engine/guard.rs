@@ -12,6 +12,7 @@ use super::Vec3;
 
 /// An atom moving more than this fraction of its radius in one step cannot have its contacts resolved:
 /// a collision at that speed lasts a few steps at most. Normal granular flow moves ~1e-4 R per step.
+/// (A run whose atoms start faster gets 2x their initial speed as its limit instead.)
 pub const MAX_STEP_FRACTION: f64 = 0.2;
 /// A Hooke contact overlapping more than this fraction of the smaller radius is far outside the
 /// model's validity (typical overlaps are 1e-4..1e-2 R).
@@ -56,13 +57,19 @@ pub struct Guard {
     /// Σ m v² of the last steps, with their step numbers (ring buffer).
     mv2: Vec<(i64, f64)>,
     overlap_limit: f64,
+    /// Largest (v/R)² allowed, per unit R²: (0.2/dt)², raised to 4x the fastest atom at the run's start so that
+    /// a deck that starts fast (an atom shot out of the box on purpose) is not mistaken for a blow-up.
+    speed_limit: f64,
 }
 
 impl Guard {
     /// Starts guarding a run whose setup has computed forces: checks the initial state once. A data file
     /// that already overlaps deeply raises this run's overlap limit to 1.5 x its deepest contact.
     pub fn start(sys: &System) -> Result<Guard, Instability> {
-        let mut g = Guard { last_healthy: sys.step - 1, mv2: Vec::with_capacity(HISTORY), overlap_limit: MAX_OVERLAP_FRACTION };
+        let a = &sys.atoms;
+        let fastest = (0..a.len()).map(|i| a.v[i].norm_squared() / (a.radius[i] * a.radius[i])).filter(|s| s.is_finite()).fold(0.0, f64::max);
+        let base = MAX_STEP_FRACTION * MAX_STEP_FRACTION / (sys.dt * sys.dt);
+        let mut g = Guard { last_healthy: sys.step - 1, mv2: Vec::with_capacity(HISTORY), overlap_limit: MAX_OVERLAP_FRACTION, speed_limit: base.max(4.0 * fastest) };
         if let Some(d) = deepest_contact(sys) {
             g.overlap_limit = MAX_OVERLAP_FRACTION.max(1.5 * d.fraction);
         }
@@ -74,13 +81,12 @@ impl Guard {
     /// this step (then contacts are scanned too).
     pub fn after_step(&mut self, sys: &System, rebuilt: bool) -> Result<(), Instability> {
         let a = &sys.atoms;
-        let inv_dt2 = 1.0 / (sys.dt * sys.dt);
         let mut sum = 0.0;
         let mut bad = false;
         for i in 0..a.len() {
             let v = a.v[i];
             let s = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
-            let lim = MAX_STEP_FRACTION * MAX_STEP_FRACTION * a.radius[i] * a.radius[i] * inv_dt2;
+            let lim = self.speed_limit * a.radius[i] * a.radius[i];
             let x = a.x[i];
             // Written so that NaN fails the test.
             if !(s <= lim) || !(x[0] + x[1] + x[2]).is_finite() {
@@ -145,8 +151,9 @@ impl Guard {
             // The fastest atom relative to its radius.
             let ratio = |i: usize| a.v[i].norm() * sys.dt / a.radius[i];
             let fastest = (0..a.len()).max_by(|&p, &q| ratio(p).total_cmp(&ratio(q)));
+            let limit = self.speed_limit.sqrt() * sys.dt;
             match fastest {
-                Some(i) if ratio(i) > MAX_STEP_FRACTION => {
+                Some(i) if ratio(i) > limit => {
                     trouble = Trouble::Runaway;
                     headline = format!(
                         "Simulation unstable: runaway kinetic energy at step {}, atom {} moves {} of its radius per step",
@@ -161,7 +168,7 @@ impl Guard {
                         a.kind[i],
                         g(a.radius[i]),
                         g(a.v[i].norm()),
-                        MAX_STEP_FRACTION,
+                        g(limit),
                         a.x[i].as_slice()
                     );
                 }
