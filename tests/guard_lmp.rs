@@ -3,7 +3,8 @@
 //! predicts it: t_col = 4.97e-3 is half a step and the grain-grain normal mode's stable limit is dt = 3.1e-3
 //! (margin 0.31). Both codes compute the same first steps (to rounding);
 //! LAMMPS then carries on writing garbage until its next thermo step, where it stops with "Lost atoms"
-//! (atoms that moved more than a box length in one step), while sablier stops at step 2 with the diagnosis.
+//! (atoms that moved more than a box length in one step), while sablier stops at step 3, when an atom moves 26 radii
+//! in one step, with the diagnosis.
 
 mod common;
 
@@ -34,18 +35,18 @@ fn dt_1e_2_stops_within_a_few_steps_with_a_located_diagnosis() {
     assert_eq!(out.status.code(), Some(1), "the unstable run must fail");
     assert!(!text.contains("panicked"));
     // The diagnosis: where in the deck (the first `run`, line 141), when, who, and the last healthy step.
-    assert!(text.contains("ERROR: Simulation unstable: runaway kinetic energy at step 2"), "{}", text);
+    assert!(text.contains("ERROR: Simulation unstable: runaway kinetic energy at step 3"), "{}", text);
     assert!(text.contains("box.in:141:5"), "located at the tap run: {}", text);
-    assert!(text.contains("last healthy step: 1"), "{}", text);
+    assert!(text.contains("last healthy step: 2"), "{}", text);
     assert!(text.contains("deepest contact: atoms"), "{}", text);
-    // Outputs written so far are complete: steps 0 and 1 dumped with every atom, nothing of the unstable step.
-    for step in [0, 1] {
+    // Outputs written so far are complete: steps 0 to 2 dumped with every atom, nothing of the unstable step.
+    for step in [0, 1, 2] {
         let snaps: Vec<_> = DumpReader::open(ours.join(format!("dump.{}.txt", step))).unwrap().map(|s| s.unwrap()).collect();
         assert_eq!(snaps.len(), 1);
         assert_eq!(snaps[0].column("x").unwrap().len(), 394);
         assert!(snaps[0].column("vx").unwrap().iter().all(|v| v.is_finite()));
     }
-    assert!(!ours.join("dump.2.txt").exists(), "the unstable step must not be dumped");
+    assert!(!ours.join("dump.3.txt").exists(), "the unstable step must not be dumped");
 
     if !common::lmp_available() {
         return;

@@ -394,7 +394,7 @@ fn resting_on_the_base_for_a_million_steps() {
 /// large overlap), so the grain bounces above its drop height, identically in both codes, but the contact is
 /// linearly stable and nothing diverges: check warns "under-resolved". Above 1 the contact amplifies every step
 /// it stays closed, in both codes alike (bit for bit), and check says "unstable"; a lone grain then flies off
-/// (7 d high at 1.1) rather than diverging, so the guard stops it only once it is fast enough (0.2 R per step).
+/// (7 d high at 1.1) rather than diverging, so the guard stops it only once it moves a radius per step.
 /// A packing, where neighbours keep contacts closed, diverges instead: tests/guard_lmp.rs.
 #[test]
 fn normal_mode_instability_at_the_predicted_timestep() {
@@ -438,7 +438,7 @@ fn normal_mode_instability_at_the_predicted_timestep() {
             }
             // A lone grain leaves the contact as soon as the overlap oscillation outgrows the static deflection,
             // so the growth restarts at every impact instead of compounding: it bounces ever higher (or stops
-            // with the guard once it moves 0.2 R per step), it does not produce NaN.
+            // with the guard once it moves a radius per step), it does not produce NaN.
             assert!(!ours.ok || top > 1.0, "unstable contacts must show: a guard stop or a grain flying off");
         }
     }

@@ -10,10 +10,11 @@
 use super::system::System;
 use super::Vec3;
 
-/// An atom moving more than this fraction of its radius in one step cannot have its contacts resolved:
-/// a collision at that speed lasts a few steps at most. Normal granular flow moves ~1e-4 R per step.
-/// (A run whose atoms start faster gets 2x their initial speed as its limit instead.)
-pub const MAX_STEP_FRACTION: f64 = 0.2;
+/// An atom moving its own radius in one step passes through contacts: no contact law holds any more.
+/// Normal granular flow moves ~1e-4 R per step; an impact from a fast `fix move` wall in a probe deck
+/// (tests/move_walls_lmp.rs) reaches 0.26 R per step and is still computed exactly as LAMMPS does, so the
+/// limit sits well above that. (A run whose atoms start faster gets 2x their initial speed instead.)
+pub const MAX_STEP_FRACTION: f64 = 1.0;
 /// A Hooke contact overlapping more than this fraction of the smaller radius is far outside the
 /// model's validity (typical overlaps are 1e-4..1e-2 R).
 pub const MAX_OVERLAP_FRACTION: f64 = 0.5;
