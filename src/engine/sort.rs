@@ -89,18 +89,16 @@ impl SpatialSort {
     }
 }
 
-/// The storage order after `Comm::exchange` on one process drops the atoms outside the box along
-/// non-periodic axes: axis by axis, each lost atom's slot is refilled by the last atom (LAMMPS's
+/// The storage order after `Comm::exchange` on one process drops the atoms outside the box: axis by axis, each lost atom's slot is refilled by the last atom (LAMMPS's
 /// `avec->copy(nlocal-1, i)`), so survivors do not keep their relative order. None when none is lost.
 pub fn exchange_order(atoms: &Atoms, domain: &Domain) -> Option<Vec<usize>> {
     if !(0..atoms.len()).any(|i| domain.outside(&atoms.x[i])) {
         return None;
     }
     let mut slots: Vec<usize> = (0..atoms.len()).collect();
+    // Every axis, periodic ones too: `pbc` wraps by one period only, so an atom that crossed more than a
+    // box length in one step is still outside and lost (`Domain::outside`).
     for k in 0..3 {
-        if domain.periodic(k) {
-            continue;
-        }
         let (lo, hi) = (domain.lo[k], domain.hi[k]);
         let mut i = 0;
         while i < slots.len() {

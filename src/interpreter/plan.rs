@@ -42,6 +42,11 @@ pub struct RunPlan {
     /// How many `run` commands had exactly this scene.
     pub count: usize,
     pub steps: i64,
+    /// Every contact kind the scene can make, analysed as one collision at this timestep.
+    pub contacts: Vec<super::contacts::ContactReport>,
+    /// The file names of the scene's dumps, as their `dump` commands give them (`*` kept), the most
+    /// frequent first.
+    pub dump_files: Vec<String>,
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -156,6 +161,12 @@ pub fn describe_run(it: &Interpreter, steps: i64) -> Option<RunPlan> {
         left_out,
         count: 1,
         steps,
+        contacts: super::contacts::analyse(sys),
+        dump_files: {
+            let mut d: Vec<_> = it.dumps.iter().map(|d| (d.every, d.file.clone())).collect();
+            d.sort_by_key(|(every, _)| *every);
+            d.into_iter().map(|(_, f)| f).collect()
+        },
     })
 }
 
