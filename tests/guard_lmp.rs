@@ -34,9 +34,10 @@ fn dt_1e_2_stops_within_a_few_steps_with_a_located_diagnosis() {
     eprintln!("{}", text);
     assert_eq!(out.status.code(), Some(1), "the unstable run must fail");
     assert!(!text.contains("panicked"));
-    // The diagnosis: where in the deck (the first `run`, line 141), when, who, and the last healthy step.
+    // The diagnosis: where in the deck (the first `run`, the tap), when, who, and the last healthy step.
+    let run_line = std::fs::read_to_string(&deck).unwrap().lines().position(|l| l.trim_start().starts_with("run") && l.contains("${tWig}")).unwrap() + 1;
     assert!(text.contains("ERROR: Simulation unstable: runaway kinetic energy at step 3"), "{}", text);
-    assert!(text.contains("box.in:141:5"), "located at the tap run: {}", text);
+    assert!(text.contains(&format!("box.in:{run_line}:5")), "located at the tap run (line {run_line}): {}", text);
     assert!(text.contains("last healthy step: 2"), "{}", text);
     assert!(text.contains("deepest contact: atoms"), "{}", text);
     // Outputs written so far are complete: steps 0 to 2 dumped with every atom, nothing of the unstable step.
