@@ -3,10 +3,14 @@
 //! in LAMMPS's hook order (`src/verlet.cpp`).
 
 pub mod atoms;
+pub mod compute;
 pub mod contact;
+pub mod create_atoms;
 pub mod domain;
 pub mod fixes;
+pub mod lattice;
 pub mod neighbor;
+pub mod random_park;
 pub mod region;
 pub mod system;
 

@@ -209,6 +209,7 @@ impl System {
             match &mut f.kind {
                 FixKind::Gravity(g) => g.post_force(&mut self.atoms, bit),
                 FixKind::WallGranRegion(w) => w.post_force(&mut self.atoms, bit, dt, !setup)?,
+                FixKind::Viscous(v) => v.post_force(&mut self.atoms, bit),
                 _ => {}
             }
         }

@@ -189,7 +189,13 @@ fn sci(a: f64, prec: usize) -> (String, i32) {
 /// Decimal exponent of the first significant digit of `a > 0`, before any rounding to a precision
 /// (the shortest round-trip digits never cross a power of ten the value itself does not reach).
 fn exponent_of(a: f64) -> i32 {
-    let s = format!("{:e}", a);
+    let mut s = format!("{:e}", a);
+    if s.split_once('e').map(|(m, _)| m.chars().filter(|c| c.is_ascii_digit()).count()).unwrap_or(0) >= 17 {
+        // Seventeen digits can be a tie between two round-tripping strings (an exact ...5 in the 18th
+        // place); {fmt} then takes the correctly rounded (half-even) one, as `{:.16e}` does, while
+        // Rust's shortest mode may round up (-0.13223648071289062 vs ...063, seen in write_data).
+        s = format!("{:.16e}", a);
+    }
     s.split_once('e').and_then(|(_, e)| e.parse().ok()).unwrap_or(0)
 }
 
@@ -340,7 +346,13 @@ pub fn shortest(v: f64) -> String {
         return format!("{sign}inf");
     }
     // Rust's `{:e}` without precision gives the shortest round-trip digits (like Dragonbox).
-    let s = format!("{:e}", a);
+    let mut s = format!("{:e}", a);
+    if s.split_once('e').map(|(m, _)| m.chars().filter(|c| c.is_ascii_digit()).count()).unwrap_or(0) >= 17 {
+        // Seventeen digits can be a tie between two round-tripping strings (an exact ...5 in the 18th
+        // place); {fmt} then takes the correctly rounded (half-even) one, as `{:.16e}` does, while
+        // Rust's shortest mode may round up (-0.13223648071289062 vs ...063, seen in write_data).
+        s = format!("{:.16e}", a);
+    }
     let (m, e) = match s.split_once('e') {
         Some((m, e)) => (m, e.parse::<i32>().unwrap_or(0)),
         None => (s.as_str(), 0),
@@ -458,6 +470,9 @@ mod tests {
         assert_eq!(shortest(0.00001), "1e-05");
         assert_eq!(shortest(1.5e300), "1.5e+300");
         assert_eq!(shortest(0.1), "0.1");
+        // An exact tie in the 18th digit: {fmt} (LAMMPS's write_data) keeps the even digit.
+        assert_eq!(shortest(-0.132236480712890625), "-0.13223648071289062");
+        assert_eq!(shortest(1.0344619750976562), "1.0344619750976562");
         assert_eq!(shortest(-f64::NAN), "-nan");
         assert_eq!(shortest(f64::INFINITY), "inf");
     }

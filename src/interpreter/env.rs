@@ -1,6 +1,7 @@
 //! The bridge from formulas to the simulation: `v_` references (with LAMMPS's `%.15g` round
 //! trip), thermo keywords (`Thermo::evaluate_keyword`) and group functions (`Group::count` ...).
 
+use crate::engine::compute::Compute;
 use crate::engine::region::Region;
 use crate::engine::system::System;
 use crate::formats::cfmt;
@@ -15,6 +16,8 @@ pub struct RunClock {
     pub firststep: i64,
     pub beginstep: i64,
     pub endstep: i64,
+    /// Wall-clock start of the current run, for the `cpu` thermo keyword.
+    pub started: Option<std::time::Instant>,
 }
 
 /// A small seeded generator for `random()`/`normal()` in formulas (Park-Miller minimal standard,
@@ -52,6 +55,7 @@ impl Rng {
 
 pub struct Env<'a> {
     pub vars: &'a Variables,
+    pub computes: &'a [Compute],
     pub sys: Option<&'a System>,
     pub regions: &'a [Region],
     pub clock: RunClock,
@@ -193,6 +197,7 @@ impl FormulaEnv for Env<'_> {
                 (sys.step - clock.beginstep) as f64
             }
             "dt" => sys.dt,
+            "cpu" => clock.started.map(|t| t.elapsed().as_secs_f64()).unwrap_or(0.0),
             "time" => sys.time(),
             "atoms" => sys.atoms.len() as f64,
             "temp" => sys.temperature(),
@@ -303,7 +308,16 @@ impl FormulaEnv for Env<'_> {
         self.rng.uniform(seed)
     }
 
-    fn compute_or_fix(&mut self, kind: char, id: &str, _index: Option<usize>) -> Result<f64, EvalError> {
+    fn compute_or_fix(&mut self, kind: char, id: &str, index: Option<usize>) -> Result<f64, EvalError> {
+        if kind == 'c' {
+            if let Some(c) = self.computes.iter().find(|c| c.id == id) {
+                if index.is_some() {
+                    return Err(err(format!("Mismatched compute in variable formula: c_{} is a scalar", id)));
+                }
+                let sys = self.sys()?;
+                return Ok(c.scalar(&sys.atoms, 1.0));
+            }
+        }
         let what = if kind == 'c' { "Compute" } else { "Fix" };
         Err(err(format!("Invalid {} ID '{}' in variable formula", what.to_lowercase(), id)))
     }

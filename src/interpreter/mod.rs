@@ -3,6 +3,7 @@
 //! The only module that wires script text to physics.
 
 pub mod args;
+pub mod atom_vars;
 pub mod check;
 pub mod commands;
 pub mod env;
@@ -85,6 +86,15 @@ pub struct Interpreter {
     pub comm_vel: bool,
     pub sys: Option<System>,
     pub regions: Vec<Region>,
+    /// `compute` definitions (global scalars), in definition order.
+    pub computes: Vec<crate::engine::compute::Compute>,
+    /// The current `lattice` (LAMMPS starts with `lattice none 1.0`).
+    pub lattice: crate::engine::lattice::Lattice,
+    /// The generator of `random()`/`normal()` in atom-style formulas: LAMMPS keeps it apart from the
+    /// equal-style one and seeds it at its first use.
+    pub atom_rng: Option<crate::script::random::RanMars>,
+    /// Atoms were created or changed since the last run: check them for overlaps at the next run.
+    pub atoms_changed: bool,
     pub pair_style: Option<String>,
     pub dumps: Vec<DumpCustom>,
     pub prints: Vec<FixPrint>,
@@ -129,6 +139,10 @@ impl Interpreter {
             comm_vel: false,
             sys: None,
             regions: Vec::new(),
+            computes: Vec::new(),
+            lattice: Default::default(),
+            atom_rng: None,
+            atoms_changed: false,
             pair_style: None,
             dumps: Vec::new(),
             prints: Vec::new(),
@@ -330,7 +344,7 @@ impl Interpreter {
 
     /// Evaluates a parsed formula against the current state.
     pub fn eval_expr(&mut self, e: &crate::script::formula::Expr) -> Result<f64, DeckError> {
-        let mut env = Env { vars: &self.vars, sys: self.sys.as_ref(), regions: &self.regions, clock: self.clock, rng: &mut self.rng, depth: 0 };
+        let mut env = Env { vars: &self.vars, computes: &self.computes, sys: self.sys.as_ref(), regions: &self.regions, clock: self.clock, rng: &mut self.rng, depth: 0 };
         crate::script::formula::eval(e, &mut env).map_err(|e| DeckError::new(ErrorKind::Script(e.to_string())))
     }
 
@@ -340,7 +354,7 @@ impl Interpreter {
             Some(variables::VarStyle::Equal { expr, .. }) => {
                 let prefixed = |m: String| DeckError::new(ErrorKind::Script(env::name_variable_error(name, m)));
                 let expr = expr.clone().map_err(prefixed)?;
-                let mut env = Env { vars: &self.vars, sys: self.sys.as_ref(), regions: &self.regions, clock: self.clock, rng: &mut self.rng, depth: 0 };
+                let mut env = Env { vars: &self.vars, computes: &self.computes, sys: self.sys.as_ref(), regions: &self.regions, clock: self.clock, rng: &mut self.rng, depth: 0 };
                 crate::script::formula::eval(&expr, &mut env).map_err(|e| prefixed(e.to_string()))
             }
             Some(other) => Ok(env::atof(&env::string_value(other))),

@@ -121,6 +121,7 @@ pub fn describe_run(it: &Interpreter, steps: i64) -> Option<RunPlan> {
                 let set: Vec<String> = (0..6).filter(|&k| m.given[k]).map(|k| format!("{}=v_{}", labels[k], names[k].clone().unwrap_or_default())).collect();
                 format!("fix {} {} move variable: {}", f.id, f.group, set.join(" "))
             }
+            FixKind::Viscous(v) => format!("fix {} {} viscous: drag f -= gamma v, gamma per type {:?}", f.id, f.group, &v.gamma[1..]),
             FixKind::WallGranRegion(w) => {
                 walls = true;
                 format!(

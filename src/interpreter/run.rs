@@ -112,7 +112,7 @@ fn move_values(it: &mut Interpreter, fix_id: &str) -> Result<[f64; 6], DeckError
 fn run_steps(it: &mut Interpreter, n: i64) -> Result<(), DeckError> {
     let t0 = Instant::now();
     let step0 = it.sys.as_ref().map(|s| s.step).unwrap_or(0);
-    it.clock = RunClock { running: true, firststep: step0, beginstep: step0, endstep: step0 + n };
+    it.clock = RunClock { running: true, firststep: step0, beginstep: step0, endstep: step0 + n, started: Some(t0) };
     for d in &mut it.dumps {
         d.init().map_err(|e| DeckError::runtime(e.to_string()).with_help("create the dump's directory first (e.g. `shell mkdir dir`)"))?;
     }
@@ -262,8 +262,16 @@ fn thermo_line(it: &mut Interpreter) -> Result<(), DeckError> {
     for c in &cols {
         let v = if let Some(name) = c.keyword.strip_prefix("v_") {
             it.eval_variable(name)?
+        } else if let Some(cid) = c.keyword.strip_prefix("c_") {
+            let comp = it.computes.iter().find(|k| k.id == cid).ok_or_else(|| DeckError::runtime(format!("Could not find thermo custom compute ID {}", cid)))?;
+            let x = comp.scalar(&it.sys.as_ref().ok_or_else(|| DeckError::runtime("no box"))?.atoms, 1.0);
+            if norm && c.extensive {
+                x / natoms
+            } else {
+                x
+            }
         } else {
-            let mut env = Env { vars: &it.vars, sys: it.sys.as_ref(), regions: &it.regions, clock: it.clock, rng: &mut it.rng, depth: 0 };
+            let mut env = Env { vars: &it.vars, computes: &it.computes, sys: it.sys.as_ref(), regions: &it.regions, clock: it.clock, rng: &mut it.rng, depth: 0 };
             let x = crate::script::formula::FormulaEnv::keyword(&mut env, &c.keyword).map_err(|e| DeckError::runtime(e.to_string()))?;
             if norm && c.extensive {
                 x / natoms

@@ -3,6 +3,7 @@
 pub mod console;
 pub mod dump;
 pub mod thermo;
+pub mod write_data;
 
 /// Opens a text output the way LAMMPS's `file` / `append` keywords (and `log ... append`) do: created if
 /// missing, then either started afresh or written at its end.

@@ -84,6 +84,12 @@ pub trait FormulaEnv {
         Err(EvalError::new(format!("Array reference {kind}_{id}[][] in variable formula is not supported")))
     }
 
+    /// A bare per-atom vector (`x`, `radius`, `type` …): the value of the atom being evaluated in an
+    /// atom-style formula; an error in equal-style formulas, as in LAMMPS.
+    fn atom_vector(&mut self, _name: &str) -> Result<f64, EvalError> {
+        Err(EvalError::new("Atom vector in equal-style variable formula"))
+    }
+
     /// `x[ID]`: a per-atom value of one atom, by atom ID.
     fn atom_value(&mut self, name: &str, _id: usize) -> Result<f64, EvalError> {
         Err(EvalError::new(format!("Atom value {name}[] in variable formula is not supported")))
@@ -138,7 +144,7 @@ pub fn eval(e: &Expr, env: &mut dyn FormulaEnv) -> Result<f64, EvalError> {
             let i = place(index_value(id, env))? as usize;
             place(env.atom_value(name, i))
         }
-        ExprKind::AtomVector(_) => Err(EvalError::at("Atom vector in equal-style variable formula", e.offset)),
+        ExprKind::AtomVector(name) => place(env.atom_vector(name)),
         ExprKind::Keyword(w) => place(env.keyword(w)),
     }
 }

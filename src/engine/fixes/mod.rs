@@ -8,6 +8,7 @@ pub mod move_origin;
 pub mod move_variable;
 pub mod move_wiggle;
 pub mod nve_sphere;
+pub mod viscous;
 pub mod wall_gran_region;
 
 pub use gravity::Gravity;
@@ -15,6 +16,7 @@ pub use move_linear::MoveLinear;
 pub use move_variable::MoveVariable;
 pub use move_wiggle::MoveWiggle;
 pub use nve_sphere::NveSphere;
+pub use viscous::Viscous;
 pub use wall_gran_region::{WallGranRegion, WallModel};
 
 /// The closed set of dynamics fixes this engine implements.
@@ -26,6 +28,7 @@ pub enum FixKind {
     MoveLinear(MoveLinear),
     MoveWiggle(MoveWiggle),
     WallGranRegion(WallGranRegion),
+    Viscous(Viscous),
 }
 
 impl FixKind {
@@ -35,6 +38,7 @@ impl FixKind {
             FixKind::Gravity(_) => "gravity",
             FixKind::MoveVariable(_) | FixKind::MoveLinear(_) | FixKind::MoveWiggle(_) => "move",
             FixKind::WallGranRegion(_) => "wall/gran/region",
+            FixKind::Viscous(_) => "viscous",
         }
     }
 }

@@ -56,6 +56,13 @@ impl WallGranRegion {
         }
     }
 
+    /// New atoms (create_atoms after the fix) start with no wall contact.
+    pub fn grow(&mut self, natoms: usize) {
+        self.ncontact.resize(natoms, 0);
+        self.walls.resize(natoms, [0; 3]);
+        self.history.resize(natoms, [[0.0; 3]; 3]);
+    }
+
     /// Keeps per-atom history aligned with the atoms after a reorder or removal.
     pub fn permute(&mut self, order: &[usize]) {
         self.ncontact = order.iter().map(|&i| self.ncontact[i]).collect();

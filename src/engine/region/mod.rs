@@ -106,6 +106,28 @@ impl Region {
         }
     }
 
+    /// The bounding box LAMMPS gives a region (`extent_xlo` ...), which only `side in` regions have.
+    pub fn extent(&self) -> Option<(Vec3, Vec3)> {
+        if !self.interior {
+            return None;
+        }
+        Some(match &self.shape {
+            Shape::Block { lo, hi } => (*lo, *hi),
+            Shape::Cylinder { axis, c1, c2, radius, lo, hi } => {
+                let (a, b) = other_axes(*axis);
+                let mut l = Vec3::zeros();
+                let mut h = Vec3::zeros();
+                l[a] = c1 - radius;
+                h[a] = c1 + radius;
+                l[b] = c2 - radius;
+                h[b] = c2 + radius;
+                l[*axis] = *lo;
+                h[*axis] = *hi;
+                (l, h)
+            }
+        })
+    }
+
     /// Volume of the shape, for validation warnings (zero-volume regions).
     pub fn volume(&self) -> f64 {
         match &self.shape {

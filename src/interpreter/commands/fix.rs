@@ -1,14 +1,14 @@
 //! `fix` and `unfix` (`src/modify.cpp`): the fix style table, group lookup, replacement of a
 //! fix with the same ID in place, and each style's arguments.
 
-use crate::engine::fixes::{Fix, FixKind, Gravity, MoveLinear, MoveVariable, MoveWiggle, NveSphere, WallGranRegion, WallModel};
+use crate::engine::fixes::{Fix, FixKind, Gravity, MoveLinear, MoveVariable, MoveWiggle, NveSphere, Viscous, WallGranRegion, WallModel};
 use crate::engine::Vec3;
 use crate::interpreter::args::Args;
 use crate::interpreter::error::DeckError;
 use crate::interpreter::{FixPrint, Interpreter};
 
 /// Fix styles sablier implements (for "Unrecognized fix style" help).
-pub const FIX_STYLES: &[&str] = &["gravity", "move", "nve/sphere", "print", "wall/gran/region"];
+pub const FIX_STYLES: &[&str] = &["gravity", "move", "nve/sphere", "print", "viscous", "wall/gran/region"];
 
 pub fn fix(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     a.require(4)?;
@@ -81,6 +81,7 @@ pub fn fix(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
         }
         "move" => parse_move(it, a, &id, groupbit)?,
         "wall/gran/region" => parse_wall(it, a)?,
+        "viscous" => parse_viscous(it, a)?,
         _ => return Err(a.illegal(3)),
     };
     let order = it.fix_counter;
@@ -301,4 +302,28 @@ pub fn unfix(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
         return Err(DeckError::illegal("Could not find fix ID to delete").at_word(1));
     }
     Ok(())
+}
+
+/// `fix ID group viscous gamma [scale type s ...]` (`FixViscous::FixViscous`).
+fn parse_viscous(it: &Interpreter, a: &Args) -> Result<FixKind, DeckError> {
+    a.require(5)?;
+    let gamma = a.num(4)?;
+    let ntypes = it.sys.as_ref().map(|s| s.ntypes).unwrap_or(1);
+    let mut per_type = vec![gamma; ntypes + 1];
+    let mut i = 5;
+    while i < a.len() {
+        match a.word(i) {
+            "scale" => {
+                a.require(i + 3)?;
+                let t = a.int(i + 1)?;
+                if t < 1 || t as usize > ntypes {
+                    return Err(DeckError::illegal("Illegal fix viscous command").at_word(i + 1).with_help(format!("atom types are 1..{}", ntypes)));
+                }
+                per_type[t as usize] = gamma * a.num(i + 2)?;
+                i += 3;
+            }
+            _ => return Err(a.illegal(i)),
+        }
+    }
+    Ok(FixKind::Viscous(Viscous { gamma: per_type }))
 }

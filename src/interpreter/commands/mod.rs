@@ -1,6 +1,9 @@
 //! One table from command name to handler (LAMMPS's command map in `src/input.cpp` plus the style
 //! factories), so "Unknown command" errors and the supported list come from one place.
 
+mod atoms;
+mod compute;
+mod create;
 mod flow;
 mod output;
 mod pair;
@@ -20,7 +23,12 @@ pub const COMMANDS: &[(&str, Handler)] = &[
     ("atom_style", setup::atom_style),
     ("boundary", setup::boundary),
     ("comm_modify", setup::comm_modify),
+    ("compute", compute::compute),
+    ("create_atoms", create::create_atoms),
+    ("create_box", create::create_box),
+    ("delete_atoms", create::delete_atoms),
     ("dimension", setup::dimension),
+    ("displace_atoms", atoms::displace_atoms),
     ("dump", output::dump),
     ("dump_modify", output::dump_modify),
     ("echo", flow::echo),
@@ -30,6 +38,7 @@ pub const COMMANDS: &[(&str, Handler)] = &[
     ("include", flow::include),
     ("jump", flow::jump),
     ("label", flow::label),
+    ("lattice", create::lattice),
     ("log", flow::log),
     ("neigh_modify", setup::neigh_modify),
     ("neighbor", setup::neighbor),
@@ -42,23 +51,27 @@ pub const COMMANDS: &[(&str, Handler)] = &[
     ("read_data", setup::read_data),
     ("region", setup::region),
     ("run", super::run::run_command),
+    ("set", atoms::set),
     ("shell", flow::shell),
     ("thermo", output::thermo),
     ("thermo_modify", output::thermo_modify),
     ("thermo_style", output::thermo_style),
     ("timestep", setup::timestep),
+    ("uncompute", compute::uncompute),
     ("undump", output::undump),
     ("unfix", fix::unfix),
     ("units", setup::units),
     ("variable", flow::variable),
+    ("velocity", atoms::velocity),
+    ("write_data", output::write_data),
 ];
 
 /// LAMMPS commands we know exist but do not implement: a clearer error than "Unknown command".
 const KNOWN_UNSUPPORTED: &[&str] = &[
-    "angle_coeff", "angle_style", "atom_style", "balance", "bond_coeff", "bond_style", "change_box", "clear", "compute", "compute_modify", "create_atoms",
-    "create_bonds", "create_box", "delete_atoms", "delete_bonds", "dielectric", "dihedral_style", "displace_atoms", "fix_modify", "group2ndx", "improper_style",
-    "kspace_style", "lattice", "mass", "min_style", "minimize", "molecule", "partition", "plugin", "python", "quit", "read_dump", "read_restart", "replicate",
-    "rerun", "reset_timestep", "restart", "run_style", "set", "special_bonds", "suffix", "uncompute", "velocity", "write_coeff", "write_data", "write_dump",
+    "angle_coeff", "angle_style", "atom_style", "balance", "bond_coeff", "bond_style", "change_box", "clear", "compute_modify",
+    "create_bonds", "delete_bonds", "dielectric", "dihedral_style", "fix_modify", "group2ndx", "improper_style",
+    "kspace_style", "mass", "min_style", "minimize", "molecule", "partition", "plugin", "python", "quit", "read_dump", "read_restart", "replicate",
+    "rerun", "reset_timestep", "restart", "run_style", "special_bonds", "suffix", "write_coeff", "write_dump",
     "write_restart",
 ];
 

@@ -207,6 +207,13 @@ pub fn thermo_style(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
                     Some(c) => cols.push(c),
                     None => {
                         let w = a.word(i);
+                        if let Some(cid) = w.strip_prefix("c_") {
+                            let Some(c) = it.computes.iter().find(|c| c.id == cid) else {
+                                return Err(DeckError::illegal("Could not find thermo custom compute ID").at_word(i).with_help("define the compute before thermo_style"));
+                            };
+                            cols.push(thermo::Column { keyword: w.to_string(), header: w.to_string(), kind: thermo::Kind::Float, extensive: c.extensive() });
+                            continue;
+                        }
                         let msg = if w.starts_with("c_") || w.starts_with("f_") {
                             return Err(DeckError::unsupported(format!("thermo keyword {} (computes and fix outputs)", w)).at_word(i));
                         } else {
@@ -276,5 +283,35 @@ pub fn thermo_modify(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
             _ => return Err(a.illegal(i)),
         }
     }
+    Ok(())
+}
+
+/// `write_data file [nocoeff] [nofix] [pair ii|ij]`: after LAMMPS's init (pbc, shrink-wrap) the sphere-style
+/// data file (`WriteData::command`). sablier's pair granular writes no coefficients, as LAMMPS's does not.
+pub fn write_data(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
+    a.require(2)?;
+    if it.sys.is_none() {
+        return Err(DeckError::illegal("Write_data command before simulation box is defined").at_word(0));
+    }
+    let mut i = 2;
+    while i < a.len() {
+        match a.word(i) {
+            "nocoeff" | "nofix" | "noinit" => i += 1,
+            "pair" if matches!(a.word(i + 1), "ii" | "ij") => i += 2,
+            _ => return Err(a.illegal(i)),
+        }
+    }
+    let step = it.sys.as_ref().map(|s| s.step).unwrap_or(0);
+    let file = a.word(1).replacen('*', &step.to_string(), 1);
+    it.console.message("System init for write_data ...\n");
+    if it.check_only() {
+        return Ok(());
+    }
+    let sys = it.sys.as_mut().ok_or_else(|| a.illegal(0))?;
+    sys.domain.pbc(&mut sys.atoms);
+    let atoms = sys.atoms.clone();
+    sys.domain.reset_box(&atoms);
+    crate::outputs::write_data::write(std::path::Path::new(&file), sys)
+        .map_err(|e| DeckError::illegal(format!("Cannot open data file {}: {}", file, crate::interpreter::error::io_reason(&e))).at_word(1))?;
     Ok(())
 }

@@ -343,12 +343,15 @@ pub fn region(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
         Some(s) => (s.domain.lo, s.domain.hi),
         None => (Vec3::repeat(f64::NAN), Vec3::repeat(f64::NAN)),
     };
+    // `units lattice` is the default: numbers are in lattice spacings (1 before any `lattice` command).
+    let box_units = (1..a.len().saturating_sub(1)).any(|i| a.word(i) == "units" && a.word(i + 1) == "box");
+    let sc = if box_units { [1.0; 3] } else { it.lattice.spacing };
     let bound = |i: usize, k: usize, hi: bool| -> Result<f64, DeckError> {
         match a.word(i) {
             "INF" | "EDGE" if it.sys.is_none() && a.word(i) == "EDGE" => Err(DeckError::illegal("Cannot use region INF or EDGE when box does not exist").at_word(i)),
             "INF" => Ok(if hi { 1.0e20 } else { -1.0e20 }),
             "EDGE" => Ok(if hi { hi_box[k] } else { lo_box[k] }),
-            _ => a.num(i),
+            _ => Ok(sc[k] * a.num(i)?),
         }
     };
     let (shape, mut i) = match a.word(2) {
@@ -374,9 +377,14 @@ pub fn region(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
             if a.word(4).starts_with("v_") || a.word(5).starts_with("v_") || a.word(6).starts_with("v_") {
                 return Err(DeckError::unsupported("region cylinder with variable centre or radius").at_word(4));
             }
-            let c1 = a.num(4)?;
-            let c2 = a.num(5)?;
-            let radius = a.num(6)?;
+            let (p, q) = match axis {
+                0 => (1, 2),
+                1 => (0, 2),
+                _ => (0, 1),
+            };
+            let c1 = sc[p] * a.num(4)?;
+            let c2 = sc[q] * a.num(5)?;
+            let radius = sc[p] * a.num(6)?;
             if radius <= 0.0 {
                 return Err(DeckError::illegal("Illegal region cylinder command").at_word(6));
             }
@@ -392,7 +400,6 @@ pub fn region(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
             "units" => {
                 match a.word(i + 1) {
                     "box" => {}
-                    // Without a `lattice` command the lattice scale is 1: lattice units equal box units.
                     "lattice" => {}
                     _ => return Err(a.illegal(i + 1)),
                 }

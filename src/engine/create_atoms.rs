@@ -1,0 +1,158 @@
+//! Where `create_atoms` puts atoms (`src/create_atoms.cpp`): the sites of a lattice inside the box (and
+//! a region), a single point, or N random points, each kept only if it lies in the box as LAMMPS's
+//! one-process sub-domain test sees it. The caller adds the atoms; this module only places them.
+
+use super::domain::Domain;
+use super::lattice::Lattice;
+use super::random_park::RanPark;
+use super::region::Region;
+use super::Vec3;
+
+/// LAMMPS shifts periodic sub-domain bounds by this fraction of the period so that a site exactly on
+/// the upper periodic boundary is not created twice (it is the same as the site on the lower one).
+const EPSILON: f64 = 1.0e-6;
+
+/// The half-open box `[lo, hi)` a created atom must fall in (`sublo`/`subhi` on one process).
+pub fn sub_box(domain: &Domain, shift_periodic: bool) -> (Vec3, Vec3) {
+    let mut lo = domain.lo;
+    let mut hi = domain.hi;
+    if shift_periodic {
+        for k in 0..3 {
+            if domain.periodic(k) {
+                let eps = (domain.hi[k] - domain.lo[k]) * EPSILON;
+                lo[k] -= eps;
+                hi[k] -= 2.0 * eps;
+            }
+        }
+    }
+    (lo, hi)
+}
+
+fn in_box(x: &Vec3, lo: &Vec3, hi: &Vec3) -> bool {
+    (0..3).all(|k| x[k] >= lo[k] && x[k] < hi[k])
+}
+
+/// Lattice sites in the box (and region), in LAMMPS's creation order: z slowest, then y, x, basis.
+/// Returns the position and basis index of each.
+pub fn lattice_sites(lattice: &Lattice, region: Option<&Region>, domain: &Domain) -> Vec<(Vec3, usize)> {
+    let (sublo, subhi) = sub_box(domain, true);
+    // Bounding box to scan: the (unshifted) box, cut down to the region's extent when it has one.
+    let mut blo = domain.lo;
+    let mut bhi = domain.hi;
+    if let Some((rlo, rhi)) = region.and_then(|r| r.extent()) {
+        for k in 0..3 {
+            if rlo[k] > blo[k] {
+                blo[k] = if rlo[k] > bhi[k] { bhi[k] } else { rlo[k] };
+            }
+            if rhi[k] < bhi[k] {
+                bhi[k] = if rhi[k] < blo[k] { blo[k] } else { rhi[k] };
+            }
+        }
+    }
+    let mut lmin = [1.0e30f64; 3];
+    let mut lmax = [-1.0e30f64; 3];
+    for corner in 0..8 {
+        let c = [
+            if corner & 1 == 0 { blo[0] } else { bhi[0] },
+            if corner & 2 == 0 { blo[1] } else { bhi[1] },
+            if corner & 4 == 0 { blo[2] } else { bhi[2] },
+        ];
+        let l = lattice.box_to_lattice(c);
+        for k in 0..3 {
+            lmin[k] = lmin[k].min(l[k]);
+            lmax[k] = lmax[k].max(l[k]);
+        }
+    }
+    // Integer cell bounds with one cell of margin, as LAMMPS truncates towards zero.
+    let bound = |v: f64, lo: bool| -> i64 {
+        let t = v.clamp(-2.0e9, 2.0e9) as i64;
+        if lo {
+            t - 1 - i64::from(v < 0.0)
+        } else {
+            t + 1
+        }
+    };
+    let (ilo, jlo, klo) = (bound(lmin[0], true), bound(lmin[1], true), bound(lmin[2], true));
+    let (ihi, jhi, khi) = (bound(lmax[0], false), bound(lmax[1], false), bound(lmax[2], false));
+    let mut out = Vec::new();
+    for k in klo..=khi {
+        for j in jlo..=jhi {
+            for i in ilo..=ihi {
+                for (m, b) in lattice.basis.iter().enumerate() {
+                    let p = lattice.lattice_to_box([i as f64 + b[0], j as f64 + b[1], k as f64 + b[2]]);
+                    let x = Vec3::new(p[0], p[1], p[2]);
+                    if let Some(r) = region {
+                        if !r.matches(&x) {
+                            continue;
+                        }
+                    }
+                    if in_box(&x, &sublo, &subhi) {
+                        out.push((x, m));
+                    }
+                }
+            }
+        }
+    }
+    out
+}
+
+/// Number of lattice cells `lattice_sites` would scan, to refuse absurd requests before allocating.
+pub fn lattice_cells(lattice: &Lattice, domain: &Domain) -> f64 {
+    let a = lattice.box_to_lattice([domain.lo[0], domain.lo[1], domain.lo[2]]);
+    let b = lattice.box_to_lattice([domain.hi[0], domain.hi[1], domain.hi[2]]);
+    (0..3).map(|k| (b[k] - a[k]).abs() + 3.0).product()
+}
+
+/// `create_atoms single`: the point if it lies in the box.
+pub fn single_site(x: Vec3, domain: &Domain) -> Option<Vec3> {
+    let (lo, hi) = sub_box(domain, false);
+    in_box(&x, &lo, &hi).then_some(x)
+}
+
+#[derive(Debug, thiserror::Error, PartialEq)]
+pub enum RandomSitesError {
+    #[error("No overlap of box and region for create_atoms")]
+    NoOverlap,
+    #[error("create_atoms random found no point inside region {0} after {1} tries")]
+    RegionMissed(String, u64),
+}
+
+/// `create_atoms random N seed region`: uniform points in the box ∩ region extent, retried until inside
+/// the region. The stream is `RanPark(seed)` with 30 numbers discarded, three per try, as LAMMPS.
+/// LAMMPS loops forever on a region that holds no point; we give up after `max_tries` per atom.
+pub fn random_sites(n: usize, seed: i32, region: Option<&Region>, domain: &Domain, max_tries: u64) -> Result<Vec<Vec3>, RandomSitesError> {
+    let mut rng = RanPark::new(seed);
+    for _ in 0..30 {
+        rng.uniform();
+    }
+    let mut lo = domain.lo;
+    let mut hi = domain.hi;
+    if let Some((rlo, rhi)) = region.and_then(|r| r.extent()) {
+        for k in 0..3 {
+            lo[k] = lo[k].max(rlo[k]);
+            hi[k] = hi[k].min(rhi[k]);
+        }
+    }
+    if (0..3).any(|k| lo[k] > hi[k]) {
+        return Err(RandomSitesError::NoOverlap);
+    }
+    let (sublo, subhi) = sub_box(domain, false);
+    let mut out = Vec::with_capacity(n);
+    for _ in 0..n {
+        let mut tries = 0u64;
+        let x = loop {
+            let x = Vec3::new(lo[0] + rng.uniform() * (hi[0] - lo[0]), lo[1] + rng.uniform() * (hi[1] - lo[1]), lo[2] + rng.uniform() * (hi[2] - lo[2]));
+            if region.is_none_or(|r| r.matches(&x)) {
+                break x;
+            }
+            tries += 1;
+            if tries >= max_tries {
+                return Err(RandomSitesError::RegionMissed(region.map(|r| r.id.clone()).unwrap_or_default(), tries));
+            }
+        };
+        if in_box(&x, &sublo, &subhi) {
+            out.push(x);
+        }
+    }
+    Ok(out)
+}

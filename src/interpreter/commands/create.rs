@@ -1,0 +1,425 @@
+//! Building a system without a data file: create_box, lattice, create_atoms, delete_atoms
+//! (`src/create_box.cpp`, `lattice.cpp`, `create_atoms.cpp`, `delete_atoms.cpp`). The geometry lives in
+//! `engine::lattice` and `engine::create_atoms`; this module reads the words, adds the atoms with
+//! LAMMPS's defaults and IDs, and says what a questionable request will do.
+
+use crate::engine::atoms::Atoms;
+use crate::engine::create_atoms as place;
+use crate::engine::domain::Domain;
+use crate::engine::fixes::FixKind;
+use crate::engine::lattice::{Lattice, LatticeSpec, LatticeStyle};
+use crate::engine::system::System;
+use crate::engine::Vec3;
+use crate::formats::cfmt;
+use crate::interpreter::args::Args;
+use crate::interpreter::error::DeckError;
+use crate::interpreter::Interpreter;
+
+fn box_text(lo: &Vec3, hi: &Vec3) -> String {
+    // {fmt}'s `{:.8}` keeps trailing zeros, like C's %#.8g.
+    let g = |v: f64| cfmt::format_f64("%#.8g", v).unwrap_or_else(|_| v.to_string());
+    format!("orthogonal box = ({} {} {}) to ({} {} {})", g(lo[0]), g(lo[1]), g(lo[2]), g(hi[0]), g(hi[1]), g(hi[2]))
+}
+
+fn find_region(it: &Interpreter, a: &Args, i: usize, msg: &str) -> Result<usize, DeckError> {
+    it.regions.iter().position(|r| r.id == a.word(i)).ok_or_else(|| {
+        let help = crate::interpreter::error::did_you_mean(a.word(i), it.regions.iter().map(|r| r.id.as_str())).unwrap_or_else(|| "define it with `region` first".into());
+        DeckError::illegal(msg).at_word(i).with_help(help)
+    })
+}
+
+/// `create_box N region-ID`: an empty box with N atom types, bounded by the region's extent.
+pub fn create_box(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
+    a.require(3)?;
+    if it.sys.is_some() {
+        return Err(DeckError::illegal("Cannot create_box after simulation box is defined").at_word(0));
+    }
+    let ntypes = a.int(1)?;
+    if ntypes < 1 {
+        return Err(DeckError::illegal("Illegal create_box command").at_word(1).with_help("the number of atom types must be at least 1"));
+    }
+    let k = find_region(it, a, 2, "Create_box region ID does not exist")?;
+    if a.len() > 3 {
+        return Err(DeckError::unsupported(format!("create_box keyword {}", a.word(3))).at_word(3).with_help("sablier's atom_style sphere has no bonds, angles or extra per-atom storage"));
+    }
+    let Some((lo, hi)) = it.regions[k].extent() else {
+        return Err(DeckError::illegal("Create_box region does not support a bounding box").at_word(2).with_help("a `side out` region has no bounding box; use a side in block"));
+    };
+    for d in 0..3 {
+        if !(lo[d] < hi[d]) || lo[d].abs() >= 1.0e20 || hi[d].abs() >= 1.0e20 {
+            return Err(DeckError::illegal("Box bounds are invalid or missing")
+                .at_word(2)
+                .with_help(format!("region {} spans {} .. {} along {}: a box needs finite bounds with lo < hi", a.word(2), cfmt::g(lo[d], 8), cfmt::g(hi[d], 8), ["x", "y", "z"][d])));
+        }
+    }
+    if it.atom_style.is_none() {
+        it.warn_at(0, "no atom_style before create_box: LAMMPS would use atom_style atomic and fail on this granular deck; assuming sphere");
+    }
+    let domain = Domain::new(it.boundary, lo, hi);
+    it.console.message(&format!("Created {}\n  1 by 1 by 1 MPI processor grid\n", box_text(&lo, &hi)));
+    let mut sys = System::new(it.units, Atoms::default(), domain, ntypes as usize);
+    sys.natoms_read = 0;
+    it.sys = Some(sys);
+    super::setup::apply_pending(it);
+    Ok(())
+}
+
+/// `lattice style scale [origin x y z] [orient dim i j k] [spacing dx dy dz] [a1|a2|a3 x y z] [basis x y z]`.
+pub fn lattice(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
+    a.require(3)?;
+    let Some(style) = LatticeStyle::from_name(a.word(1)) else {
+        if matches!(a.word(1), "sq" | "sq2" | "hex") {
+            return Err(DeckError::illegal("Lattice style incompatible with simulation dimension").at_word(1).with_help("sq, sq2 and hex are 2d lattices; sablier runs 3d"));
+        }
+        return Err(a.illegal(1).with_help("lattice styles: none sc bcc fcc hcp diamond custom"));
+    };
+    let scale = a.num(2)?;
+    if style == LatticeStyle::None {
+        if a.len() > 3 {
+            return Err(a.illegal(3));
+        }
+        it.lattice = Lattice::none(scale);
+        return Ok(());
+    }
+    if scale <= 0.0 {
+        return Err(a.illegal(2).with_help("the lattice scale must be positive"));
+    }
+    let mut spec = LatticeSpec::new(style, scale);
+    let mut a_vec = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+    let mut custom_a = false;
+    let triple = |i: usize| -> Result<[f64; 3], DeckError> { Ok([a.num(i)?, a.num(i + 1)?, a.num(i + 2)?]) };
+    let mut i = 3;
+    while i < a.len() {
+        match a.word(i) {
+            "origin" => {
+                let o = triple(i + 1)?;
+                if let Some(k) = (0..3).find(|&k| !(0.0..1.0).contains(&o[k])) {
+                    return Err(a.illegal(i + 1 + k).with_help("origin components are fractions of a cell, in [0,1)"));
+                }
+                spec.origin = o;
+                i += 4;
+            }
+            "orient" => {
+                let d = match a.word(i + 1) {
+                    "x" => 0,
+                    "y" => 1,
+                    "z" => 2,
+                    _ => return Err(a.illegal(i + 1)),
+                };
+                for k in 0..3 {
+                    spec.orient[d][k] = a.int(i + 2 + k)? as i32;
+                }
+                i += 5;
+            }
+            "spacing" => {
+                spec.spacing = Some(triple(i + 1)?);
+                i += 4;
+            }
+            w @ ("a1" | "a2" | "a3") => {
+                if style != LatticeStyle::Custom {
+                    return Err(DeckError::illegal("Invalid option in lattice command for non-custom style").at_word(i));
+                }
+                let k = (w.as_bytes()[1] - b'1') as usize;
+                a_vec[k] = triple(i + 1)?;
+                custom_a = true;
+                i += 4;
+            }
+            "basis" => {
+                if style != LatticeStyle::Custom {
+                    return Err(DeckError::illegal("Invalid option in lattice command for non-custom style").at_word(i));
+                }
+                let b = triple(i + 1)?;
+                if let Some(k) = (0..3).find(|&k| !(0.0..1.0).contains(&b[k])) {
+                    return Err(a.illegal(i + 1 + k).with_help("basis coordinates are fractions of a cell, in [0,1)"));
+                }
+                spec.basis.push(b);
+                i += 4;
+            }
+            "triclinic/general" => return Err(DeckError::unsupported("lattice triclinic/general").at_word(i)),
+            _ => return Err(a.illegal(i)),
+        }
+    }
+    if custom_a {
+        spec.a = Some(a_vec);
+    }
+    if style == LatticeStyle::Custom && spec.basis.is_empty() {
+        return Err(DeckError::illegal("No basis atoms in lattice").at_word(1).with_help("a custom lattice needs at least one `basis x y z`"));
+    }
+    let l = Lattice::new(&spec, it.units.name == "lj").map_err(|e| DeckError::illegal(e.to_string()).at_word(1))?;
+    let g = |v: f64| cfmt::format_f64("%#.8g", v).unwrap_or_else(|_| v.to_string());
+    it.console.message(&format!("Lattice spacing in x,y,z = {} {} {}\n", g(l.spacing[0]), g(l.spacing[1]), g(l.spacing[2])));
+    it.lattice = l;
+    Ok(())
+}
+
+/// `create_atoms type box|region ID|single x y z|random N seed region-ID [basis i t] [units box|lattice] [remap yes|no]`.
+pub fn create_atoms(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
+    if it.sys.is_none() {
+        return Err(DeckError::illegal("Create_atoms command before simulation box is defined").at_word(0).with_help("use `create_box` (or `read_data`) first"));
+    }
+    a.require(3)?;
+    let ntype = a.int(1)?;
+    enum Style {
+        Lattice(Option<usize>),
+        Single(Vec3),
+        Random { n: usize, seed: i32, region: Option<usize> },
+    }
+    let (style, mut i) = match a.word(2) {
+        "box" => (Style::Lattice(None), 3),
+        "region" => {
+            a.require(4)?;
+            (Style::Lattice(Some(find_region(it, a, 3, "Create_atoms region ID does not exist")?)), 4)
+        }
+        "single" => {
+            a.require(6)?;
+            (Style::Single(Vec3::new(a.num(3)?, a.num(4)?, a.num(5)?)), 6)
+        }
+        "random" => {
+            a.require(6)?;
+            let n = a.int(3)?;
+            let seed = a.int(4)?;
+            if n < 0 || seed <= 0 || seed > i32::MAX as i64 {
+                return Err(a.illegal(if n < 0 { 3 } else { 4 }).with_help("create_atoms random needs N >= 0 and a seed in 1..2147483647"));
+            }
+            let region = if a.word(5) == "NULL" { None } else { Some(find_region(it, a, 5, "Create_atoms region ID does not exist")?) };
+            (Style::Random { n: n as usize, seed: seed as i32, region }, 6)
+        }
+        _ => return Err(a.illegal(2).with_help("create_atoms styles: box, region, single, random")),
+    };
+    let nbasis = it.lattice.basis.len();
+    let mut basistype = vec![ntype; nbasis];
+    let mut scale_lattice = true;
+    let mut remap = false;
+    while i < a.len() {
+        match a.word(i) {
+            "basis" => {
+                let ib = a.int(i + 1)?;
+                let t = a.int(i + 2)?;
+                let ntypes = it.sys.as_ref().map(|s| s.ntypes).unwrap_or(0) as i64;
+                if ib < 1 || ib as usize > nbasis || t < 1 || t > ntypes {
+                    return Err(DeckError::illegal("Invalid basis setting in create_atoms command").at_word(i + 1));
+                }
+                basistype[ib as usize - 1] = t;
+                i += 3;
+            }
+            "units" => {
+                scale_lattice = match a.word(i + 1) {
+                    "box" => false,
+                    "lattice" => true,
+                    _ => return Err(a.illegal(i + 1)),
+                };
+                i += 2;
+            }
+            "remap" => {
+                remap = a.yes_no(i + 1)?;
+                i += 2;
+            }
+            "overlap" | "maxtry" => {
+                return Err(DeckError::unsupported(format!("create_atoms keyword {}", a.word(i)))
+                    .at_word(i)
+                    .with_help("LAMMPS 29Sep2021 (the reference `lmp`) has no `overlap`/`maxtry` either; place grains on a lattice or delete overlaps after creation"))
+            }
+            "mol" | "var" | "set" | "rotate" | "ratio" | "subset" => return Err(DeckError::unsupported(format!("create_atoms keyword {}", a.word(i))).at_word(i)),
+            _ => return Err(a.illegal(i)),
+        }
+    }
+    let sys = it.sys.as_ref().ok_or_else(|| a.illegal(0))?;
+    if ntype < 1 || ntype as usize > sys.ntypes {
+        return Err(DeckError::illegal("Invalid atom type in create_atoms command").at_word(1).with_help(format!("create_box declared atom types 1..{}", sys.ntypes)));
+    }
+    let domain = sys.domain.clone();
+    let mut sites: Vec<(Vec3, usize)> = Vec::new();
+    match &style {
+        Style::Lattice(region) => {
+            if nbasis == 0 {
+                return Err(DeckError::illegal("Cannot create atoms with undefined lattice").at_word(2).with_help("define a lattice (e.g. `lattice sc 1.0`) before create_atoms box/region"));
+            }
+            if place::lattice_cells(&it.lattice, &domain) > 5.0e8 {
+                return Err(DeckError::illegal("Create_atoms lattice size overflow on 1 or more procs").at_word(2).with_help("the lattice is far too fine for this box"));
+            }
+            let r = region.map(|k| &it.regions[k]);
+            sites = place::lattice_sites(&it.lattice, r, &domain);
+        }
+        Style::Single(x) => {
+            let mut x = *x;
+            if scale_lattice {
+                for k in 0..3 {
+                    x[k] *= it.lattice.spacing[k];
+                }
+            }
+            if remap {
+                for k in 0..3 {
+                    if domain.periodic(k) {
+                        let p = domain.hi[k] - domain.lo[k];
+                        while x[k] < domain.lo[k] {
+                            x[k] += p;
+                        }
+                        while x[k] >= domain.hi[k] {
+                            x[k] -= p;
+                        }
+                    }
+                }
+            }
+            match place::single_site(x, &domain) {
+                Some(x) => sites.push((x, 0)),
+                None => it.warn_at(3, format!("create_atoms single: the point ({}, {}, {}) is outside the box: no atom created", cfmt::g(x[0], 8), cfmt::g(x[1], 8), cfmt::g(x[2], 8))),
+            }
+        }
+        Style::Random { n, seed, region } => {
+            let r = region.map(|k| &it.regions[k]);
+            let pts = place::random_sites(*n, *seed, r, &domain, 1_000_000).map_err(|e| DeckError::illegal(e.to_string()).at_word(5))?;
+            sites = pts.into_iter().map(|x| (x, 0)).collect();
+        }
+    }
+    let created = sites.len();
+    let sys = it.sys.as_mut().ok_or_else(|| a.illegal(0))?;
+    let mut next_tag = sys.atoms.tag.iter().copied().max().unwrap_or(0) + 1;
+    let basis_types = basistype.clone();
+    for (x, m) in &sites {
+        let t = if matches!(style, Style::Lattice(_)) { basis_types[*m] } else { ntype };
+        // AtomVecSphere::create_atom_post: diameter 1, density 1.
+        sys.atoms.push(next_tag, t as usize, *x, 0.5, 4.0 * std::f64::consts::PI / 3.0 * 0.5 * 0.5 * 0.5, [0, 0, 0]);
+        next_tag += 1;
+    }
+    sys.natoms_read = sys.atoms.len();
+    for f in &mut sys.fixes {
+        if let FixKind::WallGranRegion(w) = &mut f.kind {
+            w.grow(sys.atoms.len());
+        }
+    }
+    let units = if scale_lattice { "lattice" } else { "box" };
+    let lo = sys.domain.lo;
+    let hi = sys.domain.hi;
+    it.console.message(&format!("Created {} atoms\n  using {} units in {}\n  create_atoms CPU = 0.000 seconds\n", created, units, box_text(&lo, &hi)));
+    it.atoms_changed = true;
+    if created == 0 {
+        let why = match &style {
+            Style::Lattice(Some(k)) => match it.regions[*k].extent() {
+                Some((rlo, rhi)) if (0..3).any(|d| rhi[d] < lo[d] || rlo[d] > hi[d]) => format!("region {} lies outside the box", it.regions[*k].id),
+                _ => format!("no lattice site falls inside region {} and the box", it.regions[*k].id),
+            },
+            _ => "no site falls inside the box".to_string(),
+        };
+        it.warn_at(2, format!("create_atoms created no atom: {}", why));
+    }
+    if let Style::Lattice(_) = style {
+        warn_periodic_misfit(it, &sites);
+    }
+    Ok(())
+}
+
+/// A lattice whose period does not divide a periodic box length puts the sites next to the upper
+/// boundary closer to the images of the first sites than the lattice spacing: those atoms start
+/// overlapping across the boundary. LAMMPS creates them silently; we say so.
+fn warn_periodic_misfit(it: &mut Interpreter, sites: &[(Vec3, usize)]) {
+    let Some(sys) = it.sys.as_ref() else { return };
+    let d = &sys.domain;
+    let nn = it.lattice.nearest_site_distance();
+    if !nn.is_finite() || sites.is_empty() {
+        return;
+    }
+    let mut messages = Vec::new();
+    for k in 0..3 {
+        if !d.periodic(k) {
+            continue;
+        }
+        let p = d.hi[k] - d.lo[k];
+        let near_lo: Vec<&Vec3> = sites.iter().map(|(x, _)| x).filter(|x| x[k] - d.lo[k] < nn).collect();
+        let near_hi: Vec<&Vec3> = sites.iter().map(|(x, _)| x).filter(|x| d.hi[k] - x[k] < nn).collect();
+        let mut best = f64::INFINITY;
+        for a in &near_hi {
+            for b in &near_lo {
+                let mut dx = *b - *a;
+                dx[k] += p;
+                for j in 0..3 {
+                    if j != k && d.periodic(j) {
+                        let pj = d.hi[j] - d.lo[j];
+                        dx[j] -= pj * (dx[j] / pj).round();
+                    }
+                }
+                best = best.min(dx.norm());
+            }
+        }
+        if best < nn * (1.0 - 1e-6) {
+            messages.push(format!(
+                "along {} the lattice does not fit the periodic box (length {}): sites across the boundary are {} apart, closer than the lattice's own {}; atoms created there overlap their periodic neighbours",
+                ["x", "y", "z"][k],
+                cfmt::g(p, 8),
+                cfmt::g(best, 6),
+                cfmt::g(nn, 6)
+            ));
+        }
+    }
+    for m in messages {
+        it.warn_at(0, format!("create_atoms: {}", m));
+    }
+}
+
+/// `delete_atoms group ID | region ID [compress yes|no]` (overlap and porosity are not implemented).
+pub fn delete_atoms(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
+    if it.sys.is_none() {
+        return Err(DeckError::illegal("Delete_atoms command before simulation box is defined").at_word(0));
+    }
+    a.require(3)?;
+    let sys = it.sys.as_ref().ok_or_else(|| a.illegal(0))?;
+    let n = sys.atoms.len();
+    let doomed: Vec<bool> = match a.word(1) {
+        "group" => {
+            let bit = sys.group_bit(a.word(2)).ok_or_else(|| DeckError::illegal("Could not find delete_atoms group ID").at_word(2))?;
+            (0..n).map(|i| sys.atoms.mask[i] & bit != 0).collect()
+        }
+        "region" => {
+            let k = find_region(it, a, 2, "Could not find delete_atoms region ID")?;
+            let r = &it.regions[k];
+            (0..n).map(|i| r.matches(&sys.atoms.x[i])).collect()
+        }
+        "overlap" | "porosity" | "variable" => return Err(DeckError::unsupported(format!("delete_atoms {}", a.word(1))).at_word(1)),
+        _ => return Err(a.illegal(1)),
+    };
+    let mut compress = true;
+    let mut i = 3;
+    while i < a.len() {
+        match a.word(i) {
+            "compress" => {
+                compress = a.yes_no(i + 1)?;
+                i += 2;
+            }
+            "bond" | "mol" => return Err(DeckError::unsupported(format!("delete_atoms keyword {}", a.word(i))).at_word(i)),
+            _ => return Err(a.illegal(i)),
+        }
+    }
+    // LAMMPS fills each hole with the last atom (`avec->copy(nlocal-1, i)`), which decides the new
+    // storage order; we replay that on an index list and permute once.
+    let mut order: Vec<usize> = (0..n).collect();
+    let mut flags = doomed.clone();
+    let mut len = n;
+    let mut k = 0;
+    while k < len {
+        if flags[k] {
+            order[k] = order[len - 1];
+            flags[k] = flags[len - 1];
+            len -= 1;
+        } else {
+            k += 1;
+        }
+    }
+    order.truncate(len);
+    let sys = it.sys.as_mut().ok_or_else(|| a.illegal(0))?;
+    sys.atoms.permute(&order);
+    for f in &mut sys.fixes {
+        if let FixKind::WallGranRegion(w) = &mut f.kind {
+            w.permute(&order);
+        }
+    }
+    if compress {
+        // `tag_extend` after zeroing every tag: IDs 1..N in storage order.
+        for (j, t) in sys.atoms.tag.iter_mut().enumerate() {
+            *t = j as i64 + 1;
+        }
+    }
+    sys.natoms_read = sys.atoms.len();
+    let deleted = n - len;
+    it.console.message(&format!("Deleted {} atoms, new total = {}\n", deleted, len));
+    it.atoms_changed = true;
+    Ok(())
+}
