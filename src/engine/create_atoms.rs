@@ -156,3 +156,91 @@ pub fn random_sites(n: usize, seed: i32, region: Option<&Region>, domain: &Domai
     }
     Ok(out)
 }
+
+/// The worst overlap among atom pairs, for the warning after atoms were created or changed.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Overlaps {
+    /// Pairs overlapping by more than the tolerance.
+    pub count: usize,
+    /// Tags of the worst pair and its overlap as a fraction of the smaller diameter.
+    pub worst: (i64, i64, f64),
+}
+
+/// Pairs of atoms whose spheres overlap by more than `frac` of the smaller diameter (minimum image across
+/// periodic sides), found with a cell list of the largest diameter. Pairs whose types are both in
+/// `skip_types` (e.g. a base excluded from the pair list) are ignored.
+pub fn overlaps(atoms: &super::atoms::Atoms, domain: &Domain, frac: f64, skip: &dyn Fn(usize, usize) -> bool) -> Option<Overlaps> {
+    let n = atoms.len();
+    let dmax = atoms.radius.iter().cloned().fold(0.0, f64::max) * 2.0;
+    if n < 2 || dmax <= 0.0 {
+        return None;
+    }
+    let lo = domain.lo;
+    let ext: Vec<f64> = (0..3).map(|k| atoms.x.iter().map(|x| x[k]).fold(f64::MIN, f64::max) - lo[k].min(atoms.x.iter().map(|x| x[k]).fold(f64::MAX, f64::min))).collect();
+    let base: Vec<f64> = (0..3).map(|k| lo[k].min(atoms.x.iter().map(|x| x[k]).fold(f64::MAX, f64::min))).collect();
+    let nc: Vec<usize> = (0..3).map(|k| ((ext[k] / dmax).floor() as usize + 1).clamp(1, 200)).collect();
+    let cell_of = |x: &Vec3| -> [usize; 3] {
+        let mut c = [0; 3];
+        for k in 0..3 {
+            c[k] = (((x[k] - base[k]) / dmax).floor().max(0.0) as usize).min(nc[k] - 1);
+        }
+        c
+    };
+    let mut cells: std::collections::HashMap<[usize; 3], Vec<usize>> = std::collections::HashMap::new();
+    for i in 0..n {
+        cells.entry(cell_of(&atoms.x[i])).or_default().push(i);
+    }
+    let prd = domain.prd();
+    let mut count = 0;
+    let mut worst = (0, 0, 0.0);
+    for i in 0..n {
+        let c = cell_of(&atoms.x[i]);
+        for dz in -1i64..=1 {
+            for dy in -1i64..=1 {
+                for dx in -1i64..=1 {
+                    let mut key = [0usize; 3];
+                    let mut ok = true;
+                    for (k, dk) in [dx, dy, dz].into_iter().enumerate() {
+                        let v = c[k] as i64 + dk;
+                        let m = nc[k] as i64;
+                        key[k] = if v < 0 || v >= m {
+                            if domain.periodic(k) && m > 2 {
+                                v.rem_euclid(m) as usize
+                            } else {
+                                ok = false;
+                                0
+                            }
+                        } else {
+                            v as usize
+                        };
+                    }
+                    if !ok {
+                        continue;
+                    }
+                    let Some(list) = cells.get(&key) else { continue };
+                    for &j in list {
+                        if j <= i || skip(atoms.kind[i], atoms.kind[j]) {
+                            continue;
+                        }
+                        let mut d = atoms.x[j] - atoms.x[i];
+                        for k in 0..3 {
+                            if domain.periodic(k) {
+                                d[k] -= prd[k] * (d[k] / prd[k]).round();
+                            }
+                        }
+                        let dist = d.norm();
+                        let ov = atoms.radius[i] + atoms.radius[j] - dist;
+                        let dmin = 2.0 * atoms.radius[i].min(atoms.radius[j]);
+                        if dmin > 0.0 && ov > frac * dmin {
+                            count += 1;
+                            if ov / dmin > worst.2 {
+                                worst = (atoms.tag[i], atoms.tag[j], ov / dmin);
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+    (count > 0).then_some(Overlaps { count, worst })
+}

@@ -29,6 +29,10 @@ pub fn run_command(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
         return Err(DeckError::illegal("Pair granular requires ghost atoms store velocity").at_word(0).with_help("add `comm_modify vel yes` before the run"));
     }
     check_move_variables(it)?;
+    if it.atoms_changed {
+        it.atoms_changed = false;
+        warn_overlaps(it);
+    }
     if it.check_only() {
         let first = !it.plan.mixed_warned;
         if first {
@@ -284,4 +288,24 @@ fn thermo_line(it: &mut Interpreter) -> Result<(), DeckError> {
     let line = it.thermo.line(&vals).map_err(|e| DeckError::runtime(e.to_string()))?;
     it.console.message(&line);
     Ok(())
+}
+
+/// After create_atoms / set / displace_atoms: pairs overlapping by more than 1 % of a diameter start with
+/// large repulsive forces (LAMMPS runs them without a word). Pairs excluded from the neighbor list are skipped.
+fn warn_overlaps(it: &mut Interpreter) {
+    let Some(sys) = it.sys.as_ref() else { return };
+    let excl = sys.neighbor.settings.exclude.clone();
+    let skip = move |a: usize, b: usize| excl.iter().any(|&(p, q)| (p == a && q == b) || (p == b && q == a));
+    if let Some(o) = crate::engine::create_atoms::overlaps(&sys.atoms, &sys.domain, 0.01, &skip) {
+        it.warn_at(
+            0,
+            format!(
+                "{} pair(s) of atoms overlap by more than 1% of the smaller diameter at the start of this run (worst: atoms {} and {}, {:.1}% of a diameter); the contact forces will push them apart violently. Space the lattice wider, set smaller diameters, or delete the overlapping atoms",
+                o.count,
+                o.worst.0,
+                o.worst.1,
+                100.0 * o.worst.2
+            ),
+        );
+    }
 }
