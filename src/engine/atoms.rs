@@ -65,11 +65,13 @@ impl Atoms {
     }
 
     /// Mass of a sphere from diameter and density, in LAMMPS's operation order
-    /// (`AtomVecSphere::data_atom_post`): density * (((4*PI/3)*r)*r)*r, or density itself for d = 0.
+    /// (`AtomVecSphere::data_atom_post`: `rmass *= 4.0*MY_PI/3.0 * r*r*r`, i.e. density times the whole
+    /// (((4*PI/3)*r)*r)*r), or density itself for d = 0. Multiplying density in before the last `* r`
+    /// changes the last bit for some diameters (write_data then prints another density than lmp's).
     pub fn sphere_mass(diameter: f64, density: f64) -> f64 {
         let r = 0.5 * diameter;
         if r > 0.0 {
-            density * (((4.0 * std::f64::consts::PI / 3.0) * r) * r) * r
+            density * ((((4.0 * std::f64::consts::PI / 3.0) * r) * r) * r)
         } else {
             density
         }

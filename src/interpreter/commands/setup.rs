@@ -427,7 +427,7 @@ pub fn region(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
         }
     }
     if r.volume() == 0.0 {
-        it.warn_at(2, format!("region {} has zero volume: only points exactly on it match (create_atoms puts lattice sites that lie on it, create_atoms random can never place an atom in it)", r.id));
+        it.warn_at(2, format!("region {} has zero volume: only points lying exactly on it are inside it (a lattice plane that falls on it, or nothing)", r.id));
     }
     it.regions.push(r);
     Ok(())
