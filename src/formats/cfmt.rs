@@ -347,11 +347,14 @@ pub fn shortest(v: f64) -> String {
     }
     // Rust's `{:e}` without precision gives the shortest round-trip digits (like Dragonbox).
     let mut s = format!("{:e}", a);
-    if s.split_once('e').map(|(m, _)| m.chars().filter(|c| c.is_ascii_digit()).count()).unwrap_or(0) >= 17 {
-        // Seventeen digits can be a tie between two round-tripping strings (an exact ...5 in the 18th
-        // place); {fmt} then takes the correctly rounded (half-even) one, as `{:.16e}` does, while
-        // Rust's shortest mode may round up (-0.13223648071289062 vs ...063, seen in write_data).
-        s = format!("{:.16e}", a);
+    // The shortest digit count n can be met by two strings when the exact value is a tie at digit n + 1
+    // (…3125 → …312 or …313); {fmt} (LAMMPS's write_data) takes the correctly rounded, half-even one, as
+    // `{:.(n-1)e}` does, while Rust's shortest mode may round up. The correctly rounded n digits are the
+    // closest n-digit string, so they round-trip whenever any does.
+    let n = s.split_once('e').map(|(m, _)| m.chars().filter(|c| c.is_ascii_digit()).count()).unwrap_or(1);
+    let rounded = format!("{:.*e}", n.saturating_sub(1), a);
+    if rounded.parse::<f64>().ok() == Some(a) {
+        s = rounded;
     }
     let (m, e) = match s.split_once('e') {
         Some((m, e)) => (m, e.parse::<i32>().unwrap_or(0)),
@@ -470,6 +473,11 @@ mod tests {
         assert_eq!(shortest(0.00001), "1e-05");
         assert_eq!(shortest(1.5e300), "1.5e+300");
         assert_eq!(shortest(0.1), "0.1");
+        // Exact ties one digit beyond the shortest length: {fmt} (LAMMPS's write_data) keeps the even digit.
+        assert_eq!(shortest(-0.132236480712890625), "-0.13223648071289062");
+        assert_eq!(shortest(-0.076465606689453125), "-0.07646560668945312");
+        assert_eq!(shortest(1.0344619750976562), "1.0344619750976562");
+        assert_eq!(shortest(1.9099999999999997), "1.9099999999999997");
         // An exact tie in the 18th digit: {fmt} (LAMMPS's write_data) keeps the even digit.
         assert_eq!(shortest(-0.132236480712890625), "-0.13223648071289062");
         assert_eq!(shortest(1.0344619750976562), "1.0344619750976562");
