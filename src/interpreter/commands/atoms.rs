@@ -23,11 +23,10 @@ impl Value {
     }
 }
 
-fn need_box(it: &Interpreter, a: &Args, what: &str) -> Result<(), DeckError> {
+fn need_box(it: &Interpreter, what: &str) -> Result<(), DeckError> {
     if it.sys.is_none() {
         return Err(DeckError::illegal(format!("{} command before simulation box is defined", what)).at_word(0));
     }
-    let _ = a;
     Ok(())
 }
 
@@ -49,7 +48,7 @@ fn value(it: &mut Interpreter, a: &Args, i: usize, bit: u32, cmd: &str) -> Resul
 
 /// `set atom|type|group|region ID keyword value ...`.
 pub fn set(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
-    need_box(it, a, "Set")?;
+    need_box(it, "Set")?;
     a.require(4)?;
     let sys = it.sys.as_ref().ok_or_else(|| a.illegal(0))?;
     if sys.atoms.is_empty() {
@@ -124,10 +123,8 @@ pub fn set(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
                 let at = &mut sys.atoms;
                 for k in (0..n).filter(|&k| select[k]) {
                     let d = v.at(k);
-                    let bad = |msg: &str| DeckError::illegal(msg.to_string()).at_word(i + 1).with_help(format!("atom {} got the value {}", at_tag(k), d));
-                    fn at_tag(k: usize) -> usize {
-                        k + 1
-                    }
+                    let tag = at.tag[k];
+                    let bad = |msg: &str| DeckError::illegal(msg.to_string()).at_word(i + 1).with_help(format!("atom {} got the value {}", tag, d));
                     match key {
                         "type" => {
                             let t = d as i64;
@@ -205,7 +202,7 @@ fn lattice_units(a: &Args, from: usize) -> Result<bool, DeckError> {
 
 /// `displace_atoms group move dx dy dz | random dx dy dz seed [units box|lattice]`.
 pub fn displace_atoms(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
-    need_box(it, a, "Displace_atoms")?;
+    need_box(it, "Displace_atoms")?;
     a.require(3)?;
     let bit = group_bit(it, a, 1, "Could not find displace_atoms group ID")?;
     it.console.message("Displacing atoms ...\n");
@@ -295,7 +292,7 @@ pub fn displace_atoms(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
 
 /// `velocity group create T seed | set vx vy vz | zero linear | scale T` with dist, sum, mom, rot, loop, units.
 pub fn velocity(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
-    need_box(it, a, "Velocity")?;
+    need_box(it, "Velocity")?;
     a.require(3)?;
     let bit = group_bit(it, a, 1, "Could not find velocity group ID")?;
     let style = a.word(2);
