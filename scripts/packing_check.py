@@ -2,11 +2,13 @@
 """Checks a settled packing (atom_style sphere data file) as inputs/README.md reports it, and writes a LAMMPS text
 dump of its grains so that `sablier analyze` can measure Phi(z) and the bulk volume fraction.
 
-usage: scripts/packing_check.py FILE.data [--cylinder R] [--dump OUT.dmp]
+usage: scripts/packing_check.py FILE.data [--cylinder R [--rough]] [--dump OUT.dmp]
 
 Prints: grains (type 1) and other atoms, the largest overlap between two spheres as a fraction of the smaller
 diameter (minimum image across periodic x, y when no --cylinder is given), the grain top (max z + r) and the
-number of grains outside their container (outside the box, or with rho + r > R + 1 % of d for a cylinder).
+number of grains outside their container (outside the box; for a smooth cylinder rho + r > R + 1 % of d; for a
+wall of spheres (--rough, R = radius of the wall sphere centres) a grain centre beyond R, i.e. through the wall:
+grains resting in the hollows between wall spheres reach past the wall's inner surface by design).
 """
 import math
 import sys
@@ -33,6 +35,7 @@ def main():
     path = args[0]
     cyl = float(args[args.index("--cylinder") + 1]) if "--cylinder" in args else None
     dump = args[args.index("--dump") + 1] if "--dump" in args else None
+    rough = "--rough" in args
     atoms, box = read(path)
     periodic = cyl is None
     lx, ly = box["x"][1] - box["x"][0], box["y"][1] - box["y"][0]
@@ -70,6 +73,8 @@ def main():
     grains = [a for a in atoms if a[1] == 1]
     if cyl is None:
         out = [a for a in grains if not (box["x"][0] <= a[3] < box["x"][1] and box["y"][0] <= a[4] < box["y"][1] and a[5] - a[2] > -0.01)]
+    elif rough:
+        out = [a for a in grains if math.hypot(a[3], a[4]) > cyl or a[5] - a[2] < -0.01]
     else:
         out = [a for a in grains if math.hypot(a[3], a[4]) + a[2] > cyl + 0.01 * 2 * a[2] or a[5] - a[2] < -0.01]
     top = max(a[5] + a[2] for a in grains)
