@@ -10,8 +10,11 @@ pub mod domain;
 pub mod fixes;
 pub mod lattice;
 pub mod neighbor;
+pub mod parallel;
 pub mod random_park;
 pub mod region;
+pub mod replicate;
+pub mod sort;
 pub mod system;
 
 /// One vector type for the whole engine. Kernels spell out component arithmetic where the

@@ -58,9 +58,35 @@ pub struct PairList {
     pub touch: Vec<bool>,
     /// Image shift vectors for the current box (only periodic axes are non-zero).
     pub shifts: [Vec3; 27],
+    /// For each atom, the in-box pairs where it is the partner `j`, by increasing pair index (= owner):
+    /// `incoming[incoming_start[j]..incoming_start[j+1]]`. The parallel force pass sums them per atom.
+    pub incoming_start: Vec<usize>,
+    pub incoming: Vec<u32>,
 }
 
 impl PairList {
+    fn build_incoming(&mut self, n: usize) {
+        self.incoming_start.clear();
+        self.incoming_start.resize(n + 1, 0);
+        for (p, &j) in self.j.iter().enumerate() {
+            if self.shift[p] == NO_SHIFT {
+                self.incoming_start[j as usize + 1] += 1;
+            }
+        }
+        for k in 0..n {
+            self.incoming_start[k + 1] += self.incoming_start[k];
+        }
+        let mut fill = self.incoming_start.clone();
+        self.incoming.clear();
+        self.incoming.resize(self.incoming_start[n], 0);
+        for (p, &j) in self.j.iter().enumerate() {
+            if self.shift[p] == NO_SHIFT {
+                self.incoming[fill[j as usize]] = p as u32;
+                fill[j as usize] += 1;
+            }
+        }
+    }
+
     pub fn len(&self) -> usize {
         self.j.len()
     }
@@ -95,6 +121,8 @@ pub struct Neighbor {
     pub ndanger: u64,
     /// Pair types that can interact at all (no pair style means no list).
     pub pair_active: bool,
+    /// History taken by tags before the atoms were reordered (sort, lost atoms), for the next build.
+    stash: Option<HashMap<(i64, i64), (History, bool)>>,
 }
 
 impl Neighbor {
@@ -122,16 +150,20 @@ impl Neighbor {
         } else {
             0.25 * skin * skin
         };
-        let mut flag = false;
-        for (x, h) in atoms.x.iter().zip(&self.xhold) {
+        let moved = |(x, h): (&Vec3, &Vec3)| {
             let dx = x[0] - h[0];
             let dy = x[1] - h[1];
             let dz = x[2] - h[2];
-            if dx * dx + dy * dy + dz * dz > deltasq {
-                flag = true;
-                break;
-            }
-        }
+            dx * dx + dy * dy + dz * dz > deltasq
+        };
+        // Every step on every atom: shared between threads on large systems (a yes/no answer, so any
+        // split gives the same one).
+        let flag = if atoms.len() >= 4096 && rayon::current_num_threads() > 1 {
+            use rayon::prelude::*;
+            atoms.x.par_iter().zip(self.xhold.par_iter()).with_min_len(1024).any(moved)
+        } else {
+            atoms.x.iter().zip(&self.xhold).any(moved)
+        };
         if flag && self.ago == self.settings.every.max(self.settings.delay) {
             self.ndanger += 1;
         }
@@ -140,7 +172,10 @@ impl Neighbor {
 
     /// Builds the list from scratch, carrying contact history over by atom tags.
     pub fn build(&mut self, atoms: &Atoms, domain: &Domain) {
-        let old = self.collect_history(atoms);
+        let old = match self.stash.take() {
+            Some(m) => m,
+            None => self.collect_history(atoms),
+        };
         self.ago = 0;
         self.xhold.clear();
         self.xhold.extend_from_slice(&atoms.x);
@@ -189,6 +224,15 @@ impl Neighbor {
                 list.touch.push(t);
             }
             list.start.push(list.j.len());
+        }
+        list.build_incoming(atoms.len());
+    }
+
+    /// Takes the contact history by atom tags while the list still indexes the current storage order;
+    /// call before the atoms are reordered (the next `build` uses it).
+    pub fn stash_history(&mut self, atoms: &Atoms) {
+        if self.stash.is_none() {
+            self.stash = Some(self.collect_history(atoms));
         }
     }
 

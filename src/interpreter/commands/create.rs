@@ -58,6 +58,7 @@ pub fn create_box(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     let domain = Domain::new(it.boundary, lo, hi);
     it.console.message(&format!("Created {}\n  1 by 1 by 1 MPI processor grid\n", box_text(&lo, &hi)));
     let mut sys = System::new(it.units, Atoms::default(), domain, ntypes as usize);
+    sys.sort = it.sort.clone();
     sys.natoms_read = 0;
     it.sys = Some(sys);
     super::setup::apply_pending(it);

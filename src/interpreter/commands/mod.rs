@@ -7,6 +7,7 @@ mod create;
 mod flow;
 mod output;
 mod pair;
+mod replicate;
 mod setup;
 mod fix;
 
@@ -50,6 +51,7 @@ pub const COMMANDS: &[(&str, Handler)] = &[
     ("processors", setup::processors),
     ("read_data", setup::read_data),
     ("region", setup::region),
+    ("replicate", replicate::replicate),
     ("run", super::run::run_command),
     ("set", atoms::set),
     ("shell", flow::shell),
@@ -70,7 +72,7 @@ pub const COMMANDS: &[(&str, Handler)] = &[
 const KNOWN_UNSUPPORTED: &[&str] = &[
     "angle_coeff", "angle_style", "atom_style", "balance", "bond_coeff", "bond_style", "change_box", "clear", "compute_modify",
     "create_bonds", "delete_bonds", "dielectric", "dihedral_style", "fix_modify", "group2ndx", "improper_style",
-    "kspace_style", "mass", "min_style", "minimize", "molecule", "partition", "plugin", "python", "quit", "read_dump", "read_restart", "replicate",
+    "kspace_style", "mass", "min_style", "minimize", "molecule", "partition", "plugin", "python", "quit", "read_dump", "read_restart",
     "rerun", "reset_timestep", "restart", "run_style", "special_bonds", "suffix", "write_coeff", "write_dump",
     "write_restart",
 ];
