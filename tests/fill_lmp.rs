@@ -183,7 +183,7 @@ fn small_periodic_fill_settles_like_lmp() {
     // 0.625 (13 Dec 2026), a spread of 1 % in z_g and 2 % in <Φ> between single runs. So each program runs
     // the three skins and the means are compared: the bounds, barycentre within 1 % and <Φ> within
     // 0.5 %. The second bound is about 0.6 sigma of LAMMPS's own run-to-run noise: it holds for the bits
-    // of today's engine (sablier 3.489 / 0.617 against lmp 3.488 / 0.618) and may need more runs per side
+    // of today's engine (with the spatial sort: sablier 3.493 / 0.619 against lmp 3.488 / 0.618) and may need more runs per side
     // if a change to the force loop reshuffles the chaos. Exact checks: same atom and grain counts, every
     // grain inside the box and above the base, the settling criterion reached.
     if !lmp_available() {
