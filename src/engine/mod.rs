@@ -3,12 +3,16 @@
 //! in LAMMPS's hook order (`src/verlet.cpp`).
 
 pub mod atoms;
+pub mod compute;
 pub mod contact;
+pub mod create_atoms;
 pub mod domain;
 pub mod fixes;
 pub mod guard;
+pub mod lattice;
 pub mod neighbor;
 pub mod parallel;
+pub mod random_park;
 pub mod region;
 pub mod replicate;
 pub mod sort;

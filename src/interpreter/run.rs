@@ -30,6 +30,10 @@ pub fn run_command(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
         return Err(DeckError::illegal("Pair granular requires ghost atoms store velocity").at_word(0).with_help("add `comm_modify vel yes` before the run"));
     }
     check_move_variables(it)?;
+    if it.atoms_changed {
+        it.atoms_changed = false;
+        warn_overlaps(it);
+    }
     if it.check_only() {
         let first = !it.plan.mixed_warned;
         if first {
@@ -113,7 +117,7 @@ fn move_values(it: &mut Interpreter, fix_id: &str) -> Result<[f64; 6], DeckError
 fn run_steps(it: &mut Interpreter, n: i64) -> Result<(), DeckError> {
     let t0 = Instant::now();
     let step0 = it.sys.as_ref().map(|s| s.step).unwrap_or(0);
-    it.clock = RunClock { running: true, firststep: step0, beginstep: step0, endstep: step0 + n };
+    it.clock = RunClock { running: true, firststep: step0, beginstep: step0, endstep: step0 + n, started: Some(t0) };
     for d in &mut it.dumps {
         d.init().map_err(|e| DeckError::runtime(e.to_string()).with_help("create the dump's directory first (e.g. `shell mkdir dir`)"))?;
     }
@@ -276,8 +280,16 @@ fn thermo_line(it: &mut Interpreter) -> Result<(), DeckError> {
     for c in &cols {
         let v = if let Some(name) = c.keyword.strip_prefix("v_") {
             it.eval_variable(name)?
+        } else if let Some(cid) = c.keyword.strip_prefix("c_") {
+            let comp = it.computes.iter().find(|k| k.id == cid).ok_or_else(|| DeckError::runtime(format!("Could not find thermo custom compute ID {}", cid)))?;
+            let x = comp.scalar(&it.sys.as_ref().ok_or_else(|| DeckError::runtime("no box"))?.atoms, 1.0);
+            if norm && c.extensive {
+                x / natoms
+            } else {
+                x
+            }
         } else {
-            let mut env = Env { vars: &it.vars, sys: it.sys.as_ref(), regions: &it.regions, clock: it.clock, rng: &mut it.rng, depth: 0 };
+            let mut env = Env { vars: &it.vars, computes: &it.computes, sys: it.sys.as_ref(), regions: &it.regions, clock: it.clock, rng: &mut it.rng, depth: 0 };
             let x = crate::script::formula::FormulaEnv::keyword(&mut env, &c.keyword).map_err(|e| DeckError::runtime(e.to_string()))?;
             if norm && c.extensive {
                 x / natoms
@@ -290,4 +302,24 @@ fn thermo_line(it: &mut Interpreter) -> Result<(), DeckError> {
     let line = it.thermo.line(&vals).map_err(|e| DeckError::runtime(e.to_string()))?;
     it.console.message(&line);
     Ok(())
+}
+
+/// After create_atoms / set / displace_atoms: pairs overlapping by more than 1 % of a diameter start with
+/// large repulsive forces (LAMMPS runs them without a word). Pairs excluded from the neighbor list are skipped.
+fn warn_overlaps(it: &mut Interpreter) {
+    let Some(sys) = it.sys.as_ref() else { return };
+    let excl = sys.neighbor.settings.exclude.clone();
+    let skip = move |a: usize, b: usize| excl.iter().any(|&(p, q)| (p == a && q == b) || (p == b && q == a));
+    if let Some(o) = crate::engine::create_atoms::overlaps(&sys.atoms, &sys.domain, 0.01, &skip) {
+        it.warn_at(
+            0,
+            format!(
+                "{} pair(s) of atoms overlap by more than 1% of the smaller diameter at the start of this run (worst: atoms {} and {}, {:.1}% of a diameter); the contact forces will push them apart violently. Space the lattice wider, set smaller diameters, or delete the overlapping atoms",
+                o.count,
+                o.worst.0,
+                o.worst.1,
+                100.0 * o.worst.2
+            ),
+        );
+    }
 }
