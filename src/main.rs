@@ -97,6 +97,7 @@ fn run(args: cli::RunArgs) -> ExitCode {
     console.message(&format!("{}\n  sablier {} native engine\n", BANNER, env!("CARGO_PKG_VERSION")));
     let opts = Options { vars: args.vars, overrides, check_only: false, progress: !args.no_progress };
     let mut it = Interpreter::new(console, opts);
+    sablier::interpreter::signals::install();
     let input = match &args.input {
         Some(p) => p.clone(),
         None => {
@@ -120,6 +121,11 @@ fn run(args: cli::RunArgs) -> ExitCode {
     }
     let code = match result {
         Ok(()) => ExitCode::SUCCESS,
+        Err(e) if matches!(e.kind, sablier::interpreter::error::ErrorKind::Interrupted(_)) => {
+            it.console.message(&format!("{}\n", e.kind));
+            eprintln!("{}", e.kind);
+            ExitCode::from(sablier::interpreter::signals::EXIT_INTERRUPTED)
+        }
         Err(e) => {
             it.console.message(&e.lammps_lines());
             it.flush_outputs();

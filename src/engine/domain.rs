@@ -187,4 +187,14 @@ impl Domain {
             }
         }
     }
+
+    /// The `m` floor and `s` padding (`min_lo`, `min_hi`, `small`), for restart files.
+    pub fn shrink_state(&self) -> [Vec3; 3] {
+        [self.min_lo, self.min_hi, self.small]
+    }
+
+    /// A box exactly as a restart file recorded it (no `set_initial_box`: the floor is the saved one).
+    pub fn from_state(boundary: [[Side; 2]; 3], lo: Vec3, hi: Vec3, shrink: [Vec3; 3]) -> Domain {
+        Domain { boundary, lo, hi, min_lo: shrink[0], min_hi: shrink[1], small: shrink[2] }
+    }
 }

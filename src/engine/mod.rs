@@ -8,6 +8,7 @@ pub mod domain;
 pub mod fixes;
 pub mod neighbor;
 pub mod region;
+pub mod restart;
 pub mod system;
 
 /// One vector type for the whole engine. Kernels spell out component arithmetic where the

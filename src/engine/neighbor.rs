@@ -339,4 +339,17 @@ impl Neighbor {
         }
         v
     }
+
+    /// What the rebuild check remembers (positions and box at the last build), for restart files.
+    pub fn hold_state(&self) -> (&[Vec3], Vec3, Vec3) {
+        (&self.xhold, self.boxlo_hold, self.boxhi_hold)
+    }
+
+    /// Restores what `hold_state` returned, so a resumed run decides its next rebuild as the
+    /// uninterrupted one would.
+    pub fn restore_hold(&mut self, xhold: Vec<Vec3>, lo: Vec3, hi: Vec3) {
+        self.xhold = xhold;
+        self.boxlo_hold = lo;
+        self.boxhi_hold = hi;
+    }
 }

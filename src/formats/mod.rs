@@ -3,3 +3,4 @@
 pub mod cfmt;
 pub mod data_file;
 pub mod dump_text;
+pub mod restart;

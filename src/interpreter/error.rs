@@ -32,6 +32,9 @@ pub enum ErrorKind {
     Script(String),
     #[error("{0}")]
     Runtime(String),
+    /// SIGINT or SIGTERM: not an error in the deck; exit status 130 (`signals.rs`).
+    #[error("{0}")]
+    Interrupted(String),
 }
 
 #[derive(Clone, Debug, PartialEq)]

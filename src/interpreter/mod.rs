@@ -8,7 +8,9 @@ pub mod commands;
 pub mod env;
 pub mod error;
 pub mod plan;
+pub mod restart;
 pub mod run;
+pub mod signals;
 pub mod variables;
 
 use std::collections::{HashMap, HashSet};
@@ -95,6 +97,8 @@ pub struct Interpreter {
     /// Running counter of fix definitions, for hook order between engine fixes and prints.
     pub fix_counter: usize,
     pub thermo: Thermo,
+    /// Restart files read, written and pending (`restart.rs`).
+    pub restarts: restart::Restarts,
     pub clock: RunClock,
     pub rng: Rng,
     pub cur: Current,
@@ -136,6 +140,7 @@ impl Interpreter {
             fix_order: Vec::new(),
             fix_counter: 0,
             thermo: Thermo::default(),
+            restarts: restart::Restarts::default(),
             clock: RunClock::default(),
             rng: Rng::default(),
             cur: Current::default(),
@@ -207,7 +212,7 @@ impl Interpreter {
                 }
             }
             self.console.echo_line(&line.text);
-            let r = self.execute_line(&path, &line, &physical);
+            let r = self.execute_line(&path, &line, &physical).and_then(|()| signals::stop_if_signalled(self, None));
             if let Err(e) = r {
                 if self.check_only() {
                     // check walks each loop body twice (a jump is taken once): report a problem once.

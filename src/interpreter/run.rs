@@ -10,21 +10,67 @@ use crate::outputs::thermo;
 use super::args::Args;
 use super::env::{Env, RunClock};
 use super::error::DeckError;
+use super::restart::{self, InRun};
+use super::signals;
 use super::variables::VarStyle;
 use super::Interpreter;
 
+/// `run N [upto] [start N1] [stop N2]` (`src/run.cpp`): with `upto` N is the last step, not a count;
+/// `start`/`stop` set the run's clock for time-dependent formulas (swiggle, ramp), so a run resumed
+/// from a restart keeps the phase of the run it continues.
+struct RunArgs {
+    n: i64,
+    start: Option<i64>,
+    stop: Option<i64>,
+}
+
+fn parse_run(it: &Interpreter, a: &Args) -> Result<RunArgs, DeckError> {
+    let n = a.word(1).parse::<i64>().map_err(|_| DeckError::illegal(format!("Expected integer parameter instead of '{}' in input script or data file", a.word(1))).at_word(1))?;
+    let (mut upto, mut start, mut stop) = (false, None, None);
+    let mut i = 2;
+    while i < a.len() {
+        match a.word(i) {
+            "upto" => {
+                upto = true;
+                i += 1;
+            }
+            "start" | "stop" if a.has(i + 1) => {
+                let v = a.int(i + 1)?;
+                if a.word(i) == "start" {
+                    start = Some((v, i + 1));
+                } else {
+                    stop = Some((v, i + 1));
+                }
+                i += 2;
+            }
+            "pre" | "post" | "every" => return Err(DeckError::unsupported(format!("run keyword {}", a.word(i))).at_word(i)),
+            _ => return Err(a.illegal(i)),
+        }
+    }
+    let step = it.sys.as_ref().map(|s| s.step).unwrap_or(0);
+    let n = if upto { n - step } else { n };
+    if n < 0 {
+        return Err(DeckError::illegal("Invalid run command N value").at_word(1).with_help(if upto { format!("the current step is already {}", step) } else { "N must be >= 0".into() }));
+    }
+    if let Some((s, w)) = start {
+        if s > step {
+            return Err(DeckError::illegal("Run command start value is after start of run").at_word(w));
+        }
+    }
+    if let Some((s, w)) = stop {
+        if s < step + n {
+            return Err(DeckError::illegal("Run command stop value is before end of run").at_word(w));
+        }
+    }
+    Ok(RunArgs { n, start: start.map(|s| s.0), stop: stop.map(|s| s.0) })
+}
+
 pub fn run_command(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     a.require(2)?;
-    if a.len() > 2 {
-        return Err(DeckError::unsupported(format!("run keyword {}", a.word(2))).at_word(2));
-    }
-    let n = a.word(1).parse::<i64>().map_err(|_| DeckError::illegal(format!("Expected integer parameter instead of '{}' in input script or data file", a.word(1))).at_word(1))?;
-    if n < 0 {
-        return Err(DeckError::illegal("Invalid run command N value").at_word(1));
-    }
     if it.sys.is_none() {
         return Err(DeckError::illegal("Run command before simulation box is defined").at_word(0));
     }
+    let RunArgs { n, start, stop } = parse_run(it, a)?;
     if it.pair_style.is_some() && !it.comm_vel {
         return Err(DeckError::illegal("Pair granular requires ghost atoms store velocity").at_word(0).with_help("add `comm_modify vel yes` before the run"));
     }
@@ -37,7 +83,7 @@ pub fn run_command(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
         super::plan::record(it, n);
         return Ok(());
     }
-    run_steps(it, n)
+    run_steps(it, n, start, stop)
 }
 
 /// Every `fix move variable` names equal-style variables that exist (`FixMove::init`).
@@ -109,14 +155,18 @@ fn move_values(it: &mut Interpreter, fix_id: &str) -> Result<[f64; 6], DeckError
     Ok(out)
 }
 
-fn run_steps(it: &mut Interpreter, n: i64) -> Result<(), DeckError> {
+fn run_steps(it: &mut Interpreter, n: i64, start: Option<i64>, stop: Option<i64>) -> Result<(), DeckError> {
     let t0 = Instant::now();
     let step0 = it.sys.as_ref().map(|s| s.step).unwrap_or(0);
-    it.clock = RunClock { running: true, firststep: step0, beginstep: step0, endstep: step0 + n };
+    let laststep = step0 + n;
+    it.clock = RunClock { running: true, firststep: step0, beginstep: start.unwrap_or(step0), endstep: stop.unwrap_or(laststep) };
+    let in_run = InRun { beginstep: it.clock.beginstep, endstep: it.clock.endstep, laststep };
     for d in &mut it.dumps {
         d.init().map_err(|e| DeckError::runtime(e.to_string()).with_help("create the dump's directory first (e.g. `shell mkdir dir`)"))?;
     }
-    let mixed = it.sys.as_mut().map(|s| s.setup()).transpose().map_err(|e| DeckError::runtime(e.to_string()))?.unwrap_or_default();
+    restart::discard_unclaimed(it);
+    let resume = restart::take_resume(it);
+    let mixed = it.sys.as_mut().map(|s| if resume { s.setup_resume() } else { s.setup() }).transpose().map_err(|e| DeckError::runtime(e.to_string()))?.unwrap_or_default();
     warn_mixed(it, &mixed);
     let (units, dt) = {
         let s = it.sys.as_ref().ok_or_else(|| DeckError::runtime("no box"))?;
@@ -161,9 +211,18 @@ fn run_steps(it: &mut Interpreter, n: i64) -> Result<(), DeckError> {
         let step = sys.step;
         end_of_step_prints(it, false)?;
         write_dumps(it)?;
+        restart::periodic_write(it, in_run, step0)?;
         let every = it.thermo.every;
-        if (every > 0 && step % every == 0) || step == it.clock.endstep {
+        if (every > 0 && step % every == 0) || step == laststep {
             thermo_line(it)?;
+        }
+        if signals::pending().is_some() {
+            if let Some(p) = &progress {
+                p.finish_and_clear();
+            }
+            finish_run(it, t0, step - step0)?;
+            // A restart written on the last step of the run is a state between runs.
+            return signals::stop_if_signalled(it, (step < laststep).then_some(in_run));
         }
         if let Some(p) = &progress {
             p.inc(1);
@@ -175,6 +234,11 @@ fn run_steps(it: &mut Interpreter, n: i64) -> Result<(), DeckError> {
     if let Some(p) = progress {
         p.finish_and_clear();
     }
+    finish_run(it, t0, n)
+}
+
+/// The run summary (`Finish::end`) and the time bookkeeping of `Update::update_time`.
+fn finish_run(it: &mut Interpreter, t0: Instant, n: i64) -> Result<(), DeckError> {
     let elapsed = t0.elapsed().as_secs_f64();
     let sys = it.sys.as_mut().ok_or_else(|| DeckError::runtime("no box"))?;
     sys.update_time();

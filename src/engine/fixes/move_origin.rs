@@ -37,4 +37,16 @@ impl MoveOrigin {
     pub fn elapsed(&self, step: i64, dt: f64) -> f64 {
         (step - self.time_origin) as f64 * dt
     }
+
+    /// The stored positions sorted by tag, for restart files (`FixMove::pack_restart`).
+    pub fn entries(&self) -> Vec<(i64, Vec3)> {
+        let mut v: Vec<(i64, Vec3)> = self.xoriginal.iter().map(|(&t, &x)| (t, x)).collect();
+        v.sort_by_key(|e| e.0);
+        v
+    }
+
+    /// An origin read back from a restart file (`FixMove::restart` + `unpack_restart`).
+    pub fn from_entries(entries: Vec<(i64, Vec3)>, time_origin: i64) -> MoveOrigin {
+        MoveOrigin { xoriginal: entries.into_iter().collect(), time_origin }
+    }
 }

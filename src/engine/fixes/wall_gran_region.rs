@@ -63,6 +63,20 @@ impl WallGranRegion {
         self.history = order.iter().map(|&i| self.history[i]).collect();
     }
 
+    /// Per-atom contact history (contact count, face ids, shear vectors), for restart files
+    /// (`FixWallGran::pack_restart`).
+    pub fn history_state(&self) -> (&[usize], &[[usize; 3]], &[[[f64; 3]; 3]]) {
+        (&self.ncontact, &self.walls, &self.history)
+    }
+
+    /// Puts back what `history_state` returned (`FixWallGran::unpack_restart`); the caller checks
+    /// that the arrays have one entry per atom.
+    pub fn restore_history(&mut self, ncontact: Vec<usize>, walls: Vec<[usize; 3]>, history: Vec<[[f64; 3]; 3]>) {
+        self.ncontact = ncontact;
+        self.walls = walls;
+        self.history = history;
+    }
+
     pub fn post_force(&mut self, atoms: &mut Atoms, groupbit: u32, dt: f64, history_update: bool) -> Result<(), WallError> {
         let tmax = self.region.tmax();
         let use_history = self.model == WallModel::HookeHistory;

@@ -85,8 +85,9 @@ pub fn fix(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     };
     let order = it.fix_counter;
     it.fix_counter += 1;
+    let mut f = Fix { id: id.clone(), group, groupbit, kind };
+    crate::interpreter::restart::restore_fix(it, &mut f);
     let sys = it.sys.as_mut().ok_or_else(|| a.illegal(0))?;
-    let f = Fix { id: id.clone(), group, groupbit, kind };
     match existing_engine {
         Some(k) => sys.fixes[k] = f,
         None => sys.fixes.push(f),

@@ -7,6 +7,8 @@ mod pair;
 mod setup;
 mod fix;
 
+pub use setup::apply_pending;
+
 use super::args::Args;
 use super::error::{did_you_mean, DeckError, ErrorKind};
 use super::Interpreter;
@@ -40,7 +42,9 @@ pub const COMMANDS: &[(&str, Handler)] = &[
     ("print", flow::print),
     ("processors", setup::processors),
     ("read_data", setup::read_data),
+    ("read_restart", super::restart::read_restart),
     ("region", setup::region),
+    ("restart", super::restart::restart),
     ("run", super::run::run_command),
     ("shell", flow::shell),
     ("thermo", output::thermo),
@@ -51,15 +55,15 @@ pub const COMMANDS: &[(&str, Handler)] = &[
     ("unfix", fix::unfix),
     ("units", setup::units),
     ("variable", flow::variable),
+    ("write_restart", super::restart::write_restart),
 ];
 
 /// LAMMPS commands we know exist but do not implement: a clearer error than "Unknown command".
 const KNOWN_UNSUPPORTED: &[&str] = &[
     "angle_coeff", "angle_style", "atom_style", "balance", "bond_coeff", "bond_style", "change_box", "clear", "compute", "compute_modify", "create_atoms",
     "create_bonds", "create_box", "delete_atoms", "delete_bonds", "dielectric", "dihedral_style", "displace_atoms", "fix_modify", "group2ndx", "improper_style",
-    "kspace_style", "lattice", "mass", "min_style", "minimize", "molecule", "partition", "plugin", "python", "quit", "read_dump", "read_restart", "replicate",
-    "rerun", "reset_timestep", "restart", "run_style", "set", "special_bonds", "suffix", "uncompute", "velocity", "write_coeff", "write_data", "write_dump",
-    "write_restart",
+    "kspace_style", "lattice", "mass", "min_style", "minimize", "molecule", "partition", "plugin", "python", "quit", "read_dump", "replicate",
+    "rerun", "reset_timestep", "run_style", "set", "special_bonds", "suffix", "uncompute", "velocity", "write_coeff", "write_data", "write_dump",
 ];
 
 pub fn dispatch(it: &mut Interpreter, words: &[Word]) -> Result<(), DeckError> {

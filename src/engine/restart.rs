@@ -1,0 +1,496 @@
+//! The engine's part of a restart file (`src/write_restart.cpp`, `read_restart.cpp`): box,
+//! atoms, pair coefficients, timestep, step and time, the neighbor list with its contact history,
+//! and the state of fixes that keep any (fix move's original positions and time origin,
+//! wall/gran/region's per-atom shear history), keyed by fix ID and style as LAMMPS does.
+//!
+//! LAMMPS does not store neighbor settings or fixes; a resumed deck re-issues them, and a fix
+//! re-issued with the same ID and style takes its state back. We also keep what a run in
+//! progress needs to go on bit for bit (forces, torques, virial, the rebuild check), which
+//! LAMMPS recomputes instead (its doc: granular restarts are not exact).
+
+use super::atoms::Atoms;
+use super::contact::granular::{Damping, MixedPair, PairCoeff, PairGranular, Tangential};
+use super::domain::{Domain, Side};
+use super::fixes::move_origin::MoveOrigin;
+use super::fixes::FixKind;
+use super::neighbor::{NeighborSettings, PairList};
+use super::system::{EngineError, System, Units};
+use super::Vec3;
+use crate::formats::restart::{Decoder, Encoder, RestartError};
+
+/// State a fix leaves in a restart file, for a later fix with the same ID and style.
+#[derive(Clone, Debug)]
+pub struct FixState {
+    pub id: String,
+    pub style: String,
+    pub data: FixData,
+}
+
+#[derive(Clone, Debug)]
+pub enum FixData {
+    /// `fix move`: original positions by tag and the creation step.
+    Move { entries: Vec<(i64, Vec3)>, time_origin: i64 },
+    /// `fix wall/gran/region hooke/history`: per atom in storage order.
+    Wall { ncontact: Vec<usize>, walls: Vec<[usize; 3]>, history: Vec<[[f64; 3]; 3]> },
+}
+
+/// What a run in progress needs beyond the state (`RestartError` if the file lacks it).
+#[derive(Clone, Debug)]
+pub struct RunState {
+    /// The neighbor settings the list was built with; a resumed deck with other settings rebuilds.
+    pub settings: NeighborSettings,
+}
+
+fn vec3(e: &mut Encoder, v: &Vec3) {
+    e.f64s(&[v[0], v[1], v[2]]);
+}
+
+fn read_vec3(d: &mut Decoder) -> Result<Vec3, RestartError> {
+    let a = d.f64_3()?;
+    Ok(Vec3::new(a[0], a[1], a[2]))
+}
+
+fn side_code(s: Side) -> u8 {
+    match s {
+        Side::Periodic => 0,
+        Side::Fixed => 1,
+        Side::Shrink => 2,
+        Side::ShrinkMin => 3,
+    }
+}
+
+fn side_of(d: &Decoder, b: u8) -> Result<Side, RestartError> {
+    Ok(match b {
+        0 => Side::Periodic,
+        1 => Side::Fixed,
+        2 => Side::Shrink,
+        3 => Side::ShrinkMin,
+        _ => return Err(d.corrupt(format!("boundary code {}", b))),
+    })
+}
+
+fn encode_settings(e: &mut Encoder, s: &NeighborSettings) {
+    e.f64(s.skin);
+    e.u64(s.every);
+    e.u64(s.delay);
+    e.bool(s.check);
+    e.len(s.exclude.len());
+    for &(a, b) in &s.exclude {
+        e.u64(a as u64);
+        e.u64(b as u64);
+    }
+}
+
+fn decode_settings(d: &mut Decoder) -> Result<NeighborSettings, RestartError> {
+    let skin = d.f64()?;
+    let every = d.u64()?;
+    let delay = d.u64()?;
+    let check = d.bool()?;
+    let n = d.len(16)?;
+    let mut exclude = Vec::with_capacity(n);
+    for _ in 0..n {
+        exclude.push((d.u64()? as usize, d.u64()? as usize));
+    }
+    Ok(NeighborSettings { skin, every, delay, check, exclude })
+}
+
+fn damping_code(x: Damping) -> u8 {
+    match x {
+        Damping::Velocity => 0,
+        Damping::MassVelocity => 1,
+        Damping::Viscoelastic => 2,
+        Damping::Tsuji => 3,
+    }
+}
+
+fn tangential_code(t: Tangential) -> u8 {
+    match t {
+        Tangential::NoHistory => 0,
+        Tangential::History => 1,
+        Tangential::ForceHistory => 2,
+    }
+}
+
+/// Writes the whole engine state (everything but fixes, which `encode_fixes` writes).
+pub fn encode_system(sys: &System, e: &mut Encoder) {
+    e.tag(b"UNIT");
+    e.str(sys.units.name);
+    e.tag(b"TIME");
+    e.i64(sys.step);
+    e.f64(sys.dt);
+    e.f64(sys.atime);
+    e.i64(sys.atimestep);
+    e.tag(b"BOX ");
+    let dom = &sys.domain;
+    for k in 0..3 {
+        e.u8(side_code(dom.boundary[k][0]));
+        e.u8(side_code(dom.boundary[k][1]));
+    }
+    vec3(e, &dom.lo);
+    vec3(e, &dom.hi);
+    for v in dom.shrink_state() {
+        vec3(e, &v);
+    }
+    e.tag(b"GRPS");
+    e.len(sys.groups.len());
+    for g in &sys.groups {
+        e.str(g);
+    }
+    e.tag(b"ATOM");
+    e.u64(sys.ntypes as u64);
+    e.u64(sys.natoms_read as u64);
+    let a = &sys.atoms;
+    e.len(a.len());
+    for i in 0..a.len() {
+        e.i64(a.tag[i]);
+        e.u64(a.kind[i] as u64);
+        e.u32(a.mask[i]);
+        for v in [&a.x[i], &a.v[i], &a.f[i], &a.omega[i], &a.torque[i]] {
+            vec3(e, v);
+        }
+        e.f64(a.radius[i]);
+        e.f64(a.rmass[i]);
+        for k in 0..3 {
+            e.u32(a.image[i][k] as u32);
+        }
+    }
+    e.tag(b"PAIR");
+    match &sys.pair {
+        None => e.bool(false),
+        Some(p) => {
+            e.bool(true);
+            e.u64(p.ntypes as u64);
+            let mut set = Vec::new();
+            for i in 1..=p.ntypes {
+                for j in i..=p.ntypes {
+                    if let (true, Some(c)) = (p.is_explicit(i, j), p.get(i, j)) {
+                        set.push((i, j, *c));
+                    }
+                }
+            }
+            e.len(set.len());
+            for (i, j, c) in set {
+                e.u64(i as u64);
+                e.u64(j as u64);
+                e.f64s(&[c.kn, c.eta_n, c.kt, c.x_gamma_t, c.mu]);
+                e.u8(damping_code(c.damping));
+                e.u8(tangential_code(c.tangential));
+                e.bool(c.limit_damping);
+            }
+        }
+    }
+    e.tag(b"NEIG");
+    let n = &sys.neighbor;
+    encode_settings(e, &n.settings);
+    e.f64(n.cutneighmax);
+    e.u64(n.ago);
+    e.u64(n.nbuilds);
+    e.u64(n.ndanger);
+    e.bool(n.pair_active);
+    let (xhold, lo, hi) = n.hold_state();
+    e.len(xhold.len());
+    for x in xhold {
+        vec3(e, x);
+    }
+    vec3(e, &lo);
+    vec3(e, &hi);
+    let l = &n.list;
+    e.len(l.start.len());
+    for &s in &l.start {
+        e.u64(s as u64);
+    }
+    e.len(l.j.len());
+    for p in 0..l.j.len() {
+        e.u32(l.j[p]);
+        e.u8(l.shift[p]);
+        e.bool(l.touch[p]);
+        e.f64s(&l.history[p]);
+    }
+    for s in &l.shifts {
+        vec3(e, s);
+    }
+    e.f64(sys.virial);
+}
+
+/// Reads what `encode_system` wrote. Neighbor settings come back as the units' defaults (LAMMPS
+/// does not store them; the deck re-issues them); the stored ones are returned for comparison.
+pub fn decode_system(d: &mut Decoder) -> Result<(System, RunState), RestartError> {
+    d.tag(b"UNIT")?;
+    let units = match d.str()?.as_str() {
+        "si" => Units::SI,
+        "lj" => Units::LJ,
+        other => return Err(d.corrupt(format!("units `{}`", other))),
+    };
+    d.tag(b"TIME")?;
+    let step = d.i64()?;
+    let dt = d.f64()?;
+    let atime = d.f64()?;
+    let atimestep = d.i64()?;
+    d.tag(b"BOX ")?;
+    let mut boundary = [[Side::Periodic; 2]; 3];
+    for b in &mut boundary {
+        let lo = d.u8()?;
+        let hi = d.u8()?;
+        *b = [side_of(d, lo)?, side_of(d, hi)?];
+    }
+    let lo = read_vec3(d)?;
+    let hi = read_vec3(d)?;
+    let shrink = [read_vec3(d)?, read_vec3(d)?, read_vec3(d)?];
+    let domain = Domain::from_state(boundary, lo, hi, shrink);
+    d.tag(b"GRPS")?;
+    let ng = d.len(8)?;
+    if ng == 0 || ng > 32 {
+        return Err(d.corrupt(format!("{} groups", ng)));
+    }
+    let mut groups = Vec::with_capacity(ng);
+    for _ in 0..ng {
+        groups.push(d.str()?);
+    }
+    d.tag(b"ATOM")?;
+    let ntypes = d.u64()? as usize;
+    let natoms_read = d.u64()? as usize;
+    // 8 + 8 + 4 + 15 * 8 + 2 * 8 + 3 * 4 bytes per atom.
+    let n = d.len(168)?;
+    if ntypes == 0 || ntypes > 1 << 16 {
+        return Err(d.corrupt(format!("{} atom types", ntypes)));
+    }
+    let mut atoms = Atoms::default();
+    for _ in 0..n {
+        let tag = d.i64()?;
+        let kind = d.u64()? as usize;
+        if kind == 0 || kind > ntypes {
+            return Err(d.corrupt(format!("atom {} has type {} of {}", tag, kind, ntypes)));
+        }
+        let mask = d.u32()?;
+        let x = read_vec3(d)?;
+        let v = read_vec3(d)?;
+        let f = read_vec3(d)?;
+        let omega = read_vec3(d)?;
+        let torque = read_vec3(d)?;
+        let radius = d.f64()?;
+        let rmass = d.f64()?;
+        let image = [d.u32()? as i32, d.u32()? as i32, d.u32()? as i32];
+        atoms.push(tag, kind, x, radius, rmass, image);
+        let i = atoms.len() - 1;
+        atoms.mask[i] = mask;
+        atoms.v[i] = v;
+        atoms.f[i] = f;
+        atoms.omega[i] = omega;
+        atoms.torque[i] = torque;
+    }
+    let mut sys = System::new(units, atoms, domain, ntypes);
+    sys.step = step;
+    sys.dt = dt;
+    sys.atime = atime;
+    sys.atimestep = atimestep;
+    sys.groups = groups;
+    sys.natoms_read = natoms_read;
+    d.tag(b"PAIR")?;
+    if d.bool()? {
+        let pn = d.u64()? as usize;
+        if pn != ntypes {
+            return Err(d.corrupt(format!("pair table for {} types, box has {}", pn, ntypes)));
+        }
+        let mut p = PairGranular::new(ntypes);
+        let count = d.len(16 + 40 + 3)?;
+        for _ in 0..count {
+            let i = d.u64()? as usize;
+            let j = d.u64()? as usize;
+            if i == 0 || j < i || j > ntypes {
+                return Err(d.corrupt(format!("pair coefficients for types {} {}", i, j)));
+            }
+            let v = [d.f64()?, d.f64()?, d.f64()?, d.f64()?, d.f64()?];
+            let damping = match d.u8()? {
+                0 => Damping::Velocity,
+                1 => Damping::MassVelocity,
+                2 => Damping::Viscoelastic,
+                3 => Damping::Tsuji,
+                b => return Err(d.corrupt(format!("damping code {}", b))),
+            };
+            let tangential = match d.u8()? {
+                0 => Tangential::NoHistory,
+                1 => Tangential::History,
+                2 => Tangential::ForceHistory,
+                b => return Err(d.corrupt(format!("tangential code {}", b))),
+            };
+            let limit_damping = d.bool()?;
+            p.set(i, j, PairCoeff { kn: v[0], eta_n: v[1], damping, tangential, kt: v[2], x_gamma_t: v[3], mu: v[4], limit_damping });
+        }
+        sys.pair = Some(p);
+    }
+    d.tag(b"NEIG")?;
+    let settings = decode_settings(d)?;
+    let nb = &mut sys.neighbor;
+    nb.cutneighmax = d.f64()?;
+    nb.ago = d.u64()?;
+    nb.nbuilds = d.u64()?;
+    nb.ndanger = d.u64()?;
+    nb.pair_active = d.bool()?;
+    let nh = d.len(24)?;
+    let mut xhold = Vec::with_capacity(nh);
+    for _ in 0..nh {
+        xhold.push(read_vec3(d)?);
+    }
+    let hlo = read_vec3(d)?;
+    let hhi = read_vec3(d)?;
+    nb.restore_hold(xhold, hlo, hhi);
+    let ns = d.len(8)?;
+    let mut list = PairList::default();
+    for _ in 0..ns {
+        list.start.push(d.u64()? as usize);
+    }
+    let np = d.len(4 + 1 + 1 + 24)?;
+    for _ in 0..np {
+        list.j.push(d.u32()?);
+        list.shift.push(d.u8()?);
+        list.touch.push(d.bool()?);
+        list.history.push(d.f64_3()?);
+    }
+    for s in list.shifts.iter_mut() {
+        *s = read_vec3(d)?;
+    }
+    check_list(d, &list, n)?;
+    nb.list = list;
+    sys.virial = d.f64()?;
+    Ok((sys, RunState { settings }))
+}
+
+/// A stored list must index atoms that exist, or the first force loop would read out of bounds.
+fn check_list(d: &Decoder, l: &PairList, natoms: usize) -> Result<(), RestartError> {
+    if l.start.is_empty() && l.j.is_empty() {
+        return Ok(());
+    }
+    let ok_rows = l.start.len() == natoms + 1 && l.start[0] == 0 && l.start.windows(2).all(|w| w[0] <= w[1]) && l.start[natoms] == l.j.len();
+    let ok_pairs = l.j.iter().all(|&j| (j as usize) < natoms) && l.shift.iter().all(|&s| s < 27);
+    if ok_rows && ok_pairs {
+        Ok(())
+    } else {
+        Err(d.corrupt("the neighbor list does not match the atoms"))
+    }
+}
+
+/// The state of every fix that keeps one, in definition order.
+pub fn fix_states(sys: &System) -> Vec<FixState> {
+    let mut out = Vec::new();
+    for f in &sys.fixes {
+        let origin = |o: &MoveOrigin| FixData::Move { entries: o.entries(), time_origin: o.time_origin };
+        let data = match &f.kind {
+            FixKind::MoveVariable(m) => origin(&m.origin),
+            FixKind::MoveLinear(m) => origin(&m.origin),
+            FixKind::MoveWiggle(m) => origin(&m.origin),
+            FixKind::WallGranRegion(w) if w.model == super::fixes::WallModel::HookeHistory => {
+                let (nc, walls, h) = w.history_state();
+                FixData::Wall { ncontact: nc.to_vec(), walls: walls.to_vec(), history: h.to_vec() }
+            }
+            _ => continue,
+        };
+        out.push(FixState { id: f.id.clone(), style: f.kind.style().to_string(), data });
+    }
+    out
+}
+
+pub fn encode_fixes(states: &[FixState], e: &mut Encoder) {
+    e.tag(b"FIXS");
+    e.len(states.len());
+    for s in states {
+        e.str(&s.id);
+        e.str(&s.style);
+        match &s.data {
+            FixData::Move { entries, time_origin } => {
+                e.u8(0);
+                e.i64(*time_origin);
+                e.len(entries.len());
+                for (t, x) in entries {
+                    e.i64(*t);
+                    vec3(e, x);
+                }
+            }
+            FixData::Wall { ncontact, walls, history } => {
+                e.u8(1);
+                e.len(ncontact.len());
+                for i in 0..ncontact.len() {
+                    e.u64(ncontact[i] as u64);
+                    for w in walls[i] {
+                        e.u64(w as u64);
+                    }
+                    for h in &history[i] {
+                        e.f64s(h);
+                    }
+                }
+            }
+        }
+    }
+}
+
+pub fn decode_fixes(d: &mut Decoder, natoms: usize) -> Result<Vec<FixState>, RestartError> {
+    d.tag(b"FIXS")?;
+    let n = d.len(17)?;
+    let mut out = Vec::with_capacity(n);
+    for _ in 0..n {
+        let id = d.str()?;
+        let style = d.str()?;
+        let data = match d.u8()? {
+            0 => {
+                let time_origin = d.i64()?;
+                let m = d.len(32)?;
+                let mut entries = Vec::with_capacity(m);
+                for _ in 0..m {
+                    entries.push((d.i64()?, read_vec3(d)?));
+                }
+                FixData::Move { entries, time_origin }
+            }
+            1 => {
+                let m = d.len(32 + 72)?;
+                if m != natoms {
+                    return Err(d.corrupt(format!("fix {} keeps history for {} atoms, the file has {}", id, m, natoms)));
+                }
+                let (mut nc, mut walls, mut hist) = (Vec::with_capacity(m), Vec::with_capacity(m), Vec::with_capacity(m));
+                for _ in 0..m {
+                    let c = d.u64()? as usize;
+                    if c > 3 {
+                        return Err(d.corrupt(format!("fix {}: {} wall contacts for one atom", id, c)));
+                    }
+                    nc.push(c);
+                    walls.push([d.u64()? as usize, d.u64()? as usize, d.u64()? as usize]);
+                    hist.push([d.f64_3()?, d.f64_3()?, d.f64_3()?]);
+                }
+                FixData::Wall { ncontact: nc, walls, history: hist }
+            }
+            b => return Err(d.corrupt(format!("fix state code {}", b))),
+        };
+        out.push(FixState { id, style, data });
+    }
+    Ok(out)
+}
+
+/// Gives a newly defined fix the state a restart file kept for its ID and style. Returns false
+/// when the state does not fit the fix (another model, other atoms), which the caller reports.
+pub fn apply_fix_state(kind: &mut FixKind, data: &FixData, natoms: usize) -> bool {
+    match (kind, data) {
+        (FixKind::MoveVariable(m), FixData::Move { entries, time_origin }) => m.origin = MoveOrigin::from_entries(entries.clone(), *time_origin),
+        (FixKind::MoveLinear(m), FixData::Move { entries, time_origin }) => m.origin = MoveOrigin::from_entries(entries.clone(), *time_origin),
+        (FixKind::MoveWiggle(m), FixData::Move { entries, time_origin }) => m.origin = MoveOrigin::from_entries(entries.clone(), *time_origin),
+        (FixKind::WallGranRegion(w), FixData::Wall { ncontact, walls, history }) if ncontact.len() == natoms && w.model == super::fixes::WallModel::HookeHistory => {
+            w.restore_history(ncontact.clone(), walls.clone(), history.clone())
+        }
+        _ => return false,
+    }
+    true
+}
+
+impl System {
+    /// The setup of the first run after reading a restart written in the middle of a run: the
+    /// list, forces, torques and rebuild check are the file's, so the run goes on exactly where the
+    /// one that wrote it stopped (a normal `setup` would wrap atoms, rebuild and recompute forces
+    /// with full-step velocities, which changes the bits).
+    pub fn setup_resume(&mut self) -> Result<Vec<MixedPair>, EngineError> {
+        let mixed = match &mut self.pair {
+            Some(p) => p.init()?,
+            None => Vec::new(),
+        };
+        if self.fixes.iter().any(|f| matches!(f.kind, FixKind::NveSphere(_))) && self.atoms.radius.iter().any(|&r| r <= 0.0) {
+            return Err(EngineError::NotExtended);
+        }
+        Ok(mixed)
+    }
+}

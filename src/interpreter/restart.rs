@@ -1,0 +1,298 @@
+//! `write_restart`, `read_restart` and `restart N` (`src/write_restart.cpp`, `read_restart.cpp`,
+//! `output.cpp`): what the interpreter adds to the engine's state in a restart file (the
+//! `comm_modify vel` flag, whether a run was in progress), file names with `*`, and handing stored
+//! fix state to fixes the resumed deck re-defines with the same ID and style.
+
+use std::path::{Path, PathBuf};
+
+use crate::engine::fixes::Fix;
+use crate::engine::restart::{self as engine_restart, FixState, RunState};
+use crate::formats::restart::{self as container, Decoder, Encoder, RestartError};
+
+use super::args::Args;
+use super::error::DeckError;
+use super::Interpreter;
+
+/// Restart bookkeeping of one interpreter.
+#[derive(Debug, Default)]
+pub struct Restarts {
+    /// Fix state read from a restart file, waiting for a fix with the same ID and style.
+    pub stored_fixes: Vec<FixState>,
+    /// Set by `read_restart` of a file written during a run: the next run continues it exactly.
+    pub resume: Option<Resume>,
+    /// `restart N file` / `restart N file1 file2`.
+    pub periodic: Option<Periodic>,
+}
+
+#[derive(Clone, Debug)]
+pub struct Resume {
+    pub run: RunState,
+}
+
+#[derive(Clone, Debug)]
+pub struct Periodic {
+    pub every: i64,
+    pub files: Vec<String>,
+    /// Which of two toggled files is written next.
+    pub next: usize,
+}
+
+impl Periodic {
+    /// Due at multiples of N, never on the first step of a run (`Output::setup`).
+    pub fn due(&self, step: i64, firststep: i64) -> bool {
+        self.every > 0 && step % self.every == 0 && step != firststep
+    }
+}
+
+/// Where a run stands when a restart is written during it.
+#[derive(Clone, Copy, Debug)]
+pub struct InRun {
+    /// The run's clock origin and end (`start`/`stop` of `run`, else its first and last step).
+    pub beginstep: i64,
+    pub endstep: i64,
+    /// The run's last step.
+    pub laststep: i64,
+}
+
+/// The file name for a restart written at `step`: `*` becomes the step; a single `restart` file
+/// name without `*` gets `.step` appended (`restart.rst`), `write_restart` names are taken as given.
+pub fn file_for_step(name: &str, step: i64, append_step: bool) -> String {
+    if name.contains('*') {
+        name.replacen('*', &step.to_string(), 1)
+    } else if append_step {
+        format!("{}.{}", name, step)
+    } else {
+        name.to_string()
+    }
+}
+
+/// Encodes the interpreter's and the engine's state.
+fn payload(it: &Interpreter, in_run: Option<InRun>) -> Option<Vec<u8>> {
+    let sys = it.sys.as_ref()?;
+    let mut e = Encoder::default();
+    e.tag(b"SABL");
+    e.bool(in_run.is_some());
+    let r = in_run.unwrap_or(InRun { beginstep: sys.step, endstep: sys.step, laststep: sys.step });
+    e.i64(r.beginstep);
+    e.i64(r.endstep);
+    e.i64(r.laststep);
+    e.bool(it.comm_vel);
+    engine_restart::encode_system(sys, &mut e);
+    engine_restart::encode_fixes(&engine_restart::fix_states(sys), &mut e);
+    Some(e.buf)
+}
+
+/// Writes a restart file of the current state.
+pub fn write(it: &Interpreter, path: &Path, in_run: Option<InRun>) -> Result<(), RestartError> {
+    let p = payload(it, in_run).ok_or_else(|| RestartError::Write(path.display().to_string(), "no simulation box".into()))?;
+    container::write_file(path, &p)
+}
+
+/// `write_restart file`: the state between runs.
+pub fn write_restart(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
+    a.require(2)?;
+    if a.len() > 2 {
+        return Err(DeckError::unsupported(format!("write_restart keyword {}", a.word(2))).at_word(2).with_help("fileper and nfile split a restart across MPI ranks; sablier runs on one"));
+    }
+    let Some(sys) = it.sys.as_ref() else {
+        return Err(DeckError::illegal("Write_restart command before simulation box is defined").at_word(0));
+    };
+    if a.word(1).contains('%') {
+        return Err(DeckError::unsupported("restart file names with % (one file per MPI rank)").at_word(1));
+    }
+    if it.check_only() {
+        return Ok(());
+    }
+    let name = file_for_step(a.word(1), sys.step, false);
+    write(it, Path::new(&name), None).map_err(|e| DeckError::illegal(e.to_string()).at_word(1))
+}
+
+/// `restart 0`, `restart N root`, `restart N file1 file2`.
+pub fn restart(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
+    a.require(2)?;
+    if a.word(1).starts_with("v_") {
+        return Err(DeckError::unsupported("restart with a variable interval").at_word(1));
+    }
+    let every = a.int(1)?;
+    if every < 0 {
+        return Err(a.illegal(1));
+    }
+    if every == 0 {
+        if a.len() > 2 {
+            return Err(a.illegal(2));
+        }
+        it.restarts.periodic = None;
+        return Ok(());
+    }
+    let files: Vec<String> = match a.len() {
+        3 => vec![a.word(2).to_string()],
+        4 if !matches!(a.word(2), "fileper" | "nfile") => vec![a.word(2).to_string(), a.word(3).to_string()],
+        2 => return Err(a.illegal(1)),
+        _ => return Err(DeckError::unsupported(format!("restart keyword {}", a.word(a.len() - 2))).at_word(a.len() - 2)),
+    };
+    for (k, f) in files.iter().enumerate() {
+        if f.contains('%') {
+            return Err(DeckError::unsupported("restart file names with % (one file per MPI rank)").at_word(2 + k));
+        }
+    }
+    it.restarts.periodic = Some(Periodic { every, files, next: 0 });
+    Ok(())
+}
+
+/// The `restart N` file due at the end of this step, if any, written.
+pub fn periodic_write(it: &mut Interpreter, in_run: InRun, firststep: i64) -> Result<(), DeckError> {
+    let Some(step) = it.sys.as_ref().map(|s| s.step) else { return Ok(()) };
+    let Some(p) = it.restarts.periodic.as_mut() else { return Ok(()) };
+    if !p.due(step, firststep) {
+        return Ok(());
+    }
+    let name = if p.files.len() == 2 {
+        let n = p.files[p.next].clone();
+        p.next = 1 - p.next;
+        n
+    } else {
+        file_for_step(&p.files[0], step, true)
+    };
+    // Written on the last step of a run, the file is a state between runs: the next run's setup
+    // recomputes forces there too.
+    let mid = (step < in_run.laststep).then_some(in_run);
+    write(it, Path::new(&name), mid).map_err(|e| DeckError::runtime(e.to_string()))
+}
+
+/// `read_restart file` with LAMMPS's `*` (the file with the largest step).
+pub fn read_restart(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
+    a.require(2)?;
+    if it.sys.is_some() {
+        return Err(DeckError::illegal("Cannot read_restart after simulation box is defined").at_word(0));
+    }
+    match a.word(2) {
+        "" => {}
+        "remap" if a.len() == 3 => {}
+        _ => return Err(a.illegal(2)),
+    }
+    let pattern = a.word(1);
+    let path = if pattern.contains('*') { latest(pattern).map_err(|e| e.at_word(1))? } else { PathBuf::from(pattern) };
+    let name = path.display().to_string();
+    let bytes = container::read_file(&path).map_err(|e| {
+        let mut err = DeckError::illegal(e.to_string()).at_word(1);
+        if matches!(e, RestartError::Open(..)) {
+            err = err.with_help("the restart path is relative to the directory sablier runs in");
+        }
+        err
+    })?;
+    let (sys, in_run, comm_vel, fixes) = decode(&name, &bytes).map_err(|e| DeckError::illegal(e.to_string()).at_word(1))?;
+    let units = sys.units;
+    let mut msg = format!("Reading restart file ...\n  restart file = {}, sablier restart format {}\n", name, container::VERSION);
+    let g = |v: f64| crate::formats::cfmt::format_f64("%#.8g", v).unwrap_or_else(|_| v.to_string());
+    let d = &sys.domain;
+    msg += &format!("  orthogonal box = ({} {} {}) to ({} {} {})\n", g(d.lo[0]), g(d.lo[1]), g(d.lo[2]), g(d.hi[0]), g(d.hi[1]), g(d.hi[2]));
+    msg += &format!("  1 by 1 by 1 MPI processor grid\n  {} atoms\n", sys.atoms.len());
+    if let Some((r, _)) = &in_run {
+        msg += &format!("  written during a run at step {}: continue it with `run {} upto start {} stop {}`\n", sys.step, r.laststep, r.beginstep, r.endstep);
+    }
+    it.console.message(&msg);
+    it.units = units;
+    it.boundary = d.boundary;
+    it.atom_style = Some("sphere".into());
+    it.comm_vel = comm_vel;
+    if sys.pair.is_some() {
+        it.pair_style = Some("granular".into());
+    }
+    it.plan.data_file = Some(name);
+    it.sys = Some(sys);
+    // The timestep is the file's (LAMMPS stores it); neighbor settings given before apply.
+    it.plan.pending_dt = None;
+    super::commands::apply_pending(it);
+    it.restarts.stored_fixes = fixes;
+    it.restarts.resume = in_run.map(|(_, run)| Resume { run });
+    Ok(())
+}
+
+type Decoded = (crate::engine::system::System, Option<(InRun, RunState)>, bool, Vec<FixState>);
+
+fn decode(name: &str, bytes: &[u8]) -> Result<Decoded, RestartError> {
+    let mut d = Decoder::new(name, bytes);
+    d.tag(b"SABL")?;
+    let mid = d.bool()?;
+    let beginstep = d.i64()?;
+    let endstep = d.i64()?;
+    let laststep = d.i64()?;
+    let comm_vel = d.bool()?;
+    let (sys, run) = engine_restart::decode_system(&mut d)?;
+    let fixes = engine_restart::decode_fixes(&mut d, sys.atoms.len())?;
+    d.finish()?;
+    let in_run = mid.then_some((InRun { beginstep, endstep, laststep }, run));
+    Ok((sys, in_run, comm_vel, fixes))
+}
+
+/// The existing file matching `pattern` (one `*`) with the largest step in place of the `*`.
+fn latest(pattern: &str) -> Result<PathBuf, DeckError> {
+    let path = Path::new(pattern);
+    let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    let file = path.file_name().and_then(|f| f.to_str()).unwrap_or("");
+    let Some((pre, post)) = file.split_once('*') else {
+        return Err(DeckError::illegal("Wildcard in restart file name must be in the file name, not a folder"));
+    };
+    let mut best: Option<(i64, PathBuf)> = None;
+    if let Ok(rd) = std::fs::read_dir(dir) {
+        for entry in rd.flatten() {
+            let n = entry.file_name();
+            let Some(n) = n.to_str() else { continue };
+            if n.len() < pre.len() + post.len() {
+                continue;
+            }
+            let Some(mid) = n.strip_prefix(pre).and_then(|r| r.strip_suffix(post)) else { continue };
+            let Ok(step) = mid.parse::<i64>() else { continue };
+            if best.as_ref().is_none_or(|(b, _)| step > *b) {
+                best = Some((step, dir.join(n)));
+            }
+        }
+    }
+    best.map(|(_, p)| p).ok_or_else(|| DeckError::illegal(format!("Found no restart file matching pattern {}", pattern)).with_help("no file in that folder has a step number in place of the `*`"))
+}
+
+/// A fix just defined by the deck takes the state a restart file kept for its ID and style.
+pub fn restore_fix(it: &mut Interpreter, fix: &mut Fix) {
+    let style = fix.kind.style();
+    let Some(k) = it.restarts.stored_fixes.iter().position(|s| s.id == fix.id && s.style == style) else { return };
+    let state = it.restarts.stored_fixes.remove(k);
+    let natoms = it.sys.as_ref().map(|s| s.atoms.len()).unwrap_or(0);
+    if engine_restart::apply_fix_state(&mut fix.kind, &state.data, natoms) {
+        it.console.message(&format!("Resetting peratom fix info from restart file:\n  fix style: {}, fix ID: {}\n", style, fix.id));
+    } else {
+        it.warn(format!("fix {} ({}) does not match the state the restart file kept for it; it starts afresh", fix.id, style));
+    }
+}
+
+/// At the first run after `read_restart`: state no fix claimed is dropped, with LAMMPS's message.
+pub fn discard_unclaimed(it: &mut Interpreter) {
+    if it.restarts.stored_fixes.is_empty() {
+        return;
+    }
+    let mut msg = String::from("Unused restart file peratom fix info:\n");
+    for s in std::mem::take(&mut it.restarts.stored_fixes) {
+        msg += &format!("  fix style: {}, fix ID: {}\n", s.style, s.id);
+    }
+    it.console.message(&msg);
+}
+
+/// Whether the first run after reading a mid-run restart can go on from the stored list and
+/// forces: same neighbor settings and a list that covers the atoms. Otherwise it warns and sets up
+/// afresh (still correct physics, no longer bit-identical to the run that wrote the file).
+pub fn take_resume(it: &mut Interpreter) -> bool {
+    let Some(r) = it.restarts.resume.take() else { return false };
+    let Some(sys) = it.sys.as_ref() else { return false };
+    let s = &sys.neighbor.settings;
+    let same = s.skin.to_bits() == r.run.settings.skin.to_bits()
+        && s.every == r.run.settings.every
+        && s.delay == r.run.settings.delay
+        && s.check == r.run.settings.check
+        && s.exclude == r.run.settings.exclude;
+    let list_ok = sys.neighbor.list.start.len() == sys.atoms.len() + 1;
+    if same && list_ok {
+        return true;
+    }
+    let why = if same { "its neighbor list does not cover the atoms" } else { "the neighbor settings differ from the ones it was written with" };
+    it.warn(format!("the restart file was written during a run, but {}: this run rebuilds the list and recomputes forces, so it is not bit-identical to the run that wrote it", why));
+    false
+}

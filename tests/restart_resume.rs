@@ -1,0 +1,156 @@
+//! Restart files: two tap cycles of the smooth cylinder run in one go and split by write_restart /
+//! read_restart must give byte-identical dumps (sablier's promise; LAMMPS only promises statistics for
+//! granular restarts), and damaged or foreign files must be refused with a located error.
+//!
+//! Why byte-identity is a meaningful check here: the scene is chaotic (lammps-subset.md, finding 5:
+//! a reordered sum grows to 1e-12 per atom in 2000 steps), so any state the file failed to carry
+//! (pair or wall shear history, fix move's origin, the box's shrink-wrap floor, dt, time) shows up in
+//! the %.17g dumps. `wall_history_is_needed` shows the comparison does fail when one piece is dropped.
+
+mod common;
+
+use std::path::Path;
+
+use common::{root, sablier, text};
+
+/// 2 cycles of 200 tap + 300 relaxation steps (dumps every 100 steps), split after cycle 1.
+const CYCLES: &[&str] = &["-var", "nCyc", "2", "-var", "split", "1", "-var", "tapSteps", "200", "-var", "relaxSteps", "300"];
+
+/// Runs the deck with `CYCLES` (unless `extra` brings its own cycle settings) and `extra`.
+fn run_deck(dir: &Path, out: &str, extra: &[&str]) -> std::process::Output {
+    let mut all: Vec<&str> = if extra.contains(&"nCyc") { Vec::new() } else { CYCLES.to_vec() };
+    all.extend_from_slice(extra);
+    let extra = &all[..];
+    let deck = root().join("tests/decks/restart_taps.in");
+    let data = root().join("reference/configs/smooth_cyl.data");
+    let mut cmd = sablier();
+    cmd.current_dir(dir).args(["-in", deck.to_str().unwrap(), "-log", "none", "-echo", "none", "-var", "data", data.to_str().unwrap(), "-var", "out", out]);
+    cmd.args(extra);
+    cmd.output().expect("cannot start sablier")
+}
+
+fn ok(o: &std::process::Output) -> String {
+    let t = text(o);
+    assert!(o.status.success(), "sablier failed: {}", t);
+    t
+}
+
+#[test]
+fn split_by_write_restart_is_byte_identical() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
+    ok(&run_deck(dir, "full", &[]));
+    ok(&run_deck(dir, "split", &["-var", "phase", "1"]));
+    assert!(dir.join("split/split.restart").exists());
+    let second = ok(&run_deck(dir, "split", &["-var", "phase", "2"]));
+    assert!(second.contains("Resetting peratom fix info from restart file:\n  fix style: wall/gran/region, fix ID: 1"), "{}", second);
+    // Every snapshot of cycle 2 (steps 600..1000), the final one included, byte for byte.
+    for step in (600..=1000).step_by(100) {
+        let name = format!("dump.{}.txt", step);
+        let a = std::fs::read(dir.join("full").join(&name)).unwrap();
+        let b = std::fs::read(dir.join("split").join(&name)).unwrap_or_else(|_| panic!("resumed run wrote no {}", name));
+        assert!(a == b, "{} differs between the uninterrupted and the restarted run", name);
+    }
+    // The particles did move in cycle 2, so equal files are not two copies of a frozen state.
+    let s500 = std::fs::read(dir.join("full/dump.500.txt")).unwrap();
+    let s1000 = std::fs::read(dir.join("full/dump.1000.txt")).unwrap();
+    assert!(s500 != s1000, "the packing did not move in cycle 2");
+}
+
+#[test]
+fn wall_history_is_needed() {
+    // The same split, but the wall fix is re-defined under another ID, so its shear history stays in
+    // the file (LAMMPS's rule: state goes to a fix with the same ID and style). The run must differ.
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
+    ok(&run_deck(dir, "full", &[]));
+    ok(&run_deck(dir, "split", &["-var", "phase", "1"]));
+    let second = ok(&run_deck(dir, "split", &["-var", "phase", "2", "-var", "wallId", "9"]));
+    assert!(second.contains("Unused restart file peratom fix info:\n  fix style: wall/gran/region, fix ID: 1"), "{}", second);
+    let a = std::fs::read(dir.join("full/dump.1000.txt")).unwrap();
+    let b = std::fs::read(dir.join("split/dump.1000.txt")).unwrap();
+    assert!(a != b, "dropping the wall history changed nothing: the test could not detect a missing piece of state");
+}
+
+/// A deck that only reads `file`, located at the file name.
+fn read_only(dir: &Path, file: &str) -> std::process::Output {
+    std::fs::write(dir.join("in.read"), format!("units si\nread_restart {}\nrun 1\n", file)).unwrap();
+    let mut cmd = sablier();
+    cmd.current_dir(dir).args(["-in", "in.read", "-log", "none", "-echo", "none"]);
+    cmd.output().unwrap()
+}
+
+fn assert_refused(o: &std::process::Output, message: &str) {
+    let t = text(o);
+    assert_eq!(o.status.code(), Some(1), "{}", t);
+    assert!(t.contains(message), "expected `{}` in:\n{}", message, t);
+    // Located at the file name: line 2, column 14 of in.read.
+    assert!(t.contains("in.read:2:14"), "no location in:\n{}", t);
+    assert!(!t.contains("panicked"), "{}", t);
+}
+
+#[test]
+fn damaged_and_foreign_files_are_refused() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
+    ok(&run_deck(dir, "split", &["-var", "phase", "1", "-var", "split", "1", "-var", "nCyc", "1", "-var", "tapSteps", "5", "-var", "relaxSteps", "5"]));
+    let good = std::fs::read(dir.join("split/split.restart")).unwrap();
+    // A flipped bit in the middle (an atom's coordinate).
+    let mut flipped = good.clone();
+    let mid = flipped.len() / 2;
+    flipped[mid] ^= 0x10;
+    std::fs::write(dir.join("flipped.restart"), &flipped).unwrap();
+    assert_refused(&read_only(dir, "flipped.restart"), "is damaged: checksum");
+    // Cut short, as a copy interrupted by a full disk.
+    std::fs::write(dir.join("short.restart"), &good[..good.len() * 2 / 3]).unwrap();
+    assert_refused(&read_only(dir, "short.restart"), "is truncated");
+    // Another program's file (here a LAMMPS data file).
+    std::fs::copy(root().join("reference/configs/smooth_cyl.data"), dir.join("data.restart")).unwrap();
+    assert_refused(&read_only(dir, "data.restart"), "not a sablier restart file");
+    // A future format version.
+    let mut v2 = good.clone();
+    v2[16] = 2;
+    std::fs::write(dir.join("v2.restart"), &v2).unwrap();
+    assert_refused(&read_only(dir, "v2.restart"), "has format version 2; this sablier reads version 1");
+    assert_refused(&read_only(dir, "missing.restart"), "Cannot open restart file missing.restart: No such file or directory");
+    // The intact file reads and runs.
+    let o = read_only(dir, "split/split.restart");
+    assert!(o.status.success(), "{}", text(&o));
+}
+
+#[test]
+fn restart_every_n_toggles_two_files_and_resumes_mid_run() {
+    // `restart 150 a b` during the uninterrupted run writes a at 150, b at 300, a at 450 ... The last
+    // one before the end of cycle 1's relaxation run (step 450 -> file a) is mid-run: resuming from it
+    // with `run 500 upto start 200 stop 500` and then cycle 2 reproduces the final dump.
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
+    let deck = root().join("tests/decks/restart_taps.in");
+    let text_deck = std::fs::read_to_string(&deck).unwrap().replace("thermo      100\n", "thermo      100\nrestart 150 ${out}/a.restart ${out}/b.restart\n");
+    std::fs::write(dir.join("taps.in"), text_deck).unwrap();
+    let data = root().join("reference/configs/smooth_cyl.data");
+    let go = |out: &str, extra: &[&str]| {
+        let mut cmd = sablier();
+        cmd.current_dir(dir).args(["-in", "taps.in", "-log", "none", "-echo", "none", "-var", "data", data.to_str().unwrap(), "-var", "out", out]).args(CYCLES).args(extra);
+        ok(&cmd.output().unwrap())
+    };
+    go("full", &[]);
+    // Steps 150 (a), 300 (b), 450 (a), 600 (b), 750 (a), 900 (b): take a copy of a as it was at 450 by
+    // re-running cycle 1 only.
+    go("first", &["-var", "phase", "1"]);
+    let a = dir.join("first/a.restart");
+    assert!(a.exists() && dir.join("first/b.restart").exists());
+    // a holds step 450 (mid relaxation of cycle 1: the relaxation runs from 200 to 500).
+    std::fs::copy(&a, dir.join("at450.restart")).unwrap();
+    let resumed = std::fs::read_to_string(dir.join("taps.in")).unwrap().replace(
+        "if \"${resume} > 0\" then \"jump SELF finishtap\"\n",
+        "if \"${resume} > 0\" then \"jump SELF finishtap\"\nif \"${phase} == 3\" then \"jump SELF finishrelax\"\n",
+    )
+    .replace("label done\n", "jump SELF done\nlabel finishrelax\nrun 500 upto start 200 stop 500\nvariable c0 equal 2\njump SELF kickloop\nlabel done\n");
+    std::fs::write(dir.join("taps.in"), resumed).unwrap();
+    let o = go("resumed", &["-var", "phase", "3", "-var", "restart", dir.join("at450.restart").to_str().unwrap()]);
+    assert!(o.contains("written during a run at step 450: continue it with `run 500 upto start 200 stop 500`"), "{}", o);
+    let full = std::fs::read(dir.join("full/dump.1000.txt")).unwrap();
+    let res = std::fs::read(dir.join("resumed/dump.1000.txt")).unwrap();
+    assert!(full == res, "resuming from the mid-run restart at step 450 changed the final dump");
+}
