@@ -562,10 +562,11 @@ fn atom_outside_a_non_periodic_box() {
 
 #[test]
 fn unwritable_dump_folder() {
+    // LAMMPS fails at `run` (the dump opens its file there); the location is the file name in `dump`.
     let body = format!("read_data data\n{PHYSICS}dump d all custom 10 nodir/sub/d.*.txt id x y z\nrun 10\n");
     fails(&deck(&body), &[("data", DATA)], Expect {
-        message: "Cannot open dump file",
-        file: "deck.in", line: 11, col: 1, word: "run",
+        message: "Cannot open dump file nodir/sub/d.0.txt: No such file or directory",
+        file: "deck.in", line: 10, col: 22, word: "nodir/sub/d.*.txt",
         lmp: Lmp::Fails("Cannot open dump file"),
     });
 }

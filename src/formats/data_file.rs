@@ -56,8 +56,9 @@ fn float(w: &str) -> Option<f64> {
 
 pub fn read(path: &Path) -> Result<DataFile, DataError> {
     let file = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| DataError { file: file.clone(), line: 0, message: format!("Cannot open file {}: {}", file, e) })?;
-    parse(&text, &file)
+    let bytes = std::fs::read(path).map_err(|e| DataError { file: file.clone(), line: 0, message: format!("Cannot open file {}: {}", file, crate::interpreter::error::io_reason(&e)) })?;
+    // LAMMPS reads bytes: a stray non-UTF-8 byte is just an unknown word, reported with its line.
+    parse(&String::from_utf8_lossy(&bytes), &file)
 }
 
 pub fn parse(text: &str, file: &str) -> Result<DataFile, DataError> {
@@ -86,15 +87,19 @@ pub fn parse(text: &str, file: &str) -> Result<DataFile, DataError> {
                 "yhi" => 1,
                 _ => 2,
             };
-            d.lo[k] = float(w[0]).ok_or_else(|| err(n, format!("Invalid box bound '{}'", w[0])))?;
-            d.hi[k] = float(w[1]).ok_or_else(|| err(n, format!("Invalid box bound '{}'", w[1])))?;
+            d.lo[k] = float(w[0]).filter(|v| v.is_finite()).ok_or_else(|| err(n, format!("Invalid box bound '{}'", w[0])))?;
+            d.hi[k] = float(w[1]).filter(|v| v.is_finite()).ok_or_else(|| err(n, format!("Invalid box bound '{}'", w[1])))?;
+            // `Domain::set_initial_box`; an inverted box would also make periodic wrapping loop forever.
+            if d.lo[k] >= d.hi[k] {
+                return Err(err(n, format!("Box bounds are invalid or missing: {} {} gives {} >= {}", w[2], w[3], w[0], w[1])));
+            }
         } else if w.len() >= 2 && ["bonds", "angles", "dihedrals", "impropers"].contains(&w[w.len() - 1]) && num::<u64>(w[0]).is_some() {
             if num::<u64>(w[0]) != Some(0) {
                 return Err(err(n, format!("{} are not supported by atom_style sphere", w[w.len() - 1])));
             }
         } else if w.len() >= 3 && w.last() == Some(&"types") {
             // bond/angle/... type counts: irrelevant for sphere.
-        } else if w.len() == 4 && w[1..] == ["xy", "xz", "yz"] {
+        } else if w.len() == 6 && w[3..] == ["xy", "xz", "yz"] {
             return Err(err(n, "Triclinic boxes are not supported by sablier".into()));
         } else {
             let hint = raw.split_once('#').map(|(_, h)| h.trim().to_string()).filter(|h| !h.is_empty());
@@ -103,6 +108,13 @@ pub fn parse(text: &str, file: &str) -> Result<DataFile, DataError> {
             break;
         }
         i += 1;
+    }
+    if section.is_none() && d.natoms > 0 {
+        // The header ended with the file: the Atoms section it announces is missing (`ReadData::header`).
+        return Err(err(lines.len().max(1), "Unexpected end of data file".into()));
+    }
+    if lines.iter().skip(1).all(|l| l.split('#').next().unwrap_or("").trim().is_empty()) {
+        return Err(err(lines.len().max(1), "Unexpected end of data file".into()));
     }
     if d.natoms > 0 && d.ntypes == 0 {
         return Err(err(i, "Invalid atom type count 0".into()));

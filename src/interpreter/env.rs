@@ -70,7 +70,7 @@ impl Env<'_> {
         match v {
             VarStyle::Equal { expr, .. } => {
                 if self.depth > 64 {
-                    return Err(err(format!("Variable {} references itself", name)));
+                    return Err(err(format!("Variable {}: has a circular dependency", name)));
                 }
                 let expr = expr.clone().map_err(|m| err(name_variable_error(name, m)))?;
                 self.depth += 1;

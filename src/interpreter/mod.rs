@@ -97,6 +97,10 @@ pub struct Interpreter {
     /// Running counter of fix definitions, for hook order between engine fixes and prints.
     pub fix_counter: usize,
     pub thermo: Thermo,
+    /// Where each dump's file name was written, so a failure to open it at `run` points there.
+    pub dump_sites: HashMap<String, Location>,
+    /// Fingerprints of the state at each `jump` taken, to stop a loop that can never end.
+    jump_states: HashSet<u64>,
     /// Restart files read, written and pending (`restart.rs`).
     pub restarts: restart::Restarts,
     pub clock: RunClock,
@@ -140,6 +144,8 @@ impl Interpreter {
             fix_order: Vec::new(),
             fix_counter: 0,
             thermo: Thermo::default(),
+            dump_sites: HashMap::new(),
+            jump_states: HashSet::new(),
             restarts: restart::Restarts::default(),
             clock: RunClock::default(),
             rng: Rng::default(),
@@ -378,6 +384,10 @@ impl Interpreter {
             if !self.jumps_taken.insert(key) {
                 return Ok(());
             }
+        } else if !self.jump_states.insert(self.jump_fingerprint(file, label)) {
+            return Err(DeckError::illegal(format!("Infinite loop: jump {} {} comes back with every variable and the step as they were the last time", file, label.unwrap_or("")).trim_end().to_string())
+                .at_word(0)
+                .with_help("nothing in this loop changes: advance its loop variable with `next` before the `jump` (LAMMPS would repeat it forever)"));
         }
         if file == "SELF" {
             if let Some(f) = self.files.last_mut() {
@@ -391,7 +401,27 @@ impl Interpreter {
         Ok(())
     }
 
+    /// The interpreter is deterministic, so coming back to the same `jump` with the same variables, step and
+    /// random state means the deck repeats forever.
+    fn jump_fingerprint(&self, file: &str, label: Option<&str>) -> u64 {
+        use std::hash::{Hash, Hasher};
+        let mut h = std::collections::hash_map::DefaultHasher::new();
+        (file, label, &self.cur.file, self.cur.line.as_ref().map(|l| l.first_line), self.files.len()).hash(&mut h);
+        self.sys.as_ref().map(|s| (s.step, s.atoms.len(), s.fixes.len())).hash(&mut h);
+        for name in self.vars.names() {
+            name.hash(&mut h);
+            format!("{:?}", self.vars.get(name)).hash(&mut h);
+        }
+        format!("{:?}", self.rng).hash(&mut h);
+        h.finish()
+    }
+
     pub fn include(&mut self, file: &str) -> Result<(), DeckError> {
+        // LAMMPS's `maxfile` (16 input files open at once): an include of itself would otherwise recurse
+        // until memory runs out.
+        if self.files.len() >= 16 {
+            return Err(DeckError::illegal("Too many nested levels of input scripts").at_word(1).with_help("an include chain 16 files deep: does a file include itself?"));
+        }
         self.open_file(Path::new(file))
     }
 

@@ -50,7 +50,7 @@ fn parse_run(it: &Interpreter, a: &Args) -> Result<RunArgs, DeckError> {
     let step = it.sys.as_ref().map(|s| s.step).unwrap_or(0);
     let n = if upto { n - step } else { n };
     if n < 0 {
-        return Err(DeckError::illegal("Invalid run command N value").at_word(1).with_help(if upto { format!("the current step is already {}", step) } else { "N must be >= 0".into() }));
+        return Err(DeckError::illegal(if upto { "Invalid run command upto value" } else { "Invalid run command N value" }).at_word(1).with_help(if upto { format!("the current step is already {}", step) } else { "N must be >= 0".into() }));
     }
     if let Some((s, w)) = start {
         if s > step {
@@ -161,8 +161,10 @@ fn run_steps(it: &mut Interpreter, n: i64, start: Option<i64>, stop: Option<i64>
     let laststep = step0 + n;
     it.clock = RunClock { running: true, firststep: step0, beginstep: start.unwrap_or(step0), endstep: stop.unwrap_or(laststep) };
     let in_run = InRun { beginstep: it.clock.beginstep, endstep: it.clock.endstep, laststep };
-    for d in &mut it.dumps {
-        d.init().map_err(|e| DeckError::runtime(e.to_string()).with_help("create the dump's directory first (e.g. `shell mkdir dir`)"))?;
+    for k in 0..it.dumps.len() {
+        if let Err(e) = it.dumps[k].init() {
+            return Err(dump_error(it, k, e));
+        }
     }
     restart::discard_unclaimed(it);
     let resume = restart::take_resume(it);
@@ -304,13 +306,28 @@ fn end_of_step_prints(it: &mut Interpreter, _setup: bool) -> Result<(), DeckErro
 fn write_dumps(it: &mut Interpreter) -> Result<(), DeckError> {
     let Some(sys) = it.sys.as_ref() else { return Ok(()) };
     let step = sys.step;
-    for d in &mut it.dumps {
+    for k in 0..it.dumps.len() {
+        let d = &mut it.dumps[k];
         if d.due(step) {
             let bit = sys.group_bit(&d.group).unwrap_or(1);
-            d.write(sys, bit).map_err(|e| DeckError::runtime(e.to_string()))?;
+            if let Err(e) = d.write(sys, bit) {
+                return Err(dump_error(it, k, e));
+            }
         }
     }
     Ok(())
+}
+
+/// A dump that cannot be opened or written is reported at its file name in the `dump` command.
+fn dump_error(it: &Interpreter, k: usize, e: crate::outputs::dump::DumpError) -> DeckError {
+    let mut err = DeckError::runtime(e.to_string());
+    if matches!(e, crate::outputs::dump::DumpError::Open(..)) {
+        err = err.with_help("create the dump's directory first (e.g. `shell mkdir dir`) and check it is writable");
+    }
+    match it.dump_sites.get(&it.dumps[k].id) {
+        Some(loc) => err.at(loc.clone()),
+        None => err,
+    }
 }
 
 fn thermo_line(it: &mut Interpreter) -> Result<(), DeckError> {

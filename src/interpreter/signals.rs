@@ -12,6 +12,9 @@ pub const SIGNAL_RESTART: &str = "interrupted.*.restart";
 /// Exit status after a signal (128 + SIGINT, what shells report for an interrupted program).
 pub const EXIT_INTERRUPTED: u8 = 130;
 
+/// Seconds a signalled run has to reach the end of its step and write the restart.
+const GRACE_SECONDS: libc::c_uint = 60;
+
 static PENDING: AtomicI32 = AtomicI32::new(0);
 
 extern "C" fn on_signal(sig: libc::c_int) {
@@ -19,6 +22,9 @@ extern "C" fn on_signal(sig: libc::c_int) {
     if PENDING.swap(sig, Ordering::SeqCst) != 0 {
         unsafe { libc::_exit(EXIT_INTERRUPTED as libc::c_int) };
     }
+    // If no step end or command end comes within the grace time (a long read, a stuck loop), SIGALRM's
+    // default action ends the process, so `timeout` and `kill` still work.
+    unsafe { libc::alarm(GRACE_SECONDS) };
 }
 
 /// Installs the handlers (the run mode only: `check` and `analyze` keep the default behaviour).

@@ -146,7 +146,7 @@ impl DumpCustom {
     /// Run init: a single-file dump opens (and truncates) its file at the first run.
     pub fn init(&mut self) -> Result<(), DumpError> {
         if !self.per_step() && self.out.is_none() {
-            let f = File::create(&self.file).map_err(|e| DumpError::Open(self.file.clone(), e.to_string()))?;
+            let f = File::create(&self.file).map_err(|e| DumpError::Open(self.file.clone(), crate::interpreter::error::io_reason(&e)))?;
             self.out = Some(BufWriter::new(f));
         }
         Ok(())
@@ -239,7 +239,7 @@ impl DumpCustom {
         if self.per_step() {
             let name = self.file_for(step);
             let tmp = format!("{}.partial", name);
-            std::fs::write(&tmp, buf.as_bytes()).map_err(|e| DumpError::Open(name.clone(), e.to_string()))?;
+            std::fs::write(&tmp, buf.as_bytes()).map_err(|e| DumpError::Open(name.clone(), crate::interpreter::error::io_reason(&e)))?;
             std::fs::rename(&tmp, &name).map_err(|e| wr(e, &name))?;
         } else {
             self.init()?;

@@ -48,6 +48,9 @@ pub fn dump(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
         }
     }
     let columns = (6..a.len()).map(|i| a.word(i)).collect::<Vec<_>>().join(" ");
+    if let Some(loc) = it.word_location(5) {
+        it.dump_sites.insert(id.clone(), loc);
+    }
     it.dumps.push(DumpCustom::new(id, group, every, file, fields, columns));
     Ok(())
 }

@@ -170,7 +170,7 @@ pub fn read_data(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     let d = data_file::read(&path).map_err(|e| {
         let mut err = DeckError::illegal(e.to_string()).at_word(1);
         if e.line == 0 {
-            err = DeckError::illegal(format!("Cannot open file {}: No such file or directory", a.word(1))).at_word(1).with_help("the data file path is relative to the directory sablier runs in");
+            err = DeckError::illegal(e.message.clone()).at_word(1).with_help("the data file path is relative to the directory sablier runs in");
         }
         err
     })?;
@@ -195,6 +195,13 @@ pub fn read_data(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
                 }
             } else {
                 let p = hi[k] - lo[k];
+                // LAMMPS wraps one period at a time (`Domain::remap`); so do we, but an atom millions of
+                // periods away would take forever (or never move, once x + p == x), and overflow its image.
+                if ((x[k] - lo[k]) / p).abs() > 1.0e6 {
+                    return Err(DeckError::illegal("Atom coordinate is too far outside the periodic box")
+                        .at_word(1)
+                        .with_help(format!("atom {} (data file line {}) lies more than a million box lengths away along a periodic axis", row.id, row.line)));
+                }
                 while x[k] < lo[k] {
                     x[k] += p;
                     image[k] -= 1;
