@@ -210,6 +210,11 @@ pub fn read_restart(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
 
 type Decoded = (crate::engine::system::System, Option<(InRun, RunState)>, bool, Vec<FixState>);
 
+/// The engine state of a restart payload (what follows the framing), for the fuzz target.
+pub fn decode_payload(name: &str, bytes: &[u8]) -> Result<crate::engine::system::System, RestartError> {
+    decode(name, bytes).map(|d| d.0)
+}
+
 fn decode(name: &str, bytes: &[u8]) -> Result<Decoded, RestartError> {
     let mut d = Decoder::new(name, bytes);
     d.tag(b"SABL")?;
