@@ -15,6 +15,9 @@ pub const MAGIC: &[u8; 16] = b"SABLIER-RESTART\0";
 /// Bumped whenever the payload layout changes; older files are refused with a clear message.
 pub const VERSION: u32 = 1;
 
+/// The first bytes of a LAMMPS restart file (`MAGIC_STRING` of `src/lmprestart.h`, with its NUL).
+const LAMMPS_MAGIC: &[u8] = b"LammpS RestartT\0";
+
 const HEADER: usize = 16 + 4 + 8;
 
 #[derive(Debug, thiserror::Error)]
@@ -23,8 +26,10 @@ pub enum RestartError {
     Open(String, String),
     #[error("Cannot write restart file {0}: {1}")]
     Write(String, String),
-    #[error("Invalid restart file {0}: not a sablier restart file (a LAMMPS restart is not readable by sablier: convert it with `lmp -restart2data`)")]
+    #[error("Invalid restart file {0}: not a sablier restart file")]
     NotRestart(String),
+    #[error("Restart file {0} was written by LAMMPS; sablier reads only its own restart files: convert it with `lmp -restart2data {0} FILE.data` and use read_data")]
+    Lammps(String),
     #[error("Restart file {0} has format version {1}; this sablier reads version {2}")]
     Version(String, u32, u32),
     #[error("Restart file {0} is truncated: {1}")]
@@ -86,6 +91,9 @@ pub fn read_file(path: &Path) -> Result<Vec<u8>, RestartError> {
 
 /// Checks magic, version, length and checksum of a whole file's bytes.
 pub fn unframe<'a>(name: &str, bytes: &'a [u8]) -> Result<&'a [u8], RestartError> {
+    if bytes.starts_with(LAMMPS_MAGIC) {
+        return Err(RestartError::Lammps(name.to_string()));
+    }
     if bytes.len() < MAGIC.len() || &bytes[..MAGIC.len()] != MAGIC {
         return Err(RestartError::NotRestart(name.to_string()));
     }
