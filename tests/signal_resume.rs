@@ -84,5 +84,5 @@ fn sigterm_also_stops_cleanly_with_a_readable_restart() {
     std::fs::write(dir.join("in.cont"), format!("read_restart interrupted.{}.restart\nfix 2 libre nve/sphere\nrun 10\n", step)).unwrap();
     let o = sablier().current_dir(dir).args(["-in", "in.cont", "-log", "none", "-echo", "none"]).output().unwrap();
     assert!(o.status.success(), "{}", text(&o));
-    assert!(text(&o).contains(&format!("Unused restart file peratom fix info:\n  fix style: wall/gran/region, fix ID: 1\n  fix style: move, fix ID: shake")), "{}", text(&o));
+    assert!(text(&o).contains("Unused restart file peratom fix info:\n  fix style: wall/gran/region, fix ID: 1\n  fix style: move, fix ID: shake"), "{}", text(&o));
 }

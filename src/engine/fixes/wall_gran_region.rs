@@ -31,6 +31,9 @@ pub struct WallGranRegion {
     contacts: [Contact; CMAX],
 }
 
+/// Per-atom contact counts, face ids and shear vectors, borrowed for a restart file.
+pub type WallHistory<'a> = (&'a [usize], &'a [[usize; 3]], &'a [[[f64; 3]; 3]]);
+
 #[derive(Debug, thiserror::Error)]
 pub enum WallError {
     #[error("Too many wall/gran/region contacts for one particle")]
@@ -65,7 +68,7 @@ impl WallGranRegion {
 
     /// Per-atom contact history (contact count, face ids, shear vectors), for restart files
     /// (`FixWallGran::pack_restart`).
-    pub fn history_state(&self) -> (&[usize], &[[usize; 3]], &[[[f64; 3]; 3]]) {
+    pub fn history_state(&self) -> WallHistory<'_> {
         (&self.ncontact, &self.walls, &self.history)
     }
 
