@@ -15,6 +15,11 @@
 //!   envelope being one sample of a chaotic growth; a real difference (a lost contact history, a missed pair)
 //!   shows up as a jump of 1e-6 or more within a few steps, orders of magnitude above it (a history lost at a
 //!   periodic wrap gave 1e-4 d within 1000 steps).
+//! * the cylinders (no periodic axis) must agree with lmp to the last bit over all 10,100 steps: every force sum
+//!   is in LAMMPS's order once the storage order follows its spatial sort (atom_modify sort, every 1000 steps),
+//!   so any nonzero deviation there is a change of arithmetic, not chaos. The periodic boxes differ from the
+//!   first steps at 1e-15 (LAMMPS's ghost images are summed in its communication order) and are held to the
+//!   envelope only.
 //! * statistics at the end: the grains' barycentre height differs from lmp's by at most 10 x the envelope
 //!   difference + 1e-12.
 //!
@@ -111,7 +116,7 @@ fn run(prog: std::process::Command, deck: &str, data: &str, out: &Path, skin: &s
     assert!(o.status.success(), "{} failed on {}:\n{}", out.display(), deck.display(), common::text(&o));
 }
 
-fn scene(deck: &str, data: &str) {
+fn scene(deck: &str, data: &str, bit_identical: bool) {
     if !common::lmp_available() {
         return;
     }
@@ -142,6 +147,9 @@ fn scene(deck: &str, data: &str) {
             }
         }
         report += "\n";
+        if bit_identical && d_sab.iter().any(|&d| d != 0.0) {
+            failures.push(format!("step {step}: not bit-identical to lmp (|dx| {:.3e}, |dv| {:.3e}, |dw| {:.3e})", d_sab[0], d_sab[1], d_sab[2]));
+        }
         if step <= 500 && d_sab[0] > 1e-12 {
             failures.push(format!("step {step}: |dx| {:.3e} > 1e-12 (short horizon)", d_sab[0]));
         }
@@ -158,22 +166,57 @@ fn scene(deck: &str, data: &str) {
 
 #[test]
 fn periodic_box_monodisperse() {
-    scene("box.in", "box_mono.data");
+    scene("box.in", "box_mono.data", false);
 }
 
 #[test]
 fn periodic_box_polydisperse() {
-    scene("box.in", "box_poly.data");
+    scene("box.in", "box_poly.data", false);
 }
 
 #[test]
 fn smooth_cylinder() {
-    scene("smooth_cyl.in", "smooth_cyl.data");
+    scene("smooth_cyl.in", "smooth_cyl.data", true);
 }
 
 #[test]
 fn rough_cylinder() {
-    scene("rough_cyl.in", "rough_cyl.data");
+    scene("rough_cyl.in", "rough_cyl.data", true);
+}
+
+/// The full-size periodic box (`inputs/configuration.box`, 10,625 atoms: every parallel per-atom loop, not only the
+/// force loop, runs in chunks there, and the small scenes are below their thresholds) against lmp over a short
+/// horizon, 300 tap + 300 relaxation steps: per-atom position within 10 x LAMMPS's own envelope (skin 0.3 vs 0.2)
+/// + 1e-13, as for the small scenes, and at step 300 within 1e-12 d. Measured: sablier-lmp 5.3e-15 / 4.9e-13 at
+/// steps 300 / 600, lmp-lmp the same 5.3e-15 / 4.9e-13.
+#[test]
+fn full_size_box_short_horizon() {
+    if !common::lmp_available() {
+        return;
+    }
+    let root = common::root();
+    let dir = tempfile::tempdir().unwrap();
+    let data = root.join("inputs/configuration.box");
+    let deck = root.join("tests/decks/box.in");
+    for (name, prog, skin) in [("sab", common::sablier(), "0.2"), ("lmp", common::lmp(), "0.2"), ("env", common::lmp(), "0.3")] {
+        let out = dir.path().join(name);
+        let args = [
+            "-var", "data", data.to_str().unwrap(), "-var", "out", out.to_str().unwrap(), "-var", "tapSteps", "300", "-var", "relaxSteps",
+            "300", "-var", "dumpEvery", "300", "-var", "thermoEvery", "100000", "-var", "skin", skin,
+        ];
+        let o = common::run_in(prog, dir.path(), deck.to_str().unwrap(), &args);
+        assert!(o.status.success(), "{name}: {}", common::text(&o));
+    }
+    for step in [300, 600] {
+        let name = format!("dump.{step}.txt");
+        let snap = |who: &str| read_dump(&dir.path().join(who).join(&name));
+        let (a, b, c) = (snap("sab"), snap("lmp"), snap("env"));
+        assert_eq!(a.atoms.len(), 10625);
+        let ((d, _), (e, _)) = (compare(&a, &b), compare(&c, &b));
+        println!("full box step {step}: |dx| sablier-lmp {:.3e}, lmp-lmp {:.3e}", d[0], e[0]);
+        assert!(d[0] <= 10.0 * e[0] + 1e-13, "step {step}: |dx| {:.3e} > 10 x envelope {:.3e} + 1e-13", d[0], e[0]);
+        assert!(step > 300 || d[0] <= 1e-12, "step {step}: |dx| {:.3e} > 1e-12", d[0]);
+    }
 }
 
 /// z_g and ⟨Φ⟩ per snapshot, from `sablier analyze` of the thesis' rpack dumps in `dir`.

@@ -7,8 +7,11 @@ pub mod contact;
 pub mod domain;
 pub mod fixes;
 pub mod neighbor;
+pub mod parallel;
 pub mod region;
+pub mod replicate;
 pub mod restart;
+pub mod sort;
 pub mod system;
 
 /// One vector type for the whole engine. Kernels spell out component arithmetic where the

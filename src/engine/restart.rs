@@ -210,6 +210,12 @@ pub fn encode_system(sys: &System, e: &mut Encoder) {
         vec3(e, s);
     }
     e.f64(sys.virial);
+    // `atom_modify sort` is kept by LAMMPS; `nextsort` is what a run in progress needs to sort when the
+    // uninterrupted one would.
+    e.tag(b"SORT");
+    e.i64(sys.sort.every);
+    e.f64(sys.sort.user_binsize);
+    e.i64(sys.sort.nextsort);
 }
 
 /// Reads what `encode_system` wrote. Neighbor settings come back as the units' defaults (LAMMPS
@@ -350,8 +356,16 @@ pub fn decode_system(d: &mut Decoder) -> Result<(System, RunState), RestartError
         *s = read_vec3(d)?;
     }
     check_list(d, &list, n)?;
+    if !list.start.is_empty() {
+        // The partner index of the parallel force pass is derived from the list, not stored.
+        list.build_incoming(n);
+    }
     nb.list = list;
     sys.virial = d.f64()?;
+    d.tag(b"SORT")?;
+    sys.sort.every = d.i64()?;
+    sys.sort.user_binsize = d.f64()?;
+    sys.sort.nextsort = d.i64()?;
     Ok((sys, RunState { settings }))
 }
 

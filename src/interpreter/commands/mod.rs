@@ -4,6 +4,7 @@
 mod flow;
 mod output;
 mod pair;
+mod replicate;
 mod setup;
 mod fix;
 
@@ -44,6 +45,7 @@ pub const COMMANDS: &[(&str, Handler)] = &[
     ("read_data", setup::read_data),
     ("read_restart", super::restart::read_restart),
     ("region", setup::region),
+    ("replicate", replicate::replicate),
     ("restart", super::restart::restart),
     ("run", super::run::run_command),
     ("shell", flow::shell),
@@ -62,7 +64,7 @@ pub const COMMANDS: &[(&str, Handler)] = &[
 const KNOWN_UNSUPPORTED: &[&str] = &[
     "angle_coeff", "angle_style", "atom_style", "balance", "bond_coeff", "bond_style", "change_box", "clear", "compute", "compute_modify", "create_atoms",
     "create_bonds", "create_box", "delete_atoms", "delete_bonds", "dielectric", "dihedral_style", "displace_atoms", "fix_modify", "group2ndx", "improper_style",
-    "kspace_style", "lattice", "mass", "min_style", "minimize", "molecule", "partition", "plugin", "python", "quit", "read_dump", "replicate",
+    "kspace_style", "lattice", "mass", "min_style", "minimize", "molecule", "partition", "plugin", "python", "quit", "read_dump",
     "rerun", "reset_timestep", "run_style", "set", "special_bonds", "suffix", "uncompute", "velocity", "write_coeff", "write_data", "write_dump",
 ];
 
