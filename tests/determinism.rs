@@ -1,6 +1,6 @@
 //! Determinism: the same deck gives the same bits on every run, and (sablier's promise, README) for
-//! every `--threads` count. The force loop is serial today, so the thread check passes trivially; it is
-//! here to guard the threaded force loop (fixed chunks, per-thread buffers summed in a fixed order).
+//! every `--threads` count: the threaded force loop computes each pair in its own slot and sums per atom
+//! in the serial order, so 1 and 2 threads must agree byte for byte, run after run.
 //! Byte-equal %.17g dumps of a chaotic packing are a sharp check: one reordered sum grows to 1e-12 per
 //! atom within 2000 steps (lammps-subset.md, finding 5), far above the last printed digit.
 
