@@ -7,14 +7,15 @@
 //! periodic ones), cut by a vertical cylinder wall if there is one, then by the planes of the neighbours taken
 //! from a cell grid in shells of increasing distance, until no unvisited neighbour can reach the cell: a plane at
 //! distance s from the particle cuts only if some vertex is farther than s, and for a neighbour at distance D the
-//! radical plane is at s = (D² + r_i² - r_j²) / 2D ≥ (D² - (r_max² - r_i²)) / 2D.
+//! radical plane is at s = (D² + r_i² - r_j²) / 2D ≥ (D² - (r_max² - r_i²)) / 2D. The same bound, with D the
+//! distance to a bin, skips most bins of the wide shells that the tall cells under an empty lid need.
 //!
-//! The cylinder wall is curved; it is approximated by tangent planes: first 16 around the axis, then, after the
-//! neighbours, the tangent plane at the angle of the vertex farthest outside, repeatedly, until no vertex is more
-//! than `cylinder_tol`·R outside. The cell is then a slight over-estimate (by at most its wall area times that
-//! distance); all those planes count as one face.
+//! The cylinder wall is curved: 16 tangent planes around the axis bound the cells (they contain the cylinder, so
+//! they change nothing inside it), and the volume and faces of a cell that reaches the wall are those of its part
+//! inside the cylinder, computed exactly by `cylinder` (slices integrated over height).
 
 pub mod cell;
+pub mod cylinder;
 
 use cell::{Cell, Cut};
 use rayon::prelude::*;
@@ -39,13 +40,11 @@ pub struct Container {
     pub hi: [f64; 3],
     pub periodic: [bool; 3],
     pub cylinder: Option<VerticalCylinder>,
-    /// How far (relative to R) a vertex may stay outside the cylinder.
-    pub cylinder_tol: f64,
 }
 
 impl Container {
     pub fn new(lo: [f64; 3], hi: [f64; 3], periodic: [bool; 3]) -> Self {
-        Container { lo, hi, periodic, cylinder: None, cylinder_tol: 1e-6 }
+        Container { lo, hi, periodic, cylinder: None }
     }
 
     /// The volume the cells tile (the box, or its intersection with the cylinder if that lies inside the box).
@@ -203,19 +202,48 @@ fn build_cell(
             more |= c.periodic[a] || -(k + 1) >= -bi[a] || k < g.n[a] - 1 - bi[a];
         }
         cand.clear();
+        let delta = r2max - ri2;
+        // The cell only shrinks, so the reach it has now bounds every later test.
+        let reach = cell.max_radius_sq().sqrt();
         for dz in range[2].0..=range[2].1 {
             for dy in range[1].0..=range[1].1 {
-                for dx in range[0].0..=range[0].1 {
-                    if dx.abs().max(dy.abs()).max(dz.abs()) != k {
-                        continue;
-                    }
+                // Only the shell's surface: inside it, just the two ends of each x row (if in range).
+                let (x0, x1) = range[0];
+                let full_row = dz.abs() == k || dy.abs() == k;
+                let ends = [-k, k];
+                let row: &mut dyn Iterator<Item = i64> = if full_row {
+                    &mut (x0..=x1)
+                } else {
+                    &mut ends.iter().copied().filter(|dx| (x0..=x1).contains(dx))
+                };
+                for dx in row {
                     let d = [dx, dy, dz];
                     let mut b = [0i64; 3];
                     let mut shift = [0.0; 3];
+                    // Nearest distance from the particle to the bin (an edge bin of a walled axis also holds the
+                    // particles beyond the wall): in a tall shell most bins are out of the cell's reach.
+                    let mut gap2 = 0.0;
                     for a in 0..3 {
                         let t = bi[a] + d[a];
                         b[a] = t.rem_euclid(g.n[a]);
                         shift[a] = t.div_euclid(g.n[a]) as f64 * l[a];
+                        let open_lo = !c.periodic[a] && t == 0;
+                        let open_hi = !c.periodic[a] && t == g.n[a] - 1;
+                        let below = c.lo[a] + t as f64 * g.h[a] - p[a];
+                        let above = p[a] - (c.lo[a] + (t + 1) as f64 * g.h[a]);
+                        let gap = if below > 0.0 && !open_lo {
+                            below
+                        } else if above > 0.0 && !open_hi {
+                            above
+                        } else {
+                            0.0
+                        };
+                        // Margin for the rounding of the binning (a particle on a bin boundary).
+                        let gap = (gap - 1e-9 * g.h[a]).max(0.0);
+                        gap2 += gap * gap;
+                    }
+                    if gap2 > 0.0 && (gap2 - delta) / (2.0 * gap2.sqrt()) > reach {
+                        continue;
                     }
                     let bin = ((b[2] * g.n[1] + b[1]) * g.n[0] + b[0]) as usize;
                     for &j in &g.items[g.start[bin] as usize..g.start[bin + 1] as usize] {
@@ -228,15 +256,17 @@ fn build_cell(
                         if d2 == 0.0 {
                             return Err(VoronoiError::Coincident { i, j: j as usize, pos: p });
                         }
+                        if (d2 - delta) / (2.0 * d2.sqrt()) > reach {
+                            continue;
+                        }
                         cand.push((d2, j, rel));
                     }
                 }
             }
         }
-        cand.sort_by(|a, b| a.0.total_cmp(&b.0));
-        let delta = r2max - ri2;
+        cand.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        let mut rmax = reach;
         for &(d2, j, rel) in cand.iter() {
-            let rmax = cell.max_radius_sq().sqrt();
             let dist = d2.sqrt();
             if (d2 - delta) / (2.0 * dist) > rmax {
                 break; // neither this nor any farther candidate can reach the cell
@@ -247,9 +277,13 @@ fn build_cell(
                 continue;
             }
             let n = [rel[0] / dist, rel[1] / dist, rel[2] / dist];
-            if cell.cut(n, s, FIRST_NEIGHBOUR + j) == Cut::Emptied {
-                emptied = true;
-                break 'shells;
+            match cell.cut(n, s, FIRST_NEIGHBOUR + j) {
+                Cut::Emptied => {
+                    emptied = true;
+                    break 'shells;
+                }
+                Cut::Cut => rmax = cell.max_radius_sq().sqrt(),
+                Cut::Unchanged => {}
             }
         }
         if !more {
@@ -257,7 +291,7 @@ fn build_cell(
         }
         // Anything not yet seen is at least k·h away.
         let dmin = k as f64 * hmin;
-        if dmin > 0.0 && (dmin * dmin - delta) / (2.0 * dmin) > cell.max_radius_sq().sqrt() {
+        if dmin > 0.0 && (dmin * dmin - delta) / (2.0 * dmin) > rmax {
             break;
         }
         k += 1;
@@ -266,23 +300,12 @@ fn build_cell(
         return Ok(CellInfo { volume: 0.0, faces: 0 });
     }
     if let Some(cy) = c.cylinder {
-        for _ in 0..10_000 {
-            // Vertex farthest outside the wall.
-            let (mut worst, mut phi) = (0.0, 0.0);
-            for v in &cell.verts {
-                let (x, y) = (v[0] + p[0] - cy.cx, v[1] + p[1] - cy.cy);
-                let rho = x.hypot(y);
-                if rho - cy.r > worst {
-                    worst = rho - cy.r;
-                    phi = y.atan2(x);
-                }
-            }
-            if worst <= c.cylinder_tol * cy.r {
-                break;
-            }
-            if cut_tangent(cell, cy, p, phi) == Cut::Emptied {
-                return Ok(CellInfo { volume: 0.0, faces: 0 });
-            }
+        let wall = cylinder::Wall { ax: cy.cx - p[0], ay: cy.cy - p[1], r: cy.r };
+        // A cell poking out by less than 1e-12 R keeps its polyhedral volume (the sliver is ~1e-12 of a cell);
+        // faces count only if they reach 1e-9 R into the cylinder (or the cell 1e-9 R out of it).
+        if wall.reached_by(cell, 1e-12) {
+            let volume = cylinder::volume_inside(cell, &wall);
+            return Ok(CellInfo { volume, faces: cylinder::faces_inside(cell, &wall, WALL_CYL, 1e-9) as u32 });
         }
     }
     Ok(CellInfo { volume: cell.volume(), faces: cell.face_count() as u32 })
@@ -327,6 +350,24 @@ mod tests {
     }
 
     #[test]
+    fn particles_just_outside_a_wall_still_tile_the_box() {
+        // A dump's `m`/`s` axes can hold a grain slightly beyond the box face it was written with; it is binned
+        // into the edge bin, which the neighbour search treats as reaching past the wall. The cells still tile the
+        // box (same 1e-9 as above) and none is empty. (Taking the edge bin as bounded happens to give the same
+        // cells here too: the cells themselves stay inside the box; the open edge is the bound we can prove.)
+        let l = [1.0, 1.0, 2.0];
+        let mut pts = random_points(400, l, 21);
+        pts[0][2] = -0.01;
+        pts[1][2] = 2.003;
+        pts[2][1] = 1.002;
+        let c = Container::new([0.0; 3], l, [true, false, false]);
+        let cells = compute_cells(&pts, None, &c).unwrap();
+        let sum: f64 = cells.iter().map(|c| c.volume).sum();
+        assert!((sum - c.volume()).abs() < 1e-9 * c.volume(), "{sum}");
+        assert!(cells.iter().all(|c| c.volume > 0.0 && c.faces >= 4));
+    }
+
+    #[test]
     fn simple_cubic_lattice_cells_are_cubes() {
         let mut pts = vec![];
         for i in 0..4 {
@@ -355,8 +396,8 @@ mod tests {
 
     #[test]
     fn cylinder_cells_tile_the_cylinder() {
-        // Tangent-plane approximation: each wall cell over-estimates by at most (its wall area)·tol·R, so the
-        // total is within (lateral area)·tol·R of πR²H, i.e. 2·tol relative; checked at 3·tol.
+        // The wall cells are integrated exactly (to ~1e-14 each), so the cells tile the cylinder to 1e-9 like the
+        // boxes; and every cell has at least 4 faces.
         let (r, h) = (2.0, 1.5);
         let pts: Vec<[f64; 3]> = random_points(2000, [2.0 * r, 2.0 * r, h], 3)
             .into_iter()
@@ -368,6 +409,30 @@ mod tests {
         let cells = compute_cells(&pts, None, &c).unwrap();
         let sum: f64 = cells.iter().map(|c| c.volume).sum();
         let want = std::f64::consts::PI * r * r * h;
-        assert!(sum >= want * (1.0 - 1e-12) && sum - want < 3.0 * c.cylinder_tol * want, "{sum} vs {want}");
+        assert!((sum - want).abs() < 1e-9 * want, "{sum} vs {want}");
+        assert!(cells.iter().all(|c| c.volume > 0.0 && c.faces >= 4));
+    }
+
+    #[test]
+    fn cells_in_a_cylinder_split_by_a_plane() {
+        // One particle on the axis: its cell is the whole cylinder (3 faces). Two particles on a diameter, at
+        // x = -0.9 and x = 0.5 from the axis: the bisector x = -0.2 splits the disk into two segments, each cell
+        // is a segment times the height (R² acos(d/R) - d √(R² - d²), d = 0.2), with 4 faces.
+        let (r, h): (f64, f64) = (1.5, 2.0);
+        let mut c = Container::new([-r, -r, 0.0], [r, r, h], [false; 3]);
+        c.cylinder = Some(VerticalCylinder { cx: 0.0, cy: 0.0, r });
+        let one = compute_cells(&[[0.0, 0.0, 1.0]], None, &c).unwrap();
+        let full = std::f64::consts::PI * r * r * h;
+        assert!((one[0].volume - full).abs() < 1e-13 * full, "{:?}", one[0]);
+        assert_eq!(one[0].faces, 3);
+        let two = compute_cells(&[[-0.9, 0.0, 0.7], [0.5, 0.0, 0.7]], None, &c).unwrap();
+        let d: f64 = 0.2;
+        let small = (r * r * (d / r).acos() - d * (r * r - d * d).sqrt()) * h;
+        // The bisector is x = -0.2, so the first cell is the smaller segment beyond x = -0.2.
+        let want = [small, full - small];
+        for k in 0..2 {
+            assert!((two[k].volume - want[k]).abs() < 1e-13 * full, "cell {k}: {:?} vs {}", two[k], want[k]);
+            assert_eq!(two[k].faces, 4);
+        }
     }
 }
