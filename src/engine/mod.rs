@@ -15,6 +15,7 @@ pub mod parallel;
 pub mod random_park;
 pub mod region;
 pub mod replicate;
+pub mod restart;
 pub mod sort;
 pub mod system;
 

@@ -65,7 +65,7 @@ pub struct PairList {
 }
 
 impl PairList {
-    fn build_incoming(&mut self, n: usize) {
+    pub(crate) fn build_incoming(&mut self, n: usize) {
         self.incoming_start.clear();
         self.incoming_start.resize(n + 1, 0);
         for (p, &j) in self.j.iter().enumerate() {
@@ -382,5 +382,18 @@ impl Neighbor {
             }
         }
         v
+    }
+
+    /// What the rebuild check remembers (positions and box at the last build), for restart files.
+    pub fn hold_state(&self) -> (&[Vec3], Vec3, Vec3) {
+        (&self.xhold, self.boxlo_hold, self.boxhi_hold)
+    }
+
+    /// Restores what `hold_state` returned, so a resumed run decides its next rebuild as the
+    /// uninterrupted one would.
+    pub fn restore_hold(&mut self, xhold: Vec<Vec3>, lo: Vec3, hi: Vec3) {
+        self.xhold = xhold;
+        self.boxlo_hold = lo;
+        self.boxhi_hold = hi;
     }
 }

@@ -31,6 +31,9 @@ pub struct WallGranRegion {
     contacts: [Contact; CMAX],
 }
 
+/// Per-atom contact counts, face ids and shear vectors, borrowed for a restart file.
+pub type WallHistory<'a> = (&'a [usize], &'a [[usize; 3]], &'a [[[f64; 3]; 3]]);
+
 #[derive(Debug, thiserror::Error)]
 pub enum WallError {
     #[error("Too many wall/gran/region contacts for one particle")]
@@ -68,6 +71,20 @@ impl WallGranRegion {
         self.ncontact = order.iter().map(|&i| self.ncontact[i]).collect();
         self.walls = order.iter().map(|&i| self.walls[i]).collect();
         self.history = order.iter().map(|&i| self.history[i]).collect();
+    }
+
+    /// Per-atom contact history (contact count, face ids, shear vectors), for restart files
+    /// (`FixWallGran::pack_restart`).
+    pub fn history_state(&self) -> WallHistory<'_> {
+        (&self.ncontact, &self.walls, &self.history)
+    }
+
+    /// Puts back what `history_state` returned (`FixWallGran::unpack_restart`); the caller checks
+    /// that the arrays have one entry per atom.
+    pub fn restore_history(&mut self, ncontact: Vec<usize>, walls: Vec<[usize; 3]>, history: Vec<[[f64; 3]; 3]>) {
+        self.ncontact = ncontact;
+        self.walls = walls;
+        self.history = history;
     }
 
     pub fn post_force(&mut self, atoms: &mut Atoms, groupbit: u32, dt: f64, history_update: bool) -> Result<(), WallError> {

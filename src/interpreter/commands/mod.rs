@@ -11,6 +11,8 @@ mod replicate;
 mod setup;
 mod fix;
 
+pub use setup::apply_pending;
+
 use super::args::Args;
 use super::error::{did_you_mean, DeckError, ErrorKind};
 use super::Interpreter;
@@ -50,8 +52,10 @@ pub const COMMANDS: &[(&str, Handler)] = &[
     ("print", flow::print),
     ("processors", setup::processors),
     ("read_data", setup::read_data),
+    ("read_restart", super::restart::read_restart),
     ("region", setup::region),
     ("replicate", replicate::replicate),
+    ("restart", super::restart::restart),
     ("run", super::run::run_command),
     ("set", atoms::set),
     ("shell", flow::shell),
@@ -66,15 +70,15 @@ pub const COMMANDS: &[(&str, Handler)] = &[
     ("variable", flow::variable),
     ("velocity", atoms::velocity),
     ("write_data", output::write_data),
+    ("write_restart", super::restart::write_restart),
 ];
 
 /// LAMMPS commands we know exist but do not implement: a clearer error than "Unknown command".
 const KNOWN_UNSUPPORTED: &[&str] = &[
     "angle_coeff", "angle_style", "atom_style", "balance", "bond_coeff", "bond_style", "change_box", "clear", "compute_modify",
     "create_bonds", "delete_bonds", "dielectric", "dihedral_style", "fix_modify", "group2ndx", "improper_style",
-    "kspace_style", "mass", "min_style", "minimize", "molecule", "partition", "plugin", "python", "quit", "read_dump", "read_restart",
-    "rerun", "reset_timestep", "restart", "run_style", "special_bonds", "suffix", "write_coeff", "write_dump",
-    "write_restart",
+    "kspace_style", "mass", "min_style", "minimize", "molecule", "partition", "plugin", "python", "quit", "read_dump",
+    "rerun", "reset_timestep", "run_style", "special_bonds", "suffix", "write_coeff", "write_dump",
 ];
 
 pub fn dispatch(it: &mut Interpreter, words: &[Word]) -> Result<(), DeckError> {
