@@ -33,7 +33,7 @@ pub struct RunArgs {
     /// Replace the definition of a variable of any style: NAME=VALUE (repeatable).
     #[arg(long = "override", value_name = "NAME=VALUE")]
     pub overrides: Vec<String>,
-    /// Worker threads for the force loop.
+    /// Worker threads for the force loop and per-atom loops (default 1; results are identical for any count).
     #[arg(long)]
     pub threads: Option<usize>,
     /// No progress bar even on a terminal.

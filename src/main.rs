@@ -62,7 +62,10 @@ fn run(args: cli::RunArgs) -> ExitCode {
             return ExitCode::from(1);
         }
     };
-    if let Some(n) = args.threads {
+    // One thread unless asked: on the shared 2-vCPU machine we measure on, the two-pass parallel loop was
+    // slower than the serial one (reference/bench.md); the bits are the same for any count.
+    let n = args.threads.unwrap_or(1);
+    {
         if let Err(e) = rayon::ThreadPoolBuilder::new().num_threads(n.max(1)).build_global() {
             eprintln!("error: --threads {}: {}", n, e);
             return ExitCode::from(1);

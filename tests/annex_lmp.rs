@@ -125,7 +125,10 @@ fn scene(deck: &str, data: &str, bit_identical: bool) {
     let lmp = dir.path().join("lmp");
     let env = dir.path().join("lmp_skin03");
     let relax = ["-var", "relaxSteps", "2000"];
-    run(common::sablier(), deck, data, &sab, "0.2", &relax);
+    // Two threads: the agreement with lmp is checked on the parallel pass (tests/threads.rs shows it equals the serial one).
+    let mut two = common::sablier();
+    two.args(["--threads", "2"]);
+    run(two, deck, data, &sab, "0.2", &relax);
     run(common::lmp(), deck, data, &lmp, "0.2", &relax);
     run(common::lmp(), deck, data, &env, "0.3", &relax);
     let mut envelope_max = [0.0f64; 3];
@@ -198,7 +201,9 @@ fn full_size_box_short_horizon() {
     let dir = tempfile::tempdir().unwrap();
     let data = root.join("inputs/configuration.box");
     let deck = root.join("tests/decks/box.in");
-    for (name, prog, skin) in [("sab", common::sablier(), "0.2"), ("lmp", common::lmp(), "0.2"), ("env", common::lmp(), "0.3")] {
+    let mut two = common::sablier();
+    two.args(["--threads", "2"]);
+    for (name, prog, skin) in [("sab", two, "0.2"), ("lmp", common::lmp(), "0.2"), ("env", common::lmp(), "0.3")] {
         let out = dir.path().join(name);
         let args = [
             "-var", "data", data.to_str().unwrap(), "-var", "out", out.to_str().unwrap(), "-var", "tapSteps", "300", "-var", "relaxSteps",
