@@ -7,7 +7,6 @@
 //! CRC-32 (IEEE) of everything before it (u32 LE). Numbers in the payload are little-endian;
 //! floats are stored as their IEEE bits, so a resumed run sees exactly the values written.
 
-use std::io::Write;
 use std::path::Path;
 
 /// First bytes of every sablier restart file.
@@ -71,15 +70,10 @@ pub fn write_file(path: &Path, payload: &[u8]) -> Result<(), RestartError> {
     bytes.extend_from_slice(payload);
     let crc = crc32(&bytes);
     bytes.extend_from_slice(&crc.to_le_bytes());
-    let mut tmp = path.as_os_str().to_owned();
-    tmp.push(".partial");
-    let tmp = std::path::PathBuf::from(tmp);
-    let io = |e: std::io::Error| RestartError::Write(name.clone(), e.to_string());
-    let mut f = std::fs::File::create(&tmp).map_err(|e| RestartError::Open(name.clone(), e.to_string()))?;
-    f.write_all(&bytes).map_err(io)?;
-    f.sync_all().map_err(io)?;
-    drop(f);
-    std::fs::rename(&tmp, path).map_err(io)
+    super::write_atomically(path, &bytes).map_err(|e| match e.kind() {
+        std::io::ErrorKind::NotFound | std::io::ErrorKind::PermissionDenied => RestartError::Open(name.clone(), e.to_string()),
+        _ => RestartError::Write(name.clone(), e.to_string()),
+    })
 }
 
 /// Reads and checks a framed file; returns the payload.

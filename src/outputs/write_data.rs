@@ -3,7 +3,6 @@
 //! and `Velocities` (id vx vy vz wx wy wz), every number in {fmt}'s shortest round-trip form, so a
 //! state identical to LAMMPS's gives a byte-identical file.
 
-use std::io::Write;
 
 use crate::engine::system::System;
 use crate::formats::cfmt::shortest;
@@ -52,7 +51,7 @@ pub fn render(sys: &System) -> String {
     s
 }
 
+/// Crash-safe like restarts: a data file is either the old one or the whole new one.
 pub fn write(path: &std::path::Path, sys: &System) -> std::io::Result<()> {
-    let mut f = std::fs::File::create(path)?;
-    f.write_all(render(sys).as_bytes())
+    crate::formats::write_atomically(path, render(sys).as_bytes())
 }
