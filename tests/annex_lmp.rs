@@ -226,7 +226,7 @@ fn full_size_box_short_horizon() {
 
 /// z_g and ⟨Φ⟩ per snapshot, from `sablier analyze` of the thesis' rpack dumps in `dir`.
 fn summary(dir: &Path, cylinder: Option<&str>) -> Vec<(i64, f64, f64)> {
-    let dumps: Vec<_> = walk(dir).into_iter().filter(|p| p.file_name().map_or(false, |n| n.to_string_lossy().starts_with("rpack"))).collect();
+    let dumps: Vec<_> = common::files_below(dir).into_iter().filter(|p| p.file_name().map_or(false, |n| n.to_string_lossy().starts_with("rpack"))).collect();
     assert!(dumps.len() >= 3, "expected the rpack dumps of steps 0, 81000, 162000 in {}", dir.display());
     let out = dir.join("analysis");
     let mut cmd = common::sablier();
@@ -249,20 +249,6 @@ fn summary(dir: &Path, cylinder: Option<&str>) -> Vec<(i64, f64, f64)> {
             (w[cs].parse().unwrap(), w[cz].parse().unwrap(), w[cp].parse().unwrap())
         })
         .collect()
-}
-
-fn walk(dir: &Path) -> Vec<std::path::PathBuf> {
-    let mut v = Vec::new();
-    for e in std::fs::read_dir(dir).unwrap() {
-        let p = e.unwrap().path();
-        if p.is_dir() {
-            v.extend(walk(&p));
-        } else {
-            v.push(p);
-        }
-    }
-    v.sort();
-    v
 }
 
 const SKINS: [&str; 6] = ["0.15", "0.2", "0.25", "0.3", "0.35", "0.4"];

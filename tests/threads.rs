@@ -8,20 +8,6 @@ mod common;
 
 use std::path::{Path, PathBuf};
 
-fn files(dir: &Path) -> Vec<PathBuf> {
-    let mut v = Vec::new();
-    for e in std::fs::read_dir(dir).unwrap() {
-        let p = e.unwrap().path();
-        if p.is_dir() {
-            v.extend(files(&p));
-        } else {
-            v.push(p);
-        }
-    }
-    v.sort();
-    v
-}
-
 fn same_bits(deck: &str, data: &str, steps: &str, min_files: usize) {
     let root = common::root();
     let dir = tempfile::tempdir().unwrap();
@@ -40,7 +26,7 @@ fn same_bits(deck: &str, data: &str, steps: &str, min_files: usize) {
         assert!(o.status.success(), "--threads {t}: {}", common::text(&o));
         outs.push(out);
     }
-    let (a, b) = (files(&outs[0]), files(&outs[1]));
+    let (a, b) = (common::files_below(&outs[0]), common::files_below(&outs[1]));
     let rel = |v: &[PathBuf], base: &Path| v.iter().map(|p| p.strip_prefix(base).unwrap().to_path_buf()).collect::<Vec<_>>();
     assert_eq!(rel(&a, &outs[0]), rel(&b, &outs[1]), "the two runs wrote different files");
     assert!(a.len() >= min_files, "expected {min_files} files and more, got {}", a.len());

@@ -39,3 +39,18 @@ pub fn lmp() -> Command {
 pub fn text(o: &Output) -> String {
     format!("{}{}", String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr))
 }
+
+/// Every file below `dir`, recursively, in sorted path order.
+pub fn files_below(dir: &Path) -> Vec<PathBuf> {
+    let mut v = Vec::new();
+    for e in std::fs::read_dir(dir).unwrap_or_else(|e| panic!("{}: {e}", dir.display())) {
+        let p = e.expect("directory entry").path();
+        if p.is_dir() {
+            v.extend(files_below(&p));
+        } else {
+            v.push(p);
+        }
+    }
+    v.sort();
+    v
+}
