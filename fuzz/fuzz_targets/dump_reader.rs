@@ -3,20 +3,7 @@
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
-use sablier::formats::dump_text::DumpReader;
 
 fuzz_target!(|data: &[u8]| {
-    let r = DumpReader::from_reader("fuzz.dump", Box::new(std::io::Cursor::new(data.to_vec())));
-    for item in r.take(1000) {
-        match item {
-            Ok(s) => {
-                let _ = s.positions();
-                let _ = s.box_length();
-                let _ = s.natoms();
-            }
-            Err(e) => {
-                let _ = e.to_string();
-            }
-        }
-    }
+    let _ = sablier_fuzz::dump_reader(data);
 });

@@ -4,14 +4,7 @@
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
-use sablier::formats::restart;
 
 fuzz_target!(|data: &[u8]| {
-    let _ = restart::unframe("fuzz.restart", data);
-    if let Ok(state) = sablier::interpreter::restart::decode_payload("fuzz.restart", data) {
-        let n = state.atoms.len();
-        let l = &state.neighbor.list;
-        assert!(l.start.is_empty() || l.start.len() == n + 1);
-        assert!(l.j.iter().all(|&j| (j as usize) < n));
-    }
+    let _ = sablier_fuzz::restart(data);
 });

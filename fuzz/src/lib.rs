@@ -1,8 +1,15 @@
-//! What the fuzz targets share: a formula environment that answers every kind of reference, so the
-//! fuzzer reaches the evaluator's arithmetic and not only its "unknown name" errors.
+//! The fuzz targets' bodies, with their invariants, so that `fuzz/fuzz_targets/*` (libFuzzer, nightly) and
+//! `tests/fuzz_corpus.rs` (the committed corpora on stable, in every `cargo test`) run the same code. Also the
+//! formula environment that answers every kind of reference, so the fuzzer reaches the evaluator's arithmetic
+//! and not only its "unknown name" errors. Each function returns whether the input got past parsing.
 
-use sablier::script::formula::{EvalError, FormulaEnv, StepClock};
+use sablier::formats::data_file;
+use sablier::formats::dump_text::DumpReader;
+use sablier::script::error::ScriptError;
+use sablier::script::formula::{self, EvalError, FormulaEnv, StepClock};
+use sablier::script::line::{comment_start, split_words, substitute, substitute_all, SubstRef};
 use sablier::script::random::EqualRandom;
+use sablier::script::reader::split_logical_lines;
 
 pub struct Env {
     pub rng: EqualRandom,
@@ -32,4 +39,97 @@ impl FormulaEnv for Env {
     fn compute_or_fix(&mut self, _: char, _: &str, index: Option<usize>) -> Result<f64, EvalError> {
         Ok(index.unwrap_or(0) as f64)
     }
+}
+
+/// The script layer on arbitrary text: logical lines (`&`, triple quotes), comments, `$` substitution (with a
+/// resolver that returns fuzzer-chosen text or an error), words, execution-time substitution. Invariants: no
+/// panic; substituted text keeps one origin per byte; word spans lie inside the line.
+pub fn script(data: &[u8]) {
+    // First byte: length of the value every `$` reference resolves to; the value is the deck's tail.
+    let Some((&n, rest)) = data.split_first() else { return };
+    let text = String::from_utf8_lossy(rest);
+    let cut = text.char_indices().rev().nth((n % 16) as usize).map(|(i, _)| i).unwrap_or(0);
+    let (deck, value) = text.split_at(cut);
+    for line in split_logical_lines(deck) {
+        // Locations at both ends and one inside (every byte would make each run quadratic).
+        for b in [0, line.text.len() / 2, line.text.len(), line.text.len() + 1] {
+            let _ = line.loc(b);
+        }
+        let body = &line.text[..comment_start(&line.text)];
+        let mut resolve = |s: SubstRef<'_>, at: usize| -> Result<String, ScriptError> {
+            match s {
+                SubstRef::Name("a") => Err(ScriptError::IllegalVariable { name: "a".into(), offset: at }),
+                _ => Ok(value.to_string()),
+            }
+        };
+        if let Ok(s) = substitute(body, &mut resolve) {
+            assert_eq!(s.origin.len(), s.text.len());
+            if let Ok(words) = split_words(&s) {
+                for w in words {
+                    assert!(w.start <= w.end && w.end <= body.len(), "{w:?} in {body:?}");
+                    let _ = substitute_all(&w.text, &mut resolve);
+                }
+            }
+        }
+    }
+}
+
+/// The formula grammar and evaluator: 4 bytes of step, then the formula text. True when it evaluated.
+pub fn formula(data: &[u8]) -> bool {
+    if data.len() < 4 {
+        return false;
+    }
+    let step = i32::from_le_bytes([data[0], data[1], data[2], data[3]]) as i64;
+    let text = String::from_utf8_lossy(&data[4..]);
+    match formula::parse(&text) {
+        Ok(e) => {
+            let _ = formula::references(&e);
+            let mut env = Env { rng: EqualRandom::default(), step };
+            formula::eval(&e, &mut env).is_ok()
+        }
+        Err(_) => false,
+    }
+}
+
+/// `read_data`'s parser. Invariants of an accepted file: a finite, non-empty box; finite positions,
+/// non-negative diameters, positive densities. True when accepted.
+pub fn read_data(data: &[u8]) -> bool {
+    let text = String::from_utf8_lossy(data);
+    let Ok(d) = data_file::parse(&text, "fuzz.data") else { return false };
+    for k in 0..3 {
+        assert!(d.lo[k].is_finite() && d.hi[k].is_finite() && d.lo[k] < d.hi[k], "{:?} {:?}", d.lo, d.hi);
+    }
+    for a in &d.atoms {
+        assert!(a.x.iter().all(|v| v.is_finite()) && a.diameter >= 0.0 && a.density > 0.0);
+    }
+    true
+}
+
+/// The dump reader on arbitrary bytes (at most 1000 snapshots): no panic, errors render.
+pub fn dump_reader(data: &[u8]) {
+    let r = DumpReader::from_reader("fuzz.dump", Box::new(std::io::Cursor::new(data.to_vec())));
+    for item in r.take(1000) {
+        match item {
+            Ok(s) => {
+                let _ = s.positions();
+                let _ = s.box_length();
+                let _ = s.natoms();
+            }
+            Err(e) => {
+                let _ = e.to_string();
+            }
+        }
+    }
+}
+
+/// The restart reader: framing, then the payload decoder. A decoded list must index its atoms. True when
+/// the payload decoded.
+pub fn restart(data: &[u8]) -> bool {
+    let _ = sablier::formats::restart::unframe("fuzz.restart", data);
+    let Ok(state) = sablier::interpreter::restart::decode_payload("fuzz.restart", data) else { return false };
+    let n = state.atoms.len();
+    let l = &state.neighbor.list;
+    assert!(l.start.is_empty() || l.start.len() == n + 1);
+    assert!(l.j.iter().all(|&j| (j as usize) < n));
+    true
 }
