@@ -1,6 +1,6 @@
-//! Geometric regions (`src/region.cpp`): the shapes, inside tests for groups and counts, and
-//! `Region::surface`, which hands out to the shape modules (`block.rs`, `cylinder.rs`) the
-//! surface contacts `fix wall/gran/region` uses.
+//! Geometric regions (`src/region.cpp`, `region_{block,cylinder,sphere,plane,union,intersect}.cpp`):
+//! the shapes, inside tests for groups and counts, and `Region::surface`, which hands out to the
+//! shape modules (`block.rs`, `cylinder.rs`) the surface contacts `fix wall/gran/region` uses.
 
 use super::Vec3;
 
@@ -10,11 +10,21 @@ mod cylinder;
 /// Size of the contact buffer: a block can be near all six planes (`cmax` in LAMMPS).
 pub const CMAX: usize = 6;
 
+/// LAMMPS's starting value for the union's bounding box (`BIG` in `region_union.cpp`).
+const BIG: f64 = 1.0e20;
+
 #[derive(Clone, Debug, PartialEq)]
 pub enum Shape {
     /// Axis 0/1/2 = x/y/z; (c1, c2) are the other two coordinates of the axis, in x,y,z order.
     Cylinder { axis: usize, c1: f64, c2: f64, radius: f64, lo: f64, hi: f64 },
     Block { lo: Vec3, hi: Vec3 },
+    Sphere { centre: Vec3, radius: f64 },
+    /// A half space: the side the unit `normal` points into, the plane itself included.
+    Plane { point: Vec3, normal: Vec3 },
+    /// Copies of the sub-regions as they were when this one was defined (LAMMPS keeps their
+    /// indices, but a region cannot change after it is defined, so a copy behaves the same).
+    Union(Vec<Region>),
+    Intersect(Vec<Region>),
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -53,7 +63,22 @@ impl Region {
                 r <= *radius && x[*axis] >= *lo && x[*axis] <= *hi
             }
             Shape::Block { lo, hi } => (0..3).all(|k| x[k] >= lo[k] && x[k] <= hi[k]),
+            Shape::Sphere { centre, radius } => {
+                // The square root as LAMMPS takes it, so a point exactly on the sphere is decided alike.
+                let d = x - centre;
+                (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt() <= *radius
+            }
+            Shape::Plane { point, normal } => (x[0] - point[0]) * normal[0] + (x[1] - point[1]) * normal[1] + (x[2] - point[2]) * normal[2] >= 0.0,
+            // The sub-regions' own `match`, so their `side out` counts.
+            Shape::Union(subs) => subs.iter().any(|r| r.matches(x)),
+            Shape::Intersect(subs) => subs.iter().all(|r| r.matches(x)),
         }
+    }
+
+    /// Whether `fix wall/gran/region` can use this region: sablier has surface contacts for
+    /// blocks and cylinders only.
+    pub fn has_surface(&self) -> bool {
+        matches!(self.shape, Shape::Block { .. } | Shape::Cylinder { .. })
     }
 
     /// `Region::match`: inside XOR side out; with open faces everything matches.
@@ -71,6 +96,7 @@ impl Region {
     /// left through an open face sees the outside of the closed faces and the rims of the open
     /// ones. `buf` persists between calls as `Region::contact` does, so the count and slots agree
     /// with LAMMPS even in the on-the-surface case where both report a contact.
+    /// Regions without `has_surface` have no contacts (the fix refuses them).
     pub fn surface(&self, x: &Vec3, cutoff: f64, buf: &mut [Contact; CMAX]) -> usize {
         let open = self.open_any();
         let exterior = |buf: &mut [Contact; CMAX]| match &self.shape {
@@ -78,12 +104,14 @@ impl Region {
             Shape::Cylinder { axis, c1, c2, radius, lo, hi } => {
                 cylinder::surface_exterior(&cylinder::Cyl { axis: *axis, c1: *c1, c2: *c2, radius: *radius, lo: *lo, hi: *hi }, &self.open, x, cutoff, buf)
             }
+            _ => 0,
         };
         let interior = |buf: &mut [Contact; CMAX]| match &self.shape {
             Shape::Block { lo, hi } => block::surface_interior(lo, hi, &self.open, x, cutoff, buf),
             Shape::Cylinder { axis, c1, c2, radius, lo, hi } => {
                 cylinder::surface_interior(&cylinder::Cyl { axis: *axis, c1: *c1, c2: *c2, radius: *radius, lo: *lo, hi: *hi }, &self.open, x, cutoff, buf)
             }
+            _ => 0,
         };
         if !open {
             if self.interior {
@@ -125,14 +153,41 @@ impl Region {
                 h[*axis] = *hi;
                 (l, h)
             }
+            Shape::Sphere { centre, radius } => (centre - Vec3::repeat(*radius), centre + Vec3::repeat(*radius)),
+            Shape::Plane { .. } => return None,
+            // A union is bounded only if every part is; the box of the parts' boxes.
+            Shape::Union(subs) => {
+                let boxes: Option<Vec<(Vec3, Vec3)>> = subs.iter().map(|r| r.extent()).collect();
+                let boxes = boxes?;
+                let mut l = Vec3::repeat(BIG);
+                let mut h = Vec3::repeat(-BIG);
+                for (bl, bh) in boxes {
+                    l = l.inf(&bl);
+                    h = h.sup(&bh);
+                }
+                (l, h)
+            }
+            // An intersection is bounded if any part is; the overlap of the bounded parts' boxes.
+            Shape::Intersect(subs) => {
+                let mut boxes = subs.iter().filter_map(|r| r.extent());
+                let (mut l, mut h) = boxes.next()?;
+                for (bl, bh) in boxes {
+                    l = l.sup(&bl);
+                    h = h.inf(&bh);
+                }
+                (l, h)
+            }
         })
     }
 
-    /// Volume of the shape, for validation warnings (zero-volume regions).
-    pub fn volume(&self) -> f64 {
+    /// Volume of a simple shape, for validation warnings (zero-volume regions); `None` for
+    /// half spaces and combinations, whose volume we do not compute.
+    pub fn volume(&self) -> Option<f64> {
         match &self.shape {
-            Shape::Cylinder { radius, lo, hi, .. } => std::f64::consts::PI * radius * radius * (hi - lo).max(0.0),
-            Shape::Block { lo, hi } => (0..3).map(|k| (hi[k] - lo[k]).max(0.0)).product(),
+            Shape::Cylinder { radius, lo, hi, .. } => Some(std::f64::consts::PI * radius * radius * (hi - lo).max(0.0)),
+            Shape::Block { lo, hi } => Some((0..3).map(|k| (hi[k] - lo[k]).max(0.0)).product()),
+            Shape::Sphere { radius, .. } => Some(4.0 / 3.0 * std::f64::consts::PI * radius.powi(3)),
+            _ => None,
         }
     }
 }

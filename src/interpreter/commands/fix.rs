@@ -220,6 +220,9 @@ fn parse_wall(it: &mut Interpreter, a: &Args) -> Result<FixKind, DeckError> {
     let Some(region) = it.regions.iter().find(|r| r.id == rid).cloned() else {
         return Err(DeckError::illegal("Region ID for fix wall/gran/region does not exist").at_word(i + 1));
     };
+    if !region.has_surface() {
+        return Err(DeckError::unsupported(format!("fix wall/gran/region on region {}, which is not a block or a cylinder", rid)).at_word(i + 1));
+    }
     i += 2;
     if i < a.len() {
         return Err(DeckError::unsupported(format!("fix wall/gran/region keyword {}", a.word(i))).at_word(i));

@@ -415,7 +415,51 @@ pub fn region(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
             let hi = bound(8, axis, true)?;
             (Shape::Cylinder { axis, c1, c2, radius, lo, hi }, 9)
         }
-        other => return Err(DeckError::unsupported(format!("region style {}", other)).at_word(2).with_help("sablier supports region block and cylinder")),
+        "sphere" => {
+            a.require(7)?;
+            if (3..7).any(|k| a.word(k).starts_with("v_")) {
+                return Err(DeckError::unsupported("region sphere with variable centre or radius").at_word(3));
+            }
+            let centre = Vec3::new(sc[0] * a.num(3)?, sc[1] * a.num(4)?, sc[2] * a.num(5)?);
+            // LAMMPS scales the radius by the x lattice spacing, as for a cylinder.
+            let radius = sc[0] * a.num(6)?;
+            if radius < 0.0 {
+                return Err(DeckError::illegal("Illegal region sphere command").at_word(6));
+            }
+            (Shape::Sphere { centre, radius }, 7)
+        }
+        "plane" => {
+            a.require(9)?;
+            let point = Vec3::new(sc[0] * a.num(3)?, sc[1] * a.num(4)?, sc[2] * a.num(5)?);
+            // The normal is scaled like a point before it is made a unit vector, as in LAMMPS.
+            let n = Vec3::new(sc[0] * a.num(6)?, sc[1] * a.num(7)?, sc[2] * a.num(8)?);
+            let rsq = n[0] * n[0] + n[1] * n[1] + n[2] * n[2];
+            if rsq == 0.0 {
+                return Err(DeckError::illegal("Illegal region plane command").at_word(6).with_help("the normal must not be zero"));
+            }
+            let normal = Vec3::new(n[0] / rsq.sqrt(), n[1] / rsq.sqrt(), n[2] / rsq.sqrt());
+            (Shape::Plane { point, normal }, 9)
+        }
+        style @ ("union" | "intersect") => {
+            if a.len() < 5 {
+                return Err(a.illegal(a.len() - 1));
+            }
+            let n = a.int(3)?;
+            if n < 2 || 4 + n as usize > a.len() {
+                return Err(DeckError::illegal("Illegal region command").at_word(3));
+            }
+            let mut subs = Vec::new();
+            for k in 4..4 + n as usize {
+                let Some(r) = it.regions.iter().find(|r| r.id == a.word(k)) else {
+                    let help = crate::interpreter::error::did_you_mean(a.word(k), it.regions.iter().map(|r| r.id.as_str())).unwrap_or_else(|| "define it with `region` first".into());
+                    return Err(DeckError::illegal(format!("Region {} region ID does not exist", style)).at_word(k).with_help(help));
+                };
+                subs.push(r.clone());
+            }
+            let shape = if style == "union" { Shape::Union(subs) } else { Shape::Intersect(subs) };
+            (shape, 4 + n as usize)
+        }
+        other => return Err(DeckError::unsupported(format!("region style {}", other)).at_word(2).with_help("sablier supports region block, cylinder, sphere, plane, union and intersect")),
     };
     let mut r = Region { id, shape, interior: true, open: [false; 6] };
     while i < a.len() {
@@ -436,6 +480,7 @@ pub fn region(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
                 };
                 i += 2;
             }
+            "open" if !r.has_surface() => return Err(DeckError::unsupported(format!("region {} with open faces", a.word(2))).at_word(i)),
             "open" => {
                 let f = a.int(i + 1)?;
                 let nmax = if matches!(r.shape, Shape::Cylinder { .. }) { 3 } else { 6 };
@@ -449,7 +494,7 @@ pub fn region(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
             _ => return Err(a.illegal(i)),
         }
     }
-    if r.volume() == 0.0 {
+    if r.volume() == Some(0.0) {
         it.warn_at(2, format!("region {} has zero volume: only points lying exactly on it are inside it (a lattice plane that falls on it, or nothing)", r.id));
     }
     it.regions.push(r);
