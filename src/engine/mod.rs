@@ -11,6 +11,7 @@ pub mod fixes;
 pub mod guard;
 pub mod lattice;
 pub mod neighbor;
+pub mod overlap;
 pub mod parallel;
 pub mod random_park;
 pub mod region;

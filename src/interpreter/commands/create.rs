@@ -356,7 +356,44 @@ fn warn_periodic_misfit(it: &mut Interpreter, sites: &[(Vec3, usize)]) {
     }
 }
 
-/// `delete_atoms group ID | region ID [compress yes|no]` (overlap and porosity are not implemented).
+/// `delete_atoms overlap cutoff group1 group2`: the atoms to delete, with LAMMPS's checks of the
+/// cutoff against the neighbor cutoff a granular pair style gives (the sum of the two largest
+/// radii per type pair, plus the skin).
+fn overlap(it: &mut Interpreter, a: &Args) -> Result<Vec<bool>, DeckError> {
+    a.require(5)?;
+    let cut = a.num(2)?;
+    let sys = it.sys.as_ref().ok_or_else(|| a.illegal(0))?;
+    let mut bits = [0u32; 2];
+    for (b, k) in bits.iter_mut().zip([3, 4]) {
+        *b = sys.group_bit(a.word(k)).ok_or_else(|| DeckError::illegal("Could not find delete_atoms group ID").at_word(k))?;
+    }
+    if it.pair_style.is_none() {
+        return Err(DeckError::illegal("Delete_atoms requires a pair style be defined").at_word(1).with_help("put `pair_style` and `pair_coeff` before `delete_atoms overlap`"));
+    }
+    // Largest radius per type, as the granular pair styles' `init_one` sees them.
+    let mut maxrad = vec![0.0f64; sys.ntypes + 1];
+    for (k, &t) in sys.atoms.kind.iter().enumerate() {
+        if t < maxrad.len() {
+            maxrad[t] = maxrad[t].max(sys.atoms.radius[k]);
+        }
+    }
+    let per_type = &maxrad[1..];
+    let skin = sys.neighbor.settings.skin;
+    let big = per_type.iter().cloned().fold(0.0, f64::max);
+    let small = per_type.iter().cloned().fold(f64::INFINITY, f64::min);
+    if cut > 2.0 * big + skin {
+        return Err(DeckError::illegal("Delete_atoms cutoff > max neighbor cutoff").at_word(2).with_help(format!("the neighbor cutoff is {} (twice the largest radius plus the skin)", cfmt::g(2.0 * big + skin, 6))));
+    }
+    let doomed = crate::engine::overlap::condemned(&sys.atoms, &sys.domain, cut, bits[0], bits[1]);
+    it.console.message("System init for delete_atoms ...\n");
+    if cut > 2.0 * small + skin {
+        it.warn_at(2, "Delete_atoms cutoff > minimum neighbor cutoff");
+    }
+    Ok(doomed)
+}
+
+/// `delete_atoms group ID | region ID | overlap cutoff group1 group2 [compress yes|no]`
+/// (porosity and variable are not implemented).
 pub fn delete_atoms(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     if it.sys.is_none() {
         return Err(DeckError::illegal("Delete_atoms command before simulation box is defined").at_word(0));
@@ -374,11 +411,12 @@ pub fn delete_atoms(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
             let r = &it.regions[k];
             (0..n).map(|i| r.matches(&sys.atoms.x[i])).collect()
         }
-        "overlap" | "porosity" | "variable" => return Err(DeckError::unsupported(format!("delete_atoms {}", a.word(1))).at_word(1)),
+        "overlap" => overlap(it, a)?,
+        "porosity" | "variable" => return Err(DeckError::unsupported(format!("delete_atoms {}", a.word(1))).at_word(1)),
         _ => return Err(a.illegal(1)),
     };
     let mut compress = true;
-    let mut i = 3;
+    let mut i = if a.word(1) == "overlap" { 5 } else { 3 };
     while i < a.len() {
         match a.word(i) {
             "compress" => {
