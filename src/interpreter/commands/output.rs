@@ -311,9 +311,15 @@ pub fn write_data(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
         return Ok(());
     }
     let sys = it.sys.as_mut().ok_or_else(|| a.illegal(0))?;
+    // Atoms lost outside a run (displace_atoms through a fixed side only warns) leave LAMMPS's atom count
+    // stale, and write_data refuses rather than write a header that disagrees with its body.
+    // (sablier drops such atoms at the next re-neighboring; LAMMPS already has: they count as lost here.)
     sys.domain.pbc(&mut sys.atoms);
     let atoms = sys.atoms.clone();
     sys.domain.reset_box(&atoms);
+    if sys.atoms.len() != sys.natoms_read || sys.atoms.x.iter().any(|x| sys.domain.outside(x)) {
+        return Err(DeckError::runtime("Atom count is inconsistent, cannot write data file").at_word(0));
+    }
     crate::outputs::write_data::write(std::path::Path::new(&file), sys)
         .map_err(|e| DeckError::illegal(format!("Cannot open data file {}: {}", file, crate::interpreter::error::io_reason(&e))).at_word(1))?;
     Ok(())
