@@ -120,7 +120,17 @@ pub enum RandomSitesError {
 /// `create_atoms random N seed region`: uniform points in the box ∩ region extent, retried until inside
 /// the region. The stream is `RanPark(seed)` with 30 numbers discarded, three per try, as LAMMPS.
 /// LAMMPS loops forever on a region that holds no point; we give up after `max_tries` per atom.
-pub fn random_sites(n: usize, seed: i32, region: Option<&Region>, domain: &Domain, max_tries: u64) -> Result<Vec<Vec3>, RandomSitesError> {
+/// `overlap`: (minimum centre distance to every existing and newly placed atom, attempts per atom): an
+/// atom whose `maxtry` attempts all land too close is skipped (current LAMMPS's `overlap`/`maxtry`
+/// keywords; the 29Sep2021 oracle has neither). Returns the sites and how many atoms were skipped.
+pub fn random_sites(
+    n: usize,
+    seed: i32,
+    region: Option<&Region>,
+    domain: &Domain,
+    max_tries: u64,
+    overlap: Option<(f64, u64, &[Vec3])>,
+) -> Result<(Vec<Vec3>, usize), RandomSitesError> {
     let mut rng = RanPark::new(seed);
     for _ in 0..30 {
         rng.uniform();
@@ -138,23 +148,104 @@ pub fn random_sites(n: usize, seed: i32, region: Option<&Region>, domain: &Domai
     }
     let (sublo, subhi) = sub_box(domain, false);
     let mut out = Vec::with_capacity(n);
+    let mut grid = overlap.map(|(d, _, existing)| {
+        let mut g = SpacingGrid::new(domain, d);
+        for x in existing {
+            g.insert(*x);
+        }
+        g
+    });
+    let attempts = overlap.map_or(1, |(_, m, _)| m.max(1));
+    let mut skipped = 0;
     for _ in 0..n {
-        let mut tries = 0u64;
-        let x = loop {
-            let x = Vec3::new(lo[0] + rng.uniform() * (hi[0] - lo[0]), lo[1] + rng.uniform() * (hi[1] - lo[1]), lo[2] + rng.uniform() * (hi[2] - lo[2]));
-            if region.is_none_or(|r| r.matches(&x)) {
-                break x;
+        let mut placed = None;
+        for _ in 0..attempts {
+            let mut tries = 0u64;
+            let x = loop {
+                let x = Vec3::new(lo[0] + rng.uniform() * (hi[0] - lo[0]), lo[1] + rng.uniform() * (hi[1] - lo[1]), lo[2] + rng.uniform() * (hi[2] - lo[2]));
+                if region.is_none_or(|r| r.matches(&x)) {
+                    break x;
+                }
+                tries += 1;
+                if tries >= max_tries {
+                    return Err(RandomSitesError::RegionMissed(region.map(|r| r.id.clone()).unwrap_or_default(), tries));
+                }
+            };
+            if grid.as_ref().is_none_or(|g| g.clear_of(&x)) {
+                placed = Some(x);
+                break;
             }
-            tries += 1;
-            if tries >= max_tries {
-                return Err(RandomSitesError::RegionMissed(region.map(|r| r.id.clone()).unwrap_or_default(), tries));
+        }
+        match placed {
+            Some(x) => {
+                if let Some(g) = grid.as_mut() {
+                    g.insert(x);
+                }
+                if in_box(&x, &sublo, &subhi) {
+                    out.push(x);
+                }
             }
-        };
-        if in_box(&x, &sublo, &subhi) {
-            out.push(x);
+            None => skipped += 1,
         }
     }
-    Ok(out)
+    Ok((out, skipped))
+}
+
+/// Points binned in cells at least `d` wide, to ask whether a new point is at least `d` from all of them
+/// (minimum image along periodic axes).
+struct SpacingGrid {
+    d: f64,
+    lo: Vec3,
+    prd: Vec3,
+    periodic: [bool; 3],
+    n: [i64; 3],
+    cells: std::collections::HashMap<[i64; 3], Vec<Vec3>>,
+}
+
+impl SpacingGrid {
+    fn new(domain: &Domain, d: f64) -> SpacingGrid {
+        let prd = domain.prd();
+        let n = [0, 1, 2].map(|k| ((prd[k] / d.max(1e-300)).floor() as i64).clamp(1, 1 << 20));
+        SpacingGrid { d, lo: domain.lo, prd, periodic: [0, 1, 2].map(|k| domain.periodic(k)), n, cells: Default::default() }
+    }
+    fn cell(&self, x: &Vec3) -> [i64; 3] {
+        [0, 1, 2].map(|k| (((x[k] - self.lo[k]) / self.prd[k] * self.n[k] as f64).floor() as i64).clamp(0, self.n[k] - 1))
+    }
+    fn insert(&mut self, x: Vec3) {
+        let c = self.cell(&x);
+        self.cells.entry(c).or_default().push(x);
+    }
+    fn clear_of(&self, x: &Vec3) -> bool {
+        let c = self.cell(x);
+        let d2 = self.d * self.d;
+        for dz in -1..=1 {
+            for dy in -1..=1 {
+                for dx in -1..=1 {
+                    let mut q = [c[0] + dx, c[1] + dy, c[2] + dz];
+                    for k in 0..3 {
+                        if self.periodic[k] {
+                            q[k] = q[k].rem_euclid(self.n[k]);
+                        }
+                    }
+                    let Some(pts) = self.cells.get(&q) else { continue };
+                    for p in pts {
+                        let mut r2 = 0.0;
+                        for k in 0..3 {
+                            let mut dk = x[k] - p[k];
+                            if self.periodic[k] {
+                                dk -= self.prd[k] * (dk / self.prd[k]).round();
+                            }
+                            r2 += dk * dk;
+                        }
+                        if r2 < d2 {
+                            return false;
+                        }
+                    }
+                }
+            }
+        }
+        true
+    }
 }
 
 /// The worst overlap among atom pairs, for the warning after atoms were created or changed.

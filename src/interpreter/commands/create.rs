@@ -191,6 +191,7 @@ pub fn create_atoms(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     let mut basistype = vec![ntype; nbasis];
     let mut scale_lattice = true;
     let mut remap = false;
+    let (mut overlap, mut overlap_at, mut maxtry) = (None::<f64>, 0usize, 10u64);
     while i < a.len() {
         match a.word(i) {
             "basis" => {
@@ -215,11 +216,25 @@ pub fn create_atoms(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
                 remap = a.yes_no(i + 1)?;
                 i += 2;
             }
-            "overlap" | "maxtry" => {
-                return Err(DeckError::unsupported(format!("create_atoms keyword {}", a.word(i)))
-                    .at_word(i)
-                    .with_help("LAMMPS 29Sep2021 (the reference `lmp`) has no `overlap`/`maxtry` either; place grains on a lattice or delete overlaps after creation"))
+            // Current LAMMPS's keywords for `random` (not in the 29Sep2021 oracle, which rejects them).
+            "overlap" if matches!(style, Style::Random { .. }) => {
+                let d = a.num(i + 1)?;
+                if d <= 0.0 {
+                    return Err(a.illegal(i + 1).with_help("overlap needs a positive distance"));
+                }
+                overlap = Some(d);
+                overlap_at = i;
+                i += 2;
             }
+            "maxtry" if matches!(style, Style::Random { .. }) => {
+                let m = a.int(i + 1)?;
+                if m <= 0 {
+                    return Err(a.illegal(i + 1).with_help("maxtry needs a positive number of attempts"));
+                }
+                maxtry = m as u64;
+                i += 2;
+            }
+            "overlap" | "maxtry" => return Err(a.illegal(i).with_help("overlap and maxtry apply to create_atoms random only")),
             "mol" | "var" | "set" | "rotate" | "ratio" | "subset" => return Err(DeckError::unsupported(format!("create_atoms keyword {}", a.word(i))).at_word(i)),
             _ => return Err(a.illegal(i)),
         }
@@ -268,7 +283,14 @@ pub fn create_atoms(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
         }
         Style::Random { n, seed, region } => {
             let r = region.map(|k| &it.regions[k]);
-            let pts = place::random_sites(*n, *seed, r, &domain, 1_000_000).map_err(|e| DeckError::illegal(e.to_string()).at_word(5))?;
+            // The overlap distance is a length like the others: lattice units unless `units box`.
+            let d = overlap.map(|d| if scale_lattice { d * it.lattice.spacing[0] } else { d });
+            let existing = &it.sys.as_ref().ok_or_else(|| a.illegal(0))?.atoms.x;
+            let (pts, skipped) = place::random_sites(*n, *seed, r, &domain, 1_000_000, d.map(|d| (d, maxtry, existing.as_slice())))
+                .map_err(|e| DeckError::illegal(e.to_string()).at_word(5))?;
+            if skipped > 0 {
+                it.warn_at(overlap_at, format!("Only inserted {} particles out of {} (overlap {} after {} tries each)", n - skipped, n, cfmt::g(d.unwrap_or(0.0), 6), maxtry));
+            }
             sites = pts.into_iter().map(|x| (x, 0)).collect();
         }
     }
