@@ -42,7 +42,7 @@ pub fn disk_overlap_area(a: f64, r: f64, d: f64) -> f64 {
 }
 
 /// Gauss–Legendre nodes and weights on [-1, 1], computed once by Newton iteration on P_n.
-fn gauss_legendre(n: usize) -> Vec<(f64, f64)> {
+pub(crate) fn gauss_legendre(n: usize) -> Vec<(f64, f64)> {
     let mut out = Vec::with_capacity(n);
     for i in 0..n {
         let mut x = (PI * (i as f64 + 0.75) / (n as f64 + 0.5)).cos();

@@ -35,31 +35,13 @@ impl Wall {
     }
 }
 
-/// Gauss–Legendre nodes and weights on [0, 1].
+/// Gauss–Legendre nodes and weights on [0, 1] (the [-1, 1] rule of `profile`, mapped).
 fn gl16() -> &'static [(f64, f64); 16] {
     use std::sync::OnceLock;
     static T: OnceLock<[(f64, f64); 16]> = OnceLock::new();
     T.get_or_init(|| {
-        let n = 16;
         let mut out = [(0.0, 0.0); 16];
-        for (i, o) in out.iter_mut().enumerate() {
-            let mut x = (std::f64::consts::PI * (i as f64 + 0.75) / (n as f64 + 0.5)).cos();
-            let mut dp = 1.0;
-            for _ in 0..100 {
-                let (mut p0, mut p1) = (1.0, x);
-                for k in 2..=n {
-                    let p2 = ((2 * k - 1) as f64 * x * p1 - (k - 1) as f64 * p0) / k as f64;
-                    p0 = p1;
-                    p1 = p2;
-                }
-                dp = n as f64 * (x * p1 - p0) / (x * x - 1.0);
-                let dx = p1 / dp;
-                x -= dx;
-                if dx.abs() < 1e-16 {
-                    break;
-                }
-            }
-            let w = 2.0 / ((1.0 - x * x) * dp * dp);
+        for (o, (x, w)) in out.iter_mut().zip(crate::analysis::profile::gauss_legendre(16)) {
             *o = (0.5 * (x + 1.0), 0.5 * w);
         }
         out
