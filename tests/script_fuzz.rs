@@ -3,11 +3,14 @@
 //! reproduces; the real fuzzing campaign will come later, this is the cheap always-on guard.
 
 use sablier::formats::cfmt::{self, Value};
-use sablier::script::error::ScriptError;
-use sablier::script::formula::{self, EvalError, FormulaEnv, StepClock};
-use sablier::script::line::{comment_start, split_words, substitute, substitute_all, SubstRef};
+use sablier::script::formula;
 use sablier::script::random::EqualRandom;
-use sablier::script::reader::split_logical_lines;
+
+// The script-layer invariants and the formula environment, shared with the fuzz targets.
+#[path = "../fuzz/src/lib.rs"]
+#[allow(dead_code)]
+mod targets;
+use targets::Env;
 
 struct Rng(u64);
 
@@ -38,63 +41,13 @@ const FORMULA: &[&str] = &[
 ];
 const SPECS: &[&str] = &["%", "-", "+", " ", "0", "#", "1", "2", "9", ".", "l", "d", "e", "f", "g", "G", "x", "%%", "a", "*"];
 
-struct Env {
-    rng: EqualRandom,
-    step: i64,
-}
-
-impl FormulaEnv for Env {
-    fn variable(&mut self, name: &str) -> Result<f64, EvalError> {
-        Ok(name.len() as f64 - 1.5)
-    }
-    fn keyword(&mut self, word: &str) -> Result<f64, EvalError> {
-        if word == "step" {
-            Ok(self.step as f64)
-        } else {
-            Err(EvalError::new("Invalid thermo keyword"))
-        }
-    }
-    fn group_function(&mut self, _: &str, args: &[String]) -> Result<f64, EvalError> {
-        Ok(args.len() as f64)
-    }
-    fn step_clock(&self) -> Result<StepClock, EvalError> {
-        Ok(StepClock { step: self.step, beginstep: 0, endstep: self.step / 2, dt: 1e-3 })
-    }
-    fn random_uniform(&mut self, seed: i64) -> f64 {
-        self.rng.uniform(seed)
-    }
-    fn compute_or_fix(&mut self, _: char, _: &str, index: Option<usize>) -> Result<f64, EvalError> {
-        Ok(index.unwrap_or(0) as f64)
-    }
-}
-
 #[test]
 fn script_layer_never_panics() {
     let mut r = Rng(0x1234_5678_9abc_def1);
     for _ in 0..20_000 {
         let deck = r.text(SCRIPT, 40);
-        for line in split_logical_lines(&deck) {
-            for b in 0..=line.text.len() + 1 {
-                let _ = line.loc(b);
-            }
-            let copy = &line.text[..comment_start(&line.text)];
-            let value = r.text(SCRIPT, 6);
-            let mut resolve = |s: SubstRef<'_>, at: usize| -> Result<String, ScriptError> {
-                match s {
-                    SubstRef::Name("a") => Err(ScriptError::IllegalVariable { name: "a".into(), offset: at }),
-                    _ => Ok(value.clone()),
-                }
-            };
-            if let Ok(s) = substitute(copy, &mut resolve) {
-                assert_eq!(s.origin.len(), s.text.len());
-                if let Ok(words) = split_words(&s) {
-                    for w in words {
-                        assert!(w.start <= w.end && w.end <= copy.len(), "{w:?} in {copy:?}");
-                        let _ = substitute_all(&w.text, &mut resolve);
-                    }
-                }
-            }
-        }
+        let value = r.text(SCRIPT, 6);
+        targets::check_script(&deck, &value, true);
     }
 }
 

@@ -50,10 +50,24 @@ pub fn script(data: &[u8]) {
     let text = String::from_utf8_lossy(rest);
     let cut = text.char_indices().rev().nth((n % 16) as usize).map(|(i, _)| i).unwrap_or(0);
     let (deck, value) = text.split_at(cut);
+    // Locations at both ends and one inside (every byte would make each libFuzzer run quadratic).
+    check_script(deck, value, false);
+}
+
+/// The script layer's invariants on one deck whose every `$` reference resolves to `value` (and `$a` to an
+/// error). `every_location`: ask for the location of every byte of each line, not only both ends and the
+/// middle (the deterministic `tests/script_fuzz.rs` can afford it).
+pub fn check_script(deck: &str, value: &str, every_location: bool) {
     for line in split_logical_lines(deck) {
-        // Locations at both ends and one inside (every byte would make each run quadratic).
-        for b in [0, line.text.len() / 2, line.text.len(), line.text.len() + 1] {
-            let _ = line.loc(b);
+        let len = line.text.len();
+        if every_location {
+            for b in 0..=len + 1 {
+                let _ = line.loc(b);
+            }
+        } else {
+            for b in [0, len / 2, len, len + 1] {
+                let _ = line.loc(b);
+            }
         }
         let body = &line.text[..comment_start(&line.text)];
         let mut resolve = |s: SubstRef<'_>, at: usize| -> Result<String, ScriptError> {
