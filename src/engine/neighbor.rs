@@ -62,10 +62,15 @@ pub struct PairList {
     /// `incoming[incoming_start[j]..incoming_start[j+1]]`. The parallel force pass sums them per atom.
     pub incoming_start: Vec<usize>,
     pub incoming: Vec<u32>,
+    /// The atom count the list indexes, every partner below it: checked once here, after each build or
+    /// restart read, so the force loop may read partners without bounds checks (it compares counts).
+    pub natoms: usize,
 }
 
 impl PairList {
     pub(crate) fn build_incoming(&mut self, n: usize) {
+        assert!(self.start.len() == n + 1 && self.j.iter().all(|&j| (j as usize) < n), "pair list does not index {n} atoms");
+        self.natoms = n;
         self.incoming_start.clear();
         self.incoming_start.resize(n + 1, 0);
         for (p, &j) in self.j.iter().enumerate() {

@@ -2,6 +2,7 @@
 //! history and Coulomb limit. The kernel follows LAMMPS 29Sep2021's floating-point operation
 //! order so single contacts agree bit for bit (`PairGranular::compute`).
 
+use super::lanes::{self, L4, M4};
 use crate::engine::atoms::Atoms;
 use crate::engine::neighbor::{History, PairList, NO_SHIFT};
 use crate::engine::Vec3;
@@ -11,7 +12,7 @@ use crate::engine::Vec3;
 const PARALLEL_MIN_ATOMS: usize = 64;
 
 /// The per-atom arrays a contact reads, all of the same length n.
-struct State<'a> {
+pub(super) struct State<'a> {
     x: &'a [Vec3],
     v: &'a [Vec3],
     omega: &'a [Vec3],
@@ -36,16 +37,20 @@ impl State<'_> {
 /// and the virial term d·F.
 #[derive(Clone, Copy, Debug)]
 pub struct ContactOut {
-    f: [f64; 3],
-    ti: [f64; 3],
-    tj: [f64; 3],
-    virial: f64,
+    pub(super) f: [f64; 3],
+    pub(super) ti: [f64; 3],
+    pub(super) tj: [f64; 3],
+    pub(super) virial: f64,
 }
 
 /// Per-pair results of the parallel force pass, kept between steps to avoid reallocating.
 #[derive(Clone, Debug, Default)]
 pub struct PairScratch {
     out: Vec<Option<ContactOut>>,
+    /// The serial pass's touching pairs, by increasing pair index, and where each owner's begin
+    /// (`touching[row_start[i]..row_start[i+1]]`).
+    touching: Vec<u32>,
+    owner: Vec<u32>,
 }
 
 /// `damping` keyword of pair_coeff.
@@ -125,6 +130,8 @@ pub struct PairGranular {
     /// The resolved table for the kernel (index `i*(n+1)+j`), rebuilt by `init` at each run's setup so
     /// the per-step force loop reads it without allocating.
     dense: Vec<PairCoeff>,
+    /// Every type pair's model is one the four-lane kernel computes (`lanes::supports`), set by `init`.
+    lanes: bool,
 }
 
 /// A pair that exerts no force: row and column 0 of the 1-based type table, and the placeholder for
@@ -159,7 +166,7 @@ pub enum PairInitError {
 impl PairGranular {
     pub fn new(ntypes: usize) -> PairGranular {
         let n = (ntypes + 1) * (ntypes + 1);
-        PairGranular { ntypes, coeff: vec![None; n], explicit: vec![false; n], use_history: false, dense: vec![ZERO_COEFF; n] }
+        PairGranular { ntypes, coeff: vec![None; n], explicit: vec![false; n], use_history: false, dense: vec![ZERO_COEFF; n], lanes: false }
     }
 
     fn at(&self, i: usize, j: usize) -> usize {
@@ -231,6 +238,7 @@ impl PairGranular {
             }
         }
         self.dense = self.coeff.iter().map(|c| c.unwrap_or(ZERO_COEFF)).collect();
+        self.lanes = (1..=n).all(|i| (1..=n).all(|j| self.coeff[self.at(i, j)].as_ref().is_some_and(lanes::supports)));
         Ok(mixed)
     }
 
@@ -245,48 +253,135 @@ impl PairGranular {
     pub fn compute(&self, atoms: &mut Atoms, list: &mut PairList, scratch: &mut PairScratch, dt: f64, history_update: bool) -> f64 {
         let n = atoms.len();
         // The kernel reads partners without bounds checks: the list must index these atoms (it does when
-        // built from them; a stale list is a bug, stopped here rather than read out of bounds).
+        // built from them, `PairList::build_incoming` checked every partner; a stale list is a bug, stopped
+        // here rather than read out of bounds).
         assert!(
-            list.start.len() == n + 1 && list.j.iter().all(|&j| (j as usize) < n) && [atoms.x.len(), atoms.v.len(), atoms.omega.len(), atoms.radius.len(), atoms.rmass.len(), atoms.kind.len()].iter().all(|&l| l == n),
+            list.natoms == n && list.start.len() == n + 1 && [atoms.x.len(), atoms.v.len(), atoms.omega.len(), atoms.radius.len(), atoms.rmass.len(), atoms.kind.len()].iter().all(|&l| l == n),
             "pair list out of step with the atoms"
         );
+        debug_assert!(list.j.iter().all(|&j| (j as usize) < n));
         if rayon::current_num_threads() <= 1 || atoms.len() < PARALLEL_MIN_ATOMS {
-            self.compute_serial(atoms, list, dt, history_update)
+            self.compute_serial(atoms, list, scratch, dt, history_update)
         } else {
             self.compute_parallel(atoms, list, scratch, dt, history_update)
         }
     }
 
-    fn compute_serial(&self, atoms: &mut Atoms, list: &mut PairList, dt: f64, history_update: bool) -> f64 {
+    /// The serial pass in two sweeps. The first only measures separations and lists the touching pairs
+    /// (about half of the listed ones in a packing) with their owners, branch-free. The second runs the
+    /// contact law on those, four at a time on lanes when every pair's model allows it (`lanes.rs`), and
+    /// adds the results in list order: every atom receives the same terms in the same order as in LAMMPS's
+    /// single loop, so the sums are the same bits.
+    fn compute_serial(&self, atoms: &mut Atoms, list: &mut PairList, scratch: &mut PairScratch, dt: f64, history_update: bool) -> f64 {
+        let n = atoms.len();
+        let (touching, owner) = (&mut scratch.touching, &mut scratch.owner);
+        // Both are written before they are read: only grown, never cleared.
+        if touching.len() < list.len() {
+            touching.resize(list.len(), 0);
+            owner.resize(list.len(), 0);
+        }
+        let mut k = 0usize;
+        // Locals, so the compiler need not reload each array's address after every store.
+        let (x, radius) = (&atoms.x[..], &atoms.radius[..]);
+        let (start, jl, shl, shifts) = (&list.start[..], &list.j[..], &list.shift[..], &list.shifts);
+        let touch = &mut list.touch[..];
+        let (tp, to) = (&mut touching[..], &mut owner[..]);
+        for i in 0..n {
+            let xi = State::get(x, i);
+            let radi = State::get(radius, i);
+            for p in start[i]..start[i + 1] {
+                let j = State::get(jl, p) as usize;
+                let sh = shifts[State::get(shl, p) as usize];
+                let t = apart_or_touching(xi, State::get(x, j), &sh, radi, State::get(radius, j));
+                // SAFETY: k <= p < list.len(), the length of tp, to and touch.
+                unsafe {
+                    *tp.get_unchecked_mut(k) = p as u32;
+                    *to.get_unchecked_mut(k) = i as u32;
+                    // A pair found apart loses its history: its touch flag drops here, and the history is
+                    // read as zero when it touches again (`touching_contact`), instead of being cleared now.
+                    // No branch: whether a listed pair touches is a coin toss the predictor loses half the
+                    // time (perf: with the branch and the clearing store this sweep took a third of the time).
+                    *touch.get_unchecked_mut(p) &= t;
+                }
+                k += t as usize;
+            }
+        }
+        #[cfg(target_arch = "x86_64")]
+        if self.lanes && std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the processor has AVX2 (checked just above).
+            return unsafe { self.touching_pass_avx2(atoms, list, scratch, k, dt, history_update) };
+        }
+        self.touching_pass(atoms, list, scratch, k, dt, history_update)
+    }
+
+    /// `touching_pass` compiled for AVX2, where each lane operation is one instruction.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    unsafe fn touching_pass_avx2(&self, atoms: &mut Atoms, list: &mut PairList, scratch: &PairScratch, ntouch: usize, dt: f64, history_update: bool) -> f64 {
+        self.touching_pass(atoms, list, scratch, ntouch, dt, history_update)
+    }
+
+    /// The second sweep of `compute_serial` over the first `ntouch` entries of `scratch.touching`.
+    #[inline(always)]
+    fn touching_pass(&self, atoms: &mut Atoms, list: &mut PairList, scratch: &PairScratch, ntouch: usize, dt: f64, history_update: bool) -> f64 {
         let Atoms { x, v, f, omega, torque, radius, rmass, kind, .. } = atoms;
         let state = State { x, v, omega, radius, rmass, kind };
+        let (touching, owner) = (&scratch.touching[..ntouch], &scratch.owner[..ntouch]);
         let mut virial = 0.0;
-        for i in 0..x.len() {
-            for p in list.start[i]..list.start[i + 1] {
-                let j = list.j[p] as usize;
-                let sh = list.shifts[list.shift[p] as usize];
-                let Some(c) = self.contact(&state, i, j, &sh, &mut list.history[p], &mut list.touch[p], dt, history_update) else {
-                    continue;
+        let mut k = 0;
+        if self.lanes {
+            let stride = self.ntypes + 1;
+            while k + 4 <= touching.len() {
+                let four = |f: &dyn Fn(usize) -> usize| [f(0), f(1), f(2), f(3)];
+                let p = four(&|l| State::get(touching, k + l) as usize);
+                let i = four(&|l| State::get(owner, k + l) as usize);
+                let j = four(&|l| State::get(&list.j, p[l]) as usize);
+                let s4 = four(&|l| State::get(&list.shift, p[l]) as usize);
+                let sh = [list.shifts[s4[0]], list.shifts[s4[1]], list.shifts[s4[2]], list.shifts[s4[3]]];
+                let ci = |l: usize| &self.dense[State::get(state.kind, i[l]) * stride + State::get(state.kind, j[l])];
+                let c = [ci(0), ci(1), ci(2), ci(3)];
+                let at = |a: &[Vec3], idx: &[usize; 4], d: usize| L4::from_fn(|l| State::get(a, idx[l])[d]);
+                let at3 = |a: &[Vec3], idx: &[usize; 4]| [at(a, idx, 0), at(a, idx, 1), at(a, idx, 2)];
+                let xj = |d: usize| L4::from_fn(|l| State::get(state.x, j[l])[d] + sh[l][d]);
+                // A pair that was apart starts from zero history (`touching_contact`).
+                let hp = |l: usize| if State::get(&list.touch, p[l]) { State::get(&list.history, p[l]) } else { [0.0; 3] };
+                let hv = [hp(0), hp(1), hp(2), hp(3)];
+                let h = |d: usize| L4::from_fn(|l| hv[l][d]);
+                let inp = lanes::Inputs {
+                    xi: at3(state.x, &i),
+                    xj: [xj(0), xj(1), xj(2)],
+                    vi: at3(state.v, &i),
+                    vj: at3(state.v, &j),
+                    oi: at3(state.omega, &i),
+                    oj: at3(state.omega, &j),
+                    radi: L4::from_fn(|l| State::get(state.radius, i[l])),
+                    radj: L4::from_fn(|l| State::get(state.radius, j[l])),
+                    mi: L4::from_fn(|l| State::get(state.rmass, i[l])),
+                    mj: L4::from_fn(|l| State::get(state.rmass, j[l])),
+                    h: [h(0), h(1), h(2)],
+                    kn: L4::from_fn(|l| c[l].kn),
+                    eta_n: L4::from_fn(|l| c[l].eta_n),
+                    kt: L4::from_fn(|l| c[l].kt),
+                    x_gamma_t: L4::from_fn(|l| c[l].x_gamma_t),
+                    mu: L4::from_fn(|l| c[l].mu),
+                    mass_velocity: M4::from_fn(|l| c[l].damping == Damping::MassVelocity),
+                    limit_damping: M4::from_fn(|l| c[l].limit_damping),
                 };
-                f[i][0] += c.f[0];
-                f[i][1] += c.f[1];
-                f[i][2] += c.f[2];
-                torque[i][0] -= c.ti[0];
-                torque[i][1] -= c.ti[1];
-                torque[i][2] -= c.ti[2];
-                if list.shift[p] == NO_SHIFT {
-                    f[j][0] -= c.f[0];
-                    f[j][1] -= c.f[1];
-                    f[j][2] -= c.f[2];
-                    torque[j][0] -= c.tj[0];
-                    torque[j][1] -= c.tj[1];
-                    torque[j][2] -= c.tj[2];
-                    virial += c.virial;
-                } else {
-                    // Image pair: j's side is its own list entry (LAMMPS tallies half the virial per side).
-                    virial += 0.5 * c.virial;
+                let (out, hist) = lanes::contacts4(&inp, dt, history_update);
+                for l in 0..4 {
+                    list.history[p[l]] = hist[l];
+                    list.touch[p[l]] = true;
+                    virial += add_contact(i[l], p[l], &out[l], list, f, torque);
                 }
+                k += 4;
             }
+        }
+        for (&p, &i) in touching[k..].iter().zip(&owner[k..]) {
+            let (p, i) = (p as usize, i as usize);
+            let j = list.j[p] as usize;
+            let sh = list.shifts[list.shift[p] as usize];
+            let c = self.touching_contact(&state, i, j, &sh, &mut list.history[p], &mut list.touch[p], dt, history_update);
+            virial += add_contact(i, p, &c, list, f, torque);
         }
         virial
     }
@@ -378,6 +473,23 @@ impl PairGranular {
     #[allow(clippy::too_many_arguments)]
     #[inline(always)]
     fn contact(&self, s: &State, i: usize, j: usize, sh: &Vec3, h: &mut History, touch: &mut bool, dt: f64, history_update: bool) -> Option<ContactOut> {
+        if !apart_or_touching(State::get(s.x, i), State::get(s.x, j), sh, State::get(s.radius, i), State::get(s.radius, j)) {
+            *touch = false;
+            *h = [0.0; 3];
+            return None;
+        }
+        Some(self.touching_contact(s, i, j, sh, h, touch, dt, history_update))
+    }
+
+    /// The contact law for a pair `apart_or_touching` found touching (the separation is recomputed: the
+    /// same operations give the same bits, and it is cheaper than storing it).
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    fn touching_contact(&self, s: &State, i: usize, j: usize, sh: &Vec3, h: &mut History, touch: &mut bool, dt: f64, history_update: bool) -> ContactOut {
+        if !*touch {
+            // Apart at the last evaluation: the history left in the slot is stale (see `compute_serial`).
+            *h = [0.0; 3];
+        }
         let g3 = |a: &[Vec3], k: usize| -> [f64; 3] {
             let v = State::get(a, k);
             [v[0], v[1], v[2]]
@@ -393,11 +505,6 @@ impl PairGranular {
         let radi = State::get(s.radius, i);
         let radj = State::get(s.radius, j);
         let radsum = radi + radj;
-        if rsq >= radsum * radsum {
-            *touch = false;
-            *h = [0.0; 3];
-            return None;
-        }
         let c = &self.dense[State::get(s.kind, i) * (self.ntypes + 1) + State::get(s.kind, j)];
         let (vi, vj) = (g3(s.v, i), g3(s.v, j));
         let (oi, oj) = (g3(s.omega, i), g3(s.omega, j));
@@ -519,11 +626,50 @@ impl PairGranular {
         let tor3 = nx * fs2 - ny * fs1;
         let di = radi - 0.5 * delta;
         let dj = radj - 0.5 * delta;
-        Some(ContactOut {
+        ContactOut {
             f: [fx, fy, fz],
             ti: [di * tor1, di * tor2, di * tor3],
             tj: [dj * tor1, dj * tor2, dj * tor3],
             virial: delx * fx + dely * fy + delz * fz,
-        })
+        }
     }
+}
+
+/// Adds one contact's terms to its atoms (owner i, partner `list.j[p]` unless it is an image pair) and
+/// returns its virial share.
+#[inline(always)]
+fn add_contact(i: usize, p: usize, c: &ContactOut, list: &PairList, f: &mut [Vec3], torque: &mut [Vec3]) -> f64 {
+    f[i][0] += c.f[0];
+    f[i][1] += c.f[1];
+    f[i][2] += c.f[2];
+    torque[i][0] -= c.ti[0];
+    torque[i][1] -= c.ti[1];
+    torque[i][2] -= c.ti[2];
+    if list.shift[p] == NO_SHIFT {
+        let j = list.j[p] as usize;
+        f[j][0] -= c.f[0];
+        f[j][1] -= c.f[1];
+        f[j][2] -= c.f[2];
+        torque[j][0] -= c.tj[0];
+        torque[j][1] -= c.tj[1];
+        torque[j][2] -= c.tj[2];
+        c.virial
+    } else {
+        // Image pair: j's side is its own list entry (LAMMPS tallies half the virial per side).
+        0.5 * c.virial
+    }
+}
+
+/// LAMMPS's contact test, "not `rsq >= radsum*radsum`" (so a NaN separation counts as touching and
+/// reaches the guard, as in LAMMPS), with its operation order (the image shift is added to j's position
+/// first, as LAMMPS's ghost atom holds it).
+#[inline(always)]
+#[allow(clippy::neg_cmp_op_on_partial_ord)]
+fn apart_or_touching(xi: Vec3, xj: Vec3, sh: &Vec3, radi: f64, radj: f64) -> bool {
+    let delx = xi[0] - (xj[0] + sh[0]);
+    let dely = xi[1] - (xj[1] + sh[1]);
+    let delz = xi[2] - (xj[2] + sh[2]);
+    let rsq = delx * delx + dely * dely + delz * delz;
+    let radsum = radi + radj;
+    !(rsq >= radsum * radsum)
 }

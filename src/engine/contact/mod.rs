@@ -2,6 +2,7 @@
 //! (`src/GRANULAR/pair_granular.cpp`, doc `pair_granular.rst`).
 
 pub mod granular;
+mod lanes;
 pub mod stability;
 
 pub use granular::{Damping, PairCoeff, PairGranular, Tangential};
