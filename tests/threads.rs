@@ -1,7 +1,9 @@
-//! The force loop's promise: the same bits for any thread count (README, "Command line"). Each scene is run with
-//! `--threads 1` (the one-pass serial loop) and `--threads 2` (the two-pass parallel loop) and every file the deck
-//! writes (%.17g dumps of x, v, omega every 100 steps, the thesis' rpack dumps, the kinetic-energy print) must be
-//! byte-identical. A periodic box and a walled cylinder cover image pairs, walls and the spatial sort (2,500 steps
+//! The force loop's promise: the same bits for any thread count and any kernel (README, "Command line"). Each
+//! scene is run with `--threads 1` (the serial sweeps) and `--threads 2` (the parallel ones, results summed per
+//! atom), each with the kernel the machine picks (the four-lane AVX2 one where the processor has AVX2, as here
+//! and in CI) and with `SABLIER_KERNEL=scalar` (one pair at a time, the kernel written after LAMMPS's source).
+//! Every file the deck writes (%.17g dumps of x, v, omega every 100 steps, the thesis' rpack dumps, the
+//! kinetic-energy print) must be byte-identical across the four. A periodic box and a walled cylinder cover image pairs, walls and the spatial sort (2,500 steps
 //! cross two sorts); the full-size box covers the parallel per-atom loops. No lmp needed: the two sablier runs are each other's oracle.
 
 mod common;
@@ -12,10 +14,11 @@ fn same_bits(deck: &str, data: &str, steps: &str, min_files: usize) {
     let root = common::root();
     let dir = tempfile::tempdir().unwrap();
     let mut outs = Vec::new();
-    for t in ["1", "2"] {
-        let out = dir.path().join(format!("t{t}"));
+    let variants = [("1", "auto"), ("2", "auto"), ("1", "scalar"), ("2", "scalar")];
+    for (t, kernel) in variants {
+        let out = dir.path().join(format!("t{t}-{kernel}"));
         let mut cmd = common::sablier();
-        cmd.args(["--threads", t]);
+        cmd.args(["--threads", t]).env("SABLIER_KERNEL", kernel);
         let data = root.join(data);
         let o = common::run_in(
             cmd,
@@ -26,12 +29,15 @@ fn same_bits(deck: &str, data: &str, steps: &str, min_files: usize) {
         assert!(o.status.success(), "--threads {t}: {}", common::text(&o));
         outs.push(out);
     }
-    let (a, b) = (common::files_below(&outs[0]), common::files_below(&outs[1]));
     let rel = |v: &[PathBuf], base: &Path| v.iter().map(|p| p.strip_prefix(base).unwrap().to_path_buf()).collect::<Vec<_>>();
-    assert_eq!(rel(&a, &outs[0]), rel(&b, &outs[1]), "the two runs wrote different files");
+    let a = common::files_below(&outs[0]);
     assert!(a.len() >= min_files, "expected {min_files} files and more, got {}", a.len());
-    for (x, y) in a.iter().zip(&b) {
-        assert!(std::fs::read(x).unwrap() == std::fs::read(y).unwrap(), "{} differs between 1 and 2 threads", x.display());
+    for (k, out) in outs.iter().enumerate().skip(1) {
+        let b = common::files_below(out);
+        assert_eq!(rel(&a, &outs[0]), rel(&b, out), "{:?} and {:?} wrote different files", variants[0], variants[k]);
+        for (x, y) in a.iter().zip(&b) {
+            assert!(std::fs::read(x).unwrap() == std::fs::read(y).unwrap(), "{} differs between {:?} and {:?}", x.display(), variants[0], variants[k]);
+        }
     }
 }
 

@@ -2,6 +2,7 @@
 //! history and Coulomb limit. The kernel follows LAMMPS 29Sep2021's floating-point operation
 //! order so single contacts agree bit for bit (`PairGranular::compute`).
 
+#[cfg(target_arch = "x86_64")]
 use super::lanes::{self, L4, M4};
 use crate::engine::atoms::Atoms;
 use crate::engine::neighbor::{History, PairList, NO_SHIFT};
@@ -35,7 +36,7 @@ impl State<'_> {
 
 /// What one touching pair adds: force on i (minus on j), the torque terms subtracted from i and j,
 /// and the virial term d·F.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, Default)]
 pub struct ContactOut {
     pub(super) f: [f64; 3],
     pub(super) ti: [f64; 3],
@@ -46,7 +47,8 @@ pub struct ContactOut {
 /// Per-pair results of the parallel force pass, kept between steps to avoid reallocating.
 #[derive(Clone, Debug, Default)]
 pub struct PairScratch {
-    out: Vec<Option<ContactOut>>,
+    /// The parallel pass's results, one slot per listed pair (read only where the pair touched).
+    out: Vec<ContactOut>,
     /// The serial pass's touching pairs, by increasing pair index, and where each owner's begin
     /// (`touching[row_start[i]..row_start[i+1]]`).
     touching: Vec<u32>,
@@ -130,8 +132,38 @@ pub struct PairGranular {
     /// The resolved table for the kernel (index `i*(n+1)+j`), rebuilt by `init` at each run's setup so
     /// the per-step force loop reads it without allocating.
     dense: Vec<PairCoeff>,
-    /// Every type pair's model is one the four-lane kernel computes (`lanes::supports`), set by `init`.
+    /// The four-lane AVX2 kernel computes every pair: the processor has AVX2, every type pair's model is one it
+    /// computes (`supports_lanes`) and `SABLIER_KERNEL` does not say otherwise. Set by `init`.
     lanes: bool,
+}
+
+/// Which kernel computes the contacts. `SABLIER_KERNEL=scalar` (read at each run's setup) forces the scalar one
+/// on an AVX2 machine, so the tests can show that both give the same bits.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Kernel {
+    Auto,
+    Scalar,
+}
+
+impl Kernel {
+    fn from_env() -> Kernel {
+        match std::env::var("SABLIER_KERNEL").as_deref() {
+            Ok("scalar") => Kernel::Scalar,
+            _ => Kernel::Auto,
+        }
+    }
+}
+
+/// Whether the lanes kernel computes a pair with these coefficients (else the scalar kernel does).
+fn supports_lanes(c: &PairCoeff) -> bool {
+    matches!(c.damping, Damping::Velocity | Damping::MassVelocity) && c.tangential == Tangential::History
+}
+
+fn avx2_available() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    return std::arch::is_x86_feature_detected!("avx2");
+    #[cfg(not(target_arch = "x86_64"))]
+    return false;
 }
 
 /// A pair that exerts no force: row and column 0 of the 1-based type table, and the placeholder for
@@ -238,18 +270,22 @@ impl PairGranular {
             }
         }
         self.dense = self.coeff.iter().map(|c| c.unwrap_or(ZERO_COEFF)).collect();
-        self.lanes = (1..=n).all(|i| (1..=n).all(|j| self.coeff[self.at(i, j)].as_ref().is_some_and(lanes::supports)));
+        // The lanes need AVX2; without it (or when told) every pair takes the scalar kernel.
+        self.lanes = Kernel::from_env() == Kernel::Auto && avx2_available() && (1..=n).all(|i| (1..=n).all(|j| self.coeff[self.at(i, j)].as_ref().is_some_and(supports_lanes)));
         Ok(mixed)
     }
 
     /// Pair forces and torques for every listed pair, added to `atoms.f` and `atoms.torque`; returns the
     /// virial trace Σ d·F. `history_update` is false at run setup (LAMMPS's `update->setupflag`).
     ///
-    /// With one rayon thread the pairs are computed and added in one pass. With more, the contacts are
-    /// computed in parallel into `scratch` (one slot per listed pair; history is per pair, so rows are
-    /// independent) and each atom then sums its slots in parallel, in exactly the order of the serial pass
-    /// (first the pairs where it is the partner `j`, by increasing owner, then its own row): every force is
-    /// the same sum of the same terms, so the results are bit-identical for any thread count.
+    /// Two sweeps: `separations` lists the touching pairs (about half of the listed ones in a packing),
+    /// then `contacts` runs the contact law on those, four at a time on lanes when every pair's model
+    /// allows it (`lanes.rs`). With one thread the second sweep adds each result to its atoms at once, in
+    /// list order. With more, both sweeps run on row chunks in parallel, the results go to one slot per
+    /// pair, and each atom then sums its slots in parallel in exactly the serial order (first the pairs
+    /// where it is the partner `j`, by increasing owner, then its own row). Either way every atom receives
+    /// the same terms in the same order as in LAMMPS's single loop, so the results are the same bits for
+    /// any thread count.
     pub fn compute(&self, atoms: &mut Atoms, list: &mut PairList, scratch: &mut PairScratch, dt: f64, history_update: bool) -> f64 {
         let n = atoms.len();
         // The kernel reads partners without bounds checks: the list must index these atoms (it does when
@@ -260,6 +296,11 @@ impl PairGranular {
             "pair list out of step with the atoms"
         );
         debug_assert!(list.j.iter().all(|&j| (j as usize) < n));
+        // Both index arrays are written before they are read: only grown, never cleared.
+        if scratch.touching.len() < list.len() {
+            scratch.touching.resize(list.len(), 0);
+            scratch.owner.resize(list.len(), 0);
+        }
         if rayon::current_num_threads() <= 1 || atoms.len() < PARALLEL_MIN_ATOMS {
             self.compute_serial(atoms, list, scratch, dt, history_update)
         } else {
@@ -267,84 +308,143 @@ impl PairGranular {
         }
     }
 
-    /// The serial pass in two sweeps. The first only measures separations and lists the touching pairs
-    /// (about half of the listed ones in a packing) with their owners, branch-free. The second runs the
-    /// contact law on those, four at a time on lanes when every pair's model allows it (`lanes.rs`), and
-    /// adds the results in list order: every atom receives the same terms in the same order as in LAMMPS's
-    /// single loop, so the sums are the same bits.
     fn compute_serial(&self, atoms: &mut Atoms, list: &mut PairList, scratch: &mut PairScratch, dt: f64, history_update: bool) -> f64 {
         let n = atoms.len();
-        let (touching, owner) = (&mut scratch.touching, &mut scratch.owner);
-        // Both are written before they are read: only grown, never cleared.
-        if touching.len() < list.len() {
-            touching.resize(list.len(), 0);
-            owner.resize(list.len(), 0);
-        }
-        let mut k = 0usize;
-        // Locals, so the compiler need not reload each array's address after every store.
-        let (x, radius) = (&atoms.x[..], &atoms.radius[..]);
-        let (start, jl, shl, shifts) = (&list.start[..], &list.j[..], &list.shift[..], &list.shifts);
-        let touch = &mut list.touch[..];
-        let (tp, to) = (&mut touching[..], &mut owner[..]);
-        for i in 0..n {
-            let xi = State::get(x, i);
-            let radi = State::get(radius, i);
-            for p in start[i]..start[i + 1] {
-                let j = State::get(jl, p) as usize;
-                let sh = shifts[State::get(shl, p) as usize];
-                let t = apart_or_touching(xi, State::get(x, j), &sh, radi, State::get(radius, j));
-                // SAFETY: k <= p < list.len(), the length of tp, to and touch.
-                unsafe {
-                    *tp.get_unchecked_mut(k) = p as u32;
-                    *to.get_unchecked_mut(k) = i as u32;
-                    // A pair found apart loses its history: its touch flag drops here, and the history is
-                    // read as zero when it touches again (`touching_contact`), instead of being cleared now.
-                    // No branch: whether a listed pair touches is a coin toss the predictor loses half the
-                    // time (perf: with the branch and the clearing store this sweep took a third of the time).
-                    *touch.get_unchecked_mut(p) &= t;
-                }
-                k += t as usize;
-            }
-        }
-        #[cfg(target_arch = "x86_64")]
-        if self.lanes && std::arch::is_x86_feature_detected!("avx2") {
-            // SAFETY: the processor has AVX2 (checked just above).
-            return unsafe { self.touching_pass_avx2(atoms, list, scratch, k, dt, history_update) };
-        }
-        self.touching_pass(atoms, list, scratch, k, dt, history_update)
-    }
-
-    /// `touching_pass` compiled for AVX2, where each lane operation is one instruction.
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
-    unsafe fn touching_pass_avx2(&self, atoms: &mut Atoms, list: &mut PairList, scratch: &PairScratch, ntouch: usize, dt: f64, history_update: bool) -> f64 {
-        self.touching_pass(atoms, list, scratch, ntouch, dt, history_update)
-    }
-
-    /// The second sweep of `compute_serial` over the first `ntouch` entries of `scratch.touching`.
-    #[inline(always)]
-    fn touching_pass(&self, atoms: &mut Atoms, list: &mut PairList, scratch: &PairScratch, ntouch: usize, dt: f64, history_update: bool) -> f64 {
+        let rows = Rows { start: &list.start, j: &list.j, shift: &list.shift, shifts: &list.shifts };
+        let k = separations(&atoms.x, &atoms.radius, &rows, 0..n, &mut list.touch, &mut scratch.touching, &mut scratch.owner);
         let Atoms { x, v, f, omega, torque, radius, rmass, kind, .. } = atoms;
         let state = State { x, v, omega, radius, rmass, kind };
-        let (touching, owner) = (&scratch.touching[..ntouch], &scratch.owner[..ntouch]);
+        let mut sink = AddNow { f, torque, virial: 0.0 };
+        let pairs = Touching { p: &scratch.touching[..k], owner: &scratch.owner[..k], base: 0 };
+        self.contacts_dispatch(&state, &rows, &pairs, &mut list.history, &mut list.touch, dt, history_update, &mut sink);
+        sink.virial
+    }
+
+    fn compute_parallel(&self, atoms: &mut Atoms, list: &mut PairList, scratch: &mut PairScratch, dt: f64, history_update: bool) -> f64 {
+        use rayon::prelude::*;
+        let npairs = list.len();
+        if scratch.out.len() < npairs {
+            scratch.out.resize(npairs, ContactOut::default());
+        }
+        let Atoms { x, v, f, omega, torque, radius, rmass, kind, .. } = atoms;
+        let n = x.len();
+        let state = State { x, v, omega, radius, rmass, kind };
+        // Row chunks of about equal pair counts (any chunking gives the same bits).
+        let nchunks = (rayon::current_num_threads() * 8).min(n).max(1);
+        let mut bounds = Vec::with_capacity(nchunks + 1);
+        bounds.push(0usize);
+        for c in 1..nchunks {
+            let target = npairs * c / nchunks;
+            let row = list.start.partition_point(|&s| s < target).min(n);
+            if row > *bounds.last().unwrap_or(&0) {
+                bounds.push(row);
+            }
+        }
+        bounds.push(n);
+        let rows = Rows { start: &list.start, j: &list.j, shift: &list.shift, shifts: &list.shifts };
+        {
+            // Phase 1: both sweeps per chunk; each chunk owns its pairs' slots (history, touch flag, result,
+            // and its stretch of the touching index, which never outgrows the chunk's pairs).
+            let mut jobs = Vec::with_capacity(bounds.len());
+            let (mut hist, mut touch, mut out) = (&mut list.history[..], &mut list.touch[..], &mut scratch.out[..npairs]);
+            let (mut tp, mut to) = (&mut scratch.touching[..npairs], &mut scratch.owner[..npairs]);
+            for w in bounds.windows(2) {
+                let len = list.start[w[1]] - list.start[w[0]];
+                let (h0, h1) = std::mem::take(&mut hist).split_at_mut(len);
+                let (t0, t1) = std::mem::take(&mut touch).split_at_mut(len);
+                let (o0, o1) = std::mem::take(&mut out).split_at_mut(len);
+                let (p0, p1) = std::mem::take(&mut tp).split_at_mut(len);
+                let (w0, w1) = std::mem::take(&mut to).split_at_mut(len);
+                jobs.push((w[0], w[1], h0, t0, o0, p0, w0));
+                (hist, touch, out, tp, to) = (h1, t1, o1, p1, w1);
+            }
+            jobs.into_par_iter().for_each(|(r0, r1, hist, touch, out, tp, to)| {
+                let base = rows.start[r0];
+                let k = separations(state.x, state.radius, &rows, r0..r1, touch, tp, to);
+                let pairs = Touching { p: &tp[..k], owner: &to[..k], base };
+                let mut sink = Store { out, base };
+                self.contacts_dispatch(&state, &rows, &pairs, hist, touch, dt, history_update, &mut sink);
+            });
+        }
+        // Phase 2: each atom adds its terms in the serial pass's order. A pair's touch flag is now true
+        // exactly when it touched at this evaluation.
+        let chunk = n.div_ceil(rayon::current_num_threads() * 8).max(1);
+        let (start, shl, inc_start, inc, touch) = (&list.start, &list.shift, &list.incoming_start, &list.incoming, &list.touch);
+        let out = &scratch.out;
+        f.par_chunks_mut(chunk).zip(torque.par_chunks_mut(chunk)).enumerate().for_each(|(c, (fc, tc))| {
+            for (k, (fi, ti)) in fc.iter_mut().zip(tc.iter_mut()).enumerate() {
+                let i = c * chunk + k;
+                for &p in &inc[inc_start[i]..inc_start[i + 1]] {
+                    if touch[p as usize] {
+                        let o = &out[p as usize];
+                        fi[0] -= o.f[0];
+                        fi[1] -= o.f[1];
+                        fi[2] -= o.f[2];
+                        ti[0] -= o.tj[0];
+                        ti[1] -= o.tj[1];
+                        ti[2] -= o.tj[2];
+                    }
+                }
+                for p in start[i]..start[i + 1] {
+                    if touch[p] {
+                        let o = &out[p];
+                        fi[0] += o.f[0];
+                        fi[1] += o.f[1];
+                        fi[2] += o.f[2];
+                        ti[0] -= o.ti[0];
+                        ti[1] -= o.ti[1];
+                        ti[2] -= o.ti[2];
+                    }
+                }
+            }
+        });
+        // The virial in pair order, as the serial pass sums it.
         let mut virial = 0.0;
-        let mut k = 0;
+        for p in 0..npairs {
+            if touch[p] {
+                virial += if shl[p] == NO_SHIFT { out[p].virial } else { 0.5 * out[p].virial };
+            }
+        }
+        virial
+    }
+
+    /// `contacts`, compiled for AVX2 when the processor has it (each lane operation is then one instruction).
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    fn contacts_dispatch<S: Sink>(&self, state: &State, rows: &Rows, pairs: &Touching, hist: &mut [History], touch: &mut [bool], dt: f64, history_update: bool, sink: &mut S) {
+        #[cfg(target_arch = "x86_64")]
         if self.lanes {
+            // SAFETY: the processor has AVX2 (`init` checked).
+            return unsafe { self.contacts_avx2(state, rows, pairs, hist, touch, dt, history_update, sink) };
+        }
+        self.contacts_scalar(state, rows, pairs, hist, touch, dt, history_update, sink, 0)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    #[allow(clippy::too_many_arguments)]
+    /// The second sweep on lanes: the contact law on the touching pairs, four at a time in list order, each
+    /// result handed to the sink; the last few pairs go to the scalar kernel. `hist` and `touch` are the
+    /// slots of pairs `pairs.base..`.
+    unsafe fn contacts_avx2<S: Sink>(&self, state: &State, rows: &Rows, pairs: &Touching, hist: &mut [History], touch: &mut [bool], dt: f64, history_update: bool, sink: &mut S) {
+        let (tp, to, base) = (pairs.p, pairs.owner, pairs.base);
+        let mut k = 0;
+        {
             let stride = self.ntypes + 1;
-            while k + 4 <= touching.len() {
+            while k + 4 <= tp.len() {
                 let four = |f: &dyn Fn(usize) -> usize| [f(0), f(1), f(2), f(3)];
-                let p = four(&|l| State::get(touching, k + l) as usize);
-                let i = four(&|l| State::get(owner, k + l) as usize);
-                let j = four(&|l| State::get(&list.j, p[l]) as usize);
-                let s4 = four(&|l| State::get(&list.shift, p[l]) as usize);
-                let sh = [list.shifts[s4[0]], list.shifts[s4[1]], list.shifts[s4[2]], list.shifts[s4[3]]];
+                let p = four(&|l| State::get(tp, k + l) as usize);
+                let i = four(&|l| State::get(to, k + l) as usize);
+                let j = four(&|l| State::get(rows.j, p[l]) as usize);
+                let s4 = four(&|l| State::get(rows.shift, p[l]) as usize);
+                let sh = [rows.shifts[s4[0]], rows.shifts[s4[1]], rows.shifts[s4[2]], rows.shifts[s4[3]]];
                 let ci = |l: usize| &self.dense[State::get(state.kind, i[l]) * stride + State::get(state.kind, j[l])];
                 let c = [ci(0), ci(1), ci(2), ci(3)];
                 let at = |a: &[Vec3], idx: &[usize; 4], d: usize| L4::from_fn(|l| State::get(a, idx[l])[d]);
                 let at3 = |a: &[Vec3], idx: &[usize; 4]| [at(a, idx, 0), at(a, idx, 1), at(a, idx, 2)];
                 let xj = |d: usize| L4::from_fn(|l| State::get(state.x, j[l])[d] + sh[l][d]);
                 // A pair that was apart starts from zero history (`touching_contact`).
-                let hp = |l: usize| if State::get(&list.touch, p[l]) { State::get(&list.history, p[l]) } else { [0.0; 3] };
+                let hp = |l: usize| if State::get(touch, p[l] - base) { State::get(hist, p[l] - base) } else { [0.0; 3] };
                 let hv = [hp(0), hp(1), hp(2), hp(3)];
                 let h = |d: usize| L4::from_fn(|l| hv[l][d]);
                 let inp = lanes::Inputs {
@@ -367,118 +467,30 @@ impl PairGranular {
                     mass_velocity: M4::from_fn(|l| c[l].damping == Damping::MassVelocity),
                     limit_damping: M4::from_fn(|l| c[l].limit_damping),
                 };
-                let (out, hist) = lanes::contacts4(&inp, dt, history_update);
+                let (out, new_hist) = lanes::contacts4(&inp, dt, history_update);
                 for l in 0..4 {
-                    list.history[p[l]] = hist[l];
-                    list.touch[p[l]] = true;
-                    virial += add_contact(i[l], p[l], &out[l], list, f, torque);
+                    hist[p[l] - base] = new_hist[l];
+                    touch[p[l] - base] = true;
+                    sink.take(i[l], p[l], State::get(rows.j, p[l]) as usize, State::get(rows.shift, p[l]), &out[l]);
                 }
                 k += 4;
             }
         }
-        for (&p, &i) in touching[k..].iter().zip(&owner[k..]) {
-            let (p, i) = (p as usize, i as usize);
-            let j = list.j[p] as usize;
-            let sh = list.shifts[list.shift[p] as usize];
-            let c = self.touching_contact(&state, i, j, &sh, &mut list.history[p], &mut list.touch[p], dt, history_update);
-            virial += add_contact(i, p, &c, list, f, torque);
-        }
-        virial
+        self.contacts_scalar(state, rows, pairs, hist, touch, dt, history_update, sink, k)
     }
 
-    fn compute_parallel(&self, atoms: &mut Atoms, list: &mut PairList, scratch: &mut PairScratch, dt: f64, history_update: bool) -> f64 {
-        use rayon::prelude::*;
-        let npairs = list.len();
-        scratch.out.resize(npairs, None);
-        let Atoms { x, v, f, omega, torque, radius, rmass, kind, .. } = atoms;
-        let n = x.len();
-        let state = State { x, v, omega, radius, rmass, kind };
-        // Phase 1: contacts, in row chunks of about equal pair counts (any chunking gives the same bits).
-        let nchunks = (rayon::current_num_threads() * 8).min(n).max(1);
-        let mut bounds = Vec::with_capacity(nchunks + 1);
-        bounds.push(0usize);
-        for c in 1..nchunks {
-            let target = npairs * c / nchunks;
-            let row = list.start.partition_point(|&s| s < target).min(n);
-            if row > *bounds.last().unwrap_or(&0) {
-                bounds.push(row);
-            }
-        }
-        bounds.push(n);
-        {
-            let mut jobs = Vec::with_capacity(bounds.len());
-            let (mut hist, mut touch, mut out) = (&mut list.history[..], &mut list.touch[..], &mut scratch.out[..]);
-            for w in bounds.windows(2) {
-                let len = list.start[w[1]] - list.start[w[0]];
-                let (h0, h1) = std::mem::take(&mut hist).split_at_mut(len);
-                let (t0, t1) = std::mem::take(&mut touch).split_at_mut(len);
-                let (o0, o1) = std::mem::take(&mut out).split_at_mut(len);
-                jobs.push((w[0], w[1], h0, t0, o0));
-                hist = h1;
-                touch = t1;
-                out = o1;
-            }
-            let (start, jl, shl, shifts) = (&list.start, &list.j, &list.shift, &list.shifts);
-            jobs.into_par_iter().for_each(|(r0, r1, hist, touch, out)| {
-                let base = start[r0];
-                for i in r0..r1 {
-                    for p in start[i]..start[i + 1] {
-                        let k = p - base;
-                        let j = jl[p] as usize;
-                        let sh = shifts[shl[p] as usize];
-                        out[k] = self.contact(&state, i, j, &sh, &mut hist[k], &mut touch[k], dt, history_update);
-                    }
-                }
-            });
-        }
-        // Phase 2: each atom adds its terms in the serial pass's order.
-        let chunk = n.div_ceil(rayon::current_num_threads() * 8).max(1);
-        let (start, shl, inc_start, inc) = (&list.start, &list.shift, &list.incoming_start, &list.incoming);
-        let out = &scratch.out;
-        f.par_chunks_mut(chunk).zip(torque.par_chunks_mut(chunk)).enumerate().for_each(|(c, (fc, tc))| {
-            for (k, (fi, ti)) in fc.iter_mut().zip(tc.iter_mut()).enumerate() {
-                let i = c * chunk + k;
-                for &p in &inc[inc_start[i]..inc_start[i + 1]] {
-                    if let Some(o) = &out[p as usize] {
-                        fi[0] -= o.f[0];
-                        fi[1] -= o.f[1];
-                        fi[2] -= o.f[2];
-                        ti[0] -= o.tj[0];
-                        ti[1] -= o.tj[1];
-                        ti[2] -= o.tj[2];
-                    }
-                }
-                for o in out[start[i]..start[i + 1]].iter().flatten() {
-                    fi[0] += o.f[0];
-                    fi[1] += o.f[1];
-                    fi[2] += o.f[2];
-                    ti[0] -= o.ti[0];
-                    ti[1] -= o.ti[1];
-                    ti[2] -= o.ti[2];
-                }
-            }
-        });
-        // The virial in pair order, as the serial pass sums it.
-        let mut virial = 0.0;
-        for (o, &s) in out.iter().zip(shl.iter()) {
-            if let Some(o) = o {
-                virial += if s == NO_SHIFT { o.virial } else { 0.5 * o.virial };
-            }
-        }
-        virial
-    }
-
-    /// One listed pair: None when apart (and its history is cleared), else the force on i, the torque
-    /// terms subtracted from i and j, and d·F. Operation order is LAMMPS's (`PairGranular::compute`).
+    /// The second sweep one pair at a time, from the `from`-th touching pair on.
     #[allow(clippy::too_many_arguments)]
     #[inline(always)]
-    fn contact(&self, s: &State, i: usize, j: usize, sh: &Vec3, h: &mut History, touch: &mut bool, dt: f64, history_update: bool) -> Option<ContactOut> {
-        if !apart_or_touching(State::get(s.x, i), State::get(s.x, j), sh, State::get(s.radius, i), State::get(s.radius, j)) {
-            *touch = false;
-            *h = [0.0; 3];
-            return None;
+    fn contacts_scalar<S: Sink>(&self, state: &State, rows: &Rows, pairs: &Touching, hist: &mut [History], touch: &mut [bool], dt: f64, history_update: bool, sink: &mut S, from: usize) {
+        let (tp, to, base) = (pairs.p, pairs.owner, pairs.base);
+        for (&p, &i) in tp[from..].iter().zip(&to[from..]) {
+            let (p, i) = (p as usize, i as usize);
+            let j = rows.j[p] as usize;
+            let sh = rows.shifts[rows.shift[p] as usize];
+            let c = self.touching_contact(state, i, j, &sh, &mut hist[p - base], &mut touch[p - base], dt, history_update);
+            sink.take(i, p, j, rows.shift[p], &c);
         }
-        Some(self.touching_contact(s, i, j, sh, h, touch, dt, history_update))
     }
 
     /// The contact law for a pair `apart_or_touching` found touching (the separation is recomputed: the
@@ -487,7 +499,7 @@ impl PairGranular {
     #[inline(always)]
     fn touching_contact(&self, s: &State, i: usize, j: usize, sh: &Vec3, h: &mut History, touch: &mut bool, dt: f64, history_update: bool) -> ContactOut {
         if !*touch {
-            // Apart at the last evaluation: the history left in the slot is stale (see `compute_serial`).
+            // Apart at the last evaluation: the history left in the slot is stale (see `separations`).
             *h = [0.0; 3];
         }
         let g3 = |a: &[Vec3], k: usize| -> [f64; 3] {
@@ -553,8 +565,9 @@ impl PairGranular {
         let k_t = c.kt;
         let damp_t = c.x_gamma_t * damp_normal_prefactor;
         let (fs1, fs2, fs3);
+        // Set for every touching pair, also without history: the parallel pass reads it as "touched now".
+        *touch = true;
         if self.use_history {
-            *touch = true;
             let force_hist = c.tangential == Tangential::ForceHistory;
             if history_update {
                 let rsht = h[0] * nx + h[1] * ny + h[2] * nz;
@@ -635,28 +648,100 @@ impl PairGranular {
     }
 }
 
-/// Adds one contact's terms to its atoms (owner i, partner `list.j[p]` unless it is an image pair) and
-/// returns its virial share.
-#[inline(always)]
-fn add_contact(i: usize, p: usize, c: &ContactOut, list: &PairList, f: &mut [Vec3], torque: &mut [Vec3]) -> f64 {
-    f[i][0] += c.f[0];
-    f[i][1] += c.f[1];
-    f[i][2] += c.f[2];
-    torque[i][0] -= c.ti[0];
-    torque[i][1] -= c.ti[1];
-    torque[i][2] -= c.ti[2];
-    if list.shift[p] == NO_SHIFT {
-        let j = list.j[p] as usize;
-        f[j][0] -= c.f[0];
-        f[j][1] -= c.f[1];
-        f[j][2] -= c.f[2];
-        torque[j][0] -= c.tj[0];
-        torque[j][1] -= c.tj[1];
-        torque[j][2] -= c.tj[2];
-        c.virial
-    } else {
-        // Image pair: j's side is its own list entry (LAMMPS tallies half the virial per side).
-        0.5 * c.virial
+/// The list's structure, shared by both sweeps.
+struct Rows<'a> {
+    start: &'a [usize],
+    j: &'a [u32],
+    shift: &'a [u8],
+    shifts: &'a [Vec3; 27],
+}
+
+/// Touching pairs found by `separations`: pair indices and owners, in list order; `base` is the index of
+/// the first pair of the rows they come from.
+struct Touching<'a> {
+    p: &'a [u32],
+    owner: &'a [u32],
+    base: usize,
+}
+
+/// The first sweep over rows `rows_range`: writes the touching pairs and their owners to the front of `tp`
+/// and `to` and returns how many; lowers the touch flag (`touch`, slots from the rows' first pair) of the
+/// pairs found apart.
+fn separations(x: &[Vec3], radius: &[f64], rows: &Rows, rows_range: std::ops::Range<usize>, touch: &mut [bool], tp: &mut [u32], to: &mut [u32]) -> usize {
+    let base = rows.start[rows_range.start];
+    let (start, jl, shl, shifts) = (rows.start, rows.j, rows.shift, rows.shifts);
+    assert!(touch.len() >= start[rows_range.end] - base && tp.len() >= touch.len() && to.len() >= touch.len());
+    let mut k = 0usize;
+    for i in rows_range {
+        let xi = State::get(x, i);
+        let radi = State::get(radius, i);
+        for p in start[i]..start[i + 1] {
+            let j = State::get(jl, p) as usize;
+            let sh = shifts[State::get(shl, p) as usize];
+            let t = apart_or_touching(xi, State::get(x, j), &sh, radi, State::get(radius, j));
+            // SAFETY: k <= p - base < touch.len() <= tp.len(), to.len() (asserted above).
+            unsafe {
+                *tp.get_unchecked_mut(k) = p as u32;
+                *to.get_unchecked_mut(k) = i as u32;
+                // A pair found apart loses its history: its touch flag drops here, and the history is read
+                // as zero when it touches again (`touching_contact`), instead of being cleared now. No
+                // branch: whether a listed pair touches is a coin toss the predictor loses half the time
+                // (perf: with the branch and the clearing store this sweep took a third of the time).
+                *touch.get_unchecked_mut(p - base) &= t;
+            }
+            k += t as usize;
+        }
+    }
+    k
+}
+
+/// Where the second sweep puts each contact's result.
+trait Sink {
+    fn take(&mut self, i: usize, p: usize, j: usize, shift: u8, c: &ContactOut);
+}
+
+/// The serial pass: add to the atoms at once, in list order.
+struct AddNow<'a> {
+    f: &'a mut [Vec3],
+    torque: &'a mut [Vec3],
+    virial: f64,
+}
+
+impl Sink for AddNow<'_> {
+    #[inline(always)]
+    fn take(&mut self, i: usize, _p: usize, j: usize, shift: u8, c: &ContactOut) {
+        let (f, torque) = (&mut *self.f, &mut *self.torque);
+        f[i][0] += c.f[0];
+        f[i][1] += c.f[1];
+        f[i][2] += c.f[2];
+        torque[i][0] -= c.ti[0];
+        torque[i][1] -= c.ti[1];
+        torque[i][2] -= c.ti[2];
+        if shift == NO_SHIFT {
+            f[j][0] -= c.f[0];
+            f[j][1] -= c.f[1];
+            f[j][2] -= c.f[2];
+            torque[j][0] -= c.tj[0];
+            torque[j][1] -= c.tj[1];
+            torque[j][2] -= c.tj[2];
+            self.virial += c.virial;
+        } else {
+            // Image pair: j's side is its own list entry (LAMMPS tallies half the virial per side).
+            self.virial += 0.5 * c.virial;
+        }
+    }
+}
+
+/// The parallel pass: keep each result in its pair's slot (slots from pair `base`).
+struct Store<'a> {
+    out: &'a mut [ContactOut],
+    base: usize,
+}
+
+impl Sink for Store<'_> {
+    #[inline(always)]
+    fn take(&mut self, _i: usize, p: usize, _j: usize, _shift: u8, c: &ContactOut) {
+        self.out[p - self.base] = *c;
     }
 }
 

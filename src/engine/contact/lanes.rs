@@ -12,119 +12,123 @@
 //! as the scalar kernel's, and so as LAMMPS's. A lane whose alternative is not taken may compute inf or NaN
 //! (0/0 in a rejected rotation); the select discards it.
 //!
-//! `L4` is a plain `[f64; 4]` with element-wise operations; compiled inside a function with AVX2 enabled
-//! (`granular.rs` picks it at run time) LLVM turns each into one 256-bit instruction, elsewhere into two SSE2
-//! ones. No SIMD crate is needed for that, and the code is the same on every machine.
+//! `L4` wraps one AVX register and each operation is one AVX instruction (core::arch intrinsics). A plain
+//! `[f64; 4]` with element-wise loops, left to LLVM's vectoriser inside an AVX2 function, came out mostly two-wide
+//! and scalar (19 of 617 arithmetic instructions were 256-bit). SIMD crates (`wide`) pick their instruction set
+//! when they are compiled, not at run time, so they would need the whole program built for AVX2; this way the
+//! binary still runs, on the scalar kernel, on a processor without it.
 
+use std::arch::x86_64::*;
 use std::ops::{Add, Div, Mul, Neg, Sub};
 
-use super::granular::{ContactOut, Damping, PairCoeff};
+use super::granular::ContactOut;
 
-/// Four doubles, one per pair.
-#[derive(Clone, Copy, Debug)]
-#[repr(align(32))]
-pub(super) struct L4(pub [f64; 4]);
+// SAFETY (the whole module): every operation below is an AVX instruction. The module is compiled on x86_64 only
+// and its one entry point, `contacts4`, is called only from `PairGranular::contacts_avx2`, which is itself
+// called only after `is_x86_feature_detected!("avx2")` said yes; everything here is `inline(always)` into it.
 
-/// Four lane conditions.
+/// Four doubles, one per pair, in one AVX register.
 #[derive(Clone, Copy, Debug)]
-pub(super) struct M4([bool; 4]);
+pub(super) struct L4(__m256d);
+
+/// Four lane conditions: all ones or all zeros per lane, as AVX comparisons produce them.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct M4(__m256d);
 
 impl L4 {
     #[inline(always)]
     pub fn splat(v: f64) -> L4 {
-        L4([v; 4])
+        L4(unsafe { _mm256_set1_pd(v) })
     }
-    // Every lane operation is written out element by element (no `array::map` or `from_fn`, whose closures
-    // LLVM does not always inline, and then cannot vectorise).
     #[inline(always)]
     pub fn from_fn(mut f: impl FnMut(usize) -> f64) -> L4 {
-        L4([f(0), f(1), f(2), f(3)])
+        let (a, b, c, d) = (f(0), f(1), f(2), f(3));
+        L4(unsafe { _mm256_setr_pd(a, b, c, d) })
     }
+    #[inline(always)]
+    pub fn to_array(self) -> [f64; 4] {
+        let mut out = [0.0; 4];
+        unsafe { _mm256_storeu_pd(out.as_mut_ptr(), self.0) };
+        out
+    }
+    /// Correctly rounded, as `f64::sqrt`.
     #[inline(always)]
     fn sqrt(self) -> L4 {
-        let a = self.0;
-        L4([a[0].sqrt(), a[1].sqrt(), a[2].sqrt(), a[3].sqrt()])
+        L4(unsafe { _mm256_sqrt_pd(self.0) })
     }
+    /// Clears the sign bit, as `f64::abs`.
     #[inline(always)]
     fn abs(self) -> L4 {
-        let a = self.0;
-        L4([a[0].abs(), a[1].abs(), a[2].abs(), a[3].abs()])
+        L4(unsafe { _mm256_andnot_pd(_mm256_set1_pd(-0.0), self.0) })
     }
+    /// `>` of f64: false when either is NaN (ordered, quiet).
     #[inline(always)]
     fn gt(self, o: L4) -> M4 {
-        let (a, b) = (self.0, o.0);
-        M4([a[0] > b[0], a[1] > b[1], a[2] > b[2], a[3] > b[3]])
+        M4(unsafe { _mm256_cmp_pd::<_CMP_GT_OQ>(self.0, o.0) })
     }
+    /// `<` of f64: false when either is NaN.
     #[inline(always)]
     fn lt(self, o: L4) -> M4 {
-        let (a, b) = (self.0, o.0);
-        M4([a[0] < b[0], a[1] < b[1], a[2] < b[2], a[3] < b[3]])
+        M4(unsafe { _mm256_cmp_pd::<_CMP_LT_OQ>(self.0, o.0) })
     }
+    /// `!=` of f64: true when either is NaN (unordered).
     #[inline(always)]
     fn ne(self, o: L4) -> M4 {
-        let (a, b) = (self.0, o.0);
-        M4([a[0] != b[0], a[1] != b[1], a[2] != b[2], a[3] != b[3]])
+        M4(unsafe { _mm256_cmp_pd::<_CMP_NEQ_UQ>(self.0, o.0) })
     }
 }
 
 impl M4 {
     #[inline(always)]
+    pub fn from_fn(mut f: impl FnMut(usize) -> bool) -> M4 {
+        let m = |b: bool| if b { f64::from_bits(u64::MAX) } else { 0.0 };
+        let (a, b, c, d) = (m(f(0)), m(f(1)), m(f(2)), m(f(3)));
+        M4(unsafe { _mm256_setr_pd(a, b, c, d) })
+    }
+    #[inline(always)]
     fn any(self) -> bool {
-        let m = self.0;
-        m[0] | m[1] | m[2] | m[3]
+        unsafe { _mm256_movemask_pd(self.0) != 0 }
     }
     #[inline(always)]
     fn and(self, o: M4) -> M4 {
-        let (a, b) = (self.0, o.0);
-        M4([a[0] & b[0], a[1] & b[1], a[2] & b[2], a[3] & b[3]])
+        M4(unsafe { _mm256_and_pd(self.0, o.0) })
     }
+    /// This and not `o`.
     #[inline(always)]
     fn and_not(self, o: M4) -> M4 {
-        let (a, b) = (self.0, o.0);
-        M4([a[0] & !b[0], a[1] & !b[1], a[2] & !b[2], a[3] & !b[3]])
+        M4(unsafe { _mm256_andnot_pd(o.0, self.0) })
     }
     /// `a` where the condition holds, else `b`.
     #[inline(always)]
     fn select(self, a: L4, b: L4) -> L4 {
-        let (m, a, b) = (self.0, a.0, b.0);
-        L4([
-            if m[0] { a[0] } else { b[0] },
-            if m[1] { a[1] } else { b[1] },
-            if m[2] { a[2] } else { b[2] },
-            if m[3] { a[3] } else { b[3] },
-        ])
+        L4(unsafe { _mm256_blendv_pd(b.0, a.0, self.0) })
     }
 }
 
 macro_rules! lanewise {
-    ($tr:ident, $f:ident, $op:tt) => {
+    ($tr:ident, $f:ident, $intr:ident) => {
         impl $tr for L4 {
             type Output = L4;
+            /// One correctly rounded IEEE operation per lane, as the scalar operator.
             #[inline(always)]
             fn $f(self, o: L4) -> L4 {
-                let (a, b) = (self.0, o.0);
-                L4([a[0] $op b[0], a[1] $op b[1], a[2] $op b[2], a[3] $op b[3]])
+                L4(unsafe { $intr(self.0, o.0) })
             }
         }
     };
 }
-lanewise!(Add, add, +);
-lanewise!(Sub, sub, -);
-lanewise!(Mul, mul, *);
-lanewise!(Div, div, /);
+lanewise!(Add, add, _mm256_add_pd);
+lanewise!(Sub, sub, _mm256_sub_pd);
+lanewise!(Mul, mul, _mm256_mul_pd);
+lanewise!(Div, div, _mm256_div_pd);
 
 impl Neg for L4 {
     type Output = L4;
+    /// Flips the sign bit, as the scalar `-`.
     #[inline(always)]
     fn neg(self) -> L4 {
-        let a = self.0;
-        L4([-a[0], -a[1], -a[2], -a[3]])
+        L4(unsafe { _mm256_xor_pd(_mm256_set1_pd(-0.0), self.0) })
     }
-}
-
-/// Whether the lanes kernel computes a pair with these coefficients (else the scalar kernel does).
-pub(super) fn supports(c: &PairCoeff) -> bool {
-    matches!(c.damping, Damping::Velocity | Damping::MassVelocity) && c.tangential == super::Tangential::History
 }
 
 /// What the four pairs read: per-atom values gathered for i and j, the history, the coefficients.
@@ -148,13 +152,6 @@ pub(super) struct Inputs {
     /// Lanes whose pair has `damping mass_velocity` (the others have `velocity`).
     pub mass_velocity: M4,
     pub limit_damping: M4,
-}
-
-impl M4 {
-    #[inline(always)]
-    pub fn from_fn(mut f: impl FnMut(usize) -> bool) -> M4 {
-        M4([f(0), f(1), f(2), f(3)])
-    }
 }
 
 /// The four contacts: their results and their new history (the caller stores both, in pair order).
@@ -253,12 +250,17 @@ pub(super) fn contacts4(a: &Inputs, dt: f64, history_update: bool) -> ([ContactO
     let (ti1, ti2, ti3) = (di * tor1, di * tor2, di * tor3);
     let (tj1, tj2, tj3) = (dj * tor1, dj * tor2, dj * tor3);
     let vir = delx * fx + dely * fy + delz * fz;
+    // One by one, not with `array::map`: its closure is compiled without AVX and would call the store.
+    let (fx, fy, fz, vir) = (fx.to_array(), fy.to_array(), fz.to_array(), vir.to_array());
+    let (ti1, ti2, ti3) = (ti1.to_array(), ti2.to_array(), ti3.to_array());
+    let (tj1, tj2, tj3) = (tj1.to_array(), tj2.to_array(), tj3.to_array());
+    let (h0, h1, h2) = (h0.to_array(), h1.to_array(), h2.to_array());
     let lane = |l: usize| ContactOut {
-        f: [fx.0[l], fy.0[l], fz.0[l]],
-        ti: [ti1.0[l], ti2.0[l], ti3.0[l]],
-        tj: [tj1.0[l], tj2.0[l], tj3.0[l]],
-        virial: vir.0[l],
+        f: [fx[l], fy[l], fz[l]],
+        ti: [ti1[l], ti2[l], ti3[l]],
+        tj: [tj1[l], tj2[l], tj3[l]],
+        virial: vir[l],
     };
-    let hist = |l: usize| [h0.0[l], h1.0[l], h2.0[l]];
+    let hist = |l: usize| [h0[l], h1[l], h2[l]];
     ([lane(0), lane(1), lane(2), lane(3)], [hist(0), hist(1), hist(2), hist(3)])
 }

@@ -2,6 +2,7 @@
 //! (`src/GRANULAR/pair_granular.cpp`, doc `pair_granular.rst`).
 
 pub mod granular;
+#[cfg(target_arch = "x86_64")]
 mod lanes;
 pub mod stability;
 
