@@ -7,7 +7,7 @@
 //! in rounding. Contact history lives in arrays parallel to the pair list and is carried over
 //! rebuilds by atom tags, as `fix NEIGH_HISTORY` does.
 
-use std::collections::HashMap;
+use rustc_hash::FxHashMap as HashMap;
 
 use super::atoms::Atoms;
 use super::domain::Domain;
@@ -244,7 +244,7 @@ impl Neighbor {
     /// The touching pairs' history by (tag i, tag j). When a pair touches through two images at once
     /// (a box shorter than two diameters) the first one in list order wins, like LAMMPS's first partner match.
     fn collect_history(&self, atoms: &Atoms) -> HashMap<(i64, i64), (History, bool)> {
-        let mut map = HashMap::new();
+        let mut map = HashMap::default();
         let l = &self.list;
         if l.start.len() != atoms.len() + 1 {
             return map;

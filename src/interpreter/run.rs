@@ -161,10 +161,9 @@ fn move_values(it: &mut Interpreter, fix_id: &str) -> Result<[f64; 6], DeckError
 }
 
 fn run_steps(it: &mut Interpreter, n: i64, start: Option<i64>, stop: Option<i64>) -> Result<(), DeckError> {
-    let t0 = Instant::now();
     let step0 = it.sys.as_ref().map(|s| s.step).unwrap_or(0);
     let laststep = step0 + n;
-    it.clock = RunClock { running: true, firststep: step0, beginstep: start.unwrap_or(step0), endstep: stop.unwrap_or(laststep), started: Some(t0) };
+    it.clock = RunClock { running: true, firststep: step0, beginstep: start.unwrap_or(step0), endstep: stop.unwrap_or(laststep), started: Some(Instant::now()) };
     let in_run = InRun { beginstep: it.clock.beginstep, endstep: it.clock.endstep, laststep };
     for k in 0..it.dumps.len() {
         if let Err(e) = it.dumps[k].init() {
@@ -199,6 +198,10 @@ fn run_steps(it: &mut Interpreter, n: i64, start: Option<i64>, stop: Option<i64>
         .map(|s| s.fixes.iter().enumerate().filter(|(_, f)| matches!(f.kind, FixKind::MoveVariable(_))).map(|(k, f)| (k, f.id.clone())).collect())
         .unwrap_or_default();
     let nfix = it.sys.as_ref().map(|s| s.fixes.len()).unwrap_or(0);
+    // LAMMPS starts its timer after the setup (`Run::command`: setup, then `timer->init()` and the loop), so
+    // "Loop time" and the `cpu` thermo keyword leave out the setup's list build, forces and output.
+    let t0 = Instant::now();
+    it.clock.started = Some(t0);
     for _ in 0..n {
         if let Some(s) = it.sys.as_mut() {
             s.step += 1;

@@ -2,7 +2,7 @@
 //! `src/fix_move.cpp`): the unwrapped position of each group atom, kept by atom tag so it survives
 //! re-sorting and lost atoms, and the timestep of creation (`time_origin`).
 
-use std::collections::HashMap;
+use rustc_hash::FxHashMap as HashMap;
 
 use crate::engine::atoms::Atoms;
 use crate::engine::domain::Domain;
@@ -17,7 +17,7 @@ pub struct MoveOrigin {
 
 impl MoveOrigin {
     pub fn capture(atoms: &Atoms, domain: &Domain, groupbit: u32, step: i64) -> MoveOrigin {
-        let mut xoriginal = HashMap::new();
+        let mut xoriginal = HashMap::default();
         for i in 0..atoms.len() {
             if atoms.mask[i] & groupbit != 0 {
                 xoriginal.insert(atoms.tag[i], domain.unmap(&atoms.x[i], &atoms.image[i]));
