@@ -15,11 +15,12 @@
 //!   envelope being one sample of a chaotic growth; a real difference (a lost contact history, a missed pair)
 //!   shows up as a jump of 1e-6 or more within a few steps, orders of magnitude above it (a history lost at a
 //!   periodic wrap gave 1e-4 d within 1000 steps).
-//! * the cylinders (no periodic axis) must agree with lmp to the last bit over all 10,100 steps: every force sum
-//!   is in LAMMPS's order once the storage order follows its spatial sort (atom_modify sort, every 1000 steps),
-//!   so any nonzero deviation there is a change of arithmetic, not chaos. The periodic boxes differ from the
-//!   first steps at 1e-15 (LAMMPS's ghost images are summed in its communication order) and are held to the
-//!   envelope only.
+//! * and every scene must agree with lmp to the last bit over all 10,100 steps: every force sum is in LAMMPS's
+//!   order once the storage order follows its spatial sort (atom_modify sort, every 1000 steps) and each
+//!   neighbor row lists its partners in LAMMPS's bin order (`Neighbor::build`), ghost images included, so any
+//!   nonzero deviation is a change of arithmetic, not chaos. (Before the bin order, rows were in index order,
+//!   which equals it only until atoms cross bins or a shrink-wrapped box moves the bin edges: the periodic boxes
+//!   then differed at 1e-15 from the first rebuilds and were held to the envelope only.)
 //! * statistics at the end: the grains' barycentre height differs from lmp's by at most 10 x the envelope
 //!   difference + 1e-12.
 //!
@@ -169,12 +170,12 @@ fn scene(deck: &str, data: &str, bit_identical: bool) {
 
 #[test]
 fn periodic_box_monodisperse() {
-    scene("box.in", "box_mono.data", false);
+    scene("box.in", "box_mono.data", true);
 }
 
 #[test]
 fn periodic_box_polydisperse() {
-    scene("box.in", "box_poly.data", false);
+    scene("box.in", "box_poly.data", true);
 }
 
 #[test]
@@ -189,9 +190,8 @@ fn rough_cylinder() {
 
 /// The full-size periodic box (`inputs/configuration.box`, 10,625 atoms: every parallel per-atom loop, not only the
 /// force loop, runs in chunks there, and the small scenes are below their thresholds) against lmp over a short
-/// horizon, 300 tap + 300 relaxation steps: per-atom position within 10 x LAMMPS's own envelope (skin 0.3 vs 0.2)
-/// + 1e-13, as for the small scenes, and at step 300 within 1e-12 d. Measured: sablier-lmp 5.3e-15 / 4.9e-13 at
-/// steps 300 / 600, lmp-lmp the same 5.3e-15 / 4.9e-13.
+/// horizon, 300 tap + 300 relaxation steps: the same bits as lmp at steps 300 and 600, where LAMMPS against itself
+/// (skin 0.3 vs 0.2) is 5.3e-15 / 4.9e-13 apart (printed; sablier was there too before the bin order of rows).
 #[test]
 fn full_size_box_short_horizon() {
     if !common::lmp_available() {
@@ -219,8 +219,40 @@ fn full_size_box_short_horizon() {
         assert_eq!(a.atoms.len(), 10625);
         let ((d, _), (e, _)) = (compare(&a, &b), compare(&c, &b));
         println!("full box step {step}: |dx| sablier-lmp {:.3e}, lmp-lmp {:.3e}", d[0], e[0]);
-        assert!(d[0] <= 10.0 * e[0] + 1e-13, "step {step}: |dx| {:.3e} > 10 x envelope {:.3e} + 1e-13", d[0], e[0]);
-        assert!(step > 300 || d[0] <= 1e-12, "step {step}: |dx| {:.3e} > 1e-12", d[0]);
+        assert!(d.iter().all(|&x| x == 0.0), "step {step}: not bit-identical to lmp (|dx| {:.3e}, |dv| {:.3e}, |dw| {:.3e}; lmp-lmp |dx| {:.3e})", d[0], d[1], d[2], e[0]);
+    }
+}
+
+/// The full-size smooth cylinder (`inputs/configuration.smooth`, R = 10, 7,912 atoms) against lmp over 1,500 tap
+/// steps: the same bits at steps 500, 1000 and 1500. Its first re-neighboring (step 916) comes after the bed has
+/// risen, so the shrink-wrapped box's z bins have moved since the setup sort: rows in index order instead of
+/// LAMMPS's bin order differed there in the last bits of four atoms' forces (2e-15 d by step 1000, 0.7 d by
+/// step 20,000). Measured with the bin order: identical to lmp over 20,100 steps.
+#[test]
+fn full_size_smooth_cylinder_short_horizon() {
+    if !common::lmp_available() {
+        return;
+    }
+    let root = common::root();
+    let dir = tempfile::tempdir().unwrap();
+    let data = root.join("inputs/configuration.smooth");
+    let deck = root.join("tests/decks/smooth_cyl.in");
+    for (name, prog) in [("sab", common::sablier()), ("lmp", common::lmp())] {
+        let out = dir.path().join(name);
+        let args = [
+            "-var", "data", data.to_str().unwrap(), "-var", "radsim", "10", "-var", "out", out.to_str().unwrap(), "-var", "tapSteps", "1500",
+            "-var", "relaxSteps", "0", "-var", "dumpEvery", "500", "-var", "thermoEvery", "100000",
+        ];
+        let o = common::run_in(prog, dir.path(), deck.to_str().unwrap(), &args);
+        assert!(o.status.success(), "{name}: {}", common::text(&o));
+    }
+    for step in [500, 1000, 1500] {
+        let name = format!("dump.{step}.txt");
+        let (a, b) = (read_dump(&dir.path().join("sab").join(&name)), read_dump(&dir.path().join("lmp").join(&name)));
+        assert_eq!(a.atoms.len(), 7912);
+        let (d, _) = compare(&a, &b);
+        println!("full smooth cylinder step {step}: |dx| {:.3e} |dv| {:.3e} |dw| {:.3e}", d[0], d[1], d[2]);
+        assert!(d.iter().all(|&x| x == 0.0), "step {step}: not bit-identical to lmp (|dx| {:.3e}, |dv| {:.3e}, |dw| {:.3e})", d[0], d[1], d[2]);
     }
 }
 

@@ -100,6 +100,47 @@ impl PairList {
     }
 }
 
+/// LAMMPS's neighbor bins (`NBinStandard::setup_bins` and `coord2bin`, orthogonal box): bins of half the
+/// neighbor cutoff fitted to the current box, extended beyond it for ghost atoms. Only their order is used.
+struct LammpsBins {
+    lo: Vec3,
+    hi: Vec3,
+    nbin: [i64; 3],
+    bininv: [f64; 3],
+}
+
+impl LammpsBins {
+    fn new(domain: &Domain, cutneighmax: f64) -> LammpsBins {
+        let (lo, hi) = (domain.lo, domain.hi);
+        let bbox = hi - lo;
+        let optimal = if cutneighmax > 0.0 { 0.5 * cutneighmax } else { bbox[0] };
+        let inv = 1.0 / optimal;
+        let mut nbin = [1i64; 3];
+        let mut bininv = [0.0; 3];
+        for k in 0..3 {
+            // static_cast<int> truncates; a zero count becomes one bin.
+            nbin[k] = ((bbox[k] * inv) as i64).max(1);
+            let binsize = bbox[k] / nbin[k] as f64;
+            bininv[k] = 1.0 / binsize;
+        }
+        LammpsBins { lo, hi, nbin, bininv }
+    }
+
+    fn coord(&self, x: &Vec3) -> [i64; 3] {
+        let mut c = [0i64; 3];
+        for k in 0..3 {
+            c[k] = if x[k] >= self.hi[k] {
+                ((x[k] - self.hi[k]) * self.bininv[k]) as i64 + self.nbin[k]
+            } else if x[k] >= self.lo[k] {
+                (((x[k] - self.lo[k]) * self.bininv[k]) as i64).min(self.nbin[k] - 1)
+            } else {
+                ((x[k] - self.lo[k]) * self.bininv[k]) as i64 - 1
+            };
+        }
+        c
+    }
+}
+
 fn shift_index(s: [i32; 3]) -> u8 {
     ((s[2] + 1) * 9 + (s[1] + 1) * 3 + (s[0] + 1)) as u8
 }
@@ -201,6 +242,18 @@ impl Neighbor {
         if self.pair_active && !atoms.is_empty() {
             self.find_pairs(atoms, domain, &mut rows);
         }
+        // LAMMPS's order within a row: its binned list visits the stencil's bins in increasing bin index (z-major)
+        // and each bin's atoms in increasing index, so partners come by bin, then by index. That is index order
+        // right after a spatial sort (same bins), not after atoms have crossed bins or a shrink-wrapped box has
+        // moved the bin edges; the order decides how each force sum rounds.
+        let bins = LammpsBins::new(domain, self.cutneighmax);
+        let home: Vec<[i64; 3]> = atoms.x.iter().map(|x| bins.coord(x)).collect();
+        for row in rows.iter_mut() {
+            row.sort_by_cached_key(|&(j, s)| {
+                let b = if s == NO_SHIFT { home[j as usize] } else { bins.coord(&(atoms.x[j as usize] + self.list.shifts[s as usize])) };
+                (b[2], b[1], b[0], j, s)
+            });
+        }
         let list = &mut self.list;
         list.start.clear();
         list.j.clear();
@@ -208,9 +261,7 @@ impl Neighbor {
         list.history.clear();
         list.touch.clear();
         list.start.push(0);
-        for (i, row) in rows.iter_mut().enumerate() {
-            // Stable order within a row keeps sums reproducible across runs.
-            row.sort_unstable();
+        for (i, row) in rows.iter().enumerate() {
             for &(j, s) in row.iter() {
                 list.j.push(j);
                 list.shift.push(s);
