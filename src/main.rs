@@ -70,6 +70,8 @@ fn run(args: cli::RunArgs) -> ExitCode {
             eprintln!("error: --threads {}: {}", n, e);
             return ExitCode::from(1);
         }
+        // The step loop's own spinning pool (engine/pool.rs); rayon keeps the analysis commands.
+        sablier::engine::pool::init(n);
     }
     let screen: Option<Box<dyn Write>> = match args.screen.as_deref() {
         Some("none") => None,

@@ -607,6 +607,7 @@ pub fn run_plot(args: &PlotArgs) -> Result<(), AnalysisError> {
                     log_y: args.log_y || default_log_y,
                     markers: matches!(args.kind, PlotKind::Zg | PlotKind::Phi),
                     series: series.clone(),
+                    ..Default::default()
                 };
                 plotting::draw_lines(&fig, path).map_err(plot_err)
             }

@@ -13,6 +13,7 @@ pub mod lattice;
 pub mod neighbor;
 pub mod overlap;
 pub mod parallel;
+pub mod pool;
 pub mod random_park;
 pub mod region;
 pub mod replicate;

@@ -204,12 +204,8 @@ impl Neighbor {
         };
         // Every step on every atom: shared between threads on large systems (a yes/no answer, so any
         // split gives the same one).
-        let flag = if atoms.len() >= 4096 && rayon::current_num_threads() > 1 {
-            use rayon::prelude::*;
-            atoms.x.par_iter().zip(self.xhold.par_iter()).with_min_len(1024).any(moved)
-        } else {
-            atoms.x.iter().zip(&self.xhold).any(moved)
-        };
+        let (x, hold) = (&atoms.x, &self.xhold);
+        let flag = super::parallel::any_index(x.len().min(hold.len()), |i| moved((&x[i], &hold[i])));
         if flag && self.ago == self.settings.every.max(self.settings.delay) {
             self.ndanger += 1;
         }

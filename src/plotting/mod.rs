@@ -49,6 +49,17 @@ pub struct LineFigure {
     /// Draw markers on the points as well as lines.
     pub markers: bool,
     pub series: Vec<Series>,
+    /// Corner of the legend box (upper right unless the data lives there).
+    pub legend: LegendAt,
+}
+
+/// Where a figure's legend goes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum LegendAt {
+    #[default]
+    UpperRight,
+    UpperLeft,
+    LowerRight,
 }
 
 /// Colours in the order the thesis' figures use them (blue, red, green, mauve, coral, ...).
@@ -171,7 +182,11 @@ where
             .background_style(WHITE.mix(0.85))
             .border_style(BLACK)
             .label_font(("sans-serif", 16))
-            .position(SeriesLabelPosition::UpperRight)
+            .position(match fig.legend {
+                LegendAt::UpperRight => SeriesLabelPosition::UpperRight,
+                LegendAt::UpperLeft => SeriesLabelPosition::UpperLeft,
+                LegendAt::LowerRight => SeriesLabelPosition::LowerRight,
+            })
             .draw()
             .map_err(e)?;
     }

@@ -301,7 +301,7 @@ impl PairGranular {
             scratch.touching.resize(list.len(), 0);
             scratch.owner.resize(list.len(), 0);
         }
-        if rayon::current_num_threads() <= 1 || atoms.len() < PARALLEL_MIN_ATOMS {
+        if crate::engine::pool::pool().threads() <= 1 || atoms.len() < PARALLEL_MIN_ATOMS {
             self.compute_serial(atoms, list, scratch, dt, history_update)
         } else {
             self.compute_parallel(atoms, list, scratch, dt, history_update)
@@ -321,7 +321,7 @@ impl PairGranular {
     }
 
     fn compute_parallel(&self, atoms: &mut Atoms, list: &mut PairList, scratch: &mut PairScratch, dt: f64, history_update: bool) -> f64 {
-        use rayon::prelude::*;
+        let pool = crate::engine::pool::pool();
         let npairs = list.len();
         if scratch.out.len() < npairs {
             scratch.out.resize(npairs, ContactOut::default());
@@ -330,7 +330,7 @@ impl PairGranular {
         let n = x.len();
         let state = State { x, v, omega, radius, rmass, kind };
         // Row chunks of about equal pair counts (any chunking gives the same bits).
-        let nchunks = (rayon::current_num_threads() * 8).min(n).max(1);
+        let nchunks = (pool.threads() * 8).min(n).max(1);
         let mut bounds = Vec::with_capacity(nchunks + 1);
         bounds.push(0usize);
         for c in 1..nchunks {
@@ -342,10 +342,13 @@ impl PairGranular {
         }
         bounds.push(n);
         let rows = Rows { start: &list.start, j: &list.j, shift: &list.shift, shifts: &list.shifts };
+        let mut counts: Vec<std::sync::atomic::AtomicUsize> = Vec::new();
         {
             // Phase 1: both sweeps per chunk; each chunk owns its pairs' slots (history, touch flag, result,
             // and its stretch of the touching index, which never outgrows the chunk's pairs).
             let mut jobs = Vec::with_capacity(bounds.len());
+            counts.clear();
+            counts.extend((1..bounds.len()).map(|_| std::sync::atomic::AtomicUsize::new(0)));
             let (mut hist, mut touch, mut out) = (&mut list.history[..], &mut list.touch[..], &mut scratch.out[..npairs]);
             let (mut tp, mut to) = (&mut scratch.touching[..npairs], &mut scratch.owner[..npairs]);
             for w in bounds.windows(2) {
@@ -355,39 +358,46 @@ impl PairGranular {
                 let (o0, o1) = std::mem::take(&mut out).split_at_mut(len);
                 let (p0, p1) = std::mem::take(&mut tp).split_at_mut(len);
                 let (w0, w1) = std::mem::take(&mut to).split_at_mut(len);
-                jobs.push((w[0], w[1], h0, t0, o0, p0, w0));
+                jobs.push(std::sync::Mutex::new(Some((w[0], w[1], h0, t0, o0, p0, w0))));
                 (hist, touch, out, tp, to) = (h1, t1, o1, p1, w1);
             }
-            jobs.into_par_iter().for_each(|(r0, r1, hist, touch, out, tp, to)| {
+            // Each task takes its own chunk (the lock is never contended: one task per chunk).
+            pool.run(jobs.len(), &|c| {
+                let Some((r0, r1, hist, touch, out, tp, to)) = jobs[c].lock().unwrap_or_else(|e| e.into_inner()).take() else {
+                    return;
+                };
                 let base = rows.start[r0];
                 let k = separations(state.x, state.radius, &rows, r0..r1, touch, tp, to);
+                counts[c].store(k, std::sync::atomic::Ordering::Relaxed);
                 let pairs = Touching { p: &tp[..k], owner: &to[..k], base };
                 let mut sink = Store { out, base };
                 self.contacts_dispatch(&state, &rows, &pairs, hist, touch, dt, history_update, &mut sink);
             });
         }
-        // Phase 2: each atom adds its terms in the serial pass's order. A pair's touch flag is now true
-        // exactly when it touched at this evaluation.
-        let chunk = n.div_ceil(rayon::current_num_threads() * 8).max(1);
-        let (start, shl, inc_start, inc, touch) = (&list.start, &list.shift, &list.incoming_start, &list.incoming, &list.touch);
-        let out = &scratch.out;
-        f.par_chunks_mut(chunk).zip(torque.par_chunks_mut(chunk)).enumerate().for_each(|(c, (fc, tc))| {
-            for (k, (fi, ti)) in fc.iter_mut().zip(tc.iter_mut()).enumerate() {
-                let i = c * chunk + k;
-                for &p in &inc[inc_start[i]..inc_start[i + 1]] {
-                    if touch[p as usize] {
-                        let o = &out[p as usize];
-                        fi[0] -= o.f[0];
-                        fi[1] -= o.f[1];
-                        fi[2] -= o.f[2];
-                        ti[0] -= o.tj[0];
-                        ti[1] -= o.tj[1];
-                        ti[2] -= o.tj[2];
-                    }
-                }
-                for p in start[i]..start[i + 1] {
-                    if touch[p] {
-                        let o = &out[p];
+        // Phase 2: every thread reads all results in list order (each chunk's touching pairs, chunk after chunk)
+        // and adds those of the atoms in its own range, so every atom receives its terms in the serial pass's
+        // order; the first thread also sums the virial in that order. The reads are sequential and the writes
+        // disjoint; a per-atom gather through an index of incoming pairs was slower (scattered reads of 80-byte
+        // slots: with it `--threads 2` ran at 0.7x of one thread).
+        let nthreads = pool.threads();
+        let (jl, shl) = (&list.j, &list.shift);
+        let (tp, to, out) = (&scratch.touching, &scratch.owner, &scratch.out);
+        let (pf, pt) = (crate::engine::pool::SharedMut::new(f), crate::engine::pool::SharedMut::new(torque));
+        let virial_cell = std::sync::Mutex::new(0.0f64);
+        pool.run(nthreads, &|t| {
+            let (a0, a1) = (n * t / nthreads, n * (t + 1) / nthreads);
+            // SAFETY: task t alone writes atoms a0..a1 of f and torque (both of length n); the tasks' ranges are disjoint.
+            let (fr, tr) = unsafe { (pf.chunk(a0, a1), pt.chunk(a0, a1)) };
+            let mut virial = 0.0;
+            for (c, w) in bounds.windows(2).enumerate() {
+                let base = rows.start[w[0]];
+                let k = counts[c].load(std::sync::atomic::Ordering::Relaxed);
+                for q in base..base + k {
+                    let p = tp[q] as usize;
+                    let i = to[q] as usize;
+                    let o = &out[p];
+                    if (a0..a1).contains(&i) {
+                        let (fi, ti) = (&mut fr[i - a0], &mut tr[i - a0]);
                         fi[0] += o.f[0];
                         fi[1] += o.f[1];
                         fi[2] += o.f[2];
@@ -395,17 +405,31 @@ impl PairGranular {
                         ti[1] -= o.ti[1];
                         ti[2] -= o.ti[2];
                     }
+                    if shl[p] == NO_SHIFT {
+                        let j = jl[p] as usize;
+                        if (a0..a1).contains(&j) {
+                            let (fj, tj) = (&mut fr[j - a0], &mut tr[j - a0]);
+                            fj[0] -= o.f[0];
+                            fj[1] -= o.f[1];
+                            fj[2] -= o.f[2];
+                            tj[0] -= o.tj[0];
+                            tj[1] -= o.tj[1];
+                            tj[2] -= o.tj[2];
+                        }
+                        if t == 0 {
+                            virial += o.virial;
+                        }
+                    } else if t == 0 {
+                        // Image pair: j's side is its own list entry (LAMMPS tallies half the virial per side).
+                        virial += 0.5 * o.virial;
+                    }
                 }
             }
-        });
-        // The virial in pair order, as the serial pass sums it.
-        let mut virial = 0.0;
-        for p in 0..npairs {
-            if touch[p] {
-                virial += if shl[p] == NO_SHIFT { out[p].virial } else { 0.5 * out[p].virial };
+            if t == 0 {
+                *virial_cell.lock().unwrap_or_else(|e| e.into_inner()) = virial;
             }
-        }
-        virial
+        });
+        virial_cell.into_inner().unwrap_or_else(|e| e.into_inner())
     }
 
     /// `contacts`, compiled for AVX2 when the processor has it (each lane operation is then one instruction).
