@@ -1,6 +1,6 @@
 //! The Pareto figure of `scripts/error_vs_runtime`: the worst error over the observables (z_g, <Phi>,
 //! Phi(z)), each divided by LAMMPS's own noise floor, against wall time; one curve per scene and program
-//! (1 thread), one point per timestep, and the noise floor itself at 1. Reads the CSV the script writes;
+//! (sablier, 1 thread; lmp's are in the table and track them), one point per timestep, and the noise floor itself at 1. Reads the CSV the script writes;
 //! draws with `sablier::plotting`.
 //!
 //! usage: cargo run --release --example pareto_plot -- TABLE.csv OUT.png
@@ -8,7 +8,10 @@
 use std::collections::BTreeMap;
 use std::path::Path;
 
-use sablier::plotting::{draw_lines, LineFigure, Series};
+use sablier::plotting::{draw_lines, LegendAt, LineFigure, Series};
+
+/// Where a run with no error against the reference is drawn.
+const FLOOR_DRAWN: f64 = 0.1;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().collect();
@@ -41,13 +44,17 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 worst = worst.max(e / fl);
             }
         }
-        // The reference run itself has no error to plot; two threads give the same numbers (serial force loop).
-        if worst <= 0.0 || f[threads] != "1" {
+        // The reference run itself has no error to plot; two threads give the same numbers (same bits), and lmp's
+        // points track sablier's (the table has them): one curve per scene keeps the colours apart.
+        if worst <= 0.0 || f[threads] != "1" || f[program] != "sablier" {
             continue;
         }
+        // Runs identical to the reference (sablier = lmp bit for bit at dt 1e-4) would sit at 1e-20: drawn at the
+        // bottom of the axis instead.
+        let worst = worst.max(FLOOR_DRAWN);
         wmin = wmin.min(w);
         wmax = wmax.max(w);
-        curves.entry(format!("{} {}", f[scene], f[program])).or_default().push((w, worst));
+        curves.entry(format!("{} sablier", f[scene])).or_default().push((w, worst));
     }
     let mut series: Vec<Series> = curves
         .into_iter()
@@ -57,14 +64,17 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         })
         .collect();
     series.push(Series { label: "noise floor (lmp vs lmp, other skins)".into(), x: vec![wmin, wmax], y: vec![1.0, 1.0] });
+    series.push(Series { label: "2 x noise floor (recommendation limit)".into(), x: vec![wmin, wmax], y: vec![2.0, 2.0] });
     let fig = LineFigure {
-        title: "error against wall time (dt = 5e-4 .. 1e-4, one tap cycle)".into(),
+        title: format!("error against wall time (dt = 5e-4 .. 1e-4, one tap cycle; {FLOOR_DRAWN} = identical)"),
         x_label: "wall time (s)".into(),
         y_label: "worst of z_g, <Phi>, Phi(z) error / noise floor".into(),
         log_x: true,
         log_y: true,
         markers: true,
         series,
+        // Small scenes on the left (walls of seconds), full size on the right at 50-80x the floor.
+        legend: LegendAt::LowerRight,
     };
     draw_lines(&fig, Path::new(out)).map_err(|e| format!("{}: {}", e.path.display(), e.message))?;
     Ok(())
