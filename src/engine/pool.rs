@@ -1,5 +1,5 @@
 //! The step loop's worker threads: a fixed pool whose workers spin between parallel sections instead of
-//! sleeping.
+//! sleeping (only after milliseconds of idleness do they nap).
 //!
 //! Why not rayon here: a step of the thesis decks takes 0.2-0.6 ms and has five parallel sections (the two
 //! half-kicks, the rebuild check, the two sweeps of the force loop, the per-atom sums). Rayon's idle workers go to
@@ -55,6 +55,10 @@ pub fn pool() -> &'static Pool {
 
 /// Spins before a waiting thread starts yielding its core.
 const SPINS: u32 = 1 << 14;
+/// Yields before it starts sleeping in short naps: a worker idle for longer than a few milliseconds (between runs,
+/// while output is written) stops holding its core; the next section then waits at most one nap for it.
+const YIELDS: u32 = SPINS + 2000;
+const NAP: std::time::Duration = std::time::Duration::from_micros(200);
 
 impl Pool {
     fn new(threads: usize) -> Pool {
@@ -125,8 +129,11 @@ fn wait(spins: &mut u32) {
     if *spins < SPINS {
         *spins += 1;
         std::hint::spin_loop();
-    } else {
+    } else if *spins < YIELDS {
+        *spins += 1;
         std::thread::yield_now();
+    } else {
+        std::thread::sleep(NAP);
     }
 }
 
