@@ -179,3 +179,56 @@ impl<T> SharedMut<T> {
         unsafe { std::slice::from_raw_parts_mut(self.0.add(start), end - start) }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::sync::atomic::AtomicU64;
+
+    #[test]
+    fn every_task_runs_once_in_every_section() {
+        let pool = Pool::new(2);
+        for section in 0..2000u64 {
+            let hits: Vec<AtomicU64> = (0..37).map(|_| AtomicU64::new(0)).collect();
+            pool.run(hits.len(), &|k| {
+                hits[k].fetch_add(section + 1, Ordering::Relaxed);
+            });
+            assert!(hits.iter().all(|h| h.load(Ordering::Relaxed) == section + 1), "section {section}");
+        }
+    }
+
+    #[test]
+    fn writes_of_the_tasks_are_seen_after_run() {
+        let pool = Pool::new(2);
+        let mut v = vec![0u64; 10_000];
+        for round in 1..=50u64 {
+            let p = SharedMut::new(&mut v);
+            pool.run(10, &|k| {
+                // SAFETY: task k alone takes elements 1000k..1000(k+1).
+                for x in unsafe { p.chunk(1000 * k, 1000 * (k + 1)) } {
+                    *x += round;
+                }
+            });
+            let want = round * (round + 1) / 2;
+            assert!(v.iter().all(|&x| x == want), "round {round}");
+        }
+    }
+
+    #[test]
+    fn a_panicking_task_is_reported_and_the_pool_goes_on() {
+        let pool = Pool::new(2);
+        let r = catch_unwind(AssertUnwindSafe(|| {
+            pool.run(64, &|k| {
+                if k == 63 {
+                    panic!("task 63");
+                }
+            })
+        }));
+        assert!(r.is_err());
+        let n = AtomicU64::new(0);
+        pool.run(64, &|_| {
+            n.fetch_add(1, Ordering::Relaxed);
+        });
+        assert_eq!(n.load(Ordering::Relaxed), 64);
+    }
+}
