@@ -49,8 +49,8 @@ pub struct ContactOut {
 pub struct PairScratch {
     /// The parallel pass's results, one slot per listed pair (read only where the pair touched).
     out: Vec<ContactOut>,
-    /// The serial pass's touching pairs, by increasing pair index, and where each owner's begin
-    /// (`touching[row_start[i]..row_start[i+1]]`).
+    /// The touching pairs found by `separations` (pair indices, by increasing index within each row chunk)
+    /// and their owners.
     touching: Vec<u32>,
     owner: Vec<u32>,
 }
@@ -282,10 +282,9 @@ impl PairGranular {
     /// then `contacts` runs the contact law on those, four at a time on lanes when every pair's model
     /// allows it (`lanes.rs`). With one thread the second sweep adds each result to its atoms at once, in
     /// list order. With more, both sweeps run on row chunks in parallel, the results go to one slot per
-    /// pair, and each atom then sums its slots in parallel in exactly the serial order (first the pairs
-    /// where it is the partner `j`, by increasing owner, then its own row). Either way every atom receives
-    /// the same terms in the same order as in LAMMPS's single loop, so the results are the same bits for
-    /// any thread count.
+    /// pair, and then each thread adds, for its own range of atoms, every result in list order. Either way
+    /// every atom receives the same terms in the same order as in LAMMPS's single loop, so the results are
+    /// the same bits for any thread count.
     pub fn compute(&self, atoms: &mut Atoms, list: &mut PairList, scratch: &mut PairScratch, dt: f64, history_update: bool) -> f64 {
         let n = atoms.len();
         // The kernel reads partners without bounds checks: the list must index these atoms (it does when
@@ -314,7 +313,7 @@ impl PairGranular {
         let k = separations(&atoms.x, &atoms.radius, &rows, 0..n, &mut list.touch, &mut scratch.touching, &mut scratch.owner);
         let Atoms { x, v, f, omega, torque, radius, rmass, kind, .. } = atoms;
         let state = State { x, v, omega, radius, rmass, kind };
-        let mut sink = AddNow { f, torque, virial: 0.0 };
+        let mut sink = AddTo::<false> { f, torque, first: 0, tally_virial: true, virial: 0.0 };
         let pairs = Touching { p: &scratch.touching[..k], owner: &scratch.owner[..k], base: 0 };
         self.contacts_dispatch(&state, &rows, &pairs, &mut list.history, &mut list.touch, dt, history_update, &mut sink);
         sink.virial
@@ -388,45 +387,17 @@ impl PairGranular {
             let (a0, a1) = (n * t / nthreads, n * (t + 1) / nthreads);
             // SAFETY: task t alone writes atoms a0..a1 of f and torque (both of length n); the tasks' ranges are disjoint.
             let (fr, tr) = unsafe { (pf.chunk(a0, a1), pt.chunk(a0, a1)) };
-            let mut virial = 0.0;
+            let mut sink = AddTo::<true> { f: fr, torque: tr, first: a0, tally_virial: t == 0, virial: 0.0 };
             for (c, w) in bounds.windows(2).enumerate() {
                 let base = rows.start[w[0]];
                 let k = counts[c].load(std::sync::atomic::Ordering::Relaxed);
                 for q in base..base + k {
                     let p = tp[q] as usize;
-                    let i = to[q] as usize;
-                    let o = &out[p];
-                    if (a0..a1).contains(&i) {
-                        let (fi, ti) = (&mut fr[i - a0], &mut tr[i - a0]);
-                        fi[0] += o.f[0];
-                        fi[1] += o.f[1];
-                        fi[2] += o.f[2];
-                        ti[0] -= o.ti[0];
-                        ti[1] -= o.ti[1];
-                        ti[2] -= o.ti[2];
-                    }
-                    if shl[p] == NO_SHIFT {
-                        let j = jl[p] as usize;
-                        if (a0..a1).contains(&j) {
-                            let (fj, tj) = (&mut fr[j - a0], &mut tr[j - a0]);
-                            fj[0] -= o.f[0];
-                            fj[1] -= o.f[1];
-                            fj[2] -= o.f[2];
-                            tj[0] -= o.tj[0];
-                            tj[1] -= o.tj[1];
-                            tj[2] -= o.tj[2];
-                        }
-                        if t == 0 {
-                            virial += o.virial;
-                        }
-                    } else if t == 0 {
-                        // Image pair: j's side is its own list entry (LAMMPS tallies half the virial per side).
-                        virial += 0.5 * o.virial;
-                    }
+                    sink.take(to[q] as usize, p, jl[p] as usize, shl[p], &out[p]);
                 }
             }
             if t == 0 {
-                *virial_cell.lock().unwrap_or_else(|e| e.into_inner()) = virial;
+                *virial_cell.lock().unwrap_or_else(|e| e.into_inner()) = sink.virial;
             }
         });
         virial_cell.into_inner().unwrap_or_else(|e| e.into_inner())
@@ -724,32 +695,47 @@ trait Sink {
     fn take(&mut self, i: usize, p: usize, j: usize, shift: u8, c: &ContactOut);
 }
 
-/// The serial pass: add to the atoms at once, in list order.
-struct AddNow<'a> {
+/// Adds each result to its atoms at once, in the order given, for the atoms `first..first + f.len()` (`f` and
+/// `torque` are that range), and with `tally_virial` sums the virial in the same order. The serial pass has
+/// all atoms and tallies the virial (`RANGED` false: no range test in its hot loop, `first` and
+/// `tally_virial` unread); each thread of the parallel pass's second phase has its own share.
+struct AddTo<'a, const RANGED: bool> {
     f: &'a mut [Vec3],
     torque: &'a mut [Vec3],
+    first: usize,
+    tally_virial: bool,
     virial: f64,
 }
 
-impl Sink for AddNow<'_> {
+impl<const RANGED: bool> Sink for AddTo<'_, RANGED> {
     #[inline(always)]
     fn take(&mut self, i: usize, _p: usize, j: usize, shift: u8, c: &ContactOut) {
+        let n = self.f.len();
         let (f, torque) = (&mut *self.f, &mut *self.torque);
-        f[i][0] += c.f[0];
-        f[i][1] += c.f[1];
-        f[i][2] += c.f[2];
-        torque[i][0] -= c.ti[0];
-        torque[i][1] -= c.ti[1];
-        torque[i][2] -= c.ti[2];
+        // Wrapping: an atom below `first` maps past the end, so one comparison tests the range.
+        let i = if RANGED { i.wrapping_sub(self.first) } else { i };
+        if !RANGED || i < n {
+            f[i][0] += c.f[0];
+            f[i][1] += c.f[1];
+            f[i][2] += c.f[2];
+            torque[i][0] -= c.ti[0];
+            torque[i][1] -= c.ti[1];
+            torque[i][2] -= c.ti[2];
+        }
         if shift == NO_SHIFT {
-            f[j][0] -= c.f[0];
-            f[j][1] -= c.f[1];
-            f[j][2] -= c.f[2];
-            torque[j][0] -= c.tj[0];
-            torque[j][1] -= c.tj[1];
-            torque[j][2] -= c.tj[2];
-            self.virial += c.virial;
-        } else {
+            let j = if RANGED { j.wrapping_sub(self.first) } else { j };
+            if !RANGED || j < n {
+                f[j][0] -= c.f[0];
+                f[j][1] -= c.f[1];
+                f[j][2] -= c.f[2];
+                torque[j][0] -= c.tj[0];
+                torque[j][1] -= c.tj[1];
+                torque[j][2] -= c.tj[2];
+            }
+            if !RANGED || self.tally_virial {
+                self.virial += c.virial;
+            }
+        } else if !RANGED || self.tally_virial {
             // Image pair: j's side is its own list entry (LAMMPS tallies half the virial per side).
             self.virial += 0.5 * c.virial;
         }
