@@ -58,38 +58,16 @@ pub struct PairList {
     pub touch: Vec<bool>,
     /// Image shift vectors for the current box (only periodic axes are non-zero).
     pub shifts: [Vec3; 27],
-    /// For each atom, the in-box pairs where it is the partner `j`, by increasing pair index (= owner):
-    /// `incoming[incoming_start[j]..incoming_start[j+1]]`. The parallel force pass sums them per atom.
-    pub incoming_start: Vec<usize>,
-    pub incoming: Vec<u32>,
     /// The atom count the list indexes, every partner below it: checked once here, after each build or
     /// restart read, so the force loop may read partners without bounds checks (it compares counts).
     pub natoms: usize,
 }
 
 impl PairList {
-    pub(crate) fn build_incoming(&mut self, n: usize) {
+    /// Records that the list indexes `n` atoms, after checking every row and partner against it.
+    pub(crate) fn seal(&mut self, n: usize) {
         assert!(self.start.len() == n + 1 && self.j.iter().all(|&j| (j as usize) < n), "pair list does not index {n} atoms");
         self.natoms = n;
-        self.incoming_start.clear();
-        self.incoming_start.resize(n + 1, 0);
-        for (p, &j) in self.j.iter().enumerate() {
-            if self.shift[p] == NO_SHIFT {
-                self.incoming_start[j as usize + 1] += 1;
-            }
-        }
-        for k in 0..n {
-            self.incoming_start[k + 1] += self.incoming_start[k];
-        }
-        let mut fill = self.incoming_start.clone();
-        self.incoming.clear();
-        self.incoming.resize(self.incoming_start[n], 0);
-        for (p, &j) in self.j.iter().enumerate() {
-            if self.shift[p] == NO_SHIFT {
-                self.incoming[fill[j as usize]] = p as u32;
-                fill[j as usize] += 1;
-            }
-        }
     }
 
     pub fn len(&self) -> usize {
@@ -277,7 +255,7 @@ impl Neighbor {
             }
             list.start.push(list.j.len());
         }
-        list.build_incoming(atoms.len());
+        list.seal(atoms.len());
     }
 
     /// Takes the contact history by atom tags while the list still indexes the current storage order;

@@ -358,8 +358,8 @@ pub fn decode_system(d: &mut Decoder) -> Result<(System, RunState), RestartError
     }
     check_list(d, &list, n)?;
     if !list.start.is_empty() {
-        // The partner index of the parallel force pass is derived from the list, not stored.
-        list.build_incoming(n);
+        // `check_list` has checked rows and partners; the force loop relies on the recorded count.
+        list.seal(n);
     }
     nb.list = list;
     sys.virial = d.f64()?;

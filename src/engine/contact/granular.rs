@@ -288,7 +288,7 @@ impl PairGranular {
     pub fn compute(&self, atoms: &mut Atoms, list: &mut PairList, scratch: &mut PairScratch, dt: f64, history_update: bool) -> f64 {
         let n = atoms.len();
         // The kernel reads partners without bounds checks: the list must index these atoms (it does when
-        // built from them, `PairList::build_incoming` checked every partner; a stale list is a bug, stopped
+        // built from them, `PairList::seal` checked every partner; a stale list is a bug, stopped
         // here rather than read out of bounds).
         assert!(
             list.natoms == n && list.start.len() == n + 1 && [atoms.x.len(), atoms.v.len(), atoms.omega.len(), atoms.radius.len(), atoms.rmass.len(), atoms.kind.len()].iter().all(|&l| l == n),
