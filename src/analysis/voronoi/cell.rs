@@ -269,8 +269,9 @@ impl Cell {
         l.len()
     }
 
-    /// Area of each face.
-    pub fn face_areas(&self) -> Vec<f64> {
+    /// Outward normal of each face, not normalised: the sum of its fan triangles' cross products (Newell's
+    /// method), twice the face's vector area.
+    pub fn face_normals(&self) -> Vec<[f64; 3]> {
         (0..self.label.len())
             .map(|f| {
                 let fs = &self.faces[self.start[f] as usize..self.start[f + 1] as usize];
@@ -280,9 +281,14 @@ impl Cell {
                     let t = cross(sub(self.verts[fs[k] as usize], p0), sub(self.verts[fs[k + 1] as usize], p0));
                     a = [a[0] + t[0], a[1] + t[1], a[2] + t[2]];
                 }
-                0.5 * norm2(a).sqrt()
+                a
             })
             .collect()
+    }
+
+    /// Area of each face.
+    pub fn face_areas(&self) -> Vec<f64> {
+        self.face_normals().into_iter().map(|a| 0.5 * norm2(a).sqrt()).collect()
     }
 }
 

@@ -12,7 +12,7 @@
 //! end; 16 points per half piece give ~1e-14 relative (tested against the circular-segment closed form, a brute
 //! force integration and the tiling sum).
 
-use super::cell::{cross, dot, Cell};
+use super::cell::{dot, Cell};
 
 /// Vertical cylinder relative to the particle: axis at `(ax, ay)`, radius `r`.
 #[derive(Debug, Clone, Copy)]
@@ -72,23 +72,6 @@ fn triangle_in_disk(a: [f64; 2], b: [f64; 2], r: f64) -> f64 {
     let p1 = [a[0] + t1 * d[0], a[1] + t1 * d[1]];
     let p2 = [a[0] + t2 * d[0], a[1] + t2 * d[1]];
     sector(a, p1) + 0.5 * cr(p1, p2) + sector(p2, b)
-}
-
-/// Outward normal (not normalised, Newell's method) of each face.
-fn face_normals(cell: &Cell) -> Vec<[f64; 3]> {
-    (0..cell.label.len())
-        .map(|f| {
-            let fs = &cell.faces[cell.start[f] as usize..cell.start[f + 1] as usize];
-            let p0 = cell.verts[fs[0] as usize];
-            let mut n = [0.0; 3];
-            for k in 1..fs.len() - 1 {
-                let (a, b) = (cell.verts[fs[k] as usize], cell.verts[fs[k + 1] as usize]);
-                let t = cross([a[0] - p0[0], a[1] - p0[1], a[2] - p0[2]], [b[0] - p0[0], b[1] - p0[1], b[2] - p0[2]]);
-                n = [n[0] + t[0], n[1] + t[1], n[2] + t[2]];
-            }
-            n
-        })
-        .collect()
 }
 
 /// Area of the slice of the cell at height z outside the disk: Σ over the slice's edges (a, b) of the triangle
@@ -170,7 +153,7 @@ pub fn volume_inside(cell: &Cell, w: &Wall) -> f64 {
     // (without them a 7,560-cell cylinder tiled to 1e-11 instead of 1e-15, for 25 % less time).
     let (zlo, zhi) = cell.verts.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v[2]), b.max(v[2])));
     cuts.extend(cell.verts.iter().map(|v| v[2]));
-    let normals = face_normals(cell);
+    let normals = cell.face_normals();
     // Heights where a face's slice line is tangent to the circle: its distance from the axis is linear in z.
     for (f, n) in normals.iter().enumerate() {
         let nh = n[0].hypot(n[1]);
@@ -291,7 +274,7 @@ mod tests {
         let n = [n[0] / l.sqrt(), n[1] / l.sqrt(), n[2] / l.sqrt()];
         c.cut(n, 0.3, 9);
         let w = Wall { ax: 0.1, ay: 0.05, r: 1.2 };
-        let normals = face_normals(&c);
+        let normals = c.face_normals();
         let m = 40_000;
         let brute: f64 = c.volume()
             - (0..m).map(|k| slice_outside(&c, &normals, &w, -1.0 + (k as f64 + 0.5) * 2.0 / m as f64) * 2.0 / m as f64).sum::<f64>();
