@@ -82,19 +82,18 @@ impl Guard {
     /// this step (then contacts are scanned too).
     pub fn after_step(&mut self, sys: &System, rebuilt: bool) -> Result<(), Instability> {
         let a = &sys.atoms;
-        let mut sum = 0.0;
+        // Four partial sums of m v² (a diagnostic: any order will do), so the additions do not wait on each
+        // other: one running sum was a chain of 10^4 dependent additions per step (4.6 % of a step, perf).
+        let mut sum = [0.0f64; 4];
         let mut bad = false;
-        for i in 0..a.len() {
-            let v = a.v[i];
+        for (c, ((v, x), (r, m))) in a.v.iter().zip(&a.x).zip(a.radius.iter().zip(&a.rmass)).enumerate() {
             let s = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
-            let lim = self.speed_limit * a.radius[i] * a.radius[i];
-            let x = a.x[i];
+            let lim = self.speed_limit * r * r;
             // Written so that NaN fails the test.
-            if !(s <= lim) || !(x[0] + x[1] + x[2]).is_finite() {
-                bad = true;
-            }
-            sum += a.rmass[i] * s;
+            bad |= !(s <= lim) || !(x[0] + x[1] + x[2]).is_finite();
+            sum[c % 4] += m * s;
         }
+        let sum = (sum[0] + sum[1]) + (sum[2] + sum[3]);
         if self.mv2.len() == HISTORY {
             self.mv2.remove(0);
         }

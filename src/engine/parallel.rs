@@ -47,13 +47,30 @@ pub fn for_chunks2<A: Send, B: Send>(a: &mut [A], b: &mut [B], body: impl Fn(usi
 /// Whether `pred` holds for any index in 0..n (the rebuild check), shared over the pool on large systems.
 pub fn any_index(n: usize, pred: impl Fn(usize) -> bool + Sync) -> bool {
     if n < PARALLEL_MIN || pool().threads() <= 1 {
-        return (0..n).any(pred);
+        return any_in(0..n, &pred);
     }
     let found = std::sync::atomic::AtomicBool::new(false);
     pool().run(n.div_ceil(CHUNK), &|k| {
-        if !found.load(std::sync::atomic::Ordering::Relaxed) && (k * CHUNK..((k + 1) * CHUNK).min(n)).any(&pred) {
+        if !found.load(std::sync::atomic::Ordering::Relaxed) && any_in(k * CHUNK..((k + 1) * CHUNK).min(n), &pred) {
             found.store(true, std::sync::atomic::Ordering::Relaxed);
         }
     });
     found.into_inner()
+}
+
+/// Whether `pred` holds in `range`: tested without a branch per index, a block of indices at a time, stopping
+/// after the first block where it holds. The answer is almost always no (the rebuild check every step), and
+/// a short-circuiting test per atom cost a branch and a loop exit per atom (5 % of a step, perf).
+#[inline]
+fn any_in(range: std::ops::Range<usize>, pred: &impl Fn(usize) -> bool) -> bool {
+    const BLOCK: usize = 64;
+    let mut s = range.start;
+    while s < range.end {
+        let e = (s + BLOCK).min(range.end);
+        if (s..e).fold(false, |acc, i| acc | pred(i)) {
+            return true;
+        }
+        s = e;
+    }
+    false
 }

@@ -506,6 +506,7 @@ impl System {
         if self.fixes.iter().any(|f| matches!(f.kind, FixKind::NveSphere(_))) && self.atoms.radius.iter().any(|&r| r <= 0.0) {
             return Err(EngineError::NotExtended);
         }
+        self.layout_changed();
         Ok(mixed)
     }
 }

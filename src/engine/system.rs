@@ -145,6 +145,7 @@ impl System {
         self.rebuild(sort)?;
         self.neighbor.nbuilds = 0;
         self.neighbor.ndanger = 0;
+        self.layout_changed();
         self.compute_forces(true)?;
         Ok(mixed)
     }
@@ -179,15 +180,32 @@ impl System {
                 w.permute(order);
             }
         }
+        self.layout_changed();
+    }
+
+    /// Tells the fixes that keep per-slot copies of per-atom data (half-kick factors, fix move origins) that
+    /// the atoms' order, number, masses, radii or the timestep may have changed: at each run's setup (commands
+    /// between runs change them) and after every reorder. Nothing changes them inside a step.
+    pub fn layout_changed(&mut self) {
+        let dt = self.dt;
+        for f in &mut self.fixes {
+            match &mut f.kind {
+                FixKind::NveSphere(n) => n.refresh(&self.atoms, dt),
+                FixKind::MoveVariable(m) => m.origin.index(&self.atoms),
+                FixKind::MoveLinear(m) => m.origin.index(&self.atoms),
+                FixKind::MoveWiggle(m) => m.origin.index(&self.atoms),
+                FixKind::Gravity(_) | FixKind::WallGranRegion(_) | FixKind::Viscous(_) => {}
+            }
+        }
     }
 
     /// initial_integrate of fix `k` (definition order is the caller's loop). `values` are the
     /// six evaluated variables of a `fix move variable`.
     pub fn initial_integrate_fix(&mut self, k: usize, values: Option<&[f64; 6]>) {
         let dt = self.dt;
-        let f = &self.fixes[k];
+        let f = &mut self.fixes[k];
         let bit = f.groupbit;
-        match &f.kind {
+        match &mut f.kind {
             FixKind::NveSphere(n) => n.initial_integrate(&mut self.atoms, bit, dt),
             FixKind::MoveVariable(m) => {
                 let zero = [0.0; 6];
@@ -238,9 +256,9 @@ impl System {
 
     pub fn final_integrate(&mut self) {
         let dt = self.dt;
-        for f in &self.fixes {
+        for f in &mut self.fixes {
             let bit = f.groupbit;
-            match &f.kind {
+            match &mut f.kind {
                 FixKind::NveSphere(n) => n.final_integrate(&mut self.atoms, bit, dt),
                 FixKind::MoveVariable(m) => m.final_integrate(&mut self.atoms, bit, dt),
                 FixKind::MoveLinear(m) => m.final_integrate(&mut self.atoms, bit, dt),

@@ -28,7 +28,7 @@ impl MoveLinear {
                 continue;
             }
             let xold = atoms.x[i];
-            let x0 = self.origin.x0(atoms.tag[i], xold);
+            let x0 = self.origin.x0_at(atoms, i, xold);
             for k in 0..3 {
                 match self.velocity[k] {
                     Some(vk) => {

@@ -13,6 +13,9 @@ pub struct MoveOrigin {
     xoriginal: HashMap<i64, Vec3>,
     /// Step at which the fix was defined; `linear` and `wiggle` measure their time from it.
     pub time_origin: i64,
+    /// `xoriginal` by storage slot for the current atom order (NaN for atoms outside the group), refreshed by
+    /// `index` whenever the order changes; a hash lookup per group atom and step was 4.5 % of a tap step (perf).
+    by_slot: Vec<Vec3>,
 }
 
 impl MoveOrigin {
@@ -23,13 +26,38 @@ impl MoveOrigin {
                 xoriginal.insert(atoms.tag[i], domain.unmap(&atoms.x[i], &atoms.image[i]));
             }
         }
-        MoveOrigin { xoriginal, time_origin: step }
+        MoveOrigin { xoriginal, time_origin: step, by_slot: Vec::new() }
+    }
+
+    /// Re-reads the origins into storage order, for atoms whose order or number has changed (run setup, sort,
+    /// lost atoms).
+    pub fn index(&mut self, atoms: &Atoms) {
+        let missing = Vec3::repeat(f64::NAN);
+        self.by_slot.clear();
+        self.by_slot.extend(atoms.tag.iter().map(|t| self.xoriginal.get(t).copied().unwrap_or(missing)));
     }
 
     /// The creation position of atom `tag`. Group membership is fixed and atoms are never created
     /// during a run, so a group atom always has one; `fallback` only keeps this total.
     pub fn x0(&self, tag: i64, fallback: Vec3) -> Vec3 {
         self.xoriginal.get(&tag).copied().unwrap_or(fallback)
+    }
+
+    /// The creation position of the group atom in slot `i`: from the slot index when it matches the atoms
+    /// (`index` ran since their order last changed), else by tag.
+    #[inline]
+    pub fn x0_at(&self, atoms: &Atoms, i: usize, fallback: Vec3) -> Vec3 {
+        if self.by_slot.len() == atoms.len() {
+            let o = self.by_slot[i];
+            // An atom without a stored origin (NaN) takes the fallback, as in `x0`.
+            if o[0].is_nan() {
+                fallback
+            } else {
+                o
+            }
+        } else {
+            self.x0(atoms.tag[i], fallback)
+        }
     }
 
     /// `delta` of `FixMove::initial_integrate`: elapsed time since creation, with the current dt
@@ -47,6 +75,6 @@ impl MoveOrigin {
 
     /// An origin read back from a restart file (`FixMove::restart` + `unpack_restart`).
     pub fn from_entries(entries: Vec<(i64, Vec3)>, time_origin: i64) -> MoveOrigin {
-        MoveOrigin { xoriginal: entries.into_iter().collect(), time_origin }
+        MoveOrigin { xoriginal: entries.into_iter().collect(), time_origin, by_slot: Vec::new() }
     }
 }

@@ -28,7 +28,7 @@ impl MoveVariable {
                 continue;
             }
             let xold = atoms.x[i];
-            let x0 = self.origin.x0(atoms.tag[i], xold);
+            let x0 = self.origin.x0_at(atoms, i, xold);
             for k in 0..3 {
                 let (dg, vg) = (self.given[k], self.given[k + 3]);
                 if dg && vg {

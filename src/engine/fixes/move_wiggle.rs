@@ -33,7 +33,7 @@ impl MoveWiggle {
                 continue;
             }
             let xold = atoms.x[i];
-            let x0 = self.origin.x0(atoms.tag[i], xold);
+            let x0 = self.origin.x0_at(atoms, i, xold);
             for k in 0..3 {
                 match self.amplitude[k] {
                     Some(a) => {

@@ -56,7 +56,7 @@ pub fn fix(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
             if a.len() > 4 {
                 return Err(DeckError::unsupported(format!("fix nve/sphere keyword {}", a.word(4))).at_word(4));
             }
-            FixKind::NveSphere(NveSphere)
+            FixKind::NveSphere(NveSphere::default())
         }
         "gravity" => {
             a.require(5)?;
