@@ -1,10 +1,10 @@
 //! The force loop's promise: the same bits for any thread count and any kernel (README, "Command line"). Each
-//! scene is run with `--threads 1` (the serial sweeps) and `--threads 2` (the parallel ones, results summed per
-//! atom), each with the kernel the machine picks (the four-lane AVX2 one where the processor has AVX2, as here
+//! scene is run with `--threads 1` (the serial sweeps) and `--threads 2` (the parallel ones: a share of rows per
+//! thread, the terms that cross shares added afterwards in the serial order), each with the kernel the machine picks (the four-lane AVX2 one where the processor has AVX2, as here
 //! and in CI) and with `SABLIER_KERNEL=scalar` (one pair at a time, the kernel written after LAMMPS's source).
 //! Every file the deck writes (%.17g dumps of x, v, omega every 100 steps, the thesis' rpack dumps, the
 //! kinetic-energy print) must be byte-identical across the four. A periodic box and a walled cylinder cover image pairs, walls and the spatial sort (2,500 steps
-//! cross two sorts); the full-size box covers the parallel per-atom loops. No lmp needed: the two sablier runs are each other's oracle.
+//! cross two sorts, so shares are re-split); the full-size box covers the parallel per-atom loops. No lmp needed: the two sablier runs are each other's oracle.
 
 mod common;
 

@@ -82,18 +82,25 @@ impl Guard {
     /// this step (then contacts are scanned too).
     pub fn after_step(&mut self, sys: &System, rebuilt: bool) -> Result<(), Instability> {
         let a = &sys.atoms;
-        // Four partial sums of m v² (a diagnostic: any order will do), so the additions do not wait on each
-        // other: one running sum was a chain of 10^4 dependent additions per step (4.6 % of a step, perf).
-        let mut sum = [0.0f64; 4];
-        let mut bad = false;
-        for (c, ((v, x), (r, m))) in a.v.iter().zip(&a.x).zip(a.radius.iter().zip(&a.rmass)).enumerate() {
-            let s = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
-            let lim = self.speed_limit * r * r;
-            // Written so that NaN fails the test.
-            bad |= !(s <= lim) || !(x[0] + x[1] + x[2]).is_finite();
-            sum[c % 4] += m * s;
-        }
-        let sum = (sum[0] + sum[1]) + (sum[2] + sum[3]);
+        // Blocks of atoms, shared between threads, each with four partial sums of m v² (a diagnostic: any fixed
+        // order will do), so the additions do not wait on each other: one running sum was a chain of 10^4
+        // dependent additions per step (4.6 % of a step, perf). The blocks make the sum the same for any thread count.
+        let speed_limit = self.speed_limit;
+        let blocks = crate::engine::parallel::map_blocks(a.len(), |r| {
+            let mut sum = [0.0f64; 4];
+            let mut bad = false;
+            for (c, i) in r.enumerate() {
+                let (v, x, rad, m) = (a.v[i], a.x[i], a.radius[i], a.rmass[i]);
+                let s = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+                let lim = speed_limit * rad * rad;
+                // Written so that NaN fails the test.
+                bad |= !(s <= lim) || !(x[0] + x[1] + x[2]).is_finite();
+                sum[c % 4] += m * s;
+            }
+            (bad, (sum[0] + sum[1]) + (sum[2] + sum[3]))
+        });
+        let bad = blocks.iter().any(|b| b.0);
+        let sum = blocks.iter().fold(0.0, |s, b| s + b.1);
         if self.mv2.len() == HISTORY {
             self.mv2.remove(0);
         }

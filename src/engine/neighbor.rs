@@ -61,13 +61,27 @@ pub struct PairList {
     /// The atom count the list indexes, every partner below it: checked once here, after each build or
     /// restart read, so the force loop may read partners without bounds checks (it compares counts).
     pub natoms: usize,
+    /// The row (owner atom) of each pair, written by `seal`: lets the separation sweep run over pairs
+    /// regardless of rows, four at a time.
+    pub owner: Vec<u32>,
+    /// A number given at each build or restart read (`seal`), so what is derived from the list knows when to
+    /// redo it.
+    pub generation: u64,
 }
 
 impl PairList {
     /// Records that the list indexes `n` atoms, after checking every row and partner against it.
     pub(crate) fn seal(&mut self, n: usize) {
         assert!(self.start.len() == n + 1 && self.j.iter().all(|&j| (j as usize) < n), "pair list does not index {n} atoms");
+        self.owner.clear();
+        for i in 0..n {
+            self.owner.extend(std::iter::repeat(i as u32).take(self.start[i + 1] - self.start[i]));
+        }
+        assert!(self.owner.len() == self.j.len(), "pair list rows do not cover its pairs");
         self.natoms = n;
+        // Unique over the process, so a list read back from a restart never shares a number with another.
+        static GENERATIONS: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(1);
+        self.generation = GENERATIONS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
     }
 
     pub fn len(&self) -> usize {

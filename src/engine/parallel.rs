@@ -1,9 +1,10 @@
-//! Per-atom loops over fixed chunks, on the step loop's pool (`pool.rs`) when it pays. Each atom's update
-//! depends only on its own entries, so the chunking never changes a bit; it only decides who computes what.
+//! Per-atom loops, on the step loop's pool (`pool.rs`) when it pays: one contiguous share of the atoms per
+//! thread, the same at every pass. Each atom's update depends only on its own entries, so the split never
+//! changes a bit; it only decides who computes what.
 
 use super::pool::{pool, SharedMut};
 
-/// Atoms per chunk: large enough that handing out a chunk is negligible next to its work.
+/// Atoms per chunk of the serial loops.
 const CHUNK: usize = 1024;
 /// Below this many atoms a per-atom loop is too short to share.
 const PARALLEL_MIN: usize = 4 * CHUNK;
@@ -19,9 +20,9 @@ pub fn for_chunks3<A: Send, B: Send, C: Send>(a: &mut [A], b: &mut [B], c: &mut 
         return;
     }
     let (pa, pb, pc) = (SharedMut::new(a), SharedMut::new(b), SharedMut::new(c));
-    pool().run(n.div_ceil(CHUNK), &|k| {
-        let (s, e) = (k * CHUNK, ((k + 1) * CHUNK).min(n));
-        // SAFETY: task k alone takes elements s..e of each array, all within their common length n.
+    pool().run_pinned(&|t| {
+        let (s, e) = share(n, t);
+        // SAFETY: thread t alone takes elements s..e of each array, all within their common length n.
         unsafe { body(s, pa.chunk(s, e), pb.chunk(s, e), pc.chunk(s, e)) }
     });
 }
@@ -37,11 +38,49 @@ pub fn for_chunks2<A: Send, B: Send>(a: &mut [A], b: &mut [B], body: impl Fn(usi
         return;
     }
     let (pa, pb) = (SharedMut::new(a), SharedMut::new(b));
-    pool().run(n.div_ceil(CHUNK), &|k| {
-        let (s, e) = (k * CHUNK, ((k + 1) * CHUNK).min(n));
-        // SAFETY: task k alone takes elements s..e of each array, all within their common length n.
+    pool().run_pinned(&|t| {
+        let (s, e) = share(n, t);
+        // SAFETY: thread t alone takes elements s..e of each array, all within their common length n.
         unsafe { body(s, pa.chunk(s, e), pb.chunk(s, e)) }
     });
+}
+
+/// Calls `body(first_index, a)` on chunks of one per-atom array.
+pub fn for_chunks1<A: Send>(a: &mut [A], body: impl Fn(usize, &mut [A]) + Sync) {
+    let n = a.len();
+    if n < PARALLEL_MIN || pool().threads() <= 1 {
+        for (k, a) in a.chunks_mut(CHUNK).enumerate() {
+            body(k * CHUNK, a);
+        }
+        return;
+    }
+    let pa = SharedMut::new(a);
+    pool().run_pinned(&|t| {
+        let (s, e) = share(n, t);
+        // SAFETY: thread t alone takes elements s..e, within the array's length n.
+        unsafe { body(s, pa.chunk(s, e)) }
+    });
+}
+
+/// `f` of each block of `CHUNK` indices of 0..n (the last one shorter), in block order: a reduction whose
+/// blocks, and so whose result, are the same for any thread count.
+pub fn map_blocks<R: Send + Copy + Default>(n: usize, f: impl Fn(std::ops::Range<usize>) -> R + Sync) -> Vec<R> {
+    let nb = n.div_ceil(CHUNK);
+    let mut out = vec![R::default(); nb];
+    let block = |b: usize| f(b * CHUNK..((b + 1) * CHUNK).min(n));
+    if n < PARALLEL_MIN || pool().threads() <= 1 {
+        out.iter_mut().enumerate().for_each(|(b, o)| *o = block(b));
+        return out;
+    }
+    let po = SharedMut::new(&mut out);
+    pool().run_pinned(&|t| {
+        let (s, e) = share(nb, t);
+        // SAFETY: thread t alone takes blocks s..e, within the nb results.
+        for (o, b) in unsafe { po.chunk(s, e) }.iter_mut().zip(s..e) {
+            *o = block(b);
+        }
+    });
+    out
 }
 
 /// Whether `pred` holds for any index in 0..n (the rebuild check), shared over the pool on large systems.
@@ -50,12 +89,20 @@ pub fn any_index(n: usize, pred: impl Fn(usize) -> bool + Sync) -> bool {
         return any_in(0..n, &pred);
     }
     let found = std::sync::atomic::AtomicBool::new(false);
-    pool().run(n.div_ceil(CHUNK), &|k| {
-        if !found.load(std::sync::atomic::Ordering::Relaxed) && any_in(k * CHUNK..((k + 1) * CHUNK).min(n), &pred) {
+    pool().run_pinned(&|t| {
+        let (s, e) = share(n, t);
+        if any_in(s..e, &pred) {
             found.store(true, std::sync::atomic::Ordering::Relaxed);
         }
     });
     found.into_inner()
+}
+
+/// Thread t's contiguous share of n atoms: the same atoms in every per-atom pass, so they stay in its core's
+/// cache (chunks handed to whichever thread was free moved atoms between the cores' caches at every pass).
+fn share(n: usize, t: usize) -> (usize, usize) {
+    let nt = pool().threads();
+    (n * t / nt, n * (t + 1) / nt)
 }
 
 /// Whether `pred` holds in `range`: tested without a branch per index, a block of indices at a time, stopping

@@ -28,6 +28,8 @@ struct Shared {
     /// A task panicked in a worker; `run` re-raises it.
     panicked: AtomicBool,
     ntasks: AtomicUsize,
+    /// The current section is `run_pinned`: thread t runs task t, instead of taking the next free number.
+    pinned: AtomicBool,
     job: UnsafeCell<Option<Job>>,
 }
 
@@ -68,10 +70,11 @@ impl Pool {
             done: AtomicUsize::new(0),
             panicked: AtomicBool::new(false),
             ntasks: AtomicUsize::new(0),
+            pinned: AtomicBool::new(false),
             job: UnsafeCell::new(None),
         }));
         for w in 1..threads {
-            std::thread::Builder::new().name(format!("sablier-worker-{w}")).spawn(move || worker(shared)).expect("cannot start a worker thread");
+            std::thread::Builder::new().name(format!("sablier-worker-{w}")).spawn(move || worker(shared, w)).expect("cannot start a worker thread");
         }
         Pool { threads, shared }
     }
@@ -88,6 +91,20 @@ impl Pool {
             }
             return;
         }
+        self.section(ntasks, false, f);
+    }
+
+    /// Calls `f(t)` once on each thread t of the pool (the caller is thread 0) and returns when all are done:
+    /// for work split in one share per thread that should stay on the same core from step to step (its atoms
+    /// then stay in that core's cache).
+    pub fn run_pinned(&self, f: &(dyn Fn(usize) + Sync)) {
+        if self.threads == 1 {
+            return f(0);
+        }
+        self.section(self.threads, true, f);
+    }
+
+    fn section(&self, ntasks: usize, pinned: bool, f: &(dyn Fn(usize) + Sync)) {
         let s = self.shared;
         // SAFETY: no worker reads `job` now (all counted themselves done in the previous section); the erased
         // lifetime is not outlived: this function waits below until every worker is done with `f`.
@@ -96,10 +113,11 @@ impl Pool {
             *s.job.get() = Some(job);
         }
         s.ntasks.store(ntasks, Ordering::Relaxed);
+        s.pinned.store(pinned, Ordering::Relaxed);
         s.next.store(0, Ordering::Relaxed);
         s.done.store(0, Ordering::Relaxed);
         s.epoch.fetch_add(1, Ordering::Release);
-        let mine = catch_unwind(AssertUnwindSafe(|| take_tasks(s, f)));
+        let mine = catch_unwind(AssertUnwindSafe(|| if pinned { f(0) } else { take_tasks(s, f) }));
         let workers = self.threads - 1;
         let mut spins = 0u32;
         while s.done.load(Ordering::Acquire) < workers {
@@ -137,7 +155,7 @@ fn wait(spins: &mut u32) {
     }
 }
 
-fn worker(s: &'static Shared) {
+fn worker(s: &'static Shared, id: usize) {
     let mut seen = 0usize;
     loop {
         let mut spins = 0u32;
@@ -150,7 +168,8 @@ fn worker(s: &'static Shared) {
         // SAFETY: set by `run` before this epoch was published; `run` keeps it alive until `done` counts us.
         let job = unsafe { (*s.job.get()).expect("a section without a job") };
         let f: &(dyn Fn(usize) + Sync) = unsafe { &*job };
-        if catch_unwind(AssertUnwindSafe(|| take_tasks(s, f))).is_err() {
+        let pinned = s.pinned.load(Ordering::Relaxed);
+        if catch_unwind(AssertUnwindSafe(|| if pinned { f(id) } else { take_tasks(s, f) })).is_err() {
             s.panicked.store(true, Ordering::Relaxed);
         }
         s.done.fetch_add(1, Ordering::Release);
@@ -212,6 +231,27 @@ mod tests {
             let want = round * (round + 1) / 2;
             assert!(v.iter().all(|&x| x == want), "round {round}");
         }
+    }
+
+    /// `run_pinned`: each thread runs its own number once per section, the caller 0, and the same thread keeps
+    /// the same number from section to section (what keeps a share's atoms in one core's cache); sections
+    /// alternate with plain ones.
+    #[test]
+    fn pinned_sections_give_each_thread_its_own_number() {
+        let pool = Pool::new(3);
+        let ids: Vec<std::sync::Mutex<Option<std::thread::ThreadId>>> = (0..3).map(|_| std::sync::Mutex::new(None)).collect();
+        for section in 0..500 {
+            let hits: Vec<AtomicU64> = (0..3).map(|_| AtomicU64::new(0)).collect();
+            pool.run_pinned(&|t| {
+                hits[t].fetch_add(1, Ordering::Relaxed);
+                let me = std::thread::current().id();
+                let mut id = ids[t].lock().unwrap();
+                assert_eq!(*id.get_or_insert(me), me, "thread {t} changed in section {section}");
+            });
+            assert!(hits.iter().all(|h| h.load(Ordering::Relaxed) == 1), "section {section}");
+            pool.run(7, &|_| {});
+        }
+        assert_eq!(*ids[0].lock().unwrap(), Some(std::thread::current().id()));
     }
 
     #[test]

@@ -231,16 +231,15 @@ impl System {
 
     /// force_clear, pair, then post_force fixes in definition order.
     pub fn compute_forces(&mut self, setup: bool) -> Result<(), EngineError> {
-        for f in self.atoms.f.iter_mut() {
-            *f = Vec3::zeros();
-        }
-        for t in self.atoms.torque.iter_mut() {
-            *t = Vec3::zeros();
-        }
         let dt = self.dt;
+        // force_clear: the pair style clears f and torque in the pass over the atoms it makes anyway.
         self.virial = match &self.pair {
             Some(p) => p.compute(&mut self.atoms, &mut self.neighbor.list, &mut self.pair_scratch, dt, !setup),
-            None => 0.0,
+            None => {
+                self.atoms.f.iter_mut().for_each(|f| *f = Vec3::zeros());
+                self.atoms.torque.iter_mut().for_each(|t| *t = Vec3::zeros());
+                0.0
+            }
         };
         for f in &mut self.fixes {
             let bit = f.groupbit;

@@ -44,16 +44,62 @@ pub struct ContactOut {
     pub(super) virial: f64,
 }
 
-/// Per-pair results of the parallel force pass, kept between steps to avoid reallocating.
-#[derive(Clone, Debug, Default)]
+/// Working arrays of the force pass, kept between steps to avoid reallocating.
+#[derive(Debug, Default)]
 pub struct PairScratch {
-    /// The parallel pass's results, one slot per listed pair (read only where the pair touched).
-    out: Vec<ContactOut>,
-    /// The touching pairs found by `separations` (pair indices, by increasing index within each row chunk)
+    /// The parallel pass's split of the atoms and its per-thread buffers.
+    split: Split,
+    shares: Vec<std::sync::Mutex<Share>>,
+    /// The touching pairs found by `separations` (pair indices, by increasing index within each share)
     /// and their owners.
     touching: Vec<u32>,
     owner: Vec<u32>,
+    /// Each atom's position and radius in one aligned row, filled at each force evaluation for the
+    /// separation sweep (two loads per pair instead of eight).
+    packed: Vec<Packed>,
 }
+
+impl Clone for PairScratch {
+    /// Scratch space holds nothing between force evaluations but the split, which is rebuilt when missing.
+    fn clone(&self) -> PairScratch {
+        PairScratch::default()
+    }
+}
+
+/// How the parallel pass shares the atoms: thread t computes the rows `bounds[t]..bounds[t + 1]` (about equal
+/// pair counts) and adds their terms to its own atoms at once, except to the atoms marked `deferred`: those also
+/// receive terms from lower rows, owned by another thread, which in the serial order come first.
+#[derive(Clone, Debug, Default)]
+struct Split {
+    /// The list generation and thread count this split was made for.
+    made_for: Option<(u64, usize)>,
+    bounds: Vec<usize>,
+    deferred: Vec<bool>,
+}
+
+/// One term of a pair added later: to atom `atom`, `f` to its force and `t` to its torque.
+#[derive(Clone, Copy, Debug)]
+struct Term {
+    atom: u32,
+    f: [f64; 3],
+    t: [f64; 3],
+}
+
+/// What one thread of the parallel pass leaves for the serial finish, in its list order: the terms for other
+/// threads' atoms (`cross`) and for its own deferred atoms (`deferred`), and its virial terms (thread 0 sums
+/// its own in `virial_sum`, the others' follow in order).
+#[derive(Debug, Default)]
+struct Share {
+    cross: Vec<Term>,
+    deferred: Vec<Term>,
+    virial: Vec<f64>,
+    virial_sum: f64,
+}
+
+/// One atom's position and radius (x, y, z, r), aligned so one AVX load reads it.
+#[derive(Clone, Copy, Debug, Default)]
+#[repr(C, align(32))]
+pub struct Packed(pub [f64; 4]);
 
 /// `damping` keyword of pair_coeff.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
@@ -135,6 +181,9 @@ pub struct PairGranular {
     /// The four-lane AVX2 kernel computes every pair: the processor has AVX2, every type pair's model is one it
     /// computes (`supports_lanes`) and `SABLIER_KERNEL` does not say otherwise. Set by `init`.
     lanes: bool,
+    /// The separation sweep runs on four lanes (`separation_lanes.rs`): the processor has AVX2 and
+    /// `SABLIER_KERNEL` does not say otherwise (any contact model). Set by `init`.
+    sweep_lanes: bool,
 }
 
 /// Which kernel computes the contacts. `SABLIER_KERNEL=scalar` (read at each run's setup) forces the scalar one
@@ -198,7 +247,7 @@ pub enum PairInitError {
 impl PairGranular {
     pub fn new(ntypes: usize) -> PairGranular {
         let n = (ntypes + 1) * (ntypes + 1);
-        PairGranular { ntypes, coeff: vec![None; n], explicit: vec![false; n], use_history: false, dense: vec![ZERO_COEFF; n], lanes: false }
+        PairGranular { ntypes, coeff: vec![None; n], explicit: vec![false; n], use_history: false, dense: vec![ZERO_COEFF; n], lanes: false, sweep_lanes: false }
     }
 
     fn at(&self, i: usize, j: usize) -> usize {
@@ -271,11 +320,13 @@ impl PairGranular {
         }
         self.dense = self.coeff.iter().map(|c| c.unwrap_or(ZERO_COEFF)).collect();
         // The lanes need AVX2; without it (or when told) every pair takes the scalar kernel.
-        self.lanes = Kernel::from_env() == Kernel::Auto && avx2_available() && (1..=n).all(|i| (1..=n).all(|j| self.coeff[self.at(i, j)].as_ref().is_some_and(supports_lanes)));
+        self.sweep_lanes = Kernel::from_env() == Kernel::Auto && avx2_available();
+        self.lanes = self.sweep_lanes && (1..=n).all(|i| (1..=n).all(|j| self.coeff[self.at(i, j)].as_ref().is_some_and(supports_lanes)));
         Ok(mixed)
     }
 
-    /// Pair forces and torques for every listed pair, added to `atoms.f` and `atoms.torque`; returns the
+    /// Pair forces and torques for every listed pair: `atoms.f` and `atoms.torque` are cleared (LAMMPS's
+    /// `force_clear`, done here in the pass that packs positions) and receive each pair's terms; returns the
     /// virial trace Σ d·F. `history_update` is false at run setup (LAMMPS's `update->setupflag`).
     ///
     /// Two sweeps: `separations` lists the touching pairs (about half of the listed ones in a packing),
@@ -295,11 +346,13 @@ impl PairGranular {
             "pair list out of step with the atoms"
         );
         debug_assert!(list.j.iter().all(|&j| (j as usize) < n));
+        assert!(list.owner.len() == list.len(), "pair list not sealed");
         // Both index arrays are written before they are read: only grown, never cleared.
         if scratch.touching.len() < list.len() {
             scratch.touching.resize(list.len(), 0);
             scratch.owner.resize(list.len(), 0);
         }
+        scratch.packed.resize(n, Packed::default());
         if crate::engine::pool::pool().threads() <= 1 || atoms.len() < PARALLEL_MIN_ATOMS {
             self.compute_serial(atoms, list, scratch, dt, history_update)
         } else {
@@ -308,99 +361,126 @@ impl PairGranular {
     }
 
     fn compute_serial(&self, atoms: &mut Atoms, list: &mut PairList, scratch: &mut PairScratch, dt: f64, history_update: bool) -> f64 {
-        let n = atoms.len();
+        prepare_atoms(&atoms.x, &atoms.radius, &mut atoms.f, &mut atoms.torque, &mut scratch.packed);
         let rows = Rows { start: &list.start, j: &list.j, shift: &list.shift, shifts: &list.shifts };
-        let k = separations(&atoms.x, &atoms.radius, &rows, 0..n, &mut list.touch, &mut scratch.touching, &mut scratch.owner);
+        let k = self.separations(&scratch.packed, &list.owner, &rows, 0..list.j.len(), &mut list.touch, &mut scratch.touching, &mut scratch.owner);
         let Atoms { x, v, f, omega, torque, radius, rmass, kind, .. } = atoms;
         let state = State { x, v, omega, radius, rmass, kind };
-        let mut sink = AddTo::<false> { f, torque, first: 0, tally_virial: true, virial: 0.0 };
+        let mut sink = AddTo { f, torque, virial: 0.0 };
         let pairs = Touching { p: &scratch.touching[..k], owner: &scratch.owner[..k], base: 0 };
         self.contacts_dispatch(&state, &rows, &pairs, &mut list.history, &mut list.touch, dt, history_update, &mut sink);
         sink.virial
     }
 
+    /// The parallel pass: each thread takes a share of rows (`Split`) and runs both sweeps on it, adding each
+    /// result at once to its own atoms that no lower row reaches, and keeping the other terms in list order. The
+    /// caller then adds the kept terms: first those for atoms of higher shares (from lower rows, so first in the
+    /// serial order), share after share, then each share's own deferred terms, and continues the virial sum with
+    /// the other shares' terms. Every atom so receives its terms in the serial pass's order.
     fn compute_parallel(&self, atoms: &mut Atoms, list: &mut PairList, scratch: &mut PairScratch, dt: f64, history_update: bool) -> f64 {
         let pool = crate::engine::pool::pool();
-        let npairs = list.len();
-        if scratch.out.len() < npairs {
-            scratch.out.resize(npairs, ContactOut::default());
+        let nt = pool.threads();
+        let n = atoms.len();
+        scratch.split.make(list, nt);
+        if scratch.shares.len() != nt {
+            scratch.shares = (0..nt).map(|_| std::sync::Mutex::new(Share::default())).collect();
         }
-        let Atoms { x, v, f, omega, torque, radius, rmass, kind, .. } = atoms;
-        let n = x.len();
-        let state = State { x, v, omega, radius, rmass, kind };
-        // Row chunks of about equal pair counts (any chunking gives the same bits).
-        let nchunks = (pool.threads() * 8).min(n).max(1);
-        let mut bounds = Vec::with_capacity(nchunks + 1);
-        bounds.push(0usize);
-        for c in 1..nchunks {
-            let target = npairs * c / nchunks;
-            let row = list.start.partition_point(|&s| s < target).min(n);
-            if row > *bounds.last().unwrap_or(&0) {
-                bounds.push(row);
-            }
-        }
-        bounds.push(n);
-        let rows = Rows { start: &list.start, j: &list.j, shift: &list.shift, shifts: &list.shifts };
-        let mut counts: Vec<std::sync::atomic::AtomicUsize> = Vec::new();
         {
-            // Phase 1: both sweeps per chunk; each chunk owns its pairs' slots (history, touch flag, result,
-            // and its stretch of the touching index, which never outgrows the chunk's pairs).
-            let mut jobs = Vec::with_capacity(bounds.len());
-            counts.clear();
-            counts.extend((1..bounds.len()).map(|_| std::sync::atomic::AtomicUsize::new(0)));
-            let (mut hist, mut touch, mut out) = (&mut list.history[..], &mut list.touch[..], &mut scratch.out[..npairs]);
-            let (mut tp, mut to) = (&mut scratch.touching[..npairs], &mut scratch.owner[..npairs]);
-            for w in bounds.windows(2) {
-                let len = list.start[w[1]] - list.start[w[0]];
-                let (h0, h1) = std::mem::take(&mut hist).split_at_mut(len);
-                let (t0, t1) = std::mem::take(&mut touch).split_at_mut(len);
-                let (o0, o1) = std::mem::take(&mut out).split_at_mut(len);
-                let (p0, p1) = std::mem::take(&mut tp).split_at_mut(len);
-                let (w0, w1) = std::mem::take(&mut to).split_at_mut(len);
-                jobs.push(std::sync::Mutex::new(Some((w[0], w[1], h0, t0, o0, p0, w0))));
-                (hist, touch, out, tp, to) = (h1, t1, o1, p1, w1);
-            }
-            // Each task takes its own chunk (the lock is never contended: one task per chunk).
-            pool.run(jobs.len(), &|c| {
-                let Some((r0, r1, hist, touch, out, tp, to)) = jobs[c].lock().unwrap_or_else(|e| e.into_inner()).take() else {
-                    return;
-                };
-                let base = rows.start[r0];
-                let k = separations(state.x, state.radius, &rows, r0..r1, touch, tp, to);
-                counts[c].store(k, std::sync::atomic::Ordering::Relaxed);
-                let pairs = Touching { p: &tp[..k], owner: &to[..k], base };
-                let mut sink = Store { out, base };
-                self.contacts_dispatch(&state, &rows, &pairs, hist, touch, dt, history_update, &mut sink);
+            // Each thread packs and clears its own share's atoms (the ones it adds to next, so they stay in its
+            // cache); the sweeps start when all are packed, as a share's pairs reach the next share's atoms.
+            let bounds = &scratch.split.bounds;
+            let (x, radius) = (&atoms.x[..], &atoms.radius[..]);
+            let pk = crate::engine::pool::SharedMut::new(&mut scratch.packed);
+            let (pf, pt) = (crate::engine::pool::SharedMut::new(&mut atoms.f), crate::engine::pool::SharedMut::new(&mut atoms.torque));
+            pool.run_pinned(&|t| {
+                let (a0, a1) = (bounds[t], bounds[t + 1]);
+                // SAFETY: thread t alone takes atoms a0..a1 of the packed rows, f and torque (all of length n).
+                unsafe { prepare_atoms(&x[a0..a1], &radius[a0..a1], pf.chunk(a0, a1), pt.chunk(a0, a1), pk.chunk(a0, a1)) };
             });
         }
-        // Phase 2: every thread reads all results in list order (each chunk's touching pairs, chunk after chunk)
-        // and adds those of the atoms in its own range, so every atom receives its terms in the serial pass's
-        // order; the first thread also sums the virial in that order. The reads are sequential and the writes
-        // disjoint; a per-atom gather through an index of incoming pairs was slower (scattered reads of 80-byte
-        // slots: with it `--threads 2` ran at 0.7x of one thread).
-        let nthreads = pool.threads();
-        let (jl, shl) = (&list.j, &list.shift);
-        let (tp, to, out) = (&scratch.touching, &scratch.owner, &scratch.out);
-        let (pf, pt) = (crate::engine::pool::SharedMut::new(f), crate::engine::pool::SharedMut::new(torque));
-        let virial_cell = std::sync::Mutex::new(0.0f64);
-        pool.run(nthreads, &|t| {
-            let (a0, a1) = (n * t / nthreads, n * (t + 1) / nthreads);
-            // SAFETY: task t alone writes atoms a0..a1 of f and torque (both of length n); the tasks' ranges are disjoint.
-            let (fr, tr) = unsafe { (pf.chunk(a0, a1), pt.chunk(a0, a1)) };
-            let mut sink = AddTo::<true> { f: fr, torque: tr, first: a0, tally_virial: t == 0, virial: 0.0 };
-            for (c, w) in bounds.windows(2).enumerate() {
-                let base = rows.start[w[0]];
-                let k = counts[c].load(std::sync::atomic::Ordering::Relaxed);
-                for q in base..base + k {
-                    let p = tp[q] as usize;
-                    sink.take(to[q] as usize, p, jl[p] as usize, shl[p], &out[p]);
+        let Atoms { x, v, f, omega, torque, radius, rmass, kind, .. } = atoms;
+        let state = State { x, v, omega, radius, rmass, kind };
+        let rows = Rows { start: &list.start, j: &list.j, shift: &list.shift, shifts: &list.shifts };
+        let (split, shares) = (&scratch.split, &scratch.shares);
+        let (packed, owner) = (&scratch.packed[..], &list.owner[..]);
+        let bounds = &split.bounds;
+        {
+            // Each share's pair slots (history, touch flag, touching index), handed to its thread.
+            let mut jobs = Vec::with_capacity(nt);
+            let (mut hist, mut touch) = (&mut list.history[..], &mut list.touch[..]);
+            let (mut tp, mut to) = (&mut scratch.touching[..rows.j.len()], &mut scratch.owner[..rows.j.len()]);
+            for w in bounds.windows(2) {
+                let len = rows.start[w[1]] - rows.start[w[0]];
+                let (h0, h1) = std::mem::take(&mut hist).split_at_mut(len);
+                let (t0, t1) = std::mem::take(&mut touch).split_at_mut(len);
+                let (p0, p1) = std::mem::take(&mut tp).split_at_mut(len);
+                let (w0, w1) = std::mem::take(&mut to).split_at_mut(len);
+                jobs.push(std::sync::Mutex::new(Some((h0, t0, p0, w0))));
+                (hist, touch, tp, to) = (h1, t1, p1, w1);
+            }
+            let (pf, pt) = (crate::engine::pool::SharedMut::new(f), crate::engine::pool::SharedMut::new(torque));
+            pool.run_pinned(&|t| {
+                let Some((hist, touch, tp, to)) = jobs[t].lock().unwrap_or_else(|e| e.into_inner()).take() else {
+                    return;
+                };
+                let (a0, a1) = (bounds[t], bounds[t + 1]);
+                let pairs = rows.start[a0]..rows.start[a1];
+                let k = self.separations(packed, owner, &rows, pairs.clone(), touch, tp, to);
+                let mut share = shares[t].lock().unwrap_or_else(|e| e.into_inner());
+                let share = &mut *share;
+                share.cross.clear();
+                share.deferred.clear();
+                share.virial.clear();
+                // SAFETY: thread t alone writes atoms a0..a1 of f and torque (both of length n); shares are disjoint.
+                let (fr, tr) = unsafe { (pf.chunk(a0, a1), pt.chunk(a0, a1)) };
+                let mut sink = ShareSink { f: fr, torque: tr, first: a0, end: a1, deferred: &split.deferred, sum_virial: t == 0, share };
+                let touching = Touching { p: &tp[..k], owner: &to[..k], base: pairs.start };
+                self.contacts_dispatch(&state, &rows, &touching, hist, touch, dt, history_update, &mut sink);
+            });
+        }
+        // The serial finish, in the order of the serial pass for every atom.
+        let mut virial = 0.0;
+        let guards: Vec<_> = shares.iter().map(|m| m.lock().unwrap_or_else(|e| e.into_inner())).collect();
+        let add = |f: &mut [Vec3], torque: &mut [Vec3], e: &Term| {
+            let a = e.atom as usize;
+            f[a][0] += e.f[0];
+            f[a][1] += e.f[1];
+            f[a][2] += e.f[2];
+            torque[a][0] += e.t[0];
+            torque[a][1] += e.t[1];
+            torque[a][2] += e.t[2];
+        };
+        for g in &guards {
+            g.cross.iter().for_each(|e| add(f, torque, e));
+        }
+        for (t, g) in guards.iter().enumerate() {
+            g.deferred.iter().for_each(|e| add(f, torque, e));
+            if t == 0 {
+                virial = g.virial_sum;
+            } else {
+                for &w in &g.virial {
+                    virial += w;
                 }
             }
-            if t == 0 {
-                *virial_cell.lock().unwrap_or_else(|e| e.into_inner()) = sink.virial;
-            }
-        });
-        virial_cell.into_inner().unwrap_or_else(|e| e.into_inner())
+        }
+        debug_assert!(n == f.len());
+        virial
+    }
+
+    /// The first sweep over the pairs `pairs` (whole rows): writes the touching pairs and their owners to the
+    /// front of `tp` and `to` and returns how many; lowers the touch flag of those found apart. On lanes when
+    /// `init` allowed it (same pairs found), else pair by pair.
+    #[allow(clippy::too_many_arguments)]
+    fn separations(&self, packed: &[Packed], owner: &[u32], rows: &Rows, pairs: std::ops::Range<usize>, touch: &mut [bool], tp: &mut [u32], to: &mut [u32]) -> usize {
+        assert!(packed.len() == rows.start.len() - 1, "packed rows out of step with the list");
+        #[cfg(target_arch = "x86_64")]
+        if self.sweep_lanes {
+            let tail = |from: usize, k: usize, touch: &mut [bool], tp: &mut [u32], to: &mut [u32]| separations_scalar(packed, owner, rows, pairs.clone(), from, k, touch, tp, to);
+            // SAFETY: the processor has AVX2 (`init` checked); partners and owners index the atoms (`compute`
+            // checked the list against them, `seal` every partner and owner) and `packed` holds one row per atom.
+            return unsafe { super::separation_lanes::separations4(packed, owner, rows, pairs.clone(), touch, tp, to, tail) };
+        }
+        separations_scalar(packed, owner, rows, pairs.clone(), pairs.start, 0, touch, tp, to)
     }
 
     /// `contacts`, compiled for AVX2 when the processor has it (each lane operation is then one instruction).
@@ -643,12 +723,22 @@ impl PairGranular {
     }
 }
 
+/// The pass over the atoms before the sweeps: packs position and radius for the separation sweep and clears
+/// force and torque (LAMMPS's `force_clear`). All slices are the same atoms.
+fn prepare_atoms(x: &[Vec3], radius: &[f64], f: &mut [Vec3], torque: &mut [Vec3], packed: &mut [Packed]) {
+    for ((pk, (x, &r)), (f, t)) in packed.iter_mut().zip(x.iter().zip(radius)).zip(f.iter_mut().zip(torque.iter_mut())) {
+        *pk = Packed([x[0], x[1], x[2], r]);
+        *f = Vec3::zeros();
+        *t = Vec3::zeros();
+    }
+}
+
 /// The list's structure, shared by both sweeps.
-struct Rows<'a> {
-    start: &'a [usize],
-    j: &'a [u32],
-    shift: &'a [u8],
-    shifts: &'a [Vec3; 27],
+pub(super) struct Rows<'a> {
+    pub start: &'a [usize],
+    pub j: &'a [u32],
+    pub shift: &'a [u8],
+    pub shifts: &'a [Vec3; 27],
 }
 
 /// Touching pairs found by `separations`: pair indices and owners, in list order; `base` is the index of
@@ -659,33 +749,30 @@ struct Touching<'a> {
     base: usize,
 }
 
-/// The first sweep over rows `rows_range`: writes the touching pairs and their owners to the front of `tp`
-/// and `to` and returns how many; lowers the touch flag (`touch`, slots from the rows' first pair) of the
-/// pairs found apart.
-fn separations(x: &[Vec3], radius: &[f64], rows: &Rows, rows_range: std::ops::Range<usize>, touch: &mut [bool], tp: &mut [u32], to: &mut [u32]) -> usize {
-    let base = rows.start[rows_range.start];
-    let (start, jl, shl, shifts) = (rows.start, rows.j, rows.shift, rows.shifts);
-    assert!(touch.len() >= start[rows_range.end] - base && tp.len() >= touch.len() && to.len() >= touch.len());
-    let mut k = 0usize;
-    for i in rows_range {
-        let xi = State::get(x, i);
-        let radi = State::get(radius, i);
-        for p in start[i]..start[i + 1] {
-            let j = State::get(jl, p) as usize;
-            let sh = shifts[State::get(shl, p) as usize];
-            let t = apart_or_touching(xi, State::get(x, j), &sh, radi, State::get(radius, j));
-            // SAFETY: k <= p - base < touch.len() <= tp.len(), to.len() (asserted above).
-            unsafe {
-                *tp.get_unchecked_mut(k) = p as u32;
-                *to.get_unchecked_mut(k) = i as u32;
-                // A pair found apart loses its history: its touch flag drops here, and the history is read
-                // as zero when it touches again (`touching_contact`), instead of being cleared now. No
-                // branch: whether a listed pair touches is a coin toss the predictor loses half the time
-                // (perf: with the branch and the clearing store this sweep took a third of the time).
-                *touch.get_unchecked_mut(p - base) &= t;
-            }
-            k += t as usize;
+/// The first sweep over the pairs `pairs` (whole rows), from pair `from` on with `k` touching pairs already
+/// found: writes the touching pairs and their owners to `tp[k..]` and `to[k..]` and returns the final count;
+/// lowers the touch flag (`touch`, slots from the range's first pair) of the pairs found apart.
+#[allow(clippy::too_many_arguments)]
+fn separations_scalar(packed: &[Packed], owner: &[u32], rows: &Rows, pairs: std::ops::Range<usize>, from: usize, mut k: usize, touch: &mut [bool], tp: &mut [u32], to: &mut [u32]) -> usize {
+    let base = pairs.start;
+    let (jl, shl, shifts) = (rows.j, rows.shift, rows.shifts);
+    assert!(touch.len() >= pairs.end - base && tp.len() >= pairs.end - base && to.len() >= pairs.end - base && owner.len() >= pairs.end && jl.len() >= pairs.end && shl.len() >= pairs.end);
+    for p in from..pairs.end {
+        let i = State::get(owner, p) as usize;
+        let j = State::get(jl, p) as usize;
+        let sh = shifts[State::get(shl, p) as usize];
+        let t = apart_or_touching(&State::get(packed, i), &State::get(packed, j), &sh);
+        // SAFETY: k <= p - base < pairs' length <= touch.len(), tp.len(), to.len() (asserted above).
+        unsafe {
+            *tp.get_unchecked_mut(k) = p as u32;
+            *to.get_unchecked_mut(k) = i as u32;
+            // A pair found apart loses its history: its touch flag drops here, and the history is read
+            // as zero when it touches again (`touching_contact`), instead of being cleared now. No
+            // branch: whether a listed pair touches is a coin toss the predictor loses half the time
+            // (perf: with the branch and the clearing store this sweep took a third of the time).
+            *touch.get_unchecked_mut(p - base) &= t;
         }
+        k += t as usize;
     }
     k
 }
@@ -695,63 +782,121 @@ trait Sink {
     fn take(&mut self, i: usize, p: usize, j: usize, shift: u8, c: &ContactOut);
 }
 
-/// Adds each result to its atoms at once, in the order given, for the atoms `first..first + f.len()` (`f` and
-/// `torque` are that range), and with `tally_virial` sums the virial in the same order. The serial pass has
-/// all atoms and tallies the virial (`RANGED` false: no range test in its hot loop, `first` and
-/// `tally_virial` unread); each thread of the parallel pass's second phase has its own share.
-struct AddTo<'a, const RANGED: bool> {
+/// The serial pass's sink: adds each result to its atoms at once, in the order given, and sums the virial in
+/// the same order.
+struct AddTo<'a> {
     f: &'a mut [Vec3],
     torque: &'a mut [Vec3],
-    first: usize,
-    tally_virial: bool,
     virial: f64,
 }
 
-impl<const RANGED: bool> Sink for AddTo<'_, RANGED> {
+impl Sink for AddTo<'_> {
     #[inline(always)]
     fn take(&mut self, i: usize, _p: usize, j: usize, shift: u8, c: &ContactOut) {
-        let n = self.f.len();
         let (f, torque) = (&mut *self.f, &mut *self.torque);
-        // Wrapping: an atom below `first` maps past the end, so one comparison tests the range.
-        let i = if RANGED { i.wrapping_sub(self.first) } else { i };
-        if !RANGED || i < n {
-            f[i][0] += c.f[0];
-            f[i][1] += c.f[1];
-            f[i][2] += c.f[2];
-            torque[i][0] -= c.ti[0];
-            torque[i][1] -= c.ti[1];
-            torque[i][2] -= c.ti[2];
-        }
+        f[i][0] += c.f[0];
+        f[i][1] += c.f[1];
+        f[i][2] += c.f[2];
+        torque[i][0] -= c.ti[0];
+        torque[i][1] -= c.ti[1];
+        torque[i][2] -= c.ti[2];
         if shift == NO_SHIFT {
-            let j = if RANGED { j.wrapping_sub(self.first) } else { j };
-            if !RANGED || j < n {
-                f[j][0] -= c.f[0];
-                f[j][1] -= c.f[1];
-                f[j][2] -= c.f[2];
-                torque[j][0] -= c.tj[0];
-                torque[j][1] -= c.tj[1];
-                torque[j][2] -= c.tj[2];
-            }
-            if !RANGED || self.tally_virial {
-                self.virial += c.virial;
-            }
-        } else if !RANGED || self.tally_virial {
+            f[j][0] -= c.f[0];
+            f[j][1] -= c.f[1];
+            f[j][2] -= c.f[2];
+            torque[j][0] -= c.tj[0];
+            torque[j][1] -= c.tj[1];
+            torque[j][2] -= c.tj[2];
+            self.virial += c.virial;
+        } else {
             // Image pair: j's side is its own list entry (LAMMPS tallies half the virial per side).
             self.virial += 0.5 * c.virial;
         }
     }
 }
 
-/// The parallel pass: keep each result in its pair's slot (slots from pair `base`).
-struct Store<'a> {
-    out: &'a mut [ContactOut],
-    base: usize,
+/// A thread's sink in the parallel pass: `f` and `torque` are its atoms `first..end`. Terms for its deferred
+/// atoms and for atoms beyond `end` (a pair's j is above its owner) are kept in the share as additions
+/// (`a - b` is `a + (-b)` in IEEE arithmetic, so a kept `-b` added later gives the same bits).
+struct ShareSink<'a> {
+    f: &'a mut [Vec3],
+    torque: &'a mut [Vec3],
+    first: usize,
+    end: usize,
+    deferred: &'a [bool],
+    sum_virial: bool,
+    share: &'a mut Share,
 }
 
-impl Sink for Store<'_> {
+impl Sink for ShareSink<'_> {
     #[inline(always)]
-    fn take(&mut self, _i: usize, p: usize, _j: usize, _shift: u8, c: &ContactOut) {
-        self.out[p - self.base] = *c;
+    fn take(&mut self, i: usize, _p: usize, j: usize, shift: u8, c: &ContactOut) {
+        if self.deferred[i] {
+            self.share.deferred.push(Term { atom: i as u32, f: c.f, t: [-c.ti[0], -c.ti[1], -c.ti[2]] });
+        } else {
+            let (f, torque) = (&mut self.f[i - self.first], &mut self.torque[i - self.first]);
+            f[0] += c.f[0];
+            f[1] += c.f[1];
+            f[2] += c.f[2];
+            torque[0] -= c.ti[0];
+            torque[1] -= c.ti[1];
+            torque[2] -= c.ti[2];
+        }
+        let w = if shift == NO_SHIFT {
+            let term = Term { atom: j as u32, f: [-c.f[0], -c.f[1], -c.f[2]], t: [-c.tj[0], -c.tj[1], -c.tj[2]] };
+            if j >= self.end {
+                self.share.cross.push(term);
+            } else if self.deferred[j] {
+                self.share.deferred.push(term);
+            } else {
+                let (f, torque) = (&mut self.f[j - self.first], &mut self.torque[j - self.first]);
+                f[0] -= c.f[0];
+                f[1] -= c.f[1];
+                f[2] -= c.f[2];
+                torque[0] -= c.tj[0];
+                torque[1] -= c.tj[1];
+                torque[2] -= c.tj[2];
+            }
+            c.virial
+        } else {
+            0.5 * c.virial
+        };
+        if self.sum_virial {
+            self.share.virial_sum += w;
+        } else {
+            self.share.virial.push(w);
+        }
+    }
+}
+
+impl Split {
+    /// Splits the rows into `nt` shares of about equal pair counts (weighting touching pairs by the contact
+    /// law's cost changed nothing measurable) and marks the atoms that pairs of lower shares
+    /// reach, unless already made for this list and thread count.
+    fn make(&mut self, list: &PairList, nt: usize) {
+        if self.made_for == Some((list.generation, nt)) {
+            return;
+        }
+        let n = list.start.len() - 1;
+        let npairs = list.j.len();
+        self.bounds.clear();
+        self.bounds.push(0);
+        for t in 1..nt {
+            let row = list.start.partition_point(|&s| s < npairs * t / nt).min(n);
+            self.bounds.push(row.max(*self.bounds.last().unwrap_or(&0)));
+        }
+        self.bounds.push(n);
+        self.deferred.clear();
+        self.deferred.resize(n, false);
+        for w in self.bounds.windows(2) {
+            for p in list.start[w[0]]..list.start[w[1]] {
+                let j = list.j[p] as usize;
+                if list.shift[p] == NO_SHIFT && j >= w[1] {
+                    self.deferred[j] = true;
+                }
+            }
+        }
+        self.made_for = Some((list.generation, nt));
     }
 }
 
@@ -760,11 +905,12 @@ impl Sink for Store<'_> {
 /// first, as LAMMPS's ghost atom holds it).
 #[inline(always)]
 #[allow(clippy::neg_cmp_op_on_partial_ord)]
-fn apart_or_touching(xi: Vec3, xj: Vec3, sh: &Vec3, radi: f64, radj: f64) -> bool {
+fn apart_or_touching(i: &Packed, j: &Packed, sh: &Vec3) -> bool {
+    let (xi, xj) = (&i.0, &j.0);
     let delx = xi[0] - (xj[0] + sh[0]);
     let dely = xi[1] - (xj[1] + sh[1]);
     let delz = xi[2] - (xj[2] + sh[2]);
     let rsq = delx * delx + dely * dely + delz * delz;
-    let radsum = radi + radj;
+    let radsum = xi[3] + xj[3];
     !(rsq >= radsum * radsum)
 }

@@ -4,6 +4,8 @@
 pub mod granular;
 #[cfg(target_arch = "x86_64")]
 mod lanes;
+#[cfg(target_arch = "x86_64")]
+mod separation_lanes;
 pub mod stability;
 
 pub use granular::{Damping, PairCoeff, PairGranular, Tangential};

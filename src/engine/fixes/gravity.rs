@@ -18,14 +18,18 @@ impl Gravity {
 
     pub fn post_force(&self, atoms: &mut Atoms, groupbit: u32) {
         let Atoms { f, rmass, mask, .. } = atoms;
-        for i in 0..f.len() {
-            if mask[i] & groupbit == 0 {
-                continue;
+        let (rmass, mask, acc) = (&*rmass, &*mask, self.acc);
+        crate::engine::parallel::for_chunks1(f, |base, f| {
+            for (k, f) in f.iter_mut().enumerate() {
+                let i = base + k;
+                if mask[i] & groupbit == 0 {
+                    continue;
+                }
+                let m = rmass[i];
+                f[0] += m * acc[0];
+                f[1] += m * acc[1];
+                f[2] += m * acc[2];
             }
-            let m = rmass[i];
-            f[i][0] += m * self.acc[0];
-            f[i][1] += m * self.acc[1];
-            f[i][2] += m * self.acc[2];
-        }
+        });
     }
 }

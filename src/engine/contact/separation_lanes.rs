@@ -1,0 +1,126 @@
+//! The separation sweep (`granular::separations`) four listed pairs at a time on AVX lanes: which pairs touch.
+//!
+//! Why: the scalar sweep spends ~35 instructions per listed pair, most of them loading the two positions and
+//! radii component by component, and was the largest single cost of a step (perf, full box: 38 %). Here the
+//! positions and radius of each atom are one aligned 32-byte row (`Packed`, filled once per force evaluation),
+//! so a pair costs two loads; four pairs' rows are transposed into x, y, z and radius lanes, and the touching
+//! pairs are written out compacted through a 16-entry table, without a branch.
+//!
+//! Each lane performs the scalar test's IEEE operations in its order (`apart_or_touching`: j's position plus
+//! the image shift, the three differences, `(dx*dx + dy*dy) + dz*dz`, `radi + radj`, "not `rsq >= radsum²`"),
+//! so the same pairs are found touching. The shift table's fourth entry is 0, so j's radius passes the shift
+//! addition unchanged (r + 0 is r for every radius but -0, and -0 and +0 give the same radius sum test).
+
+use std::arch::x86_64::*;
+
+use super::granular::{Packed, Rows};
+
+/// For each 4-bit touching mask: the lanes that touch, in order, then padding (lane indices 0-3).
+const COMPACT: [[u32; 4]; 16] = {
+    let mut t = [[0u32; 4]; 16];
+    let mut m = 0;
+    while m < 16 {
+        let mut k = 0;
+        let mut l = 0;
+        while l < 4 {
+            if m & (1 << l) != 0 {
+                t[m][k] = l as u32;
+                k += 1;
+            }
+            l += 1;
+        }
+        m += 1;
+    }
+    t
+};
+
+/// For each 4-bit touching mask: the four touch-flag bytes to AND in (1 where the lane touches).
+const FLAGS: [u32; 16] = {
+    let mut t = [0u32; 16];
+    let mut m = 0;
+    while m < 16 {
+        let mut l = 0;
+        while l < 4 {
+            if m & (1 << l) != 0 {
+                t[m] |= 1 << (8 * l);
+            }
+            l += 1;
+        }
+        m += 1;
+    }
+    t
+};
+
+/// The transpose of four rows: lane l of output d is element d of row l.
+#[inline(always)]
+unsafe fn transpose(r0: __m256d, r1: __m256d, r2: __m256d, r3: __m256d) -> [__m256d; 4] {
+    let t0 = _mm256_unpacklo_pd(r0, r1); // r0.0 r1.0 r0.2 r1.2
+    let t1 = _mm256_unpackhi_pd(r0, r1); // r0.1 r1.1 r0.3 r1.3
+    let t2 = _mm256_unpacklo_pd(r2, r3);
+    let t3 = _mm256_unpackhi_pd(r2, r3);
+    [
+        _mm256_permute2f128_pd::<0x20>(t0, t2),
+        _mm256_permute2f128_pd::<0x20>(t1, t3),
+        _mm256_permute2f128_pd::<0x31>(t0, t2),
+        _mm256_permute2f128_pd::<0x31>(t1, t3),
+    ]
+}
+
+/// The sweep over the pairs `pairs` (a whole number of rows: `rows.start` of the first and last row), on lanes
+/// for as many groups of four as there are, the rest by `scalar_tail(first_pair, k)` which must finish the
+/// range and return the final count. Writes the touching pairs and their owners to the front of `tp` and `to`,
+/// lowers the touch flag of the pairs found apart (`touch`, slots from the range's first pair), and returns how
+/// many touch.
+///
+/// # Safety
+/// The processor must have AVX2. Every partner `rows.j[p]` and owner `owner[p]` of the range must index
+/// `packed`; `touch`, `tp` and `to` must hold the range's pairs.
+#[target_feature(enable = "avx2")]
+#[allow(clippy::too_many_arguments)]
+pub(super) unsafe fn separations4(packed: &[Packed], owner: &[u32], rows: &Rows, pairs: std::ops::Range<usize>, touch: &mut [bool], tp: &mut [u32], to: &mut [u32], scalar_tail: impl FnOnce(usize, usize, &mut [bool], &mut [u32], &mut [u32]) -> usize) -> usize {
+    let base = pairs.start;
+    let len = pairs.end - pairs.start;
+    assert!(touch.len() >= len && tp.len() >= len && to.len() >= len && owner.len() >= pairs.end && rows.j.len() >= pairs.end && rows.shift.len() >= pairs.end);
+    // The shift table as rows with 0 in the radius place; 32 rows so a 5-bit index needs no bounds check.
+    let mut shifts = [Packed::default(); 32];
+    for (s, v) in shifts.iter_mut().zip(rows.shifts.iter()) {
+        *s = Packed([v[0], v[1], v[2], 0.0]);
+    }
+    let (xp, jp, op, sp) = (packed.as_ptr() as *const f64, rows.j.as_ptr(), owner.as_ptr(), rows.shift.as_ptr());
+    let row = |k: usize| _mm256_load_pd(xp.add(4 * k));
+    let mut k = 0usize;
+    let mut p = base;
+    while p + 4 <= pairs.end {
+        let j = [*jp.add(p), *jp.add(p + 1), *jp.add(p + 2), *jp.add(p + 3)];
+        let o = _mm_loadu_si128(op.add(p) as *const __m128i);
+        let oi = [*op.add(p), *op.add(p + 1), *op.add(p + 2), *op.add(p + 3)];
+        let sh = |l: usize| _mm256_load_pd(shifts[(*sp.add(p + l) & 31) as usize].0.as_ptr());
+        // j's row plus its image shift (x + sx, y + sy, z + sz, r + 0), as LAMMPS's ghost atom holds it.
+        let t = transpose(
+            _mm256_add_pd(row(j[0] as usize), sh(0)),
+            _mm256_add_pd(row(j[1] as usize), sh(1)),
+            _mm256_add_pd(row(j[2] as usize), sh(2)),
+            _mm256_add_pd(row(j[3] as usize), sh(3)),
+        );
+        let a = transpose(row(oi[0] as usize), row(oi[1] as usize), row(oi[2] as usize), row(oi[3] as usize));
+        let delx = _mm256_sub_pd(a[0], t[0]);
+        let dely = _mm256_sub_pd(a[1], t[1]);
+        let delz = _mm256_sub_pd(a[2], t[2]);
+        let rsq = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(delx, delx), _mm256_mul_pd(dely, dely)), _mm256_mul_pd(delz, delz));
+        let radsum = _mm256_add_pd(a[3], t[3]);
+        // "not rsq >= radsum²": true when unordered, so a NaN separation counts as touching.
+        let touching = _mm256_cmp_pd::<_CMP_NGE_UQ>(rsq, _mm256_mul_pd(radsum, radsum));
+        let m = _mm256_movemask_pd(touching) as usize;
+        let lanes = _mm_loadu_si128(COMPACT[m].as_ptr() as *const __m128i);
+        // Touching lanes first, in order: pair indices p + lane, owners permuted the same way. Four slots are
+        // written; the next group overwrites the ones past the count (k + 4 <= p - base + 4 <= len).
+        _mm_storeu_si128(tp.as_mut_ptr().add(k) as *mut __m128i, _mm_add_epi32(_mm_set1_epi32(p as i32), lanes));
+        _mm_storeu_si128(to.as_mut_ptr().add(k) as *mut __m128i, _mm_castps_si128(_mm_permutevar_ps(_mm_castsi128_ps(o), lanes)));
+        let flags = touch.as_mut_ptr().add(p - base) as *mut u32;
+        // A pair found apart loses its history: its flag drops (see `granular::separations`).
+        flags.write_unaligned(flags.read_unaligned() & FLAGS[m]);
+        k += m.count_ones() as usize;
+        p += 4;
+    }
+    scalar_tail(p, k, touch, tp, to)
+}
