@@ -87,17 +87,26 @@ impl Guard {
         // dependent additions per step (4.6 % of a step, perf). The blocks make the sum the same for any thread count.
         let speed_limit = self.speed_limit;
         let blocks = crate::engine::parallel::map_blocks(a.len(), |r| {
-            let mut sum = [0.0f64; 4];
-            let mut bad = false;
-            for (c, i) in r.enumerate() {
-                let (v, x, rad, m) = (a.v[i], a.x[i], a.radius[i], a.rmass[i]);
+            let (mut s4, mut bad) = ([0.0f64; 4], false);
+            let (v, x, rad, m) = (&a.v[r.clone()], &a.x[r.clone()], &a.radius[r.clone()], &a.rmass[r]);
+            // Four atoms at a time: four independent sums, and the compiler sees four-wide loops.
+            let quads = v.chunks_exact(4).zip(x.chunks_exact(4)).zip(rad.chunks_exact(4).zip(m.chunks_exact(4)));
+            let tail = v.len() - v.len() % 4;
+            let mut check = |l: usize, v: &Vec3, x: &Vec3, rad: f64, m: f64| {
                 let s = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
-                let lim = speed_limit * rad * rad;
                 // Written so that NaN fails the test.
-                bad |= !(s <= lim) || !(x[0] + x[1] + x[2]).is_finite();
-                sum[c % 4] += m * s;
+                bad |= !(s <= speed_limit * rad * rad) | !(x[0] + x[1] + x[2]).is_finite();
+                s4[l] += m * s;
+            };
+            for ((v, x), (rad, m)) in quads {
+                for l in 0..4 {
+                    check(l, &v[l], &x[l], rad[l], m[l]);
+                }
             }
-            (bad, (sum[0] + sum[1]) + (sum[2] + sum[3]))
+            for k in tail..v.len() {
+                check(0, &v[k], &x[k], rad[k], m[k]);
+            }
+            (bad, (s4[0] + s4[1]) + (s4[2] + s4[3]))
         });
         let bad = blocks.iter().any(|b| b.0);
         let sum = blocks.iter().fold(0.0, |s, b| s + b.1);

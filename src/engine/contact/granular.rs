@@ -50,10 +50,8 @@ pub struct PairScratch {
     /// The parallel pass's split of the atoms and its per-thread buffers.
     split: Split,
     shares: Vec<std::sync::Mutex<Share>>,
-    /// The touching pairs found by `separations` (pair indices, by increasing index within each share)
-    /// and their owners.
+    /// The touching pairs found by `separations` (pair indices, by increasing index within each share).
     touching: Vec<u32>,
-    owner: Vec<u32>,
     /// Each atom's position and radius in one aligned row, filled at each force evaluation for the
     /// separation sweep (two loads per pair instead of eight).
     packed: Vec<Packed>,
@@ -329,13 +327,12 @@ impl PairGranular {
     /// `force_clear`, done here in the pass that packs positions) and receive each pair's terms; returns the
     /// virial trace Σ d·F. `history_update` is false at run setup (LAMMPS's `update->setupflag`).
     ///
-    /// Two sweeps: `separations` lists the touching pairs (about half of the listed ones in a packing),
-    /// then `contacts` runs the contact law on those, four at a time on lanes when every pair's model
-    /// allows it (`lanes.rs`). With one thread the second sweep adds each result to its atoms at once, in
-    /// list order. With more, both sweeps run on row chunks in parallel, the results go to one slot per
-    /// pair, and then each thread adds, for its own range of atoms, every result in list order. Either way
-    /// every atom receives the same terms in the same order as in LAMMPS's single loop, so the results are
-    /// the same bits for any thread count.
+    /// Two sweeps: `separations` finds the listed pairs that touch,
+    /// four listed pairs at a time on lanes (`separation_lanes.rs`), then `contacts` runs the contact law on
+    /// those, four at a time on lanes when every pair's model allows it (`lanes.rs`). With one thread the
+    /// second sweep adds each result to its atoms at once, in list order. With more, each thread runs both
+    /// sweeps on its share of rows (`compute_parallel`). Either way every atom receives the same terms in the
+    /// same order as in LAMMPS's single loop, so the results are the same bits for any thread count.
     pub fn compute(&self, atoms: &mut Atoms, list: &mut PairList, scratch: &mut PairScratch, dt: f64, history_update: bool) -> f64 {
         let n = atoms.len();
         // The kernel reads partners without bounds checks: the list must index these atoms (it does when
@@ -347,10 +344,9 @@ impl PairGranular {
         );
         debug_assert!(list.j.iter().all(|&j| (j as usize) < n));
         assert!(list.owner.len() == list.len(), "pair list not sealed");
-        // Both index arrays are written before they are read: only grown, never cleared.
+        // The touching index is written before it is read: only grown, never cleared.
         if scratch.touching.len() < list.len() {
             scratch.touching.resize(list.len(), 0);
-            scratch.owner.resize(list.len(), 0);
         }
         scratch.packed.resize(n, Packed::default());
         if crate::engine::pool::pool().threads() <= 1 || atoms.len() < PARALLEL_MIN_ATOMS {
@@ -363,11 +359,11 @@ impl PairGranular {
     fn compute_serial(&self, atoms: &mut Atoms, list: &mut PairList, scratch: &mut PairScratch, dt: f64, history_update: bool) -> f64 {
         prepare_atoms(&atoms.x, &atoms.radius, &mut atoms.f, &mut atoms.torque, &mut scratch.packed);
         let rows = Rows { start: &list.start, j: &list.j, shift: &list.shift, shifts: &list.shifts };
-        let k = self.separations(&scratch.packed, &list.owner, &rows, 0..list.j.len(), &mut list.touch, &mut scratch.touching, &mut scratch.owner);
+        let k = self.separations(&scratch.packed, &list.owner, &rows, 0..list.j.len(), &mut list.touch, &mut scratch.touching);
         let Atoms { x, v, f, omega, torque, radius, rmass, kind, .. } = atoms;
         let state = State { x, v, omega, radius, rmass, kind };
         let mut sink = AddTo { f, torque, virial: 0.0 };
-        let pairs = Touching { p: &scratch.touching[..k], owner: &scratch.owner[..k], base: 0 };
+        let pairs = Touching { p: &scratch.touching[..k], owner: &list.owner, base: 0 };
         self.contacts_dispatch(&state, &rows, &pairs, &mut list.history, &mut list.touch, dt, history_update, &mut sink);
         sink.virial
     }
@@ -408,24 +404,23 @@ impl PairGranular {
             // Each share's pair slots (history, touch flag, touching index), handed to its thread.
             let mut jobs = Vec::with_capacity(nt);
             let (mut hist, mut touch) = (&mut list.history[..], &mut list.touch[..]);
-            let (mut tp, mut to) = (&mut scratch.touching[..rows.j.len()], &mut scratch.owner[..rows.j.len()]);
+            let mut tp = &mut scratch.touching[..rows.j.len()];
             for w in bounds.windows(2) {
                 let len = rows.start[w[1]] - rows.start[w[0]];
                 let (h0, h1) = std::mem::take(&mut hist).split_at_mut(len);
                 let (t0, t1) = std::mem::take(&mut touch).split_at_mut(len);
                 let (p0, p1) = std::mem::take(&mut tp).split_at_mut(len);
-                let (w0, w1) = std::mem::take(&mut to).split_at_mut(len);
-                jobs.push(std::sync::Mutex::new(Some((h0, t0, p0, w0))));
-                (hist, touch, tp, to) = (h1, t1, p1, w1);
+                jobs.push(std::sync::Mutex::new(Some((h0, t0, p0))));
+                (hist, touch, tp) = (h1, t1, p1);
             }
             let (pf, pt) = (crate::engine::pool::SharedMut::new(f), crate::engine::pool::SharedMut::new(torque));
             pool.run_pinned(&|t| {
-                let Some((hist, touch, tp, to)) = jobs[t].lock().unwrap_or_else(|e| e.into_inner()).take() else {
+                let Some((hist, touch, tp)) = jobs[t].lock().unwrap_or_else(|e| e.into_inner()).take() else {
                     return;
                 };
                 let (a0, a1) = (bounds[t], bounds[t + 1]);
                 let pairs = rows.start[a0]..rows.start[a1];
-                let k = self.separations(packed, owner, &rows, pairs.clone(), touch, tp, to);
+                let k = self.separations(packed, owner, &rows, pairs.clone(), touch, tp);
                 let mut share = shares[t].lock().unwrap_or_else(|e| e.into_inner());
                 let share = &mut *share;
                 share.cross.clear();
@@ -434,7 +429,7 @@ impl PairGranular {
                 // SAFETY: thread t alone writes atoms a0..a1 of f and torque (both of length n); shares are disjoint.
                 let (fr, tr) = unsafe { (pf.chunk(a0, a1), pt.chunk(a0, a1)) };
                 let mut sink = ShareSink { f: fr, torque: tr, first: a0, end: a1, deferred: &split.deferred, sum_virial: t == 0, share };
-                let touching = Touching { p: &tp[..k], owner: &to[..k], base: pairs.start };
+                let touching = Touching { p: &tp[..k], owner, base: pairs.start };
                 self.contacts_dispatch(&state, &rows, &touching, hist, touch, dt, history_update, &mut sink);
             });
         }
@@ -467,20 +462,20 @@ impl PairGranular {
         virial
     }
 
-    /// The first sweep over the pairs `pairs` (whole rows): writes the touching pairs and their owners to the
-    /// front of `tp` and `to` and returns how many; lowers the touch flag of those found apart. On lanes when
+    /// The first sweep over the pairs `pairs` (whole rows): writes the touching pairs to the front of `tp` and
+    /// returns how many; lowers the touch flag of those found apart. On lanes when
     /// `init` allowed it (same pairs found), else pair by pair.
     #[allow(clippy::too_many_arguments)]
-    fn separations(&self, packed: &[Packed], owner: &[u32], rows: &Rows, pairs: std::ops::Range<usize>, touch: &mut [bool], tp: &mut [u32], to: &mut [u32]) -> usize {
+    fn separations(&self, packed: &[Packed], owner: &[u32], rows: &Rows, pairs: std::ops::Range<usize>, touch: &mut [bool], tp: &mut [u32]) -> usize {
         assert!(packed.len() == rows.start.len() - 1, "packed rows out of step with the list");
         #[cfg(target_arch = "x86_64")]
         if self.sweep_lanes {
-            let tail = |from: usize, k: usize, touch: &mut [bool], tp: &mut [u32], to: &mut [u32]| separations_scalar(packed, owner, rows, pairs.clone(), from, k, touch, tp, to);
+            let tail = |from: usize, k: usize, touch: &mut [bool], tp: &mut [u32]| separations_scalar(packed, owner, rows, pairs.clone(), from, k, touch, tp);
             // SAFETY: the processor has AVX2 (`init` checked); partners and owners index the atoms (`compute`
             // checked the list against them, `seal` every partner and owner) and `packed` holds one row per atom.
-            return unsafe { super::separation_lanes::separations4(packed, owner, rows, pairs.clone(), touch, tp, to, tail) };
+            return unsafe { super::separation_lanes::separations4(packed, owner, rows, pairs.clone(), touch, tp, tail) };
         }
-        separations_scalar(packed, owner, rows, pairs.clone(), pairs.start, 0, touch, tp, to)
+        separations_scalar(packed, owner, rows, pairs.clone(), pairs.start, 0, touch, tp)
     }
 
     /// `contacts`, compiled for AVX2 when the processor has it (each lane operation is then one instruction).
@@ -502,14 +497,14 @@ impl PairGranular {
     /// result handed to the sink; the last few pairs go to the scalar kernel. `hist` and `touch` are the
     /// slots of pairs `pairs.base..`.
     unsafe fn contacts_avx2<S: Sink>(&self, state: &State, rows: &Rows, pairs: &Touching, hist: &mut [History], touch: &mut [bool], dt: f64, history_update: bool, sink: &mut S) {
-        let (tp, to, base) = (pairs.p, pairs.owner, pairs.base);
+        let (tp, owner, base) = (pairs.p, pairs.owner, pairs.base);
         let mut k = 0;
         {
             let stride = self.ntypes + 1;
             while k + 4 <= tp.len() {
                 let four = |f: &dyn Fn(usize) -> usize| [f(0), f(1), f(2), f(3)];
                 let p = four(&|l| State::get(tp, k + l) as usize);
-                let i = four(&|l| State::get(to, k + l) as usize);
+                let i = four(&|l| State::get(owner, p[l]) as usize);
                 let j = four(&|l| State::get(rows.j, p[l]) as usize);
                 let s4 = four(&|l| State::get(rows.shift, p[l]) as usize);
                 let sh = [rows.shifts[s4[0]], rows.shifts[s4[1]], rows.shifts[s4[2]], rows.shifts[s4[3]]];
@@ -558,9 +553,10 @@ impl PairGranular {
     #[allow(clippy::too_many_arguments)]
     #[inline(always)]
     fn contacts_scalar<S: Sink>(&self, state: &State, rows: &Rows, pairs: &Touching, hist: &mut [History], touch: &mut [bool], dt: f64, history_update: bool, sink: &mut S, from: usize) {
-        let (tp, to, base) = (pairs.p, pairs.owner, pairs.base);
-        for (&p, &i) in tp[from..].iter().zip(&to[from..]) {
-            let (p, i) = (p as usize, i as usize);
+        let (tp, owner, base) = (pairs.p, pairs.owner, pairs.base);
+        for &p in &tp[from..] {
+            let p = p as usize;
+            let i = owner[p] as usize;
             let j = rows.j[p] as usize;
             let sh = rows.shifts[rows.shift[p] as usize];
             let c = self.touching_contact(state, i, j, &sh, &mut hist[p - base], &mut touch[p - base], dt, history_update);
@@ -741,8 +737,8 @@ pub(super) struct Rows<'a> {
     pub shifts: &'a [Vec3; 27],
 }
 
-/// Touching pairs found by `separations`: pair indices and owners, in list order; `base` is the index of
-/// the first pair of the rows they come from.
+/// Touching pairs found by `separations`: pair indices in list order, the list's owner of every pair
+/// (`PairList::owner`, indexed by pair), and `base`, the index of the first pair of the rows they come from.
 struct Touching<'a> {
     p: &'a [u32],
     owner: &'a [u32],
@@ -750,22 +746,21 @@ struct Touching<'a> {
 }
 
 /// The first sweep over the pairs `pairs` (whole rows), from pair `from` on with `k` touching pairs already
-/// found: writes the touching pairs and their owners to `tp[k..]` and `to[k..]` and returns the final count;
+/// found: writes the touching pairs to `tp[k..]` and returns the final count;
 /// lowers the touch flag (`touch`, slots from the range's first pair) of the pairs found apart.
 #[allow(clippy::too_many_arguments)]
-fn separations_scalar(packed: &[Packed], owner: &[u32], rows: &Rows, pairs: std::ops::Range<usize>, from: usize, mut k: usize, touch: &mut [bool], tp: &mut [u32], to: &mut [u32]) -> usize {
+fn separations_scalar(packed: &[Packed], owner: &[u32], rows: &Rows, pairs: std::ops::Range<usize>, from: usize, mut k: usize, touch: &mut [bool], tp: &mut [u32]) -> usize {
     let base = pairs.start;
     let (jl, shl, shifts) = (rows.j, rows.shift, rows.shifts);
-    assert!(touch.len() >= pairs.end - base && tp.len() >= pairs.end - base && to.len() >= pairs.end - base && owner.len() >= pairs.end && jl.len() >= pairs.end && shl.len() >= pairs.end);
+    assert!(touch.len() >= pairs.end - base && tp.len() >= pairs.end - base && owner.len() >= pairs.end && jl.len() >= pairs.end && shl.len() >= pairs.end);
     for p in from..pairs.end {
         let i = State::get(owner, p) as usize;
         let j = State::get(jl, p) as usize;
         let sh = shifts[State::get(shl, p) as usize];
         let t = apart_or_touching(&State::get(packed, i), &State::get(packed, j), &sh);
-        // SAFETY: k <= p - base < pairs' length <= touch.len(), tp.len(), to.len() (asserted above).
+        // SAFETY: k <= p - base < pairs' length <= touch.len(), tp.len() (asserted above).
         unsafe {
             *tp.get_unchecked_mut(k) = p as u32;
-            *to.get_unchecked_mut(k) = i as u32;
             // A pair found apart loses its history: its touch flag drops here, and the history is read
             // as zero when it touches again (`touching_contact`), instead of being cleared now. No
             // branch: whether a listed pair touches is a coin toss the predictor loses half the time

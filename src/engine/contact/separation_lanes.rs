@@ -68,19 +68,19 @@ unsafe fn transpose(r0: __m256d, r1: __m256d, r2: __m256d, r3: __m256d) -> [__m2
 
 /// The sweep over the pairs `pairs` (a whole number of rows: `rows.start` of the first and last row), on lanes
 /// for as many groups of four as there are, the rest by `scalar_tail(first_pair, k)` which must finish the
-/// range and return the final count. Writes the touching pairs and their owners to the front of `tp` and `to`,
+/// range and return the final count. Writes the touching pairs to the front of `tp`,
 /// lowers the touch flag of the pairs found apart (`touch`, slots from the range's first pair), and returns how
 /// many touch.
 ///
 /// # Safety
 /// The processor must have AVX2. Every partner `rows.j[p]` and owner `owner[p]` of the range must index
-/// `packed`; `touch`, `tp` and `to` must hold the range's pairs.
+/// `packed`; `touch` and `tp` must hold the range's pairs.
 #[target_feature(enable = "avx2")]
 #[allow(clippy::too_many_arguments)]
-pub(super) unsafe fn separations4(packed: &[Packed], owner: &[u32], rows: &Rows, pairs: std::ops::Range<usize>, touch: &mut [bool], tp: &mut [u32], to: &mut [u32], scalar_tail: impl FnOnce(usize, usize, &mut [bool], &mut [u32], &mut [u32]) -> usize) -> usize {
+pub(super) unsafe fn separations4(packed: &[Packed], owner: &[u32], rows: &Rows, pairs: std::ops::Range<usize>, touch: &mut [bool], tp: &mut [u32], scalar_tail: impl FnOnce(usize, usize, &mut [bool], &mut [u32]) -> usize) -> usize {
     let base = pairs.start;
     let len = pairs.end - pairs.start;
-    assert!(touch.len() >= len && tp.len() >= len && to.len() >= len && owner.len() >= pairs.end && rows.j.len() >= pairs.end && rows.shift.len() >= pairs.end);
+    assert!(touch.len() >= len && tp.len() >= len && owner.len() >= pairs.end && rows.j.len() >= pairs.end && rows.shift.len() >= pairs.end);
     // The shift table as rows with 0 in the radius place; 32 rows so a 5-bit index needs no bounds check.
     let mut shifts = [Packed::default(); 32];
     for (s, v) in shifts.iter_mut().zip(rows.shifts.iter()) {
@@ -92,7 +92,6 @@ pub(super) unsafe fn separations4(packed: &[Packed], owner: &[u32], rows: &Rows,
     let mut p = base;
     while p + 4 <= pairs.end {
         let j = [*jp.add(p), *jp.add(p + 1), *jp.add(p + 2), *jp.add(p + 3)];
-        let o = _mm_loadu_si128(op.add(p) as *const __m128i);
         let oi = [*op.add(p), *op.add(p + 1), *op.add(p + 2), *op.add(p + 3)];
         let sh = |l: usize| _mm256_load_pd(shifts[(*sp.add(p + l) & 31) as usize].0.as_ptr());
         // j's row plus its image shift (x + sx, y + sy, z + sz, r + 0), as LAMMPS's ghost atom holds it.
@@ -112,15 +111,14 @@ pub(super) unsafe fn separations4(packed: &[Packed], owner: &[u32], rows: &Rows,
         let touching = _mm256_cmp_pd::<_CMP_NGE_UQ>(rsq, _mm256_mul_pd(radsum, radsum));
         let m = _mm256_movemask_pd(touching) as usize;
         let lanes = _mm_loadu_si128(COMPACT[m].as_ptr() as *const __m128i);
-        // Touching lanes first, in order: pair indices p + lane, owners permuted the same way. Four slots are
-        // written; the next group overwrites the ones past the count (k + 4 <= p - base + 4 <= len).
+        // Touching lanes first, in order: pair indices p + lane. Four slots are written; the next group
+        // overwrites the ones past the count (k + 4 <= p - base + 4 <= len).
         _mm_storeu_si128(tp.as_mut_ptr().add(k) as *mut __m128i, _mm_add_epi32(_mm_set1_epi32(p as i32), lanes));
-        _mm_storeu_si128(to.as_mut_ptr().add(k) as *mut __m128i, _mm_castps_si128(_mm_permutevar_ps(_mm_castsi128_ps(o), lanes)));
         let flags = touch.as_mut_ptr().add(p - base) as *mut u32;
         // A pair found apart loses its history: its flag drops (see `granular::separations`).
         flags.write_unaligned(flags.read_unaligned() & FLAGS[m]);
         k += m.count_ones() as usize;
         p += 4;
     }
-    scalar_tail(p, k, touch, tp, to)
+    scalar_tail(p, k, touch, tp)
 }
