@@ -8,9 +8,16 @@ use crate::engine::atoms::Atoms;
 /// First half-kick and drift of component `k` of atom `i` (`dtf = dt/2`, `dtv = dt`).
 #[inline]
 pub fn kick_drift(atoms: &mut Atoms, i: usize, k: usize, dtf: f64, dtv: f64) {
-    let dtfm = dtf / atoms.rmass[i];
-    atoms.v[i][k] += dtfm * atoms.f[i][k];
-    atoms.x[i][k] += dtv * atoms.v[i][k];
+    let (f, m) = (atoms.f[i][k], atoms.rmass[i]);
+    kick_drift_one(&mut atoms.x[i][k], &mut atoms.v[i][k], f, m, dtf, dtv);
+}
+
+/// `kick_drift` on one component given as its x, v, force and the atom's mass.
+#[inline]
+pub fn kick_drift_one(x: &mut f64, v: &mut f64, f: f64, rmass: f64, dtf: f64, dtv: f64) {
+    let dtfm = dtf / rmass;
+    *v += dtfm * f;
+    *x += dtv * *v;
 }
 
 /// Second half-kick of component `k` of atom `i`.

@@ -47,18 +47,15 @@ impl MoveOrigin {
     /// (`index` ran since their order last changed), else by tag.
     #[inline]
     pub fn x0_at(&self, atoms: &Atoms, i: usize, fallback: Vec3) -> Vec3 {
-        if self.by_slot.len() == atoms.len() {
-            let o = self.by_slot[i];
-            // An atom without a stored origin (NaN) takes the fallback, as in `x0`.
-            if o[0].is_nan() {
-                fallback
-            } else {
-                o
-            }
-        } else {
-            self.x0(atoms.tag[i], fallback)
-        }
+        self.slots(&atoms.tag).get(i, fallback)
     }
+
+    /// The origins of the atoms with these tags (in storage order) by slot, for loops that no longer hold the
+    /// atoms whole.
+    pub fn slots<'a>(&'a self, tag: &'a [i64]) -> Slots<'a> {
+        Slots { origin: self, by_slot: self.by_slot.len() == tag.len(), tag }
+    }
+
 
     /// `delta` of `FixMove::initial_integrate`: elapsed time since creation, with the current dt
     /// for every step (LAMMPS multiplies the step difference by today's dt).
@@ -76,5 +73,29 @@ impl MoveOrigin {
     /// An origin read back from a restart file (`FixMove::restart` + `unpack_restart`).
     pub fn from_entries(entries: Vec<(i64, Vec3)>, time_origin: i64) -> MoveOrigin {
         MoveOrigin { xoriginal: entries.into_iter().collect(), time_origin, by_slot: Vec::new() }
+    }
+}
+
+/// `MoveOrigin::x0_at` for one set of atoms: by slot when the index matches them, else by tag.
+pub struct Slots<'a> {
+    origin: &'a MoveOrigin,
+    by_slot: bool,
+    tag: &'a [i64],
+}
+
+impl Slots<'_> {
+    #[inline]
+    pub fn get(&self, i: usize, fallback: Vec3) -> Vec3 {
+        if self.by_slot {
+            let o = self.origin.by_slot[i];
+            // An atom without a stored origin (NaN) takes the fallback, as in `x0`.
+            if o[0].is_nan() {
+                fallback
+            } else {
+                o
+            }
+        } else {
+            self.origin.x0(self.tag[i], fallback)
+        }
     }
 }

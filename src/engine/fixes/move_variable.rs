@@ -7,6 +7,7 @@ use super::move_free;
 use super::move_origin::MoveOrigin;
 use crate::engine::atoms::Atoms;
 use crate::engine::domain::Domain;
+use crate::engine::parallel::for_chunks2;
 
 #[derive(Clone, Debug)]
 pub struct MoveVariable {
@@ -21,30 +22,37 @@ impl MoveVariable {
     }
 
     /// `values` holds the six evaluated variables (only entries marked in `given` are read).
+    /// Atoms are independent: on large systems each thread takes its share (`parallel::for_chunks2`).
     pub fn initial_integrate(&self, atoms: &mut Atoms, domain: &Domain, groupbit: u32, dt: f64, values: &[f64; 6]) {
         let (dtf, dtv) = (0.5 * dt, dt);
-        for i in 0..atoms.len() {
-            if atoms.mask[i] & groupbit == 0 {
-                continue;
-            }
-            let xold = atoms.x[i];
-            let x0 = self.origin.x0_at(atoms, i, xold);
-            for k in 0..3 {
-                let (dg, vg) = (self.given[k], self.given[k + 3]);
-                if dg && vg {
-                    atoms.v[i][k] = values[k + 3];
-                    atoms.x[i][k] = x0[k] + values[k];
-                } else if dg {
-                    atoms.x[i][k] = x0[k] + values[k];
-                } else if vg {
-                    atoms.v[i][k] = values[k + 3];
-                    atoms.x[i][k] += dtv * atoms.v[i][k];
-                } else {
-                    move_free::kick_drift(atoms, i, k, dtf, dtv);
+        let Atoms { x, v, f, rmass, mask, tag, .. } = atoms;
+        let x0 = self.origin.slots(tag);
+        let (f, rmass, mask) = (&*f, &*rmass, &*mask);
+        for_chunks2(x, v, |base, x, v| {
+            for (k, (x, v)) in x.iter_mut().zip(v.iter_mut()).enumerate() {
+                let i = base + k;
+                if mask[i] & groupbit == 0 {
+                    continue;
                 }
+                let xold = *x;
+                let x0 = x0.get(i, xold);
+                for d in 0..3 {
+                    let (dg, vg) = (self.given[d], self.given[d + 3]);
+                    if dg && vg {
+                        v[d] = values[d + 3];
+                        x[d] = x0[d] + values[d];
+                    } else if dg {
+                        x[d] = x0[d] + values[d];
+                    } else if vg {
+                        v[d] = values[d + 3];
+                        x[d] += dtv * v[d];
+                    } else {
+                        move_free::kick_drift_one(&mut x[d], &mut v[d], f[i][d], rmass[i], dtf, dtv);
+                    }
+                }
+                domain.remap_near(x, &xold);
             }
-            domain.remap_near(&mut atoms.x[i], &xold);
-        }
+        });
     }
 
     /// Second half-kick for the dimensions no variable controls.
