@@ -9,8 +9,10 @@ const CHUNK: usize = 1024;
 /// Below this many atoms a per-atom loop is too short to share.
 const PARALLEL_MIN: usize = 4 * CHUNK;
 
-/// Calls `body(first_index, a, b, c)` on matching chunks of three per-atom arrays of equal length.
-pub fn for_chunks3<A: Send, B: Send, C: Send>(a: &mut [A], b: &mut [B], c: &mut [C], body: impl Fn(usize, &mut [A], &mut [B], &mut [C]) + Sync) {
+/// Calls `body(first_index, a, b, c)` on matching chunks of three per-atom arrays of equal length; with
+/// `bounds` (one more than the pool's threads, from 0 to the length), thread t takes `bounds[t]..bounds[t + 1]`,
+/// else an equal share.
+pub fn for_chunks3<A: Send, B: Send, C: Send>(a: &mut [A], b: &mut [B], c: &mut [C], bounds: Option<&[usize]>, body: impl Fn(usize, &mut [A], &mut [B], &mut [C]) + Sync) {
     assert!(a.len() == b.len() && b.len() == c.len());
     let n = a.len();
     if n < PARALLEL_MIN || pool().threads() <= 1 {
@@ -21,14 +23,15 @@ pub fn for_chunks3<A: Send, B: Send, C: Send>(a: &mut [A], b: &mut [B], c: &mut 
     }
     let (pa, pb, pc) = (SharedMut::new(a), SharedMut::new(b), SharedMut::new(c));
     pool().run_pinned(&|t| {
-        let (s, e) = share(n, t);
+        let (s, e) = share_of(n, t, bounds);
         // SAFETY: thread t alone takes elements s..e of each array, all within their common length n.
         unsafe { body(s, pa.chunk(s, e), pb.chunk(s, e), pc.chunk(s, e)) }
     });
 }
 
-/// Calls `body(first_index, a, b)` on matching chunks of two per-atom arrays of equal length.
-pub fn for_chunks2<A: Send, B: Send>(a: &mut [A], b: &mut [B], body: impl Fn(usize, &mut [A], &mut [B]) + Sync) {
+/// Calls `body(first_index, a, b)` on matching chunks of two per-atom arrays of equal length (`bounds` as
+/// for `for_chunks3`).
+pub fn for_chunks2<A: Send, B: Send>(a: &mut [A], b: &mut [B], bounds: Option<&[usize]>, body: impl Fn(usize, &mut [A], &mut [B]) + Sync) {
     assert!(a.len() == b.len());
     let n = a.len();
     if n < PARALLEL_MIN || pool().threads() <= 1 {
@@ -39,10 +42,38 @@ pub fn for_chunks2<A: Send, B: Send>(a: &mut [A], b: &mut [B], body: impl Fn(usi
     }
     let (pa, pb) = (SharedMut::new(a), SharedMut::new(b));
     pool().run_pinned(&|t| {
-        let (s, e) = share(n, t);
+        let (s, e) = share_of(n, t, bounds);
         // SAFETY: thread t alone takes elements s..e of each array, all within their common length n.
         unsafe { body(s, pa.chunk(s, e), pb.chunk(s, e)) }
     });
+}
+
+/// Thread t's share: from `bounds` when they fit (monotone, 0 to n, one per thread), else an equal share.
+fn share_of(n: usize, t: usize, bounds: Option<&[usize]>) -> (usize, usize) {
+    match bounds {
+        Some(b) if b.len() == pool().threads() + 1 && b[0] == 0 && b[b.len() - 1] == n && b.windows(2).all(|w| w[0] <= w[1]) => (b[t], b[t + 1]),
+        _ => share(n, t),
+    }
+}
+
+/// Bounds of `pool().threads()` shares of 0..n with about equal numbers of indices where `counts` holds
+/// (the atoms a fix integrates), for `for_chunks2/3`.
+pub fn balanced_bounds(n: usize, counts: impl Fn(usize) -> bool) -> Vec<usize> {
+    let nt = pool().threads();
+    let total = (0..n).filter(|&i| counts(i)).count();
+    let mut bounds = vec![0];
+    let mut seen = 0;
+    for i in 0..n {
+        if bounds.len() < nt && seen >= total * bounds.len() / nt.max(1) && seen > 0 {
+            bounds.push(i);
+        }
+        seen += counts(i) as usize;
+    }
+    while bounds.len() < nt {
+        bounds.push(n);
+    }
+    bounds.push(n);
+    bounds
 }
 
 /// Calls `body(first_index, a)` on chunks of one per-atom array.

@@ -168,6 +168,15 @@ impl System {
             }
         }
         self.neighbor.build(&self.atoms, &self.domain);
+        // Walls test only the atoms that can reach them before the next build: an atom moves at most half the
+        // skin between builds when the list is checked at every step (LAMMPS's rebuild rule).
+        let s = &self.neighbor.settings;
+        let reach = (s.check && s.every == 1 && s.delay == 0).then_some(0.5 * s.skin);
+        for f in &mut self.fixes {
+            if let FixKind::WallGranRegion(w) = &mut f.kind {
+                w.cull(&self.atoms, f.groupbit, reach);
+            }
+        }
         Ok(())
     }
 
@@ -190,7 +199,7 @@ impl System {
         let dt = self.dt;
         for f in &mut self.fixes {
             match &mut f.kind {
-                FixKind::NveSphere(n) => n.refresh(&self.atoms, dt),
+                FixKind::NveSphere(n) => n.refresh(&self.atoms, f.groupbit, dt),
                 FixKind::MoveVariable(m) => m.origin.index(&self.atoms),
                 FixKind::MoveLinear(m) => m.origin.index(&self.atoms),
                 FixKind::MoveWiggle(m) => m.origin.index(&self.atoms),

@@ -28,7 +28,7 @@ impl MoveVariable {
         let Atoms { x, v, f, rmass, mask, tag, .. } = atoms;
         let x0 = self.origin.slots(tag);
         let (f, rmass, mask) = (&*f, &*rmass, &*mask);
-        for_chunks2(x, v, |base, x, v| {
+        for_chunks2(x, v, None, |base, x, v| {
             for (k, (x, v)) in x.iter_mut().zip(v.iter_mut()).enumerate() {
                 let i = base + k;
                 if mask[i] & groupbit == 0 {

@@ -14,6 +14,9 @@ pub struct NveSphere {
     kick: Vec<[f64; 2]>,
     /// The timestep `kick` was computed for (None before the first `refresh`).
     kick_dt: Option<f64>,
+    /// Thread shares with equal numbers of integrated atoms (the group may be a part of the atoms, e.g. all
+    /// but the wall spheres at the bottom, which would leave one thread idle half the time).
+    shares: Vec<usize>,
 }
 
 /// Solid-sphere moment of inertia prefactor.
@@ -22,7 +25,8 @@ const INERTIA: f64 = 0.4;
 impl NveSphere {
     /// Recomputes the half-kick factors for the atoms as they are now stored; the system calls it whenever
     /// their order, number, masses or radii may have changed (run setup, sort, lost atoms).
-    pub fn refresh(&mut self, atoms: &Atoms, dt: f64) {
+    pub fn refresh(&mut self, atoms: &Atoms, groupbit: u32, dt: f64) {
+        self.shares = crate::engine::parallel::balanced_bounds(atoms.len(), |i| atoms.mask[i] & groupbit != 0);
         let dtf = 0.5 * dt;
         let dtfrotate = dtf / INERTIA;
         self.kick.clear();
@@ -32,19 +36,19 @@ impl NveSphere {
 
     /// The factors for these atoms and dt; recomputed here if `refresh` was not called for them (a safety
     /// net: the count and dt are checked, masses and radii are the system's to report).
-    fn factors(&mut self, atoms: &Atoms, dt: f64) -> &[[f64; 2]] {
+    fn factors(&mut self, atoms: &Atoms, groupbit: u32, dt: f64) -> (&[[f64; 2]], &[usize]) {
         if self.kick.len() != atoms.len() || self.kick_dt != Some(dt) {
-            self.refresh(atoms, dt);
+            self.refresh(atoms, groupbit, dt);
         }
-        &self.kick
+        (&self.kick, &self.shares)
     }
 
     pub fn initial_integrate(&mut self, atoms: &mut Atoms, groupbit: u32, dt: f64) {
         let dtv = dt;
-        let kick = self.factors(atoms, dt);
+        let (kick, shares) = self.factors(atoms, groupbit, dt);
         let Atoms { x, v, f, omega, torque, mask, .. } = atoms;
         let (f, torque, mask) = (&*f, &*torque, &*mask);
-        for_chunks3(x, v, omega, |base, x, v, omega| {
+        for_chunks3(x, v, omega, Some(shares), |base, x, v, omega| {
             for k in 0..x.len() {
                 let i = base + k;
                 if mask[i] & groupbit == 0 {
@@ -65,10 +69,10 @@ impl NveSphere {
     }
 
     pub fn final_integrate(&mut self, atoms: &mut Atoms, groupbit: u32, dt: f64) {
-        let kick = self.factors(atoms, dt);
+        let (kick, shares) = self.factors(atoms, groupbit, dt);
         let Atoms { v, f, omega, torque, mask, .. } = atoms;
         let (f, torque, mask) = (&*f, &*torque, &*mask);
-        for_chunks2(v, omega, |base, v, omega| {
+        for_chunks2(v, omega, Some(shares), |base, v, omega| {
             for k in 0..v.len() {
                 let i = base + k;
                 if mask[i] & groupbit == 0 {

@@ -29,6 +29,9 @@ pub struct WallGranRegion {
     history: Vec<[[f64; 3]; 3]>,
     /// `Region::contact`: written from slot 0 by each surface query and kept between them.
     contacts: [Contact; CMAX],
+    /// The atoms that can reach the wall before the next neighbor build, in storage order (`cull`); `None`:
+    /// every atom is tested at every step, as LAMMPS does.
+    near: Option<Vec<u32>>,
 }
 
 /// Per-atom contact counts, face ids and shear vectors, borrowed for a restart file.
@@ -56,6 +59,7 @@ impl WallGranRegion {
             walls: vec![[0; 3]; natoms],
             history: vec![[[0.0; 3]; 3]; natoms],
             contacts: [Contact::default(); CMAX],
+            near: None,
         }
     }
 
@@ -66,8 +70,42 @@ impl WallGranRegion {
         self.history.resize(natoms, [[0.0; 3]; 3]);
     }
 
+    /// After a neighbor build: keeps the group atoms that may touch the wall before the next build, given
+    /// that none moves more than `reach` until then (`Some(skin / 2)` when the list is checked at every step;
+    /// `None` keeps every atom). An atom is left out when it is inside the region and farther than its radius
+    /// plus `reach` from every face; LAMMPS finds no contact for it at any step until the next build (each
+    /// face's distance changes by at most the atom's displacement) and so clears its contact count, which is
+    /// done here once. Only for closed regions: with open faces the contact buffer carries slots from one
+    /// atom's query to the next (`Region::surface`), so every atom keeps its query.
+    pub fn cull(&mut self, atoms: &Atoms, groupbit: u32, reach: Option<f64>) {
+        let reach = match reach {
+            Some(r) if !self.region.open_any() => r,
+            _ => {
+                self.near = None;
+                return;
+            }
+        };
+        // A little beyond the displacement bound, against rounding in the distances.
+        let reach = reach * (1.0 + 1e-6);
+        let mut near = Vec::new();
+        let mut buf = [Contact::default(); CMAX];
+        for i in 0..atoms.len() {
+            if atoms.mask[i] & groupbit == 0 {
+                continue;
+            }
+            let x = atoms.x[i];
+            if !self.region.matches(&x) || self.region.surface(&x, atoms.radius[i] + reach, &mut buf) > 0 {
+                near.push(i as u32);
+            } else {
+                self.ncontact[i] = 0;
+            }
+        }
+        self.near = Some(near);
+    }
+
     /// Keeps per-atom history aligned with the atoms after a reorder or removal.
     pub fn permute(&mut self, order: &[usize]) {
+        self.near = None;
         self.ncontact = order.iter().map(|&i| self.ncontact[i]).collect();
         self.walls = order.iter().map(|&i| self.walls[i]).collect();
         self.history = order.iter().map(|&i| self.history[i]).collect();
@@ -91,7 +129,22 @@ impl WallGranRegion {
         let tmax = self.region.tmax();
         let use_history = self.model == WallModel::HookeHistory;
         let mut c2r = [0usize; 3];
-        for i in 0..atoms.len() {
+        let near = self.near.take();
+        let result = self.post_force_atoms(atoms, groupbit, dt, history_update, tmax, use_history, &mut c2r, near.as_deref());
+        self.near = near;
+        result
+    }
+
+    /// `post_force` over the atoms `near` (all when `None`), in storage order.
+    #[allow(clippy::too_many_arguments)]
+    fn post_force_atoms(&mut self, atoms: &mut Atoms, groupbit: u32, dt: f64, history_update: bool, tmax: usize, use_history: bool, c2r: &mut [usize; 3], near: Option<&[u32]>) -> Result<(), WallError> {
+        let all = 0..atoms.len() as u32;
+        let atoms_to_test: Box<dyn Iterator<Item = u32>> = match near {
+            Some(near) => Box::new(near.iter().copied()),
+            None => Box::new(all),
+        };
+        for i in atoms_to_test {
+            let i = i as usize;
             if atoms.mask[i] & groupbit == 0 {
                 continue;
             }
@@ -118,10 +171,10 @@ impl WallGranRegion {
                         self.walls[i][0] = iwall;
                         self.history[i][0] = [0.0; 3];
                     } else if self.ncontact[i] > 1 || iwall != self.walls[i][0] {
-                        self.update_contacts(i, contacts, &mut c2r);
+                        self.update_contacts(i, contacts, c2r);
                     }
                 } else {
-                    self.update_contacts(i, contacts, &mut c2r);
+                    self.update_contacts(i, contacts, c2r);
                 }
             }
             for (ic, c) in contacts.iter().enumerate() {
