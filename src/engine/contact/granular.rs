@@ -14,6 +14,8 @@ const PARALLEL_MIN_ATOMS: usize = 64;
 
 /// The per-atom arrays a contact reads, all of the same length n.
 pub(super) struct State<'a> {
+    /// Position and radius per atom in one row (`PairScratch::packed`, filled for this evaluation).
+    packed: &'a [Packed],
     x: &'a [Vec3],
     v: &'a [Vec3],
     omega: &'a [Vec3],
@@ -361,7 +363,7 @@ impl PairGranular {
         let rows = Rows { start: &list.start, j: &list.j, shift: &list.shift, shifts: &list.shifts };
         let k = self.separations(&scratch.packed, &list.owner, &rows, 0..list.j.len(), &mut list.touch, &mut scratch.touching);
         let Atoms { x, v, f, omega, torque, radius, rmass, kind, .. } = atoms;
-        let state = State { x, v, omega, radius, rmass, kind };
+        let state = State { packed: &scratch.packed, x, v, omega, radius, rmass, kind };
         let mut sink = AddTo { f, torque, virial: 0.0 };
         let pairs = Touching { p: &scratch.touching[..k], owner: &list.owner, base: 0 };
         self.contacts_dispatch(&state, &rows, &pairs, &mut list.history, &mut list.touch, dt, history_update, &mut sink);
@@ -395,7 +397,7 @@ impl PairGranular {
             });
         }
         let Atoms { x, v, f, omega, torque, radius, rmass, kind, .. } = atoms;
-        let state = State { x, v, omega, radius, rmass, kind };
+        let state = State { packed: &scratch.packed, x, v, omega, radius, rmass, kind };
         let rows = Rows { start: &list.start, j: &list.j, shift: &list.shift, shifts: &list.shifts };
         let (split, shares) = (&scratch.split, &scratch.shares);
         let (packed, owner) = (&scratch.packed[..], &list.owner[..]);
@@ -501,31 +503,35 @@ impl PairGranular {
         let mut k = 0;
         {
             let stride = self.ntypes + 1;
+            let shift_rows = lanes::shift_rows(rows.shifts);
+            assert!(state.packed.len() == state.x.len());
             while k + 4 <= tp.len() {
                 let four = |f: &dyn Fn(usize) -> usize| [f(0), f(1), f(2), f(3)];
                 let p = four(&|l| State::get(tp, k + l) as usize);
                 let i = four(&|l| State::get(owner, p[l]) as usize);
                 let j = four(&|l| State::get(rows.j, p[l]) as usize);
-                let s4 = four(&|l| State::get(rows.shift, p[l]) as usize);
-                let sh = [rows.shifts[s4[0]], rows.shifts[s4[1]], rows.shifts[s4[2]], rows.shifts[s4[3]]];
+                let s4 = four(&|l| State::get(rows.shift, p[l]) as usize & 31);
+                // Positions and radii from the packed rows, j's with its image shift (the scalar kernel's
+                // `xj + sh`; the radius passes unchanged).
+                let (xi, radi) = lanes::packed4(state.packed, &i, None);
+                let (xj, radj) = lanes::packed4(state.packed, &j, Some([&shift_rows[s4[0]], &shift_rows[s4[1]], &shift_rows[s4[2]], &shift_rows[s4[3]]]));
                 let ci = |l: usize| &self.dense[State::get(state.kind, i[l]) * stride + State::get(state.kind, j[l])];
                 let c = [ci(0), ci(1), ci(2), ci(3)];
                 let at = |a: &[Vec3], idx: &[usize; 4], d: usize| L4::from_fn(|l| State::get(a, idx[l])[d]);
                 let at3 = |a: &[Vec3], idx: &[usize; 4]| [at(a, idx, 0), at(a, idx, 1), at(a, idx, 2)];
-                let xj = |d: usize| L4::from_fn(|l| State::get(state.x, j[l])[d] + sh[l][d]);
                 // A pair that was apart starts from zero history (`touching_contact`).
                 let hp = |l: usize| if State::get(touch, p[l] - base) { State::get(hist, p[l] - base) } else { [0.0; 3] };
                 let hv = [hp(0), hp(1), hp(2), hp(3)];
                 let h = |d: usize| L4::from_fn(|l| hv[l][d]);
                 let inp = lanes::Inputs {
-                    xi: at3(state.x, &i),
-                    xj: [xj(0), xj(1), xj(2)],
+                    xi,
+                    xj,
                     vi: at3(state.v, &i),
                     vj: at3(state.v, &j),
                     oi: at3(state.omega, &i),
                     oj: at3(state.omega, &j),
-                    radi: L4::from_fn(|l| State::get(state.radius, i[l])),
-                    radj: L4::from_fn(|l| State::get(state.radius, j[l])),
+                    radi,
+                    radj,
                     mi: L4::from_fn(|l| State::get(state.rmass, i[l])),
                     mj: L4::from_fn(|l| State::get(state.rmass, j[l])),
                     h: [h(0), h(1), h(2)],

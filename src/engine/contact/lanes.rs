@@ -21,7 +21,7 @@
 use std::arch::x86_64::*;
 use std::ops::{Add, Div, Mul, Neg, Sub};
 
-use super::granular::ContactOut;
+use super::granular::{ContactOut, Packed};
 
 // SAFETY (the whole module): every operation below is an AVX instruction. The module is compiled on x86_64 only
 // and its one entry point, `contacts4`, is called only from `PairGranular::contacts_avx2`, which is itself
@@ -129,6 +129,50 @@ impl Neg for L4 {
     fn neg(self) -> L4 {
         L4(unsafe { _mm256_xor_pd(_mm256_set1_pd(-0.0), self.0) })
     }
+}
+
+/// The transpose of four rows: lane l of output d is element d of row l.
+#[inline(always)]
+pub(super) unsafe fn transpose(r0: __m256d, r1: __m256d, r2: __m256d, r3: __m256d) -> [__m256d; 4] {
+    let t0 = _mm256_unpacklo_pd(r0, r1); // r0.0 r1.0 r0.2 r1.2
+    let t1 = _mm256_unpackhi_pd(r0, r1); // r0.1 r1.1 r0.3 r1.3
+    let t2 = _mm256_unpacklo_pd(r2, r3);
+    let t3 = _mm256_unpackhi_pd(r2, r3);
+    [
+        _mm256_permute2f128_pd::<0x20>(t0, t2),
+        _mm256_permute2f128_pd::<0x20>(t1, t3),
+        _mm256_permute2f128_pd::<0x31>(t0, t2),
+        _mm256_permute2f128_pd::<0x31>(t1, t3),
+    ]
+}
+
+/// The image shift table as packed rows (sx, sy, sz, -0): added to a packed row it shifts the position and
+/// leaves the radius as it is (r + -0 is r for every r). 32 rows, so a 5-bit index needs no bounds check.
+pub(super) fn shift_rows(shifts: &[crate::engine::Vec3; 27]) -> [Packed; 32] {
+    let mut rows = [Packed([0.0, 0.0, 0.0, -0.0]); 32];
+    for (r, v) in rows.iter_mut().zip(shifts.iter()) {
+        *r = Packed([v[0], v[1], v[2], -0.0]);
+    }
+    rows
+}
+
+/// Positions and radii of four atoms from their packed rows (`packed[idx[l]]` plus `shift[l]`, a row of
+/// `shift_rows`): x, y, z lanes and the radius lane.
+///
+/// # Safety
+/// AVX; every `idx[l]` must index `packed`.
+#[inline(always)]
+pub(super) unsafe fn packed4(packed: &[Packed], idx: &[usize; 4], shift: Option<[&Packed; 4]>) -> ([L4; 3], L4) {
+    let row = |l: usize| {
+        debug_assert!(idx[l] < packed.len());
+        let r = _mm256_load_pd(packed.as_ptr().add(idx[l]) as *const f64);
+        match shift {
+            Some(s) => _mm256_add_pd(r, _mm256_load_pd(s[l].0.as_ptr())),
+            None => r,
+        }
+    };
+    let t = transpose(row(0), row(1), row(2), row(3));
+    ([L4(t[0]), L4(t[1]), L4(t[2])], L4(t[3]))
 }
 
 /// What the four pairs read: per-atom values gathered for i and j, the history, the coefficients.

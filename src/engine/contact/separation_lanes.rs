@@ -8,12 +8,13 @@
 //!
 //! Each lane performs the scalar test's IEEE operations in its order (`apart_or_touching`: j's position plus
 //! the image shift, the three differences, `(dx*dx + dy*dy) + dz*dz`, `radi + radj`, "not `rsq >= radsum²`"),
-//! so the same pairs are found touching. The shift table's fourth entry is 0, so j's radius passes the shift
-//! addition unchanged (r + 0 is r for every radius but -0, and -0 and +0 give the same radius sum test).
+//! so the same pairs are found touching. The shift rows' fourth entry is -0, so j's radius passes the shift
+//! addition unchanged (r + -0 is r for every r, -0 included).
 
 use std::arch::x86_64::*;
 
 use super::granular::{Packed, Rows};
+use super::lanes::{shift_rows, transpose};
 
 /// For each 4-bit touching mask: the lanes that touch, in order, then padding (lane indices 0-3).
 const COMPACT: [[u32; 4]; 16] = {
@@ -51,21 +52,6 @@ const FLAGS: [u32; 16] = {
     t
 };
 
-/// The transpose of four rows: lane l of output d is element d of row l.
-#[inline(always)]
-unsafe fn transpose(r0: __m256d, r1: __m256d, r2: __m256d, r3: __m256d) -> [__m256d; 4] {
-    let t0 = _mm256_unpacklo_pd(r0, r1); // r0.0 r1.0 r0.2 r1.2
-    let t1 = _mm256_unpackhi_pd(r0, r1); // r0.1 r1.1 r0.3 r1.3
-    let t2 = _mm256_unpacklo_pd(r2, r3);
-    let t3 = _mm256_unpackhi_pd(r2, r3);
-    [
-        _mm256_permute2f128_pd::<0x20>(t0, t2),
-        _mm256_permute2f128_pd::<0x20>(t1, t3),
-        _mm256_permute2f128_pd::<0x31>(t0, t2),
-        _mm256_permute2f128_pd::<0x31>(t1, t3),
-    ]
-}
-
 /// The sweep over the pairs `pairs` (a whole number of rows: `rows.start` of the first and last row), on lanes
 /// for as many groups of four as there are, the rest by `scalar_tail(first_pair, k)` which must finish the
 /// range and return the final count. Writes the touching pairs to the front of `tp`,
@@ -81,11 +67,7 @@ pub(super) unsafe fn separations4(packed: &[Packed], owner: &[u32], rows: &Rows,
     let base = pairs.start;
     let len = pairs.end - pairs.start;
     assert!(touch.len() >= len && tp.len() >= len && owner.len() >= pairs.end && rows.j.len() >= pairs.end && rows.shift.len() >= pairs.end);
-    // The shift table as rows with 0 in the radius place; 32 rows so a 5-bit index needs no bounds check.
-    let mut shifts = [Packed::default(); 32];
-    for (s, v) in shifts.iter_mut().zip(rows.shifts.iter()) {
-        *s = Packed([v[0], v[1], v[2], 0.0]);
-    }
+    let shifts = shift_rows(rows.shifts);
     let (xp, jp, op, sp) = (packed.as_ptr() as *const f64, rows.j.as_ptr(), owner.as_ptr(), rows.shift.as_ptr());
     let row = |k: usize| _mm256_load_pd(xp.add(4 * k));
     let mut k = 0usize;
