@@ -200,9 +200,9 @@ impl System {
         for f in &mut self.fixes {
             match &mut f.kind {
                 FixKind::NveSphere(n) => n.refresh(&self.atoms, f.groupbit, dt),
-                FixKind::MoveVariable(m) => m.origin.index(&self.atoms),
-                FixKind::MoveLinear(m) => m.origin.index(&self.atoms),
-                FixKind::MoveWiggle(m) => m.origin.index(&self.atoms),
+                FixKind::MoveVariable(m) => m.origin.index(&self.atoms, f.groupbit),
+                FixKind::MoveLinear(m) => m.origin.index(&self.atoms, f.groupbit),
+                FixKind::MoveWiggle(m) => m.origin.index(&self.atoms, f.groupbit),
                 FixKind::Gravity(_) | FixKind::WallGranRegion(_) | FixKind::Viscous(_) => {}
             }
         }

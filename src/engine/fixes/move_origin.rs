@@ -16,6 +16,9 @@ pub struct MoveOrigin {
     /// `xoriginal` by storage slot for the current atom order (NaN for atoms outside the group), refreshed by
     /// `index` whenever the order changes; a hash lookup per group atom and step was 4.5 % of a tap step (perf).
     by_slot: Vec<Vec3>,
+    /// The slots of the group's atoms, refreshed with `by_slot`: the loops visit these instead of testing the
+    /// mask of every atom (most atoms are grains, the moving group is the base).
+    members: Vec<u32>,
 }
 
 impl MoveOrigin {
@@ -26,15 +29,22 @@ impl MoveOrigin {
                 xoriginal.insert(atoms.tag[i], domain.unmap(&atoms.x[i], &atoms.image[i]));
             }
         }
-        MoveOrigin { xoriginal, time_origin: step, by_slot: Vec::new() }
+        MoveOrigin { xoriginal, time_origin: step, by_slot: Vec::new(), members: Vec::new() }
     }
 
     /// Re-reads the origins into storage order, for atoms whose order or number has changed (run setup, sort,
     /// lost atoms).
-    pub fn index(&mut self, atoms: &Atoms) {
+    pub fn index(&mut self, atoms: &Atoms, groupbit: u32) {
         let missing = Vec3::repeat(f64::NAN);
         self.by_slot.clear();
         self.by_slot.extend(atoms.tag.iter().map(|t| self.xoriginal.get(t).copied().unwrap_or(missing)));
+        self.members.clear();
+        self.members.extend((0..atoms.len()).filter(|&i| atoms.mask[i] & groupbit != 0).map(|i| i as u32));
+    }
+
+    /// The group's atoms by slot when `index` ran for these atoms, else None (test every atom's mask).
+    pub fn members(&self, natoms: usize) -> Option<&[u32]> {
+        (self.by_slot.len() == natoms).then_some(&self.members[..])
     }
 
     /// The creation position of atom `tag`. Group membership is fixed and atoms are never created
@@ -72,7 +82,7 @@ impl MoveOrigin {
 
     /// An origin read back from a restart file (`FixMove::restart` + `unpack_restart`).
     pub fn from_entries(entries: Vec<(i64, Vec3)>, time_origin: i64) -> MoveOrigin {
-        MoveOrigin { xoriginal: entries.into_iter().collect(), time_origin, by_slot: Vec::new() }
+        MoveOrigin { xoriginal: entries.into_iter().collect(), time_origin, by_slot: Vec::new(), members: Vec::new() }
     }
 }
 

@@ -7,7 +7,6 @@ use super::move_free;
 use super::move_origin::MoveOrigin;
 use crate::engine::atoms::Atoms;
 use crate::engine::domain::Domain;
-use crate::engine::parallel::for_chunks2;
 
 #[derive(Clone, Debug)]
 pub struct MoveVariable {
@@ -21,38 +20,43 @@ impl MoveVariable {
         MoveVariable { given, origin: MoveOrigin::capture(atoms, domain, groupbit, step) }
     }
 
-    /// `values` holds the six evaluated variables (only entries marked in `given` are read).
-    /// Atoms are independent: on large systems each thread takes its share (`parallel::for_chunks2`).
+    /// `values` holds the six evaluated variables (only entries marked in `given` are read). Visits the group's
+    /// atoms from the origin's member list (the base: a few thousand atoms, serial), or tests every atom's mask
+    /// when the list is not current.
     pub fn initial_integrate(&self, atoms: &mut Atoms, domain: &Domain, groupbit: u32, dt: f64, values: &[f64; 6]) {
         let (dtf, dtv) = (0.5 * dt, dt);
-        let Atoms { x, v, f, rmass, mask, tag, .. } = atoms;
-        let x0 = self.origin.slots(tag);
-        let (f, rmass, mask) = (&*f, &*rmass, &*mask);
-        for_chunks2(x, v, None, |base, x, v| {
-            for (k, (x, v)) in x.iter_mut().zip(v.iter_mut()).enumerate() {
-                let i = base + k;
-                if mask[i] & groupbit == 0 {
-                    continue;
-                }
-                let xold = *x;
-                let x0 = x0.get(i, xold);
-                for d in 0..3 {
-                    let (dg, vg) = (self.given[d], self.given[d + 3]);
-                    if dg && vg {
-                        v[d] = values[d + 3];
-                        x[d] = x0[d] + values[d];
-                    } else if dg {
-                        x[d] = x0[d] + values[d];
-                    } else if vg {
-                        v[d] = values[d + 3];
-                        x[d] += dtv * v[d];
-                    } else {
-                        move_free::kick_drift_one(&mut x[d], &mut v[d], f[i][d], rmass[i], dtf, dtv);
-                    }
-                }
-                domain.remap_near(x, &xold);
+        let n = atoms.len();
+        let all: Vec<u32>;
+        let members = match self.origin.members(n) {
+            Some(m) => m,
+            None => {
+                all = (0..n as u32).filter(|&i| atoms.mask[i as usize] & groupbit != 0).collect();
+                &all
             }
-        });
+        };
+        let Atoms { x, v, f, rmass, tag, .. } = atoms;
+        let x0 = self.origin.slots(tag);
+        for &i in members {
+            let i = i as usize;
+            let (x, v) = (&mut x[i], &mut v[i]);
+            let xold = *x;
+            let x0 = x0.get(i, xold);
+            for d in 0..3 {
+                let (dg, vg) = (self.given[d], self.given[d + 3]);
+                if dg && vg {
+                    v[d] = values[d + 3];
+                    x[d] = x0[d] + values[d];
+                } else if dg {
+                    x[d] = x0[d] + values[d];
+                } else if vg {
+                    v[d] = values[d + 3];
+                    x[d] += dtv * v[d];
+                } else {
+                    move_free::kick_drift_one(&mut x[d], &mut v[d], f[i][d], rmass[i], dtf, dtv);
+                }
+            }
+            domain.remap_near(x, &xold);
+        }
     }
 
     /// Second half-kick for the dimensions no variable controls.
