@@ -4,7 +4,8 @@
 //! and in CI) and with `SABLIER_KERNEL=scalar` (one pair at a time, the kernel written after LAMMPS's source).
 //! Every file the deck writes (%.17g dumps of x, v, omega every 100 steps, the thesis' rpack dumps, the
 //! kinetic-energy print) must be byte-identical across the four. A periodic box and a walled cylinder cover image pairs, walls and the spatial sort (2,500 steps
-//! cross two sorts, so shares are re-split); the full-size box covers the parallel per-atom loops. No lmp needed: the two sablier runs are each other's oracle.
+//! cross two sorts, so shares are re-split); the full-size box covers the parallel per-atom loops, the smooth
+//! cylinder the parallel wall fix. No lmp needed: the two sablier runs are each other's oracle.
 
 mod common;
 
@@ -56,4 +57,11 @@ fn rough_cylinder_is_bit_identical_on_one_and_two_threads() {
 #[test]
 fn full_size_box_is_bit_identical_on_one_and_two_threads() {
     same_bits("box.in", "inputs/configuration.box", "200", 5);
+}
+
+/// The smooth cylinder: `fix wall/gran/region` shares its culled atoms between threads, here with grains
+/// pressing on the side wall (shear history carried across neighbor builds).
+#[test]
+fn smooth_cylinder_is_bit_identical_on_one_and_two_threads() {
+    same_bits("smooth_cyl.in", "reference/configs/smooth_cyl.data", "1250", 26);
 }

@@ -6,6 +6,7 @@
 
 use crate::engine::atoms::Atoms;
 use crate::engine::region::{Contact, Region, CMAX};
+use crate::engine::Vec3;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum WallModel {
@@ -126,115 +127,144 @@ impl WallGranRegion {
     }
 
     pub fn post_force(&mut self, atoms: &mut Atoms, groupbit: u32, dt: f64, history_update: bool) -> Result<(), WallError> {
-        let tmax = self.region.tmax();
-        let use_history = self.model == WallModel::HookeHistory;
-        let mut c2r = [0usize; 3];
         let near = self.near.take();
-        let result = self.post_force_atoms(atoms, groupbit, dt, history_update, tmax, use_history, &mut c2r, near.as_deref());
+        // The per-atom state leaves `self` for the loop, which reads the law's coefficients from it.
+        let mut state = (std::mem::take(&mut self.ncontact), std::mem::take(&mut self.walls), std::mem::take(&mut self.history));
+        let result = match near.as_deref() {
+            // Culled atoms of a closed region: each atom's query writes the contact slots it reads, so threads
+            // may each have their own buffer (`cull`).
+            Some(near) if near.len() >= PARALLEL_MIN_NEAR && crate::engine::pool::pool().threads() > 1 => self.post_force_parallel(atoms, groupbit, dt, history_update, near, &mut state),
+            _ => {
+                let mut buf = self.contacts;
+                let all: Vec<u32>;
+                let order = match near.as_deref() {
+                    Some(near) => near,
+                    None => {
+                        all = (0..atoms.len() as u32).collect();
+                        &all
+                    }
+                };
+                let Atoms { x, v, omega, radius, rmass, mask, f, torque, .. } = atoms;
+                let (ncontact, walls, history) = (&mut state.0, &mut state.1, &mut state.2);
+                let mut result = Ok(());
+                for &i in order {
+                    let i = i as usize;
+                    if mask[i] & groupbit == 0 {
+                        continue;
+                    }
+                    let g = Grain { x: x[i], v: v[i], omega: omega[i], radius: radius[i], rmass: rmass[i], f: &mut f[i], torque: &mut torque[i] };
+                    let slot = Slot { ncontact: &mut ncontact[i], walls: &mut walls[i], history: &mut history[i] };
+                    if let Err(e) = self.one_atom(g, slot, &mut buf, dt, history_update) {
+                        result = Err(e);
+                        break;
+                    }
+                }
+                self.contacts = buf;
+                result
+            }
+        };
+        (self.ncontact, self.walls, self.history) = state;
         self.near = near;
         result
     }
 
-    /// `post_force` over the atoms `near` (all when `None`), in storage order.
-    #[allow(clippy::too_many_arguments)]
-    fn post_force_atoms(&mut self, atoms: &mut Atoms, groupbit: u32, dt: f64, history_update: bool, tmax: usize, use_history: bool, c2r: &mut [usize; 3], near: Option<&[u32]>) -> Result<(), WallError> {
-        let all = 0..atoms.len() as u32;
-        let atoms_to_test: Box<dyn Iterator<Item = u32>> = match near {
-            Some(near) => Box::new(near.iter().copied()),
-            None => Box::new(all),
-        };
-        for i in atoms_to_test {
-            let i = i as usize;
-            if atoms.mask[i] & groupbit == 0 {
-                continue;
-            }
-            let x = atoms.x[i];
-            if !self.region.matches(&x) {
-                continue;
-            }
-            let nc = self.region.surface(&x, atoms.radius[i], &mut self.contacts);
-            if nc > tmax {
-                return Err(WallError::TooManyContacts);
-            }
-            let contacts = self.contacts;
-            let contacts = &contacts[..nc.min(CMAX)];
-            if use_history {
-                if nc == 0 {
-                    self.ncontact[i] = 0;
+    /// The culled atoms shared between threads (thread t takes the t-th part of `near`, so its atoms are its own).
+    #[allow(clippy::type_complexity)]
+    fn post_force_parallel(&self, atoms: &mut Atoms, groupbit: u32, dt: f64, history_update: bool, near: &[u32], state: &mut (Vec<usize>, Vec<[usize; 3]>, Vec<[[f64; 3]; 3]>)) -> Result<(), WallError> {
+        use crate::engine::pool::{pool, SharedMut};
+        let Atoms { x, v, omega, radius, rmass, mask, f, torque, .. } = atoms;
+        let (x, v, omega, radius, rmass, mask) = (&*x, &*v, &*omega, &*radius, &*rmass, &*mask);
+        let (pf, pt) = (SharedMut::new(f), SharedMut::new(torque));
+        let (pn, pw, ph) = (SharedMut::new(&mut state.0), SharedMut::new(&mut state.1), SharedMut::new(&mut state.2));
+        let failed = std::sync::atomic::AtomicBool::new(false);
+        let nt = pool().threads();
+        pool().run_pinned(&|t| {
+            let mut buf = [Contact::default(); CMAX];
+            for &i in &near[near.len() * t / nt..near.len() * (t + 1) / nt] {
+                let i = i as usize;
+                if mask[i] & groupbit == 0 {
                     continue;
                 }
-                if nc == 1 {
-                    c2r[0] = 0;
-                    let iwall = contacts[0].iwall;
-                    if self.ncontact[i] == 0 {
-                        self.ncontact[i] = 1;
-                        self.walls[i][0] = iwall;
-                        self.history[i][0] = [0.0; 3];
-                    } else if self.ncontact[i] > 1 || iwall != self.walls[i][0] {
-                        self.update_contacts(i, contacts, c2r);
-                    }
-                } else {
-                    self.update_contacts(i, contacts, c2r);
+                // SAFETY: every atom appears once in `near` and the threads take disjoint parts of it, so atom i's
+                // force, torque and wall state are this thread's alone (all arrays have one entry per atom).
+                let (g, slot) = unsafe {
+                    (
+                        Grain { x: x[i], v: v[i], omega: omega[i], radius: radius[i], rmass: rmass[i], f: &mut pf.chunk(i, i + 1)[0], torque: &mut pt.chunk(i, i + 1)[0] },
+                        Slot { ncontact: &mut pn.chunk(i, i + 1)[0], walls: &mut pw.chunk(i, i + 1)[0], history: &mut ph.chunk(i, i + 1)[0] },
+                    )
+                };
+                if self.one_atom(g, slot, &mut buf, dt, history_update).is_err() {
+                    failed.store(true, std::sync::atomic::Ordering::Relaxed);
+                    return;
                 }
             }
-            for (ic, c) in contacts.iter().enumerate() {
-                let rsq = c.r * c.r;
-                let meff = atoms.rmass[i];
-                match self.model {
-                    WallModel::HookeHistory => {
-                        // LAMMPS fills c2r as slot -> contact but reads it as contact -> slot; for the
-                        // at most 2 contacts of a cylinder the map is its own inverse, for a block
-                        // corner (3 faces) it is not. We read it the way LAMMPS does.
-                        let slot = c2r[ic].min(2);
-                        let mut h = self.history[i][slot];
-                        self.hooke_history(rsq, c.del.into(), atoms, i, meff, &mut h, dt, history_update);
-                        self.history[i][slot] = h;
-                    }
-                    WallModel::Hooke => self.hooke(rsq, c.del.into(), atoms, i, meff),
+        });
+        if failed.into_inner() {
+            return Err(WallError::TooManyContacts);
+        }
+        Ok(())
+    }
+
+    /// `FixWallGranRegion::post_force` for one group atom: its surface contacts (queried into `buf`), the
+    /// history bookkeeping, and each contact's force and torque added to the atom.
+    fn one_atom(&self, g: Grain, slot: Slot, buf: &mut [Contact; CMAX], dt: f64, history_update: bool) -> Result<(), WallError> {
+        let Slot { ncontact, walls, history } = slot;
+        let x = g.x;
+        if !self.region.matches(&x) {
+            return Ok(());
+        }
+        let nc = self.region.surface(&x, g.radius, buf);
+        if nc > self.region.tmax() {
+            return Err(WallError::TooManyContacts);
+        }
+        let contacts = *buf;
+        let contacts = &contacts[..nc.min(CMAX)];
+        let mut c2r = [0usize; 3];
+        if self.model == WallModel::HookeHistory {
+            if nc == 0 {
+                *ncontact = 0;
+                return Ok(());
+            }
+            if nc == 1 {
+                c2r[0] = 0;
+                let iwall = contacts[0].iwall;
+                if *ncontact == 0 {
+                    *ncontact = 1;
+                    walls[0] = iwall;
+                    history[0] = [0.0; 3];
+                } else if *ncontact > 1 || iwall != walls[0] {
+                    update_contacts(ncontact, walls, history, contacts, &mut c2r);
                 }
+            } else {
+                update_contacts(ncontact, walls, history, contacts, &mut c2r);
+            }
+        }
+        let mut atom = g;
+        for (ic, c) in contacts.iter().enumerate() {
+            let rsq = c.r * c.r;
+            let meff = atom.rmass;
+            match self.model {
+                WallModel::HookeHistory => {
+                    // LAMMPS fills c2r as slot -> contact but reads it as contact -> slot; for the
+                    // at most 2 contacts of a cylinder the map is its own inverse, for a block
+                    // corner (3 faces) it is not. We read it the way LAMMPS does. (Each read slot was
+                    // written for this atom just above, so c2r need not outlive it.)
+                    let s = c2r[ic].min(2);
+                    let mut h = history[s];
+                    self.hooke_history(rsq, c.del.into(), &mut atom, meff, &mut h, dt, history_update);
+                    history[s] = h;
+                }
+                WallModel::Hooke => self.hooke(rsq, c.del.into(), &mut atom, meff),
             }
         }
         Ok(())
     }
 
-    /// `FixWallGranRegion::update_contacts`: drop faces no longer touched (last slot copied
-    /// over), add new ones with zeroed history, and map slots to current contacts.
-    fn update_contacts(&mut self, i: usize, contacts: &[Contact], c2r: &mut [usize; 3]) {
-        let nc = contacts.len();
-        let mut iold = 0;
-        while iold < self.ncontact[i] {
-            let found = contacts.iter().any(|c| c.iwall == self.walls[i][iold]);
-            if !found {
-                let ilast = self.ncontact[i] - 1;
-                self.history[i][iold] = self.history[i][ilast];
-                self.walls[i][iold] = self.walls[i][ilast];
-                self.ncontact[i] -= 1;
-            } else {
-                iold += 1;
-            }
-        }
-        let nold = self.ncontact[i];
-        for (inew, c) in contacts.iter().enumerate().take(nc) {
-            match (0..nold).find(|&m| self.walls[i][m] == c.iwall) {
-                Some(m) => c2r[m] = inew,
-                None => {
-                    let iadd = self.ncontact[i];
-                    c2r[iadd] = inew;
-                    self.history[i][iadd] = [0.0; 3];
-                    self.walls[i][iadd] = c.iwall;
-                    self.ncontact[i] += 1;
-                }
-            }
-        }
-    }
-
     /// What both wall models share (`FixWallGranRegion::hooke` and `hooke_history` up to the tangential
     /// force): the normal force per unit distance and the relative tangential velocity at the contact.
-    fn normal(&self, rsq: f64, d: [f64; 3], atoms: &Atoms, i: usize, meff: f64) -> Normal {
+    fn normal(&self, rsq: f64, d: [f64; 3], g: &Grain, meff: f64) -> Normal {
         let (dx, dy, dz) = (d[0], d[1], d[2]);
-        let radius = atoms.radius[i];
-        let v = atoms.v[i];
-        let omega = atoms.omega[i];
+        let (radius, v, omega) = (g.radius, g.v, g.omega);
         let r = rsq.sqrt();
         let rinv = 1.0 / r;
         let rsqinv = 1.0 / rsq;
@@ -264,8 +294,8 @@ impl WallGranRegion {
     }
 
     #[allow(clippy::too_many_arguments)]
-    fn hooke_history(&self, rsq: f64, d: [f64; 3], atoms: &mut Atoms, i: usize, meff: f64, h: &mut [f64; 3], dt: f64, update: bool) {
-        let Normal { r, rinv, rsqinv, radius, ccel, vtr: [vtr1, vtr2, vtr3] } = self.normal(rsq, d, atoms, i, meff);
+    fn hooke_history(&self, rsq: f64, d: [f64; 3], g: &mut Grain, meff: f64, h: &mut [f64; 3], dt: f64, update: bool) {
+        let Normal { r, rinv, rsqinv, radius, ccel, vtr: [vtr1, vtr2, vtr3] } = self.normal(rsq, d, g, meff);
         let (dx, dy, dz) = (d[0], d[1], d[2]);
         if update {
             h[0] += vtr1 * dt;
@@ -300,16 +330,16 @@ impl WallGranRegion {
                 fs3 = 0.0;
             }
         }
-        apply(atoms, i, d, ccel, rinv, radius, [fs1, fs2, fs3]);
+        apply(g, d, ccel, rinv, radius, [fs1, fs2, fs3]);
     }
 
-    fn hooke(&self, rsq: f64, d: [f64; 3], atoms: &mut Atoms, i: usize, meff: f64) {
-        let Normal { r, rinv, radius, ccel, vtr: [vtr1, vtr2, vtr3], .. } = self.normal(rsq, d, atoms, i, meff);
+    fn hooke(&self, rsq: f64, d: [f64; 3], g: &mut Grain, meff: f64) {
+        let Normal { r, rinv, radius, ccel, vtr: [vtr1, vtr2, vtr3], .. } = self.normal(rsq, d, g, meff);
         let vrel = (vtr1 * vtr1 + vtr2 * vtr2 + vtr3 * vtr3).sqrt();
         let fnn = self.xmu * (ccel * r).abs();
         let fs = meff * self.gammat * vrel;
         let ft = if vrel != 0.0 { fnn.min(fs) / vrel } else { 0.0 };
-        apply(atoms, i, d, ccel, rinv, radius, [-ft * vtr1, -ft * vtr2, -ft * vtr3]);
+        apply(g, d, ccel, rinv, radius, [-ft * vtr1, -ft * vtr2, -ft * vtr3]);
     }
 }
 
@@ -325,19 +355,72 @@ struct Normal {
     vtr: [f64; 3],
 }
 
-fn apply(atoms: &mut Atoms, i: usize, d: [f64; 3], ccel: f64, rinv: f64, radius: f64, fs: [f64; 3]) {
+fn apply(g: &mut Grain, d: [f64; 3], ccel: f64, rinv: f64, radius: f64, fs: [f64; 3]) {
     let (dx, dy, dz) = (d[0], d[1], d[2]);
     let [fs1, fs2, fs3] = fs;
     let fx = dx * ccel + fs1;
     let fy = dy * ccel + fs2;
     let fz = dz * ccel + fs3;
-    atoms.f[i][0] += fx;
-    atoms.f[i][1] += fy;
-    atoms.f[i][2] += fz;
+    g.f[0] += fx;
+    g.f[1] += fy;
+    g.f[2] += fz;
     let tor1 = rinv * (dy * fs3 - dz * fs2);
     let tor2 = rinv * (dz * fs1 - dx * fs3);
     let tor3 = rinv * (dx * fs2 - dy * fs1);
-    atoms.torque[i][0] -= radius * tor1;
-    atoms.torque[i][1] -= radius * tor2;
-    atoms.torque[i][2] -= radius * tor3;
+    g.torque[0] -= radius * tor1;
+    g.torque[1] -= radius * tor2;
+    g.torque[2] -= radius * tor3;
+}
+
+/// Below this many atoms near the wall the parallel pass costs more in scheduling than it saves (the small
+/// test cylinder, 248 atoms, is above it, so `tests/threads.rs` runs the parallel wall with contacts).
+const PARALLEL_MIN_NEAR: usize = 128;
+
+/// What a wall contact reads of one atom, and its force and torque, to which it adds.
+struct Grain<'a> {
+    x: Vec3,
+    v: Vec3,
+    omega: Vec3,
+    radius: f64,
+    rmass: f64,
+    f: &'a mut Vec3,
+    torque: &'a mut Vec3,
+}
+
+/// One atom's wall state: live contacts, their face ids and shear histories.
+struct Slot<'a> {
+    ncontact: &'a mut usize,
+    walls: &'a mut [usize; 3],
+    history: &'a mut [[f64; 3]; 3],
+}
+
+/// `FixWallGranRegion::update_contacts`: drop faces no longer touched (last slot copied over), add new ones
+/// with zeroed history, and map slots to current contacts.
+fn update_contacts(ncontact: &mut usize, walls: &mut [usize; 3], history: &mut [[f64; 3]; 3], contacts: &[Contact], c2r: &mut [usize; 3]) {
+    let nc = contacts.len();
+    let mut iold = 0;
+    while iold < *ncontact {
+        let found = contacts.iter().any(|c| c.iwall == walls[iold]);
+        if !found {
+            let ilast = *ncontact - 1;
+            history[iold] = history[ilast];
+            walls[iold] = walls[ilast];
+            *ncontact -= 1;
+        } else {
+            iold += 1;
+        }
+    }
+    let nold = *ncontact;
+    for (inew, c) in contacts.iter().enumerate().take(nc) {
+        match (0..nold).find(|&m| walls[m] == c.iwall) {
+            Some(m) => c2r[m] = inew,
+            None => {
+                let iadd = *ncontact;
+                c2r[iadd] = inew;
+                history[iadd] = [0.0; 3];
+                walls[iadd] = c.iwall;
+                *ncontact += 1;
+            }
+        }
+    }
 }
