@@ -184,6 +184,22 @@ fn sphere_bouncing_in_a_block_box() {
     }
 }
 
+/// The same box with the list checked at every step (`neigh_modify delay 0`, the thesis decks' setting): then
+/// the wall tests only the atoms that can reach it before the next build (`WallGranRegion::cull`). The grains
+/// start away from the faces and reach them across many builds (skin 1 mm, si default), so an atom culled
+/// wrongly would miss a contact that lmp sees: the dumps must still be lmp's bits.
+#[test]
+fn sphere_bouncing_in_a_block_box_with_walls_culled_between_builds() {
+    let deck = wall_deck("data.block", "block -0.01 0.01 -0.01 0.01 -0.01 0.01", "2.0e4", 4000).replace("run 4000", "neigh_modify delay 0 every 1 check yes\nrun 4000");
+    assert!(deck.contains("neigh_modify delay 0"));
+    let dump = run_scene(&[("data.block", DATA_BLOCK)], &deck, "dump.out");
+    // The grains met the faces: grain 2 in the corner, as in the unculled scene.
+    assert!(frames(&dump).iter().any(|fr| {
+        let g = atom(fr, 2);
+        g[2] > 0.008 && g[3] > 0.008 && g[4] < -0.008
+    }));
+}
+
 /// An open-bottom cylinder (radius 1 cm, z in [-1, 1] cm, `open 1`): grain 1 slides out of the bottom
 /// past the rim, grain 2 hits the closed side from outside, grain 3 comes up from below and strikes
 /// the rim of the open face (closest point on the edge, from `surface_exterior`).
