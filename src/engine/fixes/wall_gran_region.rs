@@ -373,7 +373,7 @@ fn apply(g: &mut Grain, d: [f64; 3], ccel: f64, rinv: f64, radius: f64, fs: [f64
 }
 
 /// Below this many atoms near the wall the parallel pass costs more in scheduling than it saves (the small
-/// test cylinder, 248 atoms, is above it, so `tests/threads.rs` runs the parallel wall with contacts).
+/// test cylinder has 164 of its 248 atoms near the wall, so `tests/threads.rs` runs the parallel wall).
 const PARALLEL_MIN_NEAR: usize = 128;
 
 /// What a wall contact reads of one atom, and its force and torque, to which it adds.
