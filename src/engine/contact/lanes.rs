@@ -133,7 +133,7 @@ impl Neg for L4 {
 
 /// The transpose of four rows: lane l of output d is element d of row l.
 #[inline(always)]
-pub(super) unsafe fn transpose(r0: __m256d, r1: __m256d, r2: __m256d, r3: __m256d) -> [__m256d; 4] {
+unsafe fn transpose(r0: __m256d, r1: __m256d, r2: __m256d, r3: __m256d) -> [__m256d; 4] {
     let t0 = _mm256_unpacklo_pd(r0, r1); // r0.0 r1.0 r0.2 r1.2
     let t1 = _mm256_unpackhi_pd(r0, r1); // r0.1 r1.1 r0.3 r1.3
     let t2 = _mm256_unpacklo_pd(r2, r3);
@@ -163,6 +163,16 @@ pub(super) fn shift_rows(shifts: &[crate::engine::Vec3; 27]) -> [Packed; 32] {
 /// AVX; every `idx[l]` must index `packed`.
 #[inline(always)]
 pub(super) unsafe fn packed4(packed: &[Packed], idx: &[usize; 4], shift: Option<[&Packed; 4]>) -> ([L4; 3], L4) {
+    let t = rows4(packed, idx, shift);
+    ([L4(t[0]), L4(t[1]), L4(t[2])], L4(t[3]))
+}
+
+/// `packed4` as raw registers (x, y, z, radius lanes), for the separation sweep.
+///
+/// # Safety
+/// AVX; every `idx[l]` must index `packed`.
+#[inline(always)]
+pub(super) unsafe fn rows4(packed: &[Packed], idx: &[usize; 4], shift: Option<[&Packed; 4]>) -> [__m256d; 4] {
     let row = |l: usize| {
         debug_assert!(idx[l] < packed.len());
         let r = _mm256_load_pd(packed.as_ptr().add(idx[l]) as *const f64);
@@ -171,8 +181,7 @@ pub(super) unsafe fn packed4(packed: &[Packed], idx: &[usize; 4], shift: Option<
             None => r,
         }
     };
-    let t = transpose(row(0), row(1), row(2), row(3));
-    ([L4(t[0]), L4(t[1]), L4(t[2])], L4(t[3]))
+    transpose(row(0), row(1), row(2), row(3))
 }
 
 /// What the four pairs read: per-atom values gathered for i and j, the history, the coefficients.

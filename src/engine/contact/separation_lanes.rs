@@ -14,7 +14,7 @@
 use std::arch::x86_64::*;
 
 use super::granular::{Packed, Rows};
-use super::lanes::{shift_rows, transpose};
+use super::lanes::{rows4, shift_rows};
 
 /// For each 4-bit touching mask: the lanes that touch, in order, then padding (lane indices 0-3).
 const COMPACT: [[u32; 4]; 16] = {
@@ -68,22 +68,15 @@ pub(super) unsafe fn separations4(packed: &[Packed], owner: &[u32], rows: &Rows,
     let len = pairs.end - pairs.start;
     assert!(touch.len() >= len && tp.len() >= len && owner.len() >= pairs.end && rows.j.len() >= pairs.end && rows.shift.len() >= pairs.end);
     let shifts = shift_rows(rows.shifts);
-    let (xp, jp, op, sp) = (packed.as_ptr() as *const f64, rows.j.as_ptr(), owner.as_ptr(), rows.shift.as_ptr());
-    let row = |k: usize| _mm256_load_pd(xp.add(4 * k));
+    let (jp, op, sp) = (rows.j.as_ptr(), owner.as_ptr(), rows.shift.as_ptr());
     let mut k = 0usize;
     let mut p = base;
     while p + 4 <= pairs.end {
-        let j = [*jp.add(p), *jp.add(p + 1), *jp.add(p + 2), *jp.add(p + 3)];
-        let oi = [*op.add(p), *op.add(p + 1), *op.add(p + 2), *op.add(p + 3)];
-        let sh = |l: usize| _mm256_load_pd(shifts[(*sp.add(p + l) & 31) as usize].0.as_ptr());
-        // j's row plus its image shift (x + sx, y + sy, z + sz, r + 0), as LAMMPS's ghost atom holds it.
-        let t = transpose(
-            _mm256_add_pd(row(j[0] as usize), sh(0)),
-            _mm256_add_pd(row(j[1] as usize), sh(1)),
-            _mm256_add_pd(row(j[2] as usize), sh(2)),
-            _mm256_add_pd(row(j[3] as usize), sh(3)),
-        );
-        let a = transpose(row(oi[0] as usize), row(oi[1] as usize), row(oi[2] as usize), row(oi[3] as usize));
+        let four = |a: *const u32| [*a.add(p) as usize, *a.add(p + 1) as usize, *a.add(p + 2) as usize, *a.add(p + 3) as usize];
+        let sh = |l: usize| &shifts[(*sp.add(p + l) & 31) as usize];
+        // j's row plus its image shift (x + sx, y + sy, z + sz, r + -0), as LAMMPS's ghost atom holds it.
+        let t = rows4(packed, &four(jp), Some([sh(0), sh(1), sh(2), sh(3)]));
+        let a = rows4(packed, &four(op), None);
         let delx = _mm256_sub_pd(a[0], t[0]);
         let dely = _mm256_sub_pd(a[1], t[1]);
         let delz = _mm256_sub_pd(a[2], t[2]);
