@@ -136,29 +136,22 @@ impl WallGranRegion {
             Some(near) if near.len() >= PARALLEL_MIN_NEAR && crate::engine::pool::pool().threads() > 1 => self.post_force_parallel(atoms, groupbit, dt, history_update, near, &mut state),
             _ => {
                 let mut buf = self.contacts;
-                let all: Vec<u32>;
-                let order = match near.as_deref() {
-                    Some(near) => near,
-                    None => {
-                        all = (0..atoms.len() as u32).collect();
-                        &all
-                    }
-                };
+                let n = atoms.len();
                 let Atoms { x, v, omega, radius, rmass, mask, f, torque, .. } = atoms;
                 let (ncontact, walls, history) = (&mut state.0, &mut state.1, &mut state.2);
-                let mut result = Ok(());
-                for &i in order {
-                    let i = i as usize;
+                let mut each = |i: usize| {
                     if mask[i] & groupbit == 0 {
-                        continue;
+                        return Ok(());
                     }
                     let g = Grain { x: x[i], v: v[i], omega: omega[i], radius: radius[i], rmass: rmass[i], f: &mut f[i], torque: &mut torque[i] };
                     let slot = Slot { ncontact: &mut ncontact[i], walls: &mut walls[i], history: &mut history[i] };
-                    if let Err(e) = self.one_atom(g, slot, &mut buf, dt, history_update) {
-                        result = Err(e);
-                        break;
-                    }
-                }
+                    self.one_atom(g, slot, &mut buf, dt, history_update)
+                };
+                // In storage order, stopping at the first error, as LAMMPS's loop does.
+                let result = match near.as_deref() {
+                    Some(near) => near.iter().try_for_each(|&i| each(i as usize)),
+                    None => (0..n).try_for_each(each),
+                };
                 self.contacts = buf;
                 result
             }
