@@ -75,7 +75,7 @@ impl PairList {
         assert!(self.start.len() == n + 1 && self.j.iter().all(|&j| (j as usize) < n), "pair list does not index {n} atoms");
         self.owner.clear();
         for i in 0..n {
-            self.owner.extend(std::iter::repeat(i as u32).take(self.start[i + 1] - self.start[i]));
+            self.owner.extend(std::iter::repeat_n(i as u32, self.start[i + 1] - self.start[i]));
         }
         assert!(self.owner.len() == self.j.len(), "pair list rows do not cover its pairs");
         self.natoms = n;

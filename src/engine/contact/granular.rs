@@ -378,7 +378,6 @@ impl PairGranular {
     fn compute_parallel(&self, atoms: &mut Atoms, list: &mut PairList, scratch: &mut PairScratch, dt: f64, history_update: bool) -> f64 {
         let pool = crate::engine::pool::pool();
         let nt = pool.threads();
-        let n = atoms.len();
         scratch.split.make(list, nt);
         if scratch.shares.len() != nt {
             scratch.shares = (0..nt).map(|_| std::sync::Mutex::new(Share::default())).collect();
@@ -460,7 +459,6 @@ impl PairGranular {
                 }
             }
         }
-        debug_assert!(n == f.len());
         virial
     }
 

@@ -66,7 +66,6 @@ impl MoveOrigin {
         Slots { origin: self, by_slot: self.by_slot.len() == tag.len(), tag }
     }
 
-
     /// `delta` of `FixMove::initial_integrate`: elapsed time since creation, with the current dt
     /// for every step (LAMMPS multiplies the step difference by today's dt).
     pub fn elapsed(&self, step: i64, dt: f64) -> f64 {
