@@ -3,7 +3,8 @@
 //! thread, the terms that cross shares added afterwards in the serial order), each with the kernel the machine picks (the four-lane AVX2 one where the processor has AVX2, as here
 //! and in CI) and with `SABLIER_KERNEL=scalar` (one pair at a time, the kernel written after LAMMPS's source).
 //! Every file the deck writes (%.17g dumps of x, v, omega every 100 steps, the thesis' rpack dumps, the
-//! kinetic-energy print) must be byte-identical across the four. A periodic box and a walled cylinder cover image pairs, walls and the spatial sort (2,500 steps
+//! kinetic-energy print) must be byte-identical across the four, and so must the thermo rows on the screen
+//! (every 50 steps: temperature, energy and the pressure, whose virial the parallel pass sums in the serial order). A periodic box and a walled cylinder cover image pairs, walls and the spatial sort (2,500 steps
 //! cross two sorts, so shares are re-split); the full-size box covers the parallel per-atom loops, the smooth
 //! cylinder the parallel wall fix. No lmp needed: the two sablier runs are each other's oracle.
 
@@ -15,6 +16,7 @@ fn same_bits(deck: &str, data: &str, steps: &str, min_files: usize) {
     let root = common::root();
     let dir = tempfile::tempdir().unwrap();
     let mut outs = Vec::new();
+    let mut thermo = Vec::new();
     let variants = [("1", "auto"), ("2", "auto"), ("1", "scalar"), ("2", "scalar")];
     for (t, kernel) in variants {
         let out = dir.path().join(format!("t{t}-{kernel}"));
@@ -25,10 +27,17 @@ fn same_bits(deck: &str, data: &str, steps: &str, min_files: usize) {
             cmd,
             dir.path(),
             root.join("tests/decks").join(deck).to_str().unwrap(),
-            &["-var", "data", data.to_str().unwrap(), "-var", "out", out.to_str().unwrap(), "-var", "tapSteps", steps, "-var", "relaxSteps", steps, "-var", "dumpEvery", "100"],
+            &["-var", "data", data.to_str().unwrap(), "-var", "out", out.to_str().unwrap(), "-var", "tapSteps", steps, "-var", "relaxSteps", steps, "-var", "dumpEvery", "100", "-var", "thermoEvery", "50"],
         );
         assert!(o.status.success(), "--threads {t}: {}", common::text(&o));
         outs.push(out);
+        thermo.push(thermo_rows(&String::from_utf8_lossy(&o.stdout)));
+    }
+    // Two runs of `steps` steps each, a row every 50 steps plus each run's first and last.
+    let expected = 2 * (steps.parse::<usize>().unwrap() / 50 + 1);
+    assert!(thermo[0].len() >= expected, "expected {expected} thermo rows, got {}", thermo[0].len());
+    for (k, rows) in thermo.iter().enumerate().skip(1) {
+        assert!(rows == &thermo[0], "thermo rows differ between {:?} and {:?}:\n{:?}\n{:?}", variants[0], variants[k], thermo[0].iter().zip(rows).find(|(a, b)| a != b), rows.len());
     }
     let rel = |v: &[PathBuf], base: &Path| v.iter().map(|p| p.strip_prefix(base).unwrap().to_path_buf()).collect::<Vec<_>>();
     let a = common::files_below(&outs[0]);
@@ -40,6 +49,18 @@ fn same_bits(deck: &str, data: &str, steps: &str, min_files: usize) {
             assert!(std::fs::read(x).unwrap() == std::fs::read(y).unwrap(), "{} differs between {:?} and {:?}", x.display(), variants[0], variants[k]);
         }
     }
+}
+
+/// The thermo rows of a screen output: lines of numbers only, the first an integer step.
+fn thermo_rows(screen: &str) -> Vec<String> {
+    screen
+        .lines()
+        .filter(|l| {
+            let w: Vec<&str> = l.split_whitespace().collect();
+            w.len() >= 5 && w[0].parse::<i64>().is_ok() && w.iter().all(|x| x.parse::<f64>().is_ok())
+        })
+        .map(str::to_string)
+        .collect()
 }
 
 #[test]

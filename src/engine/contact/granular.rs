@@ -426,12 +426,17 @@ impl PairGranular {
                 let share = &mut *share;
                 share.cross.clear();
                 share.deferred.clear();
-                share.virial.clear();
+                // One virial term per touching pair (thread 0 sums its own instead).
+                share.virial.resize(if t == 0 { 0 } else { k }, 0.0);
                 // SAFETY: thread t alone writes atoms a0..a1 of f and torque (both of length n); shares are disjoint.
                 let (fr, tr) = unsafe { (pf.chunk(a0, a1), pt.chunk(a0, a1)) };
-                let mut sink = ShareSink { f: fr, torque: tr, first: a0, end: a1, deferred: &split.deferred, sum_virial: t == 0, share };
+                let Share { cross, deferred, virial, virial_sum } = share;
+                let mut sink = ShareSink { f: fr, torque: tr, first: a0, end: a1, deferred: &split.deferred, sum_virial: t == 0, virial_sum: 0.0, virial_terms: virial, nv: 0, cross, kept: deferred };
                 let touching = Touching { p: &tp[..k], owner, base: pairs.start };
                 self.contacts_dispatch(&state, &rows, &touching, hist, touch, dt, history_update, &mut sink);
+                let (nv, sum) = (sink.nv, sink.virial_sum);
+                virial.truncate(nv);
+                *virial_sum = sum;
             });
         }
         // The serial finish, in the order of the serial pass for every atom.
@@ -824,14 +829,23 @@ struct ShareSink<'a> {
     end: usize,
     deferred: &'a [bool],
     sum_virial: bool,
-    share: &'a mut Share,
+    /// Thread 0's running virial sum, here rather than in `share` so that it stays in a register: as a field
+    /// behind the share's lock every contact's addition went through memory, one store-to-load forwarding
+    /// after the other (perf: 7 % of the two-thread step on that one store).
+    virial_sum: f64,
+    /// The other threads' virial terms, one per touching pair in order (`nv` written so far): a slice filled by
+    /// index, because a `Vec::push` per contact kept its length in memory, another chain through memory.
+    virial_terms: &'a mut [f64],
+    nv: usize,
+    cross: &'a mut Vec<Term>,
+    kept: &'a mut Vec<Term>,
 }
 
 impl Sink for ShareSink<'_> {
     #[inline(always)]
     fn take(&mut self, i: usize, _p: usize, j: usize, shift: u8, c: &ContactOut) {
         if self.deferred[i] {
-            self.share.deferred.push(Term { atom: i as u32, f: c.f, t: [-c.ti[0], -c.ti[1], -c.ti[2]] });
+            self.kept.push(Term { atom: i as u32, f: c.f, t: [-c.ti[0], -c.ti[1], -c.ti[2]] });
         } else {
             let (f, torque) = (&mut self.f[i - self.first], &mut self.torque[i - self.first]);
             f[0] += c.f[0];
@@ -844,9 +858,9 @@ impl Sink for ShareSink<'_> {
         let w = if shift == NO_SHIFT {
             let term = Term { atom: j as u32, f: [-c.f[0], -c.f[1], -c.f[2]], t: [-c.tj[0], -c.tj[1], -c.tj[2]] };
             if j >= self.end {
-                self.share.cross.push(term);
+                self.cross.push(term);
             } else if self.deferred[j] {
-                self.share.deferred.push(term);
+                self.kept.push(term);
             } else {
                 let (f, torque) = (&mut self.f[j - self.first], &mut self.torque[j - self.first]);
                 f[0] -= c.f[0];
@@ -861,9 +875,10 @@ impl Sink for ShareSink<'_> {
             0.5 * c.virial
         };
         if self.sum_virial {
-            self.share.virial_sum += w;
+            self.virial_sum += w;
         } else {
-            self.share.virial.push(w);
+            self.virial_terms[self.nv] = w;
+            self.nv += 1;
         }
     }
 }
