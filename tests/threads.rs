@@ -13,6 +13,11 @@ mod common;
 use std::path::{Path, PathBuf};
 
 fn same_bits(deck: &str, data: &str, steps: &str, min_files: usize) {
+    same_bits_of(&common::root().join("tests/decks").join(deck), data, steps, min_files);
+}
+
+/// `same_bits` for a deck anywhere (`deck`: its path).
+fn same_bits_of(deck: &Path, data: &str, steps: &str, min_files: usize) {
     let root = common::root();
     let dir = tempfile::tempdir().unwrap();
     let mut outs = Vec::new();
@@ -26,7 +31,7 @@ fn same_bits(deck: &str, data: &str, steps: &str, min_files: usize) {
         let o = common::run_in(
             cmd,
             dir.path(),
-            root.join("tests/decks").join(deck).to_str().unwrap(),
+            deck.to_str().unwrap(),
             &["-var", "data", data.to_str().unwrap(), "-var", "out", out.to_str().unwrap(), "-var", "tapSteps", steps, "-var", "relaxSteps", steps, "-var", "dumpEvery", "100", "-var", "thermoEvery", "50"],
         );
         assert!(o.status.success(), "--threads {t}: {}", common::text(&o));
@@ -85,4 +90,14 @@ fn full_size_box_is_bit_identical_on_one_and_two_threads() {
 #[test]
 fn smooth_cylinder_is_bit_identical_on_one_and_two_threads() {
     same_bits("smooth_cyl.in", "reference/configs/smooth_cyl.data", "1250", 26);
+}
+
+/// The smooth cylinder made rough (`common::rough_wall_deck`): grains slide along the side wall with friction 0.5,
+/// so `fix wall/gran/region`'s shear history is carried from step to step on both threads' atoms (with the history
+/// update skipped on the second thread's atoms, this test fails; the thesis' frictionless wall never reads it).
+#[test]
+fn cylinder_with_grains_sliding_on_a_rough_wall_is_bit_identical_on_one_and_two_threads() {
+    let dir = tempfile::tempdir().unwrap();
+    let deck = common::rough_wall_deck(dir.path(), "0.5");
+    same_bits_of(&deck, "reference/configs/smooth_cyl.data", "1250", 26);
 }

@@ -54,3 +54,19 @@ pub fn files_below(dir: &Path) -> Vec<PathBuf> {
     v.sort();
     v
 }
+
+/// The small smooth-cylinder deck (tests/decks/smooth_cyl.in) made rough, written to `dir/rough_wall.in`: the
+/// thesis' side wall is frictionless (`xmu_gp` 0 with dampflag 0 gives a zero tangential force and resets the
+/// wall's shear history at every step, in LAMMPS as here), so the grain-wall friction becomes `xmu` and the grains
+/// are set moving out and around the axis (v = 0.5 (x - y, y + x, 0)): they hit and slide along the side wall and
+/// `fix wall/gran/region` carries its shear history from step to step.
+pub fn rough_wall_deck(dir: &Path, xmu: &str) -> PathBuf {
+    let text = std::fs::read_to_string(root().join("tests/decks/smooth_cyl.in")).unwrap();
+    let (groups, smooth) = ("group      parois type 2", "variable xmu_gp equal 0 ");
+    assert!(text.contains(groups) && text.contains(smooth), "smooth_cyl.in no longer reads as the rough-wall variant expects");
+    let swirl = "\nvariable swirlx atom 0.5*x-0.5*y\nvariable swirly atom 0.5*y+0.5*x\nvelocity libre set v_swirlx v_swirly 0.0\n";
+    let text = text.replacen(groups, &format!("{groups}{swirl}"), 1).replacen(smooth, &format!("variable xmu_gp equal {xmu} "), 1);
+    let deck = dir.join("rough_wall.in");
+    std::fs::write(&deck, text).unwrap();
+    deck
+}
