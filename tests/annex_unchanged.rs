@@ -69,10 +69,7 @@ fn thermo_rows_and_default_dump_format_match_lmp() {
         let stats = ["Total # of neighbors", "Ave neighs/atom", "Neighbor list builds", "Dangerous builds"];
         let rows: Vec<String> = String::from_utf8_lossy(&o.stdout)
             .lines()
-            .filter(|l| {
-                (l.split_whitespace().next().is_some_and(|w| w.parse::<i64>().is_ok()) && l.split_whitespace().count() == 7)
-                    || stats.iter().any(|s| l.starts_with(s))
-            })
+            .filter(|l| common::is_thermo_row(l) || stats.iter().any(|s| l.starts_with(s)))
             .map(str::to_string)
             .collect();
         screens.push(rows);

@@ -36,7 +36,7 @@ fn same_bits_of(deck: &Path, data: &str, steps: &str, min_files: usize) {
         );
         assert!(o.status.success(), "--threads {t}: {}", common::text(&o));
         outs.push(out);
-        thermo.push(thermo_rows(&String::from_utf8_lossy(&o.stdout)));
+        thermo.push(String::from_utf8_lossy(&o.stdout).lines().filter(|l| common::is_thermo_row(l)).map(str::to_string).collect::<Vec<_>>());
     }
     // Two runs of `steps` steps each, a row every 50 steps plus each run's first and last.
     let expected = 2 * (steps.parse::<usize>().unwrap() / 50 + 1);
@@ -54,18 +54,6 @@ fn same_bits_of(deck: &Path, data: &str, steps: &str, min_files: usize) {
             assert!(std::fs::read(x).unwrap() == std::fs::read(y).unwrap(), "{} differs between {:?} and {:?}", x.display(), variants[0], variants[k]);
         }
     }
-}
-
-/// The thermo rows of a screen output: lines of numbers only, the first an integer step.
-fn thermo_rows(screen: &str) -> Vec<String> {
-    screen
-        .lines()
-        .filter(|l| {
-            let w: Vec<&str> = l.split_whitespace().collect();
-            w.len() >= 5 && w[0].parse::<i64>().is_ok() && w.iter().all(|x| x.parse::<f64>().is_ok())
-        })
-        .map(str::to_string)
-        .collect()
 }
 
 #[test]

@@ -70,3 +70,9 @@ pub fn rough_wall_deck(dir: &Path, xmu: &str) -> PathBuf {
     std::fs::write(&deck, text).unwrap();
     deck
 }
+
+/// Whether a screen line is a thermo row: numbers only (five or more), the first an integer step.
+pub fn is_thermo_row(line: &str) -> bool {
+    let w: Vec<&str> = line.split_whitespace().collect();
+    w.len() >= 5 && w[0].parse::<i64>().is_ok() && w.iter().all(|x| x.parse::<f64>().is_ok())
+}
