@@ -1,6 +1,7 @@
 //! The force loop's promise: the same bits for any thread count and any kernel (README, "Command line"). Each
 //! scene is run with `--threads 1` (the serial sweeps) and `--threads 2` (the parallel ones: a share of rows per
-//! thread, the terms that cross shares added afterwards in the serial order), each with the kernel the machine picks (the four-lane AVX2 one where the processor has AVX2, as here
+//! thread, the terms that cross shares added afterwards in the serial order; the two-thread scalar run moves the
+//! split between the threads at random every few passes, `SABLIER_REBALANCE=shuffle`), each with the kernel the machine picks (the four-lane AVX2 one where the processor has AVX2, as here
 //! and in CI) and with `SABLIER_KERNEL=scalar` (one pair at a time, the kernel written after LAMMPS's source).
 //! Every file the deck writes (%.17g dumps of x, v, omega every 100 steps, the thesis' rpack dumps, the
 //! kinetic-energy print) must be byte-identical across the four, and so must the thermo rows on the screen
@@ -27,6 +28,11 @@ fn same_bits_of(deck: &Path, data: &str, steps: &str, min_files: usize) {
         let out = dir.path().join(format!("t{t}-{kernel}"));
         let mut cmd = common::sablier();
         cmd.args(["--threads", t]).env("SABLIER_KERNEL", kernel);
+        if (t, kernel) == ("2", "scalar") {
+            // The split between the threads moves by measured time in real runs; here it moves at random every
+            // seven passes, so that the bits are checked for many splits, not one.
+            cmd.env("SABLIER_REBALANCE", "shuffle");
+        }
         let data = root.join(data);
         let o = common::run_in(
             cmd,

@@ -66,16 +66,46 @@ impl Clone for PairScratch {
     }
 }
 
-/// How the parallel pass shares the atoms: thread t computes the rows `bounds[t]..bounds[t + 1]` (about equal
-/// pair counts) and adds their terms to its own atoms at once, except to the atoms marked `deferred`: those also
-/// receive terms from lower rows, owned by another thread, which in the serial order come first.
+/// How the parallel pass shares the atoms: thread t computes the rows `bounds[t]..bounds[t + 1]` and adds their
+/// terms to its own atoms at once, except to the atoms marked `deferred`: those also receive terms from lower
+/// rows, owned by another thread, which in the serial order come first.
+///
+/// The shares start with equal pair counts and are then re-balanced by the time each took (`rebalance`): equal
+/// pair counts are not equal work (a touching pair costs the contact law, an apart one only the separation test,
+/// and the packing is denser at the bottom); measured on the relaxation of the shipped box, equal counts left the
+/// second thread 19 % longer than the first. Where the cut falls changes no result: every atom receives its
+/// terms in the serial order for any split (tests/threads.rs runs with `SABLIER_REBALANCE=shuffle`, which moves
+/// the cut at random every few passes).
 #[derive(Clone, Debug, Default)]
 struct Split {
     /// The list generation and thread count this split was made for.
     made_for: Option<(u64, usize)>,
     bounds: Vec<usize>,
     deferred: Vec<bool>,
+    /// Where each share after the first starts, as a fraction of the list's pairs (one per cut), kept across
+    /// rebuilds: the work's density along the list changes slowly.
+    cuts: Vec<f64>,
+    /// Nanoseconds each share took, summed over the `timed` passes since the split was made.
+    nanos: Vec<u64>,
+    timed: u32,
+    policy: Rebalance,
 }
+
+/// `SABLIER_REBALANCE`, read when the split is first made: `auto` (the default) moves the cuts by measured
+/// time, `off` keeps equal pair counts, `shuffle` (for the tests) moves them pseudo-randomly.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+enum Rebalance {
+    #[default]
+    Auto,
+    Off,
+    Shuffle(u64),
+}
+
+/// Passes timed before the cuts may move: enough to average out the VM's jitter (a pass is ~0.3 ms), few
+/// enough to follow a packing that goes from compact to flying within a tap.
+const REBALANCE_PASSES: u32 = 64;
+/// The imbalance (slowest share over the mean, minus one) below which the cuts stay where they are.
+const REBALANCE_MIN: f64 = 0.02;
 
 /// One term of a pair added later: to atom `atom`, `f` to its force and `t` to its torque.
 #[derive(Clone, Copy, Debug)]
@@ -94,6 +124,8 @@ struct Share {
     deferred: Vec<Term>,
     virial: Vec<f64>,
     virial_sum: f64,
+    /// What this share's sweeps took in the last pass (ns), for `Split::rebalance`.
+    nanos: u64,
 }
 
 /// One atom's position and radius (x, y, z, r), aligned so one AVX load reads it.
@@ -416,6 +448,7 @@ impl PairGranular {
             }
             let (pf, pt) = (crate::engine::pool::SharedMut::new(f), crate::engine::pool::SharedMut::new(torque));
             pool.run_pinned(&|t| {
+                let began = std::time::Instant::now();
                 let Some((hist, touch, tp)) = jobs[t].lock().unwrap_or_else(|e| e.into_inner()).take() else {
                     return;
                 };
@@ -430,13 +463,14 @@ impl PairGranular {
                 share.virial.resize(if t == 0 { 0 } else { k }, 0.0);
                 // SAFETY: thread t alone writes atoms a0..a1 of f and torque (both of length n); shares are disjoint.
                 let (fr, tr) = unsafe { (pf.chunk(a0, a1), pt.chunk(a0, a1)) };
-                let Share { cross, deferred, virial, virial_sum } = share;
+                let Share { cross, deferred, virial, virial_sum, nanos } = share;
                 let mut sink = ShareSink { f: fr, torque: tr, first: a0, end: a1, deferred: &split.deferred, sum_virial: t == 0, virial_sum: 0.0, virial_terms: virial, nv: 0, cross, kept: deferred };
                 let touching = Touching { p: &tp[..k], owner, base: pairs.start };
                 self.contacts_dispatch(&state, &rows, &touching, hist, touch, dt, history_update, &mut sink);
                 let (nv, sum) = (sink.nv, sink.virial_sum);
                 virial.truncate(nv);
                 *virial_sum = sum;
+                *nanos = began.elapsed().as_nanos() as u64;
             });
         }
         // The serial finish, in the order of the serial pass for every atom.
@@ -464,6 +498,9 @@ impl PairGranular {
                 }
             }
         }
+        let nanos: Vec<u64> = guards.iter().map(|g| g.nanos).collect();
+        drop(guards);
+        scratch.split.rebalance(list, &nanos);
         virial
     }
 
@@ -884,19 +921,27 @@ impl Sink for ShareSink<'_> {
 }
 
 impl Split {
-    /// Splits the rows into `nt` shares of about equal pair counts (weighting touching pairs by the contact
-    /// law's cost changed nothing measurable) and marks the atoms that pairs of lower shares
-    /// reach, unless already made for this list and thread count.
+    /// Splits the rows into `nt` shares at the pair fractions `cuts` (equal pair counts at first) and marks the
+    /// atoms that pairs of lower shares reach, unless already made for this list and thread count.
     fn make(&mut self, list: &PairList, nt: usize) {
         if self.made_for == Some((list.generation, nt)) {
             return;
+        }
+        if self.cuts.len() + 1 != nt {
+            self.policy = match std::env::var("SABLIER_REBALANCE").as_deref() {
+                Ok("off") => Rebalance::Off,
+                Ok("shuffle") => Rebalance::Shuffle(0x9e37_79b9_7f4a_7c15),
+                _ => Rebalance::Auto,
+            };
+            self.cuts = (1..nt).map(|t| t as f64 / nt as f64).collect();
         }
         let n = list.start.len() - 1;
         let npairs = list.j.len();
         self.bounds.clear();
         self.bounds.push(0);
-        for t in 1..nt {
-            let row = list.start.partition_point(|&s| s < npairs * t / nt).min(n);
+        for &c in &self.cuts {
+            let at = ((npairs as f64 * c) as usize).min(npairs);
+            let row = list.start.partition_point(|&s| s < at).min(n);
             self.bounds.push(row.max(*self.bounds.last().unwrap_or(&0)));
         }
         self.bounds.push(n);
@@ -910,7 +955,70 @@ impl Split {
                 }
             }
         }
+        self.nanos.clear();
+        self.nanos.resize(nt, 0);
+        self.timed = 0;
         self.made_for = Some((list.generation, nt));
+    }
+
+    /// Records what each share took in this pass (`nanos[t]`); every `REBALANCE_PASSES` passes moves the cuts so
+    /// that each share gets an equal part of the measured work, taking the work per pair as uniform within each
+    /// current share, and has the split remade at the next pass.
+    fn rebalance(&mut self, list: &PairList, nanos: &[u64]) {
+        if self.policy == Rebalance::Off || nanos.len() != self.nanos.len() || nanos.len() < 2 {
+            return;
+        }
+        for (a, &b) in self.nanos.iter_mut().zip(nanos) {
+            *a += b;
+        }
+        self.timed += 1;
+        if let Rebalance::Shuffle(state) = &mut self.policy {
+            if self.timed >= 7 {
+                // xorshift64: cuts at pseudo-random places in 5..95 % of the pairs, in increasing order.
+                let mut next = || {
+                    *state ^= *state << 13;
+                    *state ^= *state >> 7;
+                    *state ^= *state << 17;
+                    0.05 + 0.9 * (*state >> 11) as f64 / (1u64 << 53) as f64
+                };
+                let mut cuts: Vec<f64> = self.cuts.iter().map(|_| next()).collect();
+                cuts.sort_by(f64::total_cmp);
+                self.cuts = cuts;
+                self.made_for = None;
+            }
+            return;
+        }
+        if self.timed < REBALANCE_PASSES {
+            return;
+        }
+        let total: u64 = self.nanos.iter().sum();
+        let nt = self.nanos.len();
+        let mean = total as f64 / nt as f64;
+        let slowest = *self.nanos.iter().max().unwrap_or(&0) as f64;
+        let npairs = list.j.len();
+        if total == 0 || npairs == 0 || slowest / mean - 1.0 < REBALANCE_MIN {
+            self.nanos.iter_mut().for_each(|a| *a = 0);
+            self.timed = 0;
+            return;
+        }
+        // Share t spans pairs first[t]..first[t + 1] and took nanos[t]: the cut k goes where the cumulative
+        // work reaches k / nt of the total, interpolated within the share it falls in.
+        let first: Vec<usize> = self.bounds.iter().map(|&b| list.start[b]).collect();
+        let mut cuts = Vec::with_capacity(nt - 1);
+        let (mut t, mut before) = (0usize, 0.0f64);
+        for k in 1..nt {
+            let target = total as f64 * k as f64 / nt as f64;
+            while t + 1 < nt && before + self.nanos[t] as f64 <= target {
+                before += self.nanos[t] as f64;
+                t += 1;
+            }
+            let (p0, p1) = (first[t], first[t + 1]);
+            let w = self.nanos[t].max(1) as f64;
+            let at = p0 as f64 + (p1 - p0) as f64 * ((target - before) / w).clamp(0.0, 1.0);
+            cuts.push((at / npairs as f64).clamp(0.0, 1.0));
+        }
+        self.cuts = cuts;
+        self.made_for = None;
     }
 }
 
