@@ -82,6 +82,9 @@ struct Split {
     made_for: Option<(u64, usize)>,
     bounds: Vec<usize>,
     deferred: Vec<bool>,
+    /// Per share, the longest run of rows whose pairs add only to the share's own atoms and none of them
+    /// deferred (`interior`): their contacts go to the plain sink, without the per-contact tests.
+    interior: Vec<(usize, usize)>,
     /// Where each share after the first starts, as a fraction of the list's pairs (one per cut), kept across
     /// rebuilds: the work's density along the list changes slowly.
     cuts: Vec<f64>,
@@ -407,6 +410,11 @@ impl PairGranular {
     /// caller then adds the kept terms: first those for atoms of higher shares (from lower rows, so first in the
     /// serial order), share after share, then each share's own deferred terms, and continues the virial sum with
     /// the other shares' terms. Every atom so receives its terms in the serial pass's order.
+    ///
+    /// Most rows of a share (~90 % on the box) reach only its own atoms, none deferred: their contacts go to a
+    /// sink without the per-contact tests (`Plain`), the rows before and after them to the one with the tests
+    /// (`ShareSink`). Measured (2 threads, box, 7 alternating runs): relaxation -9.5 % per step, tap -7.3 %;
+    /// the tests had made the law ~18 % slower per contact than in the serial pass.
     fn compute_parallel(&self, atoms: &mut Atoms, list: &mut PairList, scratch: &mut PairScratch, dt: f64, history_update: bool) -> f64 {
         let pool = crate::engine::pool::pool();
         let nt = pool.threads();
@@ -464,9 +472,28 @@ impl PairGranular {
                 // SAFETY: thread t alone writes atoms a0..a1 of f and torque (both of length n); shares are disjoint.
                 let (fr, tr) = unsafe { (pf.chunk(a0, a1), pt.chunk(a0, a1)) };
                 let Share { cross, deferred, virial, virial_sum, nanos } = share;
+                // The touching pairs of the interior rows (`Split::interior`) go to the plain sink, the ones before
+                // and after to the checking one, in list order; the virial sum or term index runs on through.
+                let (r0, r1) = split.interior[t];
+                let tp = &tp[..k];
+                let k0 = tp.partition_point(|&p| (p as usize) < rows.start[r0]);
+                let k1 = tp.partition_point(|&p| (p as usize) < rows.start[r1]);
+                let part = |a: usize, b: usize| Touching { p: &tp[a..b], owner, base: pairs.start };
                 let mut sink = ShareSink { f: fr, torque: tr, first: a0, end: a1, deferred: &split.deferred, sum_virial: t == 0, virial_sum: 0.0, virial_terms: virial, nv: 0, cross, kept: deferred };
-                let touching = Touching { p: &tp[..k], owner, base: pairs.start };
-                self.contacts_dispatch(&state, &rows, &touching, hist, touch, dt, history_update, &mut sink);
+                self.contacts_dispatch(&state, &rows, &part(0, k0), hist, touch, dt, history_update, &mut sink);
+                if k1 > k0 {
+                    let ShareSink { f, torque, virial_sum, virial_terms, nv, .. } = &mut sink;
+                    if t == 0 {
+                        let mut plain = Plain::<true> { f, torque, first: a0, virial_sum: *virial_sum, virial_terms, nv: *nv };
+                        self.contacts_dispatch(&state, &rows, &part(k0, k1), hist, touch, dt, history_update, &mut plain);
+                        (*virial_sum, *nv) = (plain.virial_sum, plain.nv);
+                    } else {
+                        let mut plain = Plain::<false> { f, torque, first: a0, virial_sum: *virial_sum, virial_terms, nv: *nv };
+                        self.contacts_dispatch(&state, &rows, &part(k0, k1), hist, touch, dt, history_update, &mut plain);
+                        (*virial_sum, *nv) = (plain.virial_sum, plain.nv);
+                    }
+                }
+                self.contacts_dispatch(&state, &rows, &part(k1, k), hist, touch, dt, history_update, &mut sink);
                 let (nv, sum) = (sink.nv, sink.virial_sum);
                 virial.truncate(nv);
                 *virial_sum = sum;
@@ -856,6 +883,50 @@ impl Sink for AddTo<'_> {
     }
 }
 
+/// A thread's sink in the parallel pass for its interior rows (`Split::interior`): both atoms of every pair are
+/// its own and none is deferred, so each result is added at once, as `AddTo` does, to the share's slices
+/// (`first` is the share's first atom). The virial is summed (`SUM`, thread 0) or stored term by term.
+struct Plain<'a, const SUM: bool> {
+    f: &'a mut [Vec3],
+    torque: &'a mut [Vec3],
+    first: usize,
+    virial_sum: f64,
+    virial_terms: &'a mut [f64],
+    nv: usize,
+}
+
+impl<const SUM: bool> Sink for Plain<'_, SUM> {
+    #[inline(always)]
+    fn take(&mut self, i: usize, _p: usize, j: usize, shift: u8, c: &ContactOut) {
+        let (f, torque) = (&mut *self.f, &mut *self.torque);
+        let i = i - self.first;
+        f[i][0] += c.f[0];
+        f[i][1] += c.f[1];
+        f[i][2] += c.f[2];
+        torque[i][0] -= c.ti[0];
+        torque[i][1] -= c.ti[1];
+        torque[i][2] -= c.ti[2];
+        let w = if shift == NO_SHIFT {
+            let j = j - self.first;
+            f[j][0] -= c.f[0];
+            f[j][1] -= c.f[1];
+            f[j][2] -= c.f[2];
+            torque[j][0] -= c.tj[0];
+            torque[j][1] -= c.tj[1];
+            torque[j][2] -= c.tj[2];
+            c.virial
+        } else {
+            0.5 * c.virial
+        };
+        if SUM {
+            self.virial_sum += w;
+        } else {
+            self.virial_terms[self.nv] = w;
+            self.nv += 1;
+        }
+    }
+}
+
 /// A thread's sink in the parallel pass: `f` and `torque` are its atoms `first..end`. Terms for its deferred
 /// atoms and for atoms beyond `end` (a pair's j is above its owner) are kept in the share as additions
 /// (`a - b` is `a + (-b)` in IEEE arithmetic, so a kept `-b` added later gives the same bits).
@@ -954,6 +1025,20 @@ impl Split {
                     self.deferred[j] = true;
                 }
             }
+        }
+        self.interior.clear();
+        for w in self.bounds.windows(2) {
+            let (a0, a1) = (w[0], w[1]);
+            let plain = |i: usize| !self.deferred[i] && (list.start[i]..list.start[i + 1]).all(|p| list.shift[p] != NO_SHIFT || (a0..a1).contains(&(list.j[p] as usize)) && !self.deferred[list.j[p] as usize]);
+            let (mut best, mut run) = ((a0, a0), a0);
+            for i in a0..a1 {
+                if !plain(i) {
+                    run = i + 1;
+                } else if i + 1 - run > best.1 - best.0 {
+                    best = (run, i + 1);
+                }
+            }
+            self.interior.push(best);
         }
         self.nanos.clear();
         self.nanos.resize(nt, 0);
