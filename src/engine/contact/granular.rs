@@ -396,7 +396,7 @@ impl PairGranular {
     fn compute_serial(&self, atoms: &mut Atoms, list: &mut PairList, scratch: &mut PairScratch, dt: f64, history_update: bool) -> f64 {
         prepare_atoms(&atoms.x, &atoms.radius, &mut atoms.f, &mut atoms.torque, &mut scratch.packed);
         let rows = Rows { start: &list.start, j: &list.j, shift: &list.shift, shifts: &list.shifts };
-        let k = self.separations(&scratch.packed, &list.owner, &rows, 0..list.j.len(), &mut list.touch, &mut scratch.touching);
+        let k = self.separations(&scratch.packed, &list.owner, &rows, 0..list.j.len(), &mut list.touch, &mut list.history, &mut scratch.touching);
         let Atoms { x, v, f, omega, torque, radius, rmass, kind, .. } = atoms;
         let state = State { packed: &scratch.packed, x, v, omega, radius, rmass, kind };
         let mut sink = AddTo { f, torque, virial: 0.0 };
@@ -462,7 +462,7 @@ impl PairGranular {
                 };
                 let (a0, a1) = (bounds[t], bounds[t + 1]);
                 let pairs = rows.start[a0]..rows.start[a1];
-                let k = self.separations(packed, owner, &rows, pairs.clone(), touch, tp);
+                let k = self.separations(packed, owner, &rows, pairs.clone(), touch, hist, tp);
                 let mut share = shares[t].lock().unwrap_or_else(|e| e.into_inner());
                 let share = &mut *share;
                 share.cross.clear();
@@ -532,19 +532,20 @@ impl PairGranular {
     }
 
     /// The first sweep over the pairs `pairs` (whole rows): writes the touching pairs to the front of `tp` and
-    /// returns how many; lowers the touch flag of those found apart. On lanes when
+    /// returns how many; sets each pair's touch flag and clears the history of the pairs that stopped touching
+    /// (so a pair not touching always holds a zero history). On lanes when
     /// `init` allowed it (same pairs found), else pair by pair.
     #[allow(clippy::too_many_arguments)]
-    fn separations(&self, packed: &[Packed], owner: &[u32], rows: &Rows, pairs: std::ops::Range<usize>, touch: &mut [bool], tp: &mut [u32]) -> usize {
+    fn separations(&self, packed: &[Packed], owner: &[u32], rows: &Rows, pairs: std::ops::Range<usize>, touch: &mut [bool], hist: &mut [History], tp: &mut [u32]) -> usize {
         assert!(packed.len() == rows.start.len() - 1, "packed rows out of step with the list");
         #[cfg(target_arch = "x86_64")]
         if self.sweep_lanes {
-            let tail = |from: usize, k: usize, touch: &mut [bool], tp: &mut [u32]| separations_scalar(packed, owner, rows, pairs.clone(), from, k, touch, tp);
+            let tail = |from: usize, k: usize, touch: &mut [bool], hist: &mut [History], tp: &mut [u32]| separations_scalar(packed, owner, rows, pairs.clone(), from, k, touch, hist, tp);
             // SAFETY: the processor has AVX2 (`init` checked); partners and owners index the atoms (`compute`
             // checked the list against them, `seal` every partner and owner) and `packed` holds one row per atom.
-            return unsafe { super::separation_lanes::separations4(packed, owner, rows, pairs.clone(), touch, tp, tail) };
+            return unsafe { super::separation_lanes::separations4(packed, owner, rows, pairs.clone(), touch, hist, tp, tail) };
         }
-        separations_scalar(packed, owner, rows, pairs.clone(), pairs.start, 0, touch, tp)
+        separations_scalar(packed, owner, rows, pairs.clone(), pairs.start, 0, touch, hist, tp)
     }
 
     /// `contacts`, compiled for AVX2 when the processor has it (each lane operation is then one instruction).
@@ -586,8 +587,8 @@ impl PairGranular {
                 let c = [ci(0), ci(1), ci(2), ci(3)];
                 let at = |a: &[Vec3], idx: &[usize; 4], d: usize| L4::from_fn(|l| State::get(a, idx[l])[d]);
                 let at3 = |a: &[Vec3], idx: &[usize; 4]| [at(a, idx, 0), at(a, idx, 1), at(a, idx, 2)];
-                // A pair that was apart starts from zero history (`touching_contact`).
-                let hp = |l: usize| if State::get(touch, p[l] - base) { State::get(hist, p[l] - base) } else { [0.0; 3] };
+                // A pair that was apart holds a zero history (`separations` cleared it).
+                let hp = |l: usize| State::get(hist, p[l] - base);
                 let hv = [hp(0), hp(1), hp(2), hp(3)];
                 let h = |d: usize| L4::from_fn(|l| hv[l][d]);
                 let inp = lanes::Inputs {
@@ -613,7 +614,6 @@ impl PairGranular {
                 let (out, new_hist) = lanes::contacts4(&inp, dt, history_update);
                 for l in 0..4 {
                     hist[p[l] - base] = new_hist[l];
-                    touch[p[l] - base] = true;
                     sink.take(i[l], p[l], State::get(rows.j, p[l]) as usize, State::get(rows.shift, p[l]), &out[l]);
                 }
                 k += 4;
@@ -642,10 +642,7 @@ impl PairGranular {
     #[allow(clippy::too_many_arguments)]
     #[inline(always)]
     fn touching_contact(&self, s: &State, i: usize, j: usize, sh: &Vec3, h: &mut History, touch: &mut bool, dt: f64, history_update: bool) -> ContactOut {
-        if !*touch {
-            // Apart at the last evaluation: the history left in the slot is stale (see `separations`).
-            *h = [0.0; 3];
-        }
+        debug_assert!(*touch, "the separation sweep sets the flag of a touching pair");
         let g3 = |a: &[Vec3], k: usize| -> [f64; 3] {
             let v = State::get(a, k);
             [v[0], v[1], v[2]]
@@ -709,8 +706,6 @@ impl PairGranular {
         let k_t = c.kt;
         let damp_t = c.x_gamma_t * damp_normal_prefactor;
         let (fs1, fs2, fs3);
-        // Set for every touching pair, also without history: the parallel pass reads it as "touched now".
-        *touch = true;
         if self.use_history {
             let force_hist = c.tangential == Tangential::ForceHistory;
             if history_update {
@@ -820,25 +815,29 @@ struct Touching<'a> {
 
 /// The first sweep over the pairs `pairs` (whole rows), from pair `from` on with `k` touching pairs already
 /// found: writes the touching pairs to `tp[k..]` and returns the final count;
-/// lowers the touch flag (`touch`, slots from the range's first pair) of the pairs found apart.
+/// sets the touch flag (`touch`, slots from the range's first pair) of every pair to whether it touches, and
+/// clears the history (`hist`, same slots) of the pairs that touched and no longer do.
 #[allow(clippy::too_many_arguments)]
-fn separations_scalar(packed: &[Packed], owner: &[u32], rows: &Rows, pairs: std::ops::Range<usize>, from: usize, mut k: usize, touch: &mut [bool], tp: &mut [u32]) -> usize {
+fn separations_scalar(packed: &[Packed], owner: &[u32], rows: &Rows, pairs: std::ops::Range<usize>, from: usize, mut k: usize, touch: &mut [bool], hist: &mut [History], tp: &mut [u32]) -> usize {
     let base = pairs.start;
     let (jl, shl, shifts) = (rows.j, rows.shift, rows.shifts);
-    assert!(touch.len() >= pairs.end - base && tp.len() >= pairs.end - base && owner.len() >= pairs.end && jl.len() >= pairs.end && shl.len() >= pairs.end);
+    assert!(touch.len() >= pairs.end - base && hist.len() >= pairs.end - base && tp.len() >= pairs.end - base && owner.len() >= pairs.end && jl.len() >= pairs.end && shl.len() >= pairs.end);
     for p in from..pairs.end {
         let i = State::get(owner, p) as usize;
         let j = State::get(jl, p) as usize;
         let sh = shifts[State::get(shl, p) as usize];
         let t = apart_or_touching(&State::get(packed, i), &State::get(packed, j), &sh);
-        // SAFETY: k <= p - base < pairs' length <= touch.len(), tp.len() (asserted above).
+        // SAFETY: k <= p - base < pairs' length <= touch.len(), hist.len(), tp.len() (asserted above).
         unsafe {
             *tp.get_unchecked_mut(k) = p as u32;
-            // A pair found apart loses its history: its touch flag drops here, and the history is read
-            // as zero when it touches again (`touching_contact`), instead of being cleared now. No
-            // branch: whether a listed pair touches is a coin toss the predictor loses half the time
-            // (perf: with the branch and the clearing store this sweep took a third of the time).
-            *touch.get_unchecked_mut(p - base) &= t;
+            // A pair that stops touching loses its history now, so that a pair not touching always holds a zero
+            // history and the contact law reads it without testing the flag. The branch is on "touched and no
+            // longer does", a few pairs per step, not on whether a pair touches (a coin toss the predictor loses
+            // half the time: perf, that branch with a clearing store made this sweep a third of the step).
+            let was = std::mem::replace(touch.get_unchecked_mut(p - base), t);
+            if was & !t {
+                *hist.get_unchecked_mut(p - base) = [0.0; 3];
+            }
         }
         k += t as usize;
     }

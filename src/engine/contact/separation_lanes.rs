@@ -14,6 +14,7 @@
 use std::arch::x86_64::*;
 
 use super::granular::{Packed, Rows};
+use crate::engine::neighbor::History;
 use super::lanes::{rows4, shift_rows};
 
 /// For each 4-bit touching mask: the lanes that touch, in order, then padding (lane indices 0-3).
@@ -35,7 +36,7 @@ const COMPACT: [[u32; 4]; 16] = {
     t
 };
 
-/// For each 4-bit touching mask: the four touch-flag bytes to AND in (1 where the lane touches).
+/// For each 4-bit touching mask: the four touch-flag bytes (1 where the lane touches).
 const FLAGS: [u32; 16] = {
     let mut t = [0u32; 16];
     let mut m = 0;
@@ -54,19 +55,19 @@ const FLAGS: [u32; 16] = {
 
 /// The sweep over the pairs `pairs` (a whole number of rows: `rows.start` of the first and last row), on lanes
 /// for as many groups of four as there are, the rest by `scalar_tail(first_pair, k)` which must finish the
-/// range and return the final count. Writes the touching pairs to the front of `tp`,
-/// lowers the touch flag of the pairs found apart (`touch`, slots from the range's first pair), and returns how
-/// many touch.
+/// range and return the final count. Writes the touching pairs to the front of `tp`, sets the touch flag of
+/// every pair (`touch`, slots from the range's first pair) to whether it touches, clears the history (`hist`,
+/// same slots) of those that touched and no longer do, and returns how many touch.
 ///
 /// # Safety
 /// The processor must have AVX2. Every partner `rows.j[p]` and owner `owner[p]` of the range must index
-/// `packed`; `touch` and `tp` must hold the range's pairs.
+/// `packed`; `touch`, `hist` and `tp` must hold the range's pairs.
 #[target_feature(enable = "avx2")]
 #[allow(clippy::too_many_arguments)]
-pub(super) unsafe fn separations4(packed: &[Packed], owner: &[u32], rows: &Rows, pairs: std::ops::Range<usize>, touch: &mut [bool], tp: &mut [u32], scalar_tail: impl FnOnce(usize, usize, &mut [bool], &mut [u32]) -> usize) -> usize {
+pub(super) unsafe fn separations4(packed: &[Packed], owner: &[u32], rows: &Rows, pairs: std::ops::Range<usize>, touch: &mut [bool], hist: &mut [History], tp: &mut [u32], scalar_tail: impl FnOnce(usize, usize, &mut [bool], &mut [History], &mut [u32]) -> usize) -> usize {
     let base = pairs.start;
     let len = pairs.end - pairs.start;
-    assert!(touch.len() >= len && tp.len() >= len && owner.len() >= pairs.end && rows.j.len() >= pairs.end && rows.shift.len() >= pairs.end);
+    assert!(touch.len() >= len && hist.len() >= len && tp.len() >= len && owner.len() >= pairs.end && rows.j.len() >= pairs.end && rows.shift.len() >= pairs.end);
     let shifts = shift_rows(rows.shifts);
     let (jp, op, sp) = (rows.j.as_ptr(), owner.as_ptr(), rows.shift.as_ptr());
     let mut k = 0usize;
@@ -90,10 +91,19 @@ pub(super) unsafe fn separations4(packed: &[Packed], owner: &[u32], rows: &Rows,
         // overwrites the ones past the count (k + 4 <= p - base + 4 <= len).
         _mm_storeu_si128(tp.as_mut_ptr().add(k) as *mut __m128i, _mm_add_epi32(_mm_set1_epi32(p as i32), lanes));
         let flags = touch.as_mut_ptr().add(p - base) as *mut u32;
-        // A pair found apart loses its history: its flag drops (see `granular::separations`).
-        flags.write_unaligned(flags.read_unaligned() & FLAGS[m]);
+        // Each pair's flag says whether it touches now; a pair that touched and no longer does loses its
+        // history (a branch taken for a few pairs per step, see `granular::separations_scalar`).
+        let gone = flags.read_unaligned() & !FLAGS[m];
+        flags.write_unaligned(FLAGS[m]);
+        if gone != 0 {
+            for l in 0..4 {
+                if gone & (0xff << (8 * l)) != 0 {
+                    hist[p - base + l] = [0.0; 3];
+                }
+            }
+        }
         k += m.count_ones() as usize;
         p += 4;
     }
-    scalar_tail(p, k, touch, tp)
+    scalar_tail(p, k, touch, hist, tp)
 }
