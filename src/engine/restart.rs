@@ -204,7 +204,7 @@ pub fn encode_system(sys: &System, e: &mut Encoder) {
         e.u32(l.j[p]);
         e.u8(l.shift[p]);
         e.bool(l.touch[p]);
-        // A pair that is not touching may keep a stale history in its slot (the force loop reads it as zero).
+        // A pair that is not touching holds a zero history (the separation sweep clears it); written as zero regardless.
         e.f64s(if l.touch[p] { &l.history[p] } else { &[0.0; 3] });
     }
     for s in &l.shifts {
