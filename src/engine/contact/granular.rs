@@ -406,10 +406,10 @@ impl PairGranular {
     }
 
     /// The parallel pass: each thread takes a share of rows (`Split`) and runs both sweeps on it, adding each
-    /// result at once to its own atoms that no lower row reaches, and keeping the other terms in list order. The
-    /// caller then adds the kept terms: first those for atoms of higher shares (from lower rows, so first in the
-    /// serial order), share after share, then each share's own deferred terms, and continues the virial sum with
-    /// the other shares' terms. Every atom so receives its terms in the serial pass's order.
+    /// result at once to its own atoms that no lower row reaches, and keeping the other terms in list order. Then
+    /// each thread adds the kept terms to its own atoms: first those from lower shares' rows (first in the serial
+    /// order), share after share, then its own share's deferred terms; thread 0 meanwhile continues the virial
+    /// sum with the other shares' terms. Every atom so receives its terms in the serial pass's order.
     ///
     /// Most rows of a share (~90 % on the box) reach only its own atoms, none deferred: their contacts go to a
     /// sink without the per-contact tests (`Plain`), the rows before and after them to the one with the tests
@@ -500,32 +500,48 @@ impl PairGranular {
                 *nanos = began.elapsed().as_nanos() as u64;
             });
         }
-        // The serial finish, in the order of the serial pass for every atom.
-        let mut virial = 0.0;
+        // The finish, one pinned share per thread: an atom of share u receives the kept terms in the serial
+        // pass's order, first those of lower shares' rows (their `cross` lists, share after share), then its own
+        // share's `deferred` ones; thread u adds them to its own atoms, which are in its cache. Thread 0, whose
+        // atoms no lower share reaches, meanwhile continues the virial sum with the other shares' terms (one
+        // dependent addition per contact). Serial, the finish took 21 us per step on the box (two threads), half
+        // of it cross-core misses on the other share's atoms.
         let guards: Vec<_> = shares.iter().map(|m| m.lock().unwrap_or_else(|e| e.into_inner())).collect();
-        let add = |f: &mut [Vec3], torque: &mut [Vec3], e: &Term| {
-            let a = e.atom as usize;
-            f[a][0] += e.f[0];
-            f[a][1] += e.f[1];
-            f[a][2] += e.f[2];
-            torque[a][0] += e.t[0];
-            torque[a][1] += e.t[1];
-            torque[a][2] += e.t[2];
-        };
-        for g in &guards {
-            g.cross.iter().for_each(|e| add(f, torque, e));
-        }
-        for (t, g) in guards.iter().enumerate() {
-            g.deferred.iter().for_each(|e| add(f, torque, e));
-            if t == 0 {
-                virial = g.virial_sum;
-            } else {
-                for &w in &g.virial {
-                    virial += w;
+        let views: Vec<&Share> = guards.iter().map(|g| &**g).collect();
+        let virial = std::sync::Mutex::new(0.0f64);
+        {
+            let (pf, pt) = (crate::engine::pool::SharedMut::new(f), crate::engine::pool::SharedMut::new(torque));
+            pool.run_pinned(&|u| {
+                let (a0, a1) = (bounds[u], bounds[u + 1]);
+                // SAFETY: thread u alone writes atoms a0..a1 of f and torque (both of length n); shares are disjoint.
+                let (f, torque) = unsafe { (pf.chunk(a0, a1), pt.chunk(a0, a1)) };
+                let mut add = |e: &Term| {
+                    let a = e.atom as usize - a0;
+                    f[a][0] += e.f[0];
+                    f[a][1] += e.f[1];
+                    f[a][2] += e.f[2];
+                    torque[a][0] += e.t[0];
+                    torque[a][1] += e.t[1];
+                    torque[a][2] += e.t[2];
+                };
+                for g in &views[..u] {
+                    g.cross.iter().filter(|e| (a0..a1).contains(&(e.atom as usize))).for_each(&mut add);
                 }
-            }
+                views[u].deferred.iter().for_each(&mut add);
+                if u == 0 {
+                    let mut sum = views[0].virial_sum;
+                    for g in &views[1..] {
+                        for &w in &g.virial {
+                            sum += w;
+                        }
+                    }
+                    *virial.lock().unwrap_or_else(|e| e.into_inner()) = sum;
+                }
+            });
         }
+        let virial = virial.into_inner().unwrap_or_else(|e| e.into_inner());
         let nanos: Vec<u64> = guards.iter().map(|g| g.nanos).collect();
+        drop(views);
         drop(guards);
         scratch.split.rebalance(list, &nanos);
         virial
