@@ -114,6 +114,35 @@ pub fn format_i64(spec: &str, v: i64) -> Result<String, FormatError> {
     Ok(int(&s, v))
 }
 
+/// One conversion parsed once, for writing many values into a buffer (a dump's column): the same bytes as
+/// `format_f64` / `format_i64`, without parsing the specification or allocating per value.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Conv(Spec);
+
+impl Conv {
+    /// A floating-point conversion (`%e`, `%f`, `%g` and their variants).
+    pub fn float(spec: &str) -> Result<Conv, FormatError> {
+        whole_spec(spec, b"eEfFgG").map(Conv)
+    }
+    /// An integer conversion (`%d`, `%i`).
+    pub fn int(spec: &str) -> Result<Conv, FormatError> {
+        whole_spec(spec, b"di").map(Conv)
+    }
+    /// Appends `v` formatted (a float conversion).
+    pub fn push_f64(&self, out: &mut String, v: f64) {
+        float_into(&self.0, v, out);
+    }
+    /// Appends `v` formatted (an integer conversion).
+    pub fn push_i64(&self, out: &mut String, v: i64) {
+        let s = &self.0;
+        if s.width == 0 && s.precision.is_none() && !s.plus && !s.space {
+            let _ = write!(out, "{v}");
+        } else {
+            out.push_str(&int(s, v));
+        }
+    }
+}
+
 /// `%.{precision}g`, e.g. `g(x, 6)` is C's `%g` of dumps and `g(x, 15)` the `%.15g` of `${eq}`.
 pub fn g(v: f64, precision: usize) -> String {
     let s = Spec { left: false, plus: false, space: false, zero: false, alt: false, width: 0, precision: Some(precision), conv: b'g' };
@@ -215,6 +244,101 @@ fn strip_zeros(m: &mut String) {
         if m.ends_with('.') {
             m.pop();
         }
+    }
+}
+
+/// A fixed buffer for one `{:.*e}` conversion, so that the common conversions allocate nothing.
+struct Digits {
+    buf: [u8; 64],
+    len: usize,
+}
+
+impl std::fmt::Write for Digits {
+    fn write_str(&mut self, s: &str) -> std::fmt::Result {
+        let end = self.len + s.len();
+        if end > self.buf.len() {
+            return Err(std::fmt::Error);
+        }
+        self.buf[self.len..end].copy_from_slice(s.as_bytes());
+        self.len = end;
+        Ok(())
+    }
+}
+
+/// `float` appended to `out`. Without a width (every dump and thermo default), `%e` and `%g` come from one
+/// exact `{:.*e}` conversion into a stack buffer: `%g`'s fixed form has the same digits as its `%e` form (both
+/// round the value at the same decimal place, 10^(X-P+1); when rounding carries to 10^X both give 10^X), so
+/// the point is placed in those digits instead of converting the value a second time with `{:.*}`.
+fn float_into(s: &Spec, v: f64, out: &mut String) {
+    let a = v.abs();
+    let prec = s.precision.unwrap_or(6);
+    let conv = s.conv.to_ascii_lowercase();
+    if s.width != 0 || !a.is_finite() || conv == b'f' || prec > 40 {
+        out.push_str(&float(s, v));
+        return;
+    }
+    let digits_prec = if conv == b'e' { prec } else { prec.max(1) - 1 };
+    let mut d = Digits { buf: [0; 64], len: 0 };
+    if write!(d, "{:.*e}", digits_prec, a).is_err() {
+        out.push_str(&float(s, v));
+        return;
+    }
+    // SAFETY of the unwraps below: `{:.*e}` writes ASCII "D[.DDD]e[-]X".
+    let text = std::str::from_utf8(&d.buf[..d.len]).unwrap_or("0e0");
+    let (m, e) = text.split_once('e').unwrap_or((text, "0"));
+    let x: i32 = e.parse().unwrap_or(0);
+    let upper = s.conv.is_ascii_uppercase();
+    if v.is_sign_negative() {
+        out.push('-');
+    } else if s.plus {
+        out.push('+');
+    } else if s.space {
+        out.push(' ');
+    }
+    if conv == b'e' {
+        out.push_str(m);
+        if s.alt && prec == 0 {
+            out.push('.');
+        }
+        push_exponent(out, x, upper);
+        return;
+    }
+    let p = prec.max(1) as i64;
+    if (x as i64) < p && x >= -4 {
+        // Fixed: the P digits of m with the point after the (X+1)-th, or "0." and -X-1 zeros before them.
+        let (lead, rest) = m.split_at(1);
+        let rest = rest.strip_prefix('.').unwrap_or(rest);
+        if x >= 0 {
+            let (int_rest, frac) = rest.split_at((x as usize).min(rest.len()));
+            out.push_str(lead);
+            out.push_str(int_rest);
+            let frac = if s.alt { frac } else { frac.trim_end_matches('0') };
+            if s.alt || !frac.is_empty() {
+                out.push('.');
+                out.push_str(frac);
+            }
+        } else {
+            // The leading digit of a value below 1 is not zero, so the fraction never trims to nothing.
+            out.push_str("0.");
+            out.extend(std::iter::repeat_n('0', (-x - 1) as usize));
+            out.push_str(lead);
+            out.push_str(if s.alt { rest } else { rest.trim_end_matches('0') });
+        }
+    } else if s.alt && x as i64 == p && exponent_of(a) as i64 == p - 1 {
+        out.push_str("1.");
+        push_exponent(out, x, upper);
+    } else {
+        if s.alt {
+            out.push_str(m);
+            if !m.contains('.') {
+                out.push('.');
+            }
+        } else if m.contains('.') {
+            out.push_str(m.trim_end_matches('0').trim_end_matches('.'));
+        } else {
+            out.push_str(m);
+        }
+        push_exponent(out, x, upper);
     }
 }
 
@@ -483,5 +607,71 @@ mod tests {
         assert_eq!(shortest(1.0344619750976562), "1.0344619750976562");
         assert_eq!(shortest(-f64::NAN), "-nan");
         assert_eq!(shortest(f64::INFINITY), "inf");
+    }
+
+    /// The fast path of `Conv` (one `{:.*e}` conversion into a stack buffer) against glibc's own `snprintf`, the
+    /// printf LAMMPS calls, on 20,000 values per conversion: random bit patterns over the whole finite range,
+    /// decimal fractions, values next to powers of ten (where %g switches notation and rounding carries) and
+    /// halfway cases, both signs and zeros.
+    #[cfg(all(target_os = "linux", target_env = "gnu"))]
+    #[test]
+    fn conv_matches_glibc_snprintf() {
+        use std::ffi::{c_char, c_int, CString};
+        extern "C" {
+            fn snprintf(buf: *mut c_char, n: usize, fmt: *const c_char, ...) -> c_int;
+        }
+        let glibc = |spec: &str, v: f64| -> String {
+            let f = CString::new(spec).unwrap();
+            let mut buf = vec![0u8; 512];
+            // SAFETY: the buffer holds 512 bytes, the format takes one double.
+            let n = unsafe { snprintf(buf.as_mut_ptr() as *mut c_char, buf.len(), f.as_ptr(), v) };
+            buf.truncate(n as usize);
+            String::from_utf8(buf).unwrap()
+        };
+        let mut state = 0x2545_f491_4f6c_dd1du64;
+        let mut next = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            state
+        };
+        let mut values = vec![0.0, -0.0, 1.0, 0.5, 9.5, 99.5, 999999.5, 0.0001, 0.00001, 1e16, 1e17, 123456789.0];
+        for _ in 0..5000 {
+            let bits = next();
+            let v = f64::from_bits(bits);
+            if v.is_finite() {
+                values.push(v);
+            }
+            values.push((next() % 2_000_001) as f64 / 1000.0 - 1000.0);
+            let p = 10f64.powi((next() % 40) as i32 - 20);
+            let ulps = (next() % 5) as i64 - 2;
+            values.push(f64::from_bits((p.to_bits() as i64 + ulps) as u64));
+            values.push((9.5 + (next() % 1000) as f64) * 10f64.powi((next() % 20) as i32 - 10));
+        }
+        let specs = ["%g", "%.17g", "%.15g", "%.3g", "%.1g", "%.0g", "%#g", "%#.17g", "%#.3g", "%G", "%+g", "% g", "%e", "%.16e", "%-1.16e", "%.0e", "%#.0e", "%E", "%.3e", "%+.5e"];
+        let mut out = String::new();
+        for spec in specs {
+            let c = Conv::float(spec).unwrap();
+            for &v in &values {
+                out.clear();
+                c.push_f64(&mut out, v);
+                let want = glibc(spec, v);
+                assert_eq!(out, want, "{spec} of {v:e} ({:#x})", v.to_bits());
+                assert_eq!(format_f64(spec, v).unwrap(), want, "format_f64 {spec} of {v:e}");
+            }
+        }
+        for spec in ["%d", "%5d", "%-5d", "%+d", "%.3d", "%i"] {
+            let c = Conv::int(spec).unwrap();
+            for v in [0i64, 1, -1, 42, -42, 123456, i64::MAX, i64::MIN] {
+                out.clear();
+                c.push_i64(&mut out, v);
+                let f = CString::new(spec.replace('d', "lld").replace('i', "lli")).unwrap();
+                let mut buf = vec![0u8; 64];
+                // SAFETY: the buffer holds 64 bytes, the format takes one long long.
+                let n = unsafe { snprintf(buf.as_mut_ptr() as *mut c_char, buf.len(), f.as_ptr(), v) };
+                buf.truncate(n as usize);
+                assert_eq!(out, String::from_utf8(buf).unwrap(), "{spec} of {v}");
+            }
+        }
     }
 }

@@ -184,7 +184,15 @@ impl DumpCustom {
     /// name and renamed, so a crash never leaves a torn snapshot that looks whole.
     pub fn write(&mut self, sys: &System, groupbit: u32) -> Result<(), DumpError> {
         let step = sys.step;
-        let fmts = self.formats()?;
+        // Each column's conversion parsed once per write (it was parsed, and its text allocated, per value: a
+        // %.17g dump of the full box took 45 ms against lmp's 11).
+        let convs: Vec<cfmt::Conv> = self
+            .formats()?
+            .iter()
+            .zip(&self.fields)
+            .map(|(f, field)| if field.is_int() { cfmt::Conv::int(f) } else { cfmt::Conv::float(f) })
+            .collect::<Result<_, _>>()
+            .map_err(|e| DumpError::Format(e.to_string()))?;
         let a = &sys.atoms;
         let mut idx: Vec<usize> = (0..a.len()).filter(|&i| a.mask[i] & groupbit != 0).collect();
         if self.sort_id {
@@ -223,12 +231,10 @@ impl DumpCustom {
                     Field::Diameter => Value::Float(2.0 * a.radius[i]),
                     Field::Mass => Value::Float(a.rmass[i]),
                 };
-                let s = match val {
-                    Value::Int(v) => cfmt::format_i64(&fmts[c], v),
-                    Value::Float(v) => cfmt::format_f64(&fmts[c], v),
+                match val {
+                    Value::Int(v) => convs[c].push_i64(&mut buf, v),
+                    Value::Float(v) => convs[c].push_f64(&mut buf, v),
                 }
-                .map_err(|e| DumpError::Format(e.to_string()))?;
-                buf.push_str(&s);
                 if c + 1 < self.fields.len() {
                     buf.push(' ');
                 }
