@@ -36,6 +36,10 @@ pub struct WallGranRegion {
 }
 
 /// Per-atom contact counts, face ids and shear vectors, borrowed for a restart file.
+/// Culled atoms per task of the parallel wall pass: small enough to even out the threads, large enough that taking
+/// a task (one atomic increment) costs nothing next to it.
+const WALL_CHUNK: usize = 64;
+
 pub type WallHistory<'a> = (&'a [usize], &'a [[usize; 3]], &'a [[[f64; 3]; 3]]);
 
 #[derive(Debug, thiserror::Error)]
@@ -161,7 +165,8 @@ impl WallGranRegion {
         result
     }
 
-    /// The culled atoms shared between threads (thread t takes the t-th part of `near`, so its atoms are its own).
+    /// The culled atoms shared between threads in chunks of `WALL_CHUNK` (each atom in one chunk, so its state is
+    /// its chunk's alone).
     #[allow(clippy::type_complexity)]
     fn post_force_parallel(&self, atoms: &mut Atoms, groupbit: u32, dt: f64, history_update: bool, near: &[u32], state: &mut (Vec<usize>, Vec<[usize; 3]>, Vec<[[f64; 3]; 3]>)) -> Result<(), WallError> {
         use crate::engine::pool::{pool, SharedMut};
@@ -170,10 +175,14 @@ impl WallGranRegion {
         let (pf, pt) = (SharedMut::new(f), SharedMut::new(torque));
         let (pn, pw, ph) = (SharedMut::new(&mut state.0), SharedMut::new(&mut state.1), SharedMut::new(&mut state.2));
         let failed = std::sync::atomic::AtomicBool::new(false);
-        let nt = pool().threads();
-        pool().run_pinned(&|t| {
+        // Chunks of the culled atoms taken by whichever thread is free: the work per atom varies along `near`
+        // (contacts, region tests), and equal halves left one thread waiting 47 us per step for the other on the
+        // smooth cylinder's tap. Each atom's force, torque and wall slots are its own, so who computes which chunk
+        // changes no bit.
+        let chunks = near.len().div_ceil(WALL_CHUNK);
+        pool().run(chunks, &|c| {
             let mut buf = [Contact::default(); CMAX];
-            for &i in &near[near.len() * t / nt..near.len() * (t + 1) / nt] {
+            for &i in &near[c * WALL_CHUNK..((c + 1) * WALL_CHUNK).min(near.len())] {
                 let i = i as usize;
                 if mask[i] & groupbit == 0 {
                     continue;
