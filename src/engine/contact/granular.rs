@@ -127,7 +127,7 @@ struct Share {
     deferred: Vec<Term>,
     virial: Vec<f64>,
     virial_sum: f64,
-    /// What this share's sweeps took in the last pass (ns), for `Split::rebalance`.
+    /// When this share's sweeps ended in the last pass, in ns from the section's start, for `Split::rebalance`.
     nanos: u64,
 }
 
@@ -455,8 +455,10 @@ impl PairGranular {
                 (hist, touch, tp) = (h1, t1, p1);
             }
             let (pf, pt) = (crate::engine::pool::SharedMut::new(f), crate::engine::pool::SharedMut::new(torque));
+            // Each share's time counts from the section's start, not from when its thread picked it up: the
+            // threads should finish together, and a worker that starts late (it was yielding) needs less work.
+            let began = std::time::Instant::now();
             pool.run_pinned(&|t| {
-                let began = std::time::Instant::now();
                 let Some((hist, touch, tp)) = jobs[t].lock().unwrap_or_else(|e| e.into_inner()).take() else {
                     return;
                 };
