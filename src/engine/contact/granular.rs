@@ -88,7 +88,7 @@ struct Split {
     /// Where each share after the first starts, as a fraction of the list's pairs (one per cut), kept across
     /// rebuilds: the work's density along the list changes slowly.
     cuts: Vec<f64>,
-    /// Nanoseconds each share took, summed over the `timed` passes since the split was made.
+    /// When each share finished (ns from the sweep section's start), summed over the `timed` passes since the split was made.
     nanos: Vec<u64>,
     timed: u32,
     policy: Rebalance,
@@ -878,25 +878,33 @@ struct AddTo<'a> {
 impl Sink for AddTo<'_> {
     #[inline(always)]
     fn take(&mut self, i: usize, _p: usize, j: usize, shift: u8, c: &ContactOut) {
-        let (f, torque) = (&mut *self.f, &mut *self.torque);
-        f[i][0] += c.f[0];
-        f[i][1] += c.f[1];
-        f[i][2] += c.f[2];
-        torque[i][0] -= c.ti[0];
-        torque[i][1] -= c.ti[1];
-        torque[i][2] -= c.ti[2];
-        if shift == NO_SHIFT {
-            f[j][0] -= c.f[0];
-            f[j][1] -= c.f[1];
-            f[j][2] -= c.f[2];
-            torque[j][0] -= c.tj[0];
-            torque[j][1] -= c.tj[1];
-            torque[j][2] -= c.tj[2];
-            self.virial += c.virial;
-        } else {
-            // Image pair: j's side is its own list entry (LAMMPS tallies half the virial per side).
-            self.virial += 0.5 * c.virial;
-        }
+        self.virial += add_terms(self.f, self.torque, i, j, 0, shift == NO_SHIFT, c);
+    }
+}
+
+/// Adds one contact's terms to its owner `i` and, for a pair not through a periodic image (`direct`), to its
+/// partner `j`: force on i, minus on j, the torque terms subtracted from both; the slices start at atom `first`.
+/// Returns the pair's virial term: an image pair's j side is its own list entry, so it tallies half (as LAMMPS).
+#[inline(always)]
+fn add_terms(f: &mut [Vec3], torque: &mut [Vec3], i: usize, j: usize, first: usize, direct: bool, c: &ContactOut) -> f64 {
+    let i = i - first;
+    f[i][0] += c.f[0];
+    f[i][1] += c.f[1];
+    f[i][2] += c.f[2];
+    torque[i][0] -= c.ti[0];
+    torque[i][1] -= c.ti[1];
+    torque[i][2] -= c.ti[2];
+    if direct {
+        let j = j - first;
+        f[j][0] -= c.f[0];
+        f[j][1] -= c.f[1];
+        f[j][2] -= c.f[2];
+        torque[j][0] -= c.tj[0];
+        torque[j][1] -= c.tj[1];
+        torque[j][2] -= c.tj[2];
+        c.virial
+    } else {
+        0.5 * c.virial
     }
 }
 
@@ -915,26 +923,7 @@ struct Plain<'a, const SUM: bool> {
 impl<const SUM: bool> Sink for Plain<'_, SUM> {
     #[inline(always)]
     fn take(&mut self, i: usize, _p: usize, j: usize, shift: u8, c: &ContactOut) {
-        let (f, torque) = (&mut *self.f, &mut *self.torque);
-        let i = i - self.first;
-        f[i][0] += c.f[0];
-        f[i][1] += c.f[1];
-        f[i][2] += c.f[2];
-        torque[i][0] -= c.ti[0];
-        torque[i][1] -= c.ti[1];
-        torque[i][2] -= c.ti[2];
-        let w = if shift == NO_SHIFT {
-            let j = j - self.first;
-            f[j][0] -= c.f[0];
-            f[j][1] -= c.f[1];
-            f[j][2] -= c.f[2];
-            torque[j][0] -= c.tj[0];
-            torque[j][1] -= c.tj[1];
-            torque[j][2] -= c.tj[2];
-            c.virial
-        } else {
-            0.5 * c.virial
-        };
+        let w = add_terms(self.f, self.torque, i, j, self.first, shift == NO_SHIFT, c);
         if SUM {
             self.virial_sum += w;
         } else {
