@@ -19,16 +19,20 @@ fn same_bits(deck: &str, data: &str, steps: &str, min_files: usize) {
 
 /// `same_bits` for a deck anywhere (`deck`: its path).
 fn same_bits_of(deck: &Path, data: &str, steps: &str, min_files: usize) {
+    same_bits_with(deck, data, steps, min_files, &[("1", "auto"), ("2", "auto"), ("1", "scalar"), ("2", "scalar")]);
+}
+
+/// `same_bits_of` over the given (thread count, kernel) variants, the first being the reference.
+fn same_bits_with(deck: &Path, data: &str, steps: &str, min_files: usize, variants: &[(&str, &str)]) {
     let root = common::root();
     let dir = tempfile::tempdir().unwrap();
     let mut outs = Vec::new();
     let mut thermo = Vec::new();
-    let variants = [("1", "auto"), ("2", "auto"), ("1", "scalar"), ("2", "scalar")];
-    for (t, kernel) in variants {
+    for &(t, kernel) in variants {
         let out = dir.path().join(format!("t{t}-{kernel}"));
         let mut cmd = common::sablier();
         cmd.args(["--threads", t]).env("SABLIER_KERNEL", kernel);
-        if (t, kernel) == ("2", "scalar") {
+        if (t, kernel) == ("2", "scalar") || t == "3" {
             // The split between the threads moves by measured time in real runs; here it moves at random every
             // seven passes, so that the bits are checked for many splits, not one.
             cmd.env("SABLIER_REBALANCE", "shuffle");
@@ -65,6 +69,13 @@ fn same_bits_of(deck: &Path, data: &str, steps: &str, min_files: usize) {
 #[test]
 fn periodic_box_is_bit_identical_on_one_and_two_threads() {
     same_bits("box.in", "reference/configs/box_poly.data", "1250", 26);
+}
+
+/// Three shares (more threads than this machine's two cores, so the pool's workers yield): terms crossing from
+/// two lower shares, the lanes kernel, and cuts moved at random every seven passes.
+#[test]
+fn periodic_box_is_bit_identical_on_one_and_three_threads_with_moving_cuts() {
+    same_bits_with(&common::root().join("tests/decks/box.in"), "reference/configs/box_poly.data", "300", 6, &[("1", "auto"), ("3", "auto")]);
 }
 
 #[test]

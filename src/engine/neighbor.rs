@@ -40,7 +40,8 @@ impl NeighborSettings {
     }
 }
 
-/// One stored tangential history: the displacement vector and whether the pair touched.
+/// One stored tangential history: the shear displacement vector (whether the pair touched is `PairList::touch`;
+/// a pair not touching holds zero).
 pub type History = [f64; 3];
 
 /// The half list in compressed rows: pairs of owner `i` are `start[i]..start[i+1]`.

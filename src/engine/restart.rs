@@ -350,8 +350,12 @@ pub fn decode_system(d: &mut Decoder) -> Result<(System, RunState), RestartError
     for _ in 0..np {
         list.j.push(d.u32()?);
         list.shift.push(d.u8()?);
-        list.touch.push(d.bool()?);
-        list.history.push(d.f64_3()?);
+        let touch = d.bool()?;
+        let h = d.f64_3()?;
+        list.touch.push(touch);
+        // A pair not touching holds zero history (the contact law reads the slot without testing the flag);
+        // this writer stores zero there, and a file from elsewhere is held to it too.
+        list.history.push(if touch { h } else { [0.0; 3] });
     }
     for s in list.shifts.iter_mut() {
         *s = read_vec3(d)?;

@@ -74,8 +74,8 @@ impl Clone for PairScratch {
 /// pair counts are not equal work (a touching pair costs the contact law, an apart one only the separation test,
 /// and the packing is denser at the bottom); measured on the relaxation of the shipped box, equal counts left the
 /// second thread 19 % longer than the first. Where the cut falls changes no result: every atom receives its
-/// terms in the serial order for any split (tests/threads.rs runs with `SABLIER_REBALANCE=shuffle`, which moves
-/// the cut at random every few passes).
+/// terms in the serial order for any split (tests/threads.rs runs its two-thread scalar variant and a three-thread
+/// one with `SABLIER_REBALANCE=shuffle`, which moves the cuts at random every few passes).
 #[derive(Clone, Debug, Default)]
 struct Split {
     /// The list generation and thread count this split was made for.
@@ -118,7 +118,7 @@ struct Term {
     t: [f64; 3],
 }
 
-/// What one thread of the parallel pass leaves for the serial finish, in its list order: the terms for other
+/// What one thread of the parallel pass leaves for the finish, in its list order: the terms for other
 /// threads' atoms (`cross`) and for its own deferred atoms (`deferred`), and its virial terms (thread 0 sums
 /// its own in `virial_sum`, the others' follow in order).
 #[derive(Debug, Default)]
@@ -650,7 +650,7 @@ impl PairGranular {
             let i = owner[p] as usize;
             let j = rows.j[p] as usize;
             let sh = rows.shifts[rows.shift[p] as usize];
-            let c = self.touching_contact(state, i, j, &sh, &mut hist[p - base], &mut touch[p - base], dt, history_update);
+            let c = self.touching_contact(state, i, j, &sh, &mut hist[p - base], touch[p - base], dt, history_update);
             sink.take(i, p, j, rows.shift[p], &c);
         }
     }
@@ -659,8 +659,9 @@ impl PairGranular {
     /// same operations give the same bits, and it is cheaper than storing it).
     #[allow(clippy::too_many_arguments)]
     #[inline(always)]
-    fn touching_contact(&self, s: &State, i: usize, j: usize, sh: &Vec3, h: &mut History, touch: &mut bool, dt: f64, history_update: bool) -> ContactOut {
-        debug_assert!(*touch, "the separation sweep sets the flag of a touching pair");
+    fn touching_contact(&self, s: &State, i: usize, j: usize, sh: &Vec3, h: &mut History, touched: bool, dt: f64, history_update: bool) -> ContactOut {
+        // `touched`: the flag the separation sweep set (a pair not touching before holds zero history).
+        debug_assert!(touched, "the separation sweep sets the flag of a touching pair");
         let g3 = |a: &[Vec3], k: usize| -> [f64; 3] {
             let v = State::get(a, k);
             [v[0], v[1], v[2]]

@@ -54,8 +54,8 @@ const FLAGS: [u32; 16] = {
 };
 
 /// The sweep over the pairs `pairs` (a whole number of rows: `rows.start` of the first and last row), on lanes
-/// for as many groups of four as there are, the rest by `scalar_tail(first_pair, k)` which must finish the
-/// range and return the final count. Writes the touching pairs to the front of `tp`, sets the touch flag of
+/// for as many groups of four as there are, the rest by `scalar_tail(first_pair, k, touch, hist, tp)` which must
+/// finish the range and return the final count. Writes the touching pairs to the front of `tp`, sets the touch flag of
 /// every pair (`touch`, slots from the range's first pair) to whether it touches, clears the history (`hist`,
 /// same slots) of those that touched and no longer do, and returns how many touch.
 ///

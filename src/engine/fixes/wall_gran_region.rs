@@ -35,11 +35,11 @@ pub struct WallGranRegion {
     near: Option<Vec<u32>>,
 }
 
-/// Per-atom contact counts, face ids and shear vectors, borrowed for a restart file.
 /// Culled atoms per task of the parallel wall pass: small enough to even out the threads, large enough that taking
 /// a task (one atomic increment) costs nothing next to it.
 const WALL_CHUNK: usize = 64;
 
+/// Per-atom contact counts, face ids and shear vectors, borrowed for a restart file.
 pub type WallHistory<'a> = (&'a [usize], &'a [[usize; 3]], &'a [[[f64; 3]; 3]]);
 
 #[derive(Debug, thiserror::Error)]
