@@ -7,6 +7,10 @@ use super::move_free;
 use super::move_origin::MoveOrigin;
 use crate::engine::atoms::Atoms;
 use crate::engine::domain::Domain;
+use crate::engine::Vec3;
+
+/// Below this many moving atoms the loop is shorter than a parallel section's start.
+const PARALLEL_MIN_MEMBERS: usize = 1024;
 
 #[derive(Clone, Debug)]
 pub struct MoveVariable {
@@ -21,8 +25,8 @@ impl MoveVariable {
     }
 
     /// `values` holds the six evaluated variables (only entries marked in `given` are read). Visits the group's
-    /// atoms from the origin's member list (the base: a few thousand atoms, serial), or tests every atom's mask
-    /// when the list is not current.
+    /// atoms from the origin's member list (the base and walls: thousands of atoms, shared between threads above
+    /// `PARALLEL_MIN_MEMBERS`), or tests every atom's mask when the list is not current.
     pub fn initial_integrate(&self, atoms: &mut Atoms, domain: &Domain, groupbit: u32, dt: f64, values: &[f64; 6]) {
         let (dtf, dtv) = (0.5 * dt, dt);
         let n = atoms.len();
@@ -36,9 +40,9 @@ impl MoveVariable {
         };
         let Atoms { x, v, f, rmass, tag, .. } = atoms;
         let x0 = self.origin.slots(tag);
-        for &i in members {
-            let i = i as usize;
-            let (x, v) = (&mut x[i], &mut v[i]);
+        // One atom's update: it reads and writes only that atom's entries, so any split of the members gives the
+        // same bits.
+        let one = |i: usize, x: &mut Vec3, v: &mut Vec3| {
             let xold = *x;
             let x0 = x0.get(i, xold);
             for d in 0..3 {
@@ -56,7 +60,29 @@ impl MoveVariable {
                 }
             }
             domain.remap_near(x, &xold);
+        };
+        let pool = crate::engine::pool::pool();
+        if members.len() < PARALLEL_MIN_MEMBERS || pool.threads() <= 1 {
+            for &i in members {
+                let i = i as usize;
+                one(i, &mut x[i], &mut v[i]);
+            }
+            return;
         }
+        // Serial, this loop was 4.8 % of a one-thread tap step on the cylinder of spheres (its walls move with
+        // the base) and all of it waited for by the other thread.
+        assert!(members.iter().all(|&i| (i as usize) < x.len() && (i as usize) < v.len()), "fix move members out of range");
+        let (px, pv) = (crate::engine::pool::SharedMut::new(x), crate::engine::pool::SharedMut::new(v));
+        let nt = pool.threads();
+        pool.run_pinned(&|t| {
+            for &i in &members[members.len() * t / nt..members.len() * (t + 1) / nt] {
+                let i = i as usize;
+                // SAFETY: the members are distinct atoms (slots of one group, increasing), checked in range above,
+                // and the threads take disjoint parts of the list, so atom i's x and v are this thread's alone.
+                let (x, v) = unsafe { (&mut px.chunk(i, i + 1)[0], &mut pv.chunk(i, i + 1)[0]) };
+                one(i, x, v);
+            }
+        });
     }
 
     /// Second half-kick for the dimensions no variable controls.
