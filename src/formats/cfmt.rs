@@ -206,15 +206,6 @@ fn count_specs(mut rest: &str) -> usize {
     n
 }
 
-/// Mantissa digits and decimal exponent of `a >= 0` rounded to `prec` digits after the point.
-fn sci(a: f64, prec: usize) -> (String, i32) {
-    let s = format!("{:.*e}", prec, a);
-    match s.split_once('e') {
-        Some((m, e)) => (m.to_string(), e.parse().unwrap_or(0)),
-        None => (s, 0),
-    }
-}
-
 /// Decimal exponent of the first significant digit of `a > 0`, before any rounding to a precision
 /// (the shortest round-trip digits never cross a power of ten the value itself does not reach).
 fn exponent_of(a: f64) -> i32 {
@@ -235,18 +226,6 @@ fn push_exponent(out: &mut String, e: i32, upper: bool) {
     let _ = write!(out, "{:02}", e.unsigned_abs());
 }
 
-/// Removes trailing zeros of the fraction and a bare trailing point (`%g` without `#`).
-fn strip_zeros(m: &mut String) {
-    if m.contains('.') {
-        while m.ends_with('0') {
-            m.pop();
-        }
-        if m.ends_with('.') {
-            m.pop();
-        }
-    }
-}
-
 /// A fixed buffer for one `{:.*e}` conversion, so that the common conversions allocate nothing.
 struct Digits {
     buf: [u8; 64],
@@ -265,37 +244,52 @@ impl std::fmt::Write for Digits {
     }
 }
 
-/// `float` appended to `out`. Without a width (every dump and thermo default), `%e` and `%g` come from one
-/// exact `{:.*e}` conversion into a stack buffer: `%g`'s fixed form has the same digits as its `%e` form (both
-/// round the value at the same decimal place, 10^(X-P+1); when rounding carries to 10^X both give 10^X), so
-/// the point is placed in those digits instead of converting the value a second time with `{:.*}`.
+/// `float` appended to `out`; without a width (every dump and thermo default) straight into `out`.
 fn float_into(s: &Spec, v: f64, out: &mut String) {
     let a = v.abs();
+    if s.width != 0 || !a.is_finite() || s.conv.eq_ignore_ascii_case(&b'f') {
+        out.push_str(&float(s, v));
+        return;
+    }
+    out.push_str(sign_of(s, v));
+    exp_or_general(s, a, out);
+}
+
+/// The sign C prints before a number: `-` for negative values (-0 and -nan included), else `+` or a blank
+/// when the flags ask for one.
+fn sign_of(s: &Spec, v: f64) -> &'static str {
+    if v.is_sign_negative() {
+        "-"
+    } else if s.plus {
+        "+"
+    } else if s.space {
+        " "
+    } else {
+        ""
+    }
+}
+
+/// The body (no sign, no padding) of `%e` or `%g` for a finite `a >= 0`, from one exact `{:.*e}` conversion,
+/// written to a stack buffer when it fits (precision up to ~50) so that the common conversions allocate
+/// nothing. `%g`'s fixed form has the same digits as its `%e` form (both round the value at the same decimal
+/// place, 10^(X-P+1); when rounding carries to 10^X both give 10^X), so the point is placed in those digits.
+fn exp_or_general(s: &Spec, a: f64, out: &mut String) {
     let prec = s.precision.unwrap_or(6);
-    let conv = s.conv.to_ascii_lowercase();
-    if s.width != 0 || !a.is_finite() || conv == b'f' || prec > 40 {
-        out.push_str(&float(s, v));
-        return;
-    }
-    let digits_prec = if conv == b'e' { prec } else { prec.max(1) - 1 };
+    let general = s.conv.eq_ignore_ascii_case(&b'g');
+    let digits_prec = if general { prec.max(1) - 1 } else { prec };
     let mut d = Digits { buf: [0; 64], len: 0 };
-    if write!(d, "{:.*e}", digits_prec, a).is_err() {
-        out.push_str(&float(s, v));
-        return;
-    }
-    // SAFETY of the unwraps below: `{:.*e}` writes ASCII "D[.DDD]e[-]X".
-    let text = std::str::from_utf8(&d.buf[..d.len]).unwrap_or("0e0");
+    let spilled;
+    let text: &str = if write!(d, "{:.*e}", digits_prec, a).is_ok() {
+        // `{:.*e}` writes ASCII.
+        std::str::from_utf8(&d.buf[..d.len]).unwrap_or("0e0")
+    } else {
+        spilled = format!("{:.*e}", digits_prec, a);
+        &spilled
+    };
     let (m, e) = text.split_once('e').unwrap_or((text, "0"));
     let x: i32 = e.parse().unwrap_or(0);
     let upper = s.conv.is_ascii_uppercase();
-    if v.is_sign_negative() {
-        out.push('-');
-    } else if s.plus {
-        out.push('+');
-    } else if s.space {
-        out.push(' ');
-    }
-    if conv == b'e' {
+    if !general {
         out.push_str(m);
         if s.alt && prec == 0 {
             out.push('.');
@@ -303,6 +297,7 @@ fn float_into(s: &Spec, v: f64, out: &mut String) {
         push_exponent(out, x, upper);
         return;
     }
+    // C99 7.21.6.1: P = precision (0 means 1); X = exponent of the %e form with P-1 digits.
     let p = prec.max(1) as i64;
     if (x as i64) < p && x >= -4 {
         // Fixed: the P digits of m with the point after the (X+1)-th, or "0." and -X-1 zeros before them.
@@ -325,6 +320,8 @@ fn float_into(s: &Spec, v: f64, out: &mut String) {
             out.push_str(if s.alt { rest } else { rest.trim_end_matches('0') });
         }
     } else if s.alt && x as i64 == p && exponent_of(a) as i64 == p - 1 {
+        // glibc quirk, reproduced: with `#`, when rounding carries a value just below 10^P up to 10^P
+        // (999999.5 at `%#g`), glibc prints the mantissa as a bare `1.` ("1.e+06").
         out.push_str("1.");
         push_exponent(out, x, upper);
     } else {
@@ -344,16 +341,7 @@ fn float_into(s: &Spec, v: f64, out: &mut String) {
 
 fn float(s: &Spec, v: f64) -> String {
     let upper = s.conv.is_ascii_uppercase();
-    let neg = v.is_sign_negative();
-    let sign = if neg {
-        "-"
-    } else if s.plus {
-        "+"
-    } else if s.space {
-        " "
-    } else {
-        ""
-    };
+    let sign = sign_of(s, v);
     let a = v.abs();
     if !a.is_finite() {
         let body = match (a.is_nan(), upper) {
@@ -365,54 +353,16 @@ fn float(s: &Spec, v: f64) -> String {
         // glibc ignores the `0` flag for inf/nan: it pads with blanks.
         return pad(sign, body, s.width, s.left, false);
     }
-    let prec = s.precision.unwrap_or(6);
-    let body = match s.conv.to_ascii_lowercase() {
-        b'f' => {
-            let mut m = format!("{:.*}", prec, a);
-            if s.alt && prec == 0 {
-                m.push('.');
-            }
-            m
+    let mut body = String::new();
+    if s.conv.eq_ignore_ascii_case(&b'f') {
+        let prec = s.precision.unwrap_or(6);
+        let _ = write!(body, "{:.*}", prec, a);
+        if s.alt && prec == 0 {
+            body.push('.');
         }
-        b'e' => {
-            let (mut m, e) = sci(a, prec);
-            if s.alt && prec == 0 {
-                m.push('.');
-            }
-            push_exponent(&mut m, e, upper);
-            m
-        }
-        _ => {
-            // C99 7.21.6.1: P = precision (0 means 1); X = exponent of the %e form with P-1 digits.
-            let p = if prec == 0 { 1 } else { prec };
-            let (m, x) = sci(a, p - 1);
-            if (x as i64) < (p as i64) && x >= -4 {
-                let fprec = (p as i64 - 1 - x as i64) as usize;
-                let mut m = format!("{:.*}", fprec, a);
-                if !s.alt {
-                    strip_zeros(&mut m);
-                } else if !m.contains('.') {
-                    m.push('.');
-                }
-                m
-            } else if s.alt && x as i64 == p as i64 && exponent_of(a) as i64 == p as i64 - 1 {
-                // glibc quirk, reproduced: with `#`, when rounding carries a value just below 10^P up
-                // to 10^P (999999.5 at `%#g`), glibc prints the mantissa as a bare `1.` ("1.e+06").
-                let mut m = String::from("1.");
-                push_exponent(&mut m, x, upper);
-                m
-            } else {
-                let mut m = m;
-                if !s.alt {
-                    strip_zeros(&mut m);
-                } else if !m.contains('.') {
-                    m.push('.');
-                }
-                push_exponent(&mut m, x, upper);
-                m
-            }
-        }
-    };
+    } else {
+        exp_or_general(s, a, &mut body);
+    }
     pad(sign, &body, s.width, s.left, s.zero)
 }
 
@@ -609,8 +559,8 @@ mod tests {
         assert_eq!(shortest(f64::INFINITY), "inf");
     }
 
-    /// The fast path of `Conv` (one `{:.*e}` conversion into a stack buffer) against glibc's own `snprintf`, the
-    /// printf LAMMPS calls, on 20,000 values per conversion: random bit patterns over the whole finite range,
+    /// `Conv` and `format_f64` (one `{:.*e}` conversion per `%e`/`%g`, into a stack buffer when it fits) against
+    /// glibc's own `snprintf`, the printf LAMMPS calls, on 20,000 values per conversion: random bit patterns over the whole finite range,
     /// decimal fractions, values next to powers of ten (where %g switches notation and rounding carries) and
     /// halfway cases, both signs and zeros.
     #[cfg(all(target_os = "linux", target_env = "gnu"))]
@@ -648,7 +598,11 @@ mod tests {
             values.push(f64::from_bits((p.to_bits() as i64 + ulps) as u64));
             values.push((9.5 + (next() % 1000) as f64) * 10f64.powi((next() % 20) as i32 - 10));
         }
-        let specs = ["%g", "%.17g", "%.15g", "%.3g", "%.1g", "%.0g", "%#g", "%#.17g", "%#.3g", "%G", "%+g", "% g", "%e", "%.16e", "%-1.16e", "%.0e", "%#.0e", "%E", "%.3e", "%+.5e"];
+        let specs = [
+            "%g", "%.17g", "%.15g", "%.3g", "%.1g", "%.0g", "%#g", "%#.17g", "%#.3g", "%G", "%+g", "% g", "%e", "%.16e", "%-1.16e", "%.0e", "%#.0e", "%E", "%.3e", "%+.5e",
+            // widths, zero padding and precisions past the stack buffer (the padded and spilled paths)
+            "%12.4e", "%-14g", "%014.6g", "%+20.17g", "% 8.3G", "%#12.0e", "%.45g", "%.60e", "%#.50g", "%.3f", "%12.6f", "%#.0f",
+        ];
         let mut out = String::new();
         for spec in specs {
             let c = Conv::float(spec).unwrap();
