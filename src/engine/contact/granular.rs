@@ -569,7 +569,7 @@ impl PairGranular {
     /// `contacts`, compiled for AVX2 when the processor has it (each lane operation is then one instruction).
     #[allow(clippy::too_many_arguments)]
     #[inline(always)]
-    fn contacts_dispatch<S: Sink>(&self, state: &State, rows: &Rows, pairs: &Touching, hist: &mut [History], touch: &mut [bool], dt: f64, history_update: bool, sink: &mut S) {
+    fn contacts_dispatch<S: Sink>(&self, state: &State, rows: &Rows, pairs: &Touching, hist: &mut [History], touch: &[bool], dt: f64, history_update: bool, sink: &mut S) {
         #[cfg(target_arch = "x86_64")]
         if self.lanes {
             // SAFETY: the processor has AVX2 (`init` checked).
@@ -584,7 +584,7 @@ impl PairGranular {
     /// The second sweep on lanes: the contact law on the touching pairs, four at a time in list order, each
     /// result handed to the sink; the last few pairs go to the scalar kernel. `hist` and `touch` are the
     /// slots of pairs `pairs.base..`.
-    unsafe fn contacts_avx2<S: Sink>(&self, state: &State, rows: &Rows, pairs: &Touching, hist: &mut [History], touch: &mut [bool], dt: f64, history_update: bool, sink: &mut S) {
+    unsafe fn contacts_avx2<S: Sink>(&self, state: &State, rows: &Rows, pairs: &Touching, hist: &mut [History], touch: &[bool], dt: f64, history_update: bool, sink: &mut S) {
         let (tp, owner, base) = (pairs.p, pairs.owner, pairs.base);
         let mut k = 0;
         {
@@ -643,7 +643,7 @@ impl PairGranular {
     /// The second sweep one pair at a time, from the `from`-th touching pair on.
     #[allow(clippy::too_many_arguments)]
     #[inline(always)]
-    fn contacts_scalar<S: Sink>(&self, state: &State, rows: &Rows, pairs: &Touching, hist: &mut [History], touch: &mut [bool], dt: f64, history_update: bool, sink: &mut S, from: usize) {
+    fn contacts_scalar<S: Sink>(&self, state: &State, rows: &Rows, pairs: &Touching, hist: &mut [History], touch: &[bool], dt: f64, history_update: bool, sink: &mut S, from: usize) {
         let (tp, owner, base) = (pairs.p, pairs.owner, pairs.base);
         for &p in &tp[from..] {
             let p = p as usize;

@@ -71,13 +71,15 @@ impl MoveVariable {
         }
         // Serial, this loop was 4.8 % of a one-thread tap step on the cylinder of spheres (its walls move with
         // the base) and all of it waited for by the other thread.
-        assert!(members.iter().all(|&i| (i as usize) < x.len() && (i as usize) < v.len()), "fix move members out of range");
+        // The members are increasing slots (both sources filter 0..n in order), so the last bounds them all.
+        assert!(members.last().is_none_or(|&i| (i as usize) < x.len().min(v.len())), "fix move members out of range");
+        debug_assert!(members.windows(2).all(|w| w[0] < w[1]), "fix move members not increasing");
         let (px, pv) = (crate::engine::pool::SharedMut::new(x), crate::engine::pool::SharedMut::new(v));
         let nt = pool.threads();
         pool.run_pinned(&|t| {
             for &i in &members[members.len() * t / nt..members.len() * (t + 1) / nt] {
                 let i = i as usize;
-                // SAFETY: the members are distinct atoms (slots of one group, increasing), checked in range above,
+                // SAFETY: the members are distinct atoms (increasing slots of one group), the last in range (above),
                 // and the threads take disjoint parts of the list, so atom i's x and v are this thread's alone.
                 let (x, v) = unsafe { (&mut px.chunk(i, i + 1)[0], &mut pv.chunk(i, i + 1)[0]) };
                 one(i, x, v);
