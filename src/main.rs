@@ -9,6 +9,10 @@ use sablier::cli::{self, Cli, Command};
 use sablier::interpreter::{Interpreter, Options};
 use sablier::outputs::console::{Console, Echo};
 
+/// Large blocks on huge pages (`engine::huge_pages`: fewer TLB misses on scenes of 10^6 atoms).
+#[global_allocator]
+static ALLOCATOR: sablier::engine::huge_pages::HugePages = sablier::engine::huge_pages::HugePages;
+
 fn main() -> ExitCode {
     let raw: Vec<String> = std::env::args().collect();
     let (args, vars) = match cli::prescan(raw) {

@@ -9,6 +9,7 @@ pub mod create_atoms;
 pub mod domain;
 pub mod fixes;
 pub mod guard;
+pub mod huge_pages;
 pub mod lattice;
 pub mod neighbor;
 pub mod overlap;
