@@ -1,6 +1,7 @@
 //! `sablier check DECK [--json]` through the binary: the shipped repaired thesis decks pass (with their data
-//! files beside them) and fail, with located problems, from `inputs/` where only `configuration.box` exists;
-//! a deck with several unsupported commands gets all of them listed in one pass; check writes no file.
+//! files beside them, in a temporary folder and in `inputs/` as shipped) and fail, with located problems, when
+//! their data file is missing; a deck with several unsupported commands gets all of them listed in one pass;
+//! check writes no file.
 
 mod common;
 
@@ -75,18 +76,27 @@ fn repaired_annex_decks_pass_with_their_data_files() {
 
 #[test]
 fn annex_decks_from_the_inputs_folder() {
-    // As shipped, inputs/ holds configuration.box only: annex1 checks clean, annex2 and annex3 report the
-    // missing data file first (at the file name of read_data), then what follows from having no box.
+    // As shipped, inputs/ holds the three configurations the decks read: all three check clean there, and
+    // check writes nothing into inputs/.
     let inputs = common::root().join("inputs");
     let before = listing(&inputs);
-    let o = check(&inputs, &["annex1.in"]);
-    assert_eq!(o.status.code(), Some(0), "{}", common::text(&o));
+    for (deck, data, _, _) in ANNEXES {
+        assert!(inputs.join(data).exists(), "inputs/{data} is shipped (README, inputs/README.md)");
+        let o = check(&inputs, &[deck]);
+        assert_eq!(o.status.code(), Some(0), "{deck}: {}", common::text(&o));
+    }
+    assert_eq!(listing(&inputs), before, "check must not write into inputs/");
+}
 
-    for (deck, data, line, col) in [("annex2.in", "configuration.smooth", 49, 12), ("annex3.in", "configuration.cylindre", 57, 14)] {
-        if inputs.join(data).exists() {
-            continue;
-        }
-        let o = check(&inputs, &["--json", deck]);
+#[test]
+fn annex_decks_without_their_data_file_report_it_first() {
+    // Each deck alone in a folder: the missing data file is reported first (at the file name of read_data),
+    // then what follows from having no box, each problem once.
+    let inputs = common::root().join("inputs");
+    for (deck, data, line, col) in [("annex1.in", "configuration.box", 45, 14), ("annex2.in", "configuration.smooth", 49, 12), ("annex3.in", "configuration.cylindre", 57, 14)] {
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::copy(inputs.join(deck), dir.path().join(deck)).unwrap();
+        let o = check(dir.path(), &["--json", deck]);
         assert_eq!(o.status.code(), Some(1), "{deck}\n{}", common::text(&o));
         let j = json(&o);
         assert_eq!(j["ok"], Value::Bool(false));
@@ -102,13 +112,13 @@ fn annex_decks_from_the_inputs_folder() {
             assert!(seen.insert((p["line"].as_u64(), p["column"].as_u64(), p["message"].to_string())), "listed twice: {p:#}");
         }
 
-        let o = check(&inputs, &[deck]);
+        let o = check(dir.path(), &[deck]);
         assert_eq!(o.status.code(), Some(1));
         let stderr = String::from_utf8_lossy(&o.stderr);
         assert!(stderr.contains(&format!("  --> {deck}:{line}:{col}\n")), "{stderr}");
         assert_eq!(stderr.matches("error: ").count(), problems.len(), "one located report per problem:\n{stderr}");
+        assert_eq!(listing(dir.path()), vec![deck.to_string()], "{deck}: check must not write files");
     }
-    assert_eq!(listing(&inputs), before, "check must not write into inputs/");
 }
 
 const SEVERAL_UNSUPPORTED: &str = "units si
