@@ -137,24 +137,18 @@ fn both(s: &Scene) -> (Outcome, Option<Outcome>) {
     (ours, theirs)
 }
 
-/// Two-sphere dynamics is computed with the same operations in the same order, so the dumps agree bit for bit
-/// (tests/probes_lmp.rs); a difference means a broken contact kernel, not rounding.
+/// The dynamics is computed with the same operations in the same order as lmp (the contact law, and the force
+/// sums in lmp's neighbor order), so the dumps agree bit for bit (tests/probes_lmp.rs); a difference means a
+/// broken kernel, not rounding.
 fn assert_same(ours: &Outcome, theirs: &Option<Outcome>, what: &str) {
-    assert_close(ours, theirs, what, 0.0)
-}
-
-/// With three contacts on one atom the force sum's order differs from lmp's neighbor order: rounding.
-fn assert_close(ours: &Outcome, theirs: &Option<Outcome>, what: &str, tol: f64) {
     if let Some(t) = theirs {
         assert_eq!(ours.snaps.len(), t.snaps.len(), "{}: snapshot count", what);
         for (a, b) in ours.snaps.iter().zip(&t.snaps) {
-            for c in ["x", "vx", "vy", "omegaz"] {
-                if tol == 0.0 {
-                    assert_eq!(a.column(c), b.column(c), "{}: {} at step {}", what, c, a.step);
-                } else {
-                    let worst = a.column(c).unwrap().iter().zip(b.column(c).unwrap()).map(|(p, q)| (p - q).abs()).fold(0.0, f64::max);
-                    assert!(worst <= tol, "{}: {} at step {} differs by {:e}", what, c, a.step, worst);
-                }
+            // Every dumped column: a scene may move along one axis only (a grain resting on the base, a vertical
+            // bounce), where x, vx, vy and omega stay exactly zero in both codes.
+            for c in ["x", "y", "z", "vx", "vy", "vz", "omegax", "omegay", "omegaz", "fx", "fy", "fz"] {
+                assert!(a.column(c).is_some(), "{}: no column {} at step {}", what, c, a.step);
+                assert_eq!(a.column(c), b.column(c), "{}: {} at step {}", what, c, a.step);
             }
         }
     }
@@ -344,7 +338,7 @@ fn gravity_scene(atoms: Vec<Atom>, coeffs: &[&str], dt: f64, steps: usize, dump_
 /// creep once settled: position change between steps 5e5 and 1e6 below 1e-15, and speed at the rounding floor,
 /// ulp(z)/dt = 1.1e-12 (the residual force of order ulp(m g) kicks v every step while z cannot move by less
 /// than an ulp; measured 3.8e-13);
-/// lmp agrees (bit-identical for the single contact, to 1e-15 in the pocket). Decay time 1/beta = 0.4 s = 4,000 steps, so step 5e5 is 125 decay times in.
+/// lmp agrees bit for bit in both (every dumped column). Decay time 1/beta = 0.4 s = 4,000 steps, so step 5e5 is 125 decay times in.
 #[test]
 fn resting_on_the_base_for_a_million_steps() {
     let m = mass(1.0);
@@ -372,8 +366,8 @@ fn resting_on_the_base_for_a_million_steps() {
         let t0 = std::time::Instant::now();
         let (ours, theirs) = both(s);
         assert!(ours.ok, "{}", ours.text);
-        // Single contact: bit-identical. Pocket: three contacts summed in another order than lmp's (1e-15).
-        assert_close(&ours, &theirs, name, if name == "pocket" { 1e-15 } else { 0.0 });
+        // Both bit-identical: the pocket's three contacts are summed in lmp's neighbor order too.
+        assert_same(&ours, &theirs, name);
         let (mid, end) = (&ours.snaps[1], &ours.snaps[2]);
         let drift = ["x", "y", "z"].iter().map(|c| (col(end, c, 0) - col(mid, c, 0)).abs()).fold(0.0, f64::max);
         let speed = ["vx", "vy", "vz"].iter().map(|c| col(end, c, 0).abs()).fold(0.0, f64::max);
