@@ -1,7 +1,7 @@
 //! The runtime stability guard against LAMMPS on a deck that blows up: the periodic-box differential deck
 //! (`tests/decks/box.in`, 394 atoms, the thesis coefficients) with dt = 1e-2 instead of 1e-4. `sablier check`
 //! predicts it: t_col = 4.97e-3 is half a step and the grain-grain normal mode's stable limit is dt = 3.1e-3
-//! (margin 0.31). Both codes compute the same first steps (to rounding);
+//! (margin 0.31). Both codes compute the same first steps (bit for bit);
 //! LAMMPS then carries on writing garbage until its next thermo step, where it stops with "Lost atoms"
 //! (atoms that moved more than a box length in one step), while sablier stops at step 3, when an atom moves 26 radii
 //! in one step, with the diagnosis.
@@ -63,20 +63,12 @@ fn dt_1e_2_stops_within_a_few_steps_with_a_located_diagnosis() {
     let ltext = common::text(&out);
     assert_eq!(out.status.code(), Some(1), "lmp: {}", ltext);
     assert!(ltext.contains("ERROR: Lost atoms"), "{}", ltext);
-    // Before the blow-up the two codes agree to rounding: step 0 bit for bit, step 1 (after a rebuild that
-    // reorders the force sums, as atoms moved more than half the skin in one step) to 1e-15 in values of
-    // order 1 (measured 5e-16).
-    for step in [0, 1] {
-        let read = |d: &std::path::Path| DumpReader::open(d.join(format!("dump.{}.txt", step))).unwrap().next().unwrap().unwrap();
-        let (a, b) = (read(&ours), read(&theirs));
-        let mut worst: f64 = 0.0;
-        for c in ["x", "y", "z", "vx", "vy", "vz", "omegax", "omegay", "omegaz"] {
-            for (p, q) in a.column(c).unwrap().iter().zip(b.column(c).unwrap()) {
-                worst = worst.max((p - q).abs());
-            }
-        }
-        eprintln!("step {}: max |sablier - lmp| = {:e}", step, worst);
-        assert!(worst <= if step == 0 { 0.0 } else { 1e-14 }, "step {}: {:e}", step, worst);
+    // Before the blow-up the two codes agree bit for bit: every step sablier dumped (0 to 2), rebuilds included
+    // (atoms move more than half the skin per step; the rebuilt rows follow lmp's bin order, so the force sums
+    // keep its order).
+    for step in [0, 1, 2] {
+        let read = |d: &std::path::Path| std::fs::read(d.join(format!("dump.{}.txt", step))).unwrap();
+        assert!(read(&ours) == read(&theirs), "step {step}: sablier's dump differs from lmp's");
     }
     // LAMMPS notices only at its next thermo output (the run's last step, 300): it wrote every step until then.
     let written = (0..=300).filter(|s| theirs.join(format!("dump.{}.txt", s)).exists()).count();

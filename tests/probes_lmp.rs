@@ -405,35 +405,8 @@ fn periodic_contact_survives_wraps() {
         assert!(norm(&before) > 1e-3 && jump < 1e-2 * norm(&before), "F_t jumps at step {}: {:?} -> {:?}", step, before, after);
     }
 
-    // lmp computes the straddling pair from each side against a ghost at x_j +- L, sablier once with the image
-    // shift: the partner's d differs by the rounding of x_j + 4 and y_j + 4 (each <= ulp(4)/2 = 4.4e-16 m). Against
-    // an overlap of >= 4e-4 m while straddling, that is ~1e-12 relative in the normal force, recomputed from the
-    // positions each step, so the force error does not grow. Velocities integrate it (dt/m * 1e-14 N per step, at
-    // most 1e-15 m/s over 1100 steps against 0.28 m/s), positions integrate that (< 1e-19 m per step, below
-    // ulp(x)), so positions round to the same bits. Tolerances: forces 5e-12 relative (the bound, with margin for
-    // the damping and tangential terms), velocities 1e-15, spins 1e-14, positions 1e-14 m.
-    // Measured: x bit-identical (0), v 7.7e-18, omega 3.3e-16, F 2.5e-13 relative (per atom-step vector norms).
-    let (mut dx, mut dv, mut dw, mut df) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
-    let mut identical_before_straddle = true;
-    for (a, b) in ls.iter().zip(&ss) {
-        assert_eq!(a.step, b.step);
-        for (ra, rb) in a.rows.iter().zip(&b.rows) {
-            assert_eq!(ra[0], rb[0]);
-            let rel = |k: usize| norm(&sub(&ra[k..k + 3], &rb[k..k + 3])) / norm(&ra[k..k + 3]).max(f64::MIN_POSITIVE);
-            dx = dx.max(norm(&sub(&ra[2..5], &rb[2..5])));
-            dv = dv.max(rel(5));
-            dw = dw.max(rel(8));
-            df = df.max(rel(11));
-            if a.step <= 400 && ra != rb {
-                identical_before_straddle = false;
-            }
-        }
-    }
-    eprintln!("periodic: max |dx| {:.2e} m, rel dv {:.2e}, d omega {:.2e}, dF {:.2e}", dx, dv, dw, df);
-    // Until run 2's setup wraps sphere 1 both atoms are owned by the box (no ghost pair in lmp): identical bits.
-    assert!(identical_before_straddle, "the dumps must be byte-identical while the pair does not straddle a face");
-    assert!(dx <= 1e-14, "positions differ by {:e} m", dx);
-    assert!(dv <= 1e-15, "velocities differ by {:e} relative", dv);
-    assert!(dw <= 1e-14, "spins differ by {:e} relative", dw);
-    assert!(df <= 5e-12, "forces differ by {:e} relative", df);
+    // lmp computes the straddling pair from each side against a ghost at x_j +- L (`newton off`), and so does
+    // sablier (`engine::neighbor`, History: both sides, in lmp's row order): the dumps are the same bytes,
+    // before, during and after the wraps.
+    assert_identical("periodic contact across the faces", &l, &s);
 }

@@ -1,8 +1,8 @@
 //! `replicate` against lmp: the periodic box of `reference/configs/box_mono.data` (394 atoms, image flags set by
 //! the fill) copied 2 x 2 x 1 by `tests/decks/box.in -var rep 2`. The first snapshot (ids, types, positions after
-//! unmapping and re-wrapping, velocities, spins) must be byte-identical to lmp's, and after 200 tap steps the
-//! positions must agree to 1e-12 d (the short-horizon bound of tests/annex_lmp.rs: only summation order of
-//! periodic images differs). Then the commands LAMMPS refuses.
+//! unmapping and re-wrapping, velocities, spins) must be byte-identical to lmp's, and so must every dump of the
+//! 200 tap steps that follow (the force sums follow lmp's neighbor order, periodic images included). Then the
+//! commands LAMMPS refuses.
 
 mod common;
 
@@ -30,19 +30,15 @@ fn replicated_box_matches_lmp() {
     let read = |who: &str, step: i64| std::fs::read_to_string(dir.path().join(who).join(format!("dump.{step}.txt"))).unwrap();
     assert_eq!(read("sab", 0), read("lmp", 0), "replicated state at step 0");
     let (a, b) = (rows(&read("sab", 200)), rows(&read("lmp", 200)));
-    assert_eq!(a.len(), 1576);
-    let mut worst = 0.0f64;
-    for (p, q) in a.iter().zip(&b) {
-        assert_eq!(p[0], q[0], "ids in the same order");
-        for k in 2..5 {
-            let mut d = p[k] - q[k];
-            if k < 4 {
-                d -= 12.0 * (d / 12.0).round();
-            }
-            worst = worst.max(d.abs());
-        }
+    assert_eq!((a.len(), b.len()), (1576, 1576));
+    // Every dump both programs wrote, byte for byte (the deck dumps every 100 steps: 0, 100, 200).
+    let mut dumps: Vec<String> = std::fs::read_dir(dir.path().join("lmp")).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).filter(|n| n.starts_with("dump.")).collect();
+    dumps.sort();
+    assert_eq!(dumps.len(), 3, "{dumps:?}");
+    for name in &dumps {
+        let (p, q) = (dir.path().join("sab").join(name), dir.path().join("lmp").join(name));
+        assert!(std::fs::read(&p).unwrap() == std::fs::read(&q).unwrap(), "{name}: sablier's dump differs from lmp's");
     }
-    assert!(worst <= 1e-12, "after 200 steps |dx| {worst:.3e} > 1e-12");
 }
 
 #[test]
