@@ -160,7 +160,8 @@ fn periodic_box_resumes_mid_run_from_restart_n() {
     // The polydisperse periodic box (p p m: atoms wrap and carry image flags, pairs act through periodic
     // images with their own history). `restart 500 r.restart` writes r.restart.500 in the middle of the
     // relaxation run (steps 300..1000); a deck that reads it, re-issues the settings LAMMPS does not keep
-    // and continues with `run 1000 upto start 300 stop 1000` must end with the uninterrupted run's bytes.
+    // and continues with `run 1000 upto start 300 stop 1000` must end with the uninterrupted run's bytes, on one
+    // thread and on two.
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path();
     let deck = std::fs::read_to_string(root().join("tests/decks/box.in")).unwrap().replacen("thermo         ${thermoEvery}", "thermo         ${thermoEvery}\nrestart 500 ${out}/r.restart", 1);
@@ -171,22 +172,28 @@ fn periodic_box_resumes_mid_run_from_restart_n() {
     cmd.args(["-var", "tapSteps", "300", "-var", "relaxSteps", "700", "-var", "dumpEvery", "100"]);
     ok(&cmd.output().unwrap());
     assert!(dir.join("full/r.restart.500").exists());
-    std::fs::create_dir(dir.join("resumed")).unwrap();
-    std::fs::write(
-        dir.join("resume.in"),
-        "read_restart full/r.restart.500\nneighbor 0.2 bin\nneigh_modify delay 0\nneigh_modify exclude type 2 2\n\
-         fix 1 libre nve/sphere\nfix 2 libre gravity 1.0 vector 0.0 0.0 -1.0\n\
-         dump d all custom 100 resumed/dump.*.txt id type x y z vx vy vz omegax omegay omegaz\n\
-         dump_modify d format float %.17g sort id\nrun 1000 upto start 300 stop 1000\n",
-    )
-    .unwrap();
-    let mut cmd = sablier();
-    cmd.current_dir(dir).args(["-in", "resume.in", "-log", "none", "-echo", "none"]);
-    ok(&cmd.output().unwrap());
-    for step in [600, 1000] {
-        let name = format!("dump.{}.txt", step);
-        let a = std::fs::read(dir.join("full").join(&name)).unwrap();
-        let b = std::fs::read(dir.join("resumed").join(&name)).unwrap();
-        assert!(a == b, "{} differs after resuming the periodic box at step 500", name);
+    // Resumed on one thread and on two (the full run had one): the bits depend on neither.
+    for threads in ["1", "2"] {
+        let out = format!("resumed{threads}");
+        std::fs::create_dir(dir.join(&out)).unwrap();
+        std::fs::write(
+            dir.join("resume.in"),
+            format!(
+                "read_restart full/r.restart.500\nneighbor 0.2 bin\nneigh_modify delay 0\nneigh_modify exclude type 2 2\n\
+                 fix 1 libre nve/sphere\nfix 2 libre gravity 1.0 vector 0.0 0.0 -1.0\n\
+                 dump d all custom 100 {out}/dump.*.txt id type x y z vx vy vz omegax omegay omegaz\n\
+                 dump_modify d format float %.17g sort id\nrun 1000 upto start 300 stop 1000\n"
+            ),
+        )
+        .unwrap();
+        let mut cmd = sablier();
+        cmd.current_dir(dir).args(["--threads", threads, "-in", "resume.in", "-log", "none", "-echo", "none"]);
+        ok(&cmd.output().unwrap());
+        for step in [600, 1000] {
+            let name = format!("dump.{}.txt", step);
+            let a = std::fs::read(dir.join("full").join(&name)).unwrap();
+            let b = std::fs::read(dir.join(&out).join(&name)).unwrap();
+            assert!(a == b, "{} differs after resuming the periodic box at step 500 on {} thread(s)", name, threads);
+        }
     }
 }
