@@ -119,6 +119,7 @@ fn compare_packing(boundary: &str, periodic: [bool; 3], l: [f64; 3], pos: Vec<[f
     for (name, radii, theirs) in [("plain", None, &lmp.plain), ("radical", Some(lmp.rad.as_slice()), &lmp.radical)] {
         // Same inputs as LAMMPS used: the positions and radii it dumped at %.17g.
         let ours = compute_cells(&lmp.pos, radii, &c).unwrap();
+        assert_eq!((ours.len(), theirs.len()), (pos.len(), pos.len()), "{boundary} {name}: one cell per atom on both sides");
         let sum_lmp: f64 = theirs.iter().map(|t| t.0).sum();
         assert!((sum_lmp - c.volume()).abs() < 1e-9 * c.volume(), "{boundary} {name}: lmp cells not periodic ({sum_lmp})");
         let mut worst: f64 = 0.0;
@@ -130,7 +131,7 @@ fn compare_packing(boundary: &str, periodic: [bool; 3], l: [f64; 3], pos: Vec<[f
         }
         println!("{boundary} {name}: {} cells, worst relative volume difference {worst:.2e}", ours.len());
     }
-    let _ = lmp.rad.len() + rad.len();
+    assert_eq!(lmp.rad.len(), rad.len(), "{boundary}: lmp dumped every atom's radius");
 }
 
 #[test]
