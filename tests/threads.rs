@@ -19,7 +19,19 @@ fn same_bits(deck: &str, data: &str, steps: &str, min_files: usize) {
 
 /// `same_bits` for a deck anywhere (`deck`: its path).
 fn same_bits_of(deck: &Path, data: &str, steps: &str, min_files: usize) {
-    same_bits_with(deck, data, steps, min_files, &[("1", "auto"), ("2", "auto"), ("1", "scalar"), ("2", "scalar")]);
+    let lanes = lanes_kernel();
+    same_bits_with(deck, data, steps, min_files, &[("1", lanes), ("2", lanes), ("1", "scalar"), ("2", "scalar")]);
+}
+
+/// The kernel the comparisons with `scalar` run: where lmp is required (CI), `lanes`, which makes sablier fail
+/// unless the AVX2 lanes compute every pair (else "auto" against "scalar" would compare the scalar kernel with
+/// itself on a processor without AVX2); elsewhere `auto`.
+fn lanes_kernel() -> &'static str {
+    if std::env::var_os("SABLIER_REQUIRE_LMP").is_some() {
+        "lanes"
+    } else {
+        "auto"
+    }
 }
 
 /// `same_bits_of` over the given (thread count, kernel) variants, the first being the reference.
@@ -75,7 +87,7 @@ fn periodic_box_is_bit_identical_on_one_and_two_threads() {
 /// two lower shares, the lanes kernel, and cuts moved at random every seven passes.
 #[test]
 fn periodic_box_is_bit_identical_on_one_and_three_threads_with_moving_cuts() {
-    same_bits_with(&common::root().join("tests/decks/box.in"), "reference/configs/box_poly.data", "300", 6, &[("1", "auto"), ("3", "auto")]);
+    same_bits_with(&common::root().join("tests/decks/box.in"), "reference/configs/box_poly.data", "300", 6, &[("1", lanes_kernel()), ("3", lanes_kernel())]);
 }
 
 #[test]
@@ -105,4 +117,41 @@ fn cylinder_with_grains_sliding_on_a_rough_wall_is_bit_identical_on_one_and_two_
     let dir = tempfile::tempdir().unwrap();
     let deck = common::rough_wall_deck(dir.path(), "0.5");
     same_bits_of(&deck, "reference/configs/smooth_cyl.data", "1250", 26);
+}
+
+/// `SABLIER_KERNEL=lanes` (what the comparisons above run under CI) refuses, at the run, a pair model the lanes do
+/// not compute (`damping tsuji`), and runs one they do: the requirement is real, so a comparison with the scalar
+/// kernel that passes under it compared two kernels.
+#[test]
+fn lanes_requirement_refuses_what_the_lanes_do_not_compute() {
+    let dir = tempfile::tempdir().unwrap();
+    for (damping, ok) in [("tsuji", false), ("mass_velocity", true)] {
+        let deck = format!(
+            "units lj\natom_style sphere\nboundary p p p\nregion b block 0 4 0 4 0 4\ncreate_box 1 b\n\
+             create_atoms 1 single 1 1 1\ncreate_atoms 1 single 1.9 1 1\nset type 1 diameter 1.0\nset type 1 density 1.0\n\
+             comm_modify vel yes\npair_style granular\n\
+             pair_coeff * * hooke 1000 0.5 tangential linear_history 700 0.5 0.5 damping {damping}\n\
+             fix 1 all nve/sphere\nrun 10\n"
+        );
+        std::fs::write(dir.path().join("d.in"), deck).unwrap();
+        let o = common::sablier().current_dir(dir.path()).env("SABLIER_KERNEL", "lanes").args(["-in", "d.in", "-log", "none"]).output().unwrap();
+        let text = common::text(&o);
+        if ok && has_avx2() {
+            assert!(o.status.success(), "{damping}: {text}");
+        } else {
+            assert_eq!(o.status.code(), Some(1), "{damping}: {text}");
+            assert!(text.contains("SABLIER_KERNEL=lanes, but the AVX2 contact kernel cannot run here") && text.contains("d.in:14:1"), "{damping}: {text}");
+        }
+    }
+}
+
+fn has_avx2() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::arch::is_x86_feature_detected!("avx2")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
 }

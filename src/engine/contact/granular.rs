@@ -222,17 +222,21 @@ pub struct PairGranular {
 }
 
 /// Which kernel computes the contacts. `SABLIER_KERNEL=scalar` (read at each run's setup) forces the scalar one
-/// on an AVX2 machine, so the tests can show that both give the same bits.
+/// on an AVX2 machine, so the tests can show that both give the same bits; `SABLIER_KERNEL=lanes` requires the
+/// AVX2 lanes for every pair and makes the run's setup fail where they cannot run, so that a test machine
+/// cannot silently compare the scalar kernel with itself.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum Kernel {
     Auto,
     Scalar,
+    Lanes,
 }
 
 impl Kernel {
     fn from_env() -> Kernel {
         match std::env::var("SABLIER_KERNEL").as_deref() {
             Ok("scalar") => Kernel::Scalar,
+            Ok("lanes") => Kernel::Lanes,
             _ => Kernel::Auto,
         }
     }
@@ -277,6 +281,8 @@ pub enum PairInitError {
     NotAllSet,
     #[error("Granular pair style functional forms are different, cannot mix coefficients for types {0} and {1}. This combination must be set explicitly via a pair_coeff command")]
     CannotMix(usize, usize),
+    #[error("SABLIER_KERNEL=lanes, but the AVX2 contact kernel cannot run here (a processor without AVX2, or a pair model it does not compute)")]
+    LanesUnavailable,
 }
 
 impl PairGranular {
@@ -355,8 +361,12 @@ impl PairGranular {
         }
         self.dense = self.coeff.iter().map(|c| c.unwrap_or(ZERO_COEFF)).collect();
         // The lanes need AVX2; without it (or when told) every pair takes the scalar kernel.
-        self.sweep_lanes = Kernel::from_env() == Kernel::Auto && avx2_available();
+        let kernel = Kernel::from_env();
+        self.sweep_lanes = kernel != Kernel::Scalar && avx2_available();
         self.lanes = self.sweep_lanes && (1..=n).all(|i| (1..=n).all(|j| self.coeff[self.at(i, j)].as_ref().is_some_and(supports_lanes)));
+        if kernel == Kernel::Lanes && !self.lanes {
+            return Err(PairInitError::LanesUnavailable);
+        }
         Ok(mixed)
     }
 
