@@ -27,12 +27,14 @@
 //! `two_cycles_*`: two full tap cycles (162,002 steps) of the thesis schedule, by which time the trajectories of
 //! any two runs have fully decorrelated (measured: lmp skin 0.3 vs 0.2 differ by 1e-5 to 5e-3 d in z_g, at random),
 //! so one LAMMPS run against another is a single sample and the envelope must be an ensemble: six `lmp` runs
-//! with skins 0.15 to 0.4. The grains' barycentre z_g and bulk volume fraction ⟨Φ⟩ (from `sablier analyze` of
+//! with skins 0.15 and 0.25 to 0.45 (not the deck's 0.2: that one is sablier's twin, and every file the two
+//! write must be the same bytes after the two cycles; with the twin in the ensemble the statistical check below
+//! could not fail). The grains' barycentre z_g and bulk volume fraction ⟨Φ⟩ (from `sablier analyze` of
 //! the thesis' own `rpack*` dumps, the same analysis for both programs) after each cycle must lie within the
 //! ensemble mean ± 1.5 x its range (+1e-9). If sablier were a seventh sample of the same distribution (normal,
 //! σ), the range of six is about 2.5σ, so the bound is about 3.8σ. Four samples were not enough: on the smooth
 //! cylinder four lmp runs spanned 2.6e-3 d in z_g after two cycles while sablier under 1e-13 relative changes of
-//! dt spans 1.2e-2 d (sablier's results do not depend on the skin: its pair sums are in a fixed order).
+//! dt spans 1.2e-2 d.
 
 mod common;
 
@@ -283,7 +285,25 @@ fn summary(dir: &Path, cylinder: Option<&str>) -> Vec<(i64, f64, f64)> {
         .collect()
 }
 
-const SKINS: [&str; 6] = ["0.15", "0.2", "0.25", "0.3", "0.35", "0.4"];
+/// The ensemble's skins; sablier itself runs with the deck's 0.2, and so does its twin `lmp` run (not in the ensemble).
+const SKINS: [&str; 6] = ["0.15", "0.25", "0.3", "0.35", "0.4", "0.45"];
+
+/// Every file of `a` (recursively) has a byte-identical namesake in `b`; returns how many were compared.
+fn same_files(a: &Path, b: &Path) -> usize {
+    let mut n = 0;
+    for e in std::fs::read_dir(a).unwrap() {
+        let e = e.unwrap();
+        let (pa, pb) = (e.path(), b.join(e.file_name()));
+        if pa.is_dir() {
+            n += same_files(&pa, &pb);
+        } else {
+            let (x, y) = (std::fs::read(&pa).unwrap(), std::fs::read(&pb).unwrap_or_else(|_| panic!("{} has no namesake in lmp's output", pa.display())));
+            assert!(x == y, "{} differs from lmp's {}", pa.display(), pb.display());
+            n += 1;
+        }
+    }
+    n
+}
 
 fn two_cycles(deck: &str, data: &str, cylinder: Option<&str>) {
     if !common::lmp_available() {
@@ -293,6 +313,12 @@ fn two_cycles(deck: &str, data: &str, cylinder: Option<&str>) {
     let args = ["-var", "nCyc", "2", "-var", "dumpEvery", "100000000"];
     let sab = dir.path().join("sab");
     run(common::sablier(), deck, data, &sab, "0.2", &args);
+    // sablier and lmp with the same skin: the same bytes after two whole cycles (every rpack dump and the
+    // kinetic-energy file the deck writes).
+    let twin = dir.path().join("lmp_skin0.2");
+    run(common::lmp(), deck, data, &twin, "0.2", &args);
+    let compared = same_files(&sab, &twin);
+    assert!(compared >= 3, "{deck}: only {compared} output files compared");
     let a = summary(&sab, cylinder);
     let ensemble: Vec<Vec<(i64, f64, f64)>> = SKINS
         .iter()

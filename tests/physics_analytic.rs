@@ -251,7 +251,8 @@ fn wall_normal_restitution() {
 /// Slip ends near t = v_0/(3.5 μ g) = 0.058 s (583 steps); the run lasts 3000. Measured: 579 Coulomb-limited
 /// steps (the last at 579), max |F_t|/(μ F_n) − 1 = 2.2e-16; at mid-slip v within 2.5e-4 and ω within 1.7e-3
 /// relative of the rigid-body values (the tangential dashpot, not Coulomb, takes over in the last steps of slip);
-/// final v = 0.714285 against 5/7 = 0.714286, R ω = v to 3e-6.
+/// final v = 0.714285 against 5/7 = 0.714286, R ω = v to 3e-6; the angular momentum about the contact point is
+/// conserved to 4.1e-14 relative over the 3000 steps.
 #[test]
 fn sliding_on_a_wall_obeys_coulomb_and_ends_rolling() {
     let (kn, mu, g, dt, v0) = (2e5, 0.5, 9.81, 1e-4, 1.0);
@@ -265,6 +266,17 @@ fn sliding_on_a_wall_obeys_coulomb_and_ends_rolling() {
          fix 3 all wall/gran/region hooke/history {kn:?} NULL 44.8 NULL {mu:?} 1 region R\n{DUMP}run 3000\n"
     );
     let snaps = run(&deck, &data);
+    // The angular momentum about the contact point, m v_x R + 0.4 m R^2 omega_y: both half-kicks add the same
+    // wall force to v and its moment (lever arm R exactly) to omega, gravity and the normal force have no arm, so
+    // it is conserved at every step up to the rounding of those additions.
+    let r = 0.5;
+    let l = |s: &Snapshot| m * col(s, "vx", 0) * r + 0.4 * m * r * r * col(s, "omegay", 0);
+    let l0 = l(&snaps[0]);
+    let drift = snaps.iter().map(|s| (l(s) - l0).abs() / l0).fold(0.0, f64::max);
+    eprintln!("wall slip: angular momentum about the contact point conserved to {:.2e} relative", drift);
+    // Bound: the rounding of 2 x 2 additions per step to values of order one over 3000 steps, 12,000 x 1.1e-16
+    // (measured 4.1e-14). A lever arm of R - delta/2 instead of R would break it by ~1e-5.
+    assert!(drift <= 1e-12, "angular momentum about the contact point drifts by {drift:e} relative");
     let (mut slipping, mut worst) = (0usize, 0.0f64);
     let mut last_slip = 0;
     for s in &snaps[1..] {
@@ -280,8 +292,10 @@ fn sliding_on_a_wall_obeys_coulomb_and_ends_rolling() {
     }
     eprintln!("wall slip: {} Coulomb-limited steps, the last at step {}, max |F_t|/(mu F_n) - 1 = {:.2e}", slipping, last_slip, worst - 1.0);
     assert!(worst <= 1.0 + 1e-12, "|F_t| exceeded mu F_n by {:e}", worst - 1.0);
+    // Slip from the first step without a pause, ending within 10 steps before t_roll (583 steps; measured 579:
+    // the tangential dashpot, not Coulomb, carries the last few steps of slip).
     let t_roll = v0 / (3.5 * mu * g);
-    assert!(slipping as f64 >= 0.5 * t_roll / dt && (last_slip as f64) < t_roll / dt, "slip phase: {} steps, last {}", slipping, last_slip);
+    assert!(slipping == last_slip as usize && (last_slip as f64) < t_roll / dt && t_roll / dt - last_slip as f64 <= 10.0, "slip phase: {} steps, last {}", slipping, last_slip);
     // Mid-slip kinematics: v = v_0 − μ g t, ω = 2.5 μ g t / R (the normal force is m g to ~1e-3 here).
     let mid = &snaps[(0.5 * t_roll / dt) as usize];
     let t = mid.step as f64 * dt;
@@ -292,6 +306,8 @@ fn sliding_on_a_wall_obeys_coulomb_and_ends_rolling() {
     let end = snaps.last().expect("snapshots");
     let (v, w) = (col(end, "vx", 0), col(end, "omegay", 0));
     eprintln!("final: v {:.6} (5/7 v0 = {:.6}), R omega {:.6}", v, 5.0 / 7.0 * v0, 0.5 * w);
-    assert!((v / (5.0 / 7.0 * v0) - 1.0).abs() < 1e-3, "final speed {}", v);
-    assert!((0.5 * w - v).abs() < 1e-3 * v, "not rolling: v {} R omega {}", v, 0.5 * w);
+    // Rolling at 5/7 v_0 (the conserved angular momentum with R omega = v); what is left is the tangential spring's
+    // damped oscillation, 1.4e-6 in v and 2.8e-6 in R omega - v at the end (measured), held to 1e-5.
+    assert!((v / (5.0 / 7.0 * v0) - 1.0).abs() < 1e-5, "final speed {}", v);
+    assert!((0.5 * w - v).abs() < 1e-5 * v, "not rolling: v {} R omega {}", v, 0.5 * w);
 }
