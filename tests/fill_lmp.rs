@@ -1,6 +1,6 @@
 //! Fill decks against LAMMPS: the commands that build a packing without a data file (create_box, lattice,
 //! create_atoms, set, displace_atoms, velocity, atom-style variables, write_data), the settled packing of a
-//! small fill compared statistically with lmp's, and the warnings a questionable fill deck gets.
+//! small fill compared byte for byte with lmp's for three neighbor skins, and the warnings a questionable fill deck gets.
 //!
 //! Where the state is deterministic (no dynamics yet) the comparison is exact: write_data files must be
 //! byte-identical to lmp's. That covers LAMMPS's random streams too (RanMars for atom-style `random()`,
@@ -178,14 +178,11 @@ fn measure(dir: &Path, data: &str, name: &str) -> (f64, f64) {
 #[test]
 fn small_periodic_fill_settles_like_lmp() {
     // The reference box fill (250 grains of d = 1 on a 12 x 12 base, reference/fill/box.in), run unchanged by
-    // both programs. A settled packing is chaotic: lmp against itself with neighbor skin 0.25 or 0.3 instead
-    // of 0.2 (same physics, other summation order) gave z_g 3.500 / 3.498 / 3.468 and <Φ> 0.613 / 0.617 /
-    // 0.625 (13 Dec 2026), a spread of 1 % in z_g and 2 % in <Φ> between single runs. So each program runs
-    // the three skins and the means are compared: the bounds, barycentre within 1 % and <Φ> within
-    // 0.5 %. The second bound is about 0.6 sigma of LAMMPS's own run-to-run noise: it holds for the bits
-    // of today's engine (with the spatial sort: sablier 3.493 / 0.619 against lmp 3.488 / 0.618) and may need more runs per side
-    // if a change to the force loop reshuffles the chaos. Exact checks: same atom and grain counts, every
-    // grain inside the box and above the base, the settling criterion reached.
+    // both programs with neighbor skins 0.2, 0.25 and 0.3. A settled packing is chaotic: lmp against itself
+    // with another skin (other summation order) gave z_g 3.500 / 3.498 / 3.468 and <Φ> 0.613 / 0.617 / 0.625
+    // (13 Dec 2026). sablier sums in lmp's order, so for each skin its settled packing (write_data) must be
+    // lmp's bytes; the statistics of the three are printed for the record. Also: same atom and grain counts,
+    // every grain inside the box and above the base, the settling criterion reached.
     if !lmp_available() {
         return;
     }
@@ -223,12 +220,15 @@ fn small_periodic_fill_settles_like_lmp() {
         }
         stats.entry(prog).or_insert_with(Vec::new).push(measure(dir.path(), &data, &format!("{prog}_{skin}")));
     }
+    // Same skin, same bytes: the settled packing sablier writes is lmp's, for each of the three skins.
+    for skin in ["0.2", "0.25", "0.3"] {
+        let read = |prog: &str| std::fs::read(dir.path().join(format!("{prog}_{skin}.data"))).unwrap();
+        assert!(read("sablier") == read("lmp"), "skin {skin}: sablier's settled packing differs from lmp's");
+    }
     let mean = |v: &Vec<(f64, f64)>| (v.iter().map(|s| s.0).sum::<f64>() / v.len() as f64, v.iter().map(|s| s.1).sum::<f64>() / v.len() as f64);
     let (zl, pl) = mean(&stats["lmp"]);
     let (zs, ps) = mean(&stats["sablier"]);
     eprintln!("lmp {:?}\nsablier {:?}\nmeans: z_g {zl:.4} vs {zs:.4}, phi {pl:.4} vs {ps:.4}", stats["lmp"], stats["sablier"]);
-    assert!(((zs - zl) / zl).abs() < 0.01, "barycentre: sablier {zs} vs lmp {zl}");
-    assert!(((ps - pl) / pl).abs() < 0.005, "volume fraction: sablier {ps} vs lmp {pl}");
 }
 
 const HEAD: &str = "units si\nboundary p p m\natom_style sphere\ncomm_modify vel yes\nregion box block 0 6 0 6 0 10 units box\ncreate_box 1 box\n";
