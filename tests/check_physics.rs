@@ -38,15 +38,24 @@ fn annex1_grain_grain_pair_from_the_unchanged_deck() {
     let (t, e) = (gg["t_col"].as_f64().unwrap(), gg["e_n"].as_f64().unwrap());
     eprintln!("annex1 1-1: t_col {:e}, e_n {}, steps {}, margins {} {}", t, e, gg["steps_per_collision"], gg["margin_normal"], gg["margin_tangential"]);
     assert_eq!(gg["kind"], "grain-grain");
-    // The figures the issue states, to their printed digits.
-    assert!((t - 4.97e-3).abs() < 0.005e-3, "t_col {}", t);
-    assert!((e - 0.986).abs() < 0.0005, "e_n {}", e);
-    // m_eff = m/2 with m = 1.91 pi/6 = 1.00007.
-    assert!((gg["m_eff"].as_f64().unwrap() - 0.5 * 1.91 * std::f64::consts::PI / 6.0).abs() < 1e-12);
-    // The thesis' tangential dashpot: c = 3.5 x_gamma_t eta_n = 5584 /s against the spring kt/(2/7 m_eff):
-    // h_max = (-c + sqrt(c^2 + 4 w^2)) / w^2 = 3.53e-4, margin 3.53 at dt = 1e-4.
+    // The closed forms, from the deck's coefficients: m = 1.91 pi/6 (d = 1), m_eff = m/2; mass_velocity damping
+    // gives beta = eta_n/2, omega = sqrt(kn/m_eff - beta^2), t_col = pi/omega, e_n = exp(-beta t_col) (the figures
+    // the issue states: 4.97e-3 and 0.986).
+    let (kn, eta_n, kt, x_gamma_t, dt) = (2e5, 5.717, 68264.0, 279.07, 1e-4);
+    let m_eff = 0.5 * 1.91 * std::f64::consts::PI / 6.0;
+    let beta = 0.5 * eta_n;
+    let omega = (kn / m_eff - beta * beta).sqrt();
+    let (t_want, e_want) = (std::f64::consts::PI / omega, (-beta * std::f64::consts::PI / omega).exp());
+    assert!((t / t_want - 1.0).abs() < 1e-12 && (e / e_want - 1.0).abs() < 1e-12, "t_col {t} (want {t_want}), e_n {e} (want {e_want})");
+    assert!((t - 4.97e-3).abs() < 0.005e-3 && (e - 0.986).abs() < 0.0005, "the issue's figures: t_col {t}, e_n {e}");
+    assert!((gg["m_eff"].as_f64().unwrap() / m_eff - 1.0).abs() < 1e-12);
+    // The thesis' tangential dashpot: c = 3.5 x_gamma_t eta_n = 5584 /s against the spring w^2 = kt/(2/7 m_eff):
+    // the largest stable step h_max = (-c + sqrt(c^2 + 4 w^2)) / w^2 = 3.53e-4, margin h_max/dt = 3.53.
+    let c = 3.5 * x_gamma_t * eta_n;
+    let w2 = kt / (2.0 / 7.0 * m_eff);
+    let margin = (-c + (c * c + 4.0 * w2).sqrt()) / w2 / dt;
     let mt = gg["margin_tangential"].as_f64().unwrap();
-    assert!((mt - 3.528).abs() < 0.01, "tangential margin {}", mt);
+    assert!((mt / margin - 1.0).abs() < 1e-9, "tangential margin {mt} (want {margin})");
     // The grain-base pair is reported with the engine's mixing (geometric means), the base driven by fix move.
     let gb = pair(&report, "1-2");
     assert_eq!(gb["kind"], "grain-base");

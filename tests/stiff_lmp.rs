@@ -399,7 +399,13 @@ fn normal_mode_instability_at_the_predicted_timestep() {
     let p = c["pairs"].as_array().unwrap().iter().find(|p| p["types"] == "1-2").unwrap();
     let dt_max = p["dt_max_normal"].as_f64().unwrap();
     eprintln!("check: 1-2 {} dt_max_normal {dt_max:e}", p["kind"]);
-    assert!((dt_max - 4.447e-3).abs() < 1e-6);
+    // The closed form: velocity Verlet on a damped spring is stable below h = (-c + sqrt(c^2 + 4 w^2)) / w^2, with
+    // the grain's whole mass on the spring (w^2 = kn/m, the base is not integrated) and the mass_velocity dashpot
+    // eta_n m_eff (m_eff of the grain and the d = 0.5 base sphere), c = eta_n m_eff / m: 4.447e-3.
+    let (m, mb) = (mass(1.0), mass(0.5));
+    let (w2, c) = (2e5 / m, 44.809 * (m * mb / (m + mb)) / m);
+    let want = (-c + (c * c + 4.0 * w2).sqrt()) / w2;
+    assert!((dt_max / want - 1.0).abs() < 1e-12 && (dt_max - 4.447e-3).abs() < 1e-6, "dt_max_normal {dt_max} (want {want})");
     for f in [0.1, 0.5, 0.9, 1.1, 2.0, 4.0] {
         let s = scene(f * dt_max);
         let (ours, theirs) = both(&s);
