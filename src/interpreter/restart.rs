@@ -301,3 +301,23 @@ pub fn take_resume(it: &mut Interpreter) -> bool {
     it.warn(format!("the restart file was written during a run, but {}: this run rebuilds the list and recomputes forces, so it is not bit-identical to the run that wrote it", why));
     false
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `*` picks the largest step by number, not the last name in listing order ("r.99" sorts after "r.100"),
+    /// and ignores names whose `*` part is not a step or whose ends differ.
+    #[test]
+    fn wildcard_takes_the_largest_step() {
+        let dir = tempfile::tempdir().unwrap();
+        for name in ["r.5.restart", "r.99.restart", "r.100.restart", "r.x.restart", "r.1000.restart.bak", "s.2000.restart", "r.-3.restart"] {
+            std::fs::write(dir.path().join(name), b"").unwrap();
+        }
+        let pattern = dir.path().join("r.*.restart");
+        assert_eq!(latest(pattern.to_str().unwrap()).unwrap(), dir.path().join("r.100.restart"));
+        let none = dir.path().join("q.*.restart");
+        let e = latest(none.to_str().unwrap()).unwrap_err();
+        assert!(e.to_string().contains("Found no restart file matching pattern"), "{e}");
+    }
+}
