@@ -55,8 +55,10 @@ fn deviation_statistics_by_hand() {
     assert_eq!(out.status.code(), Some(1));
 }
 
-/// The box deck for 300 tap steps, dumped every 100: sablier's deviation from lmp against lmp's skin 0.3 vs 0.2
-/// (the README's criterion: within 10x LAMMPS's own envelope; measured: bit-identical to step 200, ratio 1 at 300).
+/// The box deck for 300 tap steps, dumped every 100: sablier's deviation from lmp against lmp's skin 0.3 vs 0.2.
+/// sablier's dumps are lmp's bytes, so the tool must report zero deviation and a zero worst ratio; lmp against
+/// itself differs by one rounding (1.1e-16) at step 300, and the tool's envelope must equal the difference this
+/// test computes from the dumps with its own reader.
 #[test]
 fn compare_run_on_the_box_deck() {
     if !common::lmp_available() {
@@ -78,9 +80,55 @@ fn compare_run_on_the_box_deck() {
     assert!(r["runs"].as_array().unwrap().iter().all(|x| x["ok"] == true));
     let steps = r["steps"].as_array().unwrap();
     assert_eq!(steps.len(), 4, "steps 0, 100, 200, 300");
-    assert!(r["worst_ratio"].as_f64().unwrap() <= 10.0, "{}", r["worst_ratio"]);
-    // Each program wrote its own dumps.
-    for name in ["lmp", "sablier", "lmp-skin"] {
-        assert!(dir.path().join(name).join("out/dump.300.txt").exists());
+    // Checked independently of the tool: sablier's dumps are lmp's bytes, so the tool must report zero for
+    // them, and its envelope (lmp against lmp with the other skin) must be the largest position difference this
+    // test computes itself from the two dump series (minimum image on the periodic x and y).
+    for (k, st) in steps.iter().enumerate() {
+        let step = 100 * k;
+        let name = format!("out/dump.{step}.txt");
+        let read = |who: &str| std::fs::read_to_string(dir.path().join(who).join(&name)).unwrap();
+        assert!(read("sablier") == read("lmp"), "{name}: sablier's dump differs from lmp's");
+        assert_eq!((st["ours"]["max"].as_f64(), st["ours"]["max_velocity"].as_f64()), (Some(0.0), Some(0.0)), "step {step}: {st:#}");
+        let (a, b) = (positions(&read("lmp")), positions(&read("lmp-skin")));
+        assert_eq!(a.0.len(), 394);
+        let mut worst = 0.0f64;
+        for (id, pa) in &a.0 {
+            let pb = b.0[id];
+            let mut d2 = 0.0;
+            for q in 0..3 {
+                let mut d = pb[q] - pa[q];
+                if q < 2 {
+                    d -= a.1[q] * (d / a.1[q]).round();
+                }
+                d2 += d * d;
+            }
+            worst = worst.max(d2.sqrt());
+        }
+        let tool = st["envelope"]["max"].as_f64().unwrap();
+        eprintln!("step {step}: lmp vs lmp skin 0.3, max |dr| {worst:e} (tool {tool:e})");
+        assert!((tool - worst).abs() <= 1e-9 * worst, "step {step}: the tool's envelope {tool:e} against {worst:e}");
     }
+    assert_eq!(r["worst_ratio"].as_f64(), Some(0.0), "{}", r["worst_ratio"]);
+}
+
+/// A text dump's atoms by id (x, y, z) and the box lengths, read here rather than by the code under test.
+fn positions(text: &str) -> (std::collections::HashMap<i64, [f64; 3]>, [f64; 3]) {
+    let lines: Vec<&str> = text.lines().collect();
+    let b = lines.iter().position(|l| l.starts_with("ITEM: BOX BOUNDS")).unwrap();
+    let len = |k: usize| {
+        let w: Vec<f64> = lines[b + 1 + k].split_whitespace().map(|x| x.parse().unwrap()).collect();
+        w[1] - w[0]
+    };
+    let h = lines.iter().position(|l| l.starts_with("ITEM: ATOMS")).unwrap();
+    let cols: Vec<&str> = lines[h].split_whitespace().skip(2).collect();
+    let at = |n: &str| cols.iter().position(|c| *c == n).unwrap();
+    let (ci, cx, cy, cz) = (at("id"), at("x"), at("y"), at("z"));
+    let atoms = lines[h + 1..]
+        .iter()
+        .map(|l| {
+            let w: Vec<&str> = l.split_whitespace().collect();
+            (w[ci].parse().unwrap(), [w[cx].parse().unwrap(), w[cy].parse().unwrap(), w[cz].parse().unwrap()])
+        })
+        .collect();
+    (atoms, [len(0), len(1), len(2)])
 }
