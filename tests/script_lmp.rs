@@ -2,7 +2,8 @@
 //! lines are run through `lmp -echo screen` and through a minimal driver built only from
 //! `sablier::script` (reader, comments, `$` substitution, words, formulas) and `formats::cfmt`.
 //! Screen output (echoed lines, progressive substitution echoes, printed text, the first error
-//! message) must match byte for byte. Skipped, with a note, when `lmp` is not on PATH.
+//! message) must match byte for byte, from that driver and from the `sablier` binary (the interpreter's own
+//! `variable`, `print` and `-echo screen`). Skipped, with a note, when `lmp` is not on PATH.
 
 use sablier::formats::cfmt;
 use sablier::script::error::ScriptError;
@@ -149,12 +150,21 @@ impl Driver {
 /// lmp's screen output, minus the banner and the wall time, the first error normalised to
 /// `ERROR: message` (no `on proc 0`, no source location) and nothing after it.
 fn lmp(deck: &str) -> Option<Vec<String>> {
+    screen(Command::new("lmp"), deck, 3)
+}
+
+/// The same from the `sablier` binary (its banner is two lines; its located report goes to stderr).
+fn sablier_screen(deck: &str) -> Option<Vec<String>> {
+    screen(common::sablier(), deck, 2)
+}
+
+fn screen(mut cmd: Command, deck: &str, banner: usize) -> Option<Vec<String>> {
     let dir = tempfile::tempdir().ok()?;
     std::fs::write(dir.path().join("in.deck"), deck).ok()?;
-    let out = Command::new("lmp").args(["-in", "in.deck", "-log", "none", "-echo", "screen"]).current_dir(dir.path()).output().ok()?;
+    let out = cmd.args(["-in", "in.deck", "-log", "none", "-echo", "screen"]).current_dir(dir.path()).output().ok()?;
     let text = String::from_utf8_lossy(&out.stdout).into_owned();
     let mut lines = Vec::new();
-    for l in text.lines().skip(3) {
+    for l in text.lines().skip(banner) {
         if l.starts_with("Total wall time") {
             break;
         }
@@ -249,7 +259,12 @@ fn print_decks_match_lmp() {
         // Printed text may hold newlines (triple quotes); compare screen lines.
         let got: Vec<String> = Driver::run(deck).join("\n").lines().map(str::to_string).collect();
         if got != want {
-            failures.push(format!("deck {deck:?}\n  lmp:     {want:?}\n  sablier: {got:?}"));
+            failures.push(format!("deck {deck:?}\n  lmp:     {want:?}\n  driver:  {got:?}"));
+        }
+        // And the interpreter itself, through the binary: the same screen lines.
+        let bin = sablier_screen(deck).expect("sablier ran");
+        if bin != want {
+            failures.push(format!("deck {deck:?}\n  lmp:     {want:?}\n  sablier: {bin:?}"));
         }
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));

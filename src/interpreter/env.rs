@@ -20,46 +20,14 @@ pub struct RunClock {
     pub started: Option<std::time::Instant>,
 }
 
-/// A small seeded generator for `random()`/`normal()` in formulas (Park-Miller minimal standard,
-/// the generator LAMMPS's `RanPark` uses); distributions, not bits, are what we promise.
-#[derive(Clone, Debug)]
-pub struct Rng {
-    seed: i64,
-    started: bool,
-}
-
-impl Default for Rng {
-    fn default() -> Self {
-        Rng { seed: 1, started: false }
-    }
-}
-
-impl Rng {
-    pub fn uniform(&mut self, seed: i64) -> f64 {
-        if !self.started {
-            self.seed = seed.max(1);
-            self.started = true;
-        }
-        const IA: i64 = 16807;
-        const IM: i64 = 2147483647;
-        const IQ: i64 = 127773;
-        const IR: i64 = 2836;
-        let k = self.seed / IQ;
-        self.seed = IA * (self.seed - k * IQ) - IR * k;
-        if self.seed < 0 {
-            self.seed += IM;
-        }
-        self.seed as f64 / IM as f64
-    }
-}
-
 pub struct Env<'a> {
     pub vars: &'a Variables,
     pub computes: &'a [Compute],
     pub sys: Option<&'a System>,
     pub regions: &'a [Region],
     pub clock: RunClock,
-    pub rng: &'a mut Rng,
+    /// The one generator of equal-style `random()` and `normal()` (LAMMPS's `RanMars`, seeded by the first call).
+    pub rng: &'a mut crate::script::random::EqualRandom,
     pub depth: usize,
 }
 
@@ -306,6 +274,10 @@ impl FormulaEnv for Env<'_> {
 
     fn random_uniform(&mut self, seed: i64) -> f64 {
         self.rng.uniform(seed)
+    }
+
+    fn random_gaussian(&mut self, seed: i64) -> f64 {
+        self.rng.gaussian(seed)
     }
 
     fn compute_or_fix(&mut self, kind: char, id: &str, index: Option<usize>) -> Result<f64, EvalError> {

@@ -28,7 +28,7 @@ use crate::script::error::ScriptError;
 use crate::script::line::{self, SubstRef, Word};
 use crate::script::reader::{self, LogicalLine};
 
-use env::{Env, Rng, RunClock};
+use env::{Env, RunClock};
 use error::{DeckError, ErrorKind, Location};
 use variables::Variables;
 
@@ -117,7 +117,7 @@ pub struct Interpreter {
     /// Restart files read, written and pending (`restart.rs`).
     pub restarts: restart::Restarts,
     pub clock: RunClock,
-    pub rng: Rng,
+    pub rng: crate::script::random::EqualRandom,
     pub cur: Current,
     /// In check mode: every problem found, in deck order.
     pub problems: Vec<DeckError>,
@@ -166,7 +166,7 @@ impl Interpreter {
             jump_states: HashSet::new(),
             restarts: restart::Restarts::default(),
             clock: RunClock::default(),
-            rng: Rng::default(),
+            rng: crate::script::random::EqualRandom::default(),
             cur: Current::default(),
             problems: Vec::new(),
             warnings: Vec::new(),
