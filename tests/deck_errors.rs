@@ -689,3 +689,35 @@ fn as_printed_thesis_decks_fail_where_lmp_fails() {
         }
     }
 }
+
+#[test]
+fn processors_grid_for_more_than_one_process() {
+    // A deck written for 4 MPI ranks: serial lmp stops at once, so does sablier (one process).
+    fails(&deck("processors 2 2 1\nread_data data\n"), &[("data", DATA)], Expect {
+        message: "Specified processors != physical processors",
+        file: "deck.in", line: 6, col: 12, word: "2",
+        lmp: Lmp::Fails("Specified processors != physical processors"),
+    });
+    // With a `*` beside it lmp fails only when the box is made (here at read_data); sablier says it at the
+    // processors line, with lmp's message.
+    fails(&deck("processors 2 * *\nread_data data\n"), &[("data", DATA)], Expect {
+        message: "Could not create 3d grid of processors",
+        file: "deck.in", line: 6, col: 12, word: "2",
+        lmp: Lmp::Fails("Could not create 3d grid of processors"),
+    });
+}
+
+#[test]
+fn processors_keywords_are_checked_not_ignored() {
+    fails(&deck("processors * * 1 bogus\nread_data data\n"), &[("data", DATA)], Expect {
+        message: "Illegal processors command",
+        file: "deck.in", line: 6, col: 18, word: "bogus",
+        lmp: Lmp::Fails("Illegal processors command"),
+    });
+    // `file` writes the process map in lmp; sablier does not write it, so it refuses rather than skip it.
+    fails(&deck("processors * * 1 file procs.txt\nread_data data\n"), &[("data", DATA)], Expect {
+        message: "processors keyword file",
+        file: "deck.in", line: 6, col: 18, word: "file",
+        lmp: Lmp::Accepts,
+    });
+}

@@ -166,12 +166,58 @@ pub fn comm_modify(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     Ok(())
 }
 
+/// `processors Px Py Pz [keyword args ...]` on one process (`Comm::set_processors`): the grid must allow one
+/// process (an explicit product other than 1 is LAMMPS's error at once; an explicit count above 1 beside a `*`
+/// fails when the box is made, reported here); the layout keywords change nothing on one process and are
+/// checked as LAMMPS checks them; `file` (which writes the process map) and `grid custom` (which reads one) are
+/// not supported.
 pub fn processors(_it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
-    // One process: any processor grid is 1x1x1; accept the layout words LAMMPS accepts.
     a.require(4)?;
+    let mut grid = [0i64; 3];
     for i in 1..4 {
         if a.word(i) != "*" {
-            a.int(i)?;
+            grid[i - 1] = a.int(i)?;
+            if grid[i - 1] < 0 {
+                return Err(a.illegal(i));
+            }
+        }
+    }
+    let one_process = "sablier runs as one process: use 1 or * for every grid dimension";
+    let p: i64 = grid.iter().product();
+    if p != 0 && p != 1 {
+        return Err(DeckError::illegal("Specified processors != physical processors").at_word(1).with_help(one_process));
+    }
+    if let Some(k) = (0..3).find(|&k| grid[k] > 1) {
+        return Err(DeckError::illegal("Could not create 3d grid of processors").at_word(k + 1).with_help(format!("{one_process} (LAMMPS reports this when the box is created)")));
+    }
+    let mut i = 4;
+    while i < a.len() {
+        match a.word(i) {
+            "grid" => {
+                a.require(i + 2)?;
+                match a.word(i + 1) {
+                    "onelevel" | "numa" => i += 2,
+                    "twolevel" => {
+                        a.require(i + 6)?;
+                        if a.int(i + 2)? != 1 {
+                            return Err(DeckError::illegal("Processors twogrid requires proc count be a multiple of core count").at_word(i + 2));
+                        }
+                        i += 6;
+                    }
+                    "custom" => return Err(DeckError::unsupported("processors grid custom").at_word(i + 1)),
+                    _ => return Err(a.illegal(i + 1)),
+                }
+            }
+            "map" => {
+                a.require(i + 2)?;
+                if !["cart", "cart/reorder", "xyz", "xzy", "yxz", "yzx", "zxy", "zyx"].contains(&a.word(i + 1)) {
+                    return Err(a.illegal(i + 1));
+                }
+                i += 2;
+            }
+            "part" => return Err(DeckError::illegal("Cannot use processors part command without using partitions").at_word(i)),
+            "file" => return Err(DeckError::unsupported("processors keyword file").at_word(i)),
+            _ => return Err(a.illegal(i)),
         }
     }
     Ok(())
