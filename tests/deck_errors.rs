@@ -721,3 +721,53 @@ fn processors_keywords_are_checked_not_ignored() {
         lmp: Lmp::Accepts,
     });
 }
+
+/// A box a million cutoffs wide: LAMMPS refuses to make ~1e15 sort bins; sablier used to try to allocate them
+/// and abort.
+#[test]
+fn box_too_large_for_the_sort_bins() {
+    let body = "region box block 0 1e5 0 1e5 0 1e5 units box\ncreate_box 1 box\ncreate_atoms 1 single 0.5 0.5 0.5 units box\n\
+                set type 1 diameter 0.01\nset type 1 density 2500\n";
+    fails(&deck(&format!("{body}{PHYSICS}run 10\n")), &[], Expect {
+        message: "Too many atom sorting bins",
+        file: "deck.in", line: 14, col: 1, word: "run",
+        lmp: Lmp::Fails("Too many atom sorting bins"),
+    });
+}
+
+/// No pair style: no neighbor cutoff to size the sort bins by, so LAMMPS turns sorting off with a warning (sablier
+/// used to size bins by the skin alone: 8e12 bins in this 10 m box, an allocation abort). The falling sphere's
+/// thermo lines are lmp's.
+#[test]
+fn no_pair_style_runs_without_sorting() {
+    let d = deck("region box block 0 10 0 10 0 10 units box\ncreate_box 1 box\ncreate_atoms 1 single 0.5 0.5 0.5 units box\n\
+                  set type 1 diameter 0.01\nset type 1 density 2500\nfix 1 all nve/sphere\nfix 2 all gravity 9.81 vector 0 0 -1\n\
+                  variable z equal bound(all,zmin)\nthermo_style custom step v_z\nthermo_modify format float %.17g\nthermo 500\nrun 1000\nrun 1000\n");
+    let dir = tempfile::tempdir().unwrap();
+    write_files(dir.path(), &d, &[]);
+    // The thermo rows: the lines between a `Step` header and `Loop time`.
+    let thermo = |o: &std::process::Output| -> Vec<String> {
+        let (mut rows, mut on) = (Vec::new(), false);
+        for l in String::from_utf8_lossy(&o.stdout).lines() {
+            if l.starts_with("Step") {
+                on = true;
+            } else if l.starts_with("Loop time") {
+                on = false;
+            } else if on {
+                rows.push(l.to_string());
+            }
+        }
+        rows
+    };
+    let out = common::run_in(common::sablier(), dir.path(), "deck.in", &[]);
+    let text = common::text(&out);
+    assert_eq!(out.status.code(), Some(0), "{text}");
+    assert_eq!(text.matches("WARNING: No pairwise cutoff or binsize set. Atom sorting therefore disabled.").count(), 1, "{text}");
+    let ours = thermo(&out);
+    assert_eq!(ours.len(), 6, "{text}");
+    if lmp_here() {
+        let l = common::run_in(common::lmp(), dir.path(), "deck.in", &[]);
+        assert!(l.status.success(), "{}", common::text(&l));
+        assert_eq!(ours, thermo(&l));
+    }
+}

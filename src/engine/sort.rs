@@ -35,31 +35,40 @@ impl SpatialSort {
 
     /// The sorted order (new index k holds old index order[k]) at `step`, or None when sorting is off,
     /// there is a single bin, or the order is unchanged. Always advances `nextsort`, as LAMMPS does
-    /// before it looks at the bins.
-    pub fn order(&mut self, step: i64, atoms: &Atoms, domain: &Domain, cutneighmax: f64) -> Option<Vec<usize>> {
+    /// before it looks at the bins. `Err(TooManyBins)` where LAMMPS stops with "Too many atom sorting bins"
+    /// (more than INT_MAX bins, a box huge against the cutoff) or the bin heads cannot be allocated.
+    pub fn order(&mut self, step: i64, atoms: &Atoms, domain: &Domain, cutneighmax: f64) -> Result<Option<Vec<usize>>, TooManyBins> {
         if self.every <= 0 {
-            return None;
+            return Ok(None);
         }
         self.nextsort = (step / self.every) * self.every + self.every;
         let binsize = if self.user_binsize > 0.0 { self.user_binsize } else { 0.5 * cutneighmax };
         if binsize <= 0.0 {
-            return None;
+            return Ok(None);
         }
         let bininv = 1.0 / binsize;
         let (lo, hi) = (domain.lo, domain.hi);
         let mut nbin = [1usize; 3];
         let mut inv = [0.0f64; 3];
+        let mut total = 1.0f64;
         for k in 0..3 {
             // C's static_cast<int> truncates toward zero; lengths are positive.
-            nbin[k] = (((hi[k] - lo[k]) * bininv) as usize).max(1);
+            let b = ((hi[k] - lo[k]) * bininv).max(1.0);
+            total *= b.trunc();
+            nbin[k] = (b as usize).max(1);
             inv[k] = nbin[k] as f64 / (hi[k] - lo[k]);
+        }
+        if total > i32::MAX as f64 {
+            return Err(TooManyBins);
         }
         let nbins = nbin[0] * nbin[1] * nbin[2];
         if nbins == 1 {
-            return None;
+            return Ok(None);
         }
         let n = atoms.len();
-        let mut head = vec![usize::MAX; nbins];
+        let mut head = Vec::new();
+        head.try_reserve_exact(nbins).map_err(|_| TooManyBins)?;
+        head.resize(nbins, usize::MAX);
         let mut next = vec![usize::MAX; n];
         // Reverse insertion so each bin's list runs in increasing storage index, as LAMMPS's does.
         for i in (0..n).rev() {
@@ -82,12 +91,16 @@ impl SpatialSort {
             }
         }
         if order.iter().enumerate().all(|(k, &i)| k == i) {
-            None
+            Ok(None)
         } else {
-            Some(order)
+            Ok(Some(order))
         }
     }
 }
+
+/// More sort bins than LAMMPS allows (or than memory holds).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct TooManyBins;
 
 /// The storage order after `Comm::exchange` on one process drops the atoms outside the box: axis by axis, each lost atom's slot is refilled by the last atom (LAMMPS's
 /// `avec->copy(nlocal-1, i)`), so survivors do not keep their relative order. None when none is lost.
@@ -135,11 +148,14 @@ mod tests {
         // cutneighmax 2 -> bins of 1: 2 x 2 x 2 bins.
         let a = atoms_at(&[[1.5, 0.5, 1.5], [0.5, 0.5, 0.5], [1.5, 0.5, 0.5], [0.2, 0.2, 0.2], [0.5, 1.5, 1.5]]);
         let mut s = SpatialSort::default();
-        let o = s.order(0, &a, &d, 2.0).unwrap();
+        let o = s.order(0, &a, &d, 2.0).unwrap().unwrap();
         assert_eq!(o, vec![1, 3, 2, 0, 4]);
         assert_eq!(s.nextsort, 1000);
-        s.order(1500, &a, &d, 2.0);
+        s.order(1500, &a, &d, 2.0).unwrap();
         assert_eq!(s.nextsort, 2000);
+        // A box 1e6 cutoffs wide: ~1e18 bins, LAMMPS's "Too many atom sorting bins", not an allocation abort.
+        let huge = Domain::new([[Side::Fixed; 2]; 3], Vec3::zeros(), Vec3::new(1e6, 1e6, 1e6));
+        assert_eq!(SpatialSort::default().order(0, &a, &huge, 2.0), Err(TooManyBins));
     }
 
     #[test]

@@ -21,6 +21,8 @@ pub enum EngineError {
     NonNumeric,
     #[error("Fix nve/sphere requires extended particles")]
     NotExtended,
+    #[error("Too many atom sorting bins")]
+    TooManySortBins,
 }
 
 /// Unit-system constants that enter thermo output (`src/update.cpp`).
@@ -163,7 +165,7 @@ impl System {
         }
         if sort {
             let cut = self.neighbor.cutneighmax;
-            if let Some(order) = self.sort.order(self.step, &self.atoms, &self.domain, cut) {
+            if let Some(order) = self.sort.order(self.step, &self.atoms, &self.domain, cut).map_err(|_| EngineError::TooManySortBins)? {
                 self.reorder(&order);
             }
         }

@@ -172,6 +172,15 @@ fn run_steps(it: &mut Interpreter, n: i64, start: Option<i64>, stop: Option<i64>
     }
     restart::discard_unclaimed(it);
     let resume = restart::take_resume(it);
+    // Without a pair style there is no neighbor cutoff to size the sort bins by: LAMMPS turns sorting off for
+    // good (`Atom::setup_sort_bins`) and says so once the run's setup starts.
+    let no_sort_bins = it.sys.as_mut().is_some_and(|s| {
+        let off = s.pair.is_none() && s.sort.every > 0 && s.sort.user_binsize <= 0.0;
+        if off {
+            s.sort.every = 0;
+        }
+        off
+    });
     let mixed = it.sys.as_mut().map(|s| if resume { s.setup_resume() } else { s.setup() }).transpose().map_err(|e| DeckError::runtime(e.to_string()))?.unwrap_or_default();
     warn_mixed(it, &mixed);
     let (units, dt) = {
@@ -179,6 +188,9 @@ fn run_steps(it: &mut Interpreter, n: i64, start: Option<i64>, stop: Option<i64>
         (s.units.name, s.dt)
     };
     it.console.screen_only(&format!("Setting up Verlet run ...\n  Unit style    : {}\n  Current step  : {}\n  Time step     : {}\n", units, step0, cfmt::g(dt, 6)));
+    if no_sort_bins {
+        it.warn("No pairwise cutoff or binsize set. Atom sorting therefore disabled.");
+    }
     // Setup: fix prints (end_of_step via setup), then dumps, then thermo header and first line.
     end_of_step_prints(it, true)?;
     write_dumps(it)?;
