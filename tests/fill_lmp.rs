@@ -290,3 +290,41 @@ fn impossible_fill_requests_are_located_errors() {
         assert!(t.contains(msg) && t.contains(at), "{body}: expected `{msg}` at {at}:\n{t}");
     }
 }
+
+/// `velocity create` and `velocity scale` to the bit over many seeds: the group temperature is LAMMPS's
+/// Σ m v² × tfactor with tfactor = 1/(dof kB) (a division by dof kB instead differed in the last bit for 3 of 24
+/// seed/distribution pairs, and then every velocity did).
+#[test]
+fn velocity_create_and_scale_are_lmps_bits() {
+    if !lmp_available() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let mut body = String::from(
+        "units lj\natom_style sphere\nboundary p p fm\ncomm_modify vel yes\nregion box block 0 6 0 6 0 12 units box\n\
+         create_box 1 box\nlattice sc 1.0\nregion fill block 0 5.5 0 5.5 1 3.5\ncreate_atoms 1 region fill\n\
+         set type 1 diameter 0.9\nset type 1 density 1.0\n",
+    );
+    let mut n = 0;
+    for seed in [1, 7, 777, 12345, 4242, 99991] {
+        for dist in ["uniform", "gaussian"] {
+            for mom in ["yes", "no"] {
+                body += &format!("velocity all create 0.5 {seed} dist {dist} mom {mom}\nwrite_data v{n}.data\nvelocity all scale 0.3\nwrite_data s{n}.data\n");
+                n += 1;
+            }
+        }
+    }
+    let (l, s) = (dir.path().join("lmp"), dir.path().join("sab"));
+    for (d, prog) in [(&l, lmp()), (&s, sablier())] {
+        std::fs::create_dir(d).unwrap();
+        std::fs::write(d.join("deck.in"), &body).unwrap();
+        let o = run_in(prog, d, "deck.in", &[]);
+        assert!(o.status.success(), "{}", text(&o));
+    }
+    for k in 0..n {
+        for f in [format!("v{k}.data"), format!("s{k}.data")] {
+            let strip = |p: &Path| std::fs::read_to_string(p).unwrap().lines().skip(1).collect::<Vec<_>>().join("\n");
+            assert!(strip(&l.join(&f)) == strip(&s.join(&f)), "{f}: velocities differ from lmp's");
+        }
+    }
+}

@@ -495,7 +495,10 @@ fn group_temperature(it: &Interpreter, bit: u32) -> f64 {
     }
     let dof = 3.0 * count as f64 - 3.0;
     if dof > 0.0 {
-        t / (dof * sys.units.boltz)
+        // LAMMPS multiplies by tfactor = mvv2e / (dof kB) (`ComputeTemp::dof_compute`); dividing by dof kB instead
+        // differs in the last bit for some sums (velocity create then scales every atom by another factor).
+        let tfactor = 1.0 / (dof * sys.units.boltz);
+        t * tfactor
     } else {
         0.0
     }
