@@ -165,3 +165,33 @@ fn bad_region_and_overlap_input_is_a_located_error() {
         }
     }
 }
+
+/// Group functions restricted to a region, after a short run (so v and f are not zero): xcm, vcm, fcm, bound,
+/// count, mass and ke of the atoms below z = 2, printed at %.20g, must be lmp's digits. xcm, vcm, fcm and bound
+/// used to ignore the region and give the whole group's values.
+#[test]
+fn group_functions_with_a_region_match_lmp() {
+    if !lmp_available() {
+        return;
+    }
+    let deck = "units lj\natom_style sphere\nboundary p p fm\nnewton off\ncomm_modify vel yes\nregion box block 0 6 0 6 0 12 units box\n\
+                create_box 1 box\nlattice sc 1.0\nregion fill block 0 5.5 0 5.5 1 3.5\ncreate_atoms 1 region fill\nset type 1 diameter 0.9\n\
+                pair_style granular\npair_coeff * * hooke 2e5 5.7 tangential linear_history 6e4 0.5 0.3 damping mass_velocity\n\
+                fix 1 all nve/sphere\nfix 2 all gravity 1.0 vector 0 0 -1\nvelocity all create 0.5 777\n\
+                region low block INF INF INF INF INF 2.0 units box\ntimestep 1e-4\nrun 10\n\
+                print \"A $(xcm(all,z,low)) $(xcm(all,x,low)) $(vcm(all,x,low)) $(vcm(all,z,low)) $(fcm(all,z,low)) $(fcm(all,x,low))\"\n\
+                print \"B $(bound(all,zmax,low)) $(bound(all,zmin,low)) $(bound(all,xmax,low)) $(count(all,low)) $(mass(all,low)) $(ke(all,low))\"\n\
+                print \"C $(xcm(all,z)) $(vcm(all,x)) $(fcm(all,z)) $(bound(all,zmax))\"\n";
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("deck.in"), deck).unwrap();
+    let lines = |prog| -> Vec<String> {
+        let o = run_in(prog, dir.path(), "deck.in", &[]);
+        assert!(o.status.success(), "{}", text(&o));
+        String::from_utf8_lossy(&o.stdout).lines().filter(|l| l.starts_with("A ") || l.starts_with("B ") || l.starts_with("C ")).map(str::to_string).collect()
+    };
+    let (l, s) = (lines(lmp()), lines(sablier()));
+    assert_eq!(l.len(), 3, "{l:?}");
+    assert_eq!(s, l);
+    // The region changes the numbers (else the comparison would not see a region ignored).
+    assert_ne!(l[0].split_whitespace().nth(1), l[2].split_whitespace().nth(1));
+}

@@ -192,12 +192,16 @@ impl FormulaEnv for Env<'_> {
     fn group_function(&mut self, func: &str, args: &[String]) -> Result<f64, EvalError> {
         let g = args.first().ok_or_else(|| err(format!("Invalid group function {}() in variable formula", func)))?;
         let bit = self.group_bit(g)?;
-        let region = match (func, args.len()) {
-            ("count" | "mass" | "ke", 2) => {
-                let r = self.regions.iter().find(|r| r.id == args[1]).ok_or_else(|| err(format!("Region ID '{}' in variable formula does not exist", args[1])))?;
-                Some(r)
-            }
+        // The optional region is the last argument: count(g,R), mass(g,R), ke(g,R), xcm(g,dim,R), vcm(g,dim,R),
+        // fcm(g,dim,R), bound(g,xmin,R).
+        let region_at = match (func, args.len()) {
+            ("count" | "mass" | "ke", 2) => Some(1),
+            ("xcm" | "vcm" | "fcm" | "bound", 3) => Some(2),
             _ => None,
+        };
+        let region = match region_at {
+            Some(k) => Some(self.regions.iter().find(|r| r.id == args[k]).ok_or_else(|| err(format!("Region ID '{}' in variable formula does not exist", args[k])))?),
+            None => None,
         };
         let sys = self.sys()?;
         let a = &sys.atoms;
