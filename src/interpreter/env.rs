@@ -28,6 +28,9 @@ pub struct Env<'a> {
     pub clock: RunClock,
     /// The one generator of equal-style `random()` and `normal()` (LAMMPS's `RanMars`, seeded by the first call).
     pub rng: &'a mut crate::script::random::EqualRandom,
+    /// `thermo_modify norm`: extensive thermo keywords (ke, pe, etotal, ...) are per atom, in formulas as in the
+    /// thermo line (`Thermo::evaluate_keyword` divides them as the columns are).
+    pub norm: bool,
     pub depth: usize,
 }
 
@@ -187,6 +190,7 @@ impl FormulaEnv for Env<'_> {
             "ndanger" => sys.neighbor.ndanger as f64,
             _ => return Err(err(format!("Invalid thermo keyword '{}' in variable formula", word))),
         })
+        .map(|x| if self.norm && crate::outputs::thermo::column(word).is_some_and(|c| c.extensive) { x / sys.atoms.len().max(1) as f64 } else { x })
     }
 
     fn group_function(&mut self, func: &str, args: &[String]) -> Result<f64, EvalError> {

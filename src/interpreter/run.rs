@@ -385,13 +385,9 @@ fn thermo_line(it: &mut Interpreter) -> Result<(), DeckError> {
                 x
             }
         } else {
-            let mut env = Env { vars: &it.vars, computes: &it.computes, sys: it.sys.as_ref(), regions: &it.regions, clock: it.clock, rng: &mut it.rng, depth: 0 };
-            let x = crate::script::formula::FormulaEnv::keyword(&mut env, &c.keyword).map_err(|e| DeckError::runtime(e.to_string()))?;
-            if norm && c.extensive {
-                x / natoms
-            } else {
-                x
-            }
+            // The keyword comes per atom already when `norm` is on (as in a formula).
+            let mut env = Env { vars: &it.vars, computes: &it.computes, sys: it.sys.as_ref(), regions: &it.regions, clock: it.clock, rng: &mut it.rng, norm, depth: 0 };
+            crate::script::formula::FormulaEnv::keyword(&mut env, &c.keyword).map_err(|e| DeckError::runtime(e.to_string()))?
         };
         vals.push(v);
     }

@@ -72,6 +72,8 @@ pub struct Thermo {
     pub format_int: Option<String>,
     pub format_line: Option<Vec<String>>,
     pub format_column: Vec<(usize, String)>,
+    /// A `thermo_modify` changed this style's settings (a new `thermo_style` then warns that they are lost).
+    pub modified: bool,
 }
 
 impl Default for Thermo {
@@ -85,6 +87,7 @@ impl Default for Thermo {
             format_int: None,
             format_line: None,
             format_column: Vec::new(),
+            modified: false,
         }
     }
 }

@@ -232,16 +232,23 @@ pub fn thermo_style(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
         "multi" | "yaml" => return Err(DeckError::unsupported(format!("thermo_style {}", a.word(1))).at_word(1)),
         _ => return Err(a.illegal(1)),
     }
-    // thermo_style resets thermo_modify formats, as in LAMMPS.
+    // A new thermo_style is a new Thermo in LAMMPS (`Output::create_thermo`): every thermo_modify setting (norm
+    // and the formats) goes back to its default, with a warning when there were any.
+    if it.thermo.modified {
+        it.warn("New thermo_style command, previous thermo_modify settings will be lost");
+    }
+    it.thermo.norm = None;
     it.thermo.format_float = None;
     it.thermo.format_int = None;
     it.thermo.format_line = None;
     it.thermo.format_column.clear();
+    it.thermo.modified = false;
     Ok(())
 }
 
 pub fn thermo_modify(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     a.require(3)?;
+    it.thermo.modified = true;
     let mut i = 1;
     while i < a.len() {
         match a.word(i) {
