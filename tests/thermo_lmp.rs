@@ -1,7 +1,7 @@
-//! Thermo keywords against lmp where the thermo line and formulas meet: `thermo_modify norm` applies to the
-//! extensive keywords (ke, etotal, pe, ...) in equal-style variables and `$()` as in the columns, and a new
-//! `thermo_style` drops the earlier thermo_modify settings with LAMMPS's warning. Compared: thermo rows,
-//! printed lines and WARNING lines (without lmp's source location), byte for byte.
+//! Output details against lmp: `thermo_modify norm` applies to the extensive thermo keywords (ke, etotal, pe,
+//! ...) in equal-style variables and `$()` as in the columns, and a new `thermo_style` drops the earlier
+//! thermo_modify settings with LAMMPS's warning (compared: thermo rows, printed lines and WARNING lines without
+//! lmp's source location, byte for byte); `dump_modify first yes` writes a snapshot at the next run's setup.
 
 mod common;
 
@@ -48,4 +48,42 @@ fn norm_reaches_keywords_in_formulas_and_a_new_style_resets_it() {
     let (l, s) = (compared(&deck, lmp()), compared(&deck, sablier()));
     assert!(l.iter().filter(|x| x.starts_with("P ")).count() == 3 && l.iter().any(|x| x.starts_with("WARNING: New thermo_style")), "{l:#?}");
     assert_eq!(s, l);
+}
+
+/// Without `newton off` (LAMMPS's default is on) a periodic deck gets one warning that sablier computes the
+/// periodic pairs as lmp does with newton off (same physics, other last bits); with `newton off` none.
+#[test]
+fn newton_on_with_periodic_images_is_said_once() {
+    for (deck, n) in [(HEAD.replace("newton off\n", ""), 1), (HEAD.to_string(), 0)] {
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::write(dir.path().join("deck.in"), format!("{deck}run 0\nrun 0\n")).unwrap();
+        let o = run_in(sablier(), dir.path(), "deck.in", &[]);
+        let t = text(&o);
+        assert!(o.status.success(), "{t}");
+        assert_eq!(t.matches("WARNING: newton on (LAMMPS's default) with periodic boundaries").count(), n, "{t}");
+    }
+}
+
+/// `dump_modify first yes` on a dump defined at step 35 with N = 20: a snapshot at 35 (the next run's setup, not
+/// a multiple of N), then 40, 60; a dump without it starts at its first multiple. Files compared with lmp's.
+#[test]
+fn dump_modify_first_writes_at_the_next_setup() {
+    if !lmp_available() {
+        return;
+    }
+    let deck = format!(
+        "{HEAD}run 35\ndump b all custom 20 b.txt id z\ndump_modify b first yes sort id\nrun 10\nrun 10\n\
+         dump c all custom 20 c.txt id z\ndump_modify c sort id\nrun 10\n"
+    );
+    let mut files = Vec::new();
+    for prog in [lmp(), sablier()] {
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::write(dir.path().join("deck.in"), &deck).unwrap();
+        let o = run_in(prog, dir.path(), "deck.in", &[]);
+        assert!(o.status.success(), "{}", text(&o));
+        files.push(["b.txt", "c.txt"].map(|f| std::fs::read_to_string(dir.path().join(f)).unwrap()));
+    }
+    let steps: Vec<&str> = files[0][0].lines().skip_while(|l| *l != "ITEM: TIMESTEP").skip(1).step_by(1).take(1).collect();
+    assert_eq!(steps, ["35"], "lmp's first snapshot");
+    assert!(files[0] == files[1], "dumps differ from lmp's");
 }

@@ -23,6 +23,8 @@ pub struct PlanNotes {
     pub pair_lines: Vec<(usize, usize, String)>,
     pub notes: Vec<String>,
     pub mixed_warned: bool,
+    /// The warning that `newton on` with periodic images is computed as `newton off` was given.
+    pub newton_warned: bool,
     pub runs: Vec<RunPlan>,
 }
 

@@ -191,9 +191,18 @@ fn run_steps(it: &mut Interpreter, n: i64, start: Option<i64>, stop: Option<i64>
     if no_sort_bins {
         it.warn("No pairwise cutoff or binsize set. Atom sorting therefore disabled.");
     }
+    // LAMMPS's default `newton on` stores a pair through a periodic image once and adds the ghost's force back
+    // to its owner after the pair loop; sablier computes such pairs from both sides, as LAMMPS does with
+    // `newton off`. Same physics, other sums: say so once, since the deck likely meant lmp's bits.
+    let periodic = it.boundary.iter().any(|b| b[0] == crate::engine::domain::Side::Periodic);
+    let has_pair = it.sys.as_ref().is_some_and(|s| s.pair.is_some());
+    if periodic && has_pair && it.plan.newton != "off" && !it.plan.newton_warned {
+        it.plan.newton_warned = true;
+        it.warn("newton on (LAMMPS's default) with periodic boundaries: sablier computes the pairs through periodic images from both sides, as LAMMPS does with `newton off`; the physics is the same, but the force sums (so the trajectory's last bits) and the neighbor count differ from lmp's. Add `newton off` to agree with lmp bit for bit");
+    }
     // Setup: fix prints (end_of_step via setup), then dumps, then thermo header and first line.
     end_of_step_prints(it, true)?;
-    write_dumps(it)?;
+    write_dumps(it, true)?;
     if it.thermo.style_one {
         let vol = it.sys.as_ref().map(|s| s.domain.box_changes()).unwrap_or(false);
         it.thermo.columns = thermo::one_columns(vol);
@@ -236,7 +245,7 @@ fn run_steps(it: &mut Interpreter, n: i64, start: Option<i64>, stop: Option<i64>
         }
         let step = sys.step;
         end_of_step_prints(it, false)?;
-        write_dumps(it)?;
+        write_dumps(it, false)?;
         restart::periodic_write(it, in_run, step0)?;
         let every = it.thermo.every;
         if (every > 0 && step % every == 0) || step == laststep {
@@ -336,12 +345,14 @@ fn end_of_step_prints(it: &mut Interpreter, _setup: bool) -> Result<(), DeckErro
     Ok(())
 }
 
-fn write_dumps(it: &mut Interpreter) -> Result<(), DeckError> {
+/// The dumps due at this step; at a run's setup also a dump with `dump_modify first yes` that has written
+/// nothing yet (LAMMPS's `Output::setup`: `last_dump < 0 && first_flag`).
+fn write_dumps(it: &mut Interpreter, setup: bool) -> Result<(), DeckError> {
     let Some(sys) = it.sys.as_ref() else { return Ok(()) };
     let step = sys.step;
     for k in 0..it.dumps.len() {
         let d = &mut it.dumps[k];
-        if d.due(step) {
+        if d.due(step) || (setup && d.first && d.last_written.is_none()) {
             let bit = sys.group_bit(&d.group).unwrap_or(1);
             if let Err(e) = d.write(sys, bit) {
                 return Err(dump_error(it, k, e));
