@@ -269,3 +269,29 @@ fn print_decks_match_lmp() {
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
+
+/// Flow commands the minimal driver does not have, through the binary only: loops with `next`/`jump SELF`
+/// (the label line is echoed the first time through, not after a jump), nested loops, `if` with elif/else.
+const FLOW_DECKS: &[&str] = &[
+    "variable q loop 2 4\nlabel lp\nprint \"q=$q\"\nnext q\njump SELF lp\nprint done\n",
+    "variable a loop 2\nlabel outer\nvariable b loop 3\nlabel inner\nprint \"a=$a b=$b\"\nnext b\njump SELF inner\nnext a\njump SELF outer\nprint end\n",
+    "variable x equal 3\nif \"$x > 2\" then \"print big\" elif \"$x > 1\" \"print mid\" else \"print small\"\nif \"$x < 0\" then \"print neg\" else \"print nonneg\" \"print twice\"\n",
+    "variable n index a b c\nlabel top\nprint \"n=$n\"\nnext n\njump SELF top\nprint \"after ${n}\"\n",
+];
+
+#[test]
+fn flow_decks_match_lmp_through_the_binary() {
+    if !lmp_available() {
+        return;
+    }
+    let mut failures = Vec::new();
+    for deck in FLOW_DECKS {
+        let want = lmp(deck).expect("lmp ran");
+        assert!(want.len() > 3, "lmp printed little for {deck:?}: {want:?}");
+        let got = sablier_screen(deck).expect("sablier ran");
+        if got != want {
+            failures.push(format!("deck {deck:?}\n  lmp:     {want:?}\n  sablier: {got:?}"));
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}

@@ -230,10 +230,11 @@ impl Interpreter {
                 let body = &line.text[..line::comment_start(&line.text)];
                 let mut w = body.split_whitespace();
                 if w.next() == Some("label") && w.next() == Some(label.as_str()) {
+                    // The label line ends the search without being echoed (LAMMPS echoes only while no label
+                    // is sought, and its `label` command only clears the search).
                     self.label_search = None;
-                } else {
-                    continue;
                 }
+                continue;
             }
             self.console.echo_line(&line.text);
             let r = self.execute_line(&path, &line, &physical).and_then(|()| signals::stop_if_signalled(self, None));
