@@ -271,12 +271,17 @@ fn print_decks_match_lmp() {
 }
 
 /// Flow commands the minimal driver does not have, through the binary only: loops with `next`/`jump SELF`
-/// (the label line is echoed the first time through, not after a jump), nested loops, `if` with elif/else.
+/// (the label line is echoed the first time through, not after a jump), nested loops, `if` with elif/else,
+/// index/loop definitions of an existing name, an illegal loop range.
 const FLOW_DECKS: &[&str] = &[
     "variable q loop 2 4\nlabel lp\nprint \"q=$q\"\nnext q\njump SELF lp\nprint done\n",
     "variable a loop 2\nlabel outer\nvariable b loop 3\nlabel inner\nprint \"a=$a b=$b\"\nnext b\njump SELF inner\nnext a\njump SELF outer\nprint end\n",
     "variable x equal 3\nif \"$x > 2\" then \"print big\" elif \"$x > 1\" \"print mid\" else \"print small\"\nif \"$x < 0\" then \"print neg\" else \"print nonneg\" \"print twice\"\n",
     "variable n index a b c\nlabel top\nprint \"n=$n\"\nnext n\njump SELF top\nprint \"after ${n}\"\n",
+    // An existing variable of any style is kept by a later index or loop definition, silently.
+    "variable x equal 5\nvariable x index 7\nprint \"x=${x}\"\nvariable s string a\nvariable s loop 3\nprint \"s=${s}\"\n",
+    // A loop whose last value is negative is illegal.
+    "variable i loop -5 -2\nprint \"i=${i}\"\n",
 ];
 
 #[test]
@@ -287,7 +292,7 @@ fn flow_decks_match_lmp_through_the_binary() {
     let mut failures = Vec::new();
     for deck in FLOW_DECKS {
         let want = lmp(deck).expect("lmp ran");
-        assert!(want.len() > 3, "lmp printed little for {deck:?}: {want:?}");
+        assert!(want.len() > 1, "lmp printed little for {deck:?}: {want:?}");
         let got = sablier_screen(deck).expect("sablier ran");
         if got != want {
             failures.push(format!("deck {deck:?}\n  lmp:     {want:?}\n  sablier: {got:?}"));

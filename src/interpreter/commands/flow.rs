@@ -34,6 +34,14 @@ pub fn variable(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
             _ => vec![ov],
         };
     }
+    // An index or loop variable that exists already, of any style, is kept as it is (LAMMPS's Variable::set
+    // returns before looking at the style), so a deck's -var overrides and earlier definitions win.
+    if matches!(style, "index" | "loop") && it.vars.contains(&name) {
+        if style == "index" && vals.is_empty() {
+            return Err(a.illegal(2));
+        }
+        return Ok(());
+    }
     if let Some(existing) = it.vars.get(&name) {
         let ex = existing.style_name();
         if ex != style && !(ex == "index" && style == "loop") && !(ex == "loop" && style == "index") {
@@ -65,7 +73,8 @@ pub fn variable(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
                 2 => (parse(&v[0], 3)?, parse(&v[1], 4)?),
                 _ => return Err(a.illegal(3)),
             };
-            if last < first || (v.len() == 1 && last <= 0) {
+            // LAMMPS: "Illegal variable command" when N1 > N2 or N2 < 0 (and N <= 0 for one bound).
+            if last < first || last < 0 || (v.len() == 1 && last <= 0) {
                 return Err(DeckError::illegal("Illegal variable command").at_word(3));
             }
             it.vars.insert(&name, VarStyle::Loop { first, last, which: 0, pad: usize::from(pad) });
