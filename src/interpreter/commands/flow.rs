@@ -239,6 +239,7 @@ pub fn print(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     a.require(2)?;
     let text = it.substitute_word(1)?;
     let mut screen = true;
+    let mut universe = false;
     let mut file: Option<(String, bool, usize)> = None;
     let mut i = 2;
     while i < a.len() {
@@ -252,13 +253,15 @@ pub fn print(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
                 i += 2;
             }
             "universe" if a.has(i + 1) => {
-                a.yes_no(i + 1)?;
+                universe = a.yes_no(i + 1)?;
                 i += 2;
             }
             _ => return Err(a.illegal(i)),
         }
     }
-    if screen {
+    // With one partition LAMMPS's universe screen and log are the screen and log themselves: `universe yes`
+    // prints the text there once more (twice with `screen yes`).
+    for _ in 0..(screen as usize + universe as usize) {
         it.console.message(&format!("{}\n", text));
     }
     if let Some((f, append, at)) = file {
