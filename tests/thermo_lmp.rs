@@ -87,3 +87,27 @@ fn dump_modify_first_writes_at_the_next_setup() {
     assert_eq!(steps, ["35"], "lmp's first snapshot");
     assert!(files[0] == files[1], "dumps differ from lmp's");
 }
+
+/// The run summary's list statistics and what follows them, with `check yes` and `check no` (then LAMMPS says
+/// "Dangerous builds not checked"); no blank line after them.
+#[test]
+fn run_summary_lines_match_lmp() {
+    if !lmp_available() {
+        return;
+    }
+    for check in ["yes", "no"] {
+        let deck = format!("{HEAD}neigh_modify check {check}\nrun 10\nprint \"P after\"\n");
+        let lines = |prog| -> Vec<String> {
+            let dir = tempfile::tempdir().unwrap();
+            std::fs::write(dir.path().join("deck.in"), &deck).unwrap();
+            let o = run_in(prog, dir.path(), "deck.in", &[]);
+            assert!(o.status.success(), "{}", text(&o));
+            let out = String::from_utf8_lossy(&o.stdout).into_owned();
+            let from = out.find("Total # of neighbors").expect("list statistics");
+            out[from..].lines().take(5).map(str::to_string).collect()
+        };
+        let (l, s) = (lines(lmp()), lines(sablier()));
+        assert_eq!(l.last().map(|x| x.as_str()), Some("P after"), "{l:?}");
+        assert_eq!(s, l, "check {check}");
+    }
+}

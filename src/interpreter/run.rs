@@ -286,7 +286,9 @@ fn finish_run(it: &mut Interpreter, t0: Instant, n: i64) -> Result<(), DeckError
     let nneigh = sys.neighbor.list.len();
     // `{:.8}` in LAMMPS 2021's {fmt} keeps trailing zeros (1.0625000): %#.8g.
     let ave = if natoms > 0 { cfmt::format_f64("%#.8g", nneigh as f64 / natoms as f64).unwrap_or_default() } else { "0".to_string() };
-    it.console.message(&format!("Total # of neighbors = {nneigh}\nAve neighs/atom = {ave}\nNeighbor list builds = {nb}\nDangerous builds = {nd}\n\n"));
+    // Without `check yes` LAMMPS cannot tell dangerous builds (`Finish::end`); nothing follows the line.
+    let danger = if sys.neighbor.settings.check { format!("Dangerous builds = {nd}") } else { "Dangerous builds not checked".to_string() };
+    it.console.message(&format!("Total # of neighbors = {nneigh}\nAve neighs/atom = {ave}\nNeighbor list builds = {nb}\n{danger}\n"));
     let _ = clock(it);
     Ok(())
 }
