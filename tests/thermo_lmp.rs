@@ -111,3 +111,16 @@ fn run_summary_lines_match_lmp() {
         assert_eq!(s, l, "check {check}");
     }
 }
+
+/// nve/sphere and a fix move on the same atoms: LAMMPS warns at every run while both are defined; so does sablier.
+#[test]
+fn atoms_integrated_twice_are_warned_about_at_each_run() {
+    if !lmp_available() {
+        return;
+    }
+    let deck = format!("{HEAD}variable z equal 0.0\nfix 3 all move variable NULL NULL v_z NULL NULL NULL\nrun 5\nrun 5\nunfix 3\nrun 5\n");
+    let warnings = |prog| -> Vec<String> { compared(&deck, prog).into_iter().filter(|l| l.starts_with("WARNING")).collect() };
+    let l = warnings(lmp());
+    assert_eq!(l.len(), 2, "{l:?}");
+    assert_eq!(warnings(sablier()), l);
+}

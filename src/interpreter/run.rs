@@ -183,6 +183,15 @@ fn run_steps(it: &mut Interpreter, n: i64, start: Option<i64>, stop: Option<i64>
     });
     let mixed = it.sys.as_mut().map(|s| if resume { s.setup_resume() } else { s.setup() }).transpose().map_err(|e| DeckError::runtime(e.to_string()))?.unwrap_or_default();
     warn_mixed(it, &mixed);
+    // LAMMPS's Modify::init, at every run: an atom in the groups of two integrating fixes (nve/sphere and a
+    // fix move on the same atoms) is moved twice per step, rarely what a deck means.
+    let twice = it.sys.as_ref().is_some_and(|s| {
+        let bits: Vec<u32> = s.fixes.iter().filter(|f| f.kind.integrates()).map(|f| f.groupbit).collect();
+        bits.len() > 1 && s.atoms.mask.iter().any(|&m| bits.iter().filter(|&&b| m & b != 0).count() > 1)
+    });
+    if twice {
+        it.warn("One or more atoms are time integrated more than once");
+    }
     let (units, dt) = {
         let s = it.sys.as_ref().ok_or_else(|| DeckError::runtime("no box"))?;
         (s.units.name, s.dt)

@@ -32,6 +32,11 @@ pub enum FixKind {
 }
 
 impl FixKind {
+    /// Whether the fix integrates its atoms' motion (LAMMPS's `time_integrate`): nve/sphere and move.
+    pub fn integrates(&self) -> bool {
+        matches!(self, FixKind::NveSphere(_) | FixKind::MoveVariable(_) | FixKind::MoveLinear(_) | FixKind::MoveWiggle(_))
+    }
+
     pub fn style(&self) -> &'static str {
         match self {
             FixKind::NveSphere(_) => "nve/sphere",
