@@ -195,3 +195,28 @@ fn group_functions_with_a_region_match_lmp() {
     // The region changes the numbers (else the comparison would not see a region ignored).
     assert_ne!(l[0].split_whitespace().nth(1), l[2].split_whitespace().nth(1));
 }
+
+/// `group G id|type OP N` with each logical operator (and `<> N1 N2`): the counts LAMMPS reports.
+#[test]
+fn group_by_logical_operators_matches_lmp() {
+    if !lmp_available() {
+        return;
+    }
+    let mut deck = String::from(
+        "units lj\natom_style sphere\nboundary p p fm\nregion box block 0 6 0 6 0 12 units box\ncreate_box 2 box\nlattice sc 1.0\n\
+         region fill block 0 5.5 0 5.5 1 3.5\ncreate_atoms 1 region fill\nset type 1 diameter 0.9\nset type/fraction 1 2 0.3 4321\n",
+    );
+    for (k, spec) in ["id <= 10", "id > 100", "id <> 5 20", "type == 2", "id != 7", "type < 2", "id >= 99", "id == 3", "type <> 1 2"].iter().enumerate() {
+        deck += &format!("group g{k} {spec}\n");
+    }
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("deck.in"), &deck).unwrap();
+    let counts = |prog| -> Vec<String> {
+        let o = run_in(prog, dir.path(), "deck.in", &[]);
+        assert!(o.status.success(), "{}", text(&o));
+        String::from_utf8_lossy(&o.stdout).lines().filter(|l| l.contains("atoms in group")).map(str::to_string).collect()
+    };
+    let l = counts(lmp());
+    assert_eq!(l.len(), 9, "{l:?}");
+    assert_eq!(counts(sablier()), l);
+}

@@ -346,6 +346,28 @@ pub fn group(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     let n = sys.atoms.len();
     let mut sel = vec![false; n];
     match style {
+        "type" | "id" if matches!(a.word(3), "<" | "<=" | ">" | ">=" | "==" | "!=" | "<>") => {
+            // `group G id|type OP N` (and `<> N1 N2`, both bounds included), as LAMMPS's Group::assign.
+            let op = a.word(3);
+            let want = if op == "<>" { 6 } else { 5 };
+            if a.len() != want {
+                return Err(a.illegal(a.len().min(want - 1)));
+            }
+            let p = |i: usize| a.word(i).parse::<i64>().map_err(|_| DeckError::illegal(format!("Expected integer parameter instead of '{}' in input script or data file", a.word(i))).at_word(i));
+            let (b1, b2) = (p(4)?, if op == "<>" { p(5)? } else { 0 });
+            for (k, s) in sel.iter_mut().enumerate() {
+                let v = if style == "type" { sys.atoms.kind[k] as i64 } else { sys.atoms.tag[k] };
+                *s = match op {
+                    "<" => v < b1,
+                    "<=" => v <= b1,
+                    ">" => v > b1,
+                    ">=" => v >= b1,
+                    "==" => v == b1,
+                    "!=" => v != b1,
+                    _ => v >= b1 && v <= b2,
+                };
+            }
+        }
         "type" | "id" => {
             a.require(4)?;
             let mut ranges = Vec::new();
