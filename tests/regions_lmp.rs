@@ -204,7 +204,7 @@ fn group_by_logical_operators_matches_lmp() {
     }
     let mut deck = String::from(
         "units lj\natom_style sphere\nboundary p p fm\nregion box block 0 6 0 6 0 12 units box\ncreate_box 2 box\nlattice sc 1.0\n\
-         region fill block 0 5.5 0 5.5 1 3.5\ncreate_atoms 1 region fill\nset type 1 diameter 0.9\nset type/fraction 1 2 0.3 4321\n",
+         region fill block 0 5.5 0 5.5 1 3.5\ncreate_atoms 1 region fill\nset type 1 diameter 0.9\nset type 1 type/fraction 2 0.3 4321\n",
     );
     for (k, spec) in ["id <= 10", "id > 100", "id <> 5 20", "type == 2", "id != 7", "type < 2", "id >= 99", "id == 3", "type <> 1 2"].iter().enumerate() {
         deck += &format!("group g{k} {spec}\n");
