@@ -280,6 +280,10 @@ const FLOW_DECKS: &[&str] = &[
     "variable n index a b c\nlabel top\nprint \"n=$n\"\nnext n\njump SELF top\nprint \"after ${n}\"\n",
     // An existing variable of any style is kept by a later index or loop definition, silently.
     "variable x equal 5\nvariable x index 7\nprint \"x=${x}\"\nvariable s string a\nvariable s loop 3\nprint \"s=${s}\"\n",
+    // `if` reads LAMMPS's Boolean grammar, not formulas: strings compare with == and != (before any box).
+    "variable y string abc\nif \"${y} == abc\" then \"print strmatch\"\nif \"${y} != abc\" then \"print no\" else \"print yes\"\n\
+     if \"(${y} == abc) && (2 > 1) && !(0.5 >= 1e0)\" then \"print both\"\nif \"-1.5e2 < -1 |^ 0\" then \"print xor\"\n",
+    "if \"2+3 > 4\" then \"print arithmetic\"\n",
     // `universe yes` prints once more on one partition (the universe screen is the screen).
     "print \"u1\" universe yes\nprint \"u2\" universe yes screen no\nprint \"u3\" universe no\n",
     // A loop whose last value is negative is illegal.

@@ -7,3 +7,4 @@ pub mod reader;
 pub mod formula;
 pub mod eval;
 pub mod random;
+pub mod boolean;

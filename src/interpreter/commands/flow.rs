@@ -208,19 +208,12 @@ pub fn if_command(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
 }
 
 /// `Variable::evaluate_boolean`: numbers with comparison and logic operators, or string (in)equality.
-fn evaluate_boolean(it: &mut Interpreter, cond: &str) -> Result<bool, DeckError> {
-    match crate::script::formula::parse(cond) {
-        Ok(e) => Ok(it.eval_expr(&e)? != 0.0),
-        Err(pe) => {
-            for op in ["==", "!="] {
-                if let Some((l, r)) = cond.split_once(op) {
-                    let eq = l.trim() == r.trim();
-                    return Ok(if op == "==" { eq } else { !eq });
-                }
-            }
-            Err(DeckError::illegal(format!("Invalid Boolean syntax in if command: {}", pe)))
-        }
-    }
+/// The condition of `if`/`elif`, already substituted: LAMMPS's Boolean grammar (`script::boolean`), not the
+/// formula grammar of equal-style variables.
+fn evaluate_boolean(_it: &mut Interpreter, cond: &str) -> Result<bool, DeckError> {
+    crate::script::boolean::evaluate(cond).map(|v| v != 0.0).map_err(|e| {
+        DeckError::illegal(e.to_string()).with_help("numbers and strings with ! < <= > >= == != && || |^ and parentheses; strings compare with == and != only; no arithmetic: use $(...) for a formula")
+    })
 }
 
 /// Executes a command string as one line (`Input::one`), keeping the caller's location.
