@@ -771,3 +771,29 @@ fn no_pair_style_runs_without_sorting() {
         assert_eq!(ours, thermo(&l));
     }
 }
+
+/// Mixing an unset 1-2 pair whose i-i and j-j differ only in `limit_damping`: LAMMPS compares the models, not
+/// that flag, and runs; so does sablier (the mixed pair takes limit_damping, as current LAMMPS mixes it, with the
+/// mixing warning). Different damping models are still LAMMPS's error.
+#[test]
+fn limit_damping_alone_does_not_stop_mixing() {
+    let data = DATA;
+    let ok = deck("read_data data\npair_style granular\npair_coeff 1 1 hooke 1000 0.5 tangential linear_history 300 0.5 0.3\n\
+                   pair_coeff 2 2 hooke 1000 0.5 tangential linear_history 300 0.5 0.3 limit_damping\nfix 1 all nve/sphere\nrun 10\n");
+    let dir = tempfile::tempdir().unwrap();
+    write_files(dir.path(), &ok, &[("data", data)]);
+    let o = common::run_in(common::sablier(), dir.path(), "deck.in", &[]);
+    let t = common::text(&o);
+    assert_eq!(o.status.code(), Some(0), "{t}");
+    assert!(t.contains("pair 1-2 is not set by any pair_coeff line") && t.contains(" limit_damping (geometric means of 1-1 and 2-2)"), "{t}");
+    if lmp_here() {
+        let l = common::run_in(common::lmp(), dir.path(), "deck.in", &[]);
+        assert!(l.status.success(), "{}", common::text(&l));
+    }
+    fails(&deck("read_data data\npair_style granular\npair_coeff 1 1 hooke 1000 0.5 tangential linear_history 300 0.5 0.3\n\
+                 pair_coeff 2 2 hooke 1000 0.5 tangential linear_history 300 0.5 0.3 damping tsuji\nfix 1 all nve/sphere\nrun 10\n"), &[("data", data)], Expect {
+        message: "Granular pair style functional forms are different, cannot mix coefficients for types 1 and 2",
+        file: "deck.in", line: 11, col: 1, word: "run",
+        lmp: Lmp::Fails("Granular pair style functional forms are different"),
+    });
+}

@@ -123,7 +123,7 @@ fn warn_mixed(it: &mut Interpreter, mixed: &[crate::engine::contact::granular::M
         let lines: Vec<String> = it.plan.pair_lines.iter().filter(|(a, b, _)| *a == m.j && *b == m.j || *a == m.i && *b == m.i).map(|(a, b, l)| format!("{}-{} at {}", a, b, l)).collect();
         let c = &m.coeff;
         it.warn(format!(
-            "pair {}-{} is not set by any pair_coeff line (set: {}); `pair_coeff {} *` only sets j >= i. Resolved as current LAMMPS mixes it: kn={} eta_n={} kt={} x_gamma_t={} mu={} damping {} (geometric means of {}-{} and {}-{}). LAMMPS 29Sep2021 reads uninitialised memory for this pair (velocity damping without m_eff in practice), so its results for this deck are not reproducible; write `pair_coeff {} {} ...` explicitly",
+            "pair {}-{} is not set by any pair_coeff line (set: {}); `pair_coeff {} *` only sets j >= i. Resolved as current LAMMPS mixes it: kn={} eta_n={} kt={} x_gamma_t={} mu={} damping {}{} (geometric means of {}-{} and {}-{}). LAMMPS 29Sep2021 reads uninitialised memory for this pair (velocity damping without m_eff in practice), so its results for this deck are not reproducible; write `pair_coeff {} {} ...` explicitly",
             m.i,
             m.j,
             lines.join(", "),
@@ -134,6 +134,7 @@ fn warn_mixed(it: &mut Interpreter, mixed: &[crate::engine::contact::granular::M
             cfmt::g(c.x_gamma_t, 15),
             cfmt::g(c.mu, 15),
             c.damping.name(),
+            if c.limit_damping { " limit_damping" } else { "" },
             m.i,
             m.i,
             m.j,

@@ -330,7 +330,9 @@ impl PairGranular {
                     continue;
                 }
                 let (a, b) = (self.coeff[self.at(i, i)].unwrap_or(ZERO_COEFF), self.coeff[self.at(j, j)].unwrap_or(ZERO_COEFF));
-                if a.damping != b.damping || a.tangential != b.tangential || a.limit_damping != b.limit_damping {
+                // LAMMPS compares the models only; `limit_damping` is not a model (29Sep2021 leaves the mixed pair's
+                // flag unset, current LAMMPS takes it on when either type has it, as here).
+                if a.damping != b.damping || a.tangential != b.tangential {
                     return Err(PairInitError::CannotMix(i, j));
                 }
                 let gm = |p: f64, q: f64| (p * q).sqrt();
@@ -342,7 +344,7 @@ impl PairGranular {
                     kt: gm(a.kt, b.kt),
                     x_gamma_t: gm(a.x_gamma_t, b.x_gamma_t),
                     mu: gm(a.mu, b.mu),
-                    limit_damping: a.limit_damping,
+                    limit_damping: a.limit_damping || b.limit_damping,
                 };
                 let (p, q) = (self.at(i, j), self.at(j, i));
                 self.coeff[p] = Some(c);
