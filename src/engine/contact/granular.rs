@@ -413,7 +413,7 @@ impl PairGranular {
         let state = State { packed: &scratch.packed, x, v, omega, radius, rmass, kind };
         let mut sink = AddTo { f, torque, virial: 0.0 };
         let pairs = Touching { p: &scratch.touching[..k], owner: &list.owner, base: 0 };
-        self.contacts_dispatch(&state, &rows, &pairs, &mut list.history, &mut list.touch, dt, history_update, &mut sink);
+        self.contacts_dispatch(&state, &rows, &pairs, &mut list.history, &list.touch, dt, history_update, &mut sink);
         sink.virial
     }
 
