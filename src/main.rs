@@ -136,6 +136,8 @@ fn run(args: cli::RunArgs) -> ExitCode {
     for name in it.unused_overrides() {
         it.warn(format!("--override {} matched no variable command in the deck", name));
     }
+    // LAMMPS ends an errored run at the ERROR and `Last command:` lines (MPI_Abort): no wall time after them.
+    let errored = matches!(&result, Err(e) if !matches!(e.kind, sablier::interpreter::error::ErrorKind::Interrupted(_)));
     let code = match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) if matches!(e.kind, sablier::interpreter::error::ErrorKind::Interrupted(_)) => {
@@ -150,8 +152,10 @@ fn run(args: cli::RunArgs) -> ExitCode {
             ExitCode::from(1)
         }
     };
-    let secs = it.start_time.elapsed().as_secs();
-    it.console.message(&format!("Total wall time: {}:{:02}:{:02}\n", secs / 3600, (secs / 60) % 60, secs % 60));
+    if !errored {
+        let secs = it.start_time.elapsed().as_secs();
+        it.console.message(&format!("Total wall time: {}:{:02}:{:02}\n", secs / 3600, (secs / 60) % 60, secs % 60));
+    }
     it.flush_outputs();
     code
 }

@@ -104,6 +104,8 @@ fn fails(deck: &str, files: &[(&str, &str)], e: Expect) -> (tempfile::TempDir, S
     assert!(first.contains(e.message), "expected `{}` in `{first}`\n{all}", e.message);
     assert!(stdout.lines().any(|l| l.starts_with("ERROR: ") && l.contains(e.message)), "LAMMPS-style ERROR line missing on stdout\n{all}");
     assert!(stdout.contains("Last command: "), "no `Last command:` on stdout\n{all}");
+    // As lmp: the screen ends at the error (no wall time after it).
+    assert!(!stdout.contains("Total wall time"), "wall time printed after the error\n{all}");
     let (file, line, col, src, caret_col, carets) = parse_report(&stderr);
     assert_eq!((file.as_str(), line, col), (e.file, e.line, e.col), "location\n{all}");
     assert_eq!(caret_col, col, "the caret starts under column {col}\n{all}");
