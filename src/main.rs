@@ -137,19 +137,18 @@ fn run(args: cli::RunArgs) -> ExitCode {
         it.warn(format!("--override {} matched no variable command in the deck", name));
     }
     // LAMMPS ends an errored run at the ERROR and `Last command:` lines (MPI_Abort): no wall time after them.
-    let errored = matches!(&result, Err(e) if !matches!(e.kind, sablier::interpreter::error::ErrorKind::Interrupted(_)));
-    let code = match result {
-        Ok(()) => ExitCode::SUCCESS,
+    let (code, errored) = match result {
+        Ok(()) => (ExitCode::SUCCESS, false),
         Err(e) if matches!(e.kind, sablier::interpreter::error::ErrorKind::Interrupted(_)) => {
             it.console.message(&format!("{}\n", e.kind));
             eprintln!("{}", e.kind);
-            ExitCode::from(sablier::interpreter::signals::EXIT_INTERRUPTED)
+            (ExitCode::from(sablier::interpreter::signals::EXIT_INTERRUPTED), false)
         }
         Err(e) => {
             it.console.message(&e.lammps_lines());
             it.flush_outputs();
             eprint!("{}", e.located_report());
-            ExitCode::from(1)
+            (ExitCode::from(1), true)
         }
     };
     if !errored {

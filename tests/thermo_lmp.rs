@@ -83,8 +83,8 @@ fn dump_modify_first_writes_at_the_next_setup() {
         assert!(o.status.success(), "{}", text(&o));
         files.push(["b.txt", "c.txt"].map(|f| std::fs::read_to_string(dir.path().join(f)).unwrap()));
     }
-    let steps: Vec<&str> = files[0][0].lines().skip_while(|l| *l != "ITEM: TIMESTEP").skip(1).step_by(1).take(1).collect();
-    assert_eq!(steps, ["35"], "lmp's first snapshot");
+    let first = files[0][0].lines().skip_while(|l| *l != "ITEM: TIMESTEP").nth(1);
+    assert_eq!(first, Some("35"), "lmp's first snapshot");
     assert!(files[0] == files[1], "dumps differ from lmp's");
 }
 

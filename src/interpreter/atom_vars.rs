@@ -85,12 +85,13 @@ impl Interpreter {
         };
         let n = self.sys.as_ref().map(|s| s.atoms.len()).unwrap_or(0);
         let mut out = vec![0.0; n];
+        let norm = self.thermo_norm();
         for (i, slot) in out.iter_mut().enumerate() {
             let inside = self.sys.as_ref().is_some_and(|s| s.atoms.mask[i] & groupbit != 0);
             if !inside {
                 continue;
             }
-            let inner = Env { vars: &self.vars, computes: &self.computes, sys: self.sys.as_ref(), regions: &self.regions, clock: self.clock, rng: &mut self.rng, norm: self.thermo.normflag(self.sys.as_ref().is_some_and(|s| s.units.name == "lj")), depth: 0 };
+            let inner = Env { vars: &self.vars, computes: &self.computes, sys: self.sys.as_ref(), regions: &self.regions, clock: self.clock, rng: &mut self.rng, norm, depth: 0 };
             let mut env = AtomEnv { inner, rng: &mut self.atom_rng, i, depth: 0 };
             *slot = crate::script::formula::eval(&expr, &mut env).map_err(|e| DeckError::new(ErrorKind::Script(super::env::name_variable_error(name, e.to_string()))))?;
         }

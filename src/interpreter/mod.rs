@@ -180,6 +180,11 @@ impl Interpreter {
         self.opts.check_only
     }
 
+    /// Whether `thermo_modify norm` is on (its default: yes in lj units), for the thermo line and formulas alike.
+    pub fn thermo_norm(&self) -> bool {
+        self.thermo.normflag(self.sys.as_ref().is_some_and(|s| s.units.name == "lj"))
+    }
+
     /// LAMMPS warning: to screen and log, remembered for `check`.
     pub fn warn(&mut self, text: impl Into<String>) {
         let t = text.into();
@@ -360,7 +365,8 @@ impl Interpreter {
 
     /// Evaluates a parsed formula against the current state.
     pub fn eval_expr(&mut self, e: &crate::script::formula::Expr) -> Result<f64, DeckError> {
-        let mut env = Env { vars: &self.vars, computes: &self.computes, sys: self.sys.as_ref(), regions: &self.regions, clock: self.clock, rng: &mut self.rng, norm: self.thermo.normflag(self.sys.as_ref().is_some_and(|s| s.units.name == "lj")), depth: 0 };
+        let norm = self.thermo_norm();
+        let mut env = Env { vars: &self.vars, computes: &self.computes, sys: self.sys.as_ref(), regions: &self.regions, clock: self.clock, rng: &mut self.rng, norm, depth: 0 };
         crate::script::formula::eval(e, &mut env).map_err(|e| DeckError::new(ErrorKind::Script(e.to_string())))
     }
 
@@ -370,7 +376,8 @@ impl Interpreter {
             Some(variables::VarStyle::Equal { expr, .. }) => {
                 let prefixed = |m: String| DeckError::new(ErrorKind::Script(env::name_variable_error(name, m)));
                 let expr = expr.clone().map_err(prefixed)?;
-                let mut env = Env { vars: &self.vars, computes: &self.computes, sys: self.sys.as_ref(), regions: &self.regions, clock: self.clock, rng: &mut self.rng, norm: self.thermo.normflag(self.sys.as_ref().is_some_and(|s| s.units.name == "lj")), depth: 0 };
+                let norm = self.thermo_norm();
+        let mut env = Env { vars: &self.vars, computes: &self.computes, sys: self.sys.as_ref(), regions: &self.regions, clock: self.clock, rng: &mut self.rng, norm, depth: 0 };
                 crate::script::formula::eval(&expr, &mut env).map_err(|e| prefixed(e.to_string()))
             }
             Some(other) => Ok(env::atof(&env::string_value(other))),

@@ -204,9 +204,8 @@ fn run_steps(it: &mut Interpreter, n: i64, start: Option<i64>, stop: Option<i64>
     // LAMMPS's default `newton on` stores a pair through a periodic image once and adds the ghost's force back
     // to its owner after the pair loop; sablier computes such pairs from both sides, as LAMMPS does with
     // `newton off`. Same physics, other sums: say so once, since the deck likely meant lmp's bits.
-    let periodic = it.boundary.iter().any(|b| b[0] == crate::engine::domain::Side::Periodic);
-    let has_pair = it.sys.as_ref().is_some_and(|s| s.pair.is_some());
-    if periodic && has_pair && it.plan.newton != "off" && !it.plan.newton_warned {
+    let periodic_pairs = it.sys.as_ref().is_some_and(|s| s.pair.is_some() && (0..3).any(|k| s.domain.periodic(k)));
+    if periodic_pairs && it.plan.newton != "off" && !it.plan.newton_warned {
         it.plan.newton_warned = true;
         it.warn("newton on (LAMMPS's default) with periodic boundaries: sablier computes the pairs through periodic images from both sides, as LAMMPS does with `newton off`; the physics is the same, but the force sums (so the trajectory's last bits) and the neighbor count differ from lmp's. Add `newton off` to agree with lmp bit for bit");
     }
@@ -357,14 +356,13 @@ fn end_of_step_prints(it: &mut Interpreter, _setup: bool) -> Result<(), DeckErro
     Ok(())
 }
 
-/// The dumps due at this step; at a run's setup also a dump with `dump_modify first yes` that has written
-/// nothing yet (LAMMPS's `Output::setup`: `last_dump < 0 && first_flag`).
+/// The dumps due at this step (`setup`: at a run's setup, `DumpCustom::due`).
 fn write_dumps(it: &mut Interpreter, setup: bool) -> Result<(), DeckError> {
     let Some(sys) = it.sys.as_ref() else { return Ok(()) };
     let step = sys.step;
     for k in 0..it.dumps.len() {
         let d = &mut it.dumps[k];
-        if d.due(step) || (setup && d.first && d.last_written.is_none()) {
+        if d.due(step, setup) {
             let bit = sys.group_bit(&d.group).unwrap_or(1);
             if let Err(e) = d.write(sys, bit) {
                 return Err(dump_error(it, k, e));
@@ -392,7 +390,7 @@ fn thermo_line(it: &mut Interpreter) -> Result<(), DeckError> {
         return Err(DeckError::runtime(format!("Lost atoms: original {} current {}", sys.natoms_read, sys.atoms.len()))
             .with_help("atoms crossed a fixed (f) boundary; use m or s boundaries or walls"));
     }
-    let norm = it.thermo.normflag(sys.units.name == "lj");
+    let norm = it.thermo_norm();
     let natoms = sys.atoms.len().max(1) as f64;
     let cols = it.thermo.columns.clone();
     let mut vals = Vec::with_capacity(cols.len());

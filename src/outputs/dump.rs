@@ -138,9 +138,11 @@ impl DumpCustom {
         }
     }
 
-    /// Whether this step is due (setup or end of step); never twice for the same step.
-    pub fn due(&self, step: i64) -> bool {
-        self.every > 0 && step % self.every == 0 && self.last_written != Some(step)
+    /// Whether this step is due (at a run's `setup` or at the end of a step); never twice for the same step. At a
+    /// setup, a dump with `dump_modify first yes` that has written nothing yet is due off its period too
+    /// (LAMMPS's `Output::setup`: `last_dump < 0 && first_flag`).
+    pub fn due(&self, step: i64, setup: bool) -> bool {
+        (self.every > 0 && step % self.every == 0 && self.last_written != Some(step)) || (setup && self.first && self.last_written.is_none())
     }
 
     /// Run init: a single-file dump opens (and truncates) its file at the first run.

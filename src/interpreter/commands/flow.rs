@@ -191,7 +191,7 @@ pub fn if_command(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
             None => true,
             Some((_, k)) => {
                 let cond = it.substitute_word(k)?;
-                evaluate_boolean(it, &cond).map_err(|e| e.at_word(k))?
+                evaluate_boolean(&cond).map_err(|e| e.at_word(k))?
             }
         };
         if test {
@@ -210,7 +210,7 @@ pub fn if_command(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
 /// `Variable::evaluate_boolean`: numbers with comparison and logic operators, or string (in)equality.
 /// The condition of `if`/`elif`, already substituted: LAMMPS's Boolean grammar (`script::boolean`), not the
 /// formula grammar of equal-style variables.
-fn evaluate_boolean(_it: &mut Interpreter, cond: &str) -> Result<bool, DeckError> {
+fn evaluate_boolean(cond: &str) -> Result<bool, DeckError> {
     crate::script::boolean::evaluate(cond).map(|v| v != 0.0).map_err(|e| {
         DeckError::illegal(e.to_string()).with_help("numbers and strings with ! < <= > >= == != && || |^ and parentheses; strings compare with == and != only; no arithmetic: use $(...) for a formula")
     })

@@ -353,8 +353,7 @@ pub fn group(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
             if a.len() != want {
                 return Err(a.illegal(a.len().min(want - 1)));
             }
-            let p = |i: usize| a.word(i).parse::<i64>().map_err(|_| DeckError::illegal(format!("Expected integer parameter instead of '{}' in input script or data file", a.word(i))).at_word(i));
-            let (b1, b2) = (p(4)?, if op == "<>" { p(5)? } else { 0 });
+            let (b1, b2) = (a.int(4)?, if op == "<>" { a.int(5)? } else { 0 });
             for (k, s) in sel.iter_mut().enumerate() {
                 let v = if style == "type" { sys.atoms.kind[k] as i64 } else { sys.atoms.tag[k] };
                 *s = match op {
