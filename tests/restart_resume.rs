@@ -108,10 +108,10 @@ fn damaged_and_foreign_files_are_refused() {
     std::fs::copy(root().join("reference/configs/smooth_cyl.data"), dir.join("data.restart")).unwrap();
     assert_refused(&read_only(dir, "data.restart"), "not a sablier restart file");
     // A future format version.
-    let mut v2 = good.clone();
-    v2[16] = 2;
-    std::fs::write(dir.join("v2.restart"), &v2).unwrap();
-    assert_refused(&read_only(dir, "v2.restart"), "has format version 2; this sablier reads version 1");
+    let mut v3 = good.clone();
+    v3[16] = 3;
+    std::fs::write(dir.join("v3.restart"), &v3).unwrap();
+    assert_refused(&read_only(dir, "v3.restart"), "has format version 3; this sablier reads version 2");
     assert_refused(&read_only(dir, "missing.restart"), "Cannot open restart file missing.restart: No such file or directory");
     // The intact file reads and runs.
     let o = read_only(dir, "split/split.restart");

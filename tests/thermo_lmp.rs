@@ -124,3 +124,77 @@ fn atoms_integrated_twice_are_warned_about_at_each_run() {
     assert_eq!(l.len(), 2, "{l:?}");
     assert_eq!(warnings(sablier()), l);
 }
+
+/// Press while grains collide, at %.17g: the pair virial is tallied as LAMMPS's ev_tally_xyz with newton off (per
+/// component, half per owned atom); a d·F sum per pair left Press 1-3 ulp off lmp's. A head-on oblique collision of
+/// two spheres and a small periodic packing (pairs through images tally once per side).
+#[test]
+fn press_while_grains_collide_is_lmps() {
+    if !lmp_available() {
+        return;
+    }
+    let two = "units si\natom_style sphere\nboundary f f f\nnewton off\ncomm_modify vel yes\nread_data data.two\n\
+               pair_style granular\npair_coeff * * hooke 1e5 0.5 tangential linear_history 2e3 0.2 0.5\nfix 1 all nve/sphere\n\
+               thermo_modify format float %.17g\nthermo 10\ntimestep 2e-5\nrun 800\n";
+    let data = "two\n\n2 atoms\n2 atom types\n\n-0.5 0.5 xlo xhi\n-0.5 0.5 ylo yhi\n-0.5 0.5 zlo zhi\n\nAtoms # sphere\n\n\
+                1 1 0.2 1000 -0.13 0.01 0.003\n2 1 0.2 1000 0.07 0 0\n\nVelocities\n\n1 1 0 0 0 0 0\n2 -1 0 0 0 0 0\n";
+    let packing = format!("{HEAD}fix 2 all gravity 1.0 vector 0.3 0.2 -1\nthermo_style custom step ke press\nthermo_modify format float %.17g\nthermo 100\nrun 2000\n");
+    for deck in [two.to_string(), packing] {
+        let rows = |prog| -> Vec<String> {
+            let dir = tempfile::tempdir().unwrap();
+            std::fs::write(dir.path().join("deck.in"), &deck).unwrap();
+            std::fs::write(dir.path().join("data.two"), data).unwrap();
+            compared_in(dir.path(), prog)
+        };
+        let l = rows(lmp());
+        assert!(l.len() > 20, "{l:?}");
+        assert_eq!(rows(sablier()), l);
+    }
+}
+
+/// `compared` for a deck already written as deck.in in `dir`.
+fn compared_in(dir: &std::path::Path, prog: std::process::Command) -> Vec<String> {
+    let o = run_in(prog, dir, "deck.in", &[]);
+    assert!(o.status.success(), "{}", text(&o));
+    let mut out = Vec::new();
+    let mut rows = false;
+    for l in String::from_utf8_lossy(&o.stdout).lines() {
+        if l.starts_with("Step") {
+            rows = true;
+        } else if l.starts_with("Loop time") {
+            rows = false;
+        } else if rows {
+            out.push(l.to_string());
+        }
+    }
+    out
+}
+
+/// The virial is tallied only at the steps that read the pressure (LAMMPS's vflag): thermo steps, `fix print`
+/// steps (here every 7, off the thermo steps) and the run's last step give lmp's Press to %.17g; a formula that
+/// reads press at another step (a `fix move variable` evaluates its variables at every step) is LAMMPS's error.
+#[test]
+fn press_is_read_only_where_the_virial_was_tallied() {
+    if !lmp_available() {
+        return;
+    }
+    let deck = format!(
+        "{HEAD}fix 2 all gravity 1.0 vector 0.3 0.2 -1\nvariable p equal press\n\
+         fix 3 all print 7 \"P $(step) $(press:%.17g) ${{p}}\"\nthermo_style custom step press\nthermo_modify format float %.17g\n\
+         thermo 50\nrun 123\n"
+    );
+    let l = compared(&deck, lmp());
+    assert_eq!(l.iter().filter(|x| x.starts_with("P ")).count(), 18, "{l:#?}");
+    assert_eq!(compared(&deck, sablier()), l);
+
+    let moved = format!("{HEAD}variable p equal press\nvariable z equal 1e-9*v_p\nfix 2 all move variable NULL NULL v_z NULL NULL NULL\nrun 10\n");
+    let error = |prog| {
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::write(dir.path().join("deck.in"), &moved).unwrap();
+        let o = run_in(prog, dir.path(), "deck.in", &[]);
+        assert!(!o.status.success(), "{}", text(&o));
+        text(&o)
+    };
+    assert!(error(lmp()).contains("ERROR: Virial was not tallied on needed timestep"));
+    assert!(error(sablier()).contains("Virial was not tallied on needed timestep"));
+}

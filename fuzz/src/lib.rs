@@ -140,10 +140,15 @@ pub fn dump_reader(data: &[u8]) {
 /// the payload decoded.
 pub fn restart(data: &[u8]) -> bool {
     let _ = sablier::formats::restart::unframe("fuzz.restart", data);
-    let Ok(state) = sablier::interpreter::restart::decode_payload("fuzz.restart", data) else { return false };
-    let n = state.atoms.len();
-    let l = &state.neighbor.list;
-    assert!(l.start.is_empty() || l.start.len() == n + 1);
-    assert!(l.j.iter().all(|&j| (j as usize) < n));
-    true
+    // Every format version still read: a payload may be valid for one layout and garbage for another.
+    let mut decoded = false;
+    for version in sablier::formats::restart::OLDEST..=sablier::formats::restart::VERSION {
+        let Ok(state) = sablier::interpreter::restart::decode_payload("fuzz.restart", data, version) else { continue };
+        let n = state.atoms.len();
+        let l = &state.neighbor.list;
+        assert!(l.start.is_empty() || l.start.len() == n + 1);
+        assert!(l.j.iter().all(|&j| (j as usize) < n));
+        decoded = true;
+    }
+    decoded
 }

@@ -210,7 +210,9 @@ pub fn encode_system(sys: &System, e: &mut Encoder) {
     for s in &l.shifts {
         vec3(e, s);
     }
-    e.f64(sys.virial);
+    e.f64s(&sys.virial.0);
+    e.bool(sys.virial_step.is_some());
+    e.i64(sys.virial_step.unwrap_or(0));
     // `atom_modify sort` is kept by LAMMPS; `nextsort` is what a run in progress needs to sort when the
     // uninterrupted one would.
     e.tag(b"SORT");
@@ -366,7 +368,18 @@ pub fn decode_system(d: &mut Decoder) -> Result<(System, RunState), RestartError
         list.seal(n);
     }
     nb.list = list;
-    sys.virial = d.f64()?;
+    // Version 1 kept the sum: as the xx component (with yy = zz = 0) it gives the same pressure bits.
+    // Version 1 kept the sum, tallied at every step: as the xx component (with yy = zz = 0) it gives the same
+    // pressure bits.
+    use crate::engine::contact::granular::Virial;
+    (sys.virial, sys.virial_step) = if d.version >= 2 {
+        let v = Virial([d.f64()?, d.f64()?, d.f64()?]);
+        let tallied = d.bool()?;
+        let at = d.i64()?;
+        (v, tallied.then_some(at))
+    } else {
+        (Virial([d.f64()?, 0.0, 0.0]), Some(sys.step))
+    };
     d.tag(b"SORT")?;
     sys.sort.every = d.i64()?;
     sys.sort.user_binsize = d.f64()?;

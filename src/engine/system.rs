@@ -53,8 +53,11 @@ pub struct System {
     pub pair: Option<PairGranular>,
     pub neighbor: Neighbor,
     pub fixes: Vec<Fix>,
-    /// Virial trace of the last pair computation (Σ d·F), for pressure.
-    pub virial: f64,
+    /// The pair virial's diagonal, as last tallied (LAMMPS's `Pair::virial`), for pressure.
+    pub virial: crate::engine::contact::granular::Virial,
+    /// The step whose force evaluation tallied `virial` (LAMMPS's `update->vflag_global`): the force pass tallies
+    /// it only when asked, at the steps where something reads the pressure, as LAMMPS does.
+    pub virial_step: Option<i64>,
     /// Atom count when the box was read; fewer now means atoms were lost through `f` sides.
     pub natoms_read: usize,
     /// Group names by bit index (bit 0 = all).
@@ -81,7 +84,8 @@ impl System {
             pair: None,
             neighbor,
             fixes: Vec::new(),
-            virial: 0.0,
+            virial: Default::default(),
+            virial_step: None,
             natoms_read: n,
             groups: vec!["all".to_string()],
             sort: SpatialSort::default(),
@@ -148,7 +152,8 @@ impl System {
         self.neighbor.nbuilds = 0;
         self.neighbor.ndanger = 0;
         self.layout_changed();
-        self.compute_forces(true)?;
+        // The setup step is a thermo step: the virial is always tallied there.
+        self.compute_forces(true, true)?;
         Ok(mixed)
     }
 
@@ -240,18 +245,22 @@ impl System {
         }
     }
 
-    /// force_clear, pair, then post_force fixes in definition order.
-    pub fn compute_forces(&mut self, setup: bool) -> Result<(), EngineError> {
+    /// force_clear, pair, then post_force fixes in definition order; the virial is tallied when `virial`.
+    pub fn compute_forces(&mut self, setup: bool, virial: bool) -> Result<(), EngineError> {
         let dt = self.dt;
         // force_clear: the pair style clears f and torque in the pass over the atoms it makes anyway.
-        self.virial = match &self.pair {
-            Some(p) => p.compute(&mut self.atoms, &mut self.neighbor.list, &mut self.pair_scratch, dt, !setup),
+        let tallied = match &self.pair {
+            Some(p) => p.compute(&mut self.atoms, &mut self.neighbor.list, &mut self.pair_scratch, dt, !setup, virial),
             None => {
                 self.atoms.f.iter_mut().for_each(|f| *f = Vec3::zeros());
                 self.atoms.torque.iter_mut().for_each(|t| *t = Vec3::zeros());
-                0.0
+                virial.then(Default::default)
             }
         };
+        if let Some(v) = tallied {
+            self.virial = v;
+            self.virial_step = Some(self.step);
+        }
         for f in &mut self.fixes {
             let bit = f.groupbit;
             match &mut f.kind {
@@ -308,10 +317,11 @@ impl System {
         t * (0.5 * self.dof() * self.units.boltz)
     }
 
-    /// `press` thermo keyword (granular virial only, fixes contribute none).
+    /// `press` thermo keyword (granular virial only, fixes contribute none), from the virial as last tallied;
+    /// `virial_step` says at which step (LAMMPS refuses a pressure at a step that did not tally it).
     pub fn pressure(&self) -> f64 {
         let t = self.temperature();
         let inv_volume = 1.0 / self.domain.volume();
-        (self.dof() * self.units.boltz * t + self.virial) / 3.0 * inv_volume
+        self.virial.trace_after(self.dof() * self.units.boltz * t) / 3.0 * inv_volume
     }
 }

@@ -12,7 +12,10 @@ use std::path::Path;
 /// First bytes of every sablier restart file.
 pub const MAGIC: &[u8; 16] = b"SABLIER-RESTART\0";
 /// Bumped whenever the payload layout changes; older files are refused with a clear message.
-pub const VERSION: u32 = 1;
+/// Version 2: the pair virial is its three diagonal components (version 1 had their sum) and the step that tallied it.
+pub const VERSION: u32 = 2;
+/// The oldest version still read.
+pub const OLDEST: u32 = 1;
 
 /// The first bytes of a LAMMPS restart file (`MAGIC_STRING` of `src/lmprestart.h`, with its NUL).
 const LAMMPS_MAGIC: &[u8] = b"LammpS RestartT\0";
@@ -76,15 +79,15 @@ pub fn write_file(path: &Path, payload: &[u8]) -> Result<(), RestartError> {
     })
 }
 
-/// Reads and checks a framed file; returns the payload.
-pub fn read_file(path: &Path) -> Result<Vec<u8>, RestartError> {
+/// Reads and checks a framed file; returns its format version and the payload.
+pub fn read_file(path: &Path) -> Result<(u32, Vec<u8>), RestartError> {
     let name = path.display().to_string();
     let bytes = std::fs::read(path).map_err(|e| RestartError::Open(name.clone(), crate::interpreter::error::io_reason(&e)))?;
-    unframe(&name, &bytes).map(|p| p.to_vec())
+    unframe(&name, &bytes).map(|(v, p)| (v, p.to_vec()))
 }
 
-/// Checks magic, version, length and checksum of a whole file's bytes.
-pub fn unframe<'a>(name: &str, bytes: &'a [u8]) -> Result<&'a [u8], RestartError> {
+/// Checks magic, version, length and checksum of a whole file's bytes; returns the version and the payload.
+pub fn unframe<'a>(name: &str, bytes: &'a [u8]) -> Result<(u32, &'a [u8]), RestartError> {
     if bytes.starts_with(LAMMPS_MAGIC) {
         return Err(RestartError::Lammps(name.to_string()));
     }
@@ -95,7 +98,7 @@ pub fn unframe<'a>(name: &str, bytes: &'a [u8]) -> Result<&'a [u8], RestartError
         return Err(RestartError::Truncated(name.to_string(), format!("{} bytes, the header alone is {}", bytes.len(), HEADER)));
     }
     let version = u32::from_le_bytes([bytes[16], bytes[17], bytes[18], bytes[19]]);
-    if version != VERSION {
+    if !(OLDEST..=VERSION).contains(&version) {
         return Err(RestartError::Version(name.to_string(), version, VERSION));
     }
     let mut len8 = [0u8; 8];
@@ -115,7 +118,7 @@ pub fn unframe<'a>(name: &str, bytes: &'a [u8]) -> Result<&'a [u8], RestartError
     if stored != found {
         return Err(RestartError::Checksum(name.to_string(), found, stored));
     }
-    Ok(&bytes[HEADER..body])
+    Ok((version, &bytes[HEADER..body]))
 }
 
 /// Appends little-endian fields to a payload.
@@ -163,6 +166,8 @@ impl Encoder {
 
 /// Reads fields back, every read bounds-checked: a damaged payload is an error, never a panic.
 pub struct Decoder<'a> {
+    /// The format version of the file the payload came from (what changed between versions is read accordingly).
+    pub version: u32,
     name: String,
     bytes: &'a [u8],
     pos: usize,
@@ -170,7 +175,7 @@ pub struct Decoder<'a> {
 
 impl<'a> Decoder<'a> {
     pub fn new(name: &str, bytes: &'a [u8]) -> Decoder<'a> {
-        Decoder { name: name.to_string(), bytes, pos: 0 }
+        Decoder { version: VERSION, name: name.to_string(), bytes, pos: 0 }
     }
 
     pub fn corrupt(&self, what: impl std::fmt::Display) -> RestartError {

@@ -175,7 +175,13 @@ impl FormulaEnv for Env<'_> {
             "ke" => sys.ke(),
             "pe" | "evdwl" | "ecoul" | "epair" | "emol" | "ebond" | "eangle" | "edihed" | "eimp" | "elong" | "etail" => 0.0,
             "etotal" => sys.ke(),
-            "press" => sys.pressure(),
+            "press" => {
+                // LAMMPS's ComputePressure: during a run, only at a step whose forces tallied the virial.
+                if clock.running && sys.virial_step != Some(sys.step) {
+                    return Err(err("Virial was not tallied on needed timestep"));
+                }
+                sys.pressure()
+            }
             "vol" => d.volume(),
             "lx" => d.hi[0] - d.lo[0],
             "ly" => d.hi[1] - d.lo[1],

@@ -173,14 +173,14 @@ pub fn read_restart(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     let pattern = a.word(1);
     let path = if pattern.contains('*') { latest(pattern).map_err(|e| e.at_word(1))? } else { PathBuf::from(pattern) };
     let name = path.display().to_string();
-    let bytes = container::read_file(&path).map_err(|e| {
+    let (version, bytes) = container::read_file(&path).map_err(|e| {
         let mut err = DeckError::illegal(e.to_string()).at_word(1);
         if matches!(e, RestartError::Open(..)) {
             err = err.with_help("the restart path is relative to the directory sablier runs in");
         }
         err
     })?;
-    let (sys, in_run, comm_vel, fixes) = decode(&name, &bytes).map_err(|e| DeckError::illegal(e.to_string()).at_word(1))?;
+    let (sys, in_run, comm_vel, fixes) = decode(&name, &bytes, version).map_err(|e| DeckError::illegal(e.to_string()).at_word(1))?;
     let units = sys.units;
     let mut msg = format!("Reading restart file ...\n  restart file = {}, sablier restart format {}\n", name, container::VERSION);
     let g = |v: f64| crate::formats::cfmt::format_f64("%#.8g", v).unwrap_or_else(|_| v.to_string());
@@ -210,13 +210,14 @@ pub fn read_restart(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
 
 type Decoded = (crate::engine::system::System, Option<(InRun, RunState)>, bool, Vec<FixState>);
 
-/// The engine state of a restart payload (what follows the framing), for the fuzz target.
-pub fn decode_payload(name: &str, bytes: &[u8]) -> Result<crate::engine::system::System, RestartError> {
-    decode(name, bytes).map(|d| d.0)
+/// The engine state of a restart payload (what follows the framing) of format `version`, for the fuzz target.
+pub fn decode_payload(name: &str, bytes: &[u8], version: u32) -> Result<crate::engine::system::System, RestartError> {
+    decode(name, bytes, version).map(|d| d.0)
 }
 
-fn decode(name: &str, bytes: &[u8]) -> Result<Decoded, RestartError> {
+fn decode(name: &str, bytes: &[u8], version: u32) -> Result<Decoded, RestartError> {
     let mut d = Decoder::new(name, bytes);
+    d.version = version;
     d.tag(b"SABL")?;
     let mid = d.bool()?;
     let beginstep = d.i64()?;

@@ -245,9 +245,10 @@ fn run_steps(it: &mut Interpreter, n: i64, start: Option<i64>, stop: Option<i64>
                 s.initial_integrate_fix(k, values.as_ref());
             }
         }
+        let virial = virial_due(it, in_run, step0) || signals::pending().is_some();
         let sys = it.sys.as_mut().ok_or_else(|| DeckError::runtime("no box"))?;
         let rebuilt = sys.neighbor_step().map_err(|e| DeckError::runtime(e.to_string()))?;
-        sys.compute_forces(false).map_err(|e| DeckError::runtime(e.to_string()))?;
+        sys.compute_forces(false, virial).map_err(|e| DeckError::runtime(e.to_string()))?;
         sys.final_integrate();
         if let Some(g) = guard.as_mut() {
             g.after_step(sys, rebuilt).map_err(unstable)?;
@@ -260,7 +261,9 @@ fn run_steps(it: &mut Interpreter, n: i64, start: Option<i64>, stop: Option<i64>
         if (every > 0 && step % every == 0) || step == laststep {
             thermo_line(it)?;
         }
-        if signals::pending().is_some() {
+        // A stop writes a restart the resumed run's first thermo line reads the pressure from: the stop waits
+        // for a step that tallied the virial (the next one, when the signal came during this step's forces).
+        if signals::pending().is_some() && virial {
             if let Some(p) = &progress {
                 p.finish_and_clear();
             }
@@ -279,6 +282,19 @@ fn run_steps(it: &mut Interpreter, n: i64, start: Option<i64>, stop: Option<i64>
         p.finish_and_clear();
     }
     finish_run(it, t0, n)
+}
+
+/// Whether this step's force pass tallies the virial (LAMMPS's `vflag`): at the steps where something may read
+/// the pressure, as LAMMPS adds them to its pressure computes' lists: thermo output (every N and the run's
+/// last step) and `fix print`; and where a restart is written, since a resumed run starts with a thermo line.
+/// Between those, the pass does no virial arithmetic (LAMMPS's `ev_set`).
+fn virial_due(it: &Interpreter, in_run: InRun, firststep: i64) -> bool {
+    let Some(step) = it.sys.as_ref().map(|s| s.step) else { return false };
+    let every = it.thermo.every;
+    (every > 0 && step % every == 0)
+        || step == in_run.laststep
+        || it.prints.iter().any(|p| step % p.every == 0)
+        || it.restarts.periodic.as_ref().is_some_and(|p| p.due(step, firststep))
 }
 
 /// The run summary (`Finish::end`) and the time bookkeeping of `Update::update_time`.

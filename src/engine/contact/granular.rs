@@ -37,13 +37,45 @@ impl State<'_> {
 }
 
 /// What one touching pair adds: force on i (minus on j), the torque terms subtracted from i and j,
-/// and the virial term d·F.
+/// and the diagonal virial terms (dx Fx, dy Fy, dz Fz).
 #[derive(Clone, Copy, Debug, Default)]
 pub struct ContactOut {
     pub(super) f: [f64; 3],
     pub(super) ti: [f64; 3],
     pub(super) tj: [f64; 3],
-    pub(super) virial: f64,
+    pub(super) virial: [f64; 3],
+}
+
+/// The pair virial's diagonal, tallied as LAMMPS's `Pair::ev_tally_xyz` does with `newton off`: each owned atom
+/// of a pair adds half of the pair's terms, so a pair of two owned atoms adds the half twice and a pair through
+/// a periodic image (its other side is its own list entry) once. Two halves are not one whole in floating point:
+/// summing d·F per pair instead left the pressure 1-3 ulp off lmp's in every colliding deck.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Virial(pub [f64; 3]);
+
+impl Virial {
+    #[inline(always)]
+    fn tally(&mut self, v: &[f64; 3], direct: bool) {
+        for (s, &x) in self.0.iter_mut().zip(v) {
+            let h = 0.5 * x;
+            *s += h;
+            if direct {
+                *s += h;
+            }
+        }
+    }
+
+    /// The trace, summed as LAMMPS's `ComputePressure` sums it (xx, then yy, then zz, after the kinetic part).
+    pub fn trace_after(&self, kinetic: f64) -> f64 {
+        kinetic + self.0[0] + self.0[1] + self.0[2]
+    }
+}
+
+/// One contact's virial terms kept by a thread other than the first, summed in list order by the finish.
+#[derive(Clone, Copy, Debug, Default)]
+struct VirialTerm {
+    v: [f64; 3],
+    direct: bool,
 }
 
 /// Working arrays of the force pass, kept between steps to avoid reallocating.
@@ -125,8 +157,8 @@ struct Term {
 struct Share {
     cross: Vec<Term>,
     deferred: Vec<Term>,
-    virial: Vec<f64>,
-    virial_sum: f64,
+    virial: Vec<VirialTerm>,
+    virial_sum: Virial,
     /// When this share's sweeps ended in the last pass, in ns from the section's start, for `Split::rebalance`.
     nanos: u64,
 }
@@ -373,8 +405,10 @@ impl PairGranular {
     }
 
     /// Pair forces and torques for every listed pair: `atoms.f` and `atoms.torque` are cleared (LAMMPS's
-    /// `force_clear`, done here in the pass that packs positions) and receive each pair's terms; returns the
-    /// virial trace Σ d·F. `history_update` is false at run setup (LAMMPS's `update->setupflag`).
+    /// `force_clear`, done here in the pass that packs positions) and receive each pair's terms. With `virial`
+    /// (LAMMPS's `vflag`, on at the steps where something reads the pressure) it also returns the virial's
+    /// diagonal; without, the kernel is compiled with no virial arithmetic at all. `history_update` is false at
+    /// run setup (LAMMPS's `update->setupflag`).
     ///
     /// Two sweeps: `separations` finds the listed pairs that touch,
     /// four listed pairs at a time on lanes (`separation_lanes.rs`), then `contacts` runs the contact law on
@@ -382,7 +416,7 @@ impl PairGranular {
     /// second sweep adds each result to its atoms at once, in list order. With more, each thread runs both
     /// sweeps on its share of rows (`compute_parallel`). Either way every atom receives the same terms in the
     /// same order as in LAMMPS's single loop, so the results are the same bits for any thread count.
-    pub fn compute(&self, atoms: &mut Atoms, list: &mut PairList, scratch: &mut PairScratch, dt: f64, history_update: bool) -> f64 {
+    pub fn compute(&self, atoms: &mut Atoms, list: &mut PairList, scratch: &mut PairScratch, dt: f64, history_update: bool, virial: bool) -> Option<Virial> {
         let n = atoms.len();
         // The kernel reads partners without bounds checks: the list must index these atoms (it does when
         // built from them, `PairList::seal` checked every partner; a stale list is a bug, stopped
@@ -398,20 +432,24 @@ impl PairGranular {
             scratch.touching.resize(list.len(), 0);
         }
         scratch.packed.resize(n, Packed::default());
-        if crate::engine::pool::pool().threads() <= 1 || atoms.len() < PARALLEL_MIN_ATOMS {
-            self.compute_serial(atoms, list, scratch, dt, history_update)
-        } else {
-            self.compute_parallel(atoms, list, scratch, dt, history_update)
-        }
+        let serial = crate::engine::pool::pool().threads() <= 1 || atoms.len() < PARALLEL_MIN_ATOMS;
+        // Without `virial` the sum returned is the empty one.
+        let sum = match (serial, virial) {
+            (true, true) => self.compute_serial::<true>(atoms, list, scratch, dt, history_update),
+            (true, false) => self.compute_serial::<false>(atoms, list, scratch, dt, history_update),
+            (false, true) => self.compute_parallel::<true>(atoms, list, scratch, dt, history_update),
+            (false, false) => self.compute_parallel::<false>(atoms, list, scratch, dt, history_update),
+        };
+        virial.then_some(sum)
     }
 
-    fn compute_serial(&self, atoms: &mut Atoms, list: &mut PairList, scratch: &mut PairScratch, dt: f64, history_update: bool) -> f64 {
+    fn compute_serial<const VIR: bool>(&self, atoms: &mut Atoms, list: &mut PairList, scratch: &mut PairScratch, dt: f64, history_update: bool) -> Virial {
         prepare_atoms(&atoms.x, &atoms.radius, &mut atoms.f, &mut atoms.torque, &mut scratch.packed);
         let rows = Rows { start: &list.start, j: &list.j, shift: &list.shift, shifts: &list.shifts };
         let k = self.separations(&scratch.packed, &list.owner, &rows, 0..list.j.len(), &mut list.touch, &mut list.history, &mut scratch.touching);
         let Atoms { x, v, f, omega, torque, radius, rmass, kind, .. } = atoms;
         let state = State { packed: &scratch.packed, x, v, omega, radius, rmass, kind };
-        let mut sink = AddTo { f, torque, virial: 0.0 };
+        let mut sink = AddTo::<VIR> { f, torque, virial: Virial::default() };
         let pairs = Touching { p: &scratch.touching[..k], owner: &list.owner, base: 0 };
         self.contacts_dispatch(&state, &rows, &pairs, &mut list.history, &list.touch, dt, history_update, &mut sink);
         sink.virial
@@ -427,7 +465,7 @@ impl PairGranular {
     /// sink without the per-contact tests (`Plain`), the rows before and after them to the one with the tests
     /// (`ShareSink`). Measured (2 threads, box, 7 alternating runs): relaxation -9.5 % per step, tap -7.3 %;
     /// the tests had made the law ~18 % slower per contact than in the serial pass.
-    fn compute_parallel(&self, atoms: &mut Atoms, list: &mut PairList, scratch: &mut PairScratch, dt: f64, history_update: bool) -> f64 {
+    fn compute_parallel<const VIR: bool>(&self, atoms: &mut Atoms, list: &mut PairList, scratch: &mut PairScratch, dt: f64, history_update: bool) -> Virial {
         let pool = crate::engine::pool::pool();
         let nt = pool.threads();
         scratch.split.make(list, nt);
@@ -482,7 +520,7 @@ impl PairGranular {
                 share.cross.clear();
                 share.deferred.clear();
                 // One virial term per touching pair (thread 0 sums its own instead).
-                share.virial.resize(if t == 0 { 0 } else { k }, 0.0);
+                share.virial.resize(if t == 0 || !VIR { 0 } else { k }, VirialTerm::default());
                 // SAFETY: thread t alone writes atoms a0..a1 of f and torque (both of length n); shares are disjoint.
                 let (fr, tr) = unsafe { (pf.chunk(a0, a1), pt.chunk(a0, a1)) };
                 let Share { cross, deferred, virial, virial_sum, nanos } = share;
@@ -493,16 +531,16 @@ impl PairGranular {
                 let k0 = tp.partition_point(|&p| (p as usize) < rows.start[r0]);
                 let k1 = tp.partition_point(|&p| (p as usize) < rows.start[r1]);
                 let part = |a: usize, b: usize| Touching { p: &tp[a..b], owner, base: pairs.start };
-                let mut sink = ShareSink { f: fr, torque: tr, first: a0, end: a1, deferred: &split.deferred, sum_virial: t == 0, virial_sum: 0.0, virial_terms: virial, nv: 0, cross, kept: deferred };
+                let mut sink = ShareSink::<VIR> { f: fr, torque: tr, first: a0, end: a1, deferred: &split.deferred, sum_virial: t == 0, virial_sum: Virial::default(), virial_terms: virial, nv: 0, cross, kept: deferred };
                 self.contacts_dispatch(&state, &rows, &part(0, k0), hist, touch, dt, history_update, &mut sink);
                 if k1 > k0 {
                     let ShareSink { f, torque, virial_sum, virial_terms, nv, .. } = &mut sink;
                     if t == 0 {
-                        let mut plain = Plain::<true> { f, torque, first: a0, virial_sum: *virial_sum, virial_terms, nv: *nv };
+                        let mut plain = Plain::<true, VIR> { f, torque, first: a0, virial_sum: *virial_sum, virial_terms, nv: *nv };
                         self.contacts_dispatch(&state, &rows, &part(k0, k1), hist, touch, dt, history_update, &mut plain);
                         (*virial_sum, *nv) = (plain.virial_sum, plain.nv);
                     } else {
-                        let mut plain = Plain::<false> { f, torque, first: a0, virial_sum: *virial_sum, virial_terms, nv: *nv };
+                        let mut plain = Plain::<false, VIR> { f, torque, first: a0, virial_sum: *virial_sum, virial_terms, nv: *nv };
                         self.contacts_dispatch(&state, &rows, &part(k0, k1), hist, touch, dt, history_update, &mut plain);
                         (*virial_sum, *nv) = (plain.virial_sum, plain.nv);
                     }
@@ -522,7 +560,7 @@ impl PairGranular {
         // of it cross-core misses on the other share's atoms.
         let guards: Vec<_> = shares.iter().map(|m| m.lock().unwrap_or_else(|e| e.into_inner())).collect();
         let views: Vec<&Share> = guards.iter().map(|g| &**g).collect();
-        let virial = std::sync::Mutex::new(0.0f64);
+        let virial = std::sync::Mutex::new(Virial::default());
         {
             let (pf, pt) = (crate::engine::pool::SharedMut::new(f), crate::engine::pool::SharedMut::new(torque));
             pool.run_pinned(&|u| {
@@ -545,8 +583,8 @@ impl PairGranular {
                 if u == 0 {
                     let mut sum = views[0].virial_sum;
                     for g in &views[1..] {
-                        for &w in &g.virial {
-                            sum += w;
+                        for w in &g.virial {
+                            sum.tally(&w.v, w.direct);
                         }
                     }
                     *virial.lock().unwrap_or_else(|e| e.into_inner()) = sum;
@@ -813,7 +851,7 @@ impl PairGranular {
             f: [fx, fy, fz],
             ti: [di * tor1, di * tor2, di * tor3],
             tj: [dj * tor1, dj * tor2, dj * tor3],
-            virial: delx * fx + dely * fy + delz * fz,
+            virial: [delx * fx, dely * fy, delz * fz],
         }
     }
 }
@@ -882,24 +920,28 @@ trait Sink {
 
 /// The serial pass's sink: adds each result to its atoms at once, in the order given, and sums the virial in
 /// the same order.
-struct AddTo<'a> {
+struct AddTo<'a, const VIR: bool> {
     f: &'a mut [Vec3],
     torque: &'a mut [Vec3],
-    virial: f64,
+    virial: Virial,
 }
 
-impl Sink for AddTo<'_> {
+impl<const VIR: bool> Sink for AddTo<'_, VIR> {
     #[inline(always)]
     fn take(&mut self, i: usize, _p: usize, j: usize, shift: u8, c: &ContactOut) {
-        self.virial += add_terms(self.f, self.torque, i, j, 0, shift == NO_SHIFT, c);
+        let direct = shift == NO_SHIFT;
+        add_terms(self.f, self.torque, i, j, 0, direct, c);
+        if VIR {
+            self.virial.tally(&c.virial, direct);
+        }
     }
 }
 
 /// Adds one contact's terms to its owner `i` and, for a pair not through a periodic image (`direct`), to its
 /// partner `j`: force on i, minus on j, the torque terms subtracted from both; the slices start at atom `first`.
-/// Returns the pair's virial term: an image pair's j side is its own list entry, so it tallies half (as LAMMPS).
+/// (An image pair's j side is its own list entry.)
 #[inline(always)]
-fn add_terms(f: &mut [Vec3], torque: &mut [Vec3], i: usize, j: usize, first: usize, direct: bool, c: &ContactOut) -> f64 {
+fn add_terms(f: &mut [Vec3], torque: &mut [Vec3], i: usize, j: usize, first: usize, direct: bool, c: &ContactOut) {
     let i = i - first;
     f[i][0] += c.f[0];
     f[i][1] += c.f[1];
@@ -915,32 +957,31 @@ fn add_terms(f: &mut [Vec3], torque: &mut [Vec3], i: usize, j: usize, first: usi
         torque[j][0] -= c.tj[0];
         torque[j][1] -= c.tj[1];
         torque[j][2] -= c.tj[2];
-        c.virial
-    } else {
-        0.5 * c.virial
     }
 }
 
 /// A thread's sink in the parallel pass for its interior rows (`Split::interior`): both atoms of every pair are
 /// its own and none is deferred, so each result is added at once, as `AddTo` does, to the share's slices
 /// (`first` is the share's first atom). The virial is summed (`SUM`, thread 0) or stored term by term.
-struct Plain<'a, const SUM: bool> {
+struct Plain<'a, const SUM: bool, const VIR: bool> {
     f: &'a mut [Vec3],
     torque: &'a mut [Vec3],
     first: usize,
-    virial_sum: f64,
-    virial_terms: &'a mut [f64],
+    virial_sum: Virial,
+    virial_terms: &'a mut [VirialTerm],
     nv: usize,
 }
 
-impl<const SUM: bool> Sink for Plain<'_, SUM> {
+impl<const SUM: bool, const VIR: bool> Sink for Plain<'_, SUM, VIR> {
     #[inline(always)]
     fn take(&mut self, i: usize, _p: usize, j: usize, shift: u8, c: &ContactOut) {
-        let w = add_terms(self.f, self.torque, i, j, self.first, shift == NO_SHIFT, c);
-        if SUM {
-            self.virial_sum += w;
+        let direct = shift == NO_SHIFT;
+        add_terms(self.f, self.torque, i, j, self.first, direct, c);
+        if !VIR {
+        } else if SUM {
+            self.virial_sum.tally(&c.virial, direct);
         } else {
-            self.virial_terms[self.nv] = w;
+            self.virial_terms[self.nv] = VirialTerm { v: c.virial, direct };
             self.nv += 1;
         }
     }
@@ -949,7 +990,7 @@ impl<const SUM: bool> Sink for Plain<'_, SUM> {
 /// A thread's sink in the parallel pass: `f` and `torque` are its atoms `first..end`. Terms for its deferred
 /// atoms and for atoms beyond `end` (a pair's j is above its owner) are kept in the share as additions
 /// (`a - b` is `a + (-b)` in IEEE arithmetic, so a kept `-b` added later gives the same bits).
-struct ShareSink<'a> {
+struct ShareSink<'a, const VIR: bool> {
     f: &'a mut [Vec3],
     torque: &'a mut [Vec3],
     first: usize,
@@ -959,16 +1000,16 @@ struct ShareSink<'a> {
     /// Thread 0's running virial sum, here rather than in `share` so that it stays in a register: as a field
     /// behind the share's lock every contact's addition went through memory, one store-to-load forwarding
     /// after the other (perf: 7 % of the two-thread step on that one store).
-    virial_sum: f64,
+    virial_sum: Virial,
     /// The other threads' virial terms, one per touching pair in order (`nv` written so far): a slice filled by
     /// index, because a `Vec::push` per contact kept its length in memory, another chain through memory.
-    virial_terms: &'a mut [f64],
+    virial_terms: &'a mut [VirialTerm],
     nv: usize,
     cross: &'a mut Vec<Term>,
     kept: &'a mut Vec<Term>,
 }
 
-impl Sink for ShareSink<'_> {
+impl<const VIR: bool> Sink for ShareSink<'_, VIR> {
     #[inline(always)]
     fn take(&mut self, i: usize, _p: usize, j: usize, shift: u8, c: &ContactOut) {
         if self.deferred[i] {
@@ -982,7 +1023,8 @@ impl Sink for ShareSink<'_> {
             torque[1] -= c.ti[1];
             torque[2] -= c.ti[2];
         }
-        let w = if shift == NO_SHIFT {
+        let direct = shift == NO_SHIFT;
+        if direct {
             let term = Term { atom: j as u32, f: [-c.f[0], -c.f[1], -c.f[2]], t: [-c.tj[0], -c.tj[1], -c.tj[2]] };
             if j >= self.end {
                 self.cross.push(term);
@@ -997,14 +1039,12 @@ impl Sink for ShareSink<'_> {
                 torque[1] -= c.tj[1];
                 torque[2] -= c.tj[2];
             }
-            c.virial
+        }
+        if !VIR {
+        } else if self.sum_virial {
+            self.virial_sum.tally(&c.virial, direct);
         } else {
-            0.5 * c.virial
-        };
-        if self.sum_virial {
-            self.virial_sum += w;
-        } else {
-            self.virial_terms[self.nv] = w;
+            self.virial_terms[self.nv] = VirialTerm { v: c.virial, direct };
             self.nv += 1;
         }
     }

@@ -302,9 +302,10 @@ pub(super) fn contacts4(a: &Inputs, dt: f64, history_update: bool) -> ([ContactO
     let dj = a.radj - half * delta;
     let (ti1, ti2, ti3) = (di * tor1, di * tor2, di * tor3);
     let (tj1, tj2, tj3) = (dj * tor1, dj * tor2, dj * tor3);
-    let vir = delx * fx + dely * fy + delz * fz;
+    let (v1, v2, v3) = (delx * fx, dely * fy, delz * fz);
     // One by one, not with `array::map`: its closure is compiled without AVX and would call the store.
-    let (fx, fy, fz, vir) = (fx.to_array(), fy.to_array(), fz.to_array(), vir.to_array());
+    let (fx, fy, fz) = (fx.to_array(), fy.to_array(), fz.to_array());
+    let (v1, v2, v3) = (v1.to_array(), v2.to_array(), v3.to_array());
     let (ti1, ti2, ti3) = (ti1.to_array(), ti2.to_array(), ti3.to_array());
     let (tj1, tj2, tj3) = (tj1.to_array(), tj2.to_array(), tj3.to_array());
     let (h0, h1, h2) = (h0.to_array(), h1.to_array(), h2.to_array());
@@ -312,7 +313,7 @@ pub(super) fn contacts4(a: &Inputs, dt: f64, history_update: bool) -> ([ContactO
         f: [fx[l], fy[l], fz[l]],
         ti: [ti1[l], ti2[l], ti3[l]],
         tj: [tj1[l], tj2[l], tj3[l]],
-        virial: vir[l],
+        virial: [v1[l], v2[l], v3[l]],
     };
     let hist = |l: usize| [h0[l], h1[l], h2[l]];
     ([lane(0), lane(1), lane(2), lane(3)], [hist(0), hist(1), hist(2), hist(3)])
