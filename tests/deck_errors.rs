@@ -799,3 +799,45 @@ fn limit_damping_alone_does_not_stop_mixing() {
         lmp: Lmp::Fails("Granular pair style functional forms are different"),
     });
 }
+
+/// LAMMPS's neighbor-bin refusals (`NBinStandard::setup_bins`). An overlap of half a diameter with kn = 1e25 flings
+/// an atom 5e16 up a shrink-wrapped side in one step: lmp stops at the next re-neighboring with "Domain too large
+/// for neighbor bins"; sablier aborted (exit 134) allocating 1e17 bins. And a box 0.004 thick for a cutoff of ~1:
+/// bins 125 times shorter than wanted.
+#[test]
+fn boxes_lammps_cannot_bin() {
+    let flung = "units si\natom_style sphere\natom_modify map array\nboundary p p m\ncomm_modify vel yes\n\
+                 region box block 0 4 0 4 0 4 units box\ncreate_box 1 box\ncreate_atoms 1 single 1 1 1 units box\n\
+                 create_atoms 1 single 1 1 1.5 units box\nset type 1 diameter 1\nset type 1 density 1\n\
+                 pair_style granular\npair_coeff * * hooke 1e25 1 tangential linear_history 300 1 0.5\nfix 1 all nve/sphere\n\
+                 timestep 1e-4\nneigh_modify delay 0\nrun 3\n";
+    let (_, stdout) = fails(flung, &[], Expect {
+        message: "Domain too large for neighbor bins",
+        file: "deck.in", line: 17, col: 1, word: "run",
+        lmp: Lmp::Fails("Domain too large for neighbor bins"),
+    });
+    assert!(stdout.lines().any(|l| l.trim_start().starts_with("0 ")), "the setup's thermo line comes first\n{stdout}");
+    let thin = "region box block 0 4 0 4 0 0.004 units box\ncreate_box 1 box\ncreate_atoms 1 single 1 1 0.002 units box\n\
+                set type 1 diameter 1\nset type 1 density 2500\n";
+    fails(&deck(&format!("{thin}{PHYSICS}run 10\n")), &[], Expect {
+        message: "Cannot use neighbor bins - box size << cutoff",
+        file: "deck.in", line: 14, col: 1, word: "run",
+        lmp: Lmp::Fails("Cannot use neighbor bins - box size << cutoff"),
+    });
+}
+
+/// `comm_modify group` must name `atom_modify first`'s group, which sablier keeps at all (it refuses another):
+/// LAMMPS's two errors, for a group that does not exist and for one that does; `group all` and `mode` pass.
+#[test]
+fn comm_modify_group_other_than_all_is_lammps_error() {
+    fails(&deck("comm_modify group g1\nread_data data\n"), &[("data", DATA)], Expect {
+        message: "Invalid group in comm_modify command",
+        file: "deck.in", line: 6, col: 19, word: "g1",
+        lmp: Lmp::Fails("Invalid group in comm_modify command"),
+    });
+    fails(&deck("read_data data\ngroup g1 id 1\ncomm_modify mode single group all\ncomm_modify group g1\n"), &[("data", DATA)], Expect {
+        message: "Comm_modify group != atom_modify first group",
+        file: "deck.in", line: 9, col: 19, word: "g1",
+        lmp: Lmp::Fails("Comm_modify group != atom_modify first group"),
+    });
+}

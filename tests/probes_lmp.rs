@@ -410,3 +410,23 @@ fn periodic_contact_survives_wraps() {
     // before, during and after the wraps.
     assert_identical("periodic contact across the faces", &l, &s);
 }
+
+/// `neigh_modify binsize` sets LAMMPS's bins, which order each atom's partners and so every force sum: a small
+/// periodic packing with bins of 1.3 (the default would be 0.6, and then no two partners of an atom share a bin) is
+/// lmp's bytes at every step. sablier used to read the keyword and keep the default bins: its dump parted from
+/// lmp's at step 267 (0.37, finer than the default, happens to give the same order on this lattice).
+#[test]
+fn user_bin_size_orders_the_partners_as_lmp() {
+    let deck = format!(
+        "units lj\natom_style sphere\natom_modify map array\nboundary p p fm\nnewton off\ncomm_modify vel yes\n\
+         region box block 0 6 0 6 0 12 units box\ncreate_box 1 box\nlattice sc 1.0\nregion fill block 0 5.5 0 5.5 1 3.5\n\
+         create_atoms 1 region fill\nset type 1 diameter 0.9\npair_style granular\n\
+         pair_coeff * * hooke 2e5 5.7 tangential linear_history 6e4 0.5 0.3 damping mass_velocity\n\
+         fix 1 all nve/sphere\nfix 2 all gravity 1.0 vector 0.3 0.2 -1\ntimestep 1e-4\nvelocity all create 30 777\n\
+         neighbor 0.3 bin\nneigh_modify delay 0 binsize 1.3\n{DUMP}run 400\n"
+    );
+    if let Some((l, s)) = run_both(&deck, &[]) {
+        assert!(parse_dump(&l).len() == 401, "one snapshot per step");
+        assert_identical("binsize 1.3", &l, &s);
+    }
+}

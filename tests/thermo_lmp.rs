@@ -16,7 +16,12 @@ const HEAD: &str = "units lj\natom_style sphere\nboundary p p fm\nnewton off\nco
 fn compared(deck: &str, prog: std::process::Command) -> Vec<String> {
     let dir = tempfile::tempdir().unwrap();
     std::fs::write(dir.path().join("deck.in"), deck).unwrap();
-    let o = run_in(prog, dir.path(), "deck.in", &[]);
+    compared_in(dir.path(), prog)
+}
+
+/// `compared` for a deck already written as deck.in in `dir` (with the files it reads).
+fn compared_in(dir: &std::path::Path, prog: std::process::Command) -> Vec<String> {
+    let o = run_in(prog, dir, "deck.in", &[]);
     assert!(o.status.success(), "{}", text(&o));
     let mut out = Vec::new();
     let mut rows = false;
@@ -150,24 +155,6 @@ fn press_while_grains_collide_is_lmps() {
         assert!(l.len() > 20, "{l:?}");
         assert_eq!(rows(sablier()), l);
     }
-}
-
-/// `compared` for a deck already written as deck.in in `dir`.
-fn compared_in(dir: &std::path::Path, prog: std::process::Command) -> Vec<String> {
-    let o = run_in(prog, dir, "deck.in", &[]);
-    assert!(o.status.success(), "{}", text(&o));
-    let mut out = Vec::new();
-    let mut rows = false;
-    for l in String::from_utf8_lossy(&o.stdout).lines() {
-        if l.starts_with("Step") {
-            rows = true;
-        } else if l.starts_with("Loop time") {
-            rows = false;
-        } else if rows {
-            out.push(l.to_string());
-        }
-    }
-    out
 }
 
 /// The virial is tallied only at the steps that read the pressure (LAMMPS's vflag): thermo steps, `fix print`

@@ -13,6 +13,17 @@ use super::atoms::Atoms;
 use super::domain::Domain;
 use super::Vec3;
 
+/// Why LAMMPS would not bin the atoms for the list (`Neighbor::check_bins`), with its words.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
+pub enum BinError {
+    #[error("Domain too large for neighbor bins")]
+    DomainTooLarge,
+    #[error("Cannot use neighbor bins - box size << cutoff")]
+    BinTooSmall,
+    #[error("Too many neighbor bins")]
+    TooMany,
+}
+
 /// Index of the "no shift" image in the 27-entry shift table.
 pub const NO_SHIFT: u8 = 13;
 
@@ -25,12 +36,18 @@ pub struct NeighborSettings {
     pub check: bool,
     /// Type pairs (1-based, stored both ways) that never enter the pair list.
     pub exclude: Vec<(usize, usize)>,
+    /// `neigh_modify binsize` (0: half the neighbor cutoff): the bins decide the order of each row's partners,
+    /// so the order of every force sum.
+    pub binsize: f64,
+    /// `comm_modify cutoff` (0: none): the ghost cutoff is the larger of it and the neighbor cutoff; on one
+    /// process it changes only how many bins LAMMPS lays out beyond the box (`Neighbor::check_bins`).
+    pub ghost_cutoff: f64,
 }
 
 impl Default for NeighborSettings {
     fn default() -> Self {
         // LAMMPS 29Sep2021 defaults: every 1 delay 10 check yes; the si skin is 0.001.
-        NeighborSettings { skin: 0.001, every: 1, delay: 10, check: true, exclude: Vec::new() }
+        NeighborSettings { skin: 0.001, every: 1, delay: 10, check: true, exclude: Vec::new(), binsize: 0.0, ghost_cutoff: 0.0 }
     }
 }
 
@@ -103,11 +120,20 @@ struct LammpsBins {
 }
 
 impl LammpsBins {
-    fn new(domain: &Domain, cutneighmax: f64) -> LammpsBins {
+    /// The bin size LAMMPS aims at: the user's, else half the neighbor cutoff, else (no cutoff) the box's x length.
+    fn optimal(domain: &Domain, cutneighmax: f64, user: f64) -> f64 {
+        let half = if user > 0.0 { user } else { 0.5 * cutneighmax };
+        if half == 0.0 {
+            domain.hi[0] - domain.lo[0]
+        } else {
+            half
+        }
+    }
+
+    fn new(domain: &Domain, cutneighmax: f64, user: f64) -> LammpsBins {
         let (lo, hi) = (domain.lo, domain.hi);
         let bbox = hi - lo;
-        let optimal = if cutneighmax > 0.0 { 0.5 * cutneighmax } else { bbox[0] };
-        let inv = 1.0 / optimal;
+        let inv = 1.0 / Self::optimal(domain, cutneighmax, user);
         let mut nbin = [1i64; 3];
         let mut bininv = [0.0; 3];
         for k in 0..3 {
@@ -205,6 +231,46 @@ impl Neighbor {
         flag
     }
 
+    /// LAMMPS's refusals when it lays out its bins (`NBinStandard::setup_bins`, at a run's setup and at each
+    /// re-neighboring of a box that changes): a box too long for int bin counts (typically atoms flung to 1e16
+    /// by an unstable step into a shrink-wrapped side), a bin far shorter than the cutoff, or more than INT_MAX
+    /// bins with the ghost layers. Only when there is a list to bin for (a pair style).
+    pub fn check_bins(&self, domain: &Domain) -> Result<(), BinError> {
+        if !self.pair_active {
+            return Ok(());
+        }
+        const MAXSMALLINT: f64 = i32::MAX as f64;
+        const SMALL: f64 = 1.0e-6;
+        let optimal = LammpsBins::optimal(domain, self.cutneighmax, self.settings.binsize);
+        let inv = 1.0 / optimal;
+        let bbox = domain.hi - domain.lo;
+        if (0..3).any(|k| bbox[k] * inv > MAXSMALLINT) {
+            return Err(BinError::DomainTooLarge);
+        }
+        let cutghost = self.cutneighmax.max(self.settings.ghost_cutoff);
+        let mut mbins: i64 = 1;
+        for k in 0..3 {
+            let nbin = ((bbox[k] * inv) as i64).max(1);
+            let bininv = 1.0 / (bbox[k] / nbin as f64);
+            if optimal * bininv > 100.0 {
+                return Err(BinError::BinTooSmall);
+            }
+            // The lowest and highest bins a ghost atom can be in, one more each side for the stencil.
+            let low = domain.lo[k] - cutghost - SMALL * bbox[k];
+            let mut mlo = ((low - domain.lo[k]) * bininv) as i64;
+            if low < domain.lo[k] {
+                mlo -= 1;
+            }
+            let high = domain.hi[k] + cutghost + SMALL * bbox[k];
+            let mhi = ((high - domain.lo[k]) * bininv) as i64;
+            mbins = mbins.saturating_mul(mhi - mlo + 3);
+        }
+        if mbins.saturating_add(1) > i32::MAX as i64 {
+            return Err(BinError::TooMany);
+        }
+        Ok(())
+    }
+
     /// Builds the list from scratch, carrying contact history over by atom tags.
     pub fn build(&mut self, atoms: &Atoms, domain: &Domain) {
         let old = match self.stash.take() {
@@ -235,7 +301,7 @@ impl Neighbor {
         // and each bin's atoms in increasing index, so partners come by bin, then by index. That is index order
         // right after a spatial sort (same bins), not after atoms have crossed bins or a shrink-wrapped box has
         // moved the bin edges; the order decides how each force sum rounds.
-        let bins = LammpsBins::new(domain, self.cutneighmax);
+        let bins = LammpsBins::new(domain, self.cutneighmax, self.settings.binsize);
         let home: Vec<[i64; 3]> = atoms.x.iter().map(|x| bins.coord(x)).collect();
         for row in rows.iter_mut() {
             row.sort_by_cached_key(|&(j, s)| {

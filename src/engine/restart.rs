@@ -79,6 +79,8 @@ fn encode_settings(e: &mut Encoder, s: &NeighborSettings) {
         e.u64(a as u64);
         e.u64(b as u64);
     }
+    e.f64(s.binsize);
+    e.f64(s.ghost_cutoff);
 }
 
 fn decode_settings(d: &mut Decoder) -> Result<NeighborSettings, RestartError> {
@@ -91,7 +93,9 @@ fn decode_settings(d: &mut Decoder) -> Result<NeighborSettings, RestartError> {
     for _ in 0..n {
         exclude.push((d.u64()? as usize, d.u64()? as usize));
     }
-    Ok(NeighborSettings { skin, every, delay, check, exclude })
+    // Version 1 had neither `neigh_modify binsize` nor `comm_modify cutoff` (both ignored then: the defaults).
+    let (binsize, ghost_cutoff) = if d.version >= 2 { (d.f64()?, d.f64()?) } else { (0.0, 0.0) };
+    Ok(NeighborSettings { skin, every, delay, check, exclude, binsize, ghost_cutoff })
 }
 
 fn damping_code(x: Damping) -> u8 {

@@ -23,6 +23,8 @@ pub enum EngineError {
     NotExtended,
     #[error("Too many atom sorting bins")]
     TooManySortBins,
+    #[error(transparent)]
+    Bins(#[from] super::neighbor::BinError),
 }
 
 /// Unit-system constants that enter thermo output (`src/update.cpp`).
@@ -148,7 +150,7 @@ impl System {
         self.neighbor.cutneighmax = cutmax + self.neighbor.settings.skin;
         self.neighbor.pair_active = self.pair.is_some();
         let sort = self.sort.every > 0;
-        self.rebuild(sort)?;
+        self.rebuild(sort, true)?;
         self.neighbor.nbuilds = 0;
         self.neighbor.ndanger = 0;
         self.layout_changed();
@@ -159,12 +161,17 @@ impl System {
 
     /// The re-neighbor sequence: pbc, reset box, exchange (lose atoms outside `f` sides), spatial sort
     /// when `sort` (Verlet: always at setup, then at the first re-neighboring at or after `nextsort`), build.
-    fn rebuild(&mut self, sort: bool) -> Result<(), EngineError> {
+    /// `setup`: the run's setup, where LAMMPS checks the sort bins (`Atom::setup`) before the neighbor bins.
+    fn rebuild(&mut self, sort: bool, setup: bool) -> Result<(), EngineError> {
         if self.atoms.x.iter().any(|x| !(x[0].is_finite() && x[1].is_finite() && x[2].is_finite())) {
             return Err(EngineError::NonNumeric);
         }
         self.domain.pbc(&mut self.atoms);
         self.domain.reset_box(&self.atoms);
+        // LAMMPS lays out its bins here (`Neighbor::setup_bins`, before exchange and sort).
+        if !setup {
+            self.neighbor.check_bins(&self.domain)?;
+        }
         if let Some(keep) = sort::exchange_order(&self.atoms, &self.domain) {
             self.reorder(&keep);
         }
@@ -173,6 +180,9 @@ impl System {
             if let Some(order) = self.sort.order(self.step, &self.atoms, &self.domain, cut).map_err(|_| EngineError::TooManySortBins)? {
                 self.reorder(&order);
             }
+        }
+        if setup {
+            self.neighbor.check_bins(&self.domain)?;
         }
         self.neighbor.build(&self.atoms, &self.domain);
         // Walls test only the atoms that can reach them before the next build: an atom moves at most half the
@@ -237,7 +247,7 @@ impl System {
     pub fn neighbor_step(&mut self) -> Result<bool, EngineError> {
         if self.neighbor.decide(&self.atoms, &self.domain) {
             let sort = self.sort.due(self.step);
-            self.rebuild(sort)?;
+            self.rebuild(sort, false)?;
             self.neighbor.nbuilds += 1;
             Ok(true)
         } else {

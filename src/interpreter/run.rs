@@ -247,7 +247,7 @@ fn run_steps(it: &mut Interpreter, n: i64, start: Option<i64>, stop: Option<i64>
         }
         let virial = virial_due(it, in_run, step0) || signals::pending().is_some();
         let sys = it.sys.as_mut().ok_or_else(|| DeckError::runtime("no box"))?;
-        let rebuilt = sys.neighbor_step().map_err(|e| DeckError::runtime(e.to_string()))?;
+        let rebuilt = sys.neighbor_step().map_err(rebuild_error)?;
         sys.compute_forces(false, virial).map_err(|e| DeckError::runtime(e.to_string()))?;
         sys.final_integrate();
         if let Some(g) = guard.as_mut() {
@@ -316,6 +316,18 @@ fn finish_run(it: &mut Interpreter, t0: Instant, n: i64) -> Result<(), DeckError
     it.console.message(&format!("Total # of neighbors = {nneigh}\nAve neighs/atom = {ave}\nNeighbor list builds = {nb}\n{danger}\n"));
     let _ = clock(it);
     Ok(())
+}
+
+/// A re-neighboring that LAMMPS would refuse, with what usually causes it.
+fn rebuild_error(e: crate::engine::system::EngineError) -> DeckError {
+    use crate::engine::{neighbor::BinError, system::EngineError};
+    let err = DeckError::runtime(e.to_string());
+    match e {
+        EngineError::Bins(BinError::DomainTooLarge | BinError::TooMany) => err.with_help(
+            "a shrink-wrapped side followed atoms flung far away, most likely by the forces of an unstable step (a stiff contact or a deep overlap at the start); `sablier check` gives the contacts' stable timesteps",
+        ),
+        _ => err,
+    }
 }
 
 /// A guard's finding as a deck error at the `run` line: the diagnosis goes in the help text.

@@ -159,7 +159,25 @@ pub fn comm_modify(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
                 it.comm_vel = a.yes_no(i + 1)?;
                 i += 2;
             }
-            "cutoff" | "mode" | "group" => i += 2,
+            "cutoff" => {
+                let c = a.num(i + 1)?;
+                if c < 0.0 {
+                    return Err(a.illegal(i + 1));
+                }
+                let mut n = it.pending_neigh();
+                n.ghost_cutoff = c;
+                it.set_neigh(n);
+                i += 2
+            }
+            // One process: `multi` only changes which ghosts exist beyond the pairs' reach, not a result.
+            "mode" if matches!(a.word(i + 1), "single" | "multi") => i += 2,
+            // Another group must also be `atom_modify first`'s, which sablier refuses: LAMMPS's two errors.
+            "group" if a.word(i + 1) == "all" => i += 2,
+            "group" if a.has(i + 1) => {
+                let known = it.sys.as_ref().is_some_and(|s| s.group_bit(a.word(i + 1)).is_some());
+                let msg = if known { "Comm_modify group != atom_modify first group" } else { "Invalid group in comm_modify command" };
+                return Err(DeckError::illegal(msg).at_word(i + 1));
+            }
             _ => return Err(a.illegal(i)),
         }
     }
@@ -620,7 +638,16 @@ pub fn neigh_modify(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
                 a.yes_no(i + 1)?;
                 return Err(DeckError::unsupported("neigh_modify once").at_word(i));
             }
-            "one" | "page" | "binsize" => {
+            "binsize" => {
+                let b = a.num(i + 1)?;
+                if b < 0.0 {
+                    return Err(a.illegal(i + 1));
+                }
+                settings.binsize = b;
+                i += 2
+            }
+            // Page sizes of LAMMPS's neighbor storage: sablier's rows grow as needed.
+            "one" | "page" => {
                 a.num(i + 1)?;
                 i += 2
             }
