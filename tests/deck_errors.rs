@@ -841,3 +841,18 @@ fn comm_modify_group_other_than_all_is_lammps_error() {
         lmp: Lmp::Fails("Comm_modify group != atom_modify first group"),
     });
 }
+
+/// `newton off` sets the bond setting too, which LAMMPS refuses to change once the box exists; `newton off on`
+/// (pair off, bond on) passes.
+#[test]
+fn newton_bond_change_after_the_box() {
+    fails(&deck("read_data data\nnewton off\n"), &[("data", DATA)], Expect {
+        message: "Newton bond change after simulation box is defined",
+        file: "deck.in", line: 7, col: 1, word: "newton",
+        lmp: Lmp::Fails("Newton bond change after simulation box is defined"),
+    });
+    let dir = tempfile::tempdir().unwrap();
+    write_files(dir.path(), &deck(&format!("read_data data\nnewton off on\n{PHYSICS}run 0\n")), &[("data", DATA)]);
+    let o = common::run_in(common::sablier(), dir.path(), "deck.in", &[]);
+    assert!(o.status.success(), "{}", common::text(&o));
+}

@@ -197,3 +197,42 @@ fn periodic_box_resumes_mid_run_from_restart_n() {
         }
     }
 }
+
+/// read_restart keeps the input script's `newton` pair setting, not the file's (LAMMPS's ReadRestart::header): a
+/// script that set `newton off` reading a file written with newton on gets LAMMPS's warning, as lmp prints it for its
+/// own restart file; a script that left the default (on) reading a newton-off file gets sablier's (lmp is silent
+/// there, and the run goes on with other sums than the one that wrote the file); a matching setting, none.
+#[test]
+fn newton_setting_of_a_restart_is_the_scripts() {
+    let warn = |prog: std::process::Command, newton_write: &str, newton_read: &str| -> Vec<String> {
+        let dir = tempfile::tempdir().unwrap();
+        let body = "units si\natom_style sphere\nboundary p p f\ncomm_modify vel yes\nregion b block 0 4 0 4 0 4 units box\n\
+                    create_box 1 b\ncreate_atoms 1 single 1 1 1 units box\ncreate_atoms 1 single 1.9 1 1 units box\n\
+                    set type 1 diameter 1\nset type 1 density 1\npair_style granular\n\
+                    pair_coeff * * hooke 1000 1 tangential linear_history 300 1 0.5\nfix 1 all nve/sphere\nrun 5\nwrite_restart r.bin\n";
+        std::fs::write(dir.path().join("w.in"), format!("{newton_write}{body}")).unwrap();
+        std::fs::write(dir.path().join("r.in"), format!("{newton_read}read_restart r.bin\n")).unwrap();
+        let mut cmds = Vec::new();
+        for deck in ["w.in", "r.in"] {
+            let mut c = std::process::Command::new(prog.get_program());
+            c.current_dir(dir.path()).args(["-in", deck, "-log", "none", "-echo", "none"]);
+            cmds.push(c.output().unwrap());
+        }
+        assert!(cmds.iter().all(|o| o.status.success()), "{}", cmds.iter().map(text).collect::<String>());
+        String::from_utf8_lossy(&cmds[1].stdout).lines().filter(|l| l.starts_with("WARNING")).map(|l| l.split(" (src/").next().unwrap().to_string()).collect()
+    };
+    // `newton off` sets the bond setting too, which read_restart takes from the file, with its own warning.
+    let lammps = vec![
+        "WARNING: Restart file used different newton pair setting, using input script value".to_string(),
+        "WARNING: Restart file used different newton bond setting, using restart file value".to_string(),
+    ];
+    assert_eq!(warn(sablier(), "", "newton off\n"), lammps);
+    assert!(warn(sablier(), "", "").is_empty());
+    assert!(warn(sablier(), "newton off\n", "newton off\n").is_empty());
+    let ours = warn(sablier(), "newton off\n", "");
+    assert!(ours.len() == 1 && ours[0].contains("written with newton pair off"), "{ours:?}");
+    if common::lmp_available() {
+        assert_eq!(warn(common::lmp(), "", "newton off\n"), lammps);
+        assert!(warn(common::lmp(), "newton off\n", "").is_empty(), "lmp is silent when the script keeps the default");
+    }
+}

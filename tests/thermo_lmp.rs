@@ -55,20 +55,6 @@ fn norm_reaches_keywords_in_formulas_and_a_new_style_resets_it() {
     assert_eq!(s, l);
 }
 
-/// Without `newton off` (LAMMPS's default is on) a periodic deck gets one warning that sablier computes the
-/// periodic pairs as lmp does with newton off (same physics, other last bits); with `newton off` none.
-#[test]
-fn newton_on_with_periodic_images_is_said_once() {
-    for (deck, n) in [(HEAD.replace("newton off\n", ""), 1), (HEAD.to_string(), 0)] {
-        let dir = tempfile::tempdir().unwrap();
-        std::fs::write(dir.path().join("deck.in"), format!("{deck}run 0\nrun 0\n")).unwrap();
-        let o = run_in(sablier(), dir.path(), "deck.in", &[]);
-        let t = text(&o);
-        assert!(o.status.success(), "{t}");
-        assert_eq!(t.matches("WARNING: newton on (LAMMPS's default) with periodic boundaries").count(), n, "{t}");
-    }
-}
-
 /// `dump_modify first yes` on a dump defined at step 35 with N = 20: a snapshot at 35 (the next run's setup, not
 /// a multiple of N), then 40, 60; a dump without it starts at its first multiple. Files compared with lmp's.
 #[test]

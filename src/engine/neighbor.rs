@@ -63,10 +63,12 @@ pub type History = [f64; 3];
 
 /// The half list in compressed rows: pairs of owner `i` are `start[i]..start[i+1]`.
 ///
-/// A pair inside the box (shift `NO_SHIFT`) is listed once and acts on both atoms. A pair through a
-/// periodic image is listed in both atoms' rows and each entry acts on its row's atom only, with its own
-/// tangential history: that is how LAMMPS computes it with `newton off` (i with j's ghost, j with i's
-/// ghost, each ghost at x + L rounded), so sablier adds the same numbers in the same way.
+/// A pair inside the box (shift `NO_SHIFT`) is listed once and acts on both atoms. With `newton off` a pair
+/// through a periodic image is listed in both atoms' rows and each entry acts on its row's atom only, with its
+/// own tangential history: that is how LAMMPS computes it (i with j's ghost, j with i's ghost, each ghost at
+/// x + L rounded), so sablier adds the same numbers in the same way. With `newton on` (LAMMPS's default) it is
+/// listed once, in the row LAMMPS's half/size/bin/newton list puts it, and the partner's side goes to that ghost
+/// atom (`ghosts`), whose force is added to its owner after the pair pass, as LAMMPS's reverse communication.
 #[derive(Clone, Debug, Default)]
 pub struct PairList {
     pub start: Vec<usize>,
@@ -85,6 +87,69 @@ pub struct PairList {
     /// A number given at each build or restart read (`seal`), so what is derived from the list knows when to
     /// redo it.
     pub generation: u64,
+    /// Built for `newton on`: image pairs once, their partner side on a ghost atom.
+    pub newton: bool,
+    /// With `newton`: the ghost atoms of the image pairs, derived by `seal`.
+    pub ghosts: Ghosts,
+}
+
+/// Where a ghost atom's force goes in LAMMPS's reverse communication: to the atom it was copied from, an owned
+/// atom or an earlier ghost (a ghost across a corner is a copy of a ghost across a face).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum GhostParent {
+    Atom(u32),
+    Ghost(u32),
+}
+
+/// The ghost atoms that image pairs reach under `newton on`, and the ghosts they were copied from.
+///
+/// LAMMPS makes ghosts in six swaps on one process (`CommBrick::borders`): along x, atoms near the low face
+/// appear shifted by +L, then atoms near the high face by -L; then y, whose candidates include the x ghosts; then
+/// z. So the ghost of atom a with shift s comes from the ghost of a with s's highest non-zero component removed,
+/// in the swap of that component, and `reverse_comm` adds each ghost's force to its parent swap by swap from the
+/// last: `order` lists the ghosts so (within a swap each parent receives from one ghost, so order there is free).
+#[derive(Clone, Debug, Default)]
+pub struct Ghosts {
+    /// Per pair: its ghost's index for an image pair, else `u32::MAX`.
+    pub of_pair: Vec<u32>,
+    pub parent: Vec<GhostParent>,
+    pub order: Vec<u32>,
+}
+
+impl Ghosts {
+    fn derive(owner: &[u32], j: &[u32], shift: &[u8]) -> Ghosts {
+        let mut g = Ghosts { of_pair: vec![u32::MAX; j.len()], ..Ghosts::default() };
+        let mut index: HashMap<(u32, u8), u32> = HashMap::default();
+        let mut swap: Vec<usize> = Vec::new();
+        // The ghost (a, s), made with its ancestors when first met.
+        fn ghost(a: u32, s: u8, index: &mut HashMap<(u32, u8), u32>, parent: &mut Vec<GhostParent>, swap: &mut Vec<usize>) -> u32 {
+            if let Some(&k) = index.get(&(a, s)) {
+                return k;
+            }
+            let mut v = shift_of(s);
+            let d = (0..3).rev().find(|&d| v[d] != 0).expect("a ghost has a shift");
+            // Even swaps send the low face's atoms (+L), odd ones the high face's (-L).
+            let w = 2 * d + usize::from(v[d] < 0);
+            v[d] = 0;
+            let up = shift_index(v);
+            let p = if up == NO_SHIFT { GhostParent::Atom(a) } else { GhostParent::Ghost(ghost(a, up, index, parent, swap)) };
+            let k = parent.len() as u32;
+            parent.push(p);
+            swap.push(w);
+            index.insert((a, s), k);
+            k
+        }
+        for p in 0..j.len() {
+            if shift[p] != NO_SHIFT {
+                g.of_pair[p] = ghost(j[p], shift[p], &mut index, &mut g.parent, &mut swap);
+            }
+        }
+        let _ = owner;
+        let mut order: Vec<u32> = (0..g.parent.len() as u32).collect();
+        order.sort_by_key(|&k| std::cmp::Reverse(swap[k as usize]));
+        g.order = order;
+        g
+    }
 }
 
 impl PairList {
@@ -96,6 +161,7 @@ impl PairList {
             self.owner.extend(std::iter::repeat_n(i as u32, self.start[i + 1] - self.start[i]));
         }
         assert!(self.owner.len() == self.j.len(), "pair list rows do not cover its pairs");
+        self.ghosts = if self.newton { Ghosts::derive(&self.owner, &self.j, &self.shift) } else { Ghosts::default() };
         self.natoms = n;
         // Unique over the process, so a list read back from a restart never shares a number with another.
         static GENERATIONS: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(1);
@@ -186,6 +252,8 @@ pub struct Neighbor {
     pub ndanger: u64,
     /// Pair types that can interact at all (no pair style means no list).
     pub pair_active: bool,
+    /// `newton` (pair) for the next build: LAMMPS's half/size/bin/newton list instead of newtoff.
+    pub newton: bool,
     /// History taken by tags before the atoms were reordered (sort, lost atoms), for the next build.
     stash: Option<HashMap<(i64, i64), (History, bool)>>,
 }
@@ -303,6 +371,9 @@ impl Neighbor {
         // moved the bin edges; the order decides how each force sum rounds.
         let bins = LammpsBins::new(domain, self.cutneighmax, self.settings.binsize);
         let home: Vec<[i64; 3]> = atoms.x.iter().map(|x| bins.coord(x)).collect();
+        if self.newton {
+            self.newton_rows(atoms, &bins, &home, &mut rows);
+        }
         for row in rows.iter_mut() {
             row.sort_by_cached_key(|&(j, s)| {
                 let b = if s == NO_SHIFT { home[j as usize] } else { bins.coord(&(atoms.x[j as usize] + self.list.shifts[s as usize])) };
@@ -310,6 +381,7 @@ impl Neighbor {
             });
         }
         let list = &mut self.list;
+        list.newton = self.newton;
         list.start.clear();
         list.j.clear();
         list.shift.clear();
@@ -337,6 +409,40 @@ impl Neighbor {
             list.start.push(list.j.len());
         }
         list.seal(atoms.len());
+    }
+
+    /// LAMMPS's half/size/bin/newton selection, from the candidates `find_pairs` gives (each in-box pair once in
+    /// the lower index's row, each image pair from both sides): an atom lists the partners in its own bin after it
+    /// (owned atoms of higher index; ghosts "above and to the right", by z, then y, then x) and every partner in
+    /// the bins of the upper half stencil, i.e. in a later bin by (z, y, x). So an in-box pair goes to the row of
+    /// the atom in the earlier bin, and exactly one side of an image pair is kept.
+    fn newton_rows(&self, atoms: &Atoms, bins: &LammpsBins, home: &[[i64; 3]], rows: &mut [Vec<(u32, u8)>]) {
+        let later = |b: &[i64; 3], a: &[i64; 3]| (b[2], b[1], b[0]) > (a[2], a[1], a[0]);
+        let mut moved: Vec<(usize, (u32, u8))> = Vec::new();
+        for (i, row) in rows.iter_mut().enumerate() {
+            let xi = atoms.x[i];
+            let bi = home[i];
+            row.retain(|&(j, s)| {
+                if s == NO_SHIFT {
+                    // j > i: stays unless j's bin comes first, then it is j's (i is in a later bin of j's stencil).
+                    let keep = !later(&bi, &home[j as usize]);
+                    if !keep {
+                        moved.push((j as usize, (i as u32, NO_SHIFT)));
+                    }
+                    keep
+                } else {
+                    let xj = atoms.x[j as usize] + self.list.shifts[s as usize];
+                    let bj = bins.coord(&xj);
+                    if bj != bi {
+                        return later(&bj, &bi);
+                    }
+                    !(xj[2] < xi[2] || (xj[2] == xi[2] && (xj[1] < xi[1] || (xj[1] == xi[1] && xj[0] < xi[0]))))
+                }
+            });
+        }
+        for (r, e) in moved {
+            rows[r].push(e);
+        }
     }
 
     /// Takes the contact history by atom tags while the list still indexes the current storage order;

@@ -214,6 +214,7 @@ pub fn encode_system(sys: &System, e: &mut Encoder) {
     for s in &l.shifts {
         vec3(e, s);
     }
+    e.bool(l.newton);
     e.f64s(&sys.virial.0);
     e.bool(sys.virial_step.is_some());
     e.i64(sys.virial_step.unwrap_or(0));
@@ -366,13 +367,14 @@ pub fn decode_system(d: &mut Decoder) -> Result<(System, RunState), RestartError
     for s in list.shifts.iter_mut() {
         *s = read_vec3(d)?;
     }
+    // Version 1 lists were all built as with `newton off`.
+    list.newton = d.version >= 2 && d.bool()?;
     check_list(d, &list, n)?;
     if !list.start.is_empty() {
         // `check_list` has checked rows and partners; the force loop relies on the recorded count.
         list.seal(n);
     }
     nb.list = list;
-    // Version 1 kept the sum: as the xx component (with yy = zz = 0) it gives the same pressure bits.
     // Version 1 kept the sum, tallied at every step: as the xx component (with yy = zz = 0) it gives the same
     // pressure bits.
     use crate::engine::contact::granular::Virial;

@@ -13,7 +13,8 @@ use std::path::Path;
 pub const MAGIC: &[u8; 16] = b"SABLIER-RESTART\0";
 /// Bumped whenever the payload layout changes; older files are refused with a clear message.
 /// Version 2: the pair virial is its three diagonal components (version 1 had their sum) and the step that tallied
-/// it; the neighbor settings keep `neigh_modify binsize` and `comm_modify cutoff`.
+/// it; the neighbor settings keep `neigh_modify binsize` and `comm_modify cutoff`; the pair list says whether it was
+/// built for `newton on`.
 pub const VERSION: u32 = 2;
 /// The oldest version still read.
 pub const OLDEST: u32 = 1;

@@ -13,7 +13,9 @@ use super::Interpreter;
 #[derive(Clone, Debug, Default)]
 pub struct PlanNotes {
     pub overrides_applied: Vec<String>,
+    /// `newton` pair and bond settings as given ("on"/"off"; empty: LAMMPS's default, on).
     pub newton: String,
+    pub newton_bond: String,
     pub data_file: Option<String>,
     pub neighbor_skin: Option<f64>,
     pub pending_neigh: Option<NeighborSettings>,
@@ -23,8 +25,6 @@ pub struct PlanNotes {
     pub pair_lines: Vec<(usize, usize, String)>,
     pub notes: Vec<String>,
     pub mixed_warned: bool,
-    /// The warning that `newton on` with periodic images is computed as `newton off` was given.
-    pub newton_warned: bool,
     pub runs: Vec<RunPlan>,
 }
 

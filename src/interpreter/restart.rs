@@ -77,6 +77,9 @@ fn payload(it: &Interpreter, in_run: Option<InRun>) -> Option<Vec<u8>> {
     e.i64(r.endstep);
     e.i64(r.laststep);
     e.bool(it.comm_vel);
+    // LAMMPS's restart files keep both newton settings (read_restart reports a difference).
+    e.bool(it.plan.newton != "off");
+    e.bool(it.plan.newton_bond != "off");
     engine_restart::encode_system(sys, &mut e);
     engine_restart::encode_fixes(&engine_restart::fix_states(sys), &mut e);
     Some(e.buf)
@@ -180,7 +183,7 @@ pub fn read_restart(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
         }
         err
     })?;
-    let (sys, in_run, comm_vel, fixes) = decode(&name, &bytes, version).map_err(|e| DeckError::illegal(e.to_string()).at_word(1))?;
+    let (sys, in_run, comm_vel, fixes, (file_pair, file_bond)) = decode(&name, &bytes, version).map_err(|e| DeckError::illegal(e.to_string()).at_word(1))?;
     let units = sys.units;
     let mut msg = format!("Reading restart file ...\n  restart file = {}, sablier restart format {}\n", name, container::VERSION);
     let g = |v: f64| crate::formats::cfmt::format_f64("%#.8g", v).unwrap_or_else(|_| v.to_string());
@@ -191,6 +194,22 @@ pub fn read_restart(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
         msg += &format!("  written during a run at step {}: continue it with `run {} upto start {} stop {}`\n", sys.step, r.laststep, r.beginstep, r.endstep);
     }
     it.console.message(&msg);
+    // LAMMPS's read_restart keeps the input script's `newton` pair setting, not the file's; it warns only when the
+    // script set a non-default one. A file written with `newton off` read by a script that left the default (on)
+    // runs on with other sums than the run that wrote it: rarely what a deck means, so that is said too.
+    let script_pair = it.plan.newton != "off";
+    if file_pair != script_pair {
+        if !script_pair {
+            it.warn("Restart file used different newton pair setting, using input script value");
+        } else {
+            it.warn("The restart file was written with newton pair off; this run uses newton on, LAMMPS's default (read_restart keeps the input script's setting): put `newton off` before read_restart to go on as the run that wrote it");
+        }
+    }
+    // Bond: the file's value is taken, with a warning where the script had set another than the default.
+    if it.plan.newton_bond == "off" && file_bond {
+        it.warn("Restart file used different newton bond setting, using restart file value");
+    }
+    it.plan.newton_bond = if file_bond { "on" } else { "off" }.to_string();
     it.units = units;
     it.boundary = d.boundary;
     it.atom_style = Some("sphere".into());
@@ -208,7 +227,8 @@ pub fn read_restart(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     Ok(())
 }
 
-type Decoded = (crate::engine::system::System, Option<(InRun, RunState)>, bool, Vec<FixState>);
+/// The system, the run in progress, `comm_modify vel`, the fixes' states, the file's newton (pair, bond).
+type Decoded = (crate::engine::system::System, Option<(InRun, RunState)>, bool, Vec<FixState>, (bool, bool));
 
 /// The engine state of a restart payload (what follows the framing) of format `version`, for the fuzz target.
 pub fn decode_payload(name: &str, bytes: &[u8], version: u32) -> Result<crate::engine::system::System, RestartError> {
@@ -224,11 +244,13 @@ fn decode(name: &str, bytes: &[u8], version: u32) -> Result<Decoded, RestartErro
     let endstep = d.i64()?;
     let laststep = d.i64()?;
     let comm_vel = d.bool()?;
+    // Version 1 did not keep them: the thesis decks' `newton off`.
+    let newton = if version >= 2 { (d.bool()?, d.bool()?) } else { (false, false) };
     let (sys, run) = engine_restart::decode_system(&mut d)?;
     let fixes = engine_restart::decode_fixes(&mut d, sys.atoms.len())?;
     d.finish()?;
     let in_run = mid.then_some((InRun { beginstep, endstep, laststep }, run));
-    Ok((sys, in_run, comm_vel, fixes))
+    Ok((sys, in_run, comm_vel, fixes, newton))
 }
 
 /// The existing file matching `pattern` (one `*`) with the largest step in place of the `*`.

@@ -182,6 +182,11 @@ fn run_steps(it: &mut Interpreter, n: i64, start: Option<i64>, stop: Option<i64>
         }
         off
     });
+    // `newton` (pair; LAMMPS's default on) decides how the setup's list holds the pairs through periodic images.
+    let newton = it.plan.newton != "off";
+    if let Some(s) = it.sys.as_mut() {
+        s.neighbor.newton = newton;
+    }
     let mixed = it.sys.as_mut().map(|s| if resume { s.setup_resume() } else { s.setup() }).transpose().map_err(|e| DeckError::runtime(e.to_string()))?.unwrap_or_default();
     warn_mixed(it, &mixed);
     // LAMMPS's Modify::init, at every run: an atom in the groups of two integrating fixes (nve/sphere and a
@@ -200,14 +205,6 @@ fn run_steps(it: &mut Interpreter, n: i64, start: Option<i64>, stop: Option<i64>
     it.console.screen_only(&format!("Setting up Verlet run ...\n  Unit style    : {}\n  Current step  : {}\n  Time step     : {}\n", units, step0, cfmt::g(dt, 6)));
     if no_sort_bins {
         it.warn("No pairwise cutoff or binsize set. Atom sorting therefore disabled.");
-    }
-    // LAMMPS's default `newton on` stores a pair through a periodic image once and adds the ghost's force back
-    // to its owner after the pair loop; sablier computes such pairs from both sides, as LAMMPS does with
-    // `newton off`. Same physics, other sums: say so once, since the deck likely meant lmp's bits.
-    let periodic_pairs = it.sys.as_ref().is_some_and(|s| s.pair.is_some() && (0..3).any(|k| s.domain.periodic(k)));
-    if periodic_pairs && it.plan.newton != "off" && !it.plan.newton_warned {
-        it.plan.newton_warned = true;
-        it.warn("newton on (LAMMPS's default) with periodic boundaries: sablier computes the pairs through periodic images from both sides, as LAMMPS does with `newton off`; the physics is the same, but the force sums (so the trajectory's last bits) and the neighbor count differ from lmp's. Add `newton off` to agree with lmp bit for bit");
     }
     // Setup: fix prints (end_of_step via setup), then dumps, then thermo header and first line.
     end_of_step_prints(it, true)?;

@@ -65,6 +65,14 @@ impl Virial {
         }
     }
 
+    /// `ev_tally_xyz` with `newton on`: every pair adds its whole terms once.
+    #[inline(always)]
+    fn tally_whole(&mut self, v: &[f64; 3]) {
+        for (s, &x) in self.0.iter_mut().zip(v) {
+            *s += x;
+        }
+    }
+
     /// The trace, summed as LAMMPS's `ComputePressure` sums it (xx, then yy, then zz, after the kinetic part).
     pub fn trace_after(&self, kinetic: f64) -> f64 {
         kinetic + self.0[0] + self.0[1] + self.0[2]
@@ -89,6 +97,9 @@ pub struct PairScratch {
     /// Each atom's position and radius in one aligned row, filled at each force evaluation for the
     /// separation sweep (two loads per pair instead of eight).
     packed: Vec<Packed>,
+    /// With `newton on`: the force and torque of each ghost atom (`PairList::ghosts`) during the pass.
+    ghost_f: Vec<Vec3>,
+    ghost_t: Vec<Vec3>,
 }
 
 impl Clone for PairScratch {
@@ -157,6 +168,11 @@ struct Term {
 struct Share {
     cross: Vec<Term>,
     deferred: Vec<Term>,
+    /// With `newton on`: terms for atoms of lower shares (a row may list a partner of lower index), which come
+    /// after all of those shares' own terms in the serial order.
+    down: Vec<Term>,
+    /// With `newton on`: the image pairs' partner-side terms, for their ghosts (`atom` is the ghost's index).
+    ghost: Vec<Term>,
     virial: Vec<VirialTerm>,
     virial_sum: Virial,
     /// When this share's sweeps ended in the last pass, in ns from the section's start, for `Split::rebalance`.
@@ -437,8 +453,10 @@ impl PairGranular {
         let sum = match (serial, virial) {
             (true, true) => self.compute_serial::<true>(atoms, list, scratch, dt, history_update),
             (true, false) => self.compute_serial::<false>(atoms, list, scratch, dt, history_update),
-            (false, true) => self.compute_parallel::<true>(atoms, list, scratch, dt, history_update),
-            (false, false) => self.compute_parallel::<false>(atoms, list, scratch, dt, history_update),
+            (false, true) if list.newton => self.compute_parallel::<true, true>(atoms, list, scratch, dt, history_update),
+            (false, false) if list.newton => self.compute_parallel::<false, true>(atoms, list, scratch, dt, history_update),
+            (false, true) => self.compute_parallel::<true, false>(atoms, list, scratch, dt, history_update),
+            (false, false) => self.compute_parallel::<false, false>(atoms, list, scratch, dt, history_update),
         };
         virial.then_some(sum)
     }
@@ -449,8 +467,21 @@ impl PairGranular {
         let k = self.separations(&scratch.packed, &list.owner, &rows, 0..list.j.len(), &mut list.touch, &mut list.history, &mut scratch.touching);
         let Atoms { x, v, f, omega, torque, radius, rmass, kind, .. } = atoms;
         let state = State { packed: &scratch.packed, x, v, omega, radius, rmass, kind };
-        let mut sink = AddTo::<VIR> { f, torque, virial: Virial::default() };
         let pairs = Touching { p: &scratch.touching[..k], owner: &list.owner, base: 0 };
+        if list.newton {
+            let ng = list.ghosts.parent.len();
+            let (gf, gt) = (&mut scratch.ghost_f, &mut scratch.ghost_t);
+            gf.clear();
+            gf.resize(ng, Vec3::zeros());
+            gt.clear();
+            gt.resize(ng, Vec3::zeros());
+            let mut sink = ToGhosts::<VIR> { f, torque, gf, gt, of_pair: &list.ghosts.of_pair, virial: Virial::default() };
+            self.contacts_dispatch(&state, &rows, &pairs, &mut list.history, &list.touch, dt, history_update, &mut sink);
+            let ToGhosts { f, torque, gf, gt, virial, .. } = sink;
+            reverse_comm(&list.ghosts, f, torque, gf, gt);
+            return virial;
+        }
+        let mut sink = AddTo::<VIR> { f, torque, virial: Virial::default() };
         self.contacts_dispatch(&state, &rows, &pairs, &mut list.history, &list.touch, dt, history_update, &mut sink);
         sink.virial
     }
@@ -465,7 +496,7 @@ impl PairGranular {
     /// sink without the per-contact tests (`Plain`), the rows before and after them to the one with the tests
     /// (`ShareSink`). Measured (2 threads, box, 7 alternating runs): relaxation -9.5 % per step, tap -7.3 %;
     /// the tests had made the law ~18 % slower per contact than in the serial pass.
-    fn compute_parallel<const VIR: bool>(&self, atoms: &mut Atoms, list: &mut PairList, scratch: &mut PairScratch, dt: f64, history_update: bool) -> Virial {
+    fn compute_parallel<const VIR: bool, const NEWTON: bool>(&self, atoms: &mut Atoms, list: &mut PairList, scratch: &mut PairScratch, dt: f64, history_update: bool) -> Virial {
         let pool = crate::engine::pool::pool();
         let nt = pool.threads();
         scratch.split.make(list, nt);
@@ -519,11 +550,13 @@ impl PairGranular {
                 let share = &mut *share;
                 share.cross.clear();
                 share.deferred.clear();
+                share.down.clear();
+                share.ghost.clear();
                 // One virial term per touching pair (thread 0 sums its own instead).
                 share.virial.resize(if t == 0 || !VIR { 0 } else { k }, VirialTerm::default());
                 // SAFETY: thread t alone writes atoms a0..a1 of f and torque (both of length n); shares are disjoint.
                 let (fr, tr) = unsafe { (pf.chunk(a0, a1), pt.chunk(a0, a1)) };
-                let Share { cross, deferred, virial, virial_sum, nanos } = share;
+                let Share { cross, deferred, down, ghost, virial, virial_sum, nanos } = share;
                 // The touching pairs of the interior rows (`Split::interior`) go to the plain sink, the ones before
                 // and after to the checking one, in list order; the virial sum or term index runs on through.
                 let (r0, r1) = split.interior[t];
@@ -531,16 +564,17 @@ impl PairGranular {
                 let k0 = tp.partition_point(|&p| (p as usize) < rows.start[r0]);
                 let k1 = tp.partition_point(|&p| (p as usize) < rows.start[r1]);
                 let part = |a: usize, b: usize| Touching { p: &tp[a..b], owner, base: pairs.start };
-                let mut sink = ShareSink::<VIR> { f: fr, torque: tr, first: a0, end: a1, deferred: &split.deferred, sum_virial: t == 0, virial_sum: Virial::default(), virial_terms: virial, nv: 0, cross, kept: deferred };
+                let newton = Newton::<NEWTON> { of_pair: &list.ghosts.of_pair };
+                let mut sink = ShareSink::<VIR, NEWTON> { f: fr, torque: tr, first: a0, end: a1, deferred: &split.deferred, sum_virial: t == 0, virial_sum: Virial::default(), virial_terms: virial, nv: 0, cross, kept: deferred, down, ghost, newton };
                 self.contacts_dispatch(&state, &rows, &part(0, k0), hist, touch, dt, history_update, &mut sink);
                 if k1 > k0 {
-                    let ShareSink { f, torque, virial_sum, virial_terms, nv, .. } = &mut sink;
+                    let ShareSink { f, torque, virial_sum, virial_terms, nv, ghost, .. } = &mut sink;
                     if t == 0 {
-                        let mut plain = Plain::<true, VIR> { f, torque, first: a0, virial_sum: *virial_sum, virial_terms, nv: *nv };
+                        let mut plain = Plain::<true, VIR, NEWTON> { f, torque, first: a0, virial_sum: *virial_sum, virial_terms, nv: *nv, ghost, newton };
                         self.contacts_dispatch(&state, &rows, &part(k0, k1), hist, touch, dt, history_update, &mut plain);
                         (*virial_sum, *nv) = (plain.virial_sum, plain.nv);
                     } else {
-                        let mut plain = Plain::<false, VIR> { f, torque, first: a0, virial_sum: *virial_sum, virial_terms, nv: *nv };
+                        let mut plain = Plain::<false, VIR, NEWTON> { f, torque, first: a0, virial_sum: *virial_sum, virial_terms, nv: *nv, ghost, newton };
                         self.contacts_dispatch(&state, &rows, &part(k0, k1), hist, touch, dt, history_update, &mut plain);
                         (*virial_sum, *nv) = (plain.virial_sum, plain.nv);
                     }
@@ -580,11 +614,19 @@ impl PairGranular {
                     g.cross.iter().filter(|e| (a0..a1).contains(&(e.atom as usize))).for_each(&mut add);
                 }
                 views[u].deferred.iter().for_each(&mut add);
+                // `newton on`: terms from higher shares' rows come after all of this share's own.
+                for g in &views[u + 1..] {
+                    g.down.iter().filter(|e| (a0..a1).contains(&(e.atom as usize))).for_each(&mut add);
+                }
                 if u == 0 {
                     let mut sum = views[0].virial_sum;
                     for g in &views[1..] {
                         for w in &g.virial {
-                            sum.tally(&w.v, w.direct);
+                            if NEWTON {
+                                sum.tally_whole(&w.v);
+                            } else {
+                                sum.tally(&w.v, w.direct);
+                            }
                         }
                     }
                     *virial.lock().unwrap_or_else(|e| e.into_inner()) = sum;
@@ -592,6 +634,26 @@ impl PairGranular {
             });
         }
         let virial = virial.into_inner().unwrap_or_else(|e| e.into_inner());
+        if NEWTON {
+            // The ghosts' sums in list order (share after share), then their reverse communication: after every
+            // pair term of the owned atoms, as in LAMMPS.
+            let ng = list.ghosts.parent.len();
+            let (gf, gt) = (&mut scratch.ghost_f, &mut scratch.ghost_t);
+            gf.clear();
+            gf.resize(ng, Vec3::zeros());
+            gt.clear();
+            gt.resize(ng, Vec3::zeros());
+            for g in &views {
+                for e in &g.ghost {
+                    let (a, b) = (&mut gf[e.atom as usize], &mut gt[e.atom as usize]);
+                    for d in 0..3 {
+                        a[d] += e.f[d];
+                        b[d] += e.t[d];
+                    }
+                }
+            }
+            reverse_comm(&list.ghosts, f, torque, gf, gt);
+        }
         let nanos: Vec<u64> = guards.iter().map(|g| g.nanos).collect();
         drop(views);
         drop(guards);
@@ -937,6 +999,56 @@ impl<const VIR: bool> Sink for AddTo<'_, VIR> {
     }
 }
 
+/// The serial pass's sink under `newton on`: as `AddTo`, except that an image pair's partner side goes to its
+/// ghost atom, and the virial takes each pair's whole terms (`ev_tally_xyz` with newton on).
+struct ToGhosts<'a, const VIR: bool> {
+    f: &'a mut [Vec3],
+    torque: &'a mut [Vec3],
+    gf: &'a mut [Vec3],
+    gt: &'a mut [Vec3],
+    of_pair: &'a [u32],
+    virial: Virial,
+}
+
+impl<const VIR: bool> Sink for ToGhosts<'_, VIR> {
+    #[inline(always)]
+    fn take(&mut self, i: usize, p: usize, j: usize, shift: u8, c: &ContactOut) {
+        if shift == NO_SHIFT {
+            add_terms(self.f, self.torque, i, j, 0, true, c);
+        } else {
+            add_terms(self.f, self.torque, i, j, 0, false, c);
+            let g = self.of_pair[p] as usize;
+            let (f, t) = (&mut self.gf[g], &mut self.gt[g]);
+            f[0] -= c.f[0];
+            f[1] -= c.f[1];
+            f[2] -= c.f[2];
+            t[0] -= c.tj[0];
+            t[1] -= c.tj[1];
+            t[2] -= c.tj[2];
+        }
+        if VIR {
+            self.virial.tally_whole(&c.virial);
+        }
+    }
+}
+
+/// LAMMPS's reverse communication of force and torque after the pair pass (`CommBrick::reverse_comm`, one
+/// process): each ghost's sums are added to the atom or ghost it was copied from, swap by swap from the last.
+fn reverse_comm(g: &crate::engine::neighbor::Ghosts, f: &mut [Vec3], torque: &mut [Vec3], gf: &mut [Vec3], gt: &mut [Vec3]) {
+    use crate::engine::neighbor::GhostParent;
+    for &k in &g.order {
+        let (df, dt) = (gf[k as usize], gt[k as usize]);
+        let (tf, tt) = match g.parent[k as usize] {
+            GhostParent::Atom(a) => (&mut f[a as usize], &mut torque[a as usize]),
+            GhostParent::Ghost(q) => (&mut gf[q as usize], &mut gt[q as usize]),
+        };
+        for d in 0..3 {
+            tf[d] += df[d];
+            tt[d] += dt[d];
+        }
+    }
+}
+
 /// Adds one contact's terms to its owner `i` and, for a pair not through a periodic image (`direct`), to its
 /// partner `j`: force on i, minus on j, the torque terms subtracted from both; the slices start at atom `first`.
 /// (An image pair's j side is its own list entry.)
@@ -960,26 +1072,59 @@ fn add_terms(f: &mut [Vec3], torque: &mut [Vec3], i: usize, j: usize, first: usi
     }
 }
 
+/// What the parallel sinks need under `newton on` (`ON` false: `newton off`, and the sinks are compiled without
+/// any of it: a run-time flag there cost the two-thread relaxation of the box 15 %).
+#[derive(Clone, Copy)]
+struct Newton<'a, const ON: bool> {
+    /// Per pair, its ghost (`Ghosts::of_pair`).
+    of_pair: &'a [u32],
+}
+
+impl<const ON: bool> Newton<'_, ON> {
+    /// The pair's virial terms: whole under `newton on`, else half per owned atom.
+    #[inline(always)]
+    fn tally(&self, sum: &mut Virial, v: &[f64; 3], direct: bool) {
+        if ON {
+            sum.tally_whole(v);
+        } else {
+            sum.tally(v, direct);
+        }
+    }
+
+    /// Keeps an image pair's partner-side terms for its ghost, under `newton on`.
+    #[inline(always)]
+    fn keep_ghost(&self, ghost: &mut Vec<Term>, p: usize, c: &ContactOut) {
+        if ON {
+            ghost.push(Term { atom: self.of_pair[p], f: [-c.f[0], -c.f[1], -c.f[2]], t: [-c.tj[0], -c.tj[1], -c.tj[2]] });
+        }
+    }
+}
+
 /// A thread's sink in the parallel pass for its interior rows (`Split::interior`): both atoms of every pair are
 /// its own and none is deferred, so each result is added at once, as `AddTo` does, to the share's slices
 /// (`first` is the share's first atom). The virial is summed (`SUM`, thread 0) or stored term by term.
-struct Plain<'a, const SUM: bool, const VIR: bool> {
+struct Plain<'a, const SUM: bool, const VIR: bool, const NEWTON: bool> {
     f: &'a mut [Vec3],
     torque: &'a mut [Vec3],
     first: usize,
     virial_sum: Virial,
     virial_terms: &'a mut [VirialTerm],
     nv: usize,
+    ghost: &'a mut Vec<Term>,
+    newton: Newton<'a, NEWTON>,
 }
 
-impl<const SUM: bool, const VIR: bool> Sink for Plain<'_, SUM, VIR> {
+impl<const SUM: bool, const VIR: bool, const NEWTON: bool> Sink for Plain<'_, SUM, VIR, NEWTON> {
     #[inline(always)]
-    fn take(&mut self, i: usize, _p: usize, j: usize, shift: u8, c: &ContactOut) {
+    fn take(&mut self, i: usize, p: usize, j: usize, shift: u8, c: &ContactOut) {
         let direct = shift == NO_SHIFT;
         add_terms(self.f, self.torque, i, j, self.first, direct, c);
+        if NEWTON && !direct {
+            self.newton.keep_ghost(self.ghost, p, c);
+        }
         if !VIR {
         } else if SUM {
-            self.virial_sum.tally(&c.virial, direct);
+            self.newton.tally(&mut self.virial_sum, &c.virial, direct);
         } else {
             self.virial_terms[self.nv] = VirialTerm { v: c.virial, direct };
             self.nv += 1;
@@ -990,7 +1135,7 @@ impl<const SUM: bool, const VIR: bool> Sink for Plain<'_, SUM, VIR> {
 /// A thread's sink in the parallel pass: `f` and `torque` are its atoms `first..end`. Terms for its deferred
 /// atoms and for atoms beyond `end` (a pair's j is above its owner) are kept in the share as additions
 /// (`a - b` is `a + (-b)` in IEEE arithmetic, so a kept `-b` added later gives the same bits).
-struct ShareSink<'a, const VIR: bool> {
+struct ShareSink<'a, const VIR: bool, const NEWTON: bool> {
     f: &'a mut [Vec3],
     torque: &'a mut [Vec3],
     first: usize,
@@ -1007,11 +1152,14 @@ struct ShareSink<'a, const VIR: bool> {
     nv: usize,
     cross: &'a mut Vec<Term>,
     kept: &'a mut Vec<Term>,
+    down: &'a mut Vec<Term>,
+    ghost: &'a mut Vec<Term>,
+    newton: Newton<'a, NEWTON>,
 }
 
-impl<const VIR: bool> Sink for ShareSink<'_, VIR> {
+impl<const VIR: bool, const NEWTON: bool> Sink for ShareSink<'_, VIR, NEWTON> {
     #[inline(always)]
-    fn take(&mut self, i: usize, _p: usize, j: usize, shift: u8, c: &ContactOut) {
+    fn take(&mut self, i: usize, p: usize, j: usize, shift: u8, c: &ContactOut) {
         if self.deferred[i] {
             self.kept.push(Term { atom: i as u32, f: c.f, t: [-c.ti[0], -c.ti[1], -c.ti[2]] });
         } else {
@@ -1028,6 +1176,8 @@ impl<const VIR: bool> Sink for ShareSink<'_, VIR> {
             let term = Term { atom: j as u32, f: [-c.f[0], -c.f[1], -c.f[2]], t: [-c.tj[0], -c.tj[1], -c.tj[2]] };
             if j >= self.end {
                 self.cross.push(term);
+            } else if NEWTON && j < self.first {
+                self.down.push(term);
             } else if self.deferred[j] {
                 self.kept.push(term);
             } else {
@@ -1040,9 +1190,12 @@ impl<const VIR: bool> Sink for ShareSink<'_, VIR> {
                 torque[2] -= c.tj[2];
             }
         }
+        if NEWTON && !direct {
+            self.newton.keep_ghost(self.ghost, p, c);
+        }
         if !VIR {
         } else if self.sum_virial {
-            self.virial_sum.tally(&c.virial, direct);
+            self.newton.tally(&mut self.virial_sum, &c.virial, direct);
         } else {
             self.virial_terms[self.nv] = VirialTerm { v: c.virial, direct };
             self.nv += 1;

@@ -64,8 +64,15 @@ pub fn newton(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
             return Err(a.illegal(i));
         }
     }
-    // On one process newton only changes how ghost pairs are stored; we store each pair once.
+    // Pair: how the list holds pairs and where a ghost's force goes (`Neighbor::newton`); bond: nothing here
+    // (no bonds), but LAMMPS refuses to change it once the box exists and read_restart reports it.
+    let bond = a.word(a.len() - 1);
+    let was = if it.plan.newton_bond.is_empty() { "on" } else { it.plan.newton_bond.as_str() };
+    if it.sys.is_some() && bond != was {
+        return Err(DeckError::illegal("Newton bond change after simulation box is defined").at_word(0));
+    }
     it.plan.newton = a.word(1).to_string();
+    it.plan.newton_bond = bond.to_string();
     Ok(())
 }
 
