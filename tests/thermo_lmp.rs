@@ -171,3 +171,42 @@ fn press_is_read_only_where_the_virial_was_tallied() {
     assert!(error(lmp()).contains("ERROR: Virial was not tallied on needed timestep"));
     assert!(error(sablier()).contains("Virial was not tallied on needed timestep"));
 }
+
+/// Thermo keywords and `c_ID` in formulas between runs (`Thermo::evaluate_keyword`, `Variable::evaluate`): the
+/// value of the compute's last invocation, so after a run the last thermo line's even once `velocity` has changed
+/// the velocities (ke, temp, press, etotal, c_ID); LAMMPS's errors where thermo's compute was never set up for the
+/// style (a new thermo_style, or before any run), was set up but not invoked at this step (write_data sets it up),
+/// and for cpu. Each printed line and the ERROR text are lmp's.
+#[test]
+fn computes_between_runs_give_their_last_invocation() {
+    if !lmp_available() {
+        return;
+    }
+    let stale = format!(
+        "{HEAD}compute k all ke\nthermo_style custom step temp press pe c_k\nthermo_modify format float %.17g\nrun 20\n\
+         print \"P $(ke:%.17g) $(temp:%.17g) $(press:%.17g) $(etotal:%.17g) $(c_k:%.17g)\"\nvelocity all scale 2.0\n\
+         print \"P $(ke:%.17g) $(temp:%.17g) $(press:%.17g) $(c_k:%.17g)\"\nrun 0\nprint \"P $(ke:%.17g) $(c_k:%.17g)\"\n"
+    );
+    let l = compared(&stale, lmp());
+    assert_eq!(l.iter().filter(|x| x.starts_with("P ")).count(), 3, "{l:#?}");
+    assert_eq!(compared(&stale, sablier()), l);
+    let error = |deck: &str, prog| {
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::write(dir.path().join("deck.in"), deck).unwrap();
+        let o = run_in(prog, dir.path(), "deck.in", &[]);
+        assert!(!o.status.success(), "{}", text(&o));
+        let t = String::from_utf8_lossy(&o.stdout).into_owned();
+        t.lines().find(|l| l.starts_with("ERROR")).map(|l| l.split(" (src/").next().unwrap().to_string()).unwrap_or_else(|| panic!("no ERROR line:\n{}", text(&o)))
+    };
+    for (deck, message) in [
+        (format!("{HEAD}run 5\nthermo_style custom step\nprint \"$(ke)\"\n"), "Thermo keyword in variable requires thermo to use/init temp"),
+        (format!("{HEAD}print \"$(temp)\"\n"), "Thermo keyword in variable requires thermo to use/init temp"),
+        (format!("{HEAD}run 5\nthermo_style custom step press\nwrite_data after.data\nprint \"$(press)\"\n"), "Compute used in variable thermo keyword between runs is not current"),
+        (format!("{HEAD}compute k all ke\nrun 5\nprint \"$(c_k)\"\n"), "Compute used in variable between runs is not current"),
+        (format!("{HEAD}run 5\nprint \"$(cpu)\"\n"), "This variable thermo keyword cannot be used between runs"),
+    ] {
+        let l = error(&deck, lmp());
+        assert!(l.contains(message), "lmp: {l}");
+        assert!(error(&deck, sablier()).contains(message), "sablier, expected {message}");
+    }
+}

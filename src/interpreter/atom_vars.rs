@@ -91,7 +91,7 @@ impl Interpreter {
             if !inside {
                 continue;
             }
-            let inner = Env { vars: &self.vars, computes: &self.computes, sys: self.sys.as_ref(), regions: &self.regions, clock: self.clock, rng: &mut self.rng, norm, depth: 0 };
+            let inner = Env { vars: &self.vars, computes: &self.computes, sys: self.sys.as_ref(), regions: &self.regions, clock: self.clock, rng: &mut self.rng, norm, depth: 0, invoked: &self.invoked };
             let mut env = AtomEnv { inner, rng: &mut self.atom_rng, i, depth: 0 };
             *slot = crate::script::formula::eval(&expr, &mut env).map_err(|e| DeckError::new(ErrorKind::Script(super::env::name_variable_error(name, e.to_string()))))?;
         }

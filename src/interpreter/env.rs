@@ -20,6 +20,109 @@ pub struct RunClock {
     pub started: Option<std::time::Instant>,
 }
 
+/// Thermo's own computes (`Thermo::temperature`, `pressure`, `pe`), by index in `Invoked`'s arrays.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ThermoCompute {
+    Temp = 0,
+    Press = 1,
+    Pe = 2,
+}
+
+impl ThermoCompute {
+    fn name(self) -> &'static str {
+        ["temp", "press", "pe"][self as usize]
+    }
+
+    /// The thermo computes a thermo keyword makes the style use (`Thermo::parse_fields`).
+    pub fn used_by(keyword: &str) -> &'static [ThermoCompute] {
+        use ThermoCompute::*;
+        match keyword {
+            "temp" | "ke" => &[Temp],
+            "press" => &[Press],
+            "etotal" => &[Temp, Pe],
+            "enthalpy" => &[Temp, Press, Pe],
+            "pe" | "evdwl" | "ecoul" | "epair" | "ebond" | "eangle" | "edihed" | "eimp" | "emol" | "elong" | "etail" => &[Pe],
+            _ => &[],
+        }
+    }
+}
+
+/// When computes were last invoked and what they gave, for formulas between runs. LAMMPS evaluates a compute in a
+/// formula only during a run; between runs it hands back the value of its last invocation, and only if that was
+/// at the current step ("... between runs is not current" otherwise): after a run, the values of its last thermo
+/// line, even if a `velocity` command has changed the velocities since. Thermo's temperature, pressure and pe
+/// computes are also only there for formulas once `Thermo::init` (a run, write_restart, write_data) has seen the
+/// style use them, and a new `thermo_style` makes new ones.
+#[derive(Debug, Default)]
+pub struct Invoked {
+    /// Per `ThermoCompute`: set by `Thermo::init`.
+    ready: std::cell::Cell<[bool; 3]>,
+    /// Per `ThermoCompute`: the step and scalar of its last invocation (the temperature's with its dof).
+    thermo: std::cell::Cell<[Option<(i64, f64, f64)>; 3]>,
+    /// User computes (`c_ID`) by ID: the step and scalar of the last invocation.
+    user: std::cell::RefCell<std::collections::HashMap<String, (i64, f64)>>,
+}
+
+impl Invoked {
+    /// `Thermo::init`: the style's keywords decide which thermo computes formulas may read.
+    pub fn init(&self, keywords: &[String]) {
+        let mut r = [false; 3];
+        for k in keywords {
+            for &c in ThermoCompute::used_by(k) {
+                r[c as usize] = true;
+            }
+        }
+        self.ready.set(r);
+    }
+
+    /// A new `thermo_style`: new thermo computes, not initialised, never invoked.
+    pub fn new_style(&self) {
+        self.ready.set([false; 3]);
+        self.thermo.set([None; 3]);
+    }
+
+    fn record(&self, c: ThermoCompute, step: i64, value: f64, dof: f64) {
+        let mut t = self.thermo.get();
+        t[c as usize] = Some((step, value, dof));
+        self.thermo.set(t);
+    }
+
+    /// Records a user compute's value at `step` (thermo columns and formulas during a run).
+    pub fn record_user(&self, id: &str, step: i64, value: f64) {
+        self.user.borrow_mut().insert(id.to_string(), (step, value));
+    }
+
+    /// A user compute's value for a formula: computed during a run, the last invocation's between runs.
+    fn user(&self, id: &str, running: bool, step: i64, compute: impl FnOnce() -> f64) -> Result<f64, EvalError> {
+        if running {
+            let v = compute();
+            self.record_user(id, step, v);
+            return Ok(v);
+        }
+        match self.user.borrow().get(id) {
+            Some(&(s, v)) if s == step => Ok(v),
+            _ => Err(err("Compute used in variable between runs is not current")),
+        }
+    }
+
+    /// A thermo compute's (value, dof) for a keyword: the LAMMPS errors first, then computed during a run (and
+    /// recorded), the last invocation's between runs.
+    fn thermo(&self, c: ThermoCompute, running: bool, step: i64, compute: impl FnOnce() -> (f64, f64)) -> Result<(f64, f64), EvalError> {
+        if !self.ready.get()[c as usize] {
+            return Err(err(format!("Thermo keyword in variable requires thermo to use/init {}", c.name())));
+        }
+        if running {
+            let (v, dof) = compute();
+            self.record(c, step, v, dof);
+            return Ok((v, dof));
+        }
+        match self.thermo.get()[c as usize] {
+            Some((s, v, dof)) if s == step => Ok((v, dof)),
+            _ => Err(err("Compute used in variable thermo keyword between runs is not current")),
+        }
+    }
+}
+
 pub struct Env<'a> {
     pub vars: &'a Variables,
     pub computes: &'a [Compute],
@@ -32,6 +135,7 @@ pub struct Env<'a> {
     /// thermo line (`Thermo::evaluate_keyword` divides them as the columns are).
     pub norm: bool,
     pub depth: usize,
+    pub invoked: &'a Invoked,
 }
 
 fn err(msg: impl Into<String>) -> EvalError {
@@ -62,6 +166,40 @@ impl Env<'_> {
 
     fn sys(&self) -> Result<&System, EvalError> {
         self.sys.ok_or_else(|| err("Variable evaluation before simulation box is defined"))
+    }
+
+    /// temp, ke, etotal, press, pe through thermo's computes (`Thermo::evaluate_keyword`), in its order of checks.
+    fn thermo_keyword(&self, word: &str, sys: &System) -> Result<f64, EvalError> {
+        use ThermoCompute::*;
+        let (running, step) = (self.clock.running, sys.step);
+        let temp = || self.invoked.thermo(Temp, running, step, || (sys.temperature(), sys.dof()));
+        let ke = |(t, dof): (f64, f64)| t * (0.5 * dof * sys.units.boltz);
+        Ok(match word {
+            "temp" => temp()?.0,
+            "ke" => ke(temp()?),
+            "pe" => self.invoked.thermo(Pe, running, step, || (0.0, 0.0))?.0,
+            "etotal" => {
+                let pe = self.invoked.thermo(Pe, running, step, || (0.0, 0.0))?.0;
+                pe + ke(temp()?)
+            }
+            "press" => {
+                self.invoked
+                    .thermo(Press, running, step, || {
+                        // The pressure compute invokes the temperature it needs.
+                        self.invoked.record(Temp, step, sys.temperature(), sys.dof());
+                        (sys.pressure(), 0.0)
+                    })
+                    .and_then(|(p, _)| {
+                        // LAMMPS's ComputePressure: during a run, only at a step whose forces tallied the virial.
+                        if running && sys.virial_step != Some(step) {
+                            Err(err("Virial was not tallied on needed timestep"))
+                        } else {
+                            Ok(p)
+                        }
+                    })?
+            }
+            _ => unreachable!("thermo_keyword is called for temp, ke, etotal, press, pe"),
+        })
     }
 
     fn group_bit(&self, g: &str) -> Result<u32, EvalError> {
@@ -168,19 +306,25 @@ impl FormulaEnv for Env<'_> {
                 (sys.step - clock.beginstep) as f64
             }
             "dt" => sys.dt,
-            "cpu" => clock.started.map(|t| t.elapsed().as_secs_f64()).unwrap_or(0.0),
+            "cpu" => {
+                if !clock.running {
+                    return Err(err("This variable thermo keyword cannot be used between runs"));
+                }
+                clock.started.map(|t| t.elapsed().as_secs_f64()).unwrap_or(0.0)
+            }
             "time" => sys.time(),
             "atoms" => sys.atoms.len() as f64,
-            "temp" => sys.temperature(),
-            "ke" => sys.ke(),
-            "pe" | "evdwl" | "ecoul" | "epair" | "emol" | "ebond" | "eangle" | "edihed" | "eimp" | "elong" | "etail" => 0.0,
-            "etotal" => sys.ke(),
-            "press" => {
-                // LAMMPS's ComputePressure: during a run, only at a step whose forces tallied the virial.
-                if clock.running && sys.virial_step != Some(sys.step) {
-                    return Err(err("Virial was not tallied on needed timestep"));
+            "temp" | "ke" | "etotal" | "press" | "pe" => self.thermo_keyword(word, sys)?,
+            "evdwl" | "ecoul" | "epair" | "emol" | "ebond" | "eangle" | "edihed" | "eimp" | "elong" | "etail" => {
+                // LAMMPS: the energy must have been tallied at this step (eflag; the same steps as the virial here),
+                // then thermo must use pe (not for etail). Granular pairs have no energy.
+                if sys.virial_step != Some(sys.step) {
+                    return Err(err("Energy was not tallied on needed timestep"));
                 }
-                sys.pressure()
+                if word != "etail" && !self.invoked.ready.get()[ThermoCompute::Pe as usize] {
+                    return Err(err("Thermo keyword in variable requires thermo to use/init pe"));
+                }
+                0.0
             }
             "vol" => d.volume(),
             "lx" => d.hi[0] - d.lo[0],
@@ -301,7 +445,7 @@ impl FormulaEnv for Env<'_> {
                     return Err(err(format!("Mismatched compute in variable formula: c_{} is a scalar", id)));
                 }
                 let sys = self.sys()?;
-                return Ok(c.scalar(&sys.atoms, 1.0));
+                return self.invoked.user(id, self.clock.running, sys.step, || c.scalar(&sys.atoms, 1.0));
             }
         }
         let what = if kind == 'c' { "Compute" } else { "Fix" };

@@ -110,6 +110,8 @@ pub struct Interpreter {
     /// Running counter of fix definitions, for hook order between engine fixes and prints.
     pub fix_counter: usize,
     pub thermo: Thermo,
+    /// When computes were last invoked, for formulas between runs (`env::Invoked`).
+    pub invoked: env::Invoked,
     /// Where each dump's file name was written, so a failure to open it at `run` points there.
     pub dump_sites: HashMap<String, Location>,
     /// Fingerprints of the state at each `jump` taken, to stop a loop that can never end.
@@ -162,6 +164,7 @@ impl Interpreter {
             fix_order: Vec::new(),
             fix_counter: 0,
             thermo: Thermo::default(),
+            invoked: Default::default(),
             dump_sites: HashMap::new(),
             jump_states: HashSet::new(),
             restarts: restart::Restarts::default(),
@@ -366,7 +369,7 @@ impl Interpreter {
     /// Evaluates a parsed formula against the current state.
     pub fn eval_expr(&mut self, e: &crate::script::formula::Expr) -> Result<f64, DeckError> {
         let norm = self.thermo_norm();
-        let mut env = Env { vars: &self.vars, computes: &self.computes, sys: self.sys.as_ref(), regions: &self.regions, clock: self.clock, rng: &mut self.rng, norm, depth: 0 };
+        let mut env = Env { vars: &self.vars, computes: &self.computes, sys: self.sys.as_ref(), regions: &self.regions, clock: self.clock, rng: &mut self.rng, norm, depth: 0, invoked: &self.invoked };
         crate::script::formula::eval(e, &mut env).map_err(|e| DeckError::new(ErrorKind::Script(e.to_string())))
     }
 
@@ -377,7 +380,7 @@ impl Interpreter {
                 let prefixed = |m: String| DeckError::new(ErrorKind::Script(env::name_variable_error(name, m)));
                 let expr = expr.clone().map_err(prefixed)?;
                 let norm = self.thermo_norm();
-        let mut env = Env { vars: &self.vars, computes: &self.computes, sys: self.sys.as_ref(), regions: &self.regions, clock: self.clock, rng: &mut self.rng, norm, depth: 0 };
+        let mut env = Env { vars: &self.vars, computes: &self.computes, sys: self.sys.as_ref(), regions: &self.regions, clock: self.clock, rng: &mut self.rng, norm, depth: 0, invoked: &self.invoked };
                 crate::script::formula::eval(&expr, &mut env).map_err(|e| prefixed(e.to_string()))
             }
             Some(other) => Ok(env::atof(&env::string_value(other))),

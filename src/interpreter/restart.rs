@@ -100,6 +100,8 @@ pub fn write_restart(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     let Some(sys) = it.sys.as_ref() else {
         return Err(DeckError::illegal("Write_restart command before simulation box is defined").at_word(0));
     };
+    // LAMMPS's write_restart runs lmp->init() first, Thermo::init with it.
+    super::run::thermo_init(it);
     if a.word(1).contains('%') {
         return Err(DeckError::unsupported("restart file names with % (one file per MPI rank)").at_word(1));
     }

@@ -206,13 +206,15 @@ fn run_steps(it: &mut Interpreter, n: i64, start: Option<i64>, stop: Option<i64>
     if no_sort_bins {
         it.warn("No pairwise cutoff or binsize set. Atom sorting therefore disabled.");
     }
-    // Setup: fix prints (end_of_step via setup), then dumps, then thermo header and first line.
-    end_of_step_prints(it, true)?;
-    write_dumps(it, true)?;
+    // Thermo::init (lmp->init() of the run): the style decides which of its computes formulas may read.
     if it.thermo.style_one {
         let vol = it.sys.as_ref().map(|s| s.domain.box_changes()).unwrap_or(false);
         it.thermo.columns = thermo::one_columns(vol);
     }
+    thermo_init(it);
+    // Setup: fix prints (end_of_step via setup), then dumps, then thermo header and first line.
+    end_of_step_prints(it, true)?;
+    write_dumps(it, true)?;
     it.console.message(&format!("Per MPI rank memory allocation (min/avg/max) = {} | {} | {} Mbytes\n", mem_mb(it), mem_mb(it), mem_mb(it)));
     let header = it.thermo.header();
     it.console.message(&header);
@@ -292,6 +294,13 @@ fn virial_due(it: &Interpreter, in_run: InRun, firststep: i64) -> bool {
         || step == in_run.laststep
         || it.prints.iter().any(|p| step % p.every == 0)
         || it.restarts.periodic.as_ref().is_some_and(|p| p.due(step, firststep))
+}
+
+/// `Thermo::init`, part of every `lmp->init()` (a run's setup, write_restart, write_data): which of thermo's computes
+/// the style uses, so formulas may read them.
+pub fn thermo_init(it: &Interpreter) {
+    let keywords: Vec<String> = it.thermo.columns.iter().map(|c| c.keyword.clone()).collect();
+    it.invoked.init(&keywords);
 }
 
 /// The run summary (`Finish::end`) and the time bookkeeping of `Update::update_time`.
@@ -424,7 +433,9 @@ fn thermo_line(it: &mut Interpreter) -> Result<(), DeckError> {
             it.eval_variable(name)?
         } else if let Some(cid) = c.keyword.strip_prefix("c_") {
             let comp = it.computes.iter().find(|k| k.id == cid).ok_or_else(|| DeckError::runtime(format!("Could not find thermo custom compute ID {}", cid)))?;
-            let x = comp.scalar(&it.sys.as_ref().ok_or_else(|| DeckError::runtime("no box"))?.atoms, 1.0);
+            let sys = it.sys.as_ref().ok_or_else(|| DeckError::runtime("no box"))?;
+            let x = comp.scalar(&sys.atoms, 1.0);
+            it.invoked.record_user(cid, sys.step, x);
             if norm && c.extensive {
                 x / natoms
             } else {
@@ -432,7 +443,7 @@ fn thermo_line(it: &mut Interpreter) -> Result<(), DeckError> {
             }
         } else {
             // The keyword comes per atom already when `norm` is on (as in a formula).
-            let mut env = Env { vars: &it.vars, computes: &it.computes, sys: it.sys.as_ref(), regions: &it.regions, clock: it.clock, rng: &mut it.rng, norm, depth: 0 };
+            let mut env = Env { vars: &it.vars, computes: &it.computes, sys: it.sys.as_ref(), regions: &it.regions, clock: it.clock, rng: &mut it.rng, norm, depth: 0, invoked: &it.invoked };
             crate::script::formula::FormulaEnv::keyword(&mut env, &c.keyword).map_err(|e| DeckError::runtime(e.to_string()))?
         };
         vals.push(v);

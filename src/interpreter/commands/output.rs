@@ -237,6 +237,7 @@ pub fn thermo_style(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     if it.thermo.modified {
         it.warn("New thermo_style command, previous thermo_modify settings will be lost");
     }
+    it.invoked.new_style();
     it.thermo.norm = None;
     it.thermo.format_float = None;
     it.thermo.format_int = None;
@@ -302,6 +303,10 @@ pub fn write_data(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     a.require(2)?;
     if it.sys.is_none() {
         return Err(DeckError::illegal("Write_data command before simulation box is defined").at_word(0));
+    }
+    // LAMMPS's write_data runs lmp->init() first (unless `noinit`), Thermo::init with it.
+    if !(2..a.len()).any(|k| a.word(k) == "noinit") {
+        crate::interpreter::run::thermo_init(it);
     }
     let mut i = 2;
     while i < a.len() {
