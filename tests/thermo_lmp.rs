@@ -210,3 +210,18 @@ fn computes_between_runs_give_their_last_invocation() {
         assert!(error(&deck, sablier()).contains(message), "sablier, expected {message}");
     }
 }
+
+/// `comm_modify cutoff` shorter than the neighbor cutoff: LAMMPS takes the longer one and warns at every run's
+/// setup ("Communication cutoff adjusted to 1.2", the radius sum plus the skin); a longer one passes silently.
+#[test]
+fn a_short_comm_cutoff_is_adjusted_with_lmps_warning() {
+    if !lmp_available() {
+        return;
+    }
+    for (cutoff, warned) in [("0.3", 2), ("5.0", 0)] {
+        let deck = format!("{}run 5\nrun 0\n", HEAD.replace("comm_modify vel yes", &format!("comm_modify vel yes cutoff {cutoff}")));
+        let l = compared(&deck, lmp());
+        assert_eq!(l.iter().filter(|x| x.starts_with("WARNING: Communication cutoff adjusted to 1.2")).count(), warned, "{l:#?}");
+        assert_eq!(compared(&deck, sablier()), l);
+    }
+}

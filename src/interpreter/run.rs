@@ -206,6 +206,11 @@ fn run_steps(it: &mut Interpreter, n: i64, start: Option<i64>, stop: Option<i64>
     if no_sort_bins {
         it.warn("No pairwise cutoff or binsize set. Atom sorting therefore disabled.");
     }
+    // Comm::get_comm_cutoff at the setup: the ghost cutoff is the larger of comm_modify's and the neighbor's.
+    let adjusted = it.sys.as_ref().map(|s| (s.neighbor.settings.ghost_cutoff, s.neighbor.cutneighmax)).filter(|&(user, cut)| user > 0.0 && cut > user);
+    if let Some((_, cut)) = adjusted {
+        it.warn(format!("Communication cutoff adjusted to {}", crate::formats::cfmt::shortest(cut)));
+    }
     // Thermo::init (lmp->init() of the run): the style decides which of its computes formulas may read.
     if it.thermo.style_one {
         let vol = it.sys.as_ref().map(|s| s.domain.box_changes()).unwrap_or(false);
