@@ -470,11 +470,7 @@ impl PairGranular {
         let pairs = Touching { p: &scratch.touching[..k], owner: &list.owner, base: 0 };
         if list.newton {
             let ng = list.ghosts.parent.len();
-            let (gf, gt) = (&mut scratch.ghost_f, &mut scratch.ghost_t);
-            gf.clear();
-            gf.resize(ng, Vec3::zeros());
-            gt.clear();
-            gt.resize(ng, Vec3::zeros());
+            let (gf, gt) = (zeroed(&mut scratch.ghost_f, ng), zeroed(&mut scratch.ghost_t, ng));
             let mut sink = ToGhosts::<VIR> { f, torque, gf, gt, of_pair: &list.ghosts.of_pair, virial: Virial::default() };
             self.contacts_dispatch(&state, &rows, &pairs, &mut list.history, &list.touch, dt, history_update, &mut sink);
             let ToGhosts { f, torque, gf, gt, virial, .. } = sink;
@@ -638,11 +634,7 @@ impl PairGranular {
             // The ghosts' sums in list order (share after share), then their reverse communication: after every
             // pair term of the owned atoms, as in LAMMPS.
             let ng = list.ghosts.parent.len();
-            let (gf, gt) = (&mut scratch.ghost_f, &mut scratch.ghost_t);
-            gf.clear();
-            gf.resize(ng, Vec3::zeros());
-            gt.clear();
-            gt.resize(ng, Vec3::zeros());
+            let (gf, gt) = (zeroed(&mut scratch.ghost_f, ng), zeroed(&mut scratch.ghost_t, ng));
             for g in &views {
                 for e in &g.ghost {
                     let (a, b) = (&mut gf[e.atom as usize], &mut gt[e.atom as usize]);
@@ -1030,6 +1022,13 @@ impl<const VIR: bool> Sink for ToGhosts<'_, VIR> {
             self.virial.tally_whole(&c.virial);
         }
     }
+}
+
+/// `v` as `n` zero vectors (LAMMPS clears the ghosts' forces with the owned atoms' under newton on).
+fn zeroed(v: &mut Vec<Vec3>, n: usize) -> &mut [Vec3] {
+    v.clear();
+    v.resize(n, Vec3::zeros());
+    v
 }
 
 /// LAMMPS's reverse communication of force and torque after the pair pass (`CommBrick::reverse_comm`, one
