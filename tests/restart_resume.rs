@@ -159,7 +159,8 @@ fn restart_every_n_toggles_two_files_and_resumes_mid_run() {
 fn periodic_box_resumes_mid_run_from_restart_n() {
     // The polydisperse periodic box (p p m: atoms wrap and carry image flags, pairs act through periodic
     // images with their own history). `restart 500 r.restart` writes r.restart.500 in the middle of the
-    // relaxation run (steps 300..1000); a deck that reads it, re-issues the settings LAMMPS does not keep
+    // relaxation run (steps 300..1000); a deck that reads it, re-issues the settings LAMMPS does not keep (newton
+    // among them: read_restart keeps the script's)
     // and continues with `run 1000 upto start 300 stop 1000` must end with the uninterrupted run's bytes, on one
     // thread and on two.
     let tmp = tempfile::tempdir().unwrap();
@@ -179,7 +180,7 @@ fn periodic_box_resumes_mid_run_from_restart_n() {
         std::fs::write(
             dir.join("resume.in"),
             format!(
-                "read_restart full/r.restart.500\nneighbor 0.2 bin\nneigh_modify delay 0\nneigh_modify exclude type 2 2\n\
+                "newton off\nread_restart full/r.restart.500\nneighbor 0.2 bin\nneigh_modify delay 0\nneigh_modify exclude type 2 2\n\
                  fix 1 libre nve/sphere\nfix 2 libre gravity 1.0 vector 0.0 0.0 -1.0\n\
                  dump d all custom 100 {out}/dump.*.txt id type x y z vx vy vz omegax omegay omegaz\n\
                  dump_modify d format float %.17g sort id\nrun 1000 upto start 300 stop 1000\n"
@@ -234,5 +235,33 @@ fn newton_setting_of_a_restart_is_the_scripts() {
     if common::lmp_available() {
         assert_eq!(warn(common::lmp(), "", "newton off\n"), lammps);
         assert!(warn(common::lmp(), "newton off\n", "").is_empty(), "lmp is silent when the script keeps the default");
+    }
+}
+
+/// A restart file keeps `comm_modify cutoff` (LAMMPS's Comm::cutghostuser) and read_restart restores it: the reading
+/// run warns "Communication cutoff adjusted to 1.25" (radius sum 1 plus skin 0.25), as lmp does for the deck that
+/// wrote the file. (lmp's own read_restart of a granular pair comes back with a neighbor cutoff of 0 and no history
+/// attribute in 29Sep2021, so it says nothing there: one of the reasons LAMMPS promises granular restarts only
+/// statistically; sablier continues the run that wrote the file.)
+#[test]
+fn comm_cutoff_comes_back_with_read_restart() {
+    let dir = tempfile::tempdir().unwrap();
+    let body = "units si\natom_style sphere\nboundary p p f\ncomm_modify vel yes cutoff 0.5\nregion b block 0 4 0 4 0 4 units box\n\
+                create_box 1 b\ncreate_atoms 1 single 1 1 1 units box\ncreate_atoms 1 single 1.9 1 1 units box\n\
+                set type 1 diameter 1\nset type 1 density 1\npair_style granular\n\
+                pair_coeff * * hooke 1000 1 tangential linear_history 300 1 0.5\nneighbor 0.25 bin\nfix 1 all nve/sphere\nrun 5\nwrite_restart r.bin\n";
+    std::fs::write(dir.path().join("w.in"), body).unwrap();
+    std::fs::write(dir.path().join("r.in"), "read_restart r.bin\nneighbor 0.25 bin\nfix 1 all nve/sphere\nrun 0\n").unwrap();
+    let mut warnings = Vec::new();
+    for deck in ["w.in", "r.in"] {
+        let o = sablier().current_dir(dir.path()).args(["-in", deck, "-log", "none", "-echo", "none"]).output().unwrap();
+        assert!(o.status.success(), "{}", text(&o));
+        warnings.push(String::from_utf8_lossy(&o.stdout).lines().filter(|l| l.starts_with("WARNING: Communication")).map(str::to_string).collect::<Vec<_>>());
+    }
+    let adjusted = vec!["WARNING: Communication cutoff adjusted to 1.25".to_string()];
+    assert_eq!(warnings, vec![adjusted.clone(), adjusted]);
+    if common::lmp_available() {
+        let o = common::run_in(common::lmp(), dir.path(), "w.in", &[]);
+        assert!(String::from_utf8_lossy(&o.stdout).contains("WARNING: Communication cutoff adjusted to 1.25"), "{}", text(&o));
     }
 }

@@ -175,8 +175,8 @@ fn press_is_read_only_where_the_virial_was_tallied() {
 /// Thermo keywords and `c_ID` in formulas between runs (`Thermo::evaluate_keyword`, `Variable::evaluate`): the
 /// value of the compute's last invocation, so after a run the last thermo line's even once `velocity` has changed
 /// the velocities (ke, temp, press, etotal, c_ID); LAMMPS's errors where thermo's compute was never set up for the
-/// style (a new thermo_style, or before any run), was set up but not invoked at this step (write_data sets it up),
-/// and for cpu. Each printed line and the ERROR text are lmp's.
+/// style (a new thermo_style, or before any run), was set up but not invoked at this step (write_data and
+/// write_restart set it up anew), and for cpu. Each printed line and the ERROR text are lmp's.
 #[test]
 fn computes_between_runs_give_their_last_invocation() {
     if !lmp_available() {
@@ -203,6 +203,8 @@ fn computes_between_runs_give_their_last_invocation() {
         (format!("{HEAD}print \"$(temp)\"\n"), "Thermo keyword in variable requires thermo to use/init temp"),
         (format!("{HEAD}run 5\nthermo_style custom step press\nwrite_data after.data\nprint \"$(press)\"\n"), "Compute used in variable thermo keyword between runs is not current"),
         (format!("{HEAD}compute k all ke\nrun 5\nprint \"$(c_k)\"\n"), "Compute used in variable between runs is not current"),
+        // write_restart runs lmp->init(), after which no compute counts as invoked.
+        (format!("{HEAD}run 5\nwrite_restart r.bin\nprint \"$(temp)\"\n"), "Compute used in variable thermo keyword between runs is not current"),
         (format!("{HEAD}run 5\nprint \"$(cpu)\"\n"), "This variable thermo keyword cannot be used between runs"),
     ] {
         let l = error(&deck, lmp());

@@ -400,6 +400,8 @@ fn check_list(d: &Decoder, l: &PairList, natoms: usize) -> Result<(), RestartErr
     }
     let ok_rows = l.start.len() == natoms + 1 && l.start[0] == 0 && l.start.windows(2).all(|w| w[0] <= w[1]) && l.start[natoms] == l.j.len();
     let ok_pairs = l.j.iter().all(|&j| (j as usize) < natoms) && l.shift.iter().all(|&s| s < 27);
+    // A newton-off list holds an in-box pair in the lower index's row (the parallel pass relies on it).
+    let ok_rows = ok_rows && (l.newton || (0..natoms).all(|i| (l.start[i]..l.start[i + 1]).all(|p| l.shift[p] != crate::engine::neighbor::NO_SHIFT || l.j[p] as usize > i)));
     if ok_rows && ok_pairs {
         Ok(())
     } else {

@@ -64,8 +64,11 @@ pub struct Invoked {
 }
 
 impl Invoked {
-    /// `Thermo::init`: the style's keywords decide which thermo computes formulas may read.
+    /// `lmp->init()`: every compute starts uninvoked (`Modify::init`) and the style's keywords decide which thermo
+    /// computes formulas may read (`Thermo::init`).
     pub fn init(&self, keywords: &[String]) {
+        self.thermo.set([None; 3]);
+        self.user.borrow_mut().clear();
         let mut r = [false; 3];
         for k in keywords {
             for &c in ThermoCompute::used_by(k) {

@@ -185,9 +185,9 @@ pub fn read_restart(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
         }
         err
     })?;
-    let (sys, in_run, comm_vel, fixes, (file_pair, file_bond)) = decode(&name, &bytes, version).map_err(|e| DeckError::illegal(e.to_string()).at_word(1))?;
+    let (sys, in_run, comm_vel, fixes, file) = decode(&name, &bytes, version).map_err(|e| DeckError::illegal(e.to_string()).at_word(1))?;
     let units = sys.units;
-    let mut msg = format!("Reading restart file ...\n  restart file = {}, sablier restart format {}\n", name, container::VERSION);
+    let mut msg = format!("Reading restart file ...\n  restart file = {}, sablier restart format {}\n", name, version);
     let g = |v: f64| crate::formats::cfmt::format_f64("%#.8g", v).unwrap_or_else(|_| v.to_string());
     let d = &sys.domain;
     msg += &format!("  orthogonal box = ({} {} {}) to ({} {} {})\n", g(d.lo[0]), g(d.lo[1]), g(d.lo[2]), g(d.hi[0]), g(d.hi[1]), g(d.hi[2]));
@@ -200,7 +200,7 @@ pub fn read_restart(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     // script set a non-default one. A file written with `newton off` read by a script that left the default (on)
     // runs on with other sums than the run that wrote it: rarely what a deck means, so that is said too.
     let script_pair = it.plan.newton != "off";
-    if file_pair != script_pair {
+    if file.newton_pair != script_pair {
         if !script_pair {
             it.warn("Restart file used different newton pair setting, using input script value");
         } else {
@@ -208,10 +208,10 @@ pub fn read_restart(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
         }
     }
     // Bond: the file's value is taken, with a warning where the script had set another than the default.
-    if it.plan.newton_bond == "off" && file_bond {
+    if it.plan.newton_bond == "off" && file.newton_bond {
         it.warn("Restart file used different newton bond setting, using restart file value");
     }
-    it.plan.newton_bond = if file_bond { "on" } else { "off" }.to_string();
+    it.plan.newton_bond = if file.newton_bond { "on" } else { "off" }.to_string();
     it.units = units;
     it.boundary = d.boundary;
     it.atom_style = Some("sphere".into());
@@ -224,13 +224,25 @@ pub fn read_restart(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     // The timestep is the file's (LAMMPS stores it); neighbor settings given before apply.
     it.plan.pending_dt = None;
     super::commands::apply_pending(it);
+    // LAMMPS's restart files keep `comm_modify cutoff` (Comm::cutghostuser), which reading one restores.
+    if let Some(s) = it.sys.as_mut() {
+        s.neighbor.settings.ghost_cutoff = file.ghost_cutoff;
+    }
     it.restarts.stored_fixes = fixes;
     it.restarts.resume = in_run.map(|(_, run)| Resume { run });
     Ok(())
 }
 
-/// The system, the run in progress, `comm_modify vel`, the fixes' states, the file's newton (pair, bond).
-type Decoded = (crate::engine::system::System, Option<(InRun, RunState)>, bool, Vec<FixState>, (bool, bool));
+/// The system, the run in progress, `comm_modify vel`, the fixes' states, the file's settings LAMMPS reports or restores.
+type Decoded = (crate::engine::system::System, Option<(InRun, RunState)>, bool, Vec<FixState>, FileSettings);
+
+/// What a restart file says of settings that `read_restart` compares with the script's or takes.
+struct FileSettings {
+    newton_pair: bool,
+    newton_bond: bool,
+    /// `comm_modify cutoff` (LAMMPS's `Comm::cutghostuser`).
+    ghost_cutoff: f64,
+}
 
 /// The engine state of a restart payload (what follows the framing) of format `version`, for the fuzz target.
 pub fn decode_payload(name: &str, bytes: &[u8], version: u32) -> Result<crate::engine::system::System, RestartError> {
@@ -249,10 +261,11 @@ fn decode(name: &str, bytes: &[u8], version: u32) -> Result<Decoded, RestartErro
     // Version 1 did not keep them: the thesis decks' `newton off`.
     let newton = if version >= 2 { (d.bool()?, d.bool()?) } else { (false, false) };
     let (sys, run) = engine_restart::decode_system(&mut d)?;
+    let file = FileSettings { newton_pair: newton.0, newton_bond: newton.1, ghost_cutoff: run.settings.ghost_cutoff };
     let fixes = engine_restart::decode_fixes(&mut d, sys.atoms.len())?;
     d.finish()?;
     let in_run = mid.then_some((InRun { beginstep, endstep, laststep }, run));
-    Ok((sys, in_run, comm_vel, fixes, newton))
+    Ok((sys, in_run, comm_vel, fixes, file))
 }
 
 /// The existing file matching `pattern` (one `*`) with the largest step in place of the `*`.
@@ -313,11 +326,14 @@ pub fn take_resume(it: &mut Interpreter) -> bool {
     let Some(r) = it.restarts.resume.take() else { return false };
     let Some(sys) = it.sys.as_ref() else { return false };
     let s = &sys.neighbor.settings;
+    // The bins order the rows, and newton decides how they hold the pairs: the stored list must have been made so.
     let same = s.skin.to_bits() == r.run.settings.skin.to_bits()
         && s.every == r.run.settings.every
         && s.delay == r.run.settings.delay
         && s.check == r.run.settings.check
-        && s.exclude == r.run.settings.exclude;
+        && s.exclude == r.run.settings.exclude
+        && s.binsize.to_bits() == r.run.settings.binsize.to_bits()
+        && sys.neighbor.list.newton == (it.plan.newton != "off");
     let list_ok = sys.neighbor.list.start.len() == sys.atoms.len() + 1;
     if same && list_ok {
         return true;

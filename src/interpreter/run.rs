@@ -301,8 +301,8 @@ fn virial_due(it: &Interpreter, in_run: InRun, firststep: i64) -> bool {
         || it.restarts.periodic.as_ref().is_some_and(|p| p.due(step, firststep))
 }
 
-/// `Thermo::init`, part of every `lmp->init()` (a run's setup, write_restart, write_data): which of thermo's computes
-/// the style uses, so formulas may read them.
+/// What `lmp->init()` (a run's setup, write_restart, write_data, delete_atoms overlap) does to the computes: none
+/// invoked since, and thermo's used by the style ready for formulas (`Invoked::init`).
 pub fn thermo_init(it: &Interpreter) {
     let keywords: Vec<String> = it.thermo.columns.iter().map(|c| c.keyword.clone()).collect();
     it.invoked.init(&keywords);

@@ -433,7 +433,11 @@ pub fn delete_atoms(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
             let r = &it.regions[k];
             (0..n).map(|i| r.matches(&sys.atoms.x[i])).collect()
         }
-        "overlap" => overlap(it, a)?,
+        "overlap" => {
+            // LAMMPS's delete_atoms overlap runs lmp->init() to build its list.
+            crate::interpreter::run::thermo_init(it);
+            overlap(it, a)?
+        }
         "porosity" | "variable" => return Err(DeckError::unsupported(format!("delete_atoms {}", a.word(1))).at_word(1)),
         _ => return Err(a.illegal(1)),
     };

@@ -169,7 +169,7 @@ pub fn comm_modify(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
             "cutoff" => {
                 let c = a.num(i + 1)?;
                 if c < 0.0 {
-                    return Err(a.illegal(i + 1));
+                    return Err(DeckError::illegal("Invalid cutoff in comm_modify command").at_word(i + 1));
                 }
                 let mut n = it.pending_neigh();
                 n.ghost_cutoff = c;
@@ -646,11 +646,8 @@ pub fn neigh_modify(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
                 return Err(DeckError::unsupported("neigh_modify once").at_word(i));
             }
             "binsize" => {
-                let b = a.num(i + 1)?;
-                if b < 0.0 {
-                    return Err(a.illegal(i + 1));
-                }
-                settings.binsize = b;
+                // LAMMPS takes any number; zero or less means no binsize of the user's.
+                settings.binsize = a.num(i + 1)?.max(0.0);
                 i += 2
             }
             // Page sizes of LAMMPS's neighbor storage: sablier's rows grow as needed.
