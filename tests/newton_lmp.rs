@@ -45,6 +45,16 @@ fn run(prog: std::process::Command, dir: &Path, name: &str, deck: &str, args: &[
     (screen_rows(&o), outputs(&out))
 }
 
+/// `deck` with its `newton` line taken out (LAMMPS's default, newton on, then applies), written into `dir`.
+fn without_newton(deck: &Path, dir: &Path) -> std::path::PathBuf {
+    let text = std::fs::read_to_string(deck).unwrap();
+    let on: String = text.lines().filter(|l| !l.trim_start().starts_with("newton")).map(|l| format!("{l}\n")).collect();
+    assert!(on.len() < text.len(), "{} had a newton line to take out", deck.display());
+    let out = dir.join(deck.file_name().unwrap());
+    std::fs::write(&out, on).unwrap();
+    out
+}
+
 fn assert_same(what: &str, lmp: &(Vec<String>, Vec<(String, Vec<u8>)>), sab: &(Vec<String>, Vec<(String, Vec<u8>)>)) {
     assert_eq!(sab.0, lmp.0, "{what}: thermo rows or list statistics");
     let names = |v: &Vec<(String, Vec<u8>)>| v.iter().map(|f| f.0.clone()).collect::<Vec<_>>();
@@ -103,11 +113,7 @@ fn thesis_box_without_newton_off_is_lmps_bytes() {
     }
     let root = root();
     let dir = tempfile::tempdir().unwrap();
-    let text = std::fs::read_to_string(root.join("tests/decks/box.in")).unwrap();
-    let on: String = text.lines().filter(|l| !l.trim_start().starts_with("newton")).map(|l| format!("{l}\n")).collect();
-    assert!(on.len() < text.len(), "the deck had a newton line to take out");
-    let deck = dir.path().join("box_on.in");
-    std::fs::write(&deck, on).unwrap();
+    let deck = without_newton(&root.join("tests/decks/box.in"), dir.path());
     let data = root.join("inputs/configuration.box");
     let args = ["-var", "data", data.to_str().unwrap(), "-var", "tapSteps", "1500", "-var", "relaxSteps", "1500", "-var", "dumpEvery", "500", "-var", "thermoEvery", "250"];
     let deck = deck.to_str().unwrap();
@@ -133,11 +139,7 @@ fn smooth_cylinder_without_newton_off_is_lmps_bytes() {
     }
     let root = root();
     let dir = tempfile::tempdir().unwrap();
-    let text = std::fs::read_to_string(root.join("tests/decks/smooth_cyl.in")).unwrap();
-    let on: String = text.lines().filter(|l| !l.trim_start().starts_with("newton")).map(|l| format!("{l}\n")).collect();
-    assert!(on.len() < text.len(), "the deck had a newton line to take out");
-    let deck = dir.path().join("smooth_on.in");
-    std::fs::write(&deck, on).unwrap();
+    let deck = without_newton(&root.join("tests/decks/smooth_cyl.in"), dir.path());
     let data = root.join("inputs/configuration.smooth");
     let args = [
         "-var", "data", data.to_str().unwrap(), "-var", "radsim", "10", "-var", "tapSteps", "1500", "-var", "relaxSteps", "1000", "-var", "dumpEvery", "500",
