@@ -13,9 +13,9 @@ use super::Interpreter;
 #[derive(Clone, Debug, Default)]
 pub struct PlanNotes {
     pub overrides_applied: Vec<String>,
-    /// `newton` pair and bond settings as given ("on"/"off"; empty: LAMMPS's default, on).
-    pub newton: String,
-    pub newton_bond: String,
+    /// `newton` pair and bond settings turned off (LAMMPS's default is on for both).
+    pub newton_pair_off: bool,
+    pub newton_bond_off: bool,
     pub data_file: Option<String>,
     pub neighbor_skin: Option<f64>,
     pub pending_neigh: Option<NeighborSettings>,

@@ -78,8 +78,8 @@ fn payload(it: &Interpreter, in_run: Option<InRun>) -> Option<Vec<u8>> {
     e.i64(r.laststep);
     e.bool(it.comm_vel);
     // LAMMPS's restart files keep both newton settings (read_restart reports a difference).
-    e.bool(it.plan.newton != "off");
-    e.bool(it.plan.newton_bond != "off");
+    e.bool(!it.plan.newton_pair_off);
+    e.bool(!it.plan.newton_bond_off);
     engine_restart::encode_system(sys, &mut e);
     engine_restart::encode_fixes(&engine_restart::fix_states(sys), &mut e);
     Some(e.buf)
@@ -199,19 +199,18 @@ pub fn read_restart(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     // LAMMPS's read_restart keeps the input script's `newton` pair setting, not the file's; it warns only when the
     // script set a non-default one. A file written with `newton off` read by a script that left the default (on)
     // runs on with other sums than the run that wrote it: rarely what a deck means, so that is said too.
-    let script_pair = it.plan.newton != "off";
-    if file.newton_pair != script_pair {
-        if !script_pair {
+    if file.newton_pair == it.plan.newton_pair_off {
+        if it.plan.newton_pair_off {
             it.warn("Restart file used different newton pair setting, using input script value");
         } else {
             it.warn("The restart file was written with newton pair off; this run uses newton on, LAMMPS's default (read_restart keeps the input script's setting): put `newton off` before read_restart to go on as the run that wrote it");
         }
     }
     // Bond: the file's value is taken, with a warning where the script had set another than the default.
-    if it.plan.newton_bond == "off" && file.newton_bond {
+    if it.plan.newton_bond_off && file.newton_bond {
         it.warn("Restart file used different newton bond setting, using restart file value");
     }
-    it.plan.newton_bond = if file.newton_bond { "on" } else { "off" }.to_string();
+    it.plan.newton_bond_off = !file.newton_bond;
     it.units = units;
     it.boundary = d.boundary;
     it.atom_style = Some("sphere".into());
@@ -333,7 +332,7 @@ pub fn take_resume(it: &mut Interpreter) -> bool {
         && s.check == r.run.settings.check
         && s.exclude == r.run.settings.exclude
         && s.binsize.to_bits() == r.run.settings.binsize.to_bits()
-        && sys.neighbor.list.newton == (it.plan.newton != "off");
+        && sys.neighbor.list.newton != it.plan.newton_pair_off;
     let list_ok = sys.neighbor.list.start.len() == sys.atoms.len() + 1;
     if same && list_ok {
         return true;

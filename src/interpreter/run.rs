@@ -183,7 +183,7 @@ fn run_steps(it: &mut Interpreter, n: i64, start: Option<i64>, stop: Option<i64>
         off
     });
     // `newton` (pair; LAMMPS's default on) decides how the setup's list holds the pairs through periodic images.
-    let newton = it.plan.newton != "off";
+    let newton = !it.plan.newton_pair_off;
     if let Some(s) = it.sys.as_mut() {
         s.neighbor.newton = newton;
     }

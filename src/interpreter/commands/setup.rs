@@ -66,13 +66,12 @@ pub fn newton(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     }
     // Pair: how the list holds pairs and where a ghost's force goes (`Neighbor::newton`); bond: nothing here
     // (no bonds), but LAMMPS refuses to change it once the box exists and read_restart reports it.
-    let bond = a.word(a.len() - 1);
-    let was = if it.plan.newton_bond.is_empty() { "on" } else { it.plan.newton_bond.as_str() };
-    if it.sys.is_some() && bond != was {
+    let bond_off = a.word(a.len() - 1) == "off";
+    if it.sys.is_some() && bond_off != it.plan.newton_bond_off {
         return Err(DeckError::illegal("Newton bond change after simulation box is defined").at_word(0));
     }
-    it.plan.newton = a.word(1).to_string();
-    it.plan.newton_bond = bond.to_string();
+    it.plan.newton_pair_off = a.word(1) == "off";
+    it.plan.newton_bond_off = bond_off;
     Ok(())
 }
 
