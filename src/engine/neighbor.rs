@@ -117,7 +117,7 @@ pub struct Ghosts {
 }
 
 impl Ghosts {
-    fn derive(owner: &[u32], j: &[u32], shift: &[u8]) -> Ghosts {
+    fn derive(j: &[u32], shift: &[u8]) -> Ghosts {
         let mut g = Ghosts { of_pair: vec![u32::MAX; j.len()], ..Ghosts::default() };
         let mut index: HashMap<(u32, u8), u32> = HashMap::default();
         let mut swap: Vec<usize> = Vec::new();
@@ -144,7 +144,6 @@ impl Ghosts {
                 g.of_pair[p] = ghost(j[p], shift[p], &mut index, &mut g.parent, &mut swap);
             }
         }
-        let _ = owner;
         let mut order: Vec<u32> = (0..g.parent.len() as u32).collect();
         order.sort_by_key(|&k| std::cmp::Reverse(swap[k as usize]));
         g.order = order;
@@ -161,7 +160,7 @@ impl PairList {
             self.owner.extend(std::iter::repeat_n(i as u32, self.start[i + 1] - self.start[i]));
         }
         assert!(self.owner.len() == self.j.len(), "pair list rows do not cover its pairs");
-        self.ghosts = if self.newton { Ghosts::derive(&self.owner, &self.j, &self.shift) } else { Ghosts::default() };
+        self.ghosts = if self.newton { Ghosts::derive(&self.j, &self.shift) } else { Ghosts::default() };
         self.natoms = n;
         // Unique over the process, so a list read back from a restart never shares a number with another.
         static GENERATIONS: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(1);
@@ -310,16 +309,17 @@ impl Neighbor {
         const MAXSMALLINT: f64 = i32::MAX as f64;
         const SMALL: f64 = 1.0e-6;
         let optimal = LammpsBins::optimal(domain, self.cutneighmax, self.settings.binsize);
-        let inv = 1.0 / optimal;
         let bbox = domain.hi - domain.lo;
+        // As LAMMPS: times the inverse (a division could round the other way at the limit).
+        let inv = 1.0 / optimal;
         if (0..3).any(|k| bbox[k] * inv > MAXSMALLINT) {
             return Err(BinError::DomainTooLarge);
         }
+        let bins = LammpsBins::new(domain, self.cutneighmax, self.settings.binsize);
         let cutghost = self.cutneighmax.max(self.settings.ghost_cutoff);
         let mut mbins: i64 = 1;
         for k in 0..3 {
-            let nbin = ((bbox[k] * inv) as i64).max(1);
-            let bininv = 1.0 / (bbox[k] / nbin as f64);
+            let bininv = bins.bininv[k];
             if optimal * bininv > 100.0 {
                 return Err(BinError::BinTooSmall);
             }

@@ -616,13 +616,10 @@ impl PairGranular {
                 }
                 if u == 0 {
                     let mut sum = views[0].virial_sum;
+                    let newton = Newton::<NEWTON> { of_pair: &list.ghosts.of_pair };
                     for g in &views[1..] {
                         for w in &g.virial {
-                            if NEWTON {
-                                sum.tally_whole(&w.v);
-                            } else {
-                                sum.tally(&w.v, w.direct);
-                            }
+                            newton.tally(&mut sum, &w.v, w.direct);
                         }
                     }
                     *virial.lock().unwrap_or_else(|e| e.into_inner()) = sum;
@@ -1005,10 +1002,9 @@ struct ToGhosts<'a, const VIR: bool> {
 impl<const VIR: bool> Sink for ToGhosts<'_, VIR> {
     #[inline(always)]
     fn take(&mut self, i: usize, p: usize, j: usize, shift: u8, c: &ContactOut) {
-        if shift == NO_SHIFT {
-            add_terms(self.f, self.torque, i, j, 0, true, c);
-        } else {
-            add_terms(self.f, self.torque, i, j, 0, false, c);
+        let direct = shift == NO_SHIFT;
+        add_terms(self.f, self.torque, i, j, 0, direct, c);
+        if !direct {
             let g = self.of_pair[p] as usize;
             let (f, t) = (&mut self.gf[g], &mut self.gt[g]);
             f[0] -= c.f[0];
@@ -1121,10 +1117,9 @@ impl<const SUM: bool, const VIR: bool, const NEWTON: bool> Sink for Plain<'_, SU
         if NEWTON && !direct {
             self.newton.keep_ghost(self.ghost, p, c);
         }
-        if !VIR {
-        } else if SUM {
+        if VIR && SUM {
             self.newton.tally(&mut self.virial_sum, &c.virial, direct);
-        } else {
+        } else if VIR {
             self.virial_terms[self.nv] = VirialTerm { v: c.virial, direct };
             self.nv += 1;
         }
@@ -1192,10 +1187,9 @@ impl<const VIR: bool, const NEWTON: bool> Sink for ShareSink<'_, VIR, NEWTON> {
         if NEWTON && !direct {
             self.newton.keep_ghost(self.ghost, p, c);
         }
-        if !VIR {
-        } else if self.sum_virial {
+        if VIR && self.sum_virial {
             self.newton.tally(&mut self.virial_sum, &c.virial, direct);
-        } else {
+        } else if VIR {
             self.virial_terms[self.nv] = VirialTerm { v: c.virial, direct };
             self.nv += 1;
         }
