@@ -90,16 +90,12 @@ impl Invoked {
         self.thermo.set(t);
     }
 
-    /// Records a user compute's value at `step` (thermo columns and formulas during a run).
-    pub fn record_user(&self, id: &str, step: i64, value: f64) {
-        self.user.borrow_mut().insert(id.to_string(), (step, value));
-    }
-
-    /// A user compute's value for a formula: computed during a run, the last invocation's between runs.
-    fn user(&self, id: &str, running: bool, step: i64, compute: impl FnOnce() -> f64) -> Result<f64, EvalError> {
+    /// A user compute's value (formulas, thermo columns): computed and recorded during a run, the last
+    /// invocation's between runs.
+    pub fn user(&self, id: &str, running: bool, step: i64, compute: impl FnOnce() -> f64) -> Result<f64, EvalError> {
         if running {
             let v = compute();
-            self.record_user(id, step, v);
+            self.user.borrow_mut().insert(id.to_string(), (step, v));
             return Ok(v);
         }
         match self.user.borrow().get(id) {

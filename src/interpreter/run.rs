@@ -439,8 +439,7 @@ fn thermo_line(it: &mut Interpreter) -> Result<(), DeckError> {
         } else if let Some(cid) = c.keyword.strip_prefix("c_") {
             let comp = it.computes.iter().find(|k| k.id == cid).ok_or_else(|| DeckError::runtime(format!("Could not find thermo custom compute ID {}", cid)))?;
             let sys = it.sys.as_ref().ok_or_else(|| DeckError::runtime("no box"))?;
-            let x = comp.scalar(&sys.atoms, 1.0);
-            it.invoked.record_user(cid, sys.step, x);
+            let x = it.invoked.user(cid, it.clock.running, sys.step, || comp.scalar(&sys.atoms, 1.0)).map_err(|e| DeckError::runtime(e.to_string()))?;
             if norm && c.extensive {
                 x / natoms
             } else {
