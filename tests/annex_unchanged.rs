@@ -66,7 +66,7 @@ fn thermo_rows_and_default_dump_format_match_lmp() {
         );
         assert!(o.status.success(), "{name}: {}", common::text(&o));
         // Thermo rows, and the neighbor-list statistics LAMMPS prints after each run (list size, builds).
-        let stats = ["Total # of neighbors", "Ave neighs/atom", "Neighbor list builds", "Dangerous builds"];
+        let stats = ["Total # of neighbors", "Ave neighs/atom", "Neighbor list builds", "Dangerous builds", "Nlocal:", "Nghost:", "Neighs:", "Histogram:"];
         let rows: Vec<String> = String::from_utf8_lossy(&o.stdout)
             .lines()
             .filter(|l| common::is_thermo_row(l) || stats.iter().any(|s| l.starts_with(s)))
@@ -74,7 +74,7 @@ fn thermo_rows_and_default_dump_format_match_lmp() {
             .collect();
         screens.push(rows);
     }
-    assert_eq!(screens[0].len(), 18, "thermo rows at 0, 250, ..., 1000 and 1000, ..., 2000 and 2 x 4 list statistics: {:?}", screens[0]);
+    assert_eq!(screens[0].len(), 30, "thermo rows at 0, 250, ..., 1000 and 1000, ..., 2000 and 2 x 10 lines of atom and list statistics: {:?}", screens[0]);
     assert_eq!(screens[0], screens[1], "thermo rows and neighbor-list statistics");
     let rpack = |who: &str, step: i64| {
         std::fs::read_to_string(dir.path().join(who).join(format!("kick_periodic_cylinder_A0.1_T0.81/rpack{step}."))).unwrap()

@@ -21,6 +21,7 @@ pub mod replicate;
 pub mod restart;
 pub mod sort;
 pub mod system;
+pub mod timer;
 
 /// One vector type for the whole engine. Kernels spell out component arithmetic where the
 /// operation order must match LAMMPS bit for bit.

@@ -9,6 +9,7 @@ use super::domain::Domain;
 use super::fixes::{Fix, FixKind};
 use super::neighbor::Neighbor;
 use super::sort::{self, SpatialSort};
+use super::timer::{Section, Timer};
 use super::Vec3;
 
 #[derive(Debug, thiserror::Error)]
@@ -150,7 +151,8 @@ impl System {
         self.neighbor.cutneighmax = cutmax + self.neighbor.settings.skin;
         self.neighbor.pair_active = self.pair.is_some();
         let sort = self.sort.every > 0;
-        self.rebuild(sort, true)?;
+        // The setup is not timed (LAMMPS starts its timer after it).
+        self.rebuild(sort, true, &mut Timer::start())?;
         self.neighbor.nbuilds = 0;
         self.neighbor.ndanger = 0;
         self.layout_changed();
@@ -162,7 +164,8 @@ impl System {
     /// The re-neighbor sequence: pbc, reset box, exchange (lose atoms outside `f` sides), spatial sort
     /// when `sort` (Verlet: always at setup, then at the first re-neighboring at or after `nextsort`), build.
     /// `setup`: the run's setup, where LAMMPS checks the sort bins (`Atom::setup`) before the neighbor bins.
-    fn rebuild(&mut self, sort: bool, setup: bool) -> Result<(), EngineError> {
+    /// `timer` takes LAMMPS's stamps: pbc and the box in none (Other), exchange and sort in Comm, the build in Neigh.
+    fn rebuild(&mut self, sort: bool, setup: bool, timer: &mut Timer) -> Result<(), EngineError> {
         if self.atoms.x.iter().any(|x| !(x[0].is_finite() && x[1].is_finite() && x[2].is_finite())) {
             return Err(EngineError::NonNumeric);
         }
@@ -172,6 +175,7 @@ impl System {
         if !setup {
             self.neighbor.check_bins(&self.domain)?;
         }
+        timer.stamp(None);
         if let Some(keep) = sort::exchange_order(&self.atoms, &self.domain) {
             self.reorder(&keep);
         }
@@ -184,6 +188,7 @@ impl System {
         if setup {
             self.neighbor.check_bins(&self.domain)?;
         }
+        timer.stamp(Some(Section::Comm));
         self.neighbor.build(&self.atoms, &self.domain);
         // Walls test only the atoms that can reach them before the next build: an atom moves at most half the
         // skin between builds when the list is checked at every step (LAMMPS's rebuild rule).
@@ -194,6 +199,7 @@ impl System {
                 w.cull(&self.atoms, f.groupbit, reach);
             }
         }
+        timer.stamp(Some(Section::Neigh));
         Ok(())
     }
 
@@ -243,20 +249,31 @@ impl System {
         }
     }
 
-    /// Neighbor decision after initial_integrate; rebuilds when needed. Returns whether it did.
-    pub fn neighbor_step(&mut self) -> Result<bool, EngineError> {
-        if self.neighbor.decide(&self.atoms, &self.domain) {
+    /// Neighbor decision after initial_integrate; rebuilds when needed. Returns whether it did. The decision's
+    /// distance check is in no section (LAMMPS's Other); without a rebuild, Comm gets LAMMPS's forward
+    /// communication, which one process without ghost atoms does not need.
+    pub fn neighbor_step(&mut self, timer: &mut Timer) -> Result<bool, EngineError> {
+        let rebuild = self.neighbor.decide(&self.atoms, &self.domain);
+        timer.stamp(None);
+        if rebuild {
             let sort = self.sort.due(self.step);
-            self.rebuild(sort, false)?;
+            self.rebuild(sort, false, timer)?;
             self.neighbor.nbuilds += 1;
-            Ok(true)
         } else {
-            Ok(false)
+            timer.stamp(Some(Section::Comm));
         }
+        Ok(rebuild)
     }
 
     /// force_clear, pair, then post_force fixes in definition order; the virial is tallied when `virial`.
     pub fn compute_forces(&mut self, setup: bool, virial: bool) -> Result<(), EngineError> {
+        self.pair_forces(setup, virial);
+        self.post_force(setup)
+    }
+
+    /// force_clear and the pair style (LAMMPS's Pair section, with the clear, which LAMMPS leaves in Other: here
+    /// the pair pass clears in the pass over the atoms it makes anyway).
+    pub fn pair_forces(&mut self, setup: bool, virial: bool) {
         let dt = self.dt;
         // force_clear: the pair style clears f and torque in the pass over the atoms it makes anyway.
         let tallied = match &self.pair {
@@ -271,6 +288,11 @@ impl System {
             self.virial = v;
             self.virial_step = Some(self.step);
         }
+    }
+
+    /// The post_force fixes in definition order (gravity, wall/gran/region, viscous).
+    pub fn post_force(&mut self, setup: bool) -> Result<(), EngineError> {
+        let dt = self.dt;
         for f in &mut self.fixes {
             let bit = f.groupbit;
             match &mut f.kind {

@@ -5,7 +5,9 @@ use std::time::Instant;
 
 use crate::engine::fixes::FixKind;
 use crate::engine::guard::{Guard, Instability};
+use crate::engine::timer::{self, Section, Timer};
 use crate::formats::cfmt;
+use crate::outputs::run_summary::RunSummary;
 use crate::outputs::thermo;
 
 use super::args::Args;
@@ -207,9 +209,15 @@ fn run_steps(it: &mut Interpreter, n: i64, start: Option<i64>, stop: Option<i64>
         it.warn("No pairwise cutoff or binsize set. Atom sorting therefore disabled.");
     }
     // Comm::get_comm_cutoff at the setup: the ghost cutoff is the larger of comm_modify's and the neighbor's.
-    let adjusted = it.sys.as_ref().map(|s| (s.neighbor.settings.ghost_cutoff, s.neighbor.cutneighmax)).filter(|&(user, cut)| user > 0.0 && cut > user);
-    if let Some((_, cut)) = adjusted {
-        it.warn(format!("Communication cutoff adjusted to {}", crate::formats::cfmt::shortest(cut)));
+    let cutoffs = it.sys.as_ref().map(|s| (s.neighbor.settings.ghost_cutoff, s.neighbor.comm_cutoff()));
+    if let Some((user, cut)) = cutoffs {
+        if user > 0.0 && cut > user {
+            it.warn(format!("Communication cutoff adjusted to {}", crate::formats::cfmt::shortest(cut)));
+        }
+        // CommBrick::setup (at the run's setup; LAMMPS repeats it at each re-neighboring of a shrink-wrapped box).
+        if cut == 0.0 {
+            it.warn("Communication cutoff is 0.0. No ghost atoms will be generated. Atoms may get lost.");
+        }
     }
     // Thermo::init (lmp->init() of the run): the style decides which of its computes formulas may read.
     if it.thermo.style_one {
@@ -236,10 +244,16 @@ fn run_steps(it: &mut Interpreter, n: i64, start: Option<i64>, stop: Option<i64>
     // "Loop time" and the `cpu` thermo keyword leave out the setup's list build, forces and output.
     let t0 = Instant::now();
     it.clock.started = Some(t0);
+    let mut timer = Timer::start();
+    let cpu0 = timer::process_cpu_seconds();
     for _ in 0..n {
         if let Some(s) = it.sys.as_mut() {
             s.step += 1;
         }
+        // LAMMPS's stamps (`Verlet::run`): initial integration in Modify, the neighbor decision in Other, exchange
+        // and sort in Comm, the build in Neigh, the pair style in Pair, post_force, final integration and
+        // end_of_step in Modify, output in Output. sablier's guard goes to Other.
+        timer.stamp(None);
         for k in 0..nfix {
             let values = match move_fixes.iter().find(|(m, _)| *m == k) {
                 Some((_, id)) => Some(move_values(it, id)?),
@@ -251,27 +265,34 @@ fn run_steps(it: &mut Interpreter, n: i64, start: Option<i64>, stop: Option<i64>
         }
         let virial = virial_due(it, in_run, step0) || signals::pending().is_some();
         let sys = it.sys.as_mut().ok_or_else(|| DeckError::runtime("no box"))?;
-        let rebuilt = sys.neighbor_step().map_err(rebuild_error)?;
-        sys.compute_forces(false, virial).map_err(|e| DeckError::runtime(e.to_string()))?;
+        timer.stamp(Some(Section::Modify));
+        let rebuilt = sys.neighbor_step(&mut timer).map_err(rebuild_error)?;
+        sys.pair_forces(false, virial);
+        timer.stamp(Some(Section::Pair));
+        sys.post_force(false).map_err(|e| DeckError::runtime(e.to_string()))?;
         sys.final_integrate();
+        timer.stamp(Some(Section::Modify));
         if let Some(g) = guard.as_mut() {
             g.after_step(sys, rebuilt).map_err(unstable)?;
         }
+        timer.stamp(None);
         let step = sys.step;
         end_of_step_prints(it, false)?;
+        timer.stamp(Some(Section::Modify));
         write_dumps(it, false)?;
         restart::periodic_write(it, in_run, step0)?;
         let every = it.thermo.every;
         if (every > 0 && step % every == 0) || step == laststep {
             thermo_line(it)?;
         }
+        timer.stamp(Some(Section::Output));
         // A stop writes a restart the resumed run's first thermo line reads the pressure from: the stop waits
         // for a step that tallied the virial (the next one, when the signal came during this step's forces).
         if signals::pending().is_some() && virial {
             if let Some(p) = &progress {
                 p.finish_and_clear();
             }
-            finish_run(it, t0, step - step0)?;
+            finish_run(it, t0, step - step0, &timer, cpu0)?;
             // A restart written on the last step of the run is a state between runs.
             return signals::stop_if_signalled(it, (step < laststep).then_some(in_run));
         }
@@ -285,7 +306,7 @@ fn run_steps(it: &mut Interpreter, n: i64, start: Option<i64>, stop: Option<i64>
     if let Some(p) = progress {
         p.finish_and_clear();
     }
-    finish_run(it, t0, n)
+    finish_run(it, t0, n, &timer, cpu0)
 }
 
 /// Whether this step's force pass tallies the virial (LAMMPS's `vflag`): at the steps where something may read
@@ -308,23 +329,31 @@ pub fn thermo_init(it: &Interpreter) {
     it.invoked.init(&keywords);
 }
 
-/// The run summary (`Finish::end`) and the time bookkeeping of `Update::update_time`.
-fn finish_run(it: &mut Interpreter, t0: Instant, n: i64) -> Result<(), DeckError> {
+/// The run summary (`Finish::end`) and the time bookkeeping of `Update::update_time`. `cpu0`: the process's CPU
+/// seconds when the loop started.
+fn finish_run(it: &mut Interpreter, t0: Instant, n: i64, timer: &Timer, cpu0: f64) -> Result<(), DeckError> {
     let elapsed = t0.elapsed().as_secs_f64();
+    let loop_cpu = timer::process_cpu_seconds() - cpu0;
     let sys = it.sys.as_mut().ok_or_else(|| DeckError::runtime("no box"))?;
     sys.update_time();
-    let natoms = sys.atoms.len();
-    let (nb, nd) = (sys.neighbor.nbuilds, sys.neighbor.ndanger);
     it.clock.running = false;
-    let loop_line = format!("Loop time of {} on 1 procs for {} steps with {} atoms\n\n", cfmt::g(elapsed, 6), n, natoms);
-    it.console.message(&loop_line);
-    // LAMMPS's list statistics (Finish::end): pairs through periodic images count once per side, as its ghosts do.
-    let nneigh = sys.neighbor.list.len();
-    // `{:.8}` in LAMMPS 2021's {fmt} keeps trailing zeros (1.0625000): %#.8g.
-    let ave = if natoms > 0 { cfmt::format_f64("%#.8g", nneigh as f64 / natoms as f64).unwrap_or_default() } else { "0".to_string() };
-    // Without `check yes` LAMMPS cannot tell dangerous builds (`Finish::end`); nothing follows the line.
-    let danger = if sys.neighbor.settings.check { format!("Dangerous builds = {nd}") } else { "Dangerous builds not checked".to_string() };
-    it.console.message(&format!("Total # of neighbors = {nneigh}\nAve neighs/atom = {ave}\nNeighbor list builds = {nb}\n{danger}\n"));
+    let summary = RunSummary {
+        loop_wall: elapsed,
+        loop_cpu,
+        threads: crate::engine::pool::pool().threads(),
+        steps: n,
+        natoms: sys.atoms.len(),
+        units: sys.units.name,
+        dt: sys.dt,
+        timer,
+        nghost: sys.neighbor.ghost_count(&sys.domain),
+        // LAMMPS's list statistics: pairs through periodic images count once per side, as its ghosts do.
+        neighbors: sys.neighbor.list.len(),
+        builds: sys.neighbor.nbuilds,
+        dangerous: sys.neighbor.settings.check.then_some(sys.neighbor.ndanger),
+    };
+    let text = summary.text();
+    it.console.message(&text);
     let _ = clock(it);
     Ok(())
 }

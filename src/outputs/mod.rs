@@ -2,6 +2,7 @@
 
 pub mod console;
 pub mod dump;
+pub mod run_summary;
 pub mod thermo;
 pub mod write_data;
 

@@ -1,0 +1,119 @@
+//! Where a run's wall time goes, section by section, as LAMMPS's `Timer` (`src/timer.cpp`, level `normal`)
+//! splits it for the run summary's "MPI task timing breakdown": each `stamp` adds the time since the previous
+//! stamp to a section, or to none (LAMMPS's bare `stamp()`: that time ends up in "Other", the loop time minus
+//! every section).
+//!
+//! The stamps sit where `Verlet::run` puts LAMMPS's, so a user can read sablier's table against lmp's for the
+//! same deck: the distance check, pbc and the force clear are in Other there too. Seven clock reads a step cost
+//! ~0.2 us against ~600 us per step on the thesis box.
+
+use std::time::Instant;
+
+/// LAMMPS's timed sections, in the table's order.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Section {
+    Pair,
+    Neigh,
+    Comm,
+    Output,
+    Modify,
+}
+
+impl Section {
+    pub const ALL: [Section; 5] = [Section::Pair, Section::Neigh, Section::Comm, Section::Output, Section::Modify];
+
+    pub fn label(self) -> &'static str {
+        match self {
+            Section::Pair => "Pair",
+            Section::Neigh => "Neigh",
+            Section::Comm => "Comm",
+            Section::Output => "Output",
+            Section::Modify => "Modify",
+        }
+    }
+}
+
+/// Wall seconds per section since `start`.
+#[derive(Clone, Debug)]
+pub struct Timer {
+    last: Instant,
+    wall: [f64; 5],
+}
+
+impl Default for Timer {
+    fn default() -> Timer {
+        Timer::start()
+    }
+}
+
+impl Timer {
+    /// All sections at zero, the clock running from now (LAMMPS's `timer->init()` before the loop).
+    pub fn start() -> Timer {
+        Timer { last: Instant::now(), wall: [0.0; 5] }
+    }
+
+    /// Adds the time since the last stamp to `section`, or to none (it then counts as Other).
+    #[inline]
+    pub fn stamp(&mut self, section: Option<Section>) {
+        let now = Instant::now();
+        if let Some(s) = section {
+            self.wall[s as usize] += (now - self.last).as_secs_f64();
+        }
+        self.last = now;
+    }
+
+    pub fn wall(&self, s: Section) -> f64 {
+        self.wall[s as usize]
+    }
+
+    /// The sections' sum (LAMMPS's `Timer::ALL`).
+    pub fn all(&self) -> f64 {
+        self.wall.iter().sum()
+    }
+}
+
+/// CPU seconds used by the whole process so far, user and system, all threads (LAMMPS's `platform::cputime`,
+/// from `getrusage`), for the summary's "% CPU use". 0 if the system refuses.
+pub fn process_cpu_seconds() -> f64 {
+    // SAFETY: getrusage writes one rusage struct, which lives on this stack for the call.
+    let mut ru: libc::rusage = unsafe { std::mem::zeroed() };
+    if unsafe { libc::getrusage(libc::RUSAGE_SELF, &mut ru) } != 0 {
+        return 0.0;
+    }
+    let secs = |t: libc::timeval| t.tv_sec as f64 + 1.0e-6 * t.tv_usec as f64;
+    secs(ru.ru_utime) + secs(ru.ru_stime)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Stamps go to the section named and bare stamps to none; the sum is what Other is taken from.
+    #[test]
+    fn stamps_accumulate_per_section() {
+        let mut t = Timer::start();
+        std::thread::sleep(std::time::Duration::from_millis(5));
+        t.stamp(Some(Section::Pair));
+        std::thread::sleep(std::time::Duration::from_millis(5));
+        t.stamp(None);
+        t.stamp(Some(Section::Output));
+        assert!(t.wall(Section::Pair) >= 0.005);
+        assert!(t.wall(Section::Output) < 0.005, "a bare stamp resets the clock");
+        assert_eq!(t.wall(Section::Neigh), 0.0);
+        assert!((t.all() - (t.wall(Section::Pair) + t.wall(Section::Output))).abs() < 1e-12);
+    }
+
+    /// 50 ms of busy work on this thread show as at least 25 ms of CPU (Linux accounts in ticks of at most 10 ms).
+    #[test]
+    fn cpu_time_counts_busy_work() {
+        let (a, t0) = (process_cpu_seconds(), Instant::now());
+        let mut x = 0u64;
+        while t0.elapsed().as_secs_f64() < 0.05 {
+            for k in 0..10_000u64 {
+                x = x.wrapping_mul(6364136223846793005).wrapping_add(k);
+            }
+        }
+        std::hint::black_box(x);
+        assert!(process_cpu_seconds() - a >= 0.025);
+    }
+}
