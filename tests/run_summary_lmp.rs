@@ -3,8 +3,9 @@
 //! speeds) and everything else byte for byte: the task count, the section rows in LAMMPS's order, Nlocal, Nghost,
 //! Neighs with their histograms, the list statistics. Nghost is LAMMPS's ghost-atom count on one process
 //! (`CommBrick::borders`), which sablier does not make but counts: the decks cover one swap pair per periodic
-//! axis, boxes shorter than the ghost cutoff (two to four pairs), a non-periodic and a shrink-wrapped axis, and no
-//! pair style (LAMMPS's neighbor cutoff is then 0, with its warning that no ghosts will be made).
+//! axis, boxes shorter than the ghost cutoff (two and three pairs), a non-periodic and a shrink-wrapped axis, no
+//! pair style (LAMMPS's neighbor cutoff is then 0, with its warning that no ghosts will be made), an empty box
+//! (no average line) and a six-digit atom count (the {fmt} quirk of `run_summary::count_field`).
 
 mod common;
 
@@ -19,6 +20,13 @@ const GRANULAR: &str = "units lj\natom_style sphere\nboundary p p ${bz}\ncomm_mo
 /// No pair style: the neighbor cutoff is 0 whatever the skin, so only atoms exactly on a low face are sent.
 const NO_PAIR: &str = "units lj\natom_style sphere\nboundary p p p\nregion b block 0 5 0 5 0 5\ncreate_box 1 b\nlattice sc 1.0\n\
                        create_atoms 1 box\nneighbor 1.6 bin\nfix 1 all nve/sphere\nrun 20\n";
+
+/// A box without atoms.
+const EMPTY: &str = "units lj\natom_style sphere\nboundary p p p\nregion b block 0 3 0 3 0 3\ncreate_box 1 b\nfix 1 all nve/sphere\nrun 5\n";
+
+/// 100,000 atoms, no pair style.
+const LATTICE_100K: &str = "units lj\natom_style sphere\nboundary p p f\nlattice sc 1.0\nregion b block 0 100 0 100 0 10\ncreate_box 1 b\n\
+                            create_atoms 1 box\nrun 0\n";
 
 /// The summary lines of every run, the clock's numbers replaced by `#`, and the warnings without lmp's source
 /// location.
@@ -88,10 +96,14 @@ fn summaries_match_lmp() {
     assert_eq!(nghost(&two)[0], "Nghost:        973.000 ave         973 max         973 min");
     // A box one lattice site long along x (shorter than the 1.2 neighbor cutoff).
     same_as_lmp(GRANULAR, &["-var", "lx", "1", "-var", "cm", "0", "-var", "bz", "p"]);
-    // Fixed and shrink-wrapped z: no swaps along it; four swap pairs along a 2-long x with a 4.5 cutoff.
+    // Fixed and shrink-wrapped z: no swaps along it; three swap pairs along a 2-long x with a 4.5 cutoff.
     same_as_lmp(GRANULAR, &["-var", "lx", "2", "-var", "cm", "4.5", "-var", "bz", "f"]);
     same_as_lmp(GRANULAR, &["-var", "lx", "1", "-var", "cm", "2.2", "-var", "bz", "m"]);
     let none = same_as_lmp(NO_PAIR, &[]);
     assert!(none.iter().any(|l| l == "WARNING: Communication cutoff is 0.0. No ghost atoms will be generated. Atoms may get lost."), "{none:?}");
     assert_eq!(nghost(&none)[0], "Nghost:        91.0000 ave          91 max          91 min");
+    let empty = same_as_lmp(EMPTY, &[]);
+    assert!(!empty.iter().any(|l| l.starts_with("Ave neighs/atom")), "{empty:?}");
+    let big = same_as_lmp(LATTICE_100K, &[]);
+    assert!(big.iter().any(|l| l == "Nlocal:        100000.0 ave      100000 max      100000 min"), "{big:?}");
 }

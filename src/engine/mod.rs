@@ -4,6 +4,7 @@
 
 pub mod atoms;
 pub mod compute;
+pub mod comm;
 pub mod contact;
 pub mod create_atoms;
 pub mod domain;

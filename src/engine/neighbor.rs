@@ -339,57 +339,6 @@ impl Neighbor {
         Ok(())
     }
 
-    /// `Comm::get_comm_cutoff`: the larger of `comm_modify cutoff` and LAMMPS's neighbor cutoff, which is 0 without
-    /// a pair style (no list: the skin is added only to positive pair cutoffs, `Neighbor::init`).
-    pub fn comm_cutoff(&self) -> f64 {
-        let cutneigh = if self.pair_active { self.cutneighmax } else { 0.0 };
-        cutneigh.max(self.settings.ghost_cutoff)
-    }
-
-    /// How many ghost atoms LAMMPS holds on one process after the last re-neighboring (`atom->nghost`, the run
-    /// summary's Nghost): `CommBrick::borders` from the positions and box of the last build, with its swaps
-    /// (`CommBrick::setup`). Along each periodic axis, 2 x maxneed swaps, maxneed = int(cutghost / L) + 1: even
-    /// swaps copy the atoms in [-BIG, lo + cutghost] (later ones only those in [mid, lo + cutghost]) to x + L, odd
-    /// ones those in [hi - cutghost, BIG] (later [hi - cutghost, mid]) to x - L, both inclusive. The first pair
-    /// of swaps of an axis looks at the atoms and every ghost made along earlier axes, each later pair only at
-    /// the ghosts the pair before made. Non-periodic axes have no swaps on one process.
-    pub fn ghost_count(&self, domain: &Domain) -> usize {
-        const BIG: f64 = 1.0e20;
-        let cutghost = self.comm_cutoff();
-        let (lo, hi) = (self.boxlo_hold, self.boxhi_hold);
-        let mut all: Vec<Vec3> = self.xhold.clone();
-        let nlocal = all.len();
-        for dim in 0..3 {
-            if !domain.periodic(dim) {
-                continue;
-            }
-            let prd = hi[dim] - lo[dim];
-            let maxneed = (cutghost / prd) as usize + 1;
-            let mid = 0.5 * (lo[dim] + hi[dim]);
-            let (mut nfirst, mut nlast) = (0, 0);
-            for ineed in 0..2 * maxneed {
-                if ineed % 2 == 0 {
-                    nfirst = nlast;
-                    nlast = all.len();
-                }
-                let (slo, shi, shift) = if ineed % 2 == 0 {
-                    (if ineed < 2 { -BIG } else { mid }, lo[dim] + cutghost, prd)
-                } else {
-                    (hi[dim] - cutghost, if ineed < 2 { BIG } else { mid }, -prd)
-                };
-                for i in nfirst..nlast {
-                    let x = all[i][dim];
-                    if x >= slo && x <= shi {
-                        let mut g = all[i];
-                        g[dim] = x + shift;
-                        all.push(g);
-                    }
-                }
-            }
-        }
-        all.len() - nlocal
-    }
-
     /// Builds the list from scratch, carrying contact history over by atom tags.
     pub fn build(&mut self, atoms: &Atoms, domain: &Domain) {
         let old = match self.stash.take() {

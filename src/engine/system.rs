@@ -35,11 +35,20 @@ pub struct Units {
     pub boltz: f64,
     pub default_dt: f64,
     pub default_skin: f64,
+    /// The run summary's speed line (`Finish::end` prints one for some unit systems only).
+    pub performance: Option<Performance>,
+}
+
+/// The unit of the run summary's "Performance:" line.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Performance {
+    /// lj: `tau/day` and `timesteps/s`, with one femtosecond = 1 time unit (`Update::set_units`).
+    TauPerDay,
 }
 
 impl Units {
-    pub const SI: Units = Units { name: "si", boltz: 1.3806504e-23, default_dt: 1.0e-8, default_skin: 0.001 };
-    pub const LJ: Units = Units { name: "lj", boltz: 1.0, default_dt: 0.005, default_skin: 0.3 };
+    pub const SI: Units = Units { name: "si", boltz: 1.3806504e-23, default_dt: 1.0e-8, default_skin: 0.001, performance: None };
+    pub const LJ: Units = Units { name: "lj", boltz: 1.0, default_dt: 0.005, default_skin: 0.3, performance: Some(Performance::TauPerDay) };
 }
 
 #[derive(Clone, Debug)]
@@ -122,6 +131,39 @@ impl System {
         m
     }
 
+    /// The largest pair cutoff: the largest radius sum of present atoms over type pairs (2 x the largest radius for
+    /// an empty type, as `PairGranular::init_one`).
+    fn pair_cutoff(&self) -> f64 {
+        let maxrad = self.maxrad_per_type();
+        let global_max = maxrad.iter().cloned().fold(0.0, f64::max);
+        let mut cutmax: f64 = 0.0;
+        for i in 1..=self.ntypes {
+            for j in i..=self.ntypes {
+                let ri = if maxrad[i] > 0.0 { maxrad[i] } else { global_max };
+                let rj = if maxrad[j] > 0.0 { maxrad[j] } else { global_max };
+                cutmax = cutmax.max(ri + rj);
+            }
+        }
+        cutmax
+    }
+
+    /// LAMMPS's neighbor cutoff (`Neighbor::init`) for the current atoms, which decides its communication cutoff
+    /// and sorting: the largest pair cutoff plus the skin, the skin added only to a positive cutoff, and 0 without
+    /// a pair style. (sablier's own list bins by `pair_cutoff + skin` in every case.)
+    pub fn lammps_cutneighmax(&self) -> f64 {
+        match self.pair {
+            Some(_) => {
+                let cut = self.pair_cutoff();
+                if cut > 0.0 {
+                    cut + self.neighbor.settings.skin
+                } else {
+                    0.0
+                }
+            }
+            None => 0.0,
+        }
+    }
+
     /// `run` init + `Verlet::setup`: resolve the pair table, wrap, shrink-wrap, drop lost atoms,
     /// build the list and compute forces without history updates. Returns mixed pairs.
     pub fn setup(&mut self) -> Result<Vec<MixedPair>, EngineError> {
@@ -136,23 +178,11 @@ impl System {
                 }
             }
         }
-        let maxrad = self.maxrad_per_type();
-        let global_max = maxrad.iter().cloned().fold(0.0, f64::max);
-        // Cutoff per type pair = max radius sum of present atoms (2 * largest radius for an
-        // empty type, as `PairGranular::init_one`), plus the skin.
-        let mut cutmax: f64 = 0.0;
-        for i in 1..=self.ntypes {
-            for j in i..=self.ntypes {
-                let ri = if maxrad[i] > 0.0 { maxrad[i] } else { global_max };
-                let rj = if maxrad[j] > 0.0 { maxrad[j] } else { global_max };
-                cutmax = cutmax.max(ri + rj);
-            }
-        }
-        self.neighbor.cutneighmax = cutmax + self.neighbor.settings.skin;
+        self.neighbor.cutneighmax = self.pair_cutoff() + self.neighbor.settings.skin;
         self.neighbor.pair_active = self.pair.is_some();
         let sort = self.sort.every > 0;
         // The setup is not timed (LAMMPS starts its timer after it).
-        self.rebuild(sort, true, &mut Timer::start())?;
+        self.rebuild(sort, true, None)?;
         self.neighbor.nbuilds = 0;
         self.neighbor.ndanger = 0;
         self.layout_changed();
@@ -164,8 +194,15 @@ impl System {
     /// The re-neighbor sequence: pbc, reset box, exchange (lose atoms outside `f` sides), spatial sort
     /// when `sort` (Verlet: always at setup, then at the first re-neighboring at or after `nextsort`), build.
     /// `setup`: the run's setup, where LAMMPS checks the sort bins (`Atom::setup`) before the neighbor bins.
-    /// `timer` takes LAMMPS's stamps: pbc and the box in none (Other), exchange and sort in Comm, the build in Neigh.
-    fn rebuild(&mut self, sort: bool, setup: bool, timer: &mut Timer) -> Result<(), EngineError> {
+    /// `timer` (none at the untimed setup) takes LAMMPS's stamps: pbc and the box in none (Other), exchange and sort
+    /// in Comm, the build in Neigh (with the contact history's hand-over and the walls' culling, which LAMMPS does
+    /// in fixes, so in Modify).
+    fn rebuild(&mut self, sort: bool, setup: bool, mut timer: Option<&mut Timer>) -> Result<(), EngineError> {
+        let mut stamp = |s: Option<Section>| {
+            if let Some(t) = timer.as_deref_mut() {
+                t.stamp(s);
+            }
+        };
         if self.atoms.x.iter().any(|x| !(x[0].is_finite() && x[1].is_finite() && x[2].is_finite())) {
             return Err(EngineError::NonNumeric);
         }
@@ -175,7 +212,7 @@ impl System {
         if !setup {
             self.neighbor.check_bins(&self.domain)?;
         }
-        timer.stamp(None);
+        stamp(None);
         if let Some(keep) = sort::exchange_order(&self.atoms, &self.domain) {
             self.reorder(&keep);
         }
@@ -188,7 +225,7 @@ impl System {
         if setup {
             self.neighbor.check_bins(&self.domain)?;
         }
-        timer.stamp(Some(Section::Comm));
+        stamp(Some(Section::Comm));
         self.neighbor.build(&self.atoms, &self.domain);
         // Walls test only the atoms that can reach them before the next build: an atom moves at most half the
         // skin between builds when the list is checked at every step (LAMMPS's rebuild rule).
@@ -199,7 +236,7 @@ impl System {
                 w.cull(&self.atoms, f.groupbit, reach);
             }
         }
-        timer.stamp(Some(Section::Neigh));
+        stamp(Some(Section::Neigh));
         Ok(())
     }
 
@@ -257,7 +294,7 @@ impl System {
         timer.stamp(None);
         if rebuild {
             let sort = self.sort.due(self.step);
-            self.rebuild(sort, false, timer)?;
+            self.rebuild(sort, false, Some(&mut *timer))?;
             self.neighbor.nbuilds += 1;
         } else {
             timer.stamp(Some(Section::Comm));

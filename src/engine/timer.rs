@@ -4,8 +4,12 @@
 //! every section).
 //!
 //! The stamps sit where `Verlet::run` puts LAMMPS's, so a user can read sablier's table against lmp's for the
-//! same deck: the distance check, pbc and the force clear are in Other there too. Seven clock reads a step cost
-//! ~0.2 us against ~600 us per step on the thesis box.
+//! same deck: the rebuild decision and pbc are in Other in both. Where the two programs do the work in different
+//! places, it lands in different sections: LAMMPS's force clear is in Other, sablier's in Pair (the pair pass
+//! clears as it packs); under `newton on` LAMMPS's reverse communication of ghost forces is Comm, sablier's
+//! summing of its ghost terms Pair; the contact history's hand-over at a rebuild is Modify in LAMMPS (fix
+//! NEIGH_HISTORY) and Neigh here. sablier's own runtime guard is in Other. About ten clock reads a step cost
+//! ~0.3 us against ~600 us per step on the thesis box.
 
 use std::time::Instant;
 
@@ -40,12 +44,6 @@ pub struct Timer {
     wall: [f64; 5],
 }
 
-impl Default for Timer {
-    fn default() -> Timer {
-        Timer::start()
-    }
-}
-
 impl Timer {
     /// All sections at zero, the clock running from now (LAMMPS's `timer->init()` before the loop).
     pub fn start() -> Timer {
@@ -72,16 +70,15 @@ impl Timer {
     }
 }
 
-/// CPU seconds used by the whole process so far, user and system, all threads (LAMMPS's `platform::cputime`,
-/// from `getrusage`), for the summary's "% CPU use". 0 if the system refuses.
+/// User CPU seconds of the whole process so far, all threads (LAMMPS 29Sep2021's `CPU_Time` in timer.cpp:
+/// `getrusage`'s user time only), for the summary's "% CPU use". 0 if the system refuses.
 pub fn process_cpu_seconds() -> f64 {
     // SAFETY: getrusage writes one rusage struct, which lives on this stack for the call.
     let mut ru: libc::rusage = unsafe { std::mem::zeroed() };
     if unsafe { libc::getrusage(libc::RUSAGE_SELF, &mut ru) } != 0 {
         return 0.0;
     }
-    let secs = |t: libc::timeval| t.tv_sec as f64 + 1.0e-6 * t.tv_usec as f64;
-    secs(ru.ru_utime) + secs(ru.ru_stime)
+    ru.ru_utime.tv_sec as f64 + 1.0e-6 * ru.ru_utime.tv_usec as f64
 }
 
 #[cfg(test)]
@@ -103,17 +100,18 @@ mod tests {
         assert!((t.all() - (t.wall(Section::Pair) + t.wall(Section::Output))).abs() < 1e-12);
     }
 
-    /// 50 ms of busy work on this thread show as at least 25 ms of CPU (Linux accounts in ticks of at most 10 ms).
+    /// Busy work shows as CPU time: 25 ms of it arrive within 10 s of wall time however loaded the machine
+    /// (Linux accounts in ticks of at most 10 ms), and never on a broken reading (always 0, or system time).
     #[test]
     fn cpu_time_counts_busy_work() {
         let (a, t0) = (process_cpu_seconds(), Instant::now());
         let mut x = 0u64;
-        while t0.elapsed().as_secs_f64() < 0.05 {
-            for k in 0..10_000u64 {
+        while process_cpu_seconds() - a < 0.025 {
+            assert!(t0.elapsed().as_secs_f64() < 10.0, "no user CPU time counted for 10 s of busy work");
+            for k in 0..100_000u64 {
                 x = x.wrapping_mul(6364136223846793005).wrapping_add(k);
             }
         }
         std::hint::black_box(x);
-        assert!(process_cpu_seconds() - a >= 0.025);
     }
 }

@@ -97,17 +97,22 @@ pub fn write_restart(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     if a.len() > 2 {
         return Err(DeckError::unsupported(format!("write_restart keyword {}", a.word(2))).at_word(2).with_help("fileper and nfile split a restart across MPI ranks; sablier runs on one"));
     }
-    let Some(sys) = it.sys.as_ref() else {
+    if it.sys.is_none() {
         return Err(DeckError::illegal("Write_restart command before simulation box is defined").at_word(0));
-    };
+    }
     // LAMMPS's write_restart runs lmp->init() first, Thermo::init with it.
     super::run::thermo_init(it);
     if a.word(1).contains('%') {
         return Err(DeckError::unsupported("restart file names with % (one file per MPI rank)").at_word(1));
     }
+    it.console.message("System init for write_restart ...\n");
+    if it.sys.as_ref().is_some_and(|s| crate::engine::comm::comm_cutoff(s) == 0.0) {
+        super::run::warn_no_ghosts(it);
+    }
     if it.check_only() {
         return Ok(());
     }
+    let Some(sys) = it.sys.as_ref() else { return Ok(()) };
     let name = file_for_step(a.word(1), sys.step, false);
     write(it, Path::new(&name), None).map_err(|e| DeckError::illegal(e.to_string()).at_word(1))
 }

@@ -74,6 +74,10 @@ pub fn run_command(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
         return Err(DeckError::illegal("Run command before simulation box is defined").at_word(0));
     }
     let RunArgs { n, start, stop } = parse_run(it, a)?;
+    // Pair::init's order: the coefficients are checked before the style's ghost-velocity requirement.
+    if let Some(pair) = it.sys.as_ref().and_then(|s| s.pair.as_ref()) {
+        pair.check_all_set().map_err(|e| DeckError::illegal(e.to_string()).at_word(0))?;
+    }
     if it.pair_style.is_some() && !it.comm_vel {
         return Err(DeckError::illegal("Pair granular requires ghost atoms store velocity").at_word(0).with_help("add `comm_modify vel yes` before the run"));
     }
@@ -178,7 +182,7 @@ fn run_steps(it: &mut Interpreter, n: i64, start: Option<i64>, stop: Option<i64>
     // Without a pair style there is no neighbor cutoff to size the sort bins by: LAMMPS turns sorting off for
     // good (`Atom::setup_sort_bins`) and says so once the run's setup starts.
     let no_sort_bins = it.sys.as_mut().is_some_and(|s| {
-        let off = s.pair.is_none() && s.sort.every > 0 && s.sort.user_binsize <= 0.0;
+        let off = s.lammps_cutneighmax() == 0.0 && s.sort.every > 0 && s.sort.user_binsize <= 0.0;
         if off {
             s.sort.every = 0;
         }
@@ -188,6 +192,10 @@ fn run_steps(it: &mut Interpreter, n: i64, start: Option<i64>, stop: Option<i64>
     let newton = !it.plan.newton_pair_off;
     if let Some(s) = it.sys.as_mut() {
         s.neighbor.newton = newton;
+    }
+    // Verlet::init, first in lmp->init(). pair_style granular counts: its constructor adds a (dummy) history fix.
+    if it.sys.as_ref().is_some_and(|s| s.fixes.is_empty() && s.pair.is_none()) {
+        it.warn("No fixes defined, atoms won't move");
     }
     let mixed = it.sys.as_mut().map(|s| if resume { s.setup_resume() } else { s.setup() }).transpose().map_err(|e| DeckError::runtime(e.to_string()))?.unwrap_or_default();
     warn_mixed(it, &mixed);
@@ -209,14 +217,15 @@ fn run_steps(it: &mut Interpreter, n: i64, start: Option<i64>, stop: Option<i64>
         it.warn("No pairwise cutoff or binsize set. Atom sorting therefore disabled.");
     }
     // Comm::get_comm_cutoff at the setup: the ghost cutoff is the larger of comm_modify's and the neighbor's.
-    let cutoffs = it.sys.as_ref().map(|s| (s.neighbor.settings.ghost_cutoff, s.neighbor.comm_cutoff()));
+    let cutoffs = it.sys.as_ref().map(|s| (s.neighbor.settings.ghost_cutoff, crate::engine::comm::comm_cutoff(s)));
     if let Some((user, cut)) = cutoffs {
         if user > 0.0 && cut > user {
             it.warn(format!("Communication cutoff adjusted to {}", crate::formats::cfmt::shortest(cut)));
         }
-        // CommBrick::setup (at the run's setup; LAMMPS repeats it at each re-neighboring of a shrink-wrapped box).
+        // CommBrick::setup at the run's setup (LAMMPS repeats it at each re-neighboring of a shrink-wrapped box,
+        // which sablier does not).
         if cut == 0.0 {
-            it.warn("Communication cutoff is 0.0. No ghost atoms will be generated. Atoms may get lost.");
+            warn_no_ghosts(it);
         }
     }
     // Thermo::init (lmp->init() of the run): the style decides which of its computes formulas may read.
@@ -268,7 +277,8 @@ fn run_steps(it: &mut Interpreter, n: i64, start: Option<i64>, stop: Option<i64>
         timer.stamp(Some(Section::Modify));
         let rebuilt = sys.neighbor_step(&mut timer).map_err(rebuild_error)?;
         sys.pair_forces(false, virial);
-        timer.stamp(Some(Section::Pair));
+        // Without a pair style LAMMPS stamps no Pair (its force clear is in Other; sablier clears in the pair pass).
+        timer.stamp(sys.pair.is_some().then_some(Section::Pair));
         sys.post_force(false).map_err(|e| DeckError::runtime(e.to_string()))?;
         sys.final_integrate();
         timer.stamp(Some(Section::Modify));
@@ -309,6 +319,12 @@ fn run_steps(it: &mut Interpreter, n: i64, start: Option<i64>, stop: Option<i64>
     finish_run(it, t0, n, &timer, cpu0)
 }
 
+/// LAMMPS's warning from `CommBrick::setup` (at a run's setup, write_data, write_restart) when its
+/// communication cutoff is 0: no pair style and no `comm_modify cutoff`.
+pub fn warn_no_ghosts(it: &mut Interpreter) {
+    it.warn("Communication cutoff is 0.0. No ghost atoms will be generated. Atoms may get lost.");
+}
+
 /// Whether this step's force pass tallies the virial (LAMMPS's `vflag`): at the steps where something may read
 /// the pressure, as LAMMPS adds them to its pressure computes' lists: thermo output (every N and the run's
 /// last step) and `fix print`; and where a restart is written, since a resumed run starts with a thermo line.
@@ -343,10 +359,10 @@ fn finish_run(it: &mut Interpreter, t0: Instant, n: i64, timer: &Timer, cpu0: f6
         threads: crate::engine::pool::pool().threads(),
         steps: n,
         natoms: sys.atoms.len(),
-        units: sys.units.name,
+        performance: sys.units.performance,
         dt: sys.dt,
         timer,
-        nghost: sys.neighbor.ghost_count(&sys.domain),
+        nghost: crate::engine::comm::ghost_count(sys),
         // LAMMPS's list statistics: pairs through periodic images count once per side, as its ghosts do.
         neighbors: sys.neighbor.list.len(),
         builds: sys.neighbor.nbuilds,

@@ -6,6 +6,7 @@
 //! "1 0 0 0 0 0 0 0 0 0" (its single value in the first bin). sablier's threads stand where LAMMPS's OpenMP
 //! threads do (`Loop time ... on N procs` counts tasks times threads, as LAMMPS does).
 
+use crate::engine::system::Performance;
 use crate::engine::timer::{Section, Timer};
 use crate::formats::cfmt;
 
@@ -17,7 +18,8 @@ pub struct RunSummary<'a> {
     pub threads: usize,
     pub steps: i64,
     pub natoms: usize,
-    pub units: &'a str,
+    /// The unit system's speed line, if LAMMPS prints one for it.
+    pub performance: Option<Performance>,
     pub dt: f64,
     pub timer: &'a Timer,
     pub nghost: usize,
@@ -28,18 +30,23 @@ pub struct RunSummary<'a> {
     pub dangerous: Option<u64>,
 }
 
+/// One printf conversion; the specifications are this module's own, all valid.
 fn f(spec: &str, v: f64) -> String {
-    cfmt::format_f64(spec, v).unwrap_or_default()
+    cfmt::format_f64(spec, v).expect("a valid conversion")
 }
 
-/// LAMMPS 2021's {fmt} `{:11.6}` of a count: `%#11.6g` (trailing zeros kept: 10625.0, 2607.00), except that
-/// zero comes out one column wider ("0.00000" in 12; lmp prints `Nghost:         0.00000` for an empty box).
+/// The {fmt} 7.1.3 bundled with LAMMPS 2021 writing a count as `{:11.6}`: mostly `%#11.6g` (6 significant
+/// digits, trailing zeros kept: 10625.0, 2607.00, 1.00000e+06), except on its branch for a value whose digits
+/// all lie before the point (zero and the six-digit integers), which writes one trailing zero ("100000.0",
+/// "0.00000") and leaves the point out of the padding width: those come out in 12 columns (lmp: `Nghost:
+/// 0.00000` with 9 spaces, `Nlocal:        100000.0`).
 fn count_field(v: f64) -> String {
-    let s = f("%#11.6g", v);
     if v == 0.0 {
-        format!(" {s}")
+        format!("{:>12}", "0.00000")
+    } else if (1.0e5..1.0e6).contains(&v) && v.fract() == 0.0 {
+        format!("{:>12}", format!("{v:.1}"))
     } else {
-        s
+        f("%#11.6g", v)
     }
 }
 
@@ -49,7 +56,7 @@ impl RunSummary<'_> {
         let ntasks = self.threads.max(1);
         out += &format!("Loop time of {} on {} procs for {} steps with {} atoms\n\n", cfmt::g(self.loop_wall, 6), ntasks, self.steps, self.natoms);
         // Gromacs/NAMD-style speed for the unit systems LAMMPS gives one (lj here; si has none).
-        if self.steps > 0 && self.dt != 0.0 && self.units == "lj" {
+        if let (Some(Performance::TauPerDay), true) = (self.performance, self.steps > 0 && self.dt != 0.0) {
             let t_step = self.loop_wall / self.steps as f64;
             let one_fs = 1.0;
             let tau_day = 24.0 * 3600.0 / t_step * self.dt / one_fs;
@@ -74,14 +81,18 @@ impl RunSummary<'_> {
             out += &format!("{label}:    {} ave {} max {} min\nHistogram: 1 0 0 0 0 0 0 0 0 0\n", count_field(v), f("%11.6g", v), f("%11.6g", v));
         }
         out += "\n";
-        // `{:.8}` in LAMMPS 2021's {fmt} keeps trailing zeros (1.0625000): %#.8g.
-        let ave = if self.natoms > 0 { f("%#.8g", self.neighbors as f64 / self.natoms as f64) } else { "0".to_string() };
+        // `{:.8g}` (an integer below 10^8 pairs), then `{:.8}`, which in LAMMPS 2021's {fmt} keeps trailing zeros
+        // (1.0625000): %#.8g; no average without atoms.
+        out += &format!("Total # of neighbors = {}\n", cfmt::g(self.neighbors as f64, 8));
+        if self.natoms > 0 {
+            out += &format!("Ave neighs/atom = {}\n", f("%#.8g", self.neighbors as f64 / self.natoms as f64));
+        }
         // Without `check yes` LAMMPS cannot tell dangerous builds; nothing follows the line.
         let danger = match self.dangerous {
             Some(n) => format!("Dangerous builds = {n}"),
             None => "Dangerous builds not checked".to_string(),
         };
-        out += &format!("Total # of neighbors = {}\nAve neighs/atom = {ave}\nNeighbor list builds = {}\n{danger}\n", self.neighbors, self.builds);
+        out += &format!("Neighbor list builds = {}\n{danger}\n", self.builds);
         out
     }
 }
@@ -95,14 +106,14 @@ mod tests {
     #[test]
     fn counts_print_as_lmp() {
         let timer = Timer::start();
-        let s = RunSummary { loop_wall: 0.434654, loop_cpu: 0.434654, threads: 1, steps: 200, natoms: 10625, units: "si", dt: 1e-4, timer: &timer, nghost: 2607, neighbors: 47569, builds: 0, dangerous: Some(0) };
+        let s = RunSummary { loop_wall: 0.434654, loop_cpu: 0.434654, threads: 1, steps: 200, natoms: 10625, performance: None, dt: 1e-4, timer: &timer, nghost: 2607, neighbors: 47569, builds: 0, dangerous: Some(0) };
         let t = s.text();
         assert!(t.starts_with("Loop time of 0.434654 on 1 procs for 200 steps with 10625 atoms\n\n100.0% CPU use with 1 MPI tasks x 1 OpenMP threads\n\nMPI task timing breakdown:\n"), "{t}");
         assert!(t.contains("\nNlocal:        10625.0 ave       10625 max       10625 min\nHistogram: 1 0 0 0 0 0 0 0 0 0\nNghost:        2607.00 ave        2607 max        2607 min\n"), "{t}");
         assert!(t.contains("\nNeighs:        47569.0 ave       47569 max       47569 min\nHistogram: 1 0 0 0 0 0 0 0 0 0\n\nTotal # of neighbors = 47569\nAve neighs/atom = 4.4770824\nNeighbor list builds = 0\nDangerous builds = 0\n"), "{t}");
         assert!(t.contains("\nPair    | 0          | 0          | 0          |   0.0 |  0.00\n"), "{t}");
         assert!(t.contains("\nOther   |            | 0.4347     |            |       |100.00\n"), "{t}");
-        let s = RunSummary { loop_wall: 4.695e-05, loop_cpu: 2.1e-05, threads: 1, steps: 100, natoms: 2, units: "lj", dt: 0.005, timer: &timer, nghost: 0, neighbors: 0, builds: 0, dangerous: Some(0) };
+        let s = RunSummary { loop_wall: 4.695e-05, loop_cpu: 2.1e-05, threads: 1, steps: 100, natoms: 2, performance: Some(Performance::TauPerDay), dt: 0.005, timer: &timer, nghost: 0, neighbors: 0, builds: 0, dangerous: Some(0) };
         let t = s.text();
         assert!(t.contains("\n\nPerformance: 920127795.527 tau/day, 2129925.453 timesteps/s\n44.7% CPU use"), "{t}");
         assert!(t.contains("\nNlocal:        2.00000 ave           2 max           2 min\n"), "{t}");
@@ -114,11 +125,25 @@ mod tests {
     #[test]
     fn large_counts_use_the_exponent() {
         let timer = Timer::start();
-        let s = RunSummary { loop_wall: 0.0, loop_cpu: 0.0, threads: 2, steps: 0, natoms: 1_000_000, units: "lj", dt: 0.005, timer: &timer, nghost: 0, neighbors: 0, builds: 0, dangerous: None };
+        let s = RunSummary { loop_wall: 0.0, loop_cpu: 0.0, threads: 2, steps: 0, natoms: 1_000_000, performance: Some(Performance::TauPerDay), dt: 0.005, timer: &timer, nghost: 0, neighbors: 0, builds: 0, dangerous: None };
         let t = s.text();
         assert!(t.contains("\nNlocal:    1.00000e+06 ave       1e+06 max       1e+06 min\n"), "{t}");
         assert!(t.starts_with("Loop time of 0 on 2 procs for 0 steps with 1000000 atoms\n\n0.0% CPU use with 1 MPI tasks x 2 OpenMP threads\n"), "{t}");
         assert!(!t.contains("Performance"), "no steps, no performance line");
         assert!(t.ends_with("Dangerous builds not checked\n"), "{t}");
+    }
+
+    /// {fmt}'s branch for values with all digits before the point, as lmp printed them (a 100x100x10 lattice,
+    /// and 123,000 neighbors), and an empty box: Nlocal 0 in 12 columns and no "Ave neighs/atom" line.
+    #[test]
+    fn six_digit_counts_and_empty_boxes_print_as_lmp() {
+        let timer = Timer::start();
+        let summary = |natoms, neighbors| RunSummary { loop_wall: 0.1, loop_cpu: 0.1, threads: 1, steps: 10, natoms, performance: None, dt: 1e-4, timer: &timer, nghost: 0, neighbors, builds: 0, dangerous: Some(0) }.text();
+        let t = summary(100_000, 123_000);
+        assert!(t.contains("\nNlocal:        100000.0 ave      100000 max      100000 min\n"), "{t}");
+        assert!(t.contains("\nNeighs:        123000.0 ave      123000 max      123000 min\n"), "{t}");
+        let t = summary(0, 0);
+        assert!(t.contains("\nNlocal:         0.00000 ave           0 max           0 min\n"), "{t}");
+        assert!(t.contains("\nTotal # of neighbors = 0\nNeighbor list builds = 0\n"), "{t}");
     }
 }

@@ -364,13 +364,17 @@ impl PairGranular {
     /// (geometric means, models copied from i-i when i-i and j-j agree) and returns the mixed
     /// pairs so the caller can warn. LAMMPS 29Sep2021 instead leaves the mixed models
     /// uninitialised (see lammps-subset.md, finding 2); we deliberately do not reproduce that.
-    pub fn init(&mut self) -> Result<Vec<MixedPair>, PairInitError> {
-        let n = self.ntypes;
-        for i in 1..=n {
-            if !self.is_explicit(i, i) {
-                return Err(PairInitError::NotAllSet);
-            }
+    /// `Pair::init`'s first test, before the style's own (`init_style`): every type's pair with itself set.
+    pub fn check_all_set(&self) -> Result<(), PairInitError> {
+        match (1..=self.ntypes).all(|i| self.is_explicit(i, i)) {
+            true => Ok(()),
+            false => Err(PairInitError::NotAllSet),
         }
+    }
+
+    pub fn init(&mut self) -> Result<Vec<MixedPair>, PairInitError> {
+        self.check_all_set()?;
+        let n = self.ntypes;
         let mut mixed = Vec::new();
         for i in 1..=n {
             for j in (i + 1)..=n {
