@@ -263,7 +263,8 @@ impl System {
                 FixKind::MoveVariable(m) => m.origin.index(&self.atoms, f.groupbit),
                 FixKind::MoveLinear(m) => m.origin.index(&self.atoms, f.groupbit),
                 FixKind::MoveWiggle(m) => m.origin.index(&self.atoms, f.groupbit),
-                FixKind::Gravity(_) | FixKind::WallGranRegion(_) | FixKind::Viscous(_) => {}
+                FixKind::Gravity(g) => g.refresh(&self.atoms, f.groupbit),
+                FixKind::WallGranRegion(_) | FixKind::Viscous(_) => {}
             }
         }
     }
