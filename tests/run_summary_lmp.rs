@@ -28,6 +28,10 @@ const EMPTY: &str = "units lj\natom_style sphere\nboundary p p p\nregion b block
 const LATTICE_100K: &str = "units lj\natom_style sphere\nboundary p p f\nlattice sc 1.0\nregion b block 0 100 0 100 0 10\ncreate_box 1 b\n\
                             create_atoms 1 box\nrun 0\n";
 
+/// `timer` settings (`${t}`): what the summary prints.
+const TIMED: &str = "units lj\natom_style sphere\nboundary p p f\nlattice sc 1.0\nregion b block 0 3 0 3 0 3\ncreate_box 1 b\n\
+                     create_atoms 1 box\nfix 1 all nve/sphere\ntimer ${t}\nrun 10\n";
+
 /// The summary lines of every run, the clock's numbers replaced by `#`, and the warnings without lmp's source
 /// location.
 fn summaries(deck: &str, vars: &[&str], prog: std::process::Command) -> Vec<String> {
@@ -38,9 +42,17 @@ fn summaries(deck: &str, vars: &[&str], prog: std::process::Command) -> Vec<Stri
     let mut out = Vec::new();
     let mut on = false;
     for l in String::from_utf8_lossy(&o.stdout).lines() {
+        if l.starts_with("New timer settings") {
+            out.push(l.to_string());
+            continue;
+        }
         if let Some(w) = l.strip_prefix("WARNING: ") {
             out.push(format!("WARNING: {}", w.split(" (src/").next().unwrap()));
             continue;
+        }
+        // Under `timer off` the summary starts at the statistics.
+        if l.starts_with("Loop time of ") || l.starts_with("Nlocal:") {
+            on = true;
         }
         if l.starts_with("Loop time of ") {
             on = true;
@@ -104,6 +116,12 @@ fn summaries_match_lmp() {
     assert_eq!(nghost(&none)[0], "Nghost:        91.0000 ave          91 max          91 min");
     let empty = same_as_lmp(EMPTY, &[]);
     assert!(!empty.iter().any(|l| l.starts_with("Ave neighs/atom")), "{empty:?}");
+    // `timer off`: no loop time, no table; `loop`: no table; `normal sync`: the Sync row; `loop nosync`.
+    for t in ["off", "loop", "normal sync", "loop nosync"] {
+        let lines = same_as_lmp(TIMED, &["-var", "t", t]);
+        assert_eq!(lines.iter().any(|l| l.starts_with("Loop time")), t != "off", "{t}: {lines:?}");
+        assert_eq!(lines.iter().any(|l| l.starts_with("Sync    |")), t == "normal sync", "{t}: {lines:?}");
+    }
     let big = same_as_lmp(LATTICE_100K, &[]);
     assert!(big.iter().any(|l| l == "Nlocal:        100000.0 ave      100000 max      100000 min"), "{big:?}");
 }

@@ -13,6 +13,35 @@
 
 use std::time::Instant;
 
+/// The `timer` command's settings (`Timer::modify_params`) that decide what the run summary reports: the loop
+/// time and CPU use from `loop` on, the breakdown by section from `normal` (the default) on; `sync` adds LAMMPS's
+/// Sync row (the time spent waiting at MPI barriers, none on one process).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Default)]
+pub enum TimerLevel {
+    Off,
+    Loop,
+    #[default]
+    Normal,
+}
+
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct TimerSettings {
+    pub level: TimerLevel,
+    pub sync: bool,
+}
+
+impl TimerSettings {
+    /// LAMMPS's words for the settings, as `New timer settings: style=... mode=...` prints them.
+    pub fn words(&self) -> (&'static str, &'static str) {
+        let style = match self.level {
+            TimerLevel::Off => "off",
+            TimerLevel::Loop => "loop",
+            TimerLevel::Normal => "normal",
+        };
+        (style, if self.sync { "sync" } else { "nosync" })
+    }
+}
+
 /// LAMMPS's timed sections, in the table's order.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Section {

@@ -87,6 +87,8 @@ pub struct Interpreter {
     pub boundary: [[Side; 2]; 3],
     pub atom_style: Option<String>,
     pub comm_vel: bool,
+    /// The `timer` command's settings (what the run summary prints).
+    pub timer: crate::engine::timer::TimerSettings,
     /// `atom_modify sort` given before the box exists.
     pub sort: crate::engine::sort::SpatialSort,
     pub sys: Option<System>,
@@ -150,6 +152,7 @@ impl Interpreter {
             boundary: [[Side::Periodic; 2]; 3],
             atom_style: None,
             comm_vel: false,
+            timer: Default::default(),
             sort: Default::default(),
             sys: None,
             regions: Vec::new(),

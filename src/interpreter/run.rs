@@ -362,6 +362,7 @@ fn finish_run(it: &mut Interpreter, t0: Instant, n: i64, timer: &Timer, cpu0: f6
         performance: sys.units.performance,
         dt: sys.dt,
         timer,
+        settings: it.timer,
         nghost: crate::engine::comm::ghost_count(sys),
         // LAMMPS's list statistics: pairs through periodic images count once per side, as its ghosts do.
         neighbors: sys.neighbor.list.len(),

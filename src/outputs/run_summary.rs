@@ -7,7 +7,7 @@
 //! threads do (`Loop time ... on N procs` counts tasks times threads, as LAMMPS does).
 
 use crate::engine::system::Performance;
-use crate::engine::timer::{Section, Timer};
+use crate::engine::timer::{Section, Timer, TimerLevel, TimerSettings};
 use crate::formats::cfmt;
 
 /// Everything the summary reports, gathered by the run loop.
@@ -22,6 +22,8 @@ pub struct RunSummary<'a> {
     pub performance: Option<Performance>,
     pub dt: f64,
     pub timer: &'a Timer,
+    /// The `timer` command's settings: which parts of the summary are printed.
+    pub settings: TimerSettings,
     pub nghost: usize,
     /// Pairs in the list (LAMMPS's half list).
     pub neighbors: usize,
@@ -53,47 +55,71 @@ fn count_field(v: f64) -> String {
 impl RunSummary<'_> {
     pub fn text(&self) -> String {
         let mut out = String::new();
+        if self.settings.level >= TimerLevel::Loop {
+            self.loop_lines(&mut out);
+        }
+        if self.settings.level >= TimerLevel::Normal {
+            self.breakdown(&mut out);
+        }
+        self.statistics(&mut out);
+        out
+    }
+
+    /// `Loop time`, the performance line and CPU use (`timer loop` and above).
+    fn loop_lines(&self, out: &mut String) {
         let ntasks = self.threads.max(1);
-        out += &format!("Loop time of {} on {} procs for {} steps with {} atoms\n\n", cfmt::g(self.loop_wall, 6), ntasks, self.steps, self.natoms);
+        *out += &format!("Loop time of {} on {} procs for {} steps with {} atoms\n\n", cfmt::g(self.loop_wall, 6), ntasks, self.steps, self.natoms);
         // Gromacs/NAMD-style speed for the unit systems LAMMPS gives one (lj here; si has none).
         if let (Some(Performance::TauPerDay), true) = (self.performance, self.steps > 0 && self.dt != 0.0) {
             let t_step = self.loop_wall / self.steps as f64;
             let one_fs = 1.0;
             let tau_day = 24.0 * 3600.0 / t_step * self.dt / one_fs;
-            out += &format!("Performance: {} tau/day, {} timesteps/s\n", f("%.3f", tau_day), f("%.3f", 1.0 / t_step));
+            *out += &format!("Performance: {} tau/day, {} timesteps/s\n", f("%.3f", tau_day), f("%.3f", 1.0 / t_step));
         }
         let cpu = if self.loop_wall > 0.0 { self.loop_cpu / self.loop_wall * 100.0 } else { self.loop_cpu };
-        out += &format!("{}% CPU use with 1 MPI tasks x {} OpenMP threads\n", f("%.1f", cpu), ntasks);
+        *out += &format!("{}% CPU use with 1 MPI tasks x {} OpenMP threads\n", f("%.1f", cpu), ntasks);
+    }
+
+    /// The timing breakdown by section (`timer normal`, the default), with LAMMPS's Sync row under `timer sync`.
+    fn breakdown(&self, out: &mut String) {
         // Shares of the loop time; a zero loop time counts as 1 s, as in LAMMPS (no division by zero).
         let total = if self.loop_wall == 0.0 { 1.0 } else { self.loop_wall };
-        out += "\nMPI task timing breakdown:\nSection |  min time  |  avg time  |  max time  |%varavg| %total\n";
-        out += "---------------------------------------------------------------\n";
-        for s in Section::ALL {
-            let t = self.timer.wall(s);
+        *out += "\nMPI task timing breakdown:\nSection |  min time  |  avg time  |  max time  |%varavg| %total\n";
+        *out += "---------------------------------------------------------------\n";
+        let row = |out: &mut String, label: &str, t: f64| {
             let g = f("%-10.5g", t);
-            out += &format!("{:<8}| {g} | {g} | {g} |{} |{}\n", s.label(), f("%6.1f", 0.0), f("%6.2f", t / total * 100.0));
+            *out += &format!("{label:<8}| {g} | {g} | {g} |{} |{}\n", f("%6.1f", 0.0), f("%6.2f", t / total * 100.0));
+        };
+        for s in Section::ALL {
+            row(out, s.label(), self.timer.wall(s));
+        }
+        if self.settings.sync {
+            row(out, "Sync", 0.0);
         }
         let other = self.loop_wall - self.timer.all();
-        out += &format!("Other   |            | {} |            |       |{}\n", f("%-10.4g", other), f("%6.2f", other / total * 100.0));
-        out += "\n";
+        *out += &format!("Other   |            | {} |            |       |{}\n", f("%-10.4g", other), f("%6.2f", other / total * 100.0));
+    }
+
+    /// The per-process statistics and the list summary (always printed).
+    fn statistics(&self, out: &mut String) {
+        *out += "\n";
         for (label, v) in [("Nlocal", self.natoms), ("Nghost", self.nghost), ("Neighs", self.neighbors)] {
             let v = v as f64;
-            out += &format!("{label}:    {} ave {} max {} min\nHistogram: 1 0 0 0 0 0 0 0 0 0\n", count_field(v), f("%11.6g", v), f("%11.6g", v));
+            *out += &format!("{label}:    {} ave {} max {} min\nHistogram: 1 0 0 0 0 0 0 0 0 0\n", count_field(v), f("%11.6g", v), f("%11.6g", v));
         }
-        out += "\n";
+        *out += "\n";
         // `{:.8g}` (an integer below 10^8 pairs), then `{:.8}`, which in LAMMPS 2021's {fmt} keeps trailing zeros
         // (1.0625000): %#.8g; no average without atoms.
-        out += &format!("Total # of neighbors = {}\n", cfmt::g(self.neighbors as f64, 8));
+        *out += &format!("Total # of neighbors = {}\n", cfmt::g(self.neighbors as f64, 8));
         if self.natoms > 0 {
-            out += &format!("Ave neighs/atom = {}\n", f("%#.8g", self.neighbors as f64 / self.natoms as f64));
+            *out += &format!("Ave neighs/atom = {}\n", f("%#.8g", self.neighbors as f64 / self.natoms as f64));
         }
         // Without `check yes` LAMMPS cannot tell dangerous builds; nothing follows the line.
         let danger = match self.dangerous {
             Some(n) => format!("Dangerous builds = {n}"),
             None => "Dangerous builds not checked".to_string(),
         };
-        out += &format!("Neighbor list builds = {}\n{danger}\n", self.builds);
-        out
+        *out += &format!("Neighbor list builds = {}\n{danger}\n", self.builds);
     }
 }
 
@@ -106,14 +132,14 @@ mod tests {
     #[test]
     fn counts_print_as_lmp() {
         let timer = Timer::start();
-        let s = RunSummary { loop_wall: 0.434654, loop_cpu: 0.434654, threads: 1, steps: 200, natoms: 10625, performance: None, dt: 1e-4, timer: &timer, nghost: 2607, neighbors: 47569, builds: 0, dangerous: Some(0) };
+        let s = RunSummary { loop_wall: 0.434654, loop_cpu: 0.434654, threads: 1, steps: 200, natoms: 10625, performance: None, dt: 1e-4, timer: &timer, settings: TimerSettings::default(), nghost: 2607, neighbors: 47569, builds: 0, dangerous: Some(0) };
         let t = s.text();
         assert!(t.starts_with("Loop time of 0.434654 on 1 procs for 200 steps with 10625 atoms\n\n100.0% CPU use with 1 MPI tasks x 1 OpenMP threads\n\nMPI task timing breakdown:\n"), "{t}");
         assert!(t.contains("\nNlocal:        10625.0 ave       10625 max       10625 min\nHistogram: 1 0 0 0 0 0 0 0 0 0\nNghost:        2607.00 ave        2607 max        2607 min\n"), "{t}");
         assert!(t.contains("\nNeighs:        47569.0 ave       47569 max       47569 min\nHistogram: 1 0 0 0 0 0 0 0 0 0\n\nTotal # of neighbors = 47569\nAve neighs/atom = 4.4770824\nNeighbor list builds = 0\nDangerous builds = 0\n"), "{t}");
         assert!(t.contains("\nPair    | 0          | 0          | 0          |   0.0 |  0.00\n"), "{t}");
         assert!(t.contains("\nOther   |            | 0.4347     |            |       |100.00\n"), "{t}");
-        let s = RunSummary { loop_wall: 4.695e-05, loop_cpu: 2.1e-05, threads: 1, steps: 100, natoms: 2, performance: Some(Performance::TauPerDay), dt: 0.005, timer: &timer, nghost: 0, neighbors: 0, builds: 0, dangerous: Some(0) };
+        let s = RunSummary { loop_wall: 4.695e-05, loop_cpu: 2.1e-05, threads: 1, steps: 100, natoms: 2, performance: Some(Performance::TauPerDay), dt: 0.005, timer: &timer, settings: TimerSettings::default(), nghost: 0, neighbors: 0, builds: 0, dangerous: Some(0) };
         let t = s.text();
         assert!(t.contains("\n\nPerformance: 920127795.527 tau/day, 2129925.453 timesteps/s\n44.7% CPU use"), "{t}");
         assert!(t.contains("\nNlocal:        2.00000 ave           2 max           2 min\n"), "{t}");
@@ -125,7 +151,7 @@ mod tests {
     #[test]
     fn large_counts_use_the_exponent() {
         let timer = Timer::start();
-        let s = RunSummary { loop_wall: 0.0, loop_cpu: 0.0, threads: 2, steps: 0, natoms: 1_000_000, performance: Some(Performance::TauPerDay), dt: 0.005, timer: &timer, nghost: 0, neighbors: 0, builds: 0, dangerous: None };
+        let s = RunSummary { loop_wall: 0.0, loop_cpu: 0.0, threads: 2, steps: 0, natoms: 1_000_000, performance: Some(Performance::TauPerDay), dt: 0.005, timer: &timer, settings: TimerSettings::default(), nghost: 0, neighbors: 0, builds: 0, dangerous: None };
         let t = s.text();
         assert!(t.contains("\nNlocal:    1.00000e+06 ave       1e+06 max       1e+06 min\n"), "{t}");
         assert!(t.starts_with("Loop time of 0 on 2 procs for 0 steps with 1000000 atoms\n\n0.0% CPU use with 1 MPI tasks x 2 OpenMP threads\n"), "{t}");
@@ -138,7 +164,7 @@ mod tests {
     #[test]
     fn six_digit_counts_and_empty_boxes_print_as_lmp() {
         let timer = Timer::start();
-        let summary = |natoms, neighbors| RunSummary { loop_wall: 0.1, loop_cpu: 0.1, threads: 1, steps: 10, natoms, performance: None, dt: 1e-4, timer: &timer, nghost: 0, neighbors, builds: 0, dangerous: Some(0) }.text();
+        let summary = |natoms, neighbors| RunSummary { loop_wall: 0.1, loop_cpu: 0.1, threads: 1, steps: 10, natoms, performance: None, dt: 1e-4, timer: &timer, settings: TimerSettings::default(), nghost: 0, neighbors, builds: 0, dangerous: Some(0) }.text();
         let t = summary(100_000, 123_000);
         assert!(t.contains("\nNlocal:        100000.0 ave      100000 max      100000 min\n"), "{t}");
         assert!(t.contains("\nNeighs:        123000.0 ave      123000 max      123000 min\n"), "{t}");

@@ -62,6 +62,7 @@ pub const COMMANDS: &[(&str, Handler)] = &[
     ("thermo", output::thermo),
     ("thermo_modify", output::thermo_modify),
     ("thermo_style", output::thermo_style),
+    ("timer", output::timer),
     ("timestep", setup::timestep),
     ("uncompute", compute::uncompute),
     ("undump", output::undump),

@@ -339,3 +339,27 @@ pub fn write_data(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
         .map_err(|e| DeckError::illegal(format!("Cannot open data file {}: {}", file, crate::interpreter::error::io_reason(&e))).at_word(1))?;
     Ok(())
 }
+
+/// `timer [off|loop|normal] [sync|nosync]` (`Timer::modify_params`): what the run summary reports, printed back as
+/// LAMMPS does. `full` (CPU time per section), `timeout` and `every` are not implemented.
+pub fn timer(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
+    use crate::engine::timer::TimerLevel;
+    let mut t = it.timer;
+    for i in 1..a.len() {
+        match a.word(i) {
+            "off" => t.level = TimerLevel::Off,
+            "loop" => t.level = TimerLevel::Loop,
+            "normal" => t.level = TimerLevel::Normal,
+            "nosync" => t.sync = false,
+            "sync" => t.sync = true,
+            "full" | "timeout" | "every" => {
+                return Err(DeckError::unsupported(format!("timer keyword {}", a.word(i))).at_word(i).with_help("sablier's timer has the levels off, loop and normal, and no timeout"));
+            }
+            _ => return Err(DeckError::illegal("Illegal timer command").at_word(i)),
+        }
+    }
+    it.timer = t;
+    let (style, mode) = t.words();
+    it.console.message(&format!("New timer settings: style={style}  mode={mode}  timeout=off\n"));
+    Ok(())
+}
