@@ -12,24 +12,23 @@ use crate::engine::{components, components_mut};
 /// dt, mass and radius, which change between runs or when atoms are reordered, never inside a step: the
 /// four divisions per atom and step they replace were most of this fix's time (perf, full box: 19 % of a step).
 ///
-/// Each factor is stored once per component (3n values), so that a half-kick is `v[c] += k[c] * f[c]` over the
-/// 3n components of a run of the group's atoms: a loop the compiler turns into 256-bit operations (AVX2, chosen
-/// at run time), the same multiply and add per component as LAMMPS's. Per atom and step that reads 32 bytes more
-/// than one pair of factors; measured on the box's relaxation (3,000 steps, alternating runs) the Modify section
-/// went from 0.078-0.084 to 0.063-0.065 ms per step and the step by -2.8 % on one thread, -4.6 % on two (min of 5;
-/// callgrind: 593 k -> 97 k instructions per step for initial_integrate, 474 k -> 66 k for final_integrate). The
-/// scalar loop (the group bit tested and nine scalar updates per atom) was bound by its instructions, not by
-/// memory.
+/// A half-kick runs over a run of the group's atoms as `v[c] += k[c/3] * f[c]` on its components: with AVX2 four
+/// atoms' twelve components are three 256-bit operations, each atom's factor spread over its three components by
+/// a permute (the same multiply and add per component as LAMMPS's). Measured on the box's relaxation (3,000 steps,
+/// alternating runs): the step -2.8 % on one thread, -4.6 % on two against the per-atom loop with its group-bit
+/// test (callgrind: 593 k -> 97 k instructions per step for initial_integrate, 474 k -> 66 k for final_integrate),
+/// with the factors then stored once per component; one factor per atom (32 bytes less read per atom and
+/// half-kick) then took the Modify section from 0.057 to 0.044 ms per step (3 alternating runs each): the passes
+/// right after the force pass wait on memory.
 #[derive(Clone, Debug, Default)]
 pub struct NveSphere {
-    /// `dtf / m` of each atom, three times.
+    /// `dtf / m` of each atom.
     kick: Vec<f64>,
-    /// `dtfrotate / (r² m)` of each atom, three times.
+    /// `dtfrotate / (r² m)` of each atom.
     spin: Vec<f64>,
     /// The timestep the factors were computed for (None before the first `refresh`).
     kick_dt: Option<f64>,
-    /// The group's atoms as index ranges [start, end), in storage order (after LAMMPS's spatial sort the grains
-    /// and the base spheres each come in long runs).
+    /// The group's atoms as index ranges (`runs::group_runs`).
     runs: Vec<(usize, usize)>,
     /// Thread shares with equal numbers of integrated atoms (the group may be a part of the atoms, e.g. all
     /// but the wall spheres at the bottom, which would leave one thread idle half the time).
@@ -44,16 +43,13 @@ impl NveSphere {
     /// calls it whenever their order, number, masses, radii or groups may have changed (run setup, sort, lost
     /// atoms).
     pub fn refresh(&mut self, atoms: &Atoms, groupbit: u32, dt: f64) {
-        let member = |i: usize| atoms.mask[i] & groupbit != 0;
-        self.shares = crate::engine::parallel::balanced_bounds(atoms.len(), member);
+        self.shares = crate::engine::parallel::balanced_bounds(atoms.len(), |i| atoms.mask[i] & groupbit != 0);
         let dtf = 0.5 * dt;
         let dtfrotate = dtf / INERTIA;
         self.kick.clear();
+        self.kick.extend(atoms.rmass.iter().map(|&m| dtf / m));
         self.spin.clear();
-        for (&m, &r) in atoms.rmass.iter().zip(&atoms.radius) {
-            self.kick.extend([dtf / m; 3]);
-            self.spin.extend([dtfrotate / (r * r * m); 3]);
-        }
+        self.spin.extend(atoms.rmass.iter().zip(&atoms.radius).map(|(&m, &r)| dtfrotate / (r * r * m)));
         self.kick_dt = Some(dt);
         self.runs = group_runs(&atoms.mask, groupbit);
     }
@@ -61,7 +57,7 @@ impl NveSphere {
     /// Recomputes the factors if `refresh` was not called for these atoms and dt (a safety net: the count and dt
     /// are checked, masses, radii and groups are the system's to report).
     fn ensure(&mut self, atoms: &Atoms, groupbit: u32, dt: f64) {
-        if self.kick.len() != 3 * atoms.len() || self.kick_dt != Some(dt) {
+        if self.kick.len() != atoms.len() || self.kick_dt != Some(dt) {
             self.refresh(atoms, groupbit, dt);
         }
     }
@@ -74,8 +70,9 @@ impl NveSphere {
         for_chunks3(x, v, omega, Some(&self.shares), |base, x, v, omega| {
             let (x, v, omega) = (components_mut(x), components_mut(v), components_mut(omega));
             for (s, e) in runs_within(runs, base, base + v.len() / 3) {
-                let (g, l) = (3 * s..3 * e, 3 * (s - base)..3 * (e - base));
-                kick_drift(&mut v[l.clone()], &f[g.clone()], &kick[g.clone()], &mut x[l.clone()], dt, &mut omega[l], &torque[g.clone()], &spin[g]);
+                let run = Run { f: &f[3 * s..3 * e], torque: &torque[3 * s..3 * e], kick: &kick[s..e], spin: &spin[s..e] };
+                let l = 3 * (s - base)..3 * (e - base);
+                half_kick::<true>(&run, &mut v[l.clone()], &mut omega[l.clone()], &mut x[l], dt);
             }
         });
     }
@@ -88,64 +85,72 @@ impl NveSphere {
         for_chunks2(v, omega, Some(&self.shares), |base, v, omega| {
             let (v, omega) = (components_mut(v), components_mut(omega));
             for (s, e) in runs_within(runs, base, base + v.len() / 3) {
-                let (g, l) = (3 * s..3 * e, 3 * (s - base)..3 * (e - base));
-                kick_only(&mut v[l.clone()], &f[g.clone()], &kick[g.clone()], &mut omega[l], &torque[g.clone()], &spin[g]);
+                let run = Run { f: &f[3 * s..3 * e], torque: &torque[3 * s..3 * e], kick: &kick[s..e], spin: &spin[s..e] };
+                let l = 3 * (s - base)..3 * (e - base);
+                half_kick::<false>(&run, &mut v[l.clone()], &mut omega[l], &mut [], dt);
             }
         });
     }
 }
 
-/// initial_integrate on the components of a run of atoms: v += kick f, x += dt v, omega += spin torque (LAMMPS's
-/// operations per component; components are independent, so their order is free).
-#[inline(always)]
-#[allow(clippy::too_many_arguments)]
-fn kick_drift_body(v: &mut [f64], f: &[f64], kick: &[f64], x: &mut [f64], dt: f64, omega: &mut [f64], torque: &[f64], spin: &[f64]) {
-    let n = v.len();
-    let (f, kick, x, omega, torque, spin) = (&f[..n], &kick[..n], &mut x[..n], &mut omega[..n], &torque[..n], &spin[..n]);
-    for c in 0..n {
-        v[c] += kick[c] * f[c];
-        x[c] += dt * v[c];
-        omega[c] += spin[c] * torque[c];
-    }
+/// What a half-kick of a run of atoms reads: their force and torque components and their two factors.
+struct Run<'a> {
+    f: &'a [f64],
+    torque: &'a [f64],
+    kick: &'a [f64],
+    spin: &'a [f64],
 }
 
-/// final_integrate on the components of a run of atoms: v += kick f, omega += spin torque.
-#[inline(always)]
-fn kick_body(v: &mut [f64], f: &[f64], kick: &[f64], omega: &mut [f64], torque: &[f64], spin: &[f64]) {
-    let n = v.len();
-    let (f, kick, omega, torque, spin) = (&f[..n], &kick[..n], &mut omega[..n], &torque[..n], &spin[..n]);
-    for c in 0..n {
-        v[c] += kick[c] * f[c];
-        omega[c] += spin[c] * torque[c];
-    }
-}
-
-#[allow(clippy::too_many_arguments)]
-fn kick_drift(v: &mut [f64], f: &[f64], kick: &[f64], x: &mut [f64], dt: f64, omega: &mut [f64], torque: &[f64], spin: &[f64]) {
+/// v += kick f and omega += spin torque on a run's components, then with `DRIFT` x += dt v (initial_integrate;
+/// without, final_integrate): LAMMPS's operations per component, whose order across components is free.
+fn half_kick<const DRIFT: bool>(run: &Run, v: &mut [f64], omega: &mut [f64], x: &mut [f64], dt: f64) {
+    let n = run.kick.len();
+    assert!(v.len() == 3 * n && omega.len() == 3 * n && run.f.len() == 3 * n && run.torque.len() == 3 * n && run.spin.len() == n && (!DRIFT || x.len() == 3 * n));
+    let mut done = 0;
     #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("avx2") {
-        #[target_feature(enable = "avx2")]
-        #[allow(clippy::too_many_arguments)]
-        unsafe fn wide(v: &mut [f64], f: &[f64], kick: &[f64], x: &mut [f64], dt: f64, omega: &mut [f64], torque: &[f64], spin: &[f64]) {
-            kick_drift_body(v, f, kick, x, dt, omega, torque, spin)
-        }
-        // SAFETY: the processor has AVX2 (tested just above).
-        return unsafe { wide(v, f, kick, x, dt, omega, torque, spin) };
+        // SAFETY: the processor has AVX2 (tested just above); the lengths are asserted above.
+        done = unsafe { half_kick_avx2::<DRIFT>(run, v, omega, x, dt) };
     }
-    kick_drift_body(v, f, kick, x, dt, omega, torque, spin)
+    for a in done..n {
+        for c in 3 * a..3 * a + 3 {
+            v[c] += run.kick[a] * run.f[c];
+            if DRIFT {
+                x[c] += dt * v[c];
+            }
+            omega[c] += run.spin[a] * run.torque[c];
+        }
+    }
 }
 
-fn kick_only(v: &mut [f64], f: &[f64], kick: &[f64], omega: &mut [f64], torque: &[f64], spin: &[f64]) {
-    #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") {
-        #[target_feature(enable = "avx2")]
-        unsafe fn wide(v: &mut [f64], f: &[f64], kick: &[f64], omega: &mut [f64], torque: &[f64], spin: &[f64]) {
-            kick_body(v, f, kick, omega, torque, spin)
+/// `half_kick` on the run's whole quads of atoms; returns how many atoms it did.
+///
+/// # Safety
+/// The processor must have AVX2; the slices must have the lengths `half_kick` asserts.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn half_kick_avx2<const DRIFT: bool>(run: &Run, v: &mut [f64], omega: &mut [f64], x: &mut [f64], dt: f64) -> usize {
+    use std::arch::x86_64::*;
+    let quads = run.kick.len() / 4 * 4;
+    let dtv = _mm256_set1_pd(dt);
+    // Four atoms' factors [k0 k1 k2 k3] over their twelve components: [k0 k0 k0 k1], [k1 k1 k2 k2], [k2 k3 k3 k3].
+    let spread = |k: __m256d| [_mm256_permute4x64_pd::<0x40>(k), _mm256_permute4x64_pd::<0xA5>(k), _mm256_permute4x64_pd::<0xFE>(k)];
+    for a in (0..quads).step_by(4) {
+        let (k, w) = (spread(_mm256_loadu_pd(run.kick.as_ptr().add(a))), spread(_mm256_loadu_pd(run.spin.as_ptr().add(a))));
+        for j in 0..3 {
+            let c = 3 * a + 4 * j;
+            let pv = v.as_mut_ptr().add(c);
+            let nv = _mm256_add_pd(_mm256_loadu_pd(pv), _mm256_mul_pd(k[j], _mm256_loadu_pd(run.f.as_ptr().add(c))));
+            _mm256_storeu_pd(pv, nv);
+            if DRIFT {
+                let px = x.as_mut_ptr().add(c);
+                _mm256_storeu_pd(px, _mm256_add_pd(_mm256_loadu_pd(px), _mm256_mul_pd(dtv, nv)));
+            }
+            let po = omega.as_mut_ptr().add(c);
+            _mm256_storeu_pd(po, _mm256_add_pd(_mm256_loadu_pd(po), _mm256_mul_pd(w[j], _mm256_loadu_pd(run.torque.as_ptr().add(c)))));
         }
-        // SAFETY: the processor has AVX2 (tested just above).
-        return unsafe { wide(v, f, kick, omega, torque, spin) };
     }
-    kick_body(v, f, kick, omega, torque, spin)
+    quads
 }
 
 #[cfg(test)]
