@@ -122,6 +122,33 @@ fn summaries_match_lmp() {
         assert_eq!(lines.iter().any(|l| l.starts_with("Loop time")), t != "off", "{t}: {lines:?}");
         assert_eq!(lines.iter().any(|l| l.starts_with("Sync    |")), t == "normal sync", "{t}: {lines:?}");
     }
+    // `timer timeout`: LAMMPS's time specs and their echo (0 skips every run, a day wraps in {:%H:%M:%S}, text
+    // it cannot read is off).
+    for t in ["timeout 0", "timeout 1:30 every 5", "timeout 2:00:05", "timeout abc", "timeout 90000"] {
+        same_as_lmp(TIMED, &["-var", "t", t]);
+    }
     let big = same_as_lmp(LATTICE_100K, &[]);
     assert!(big.iter().any(|l| l == "Nlocal:        100000.0 ave      100000 max      100000 min"), "{big:?}");
+}
+
+/// A run stopped by `timer timeout` (1 s, the clock read every 50 steps) ends early with LAMMPS's warning and a
+/// summary of the steps done; the next run is skipped and the deck goes on (lmp on the same deck, by hand: the
+/// same lines, another step count).
+#[test]
+fn timeout_stops_the_run_and_skips_the_next() {
+    let deck = "units lj\natom_style sphere\nboundary p p f\nlattice sc 1.0\nregion b block 0 30 0 30 0 30\ncreate_box 1 b\n\
+                create_atoms 1 box\nfix 1 all nve/sphere\nthermo 100\ntimer timeout 1 every 50\nrun 100000000\nprint after\nrun 10\nprint done\n";
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("deck.in"), deck).unwrap();
+    let t0 = std::time::Instant::now();
+    let o = run_in(sablier(), dir.path(), "deck.in", &[]);
+    let out = text(&o);
+    assert!(o.status.success(), "{out}");
+    assert!(t0.elapsed().as_secs_f64() < 60.0, "the run was not stopped");
+    assert!(out.contains("WARNING: Wall time limit reached"), "{out}");
+    let loops: Vec<&str> = out.lines().filter(|l| l.starts_with("Loop time of")).collect();
+    assert_eq!(loops.len(), 1, "the second run is skipped: {loops:?}");
+    let steps: i64 = loops[0].split_whitespace().nth(8).unwrap().parse().unwrap();
+    assert!(steps > 0 && steps < 100_000_000 && steps % 50 == 0, "stopped at a clock look: {steps}");
+    assert!(out.contains("\nafter\n") && out.contains("\ndone\n"), "{out}");
 }

@@ -13,9 +13,8 @@
 
 use std::time::Instant;
 
-/// The `timer` command's settings (`Timer::modify_params`) that decide what the run summary reports: the loop
-/// time and CPU use from `loop` on, the breakdown by section from `normal` (the default) on; `sync` adds LAMMPS's
-/// Sync row (the time spent waiting at MPI barriers, none on one process).
+/// The `timer` command's levels (`Timer::modify_params`), which decide what the run summary reports: the loop
+/// time and CPU use from `loop` on, the breakdown by section from `normal` (the default) on.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Default)]
 pub enum TimerLevel {
     Off,
@@ -24,13 +23,92 @@ pub enum TimerLevel {
     Normal,
 }
 
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+/// The `timer` command's settings: the level, `sync` (LAMMPS's Sync row, the time spent waiting at MPI barriers,
+/// none on one process) and the wall-time limit (`Timer::check_timeout`: looked at every `every` steps of a run,
+/// from the `every`-th; once reached, the run stops there with LAMMPS's warning and every later run is skipped).
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct TimerSettings {
     pub level: TimerLevel,
     pub sync: bool,
+    /// `timeout`: the wall time in seconds from the last `timer` command after which runs stop, LAMMPS's
+    /// `_timeout`: negative is off, 0 means reached (every later run is then skipped).
+    pub timeout: f64,
+    /// `every`: how many steps between two looks at the clock.
+    pub every: i64,
+    /// When the last `timer` command was read (`timeout_start`).
+    pub since: Option<std::time::Instant>,
+}
+
+impl Default for TimerSettings {
+    fn default() -> TimerSettings {
+        TimerSettings { level: TimerLevel::Normal, sync: false, timeout: -1.0, every: 10, since: None }
+    }
 }
 
 impl TimerSettings {
+    /// LAMMPS's `is_timeout`: the limit was reached (or set to 0), so runs are skipped.
+    pub fn timed_out(&self) -> bool {
+        self.timeout == 0.0
+    }
+
+    /// Seconds since the last `timer` command.
+    fn elapsed(&self) -> f64 {
+        self.since.map(|t| t.elapsed().as_secs_f64()).unwrap_or(0.0)
+    }
+
+    /// `Timer::check_timeout(i)` at the start of a run's i-th step (from 0), with `next` the run's next step to
+    /// look at the clock (`init_timeout`: `every`, or -1 without a timeout): whether the run stops here, and
+    /// whether it does because the limit was reached now (LAMMPS then warns "Wall time limit reached").
+    pub fn check(&mut self, i: i64, next: &mut i64) -> (bool, bool) {
+        if self.timeout == 0.0 {
+            return (true, false);
+        }
+        if *next != i {
+            return (false, false);
+        }
+        if self.elapsed() < self.timeout {
+            *next += self.every;
+            (false, false)
+        } else {
+            self.timeout = 0.0;
+            (true, true)
+        }
+    }
+
+    /// `init_timeout`: the first step of a run at which to look at the clock.
+    pub fn first_check(&self) -> i64 {
+        if self.timeout < 0.0 {
+            -1
+        } else {
+            self.every
+        }
+    }
+
+    /// `Timer::print_timeout`: the "  Walltime left : H:MM:SS.hh" line of a run's setup, with a timeout running.
+    pub fn walltime_left(&self) -> Option<String> {
+        if self.timeout <= 0.0 {
+            return None;
+        }
+        let left = self.timeout - self.elapsed();
+        // C's int conversions truncate toward zero.
+        let mut s = left as i64;
+        let hs = (100.0 * (left - s as f64)) as i64;
+        let seconds = s % 60;
+        s = (s - seconds) / 60;
+        let minutes = s % 60;
+        let hours = (s - minutes) / 60;
+        Some(format!("  Walltime left : {hours}:{minutes:02}:{seconds:02}.{hs:02}\n"))
+    }
+
+    /// The timeout as `New timer settings` prints it: `{:%H:%M:%S}` of the whole seconds, or "off".
+    pub fn timeout_words(&self) -> String {
+        if self.timeout < 0.0 {
+            return "off".to_string();
+        }
+        let t = self.timeout as i64;
+        format!("{:02}:{:02}:{:02}", (t / 3600) % 24, (t / 60) % 60, t % 60)
+    }
+
     /// LAMMPS's words for the settings, as `New timer settings: style=... mode=...` prints them.
     pub fn words(&self) -> (&'static str, &'static str) {
         let style = match self.level {

@@ -73,6 +73,10 @@ pub fn run_command(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     if it.sys.is_none() {
         return Err(DeckError::illegal("Run command before simulation box is defined").at_word(0));
     }
+    // Run::command: once the `timer timeout` wall time is reached, every run is skipped, its arguments unread.
+    if it.timer.timed_out() {
+        return Ok(());
+    }
     let RunArgs { n, start, stop } = parse_run(it, a)?;
     // Pair::init's order: the coefficients are checked before the style's ghost-velocity requirement.
     if let Some(pair) = it.sys.as_ref().and_then(|s| s.pair.as_ref()) {
@@ -213,6 +217,9 @@ fn run_steps(it: &mut Interpreter, n: i64, start: Option<i64>, stop: Option<i64>
         (s.units.name, s.dt)
     };
     it.console.screen_only(&format!("Setting up Verlet run ...\n  Unit style    : {}\n  Current step  : {}\n  Time step     : {}\n", units, step0, cfmt::g(dt, 6)));
+    if let Some(left) = it.timer.walltime_left() {
+        it.console.screen_only(&left);
+    }
     if no_sort_bins {
         it.warn("No pairwise cutoff or binsize set. Atom sorting therefore disabled.");
     }
@@ -255,7 +262,18 @@ fn run_steps(it: &mut Interpreter, n: i64, start: Option<i64>, stop: Option<i64>
     it.clock.started = Some(t0);
     let mut timer = Timer::start();
     let cpu0 = timer::process_cpu_seconds();
-    for _ in 0..n {
+    // `timer timeout`: the step at which the run next looks at the clock, and the steps done when it stops.
+    let mut next_check = it.timer.first_check();
+    let mut done = n;
+    for i in 0..n {
+        let (stop, reached) = it.timer.check(i, &mut next_check);
+        if reached {
+            it.warn("Wall time limit reached");
+        }
+        if stop {
+            done = i;
+            break;
+        }
         if let Some(s) = it.sys.as_mut() {
             s.step += 1;
         }
@@ -316,7 +334,7 @@ fn run_steps(it: &mut Interpreter, n: i64, start: Option<i64>, stop: Option<i64>
     if let Some(p) = progress {
         p.finish_and_clear();
     }
-    finish_run(it, t0, n, &timer, cpu0)
+    finish_run(it, t0, done, &timer, cpu0)
 }
 
 /// LAMMPS's warning from `CommBrick::setup` (at a run's setup, write_data, write_restart) when its

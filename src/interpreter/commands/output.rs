@@ -340,26 +340,63 @@ pub fn write_data(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     Ok(())
 }
 
-/// `timer [off|loop|normal] [sync|nosync]` (`Timer::modify_params`): what the run summary reports, printed back as
-/// LAMMPS does. `full` (CPU time per section), `timeout` and `every` are not implemented.
+/// `timer [off|loop|normal] [sync|nosync] [timeout T] [every N]` (`Timer::modify_params`): what the run summary
+/// reports, and a wall-time limit after which runs stop (`T` as LAMMPS's `timespec2seconds` reads it: SS, MM:SS or
+/// HH:MM:SS, `off`/`unlimited`, anything else off), printed back as LAMMPS does. `full` (CPU time per section) is
+/// not implemented.
 pub fn timer(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     use crate::engine::timer::TimerLevel;
     let mut t = it.timer;
-    for i in 1..a.len() {
+    let mut i = 1;
+    while i < a.len() {
         match a.word(i) {
             "off" => t.level = TimerLevel::Off,
             "loop" => t.level = TimerLevel::Loop,
             "normal" => t.level = TimerLevel::Normal,
             "nosync" => t.sync = false,
             "sync" => t.sync = true,
-            "full" | "timeout" | "every" => {
-                return Err(DeckError::unsupported(format!("timer keyword {}", a.word(i))).at_word(i).with_help("sablier's timer has the levels off, loop and normal, and no timeout"));
+            "timeout" if i + 1 < a.len() => {
+                i += 1;
+                t.timeout = timespec_seconds(a.word(i));
             }
+            "every" if i + 1 < a.len() => {
+                i += 1;
+                let n = a.int(i)?;
+                if n <= 0 {
+                    return Err(DeckError::illegal("Illegal timer command").at_word(i));
+                }
+                t.every = n;
+            }
+            "full" => return Err(DeckError::unsupported("timer keyword full").at_word(i).with_help("sablier's timer has the levels off, loop and normal")),
             _ => return Err(DeckError::illegal("Illegal timer command").at_word(i)),
         }
+        i += 1;
     }
+    t.since = Some(std::time::Instant::now());
     it.timer = t;
     let (style, mode) = t.words();
-    it.console.message(&format!("New timer settings: style={style}  mode={mode}  timeout=off\n"));
+    it.console.message(&format!("New timer settings: style={style}  mode={mode}  timeout={}\n", t.timeout_words()));
     Ok(())
+}
+
+/// `utils::timespec2seconds`: "off"/"unlimited" and unreadable text -1, else up to three integers split by ':'
+/// (SS, MM:SS, HH:MM:SS).
+fn timespec_seconds(spec: &str) -> f64 {
+    if spec == "off" || spec == "unlimited" {
+        return -1.0;
+    }
+    let mut vals = [0.0f64; 3];
+    let mut n = 0;
+    for part in spec.split(':').take(3) {
+        match part.trim().parse::<i64>().ok() {
+            Some(v) => vals[n] = v as f64,
+            None => return -1.0,
+        }
+        n += 1;
+    }
+    match n {
+        3 => (vals[0] * 60.0 + vals[1]) * 60.0 + vals[2],
+        2 => vals[0] * 60.0 + vals[1],
+        _ => vals[0],
+    }
 }
