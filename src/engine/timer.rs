@@ -36,7 +36,7 @@ pub struct TimerSettings {
     /// `every`: how many steps between two looks at the clock.
     pub every: i64,
     /// When the last `timer` command was read (`timeout_start`).
-    pub since: Option<std::time::Instant>,
+    pub since: Option<Instant>,
 }
 
 impl Default for TimerSettings {

@@ -106,9 +106,7 @@ pub fn write_restart(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
         return Err(DeckError::unsupported("restart file names with % (one file per MPI rank)").at_word(1));
     }
     it.console.message("System init for write_restart ...\n");
-    if it.sys.as_ref().is_some_and(|s| crate::engine::comm::comm_cutoff(s) == 0.0) {
-        super::run::warn_no_ghosts(it);
-    }
+    super::run::warn_if_no_ghosts(it);
     if it.check_only() {
         return Ok(());
     }

@@ -224,17 +224,13 @@ fn run_steps(it: &mut Interpreter, n: i64, start: Option<i64>, stop: Option<i64>
         it.warn("No pairwise cutoff or binsize set. Atom sorting therefore disabled.");
     }
     // Comm::get_comm_cutoff at the setup: the ghost cutoff is the larger of comm_modify's and the neighbor's.
-    let cutoffs = it.sys.as_ref().map(|s| (s.neighbor.settings.ghost_cutoff, crate::engine::comm::comm_cutoff(s)));
-    if let Some((user, cut)) = cutoffs {
-        if user > 0.0 && cut > user {
-            it.warn(format!("Communication cutoff adjusted to {}", crate::formats::cfmt::shortest(cut)));
-        }
-        // CommBrick::setup at the run's setup (LAMMPS repeats it at each re-neighboring of a shrink-wrapped box,
-        // which sablier does not).
-        if cut == 0.0 {
-            warn_no_ghosts(it);
-        }
+    let adjusted = it.sys.as_ref().map(|s| (s.neighbor.settings.ghost_cutoff, crate::engine::comm::comm_cutoff(s))).filter(|&(user, cut)| user > 0.0 && cut > user);
+    if let Some((_, cut)) = adjusted {
+        it.warn(format!("Communication cutoff adjusted to {}", crate::formats::cfmt::shortest(cut)));
     }
+    // CommBrick::setup at the run's setup (LAMMPS repeats it at each re-neighboring of a shrink-wrapped box, which
+    // sablier does not).
+    warn_if_no_ghosts(it);
     // Thermo::init (lmp->init() of the run): the style decides which of its computes formulas may read.
     if it.thermo.style_one {
         let vol = it.sys.as_ref().map(|s| s.domain.box_changes()).unwrap_or(false);
@@ -339,8 +335,10 @@ fn run_steps(it: &mut Interpreter, n: i64, start: Option<i64>, stop: Option<i64>
 
 /// LAMMPS's warning from `CommBrick::setup` (at a run's setup, write_data, write_restart) when its
 /// communication cutoff is 0: no pair style and no `comm_modify cutoff`.
-pub fn warn_no_ghosts(it: &mut Interpreter) {
-    it.warn("Communication cutoff is 0.0. No ghost atoms will be generated. Atoms may get lost.");
+pub fn warn_if_no_ghosts(it: &mut Interpreter) {
+    if it.sys.as_ref().is_some_and(|s| crate::engine::comm::comm_cutoff(s) == 0.0) {
+        it.warn("Communication cutoff is 0.0. No ghost atoms will be generated. Atoms may get lost.");
+    }
 }
 
 /// Whether this step's force pass tallies the virial (LAMMPS's `vflag`): at the steps where something may read

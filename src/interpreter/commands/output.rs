@@ -319,9 +319,7 @@ pub fn write_data(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     let step = it.sys.as_ref().map(|s| s.step).unwrap_or(0);
     let file = a.word(1).replacen('*', &step.to_string(), 1);
     it.console.message("System init for write_data ...\n");
-    if it.sys.as_ref().is_some_and(|s| crate::engine::comm::comm_cutoff(s) == 0.0) {
-        crate::interpreter::run::warn_no_ghosts(it);
-    }
+    crate::interpreter::run::warn_if_no_ghosts(it);
     if it.check_only() {
         return Ok(());
     }
