@@ -134,7 +134,7 @@ fn run(args: cli::RunArgs) -> ExitCode {
     };
     let result = it.run_file(&input);
     for name in it.unused_overrides() {
-        it.warn(format!("--override {} matched no variable command in the deck", name));
+        it.advise(format!("--override {} matched no variable command in the deck", name));
     }
     // LAMMPS ends an errored run at the ERROR and `Last command:` lines (MPI_Abort): no wall time after them.
     let (code, errored) = match result {

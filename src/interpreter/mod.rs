@@ -126,10 +126,40 @@ pub struct Interpreter {
     /// In check mode: every problem found, in deck order.
     pub problems: Vec<DeckError>,
     pub warnings: Vec<String>,
+    /// LAMMPS's limit on printed warnings (`thermo_modify warn`).
+    pub warn_cap: WarningCap,
     /// In check mode: jumps already taken once (file, line), so loops are walked once.
     jumps_taken: HashSet<(PathBuf, usize)>,
     pub plan: plan::PlanNotes,
     pub start_time: std::time::Instant,
+}
+
+/// LAMMPS's limit on warnings (`Error::warning`, `Thermo::lost_check`, `thermo_modify warn`): every warning is
+/// counted; past `maxwarn` of them (100 by default), or once a thermo line has seen more (`allwarn`), none is
+/// printed, and the next thermo line says so once. Kept across the whole input, as LAMMPS's `Error`.
+#[derive(Clone, Debug)]
+pub struct WarningCap {
+    pub numwarn: i64,
+    /// Negative: no warning is printed (`thermo_modify warn ignore`).
+    pub maxwarn: i64,
+    /// The count the last thermo line saw.
+    pub allwarn: i64,
+}
+
+impl Default for WarningCap {
+    fn default() -> Self {
+        WarningCap { numwarn: 0, maxwarn: 100, allwarn: 0 }
+    }
+}
+
+impl WarningCap {
+    /// Counts one warning and says whether LAMMPS prints it. With a limit of 0 (`thermo_modify warn always`)
+    /// LAMMPS 29Sep2021's test (more warnings than the limit) holds for every warning, so none is printed, the
+    /// opposite of what its documentation says: reproduced, and `thermo_modify` says so.
+    pub fn count(&mut self) -> bool {
+        self.numwarn += 1;
+        !(self.numwarn > self.maxwarn || self.allwarn > self.maxwarn || self.maxwarn < 0)
+    }
 }
 
 impl Interpreter {
@@ -176,6 +206,7 @@ impl Interpreter {
             cur: Current::default(),
             problems: Vec::new(),
             warnings: Vec::new(),
+            warn_cap: WarningCap::default(),
             jumps_taken: HashSet::new(),
             plan: plan::PlanNotes::default(),
             start_time: std::time::Instant::now(),
@@ -191,19 +222,54 @@ impl Interpreter {
         self.thermo.normflag(self.sys.as_ref().is_some_and(|s| s.units.name == "lj"))
     }
 
-    /// LAMMPS warning: to screen and log, remembered for `check`.
+    /// A LAMMPS warning (`Error::warning`): counted against LAMMPS's limit and, within it, printed to screen and
+    /// log; remembered for `check` either way.
     pub fn warn(&mut self, text: impl Into<String>) {
+        let t = text.into();
+        if self.warn_cap.count() {
+            self.console.warning(&t);
+        }
+        self.warnings.push(t);
+    }
+
+    /// sablier's own advice, printed as a warning (where a deck likely does not mean what LAMMPS does, or what
+    /// sablier did instead): LAMMPS prints nothing there, so it neither counts against LAMMPS's limit nor is
+    /// ever held back by it.
+    pub fn advise(&mut self, text: impl Into<String>) {
         let t = text.into();
         self.console.warning(&t);
         self.warnings.push(t);
     }
 
+    /// `advise` located at a word of the current command.
+    pub fn advise_at(&mut self, word: usize, text: impl Into<String>) {
+        let t = self.located(word, text.into());
+        self.advise(t);
+    }
+
+    /// `Thermo::lost_check`'s part on warnings, at every thermo line: once the count passes the limit, LAMMPS's
+    /// notice that later warnings will be suppressed (not itself a counted warning), and the count every later
+    /// warning is tested against.
+    pub fn thermo_warning_check(&mut self) {
+        let c = &mut self.warn_cap;
+        if c.maxwarn > 0 && !self.thermo.warned_cap && c.numwarn > c.maxwarn {
+            self.thermo.warned_cap = true;
+            let m = format!("Too many warnings: {} vs {}. All future warnings will be suppressed", c.numwarn, c.maxwarn);
+            self.console.warning(&m);
+        }
+        c.allwarn = c.numwarn.min(i32::MAX as i64);
+    }
+
     /// A warning located at a word of the current command.
     pub fn warn_at(&mut self, word: usize, text: impl Into<String>) {
-        let t = text.into();
-        let loc = self.word_location(word);
-        let where_ = loc.map(|l| format!(" ({}:{}:{})", l.file.display(), l.line, l.col)).unwrap_or_default();
-        self.warn(format!("{}{}", t, where_));
+        let t = self.located(word, text.into());
+        self.warn(t);
+    }
+
+    /// `text` followed by the file, line and column of a word of the current command.
+    fn located(&self, word: usize, text: String) -> String {
+        let where_ = self.word_location(word).map(|l| format!(" ({}:{}:{})", l.file.display(), l.line, l.col)).unwrap_or_default();
+        format!("{}{}", text, where_)
     }
 
     /// Runs a deck file to its end (or the first error).

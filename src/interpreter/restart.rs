@@ -305,7 +305,7 @@ pub fn restore_fix(it: &mut Interpreter, fix: &mut Fix) {
     if engine_restart::apply_fix_state(&mut fix.kind, &state.data, natoms) {
         it.console.message(&format!("Resetting peratom fix info from restart file:\n  fix style: {}, fix ID: {}\n", style, fix.id));
     } else {
-        it.warn(format!("fix {} ({}) does not match the state the restart file kept for it; it starts afresh", fix.id, style));
+        it.advise(format!("fix {} ({}) does not match the state the restart file kept for it; it starts afresh", fix.id, style));
     }
 }
 
@@ -341,7 +341,7 @@ pub fn take_resume(it: &mut Interpreter) -> bool {
         return true;
     }
     let why = if same { "its neighbor list does not cover the atoms" } else { "the neighbor settings differ from the ones it was written with" };
-    it.warn(format!("the restart file was written during a run, but {}: this run rebuilds the list and recomputes forces, so it is not bit-identical to the run that wrote it", why));
+    it.advise(format!("the restart file was written during a run, but {}: this run rebuilds the list and recomputes forces, so it is not bit-identical to the run that wrote it", why));
     false
 }
 

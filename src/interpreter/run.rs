@@ -132,7 +132,7 @@ fn warn_mixed(it: &mut Interpreter, mixed: &[crate::engine::contact::granular::M
     for m in mixed {
         let lines: Vec<String> = it.plan.pair_lines.iter().filter(|(a, b, _)| *a == m.j && *b == m.j || *a == m.i && *b == m.i).map(|(a, b, l)| format!("{}-{} at {}", a, b, l)).collect();
         let c = &m.coeff;
-        it.warn(format!(
+        it.advise(format!(
             "pair {}-{} is not set by any pair_coeff line (set: {}); `pair_coeff {} *` only sets j >= i. Resolved as current LAMMPS mixes it: kn={} eta_n={} kt={} x_gamma_t={} mu={} damping {}{} (geometric means of {}-{} and {}-{}). LAMMPS 29Sep2021 reads uninitialised memory for this pair (velocity damping without m_eff in practice), so its results for this deck are not reproducible; write `pair_coeff {} {} ...` explicitly",
             m.i,
             m.j,
@@ -290,6 +290,12 @@ fn run_steps(it: &mut Interpreter, n: i64, start: Option<i64>, stop: Option<i64>
         let sys = it.sys.as_mut().ok_or_else(|| DeckError::runtime("no box"))?;
         timer.stamp(Some(Section::Modify));
         let rebuilt = sys.neighbor_step(&mut timer).map_err(rebuild_error)?;
+        if rebuilt && sys.domain.box_changes() {
+            // LAMMPS resets a changing box and its communication (`Comm::setup`) at every re-neighboring, with
+            // the warning each time the cutoff is 0.
+            warn_if_no_ghosts(it);
+        }
+        let sys = it.sys.as_mut().ok_or_else(|| DeckError::runtime("no box"))?;
         sys.pair_forces(false, virial);
         // Without a pair style LAMMPS stamps no Pair (its force clear is in Other; sablier clears in the pair pass).
         timer.stamp(sys.pair.is_some().then_some(Section::Pair));
@@ -486,6 +492,10 @@ fn dump_error(it: &Interpreter, k: usize, e: crate::outputs::dump::DumpError) ->
 }
 
 fn thermo_line(it: &mut Interpreter) -> Result<(), DeckError> {
+    if it.sys.is_none() {
+        return Ok(());
+    }
+    it.thermo_warning_check();
     let Some(sys) = it.sys.as_ref() else { return Ok(()) };
     if sys.atoms.len() != sys.natoms_read {
         return Err(DeckError::runtime(format!("Lost atoms: original {} current {}", sys.natoms_read, sys.atoms.len()))
@@ -526,7 +536,7 @@ fn warn_overlaps(it: &mut Interpreter) {
     let excl = sys.neighbor.settings.exclude.clone();
     let skip = move |a: usize, b: usize| excl.iter().any(|&(p, q)| (p == a && q == b) || (p == b && q == a));
     if let Some(o) = crate::engine::create_atoms::overlaps(&sys.atoms, &sys.domain, 0.01, &skip) {
-        it.warn_at(
+        it.advise_at(
             0,
             format!(
                 "{} pair(s) of atoms overlap by more than 1% of the smaller diameter at the start of this run (worst: atoms {} and {}, {:.1}% of a diameter); the contact forces will push them apart violently. Space the lattice wider, set smaller diameters, or delete the overlapping atoms",

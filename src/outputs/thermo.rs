@@ -74,6 +74,9 @@ pub struct Thermo {
     pub format_column: Vec<(usize, String)>,
     /// A `thermo_modify` changed this style's settings (a new `thermo_style` then warns that they are lost).
     pub modified: bool,
+    /// This Thermo has said that later warnings will be suppressed (LAMMPS's `warnbefore`; a new thermo_style
+    /// is a new Thermo).
+    pub warned_cap: bool,
 }
 
 impl Default for Thermo {
@@ -88,6 +91,7 @@ impl Default for Thermo {
             format_line: None,
             format_column: Vec::new(),
             modified: false,
+            warned_cap: false,
         }
     }
 }

@@ -53,7 +53,7 @@ pub fn create_box(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
         }
     }
     if it.atom_style.is_none() {
-        it.warn_at(0, "no atom_style before create_box: LAMMPS would use atom_style atomic and fail on this granular deck; assuming sphere");
+        it.advise_at(0, "no atom_style before create_box: LAMMPS would use atom_style atomic and fail on this granular deck; assuming sphere");
     }
     let domain = Domain::new(it.boundary, lo, hi);
     it.console.message(&format!("Created {}\n  1 by 1 by 1 MPI processor grid\n", box_text(&lo, &hi)));
@@ -278,7 +278,7 @@ pub fn create_atoms(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
             }
             match place::single_site(x, &domain) {
                 Some(x) => sites.push((x, 0)),
-                None => it.warn_at(3, format!("create_atoms single: the point ({}, {}, {}) is outside the box: no atom created", cfmt::g(x[0], 8), cfmt::g(x[1], 8), cfmt::g(x[2], 8))),
+                None => it.advise_at(3, format!("create_atoms single: the point ({}, {}, {}) is outside the box: no atom created", cfmt::g(x[0], 8), cfmt::g(x[1], 8), cfmt::g(x[2], 8))),
             }
         }
         Style::Random { n, seed, region } => {
@@ -323,7 +323,7 @@ pub fn create_atoms(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
             },
             _ => "no site falls inside the box".to_string(),
         };
-        it.warn_at(2, format!("create_atoms created no atom: {}", why));
+        it.advise_at(2, format!("create_atoms created no atom: {}", why));
     }
     if let Style::Lattice(_) = style {
         warn_periodic_misfit(it, &sites);
@@ -374,7 +374,7 @@ fn warn_periodic_misfit(it: &mut Interpreter, sites: &[(Vec3, usize)]) {
         }
     }
     for m in messages {
-        it.warn_at(0, format!("create_atoms: {}", m));
+        it.advise_at(0, format!("create_atoms: {}", m));
     }
 }
 

@@ -87,7 +87,7 @@ pub fn variable(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
             let expr = parse_formula(&text).map(Rc::new);
             if let Err(m) = &expr {
                 if it.check_only() {
-                    it.warn_at(3, format!("variable {}: {} (LAMMPS reports it only when the variable is used)", name, m));
+                    it.advise_at(3, format!("variable {}: {} (LAMMPS reports it only when the variable is used)", name, m));
                 }
             }
             let v = if style == "equal" { VarStyle::Equal { text, expr } } else { VarStyle::Atom { text, expr } };

@@ -244,6 +244,7 @@ pub fn thermo_style(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     it.thermo.format_line = None;
     it.thermo.format_column.clear();
     it.thermo.modified = false;
+    it.thermo.warned_cap = false;
     Ok(())
 }
 
@@ -290,7 +291,34 @@ pub fn thermo_modify(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
                 }
                 i += 2;
             }
-            "temp" | "press" | "lost/bond" | "warn" | "line" => return Err(DeckError::unsupported(format!("thermo_modify {}", a.word(i))).at_word(i)),
+            "warn" => {
+                if !a.has(i + 1) {
+                    return Err(DeckError::illegal("Illegal thermo_modify command").at_word(i));
+                }
+                let cap = &mut it.warn_cap;
+                match a.word(i + 1) {
+                    "ignore" => cap.maxwarn = -1,
+                    "always" => {
+                        cap.maxwarn = 0;
+                        it.advise_at(
+                            i + 1,
+                            "thermo_modify warn always: LAMMPS 29Sep2021 then prints no warning at all (every warning counts as past a limit of 0), not every warning as its documentation says; sablier does the same. `thermo_modify warn 1000000000` prints them all",
+                        );
+                    }
+                    "reset" => {
+                        cap.numwarn = 0;
+                        it.thermo.warned_cap = false;
+                    }
+                    "default" => {
+                        it.thermo.warned_cap = false;
+                        cap.numwarn = 0;
+                        cap.maxwarn = 100;
+                    }
+                    _ => cap.maxwarn = a.int(i + 1)?,
+                }
+                i += 2;
+            }
+            "temp" | "press" | "lost/bond" | "line" => return Err(DeckError::unsupported(format!("thermo_modify {}", a.word(i))).at_word(i)),
             _ => return Err(a.illegal(i)),
         }
     }

@@ -256,7 +256,7 @@ pub fn read_data(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
         return Err(DeckError::unsupported(format!("read_data keyword {}", a.word(2))).at_word(2));
     }
     if it.atom_style.is_none() {
-        it.warn_at(0, "no atom_style before read_data: LAMMPS would use atom_style atomic and fail on this granular deck; assuming sphere");
+        it.advise_at(0, "no atom_style before read_data: LAMMPS would use atom_style atomic and fail on this granular deck; assuming sphere");
     }
     let path = std::path::PathBuf::from(a.word(1));
     let d = data_file::read(&path).map_err(|e| {
@@ -593,7 +593,7 @@ pub fn region(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
         }
     }
     if r.volume() == Some(0.0) {
-        it.warn_at(2, format!("region {} has zero volume: only points lying exactly on it are inside it (a lattice plane that falls on it, or nothing)", r.id));
+        it.advise_at(2, format!("region {} has zero volume: only points lying exactly on it are inside it (a lattice plane that falls on it, or nothing)", r.id));
     }
     it.regions.push(r);
     Ok(())
