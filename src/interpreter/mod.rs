@@ -14,6 +14,9 @@ pub mod restart;
 pub mod run;
 pub mod signals;
 pub mod variables;
+pub mod warning_cap;
+
+pub use warning_cap::WarningCap;
 
 use std::collections::{HashMap, HashSet};
 use std::path::{Path, PathBuf};
@@ -132,34 +135,6 @@ pub struct Interpreter {
     jumps_taken: HashSet<(PathBuf, usize)>,
     pub plan: plan::PlanNotes,
     pub start_time: std::time::Instant,
-}
-
-/// LAMMPS's limit on warnings (`Error::warning`, `Thermo::lost_check`, `thermo_modify warn`): every warning is
-/// counted; past `maxwarn` of them (100 by default), or once a thermo line has seen more (`allwarn`), none is
-/// printed, and the next thermo line says so once. Kept across the whole input, as LAMMPS's `Error`.
-#[derive(Clone, Debug)]
-pub struct WarningCap {
-    pub numwarn: i64,
-    /// Negative: no warning is printed (`thermo_modify warn ignore`).
-    pub maxwarn: i64,
-    /// The count the last thermo line saw.
-    pub allwarn: i64,
-}
-
-impl Default for WarningCap {
-    fn default() -> Self {
-        WarningCap { numwarn: 0, maxwarn: 100, allwarn: 0 }
-    }
-}
-
-impl WarningCap {
-    /// Counts one warning and says whether LAMMPS prints it. With a limit of 0 (`thermo_modify warn always`)
-    /// LAMMPS 29Sep2021's test (more warnings than the limit) holds for every warning, so none is printed, the
-    /// opposite of what its documentation says: reproduced, and `thermo_modify` says so.
-    pub fn count(&mut self) -> bool {
-        self.numwarn += 1;
-        !(self.numwarn > self.maxwarn || self.allwarn > self.maxwarn || self.maxwarn < 0)
-    }
 }
 
 impl Interpreter {
