@@ -498,6 +498,17 @@ fn data_file_ending_at_its_atoms_keyword() {
 }
 
 #[test]
+fn data_file_with_velocities_before_atoms() {
+    // LAMMPS reads the sections in the file's order, and velocities need their atoms.
+    let d = DATA.replace("Atoms # sphere", "Velocities\n\n1 0 0 0 0 0 0\n2 0 0 0 0 0 0\n3 0 0 0 0 0 0\n\nAtoms # sphere");
+    fails(&deck("read_data vel.data\n"), &[("vel.data", &d)], Expect {
+        message: "Must read Atoms before Velocities",
+        file: "deck.in", line: 6, col: 11, word: "vel.data",
+        lmp: Lmp::Fails("Must read Atoms before Velocities"),
+    });
+}
+
+#[test]
 fn data_file_declares_more_atoms_than_it_has() {
     let d = DATA.replace("3 atoms", "4 atoms");
     fails(&deck("read_data count.data\n"), &[("count.data", &d)], Expect {

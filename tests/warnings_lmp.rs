@@ -82,3 +82,49 @@ fn warn_always_silences_lammps_warnings_and_sablier_says_so() {
     assert!(advice[0].contains("prints no warning at all") && advice[0].ends_with("(deck.in:11:20)"), "{}", advice[0]);
     assert_eq!(rest, l);
 }
+
+/// The warnings of `lmp->init()` outside a run and of reading data, against lmp's: image flags reset along each
+/// non-periodic axis (one warning per axis), failing shell commands in strerror's words, atoms integrated twice at
+/// write_data and write_restart, and `write_data noinit`, which skips the init (no message, no warnings, the box
+/// not shrink-wrapped again).
+#[test]
+fn init_and_read_data_warnings_match_lmp() {
+    if !lmp_available() {
+        return;
+    }
+    let data = "LAMMPS data file\n\n2 atoms\n1 atom types\n\n0 4 xlo xhi\n0 4 ylo yhi\n0 4 zlo zhi\n\nAtoms # sphere\n\n\
+                1 1 1 1 1 1 1 1 0 2\n2 1 1 1 3 3 3 0 1 -1\n";
+    let d = "units lj\natom_style sphere\nboundary f s m\nread_data d.data\nshell mkdir full\nshell mkdir full/inside\n\
+             shell rmdir full\nshell false\nvelocity all set 0.3 0 -1\nneighbor 0.3 bin\nfix 1 all nve/sphere\nrun 7\n\
+             write_data n1.data noinit\nfix 2 all nve/sphere\nwrite_data n2.data\nwrite_restart r.bin\n";
+    let run = |prog: std::process::Command| {
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::write(dir.path().join("d.data"), data).unwrap();
+        std::fs::write(dir.path().join("deck.in"), d).unwrap();
+        let o = run_in(prog, dir.path(), "deck.in", &[]);
+        assert!(o.status.success(), "{}", text(&o));
+        let lines: Vec<String> = String::from_utf8_lossy(&o.stdout)
+            .lines()
+            .filter(|l| l.starts_with("WARNING: ") || l.starts_with("System init"))
+            .map(|l| l.split(" (src/").next().unwrap().to_string())
+            .collect();
+        // The data file without its first line (the writer's name and version).
+        let noinit: Vec<String> = std::fs::read_to_string(dir.path().join("n1.data")).unwrap().lines().skip(1).map(String::from).collect();
+        (lines, noinit)
+    };
+    let (l, ln) = run(lmp());
+    let (s, sn) = run(sablier());
+    assert_eq!(s, l);
+    assert_eq!(sn, ln, "write_data noinit");
+    // What the deck is there to make lmp print (so that a changed deck cannot pass as agreement).
+    for w in [
+        "WARNING: Non-zero imageflag(s) in x direction for non-periodic boundary reset to zero",
+        "WARNING: Non-zero imageflag(s) in z direction for non-periodic boundary reset to zero",
+        "WARNING: Shell command 'rmdir' failed with error 'Directory not empty'",
+        "WARNING: Shell command returned with non-zero status",
+        "WARNING: One or more atoms are time integrated more than once",
+    ] {
+        assert!(l.iter().any(|x| x == w), "lmp did not print {w}: {l:?}");
+    }
+    assert_eq!(l.iter().filter(|x| x.starts_with("System init")).count(), 2, "{l:?}");
+}

@@ -125,6 +125,10 @@ pub fn parse(text: &str, file: &str) -> Result<DataFile, DataError> {
         while i < lines.len() && lines[i].trim().is_empty() {
             i += 1;
         }
+        // LAMMPS reads a section as it comes (`ReadData::command`), so velocities need their atoms first.
+        if name == "Velocities" && d.atoms.is_empty() && d.natoms > 0 {
+            return Err(err(at, "Must read Atoms before Velocities".into()));
+        }
         let expected = match name.as_str() {
             "Atoms" | "Velocities" => d.natoms,
             _ => return Err(err(at, format!("Unknown identifier in data file: {}", name))),

@@ -106,6 +106,7 @@ pub fn write_restart(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
         return Err(DeckError::unsupported("restart file names with % (one file per MPI rank)").at_word(1));
     }
     it.console.message("System init for write_restart ...\n");
+    super::run::warn_if_integrated_twice(it);
     super::run::warn_if_no_ghosts(it);
     if it.check_only() {
         return Ok(());
@@ -206,7 +207,8 @@ pub fn read_restart(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
         if it.plan.newton_pair_off {
             it.warn("Restart file used different newton pair setting, using input script value");
         } else {
-            it.warn("The restart file was written with newton pair off; this run uses newton on, LAMMPS's default (read_restart keeps the input script's setting): put `newton off` before read_restart to go on as the run that wrote it");
+            // LAMMPS says nothing here (it warns only when the script's setting is not the default).
+            it.advise("The restart file was written with newton pair off; this run uses newton on, LAMMPS's default (read_restart keeps the input script's setting): put `newton off` before read_restart to go on as the run that wrote it");
         }
     }
     // Bond: the file's value is taken, with a warning where the script had set another than the default.

@@ -203,15 +203,7 @@ fn run_steps(it: &mut Interpreter, n: i64, start: Option<i64>, stop: Option<i64>
     }
     let mixed = it.sys.as_mut().map(|s| if resume { s.setup_resume() } else { s.setup() }).transpose().map_err(|e| DeckError::runtime(e.to_string()))?.unwrap_or_default();
     warn_mixed(it, &mixed);
-    // LAMMPS's Modify::init, at every run: an atom in the groups of two integrating fixes (nve/sphere and a
-    // fix move on the same atoms) is moved twice per step, rarely what a deck means.
-    let twice = it.sys.as_ref().is_some_and(|s| {
-        let bits: Vec<u32> = s.fixes.iter().filter(|f| f.kind.integrates()).map(|f| f.groupbit).collect();
-        bits.len() > 1 && s.atoms.mask.iter().any(|&m| bits.iter().filter(|&&b| m & b != 0).count() > 1)
-    });
-    if twice {
-        it.warn("One or more atoms are time integrated more than once");
-    }
+    warn_if_integrated_twice(it);
     let (units, dt) = {
         let s = it.sys.as_ref().ok_or_else(|| DeckError::runtime("no box"))?;
         (s.units.name, s.dt)
@@ -228,8 +220,7 @@ fn run_steps(it: &mut Interpreter, n: i64, start: Option<i64>, stop: Option<i64>
     if let Some((_, cut)) = adjusted {
         it.warn(format!("Communication cutoff adjusted to {}", crate::formats::cfmt::shortest(cut)));
     }
-    // CommBrick::setup at the run's setup (LAMMPS repeats it at each re-neighboring of a shrink-wrapped box, which
-    // sablier does not).
+    // CommBrick::setup at the run's setup (repeated at each re-neighboring of a shrink-wrapped box, in the loop).
     warn_if_no_ghosts(it);
     // Thermo::init (lmp->init() of the run): the style decides which of its computes formulas may read.
     if it.thermo.style_one {
@@ -337,6 +328,19 @@ fn run_steps(it: &mut Interpreter, n: i64, start: Option<i64>, stop: Option<i64>
         p.finish_and_clear();
     }
     finish_run(it, t0, done, &timer, cpu0)
+}
+
+/// LAMMPS's warning from `Modify::init` (in `lmp->init()`: a run's setup, write_data, write_restart): an atom in
+/// the groups of two integrating fixes (nve/sphere and a fix move on the same atoms) is moved twice per step,
+/// rarely what a deck means.
+pub fn warn_if_integrated_twice(it: &mut Interpreter) {
+    let twice = it.sys.as_ref().is_some_and(|s| {
+        let bits: Vec<u32> = s.fixes.iter().filter(|f| f.kind.integrates()).map(|f| f.groupbit).collect();
+        bits.len() > 1 && s.atoms.mask.iter().any(|&m| bits.iter().filter(|&&b| m & b != 0).count() > 1)
+    });
+    if twice {
+        it.warn("One or more atoms are time integrated more than once");
+    }
 }
 
 /// LAMMPS's warning from `CommBrick::setup` (at a run's setup, write_data, write_restart) when its

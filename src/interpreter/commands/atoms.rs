@@ -284,7 +284,9 @@ pub fn displace_atoms(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     let lost = (0..sys.atoms.len()).filter(|&k| sys.domain.outside(&sys.atoms.x[k])).count();
     if lost > 0 {
         let n = sys.atoms.len();
-        it.warn_at(2, format!("Lost atoms via displace_atoms: original {} current {} ({} moved out through a fixed boundary; the next run stops with Lost atoms)", n, n - lost, lost));
+        // On one process LAMMPS keeps such atoms (its migration clamps them to the only processor) and says nothing
+        // until the next run stops with "Lost atoms": this is sablier's own note.
+        it.advise_at(2, format!("Lost atoms via displace_atoms: original {} current {} ({} moved out through a fixed boundary; the next run stops with Lost atoms)", n, n - lost, lost));
     }
     it.atoms_changed = true;
     Ok(())

@@ -280,7 +280,7 @@ pub fn shell(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
         let msg = match e.kind() {
             std::io::ErrorKind::AlreadyExists => "File exists".to_string(),
             std::io::ErrorKind::NotFound => "No such file or directory".to_string(),
-            _ => e.to_string(),
+            _ => os_message(&e),
         };
         it.warn(format!("Shell command '{}' failed with error '{}'", what, msg));
     };
@@ -339,8 +339,8 @@ pub fn shell(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
             let status = std::process::Command::new("sh").arg("-c").arg(cmd.join(" ")).status();
             match status {
                 Ok(s) if s.success() => {}
-                Ok(s) => it.warn(format!("Shell command returned with non-zero status {}", s.code().unwrap_or(-1))),
-                Err(e) => it.warn(format!("Shell command failed with error '{}'", e)),
+                Ok(_) => it.warn("Shell command returned with non-zero status"),
+                Err(e) => it.warn(format!("Shell command failed with error '{}'", os_message(&e))),
             }
         }
     }
@@ -370,4 +370,13 @@ pub fn echo(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
         _ => return Err(a.illegal(1)),
     };
     Ok(())
+}
+
+/// An I/O error as C's `strerror` words it, as LAMMPS prints it: Rust's text without its " (os error N)".
+fn os_message(e: &std::io::Error) -> String {
+    let t = e.to_string();
+    match t.find(" (os error ") {
+        Some(k) => t[..k].to_string(),
+        None => t,
+    }
 }

@@ -333,7 +333,8 @@ pub fn write_data(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
         return Err(DeckError::illegal("Write_data command before simulation box is defined").at_word(0));
     }
     // LAMMPS's write_data runs lmp->init() first (unless `noinit`), Thermo::init with it.
-    if !(2..a.len()).any(|k| a.word(k) == "noinit") {
+    let init = !(2..a.len()).any(|k| a.word(k) == "noinit");
+    if init {
         crate::interpreter::run::thermo_init(it);
     }
     let mut i = 2;
@@ -346,8 +347,11 @@ pub fn write_data(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     }
     let step = it.sys.as_ref().map(|s| s.step).unwrap_or(0);
     let file = a.word(1).replacen('*', &step.to_string(), 1);
-    it.console.message("System init for write_data ...\n");
-    crate::interpreter::run::warn_if_no_ghosts(it);
+    if init {
+        it.console.message("System init for write_data ...\n");
+        crate::interpreter::run::warn_if_integrated_twice(it);
+        crate::interpreter::run::warn_if_no_ghosts(it);
+    }
     if it.check_only() {
         return Ok(());
     }
@@ -355,10 +359,14 @@ pub fn write_data(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     // Atoms lost outside a run (displace_atoms through a fixed side only warns) leave LAMMPS's atom count
     // stale, and write_data refuses rather than write a header that disagrees with its body.
     // (sablier drops such atoms at the next re-neighboring; LAMMPS already has: they count as lost here.)
-    sys.domain.pbc(&mut sys.atoms);
-    let atoms = sys.atoms.clone();
-    sys.domain.reset_box(&atoms);
-    if sys.atoms.len() != sys.natoms_read || sys.atoms.x.iter().any(|x| sys.domain.outside(x)) {
+    // Without `noinit`, LAMMPS's init wraps the atoms and shrink-wraps the box first; with it, they are written as
+    // they are (`WriteData::command`).
+    if init {
+        sys.domain.pbc(&mut sys.atoms);
+        let atoms = sys.atoms.clone();
+        sys.domain.reset_box(&atoms);
+    }
+    if sys.atoms.len() != sys.natoms_read || init && sys.atoms.x.iter().any(|x| sys.domain.outside(x)) {
         return Err(DeckError::runtime("Atom count is inconsistent, cannot write data file").at_word(0));
     }
     crate::outputs::write_data::write(std::path::Path::new(&file), sys)

@@ -270,14 +270,15 @@ pub fn read_data(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     let hi = Vec3::new(d.hi[0], d.hi[1], d.hi[2]);
     let mut domain = Domain::new(it.boundary, lo, hi);
     let mut atoms = Atoms::default();
-    let mut reset_image = false;
+    // Per axis: some atom's image flag was reset (LAMMPS warns once per axis, `Atom::data_atoms`).
+    let mut reset_image = [false; 3];
     for row in &d.atoms {
         let mut x = Vec3::new(row.x[0], row.x[1], row.x[2]);
         let mut image = row.image;
         for k in 0..3 {
             if !domain.periodic(k) {
                 if image[k] != 0 {
-                    reset_image = true;
+                    reset_image[k] = true;
                     image[k] = 0;
                 }
                 if it.boundary[k][0] == Side::Fixed && x[k] < lo[k] || it.boundary[k][1] == Side::Fixed && x[k] >= hi[k] {
@@ -327,13 +328,16 @@ pub fn read_data(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
         msg += &format!("  reading velocities ...\n  {} velocities\n", d.velocities.len());
     }
     it.console.message(&msg);
-    if reset_image {
-        it.warn("Non-zero imageflag(s) in Atoms section of data file in non-periodic dimension(s) were reset to zero");
+    for (k, axis) in ["x", "y", "z"].iter().enumerate() {
+        if reset_image[k] {
+            it.warn(format!("Non-zero imageflag(s) in {} direction for non-periodic boundary reset to zero", axis));
+        }
     }
     if let (Some(hint), Some(style)) = (&d.style_hint, &it.atom_style) {
-        // LAMMPS's style_match compares only lengths when they are equal (a quirk we keep).
-        if hint.len() != style.len() {
-            it.warn("Atom style in data file differs from currently defined atom style");
+        // LAMMPS never says so for a sphere file: it reads the style from the header, cut at '#', before the
+        // Atoms line (`ReadData::header`), so the style it compares is empty. Said here as sablier's own note.
+        if hint != style {
+            it.advise(format!("the data file's Atoms section is marked '{}' but is read as atom_style {}", hint, style));
         }
     }
     let mut sys = System::new(it.units, atoms, domain, d.ntypes.max(1));
