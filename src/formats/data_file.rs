@@ -119,6 +119,8 @@ pub fn parse(text: &str, file: &str) -> Result<DataFile, DataError> {
     if d.natoms > 0 && d.ntypes == 0 {
         return Err(err(i, "Invalid atom type count 0".into()));
     }
+    // Whether the Atoms section has been read (LAMMPS's `atomflag`).
+    let mut atoms_read = false;
     while let Some((name, hint, at)) = section.take() {
         // Section body: skip one blank line, then rows until the next keyword or EOF.
         let mut rows: Vec<(usize, Vec<&str>)> = Vec::new();
@@ -126,7 +128,7 @@ pub fn parse(text: &str, file: &str) -> Result<DataFile, DataError> {
             i += 1;
         }
         // LAMMPS reads a section as it comes (`ReadData::command`), so velocities need their atoms first.
-        if name == "Velocities" && d.atoms.is_empty() && d.natoms > 0 {
+        if name == "Velocities" && !atoms_read {
             return Err(err(at, "Must read Atoms before Velocities".into()));
         }
         let expected = match name.as_str() {
@@ -153,6 +155,7 @@ pub fn parse(text: &str, file: &str) -> Result<DataFile, DataError> {
         }
         match name.as_str() {
             "Atoms" => {
+                atoms_read = true;
                 d.style_hint = hint;
                 let nw = rows.first().map(|r| r.1.len()).unwrap_or(7);
                 if nw != 7 && nw != 10 {

@@ -222,17 +222,11 @@ impl Interpreter {
         self.advise(t);
     }
 
-    /// `Thermo::lost_check`'s part on warnings, at every thermo line: once the count passes the limit, LAMMPS's
-    /// notice that later warnings will be suppressed (not itself a counted warning), and the count every later
-    /// warning is tested against.
+    /// `Thermo::lost_check`'s part on warnings, at every thermo line (`WarningCap::thermo_check`).
     pub fn thermo_warning_check(&mut self) {
-        let c = &mut self.warn_cap;
-        if c.maxwarn > 0 && !self.thermo.warned_cap && c.numwarn > c.maxwarn {
-            self.thermo.warned_cap = true;
-            let m = format!("Too many warnings: {} vs {}. All future warnings will be suppressed", c.numwarn, c.maxwarn);
+        if let Some(m) = self.warn_cap.thermo_check(&mut self.thermo.warned_cap) {
             self.console.warning(&m);
         }
-        c.allwarn = c.numwarn.min(i32::MAX as i64);
     }
 
     /// A warning located at a word of the current command.

@@ -12,9 +12,12 @@ pub struct WarningCap {
     pub allwarn: i64,
 }
 
+/// LAMMPS's default limit (`Error::maxwarn`).
+const DEFAULT_MAXWARN: i64 = 100;
+
 impl Default for WarningCap {
     fn default() -> Self {
-        WarningCap { numwarn: 0, maxwarn: 100, allwarn: 0 }
+        WarningCap { numwarn: 0, maxwarn: DEFAULT_MAXWARN, allwarn: 0 }
     }
 }
 
@@ -25,5 +28,29 @@ impl WarningCap {
     pub fn count(&mut self) -> bool {
         self.numwarn += 1;
         !(self.numwarn > self.maxwarn || self.allwarn > self.maxwarn || self.maxwarn < 0)
+    }
+
+    /// `thermo_modify warn reset`: the count starts again (the last thermo line's count still holds, as LAMMPS's
+    /// `allwarn`).
+    pub fn reset(&mut self) {
+        self.numwarn = 0;
+    }
+
+    /// `thermo_modify warn default`: the count starts again under the default limit.
+    pub fn restore_default(&mut self) {
+        self.numwarn = 0;
+        self.maxwarn = DEFAULT_MAXWARN;
+    }
+
+    /// `Thermo::lost_check`'s part on warnings, at every thermo line: the count later warnings are tested against,
+    /// and, once the count has passed the limit and this Thermo has not yet said so (`said`), LAMMPS's notice that
+    /// later warnings will be suppressed (not itself a counted warning).
+    pub fn thermo_check(&mut self, said: &mut bool) -> Option<String> {
+        let notice = (self.maxwarn > 0 && !*said && self.numwarn > self.maxwarn).then(|| {
+            *said = true;
+            format!("Too many warnings: {} vs {}. All future warnings will be suppressed", self.numwarn, self.maxwarn)
+        });
+        self.allwarn = self.numwarn.min(i32::MAX as i64);
+        notice
     }
 }

@@ -306,13 +306,12 @@ pub fn thermo_modify(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
                         );
                     }
                     "reset" => {
-                        cap.numwarn = 0;
+                        cap.reset();
                         it.thermo.warned_cap = false;
                     }
                     "default" => {
+                        cap.restore_default();
                         it.thermo.warned_cap = false;
-                        cap.numwarn = 0;
-                        cap.maxwarn = 100;
                     }
                     _ => cap.maxwarn = a.int(i + 1)?,
                 }
