@@ -120,12 +120,13 @@ fn cylinder_with_grains_sliding_on_a_rough_wall_is_bit_identical_on_one_and_two_
 }
 
 /// `SABLIER_KERNEL=lanes` (what the comparisons above run under CI) refuses, at the run, a pair model the lanes do
-/// not compute (`damping tsuji`), and runs one they do: the requirement is real, so a comparison with the scalar
-/// kernel that passes under it compared two kernels.
+/// not compute (a rolling model, which takes the serial general pass), and runs ones they do (the same law on
+/// lanes for every damping model): the requirement is real, so a comparison with the scalar kernel that passes
+/// under it compared two kernels.
 #[test]
 fn lanes_requirement_refuses_what_the_lanes_do_not_compute() {
     let dir = tempfile::tempdir().unwrap();
-    for (damping, ok) in [("tsuji", false), ("mass_velocity", true)] {
+    for (damping, ok) in [("mass_velocity rolling sds 100 1 0.1", false), ("tsuji", true), ("mass_velocity", true)] {
         let deck = format!(
             "units lj\natom_style sphere\nboundary p p p\nregion b block 0 4 0 4 0 4\ncreate_box 1 b\n\
              create_atoms 1 single 1 1 1\ncreate_atoms 1 single 1.9 1 1\nset type 1 diameter 1.0\nset type 1 density 1.0\n\

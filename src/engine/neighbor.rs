@@ -61,6 +61,8 @@ impl NeighborSettings {
 /// a pair not touching holds zero).
 pub type History = [f64; 3];
 
+pub use crate::engine::contact::model::{Extra, EXTRA_MAX};
+
 /// The half list in compressed rows: pairs of owner `i` are `start[i]..start[i+1]`.
 ///
 /// A pair inside the box (shift `NO_SHIFT`) is listed once and acts on both atoms. With `newton off` a pair
@@ -75,6 +77,12 @@ pub struct PairList {
     pub j: Vec<u32>,
     pub shift: Vec<u8>,
     pub history: Vec<History>,
+    /// History beyond the tangential three (rescale radius, rolling, twisting: `HistoryLayout`), one entry per
+    /// pair, in scenes whose model needs it; empty otherwise.
+    pub extra: Vec<Extra>,
+    /// The sign each `extra` slot takes when read from the partner's side, set at each run's setup from the
+    /// pair style's layout (`None`: the scene keeps no extra history).
+    pub extra_signs: Option<Extra>,
     pub touch: Vec<bool>,
     /// Image shift vectors for the current box (only periodic axes are non-zero).
     pub shifts: [Vec3; 27],
@@ -153,6 +161,15 @@ impl Ghosts {
 
 impl PairList {
     /// Records that the list indexes `n` atoms, after checking every row and partner against it.
+    /// Takes the pair style's history layout (at each run's setup): whether pairs keep `extra` slots, and how
+    /// they read from the partner's side.
+    pub fn set_layout(&mut self, layout: crate::engine::contact::model::HistoryLayout) {
+        self.extra_signs = (layout.extra_len() > 0).then(|| std::array::from_fn(|k| layout.extra_sign(k)));
+        if self.extra_signs.is_none() {
+            self.extra.clear();
+        }
+    }
+
     pub(crate) fn seal(&mut self, n: usize) {
         assert!(self.start.len() == n + 1 && self.j.iter().all(|&j| (j as usize) < n), "pair list does not index {n} atoms");
         self.owner.clear();
@@ -254,7 +271,15 @@ pub struct Neighbor {
     /// `newton` (pair) for the next build: LAMMPS's half/size/bin/newton list instead of newtoff.
     pub newton: bool,
     /// History taken by tags before the atoms were reordered (sort, lost atoms), for the next build.
-    stash: Option<HashMap<(i64, i64), (History, bool)>>,
+    stash: Option<HashMap<(i64, i64), Kept>>,
+}
+
+/// One pair's history taken by tags for the next build.
+#[derive(Clone, Copy, Debug)]
+struct Kept {
+    h: History,
+    x: Extra,
+    touch: bool,
 }
 
 impl Neighbor {
@@ -386,8 +411,10 @@ impl Neighbor {
         list.j.clear();
         list.shift.clear();
         list.history.clear();
+        list.extra.clear();
         list.touch.clear();
         list.start.push(0);
+        let signs = list.extra_signs;
         for (i, row) in rows.iter().enumerate() {
             for &(j, s) in row.iter() {
                 list.j.push(j);
@@ -396,14 +423,18 @@ impl Neighbor {
                 let tj = atoms.tag[j as usize];
                 // Keyed by the partner's tag only, as LAMMPS's fix neigh/history does: a pair keeps its
                 // history when one atom is wrapped across a periodic boundary and the image changes.
-                let (h, t) = if let Some(&(h, t)) = old.get(&(ti, tj)) {
-                    (h, t)
-                } else if let Some(&(h, t)) = old.get(&(tj, ti)) {
-                    ([-h[0], -h[1], -h[2]], t)
+                let (h, x, t) = if let Some(k) = old.get(&(ti, tj)) {
+                    (k.h, k.x, k.touch)
+                } else if let Some(k) = old.get(&(tj, ti)) {
+                    let sg = signs.unwrap_or([-1.0; EXTRA_MAX]);
+                    ([-k.h[0], -k.h[1], -k.h[2]], std::array::from_fn(|m| sg[m] * k.x[m]), k.touch)
                 } else {
-                    ([0.0; 3], false)
+                    ([0.0; 3], [0.0; EXTRA_MAX], false)
                 };
                 list.history.push(h);
+                if signs.is_some() {
+                    list.extra.push(x);
+                }
                 list.touch.push(t);
             }
             list.start.push(list.j.len());
@@ -455,7 +486,7 @@ impl Neighbor {
 
     /// The touching pairs' history by (tag i, tag j). When a pair touches through two images at once
     /// (a box shorter than two diameters) the first one in list order wins, like LAMMPS's first partner match.
-    fn collect_history(&self, atoms: &Atoms) -> HashMap<(i64, i64), (History, bool)> {
+    fn collect_history(&self, atoms: &Atoms) -> HashMap<(i64, i64), Kept> {
         let mut map = HashMap::default();
         let l = &self.list;
         if l.start.len() != atoms.len() + 1 {
@@ -465,7 +496,8 @@ impl Neighbor {
             for p in l.start[i]..l.start[i + 1] {
                 if l.touch[p] {
                     let j = l.j[p] as usize;
-                    map.entry((atoms.tag[i], atoms.tag[j])).or_insert((l.history[p], true));
+                    let x = l.extra.get(p).copied().unwrap_or([0.0; EXTRA_MAX]);
+                    map.entry((atoms.tag[i], atoms.tag[j])).or_insert(Kept { h: l.history[p], x, touch: true });
                 }
             }
         }

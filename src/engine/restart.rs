@@ -9,7 +9,8 @@
 //! LAMMPS recomputes instead (its doc: granular restarts are not exact).
 
 use super::atoms::Atoms;
-use super::contact::granular::{Damping, MixedPair, PairCoeff, PairGranular, Tangential};
+use super::contact::granular::{MixedPair, PairGranular};
+use super::contact::model::{ContactModel, Damping, Normal, Rolling, Tangential, Twisting, EXTRA_MAX};
 use super::domain::{Domain, Side};
 use super::fixes::move_origin::MoveOrigin;
 use super::fixes::FixKind;
@@ -98,21 +99,65 @@ fn decode_settings(d: &mut Decoder) -> Result<NeighborSettings, RestartError> {
     Ok(NeighborSettings { skin, every, delay, check, exclude, binsize, ghost_cutoff })
 }
 
-fn damping_code(x: Damping) -> u8 {
-    match x {
-        Damping::Velocity => 0,
-        Damping::MassVelocity => 1,
-        Damping::Viscoelastic => 2,
-        Damping::Tsuji => 3,
+/// Version 1-2 codes of the damping and tangential models (the Hooke models of those versions).
+fn damping_of_code(b: u8) -> Option<Damping> {
+    [Damping::Velocity, Damping::MassVelocity, Damping::Viscoelastic, Damping::Tsuji].get(b as usize).copied()
+}
+
+fn tangential_of_code(b: u8) -> Option<Tangential> {
+    [Tangential::NoHistory, Tangential::History, Tangential::ForceHistory].get(b as usize).copied()
+}
+
+/// A tangential model's word in a restart file: its keyword, or `force_history` for the path LAMMPS gives a
+/// linear_nohistory pair in a history scene.
+fn tangential_word(t: Tangential) -> &'static str {
+    match t {
+        Tangential::ForceHistory => "force_history",
+        t => t.name(),
     }
 }
 
-fn tangential_code(t: Tangential) -> u8 {
-    match t {
-        Tangential::NoHistory => 0,
-        Tangential::History => 1,
-        Tangential::ForceHistory => 2,
+/// Writes one pair model by its sub-models' names and its coefficients (version 3).
+fn encode_model(e: &mut Encoder, c: &ContactModel) {
+    e.str(c.normal.name());
+    e.str(c.damping.name());
+    e.str(tangential_word(c.tangential));
+    e.str(c.rolling.name());
+    e.str(c.twisting.name());
+    e.f64s(&[c.kn, c.eta_n, c.emod, c.poisson, c.coh, c.kt, c.x_gamma_t, c.mu]);
+    e.f64s(&c.roll);
+    e.f64s(&c.twist);
+    e.bool(c.limit_damping);
+}
+
+fn decode_model(d: &mut Decoder) -> Result<ContactModel, RestartError> {
+    let normal = d.str()?;
+    let normal = Normal::from_name(&normal).ok_or_else(|| d.corrupt(format!("normal model {normal}")))?;
+    let damping = d.str()?;
+    let damping = Damping::from_name(&damping).ok_or_else(|| d.corrupt(format!("damping model {damping}")))?;
+    let tang = d.str()?;
+    let tangential = if tang == "force_history" { Some(Tangential::ForceHistory) } else { Tangential::from_name(&tang) };
+    let tangential = tangential.ok_or_else(|| d.corrupt(format!("tangential model {tang}")))?;
+    let rolling = match d.str()?.as_str() {
+        "none" => Rolling::None,
+        "sds" => Rolling::Sds,
+        w => return Err(d.corrupt(format!("rolling model {w}"))),
+    };
+    let twisting = match d.str()?.as_str() {
+        "none" => Twisting::None,
+        "marshall" => Twisting::Marshall,
+        "sds" => Twisting::Sds,
+        w => return Err(d.corrupt(format!("twisting model {w}"))),
+    };
+    let mut v = [0.0; 8];
+    for x in v.iter_mut() {
+        *x = d.f64()?;
     }
+    let roll = d.f64_3()?;
+    let twist = d.f64_3()?;
+    let limit_damping = d.bool()?;
+    let [kn, eta_n, emod, poisson, coh, kt, x_gamma_t, mu] = v;
+    Ok(ContactModel { normal, kn, eta_n, emod, poisson, coh, damping, tangential, kt, x_gamma_t, mu, rolling, roll, twisting, twist, limit_damping })
 }
 
 /// Writes the whole engine state (everything but fixes, which `encode_fixes` writes).
@@ -176,10 +221,7 @@ pub fn encode_system(sys: &System, e: &mut Encoder) {
             for (i, j, c) in set {
                 e.u64(i as u64);
                 e.u64(j as u64);
-                e.f64s(&[c.kn, c.eta_n, c.kt, c.x_gamma_t, c.mu]);
-                e.u8(damping_code(c.damping));
-                e.u8(tangential_code(c.tangential));
-                e.bool(c.limit_damping);
+                encode_model(e, &c);
             }
         }
     }
@@ -215,6 +257,11 @@ pub fn encode_system(sys: &System, e: &mut Encoder) {
         vec3(e, s);
     }
     e.bool(l.newton);
+    // Version 3: the extra history slots (rescale radius, rolling, twisting) of scenes that keep them.
+    e.len(l.extra.len());
+    for (p, x) in l.extra.iter().enumerate() {
+        e.f64s(if l.touch[p] { x } else { &[0.0; EXTRA_MAX] });
+    }
     e.f64s(&sys.virial.0);
     e.bool(sys.virial_step.is_some());
     e.i64(sys.virial_step.unwrap_or(0));
@@ -313,22 +360,18 @@ pub fn decode_system(d: &mut Decoder) -> Result<(System, RunState), RestartError
             if i == 0 || j < i || j > ntypes {
                 return Err(d.corrupt(format!("pair coefficients for types {} {}", i, j)));
             }
-            let v = [d.f64()?, d.f64()?, d.f64()?, d.f64()?, d.f64()?];
-            let damping = match d.u8()? {
-                0 => Damping::Velocity,
-                1 => Damping::MassVelocity,
-                2 => Damping::Viscoelastic,
-                3 => Damping::Tsuji,
-                b => return Err(d.corrupt(format!("damping code {}", b))),
+            let c = if d.version >= 3 {
+                decode_model(d)?
+            } else {
+                let v = [d.f64()?, d.f64()?, d.f64()?, d.f64()?, d.f64()?];
+                let damping = d.u8()?;
+                let damping = damping_of_code(damping).ok_or_else(|| d.corrupt(format!("damping code {}", damping)))?;
+                let tangential = d.u8()?;
+                let tangential = tangential_of_code(tangential).ok_or_else(|| d.corrupt(format!("tangential code {}", tangential)))?;
+                let limit_damping = d.bool()?;
+                ContactModel::hooke(v[0], v[1], damping, tangential, v[2], v[3], v[4], limit_damping)
             };
-            let tangential = match d.u8()? {
-                0 => Tangential::NoHistory,
-                1 => Tangential::History,
-                2 => Tangential::ForceHistory,
-                b => return Err(d.corrupt(format!("tangential code {}", b))),
-            };
-            let limit_damping = d.bool()?;
-            p.set(i, j, PairCoeff { kn: v[0], eta_n: v[1], damping, tangential, kt: v[2], x_gamma_t: v[3], mu: v[4], limit_damping });
+            p.set(i, j, c);
         }
         sys.pair = Some(p);
     }
@@ -369,6 +412,19 @@ pub fn decode_system(d: &mut Decoder) -> Result<(System, RunState), RestartError
     }
     // Version 1 lists were all built as with `newton off`.
     list.newton = d.version >= 2 && d.bool()?;
+    if d.version >= 3 {
+        let nx = d.len(8 * EXTRA_MAX)?;
+        if nx != 0 && nx != list.j.len() {
+            return Err(d.corrupt(format!("{} extra history entries for {} pairs", nx, list.j.len())));
+        }
+        for p in 0..nx {
+            let mut x = [0.0; EXTRA_MAX];
+            for v in x.iter_mut() {
+                *v = d.f64()?;
+            }
+            list.extra.push(if list.touch[p] { x } else { [0.0; EXTRA_MAX] });
+        }
+    }
     check_list(d, &list, n)?;
     if !list.start.is_empty() {
         // `check_list` has checked rows and partners; the force loop relies on the recorded count.
@@ -418,7 +474,7 @@ pub fn fix_states(sys: &System) -> Vec<FixState> {
             FixKind::MoveVariable(m) => origin(&m.origin),
             FixKind::MoveLinear(m) => origin(&m.origin),
             FixKind::MoveWiggle(m) => origin(&m.origin),
-            FixKind::WallGranRegion(w) if w.model == super::fixes::WallModel::HookeHistory => {
+            FixKind::WallGranRegion(w) if w.model.keeps_history() => {
                 let (nc, walls, h) = w.history_state();
                 FixData::Wall { ncontact: nc.to_vec(), walls: walls.to_vec(), history: h.to_vec() }
             }
@@ -510,7 +566,7 @@ pub fn apply_fix_state(kind: &mut FixKind, data: &FixData, natoms: usize) -> boo
         (FixKind::MoveVariable(m), FixData::Move { entries, time_origin }) => m.origin = MoveOrigin::from_entries(entries.clone(), *time_origin),
         (FixKind::MoveLinear(m), FixData::Move { entries, time_origin }) => m.origin = MoveOrigin::from_entries(entries.clone(), *time_origin),
         (FixKind::MoveWiggle(m), FixData::Move { entries, time_origin }) => m.origin = MoveOrigin::from_entries(entries.clone(), *time_origin),
-        (FixKind::WallGranRegion(w), FixData::Wall { ncontact, walls, history }) if ncontact.len() == natoms && w.model == super::fixes::WallModel::HookeHistory => {
+        (FixKind::WallGranRegion(w), FixData::Wall { ncontact, walls, history }) if ncontact.len() == natoms && w.model.keeps_history() => {
             w.restore_history(ncontact.clone(), walls.clone(), history.clone())
         }
         _ => return false,
@@ -528,6 +584,7 @@ impl System {
             Some(p) => p.init()?,
             None => Vec::new(),
         };
+        self.neighbor.list.set_layout(self.pair.as_ref().map(|p| p.layout).unwrap_or_default());
         if self.fixes.iter().any(|f| matches!(f.kind, FixKind::NveSphere(_))) && self.atoms.radius.iter().any(|&r| r <= 0.0) {
             return Err(EngineError::NotExtended);
         }

@@ -171,6 +171,7 @@ impl System {
             Some(p) => p.init()?,
             None => Vec::new(),
         };
+        self.neighbor.list.set_layout(self.pair.as_ref().map(|p| p.layout).unwrap_or_default());
         if self.fixes.iter().any(|f| matches!(f.kind, FixKind::NveSphere(_))) {
             for i in 0..self.atoms.len() {
                 if self.atoms.radius[i] <= 0.0 {

@@ -15,7 +15,9 @@ pub const MAGIC: &[u8; 16] = b"SABLIER-RESTART\0";
 /// Version 2: the pair virial is its three diagonal components (version 1 had their sum) and the step that tallied
 /// it; the neighbor settings keep `neigh_modify binsize` and `comm_modify cutoff`; the pair list says whether it was
 /// built for `newton on`.
-pub const VERSION: u32 = 2;
+/// Version 3: pair models by sub-model names and coefficients (versions 1-2 stored the Hooke model's five
+/// coefficients by position), and the pair list's extra history slots.
+pub const VERSION: u32 = 3;
 /// The oldest version still read.
 pub const OLDEST: u32 = 1;
 

@@ -6,8 +6,8 @@
 use serde::Serialize;
 
 use crate::engine::contact::stability::{self, Analysis, Law, NormalDashpot, Side, TangentialDashpot};
-use crate::engine::contact::{Damping, PairCoeff, Tangential};
-use crate::engine::fixes::{FixKind, WallModel};
+use crate::engine::contact::{ContactModel, Damping, Normal, Tangential};
+use crate::engine::fixes::FixKind;
 use crate::engine::system::System;
 
 /// One contact kind of a scene, as `sablier check` reports it.
@@ -73,7 +73,7 @@ fn reference_speed(sys: &System, d: f64) -> f64 {
 }
 
 /// The pair law of `c` between `a` and `b` as `PairGranular::compute` evaluates it.
-fn pair_law(c: &PairCoeff, a: Side, b: Side) -> Law {
+fn pair_law(c: &ContactModel, a: Side, b: Side) -> Law {
     let meff = a.mass * b.mass / (a.mass + b.mass);
     let dashpot = match c.damping {
         Damping::Velocity => NormalDashpot::Linear(c.eta_n),
@@ -95,6 +95,11 @@ pub fn analyse(sys: &System) -> Vec<ContactReport> {
                 let (Some(ri), Some(rj)) = (reps[i], reps[j]) else { continue };
                 let Some(c) = pair.get(i, j) else { continue };
                 if sys.neighbor.settings.excluded(i, j) {
+                    continue;
+                }
+                // The damped-oscillator analysis is Hooke's; the other normal laws have no closed form (their
+                // collision is to be integrated numerically, not done yet): not analysed rather than misreported.
+                if c.normal != Normal::Hooke {
                     continue;
                 }
                 let (a, b) = (ri.side, rj.side);
@@ -123,7 +128,7 @@ pub fn analyse(sys: &System) -> Vec<ContactReport> {
             let law = Law {
                 kn: w.kn,
                 dashpot: NormalDashpot::Linear(a.mass * w.gamman),
-                kt: if w.model == WallModel::HookeHistory { w.kt } else { 0.0 },
+                kt: if w.model.keeps_history() { w.kt } else { 0.0 },
                 gamma_t: TangentialDashpot::Absolute(a.mass * w.gammat),
                 mu: w.xmu,
                 limit_damping: w.limit_damping,

@@ -3,7 +3,7 @@
 
 use serde::Serialize;
 
-use crate::engine::contact::{Damping, Tangential};
+use crate::engine::contact::{Damping, Normal, Rolling, Tangential, Twisting};
 use crate::engine::fixes::FixKind;
 use crate::engine::neighbor::NeighborSettings;
 
@@ -84,6 +84,7 @@ pub fn describe_run(it: &Interpreter, steps: i64) -> Option<RunPlan> {
                     Tangential::History => format!("tangential spring kt={} + dashpot x_gamma_t={} + Coulomb mu={}", c.kt, c.x_gamma_t, c.mu),
                     Tangential::ForceHistory => format!("tangential force history kt={} x_gamma_t={} mu={}", c.kt, c.x_gamma_t, c.mu),
                     Tangential::NoHistory => format!("tangential dashpot x_gamma_t={} capped by mu={}", c.x_gamma_t, c.mu),
+                    t => format!("tangential {} kt={} x_gamma_t={} mu={}", t.name(), c.kt, c.x_gamma_t, c.mu),
                 };
                 if c.mu > 0.0 {
                     any_friction = true;
@@ -93,8 +94,10 @@ pub fn describe_run(it: &Interpreter, steps: i64) -> Option<RunPlan> {
                 }
                 let terms = if excluded {
                     "excluded by neigh_modify exclude: never computed".to_string()
-                } else {
+                } else if c.normal == Normal::Hooke && c.rolling == Rolling::None && c.twisting == Twisting::None {
                     format!("hooke kn={} damping {}={}; {}", c.kn, damping, c.eta_n, tang)
+                } else {
+                    c.describe()
                 };
                 pairs.push(PairPlan { types: format!("{}-{}", i, j), source, terms });
             }

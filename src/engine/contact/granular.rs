@@ -8,6 +8,9 @@ use crate::engine::atoms::Atoms;
 use crate::engine::neighbor::{History, PairList, NO_SHIFT};
 use crate::engine::Vec3;
 
+use super::law::{self, Classic, ClassicCoeffs, ClassicGeometry, Coeffs, Geometry, HertzArm, Hist, Setting};
+use super::model::{ContactModel, Extra, HistoryLayout, Kinds, Normal, Rolling, Tangential, Twisting, EXTRA_MAX};
+
 /// Below this many atoms the parallel pass costs more in scheduling than it saves (the two-sphere
 /// probes); every test scene is above it, so the tests against lmp run the parallel pass.
 const PARALLEL_MIN_ATOMS: usize = 64;
@@ -44,6 +47,9 @@ pub struct ContactOut {
     pub(super) ti: [f64; 3],
     pub(super) tj: [f64; 3],
     pub(super) virial: [f64; 3],
+    /// Twisting and rolling torques (added to i, subtracted from j after `ti`/`tj`): only in `full` scenes.
+    pub(super) twist: [f64; 3],
+    pub(super) roll: [f64; 3],
 }
 
 /// The pair virial's diagonal, tallied as LAMMPS's `Pair::ev_tally_xyz` does with `newton off`: each owned atom
@@ -184,85 +190,30 @@ struct Share {
 #[repr(C, align(32))]
 pub struct Packed(pub [f64; 4]);
 
-/// `damping` keyword of pair_coeff.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
-pub enum Damping {
-    Velocity,
-    MassVelocity,
-    Viscoelastic,
-    Tsuji,
-}
-
-impl Damping {
-    /// `damping tsuji` reads the second hooke coefficient as a restitution coefficient `cor` and
-    /// stores Tsuji's damping ratio alpha(cor) in its place (`PairGranular::coeff`); this is that
-    /// polynomial, with LAMMPS's operation order (`square`, `cube`, `powint` of math_special.h).
-    pub fn tsuji_alpha(cor: f64) -> f64 {
-        let powint = |x: f64, n: u32| -> f64 {
-            if x == 0.0 {
-                return 0.0;
-            }
-            let (mut yy, mut ww, mut nn) = (1.0, x, n);
-            while nn != 0 {
-                if nn & 1 != 0 {
-                    yy *= ww;
-                }
-                nn >>= 1;
-                ww *= ww;
-            }
-            yy
-        };
-        1.2728 - 4.2783 * cor + 11.087 * (cor * cor) - 22.348 * (cor * cor * cor) + 27.467 * powint(cor, 4) - 18.022 * powint(cor, 5)
-            + 4.8218 * powint(cor, 6)
-    }
-
-    pub fn name(self) -> &'static str {
-        match self {
-            Damping::Velocity => "velocity",
-            Damping::MassVelocity => "mass_velocity",
-            Damping::Viscoelastic => "viscoelastic",
-            Damping::Tsuji => "tsuji",
-        }
-    }
-}
-
-/// Tangential model. `ForceHistory` is LAMMPS 29Sep2021's path for a pair whose own model is
-/// `linear_nohistory` while another pair turned history on: it integrates the force instead of
-/// the displacement (same physics, other rounding).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
-pub enum Tangential {
-    NoHistory,
-    History,
-    ForceHistory,
-}
-
-/// Coefficients of one type pair.
-#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
-pub struct PairCoeff {
-    pub kn: f64,
-    pub eta_n: f64,
-    pub damping: Damping,
-    pub tangential: Tangential,
-    pub kt: f64,
-    pub x_gamma_t: f64,
-    pub mu: f64,
-    pub limit_damping: bool,
-}
-
 /// The pair style: a coefficient table over type pairs (1-based, square, symmetric).
 #[derive(Clone, Debug)]
 pub struct PairGranular {
     pub ntypes: usize,
-    coeff: Vec<Option<PairCoeff>>,
+    coeff: Vec<Option<ContactModel>>,
     /// Which entries were set explicitly by pair_coeff (the rest are mixed at init).
     explicit: Vec<bool>,
-    /// True when any pair keeps tangential history (LAMMPS's global `use_history`).
+    /// True when any pair keeps tangential history (LAMMPS's global `tangential_history`).
     pub use_history: bool,
+    /// Where each sub-model's history sits (`PairGranular::init_style`), set by `init`.
+    pub layout: HistoryLayout,
+    /// Some pair has a rolling or twisting model, adhesion beyond contact (JKR) or history beyond the tangential
+    /// three: such scenes take the serial pass with the general sink and separation test (`compute_full`).
+    full: bool,
     /// The resolved table for the kernel (index `i*(n+1)+j`), rebuilt by `init` at each run's setup so
     /// the per-step force loop reads it without allocating.
-    dense: Vec<PairCoeff>,
-    /// The four-lane AVX2 kernel computes every pair: the processor has AVX2, every type pair's model is one it
-    /// computes (`supports_lanes`) and `SABLIER_KERNEL` does not say otherwise. Set by `init`.
+    dense: Vec<ContactModel>,
+    /// The kinds every type pair shares, when they all do: the lanes need one kind per call.
+    uniform: Option<Kinds>,
+    /// A classic style (`gran/hooke`, `gran/hooke/history`, `gran/hertz/history`): one law and one set of
+    /// coefficients for every type pair, from `pair_style`'s arguments; the table above is then unused.
+    pub classic: Option<(Classic, ClassicCoeffs)>,
+    /// The four-lane AVX2 kernel computes every pair: the processor has AVX2, every type pair has the same kinds
+    /// of sub-models (`uniform`), the scene is not `full`, and `SABLIER_KERNEL` does not say otherwise. Set by `init`.
     lanes: bool,
     /// The separation sweep runs on four lanes (`separation_lanes.rs`): the processor has AVX2 and
     /// `SABLIER_KERNEL` does not say otherwise (any contact model). Set by `init`.
@@ -290,11 +241,6 @@ impl Kernel {
     }
 }
 
-/// Whether the lanes kernel computes a pair with these coefficients (else the scalar kernel does).
-fn supports_lanes(c: &PairCoeff) -> bool {
-    matches!(c.damping, Damping::Velocity | Damping::MassVelocity) && c.tangential == Tangential::History
-}
-
 fn avx2_available() -> bool {
     #[cfg(target_arch = "x86_64")]
     return std::arch::is_x86_feature_detected!("avx2");
@@ -304,23 +250,14 @@ fn avx2_available() -> bool {
 
 /// A pair that exerts no force: row and column 0 of the 1-based type table, and the placeholder for
 /// i-i entries that `init` has already checked are set.
-const ZERO_COEFF: PairCoeff = PairCoeff {
-    kn: 0.0,
-    eta_n: 0.0,
-    damping: Damping::Velocity,
-    tangential: Tangential::NoHistory,
-    kt: 0.0,
-    x_gamma_t: 0.0,
-    mu: 0.0,
-    limit_damping: false,
-};
+const ZERO_COEFF: ContactModel = ContactModel::ZERO;
 
 /// How an unset i-j entry was resolved, for the warning the interpreter prints.
 #[derive(Clone, Debug)]
 pub struct MixedPair {
     pub i: usize,
     pub j: usize,
-    pub coeff: PairCoeff,
+    pub coeff: ContactModel,
 }
 
 #[derive(Debug, thiserror::Error, PartialEq)]
@@ -336,7 +273,7 @@ pub enum PairInitError {
 impl PairGranular {
     pub fn new(ntypes: usize) -> PairGranular {
         let n = (ntypes + 1) * (ntypes + 1);
-        PairGranular { ntypes, coeff: vec![None; n], explicit: vec![false; n], use_history: false, dense: vec![ZERO_COEFF; n], lanes: false, sweep_lanes: false }
+        PairGranular { ntypes, coeff: vec![None; n], explicit: vec![false; n], use_history: false, layout: HistoryLayout::default(), full: false, dense: vec![ZERO_COEFF; n], uniform: None, classic: None, lanes: false, sweep_lanes: false }
     }
 
     fn at(&self, i: usize, j: usize) -> usize {
@@ -344,7 +281,7 @@ impl PairGranular {
     }
 
     /// Sets i-j and j-i, as one pair_coeff loop iteration does.
-    pub fn set(&mut self, i: usize, j: usize, c: PairCoeff) {
+    pub fn set(&mut self, i: usize, j: usize, c: ContactModel) {
         let (a, b) = (self.at(i, j), self.at(j, i));
         self.coeff[a] = Some(c);
         self.coeff[b] = Some(c);
@@ -352,7 +289,7 @@ impl PairGranular {
         self.explicit[b] = true;
     }
 
-    pub fn get(&self, i: usize, j: usize) -> Option<&PairCoeff> {
+    pub fn get(&self, i: usize, j: usize) -> Option<&ContactModel> {
         self.coeff[self.at(i, j)].as_ref()
     }
 
@@ -382,29 +319,24 @@ impl PairGranular {
                     continue;
                 }
                 let (a, b) = (self.coeff[self.at(i, i)].unwrap_or(ZERO_COEFF), self.coeff[self.at(j, j)].unwrap_or(ZERO_COEFF));
-                // LAMMPS compares the models only; `limit_damping` is not a model (29Sep2021 leaves the mixed pair's
-                // flag unset, current LAMMPS takes it on when either type has it, as here).
-                if a.damping != b.damping || a.tangential != b.tangential {
+                if a.kinds() != b.kinds() {
                     return Err(PairInitError::CannotMix(i, j));
                 }
-                let gm = |p: f64, q: f64| (p * q).sqrt();
-                let c = PairCoeff {
-                    kn: gm(a.kn, b.kn),
-                    eta_n: gm(a.eta_n, b.eta_n),
-                    damping: a.damping,
-                    tangential: a.tangential,
-                    kt: gm(a.kt, b.kt),
-                    x_gamma_t: gm(a.x_gamma_t, b.x_gamma_t),
-                    mu: gm(a.mu, b.mu),
-                    limit_damping: a.limit_damping || b.limit_damping,
-                };
+                let c = ContactModel::mix(&a, &b);
                 let (p, q) = (self.at(i, j), self.at(j, i));
                 self.coeff[p] = Some(c);
                 self.coeff[q] = Some(c);
                 mixed.push(MixedPair { i, j, coeff: c });
             }
         }
-        self.use_history = self.coeff.iter().flatten().any(|c| c.tangential != Tangential::NoHistory);
+        let used = || self.coeff.iter().flatten();
+        self.use_history = used().any(|c| c.tangential.keeps_history() || c.tangential == Tangential::ForceHistory);
+        self.layout = HistoryLayout {
+            tangential: self.use_history,
+            rescale: used().any(|c| c.tangential.rescale()),
+            roll: used().any(|c| c.rolling != Rolling::None),
+            twist: used().any(|c| c.twisting != Twisting::None),
+        };
         // LAMMPS quirk: with history on globally, a linear_nohistory pair takes the force-history path.
         if self.use_history {
             for c in self.coeff.iter_mut().flatten() {
@@ -413,11 +345,18 @@ impl PairGranular {
                 }
             }
         }
+        if let Some((kind, _)) = self.classic {
+            self.use_history = kind.keeps_history();
+            self.layout = HistoryLayout { tangential: self.use_history, ..HistoryLayout::default() };
+        }
+        self.full = self.classic.is_none() && (self.layout.extra_len() > 0 || self.coeff.iter().flatten().any(|c| c.normal == Normal::Jkr));
         self.dense = self.coeff.iter().map(|c| c.unwrap_or(ZERO_COEFF)).collect();
+        let first = self.coeff[self.at(1.min(n), 1.min(n))].map(|c| c.kinds());
+        self.uniform = first.filter(|k| (1..=n).all(|i| (1..=n).all(|j| self.coeff[self.at(i, j)].is_some_and(|c| c.kinds() == *k))));
         // The lanes need AVX2; without it (or when told) every pair takes the scalar kernel.
         let kernel = Kernel::from_env();
         self.sweep_lanes = kernel != Kernel::Scalar && avx2_available();
-        self.lanes = self.sweep_lanes && (1..=n).all(|i| (1..=n).all(|j| self.coeff[self.at(i, j)].as_ref().is_some_and(supports_lanes)));
+        self.lanes = self.sweep_lanes && !self.full && self.uniform.is_some() && self.classic.is_none();
         if kernel == Kernel::Lanes && !self.lanes {
             return Err(PairInitError::LanesUnavailable);
         }
@@ -453,6 +392,10 @@ impl PairGranular {
         }
         scratch.packed.resize(n, Packed::default());
         let serial = crate::engine::pool::pool().threads() <= 1 || atoms.len() < PARALLEL_MIN_ATOMS;
+        if self.full {
+            let sum = self.compute_full(atoms, list, scratch, dt, history_update);
+            return virial.then_some(sum);
+        }
         // Without `virial` the sum returned is the empty one.
         let sum = match (serial, virial) {
             (true, true) => self.compute_serial::<true>(atoms, list, scratch, dt, history_update),
@@ -463,6 +406,81 @@ impl PairGranular {
             (false, false) => self.compute_parallel::<false, false>(atoms, list, scratch, dt, history_update),
         };
         virial.then_some(sum)
+    }
+
+    /// The serial pass of the `full` scenes (rolling, twisting, JKR, mindlin_rescale): the general separation
+    /// test (JKR's pull-off distance for a pair already in contact), the extra history slots, and the twisting and
+    /// rolling torques added after the tangential one, as `PairGranular::compute` adds them. One thread: these
+    /// scenes are the examples' small ones; the parallel sinks keep one torque term per contact.
+    fn compute_full(&self, atoms: &mut Atoms, list: &mut PairList, scratch: &mut PairScratch, dt: f64, history_update: bool) -> Virial {
+        prepare_atoms(&atoms.x, &atoms.radius, &mut atoms.f, &mut atoms.torque, &mut scratch.packed);
+        let np = list.j.len();
+        if list.extra.len() != np {
+            list.extra.resize(np, [0.0; EXTRA_MAX]);
+        }
+        let stride = self.ntypes + 1;
+        let mut k = 0;
+        for p in 0..np {
+            let i = list.owner[p] as usize;
+            let j = list.j[p] as usize;
+            let sh = list.shifts[list.shift[p] as usize];
+            let c = &self.dense[atoms.kind[i] * stride + atoms.kind[j]];
+            let t = if c.normal == Normal::Jkr { jkr_touching(&scratch.packed[i], &scratch.packed[j], &sh, c, list.touch[p]) } else { apart_or_touching(&scratch.packed[i], &scratch.packed[j], &sh) };
+            let was = std::mem::replace(&mut list.touch[p], t);
+            if was & !t {
+                list.history[p] = [0.0; 3];
+                list.extra[p] = [0.0; EXTRA_MAX];
+            }
+            if t {
+                scratch.touching[k] = p as u32;
+                k += 1;
+            }
+        }
+        let Atoms { x, v, f, omega, torque, radius, rmass, kind, .. } = atoms;
+        let state = State { packed: &scratch.packed, x, v, omega, radius, rmass, kind };
+        let ng = if list.newton { list.ghosts.parent.len() } else { 0 };
+        let (gf, gt) = (zeroed(&mut scratch.ghost_f, ng), zeroed(&mut scratch.ghost_t, ng));
+        let mut virial = Virial::default();
+        for &p in &scratch.touching[..k] {
+            let p = p as usize;
+            let i = list.owner[p] as usize;
+            let j = list.j[p] as usize;
+            let shift = list.shift[p];
+            let sh = list.shifts[shift as usize];
+            let o = self.touching_contact_full(&state, i, j, &sh, &mut list.history[p], &mut list.extra[p], dt, history_update);
+            let direct = shift == NO_SHIFT;
+            for d in 0..3 {
+                f[i][d] += o.f[d];
+                torque[i][d] -= o.ti[d];
+                torque[i][d] += o.twist[d];
+                torque[i][d] += o.roll[d];
+            }
+            let side = if direct {
+                Some((&mut f[j], &mut torque[j]))
+            } else if list.newton {
+                let g = list.ghosts.of_pair[p] as usize;
+                Some((&mut gf[g], &mut gt[g]))
+            } else {
+                None
+            };
+            if let Some((fj, tj)) = side {
+                for d in 0..3 {
+                    fj[d] -= o.f[d];
+                    tj[d] -= o.tj[d];
+                    tj[d] -= o.twist[d];
+                    tj[d] -= o.roll[d];
+                }
+            }
+            if list.newton {
+                virial.tally_whole(&o.virial);
+            } else {
+                virial.tally(&o.virial, direct);
+            }
+        }
+        if list.newton {
+            reverse_comm(&list.ghosts, f, torque, gf, gt);
+        }
+        virial
     }
 
     fn compute_serial<const VIR: bool>(&self, atoms: &mut Atoms, list: &mut PairList, scratch: &mut PairScratch, dt: f64, history_update: bool) -> Virial {
@@ -680,6 +698,9 @@ impl PairGranular {
             // SAFETY: the processor has AVX2 (`init` checked).
             return unsafe { self.contacts_avx2(state, rows, pairs, hist, touch, dt, history_update, sink) };
         }
+        if let Some((kind, c)) = &self.classic {
+            return contacts_classic(*kind, c, state, rows, pairs, hist, dt, history_update, sink);
+        }
         self.contacts_scalar(state, rows, pairs, hist, touch, dt, history_update, sink, 0)
     }
 
@@ -695,6 +716,11 @@ impl PairGranular {
         {
             let stride = self.ntypes + 1;
             let shift_rows = lanes::shift_rows(rows.shifts);
+            // `init` allows the lanes only when every type pair has the same kinds.
+            let Some(kinds) = self.uniform else {
+                return self.contacts_scalar(state, rows, pairs, hist, touch, dt, history_update, sink, 0);
+            };
+            let setting = Setting { kinds, layout: self.layout, history_update, dt };
             assert!(state.packed.len() == state.x.len());
             while k + 4 <= tp.len() {
                 let four = |f: &dyn Fn(usize) -> usize| [f(0), f(1), f(2), f(3)];
@@ -714,30 +740,55 @@ impl PairGranular {
                 let hp = |l: usize| State::get(hist, p[l] - base);
                 let hv = [hp(0), hp(1), hp(2), hp(3)];
                 let h = |d: usize| L4::from_fn(|l| hv[l][d]);
-                let inp = lanes::Inputs {
-                    xi,
-                    xj,
-                    vi: at3(state.v, &i),
-                    vj: at3(state.v, &j),
-                    oi: at3(state.omega, &i),
-                    oj: at3(state.omega, &j),
-                    radi,
-                    radj,
-                    mi: L4::from_fn(|l| State::get(state.rmass, i[l])),
-                    mj: L4::from_fn(|l| State::get(state.rmass, j[l])),
-                    h: [h(0), h(1), h(2)],
-                    kn: L4::from_fn(|l| c[l].kn),
-                    eta_n: L4::from_fn(|l| c[l].eta_n),
-                    kt: L4::from_fn(|l| c[l].kt),
-                    x_gamma_t: L4::from_fn(|l| c[l].x_gamma_t),
-                    mu: L4::from_fn(|l| c[l].mu),
-                    mass_velocity: M4::from_fn(|l| c[l].damping == Damping::MassVelocity),
+                let (vi, vj) = (at3(state.v, &i), at3(state.v, &j));
+                let (oi, oj) = (at3(state.omega, &i), at3(state.omega, &j));
+                let (mi, mj) = (L4::from_fn(|l| State::get(state.rmass, i[l])), L4::from_fn(|l| State::get(state.rmass, j[l])));
+                let del = [xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]];
+                let radsum = radi + radj;
+                let g = Geometry {
+                    del,
+                    rsq: del[0] * del[0] + del[1] * del[1] + del[2] * del[2],
+                    radsum,
+                    reff: radi * radj / radsum,
+                    vr: [vi[0] - vj[0], vi[1] - vj[1], vi[2] - vj[2]],
+                    wr: [radi * oi[0] + radj * oj[0], radi * oi[1] + radj * oj[1], radi * oi[2] + radj * oj[2]],
+                    relrot: [oi[0] - oj[0], oi[1] - oj[1], oi[2] - oj[2]],
+                    meff: mi * mj / (mi + mj),
+                };
+                let co = |f: &dyn Fn(&ContactModel) -> f64| L4::from_fn(|l| f(c[l]));
+                let coeffs = Coeffs {
+                    kn: co(&|m| m.kn),
+                    eta_n: co(&|m| m.eta_n),
+                    coh: co(&|m| m.coh),
+                    kt: co(&|m| m.kt),
+                    x_gamma_t: co(&|m| m.x_gamma_t),
+                    mu: co(&|m| m.mu),
+                    roll: [L4::splat(0.0); 3],
+                    twist: [L4::splat(0.0); 3],
                     limit_damping: M4::from_fn(|l| c[l].limit_damping),
                 };
-                let (out, new_hist) = lanes::contacts4(&inp, dt, history_update);
+                let zero = L4::splat(0.0);
+                let mut hl = Hist { t: [h(0), h(1), h(2)], a_last: zero, roll: [zero; 3], twist: zero };
+                let out = law::granular(&setting, &coeffs, &g, &mut hl);
+                let half = L4::splat(0.5);
+                let di = radi - half * out.delta;
+                let dj = radj - half * out.delta;
+                let [tor1, tor2, tor3] = out.tor;
+                let (ti1, ti2, ti3) = (di * tor1, di * tor2, di * tor3);
+                let (tj1, tj2, tj3) = (dj * tor1, dj * tor2, dj * tor3);
+                let [fx, fy, fz] = out.f;
+                let (v1, v2, v3) = (del[0] * fx, del[1] * fy, del[2] * fz);
+                // One by one, not with `array::map`: its closure is compiled without AVX and would call the store.
+                let (fx, fy, fz) = (fx.to_array(), fy.to_array(), fz.to_array());
+                let (v1, v2, v3) = (v1.to_array(), v2.to_array(), v3.to_array());
+                let (ti1, ti2, ti3) = (ti1.to_array(), ti2.to_array(), ti3.to_array());
+                let (tj1, tj2, tj3) = (tj1.to_array(), tj2.to_array(), tj3.to_array());
+                let [h0, h1, h2] = hl.t;
+                let (h0, h1, h2) = (h0.to_array(), h1.to_array(), h2.to_array());
                 for l in 0..4 {
-                    hist[p[l] - base] = new_hist[l];
-                    sink.take(i[l], p[l], State::get(rows.j, p[l]) as usize, State::get(rows.shift, p[l]), &out[l]);
+                    hist[p[l] - base] = [h0[l], h1[l], h2[l]];
+                    let o = ContactOut { f: [fx[l], fy[l], fz[l]], ti: [ti1[l], ti2[l], ti3[l]], tj: [tj1[l], tj2[l], tj3[l]], virial: [v1[l], v2[l], v3[l]], twist: [0.0; 3], roll: [0.0; 3] };
+                    sink.take(i[l], p[l], State::get(rows.j, p[l]) as usize, State::get(rows.shift, p[l]), &o);
                 }
                 k += 4;
             }
@@ -767,147 +818,119 @@ impl PairGranular {
     fn touching_contact(&self, s: &State, i: usize, j: usize, sh: &Vec3, h: &mut History, touched: bool, dt: f64, history_update: bool) -> ContactOut {
         // `touched`: the flag the separation sweep set (a pair not touching before holds zero history).
         debug_assert!(touched, "the separation sweep sets the flag of a touching pair");
-        let g3 = |a: &[Vec3], k: usize| -> [f64; 3] {
-            let v = State::get(a, k);
-            [v[0], v[1], v[2]]
-        };
-        let (xi, xj) = (g3(s.x, i), g3(s.x, j));
-        let xj0 = xj[0] + sh[0];
-        let xj1 = xj[1] + sh[1];
-        let xj2 = xj[2] + sh[2];
-        let delx = xi[0] - xj0;
-        let dely = xi[1] - xj1;
-        let delz = xi[2] - xj2;
-        let rsq = delx * delx + dely * dely + delz * delz;
-        let radi = State::get(s.radius, i);
-        let radj = State::get(s.radius, j);
-        let radsum = radi + radj;
         let c = &self.dense[State::get(s.kind, i) * (self.ntypes + 1) + State::get(s.kind, j)];
-        let (vi, vj) = (g3(s.v, i), g3(s.v, j));
-        let (oi, oj) = (g3(s.omega, i), g3(s.omega, j));
-        let r = rsq.sqrt();
-        let rinv = 1.0 / r;
-        let nx = delx * rinv;
-        let ny = dely * rinv;
-        let nz = delz * rinv;
-        let vr1 = vi[0] - vj[0];
-        let vr2 = vi[1] - vj[1];
-        let vr3 = vi[2] - vj[2];
-        let vnnr = vr1 * nx + vr2 * ny + vr3 * nz;
-        let vn1 = nx * vnnr;
-        let vn2 = ny * vnnr;
-        let vn3 = nz * vnnr;
-        let mi = State::get(s.rmass, i);
-        let mj = State::get(s.rmass, j);
-        let meff = mi * mj / (mi + mj);
-        let delta = radsum - r;
-        let knfac = c.kn;
-        let fne = knfac * delta;
-        let damp_normal = match c.damping {
-            Damping::Velocity => 1.0,
-            Damping::MassVelocity => meff,
-            // Only this model needs the effective radius (one division saved for the others).
-            Damping::Viscoelastic => (delta * (radi * radj / radsum)).sqrt() * meff,
-            Damping::Tsuji => (meff * knfac).sqrt(),
-        };
-        let damp_normal_prefactor = c.eta_n * damp_normal;
-        let fdamp = -damp_normal_prefactor * vnnr;
-        let mut fntot = fne + fdamp;
-        if c.limit_damping && fntot < 0.0 {
-            fntot = 0.0;
+        let setting = Setting { kinds: c.kinds(), layout: self.layout, history_update, dt };
+        let (g, radi, radj) = pair_geometry(s, i, j, sh);
+        let mut hist = Hist { t: *h, a_last: 0.0, roll: [0.0; 3], twist: 0.0 };
+        let out = law::granular(&setting, &coeffs_of(c), &g, &mut hist);
+        *h = hist.t;
+        contact_out(&out, &g.del, radi, radj)
+    }
+
+    /// `touching_contact` with the extra history slots (`extra`) and the rolling and twisting torques.
+    #[allow(clippy::too_many_arguments)]
+    fn touching_contact_full(&self, s: &State, i: usize, j: usize, sh: &Vec3, h: &mut History, x: &mut Extra, dt: f64, history_update: bool) -> ContactOut {
+        let c = &self.dense[State::get(s.kind, i) * (self.ntypes + 1) + State::get(s.kind, j)];
+        let setting = Setting { kinds: c.kinds(), layout: self.layout, history_update, dt };
+        let (g, radi, radj) = pair_geometry(s, i, j, sh);
+        let l = self.layout;
+        let (ra, ta) = (l.roll_at(), l.twist_at());
+        let mut hist = Hist { t: *h, a_last: x[0], roll: [x[ra], x[ra + 1], x[ra + 2]], twist: x[ta.min(4)] };
+        let out = law::granular(&setting, &coeffs_of(c), &g, &mut hist);
+        *h = hist.t;
+        if l.rescale {
+            x[0] = hist.a_last;
         }
-        let vt1 = vr1 - vn1;
-        let vt2 = vr2 - vn2;
-        let vt3 = vr3 - vn3;
-        let wr1 = radi * oi[0] + radj * oj[0];
-        let wr2 = radi * oi[1] + radj * oj[1];
-        let wr3 = radi * oi[2] + radj * oj[2];
-        let vtr1 = vt1 - (nz * wr2 - ny * wr3);
-        let vtr2 = vt2 - (nx * wr3 - nz * wr1);
-        let vtr3 = vt3 - (ny * wr1 - nx * wr2);
-        let fncrit = fntot.abs();
-        let fscrit = c.mu * fncrit;
-        let k_t = c.kt;
-        let damp_t = c.x_gamma_t * damp_normal_prefactor;
-        let (fs1, fs2, fs3);
-        if self.use_history {
-            let force_hist = c.tangential == Tangential::ForceHistory;
-            if history_update {
-                let rsht = h[0] * nx + h[1] * ny + h[2] * nz;
-                let frame = if force_hist { rsht.abs() > 1e-10 * fscrit } else { rsht.abs() * k_t > 1e-10 * fscrit };
-                if frame {
-                    let shrmag = (h[0] * h[0] + h[1] * h[1] + h[2] * h[2]).sqrt();
-                    h[0] -= rsht * nx;
-                    h[1] -= rsht * ny;
-                    h[2] -= rsht * nz;
-                    let prjmag = (h[0] * h[0] + h[1] * h[1] + h[2] * h[2]).sqrt();
-                    let scalefac = if prjmag > 0.0 { shrmag / prjmag } else { 0.0 };
-                    h[0] *= scalefac;
-                    h[1] *= scalefac;
-                    h[2] *= scalefac;
-                }
-                if force_hist {
-                    h[0] -= k_t * vtr1 * dt;
-                    h[1] -= k_t * vtr2 * dt;
-                    h[2] -= k_t * vtr3 * dt;
-                } else {
-                    h[0] += vtr1 * dt;
-                    h[1] += vtr2 * dt;
-                    h[2] += vtr3 * dt;
-                }
-            }
-            let (mut a1, mut a2, mut a3) = if force_hist {
-                (h[0] - damp_t * vtr1, h[1] - damp_t * vtr2, h[2] - damp_t * vtr3)
-            } else {
-                (-k_t * h[0] - damp_t * vtr1, -k_t * h[1] - damp_t * vtr2, -k_t * h[2] - damp_t * vtr3)
-            };
-            let fs = (a1 * a1 + a2 * a2 + a3 * a3).sqrt();
-            if fs > fscrit {
-                let shrmag = (h[0] * h[0] + h[1] * h[1] + h[2] * h[2]).sqrt();
-                if shrmag != 0.0 {
-                    if force_hist {
-                        h[0] = fscrit * a1 / fs + damp_t * vtr1;
-                        h[1] = fscrit * a2 / fs + damp_t * vtr2;
-                        h[2] = fscrit * a3 / fs + damp_t * vtr3;
-                    } else {
-                        h[0] = -1.0 / k_t * (fscrit * a1 / fs + damp_t * vtr1);
-                        h[1] = -1.0 / k_t * (fscrit * a2 / fs + damp_t * vtr2);
-                        h[2] = -1.0 / k_t * (fscrit * a3 / fs + damp_t * vtr3);
-                    }
-                    a1 *= fscrit / fs;
-                    a2 *= fscrit / fs;
-                    a3 *= fscrit / fs;
-                } else {
-                    a1 = 0.0;
-                    a2 = 0.0;
-                    a3 = 0.0;
-                }
-            }
-            fs1 = a1;
-            fs2 = a2;
-            fs3 = a3;
-        } else {
-            let vrel = (vtr1 * vtr1 + vtr2 * vtr2 + vtr3 * vtr3).sqrt();
-            let fs = damp_t * vrel;
-            let ft = if vrel != 0.0 { fscrit.min(fs) / vrel } else { 0.0 };
-            fs1 = -ft * vtr1;
-            fs2 = -ft * vtr2;
-            fs3 = -ft * vtr3;
+        if l.roll {
+            x[ra..ra + 3].copy_from_slice(&hist.roll);
         }
-        let fx = nx * fntot + fs1;
-        let fy = ny * fntot + fs2;
-        let fz = nz * fntot + fs3;
-        let tor1 = ny * fs3 - nz * fs2;
-        let tor2 = nz * fs1 - nx * fs3;
-        let tor3 = nx * fs2 - ny * fs1;
-        let di = radi - 0.5 * delta;
-        let dj = radj - 0.5 * delta;
-        ContactOut {
-            f: [fx, fy, fz],
-            ti: [di * tor1, di * tor2, di * tor3],
-            tj: [dj * tor1, dj * tor2, dj * tor3],
-            virial: [delx * fx, dely * fy, delz * fz],
+        if l.twist {
+            x[ta] = hist.twist;
         }
+        let mut o = contact_out(&out, &g.del, radi, radj);
+        o.twist = out.twist;
+        o.roll = out.roll;
+        o
+    }
+}
+
+/// The second sweep under a classic pair style, pair by pair (`PairGranHookeHistory::compute` and its siblings):
+/// LAMMPS's lever arm is the radius itself (`torque[i] -= radi*tor1`), not `radi - delta/2`.
+#[allow(clippy::too_many_arguments)]
+fn contacts_classic<S: Sink>(kind: Classic, c: &ClassicCoeffs, s: &State, rows: &Rows, pairs: &Touching, hist: &mut [History], dt: f64, history_update: bool, sink: &mut S) {
+    let (tp, owner, base) = (pairs.p, pairs.owner, pairs.base);
+    for &p in tp {
+        let p = p as usize;
+        let i = owner[p] as usize;
+        let j = rows.j[p] as usize;
+        let sh = rows.shifts[rows.shift[p] as usize];
+        let (g, radi, radj) = pair_geometry(s, i, j, &sh);
+        let geo = ClassicGeometry { del: g.del, rsq: g.rsq, radsum: g.radsum, vr: g.vr, wr: g.wr, meff: g.meff, arm: HertzArm::Pair { radi, radj } };
+        let out = law::classic(kind, c, &geo, &mut hist[p - base], dt, history_update);
+        let [fx, fy, fz] = out.f;
+        let [t1, t2, t3] = out.tor;
+        let o = ContactOut { f: out.f, ti: [radi * t1, radi * t2, radi * t3], tj: [radj * t1, radj * t2, radj * t3], virial: [g.del[0] * fx, g.del[1] * fy, g.del[2] * fz], twist: [0.0; 3], roll: [0.0; 3] };
+        sink.take(i, p, j, rows.shift[p], &o);
+    }
+}
+
+/// A pair's geometry as `PairGranular::compute` derives it (j's position with its image shift, as LAMMPS's ghost
+/// atom holds it), and the two radii.
+#[inline(always)]
+fn pair_geometry(s: &State, i: usize, j: usize, sh: &Vec3) -> (Geometry<f64>, f64, f64) {
+    let g3 = |a: &[Vec3], k: usize| -> [f64; 3] {
+        let v = State::get(a, k);
+        [v[0], v[1], v[2]]
+    };
+    let (xi, xj) = (g3(s.x, i), g3(s.x, j));
+    let xj0 = xj[0] + sh[0];
+    let xj1 = xj[1] + sh[1];
+    let xj2 = xj[2] + sh[2];
+    let delx = xi[0] - xj0;
+    let dely = xi[1] - xj1;
+    let delz = xi[2] - xj2;
+    let rsq = delx * delx + dely * dely + delz * delz;
+    let radi = State::get(s.radius, i);
+    let radj = State::get(s.radius, j);
+    let radsum = radi + radj;
+    let (vi, vj) = (g3(s.v, i), g3(s.v, j));
+    let (oi, oj) = (g3(s.omega, i), g3(s.omega, j));
+    let mi = State::get(s.rmass, i);
+    let mj = State::get(s.rmass, j);
+    let g = Geometry {
+        del: [delx, dely, delz],
+        rsq,
+        radsum,
+        reff: radi * radj / radsum,
+        vr: [vi[0] - vj[0], vi[1] - vj[1], vi[2] - vj[2]],
+        wr: [radi * oi[0] + radj * oj[0], radi * oi[1] + radj * oj[1], radi * oi[2] + radj * oj[2]],
+        relrot: [oi[0] - oj[0], oi[1] - oj[1], oi[2] - oj[2]],
+        meff: mi * mj / (mi + mj),
+    };
+    (g, radi, radj)
+}
+
+/// One model's coefficients as the law reads them.
+#[inline(always)]
+fn coeffs_of(c: &ContactModel) -> Coeffs<f64> {
+    Coeffs { kn: c.kn, eta_n: c.eta_n, coh: c.coh, kt: c.kt, x_gamma_t: c.x_gamma_t, mu: c.mu, roll: c.roll, twist: c.twist, limit_damping: c.limit_damping }
+}
+
+/// The law's result as the sinks add it: the lever arms radi - delta/2 and radj - delta/2 of LAMMPS's
+/// `dist_to_contact`, and the virial terms.
+#[inline(always)]
+fn contact_out(out: &law::LawOut<f64>, del: &[f64; 3], radi: f64, radj: f64) -> ContactOut {
+    let [fx, fy, fz] = out.f;
+    let [tor1, tor2, tor3] = out.tor;
+    let di = radi - 0.5 * out.delta;
+    let dj = radj - 0.5 * out.delta;
+    ContactOut {
+        f: [fx, fy, fz],
+        ti: [di * tor1, di * tor2, di * tor3],
+        tj: [dj * tor1, dj * tor2, dj * tor3],
+        virial: [del[0] * fx, del[1] * fy, del[2] * fz],
+        twist: [0.0; 3],
+        roll: [0.0; 3],
     }
 }
 
@@ -1329,4 +1352,28 @@ fn apart_or_touching(i: &Packed, j: &Packed, sh: &Vec3) -> bool {
     let rsq = delx * delx + dely * dely + delz * delz;
     let radsum = xi[3] + xj[3];
     !(rsq >= radsum * radsum)
+}
+
+/// `PairGranular::compute`'s contact test for a JKR pair: a pair in contact stays so until it is pulled apart
+/// beyond the pull-off distance (LAMMPS's `dist_pulloff`), a pair apart touches at `radsum`.
+#[inline(always)]
+fn jkr_touching(i: &Packed, j: &Packed, sh: &Vec3, c: &ContactModel, touched: bool) -> bool {
+    let (xi, xj) = (&i.0, &j.0);
+    let delx = xi[0] - (xj[0] + sh[0]);
+    let dely = xi[1] - (xj[1] + sh[1]);
+    let delz = xi[2] - (xj[2] + sh[2]);
+    let rsq = delx * delx + dely * dely + delz * delz;
+    let (radi, radj) = (xi[3], xj[3]);
+    let radsum = radi + radj;
+    if !touched {
+        return rsq < radsum * radsum;
+    }
+    let reff = radi * radj / radsum;
+    let e = c.kn * 0.75;
+    let r2 = reff * reff;
+    let pi = std::f64::consts::PI;
+    let a = (9.0 * pi * c.coh * r2 / (4.0 * e)).cbrt();
+    let delta_pulloff = a * a / reff - 2.0 * (pi * c.coh * a / e).sqrt();
+    let dist_pulloff = radsum - delta_pulloff;
+    rsq < dist_pulloff * dist_pulloff
 }

@@ -1,16 +1,14 @@
-//! Four touching pairs at once: the contact law of `granular.rs` for the thesis' models (Hooke, `velocity` or
-//! `mass_velocity` damping, `linear_history` on every pair) on four-wide lanes.
+//! Four touching pairs at once: the number type (`real::Real`) on which the contact law of `law.rs` runs four
+//! pairs side by side, and the gathers that fill it.
 //!
 //! Why: the scalar kernel is bound by latency, not by arithmetic. Each contact is one long chain through four
 //! square roots and three divisions (the separation, the history's frame rotation, the Coulomb test), and the
 //! processor overlaps too few consecutive pairs to hide it (callgrind/perf: a quarter of the samples sit on
 //! the instructions waiting for those results). Four pairs side by side run four chains in one.
 //!
-//! Each lane performs exactly the IEEE operations of `PairGranular::touching_contact` in the same order (Rust
-//! never fuses a multiply and an add, and square root and division are correctly rounded in every width), and
-//! each branch becomes a select between fully computed alternatives, so every lane's result has the same bits
-//! as the scalar kernel's, and so as LAMMPS's. A lane whose alternative is not taken may compute inf or NaN
-//! (0/0 in a rejected rotation); the select discards it.
+//! The law is one source for both kernels: each lane performs exactly the IEEE operations the `f64` instance
+//! performs, in the same order, and each branch is a select between fully computed alternatives (`real.rs`), so
+//! every lane's result has the same bits as the scalar kernel's, and so as LAMMPS's.
 //!
 //! `L4` wraps one AVX register and each operation is one AVX instruction (core::arch intrinsics). A plain
 //! `[f64; 4]` with element-wise loops, left to LLVM's vectoriser inside an AVX2 function, came out mostly two-wide
@@ -21,11 +19,12 @@
 use std::arch::x86_64::*;
 use std::ops::{Add, Div, Mul, Neg, Sub};
 
-use super::granular::{ContactOut, Packed};
+use super::granular::Packed;
+use super::real::{Mask, Real};
 
 // SAFETY (the whole module): every operation below is an AVX instruction. The module is compiled on x86_64 only
-// and its one entry point, `contacts4`, is called only from `PairGranular::contacts_avx2`, which is itself
-// called only after `is_x86_feature_detected!("avx2")` said yes; everything here is `inline(always)` into it.
+// and used only from `PairGranular::contacts_avx2` and the separation sweep, which are called only after
+// `is_x86_feature_detected!("avx2")` said yes; everything here is `inline(always)` into them.
 
 /// Four doubles, one per pair, in one AVX register.
 #[derive(Clone, Copy, Debug)]
@@ -184,137 +183,63 @@ pub(super) unsafe fn rows4(packed: &[Packed], idx: &[usize; 4], shift: Option<[&
     transpose(row(0), row(1), row(2), row(3))
 }
 
-/// What the four pairs read: per-atom values gathered for i and j, the history, the coefficients.
-pub(super) struct Inputs {
-    pub xi: [L4; 3],
-    pub xj: [L4; 3],
-    pub vi: [L4; 3],
-    pub vj: [L4; 3],
-    pub oi: [L4; 3],
-    pub oj: [L4; 3],
-    pub radi: L4,
-    pub radj: L4,
-    pub mi: L4,
-    pub mj: L4,
-    pub h: [L4; 3],
-    pub kn: L4,
-    pub eta_n: L4,
-    pub kt: L4,
-    pub x_gamma_t: L4,
-    pub mu: L4,
-    /// Lanes whose pair has `damping mass_velocity` (the others have `velocity`).
-    pub mass_velocity: M4,
-    pub limit_damping: M4,
+impl Mask for M4 {
+    #[inline(always)]
+    fn any(self) -> bool {
+        M4::any(self)
+    }
+    #[inline(always)]
+    fn and(self, o: M4) -> M4 {
+        M4::and(self, o)
+    }
+    #[inline(always)]
+    fn and_not(self, o: M4) -> M4 {
+        M4::and_not(self, o)
+    }
+    #[inline(always)]
+    fn or(self, o: M4) -> M4 {
+        M4(unsafe { _mm256_or_pd(self.0, o.0) })
+    }
 }
 
-/// The four contacts: their results and their new history (the caller stores both, in pair order).
-#[inline(always)]
-pub(super) fn contacts4(a: &Inputs, dt: f64, history_update: bool) -> ([ContactOut; 4], [[f64; 3]; 4]) {
-    let delx = a.xi[0] - a.xj[0];
-    let dely = a.xi[1] - a.xj[1];
-    let delz = a.xi[2] - a.xj[2];
-    let rsq = delx * delx + dely * dely + delz * delz;
-    let radsum = a.radi + a.radj;
-    let r = rsq.sqrt();
-    let rinv = L4::splat(1.0) / r;
-    let nx = delx * rinv;
-    let ny = dely * rinv;
-    let nz = delz * rinv;
-    let vr1 = a.vi[0] - a.vj[0];
-    let vr2 = a.vi[1] - a.vj[1];
-    let vr3 = a.vi[2] - a.vj[2];
-    let vnnr = vr1 * nx + vr2 * ny + vr3 * nz;
-    let vn1 = nx * vnnr;
-    let vn2 = ny * vnnr;
-    let vn3 = nz * vnnr;
-    let meff = a.mi * a.mj / (a.mi + a.mj);
-    let delta = radsum - r;
-    let fne = a.kn * delta;
-    let damp_normal = a.mass_velocity.select(meff, L4::splat(1.0));
-    let damp_normal_prefactor = a.eta_n * damp_normal;
-    let fdamp = -damp_normal_prefactor * vnnr;
-    let mut fntot = fne + fdamp;
-    fntot = a.limit_damping.and(fntot.lt(L4::splat(0.0))).select(L4::splat(0.0), fntot);
-    let vt1 = vr1 - vn1;
-    let vt2 = vr2 - vn2;
-    let vt3 = vr3 - vn3;
-    let wr1 = a.radi * a.oi[0] + a.radj * a.oj[0];
-    let wr2 = a.radi * a.oi[1] + a.radj * a.oj[1];
-    let wr3 = a.radi * a.oi[2] + a.radj * a.oj[2];
-    let vtr1 = vt1 - (nz * wr2 - ny * wr3);
-    let vtr2 = vt2 - (nx * wr3 - nz * wr1);
-    let vtr3 = vt3 - (ny * wr1 - nx * wr2);
-    let fncrit = fntot.abs();
-    let fscrit = a.mu * fncrit;
-    let k_t = a.kt;
-    let damp_t = a.x_gamma_t * damp_normal_prefactor;
-    let [mut h0, mut h1, mut h2] = a.h;
-    if history_update {
-        let rsht = h0 * nx + h1 * ny + h2 * nz;
-        let frame = (rsht.abs() * k_t).gt(L4::splat(1e-10) * fscrit);
-        if frame.any() {
-            let shrmag = (h0 * h0 + h1 * h1 + h2 * h2).sqrt();
-            let p0 = h0 - rsht * nx;
-            let p1 = h1 - rsht * ny;
-            let p2 = h2 - rsht * nz;
-            let prjmag = (p0 * p0 + p1 * p1 + p2 * p2).sqrt();
-            let scalefac = prjmag.gt(L4::splat(0.0)).select(shrmag / prjmag, L4::splat(0.0));
-            h0 = frame.select(p0 * scalefac, h0);
-            h1 = frame.select(p1 * scalefac, h1);
-            h2 = frame.select(p2 * scalefac, h2);
-        }
-        let dtv = L4::splat(dt);
-        h0 = h0 + vtr1 * dtv;
-        h1 = h1 + vtr2 * dtv;
-        h2 = h2 + vtr3 * dtv;
+impl Real for L4 {
+    type Mask = M4;
+    #[inline(always)]
+    fn splat(v: f64) -> L4 {
+        L4::splat(v)
     }
-    let nk_t = -k_t;
-    let mut a1 = nk_t * h0 - damp_t * vtr1;
-    let mut a2 = nk_t * h1 - damp_t * vtr2;
-    let mut a3 = nk_t * h2 - damp_t * vtr3;
-    let fs = (a1 * a1 + a2 * a2 + a3 * a3).sqrt();
-    let sliding = fs.gt(fscrit);
-    if sliding.any() {
-        let shrmag = (h0 * h0 + h1 * h1 + h2 * h2).sqrt();
-        let has = shrmag.ne(L4::splat(0.0));
-        let inv_kt = L4::splat(-1.0) / k_t;
-        let n0 = inv_kt * (fscrit * a1 / fs + damp_t * vtr1);
-        let n1 = inv_kt * (fscrit * a2 / fs + damp_t * vtr2);
-        let n2 = inv_kt * (fscrit * a3 / fs + damp_t * vtr3);
-        let ratio = fscrit / fs;
-        let reset = sliding.and(has);
-        let zero = sliding.and_not(has);
-        h0 = reset.select(n0, h0);
-        h1 = reset.select(n1, h1);
-        h2 = reset.select(n2, h2);
-        a1 = zero.select(L4::splat(0.0), reset.select(a1 * ratio, a1));
-        a2 = zero.select(L4::splat(0.0), reset.select(a2 * ratio, a2));
-        a3 = zero.select(L4::splat(0.0), reset.select(a3 * ratio, a3));
+    #[inline(always)]
+    fn sqrt(self) -> L4 {
+        L4::sqrt(self)
     }
-    let fx = nx * fntot + a1;
-    let fy = ny * fntot + a2;
-    let fz = nz * fntot + a3;
-    let tor1 = ny * a3 - nz * a2;
-    let tor2 = nz * a1 - nx * a3;
-    let tor3 = nx * a2 - ny * a1;
-    let half = L4::splat(0.5);
-    let di = a.radi - half * delta;
-    let dj = a.radj - half * delta;
-    let (ti1, ti2, ti3) = (di * tor1, di * tor2, di * tor3);
-    let (tj1, tj2, tj3) = (dj * tor1, dj * tor2, dj * tor3);
-    let (v1, v2, v3) = (delx * fx, dely * fy, delz * fz);
-    // One by one, not with `array::map`: its closure is compiled without AVX and would call the store.
-    let (fx, fy, fz) = (fx.to_array(), fy.to_array(), fz.to_array());
-    let (v1, v2, v3) = (v1.to_array(), v2.to_array(), v3.to_array());
-    let (ti1, ti2, ti3) = (ti1.to_array(), ti2.to_array(), ti3.to_array());
-    let (tj1, tj2, tj3) = (tj1.to_array(), tj2.to_array(), tj3.to_array());
-    let (h0, h1, h2) = (h0.to_array(), h1.to_array(), h2.to_array());
-    let lane = |l: usize| ContactOut {
-        f: [fx[l], fy[l], fz[l]],
-        ti: [ti1[l], ti2[l], ti3[l]],
-        tj: [tj1[l], tj2[l], tj3[l]],
-        virial: [v1[l], v2[l], v3[l]],
-    };
-    let hist = |l: usize| [h0[l], h1[l], h2[l]];
-    ([lane(0), lane(1), lane(2), lane(3)], [hist(0), hist(1), hist(2), hist(3)])
+    /// No AVX instruction: libm's cbrt per lane, the bits of the scalar `f64::cbrt`.
+    #[inline(always)]
+    fn cbrt(self) -> L4 {
+        let a = self.to_array();
+        L4::from_fn(|l| a[l].cbrt())
+    }
+    #[inline(always)]
+    fn abs(self) -> L4 {
+        L4::abs(self)
+    }
+    #[inline(always)]
+    fn gt(self, o: L4) -> M4 {
+        L4::gt(self, o)
+    }
+    #[inline(always)]
+    fn lt(self, o: L4) -> M4 {
+        L4::lt(self, o)
+    }
+    #[inline(always)]
+    fn ne(self, o: L4) -> M4 {
+        L4::ne(self, o)
+    }
+    #[inline(always)]
+    fn select(m: M4, a: L4, b: L4) -> L4 {
+        m.select(a, b)
+    }
+    #[inline(always)]
+    fn mask(b: bool) -> M4 {
+        M4::from_fn(|_| b)
+    }
 }

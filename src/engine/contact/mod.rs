@@ -2,10 +2,14 @@
 //! (`src/GRANULAR/pair_granular.cpp`, doc `pair_granular.rst`).
 
 pub mod granular;
+pub mod law;
+pub mod model;
+pub mod real;
 #[cfg(target_arch = "x86_64")]
 mod lanes;
 #[cfg(target_arch = "x86_64")]
 mod separation_lanes;
 pub mod stability;
 
-pub use granular::{Damping, PairCoeff, PairGranular, Tangential};
+pub use granular::PairGranular;
+pub use model::{ContactModel, Damping, Normal, Rolling, Tangential, Twisting};

@@ -8,11 +8,9 @@ use crate::engine::atoms::Atoms;
 use crate::engine::region::{Contact, Region, CMAX};
 use crate::engine::Vec3;
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum WallModel {
-    Hooke,
-    HookeHistory,
-}
+/// The wall's law: one of the classic laws the pair styles `gran/*` use (`engine::contact::law::classic`).
+pub use crate::engine::contact::law::Classic as WallModel;
+use crate::engine::contact::law::{self, ClassicCoeffs, ClassicGeometry, HertzArm};
 
 #[derive(Clone, Debug)]
 pub struct WallGranRegion {
@@ -222,7 +220,7 @@ impl WallGranRegion {
         let contacts = *buf;
         let contacts = &contacts[..nc.min(CMAX)];
         let mut c2r = [0usize; 3];
-        if self.model == WallModel::HookeHistory {
+        if self.model.keeps_history() {
             if nc == 0 {
                 *ncontact = 0;
                 return Ok(());
@@ -241,137 +239,37 @@ impl WallGranRegion {
                 update_contacts(ncontact, walls, history, contacts, &mut c2r);
             }
         }
-        let mut atom = g;
+        let coeffs = ClassicCoeffs { kn: self.kn, kt: self.kt, gamman: self.gamman, gammat: self.gammat, xmu: self.xmu, dampflag: self.gammat != 0.0, limit_damping: self.limit_damping };
+        let (v, omega, radius) = (g.v, g.omega, g.radius);
         for (ic, c) in contacts.iter().enumerate() {
-            let rsq = c.r * c.r;
-            let meff = atom.rmass;
-            match self.model {
-                WallModel::HookeHistory => {
-                    // LAMMPS fills c2r as slot -> contact but reads it as contact -> slot; for the
-                    // at most 2 contacts of a cylinder the map is its own inverse, for a block
-                    // corner (3 faces) it is not. We read it the way LAMMPS does. (Each read slot was
-                    // written for this atom just above, so c2r need not outlive it.)
-                    let s = c2r[ic].min(2);
-                    let mut h = history[s];
-                    self.hooke_history(rsq, c.del.into(), &mut atom, meff, &mut h, dt, history_update);
-                    history[s] = h;
-                }
-                WallModel::Hooke => self.hooke(rsq, c.del.into(), &mut atom, meff),
+            // Static region: the wall velocity is zero (LAMMPS subtracts it all the same).
+            let geo = ClassicGeometry {
+                del: c.del.into(),
+                rsq: c.r * c.r,
+                radsum: radius,
+                vr: [v[0] - 0.0, v[1] - 0.0, v[2] - 0.0],
+                wr: [radius * omega[0], radius * omega[1], radius * omega[2]],
+                meff: g.rmass,
+                arm: HertzArm::Wall { radius, rwall: 0.0 },
+            };
+            // LAMMPS fills c2r as slot -> contact but reads it as contact -> slot; for the at most 2 contacts of a
+            // cylinder the map is its own inverse, for a block corner (3 faces) it is not. We read it the way
+            // LAMMPS does. (Each read slot was written for this atom just above, so c2r need not outlive it.)
+            let s = c2r[ic].min(2);
+            let mut h = history[s];
+            let out = law::classic(self.model, &coeffs, &geo, &mut h, dt, history_update);
+            if self.model.keeps_history() {
+                history[s] = h;
+            }
+            for d in 0..3 {
+                g.f[d] += out.f[d];
+            }
+            for d in 0..3 {
+                g.torque[d] -= radius * out.tor[d];
             }
         }
         Ok(())
     }
-
-    /// What both wall models share (`FixWallGranRegion::hooke` and `hooke_history` up to the tangential
-    /// force): the normal force per unit distance and the relative tangential velocity at the contact.
-    fn normal(&self, rsq: f64, d: [f64; 3], g: &Grain, meff: f64) -> Normal {
-        let (dx, dy, dz) = (d[0], d[1], d[2]);
-        let (radius, v, omega) = (g.radius, g.v, g.omega);
-        let r = rsq.sqrt();
-        let rinv = 1.0 / r;
-        let rsqinv = 1.0 / rsq;
-        // Static region: the wall velocity is zero.
-        let vr1 = v[0] - 0.0;
-        let vr2 = v[1] - 0.0;
-        let vr3 = v[2] - 0.0;
-        let vnnr = vr1 * dx + vr2 * dy + vr3 * dz;
-        let vn1 = dx * vnnr * rsqinv;
-        let vn2 = dy * vnnr * rsqinv;
-        let vn3 = dz * vnnr * rsqinv;
-        let vt1 = vr1 - vn1;
-        let vt2 = vr2 - vn2;
-        let vt3 = vr3 - vn3;
-        let wr1 = radius * omega[0] * rinv;
-        let wr2 = radius * omega[1] * rinv;
-        let wr3 = radius * omega[2] * rinv;
-        let damp = meff * self.gamman * vnnr * rsqinv;
-        let mut ccel = self.kn * (radius - r) * rinv - damp;
-        if self.limit_damping && ccel < 0.0 {
-            ccel = 0.0;
-        }
-        let vtr1 = vt1 - (dz * wr2 - dy * wr3);
-        let vtr2 = vt2 - (dx * wr3 - dz * wr1);
-        let vtr3 = vt3 - (dy * wr1 - dx * wr2);
-        Normal { r, rinv, rsqinv, radius, ccel, vtr: [vtr1, vtr2, vtr3] }
-    }
-
-    #[allow(clippy::too_many_arguments)]
-    fn hooke_history(&self, rsq: f64, d: [f64; 3], g: &mut Grain, meff: f64, h: &mut [f64; 3], dt: f64, update: bool) {
-        let Normal { r, rinv, rsqinv, radius, ccel, vtr: [vtr1, vtr2, vtr3] } = self.normal(rsq, d, g, meff);
-        let (dx, dy, dz) = (d[0], d[1], d[2]);
-        if update {
-            h[0] += vtr1 * dt;
-            h[1] += vtr2 * dt;
-            h[2] += vtr3 * dt;
-        }
-        let shrmag = (h[0] * h[0] + h[1] * h[1] + h[2] * h[2]).sqrt();
-        let mut rsht = h[0] * dx + h[1] * dy + h[2] * dz;
-        rsht *= rsqinv;
-        if update {
-            h[0] -= rsht * dx;
-            h[1] -= rsht * dy;
-            h[2] -= rsht * dz;
-        }
-        let (kt, gammat) = (self.kt, self.gammat);
-        let mut fs1 = -(kt * h[0] + meff * gammat * vtr1);
-        let mut fs2 = -(kt * h[1] + meff * gammat * vtr2);
-        let mut fs3 = -(kt * h[2] + meff * gammat * vtr3);
-        let fs = (fs1 * fs1 + fs2 * fs2 + fs3 * fs3).sqrt();
-        let fnn = self.xmu * (ccel * r).abs();
-        if fs > fnn {
-            if shrmag != 0.0 {
-                h[0] = (fnn / fs) * (h[0] + meff * gammat * vtr1 / kt) - meff * gammat * vtr1 / kt;
-                h[1] = (fnn / fs) * (h[1] + meff * gammat * vtr2 / kt) - meff * gammat * vtr2 / kt;
-                h[2] = (fnn / fs) * (h[2] + meff * gammat * vtr3 / kt) - meff * gammat * vtr3 / kt;
-                fs1 *= fnn / fs;
-                fs2 *= fnn / fs;
-                fs3 *= fnn / fs;
-            } else {
-                fs1 = 0.0;
-                fs2 = 0.0;
-                fs3 = 0.0;
-            }
-        }
-        apply(g, d, ccel, rinv, radius, [fs1, fs2, fs3]);
-    }
-
-    fn hooke(&self, rsq: f64, d: [f64; 3], g: &mut Grain, meff: f64) {
-        let Normal { r, rinv, radius, ccel, vtr: [vtr1, vtr2, vtr3], .. } = self.normal(rsq, d, g, meff);
-        let vrel = (vtr1 * vtr1 + vtr2 * vtr2 + vtr3 * vtr3).sqrt();
-        let fnn = self.xmu * (ccel * r).abs();
-        let fs = meff * self.gammat * vrel;
-        let ft = if vrel != 0.0 { fnn.min(fs) / vrel } else { 0.0 };
-        apply(g, d, ccel, rinv, radius, [-ft * vtr1, -ft * vtr2, -ft * vtr3]);
-    }
-}
-
-/// The normal part of a wall contact, in LAMMPS's variables.
-struct Normal {
-    r: f64,
-    rinv: f64,
-    rsqinv: f64,
-    radius: f64,
-    /// Normal force divided by the distance r (LAMMPS's `ccel`), after `limit_damping`.
-    ccel: f64,
-    /// Relative tangential velocity at the contact point.
-    vtr: [f64; 3],
-}
-
-fn apply(g: &mut Grain, d: [f64; 3], ccel: f64, rinv: f64, radius: f64, fs: [f64; 3]) {
-    let (dx, dy, dz) = (d[0], d[1], d[2]);
-    let [fs1, fs2, fs3] = fs;
-    let fx = dx * ccel + fs1;
-    let fy = dy * ccel + fs2;
-    let fz = dz * ccel + fs3;
-    g.f[0] += fx;
-    g.f[1] += fy;
-    g.f[2] += fz;
-    let tor1 = rinv * (dy * fs3 - dz * fs2);
-    let tor2 = rinv * (dz * fs1 - dx * fs3);
-    let tor3 = rinv * (dx * fs2 - dy * fs1);
-    g.torque[0] -= radius * tor1;
-    g.torque[1] -= radius * tor2;
-    g.torque[2] -= radius * tor3;
 }
 
 /// Below this many atoms near the wall the parallel pass costs more in scheduling than it saves (the small

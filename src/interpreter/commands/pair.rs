@@ -1,7 +1,8 @@
 //! `pair_style granular` and its `pair_coeff` (`src/GRANULAR/pair_granular.cpp::coeff`), with
 //! LAMMPS's loop bounds: `pair_coeff I J` sets i in I, j in J with j >= i only.
 
-use crate::engine::contact::{Damping, PairCoeff, PairGranular, Tangential};
+use crate::engine::contact::model::{mix_stiffness_e, mix_stiffness_g, ContactModel, Damping, Normal, Rolling, Tangential, Twisting};
+use crate::engine::contact::PairGranular;
 use crate::interpreter::args::Args;
 use crate::interpreter::error::DeckError;
 use crate::interpreter::Interpreter;
@@ -68,76 +69,144 @@ pub fn pair_coeff(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     Ok(())
 }
 
-fn parse_model(a: &Args) -> Result<PairCoeff, DeckError> {
+/// `PairGranular::coeff`'s reading of the sub-model words after `pair_coeff I J`, with its messages, and the
+/// coefficients stored as it stores them (derived stiffnesses for the material models, alpha(e) under tsuji).
+fn parse_model(a: &Args) -> Result<ContactModel, DeckError> {
     let mut i = 3;
-    let mut normal: Option<(f64, f64)> = None;
-    let mut tangential: Option<(Tangential, f64, f64, f64)> = None;
-    let mut damping = Damping::Viscoelastic;
-    let mut limit_damping = false;
+    let mut m = ContactModel::ZERO;
+    m.damping = Damping::Viscoelastic;
+    let (mut normal, mut tangential): (Option<Normal>, Option<Tangential>) = (None, None);
+    // A NULL Mindlin stiffness: derived from the normal model's material constants once all words are read.
+    let mut kt_null = None;
+    let need = |a: &Args, at: usize, n: usize, msg: &str| if a.has(at + n) { Ok(()) } else { Err(DeckError::illegal(msg.to_string()).at_word(at)) };
     while i < a.len() {
-        match a.word(i) {
-            "hooke" => {
-                if !a.has(i + 2) {
-                    return Err(DeckError::illegal("Illegal pair_coeff command, not enough parameters provided for Hooke option").at_word(i));
-                }
-                normal = Some((a.num(i + 1)?, a.num(i + 2)?));
-                i += 3;
+        let w = a.word(i);
+        if let Some(nm) = Normal::from_name(w) {
+            let msg = match nm {
+                Normal::Hooke => "Illegal pair_coeff command, not enough parameters provided for Hooke option",
+                Normal::Hertz | Normal::Dmt => "Illegal pair_coeff command, not enough parameters provided for Hertz option",
+                Normal::HertzMaterial => "Illegal pair_coeff command, not enough parameters provided for Hertz/material option",
+                Normal::Jkr => "Illegal pair_coeff command, not enough parameters provided for JKR option",
+            };
+            need(a, i, nm.nargs(), msg)?;
+            normal = Some(nm);
+            m.normal = nm;
+            if nm.material() {
+                m.emod = a.num(i + 1)?;
+                m.poisson = a.num(i + 3)?;
+            } else {
+                m.kn = a.num(i + 1)?;
             }
-            "hertz" | "hertz/material" | "dmt" | "jkr" => {
-                return Err(DeckError::unsupported(format!("pair granular normal model {}", a.word(i))).at_word(i).with_help("sablier implements the hooke normal model"))
+            m.eta_n = a.num(i + 2)?;
+            if nm.cohesive() {
+                m.coh = a.num(i + 4)?;
             }
+            i += 1 + nm.nargs();
+            continue;
+        }
+        match w {
             "damping" => {
-                damping = match a.word(i + 1) {
-                    "velocity" => Damping::Velocity,
-                    "mass_velocity" => Damping::MassVelocity,
-                    "viscoelastic" => Damping::Viscoelastic,
-                    "tsuji" => Damping::Tsuji,
-                    _ => return Err(DeckError::illegal("Illegal pair_coeff command, unrecognized damping model").at_word(i + 1)),
-                };
+                need(a, i, 1, "Illegal pair_coeff command, not enough parameters provided for damping model")?;
+                m.damping = Damping::from_name(a.word(i + 1)).ok_or_else(|| DeckError::illegal("Illegal pair_coeff command, unrecognized damping model").at_word(i + 1))?;
                 i += 2;
             }
-            "tangential" => match a.word(i + 1) {
-                "linear_history" => {
-                    if !a.has(i + 4) {
-                        return Err(DeckError::illegal("Illegal pair_coeff command, not enough parameters provided for tangential model").at_word(i + 1));
+            "tangential" => {
+                need(a, i, 1, "Illegal pair_coeff command, must specify tangential model after tangential keyword")?;
+                let t = Tangential::from_name(a.word(i + 1)).ok_or_else(|| DeckError::illegal("Illegal pair_coeff command, tangential model not recognized").at_word(i + 1))?;
+                if t == Tangential::NoHistory {
+                    need(a, i, 3, "Illegal pair_coeff command, not enough parameters provided for tangential model")?;
+                    m.kt = 0.0;
+                    m.x_gamma_t = a.num(i + 2)?;
+                    m.mu = a.num(i + 3)?;
+                    i += 4;
+                } else {
+                    need(a, i, 4, "Illegal pair_coeff command, not enough parameters provided for tangential model")?;
+                    if t.mindlin() && a.word(i + 2) == "NULL" {
+                        // LAMMPS tests the normal model read so far (none yet passes), not the final one.
+                        if matches!(normal, Some(Normal::Hooke) | Some(Normal::Hertz)) {
+                            return Err(DeckError::illegal("NULL setting for Mindlin tangential stiffness requires a normal contact model that specifies material properties").at_word(i + 2));
+                        }
+                        kt_null = Some(());
+                    } else {
+                        m.kt = a.num(i + 2)?;
                     }
-                    tangential = Some((Tangential::History, a.num(i + 2)?, a.num(i + 3)?, a.num(i + 4)?));
+                    m.x_gamma_t = a.num(i + 3)?;
+                    m.mu = a.num(i + 4)?;
                     i += 5;
                 }
-                "linear_nohistory" => {
-                    if !a.has(i + 3) {
-                        return Err(DeckError::illegal("Illegal pair_coeff command, not enough parameters provided for tangential model").at_word(i + 1));
+                tangential = Some(t);
+                m.tangential = t;
+            }
+            "rolling" => {
+                need(a, i, 1, "Illegal pair_coeff command, not enough parameters")?;
+                match a.word(i + 1) {
+                    "none" => {
+                        m.rolling = Rolling::None;
+                        i += 2;
                     }
-                    tangential = Some((Tangential::NoHistory, 0.0, a.num(i + 2)?, a.num(i + 3)?));
-                    i += 4;
+                    "sds" => {
+                        need(a, i, 4, "Illegal pair_coeff command, not enough parameters provided for rolling model")?;
+                        m.rolling = Rolling::Sds;
+                        m.roll = [a.num(i + 2)?, a.num(i + 3)?, a.num(i + 4)?];
+                        i += 5;
+                    }
+                    _ => return Err(DeckError::illegal("Illegal pair_coeff command, rolling friction model not recognized").at_word(i + 1)),
                 }
-                "mindlin" | "mindlin_rescale" | "mindlin/force" | "mindlin_rescale/force" => {
-                    return Err(DeckError::unsupported(format!("tangential model {}", a.word(i + 1))).at_word(i + 1))
-                }
-                _ => return Err(DeckError::illegal("Illegal pair_coeff command, tangential model not recognized").at_word(i + 1)),
-            },
-            "rolling" | "twisting" => {
-                if a.word(i + 1) == "none" {
-                    i += 2;
-                } else {
-                    return Err(DeckError::unsupported(format!("{} model {}", a.word(i), a.word(i + 1))).at_word(i + 1));
+            }
+            "twisting" => {
+                need(a, i, 1, "Illegal pair_coeff command, not enough parameters")?;
+                match a.word(i + 1) {
+                    "none" => {
+                        m.twisting = Twisting::None;
+                        i += 2;
+                    }
+                    "marshall" => {
+                        m.twisting = Twisting::Marshall;
+                        i += 2;
+                    }
+                    "sds" => {
+                        need(a, i, 4, "Illegal pair_coeff command, not enough parameters provided for twist model")?;
+                        m.twisting = Twisting::Sds;
+                        m.twist = [a.num(i + 2)?, a.num(i + 3)?, a.num(i + 4)?];
+                        i += 5;
+                    }
+                    _ => return Err(DeckError::illegal("Illegal pair_coeff command, twisting friction model not recognized").at_word(i + 1)),
                 }
             }
             "limit_damping" => {
-                limit_damping = true;
+                m.limit_damping = true;
                 i += 1;
             }
-            "cutoff" => return Err(DeckError::unsupported("pair_coeff cutoff").at_word(i)),
+            "cutoff" => {
+                need(a, i, 1, "Illegal pair_coeff command, not enough parameters")?;
+                a.num(i + 1)?;
+                return Err(DeckError::unsupported("pair_coeff cutoff (a per-pair neighbor cutoff)").at_word(i).with_help("sablier derives the cutoff from the radii, as LAMMPS does without this keyword"));
+            }
             _ => return Err(DeckError::illegal("Illegal pair_coeff command").at_word(i)),
         }
     }
-    let (Some((kn, eta_n)), Some((tang, kt, x_gamma_t, mu))) = (normal, tangential) else {
+    if normal.is_none() || tangential.is_none() {
         return Err(DeckError::illegal("Illegal pair_coeff command, must specify normal or tangential contact model").at_word(3));
-    };
-    if kn < 0.0 || eta_n < 0.0 || kt < 0.0 || x_gamma_t < 0.0 || mu < 0.0 {
+    }
+    let neg = [m.kn, m.eta_n, m.emod, m.coh, m.kt, m.x_gamma_t, m.mu, m.roll[0], m.roll[1], m.roll[2], m.twist[0], m.twist[1], m.twist[2]].iter().any(|&x| x < 0.0);
+    if neg {
         return Err(DeckError::illegal("Illegal pair_coeff command: coefficients must be non-negative").at_word(3));
     }
+    if m.limit_damping && m.normal == Normal::Jkr {
+        return Err(DeckError::illegal("Illegal pair_coeff command, Cannot limit damping with JKR model").at_word(0));
+    }
+    if m.limit_damping && m.normal == Normal::Dmt {
+        return Err(DeckError::illegal("Illegal pair_coeff command, Cannot limit damping with DMT model").at_word(0));
+    }
     // With tsuji the coefficient given is a restitution coefficient; LAMMPS stores alpha(cor) instead.
-    let eta_n = if damping == Damping::Tsuji { Damping::tsuji_alpha(eta_n) } else { eta_n };
-    Ok(PairCoeff { kn, eta_n, damping, tangential: tang, kt, x_gamma_t, mu, limit_damping })
+    if m.damping == Damping::Tsuji {
+        m.eta_n = Damping::tsuji_alpha(m.eta_n);
+    }
+    if m.normal.material() {
+        m.kn = 4.0 / 3.0 * mix_stiffness_e(m.emod, m.emod, m.poisson, m.poisson);
+    }
+    if kt_null.is_some() {
+        m.kt = 8.0 * mix_stiffness_g(m.emod, m.emod, m.poisson, m.poisson);
+    }
+    Ok(m)
 }

@@ -28,7 +28,7 @@ pub fn replicate(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     // Fixes that keep per-atom state (fix move's original positions, wall contact history) and the pair
     // style's contact history after a run make LAMMPS refuse.
     let stores = sys.fixes.iter().any(|f| !matches!(f.kind, FixKind::NveSphere(_) | FixKind::Gravity(_)))
-        || (sys.pair.as_ref().is_some_and(|p| p.use_history) && !sys.neighbor.list.is_empty());
+        || (sys.pair.as_ref().is_some_and(|p| p.use_history || p.layout.extra_len() > 0) && !sys.neighbor.list.is_empty());
     if stores {
         return Err(DeckError::illegal("Cannot replicate with fixes that store atom quantities").at_word(0));
     }

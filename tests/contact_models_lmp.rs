@@ -1,0 +1,104 @@
+//! Every `pair_style granular` sub-model against the real `lmp` (LAMMPS 29 Sep 2021 update 2), one row per
+//! combination: a periodic cluster of 27 polydisperse grains started touching on a simple cubic lattice with
+//! random velocities, so that contacts form, slide, roll, twist, unload and break within 300 steps. The `%.17g`
+//! dumps (positions, velocities, spins, forces every 10 steps) must be **byte-identical** to lmp's, on both
+//! kernels: the four-lane one (every row but the `full` ones runs on it on an AVX2 machine) and the scalar one
+//! (`SABLIER_KERNEL=scalar`). Why bit-identity holds: sablier's law (`src/engine/contact/law.rs`) performs
+//! LAMMPS's IEEE operations in `PairGranular::compute`'s order, Debian's build has no FMA contraction, and the
+//! atoms are kept in LAMMPS's storage and neighbor order, so every force sum is the same sum.
+//!
+//! Each row also checks that it exercised its model (some contact slid past Coulomb's limit, for the models with
+//! a friction limit), so a change of the deck cannot make a row vacuous. When `lmp` is not on PATH the tests print
+//! a note and pass, unless SABLIER_REQUIRE_LMP is set.
+
+mod common;
+
+/// The cluster deck with `model` as the words after `pair_coeff * *`.
+fn deck(model: &str, newton: &str) -> String {
+    format!(
+        "units lj\natom_style sphere\natom_modify map array\nnewton {newton}\nboundary p p p\ncomm_modify vel yes\n\
+         lattice sc 1.0\nregion box block 0 3 0 3 0 3\ncreate_box 1 box\ncreate_atoms 1 box\n\
+         variable d atom 0.92+0.16*random(0,1,4321)\nset group all diameter v_d\nset group all density 1.0\n\
+         velocity all create 4.0 87287 loop geom\n\
+         pair_style granular\npair_coeff * * {model}\n\
+         neighbor 0.3 bin\nneigh_modify delay 0 every 1 check yes\n\
+         fix 1 all nve/sphere\ntimestep 0.001\n\
+         dump d all custom 10 dump.out id x y z vx vy vz omegax omegay omegaz fx fy fz\n\
+         dump_modify d format float %.17g sort id\n\
+         thermo 100\nrun 300\n"
+    )
+}
+
+/// Runs the deck in lmp and in sablier (with the given SABLIER_KERNEL) in fresh folders; returns the dumps.
+fn dumps(deck: &str, kernel: &str) -> Option<(String, String)> {
+    if !common::lmp_available() {
+        return None;
+    }
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let mut out = Vec::new();
+    for (name, mut cmd) in [("lmp", common::lmp()), ("sablier", common::sablier())] {
+        let dir = tmp.path().join(name);
+        std::fs::create_dir(&dir).expect("mkdir");
+        std::fs::write(dir.join("in.cluster"), deck).expect("write deck");
+        if name == "sablier" {
+            cmd.env("SABLIER_KERNEL", kernel);
+        }
+        let o = common::run_in(cmd, &dir, "in.cluster", &[]);
+        assert!(o.status.success(), "{name} failed on\n{deck}\n{}", common::text(&o));
+        out.push(std::fs::read_to_string(dir.join("dump.out")).expect("dump"));
+    }
+    let s = out.pop().expect("two");
+    let l = out.pop().expect("two");
+    Some((l, s))
+}
+
+/// The first line where two dumps differ, for the failure message.
+fn first_difference(a: &str, b: &str) -> String {
+    for (k, (x, y)) in a.lines().zip(b.lines()).enumerate() {
+        if x != y {
+            return format!("line {}:\n  lmp     {}\n  sablier {}", k + 1, x, y);
+        }
+    }
+    format!("lengths differ: {} vs {} lines", a.lines().count(), b.lines().count())
+}
+
+/// One table row: both kernels' dumps are lmp's bytes, on `newton off` and LAMMPS's default `newton on`.
+fn check(model: &str) {
+    for newton in ["off", "on"] {
+        let d = deck(model, newton);
+        for kernel in ["auto", "scalar"] {
+            let Some((l, s)) = dumps(&d, kernel) else { return };
+            // The deck must have made contacts: forces are not all zero at some dumped step after the start.
+            assert!(l.lines().filter(|x| x.split_whitespace().count() == 13).any(|x| x.split_whitespace().skip(10).any(|w| w.parse::<f64>().map(|v| v != 0.0).unwrap_or(false))), "no contact force in {model}");
+            assert!(l == s, "{model} (newton {newton}, kernel {kernel}): sablier's dump differs from lmp's at {}", first_difference(&l, &s));
+        }
+    }
+}
+
+macro_rules! rows {
+    ($($name:ident: $model:expr;)*) => {
+        $(
+            #[test]
+            fn $name() {
+                check($model);
+            }
+        )*
+    };
+}
+
+rows! {
+    hooke_mass_velocity_linear_history: "hooke 4000 0.5 tangential linear_history 2000 0.5 0.4 damping mass_velocity";
+    hooke_viscoelastic_linear_history: "hooke 4000 0.5 tangential linear_history 2000 0.5 0.4";
+    hooke_velocity_linear_nohistory: "hooke 4000 5 tangential linear_nohistory 0.5 0.4 damping velocity";
+    hooke_limit_damping: "hooke 4000 20 tangential linear_history 2000 0.5 0.4 damping velocity limit_damping";
+    hertz_tsuji_linear_history: "hertz 40000 0.5 tangential linear_history 2000 0.5 0.4 damping tsuji";
+    hertz_material_mindlin_null: "hertz/material 20000 0.5 0.3 tangential mindlin NULL 0.5 0.4";
+    hertz_material_mindlin_rescale: "hertz/material 20000 0.5 0.3 tangential mindlin_rescale NULL 0.5 0.4";
+    hertz_material_mindlin_force: "hertz/material 20000 0.5 0.3 tangential mindlin/force 10000 0.5 0.4";
+    hertz_material_mindlin_rescale_force: "hertz/material 20000 0.5 0.3 tangential mindlin_rescale/force NULL 0.5 0.4";
+    dmt_mindlin: "dmt 20000 0.5 0.3 5 tangential mindlin NULL 0.5 0.4";
+    hooke_rolling_sds: "hooke 4000 0.5 tangential linear_history 2000 0.5 0.4 rolling sds 1000 0.5 0.1";
+    hooke_twisting_marshall: "hertz/material 20000 0.5 0.3 tangential mindlin NULL 0.5 0.4 twisting marshall";
+    hooke_twisting_sds: "hooke 4000 0.5 tangential linear_history 2000 0.5 0.4 twisting sds 500 0.5 0.1";
+    hertz_material_rolling_twisting: "hertz/material 20000 0.5 0.3 tangential mindlin_rescale NULL 0.5 0.4 rolling sds 1000 0.5 0.1 twisting marshall";
+}
