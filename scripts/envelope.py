@@ -99,8 +99,8 @@ def write_md(res):
           "  10,100 steps, the polydisperse one reaches 5e-7, the smooth cylinder 3e-4 and the rough cylinder (with",
           "  the most contacts against moving spheres) 1e-2 d, with velocity differences up to 0.4. Compare such runs",
           "  by statistics: the barycentre height differs by at most 5e-5 d here.",
-          "* For comparison, Finding 5 of `/work/shared/lammps-subset.md` (a 394-atom box run with the *unset* mixed 1-2",
-          "  pair of the unchanged Annex deck) reports 4e-11 at 2000 steps and 1e-3 at 10,000; with the 1-2 pair written",
+          "* For comparison, a 394-atom box run with the *unset* mixed 1-2",
+          "  pair of the unchanged Annex deck (skin 0.3 against 0.2) differs by 4e-11 at 2000 steps and 1e-3 at 10,000; with the 1-2 pair written",
           "  out (these decks) the same kind of box drifts far more slowly.",
           "* Comparing two sorted %.17g dumps by hand: `python3 scripts/compare_dumps.py A.txt B.txt`, or",
           "  `python3 scripts/compare_dumps.py --dirs DIR_A DIR_B 500 1000 2000` for a table.", ""]

@@ -1,7 +1,8 @@
 //! The repaired Annex 1 deck, unchanged, on a shipped configuration: it runs one cycle with `--override nCyc=1`,
 //! writes the files `lmp` writes (the thesis' dumps and its kinetic-energy print file) and warns about the 1-2
 //! pair that `pair_coeff 2 *` leaves unset. The physics of that unset pair is not compared with `lmp` here:
-//! LAMMPS 29Sep2021 reads uninitialised memory for it (lammps-subset.md, Finding 2); the differential decks of
+//! LAMMPS 29Sep2021 reads uninitialised memory for it (docs/lammps-semantics.md, "Mixing of unset pairs"); the
+//! differential decks of
 //! `tests/decks/` write it out and are compared in `annex_lmp.rs`.
 
 mod common;

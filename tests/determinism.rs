@@ -2,7 +2,8 @@
 //! every `--threads` count: the threaded force loop computes each pair in its own slot and sums per atom
 //! in the serial order, so 1 and 2 threads must agree byte for byte, run after run.
 //! Byte-equal %.17g dumps of a chaotic packing are a sharp check: one reordered sum grows to 1e-12 per
-//! atom within 2000 steps (lammps-subset.md, finding 5), far above the last printed digit.
+//! atom within 2000 steps (docs/lammps-semantics.md, "Chaos sets the comparison horizon"), far above the last
+//! printed digit.
 
 mod common;
 

@@ -1,7 +1,8 @@
 //! The DEM engine against closed-form contact mechanics; no `lmp` needed. Each case is a tiny deck run by the
 //! sablier binary in a temporary folder, dumping every step with `%.17g`, read back with our dump reader.
 //!
-//! Normal contact, `pair_style granular` hooke + `damping mass_velocity` (lammps-subset.md §6.3): with overlap
+//! Normal contact, `pair_style granular` hooke + `damping mass_velocity` (docs/lammps-semantics.md, "The granular
+//! contact law"): with overlap
 //! δ = R_i + R_j − r and normal relative velocity δ' = −v_n, the force along the line of centres is
 //! F = k_n δ − η_n m_eff v_n, so the overlap obeys the damped oscillator
 //!
@@ -18,7 +19,8 @@
 //!     e_n = exp(−β t_col) = exp(−π (η_n/2) / sqrt(k_n/m_eff − (η_n/2)²)).
 //!
 //! (The dashpot pulls near the end, F < 0 for a while, since limit_damping is off; the formulas include that.)
-//! fix wall/gran/region hooke has the same law with m_eff = m and γ = m γ_n (§7.3), so there β = γ_n / 2.
+//! fix wall/gran/region hooke has the same law with m_eff = m and γ = m γ_n (docs/lammps-semantics.md, "Granular
+//! walls"), so there β = γ_n / 2.
 //!
 //! Discretisation, with β dt and ω dt as the small numbers (dt = t_col/50 gives ω dt = π/50 = 0.063):
 //! * velocity Verlet's phase error lengthens nothing but shifts the frequency by (ω dt)²/24 = 1.6e-4 relative;
@@ -206,8 +208,8 @@ fn undamped_collision_conserves_energy() {
 
 /// The thesis' grain-grain pair as its deck writes it (Annex 1: kn 2e5, η_n 5.717, d = 1, density 1.91,
 /// mass_velocity, timestep 1e-4), at a typical 0.5 m/s: t_col = 4.967e-3 s (49.7 steps) and e_n = 0.9859, not the
-/// 0.972 of the thesis' Table 1, which would take the same η_n as an absolute dashpot (finding 3 of
-/// lammps-subset.md). Measured: 50 steps in contact, t_col 4.9660e-3 s (−3.1e-4 relative), e_n 0.98548 (−4.3e-4);
+/// 0.972 of the thesis' Table 1, which would take the same η_n as an absolute dashpot (docs/lammps-semantics.md,
+/// "The granular contact law"). Measured: 50 steps in contact, t_col 4.9660e-3 s (−3.1e-4 relative), e_n 0.98548 (−4.3e-4);
 /// the e_n tolerance, 2 β dt = 5.7e-4 relative, separates 0.986 from 0.972 by twenty widths.
 #[test]
 fn thesis_grain_grain_contact() {
@@ -246,7 +248,7 @@ fn wall_normal_restitution() {
 /// Coulomb's law on a flat wall: a sphere resting on the bottom cap under gravity (at its equilibrium overlap
 /// m g / k_n) is launched at v_0 = 1 m/s without spin. While it slips, |F_t| = μ F_n (to rounding) and it decelerates
 /// at μ g while its spin grows at (μ m g R)/(0.4 m R²); at no step may |F_t| exceed μ F_n. Whatever the friction law
-/// does in between, the wall force acts at the contact point (lever arm R in this model, §7.3), so the angular
+/// does in between, the wall force acts at the contact point (lever arm R in LAMMPS's `hooke_history`), so the angular
 /// momentum about that point, m v R + 0.4 m R² ω, is conserved and the sphere ends rolling at v = 5/7 v_0, R ω = v.
 /// Slip ends near t = v_0/(3.5 μ g) = 0.058 s (583 steps); the run lasts 3000. Measured: 579 Coulomb-limited
 /// steps (the last at 579), max |F_t|/(μ F_n) − 1 = 2.2e-16; at mid-slip v within 2.5e-4 and ω within 1.7e-3

@@ -7,7 +7,7 @@
 //! What we expect, and why:
 //! * a single contact (pair or wall) with every atom owned by the box: **byte-identical dumps**. sablier's pair and
 //!   wall kernels perform LAMMPS's IEEE operations in LAMMPS's order, and the Debian build has no FMA contraction
-//!   (lammps-subset.md §17). Measured: byte-identical for all damping models, linear_history, linear_nohistory, the
+//!   (docs/lammps-semantics.md). Measured: byte-identical for all damping models, linear_history, linear_nohistory, the
 //!   force-history path of a nohistory pair under a global history flag, the wall/gran/region cylinder (side and
 //!   bottom cap at once) and fix move variable across `unfix`.
 //! * a contact across a periodic face: **rounding differences only** (probe e). LAMMPS with newton off computes such
@@ -246,7 +246,7 @@ fn pair_tangential_linear_nohistory_is_byte_identical() {
 }
 
 /// A linear_nohistory 1-2 pair while 1-1 and 2-2 keep history: LAMMPS 29Sep2021 takes its force-history path
-/// (lammps-subset.md §6.6), which rounds differently from the displacement history.
+/// (docs/lammps-semantics.md, "Mixing of unset pairs"), which rounds differently from the displacement history.
 #[test]
 fn pair_nohistory_under_global_history_is_byte_identical() {
     let pc = format!(
@@ -302,7 +302,8 @@ fn wall_gran_region_hooke_cylinder_is_byte_identical() {
 #[test]
 fn fix_move_variable_with_unfix_is_byte_identical() {
     // Annex 1 spelling, PI typo included: zw = cwiggle(0,A,P) = A(1-cos(wt)), vzw = w*swiggle(0,A,P) = wA sin(wt),
-    // with the phase restarting at every run; the grain-wall pair is written out (finding 2 of lammps-subset.md).
+    // with the phase restarting at every run; the grain-wall pair is written out (docs/lammps-semantics.md, "Mixing
+    // of unset pairs").
     let deck = format!(
         "{PREAMBLE}boundary p p fm\nnewton off\ncomm_modify vel yes\nread_data data.base\n\
          group base type 2\ngroup grains type 1\n\
@@ -340,7 +341,7 @@ fn fix_move_variable_with_unfix_is_byte_identical() {
         let touching = (0..5).any(|i| (i + 1..5).any(|j| norm(&sub(&snap.rows[i][2..5], &snap.rows[j][2..5])) < 1.0));
         contact_steps += touching as usize;
     }
-    // After unfix the base keeps its last fix-move velocity (stale, §10) while standing still.
+    // After unfix the base keeps its last fix-move velocity (stale, as `FixMove` leaves it) while standing still.
     let after_unfix = snaps.iter().find(|s| s.step == 2000).expect("step 2000");
     assert!(after_unfix.rows[0][7] != 0.0);
     eprintln!("fix move: byte-identical; {} steps with a contact", contact_steps);

@@ -2,7 +2,8 @@
 //! read_restart must give byte-identical dumps (sablier's promise; LAMMPS only promises statistics for
 //! granular restarts), and damaged or foreign files must be refused with a located error.
 //!
-//! Why byte-identity is a meaningful check here: the scene is chaotic (lammps-subset.md, finding 5:
+//! Why byte-identity is a meaningful check here: the scene is chaotic (docs/lammps-semantics.md, "Chaos sets the
+//! comparison horizon":
 //! a reordered sum grows to 1e-12 per atom in 2000 steps), so any state the file failed to carry
 //! (pair or wall shear history, fix move's origin, the box's shrink-wrap floor, dt, time) shows up in
 //! the %.17g dumps. `wall_history_is_needed` shows the comparison does fail when one piece is dropped.

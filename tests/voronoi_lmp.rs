@@ -4,7 +4,8 @@
 //! packings of 300 atoms, plain and with `radius v_r` (radical), in
 //! * a walled box `f f f`: both clip the cells by the box faces;
 //! * periodic boxes `p p p` and `p p f` (the thesis' geometry): LAMMPS's voro++ container is not periodic (it is
-//!   padded by cutghost + 0.01, §15), but with `comm_modify cutoff 0.6` every cell is bounded by real ghost
+//!   padded by cutghost + 0.01; docs/lammps-semantics.md, "Voronoi cells"), but with `comm_modify cutoff 0.6` every
+//!   cell is bounded by real ghost
 //!   images, so its cells are the truly periodic ones, which we check by their sum equalling the box volume.
 //!
 //! The 1e-9 tolerance: both sides compute each volume in double precision from the same %.17g inputs, with

@@ -467,15 +467,15 @@ mod tests {
 
     #[test]
     fn lammps_examples() {
-        // lammps-subset §1.2 (verified): `$(1/3)` at `%.20g`.
+        // `Input::substitute` (verified with lmp): `$(1/3)` at `%.20g`.
         assert_eq!(format_f64("%.20g", 1.0 / 3.0).unwrap(), "0.33333333333333331483");
-        // §12: dump `%g` and `%-1.16e` box bounds.
+        // `DumpCustom`: `%g` columns and `%-1.16e` box bounds.
         assert_eq!(g(-8.45006e-18, 6), "-8.45006e-18");
         assert_eq!(format_f64("%-1.16e", -0.06).unwrap(), "-5.9999999999999998e-02");
-        // §14: thermo `%12.8g` and `%8d`.
+        // `Thermo` (29Sep2021): `%12.8g` and `%8d` columns.
         assert_eq!(format_f64("%12.8g", 0.001152).unwrap(), "    0.001152");
         assert_eq!(format_i64("%8d", 0).unwrap(), "       0");
-        // §4.4: write_data.
+        // `WriteData`: {fmt}'s shortest round-trip form.
         assert_eq!(shortest(-8.45006e-18), "-8.45006e-18");
         assert_eq!(shortest(0.0020000000000000013), "0.0020000000000000013");
     }

@@ -1,5 +1,6 @@
 //! Reader of LAMMPS text dumps (`dump custom`/`atom`, plain or gzipped), one snapshot at a time.
-//! Mirrors the writer in LAMMPS `src/dump_custom.cpp` / `src/dump.cpp` (format in lammps-subset.md §12), so it
+//! Mirrors the writer in LAMMPS `src/dump_custom.cpp` / `src/dump.cpp` (format in docs/lammps-semantics.md, "Dump
+//! and print files"), so it
 //! reads LAMMPS's dumps and ours alike. A snapshot cut off at the end of a file (inside a line, at a line with no
 //! newline, or where a gzip stream stops short) is a distinct error ([`DumpError::Truncated`]) so callers can
 //! report it and keep the snapshots before it.
@@ -30,7 +31,8 @@ impl DumpError {
 /// One dump snapshot.
 ///
 /// `data` is stored **per column**: `data[c][i]` is column `columns[c]` of the `i`-th atom row, in file order
-/// (LAMMPS writes rows in its local storage order, not by id; see §12). Integer columns are kept as `f64`, which is
+/// (LAMMPS writes rows in its local storage order, not by id; docs/lammps-semantics.md, "Storage order and sum
+/// order"). Integer columns are kept as `f64`, which is
 /// exact for ids below 2^53.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Snapshot {
@@ -394,7 +396,7 @@ impl Iterator for DumpReader {
 }
 
 /// A `fix print` output file: `#` header lines (one per creation of the fix, so `append` repeats it), then rows
-/// of whitespace-separated numbers (lammps-subset.md §13).
+/// of whitespace-separated numbers (docs/lammps-semantics.md, "Dump and print files").
 #[derive(Debug, Clone, PartialEq)]
 pub struct PrintTable {
     /// The header lines, in order, without the leading `#`.
@@ -465,7 +467,8 @@ impl PrintTable {
     }
 
     /// Drops a row that repeats the first-column value of the row just before it in the same segment:
-    /// LAMMPS prints the boundary step between two runs twice (end of one, setup of the next, §13).
+    /// LAMMPS prints the boundary step between two runs twice (end of one, setup of the next;
+    /// docs/lammps-semantics.md, "Runs, setup and fix move").
     pub fn dedup_run_boundaries(&mut self) {
         let mut keep = vec![true; self.rows.len()];
         for i in 1..self.rows.len() {

@@ -476,7 +476,7 @@ mod tests {
 
     #[test]
     fn verified_lammps_values() {
-        // lammps-subset §2 and the t2/in.parse probe, rerun with lmp 29Sep2021.
+        // docs/lammps-semantics.md, "The formula grammar"; each value checked with lmp 29Sep2021.
         assert_eq!(ev("2^3^2"), Ok(64.0));
         assert_eq!(ev("-2^2"), Ok(4.0));
         assert_eq!(ev("2*-3"), Ok(-6.0));
@@ -501,7 +501,8 @@ mod tests {
 
     #[test]
     fn precision_of_nested_variables() {
-        // lammps-subset §1.3 (verified): `variable t2 equal v_third*3` with third = 1/3, printed as
+        // docs/lammps-semantics.md, "Variables" (verified with lmp): `variable t2 equal v_third*3` with third = 1/3,
+        // printed as
         // `$(v_t2:%.20g)`, gives 0.9999999999999990008: both v_third and v_t2 go through %.15g.
         use crate::formats::cfmt;
         let t2 = ev("v_third*3").unwrap();

@@ -1,6 +1,7 @@
 //! Equal-style formulas: parsed once into a tree, evaluated cheaply many times (see [`eval`]).
 //! Mirrors the grammar of `Variable::evaluate`, `math_function`, `group_function` and
-//! `int_between_brackets` in LAMMPS's `src/variable.cpp`, quirks included (see lammps-subset §2).
+//! `int_between_brackets` in LAMMPS's `src/variable.cpp`, quirks included (docs/lammps-semantics.md, "The formula
+//! grammar").
 //!
 //! LAMMPS evaluates with an operator stack; the recursive descent below gives the same trees:
 //! unary `-`/`!` bind tightest (so `-2^2` = 4), `^` is left-associative (`2^3^2` = 64), there is no

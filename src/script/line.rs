@@ -363,7 +363,7 @@ mod tests {
 
     #[test]
     fn progressive_echo() {
-        // lammps-subset §1.2, verified: one echo per substitution.
+        // docs/lammps-semantics.md, "Parsing and substitution" (verified with lmp): one echo per substitution.
         let s = sub("print ${a}_${b}_$(1+1)").unwrap();
         assert_eq!(s.text, "print A_B_2");
         assert_eq!(s.echoes, ["print A_${b}_$(1+1)", "print A_B_$(1+1)", "print A_B_2"]);

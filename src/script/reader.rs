@@ -165,7 +165,8 @@ mod tests {
 
     #[test]
     fn ampersand_is_raw_concatenation() {
-        // lammps-subset §1.1, verified: `print "no space&` + `after` -> `no spaceafter`.
+        // docs/lammps-semantics.md, "Reading a line" (verified with lmp): `print "no space&` + `after` -> `no
+        // spaceafter`.
         assert_eq!(texts("print \"no space&\nafter\"\n"), ["print \"no spaceafter\""]);
         // `"sp   &` + `    after` keeps both runs of blanks.
         assert_eq!(texts("print   \"sp   &\n    after\"\n"), ["print   \"sp       after\""]);

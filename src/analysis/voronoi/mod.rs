@@ -1,6 +1,7 @@
 //! Voronoi and radical (Laguerre) cells of a packing, per particle: volume and number of faces, as LAMMPS's
 //! `compute voronoi/atom` (`src/VORONOI/compute_voronoi_atom.cpp`, which calls voro++) reports them, but truly
-//! periodic along periodic axes (LAMMPS pads a non-periodic container instead, lammps-subset.md §15).
+//! periodic along periodic axes (LAMMPS pads a non-periodic container instead; docs/lammps-semantics.md, "Voronoi
+//! cells").
 //!
 //! Each cell is built on its own (voro++'s approach, our code): start from the container's box around the
 //! particle (the box faces on non-periodic axes, the planes halfway to the particle's own periodic images on

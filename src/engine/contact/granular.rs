@@ -363,7 +363,7 @@ impl PairGranular {
     /// `init_one` for every pair: checks i-i are set, mixes unset i-j as current LAMMPS does
     /// (geometric means, models copied from i-i when i-i and j-j agree) and returns the mixed
     /// pairs so the caller can warn. LAMMPS 29Sep2021 instead leaves the mixed models
-    /// uninitialised (see lammps-subset.md, finding 2); we deliberately do not reproduce that.
+    /// uninitialised (docs/lammps-semantics.md, "Mixing of unset pairs"); we deliberately do not reproduce that.
     /// `Pair::init`'s first test, before the style's own (`init_style`): every type's pair with itself set.
     pub fn check_all_set(&self) -> Result<(), PairInitError> {
         match (1..=self.ntypes).all(|i| self.is_explicit(i, i)) {
