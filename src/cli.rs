@@ -56,6 +56,8 @@ pub enum Command {
     Plot(crate::analysis::cli::PlotArgs),
     /// Per-snapshot deviation between two dump series, or (--run DECK) sablier against lmp and lmp's own envelope.
     Compare(crate::compare::CompareArgs),
+    /// The supported commands and styles, as markdown (docs/supported.md is this output).
+    List,
 }
 
 #[derive(Args, Debug)]

@@ -42,6 +42,10 @@ fn main() -> ExitCode {
                 ExitCode::from(1)
             }
         },
+        Some(Command::List) => {
+            print!("{}", sablier::interpreter::commands::list::markdown());
+            ExitCode::SUCCESS
+        }
         None => run(cli.run),
     }
 }

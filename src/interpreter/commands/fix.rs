@@ -99,6 +99,9 @@ pub fn fix(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     Ok(())
 }
 
+/// The motions `fix move` parses, one row each (`sablier list` prints them).
+pub const FIX_MOVE_STYLES: &[&str] = &["linear", "variable", "wiggle"];
+
 /// `fix ID group move linear|wiggle|variable ...` with LAMMPS's argument counts (`FixMove::FixMove`).
 /// Words here count from `fix` = 0, so LAMMPS's `arg[k]` is word k + 1.
 fn parse_move(it: &mut Interpreter, a: &Args, id: &str, groupbit: u32) -> Result<FixKind, DeckError> {
@@ -185,6 +188,9 @@ fn move_units(a: &Args, mut i: usize) -> Result<(), DeckError> {
     }
     Ok(())
 }
+
+/// The contact models `fix wall/gran/region` parses, one row each (`sablier list` prints them).
+pub const WALL_GRAN_MODELS: &[&str] = &["hooke", "hooke/history"];
 
 fn parse_wall(it: &mut Interpreter, a: &Args) -> Result<FixKind, DeckError> {
     let model = match a.word(4) {

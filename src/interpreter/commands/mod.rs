@@ -13,6 +13,8 @@ mod fix;
 
 pub use setup::apply_pending;
 
+pub mod list;
+
 use super::args::Args;
 use super::error::{did_you_mean, DeckError, ErrorKind};
 use super::Interpreter;

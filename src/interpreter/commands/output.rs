@@ -7,6 +7,9 @@ use crate::interpreter::Interpreter;
 use crate::outputs::dump::{DumpCustom, Field};
 use crate::outputs::thermo::{self, column};
 
+/// Dump styles sablier writes: `dump` accepts these and no others (`sablier list` prints them).
+pub const DUMP_STYLES: &[&str] = &["custom"];
+
 pub fn dump(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     a.require(6)?;
     if it.sys.is_none() {
@@ -20,8 +23,8 @@ pub fn dump(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     if it.sys.as_ref().and_then(|s| s.group_bit(&group)).is_none() {
         return Err(DeckError::illegal("Could not find dump group ID").at_word(2));
     }
-    if a.word(3) != "custom" {
-        return Err(DeckError::unsupported(format!("dump style {}", a.word(3))).at_word(3).with_help("sablier writes dump custom"));
+    if !DUMP_STYLES.contains(&a.word(3)) {
+        return Err(DeckError::unsupported(format!("dump style {}", a.word(3))).at_word(3).with_help(format!("sablier writes dump {}", DUMP_STYLES.join(", "))));
     }
     let every = a.int(4)?;
     if every <= 0 {

@@ -6,8 +6,24 @@ use crate::interpreter::args::Args;
 use crate::interpreter::error::DeckError;
 use crate::interpreter::Interpreter;
 
+/// Pair styles sablier implements: `pair_style` accepts these and no others (`sablier list` prints them).
+pub const PAIR_STYLES: &[&str] = &["granular"];
+
+/// The sub-models `pair_coeff` parses for `pair_style granular`, one row each (`sablier list` prints them).
+pub const NORMAL_MODELS: &[&str] = &["hooke"];
+pub const DAMPING_MODELS: &[&str] = &["mass_velocity", "tsuji", "velocity", "viscoelastic"];
+pub const TANGENTIAL_MODELS: &[&str] = &["linear_history", "linear_nohistory"];
+pub const ROLLING_TWISTING_MODELS: &[&str] = &["none"];
+
 pub fn pair_style(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     a.require(2)?;
+    if !PAIR_STYLES.contains(&a.word(1)) {
+        let help = match a.word(1).starts_with("gran/") {
+            true => "write it as pair_style granular with `hooke ... tangential linear_history ...`".to_string(),
+            false => format!("sablier implements pair_style {}", PAIR_STYLES.join(", ")),
+        };
+        return Err(DeckError::unsupported(format!("pair_style {}", a.word(1))).at_word(1).with_help(help));
+    }
     match a.word(1) {
         "granular" => {
             if a.len() > 3 {

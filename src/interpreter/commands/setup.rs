@@ -458,8 +458,16 @@ pub fn group(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     Ok(())
 }
 
+/// Region styles sablier implements: `region` accepts these and no others (`sablier list` prints them).
+pub const REGION_STYLES: &[&str] = &["block", "cylinder", "intersect", "plane", "sphere", "union"];
+
 pub fn region(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     a.require(3)?;
+    if !REGION_STYLES.contains(&a.word(2)) {
+        return Err(DeckError::unsupported(format!("region style {}", a.word(2)))
+            .at_word(2)
+            .with_help(format!("sablier supports region {}", REGION_STYLES.join(", "))));
+    }
     let id = a.word(1).to_string();
     if it.regions.iter().any(|r| r.id == id) {
         return Err(DeckError::illegal("Reuse of region ID").at_word(1));
