@@ -1,6 +1,7 @@
 //! `sablier list` and `docs/supported.md`: the shipped table must be the binary's output (so the documented list
 //! cannot drift from the dispatch tables), and every style and sub-model it lists must be one its parser accepts
-//! (a listed name is never the word a deck's error points at), while a name it does not list is refused there.
+//! (a listed name is never the word a deck's error points at), while a name it does not list is refused there; and the
+//! README's command-line block must be what `sablier --help` prints.
 
 mod common;
 
@@ -129,4 +130,18 @@ fn a_style_that_is_not_listed_is_refused_at_its_word() {
     for (name, _, _) in &uses {
         assert!(refused.contains(&name), "`{name}` was not refused at its word: {hits:?}");
     }
+}
+
+#[test]
+fn readme_command_line_block_is_sablier_help() {
+    let o = sablier().arg("--help").output().unwrap();
+    assert!(o.status.success(), "{}", text(&o));
+    let help = String::from_utf8(o.stdout).unwrap();
+    let readme = std::fs::read_to_string(common::root().join("README.md")).unwrap();
+    let block = readme.split("`sablier --help` prints:\n\n```\n").nth(1).and_then(|r| r.split("\n```").next()).unwrap_or("");
+    assert!(
+        block == help.trim_end(),
+        "the README's command-line block differs from `sablier --help`: paste the output of \
+         `cargo run --release -- --help` into README.md, section \"Command line\""
+    );
 }
