@@ -10,9 +10,10 @@
 //! through the open face, touched the rim, ...), so a comparison cannot pass on a scene that does nothing.
 //! When `lmp` is not on PATH the comparisons print a note and only the sablier-side checks run.
 
-use std::path::Path;
-
 mod common;
+
+use common::differential::{self, Tolerance};
+use sablier::formats::dump_text::Snapshot;
 
 /// One dump snapshot: step and rows `[id, type, x, y, z, vx, vy, vz, wx, wy, wz]`.
 struct Frame {
@@ -20,58 +21,18 @@ struct Frame {
     rows: Vec<[f64; 11]>,
 }
 
-fn frames(text: &str) -> Vec<Frame> {
-    let mut out = Vec::new();
-    let mut lines = text.lines();
-    while let Some(l) = lines.next() {
-        if l == "ITEM: TIMESTEP" {
-            let step = lines.next().unwrap().trim().parse().unwrap();
-            out.push(Frame { step, rows: Vec::new() });
-        } else if !l.starts_with("ITEM") {
-            let v: Vec<f64> = l.split_whitespace().map(|w| w.parse().unwrap()).collect();
-            if v.len() == 11 {
-                out.last_mut().unwrap().rows.push(v.try_into().unwrap());
-            }
-        }
-    }
-    out
+/// The snapshots of sablier's `dump.out`, as rows of the dump's eleven columns.
+fn frames(snaps: &[Snapshot]) -> Vec<Frame> {
+    snaps
+        .iter()
+        .map(|s| Frame { step: s.step, rows: (0..s.natoms()).map(|i| std::array::from_fn(|c| s.data[c][i])).collect() })
+        .collect()
 }
 
-fn write_all(dir: &Path, files: &[(&str, &str)]) {
-    for (name, text) in files {
-        std::fs::write(dir.join(name), text).unwrap();
-    }
-}
-
-/// Runs the deck with sablier (and with lmp when available), asserts identical dumps and the same
-/// verdict, and returns sablier's dump text for the scene's own checks.
-fn run_scene(files: &[(&str, &str)], deck: &str, dump: &str) -> String {
-    let sab = tempfile::tempdir().unwrap();
-    write_all(sab.path(), files);
-    std::fs::write(sab.path().join("in.deck"), deck).unwrap();
-    let o = common::run_in(common::sablier(), sab.path(), "in.deck", &[]);
-    assert!(o.status.success(), "sablier failed:\n{}", common::text(&o));
-    let ours = std::fs::read_to_string(sab.path().join(dump)).unwrap();
-    if common::lmp_available() {
-        let lmp = tempfile::tempdir().unwrap();
-        write_all(lmp.path(), files);
-        std::fs::write(lmp.path().join("in.deck"), deck).unwrap();
-        let o = common::run_in(common::lmp(), lmp.path(), "in.deck", &[]);
-        assert!(o.status.success(), "lmp failed:\n{}", common::text(&o));
-        let theirs = std::fs::read_to_string(lmp.path().join(dump)).unwrap();
-        if ours != theirs {
-            let (a, b) = (frames(&ours), frames(&theirs));
-            for (fa, fb) in a.iter().zip(&b) {
-                assert_eq!(fa.rows.len(), fb.rows.len(), "atom counts differ at step {}", fa.step);
-                for (ra, rb) in fa.rows.iter().zip(&fb.rows) {
-                    assert_eq!(ra, rb, "first difference at step {} (sablier vs lmp)", fa.step);
-                }
-            }
-            assert_eq!(a.len(), b.len(), "snapshot counts differ (sablier vs lmp)");
-            panic!("dumps differ in text only");
-        }
-    }
-    ours
+/// Runs the deck with sablier (and with lmp when available) through the shared harness, requires
+/// byte-identical dumps, and returns sablier's snapshots for the scene's own checks.
+fn run_scene(files: &[(&str, &str)], deck: &str, dump: &str) -> Vec<Snapshot> {
+    differential::run_both(files, deck, &[]).agree(dump, Tolerance::Bytes)
 }
 
 /// Row of atom `id` in a frame.

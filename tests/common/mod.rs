@@ -4,6 +4,8 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
+pub mod differential;
+
 /// Whether `lmp` can be run. When it cannot and `SABLIER_REQUIRE_LMP` is set (as `.ci/run` does), the test
 /// fails instead of skipping: a CI run without the oracle must not look green.
 pub fn lmp_available() -> bool {

@@ -1,0 +1,113 @@
+//! The differential harness: a deck run by sablier and by `lmp`, each in its own temporary folder with the same
+//! input files, the dumps read back with `sablier::formats::dump_text` (the reader users' dumps go through) and
+//! compared with a stated tolerance. A new differential test is a deck, its files and one `agree` call.
+
+use super::{lmp, lmp_available, run_in, sablier, text};
+use sablier::formats::dump_text::{DumpReader, Snapshot};
+use std::path::Path;
+use tempfile::TempDir;
+
+/// How close sablier's dumps must be to lmp's, and why that much.
+#[derive(Debug, Clone, Copy)]
+pub enum Tolerance {
+    /// The same bytes: sablier performs LAMMPS's IEEE operations in LAMMPS's order (docs/lammps-semantics.md), so
+    /// wherever both programs compute the same sums no tolerance is needed.
+    Bytes,
+    /// Every number within `abs` of lmp's (same steps, same atoms by id, same columns); `why` says where the
+    /// figure comes from, and is printed when the comparison fails.
+    Abs { abs: f64, why: &'static str },
+}
+
+/// The two runs of one deck: their folders stay alive as long as this value.
+pub struct Runs {
+    pub sablier: TempDir,
+    /// `None` when `lmp` is not on PATH (and `SABLIER_REQUIRE_LMP` is unset): the comparison is skipped.
+    pub lmp: Option<TempDir>,
+}
+
+fn prepare(files: &[(&str, &str)], deck: &str) -> TempDir {
+    let dir = tempfile::tempdir().unwrap();
+    for (name, content) in files {
+        std::fs::write(dir.path().join(name), content).unwrap();
+    }
+    std::fs::write(dir.path().join("in.deck"), deck).unwrap();
+    dir
+}
+
+/// Runs `deck` (written as `in.deck` beside `files`) with `-log none -echo none` plus `args`, in sablier and, when
+/// it is available, in lmp; both must succeed.
+pub fn run_both(files: &[(&str, &str)], deck: &str, args: &[&str]) -> Runs {
+    let ours = prepare(files, deck);
+    let o = run_in(sablier(), ours.path(), "in.deck", args);
+    assert!(o.status.success(), "sablier failed:\n{}", text(&o));
+    let theirs = lmp_available().then(|| {
+        let dir = prepare(files, deck);
+        let o = run_in(lmp(), dir.path(), "in.deck", args);
+        assert!(o.status.success(), "lmp failed:\n{}", text(&o));
+        dir
+    });
+    Runs { sablier: ours, lmp: theirs }
+}
+
+/// Every snapshot of a dump file, read with sablier's reader.
+pub fn read_dump(path: &Path) -> Vec<Snapshot> {
+    let reader = DumpReader::open(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    reader.map(|s| s.unwrap_or_else(|e| panic!("{}: {e}", path.display()))).collect()
+}
+
+/// The rows of a snapshot sorted by the `id` column (as `dump_modify sort id` would write them), if it has one.
+fn by_id(s: &Snapshot) -> Vec<usize> {
+    let mut rows: Vec<usize> = (0..s.natoms()).collect();
+    if let Some(id) = s.column("id") {
+        rows.sort_by(|&a, &b| id[a].total_cmp(&id[b]));
+    }
+    rows
+}
+
+/// Asserts that the two snapshot series agree within `abs`: same steps, same columns, same atoms, every number.
+pub fn assert_snapshots_agree(what: &str, ours: &[Snapshot], theirs: &[Snapshot], abs: f64, why: &str) {
+    let steps = |v: &[Snapshot]| v.iter().map(|s| s.step).collect::<Vec<_>>();
+    assert_eq!(steps(ours), steps(theirs), "{what}: snapshot steps differ (sablier, lmp)");
+    for (a, b) in ours.iter().zip(theirs) {
+        assert_eq!(a.columns, b.columns, "{what}: columns differ at step {}", a.step);
+        assert_eq!(a.natoms(), b.natoms(), "{what}: atom counts differ at step {}", a.step);
+        let (ra, rb) = (by_id(a), by_id(b));
+        for (c, name) in a.columns.iter().enumerate() {
+            for (&i, &j) in ra.iter().zip(&rb) {
+                let (x, y) = (a.data[c][i], b.data[c][j]);
+                assert!(
+                    (x - y).abs() <= abs,
+                    "{what}: step {}, row {i}, column {name}: sablier {x:e}, lmp {y:e} (|d| = {:e} > {abs:e}: {why})",
+                    a.step,
+                    (x - y).abs()
+                );
+            }
+        }
+    }
+}
+
+impl Runs {
+    /// sablier's snapshots of the dump `name` (a path in the run folder).
+    pub fn ours(&self, name: &str) -> Vec<Snapshot> {
+        read_dump(&self.sablier.path().join(name))
+    }
+
+    /// Asserts that sablier's dump `name` agrees with lmp's within `tol` (nothing to compare without lmp), and
+    /// returns sablier's snapshots for the test's own checks.
+    pub fn agree(&self, name: &str, tol: Tolerance) -> Vec<Snapshot> {
+        let ours = self.ours(name);
+        let Some(lmp_dir) = &self.lmp else { return ours };
+        match tol {
+            Tolerance::Bytes => {
+                let (a, b) = (self.sablier.path().join(name), lmp_dir.path().join(name));
+                if std::fs::read(&a).unwrap() != std::fs::read(&b).unwrap() {
+                    // Say where: the first number that differs, or else that only the text differs.
+                    assert_snapshots_agree(name, &ours, &read_dump(&b), 0.0, "byte-identical dumps expected");
+                    panic!("{name}: the numbers agree but the text differs (formats or row order)");
+                }
+            }
+            Tolerance::Abs { abs, why } => assert_snapshots_agree(name, &ours, &read_dump(&lmp_dir.path().join(name)), abs, why),
+        }
+        ours
+    }
+}
