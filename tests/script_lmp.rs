@@ -189,12 +189,12 @@ fn lmp_available() -> bool {
 }
 
 const DECKS: &[&str] = &[
-    // lammps-probes/t2/in.edge (comments, `&`), without shell/file commands.
+    // Comments and `&` continuation: a comment ending in `&` swallows the next line, `#` inside a word.
     "# comment ending with &\nprint \"SWALLOWED\"\nprint \"visible\"\nprint \"a\"#nospace\nprint \"x\" # c\n\
      variable s string abc#def\nprint \"s=${s}\"\nprint \"no space&\nafter\"\nprint   \"sp   &\n    after\"\n",
-    // t2/in.echo: one echo line per substitution.
+    // One echo line per substitution.
     "variable a string A\nvariable b string B\nprint ${a}_${b}_$(1+1)\n",
-    // t2/in.parse, the formula part.
+    // Comments and quotes in values, the `$` forms, and the formula grammar (precedence, round, functions).
     "variable a index 1.5   # trailing comment\nvariable b string \"hello # not a comment\"\nprint \"b = ${b}\"\n\
      print 'a=$a, a+1=$(v_a+1), fmt=$(v_a/3:%.3f), def=$(1/3)'\nprint \"in quotes no subst? ${a}\"\nprint in_unquoted_${a}_x\n\
      variable c equal 2^3^2\nvariable d equal -2^2\nvariable e equal 2*-3\nvariable f equal round(-2.5)+round(2.5)*10\n\
@@ -204,7 +204,7 @@ const DECKS: &[&str] = &[
      print \"\"\"triple\nquoted ${a} line\"\"\"\nprint \"continued &\nline\"\n\
      variable n equal ln(exp(2))+log(100)+abs(-1)+sqrt(16)+floor(1.7)+ceil(1.2)\nprint \"n=$n\"\n\
      variable a index 99\nprint \"a still $a\"\nvariable x equal 3\nvariable x equal 4\nprint \"x redefined ${x}\"\n",
-    // t2/in.loop, precision through v_: %.15g round trips.
+    // Precision through v_: %.15g round trips.
     "variable k equal PI\nprint \"direct $(PI:%.20g) via v_ $(v_k:%.20g) sub ${k}\"\nvariable third equal 1/3\n\
      variable t2 equal v_third*3\nprint \"t2=$(v_t2:%.20g)\"\n",
     // Quotes inside print's argument still protect at execution time; triple quotes keep a blank.
