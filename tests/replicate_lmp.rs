@@ -6,39 +6,27 @@
 
 mod common;
 
-fn rows(text: &str) -> Vec<Vec<f64>> {
-    let body = text.split("ITEM: ATOMS").nth(1).expect("ATOMS section");
-    body.lines().skip(1).map(|l| l.split_whitespace().map(|w| w.parse().unwrap()).collect()).collect()
-}
+use common::differential::{self, Tolerance};
 
 #[test]
 fn replicated_box_matches_lmp() {
-    if !common::lmp_available() {
-        return;
-    }
     let root = common::root();
-    let dir = tempfile::tempdir().unwrap();
+    let deck = std::fs::read_to_string(root.join("tests/decks/box.in")).unwrap();
     let data = root.join("reference/configs/box_mono.data");
-    let deck = root.join("tests/decks/box.in");
-    for (name, prog) in [("sab", common::sablier()), ("lmp", common::lmp())] {
-        let out = dir.path().join(name);
-        let args = ["-var", "data", data.to_str().unwrap(), "-var", "out", out.to_str().unwrap(), "-var", "rep", "2", "-var", "tapSteps", "200", "-var", "relaxSteps", "0"];
-        let o = common::run_in(prog, dir.path(), deck.to_str().unwrap(), &args);
-        assert!(o.status.success(), "{name}: {}", common::text(&o));
-        assert!(common::text(&o).contains("  1576 atoms\n"), "{name} did not report 4 x 394 atoms");
+    let args = ["-var", "data", data.to_str().unwrap(), "-var", "out", "out", "-var", "rep", "2", "-var", "tapSteps", "200", "-var", "relaxSteps", "0"];
+    let runs = differential::run_both(&[], &deck, &args);
+    assert!(common::text(&runs.sablier_output).contains("  1576 atoms\n"), "sablier did not report 4 x 394 atoms");
+    if let Some((_, o)) = &runs.lmp {
+        assert!(common::text(o).contains("  1576 atoms\n"), "lmp did not report 4 x 394 atoms");
     }
-    let read = |who: &str, step: i64| std::fs::read_to_string(dir.path().join(who).join(format!("dump.{step}.txt"))).unwrap();
-    assert_eq!(read("sab", 0), read("lmp", 0), "replicated state at step 0");
-    let (a, b) = (rows(&read("sab", 200)), rows(&read("lmp", 200)));
-    assert_eq!((a.len(), b.len()), (1576, 1576));
-    // Every dump both programs wrote, byte for byte (the deck dumps every 100 steps: 0, 100, 200).
-    let mut dumps: Vec<String> = std::fs::read_dir(dir.path().join("lmp")).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).filter(|n| n.starts_with("dump.")).collect();
-    dumps.sort();
-    assert_eq!(dumps.len(), 3, "{dumps:?}");
-    for name in &dumps {
-        let (p, q) = (dir.path().join("sab").join(name), dir.path().join("lmp").join(name));
-        assert!(std::fs::read(&p).unwrap() == std::fs::read(&q).unwrap(), "{name}: sablier's dump differs from lmp's");
+    // Every dump (the deck dumps every 100 steps: 0, 100, 200), byte for byte.
+    for step in [0, 100, 200] {
+        let snaps = runs.agree(&format!("out/dump.{step}.txt"), Tolerance::Bytes);
+        assert_eq!(snaps.len(), 1);
+        assert_eq!(snaps[0].natoms(), 1576, "step {step}");
     }
+    let written = common::files_below(&runs.sablier.path().join("out")).into_iter().filter(|p| p.file_name().is_some_and(|n| n.to_string_lossy().starts_with("dump."))).count();
+    assert_eq!(written, 3, "dumps at 0, 100 and 200 only");
 }
 
 #[test]

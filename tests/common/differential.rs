@@ -5,6 +5,7 @@
 use super::{lmp, lmp_available, run_in, sablier, text};
 use sablier::formats::dump_text::{DumpReader, Snapshot};
 use std::path::Path;
+use std::process::Output;
 use tempfile::TempDir;
 
 /// How close sablier's dumps must be to lmp's, and why that much.
@@ -21,8 +22,10 @@ pub enum Tolerance {
 /// The two runs of one deck: their folders stay alive as long as this value.
 pub struct Runs {
     pub sablier: TempDir,
+    /// sablier's exit status, screen and error text.
+    pub sablier_output: Output,
     /// `None` when `lmp` is not on PATH (and `SABLIER_REQUIRE_LMP` is unset): the comparison is skipped.
-    pub lmp: Option<TempDir>,
+    pub lmp: Option<(TempDir, Output)>,
 }
 
 fn prepare(files: &[(&str, &str)], deck: &str) -> TempDir {
@@ -44,9 +47,9 @@ pub fn run_both(files: &[(&str, &str)], deck: &str, args: &[&str]) -> Runs {
         let dir = prepare(files, deck);
         let o = run_in(lmp(), dir.path(), "in.deck", args);
         assert!(o.status.success(), "lmp failed:\n{}", text(&o));
-        dir
+        (dir, o)
     });
-    Runs { sablier: ours, lmp: theirs }
+    Runs { sablier: ours, sablier_output: o, lmp: theirs }
 }
 
 /// Every snapshot of a dump file, read with sablier's reader.
@@ -96,7 +99,7 @@ impl Runs {
     /// returns sablier's snapshots for the test's own checks.
     pub fn agree(&self, name: &str, tol: Tolerance) -> Vec<Snapshot> {
         let ours = self.ours(name);
-        let Some(lmp_dir) = &self.lmp else { return ours };
+        let Some((lmp_dir, _)) = &self.lmp else { return ours };
         match tol {
             Tolerance::Bytes => {
                 let (a, b) = (self.sablier.path().join(name), lmp_dir.path().join(name));
