@@ -130,7 +130,7 @@ read_data base.data
 pair_style lj/cut 2.5
 compute c all temp
 fix 1 all nve/sphere
-fix w all wall/gran hooke/history 1000 NULL 0.5 NULL 0.3 0 zplane 0 4
+fix w all wall/lj93 zlo EDGE 1.0 1.0 2.5
 velocity all ramp vx 0 1 z 0 1
 fix m all move rotate 0 0 0 0 0 1 10
 run 10
@@ -147,7 +147,7 @@ fn check_lists_every_unsupported_command_at_once() {
     let expected = [
         (7, 12, "lj/cut", "pair_style lj/cut (not supported by sablier)"),
         (8, 15, "temp", "compute style temp (not supported by sablier)"),
-        (10, 11, "wall/gran", "Unrecognized fix style 'wall/gran'"),
+        (10, 11, "wall/lj93", "Unrecognized fix style 'wall/lj93'"),
         (11, 14, "ramp", "velocity ramp (not supported by sablier)"),
         (12, 16, "rotate", "fix move rotate (not supported by sablier)"),
     ];

@@ -13,14 +13,19 @@
 
 mod common;
 
-/// The cluster deck with `model` as the words after `pair_coeff * *`.
+/// The cluster deck with `model` as the words after `pair_coeff * *` (or, for a row that starts with `style:`,
+/// the `pair_style` line's words, then `|`, then the `pair_coeff * *` words).
 fn deck(model: &str, newton: &str) -> String {
+    let (style, coeff) = match model.strip_prefix("style:") {
+        Some(m) => m.split_once('|').expect("style:STYLE|COEFF"),
+        None => ("granular", model),
+    };
     format!(
         "units lj\natom_style sphere\natom_modify map array\nnewton {newton}\nboundary p p p\ncomm_modify vel yes\n\
          lattice sc 1.0\nregion box block 0 3 0 3 0 3\ncreate_box 1 box\ncreate_atoms 1 box\n\
          variable d atom 0.92+0.16*random(0,1,4321)\nset group all diameter v_d\nset group all density 1.0\n\
          velocity all create 4.0 87287 loop geom\n\
-         pair_style granular\npair_coeff * * {model}\n\
+         pair_style {style}\npair_coeff * * {coeff}\n\
          neighbor 0.3 bin\nneigh_modify delay 0 every 1 check yes\n\
          fix 1 all nve/sphere\ntimestep 0.001\n\
          dump d all custom 10 dump.out id x y z vx vy vz omegax omegay omegaz fx fy fz\n\
@@ -101,4 +106,10 @@ rows! {
     hooke_twisting_marshall: "hertz/material 20000 0.5 0.3 tangential mindlin NULL 0.5 0.4 twisting marshall";
     hooke_twisting_sds: "hooke 4000 0.5 tangential linear_history 2000 0.5 0.4 twisting sds 500 0.5 0.1";
     hertz_material_rolling_twisting: "hertz/material 20000 0.5 0.3 tangential mindlin_rescale NULL 0.5 0.4 rolling sds 1000 0.5 0.1 twisting marshall";
+    gran_hooke: "style:gran/hooke 4000 NULL 50 NULL 0.4 1|";
+    gran_hooke_history: "style:gran/hooke/history 4000 NULL 50 NULL 0.4 1|";
+    gran_hooke_history_dampflag_0_limit_damping: "style:gran/hooke/history 4000 3000 80 NULL 0.4 0 limit_damping|";
+    gran_hertz_history: "style:gran/hertz/history 40000 NULL 50 NULL 0.4 1|";
+    hybrid_gran_hooke: "style:hybrid gran/hooke 4000 NULL 50 NULL 0.4 1|gran/hooke";
+    hybrid_granular: "style:hybrid granular|granular hertz/material 20000 0.5 0.3 tangential mindlin NULL 0.5 0.4";
 }

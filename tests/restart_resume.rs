@@ -109,10 +109,10 @@ fn damaged_and_foreign_files_are_refused() {
     std::fs::copy(root().join("reference/configs/smooth_cyl.data"), dir.join("data.restart")).unwrap();
     assert_refused(&read_only(dir, "data.restart"), "not a sablier restart file");
     // A future format version.
-    let mut v3 = good.clone();
-    v3[16] = 3;
-    std::fs::write(dir.join("v3.restart"), &v3).unwrap();
-    assert_refused(&read_only(dir, "v3.restart"), "has format version 3; this sablier reads version 2");
+    let mut v4 = good.clone();
+    v4[16] = 4;
+    std::fs::write(dir.join("v4.restart"), &v4).unwrap();
+    assert_refused(&read_only(dir, "v4.restart"), "has format version 4; this sablier reads version 3");
     assert_refused(&read_only(dir, "missing.restart"), "Cannot open restart file missing.restart: No such file or directory");
     // The intact file reads and runs.
     let o = read_only(dir, "split/split.restart");

@@ -217,6 +217,14 @@ pub fn encode_system(sys: &System, e: &mut Encoder) {
                     }
                 }
             }
+            // Version 3: a classic style by name with its coefficients.
+            e.bool(p.classic.is_some());
+            if let Some((kind, c)) = &p.classic {
+                e.str(kind.name());
+                e.f64s(&[c.kn, c.kt, c.gamman, c.gammat, c.xmu]);
+                e.bool(c.dampflag);
+                e.bool(c.limit_damping);
+            }
             e.len(set.len());
             for (i, j, c) in set {
                 e.u64(i as u64);
@@ -353,6 +361,13 @@ pub fn decode_system(d: &mut Decoder) -> Result<(System, RunState), RestartError
             return Err(d.corrupt(format!("pair table for {} types, box has {}", pn, ntypes)));
         }
         let mut p = PairGranular::new(ntypes);
+        if d.version >= 3 && d.bool()? {
+            let name = d.str()?;
+            let kind = super::contact::law::Classic::from_name(&name).ok_or_else(|| d.corrupt(format!("pair style gran/{name}")))?;
+            let v = [d.f64()?, d.f64()?, d.f64()?, d.f64()?, d.f64()?];
+            let (dampflag, limit_damping) = (d.bool()?, d.bool()?);
+            p.classic = Some((kind, super::contact::law::ClassicCoeffs { kn: v[0], kt: v[1], gamman: v[2], gammat: v[3], xmu: v[4], dampflag, limit_damping }));
+        }
         let count = d.len(16 + 40 + 3)?;
         for _ in 0..count {
             let i = d.u64()? as usize;
@@ -478,6 +493,11 @@ pub fn fix_states(sys: &System) -> Vec<FixState> {
                 let (nc, walls, h) = w.history_state();
                 FixData::Wall { ncontact: nc.to_vec(), walls: walls.to_vec(), history: h.to_vec() }
             }
+            // A flat or cylindrical wall: one history per atom (LAMMPS's `history_one`), kept as a one-face contact.
+            FixKind::WallGran(w) if w.keeps_history() => {
+                let h = w.history();
+                FixData::Wall { ncontact: h.iter().map(|x| x.iter().any(|&v| v != 0.0) as usize).collect(), walls: vec![[0; 3]; h.len()], history: h.iter().map(|x| [[x[0], x[1], x[2]], [x[3], x[4], x[5]], [x[6], x[7], x[8]]]).collect() }
+            }
             _ => continue,
         };
         out.push(FixState { id: f.id.clone(), style: f.kind.style().to_string(), data });
@@ -569,6 +589,9 @@ pub fn apply_fix_state(kind: &mut FixKind, data: &FixData, natoms: usize) -> boo
         (FixKind::WallGranRegion(w), FixData::Wall { ncontact, walls, history }) if ncontact.len() == natoms && w.model.keeps_history() => {
             w.restore_history(ncontact.clone(), walls.clone(), history.clone())
         }
+        (FixKind::WallGran(w), FixData::Wall { ncontact, history, .. }) if ncontact.len() == natoms && w.keeps_history() => {
+            w.restore_history(history.iter().map(|x| [x[0][0], x[0][1], x[0][2], x[1][0], x[1][1], x[1][2], x[2][0], x[2][1], x[2][2]]).collect())
+        }
         _ => return false,
     }
     true
@@ -585,6 +608,11 @@ impl System {
             None => Vec::new(),
         };
         self.neighbor.list.set_layout(self.pair.as_ref().map(|p| p.layout).unwrap_or_default());
+        for f in &mut self.fixes {
+            if let FixKind::WallGran(w) = &mut f.kind {
+                w.init();
+            }
+        }
         if self.fixes.iter().any(|f| matches!(f.kind, FixKind::NveSphere(_))) && self.atoms.radius.iter().any(|&r| r <= 0.0) {
             return Err(EngineError::NotExtended);
         }

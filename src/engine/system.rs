@@ -172,6 +172,11 @@ impl System {
             None => Vec::new(),
         };
         self.neighbor.list.set_layout(self.pair.as_ref().map(|p| p.layout).unwrap_or_default());
+        for f in &mut self.fixes {
+            if let FixKind::WallGran(w) = &mut f.kind {
+                w.init();
+            }
+        }
         if self.fixes.iter().any(|f| matches!(f.kind, FixKind::NveSphere(_))) {
             for i in 0..self.atoms.len() {
                 if self.atoms.radius[i] <= 0.0 {
@@ -246,8 +251,10 @@ impl System {
         self.neighbor.stash_history(&self.atoms);
         self.atoms.permute(order);
         for f in &mut self.fixes {
-            if let FixKind::WallGranRegion(w) = &mut f.kind {
-                w.permute(order);
+            match &mut f.kind {
+                FixKind::WallGranRegion(w) => w.permute(order),
+                FixKind::WallGran(w) => w.permute(order),
+                _ => {}
             }
         }
         self.layout_changed();
@@ -265,7 +272,7 @@ impl System {
                 FixKind::MoveLinear(m) => m.origin.index(&self.atoms, f.groupbit),
                 FixKind::MoveWiggle(m) => m.origin.index(&self.atoms, f.groupbit),
                 FixKind::Gravity(g) => g.refresh(&self.atoms, f.groupbit),
-                FixKind::WallGranRegion(_) | FixKind::Viscous(_) => {}
+                FixKind::WallGranRegion(_) | FixKind::WallGran(_) | FixKind::Viscous(_) => {}
             }
         }
     }
@@ -337,6 +344,7 @@ impl System {
             match &mut f.kind {
                 FixKind::Gravity(g) => g.post_force(&mut self.atoms, bit),
                 FixKind::WallGranRegion(w) => w.post_force(&mut self.atoms, bit, dt, !setup)?,
+                FixKind::WallGran(w) => w.post_force(&mut self.atoms, bit, dt, self.step, !setup),
                 FixKind::Viscous(v) => v.post_force(&mut self.atoms, bit),
                 _ => {}
             }

@@ -106,6 +106,10 @@ pub struct Interpreter {
     /// Atoms were created or changed since the last run: check them for overlaps at the next run.
     pub atoms_changed: bool,
     pub pair_style: Option<String>,
+    /// Under `pair_style hybrid`: its one sub-style, which each `pair_coeff` names after the types.
+    pub pair_substyle: Option<String>,
+    /// A classic style (`gran/hooke` ...): its law and coefficients, set by `pair_style`.
+    pub pair_classic: Option<(crate::engine::contact::law::Classic, crate::engine::contact::law::ClassicCoeffs)>,
     pub dumps: Vec<DumpCustom>,
     pub prints: Vec<FixPrint>,
     /// The six variable names of each `fix move variable`, by fix ID.
@@ -166,6 +170,8 @@ impl Interpreter {
             atom_rng: None,
             atoms_changed: false,
             pair_style: None,
+            pair_substyle: None,
+            pair_classic: None,
             dumps: Vec::new(),
             prints: Vec::new(),
             move_vars: HashMap::new(),

@@ -139,6 +139,14 @@ pub fn describe_run(it: &Interpreter, steps: i64) -> Option<RunPlan> {
                     f.id, f.group, w.model, w.region.id, w.kn, w.kt, w.gamman, w.gammat, w.xmu
                 )
             }
+            FixKind::WallGran(w) => {
+                walls = true;
+                let law = match &w.law {
+                    crate::engine::fixes::wall_gran::WallLaw::Classic(k, c) => format!("{}: kn={} kt={} gamma_n={} gamma_t={} mu={}", k.name(), c.kn, c.kt, c.gamman, c.gammat, c.xmu),
+                    crate::engine::fixes::wall_gran::WallLaw::Granular(m) => format!("granular: {}", m.describe()),
+                };
+                format!("fix {} {} wall/gran {:?} {:?} {}", f.id, f.group, w.shape, w.motion, law)
+            }
         };
         fixes.push(d);
     }

@@ -220,8 +220,14 @@ pub fn read_restart(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     it.boundary = d.boundary;
     it.atom_style = Some("sphere".into());
     it.comm_vel = comm_vel;
-    if sys.pair.is_some() {
-        it.pair_style = Some("granular".into());
+    // LAMMPS's restart keeps the pair style and its coefficients; a hybrid of one sub-style is read back as it.
+    if let Some(p) = &sys.pair {
+        it.pair_classic = p.classic;
+        it.pair_substyle = None;
+        it.pair_style = Some(match p.classic {
+            Some((kind, _)) => format!("gran/{}", kind.name()),
+            None => "granular".into(),
+        });
     }
     it.plan.data_file = Some(name);
     it.sys = Some(sys);

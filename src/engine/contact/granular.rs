@@ -9,7 +9,7 @@ use crate::engine::neighbor::{History, PairList, NO_SHIFT};
 use crate::engine::Vec3;
 
 use super::law::{self, Classic, ClassicCoeffs, ClassicGeometry, Coeffs, Geometry, HertzArm, Hist, Setting};
-use super::model::{ContactModel, Extra, HistoryLayout, Kinds, Normal, Rolling, Tangential, Twisting, EXTRA_MAX};
+use super::model::{ContactModel, Damping, Dynamic, Extra, HistoryLayout, HookeLinearHistory, Kinds, KindsAt, Normal, Rolling, Tangential, Twisting, EXTRA_MAX};
 
 /// Below this many atoms the parallel pass costs more in scheduling than it saves (the two-sphere
 /// probes); every test scene is above it, so the tests against lmp run the parallel pass.
@@ -696,12 +696,21 @@ impl PairGranular {
         #[cfg(target_arch = "x86_64")]
         if self.lanes {
             // SAFETY: the processor has AVX2 (`init` checked).
-            return unsafe { self.contacts_avx2(state, rows, pairs, hist, touch, dt, history_update, sink) };
+            unsafe {
+                return match self.uniform.map(|k| k.damping) {
+                    Some(Damping::MassVelocity) if self.uniform == HookeLinearHistory::<true>::KINDS => self.contacts_avx2::<S, HookeLinearHistory<true>>(state, rows, pairs, hist, touch, dt, history_update, sink),
+                    Some(Damping::Velocity) if self.uniform == HookeLinearHistory::<false>::KINDS => self.contacts_avx2::<S, HookeLinearHistory<false>>(state, rows, pairs, hist, touch, dt, history_update, sink),
+                    _ => self.contacts_avx2::<S, Dynamic>(state, rows, pairs, hist, touch, dt, history_update, sink),
+                };
+            }
         }
         if let Some((kind, c)) = &self.classic {
             return contacts_classic(*kind, c, state, rows, pairs, hist, dt, history_update, sink);
         }
-        self.contacts_scalar(state, rows, pairs, hist, touch, dt, history_update, sink, 0)
+        match self.uniform {
+            k if k.is_some() && k == HookeLinearHistory::<true>::KINDS => self.contacts_scalar::<S, HookeLinearHistory<true>>(state, rows, pairs, hist, touch, dt, history_update, sink, 0),
+            _ => self.contacts_scalar::<S, Dynamic>(state, rows, pairs, hist, touch, dt, history_update, sink, 0),
+        }
     }
 
     #[cfg(target_arch = "x86_64")]
@@ -710,7 +719,7 @@ impl PairGranular {
     /// The second sweep on lanes: the contact law on the touching pairs, four at a time in list order, each
     /// result handed to the sink; the last few pairs go to the scalar kernel. `hist` and `touch` are the
     /// slots of pairs `pairs.base..`.
-    unsafe fn contacts_avx2<S: Sink>(&self, state: &State, rows: &Rows, pairs: &Touching, hist: &mut [History], touch: &[bool], dt: f64, history_update: bool, sink: &mut S) {
+    unsafe fn contacts_avx2<S: Sink, K: KindsAt>(&self, state: &State, rows: &Rows, pairs: &Touching, hist: &mut [History], touch: &[bool], dt: f64, history_update: bool, sink: &mut S) {
         let (tp, owner, base) = (pairs.p, pairs.owner, pairs.base);
         let mut k = 0;
         {
@@ -718,9 +727,9 @@ impl PairGranular {
             let shift_rows = lanes::shift_rows(rows.shifts);
             // `init` allows the lanes only when every type pair has the same kinds.
             let Some(kinds) = self.uniform else {
-                return self.contacts_scalar(state, rows, pairs, hist, touch, dt, history_update, sink, 0);
+                return self.contacts_scalar::<S, Dynamic>(state, rows, pairs, hist, touch, dt, history_update, sink, 0);
             };
-            let setting = Setting { kinds, layout: self.layout, history_update, dt };
+            let setting = Setting { kinds, layout: self.layout, history_update, dt, two_pi: law::TWO_PI, dmt_unset_cohesion: true };
             assert!(state.packed.len() == state.x.len());
             while k + 4 <= tp.len() {
                 let four = |f: &dyn Fn(usize) -> usize| [f(0), f(1), f(2), f(3)];
@@ -745,21 +754,23 @@ impl PairGranular {
                 let (mi, mj) = (L4::from_fn(|l| State::get(state.rmass, i[l])), L4::from_fn(|l| State::get(state.rmass, j[l])));
                 let del = [xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]];
                 let radsum = radi + radj;
+                let kk = K::KINDS.unwrap_or(kinds);
+                let zero = L4::splat(0.0);
                 let g = Geometry {
                     del,
                     rsq: del[0] * del[0] + del[1] * del[1] + del[2] * del[2],
                     radsum,
-                    reff: radi * radj / radsum,
+                    reff: if kk.needs_reff() { radi * radj / radsum } else { zero },
                     vr: [vi[0] - vj[0], vi[1] - vj[1], vi[2] - vj[2]],
                     wr: [radi * oi[0] + radj * oj[0], radi * oi[1] + radj * oj[1], radi * oi[2] + radj * oj[2]],
-                    relrot: [oi[0] - oj[0], oi[1] - oj[1], oi[2] - oj[2]],
+                    relrot: if kk.needs_relrot() { [oi[0] - oj[0], oi[1] - oj[1], oi[2] - oj[2]] } else { [zero; 3] },
                     meff: mi * mj / (mi + mj),
                 };
                 let co = |f: &dyn Fn(&ContactModel) -> f64| L4::from_fn(|l| f(c[l]));
                 let coeffs = Coeffs {
                     kn: co(&|m| m.kn),
                     eta_n: co(&|m| m.eta_n),
-                    coh: co(&|m| m.coh),
+                    coh: if kk.normal.cohesive() { co(&|m| m.coh) } else { zero },
                     kt: co(&|m| m.kt),
                     x_gamma_t: co(&|m| m.x_gamma_t),
                     mu: co(&|m| m.mu),
@@ -767,9 +778,8 @@ impl PairGranular {
                     twist: [L4::splat(0.0); 3],
                     limit_damping: M4::from_fn(|l| c[l].limit_damping),
                 };
-                let zero = L4::splat(0.0);
                 let mut hl = Hist { t: [h(0), h(1), h(2)], a_last: zero, roll: [zero; 3], twist: zero };
-                let out = law::granular(&setting, &coeffs, &g, &mut hl);
+                let out = law::granular::<L4, K>(&setting, &coeffs, &g, &mut hl);
                 let half = L4::splat(0.5);
                 let di = radi - half * out.delta;
                 let dj = radj - half * out.delta;
@@ -793,20 +803,20 @@ impl PairGranular {
                 k += 4;
             }
         }
-        self.contacts_scalar(state, rows, pairs, hist, touch, dt, history_update, sink, k)
+        self.contacts_scalar::<S, K>(state, rows, pairs, hist, touch, dt, history_update, sink, k)
     }
 
     /// The second sweep one pair at a time, from the `from`-th touching pair on.
     #[allow(clippy::too_many_arguments)]
     #[inline(always)]
-    fn contacts_scalar<S: Sink>(&self, state: &State, rows: &Rows, pairs: &Touching, hist: &mut [History], touch: &[bool], dt: f64, history_update: bool, sink: &mut S, from: usize) {
+    fn contacts_scalar<S: Sink, K: KindsAt>(&self, state: &State, rows: &Rows, pairs: &Touching, hist: &mut [History], touch: &[bool], dt: f64, history_update: bool, sink: &mut S, from: usize) {
         let (tp, owner, base) = (pairs.p, pairs.owner, pairs.base);
         for &p in &tp[from..] {
             let p = p as usize;
             let i = owner[p] as usize;
             let j = rows.j[p] as usize;
             let sh = rows.shifts[rows.shift[p] as usize];
-            let c = self.touching_contact(state, i, j, &sh, &mut hist[p - base], touch[p - base], dt, history_update);
+            let c = self.touching_contact::<K>(state, i, j, &sh, &mut hist[p - base], touch[p - base], dt, history_update);
             sink.take(i, p, j, rows.shift[p], &c);
         }
     }
@@ -815,14 +825,14 @@ impl PairGranular {
     /// same operations give the same bits, and it is cheaper than storing it).
     #[allow(clippy::too_many_arguments)]
     #[inline(always)]
-    fn touching_contact(&self, s: &State, i: usize, j: usize, sh: &Vec3, h: &mut History, touched: bool, dt: f64, history_update: bool) -> ContactOut {
+    fn touching_contact<K: KindsAt>(&self, s: &State, i: usize, j: usize, sh: &Vec3, h: &mut History, touched: bool, dt: f64, history_update: bool) -> ContactOut {
         // `touched`: the flag the separation sweep set (a pair not touching before holds zero history).
         debug_assert!(touched, "the separation sweep sets the flag of a touching pair");
         let c = &self.dense[State::get(s.kind, i) * (self.ntypes + 1) + State::get(s.kind, j)];
-        let setting = Setting { kinds: c.kinds(), layout: self.layout, history_update, dt };
-        let (g, radi, radj) = pair_geometry(s, i, j, sh);
+        let setting = Setting { kinds: c.kinds(), layout: self.layout, history_update, dt, two_pi: law::TWO_PI, dmt_unset_cohesion: true };
+        let (g, radi, radj) = pair_geometry(s, i, j, sh, &K::KINDS.unwrap_or(setting.kinds));
         let mut hist = Hist { t: *h, a_last: 0.0, roll: [0.0; 3], twist: 0.0 };
-        let out = law::granular(&setting, &coeffs_of(c), &g, &mut hist);
+        let out = law::granular::<f64, K>(&setting, &coeffs_of(c), &g, &mut hist);
         *h = hist.t;
         contact_out(&out, &g.del, radi, radj)
     }
@@ -831,12 +841,12 @@ impl PairGranular {
     #[allow(clippy::too_many_arguments)]
     fn touching_contact_full(&self, s: &State, i: usize, j: usize, sh: &Vec3, h: &mut History, x: &mut Extra, dt: f64, history_update: bool) -> ContactOut {
         let c = &self.dense[State::get(s.kind, i) * (self.ntypes + 1) + State::get(s.kind, j)];
-        let setting = Setting { kinds: c.kinds(), layout: self.layout, history_update, dt };
-        let (g, radi, radj) = pair_geometry(s, i, j, sh);
+        let setting = Setting { kinds: c.kinds(), layout: self.layout, history_update, dt, two_pi: law::TWO_PI, dmt_unset_cohesion: true };
+        let (g, radi, radj) = pair_geometry(s, i, j, sh, &setting.kinds);
         let l = self.layout;
         let (ra, ta) = (l.roll_at(), l.twist_at());
         let mut hist = Hist { t: *h, a_last: x[0], roll: [x[ra], x[ra + 1], x[ra + 2]], twist: x[ta.min(4)] };
-        let out = law::granular(&setting, &coeffs_of(c), &g, &mut hist);
+        let out = law::granular::<f64, Dynamic>(&setting, &coeffs_of(c), &g, &mut hist);
         *h = hist.t;
         if l.rescale {
             x[0] = hist.a_last;
@@ -864,7 +874,8 @@ fn contacts_classic<S: Sink>(kind: Classic, c: &ClassicCoeffs, s: &State, rows: 
         let i = owner[p] as usize;
         let j = rows.j[p] as usize;
         let sh = rows.shifts[rows.shift[p] as usize];
-        let (g, radi, radj) = pair_geometry(s, i, j, &sh);
+        // The classic laws read neither the effective radius nor the relative spin: a Hooke model's kinds say so.
+        let (g, radi, radj) = pair_geometry(s, i, j, &sh, &ContactModel::ZERO.kinds());
         let geo = ClassicGeometry { del: g.del, rsq: g.rsq, radsum: g.radsum, vr: g.vr, wr: g.wr, meff: g.meff, arm: HertzArm::Pair { radi, radj } };
         let out = law::classic(kind, c, &geo, &mut hist[p - base], dt, history_update);
         let [fx, fy, fz] = out.f;
@@ -877,7 +888,7 @@ fn contacts_classic<S: Sink>(kind: Classic, c: &ClassicCoeffs, s: &State, rows: 
 /// A pair's geometry as `PairGranular::compute` derives it (j's position with its image shift, as LAMMPS's ghost
 /// atom holds it), and the two radii.
 #[inline(always)]
-fn pair_geometry(s: &State, i: usize, j: usize, sh: &Vec3) -> (Geometry<f64>, f64, f64) {
+fn pair_geometry(s: &State, i: usize, j: usize, sh: &Vec3, k: &Kinds) -> (Geometry<f64>, f64, f64) {
     let g3 = |a: &[Vec3], k: usize| -> [f64; 3] {
         let v = State::get(a, k);
         [v[0], v[1], v[2]]
@@ -901,10 +912,10 @@ fn pair_geometry(s: &State, i: usize, j: usize, sh: &Vec3) -> (Geometry<f64>, f6
         del: [delx, dely, delz],
         rsq,
         radsum,
-        reff: radi * radj / radsum,
+        reff: if k.needs_reff() { radi * radj / radsum } else { 0.0 },
         vr: [vi[0] - vj[0], vi[1] - vj[1], vi[2] - vj[2]],
         wr: [radi * oi[0] + radj * oj[0], radi * oi[1] + radj * oj[1], radi * oi[2] + radj * oj[2]],
-        relrot: [oi[0] - oj[0], oi[1] - oj[1], oi[2] - oj[2]],
+        relrot: if k.needs_relrot() { [oi[0] - oj[0], oi[1] - oj[1], oi[2] - oj[2]] } else { [0.0; 3] },
         meff: mi * mj / (mi + mj),
     };
     (g, radi, radj)

@@ -6,7 +6,7 @@
 //! a wall differ only there and in the lever arm of the torque. The sub-model kinds (`Kinds`) are the same for
 //! every lane of one call, so each `match` on them is taken once per call; the coefficients may differ per lane.
 
-use super::model::{Damping, HistoryLayout, Kinds, Normal, Rolling, Tangential, Twisting};
+use super::model::{Damping, HistoryLayout, Kinds, KindsAt, Normal, Rolling, Tangential, Twisting};
 use super::real::{Mask, Real};
 
 const PI: f64 = std::f64::consts::PI;
@@ -15,7 +15,10 @@ const PI27SQ: f64 = 266.47931882941264802866;
 const THREEROOT3: f64 = 5.19615242270663202362;
 const SIXROOT6: f64 = 14.69693845669906728801;
 const INVROOT6: f64 = 0.40824829046386307274;
-const TWO_PI: f64 = 6.28318530717958647692;
+/// 2 pi in JKR's normal force: pair_granular.cpp's MY_2PI; fix_wall_gran.cpp writes its own `TWOPI` with fewer
+/// digits (`WALL_TWO_PI`), which its walls use.
+pub const TWO_PI: f64 = 6.28318530717958647692;
+pub const WALL_TWO_PI: f64 = 6.28318530717959;
 const TWOTHIRDS: f64 = 2.0 / 3.0;
 /// The frame-rotation threshold of the history (`EPSILON`).
 const EPSILON: f64 = 1e-10;
@@ -83,6 +86,10 @@ pub struct Setting {
     pub layout: HistoryLayout,
     pub history_update: bool,
     pub dt: f64,
+    /// The 2 pi of JKR's force (`TWO_PI` for pairs, `WALL_TWO_PI` for walls).
+    pub two_pi: f64,
+    /// DMT's critical force reads LAMMPS's unset cohesion, 0 (pairs), instead of the model's (walls).
+    pub dmt_unset_cohesion: bool,
 }
 
 #[inline(always)]
@@ -107,8 +114,11 @@ fn rotate_frame<R: Real>(h: &mut [R; 3], n: &[R; 3], frame: R::Mask, proj: R) {
 
 /// The contact law of `pair_style granular` for one touching contact (or four).
 #[inline(always)]
-pub fn granular<R: Real>(s: &Setting, c: &Coeffs<R>, g: &Geometry<R>, h: &mut Hist<R>) -> LawOut<R> {
-    let k = s.kinds;
+pub fn granular<R: Real, K: KindsAt>(s: &Setting, c: &Coeffs<R>, g: &Geometry<R>, h: &mut Hist<R>) -> LawOut<R> {
+    let k = match K::KINDS {
+        Some(k) => k,
+        None => s.kinds,
+    };
     let zero = R::splat(0.0);
     let [delx, dely, delz] = g.del;
     let r = g.rsq.sqrt();
@@ -148,7 +158,7 @@ pub fn granular<R: Real>(s: &Setting, c: &Coeffs<R>, g: &Geometry<R>, h: &mut Hi
             let aa = R::splat(INVROOT6) * (t6 + sqrt3.sqrt());
             let a2 = aa * aa;
             knfac = c.kn * aa;
-            fne = knfac * a2 / reff - R::splat(TWO_PI) * a2 * (R::splat(4.0) * coh * e / (R::splat(PI) * aa)).sqrt();
+            fne = knfac * a2 / reff - R::splat(s.two_pi) * a2 * (R::splat(4.0) * coh * e / (R::splat(PI) * aa)).sqrt();
             a = aa;
         }
         _ => {
@@ -190,8 +200,10 @@ pub fn granular<R: Real>(s: &Setting, c: &Coeffs<R>, g: &Geometry<R>, h: &mut Hi
         // LAMMPS 29Sep2021 quirk, reproduced: DMT's pull-off force here reads the local `coh`, which only the JKR
         // branch assigns, so in a scene without JKR pairs it is 0 as Debian's build runs it (measured:
         // tests/contact_models_lmp.rs, `dmt_mindlin`), and the critical force is |Fne|. (With JKR pairs in the same
-        // scene LAMMPS would read the last JKR pair's cohesion; sablier does not follow that.)
-        Normal::Dmt => (fne + R::splat(2.0) * (R::splat(4.0 * PI) * zero * reff)).abs(),
+        // scene LAMMPS would read the last JKR pair's cohesion; sablier does not follow that.) `FixWallGran::granular`
+        // has the same unset read, but there the value is whatever the stack held (measured: neither 0 nor the
+        // cohesion), so walls use the documented cohesion and the interpreter says that lmp will differ.
+        Normal::Dmt => (fne + R::splat(2.0) * (R::splat(4.0 * PI) * R::select(R::mask(s.dmt_unset_cohesion), zero, c.coh) * reff)).abs(),
         _ => fntot.abs(),
     };
     let fscrit = c.mu * fncrit;
@@ -408,9 +420,11 @@ pub fn classic(kind: Classic, c: &ClassicCoeffs, g: &ClassicGeometry, shear: &mu
     let rsqinv = 1.0 / rsq;
     let [vr1, vr2, vr3] = g.vr;
     let vnnr = vr1 * delx + vr2 * dely + vr3 * delz;
-    let vn1 = delx * vnnr * rsqinv;
-    let vn2 = dely * vnnr * rsqinv;
-    let vn3 = delz * vnnr * rsqinv;
+    // `FixWallGran::hertz_history` divides by rsq where every other classic law multiplies by 1/rsq (reproduced).
+    let (vn1, vn2, vn3) = match (kind, g.arm) {
+        (Classic::HertzHistory, HertzArm::Wall { .. }) => (delx * vnnr / rsq, dely * vnnr / rsq, delz * vnnr / rsq),
+        _ => (delx * vnnr * rsqinv, dely * vnnr * rsqinv, delz * vnnr * rsqinv),
+    };
     let vt1 = vr1 - vn1;
     let vt2 = vr2 - vn2;
     let vt3 = vr3 - vn3;

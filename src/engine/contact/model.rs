@@ -317,6 +317,45 @@ pub struct Kinds {
     pub twisting: Twisting,
 }
 
+impl Kinds {
+    /// The effective radius enters the law (Hertz-type stiffness, viscoelastic damping, rolling, adhesion).
+    pub fn needs_reff(&self) -> bool {
+        self.normal != Normal::Hooke || self.damping == Damping::Viscoelastic || self.rolling != Rolling::None
+    }
+
+    /// The relative spin enters the law (rolling and twisting).
+    pub fn needs_relrot(&self) -> bool {
+        self.rolling != Rolling::None || self.twisting != Twisting::None
+    }
+}
+
+/// The kinds of a scene known when the kernel is compiled (`Some`), so that every test of them in the law folds
+/// away, or read at run time (`Dynamic`). The pair pass picks one per run (`PairGranular::contacts_dispatch`):
+/// the thesis scenes' Hooke + linear_history pay for no other sub-model.
+pub trait KindsAt {
+    const KINDS: Option<Kinds>;
+}
+
+/// Kinds read from each contact's model at run time.
+pub struct Dynamic;
+
+impl KindsAt for Dynamic {
+    const KINDS: Option<Kinds> = None;
+}
+
+/// Hooke with `mass_velocity` (`MASS`) or `velocity` damping and `linear_history`: the thesis decks.
+pub struct HookeLinearHistory<const MASS: bool>;
+
+impl<const MASS: bool> KindsAt for HookeLinearHistory<MASS> {
+    const KINDS: Option<Kinds> = Some(Kinds {
+        normal: Normal::Hooke,
+        damping: if MASS { Damping::MassVelocity } else { Damping::Velocity },
+        tangential: Tangential::History,
+        rolling: Rolling::None,
+        twisting: Twisting::None,
+    });
+}
+
 /// LAMMPS's `mix_stiffnessE`: the effective modulus E* of two materials.
 pub fn mix_stiffness_e(e_i: f64, e_j: f64, nu_i: f64, nu_j: f64) -> f64 {
     1.0 / ((1.0 - nu_i * nu_i) / e_i + (1.0 - nu_j * nu_j) / e_j)

@@ -9,6 +9,7 @@ pub mod move_variable;
 pub mod move_wiggle;
 pub mod nve_sphere;
 pub mod viscous;
+pub mod wall_gran;
 pub mod wall_gran_region;
 
 pub use gravity::Gravity;
@@ -17,6 +18,7 @@ pub use move_variable::MoveVariable;
 pub use move_wiggle::MoveWiggle;
 pub use nve_sphere::NveSphere;
 pub use viscous::Viscous;
+pub use wall_gran::WallGran;
 pub use wall_gran_region::{WallGranRegion, WallModel};
 
 /// The closed set of dynamics fixes this engine implements.
@@ -28,6 +30,7 @@ pub enum FixKind {
     MoveLinear(MoveLinear),
     MoveWiggle(MoveWiggle),
     WallGranRegion(WallGranRegion),
+    WallGran(WallGran),
     Viscous(Viscous),
 }
 
@@ -43,6 +46,7 @@ impl FixKind {
             FixKind::Gravity(_) => "gravity",
             FixKind::MoveVariable(_) | FixKind::MoveLinear(_) | FixKind::MoveWiggle(_) => "move",
             FixKind::WallGranRegion(_) => "wall/gran/region",
+            FixKind::WallGran(_) => "wall/gran",
             FixKind::Viscous(_) => "viscous",
         }
     }

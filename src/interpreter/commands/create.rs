@@ -306,8 +306,10 @@ pub fn create_atoms(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     }
     sys.natoms_read = sys.atoms.len();
     for f in &mut sys.fixes {
-        if let FixKind::WallGranRegion(w) = &mut f.kind {
-            w.grow(sys.atoms.len());
+        match &mut f.kind {
+            FixKind::WallGranRegion(w) => w.grow(sys.atoms.len()),
+            FixKind::WallGran(w) => w.grow(sys.atoms.len()),
+            _ => {}
         }
     }
     let units = if scale_lattice { "lattice" } else { "box" };
@@ -472,8 +474,10 @@ pub fn delete_atoms(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     let sys = it.sys.as_mut().ok_or_else(|| a.illegal(0))?;
     sys.atoms.permute(&order);
     for f in &mut sys.fixes {
-        if let FixKind::WallGranRegion(w) = &mut f.kind {
-            w.permute(&order);
+        match &mut f.kind {
+            FixKind::WallGranRegion(w) => w.permute(&order),
+            FixKind::WallGran(w) => w.permute(&order),
+            _ => {}
         }
     }
     if compress {

@@ -2,13 +2,14 @@
 //! fix with the same ID in place, and each style's arguments.
 
 use crate::engine::fixes::{Fix, FixKind, Gravity, MoveLinear, MoveVariable, MoveWiggle, NveSphere, Viscous, WallGranRegion, WallModel};
+use crate::engine::contact::law::ClassicCoeffs;
 use crate::engine::Vec3;
 use crate::interpreter::args::Args;
 use crate::interpreter::error::DeckError;
 use crate::interpreter::{FixPrint, Interpreter};
 
 /// Fix styles sablier implements (for "Unrecognized fix style" help).
-pub const FIX_STYLES: &[&str] = &["gravity", "move", "nve/sphere", "print", "viscous", "wall/gran/region"];
+pub const FIX_STYLES: &[&str] = &["gravity", "move", "nve/sphere", "print", "viscous", "wall/gran", "wall/gran/region"];
 
 pub fn fix(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     a.require(4)?;
@@ -81,6 +82,7 @@ pub fn fix(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
         }
         "move" => parse_move(it, a, &id, groupbit)?,
         "wall/gran/region" => parse_wall(it, a)?,
+        "wall/gran" => parse_wall_gran(it, a)?,
         "viscous" => parse_viscous(it, a)?,
         _ => return Err(a.illegal(3)),
     };
@@ -189,37 +191,32 @@ fn move_units(a: &Args, mut i: usize) -> Result<(), DeckError> {
     Ok(())
 }
 
-/// The contact models `fix wall/gran/region` parses, one row each (`sablier list` prints them).
-pub const WALL_GRAN_MODELS: &[&str] = &["hooke", "hooke/history"];
+/// The contact models `fix wall/gran` and `fix wall/gran/region` parse, one row each (`sablier list` prints them).
+pub const WALL_GRAN_MODELS: &[&str] = &["hooke", "hooke/history", "hertz/history"];
 
-fn parse_wall(it: &mut Interpreter, a: &Args) -> Result<FixKind, DeckError> {
-    let model = match a.word(4) {
-        "hooke" => WallModel::Hooke,
-        "hooke/history" => WallModel::HookeHistory,
-        "hertz/history" | "granular" => return Err(DeckError::unsupported(format!("fix wall/gran/region {}", a.word(4))).at_word(4)),
-        _ => return Err(DeckError::illegal("Invalid fix wall/gran interaction style").at_word(4)),
+/// The interaction style and coefficients of `fix wall/gran[/region]` (`FixWallGran::FixWallGran`): returns the
+/// law, its coefficients and the index of the first word after them.
+fn parse_wall_law(a: &Args) -> Result<(WallModel, ClassicCoeffs, usize), DeckError> {
+    a.require(5)?;
+    let model = match WallModel::from_name(a.word(4)) {
+        Some(m) => m,
+        None if a.word(4) == "granular" => return Err(DeckError::unsupported(format!("fix {} granular (sub-model walls)", a.word(3))).at_word(4).with_help("the classic hooke, hooke/history and hertz/history wall laws are supported")),
+        None => return Err(DeckError::illegal("Invalid fix wall/gran interaction style").at_word(4)),
     };
     if a.len() < 11 {
         return Err(DeckError::illegal("Illegal fix wall/gran command").at_word(a.len() - 1));
     }
-    let kn = a.num(5)?;
-    let kt = if a.word(6) == "NULL" { kn * 2.0 / 7.0 } else { a.num(6)? };
-    let gamman = a.num(7)?;
-    let mut gammat = if a.word(8) == "NULL" { 0.5 * gamman } else { a.num(8)? };
-    let xmu = a.num(9)?;
-    let dampflag = a.int(10)?;
-    if dampflag == 0 {
-        gammat = 0.0;
-    }
-    if kn < 0.0 || kt < 0.0 || gamman < 0.0 || gammat < 0.0 || !(0.0..=10000.0).contains(&xmu) || !(0..=1).contains(&dampflag) {
-        return Err(DeckError::illegal("Illegal fix wall/gran command").at_word(5));
-    }
+    let mut c = super::pair::classic_coeffs(a, 5, "Illegal fix wall/gran command")?;
     let mut i = 11;
-    let mut limit_damping = false;
     if a.word(i) == "limit_damping" {
-        limit_damping = true;
+        c.limit_damping = true;
         i += 1;
     }
+    Ok((model, c, i))
+}
+
+fn parse_wall(it: &mut Interpreter, a: &Args) -> Result<FixKind, DeckError> {
+    let (model, c, mut i) = parse_wall_law(a)?;
     if a.word(i) != "region" || !a.has(i + 1) {
         return Err(DeckError::unsupported(format!("fix wall/gran/region wall style {}", a.word(i))).at_word(i.min(a.len() - 1)));
     }
@@ -230,15 +227,117 @@ fn parse_wall(it: &mut Interpreter, a: &Args) -> Result<FixKind, DeckError> {
     if !region.has_surface() {
         return Err(DeckError::unsupported(format!("fix wall/gran/region on region {}, which is not a block or a cylinder", rid)).at_word(i + 1));
     }
+    // LAMMPS's Hertzian region wall reads the surface's curvature radius (`contact[].radius`), which sablier's
+    // region contacts do not carry yet: flat block faces only.
+    if model == WallModel::HertzHistory && !matches!(region.shape, crate::engine::region::Shape::Block { .. }) {
+        return Err(DeckError::unsupported(format!("fix wall/gran/region hertz/history on the curved region {}", rid)).at_word(4).with_help("hertz/history region walls are supported on block regions"));
+    }
     i += 2;
     if i < a.len() {
         return Err(DeckError::unsupported(format!("fix wall/gran/region keyword {}", a.word(i))).at_word(i));
     }
     let n = it.sys.as_ref().map(|s| s.atoms.len()).unwrap_or(0);
-    if dampflag == 0 {
+    if !c.dampflag {
         it.plan.notes.push(format!("fix {}: dampflag 0 sets gamma_t = 0 (the tangential spring remains)", a.word(1)));
     }
-    Ok(FixKind::WallGranRegion(WallGranRegion::new(model, kn, kt, gamman, gammat, xmu, limit_damping, region, n)))
+    Ok(FixKind::WallGranRegion(WallGranRegion::new(model, c.kn, c.kt, c.gamman, c.gammat, c.xmu, c.limit_damping, region, n)))
+}
+
+/// `fix wall/gran` with a plane or z-cylinder wall, its `wiggle` and `shear` keywords and LAMMPS's checks.
+fn parse_wall_gran(it: &mut Interpreter, a: &Args) -> Result<FixKind, DeckError> {
+    use crate::engine::fixes::wall_gran::{WallMotion, WallShape, BIG};
+    use crate::engine::fixes::wall_gran::WallLaw;
+    let (law, mut i) = if a.word(4) == "granular" {
+        let (m, end) = super::pair::parse_wall_model(a, 5)?;
+        (WallLaw::Granular(m), end)
+    } else {
+        let (model, c, i) = parse_wall_law(a)?;
+        (WallLaw::Classic(model, c), i)
+    };
+    let illegal = |k: usize| DeckError::illegal("Illegal fix wall/gran command").at_word(k.min(a.len() - 1));
+    let bound = |k: usize, null: f64| -> Result<f64, DeckError> { if a.word(k) == "NULL" { Ok(null) } else { a.num(k) } };
+    let shape = match a.word(i) {
+        w @ ("xplane" | "yplane" | "zplane") => {
+            if !a.has(i + 2) {
+                return Err(illegal(i));
+            }
+            let axis = match w {
+                "xplane" => 0,
+                "yplane" => 1,
+                _ => 2,
+            };
+            let s = WallShape::Plane { axis, lo: bound(i + 1, -BIG)?, hi: bound(i + 2, BIG)? };
+            i += 3;
+            s
+        }
+        "zcylinder" => {
+            if !a.has(i + 1) {
+                return Err(illegal(i));
+            }
+            let s = WallShape::ZCylinder { radius: a.num(i + 1)? };
+            i += 2;
+            s
+        }
+        "region" => return Err(DeckError::illegal("Illegal fix wall/gran command").at_word(i).with_help("a region wall is `fix ... wall/gran/region`")),
+        _ => return Err(illegal(i)),
+    };
+    let wall_at = i.saturating_sub(1);
+    let axis_of = |k: usize| match a.word(k) {
+        "x" => Ok(0),
+        "y" => Ok(1),
+        "z" => Ok(2),
+        _ => Err(illegal(k)),
+    };
+    let mut motion = WallMotion::Still;
+    let (mut wiggle, mut shear) = (false, false);
+    while i < a.len() {
+        match a.word(i) {
+            "wiggle" => {
+                if !a.has(i + 3) {
+                    return Err(illegal(i));
+                }
+                let axis = axis_of(i + 1)?;
+                let (amplitude, period) = (a.num(i + 2)?, a.num(i + 3)?);
+                motion = WallMotion::Wiggle { axis, amplitude, omega: 2.0 * std::f64::consts::PI / period };
+                wiggle = true;
+                i += 4;
+            }
+            "shear" => {
+                if !a.has(i + 2) {
+                    return Err(illegal(i));
+                }
+                motion = WallMotion::Shear { axis: axis_of(i + 1)?, vshear: a.num(i + 2)? };
+                shear = true;
+                i += 3;
+            }
+            "contacts" => return Err(DeckError::unsupported("fix wall/gran contacts (its per-atom contact array)").at_word(i)),
+            _ => return Err(illegal(i)),
+        }
+    }
+    let sys = it.sys.as_ref().ok_or_else(|| a.illegal(0))?;
+    let periodic = |k: usize| sys.domain.periodic(k);
+    let in_periodic = match shape {
+        WallShape::Plane { axis, .. } => periodic(axis),
+        WallShape::ZCylinder { .. } => periodic(0) || periodic(1),
+    };
+    if in_periodic {
+        return Err(DeckError::illegal("Cannot use wall in periodic dimension").at_word(wall_at));
+    }
+    if wiggle && shear {
+        return Err(DeckError::illegal("Cannot wiggle and shear fix wall/gran").at_word(0));
+    }
+    if let (WallMotion::Wiggle { axis, .. }, WallShape::ZCylinder { .. }) = (motion, shape) {
+        if axis != 2 {
+            return Err(DeckError::illegal("Invalid wiggle direction for fix wall/gran").at_word(0));
+        }
+    }
+    if let (WallMotion::Shear { axis, .. }, WallShape::Plane { axis: wa, .. }) = (motion, shape) {
+        if axis == wa {
+            return Err(DeckError::illegal("Invalid shear direction for fix wall/gran").at_word(0));
+        }
+    }
+    let n = sys.atoms.len();
+    Ok(FixKind::WallGran(crate::engine::fixes::WallGran::new(law, shape, motion, sys.step, n)))
 }
 
 fn parse_print(it: &mut Interpreter, a: &Args, id: String) -> Result<FixPrint, DeckError> {

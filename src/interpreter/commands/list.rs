@@ -14,7 +14,7 @@ const STYLE_TABLES: &[(&str, &str, &[&str])] = &[
     ("pair_coeff", "`rolling` and `twisting` model", pair::ROLLING_TWISTING_MODELS),
     ("fix", "style", fix::FIX_STYLES),
     ("fix move", "motion", fix::FIX_MOVE_STYLES),
-    ("fix wall/gran/region", "contact model", fix::WALL_GRAN_MODELS),
+    ("fix wall/gran, wall/gran/region", "contact model", fix::WALL_GRAN_MODELS),
     ("compute", "style", compute::COMPUTE_STYLES),
     ("region", "style", setup::REGION_STYLES),
     ("dump", "style", output::DUMP_STYLES),

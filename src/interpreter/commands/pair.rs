@@ -2,49 +2,101 @@
 //! LAMMPS's loop bounds: `pair_coeff I J` sets i in I, j in J with j >= i only.
 
 use crate::engine::contact::model::{mix_stiffness_e, mix_stiffness_g, ContactModel, Damping, Normal, Rolling, Tangential, Twisting};
+use crate::engine::contact::law::{Classic, ClassicCoeffs};
 use crate::engine::contact::PairGranular;
 use crate::interpreter::args::Args;
 use crate::interpreter::error::DeckError;
 use crate::interpreter::Interpreter;
 
 /// Pair styles sablier implements: `pair_style` accepts these and no others (`sablier list` prints them).
-pub const PAIR_STYLES: &[&str] = &["granular"];
+pub const PAIR_STYLES: &[&str] = &["granular", "gran/hooke", "gran/hooke/history", "gran/hertz/history", "hybrid", "hybrid/overlay"];
 
 /// The sub-models `pair_coeff` parses for `pair_style granular`, one row each (`sablier list` prints them).
-pub const NORMAL_MODELS: &[&str] = &["hooke"];
+pub const NORMAL_MODELS: &[&str] = &["hooke", "hertz", "hertz/material", "dmt", "jkr"];
 pub const DAMPING_MODELS: &[&str] = &["mass_velocity", "tsuji", "velocity", "viscoelastic"];
-pub const TANGENTIAL_MODELS: &[&str] = &["linear_history", "linear_nohistory"];
-pub const ROLLING_TWISTING_MODELS: &[&str] = &["none"];
+pub const TANGENTIAL_MODELS: &[&str] = &["linear_history", "linear_nohistory", "mindlin", "mindlin_rescale", "mindlin/force", "mindlin_rescale/force"];
+pub const ROLLING_TWISTING_MODELS: &[&str] = &["none", "sds (rolling, twisting)", "marshall (twisting)"];
 
 pub fn pair_style(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     a.require(2)?;
     if !PAIR_STYLES.contains(&a.word(1)) {
-        let help = match a.word(1).starts_with("gran/") {
-            true => "write it as pair_style granular with `hooke ... tangential linear_history ...`".to_string(),
-            false => format!("sablier implements pair_style {}", PAIR_STYLES.join(", ")),
+        let mut e = DeckError::unsupported(format!("pair_style {}", a.word(1))).at_word(1);
+        e = match crate::interpreter::error::did_you_mean(a.word(1), PAIR_STYLES.iter().copied()) {
+            Some(h) => e.with_help(h),
+            None => e.with_help(format!("sablier implements pair_style {}", PAIR_STYLES.join(", "))),
         };
-        return Err(DeckError::unsupported(format!("pair_style {}", a.word(1))).at_word(1).with_help(help));
+        return Err(e);
     }
-    match a.word(1) {
+    let (style, first) = match a.word(1) {
+        "hybrid" | "hybrid/overlay" => {
+            // A hybrid of one granular sub-style is that style (LAMMPS gives it the whole neighbor list when its
+            // pair_coeff lines cover every type pair); several sub-styles are not supported.
+            a.require(3)?;
+            let sub = a.word(2);
+            if !matches!(sub, "granular" | "gran/hooke" | "gran/hooke/history" | "gran/hertz/history") {
+                return Err(DeckError::unsupported(format!("pair_style {} sub-style {}", a.word(1), sub)).at_word(2).with_help("sablier's hybrid takes one granular sub-style"));
+            }
+            let args_end = (3..a.len()).find(|&k| matches!(a.word(k), "granular" | "gran/hooke" | "gran/hooke/history" | "gran/hertz/history")).unwrap_or(a.len());
+            if args_end < a.len() {
+                return Err(DeckError::unsupported(format!("pair_style {} with more than one sub-style", a.word(1))).at_word(args_end));
+            }
+            (sub.to_string(), 3)
+        }
+        w => (w.to_string(), 2),
+    };
+    let classic = match style.as_str() {
         "granular" => {
-            if a.len() > 3 {
-                return Err(a.illegal(3));
+            if a.len() > first + 1 {
+                return Err(a.illegal(first + 1));
             }
-            if a.has(2) {
-                a.num(2)?;
-                return Err(DeckError::unsupported("pair_style granular with a global cutoff").at_word(2));
+            if a.has(first) {
+                a.num(first)?;
+                return Err(DeckError::unsupported("pair_style granular with a global cutoff").at_word(first));
             }
+            None
         }
-        "gran/hooke" | "gran/hooke/history" | "gran/hertz/history" => {
-            return Err(DeckError::unsupported(format!("pair_style {}", a.word(1))).at_word(1).with_help("write it as pair_style granular with `hooke ... tangential linear_history ...`"))
+        w => {
+            let kind = Classic::from_name(w.trim_start_matches("gran/")).ok_or_else(|| a.illegal(1))?;
+            let mut c = classic_coeffs(a, first, "Illegal pair_style command")?;
+            match (a.has(first + 6), a.word(first + 6)) {
+                (false, _) => {}
+                (true, "limit_damping") if !a.has(first + 7) => c.limit_damping = true,
+                _ => return Err(DeckError::illegal("Illegal pair_style command").at_word(first + 6)),
+            }
+            Some((kind, c))
         }
-        other => return Err(DeckError::unsupported(format!("pair_style {}", other)).at_word(1).with_help("sablier implements pair_style granular")),
-    }
-    it.pair_style = Some("granular".into());
+    };
+    it.pair_style = Some(a.word(1).to_string());
+    it.pair_substyle = (first == 3).then(|| style.clone());
     if let Some(s) = &mut it.sys {
-        s.pair = Some(PairGranular::new(s.ntypes));
+        let mut p = PairGranular::new(s.ntypes);
+        p.classic = classic;
+        s.pair = Some(p);
     }
+    it.pair_classic = classic;
     Ok(())
+}
+
+/// The positional coefficients of the classic styles and walls, from word `at`: kn kt gamman gammat xmu dampflag
+/// [limit_damping], kt NULL = 2/7 kn, gammat NULL = gamman / 2, dampflag 0 zeroes gammat
+/// (`PairGranHookeHistory::settings`, `FixWallGran::FixWallGran`); `illegal` is the style's message.
+pub fn classic_coeffs(a: &Args, at: usize, illegal: &str) -> Result<ClassicCoeffs, DeckError> {
+    if !a.has(at + 5) {
+        return Err(DeckError::illegal(illegal.to_string()).at_word(a.len() - 1));
+    }
+    let kn = a.num(at)?;
+    let kt = if a.word(at + 1) == "NULL" { kn * 2.0 / 7.0 } else { a.num(at + 1)? };
+    let gamman = a.num(at + 2)?;
+    let mut gammat = if a.word(at + 3) == "NULL" { 0.5 * gamman } else { a.num(at + 3)? };
+    let xmu = a.num(at + 4)?;
+    let dampflag = a.int(at + 5)?;
+    if dampflag == 0 {
+        gammat = 0.0;
+    }
+    if kn < 0.0 || kt < 0.0 || gamman < 0.0 || gammat < 0.0 || !(0.0..=10000.0).contains(&xmu) || !(0..=1).contains(&dampflag) {
+        return Err(DeckError::illegal(illegal.to_string()).at_word(at));
+    }
+    Ok(ClassicCoeffs { kn, kt, gamman, gammat, xmu, dampflag: dampflag == 1, limit_damping: false })
 }
 
 pub fn pair_coeff(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
@@ -54,11 +106,29 @@ pub fn pair_coeff(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     if it.pair_style.is_none() {
         return Err(DeckError::illegal("Pair_coeff command before pair_style is defined").at_word(0));
     }
-    a.require(4)?;
     let ntypes = it.sys.as_ref().map(|s| s.ntypes).unwrap_or(1);
+    // Under hybrid the sub-style's name comes after the types; the rest is the sub-style's.
+    let mut words = 3;
+    if let Some(sub) = &it.pair_substyle {
+        a.require(4)?;
+        if a.word(3) != sub {
+            return Err(DeckError::illegal("Pair coeff for hybrid has invalid style").at_word(3).with_help(format!("the hybrid's sub-style is {}", sub)));
+        }
+        words = 4;
+    }
+    let classic = it.pair_classic.is_some();
+    if classic {
+        // The classic styles take no coefficients: `pair_coeff * *` (`PairGranHookeHistory::coeff`).
+        a.require(words)?;
+        if a.len() > words {
+            return Err(DeckError::illegal("Incorrect args for pair coefficients").at_word(words));
+        }
+    } else {
+        a.require(words + 1)?;
+    }
     let (ilo, ihi) = a.bounds(1, ntypes)?;
     let (jlo, jhi) = a.bounds(2, ntypes)?;
-    let c = parse_model(a)?;
+    let c = if classic { ContactModel::ZERO } else { parse_model(a, words)? };
     let loc = it.word_location(0).map(|l| format!("{}:{}", l.file.display(), l.line)).unwrap_or_default();
     let sys = it.sys.as_mut().ok_or_else(|| a.illegal(0))?;
     if sys.pair.is_none() {
@@ -87,16 +157,36 @@ pub fn pair_coeff(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
 
 /// `PairGranular::coeff`'s reading of the sub-model words after `pair_coeff I J`, with its messages, and the
 /// coefficients stored as it stores them (derived stiffnesses for the material models, alpha(e) under tsuji).
-fn parse_model(a: &Args) -> Result<ContactModel, DeckError> {
-    let mut i = 3;
+fn parse_model(a: &Args, first: usize) -> Result<ContactModel, DeckError> {
+    parse_submodels(a, first, false).map(|(m, _)| m)
+}
+
+/// The words LAMMPS's `fix wall/gran granular` stops its model at.
+const WALL_STYLES: &[&str] = &["xplane", "yplane", "zplane", "zcylinder", "region"];
+
+/// A wall's granular model (`FixWallGran::FixWallGran`, `FixWallGran::init`) from word `first` up to the wall
+/// style: returns the model and the index of the wall style word. The wall derives its stiffnesses from E and
+/// Poisson's ratio in its own way (`E/(2(1-nu))*4/3`, `E/4*(2-nu)*(1+nu)`) and converts a tsuji restitution at
+/// each run's setup, not here.
+pub fn parse_wall_model(a: &Args, first: usize) -> Result<(ContactModel, usize), DeckError> {
+    parse_submodels(a, first, true)
+}
+
+fn parse_submodels(a: &Args, first: usize, wall: bool) -> Result<(ContactModel, usize), DeckError> {
+    let mut i = first;
     let mut m = ContactModel::ZERO;
     m.damping = Damping::Viscoelastic;
     let (mut normal, mut tangential): (Option<Normal>, Option<Tangential>) = (None, None);
     // A NULL Mindlin stiffness: derived from the normal model's material constants once all words are read.
     let mut kt_null = None;
-    let need = |a: &Args, at: usize, n: usize, msg: &str| if a.has(at + n) { Ok(()) } else { Err(DeckError::illegal(msg.to_string()).at_word(at)) };
+    // `n` more words after word `at`, else the error under word `loc`.
+    let need_at = |a: &Args, at: usize, n: usize, loc: usize, msg: &str| if a.has(at + n) { Ok(()) } else { Err(DeckError::illegal(msg.to_string()).at_word(loc.min(a.len() - 1))) };
+    let need = |a: &Args, at: usize, n: usize, msg: &str| need_at(a, at, n, at, msg);
     while i < a.len() {
         let w = a.word(i);
+        if wall && WALL_STYLES.contains(&w) {
+            break;
+        }
         if let Some(nm) = Normal::from_name(w) {
             let msg = match nm {
                 Normal::Hooke => "Illegal pair_coeff command, not enough parameters provided for Hooke option",
@@ -130,13 +220,13 @@ fn parse_model(a: &Args) -> Result<ContactModel, DeckError> {
                 need(a, i, 1, "Illegal pair_coeff command, must specify tangential model after tangential keyword")?;
                 let t = Tangential::from_name(a.word(i + 1)).ok_or_else(|| DeckError::illegal("Illegal pair_coeff command, tangential model not recognized").at_word(i + 1))?;
                 if t == Tangential::NoHistory {
-                    need(a, i, 3, "Illegal pair_coeff command, not enough parameters provided for tangential model")?;
+                    need_at(a, i, 3, i + 1, "Illegal pair_coeff command, not enough parameters provided for tangential model")?;
                     m.kt = 0.0;
                     m.x_gamma_t = a.num(i + 2)?;
                     m.mu = a.num(i + 3)?;
                     i += 4;
                 } else {
-                    need(a, i, 4, "Illegal pair_coeff command, not enough parameters provided for tangential model")?;
+                    need_at(a, i, 4, i + 1, "Illegal pair_coeff command, not enough parameters provided for tangential model")?;
                     if t.mindlin() && a.word(i + 2) == "NULL" {
                         // LAMMPS tests the normal model read so far (none yet passes), not the final one.
                         if matches!(normal, Some(Normal::Hooke) | Some(Normal::Hertz)) {
@@ -161,7 +251,7 @@ fn parse_model(a: &Args) -> Result<ContactModel, DeckError> {
                         i += 2;
                     }
                     "sds" => {
-                        need(a, i, 4, "Illegal pair_coeff command, not enough parameters provided for rolling model")?;
+                        need_at(a, i, 4, i + 1, "Illegal pair_coeff command, not enough parameters provided for rolling model")?;
                         m.rolling = Rolling::Sds;
                         m.roll = [a.num(i + 2)?, a.num(i + 3)?, a.num(i + 4)?];
                         i += 5;
@@ -181,7 +271,7 @@ fn parse_model(a: &Args) -> Result<ContactModel, DeckError> {
                         i += 2;
                     }
                     "sds" => {
-                        need(a, i, 4, "Illegal pair_coeff command, not enough parameters provided for twist model")?;
+                        need_at(a, i, 4, i + 1, "Illegal pair_coeff command, not enough parameters provided for twist model")?;
                         m.twisting = Twisting::Sds;
                         m.twist = [a.num(i + 2)?, a.num(i + 3)?, a.num(i + 4)?];
                         i += 5;
@@ -202,17 +292,28 @@ fn parse_model(a: &Args) -> Result<ContactModel, DeckError> {
         }
     }
     if normal.is_none() || tangential.is_none() {
-        return Err(DeckError::illegal("Illegal pair_coeff command, must specify normal or tangential contact model").at_word(3));
+        return Err(DeckError::illegal("Illegal pair_coeff command, must specify normal or tangential contact model").at_word(first));
     }
     let neg = [m.kn, m.eta_n, m.emod, m.coh, m.kt, m.x_gamma_t, m.mu, m.roll[0], m.roll[1], m.roll[2], m.twist[0], m.twist[1], m.twist[2]].iter().any(|&x| x < 0.0);
     if neg {
-        return Err(DeckError::illegal("Illegal pair_coeff command: coefficients must be non-negative").at_word(3));
+        return Err(DeckError::illegal("Illegal pair_coeff command: coefficients must be non-negative").at_word(first));
     }
     if m.limit_damping && m.normal == Normal::Jkr {
         return Err(DeckError::illegal("Illegal pair_coeff command, Cannot limit damping with JKR model").at_word(0));
     }
     if m.limit_damping && m.normal == Normal::Dmt {
         return Err(DeckError::illegal("Illegal pair_coeff command, Cannot limit damping with DMT model").at_word(0));
+    }
+    if wall {
+        // FixWallGran's own derivations, with its own FOURTHIRDS: the literal 1.333333333333333 (fix_wall_gran.cpp),
+        // not pair_granular.cpp's 4.0/3.0.
+        if m.normal.material() {
+            m.kn = m.emod / (2.0 * (1.0 - m.poisson)) * 1.333333333333333;
+        }
+        if kt_null.is_some() {
+            m.kt = m.emod / 4.0 * (2.0 - m.poisson) * (1.0 + m.poisson);
+        }
+        return Ok((m, i));
     }
     // With tsuji the coefficient given is a restitution coefficient; LAMMPS stores alpha(cor) instead.
     if m.damping == Damping::Tsuji {
@@ -224,5 +325,5 @@ fn parse_model(a: &Args) -> Result<ContactModel, DeckError> {
     if kt_null.is_some() {
         m.kt = 8.0 * mix_stiffness_g(m.emod, m.emod, m.poisson, m.poisson);
     }
-    Ok(m)
+    Ok((m, i))
 }

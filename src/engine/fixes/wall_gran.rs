@@ -1,0 +1,259 @@
+//! `fix wall/gran` with a flat wall (`xplane`, `yplane`, `zplane`) or a z cylinder about the z axis, with the
+//! classic `hooke`, `hooke/history` and `hertz/history` laws and the `wiggle` and `shear` motions
+//! (`src/GRANULAR/fix_wall_gran.cpp`, `FixWallGran::post_force`). The law is the one the `gran/*` pair styles
+//! use (`engine::contact::law::classic`); this file is the wall's geometry and per-atom shear history.
+
+use crate::engine::atoms::Atoms;
+use crate::engine::contact::law::{self, Classic, ClassicCoeffs, ClassicGeometry, Coeffs, Geometry, HertzArm, Hist, Setting};
+use crate::engine::contact::model::{ContactModel, Damping, HistoryLayout, Normal, Rolling, Twisting};
+
+/// LAMMPS's `BIG`: a NULL plane bound.
+pub const BIG: f64 = 1.0e20;
+
+/// Where the wall is.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum WallShape {
+    /// Two planes normal to `axis` at `lo` and `hi` (±BIG for NULL): an atom meets the nearer one.
+    Plane { axis: usize, lo: f64, hi: f64 },
+    /// A cylinder of radius `radius` about the z axis through the origin.
+    ZCylinder { radius: f64 },
+}
+
+/// How the wall moves.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum WallMotion {
+    Still,
+    /// Oscillation along `axis`: position `amplitude (1 - cos(omega t))`, velocity `amplitude omega sin(omega t)`.
+    Wiggle { axis: usize, amplitude: f64, omega: f64 },
+    /// Tangential velocity `vshear` along `axis` (the surface slides; it does not move).
+    Shear { axis: usize, vshear: f64 },
+}
+
+/// The wall's law: a classic one, or a `granular` model of sub-models (the pair style's law, with the wall's
+/// geometry).
+#[derive(Clone, Debug)]
+pub enum WallLaw {
+    Classic(Classic, ClassicCoeffs),
+    Granular(ContactModel),
+}
+
+/// One atom's wall history: [JKR touch flag, tangential 3, last contact radius, rolling 3, twisting], the
+/// classic laws using slots 1..4.
+pub type WallHistory = [f64; 9];
+
+#[derive(Clone, Debug)]
+pub struct WallGran {
+    pub law: WallLaw,
+    pub shape: WallShape,
+    pub motion: WallMotion,
+    /// The step the wiggle counts from (`time_origin`: the step the fix was defined at).
+    pub time_origin: i64,
+    /// Per atom (storage order): the history, zero when apart.
+    history: Vec<WallHistory>,
+}
+
+impl WallGran {
+    pub fn new(law: WallLaw, shape: WallShape, motion: WallMotion, time_origin: i64, natoms: usize) -> WallGran {
+        WallGran { law, shape, motion, time_origin, history: vec![[0.0; 9]; natoms] }
+    }
+
+    pub fn keeps_history(&self) -> bool {
+        match &self.law {
+            WallLaw::Classic(k, _) => k.keeps_history(),
+            WallLaw::Granular(_) => true,
+        }
+    }
+
+    pub fn name(&self) -> &'static str {
+        match &self.law {
+            WallLaw::Classic(k, _) => k.name(),
+            WallLaw::Granular(_) => "granular",
+        }
+    }
+
+    /// `FixWallGran::init` at each run's setup: a tsuji restitution becomes its damping ratio, with C's `pow`,
+    /// again at every run (LAMMPS 29Sep2021 converts the already converted value: reproduced).
+    pub fn init(&mut self) {
+        if let WallLaw::Granular(m) = &mut self.law {
+            if m.damping == Damping::Tsuji {
+                let cor = m.eta_n;
+                m.eta_n = 1.2728 - 4.2783 * cor + 11.087 * cor.powf(2.0) - 22.348 * cor.powf(3.0) + 27.467 * cor.powf(4.0) - 18.022 * cor.powf(5.0) + 4.8218 * cor.powf(6.0);
+            }
+        }
+    }
+
+    /// New atoms start apart from the wall.
+    pub fn grow(&mut self, natoms: usize) {
+        self.history.resize(natoms, [0.0; 9]);
+    }
+
+    /// Keeps the per-atom history with its atoms after a reorder or removal.
+    pub fn permute(&mut self, order: &[usize]) {
+        self.history = order.iter().map(|&i| self.history.get(i).copied().unwrap_or([0.0; 9])).collect();
+    }
+
+    pub fn history(&self) -> &[WallHistory] {
+        &self.history
+    }
+
+    pub fn restore_history(&mut self, h: Vec<WallHistory>) {
+        self.history = h;
+    }
+
+    /// `FixWallGran::post_force` for the group's atoms, in storage order.
+    pub fn post_force(&mut self, atoms: &mut Atoms, groupbit: u32, dt: f64, step: i64, history_update: bool) {
+        let (mut wlo, mut whi) = match self.shape {
+            WallShape::Plane { lo, hi, .. } => (lo, hi),
+            WallShape::ZCylinder { .. } => (0.0, 0.0),
+        };
+        let mut vwall = [0.0f64; 3];
+        match self.motion {
+            WallMotion::Wiggle { axis, amplitude, omega } => {
+                let arg = omega * (step - self.time_origin) as f64 * dt;
+                if let WallShape::Plane { axis: wa, lo, hi } = self.shape {
+                    if wa == axis {
+                        wlo = lo + amplitude - amplitude * arg.cos();
+                        whi = hi + amplitude - amplitude * arg.cos();
+                    }
+                }
+                vwall[axis] = amplitude * omega * arg.sin();
+            }
+            WallMotion::Shear { axis, vshear } => vwall[axis] = vshear,
+            WallMotion::Still => {}
+        }
+        let n = atoms.len();
+        if self.history.len() < n {
+            self.history.resize(n, [0.0; 9]);
+        }
+        let keeps = self.keeps_history();
+        let jkr = matches!(&self.law, WallLaw::Granular(m) if m.normal == Normal::Jkr);
+        // LAMMPS's `rwall` is set by the cylinder branch and kept from one atom to the next.
+        let mut rwall = 0.0;
+        let Atoms { x, v, omega, radius, rmass, mask, f, torque, .. } = atoms;
+        for i in 0..n {
+            if mask[i] & groupbit == 0 {
+                continue;
+            }
+            let xi = x[i];
+            let (mut dx, mut dy, mut dz) = (0.0, 0.0, 0.0);
+            match self.shape {
+                WallShape::Plane { axis, .. } => {
+                    let del1 = xi[axis] - wlo;
+                    let del2 = whi - xi[axis];
+                    let d = if del1 < del2 { del1 } else { -del2 };
+                    match axis {
+                        0 => dx = d,
+                        1 => dy = d,
+                        _ => dz = d,
+                    }
+                }
+                WallShape::ZCylinder { radius: cylradius } => {
+                    let delxy = (xi[0] * xi[0] + xi[1] * xi[1]).sqrt();
+                    let delr = cylradius - delxy;
+                    if delr > radius[i] {
+                        dz = cylradius;
+                        rwall = 0.0;
+                    } else {
+                        dx = -delr / delxy * xi[0];
+                        dy = -delr / delxy * xi[1];
+                        // rwall = -2 r_c inside the cylinder, 2 r_c outside.
+                        rwall = if delxy < cylradius { -2.0 * cylradius } else { 2.0 * cylradius };
+                        // LAMMPS adds the rotating cylinder's velocity to `vwall` without resetting it, so it
+                        // accumulates over the atoms in contact within a step (reproduced).
+                        if let WallMotion::Shear { axis, vshear } = self.motion {
+                            if axis != 2 {
+                                vwall[0] += vshear * xi[1] / delxy;
+                                vwall[1] += -vshear * xi[0] / delxy;
+                                vwall[2] = 0.0;
+                            }
+                        }
+                    }
+                }
+            }
+            let rsq = dx * dx + dy * dy + dz * dz;
+            let rad = radius[i];
+            let reach = match &self.law {
+                WallLaw::Granular(m) if jkr => rad + wall_pulloff(m, rad),
+                _ => rad,
+            };
+            if rsq > reach * reach {
+                if keeps {
+                    self.history[i] = [0.0; 9];
+                }
+                continue;
+            }
+            // JKR: a grain not yet in contact touches at its radius, one in contact holds on to the pull-off.
+            if jkr && self.history[i][0] == 0.0 && rsq > rad * rad {
+                self.history[i] = [0.0; 9];
+                continue;
+            }
+            let (vi, oi) = (v[i], omega[i]);
+            if let WallLaw::Granular(m) = &self.law {
+                let g = Geometry {
+                    del: [dx, dy, dz],
+                    rsq,
+                    radsum: rad,
+                    reff: if rwall == 0.0 { rad } else { rad * rwall / (rad + rwall) },
+                    vr: [vi[0] - vwall[0], vi[1] - vwall[1], vi[2] - vwall[2]],
+                    wr: [rad * oi[0], rad * oi[1], rad * oi[2]],
+                    relrot: [oi[0], oi[1], oi[2]],
+                    meff: rmass[i],
+                };
+                let layout = HistoryLayout { tangential: m.tangential.keeps_history(), rescale: m.tangential.rescale(), roll: m.rolling != Rolling::None, twist: m.twisting != Twisting::None };
+                let setting = Setting { kinds: m.kinds(), layout, history_update, dt, two_pi: law::WALL_TWO_PI, dmt_unset_cohesion: false };
+                let c = Coeffs { kn: m.kn, eta_n: m.eta_n, coh: m.coh, kt: m.kt, x_gamma_t: m.x_gamma_t, mu: m.mu, roll: m.roll, twist: m.twist, limit_damping: m.limit_damping };
+                let hs = &mut self.history[i];
+                if jkr {
+                    hs[0] = 1.0;
+                }
+                let mut h = Hist { t: [hs[1], hs[2], hs[3]], a_last: hs[4], roll: [hs[5], hs[6], hs[7]], twist: hs[8] };
+                let out = law::granular::<f64, crate::engine::contact::model::Dynamic>(&setting, &c, &g, &mut h);
+                hs[1..4].copy_from_slice(&h.t);
+                hs[4] = h.a_last;
+                hs[5..8].copy_from_slice(&h.roll);
+                hs[8] = h.twist;
+                for d in 0..3 {
+                    f[i][d] += out.f[d];
+                }
+                for d in 0..3 {
+                    torque[i][d] -= rad * out.tor[d];
+                    torque[i][d] += out.twist[d];
+                    torque[i][d] += out.roll[d];
+                }
+                continue;
+            }
+            let WallLaw::Classic(model, coeffs) = &self.law else { continue };
+            let geo = ClassicGeometry {
+                del: [dx, dy, dz],
+                rsq,
+                radsum: rad,
+                vr: [vi[0] - vwall[0], vi[1] - vwall[1], vi[2] - vwall[2]],
+                wr: [rad * oi[0], rad * oi[1], rad * oi[2]],
+                meff: rmass[i],
+                arm: HertzArm::Wall { radius: rad, rwall },
+            };
+            let hs = &mut self.history[i];
+            let mut h = [hs[1], hs[2], hs[3]];
+            let out = law::classic(*model, coeffs, &geo, &mut h, dt, history_update);
+            if keeps {
+                hs[1..4].copy_from_slice(&h);
+            }
+            for d in 0..3 {
+                f[i][d] += out.f[d];
+            }
+            for d in 0..3 {
+                torque[i][d] -= rad * out.tor[d];
+            }
+        }
+    }
+}
+
+/// `FixWallGran::pulloff_distance`: how far beyond contact a JKR grain stays stuck to the wall (the grain's radius
+/// stands for R_eff and for R_eff squared, as LAMMPS writes it).
+fn wall_pulloff(m: &ContactModel, radius: f64) -> f64 {
+    let pi = std::f64::consts::PI;
+    let coh = m.coh;
+    let e = m.kn * 0.75;
+    let a = (9.0 * pi * coh * radius / (4.0 * e)).cbrt();
+    a * a / radius - 2.0 * (pi * coh * a / e).sqrt()
+}
