@@ -113,3 +113,4 @@ rows! {
     hybrid_gran_hooke: "style:hybrid gran/hooke 4000 NULL 50 NULL 0.4 1|gran/hooke";
     hybrid_granular: "style:hybrid granular|granular hertz/material 20000 0.5 0.3 tangential mindlin NULL 0.5 0.4";
 }
+

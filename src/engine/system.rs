@@ -141,7 +141,12 @@ impl System {
             for j in i..=self.ntypes {
                 let ri = if maxrad[i] > 0.0 { maxrad[i] } else { global_max };
                 let rj = if maxrad[j] > 0.0 { maxrad[j] } else { global_max };
-                cutmax = cutmax.max(ri + rj);
+                // JKR pairs stay in contact beyond radsum: PairGranular::init_one adds the pull-off distance.
+                let pulloff = match &self.pair {
+                    Some(p) if maxrad[i] > 0.0 && maxrad[j] > 0.0 => p.pulloff_distance(i, j, ri, rj),
+                    _ => 0.0,
+                };
+                cutmax = cutmax.max(ri + rj + pulloff);
             }
         }
         cutmax

@@ -301,6 +301,23 @@ impl PairGranular {
     /// (geometric means, models copied from i-i when i-i and j-j agree) and returns the mixed
     /// pairs so the caller can warn. LAMMPS 29Sep2021 instead leaves the mixed models
     /// uninitialised (docs/lammps-semantics.md, "Mixing of unset pairs"); we deliberately do not reproduce that.
+    /// LAMMPS's `PairGranular::pulloff_distance` for types i and j at radii ri and rj: how far beyond contact a JKR
+    /// pair holds (0 for every other model).
+    pub fn pulloff_distance(&self, i: usize, j: usize, ri: f64, rj: f64) -> f64 {
+        let Some(c) = self.get(i, j).or_else(|| self.get(i, i)) else { return 0.0 };
+        if c.normal != Normal::Jkr || self.classic.is_some() {
+            return 0.0;
+        }
+        let reff = ri * rj / (ri + rj);
+        if reff <= 0.0 {
+            return 0.0;
+        }
+        let pi = std::f64::consts::PI;
+        let e = c.kn * 0.75;
+        let a = (9.0 * pi * c.coh * reff * reff / (4.0 * e)).cbrt();
+        a * a / reff - 2.0 * (pi * c.coh * a / e).sqrt()
+    }
+
     /// `Pair::init`'s first test, before the style's own (`init_style`): every type's pair with itself set.
     pub fn check_all_set(&self) -> Result<(), PairInitError> {
         match (1..=self.ntypes).all(|i| self.is_explicit(i, i)) {
