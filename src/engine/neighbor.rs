@@ -343,7 +343,7 @@ impl Neighbor {
     pub fn build(&mut self, atoms: &Atoms, domain: &Domain) {
         let old = match self.stash.take() {
             Some(m) => m,
-            None => self.collect_history(atoms),
+            None => self.collect_history(&atoms.tag),
         };
         self.ago = 0;
         self.xhold.clear();
@@ -448,24 +448,30 @@ impl Neighbor {
     /// Takes the contact history by atom tags while the list still indexes the current storage order;
     /// call before the atoms are reordered (the next `build` uses it).
     pub fn stash_history(&mut self, atoms: &Atoms) {
+        self.stash_history_of(&atoms.tag);
+    }
+
+    /// `stash_history` for the atoms whose tags are `tag`, the ones the list indexes (the first atoms of a
+    /// storage that has since been appended to).
+    pub fn stash_history_of(&mut self, tag: &[i64]) {
         if self.stash.is_none() {
-            self.stash = Some(self.collect_history(atoms));
+            self.stash = Some(self.collect_history(tag));
         }
     }
 
     /// The touching pairs' history by (tag i, tag j). When a pair touches through two images at once
     /// (a box shorter than two diameters) the first one in list order wins, like LAMMPS's first partner match.
-    fn collect_history(&self, atoms: &Atoms) -> HashMap<(i64, i64), (History, bool)> {
+    fn collect_history(&self, tag: &[i64]) -> HashMap<(i64, i64), (History, bool)> {
         let mut map = HashMap::default();
         let l = &self.list;
-        if l.start.len() != atoms.len() + 1 {
+        if l.start.len() != tag.len() + 1 {
             return map;
         }
-        for i in 0..atoms.len() {
+        for i in 0..tag.len() {
             for p in l.start[i]..l.start[i + 1] {
                 if l.touch[p] {
                     let j = l.j[p] as usize;
-                    map.entry((atoms.tag[i], atoms.tag[j])).or_insert((l.history[p], true));
+                    map.entry((tag[i], tag[j])).or_insert((l.history[p], true));
                 }
             }
         }

@@ -240,14 +240,30 @@ impl System {
         Ok(())
     }
 
-    /// Moves atom `order[k]` to slot k (dropping the others) with everything kept per atom slot.
-    fn reorder(&mut self, order: &[usize]) {
+    /// Moves atom `order[k]` to slot k (dropping the others) with everything kept per atom slot: the one path for
+    /// sorting, atoms lost through a fixed side and `delete_atoms`. The pair list's contact history is taken by
+    /// tags first, while the list still indexes the old slots, for the next build to hand back (LAMMPS keeps it
+    /// per atom in `FixNeighHistory`, moved by `AtomVec::copy` with the atom); every fix's per-atom state follows.
+    pub fn reorder(&mut self, order: &[usize]) {
         self.neighbor.stash_history(&self.atoms);
         self.atoms.permute(order);
         for f in &mut self.fixes {
-            if let FixKind::WallGranRegion(w) = &mut f.kind {
-                w.permute(order);
-            }
+            f.kind.permute(order);
+        }
+        self.layout_changed();
+    }
+
+    /// After atoms were appended to the storage (`create_atoms`, `fix pour`): the fixes' per-atom state grows
+    /// for them, and the contact history is taken by tags for the next build (the list does not index the new
+    /// atoms, whose history is empty).
+    pub fn atoms_appended(&mut self, before: usize) {
+        let n = self.atoms.len();
+        if n != before {
+            // The list still indexes the first `before` atoms: take the history before it goes stale.
+            self.neighbor.stash_history_of(&self.atoms.tag[..before.min(n)]);
+        }
+        for f in &mut self.fixes {
+            f.kind.grow(n);
         }
         self.layout_changed();
     }

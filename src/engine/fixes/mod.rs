@@ -37,6 +37,26 @@ impl FixKind {
         matches!(self, FixKind::NveSphere(_) | FixKind::MoveVariable(_) | FixKind::MoveLinear(_) | FixKind::MoveWiggle(_))
     }
 
+    /// Keeps the fix's per-atom state with its atoms when they are reordered or removed (new slot k takes old
+    /// slot order[k]): LAMMPS's `Fix::copy_arrays`, called by `Atom::sort` and by `AtomVec::copy` for each atom
+    /// that fills a hole. The one place each fix says what it stores per atom; `System::reorder` calls it.
+    pub fn permute(&mut self, order: &[usize]) {
+        match self {
+            FixKind::WallGranRegion(w) => w.permute(order),
+            // The others derive their per-slot data from the atoms (`System::layout_changed`).
+            FixKind::NveSphere(_) | FixKind::Gravity(_) | FixKind::MoveVariable(_) | FixKind::MoveLinear(_) | FixKind::MoveWiggle(_) | FixKind::Viscous(_) => {}
+        }
+    }
+
+    /// Gives atoms appended after the first `natoms - added` their per-atom state (LAMMPS's `Fix::grow_arrays`
+    /// and `Modify::create_attribute`: a new atom starts with no wall contact).
+    pub fn grow(&mut self, natoms: usize) {
+        match self {
+            FixKind::WallGranRegion(w) => w.grow(natoms),
+            FixKind::NveSphere(_) | FixKind::Gravity(_) | FixKind::MoveVariable(_) | FixKind::MoveLinear(_) | FixKind::MoveWiggle(_) | FixKind::Viscous(_) => {}
+        }
+    }
+
     pub fn style(&self) -> &'static str {
         match self {
             FixKind::NveSphere(_) => "nve/sphere",

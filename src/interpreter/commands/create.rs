@@ -6,7 +6,6 @@
 use crate::engine::atoms::Atoms;
 use crate::engine::create_atoms as place;
 use crate::engine::domain::Domain;
-use crate::engine::fixes::FixKind;
 use crate::engine::lattice::{Lattice, LatticeSpec, LatticeStyle};
 use crate::engine::system::System;
 use crate::engine::Vec3;
@@ -296,6 +295,7 @@ pub fn create_atoms(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     }
     let created = sites.len();
     let sys = it.sys.as_mut().ok_or_else(|| a.illegal(0))?;
+    let before = sys.atoms.len();
     let mut next_tag = sys.atoms.tag.iter().copied().max().unwrap_or(0) + 1;
     let basis_types = basistype.clone();
     for (x, m) in &sites {
@@ -305,11 +305,7 @@ pub fn create_atoms(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
         next_tag += 1;
     }
     sys.natoms_read = sys.atoms.len();
-    for f in &mut sys.fixes {
-        if let FixKind::WallGranRegion(w) = &mut f.kind {
-            w.grow(sys.atoms.len());
-        }
-    }
+    sys.atoms_appended(before);
     let units = if scale_lattice { "lattice" } else { "box" };
     let lo = sys.domain.lo;
     let hi = sys.domain.hi;
@@ -470,12 +466,7 @@ pub fn delete_atoms(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     }
     order.truncate(len);
     let sys = it.sys.as_mut().ok_or_else(|| a.illegal(0))?;
-    sys.atoms.permute(&order);
-    for f in &mut sys.fixes {
-        if let FixKind::WallGranRegion(w) = &mut f.kind {
-            w.permute(&order);
-        }
-    }
+    sys.reorder(&order);
     if compress {
         // `tag_extend` after zeroing every tag: IDs 1..N in storage order.
         for (j, t) in sys.atoms.tag.iter_mut().enumerate() {
