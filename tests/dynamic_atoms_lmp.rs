@@ -61,3 +61,46 @@ fn delete_atoms_between_runs_keeps_contact_history() {
     assert_same_dump(l.path(), s.path(), "dump.del");
     assert_eq!(thermo_rows(&lo), thermo_rows(&so));
 }
+
+/// Five atoms falling through the fixed floor of a `p p f` box one after another (and the box empty from step
+/// 800), under each `thermo_modify lost` policy, with `compute_modify thermo_temp dynamic/dof` both ways and
+/// `extra/dof 2`, `thermo_modify norm yes`. `lmp` counts the atoms at each thermo line (`Thermo::lost_check`),
+/// then normalises by that count; the temperature's dof is counted at the setup unless dynamic, so ke is Σ½mv²
+/// while the count falls, and temp grows. Rows, the warning (once) and the error agree with lmp's to the printed
+/// digit (%20.15g), and the dumps byte for byte.
+#[test]
+fn lost_atoms_follow_thermo_modify_lost() {
+    if !common::lmp_available() {
+        return;
+    }
+    for (lost, dynamic) in [("ignore", "no"), ("ignore", "yes"), ("warn", "no"), ("error", "no")] {
+        let (l, lo, s, so) = run_both("lost.in", |t| t.replace("LOST", lost).replace("DYN", dynamic));
+        let lr = thermo_rows(&lo);
+        assert!(lr.len() >= 2, "lmp printed no rows: {lo}");
+        assert_eq!(lr, thermo_rows(&so), "lost {lost} dynamic/dof {dynamic}\nlmp: {lo}\nsablier: {so}");
+        assert_same_dump(l.path(), s.path(), "dump.lost");
+        let warnings = |t: &str| t.lines().filter(|l| l.contains("Lost atoms:")).map(|l| l.split(" (").next().unwrap_or("").trim().to_string()).collect::<Vec<_>>();
+        let expected = match lost {
+            "ignore" => vec![],
+            "warn" => vec!["WARNING: Lost atoms: original 5 current 4".to_string()],
+            _ => vec!["ERROR: Lost atoms: original 5 current 4".to_string()],
+        };
+        assert_eq!(warnings(&lo), expected, "lmp: {lo}");
+        assert_eq!(warnings(&so).first(), expected.first(), "sablier: {so}");
+        if lost == "ignore" {
+            assert_eq!(lr.last().map(|r| r.split(' ').nth(1)), Some(Some("0")), "the deck no longer loses every atom");
+        }
+    }
+}
+
+/// `fix gravity` chute, spherical and vector forms (`FixGravity::set_acceleration`): the free fall of one atom per
+/// form, byte-identical dumps.
+#[test]
+fn gravity_chute_spherical_vector() {
+    if !common::lmp_available() {
+        return;
+    }
+    let (l, _, s, so) = run_both("gravity_forms.in", |t| t.to_string());
+    assert!(s.path().join("dump.grav").exists(), "sablier: {so}");
+    assert_same_dump(l.path(), s.path(), "dump.grav");
+}

@@ -532,6 +532,7 @@ impl System {
             return Err(EngineError::NotExtended);
         }
         self.layout_changed();
+        self.count_temp_dof();
         Ok(mixed)
     }
 }

@@ -77,6 +77,27 @@ pub struct System {
     /// `atom_modify sort`: LAMMPS's periodic spatial sort of the storage order.
     pub sort: SpatialSort,
     pub pair_scratch: PairScratch,
+    /// `compute thermo_temp`'s degrees of freedom (`ComputeTemp::dof_compute`), which temp, ke and press read.
+    pub temp_dof: TempDof,
+}
+
+/// How `compute temp` on group all counts its degrees of freedom: 3 N - extra, with N counted at each run's setup
+/// (`ComputeTemp::setup`) unless `compute_modify dynamic/dof yes` recounts at every invocation. Atoms poured or
+/// lost during a run so change the temperature's normalisation only with `dynamic/dof yes`, as in LAMMPS.
+#[derive(Clone, Debug)]
+pub struct TempDof {
+    /// `compute_modify dynamic/dof` (LAMMPS's `dynamic_user`).
+    pub dynamic: bool,
+    /// `compute_modify extra/dof` (default: the dimension, 3).
+    pub extra: f64,
+    /// The count at the last run's setup; none before the first run (the current count is used then).
+    pub counted: Option<usize>,
+}
+
+impl Default for TempDof {
+    fn default() -> Self {
+        TempDof { dynamic: false, extra: 3.0, counted: None }
+    }
 }
 
 impl System {
@@ -102,6 +123,7 @@ impl System {
             groups: vec!["all".to_string()],
             sort: SpatialSort::default(),
             pair_scratch: PairScratch::default(),
+            temp_dof: TempDof::default(),
         }
     }
 
@@ -188,6 +210,7 @@ impl System {
         self.layout_changed();
         // The setup step is a thermo step: the virial is always tallied there.
         self.compute_forces(true, true)?;
+        self.count_temp_dof();
         Ok(mixed)
     }
 
@@ -382,9 +405,19 @@ impl System {
         s
     }
 
-    /// Degrees of freedom of `compute temp` on group all: 3N - 3.
+    /// Degrees of freedom of `compute temp` on group all (`ComputeTemp::dof_compute`): 3 N - extra/dof, N as
+    /// counted at the run's setup or, with `dynamic/dof yes`, now.
     pub fn dof(&self) -> f64 {
-        3.0 * self.atoms.len() as f64 - 3.0
+        let n = match self.temp_dof.counted {
+            Some(n) if !self.temp_dof.dynamic => n,
+            _ => self.atoms.len(),
+        };
+        3.0 * n as f64 - self.temp_dof.extra
+    }
+
+    /// `ComputeTemp::setup` at a run's setup (`Modify::setup`): the group's atoms counted for the dof.
+    pub fn count_temp_dof(&mut self) {
+        self.temp_dof.counted = Some(self.atoms.len());
     }
 
     /// `temp` thermo keyword.

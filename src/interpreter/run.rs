@@ -500,11 +500,8 @@ fn thermo_line(it: &mut Interpreter) -> Result<(), DeckError> {
         return Ok(());
     }
     it.thermo_warning_check();
+    lost_check(it)?;
     let Some(sys) = it.sys.as_ref() else { return Ok(()) };
-    if sys.atoms.len() != sys.natoms_read {
-        return Err(DeckError::runtime(format!("Lost atoms: original {} current {}", sys.natoms_read, sys.atoms.len()))
-            .with_help("atoms crossed a fixed (f) boundary; use m or s boundaries or walls"));
-    }
     let norm = it.thermo_norm();
     let natoms = sys.atoms.len().max(1) as f64;
     let cols = it.thermo.columns.clone();
@@ -530,6 +527,31 @@ fn thermo_line(it: &mut Interpreter) -> Result<(), DeckError> {
     }
     let line = it.thermo.line(&vals).map_err(|e| DeckError::runtime(e.to_string()))?;
     it.console.message(&line);
+    Ok(())
+}
+
+/// `Thermo::lost_check` at each thermo line: when the count differs from the system's (`atom->natoms`), `lost
+/// error` stops, `lost warn` warns the first time, `lost ignore` says nothing; the count then becomes the current
+/// one in every case (LAMMPS 29Sep2021 assigns `lost_check`'s return to `atom->natoms` even when ignoring).
+fn lost_check(it: &mut Interpreter) -> Result<(), DeckError> {
+    use crate::outputs::thermo::LostPolicy;
+    let Some(sys) = it.sys.as_ref() else { return Ok(()) };
+    let (original, current) = (sys.natoms_read, sys.atoms.len());
+    if original == current {
+        return Ok(());
+    }
+    let text = format!("Lost atoms: original {} current {}", original, current);
+    match it.thermo.lost {
+        LostPolicy::Error => return Err(DeckError::runtime(text).with_help("atoms crossed a fixed (f) boundary; use m or s boundaries, walls, or `thermo_modify lost warn|ignore`")),
+        LostPolicy::Warn if !it.thermo.lost_warned => {
+            it.thermo.lost_warned = true;
+            it.warn(text);
+        }
+        LostPolicy::Warn | LostPolicy::Ignore => {}
+    }
+    if let Some(sys) = it.sys.as_mut() {
+        sys.natoms_read = current;
+    }
     Ok(())
 }
 

@@ -77,6 +77,19 @@ pub struct Thermo {
     /// This Thermo has said that later warnings will be suppressed (LAMMPS's `warnbefore`; a new thermo_style
     /// is a new Thermo).
     pub warned_cap: bool,
+    /// `thermo_modify lost`: what a thermo line does when atoms were lost (LAMMPS's `lostflag`).
+    pub lost: LostPolicy,
+    /// This Thermo has warned about lost atoms once (LAMMPS's `lostbefore`; `lost warn` warns once).
+    pub lost_warned: bool,
+}
+
+/// `thermo_modify lost error|warn|ignore` (`Thermo::lost_check`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum LostPolicy {
+    #[default]
+    Error,
+    Warn,
+    Ignore,
 }
 
 impl Default for Thermo {
@@ -92,6 +105,8 @@ impl Default for Thermo {
             format_column: Vec::new(),
             modified: false,
             warned_cap: false,
+            lost: LostPolicy::Error,
+            lost_warned: false,
         }
     }
 }

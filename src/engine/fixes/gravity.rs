@@ -1,4 +1,5 @@
-//! `fix gravity g vector x y z` (`src/fix_gravity.cpp`): f += m a with a = g * unit(direction).
+//! `fix gravity g vector x y z | spherical phi theta | chute angle` (`src/fix_gravity.cpp`): f += m a with
+//! a = g * (unit direction), the direction as `FixGravity::set_acceleration` derives it.
 
 use crate::engine::atoms::Atoms;
 use crate::engine::runs::{group_runs, runs_within};
@@ -8,6 +9,10 @@ use crate::engine::{components_mut, Vec3};
 pub struct Gravity {
     /// Acceleration vector, computed once as LAMMPS's `set_acceleration` does.
     pub acc: Vec3,
+    /// The magnitude as given (`FixGravity::magnitude`, which fix pour reads for its fall time).
+    pub magnitude: f64,
+    /// The unit direction (LAMMPS's xgrav, ygrav, zgrav), which fix pour checks points down.
+    pub unit: Vec3,
     /// Per component of each atom, `m * a`: the product LAMMPS forms at every step (`massone*xacc`), the same
     /// each time, so adding it is `f[c] += force[c]` over the components of the group's runs, a loop of vector
     /// additions instead of a test of the group bit and three scalar updates per atom (the box's relaxation:
@@ -21,7 +26,24 @@ impl Gravity {
     pub fn new(magnitude: f64, dir: Vec3) -> Gravity {
         let length = (dir[0] * dir[0] + dir[1] * dir[1] + dir[2] * dir[2]).sqrt();
         let unit = Vec3::new(dir[0] / length, dir[1] / length, dir[2] / length);
-        Gravity { acc: Vec3::new(magnitude * unit[0], magnitude * unit[1], magnitude * unit[2]), force: Vec::new(), runs: Vec::new() }
+        Gravity::along(magnitude, unit)
+    }
+
+    /// `spherical phi theta` (degrees, 3-D): the direction at polar angle theta from +z and azimuth phi from +x.
+    pub fn spherical(magnitude: f64, phi: f64, theta: f64) -> Gravity {
+        // LAMMPS converts with MY_PI/180 once and multiplies each angle by it.
+        let degree2rad = std::f64::consts::PI / 180.0;
+        let unit = Vec3::new((degree2rad * theta).sin() * (degree2rad * phi).cos(), (degree2rad * theta).sin() * (degree2rad * phi).sin(), (degree2rad * theta).cos());
+        Gravity::along(magnitude, unit)
+    }
+
+    /// `chute angle`: `spherical 0 (180 - angle)`, gravity tilted by `angle` from -z towards +x.
+    pub fn chute(magnitude: f64, angle: f64) -> Gravity {
+        Gravity::spherical(magnitude, 0.0, 180.0 - angle)
+    }
+
+    fn along(magnitude: f64, unit: Vec3) -> Gravity {
+        Gravity { acc: Vec3::new(magnitude * unit[0], magnitude * unit[1], magnitude * unit[2]), magnitude, unit, force: Vec::new(), runs: Vec::new() }
     }
 
     /// Recomputes the forces and the group's runs for the atoms as they are now stored (the system calls it

@@ -8,6 +8,48 @@ use crate::interpreter::Interpreter;
 
 pub const COMPUTE_STYLES: &[&str] = &["erotate/sphere", "ke", "reduce"];
 
+/// `compute_modify ID keyword value ...` (`Compute::modify_params`): `extra/dof N` (alias `extra`) and
+/// `dynamic/dof yes|no` (alias `dynamic`). They matter to a temperature, which here is thermo's `thermo_temp`
+/// (temp, ke, press); the user computes (ke, erotate/sphere, reduce) accept them and have no dof to change, as
+/// in LAMMPS.
+pub fn compute_modify(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
+    a.require(3)?;
+    let id = a.word(1);
+    let temp = id == "thermo_temp";
+    // LAMMPS creates thermo_temp, thermo_press and thermo_pe with the box.
+    let known = temp || id == "thermo_press" || id == "thermo_pe" || it.computes.iter().any(|c| c.id == id);
+    if !known || it.sys.is_none() {
+        return Err(DeckError::illegal("Could not find compute_modify ID").at_word(1));
+    }
+    let mut i = 2;
+    while i < a.len() {
+        if !a.has(i + 1) {
+            return Err(DeckError::illegal("Illegal compute_modify command").at_word(i));
+        }
+        match a.word(i) {
+            "extra" | "extra/dof" => {
+                let extra = a.num(i + 1)?;
+                if let (true, Some(sys)) = (temp, it.sys.as_mut()) {
+                    sys.temp_dof.extra = extra;
+                }
+            }
+            "dynamic" | "dynamic/dof" => {
+                let dynamic = match a.word(i + 1) {
+                    "yes" => true,
+                    "no" => false,
+                    _ => return Err(DeckError::illegal("Illegal compute_modify command").at_word(i + 1)),
+                };
+                if let (true, Some(sys)) = (temp, it.sys.as_mut()) {
+                    sys.temp_dof.dynamic = dynamic;
+                }
+            }
+            _ => return Err(DeckError::illegal("Illegal compute_modify command").at_word(i)),
+        }
+        i += 2;
+    }
+    Ok(())
+}
+
 pub fn compute(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     a.require(4)?;
     let Some(sys) = it.sys.as_ref() else {

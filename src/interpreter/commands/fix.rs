@@ -75,7 +75,18 @@ pub fn fix(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
                     }
                     FixKind::Gravity(Gravity::new(g, d))
                 }
-                "chute" | "spherical" => return Err(DeckError::unsupported(format!("fix gravity {}", a.word(5))).at_word(5)),
+                "chute" => {
+                    if a.len() != 7 {
+                        return Err(DeckError::illegal("Illegal fix gravity command").at_word(a.len().min(7) - 1));
+                    }
+                    FixKind::Gravity(Gravity::chute(g, a.num(6)?))
+                }
+                "spherical" => {
+                    if a.len() != 8 {
+                        return Err(DeckError::illegal("Illegal fix gravity command").at_word(a.len().min(8) - 1));
+                    }
+                    FixKind::Gravity(Gravity::spherical(g, a.num(6)?, a.num(7)?))
+                }
                 _ => return Err(DeckError::illegal("Illegal fix gravity command").at_word(5)),
             }
         }

@@ -27,6 +27,7 @@ pub const COMMANDS: &[(&str, Handler)] = &[
     ("boundary", setup::boundary),
     ("comm_modify", setup::comm_modify),
     ("compute", compute::compute),
+    ("compute_modify", compute::compute_modify),
     ("create_atoms", create::create_atoms),
     ("create_box", create::create_box),
     ("delete_atoms", create::delete_atoms),
@@ -76,7 +77,7 @@ pub const COMMANDS: &[(&str, Handler)] = &[
 
 /// LAMMPS commands we know exist but do not implement: a clearer error than "Unknown command".
 const KNOWN_UNSUPPORTED: &[&str] = &[
-    "angle_coeff", "angle_style", "atom_style", "balance", "bond_coeff", "bond_style", "change_box", "clear", "compute_modify",
+    "angle_coeff", "angle_style", "atom_style", "balance", "bond_coeff", "bond_style", "change_box", "clear",
     "create_bonds", "delete_bonds", "dielectric", "dihedral_style", "fix_modify", "group2ndx", "improper_style",
     "kspace_style", "mass", "min_style", "minimize", "molecule", "partition", "plugin", "python", "quit", "read_dump",
     "rerun", "reset_timestep", "run_style", "special_bonds", "suffix", "write_coeff", "write_dump",

@@ -286,9 +286,13 @@ pub fn thermo_modify(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
                 i += 2;
             }
             "lost" => {
-                if a.word(i + 1) != "error" {
-                    return Err(DeckError::unsupported(format!("thermo_modify lost {}", a.word(i + 1))).at_word(i + 1));
-                }
+                use crate::outputs::thermo::LostPolicy;
+                it.thermo.lost = match a.word(i + 1) {
+                    "error" => LostPolicy::Error,
+                    "warn" => LostPolicy::Warn,
+                    "ignore" => LostPolicy::Ignore,
+                    _ => return Err(DeckError::illegal("Illegal thermo_modify command").at_word(i + 1).with_help("thermo_modify lost takes error, warn or ignore")),
+                };
                 i += 2;
             }
             "warn" => {
