@@ -26,6 +26,9 @@ pub enum EngineError {
     TooManySortBins,
     #[error(transparent)]
     Bins(#[from] super::neighbor::BinError),
+    /// `FixPour::init`'s refusals, in LAMMPS's words.
+    #[error("{0}")]
+    PourInit(&'static str),
 }
 
 /// Unit-system constants that enter thermo output (`src/update.cpp`).
@@ -79,6 +82,8 @@ pub struct System {
     pub pair_scratch: PairScratch,
     /// `compute thermo_temp`'s degrees of freedom (`ComputeTemp::dof_compute`), which temp, ke and press read.
     pub temp_dof: TempDof,
+    /// Warnings the engine raised inside a step (fix pour's short insertions), for the interpreter to print.
+    pub warnings: Vec<String>,
 }
 
 /// How `compute temp` on group all counts its degrees of freedom: 3 N - extra, with N counted at each run's setup
@@ -124,6 +129,7 @@ impl System {
             sort: SpatialSort::default(),
             pair_scratch: PairScratch::default(),
             temp_dof: TempDof::default(),
+            warnings: Vec::new(),
         }
     }
 
@@ -142,9 +148,16 @@ impl System {
         self.atimestep = self.step;
     }
 
-    /// Largest radius per type among present atoms (0 for absent types).
+    /// Largest radius per type among present atoms and those the first `fix pour` will insert (0 for other absent
+    /// types): `PairGranular::init_style` counts a pour's `extract("radius")` as present, so its cutoff (and with
+    /// it the bins, the sort and the order of every force sum) is the one the poured atoms need.
     fn maxrad_per_type(&self) -> Vec<f64> {
         let mut m = vec![0.0f64; self.ntypes + 1];
+        if let Some(p) = self.fixes.iter().find_map(|f| if let FixKind::Pour(p) = &f.kind { Some(p) } else { None }) {
+            for (t, r) in m.iter_mut().enumerate().skip(1) {
+                *r = p.radius_for_type(t);
+            }
+        }
         for (&t, &r) in self.atoms.kind.iter().zip(&self.atoms.radius) {
             if t < m.len() {
                 m[t] = m[t].max(r);
@@ -200,8 +213,16 @@ impl System {
                 }
             }
         }
+        self.check_pour()?;
         self.neighbor.cutneighmax = self.pair_cutoff() + self.neighbor.settings.skin;
         self.neighbor.pair_active = self.pair.is_some();
+        // Modify::setup_pre_exchange, before the setup's exchange.
+        let step = self.step;
+        for f in &mut self.fixes {
+            if let FixKind::Pour(p) = &mut f.kind {
+                p.setup_pre_exchange(step);
+            }
+        }
         let sort = self.sort.every > 0;
         // The setup is not timed (LAMMPS starts its timer after it).
         self.rebuild(sort, true, None)?;
@@ -226,6 +247,9 @@ impl System {
                 t.stamp(s);
             }
         };
+        if !setup {
+            self.pre_exchange();
+        }
         if self.atoms.x.iter().any(|x| !(x[0].is_finite() && x[1].is_finite() && x[2].is_finite())) {
             return Err(EngineError::NonNumeric);
         }
@@ -261,6 +285,41 @@ impl System {
         }
         stamp(Some(Section::Neigh));
         Ok(())
+    }
+
+    /// `FixPour::init` at each run: the deck's first fix gravity must still exist, point down z and have the
+    /// magnitude the pour's schedule was computed with.
+    fn check_pour(&self) -> Result<(), EngineError> {
+        let Some(p) = self.fixes.iter().find_map(|f| if let FixKind::Pour(p) = &f.kind { Some(p) } else { None }) else { return Ok(()) };
+        let Some(g) = self.fixes.iter().find_map(|f| if let FixKind::Gravity(g) = &f.kind { Some(g) } else { None }) else {
+            return Err(EngineError::PourInit("No fix gravity defined for fix pour"));
+        };
+        const EPSILON: f64 = 0.001;
+        if g.unit[0].abs() > EPSILON || g.unit[1].abs() > EPSILON || (g.unit[2] + 1.0).abs() > EPSILON {
+            return Err(EngineError::PourInit("Gravity must point in -z to use with fix pour in 3d"));
+        }
+        if -g.magnitude != p.grav {
+            return Err(EngineError::PourInit("Gravity changed since fix pour was created"));
+        }
+        Ok(())
+    }
+
+    /// The pre_exchange fixes in definition order (`Modify::pre_exchange`, at a re-neighboring step before the
+    /// atoms are wrapped): fix pour appends its atoms, which then go through the exchange and sort as any other.
+    fn pre_exchange(&mut self) {
+        let (step, dt) = (self.step, self.dt);
+        for k in 0..self.fixes.len() {
+            let mask = 1 | self.fixes[k].groupbit;
+            let before = self.atoms.len();
+            let FixKind::Pour(p) = &mut self.fixes[k].kind else { continue };
+            let Some(ins) = p.pre_exchange(step, dt, &mut self.atoms, &self.domain, mask) else { continue };
+            // LAMMPS adds every placed particle to the count, created here or not (one outside the box is lost).
+            self.natoms_read += ins.placed;
+            if ins.short {
+                self.warnings.push("Less insertions than requested".to_string());
+            }
+            self.atoms_appended(before);
+        }
     }
 
     /// Moves atom `order[k]` to slot k (dropping the others) with everything kept per atom slot: the one path for
@@ -303,7 +362,7 @@ impl System {
                 FixKind::MoveLinear(m) => m.origin.index(&self.atoms, f.groupbit),
                 FixKind::MoveWiggle(m) => m.origin.index(&self.atoms, f.groupbit),
                 FixKind::Gravity(g) => g.refresh(&self.atoms, f.groupbit),
-                FixKind::WallGranRegion(_) | FixKind::Viscous(_) => {}
+                FixKind::WallGranRegion(_) | FixKind::Viscous(_) | FixKind::Pour(_) => {}
             }
         }
     }
@@ -330,7 +389,11 @@ impl System {
     /// distance check is in no section (LAMMPS's Other); without a rebuild, Comm gets LAMMPS's forward
     /// communication, which one process without ghost atoms does not need.
     pub fn neighbor_step(&mut self, timer: &mut Timer) -> Result<bool, EngineError> {
-        let rebuild = self.neighbor.decide(&self.atoms, &self.domain);
+        // `Neighbor::decide`: a fix's forced re-neighboring (fix pour's insertion step) comes first and does not
+        // count the step in `ago`.
+        let step = self.step;
+        let forced = self.fixes.iter().any(|f| matches!(&f.kind, FixKind::Pour(p) if p.forces_rebuild(step)));
+        let rebuild = forced || self.neighbor.decide(&self.atoms, &self.domain);
         timer.stamp(None);
         if rebuild {
             let sort = self.sort.due(self.step);

@@ -128,6 +128,10 @@ pub fn describe_run(it: &Interpreter, steps: i64) -> Option<RunPlan> {
                 let set: Vec<String> = (0..6).filter(|&k| m.given[k]).map(|k| format!("{}=v_{}", labels[k], names[k].clone().unwrap_or_default())).collect();
                 format!("fix {} {} move variable: {}", f.id, f.group, set.join(" "))
             }
+            FixKind::Pour(p) => format!(
+                "fix {} {} pour: {} atoms of type {}, {} every {} steps from step {}, LAMMPS's random stream (seed {})",
+                f.id, f.group, p.settings.ninsert, p.settings.ntype, p.nper, p.nfreq, p.next_reneighbor, p.settings.seed
+            ),
             FixKind::Viscous(v) => format!("fix {} {} viscous: drag f -= gamma v, gamma per type {:?}", f.id, f.group, &v.gamma[1..]),
             FixKind::WallGranRegion(w) => {
                 walls = true;

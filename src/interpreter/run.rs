@@ -281,6 +281,11 @@ fn run_steps(it: &mut Interpreter, n: i64, start: Option<i64>, stop: Option<i64>
         let sys = it.sys.as_mut().ok_or_else(|| DeckError::runtime("no box"))?;
         timer.stamp(Some(Section::Modify));
         let rebuilt = sys.neighbor_step(&mut timer).map_err(rebuild_error)?;
+        // Warnings raised inside the step (fix pour's short insertions), printed when LAMMPS prints them.
+        for w in std::mem::take(&mut sys.warnings) {
+            it.warn(w);
+        }
+        let sys = it.sys.as_mut().ok_or_else(|| DeckError::runtime("no box"))?;
         if rebuilt && sys.domain.box_changes() {
             // LAMMPS resets a changing box and its communication (`Comm::setup`) at every re-neighboring, with
             // the warning each time the cutoff is 0.

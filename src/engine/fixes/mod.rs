@@ -8,6 +8,7 @@ pub mod move_origin;
 pub mod move_variable;
 pub mod move_wiggle;
 pub mod nve_sphere;
+pub mod pour;
 pub mod viscous;
 pub mod wall_gran_region;
 
@@ -16,6 +17,7 @@ pub use move_linear::MoveLinear;
 pub use move_variable::MoveVariable;
 pub use move_wiggle::MoveWiggle;
 pub use nve_sphere::NveSphere;
+pub use pour::Pour;
 pub use viscous::Viscous;
 pub use wall_gran_region::{WallGranRegion, WallModel};
 
@@ -29,6 +31,7 @@ pub enum FixKind {
     MoveWiggle(MoveWiggle),
     WallGranRegion(WallGranRegion),
     Viscous(Viscous),
+    Pour(Pour),
 }
 
 impl FixKind {
@@ -44,7 +47,7 @@ impl FixKind {
         match self {
             FixKind::WallGranRegion(w) => w.permute(order),
             // The others derive their per-slot data from the atoms (`System::layout_changed`).
-            FixKind::NveSphere(_) | FixKind::Gravity(_) | FixKind::MoveVariable(_) | FixKind::MoveLinear(_) | FixKind::MoveWiggle(_) | FixKind::Viscous(_) => {}
+            FixKind::NveSphere(_) | FixKind::Gravity(_) | FixKind::MoveVariable(_) | FixKind::MoveLinear(_) | FixKind::MoveWiggle(_) | FixKind::Viscous(_) | FixKind::Pour(_) => {}
         }
     }
 
@@ -53,7 +56,7 @@ impl FixKind {
     pub fn grow(&mut self, natoms: usize) {
         match self {
             FixKind::WallGranRegion(w) => w.grow(natoms),
-            FixKind::NveSphere(_) | FixKind::Gravity(_) | FixKind::MoveVariable(_) | FixKind::MoveLinear(_) | FixKind::MoveWiggle(_) | FixKind::Viscous(_) => {}
+            FixKind::NveSphere(_) | FixKind::Gravity(_) | FixKind::MoveVariable(_) | FixKind::MoveLinear(_) | FixKind::MoveWiggle(_) | FixKind::Viscous(_) | FixKind::Pour(_) => {}
         }
     }
 
@@ -64,6 +67,7 @@ impl FixKind {
             FixKind::MoveVariable(_) | FixKind::MoveLinear(_) | FixKind::MoveWiggle(_) => "move",
             FixKind::WallGranRegion(_) => "wall/gran/region",
             FixKind::Viscous(_) => "viscous",
+            FixKind::Pour(_) => "pour",
         }
     }
 }

@@ -8,7 +8,7 @@ use crate::interpreter::error::DeckError;
 use crate::interpreter::{FixPrint, Interpreter};
 
 /// Fix styles sablier implements (for "Unrecognized fix style" help).
-pub const FIX_STYLES: &[&str] = &["gravity", "move", "nve/sphere", "print", "viscous", "wall/gran/region"];
+pub const FIX_STYLES: &[&str] = &["gravity", "move", "nve/sphere", "pour", "print", "viscous", "wall/gran/region"];
 
 pub fn fix(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     a.require(4)?;
@@ -93,6 +93,7 @@ pub fn fix(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
         "move" => parse_move(it, a, &id, groupbit)?,
         "wall/gran/region" => parse_wall(it, a)?,
         "viscous" => parse_viscous(it, a)?,
+        "pour" => super::pour::parse_pour(it, a)?,
         _ => return Err(a.illegal(3)),
     };
     let order = it.fix_counter;

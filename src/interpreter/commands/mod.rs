@@ -7,6 +7,7 @@ mod create;
 mod flow;
 mod output;
 mod pair;
+mod pour;
 mod replicate;
 mod setup;
 mod fix;

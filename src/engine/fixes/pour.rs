@@ -1,0 +1,358 @@
+//! `fix pour` (`src/GRANULAR/fix_pour.cpp`, LAMMPS 29Sep2021), atom mode: spheres inserted into a block or z-axis
+//! cylinder every `nfreq` steps at LAMMPS's pre_exchange, with LAMMPS's Park-Miller stream drawn in LAMMPS's order,
+//! so the same atoms (ids, diameters, densities, positions, velocities) appear at the same steps as in `lmp`.
+//!
+//! One process holds the whole box, so LAMMPS's gathers of "atoms near the region" are the owned atoms in storage
+//! order, and its sub-box test is the box test.
+
+use crate::engine::atoms::Atoms;
+use crate::engine::domain::Domain;
+use crate::engine::random_park::RanPark;
+use crate::engine::Vec3;
+
+/// Where particles are inserted: the region's own numbers, read once when the fix is defined (LAMMPS copies them
+/// out of its `RegBlock` / `RegCylinder`).
+#[derive(Clone, Debug, PartialEq)]
+pub enum PourRegion {
+    Block { xlo: f64, xhi: f64, ylo: f64, yhi: f64, zlo: f64, zhi: f64 },
+    /// A z-axis cylinder: centre (xc, yc), radius rc, from zlo to zhi.
+    Cylinder { xc: f64, yc: f64, rc: f64, zlo: f64, zhi: f64 },
+}
+
+impl PourRegion {
+    fn z_range(&self) -> (f64, f64) {
+        match *self {
+            PourRegion::Block { zlo, zhi, .. } | PourRegion::Cylinder { zlo, zhi, .. } => (zlo, zhi),
+        }
+    }
+}
+
+/// `diam one D | range Dlo Dhi | poly N D1 P1 ...`, stored as radii (LAMMPS halves each diameter on reading).
+#[derive(Clone, Debug, PartialEq)]
+pub enum Diameters {
+    One(f64),
+    Range(f64, f64),
+    /// (radius, fraction) pairs, fractions summing to 1.
+    Poly(Vec<(f64, f64)>),
+}
+
+impl Diameters {
+    /// The largest radius that can be inserted (`radius_max`).
+    pub fn radius_max(&self) -> f64 {
+        match self {
+            Diameters::One(r) => *r,
+            Diameters::Range(_, hi) => *hi,
+            Diameters::Poly(p) => p.iter().map(|&(r, _)| r).fold(0.0, f64::max),
+        }
+    }
+}
+
+/// What the deck gave `fix pour`, checked by the interpreter.
+#[derive(Clone, Debug)]
+pub struct PourSettings {
+    pub ninsert: i64,
+    pub ntype: usize,
+    pub seed: i32,
+    pub region: PourRegion,
+    pub diam: Diameters,
+    pub density: (f64, f64),
+    pub volfrac: f64,
+    pub maxattempt: i64,
+    pub rate: f64,
+    /// vxlo, vxhi, vylo, vyhi, vz.
+    pub vel: [f64; 5],
+    /// `id next`: tags continue from the largest tag at definition (`idnext`), not at each insertion.
+    pub idnext: bool,
+}
+
+/// Why LAMMPS refuses the fix at definition, in its words.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum PourError {
+    #[error("Fix pour insertion count per timestep is 0")]
+    NothingPerInsertion,
+}
+
+#[derive(Clone, Debug)]
+pub struct Pour {
+    pub settings: PourSettings,
+    random: RanPark,
+    /// Gravity along z, negative (`grav = -magnitude * ftm2v`; ftm2v is 1 in lj and si units).
+    pub grav: f64,
+    /// Steps between insertions: the time to fall through the region's height.
+    pub nfreq: i64,
+    /// Particles per insertion.
+    pub nper: i64,
+    /// The step of the first insertion (`nfirst`), from which a moving region (`rate`) is placed.
+    nfirst: i64,
+    /// The step of the next insertion; 0 when done (LAMMPS's `next_reneighbor`, which also forces the rebuild).
+    pub next_reneighbor: i64,
+    pub ninserted: i64,
+    /// The largest atom ID, found at each insertion (or once with `id next`).
+    maxtag_all: i64,
+}
+
+/// What one insertion did, for the caller's bookkeeping and LAMMPS's warning.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Insertion {
+    /// Particles placed, whether or not they landed in the box (LAMMPS adds them all to `atom->natoms`).
+    pub placed: usize,
+    /// Atoms actually appended to the storage.
+    pub created: usize,
+    /// Fewer than asked: "Less insertions than requested".
+    pub short: bool,
+}
+
+impl Pour {
+    /// `FixPour::FixPour` after the argument checks: the schedule from the fall time under `gravity` (the
+    /// magnitude of the deck's first fix gravity), the count per insertion from the volume fraction. `step` and
+    /// `dt` are the current ones; the first insertion is at the next step.
+    pub fn new(settings: PourSettings, gravity: f64, step: i64, dt: f64, atoms: &Atoms) -> Result<Pour, PourError> {
+        let mut random = RanPark::new(settings.seed);
+        // LAMMPS warms the generator up 30 draws, against correlated first positions for consecutive seeds.
+        for _ in 0..30 {
+            random.uniform();
+        }
+        let grav = -gravity;
+        let (zlo, zhi) = settings.region.z_range();
+        // Smallest positive t with zhi + vz t + g t^2 / 2 = zlo + rate t.
+        let v_relative = settings.vel[4] - settings.rate;
+        let delta = zhi - zlo;
+        let t = (-v_relative - (v_relative * v_relative - 2.0 * grav * delta).sqrt()) / grav;
+        let nfreq = (t / dt + 0.5) as i64;
+        let volume = match settings.region {
+            PourRegion::Block { xlo, xhi, ylo, yhi, zlo, zhi } => {
+                // LAMMPS counts at least a unit depth in y, for quasi-2d boxes.
+                let dy = (yhi - ylo).max(1.0);
+                (xhi - xlo) * dy * (zhi - zlo)
+            }
+            PourRegion::Cylinder { rc, zlo, zhi, .. } => std::f64::consts::PI * rc * rc * (zhi - zlo),
+        };
+        let volume_one = match &settings.diam {
+            Diameters::One(_) | Diameters::Range(..) => {
+                let r = settings.diam.radius_max();
+                4.0 / 3.0 * std::f64::consts::PI * r * r * r
+            }
+            Diameters::Poly(p) => p.iter().fold(0.0, |sum, &(r, frac)| sum + (4.0 / 3.0 * std::f64::consts::PI * r * r * r) * frac),
+        };
+        let nper = (settings.volfrac * volume / volume_one) as i64;
+        if nper == 0 {
+            return Err(PourError::NothingPerInsertion);
+        }
+        let mut pour = Pour { settings, random, grav, nfreq, nper, nfirst: step + 1, next_reneighbor: step + 1, ninserted: 0, maxtag_all: 0 };
+        if pour.settings.idnext {
+            pour.maxtag_all = max_tag(atoms);
+        }
+        Ok(pour)
+    }
+
+    /// LAMMPS's line at definition: "Particle insertion: N every M steps, T by step S".
+    pub fn announcement(&self, step: i64) -> String {
+        let nfinal = step + 1 + (self.settings.ninsert - 1) / self.nper * self.nfreq;
+        format!("Particle insertion: {} every {} steps, {} by step {}\n", self.nper, self.nfreq, self.settings.ninsert, nfinal)
+    }
+
+    /// The largest radius this fix inserts for atom type `t` (`FixPour::extract("radius")`), which the granular
+    /// pair style counts into its cutoffs before any such atom exists.
+    pub fn radius_for_type(&self, t: usize) -> f64 {
+        if t == self.settings.ntype {
+            self.settings.diam.radius_max()
+        } else {
+            0.0
+        }
+    }
+
+    /// `FixPour::setup_pre_exchange`, at each run's setup: the next insertion is the run's first step, whatever
+    /// the schedule said (so every run restarts the schedule; LAMMPS's behaviour, kept on purpose).
+    pub fn setup_pre_exchange(&mut self, step: i64) {
+        self.next_reneighbor = if self.ninserted < self.settings.ninsert { step + 1 } else { 0 };
+    }
+
+    /// Whether this step re-neighbors for an insertion (`Neighbor::decide`'s check of `next_reneighbor`).
+    pub fn forces_rebuild(&self, step: i64) -> bool {
+        self.next_reneighbor != 0 && self.next_reneighbor == step
+    }
+
+    /// `FixPour::pre_exchange`: at an insertion step, the particles placed one by one, each at a random height
+    /// (biased so insertion looks uniform in time) and retried at that height until it overlaps neither the atoms
+    /// near the region nor the particles placed before it, within `maxattempt` tries per particle shared over the
+    /// whole insertion; then appended with the velocity of a fall from the region's top. Atoms get `mask`
+    /// (all plus the fix's group).
+    pub fn pre_exchange(&mut self, step: i64, dt: f64, atoms: &mut Atoms, domain: &Domain, mask: u32) -> Option<Insertion> {
+        if self.next_reneighbor != step {
+            return None;
+        }
+        if !self.settings.idnext {
+            self.maxtag_all = max_tag(atoms);
+        }
+        let s = &self.settings;
+        let nnew = self.nper.min(s.ninsert - self.ninserted);
+        let (zlo, zhi) = s.region.z_range();
+        let shift = (step - self.nfirst) as f64 * dt * s.rate;
+        let lo_current = zlo + shift;
+        let hi_current = zhi + shift;
+        let radius_max = s.diam.radius_max();
+
+        // Atoms that could touch a particle inserted anywhere in the region, then the particles inserted.
+        let mut near: Vec<[f64; 4]> = Vec::new();
+        for i in 0..atoms.len() {
+            if self.near_region(&atoms.x[i], atoms.radius[i] + radius_max, lo_current, hi_current, domain) {
+                let x = atoms.x[i];
+                near.push([x[0], x[1], x[2], atoms.radius[i]]);
+            }
+        }
+        let nprevious = near.len();
+        let maxiter = nnew * s.maxattempt;
+        let mut attempt = 0;
+        let mut nsuccess = 0;
+        let mut created = 0;
+        let prd = domain.prd();
+        while nsuccess < nnew {
+            let rn = self.random.uniform();
+            let h = hi_current - rn * rn * (hi_current - lo_current);
+            let radtmp = self.radius_sample();
+            let mut placed = None;
+            while attempt < maxiter {
+                attempt += 1;
+                let c = self.xyz_random(h);
+                let clear = near.iter().all(|n| {
+                    let mut d = [c[0] - n[0], c[1] - n[1], c[2] - n[2]];
+                    minimum_image(&mut d, domain, &prd);
+                    let rsq = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+                    let radsum = radtmp + n[3];
+                    rsq > radsum * radsum
+                });
+                if clear {
+                    placed = Some(c);
+                    break;
+                }
+            }
+            let Some(c) = placed else { break };
+            nsuccess += 1;
+            near.push([c[0], c[1], c[2], radtmp]);
+            let s = &self.settings;
+            let [vxlo, vxhi, vylo, vyhi, vz] = s.vel;
+            let vx = vxlo + self.random.uniform() * (vxhi - vxlo);
+            let vy = vylo + self.random.uniform() * (vyhi - vylo);
+            let vzn = -(vz * vz + 2.0 * self.grav * (c[2] - hi_current)).sqrt();
+            let (dlo, dhi) = self.settings.density;
+            let denstmp = dlo + self.random.uniform() * (dhi - dlo);
+            // The owner test of one process: inside the box, or above its top (a particle poured from above a
+            // shrink-wrapped top goes to the topmost process). Others are counted but not created, as in LAMMPS.
+            let (lo, hi) = (domain.lo, domain.hi);
+            let inside_xy = c[0] >= lo[0] && c[0] < hi[0] && c[1] >= lo[1] && c[1] < hi[1];
+            if inside_xy && c[2] >= lo[2] {
+                // AtomVecSphere::create_atom, then FixPour's radius and `4.0*MY_PI/3.0 * r*r*r * dens`.
+                let rmass = 4.0 * std::f64::consts::PI / 3.0 * radtmp * radtmp * radtmp * denstmp;
+                atoms.push(self.maxtag_all + 1, self.settings.ntype, Vec3::new(c[0], c[1], c[2]), radtmp, rmass, [0, 0, 0]);
+                let n = atoms.len() - 1;
+                atoms.mask[n] = mask;
+                atoms.v[n] = Vec3::new(vx, vy, vzn);
+                created += 1;
+            }
+            self.maxtag_all += 1;
+        }
+        let placed = near.len() - nprevious;
+        self.ninserted += placed as i64;
+        let short = (placed as i64) < nnew;
+        self.next_reneighbor = if self.ninserted < self.settings.ninsert { self.next_reneighbor + self.nfreq } else { 0 };
+        Some(Insertion { placed, created, short })
+    }
+
+    /// `FixPour::overlap`: whether an atom at `x` within `delta` (its radius plus the largest inserted one) of
+    /// the region between the current heights, periodic axes wrapped.
+    fn near_region(&self, x: &Vec3, delta: f64, lo_current: f64, hi_current: f64, domain: &Domain) -> bool {
+        match self.settings.region {
+            PourRegion::Block { xlo, xhi, ylo, yhi, .. } => {
+                !outside(domain, 0, x[0], xlo - delta, xhi + delta) && !outside(domain, 1, x[1], ylo - delta, yhi + delta) && !outside(domain, 2, x[2], lo_current - delta, hi_current + delta)
+            }
+            PourRegion::Cylinder { xc, yc, rc, .. } => {
+                let mut d = [x[0] - xc, x[1] - yc, 0.0];
+                minimum_image(&mut d, domain, &domain.prd());
+                let rsq = d[0] * d[0] + d[1] * d[1];
+                let r = rc + delta;
+                rsq <= r * r && !outside(domain, 2, x[2], lo_current - delta, hi_current + delta)
+            }
+        }
+    }
+
+    /// `FixPour::xyz_random`: a point at height h, uniform over the block's or the cylinder's cross-section (the
+    /// cylinder by rejection from its bounding square).
+    fn xyz_random(&mut self, h: f64) -> [f64; 3] {
+        match self.settings.region {
+            PourRegion::Block { xlo, xhi, ylo, yhi, .. } => {
+                let x = xlo + self.random.uniform() * (xhi - xlo);
+                let y = ylo + self.random.uniform() * (yhi - ylo);
+                [x, y, h]
+            }
+            PourRegion::Cylinder { xc, yc, rc, .. } => loop {
+                let r1 = self.random.uniform() - 0.5;
+                let r2 = self.random.uniform() - 0.5;
+                if r1 * r1 + r2 * r2 < 0.25 {
+                    break [xc + 2.0 * r1 * rc, yc + 2.0 * r2 * rc, h];
+                }
+            },
+        }
+    }
+
+    /// `FixPour::radius_sample`: one radius (a draw only for range and poly).
+    fn radius_sample(&mut self) -> f64 {
+        match &self.settings.diam {
+            Diameters::One(r) => *r,
+            Diameters::Range(lo, hi) => {
+                let (lo, hi) = (*lo, *hi);
+                lo + self.random.uniform() * (hi - lo)
+            }
+            Diameters::Poly(p) => {
+                let value = self.random.uniform();
+                let mut i = 0;
+                let mut sum = 0.0;
+                // The first class whose cumulative fraction reaches the draw; the last one if rounding leaves
+                // the sum just below it (LAMMPS would read past its array there).
+                while sum < value && i < p.len() {
+                    sum += p[i].1;
+                    i += 1;
+                }
+                p[i.max(1) - 1].0
+            }
+        }
+    }
+}
+
+fn max_tag(atoms: &Atoms) -> i64 {
+    atoms.tag.iter().copied().max().unwrap_or(0).max(0)
+}
+
+/// `Domain::minimum_image` of an orthogonal box: each periodic component brought within half a period.
+fn minimum_image(d: &mut [f64; 3], domain: &Domain, prd: &Vec3) {
+    for k in 0..3 {
+        if domain.periodic(k) {
+            let half = 0.5 * prd[k];
+            while d[k].abs() > half {
+                if d[k] < 0.0 {
+                    d[k] += prd[k];
+                } else {
+                    d[k] -= prd[k];
+                }
+            }
+        }
+    }
+}
+
+/// `FixPour::outside`: whether `value` lies outside [lo, hi] along `dim`, the range wrapped around a periodic box.
+fn outside(domain: &Domain, dim: usize, value: f64, lo: f64, hi: f64) -> bool {
+    let outside_range = value < lo || value > hi;
+    if !outside_range || !domain.periodic(dim) {
+        return outside_range;
+    }
+    let (boxlo, boxhi) = (domain.lo[dim], domain.hi[dim]);
+    let prd = domain.prd()[dim];
+    if (lo < boxlo && hi > boxhi) || (hi - lo) > prd {
+        false
+    } else if lo < boxlo {
+        value > hi && value < lo + prd
+    } else if hi > boxhi {
+        value < lo && value > hi - prd
+    } else {
+        true
+    }
+}
