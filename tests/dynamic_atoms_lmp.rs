@@ -40,9 +40,14 @@ fn assert_same_dump(l: &Path, s: &Path, name: &str) {
     }
 }
 
-/// Thermo rows (numbers only) of a screen text.
+/// Thermo rows of a screen text: lines of numbers only, at least three (these decks print three to five
+/// columns), the first an integer step.
 fn thermo_rows(text: &str) -> Vec<String> {
-    text.lines().filter(|l| common::is_thermo_row(l)).map(|l| l.split_whitespace().collect::<Vec<_>>().join(" ")).collect()
+    let row = |l: &str| {
+        let w: Vec<&str> = l.split_whitespace().collect();
+        w.len() >= 3 && w[0].parse::<i64>().is_ok() && w.iter().all(|x| x.parse::<f64>().is_ok())
+    };
+    text.lines().filter(|l| row(l)).map(|l| l.split_whitespace().collect::<Vec<_>>().join(" ")).collect()
 }
 
 /// Three atoms in a row, the outer two in contact with the middle one and sliding past it for 10 steps; the far
@@ -59,6 +64,7 @@ fn delete_atoms_between_runs_keeps_contact_history() {
     assert!(lo.contains("Deleted 1 atoms, new total = 2"), "lmp: {lo}");
     assert!(so.contains("Deleted 1 atoms, new total = 2"), "sablier: {so}");
     assert_same_dump(l.path(), s.path(), "dump.del");
+    assert_eq!(thermo_rows(&lo).len(), 22, "lmp: {lo}");
     assert_eq!(thermo_rows(&lo), thermo_rows(&so));
 }
 
@@ -103,4 +109,42 @@ fn gravity_chute_spherical_vector() {
     let (l, _, s, so) = run_both("gravity_forms.in", |t| t.to_string());
     assert!(s.path().join("dump.grav").exists(), "sablier: {so}");
     assert_same_dump(l.path(), s.path(), "dump.grav");
+}
+
+/// A `fix pour` deck against lmp: the "Particle insertion" line, every thermo row (atom count included), the
+/// warnings about short insertions, and the dumps byte for byte (ids, types, radii, masses, positions,
+/// velocities, forces, spins of every atom, sorted by id).
+fn pour_agrees(deck: &str, min_atoms: usize) {
+    if !common::lmp_available() {
+        return;
+    }
+    let (l, lo, s, so) = run_both(deck, |t| t.to_string());
+    let announce = |t: &str| t.lines().filter(|l| l.starts_with("Particle insertion:")).map(str::to_string).collect::<Vec<_>>();
+    assert!(!announce(&lo).is_empty(), "lmp: {lo}");
+    assert_eq!(announce(&lo), announce(&so), "sablier: {so}");
+    let lr = thermo_rows(&lo);
+    assert_eq!(lr, thermo_rows(&so), "sablier: {so}");
+    let last = lr.last().and_then(|r| r.split(' ').nth(1)).and_then(|n| n.parse::<usize>().ok()).unwrap_or(0);
+    assert!(last >= min_atoms, "the deck now pours only {last} atoms");
+    let short = |t: &str| t.lines().filter(|l| l.contains("Less insertions than requested")).count();
+    assert_eq!(short(&lo), short(&so), "sablier: {so}");
+    assert_same_dump(l.path(), s.path(), "dump.pour");
+}
+
+/// Block region, diam range, dens range, atoms already in the region, two runs (186 atoms poured by step 5500).
+#[test]
+fn pour_into_block_matches_lmp() {
+    pour_agrees("pour_block.in", 190);
+}
+
+/// z-cylinder region, diam poly, moving region, vel, id next, own group, short last insertion.
+#[test]
+fn pour_into_cylinder_matches_lmp() {
+    pour_agrees("pour_cylinder.in", 170);
+}
+
+/// examples/pour/in.pour shortened (three insertions of 402, then unfix and chute gravity), granular pair form.
+#[test]
+fn pour_example_matches_lmp() {
+    pour_agrees("pour_example.in", 1206);
 }
