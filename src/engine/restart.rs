@@ -531,6 +531,15 @@ impl System {
         if self.fixes.iter().any(|f| matches!(f.kind, FixKind::NveSphere(_))) && self.atoms.radius.iter().any(|&r| r <= 0.0) {
             return Err(EngineError::NotExtended);
         }
+        self.check_pour()?;
+        // Modify::setup_pre_exchange is part of every run's setup, a resumed one too: a fix pour defined again
+        // after read_restart inserts at the run's first step, as in LAMMPS.
+        let step = self.step;
+        for f in &mut self.fixes {
+            if let FixKind::Pour(p) = &mut f.kind {
+                p.setup_pre_exchange(step);
+            }
+        }
         self.layout_changed();
         self.count_temp_dof();
         Ok(mixed)

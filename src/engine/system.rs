@@ -289,7 +289,7 @@ impl System {
 
     /// `FixPour::init` at each run: the deck's first fix gravity must still exist, point down z and have the
     /// magnitude the pour's schedule was computed with.
-    fn check_pour(&self) -> Result<(), EngineError> {
+    pub(crate) fn check_pour(&self) -> Result<(), EngineError> {
         let Some(p) = self.fixes.iter().find_map(|f| if let FixKind::Pour(p) = &f.kind { Some(p) } else { None }) else { return Ok(()) };
         let Some(g) = self.fixes.iter().find_map(|f| if let FixKind::Gravity(g) = &f.kind { Some(g) } else { None }) else {
             return Err(EngineError::PourInit("No fix gravity defined for fix pour"));
