@@ -6,7 +6,7 @@ use super::atoms::Atoms;
 use super::contact::granular::{MixedPair, PairInitError, PairScratch};
 use super::contact::PairGranular;
 use super::domain::Domain;
-use super::fixes::{Fix, FixKind};
+use super::fixes::{Fix, FixKind, Hooks};
 use super::neighbor::Neighbor;
 use super::sort::{self, SpatialSort};
 use super::timer::{Section, Timer};
@@ -309,6 +309,9 @@ impl System {
     fn pre_exchange(&mut self) {
         let (step, dt) = (self.step, self.dt);
         for k in 0..self.fixes.len() {
+            if !self.fixes[k].kind.setmask().has(Hooks::PRE_EXCHANGE) {
+                continue;
+            }
             let mask = 1 | self.fixes[k].groupbit;
             let before = self.atoms.len();
             let FixKind::Pour(p) = &mut self.fixes[k].kind else { continue };
@@ -372,6 +375,9 @@ impl System {
     pub fn initial_integrate_fix(&mut self, k: usize, values: Option<&[f64; 6]>) {
         let dt = self.dt;
         let f = &mut self.fixes[k];
+        if !f.kind.setmask().has(Hooks::INITIAL_INTEGRATE) {
+            return;
+        }
         let bit = f.groupbit;
         match &mut f.kind {
             FixKind::NveSphere(n) => n.initial_integrate(&mut self.atoms, bit, dt),
@@ -433,7 +439,7 @@ impl System {
     /// The post_force fixes in definition order (gravity, wall/gran/region, viscous).
     pub fn post_force(&mut self, setup: bool) -> Result<(), EngineError> {
         let dt = self.dt;
-        for f in &mut self.fixes {
+        for f in self.fixes.iter_mut().filter(|f| f.kind.setmask().has(Hooks::POST_FORCE)) {
             let bit = f.groupbit;
             match &mut f.kind {
                 FixKind::Gravity(g) => g.post_force(&mut self.atoms, bit),
@@ -447,7 +453,7 @@ impl System {
 
     pub fn final_integrate(&mut self) {
         let dt = self.dt;
-        for f in &mut self.fixes {
+        for f in self.fixes.iter_mut().filter(|f| f.kind.setmask().has(Hooks::FINAL_INTEGRATE)) {
             let bit = f.groupbit;
             match &mut f.kind {
                 FixKind::NveSphere(n) => n.final_integrate(&mut self.atoms, bit, dt),

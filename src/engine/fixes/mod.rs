@@ -21,6 +21,34 @@ pub use pour::Pour;
 pub use viscous::Viscous;
 pub use wall_gran_region::{WallGranRegion, WallModel};
 
+/// The hooks of a timestep a fix takes part in: LAMMPS's `Fix::setmask` bits (`FixConst`), called in this order
+/// within a step (`Verlet::run`), each in the fixes' definition order.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Hooks(u32);
+
+impl Hooks {
+    pub const NONE: Hooks = Hooks(0);
+    pub const INITIAL_INTEGRATE: Hooks = Hooks(1 << 0);
+    pub const POST_INTEGRATE: Hooks = Hooks(1 << 1);
+    /// At a re-neighboring step, before the atoms are wrapped and exchanged (where fix pour inserts).
+    pub const PRE_EXCHANGE: Hooks = Hooks(1 << 2);
+    pub const PRE_NEIGHBOR: Hooks = Hooks(1 << 3);
+    pub const POST_FORCE: Hooks = Hooks(1 << 4);
+    pub const FINAL_INTEGRATE: Hooks = Hooks(1 << 5);
+    pub const END_OF_STEP: Hooks = Hooks(1 << 6);
+
+    pub fn has(self, h: Hooks) -> bool {
+        self.0 & h.0 == h.0 && h.0 != 0
+    }
+}
+
+impl std::ops::BitOr for Hooks {
+    type Output = Hooks;
+    fn bitor(self, o: Hooks) -> Hooks {
+        Hooks(self.0 | o.0)
+    }
+}
+
 /// The closed set of dynamics fixes this engine implements.
 #[derive(Clone, Debug)]
 pub enum FixKind {
@@ -38,6 +66,16 @@ impl FixKind {
     /// Whether the fix integrates its atoms' motion (LAMMPS's `time_integrate`): nve/sphere and move.
     pub fn integrates(&self) -> bool {
         matches!(self, FixKind::NveSphere(_) | FixKind::MoveVariable(_) | FixKind::MoveLinear(_) | FixKind::MoveWiggle(_))
+    }
+
+    /// Which hooks the fix takes part in (its LAMMPS class's `setmask`); the system calls a fix at a hook only
+    /// when its mask has it.
+    pub fn setmask(&self) -> Hooks {
+        match self {
+            FixKind::NveSphere(_) | FixKind::MoveVariable(_) | FixKind::MoveLinear(_) | FixKind::MoveWiggle(_) => Hooks::INITIAL_INTEGRATE | Hooks::FINAL_INTEGRATE,
+            FixKind::Gravity(_) | FixKind::WallGranRegion(_) | FixKind::Viscous(_) => Hooks::POST_FORCE,
+            FixKind::Pour(_) => Hooks::PRE_EXCHANGE,
+        }
     }
 
     /// Keeps the fix's per-atom state with its atoms when they are reordered or removed (new slot k takes old
