@@ -169,3 +169,22 @@ fn pour_example_classic_styles_matches_lmp() {
     }
     pour_agrees("pour_example_classic.in", 1206);
 }
+
+/// `delete_atoms ... compress yes` between runs: the survivors are renumbered, and LAMMPS's per-atom partner lists
+/// keep the old IDs (`FixNeighHistory::post_neighbor` looks the row owner's list up by the partner's new ID), so
+/// some contacts keep their history and some lose it. Both orders of the row, dumps byte-identical.
+#[test]
+fn delete_atoms_compress_keeps_lammps_partner_ids() {
+    if !common::lmp_available() {
+        return;
+    }
+    let reversed = |t: &str| {
+        t.replace("single 0 0 0 ", "single A ").replace("single 0.95 0 0 ", "single B ").replace("single 1.9 0 0 ", "single 0.95 0 0 ").replace("single 2.85 0 0 ", "single 0 0 0 ").replace("single A ", "single 2.85 0 0 ").replace("single B ", "single 1.9 0 0 ")
+    };
+    for edit in [&(|t: &str| t.to_string()) as &dyn Fn(&str) -> String, &reversed] {
+        let (l, lo, s, so) = run_both("delete_compress.in", edit);
+        assert!(lo.contains("Deleted 1 atoms, new total = 3"), "lmp: {lo}");
+        assert!(so.contains("Deleted 1 atoms, new total = 3"), "sablier: {so}");
+        assert_same_dump(l.path(), s.path(), "dump.pour");
+    }
+}

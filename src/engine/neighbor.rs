@@ -255,6 +255,9 @@ pub struct Neighbor {
     pub newton: bool,
     /// History taken by tags before the atoms were reordered (sort, lost atoms), for the next build.
     stash: Option<HashMap<(i64, i64), (History, bool)>>,
+    /// The stash holds each pair from both sides, keyed by (owner's tag now, partner's tag when stashed), and
+    /// is read from the row owner's side only (after `retag_stash`).
+    stash_directed: bool,
 }
 
 impl Neighbor {
@@ -341,6 +344,7 @@ impl Neighbor {
 
     /// Builds the list from scratch, carrying contact history over by atom tags.
     pub fn build(&mut self, atoms: &Atoms, domain: &Domain) {
+        let directed = std::mem::take(&mut self.stash_directed);
         let old = match self.stash.take() {
             Some(m) => m,
             None => self.collect_history(&atoms.tag),
@@ -398,7 +402,7 @@ impl Neighbor {
                 // history when one atom is wrapped across a periodic boundary and the image changes.
                 let (h, t) = if let Some(&(h, t)) = old.get(&(ti, tj)) {
                     (h, t)
-                } else if let Some(&(h, t)) = old.get(&(tj, ti)) {
+                } else if let (false, Some(&(h, t))) = (directed, old.get(&(tj, ti))) {
                     ([-h[0], -h[1], -h[2]], t)
                 } else {
                     ([0.0; 3], false)
@@ -457,6 +461,26 @@ impl Neighbor {
         if self.stash.is_none() {
             self.stash = Some(self.collect_history(tag));
         }
+    }
+
+    /// After the atoms were given new IDs (`delete_atoms ... compress yes`), what LAMMPS's `FixNeighHistory` then
+    /// holds: each atom keeps its partners' IDs as they were (`partner[i]`), and the next build looks the row
+    /// owner's list up by the partner's new ID (`post_neighbor`). So a pair whose partner was renumbered loses its
+    /// history, and a stale ID that now names another atom hands that pair the old history: LAMMPS's behaviour,
+    /// reproduced. `new_tag` maps each surviving atom's old ID to its new one.
+    pub fn retag_stash(&mut self, new_tag: &HashMap<i64, i64>) {
+        let Some(old) = self.stash.take() else { return };
+        let mut directed: HashMap<(i64, i64), (History, bool)> = HashMap::default();
+        for ((a, b), (h, t)) in old {
+            if let Some(&na) = new_tag.get(&a) {
+                directed.entry((na, b)).or_insert((h, t));
+            }
+            if let Some(&nb) = new_tag.get(&b) {
+                directed.entry((nb, a)).or_insert(([-h[0], -h[1], -h[2]], t));
+            }
+        }
+        self.stash = Some(directed);
+        self.stash_directed = true;
     }
 
     /// The touching pairs' history by (tag i, tag j). When a pair touches through two images at once

@@ -469,9 +469,13 @@ pub fn delete_atoms(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     sys.reorder(&order);
     if compress {
         // `tag_extend` after zeroing every tag: IDs 1..N in storage order.
+        let mut new_tag = rustc_hash::FxHashMap::default();
         for (j, t) in sys.atoms.tag.iter_mut().enumerate() {
+            new_tag.insert(*t, j as i64 + 1);
             *t = j as i64 + 1;
         }
+        // The contact history keeps the partners' old IDs, as LAMMPS's per-atom partner lists do.
+        sys.neighbor.retag_stash(&new_tag);
     }
     sys.natoms_read = sys.atoms.len();
     let deleted = n - len;
