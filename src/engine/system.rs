@@ -238,7 +238,7 @@ impl System {
     /// The re-neighbor sequence: pbc, reset box, exchange (lose atoms outside `f` sides), spatial sort
     /// when `sort` (Verlet: always at setup, then at the first re-neighboring at or after `nextsort`), build.
     /// `setup`: the run's setup, where LAMMPS checks the sort bins (`Atom::setup`) before the neighbor bins.
-    /// `timer` (none at the untimed setup) takes LAMMPS's stamps: pbc and the box in none (Other), exchange and sort
+    /// `timer` (none at the untimed setup) takes LAMMPS's stamps: the pre_exchange fixes (fix pour) in Modify, pbc and the box in none (Other), exchange and sort
     /// in Comm, the build in Neigh (with the contact history's hand-over and the walls' culling, which LAMMPS does
     /// in fixes, so in Modify).
     fn rebuild(&mut self, sort: bool, setup: bool, mut timer: Option<&mut Timer>) -> Result<(), EngineError> {
@@ -247,8 +247,10 @@ impl System {
                 t.stamp(s);
             }
         };
-        if !setup {
+        // Verlet::run times the pre_exchange fixes in Modify (only when there are some: `n_pre_exchange`).
+        if !setup && self.fixes.iter().any(|f| f.kind.setmask().has(Hooks::PRE_EXCHANGE)) {
             self.pre_exchange();
+            stamp(Some(Section::Modify));
         }
         if self.atoms.x.iter().any(|x| !(x[0].is_finite() && x[1].is_finite() && x[2].is_finite())) {
             return Err(EngineError::NonNumeric);

@@ -340,6 +340,11 @@ pub fn take_resume(it: &mut Interpreter) -> bool {
         && sys.neighbor.list.newton != it.plan.newton_pair_off;
     let list_ok = sys.neighbor.list.start.len() == sys.atoms.len() + 1;
     if same && list_ok {
+        // LAMMPS keeps no fix pour state in a restart: the fix defined again starts its stream from the seed and
+        // inserts at the first step, so the resumed run is not the one that was stopped (lmp's is not either).
+        if sys.fixes.iter().any(|f| matches!(f.kind, crate::engine::fixes::FixKind::Pour(_))) {
+            it.advise("the restart file was written during a run, but fix pour keeps no state in a restart (as in LAMMPS): its random stream starts again from the seed and it inserts at this run's first step, so this run is not bit-identical to the one that wrote the file");
+        }
         return true;
     }
     let why = if same { "its neighbor list does not cover the atoms" } else { "the neighbor settings differ from the ones it was written with" };
