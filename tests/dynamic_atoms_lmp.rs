@@ -143,10 +143,21 @@ fn pour_into_cylinder_matches_lmp() {
     pour_agrees("pour_cylinder.in", 170);
 }
 
-/// examples/pour/in.pour shortened (three insertions of 402, then unfix and chute gravity), granular pair form.
+/// examples/pour/in.pour shortened (three insertions of 402, then unfix and chute gravity), granular pair form;
+/// and on two threads, which must give the same bits (the pair list and the fixes' per-atom arrays grow while the
+/// force loop is split).
 #[test]
 fn pour_example_matches_lmp() {
     pour_agrees("pour_example.in", 1206);
+    if !common::lmp_available() {
+        return;
+    }
+    let (l, _, _, _) = run_both("pour_example.in", |t| t.to_string());
+    let two = tempfile::tempdir().expect("tempdir");
+    std::fs::copy(l.path().join("in.deck"), two.path().join("in.deck")).unwrap();
+    let out = common::run_in(common::sablier(), two.path(), "in.deck", &["--threads", "2"]);
+    assert!(out.status.success(), "{}", common::text(&out));
+    assert_same_dump(l.path(), two.path(), "dump.pour");
 }
 
 /// examples/pour/in.pour itself (gran/hooke/history, fix wall/gran zplane), shortened. Until sablier has both

@@ -356,3 +356,73 @@ fn outside(domain: &Domain, dim: usize, value: f64, lo: f64, hi: f64) -> bool {
         true
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn in_pour(diam: Diameters) -> PourSettings {
+        PourSettings {
+            ninsert: 3000,
+            ntype: 1,
+            seed: 300719,
+            region: PourRegion::Block { xlo: -9.0, xhi: 9.0, ylo: -9.0, yhi: 9.0, zlo: 10.0, zhi: 15.0 },
+            diam,
+            density: (1.0, 1.0),
+            volfrac: 0.13,
+            maxattempt: 50,
+            rate: 0.0,
+            vel: [0.0; 5],
+            idnext: false,
+        }
+    }
+
+    /// examples/pour/in.pour's schedule, as lmp prints it: "Particle insertion: 402 every 3162 steps, 3000 by
+    /// step 22135" (a fall of 5 under g = 1 takes sqrt(10) = 3.162 time units, at dt = 0.001).
+    #[test]
+    fn schedule_of_examples_pour() {
+        let p = Pour::new(in_pour(Diameters::One(0.5)), 1.0, 0, 0.001, &Atoms::default()).unwrap();
+        assert_eq!((p.nper, p.nfreq, p.next_reneighbor), (402, 3162, 1));
+        assert_eq!(p.announcement(0), "Particle insertion: 402 every 3162 steps, 3000 by step 22135\n");
+        assert_eq!(p.radius_for_type(1), 0.5);
+        assert_eq!(p.radius_for_type(2), 0.0);
+    }
+
+    /// A poly draw lands in the first class whose cumulative fraction reaches it, and never past the last.
+    #[test]
+    fn poly_radius_stays_in_its_classes() {
+        let classes = vec![(0.3, 0.25), (0.45, 0.5), (0.55, 0.25)];
+        let mut p = Pour::new(in_pour(Diameters::Poly(classes.clone())), 1.0, 0, 0.001, &Atoms::default()).unwrap();
+        let mut seen = [0usize; 3];
+        for _ in 0..4000 {
+            let r = p.radius_sample();
+            let k = classes.iter().position(|c| c.0 == r).expect("a class radius");
+            seen[k] += 1;
+        }
+        // Fractions 1/4, 1/2, 1/4 within a few standard deviations (sqrt(4000 * 0.25 * 0.75) = 27).
+        assert!((seen[0] as i64 - 1000).abs() < 150 && (seen[1] as i64 - 2000).abs() < 150 && (seen[2] as i64 - 1000).abs() < 150, "{seen:?}");
+        assert_eq!(p.settings.diam.radius_max(), 0.55);
+    }
+
+    /// An insertion appends atoms after the existing ones with the next IDs, the fix's mask, the fall velocity
+    /// from the region's top, and inside the region; and schedules the next insertion nfreq steps on.
+    #[test]
+    fn insertion_appends_atoms_inside_the_region() {
+        let domain = Domain::new([[crate::engine::domain::Side::Periodic; 2], [crate::engine::domain::Side::Periodic; 2], [crate::engine::domain::Side::Fixed, crate::engine::domain::Side::ShrinkMin]], Vec3::new(-10.0, -10.0, -0.5), Vec3::new(10.0, 10.0, 16.0));
+        let mut atoms = Atoms::default();
+        atoms.push(7, 1, Vec3::new(0.0, 0.0, 1.0), 0.5, 1.0, [0, 0, 0]);
+        let mut p = Pour::new(in_pour(Diameters::One(0.5)), 1.0, 0, 0.001, &atoms).unwrap();
+        assert_eq!(p.pre_exchange(2, 0.001, &mut atoms, &domain, 0b11), None);
+        let ins = p.pre_exchange(1, 0.001, &mut atoms, &domain, 0b11).unwrap();
+        assert_eq!((ins.placed, ins.created, ins.short), (402, 402, false));
+        assert_eq!(atoms.len(), 403);
+        assert_eq!(&atoms.tag[..3], &[7, 8, 9]);
+        for i in 1..atoms.len() {
+            let (x, v) = (atoms.x[i], atoms.v[i]);
+            assert!(x[0] >= -9.0 && x[0] <= 9.0 && x[1] >= -9.0 && x[1] <= 9.0 && x[2] >= 10.0 && x[2] <= 15.0);
+            assert_eq!(v[2], -(2.0 * -1.0 * (x[2] - 15.0)).sqrt());
+            assert_eq!(atoms.mask[i], 0b11);
+        }
+        assert_eq!((p.ninserted, p.next_reneighbor), (402, 1 + 3162));
+    }
+}
