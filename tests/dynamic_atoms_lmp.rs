@@ -199,3 +199,18 @@ fn delete_atoms_compress_keeps_lammps_partner_ids() {
         assert_same_dump(l.path(), s.path(), "dump.pour");
     }
 }
+
+/// Atoms lost one after another through a fixed floor, dumped in storage order (no `sort`): the order lmp's
+/// exchange leaves (a lost atom's slot taken by the last atom) and its spatial sorts, byte for byte; the rows and
+/// the one `lost warn` warning as lmp's.
+#[test]
+fn lost_atoms_leave_lammps_storage_order() {
+    if !common::lmp_available() {
+        return;
+    }
+    let (l, lo, s, so) = run_both("lost_order.in", |t| t.to_string());
+    assert_eq!(thermo_rows(&lo), thermo_rows(&so), "sablier: {so}");
+    assert_eq!(lo.matches("WARNING: Lost atoms").count(), 1, "lmp: {lo}");
+    assert_eq!(so.matches("WARNING: Lost atoms").count(), 1, "sablier: {so}");
+    assert_same_dump(l.path(), s.path(), "dump.pour");
+}
