@@ -238,8 +238,8 @@ impl System {
     /// The re-neighbor sequence: pbc, reset box, exchange (lose atoms outside `f` sides), spatial sort
     /// when `sort` (Verlet: always at setup, then at the first re-neighboring at or after `nextsort`), build.
     /// `setup`: the run's setup, where LAMMPS checks the sort bins (`Atom::setup`) before the neighbor bins.
-    /// `timer` (none at the untimed setup) takes LAMMPS's stamps: the pre_exchange fixes (fix pour) in Modify, pbc and the box in none (Other), exchange and sort
-    /// in Comm, the build in Neigh (with the contact history's hand-over and the walls' culling, which LAMMPS does
+    /// `timer` (none at the untimed setup) takes LAMMPS's stamps: the pre_exchange fixes (fix pour) in Modify, pbc
+    /// and the box in none (Other), exchange and sort in Comm, the build in Neigh (with the contact history's hand-over and the walls' culling, which LAMMPS does
     /// in fixes, so in Modify).
     fn rebuild(&mut self, sort: bool, setup: bool, mut timer: Option<&mut Timer>) -> Result<(), EngineError> {
         let mut stamp = |s: Option<Section>| {
@@ -292,16 +292,17 @@ impl System {
     /// `FixPour::init` at each run: the deck's first fix gravity must still exist, point down z and have the
     /// magnitude the pour's schedule was computed with.
     pub(crate) fn check_pour(&self) -> Result<(), EngineError> {
-        let Some(p) = self.fixes.iter().find_map(|f| if let FixKind::Pour(p) = &f.kind { Some(p) } else { None }) else { return Ok(()) };
-        let Some(g) = self.fixes.iter().find_map(|f| if let FixKind::Gravity(g) = &f.kind { Some(g) } else { None }) else {
-            return Err(EngineError::PourInit("No fix gravity defined for fix pour"));
-        };
         const EPSILON: f64 = 0.001;
-        if g.unit[0].abs() > EPSILON || g.unit[1].abs() > EPSILON || (g.unit[2] + 1.0).abs() > EPSILON {
-            return Err(EngineError::PourInit("Gravity must point in -z to use with fix pour in 3d"));
-        }
-        if -g.magnitude != p.grav {
-            return Err(EngineError::PourInit("Gravity changed since fix pour was created"));
+        let gravity = self.fixes.iter().find_map(|f| if let FixKind::Gravity(g) = &f.kind { Some(g) } else { None });
+        for f in &self.fixes {
+            let FixKind::Pour(p) = &f.kind else { continue };
+            let Some(g) = gravity else { return Err(EngineError::PourInit("No fix gravity defined for fix pour")) };
+            if g.unit[0].abs() > EPSILON || g.unit[1].abs() > EPSILON || (g.unit[2] + 1.0).abs() > EPSILON {
+                return Err(EngineError::PourInit("Gravity must point in -z to use with fix pour in 3d"));
+            }
+            if -g.magnitude != p.grav {
+                return Err(EngineError::PourInit("Gravity changed since fix pour was created"));
+            }
         }
         Ok(())
     }
