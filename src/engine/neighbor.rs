@@ -272,6 +272,9 @@ pub struct Neighbor {
     pub newton: bool,
     /// History taken by tags before the atoms were reordered (sort, lost atoms), for the next build.
     stash: Option<HashMap<(i64, i64), Kept>>,
+    /// The stash holds each pair from both sides, keyed by (owner's tag now, partner's tag when stashed), and
+    /// is read from the row owner's side only (after `retag_stash`).
+    stash_directed: bool,
 }
 
 /// One pair's history taken by tags for the next build.
@@ -280,6 +283,14 @@ struct Kept {
     h: History,
     x: Extra,
     touch: bool,
+}
+
+impl Kept {
+    /// The history as read from the partner's side: vectors flip, the extra slots by `signs` (all flip by default).
+    fn flipped(self, signs: Option<Extra>) -> Kept {
+        let sg = signs.unwrap_or([-1.0; EXTRA_MAX]);
+        Kept { h: [-self.h[0], -self.h[1], -self.h[2]], x: std::array::from_fn(|m| sg[m] * self.x[m]), touch: self.touch }
+    }
 }
 
 impl Neighbor {
@@ -366,9 +377,10 @@ impl Neighbor {
 
     /// Builds the list from scratch, carrying contact history over by atom tags.
     pub fn build(&mut self, atoms: &Atoms, domain: &Domain) {
+        let directed = std::mem::take(&mut self.stash_directed);
         let old = match self.stash.take() {
             Some(m) => m,
-            None => self.collect_history(atoms),
+            None => self.collect_history(&atoms.tag),
         };
         self.ago = 0;
         self.xhold.clear();
@@ -425,9 +437,9 @@ impl Neighbor {
                 // history when one atom is wrapped across a periodic boundary and the image changes.
                 let (h, x, t) = if let Some(k) = old.get(&(ti, tj)) {
                     (k.h, k.x, k.touch)
-                } else if let Some(k) = old.get(&(tj, ti)) {
-                    let sg = signs.unwrap_or([-1.0; EXTRA_MAX]);
-                    ([-k.h[0], -k.h[1], -k.h[2]], std::array::from_fn(|m| sg[m] * k.x[m]), k.touch)
+                } else if let (false, Some(k)) = (directed, old.get(&(tj, ti))) {
+                    let k = k.flipped(signs);
+                    (k.h, k.x, k.touch)
                 } else {
                     ([0.0; 3], [0.0; EXTRA_MAX], false)
                 };
@@ -479,25 +491,52 @@ impl Neighbor {
     /// Takes the contact history by atom tags while the list still indexes the current storage order;
     /// call before the atoms are reordered (the next `build` uses it).
     pub fn stash_history(&mut self, atoms: &Atoms) {
+        self.stash_history_of(&atoms.tag);
+    }
+
+    /// `stash_history` for the atoms whose tags are `tag`, the ones the list indexes (the first atoms of a
+    /// storage that has since been appended to).
+    pub fn stash_history_of(&mut self, tag: &[i64]) {
         if self.stash.is_none() {
-            self.stash = Some(self.collect_history(atoms));
+            self.stash = Some(self.collect_history(tag));
         }
+    }
+
+    /// After the atoms were given new IDs (`delete_atoms ... compress yes`), what LAMMPS's `FixNeighHistory` then
+    /// holds: each atom keeps its partners' IDs as they were (`partner[i]`), and the next build looks the row
+    /// owner's list up by the partner's new ID (`post_neighbor`). So a pair whose partner was renumbered loses its
+    /// history, and a stale ID that now names another atom hands that pair the old history: LAMMPS's behaviour,
+    /// reproduced. `new_tag` maps each surviving atom's old ID to its new one.
+    pub fn retag_stash(&mut self, new_tag: &HashMap<i64, i64>) {
+        let Some(old) = self.stash.take() else { return };
+        let signs = self.list.extra_signs;
+        let mut directed: HashMap<(i64, i64), Kept> = HashMap::default();
+        for ((a, b), k) in old {
+            if let Some(&na) = new_tag.get(&a) {
+                directed.entry((na, b)).or_insert(k);
+            }
+            if let Some(&nb) = new_tag.get(&b) {
+                directed.entry((nb, a)).or_insert(k.flipped(signs));
+            }
+        }
+        self.stash = Some(directed);
+        self.stash_directed = true;
     }
 
     /// The touching pairs' history by (tag i, tag j). When a pair touches through two images at once
     /// (a box shorter than two diameters) the first one in list order wins, like LAMMPS's first partner match.
-    fn collect_history(&self, atoms: &Atoms) -> HashMap<(i64, i64), Kept> {
+    fn collect_history(&self, tag: &[i64]) -> HashMap<(i64, i64), Kept> {
         let mut map = HashMap::default();
         let l = &self.list;
-        if l.start.len() != atoms.len() + 1 {
+        if l.start.len() != tag.len() + 1 {
             return map;
         }
-        for i in 0..atoms.len() {
+        for i in 0..tag.len() {
             for p in l.start[i]..l.start[i + 1] {
                 if l.touch[p] {
                     let j = l.j[p] as usize;
                     let x = l.extra.get(p).copied().unwrap_or([0.0; EXTRA_MAX]);
-                    map.entry((atoms.tag[i], atoms.tag[j])).or_insert(Kept { h: l.history[p], x, touch: true });
+                    map.entry((tag[i], tag[j])).or_insert(Kept { h: l.history[p], x, touch: true });
                 }
             }
         }

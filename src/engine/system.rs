@@ -6,7 +6,7 @@ use super::atoms::Atoms;
 use super::contact::granular::{MixedPair, PairInitError, PairScratch};
 use super::contact::PairGranular;
 use super::domain::Domain;
-use super::fixes::{Fix, FixKind};
+use super::fixes::{Fix, FixKind, Hooks};
 use super::neighbor::Neighbor;
 use super::sort::{self, SpatialSort};
 use super::timer::{Section, Timer};
@@ -26,6 +26,9 @@ pub enum EngineError {
     TooManySortBins,
     #[error(transparent)]
     Bins(#[from] super::neighbor::BinError),
+    /// `FixPour::init`'s refusals, in LAMMPS's words.
+    #[error("{0}")]
+    PourInit(&'static str),
 }
 
 /// Unit-system constants that enter thermo output (`src/update.cpp`).
@@ -77,6 +80,29 @@ pub struct System {
     /// `atom_modify sort`: LAMMPS's periodic spatial sort of the storage order.
     pub sort: SpatialSort,
     pub pair_scratch: PairScratch,
+    /// `compute thermo_temp`'s degrees of freedom (`ComputeTemp::dof_compute`), which temp, ke and press read.
+    pub temp_dof: TempDof,
+    /// Warnings the engine raised inside a step (fix pour's short insertions), for the interpreter to print.
+    pub warnings: Vec<String>,
+}
+
+/// How `compute temp` on group all counts its degrees of freedom: 3 N - extra, with N counted at each run's setup
+/// (`ComputeTemp::setup`) unless `compute_modify dynamic/dof yes` recounts at every invocation. Atoms poured or
+/// lost during a run so change the temperature's normalisation only with `dynamic/dof yes`, as in LAMMPS.
+#[derive(Clone, Debug)]
+pub struct TempDof {
+    /// `compute_modify dynamic/dof` (LAMMPS's `dynamic_user`).
+    pub dynamic: bool,
+    /// `compute_modify extra/dof` (default: the dimension, 3).
+    pub extra: f64,
+    /// The count at the last run's setup; none before the first run (the current count is used then).
+    pub counted: Option<usize>,
+}
+
+impl Default for TempDof {
+    fn default() -> Self {
+        TempDof { dynamic: false, extra: 3.0, counted: None }
+    }
 }
 
 impl System {
@@ -102,6 +128,8 @@ impl System {
             groups: vec!["all".to_string()],
             sort: SpatialSort::default(),
             pair_scratch: PairScratch::default(),
+            temp_dof: TempDof::default(),
+            warnings: Vec::new(),
         }
     }
 
@@ -120,9 +148,16 @@ impl System {
         self.atimestep = self.step;
     }
 
-    /// Largest radius per type among present atoms (0 for absent types).
+    /// Largest radius per type among present atoms and those the first `fix pour` will insert (0 for other absent
+    /// types): `PairGranular::init_style` counts a pour's `extract("radius")` as present, so its cutoff (and with
+    /// it the bins, the sort and the order of every force sum) is the one the poured atoms need.
     fn maxrad_per_type(&self) -> Vec<f64> {
         let mut m = vec![0.0f64; self.ntypes + 1];
+        if let Some(p) = self.fixes.iter().find_map(|f| if let FixKind::Pour(p) = &f.kind { Some(p) } else { None }) {
+            for (t, r) in m.iter_mut().enumerate().skip(1) {
+                *r = p.radius_for_type(t);
+            }
+        }
         for (&t, &r) in self.atoms.kind.iter().zip(&self.atoms.radius) {
             if t < m.len() {
                 m[t] = m[t].max(r);
@@ -189,8 +224,16 @@ impl System {
                 }
             }
         }
+        self.check_pour()?;
         self.neighbor.cutneighmax = self.pair_cutoff() + self.neighbor.settings.skin;
         self.neighbor.pair_active = self.pair.is_some();
+        // Modify::setup_pre_exchange, before the setup's exchange.
+        let step = self.step;
+        for f in &mut self.fixes {
+            if let FixKind::Pour(p) = &mut f.kind {
+                p.setup_pre_exchange(step);
+            }
+        }
         let sort = self.sort.every > 0;
         // The setup is not timed (LAMMPS starts its timer after it).
         self.rebuild(sort, true, None)?;
@@ -199,14 +242,15 @@ impl System {
         self.layout_changed();
         // The setup step is a thermo step: the virial is always tallied there.
         self.compute_forces(true, true)?;
+        self.count_temp_dof();
         Ok(mixed)
     }
 
     /// The re-neighbor sequence: pbc, reset box, exchange (lose atoms outside `f` sides), spatial sort
     /// when `sort` (Verlet: always at setup, then at the first re-neighboring at or after `nextsort`), build.
     /// `setup`: the run's setup, where LAMMPS checks the sort bins (`Atom::setup`) before the neighbor bins.
-    /// `timer` (none at the untimed setup) takes LAMMPS's stamps: pbc and the box in none (Other), exchange and sort
-    /// in Comm, the build in Neigh (with the contact history's hand-over and the walls' culling, which LAMMPS does
+    /// `timer` (none at the untimed setup) takes LAMMPS's stamps: the pre_exchange fixes (fix pour) in Modify, pbc
+    /// and the box in none (Other), exchange and sort in Comm, the build in Neigh (with the contact history's hand-over and the walls' culling, which LAMMPS does
     /// in fixes, so in Modify).
     fn rebuild(&mut self, sort: bool, setup: bool, mut timer: Option<&mut Timer>) -> Result<(), EngineError> {
         let mut stamp = |s: Option<Section>| {
@@ -214,6 +258,11 @@ impl System {
                 t.stamp(s);
             }
         };
+        // Verlet::run times the pre_exchange fixes in Modify (only when there are some: `n_pre_exchange`).
+        if !setup && self.fixes.iter().any(|f| f.kind.setmask().has(Hooks::PRE_EXCHANGE)) {
+            self.pre_exchange();
+            stamp(Some(Section::Modify));
+        }
         if self.atoms.x.iter().any(|x| !(x[0].is_finite() && x[1].is_finite() && x[2].is_finite())) {
             return Err(EngineError::NonNumeric);
         }
@@ -251,16 +300,69 @@ impl System {
         Ok(())
     }
 
-    /// Moves atom `order[k]` to slot k (dropping the others) with everything kept per atom slot.
-    fn reorder(&mut self, order: &[usize]) {
+    /// `FixPour::init` at each run: the deck's first fix gravity must still exist, point down z and have the
+    /// magnitude the pour's schedule was computed with.
+    pub(crate) fn check_pour(&self) -> Result<(), EngineError> {
+        const EPSILON: f64 = 0.001;
+        let gravity = self.fixes.iter().find_map(|f| if let FixKind::Gravity(g) = &f.kind { Some(g) } else { None });
+        for f in &self.fixes {
+            let FixKind::Pour(p) = &f.kind else { continue };
+            let Some(g) = gravity else { return Err(EngineError::PourInit("No fix gravity defined for fix pour")) };
+            if g.unit[0].abs() > EPSILON || g.unit[1].abs() > EPSILON || (g.unit[2] + 1.0).abs() > EPSILON {
+                return Err(EngineError::PourInit("Gravity must point in -z to use with fix pour in 3d"));
+            }
+            if -g.magnitude != p.grav {
+                return Err(EngineError::PourInit("Gravity changed since fix pour was created"));
+            }
+        }
+        Ok(())
+    }
+
+    /// The pre_exchange fixes in definition order (`Modify::pre_exchange`, at a re-neighboring step before the
+    /// atoms are wrapped): fix pour appends its atoms, which then go through the exchange and sort as any other.
+    fn pre_exchange(&mut self) {
+        let (step, dt) = (self.step, self.dt);
+        for k in 0..self.fixes.len() {
+            if !self.fixes[k].kind.setmask().has(Hooks::PRE_EXCHANGE) {
+                continue;
+            }
+            let mask = 1 | self.fixes[k].groupbit;
+            let before = self.atoms.len();
+            let FixKind::Pour(p) = &mut self.fixes[k].kind else { continue };
+            let Some(ins) = p.pre_exchange(step, dt, &mut self.atoms, &self.domain, mask) else { continue };
+            // LAMMPS adds every placed particle to the count, created here or not (one outside the box is lost).
+            self.natoms_read += ins.placed;
+            if ins.short {
+                self.warnings.push("Less insertions than requested".to_string());
+            }
+            self.atoms_appended(before);
+        }
+    }
+
+    /// Moves atom `order[k]` to slot k (dropping the others) with everything kept per atom slot: the one path for
+    /// sorting, atoms lost through a fixed side and `delete_atoms`. The pair list's contact history is taken by
+    /// tags first, while the list still indexes the old slots, for the next build to hand back (LAMMPS keeps it
+    /// per atom in `FixNeighHistory`, moved by `AtomVec::copy` with the atom); every fix's per-atom state follows.
+    pub fn reorder(&mut self, order: &[usize]) {
         self.neighbor.stash_history(&self.atoms);
         self.atoms.permute(order);
         for f in &mut self.fixes {
-            match &mut f.kind {
-                FixKind::WallGranRegion(w) => w.permute(order),
-                FixKind::WallGran(w) => w.permute(order),
-                _ => {}
-            }
+            f.kind.permute(order);
+        }
+        self.layout_changed();
+    }
+
+    /// After atoms were appended to the storage (`create_atoms`, `fix pour`): the fixes' per-atom state grows
+    /// for them, and the contact history is taken by tags for the next build (the list does not index the new
+    /// atoms, whose history is empty).
+    pub fn atoms_appended(&mut self, before: usize) {
+        let n = self.atoms.len();
+        if n != before {
+            // The list still indexes the first `before` atoms: take the history before it goes stale.
+            self.neighbor.stash_history_of(&self.atoms.tag[..before.min(n)]);
+        }
+        for f in &mut self.fixes {
+            f.kind.grow(n);
         }
         self.layout_changed();
     }
@@ -277,7 +379,7 @@ impl System {
                 FixKind::MoveLinear(m) => m.origin.index(&self.atoms, f.groupbit),
                 FixKind::MoveWiggle(m) => m.origin.index(&self.atoms, f.groupbit),
                 FixKind::Gravity(g) => g.refresh(&self.atoms, f.groupbit),
-                FixKind::WallGranRegion(_) | FixKind::WallGran(_) | FixKind::Viscous(_) => {}
+                FixKind::WallGranRegion(_) | FixKind::WallGran(_) | FixKind::Viscous(_) | FixKind::Pour(_) => {}
             }
         }
     }
@@ -287,6 +389,9 @@ impl System {
     pub fn initial_integrate_fix(&mut self, k: usize, values: Option<&[f64; 6]>) {
         let dt = self.dt;
         let f = &mut self.fixes[k];
+        if !f.kind.setmask().has(Hooks::INITIAL_INTEGRATE) {
+            return;
+        }
         let bit = f.groupbit;
         match &mut f.kind {
             FixKind::NveSphere(n) => n.initial_integrate(&mut self.atoms, bit, dt),
@@ -304,7 +409,11 @@ impl System {
     /// distance check is in no section (LAMMPS's Other); without a rebuild, Comm gets LAMMPS's forward
     /// communication, which one process without ghost atoms does not need.
     pub fn neighbor_step(&mut self, timer: &mut Timer) -> Result<bool, EngineError> {
-        let rebuild = self.neighbor.decide(&self.atoms, &self.domain);
+        // `Neighbor::decide`: a fix's forced re-neighboring (fix pour's insertion step) comes first and does not
+        // count the step in `ago`.
+        let step = self.step;
+        let forced = self.fixes.iter().any(|f| matches!(&f.kind, FixKind::Pour(p) if p.forces_rebuild(step)));
+        let rebuild = forced || self.neighbor.decide(&self.atoms, &self.domain);
         timer.stamp(None);
         if rebuild {
             let sort = self.sort.due(self.step);
@@ -344,7 +453,7 @@ impl System {
     /// The post_force fixes in definition order (gravity, wall/gran/region, viscous).
     pub fn post_force(&mut self, setup: bool) -> Result<(), EngineError> {
         let dt = self.dt;
-        for f in &mut self.fixes {
+        for f in self.fixes.iter_mut().filter(|f| f.kind.setmask().has(Hooks::POST_FORCE)) {
             let bit = f.groupbit;
             match &mut f.kind {
                 FixKind::Gravity(g) => g.post_force(&mut self.atoms, bit),
@@ -359,7 +468,7 @@ impl System {
 
     pub fn final_integrate(&mut self) {
         let dt = self.dt;
-        for f in &mut self.fixes {
+        for f in self.fixes.iter_mut().filter(|f| f.kind.setmask().has(Hooks::FINAL_INTEGRATE)) {
             let bit = f.groupbit;
             match &mut f.kind {
                 FixKind::NveSphere(n) => n.final_integrate(&mut self.atoms, bit, dt),
@@ -380,9 +489,19 @@ impl System {
         s
     }
 
-    /// Degrees of freedom of `compute temp` on group all: 3N - 3.
+    /// Degrees of freedom of `compute temp` on group all (`ComputeTemp::dof_compute`): 3 N - extra/dof, N as
+    /// counted at the run's setup or, with `dynamic/dof yes`, now.
     pub fn dof(&self) -> f64 {
-        3.0 * self.atoms.len() as f64 - 3.0
+        let n = match self.temp_dof.counted {
+            Some(n) if !self.temp_dof.dynamic => n,
+            _ => self.atoms.len(),
+        };
+        3.0 * n as f64 - self.temp_dof.extra
+    }
+
+    /// `ComputeTemp::setup` at a run's setup (`Modify::setup`): the group's atoms counted for the dof.
+    pub fn count_temp_dof(&mut self) {
+        self.temp_dof.counted = Some(self.atoms.len());
     }
 
     /// `temp` thermo keyword.

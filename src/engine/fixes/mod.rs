@@ -8,6 +8,7 @@ pub mod move_origin;
 pub mod move_variable;
 pub mod move_wiggle;
 pub mod nve_sphere;
+pub mod pour;
 pub mod viscous;
 pub mod wall_gran;
 pub mod wall_gran_region;
@@ -17,9 +18,38 @@ pub use move_linear::MoveLinear;
 pub use move_variable::MoveVariable;
 pub use move_wiggle::MoveWiggle;
 pub use nve_sphere::NveSphere;
+pub use pour::Pour;
 pub use viscous::Viscous;
 pub use wall_gran::WallGran;
 pub use wall_gran_region::{WallGranRegion, WallModel};
+
+/// The hooks of a timestep a fix takes part in: LAMMPS's `Fix::setmask` bits (`FixConst`), called in this order
+/// within a step (`Verlet::run`), each in the fixes' definition order.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Hooks(u32);
+
+impl Hooks {
+    pub const NONE: Hooks = Hooks(0);
+    pub const INITIAL_INTEGRATE: Hooks = Hooks(1 << 0);
+    pub const POST_INTEGRATE: Hooks = Hooks(1 << 1);
+    /// At a re-neighboring step, before the atoms are wrapped and exchanged (where fix pour inserts).
+    pub const PRE_EXCHANGE: Hooks = Hooks(1 << 2);
+    pub const PRE_NEIGHBOR: Hooks = Hooks(1 << 3);
+    pub const POST_FORCE: Hooks = Hooks(1 << 4);
+    pub const FINAL_INTEGRATE: Hooks = Hooks(1 << 5);
+    pub const END_OF_STEP: Hooks = Hooks(1 << 6);
+
+    pub fn has(self, h: Hooks) -> bool {
+        self.0 & h.0 == h.0 && h.0 != 0
+    }
+}
+
+impl std::ops::BitOr for Hooks {
+    type Output = Hooks;
+    fn bitor(self, o: Hooks) -> Hooks {
+        Hooks(self.0 | o.0)
+    }
+}
 
 /// The closed set of dynamics fixes this engine implements.
 #[derive(Clone, Debug)]
@@ -32,12 +62,45 @@ pub enum FixKind {
     WallGranRegion(WallGranRegion),
     WallGran(WallGran),
     Viscous(Viscous),
+    Pour(Pour),
 }
 
 impl FixKind {
     /// Whether the fix integrates its atoms' motion (LAMMPS's `time_integrate`): nve/sphere and move.
     pub fn integrates(&self) -> bool {
         matches!(self, FixKind::NveSphere(_) | FixKind::MoveVariable(_) | FixKind::MoveLinear(_) | FixKind::MoveWiggle(_))
+    }
+
+    /// Which hooks the fix takes part in (its LAMMPS class's `setmask`); the system calls a fix at a hook only
+    /// when its mask has it.
+    pub fn setmask(&self) -> Hooks {
+        match self {
+            FixKind::NveSphere(_) | FixKind::MoveVariable(_) | FixKind::MoveLinear(_) | FixKind::MoveWiggle(_) => Hooks::INITIAL_INTEGRATE | Hooks::FINAL_INTEGRATE,
+            FixKind::Gravity(_) | FixKind::WallGranRegion(_) | FixKind::WallGran(_) | FixKind::Viscous(_) => Hooks::POST_FORCE,
+            FixKind::Pour(_) => Hooks::PRE_EXCHANGE,
+        }
+    }
+
+    /// Keeps the fix's per-atom state with its atoms when they are reordered or removed (new slot k takes old
+    /// slot order[k]): LAMMPS's `Fix::copy_arrays`, called by `Atom::sort` and by `AtomVec::copy` for each atom
+    /// that fills a hole. The one place each fix says what it stores per atom; `System::reorder` calls it.
+    pub fn permute(&mut self, order: &[usize]) {
+        match self {
+            FixKind::WallGranRegion(w) => w.permute(order),
+            FixKind::WallGran(w) => w.permute(order),
+            // The others derive their per-slot data from the atoms (`System::layout_changed`).
+            FixKind::NveSphere(_) | FixKind::Gravity(_) | FixKind::MoveVariable(_) | FixKind::MoveLinear(_) | FixKind::MoveWiggle(_) | FixKind::Viscous(_) | FixKind::Pour(_) => {}
+        }
+    }
+
+    /// Gives atoms appended after the first `natoms - added` their per-atom state (LAMMPS's `Fix::grow_arrays`
+    /// and `Modify::create_attribute`: a new atom starts with no wall contact).
+    pub fn grow(&mut self, natoms: usize) {
+        match self {
+            FixKind::WallGranRegion(w) => w.grow(natoms),
+            FixKind::WallGran(w) => w.grow(natoms),
+            FixKind::NveSphere(_) | FixKind::Gravity(_) | FixKind::MoveVariable(_) | FixKind::MoveLinear(_) | FixKind::MoveWiggle(_) | FixKind::Viscous(_) | FixKind::Pour(_) => {}
+        }
     }
 
     pub fn style(&self) -> &'static str {
@@ -48,6 +111,7 @@ impl FixKind {
             FixKind::WallGranRegion(_) => "wall/gran/region",
             FixKind::WallGran(_) => "wall/gran",
             FixKind::Viscous(_) => "viscous",
+            FixKind::Pour(_) => "pour",
         }
     }
 }

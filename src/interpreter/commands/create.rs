@@ -6,7 +6,6 @@
 use crate::engine::atoms::Atoms;
 use crate::engine::create_atoms as place;
 use crate::engine::domain::Domain;
-use crate::engine::fixes::FixKind;
 use crate::engine::lattice::{Lattice, LatticeSpec, LatticeStyle};
 use crate::engine::system::System;
 use crate::engine::Vec3;
@@ -296,6 +295,7 @@ pub fn create_atoms(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     }
     let created = sites.len();
     let sys = it.sys.as_mut().ok_or_else(|| a.illegal(0))?;
+    let before = sys.atoms.len();
     let mut next_tag = sys.atoms.tag.iter().copied().max().unwrap_or(0) + 1;
     let basis_types = basistype.clone();
     for (x, m) in &sites {
@@ -305,13 +305,7 @@ pub fn create_atoms(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
         next_tag += 1;
     }
     sys.natoms_read = sys.atoms.len();
-    for f in &mut sys.fixes {
-        match &mut f.kind {
-            FixKind::WallGranRegion(w) => w.grow(sys.atoms.len()),
-            FixKind::WallGran(w) => w.grow(sys.atoms.len()),
-            _ => {}
-        }
-    }
+    sys.atoms_appended(before);
     let units = if scale_lattice { "lattice" } else { "box" };
     let lo = sys.domain.lo;
     let hi = sys.domain.hi;
@@ -472,19 +466,16 @@ pub fn delete_atoms(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     }
     order.truncate(len);
     let sys = it.sys.as_mut().ok_or_else(|| a.illegal(0))?;
-    sys.atoms.permute(&order);
-    for f in &mut sys.fixes {
-        match &mut f.kind {
-            FixKind::WallGranRegion(w) => w.permute(&order),
-            FixKind::WallGran(w) => w.permute(&order),
-            _ => {}
-        }
-    }
+    sys.reorder(&order);
     if compress {
         // `tag_extend` after zeroing every tag: IDs 1..N in storage order.
+        let mut new_tag = rustc_hash::FxHashMap::default();
         for (j, t) in sys.atoms.tag.iter_mut().enumerate() {
+            new_tag.insert(*t, j as i64 + 1);
             *t = j as i64 + 1;
         }
+        // The contact history keeps the partners' old IDs, as LAMMPS's per-atom partner lists do.
+        sys.neighbor.retag_stash(&new_tag);
     }
     sys.natoms_read = sys.atoms.len();
     let deleted = n - len;

@@ -9,7 +9,7 @@ use crate::interpreter::error::DeckError;
 use crate::interpreter::{FixPrint, Interpreter};
 
 /// Fix styles sablier implements (for "Unrecognized fix style" help).
-pub const FIX_STYLES: &[&str] = &["gravity", "move", "nve/sphere", "print", "viscous", "wall/gran", "wall/gran/region"];
+pub const FIX_STYLES: &[&str] = &["gravity", "move", "nve/sphere", "pour", "print", "viscous", "wall/gran", "wall/gran/region"];
 
 pub fn fix(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     a.require(4)?;
@@ -76,7 +76,18 @@ pub fn fix(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
                     }
                     FixKind::Gravity(Gravity::new(g, d))
                 }
-                "chute" | "spherical" => return Err(DeckError::unsupported(format!("fix gravity {}", a.word(5))).at_word(5)),
+                "chute" => {
+                    if a.len() != 7 {
+                        return Err(DeckError::illegal("Illegal fix gravity command").at_word(a.len().min(7) - 1));
+                    }
+                    FixKind::Gravity(Gravity::chute(g, a.num(6)?))
+                }
+                "spherical" => {
+                    if a.len() != 8 {
+                        return Err(DeckError::illegal("Illegal fix gravity command").at_word(a.len().min(8) - 1));
+                    }
+                    FixKind::Gravity(Gravity::spherical(g, a.num(6)?, a.num(7)?))
+                }
                 _ => return Err(DeckError::illegal("Illegal fix gravity command").at_word(5)),
             }
         }
@@ -84,6 +95,7 @@ pub fn fix(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
         "wall/gran/region" => parse_wall(it, a)?,
         "wall/gran" => parse_wall_gran(it, a)?,
         "viscous" => parse_viscous(it, a)?,
+        "pour" => super::pour::parse_pour(it, a)?,
         _ => return Err(a.illegal(3)),
     };
     let order = it.fix_counter;
