@@ -160,22 +160,11 @@ fn pour_example_matches_lmp() {
     assert_same_dump(l.path(), two.path(), "dump.pour");
 }
 
-/// examples/pour/in.pour itself (gran/hooke/history, fix wall/gran zplane), shortened. Until sablier has both
-/// styles it refuses the deck at one of them, and this test says so and passes; from then on it must agree as
-/// `pour_example_matches_lmp` does.
+/// examples/pour/in.pour itself (gran/hooke/history, fix wall/gran zplane), shortened: byte-identical dumps of
+/// all 1206 atoms, as `pour_example_matches_lmp` for its granular form.
 #[test]
 fn pour_example_classic_styles_matches_lmp() {
     if !common::lmp_available() {
-        return;
-    }
-    let probe = tempfile::tempdir().expect("tempdir");
-    let text = std::fs::read_to_string(common::root().join("tests/decks/dynamic/pour_example_classic.in")).expect("deck");
-    std::fs::write(probe.path().join("in.deck"), &text).unwrap();
-    let run = common::run_in(common::sablier(), probe.path(), "in.deck", &[]);
-    let out = common::text(&run);
-    let missing = out.lines().any(|l| l.starts_with("error:") && (l.contains("gran/hooke/history") || l.contains("wall/gran")));
-    if !run.status.success() && missing {
-        eprintln!("note: sablier does not run gran/hooke/history or fix wall/gran yet; examples/pour/in.pour is compared in its granular form only");
         return;
     }
     pour_agrees("pour_example_classic.in", 1206);
