@@ -67,8 +67,7 @@ fn run(args: cli::RunArgs) -> ExitCode {
         }
     };
     // One thread unless asked: on the 2-vCPU machine we measure on, two threads gain 0-15 % in a tap and nothing
-    // over a whole cycle (reference/bench.md) while a spinning worker holds the second vCPU; the bits are the same
-    // for any count.
+    // over a whole cycle (reference/bench.md); the bits are the same for any count.
     let n = args.threads.unwrap_or(1);
     {
         if let Err(e) = rayon::ThreadPoolBuilder::new().num_threads(n.max(1)).build_global() {

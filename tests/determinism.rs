@@ -13,6 +13,8 @@ fn run(dir: &std::path::Path, out: &str, threads: &str) -> Vec<u8> {
     let data = root().join("reference/configs/box_poly.data");
     let o = sablier()
         .current_dir(dir)
+        // The parallel passes whatever the machine's load (else the pool may run a loaded machine's steps serially).
+        .env("SABLIER_POOL", "parallel")
         .args(["-in", deck.to_str().unwrap(), "-log", "none", "-echo", "none", "--threads", threads])
         .args(["-var", "data", data.to_str().unwrap(), "-var", "out", out, "-var", "tapSteps", "1000", "-var", "relaxSteps", "1000", "-var", "dumpEvery", "2000"])
         .output()

@@ -188,7 +188,7 @@ fn periodic_box_resumes_mid_run_from_restart_n() {
         )
         .unwrap();
         let mut cmd = sablier();
-        cmd.current_dir(dir).args(["--threads", threads, "-in", "resume.in", "-log", "none", "-echo", "none"]);
+        cmd.current_dir(dir).env("SABLIER_POOL", "parallel").args(["--threads", threads, "-in", "resume.in", "-log", "none", "-echo", "none"]);
         ok(&cmd.output().unwrap());
         for step in [600, 1000] {
             let name = format!("dump.{}.txt", step);

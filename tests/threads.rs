@@ -43,7 +43,8 @@ fn same_bits_with(deck: &Path, data: &str, steps: &str, min_files: usize, varian
     for &(t, kernel) in variants {
         let out = dir.path().join(format!("t{t}-{kernel}"));
         let mut cmd = common::sablier();
-        cmd.args(["--threads", t]).env("SABLIER_KERNEL", kernel);
+        // The parallel passes whatever the machine's load (else the pool may run a loaded machine's steps serially).
+        cmd.args(["--threads", t]).env("SABLIER_KERNEL", kernel).env("SABLIER_POOL", "parallel");
         if (t, kernel) == ("2", "scalar") || t == "3" {
             // The split between the threads moves by measured time in real runs; here it moves at random every
             // seven passes, so that the bits are checked for many splits, not one.
@@ -134,7 +135,7 @@ fn lanes_requirement_refuses_what_the_lanes_do_not_compute() {
              fix 1 all nve/sphere\nrun 10\n"
         );
         std::fs::write(dir.path().join("d.in"), deck).unwrap();
-        let o = common::sablier().current_dir(dir.path()).env("SABLIER_KERNEL", "lanes").args(["-in", "d.in", "-log", "none"]).output().unwrap();
+        let o = common::sablier().current_dir(dir.path()).env("SABLIER_KERNEL", "lanes").env("SABLIER_POOL", "parallel").args(["-in", "d.in", "-log", "none"]).output().unwrap();
         let text = common::text(&o);
         if ok && has_avx2() {
             assert!(o.status.success(), "{damping}: {text}");

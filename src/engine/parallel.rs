@@ -15,7 +15,9 @@ const PARALLEL_MIN: usize = 4 * CHUNK;
 pub fn for_chunks3<A: Send, B: Send, C: Send>(a: &mut [A], b: &mut [B], c: &mut [C], bounds: Option<&[usize]>, body: impl Fn(usize, &mut [A], &mut [B], &mut [C]) + Sync) {
     assert!(a.len() == b.len() && b.len() == c.len());
     let n = a.len();
-    if n < PARALLEL_MIN || pool().threads() <= 1 {
+    // Read once: the shares below must all be cut for the same count (`Pool::threads`).
+    let nt = pool().threads();
+    if n < PARALLEL_MIN || nt <= 1 {
         for (k, ((a, b), c)) in a.chunks_mut(CHUNK).zip(b.chunks_mut(CHUNK)).zip(c.chunks_mut(CHUNK)).enumerate() {
             body(k * CHUNK, a, b, c);
         }
@@ -23,7 +25,7 @@ pub fn for_chunks3<A: Send, B: Send, C: Send>(a: &mut [A], b: &mut [B], c: &mut 
     }
     let (pa, pb, pc) = (SharedMut::new(a), SharedMut::new(b), SharedMut::new(c));
     pool().run_pinned(&|t| {
-        let (s, e) = share_of(n, t, bounds);
+        let (s, e) = share_of(n, t, nt, bounds);
         // SAFETY: thread t alone takes elements s..e of each array, all within their common length n.
         unsafe { body(s, pa.chunk(s, e), pb.chunk(s, e), pc.chunk(s, e)) }
     });
@@ -34,7 +36,9 @@ pub fn for_chunks3<A: Send, B: Send, C: Send>(a: &mut [A], b: &mut [B], c: &mut 
 pub fn for_chunks2<A: Send, B: Send>(a: &mut [A], b: &mut [B], bounds: Option<&[usize]>, body: impl Fn(usize, &mut [A], &mut [B]) + Sync) {
     assert!(a.len() == b.len());
     let n = a.len();
-    if n < PARALLEL_MIN || pool().threads() <= 1 {
+    // Read once: the shares below must all be cut for the same count (`Pool::threads`).
+    let nt = pool().threads();
+    if n < PARALLEL_MIN || nt <= 1 {
         for (k, (a, b)) in a.chunks_mut(CHUNK).zip(b.chunks_mut(CHUNK)).enumerate() {
             body(k * CHUNK, a, b);
         }
@@ -42,17 +46,17 @@ pub fn for_chunks2<A: Send, B: Send>(a: &mut [A], b: &mut [B], bounds: Option<&[
     }
     let (pa, pb) = (SharedMut::new(a), SharedMut::new(b));
     pool().run_pinned(&|t| {
-        let (s, e) = share_of(n, t, bounds);
+        let (s, e) = share_of(n, t, nt, bounds);
         // SAFETY: thread t alone takes elements s..e of each array, all within their common length n.
         unsafe { body(s, pa.chunk(s, e), pb.chunk(s, e)) }
     });
 }
 
-/// Thread t's share: from `bounds` when they fit (monotone, 0 to n, one per thread), else an equal share.
-fn share_of(n: usize, t: usize, bounds: Option<&[usize]>) -> (usize, usize) {
+/// Share t of `nt`: from `bounds` when they fit (monotone, 0 to n, one per thread), else an equal share.
+fn share_of(n: usize, t: usize, nt: usize, bounds: Option<&[usize]>) -> (usize, usize) {
     match bounds {
-        Some(b) if b.len() == pool().threads() + 1 && b[0] == 0 && b[b.len() - 1] == n && b.windows(2).all(|w| w[0] <= w[1]) => (b[t], b[t + 1]),
-        _ => share(n, t),
+        Some(b) if b.len() == nt + 1 && b[0] == 0 && b[b.len() - 1] == n && b.windows(2).all(|w| w[0] <= w[1]) => (b[t], b[t + 1]),
+        _ => share(n, t, nt),
     }
 }
 
@@ -79,7 +83,9 @@ pub fn balanced_bounds(n: usize, counts: impl Fn(usize) -> bool) -> Vec<usize> {
 /// Calls `body(first_index, a)` on chunks of one per-atom array.
 pub fn for_chunks1<A: Send>(a: &mut [A], body: impl Fn(usize, &mut [A]) + Sync) {
     let n = a.len();
-    if n < PARALLEL_MIN || pool().threads() <= 1 {
+    // Read once: the shares below must all be cut for the same count (`Pool::threads`).
+    let nt = pool().threads();
+    if n < PARALLEL_MIN || nt <= 1 {
         for (k, a) in a.chunks_mut(CHUNK).enumerate() {
             body(k * CHUNK, a);
         }
@@ -87,7 +93,7 @@ pub fn for_chunks1<A: Send>(a: &mut [A], body: impl Fn(usize, &mut [A]) + Sync) 
     }
     let pa = SharedMut::new(a);
     pool().run_pinned(&|t| {
-        let (s, e) = share(n, t);
+        let (s, e) = share(n, t, nt);
         // SAFETY: thread t alone takes elements s..e, within the array's length n.
         unsafe { body(s, pa.chunk(s, e)) }
     });
@@ -99,13 +105,15 @@ pub fn map_blocks<R: Send + Copy + Default>(n: usize, f: impl Fn(std::ops::Range
     let nb = n.div_ceil(CHUNK);
     let mut out = vec![R::default(); nb];
     let block = |b: usize| f(b * CHUNK..((b + 1) * CHUNK).min(n));
-    if n < PARALLEL_MIN || pool().threads() <= 1 {
+    // Read once: the shares below must all be cut for the same count (`Pool::threads`).
+    let nt = pool().threads();
+    if n < PARALLEL_MIN || nt <= 1 {
         out.iter_mut().enumerate().for_each(|(b, o)| *o = block(b));
         return out;
     }
     let po = SharedMut::new(&mut out);
     pool().run_pinned(&|t| {
-        let (s, e) = share(nb, t);
+        let (s, e) = share(nb, t, nt);
         // SAFETY: thread t alone takes blocks s..e, within the nb results.
         for (o, b) in unsafe { po.chunk(s, e) }.iter_mut().zip(s..e) {
             *o = block(b);
@@ -116,12 +124,14 @@ pub fn map_blocks<R: Send + Copy + Default>(n: usize, f: impl Fn(std::ops::Range
 
 /// Whether `pred` holds for any index in 0..n (the rebuild check), shared over the pool on large systems.
 pub fn any_index(n: usize, pred: impl Fn(usize) -> bool + Sync) -> bool {
-    if n < PARALLEL_MIN || pool().threads() <= 1 {
+    // Read once: the shares below must all be cut for the same count (`Pool::threads`).
+    let nt = pool().threads();
+    if n < PARALLEL_MIN || nt <= 1 {
         return any_in(0..n, &pred);
     }
     let found = std::sync::atomic::AtomicBool::new(false);
     pool().run_pinned(&|t| {
-        let (s, e) = share(n, t);
+        let (s, e) = share(n, t, nt);
         if any_in(s..e, &pred) {
             found.store(true, std::sync::atomic::Ordering::Relaxed);
         }
@@ -131,8 +141,7 @@ pub fn any_index(n: usize, pred: impl Fn(usize) -> bool + Sync) -> bool {
 
 /// Thread t's contiguous share of n atoms: the same atoms in every per-atom pass, so they stay in its core's
 /// cache (chunks handed to whichever thread was free moved atoms between the cores' caches at every pass).
-fn share(n: usize, t: usize) -> (usize, usize) {
-    let nt = pool().threads();
+fn share(n: usize, t: usize, nt: usize) -> (usize, usize) {
     (n * t / nt, n * (t + 1) / nt)
 }
 

@@ -382,7 +382,7 @@ fn finish_run(it: &mut Interpreter, t0: Instant, n: i64, timer: &Timer, cpu0: f6
     let summary = RunSummary {
         loop_wall: elapsed,
         loop_cpu,
-        threads: crate::engine::pool::pool().threads(),
+        threads: crate::engine::pool::pool().size(),
         steps: n,
         natoms: sys.atoms.len(),
         performance: sys.units.performance,

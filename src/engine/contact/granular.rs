@@ -498,7 +498,8 @@ impl PairGranular {
     /// the tests had made the law ~18 % slower per contact than in the serial pass.
     fn compute_parallel<const VIR: bool, const NEWTON: bool>(&self, atoms: &mut Atoms, list: &mut PairList, scratch: &mut PairScratch, dt: f64, history_update: bool) -> Virial {
         let pool = crate::engine::pool::pool();
-        let nt = pool.threads();
+        // One share per thread of the pool: what `run_pinned` runs (this pass is chosen when `threads()` said so).
+        let nt = pool.size();
         scratch.split.make(list, nt);
         if scratch.shares.len() != nt {
             scratch.shares = (0..nt).map(|_| std::sync::Mutex::new(Share::default())).collect();

@@ -75,7 +75,8 @@ impl MoveVariable {
         assert!(members.last().is_none_or(|&i| (i as usize) < x.len().min(v.len())), "fix move members out of range");
         debug_assert!(members.windows(2).all(|w| w[0] < w[1]), "fix move members not increasing");
         let (px, pv) = (crate::engine::pool::SharedMut::new(x), crate::engine::pool::SharedMut::new(v));
-        let nt = pool.threads();
+        // `run_pinned` runs one share per thread of the pool, whatever `threads()` says now.
+        let nt = pool.size();
         pool.run_pinned(&|t| {
             for &i in &members[members.len() * t / nt..members.len() * (t + 1) / nt] {
                 let i = i as usize;
