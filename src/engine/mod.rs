@@ -2,6 +2,7 @@
 //! It never sees script text: the interpreter hands it typed settings and drives the step phases
 //! in LAMMPS's hook order (`src/verlet.cpp`).
 
+pub mod alloc;
 pub mod atoms;
 pub mod compute;
 pub mod comm;

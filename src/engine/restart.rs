@@ -305,7 +305,7 @@ pub fn decode_system(d: &mut Decoder) -> Result<(System, RunState), RestartError
         if pn != ntypes {
             return Err(d.corrupt(format!("pair table for {} types, box has {}", pn, ntypes)));
         }
-        let mut p = PairGranular::new(ntypes);
+        let mut p = PairGranular::new(ntypes).map_err(|e| d.corrupt(e.to_string()))?;
         let count = d.len(16 + 40 + 3)?;
         for _ in 0..count {
             let i = d.u64()? as usize;

@@ -167,6 +167,10 @@ pub fn parse(text: &str, file: &str) -> Result<DataFile, DataError> {
                         return Err(err(ln, "Incorrect atom format in data file".into()));
                     }
                     let id: i64 = num(w[0]).ok_or_else(|| err(ln, format!("Invalid atom ID '{}' in Atoms section of data file", w[0])))?;
+                    // `AtomVec::data_atom`: ids run from 1 to MAXTAGINT, 2^31 - 1 in Debian's build (tagint is int).
+                    if id <= 0 || id > i32::MAX as i64 {
+                        return Err(err(ln, format!("Invalid atom ID in Atoms section of data file: {} is not in 1..{}", id, i32::MAX)));
+                    }
                     let kind: usize = num(w[1]).ok_or_else(|| err(ln, format!("Invalid atom type '{}' in Atoms section of data file", w[1])))?;
                     if kind == 0 || kind > d.ntypes {
                         return Err(err(ln, format!("Invalid atom type {} in Atoms section of data file", kind)));

@@ -334,9 +334,20 @@ pub enum PairInitError {
 }
 
 impl PairGranular {
-    pub fn new(ntypes: usize) -> PairGranular {
-        let n = (ntypes + 1) * (ntypes + 1);
-        PairGranular { ntypes, coeff: vec![None; n], explicit: vec![false; n], use_history: false, dense: vec![ZERO_COEFF; n], lanes: false, sweep_lanes: false }
+    /// The table for `ntypes` types; a type count from the input whose (n+1)^2 table cannot be had is LAMMPS's
+    /// "Failed to allocate" (it fails on `pair:setflag`, the first of its per-pair arrays).
+    pub fn new(ntypes: usize) -> Result<PairGranular, crate::engine::alloc::AllocError> {
+        use crate::engine::alloc::filled;
+        let n = (ntypes as u128 + 1) * (ntypes as u128 + 1);
+        Ok(PairGranular {
+            ntypes,
+            coeff: filled(n, None, "pair:coeff")?,
+            explicit: filled(n, false, "pair:setflag")?,
+            use_history: false,
+            dense: filled(n, ZERO_COEFF, "pair:coeff")?,
+            lanes: false,
+            sweep_lanes: false,
+        })
     }
 
     fn at(&self, i: usize, j: usize) -> usize {

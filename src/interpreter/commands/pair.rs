@@ -25,7 +25,7 @@ pub fn pair_style(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     }
     it.pair_style = Some("granular".into());
     if let Some(s) = &mut it.sys {
-        s.pair = Some(PairGranular::new(s.ntypes));
+        s.pair = Some(PairGranular::new(s.ntypes).map_err(|e| DeckError::runtime(e.to_string()).at_word(0))?);
     }
     Ok(())
 }
@@ -45,7 +45,7 @@ pub fn pair_coeff(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     let loc = it.word_location(0).map(|l| format!("{}:{}", l.file.display(), l.line)).unwrap_or_default();
     let sys = it.sys.as_mut().ok_or_else(|| a.illegal(0))?;
     if sys.pair.is_none() {
-        sys.pair = Some(PairGranular::new(ntypes));
+        sys.pair = Some(PairGranular::new(ntypes).map_err(|e| DeckError::runtime(e.to_string()).at_word(0))?);
     }
     let pair = sys.pair.as_mut().ok_or_else(|| a.illegal(0))?;
     let mut count = 0;
