@@ -5,7 +5,7 @@
 use super::profile::Profile;
 use super::summary::{analyze_snapshot, AnalyzeOptions, SnapshotSummary, VerticalCylinder};
 use super::voronoi::{compute_cells, Container};
-use super::AnalysisError;
+use super::{checks, AnalysisError};
 use crate::formats::dump_text::{DumpReader, PrintTable, Snapshot};
 use crate::plotting::{self, HistogramFigure, LineFigure, MapFigure, Series};
 use std::f64::consts::PI;
@@ -328,6 +328,7 @@ pub fn voronoi_of_snapshot(
     file: &Path,
 ) -> Result<VoronoiRows, AnalysisError> {
     let input = |message: String| AnalysisError::Input { file: file.to_path_buf(), message };
+    super::checks::snapshot(s, file)?;
     let pos = s.positions().map_err(input)?;
     let radius: Vec<f64> = match (s.column("radius"), s.column("diameter")) {
         (Some(r), _) => r.to_vec(),
@@ -337,6 +338,18 @@ pub fn voronoi_of_snapshot(
     let mut c = Container::new(s.lo, s.hi, [s.periodic(0), s.periodic(1), s.periodic(2)]);
     c.cylinder = cylinder;
     let cells = compute_cells(&pos, radical.then_some(radius.as_slice()), &c)?;
+    // Cells tile the container and each holds its own site: an empty, negative or non-finite volume, or a sum that
+    // misses the container, means the coordinates outran f64 (a 1e15 box around unit spheres; two atoms at one
+    // point) and the results would be noise.
+    let total: f64 = cells.iter().map(|c| c.volume).sum();
+    let bad = cells.iter().position(|c| !(c.volume.is_finite() && c.volume > 0.0));
+    let missed = cylinder.is_none() && !((total - c.volume()).abs() <= 1e-6 * c.volume());
+    if let Some(i) = bad {
+        return Err(input(format!("step {}: atom row {}: its Voronoi cell has volume {} (two atoms at one point, or coordinates beyond what f64 resolves at this box size)", s.step, i + 1, cells[i].volume)));
+    }
+    if missed {
+        return Err(input(format!("step {}: the Voronoi cells add up to {total:e}, the container is {:e}: the coordinates are beyond what f64 resolves at this box size", s.step, c.volume())));
+    }
     let n = s.natoms();
     Ok(VoronoiRows {
         step: s.step,
@@ -400,7 +413,11 @@ pub fn run_voronoi(args: &VoronoiArgs) -> Result<(), AnalysisError> {
         let h = args.bin * d;
         let zs: Vec<f64> = keep.iter().map(|&i| v.pos[i][2]).collect();
         let (zlo, zhi) = zs.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), z| (a.min(*z), b.max(*z)));
-        let nb = if h > 0.0 && zhi >= zlo { ((zhi - zlo) / h).floor() as usize + 1 } else { 0 };
+        let nb = if h > 0.0 && zhi >= zlo {
+            checks::bins(zhi - zlo, h, &format!("step {}: the by-height table from z = {} to {}", v.step, checks::g(zlo), checks::g(zhi)), &format!("--bin {} times the mean diameter {d}", args.bin), &args.dump)? + 1
+        } else {
+            0
+        };
         let mut by = String::from("z_lo,z_hi,cells,phi_mean,phi_std,phi_cells\n");
         for b in 0..nb {
             let (a, bb) = (zlo + b as f64 * h, zlo + (b + 1) as f64 * h);
@@ -429,7 +446,7 @@ pub fn run_voronoi(args: &VoronoiArgs) -> Result<(), AnalysisError> {
                 .collect();
             let fig = HistogramFigure { title: format!("local Φ, step {}", v.step), x_label: "V_sphere / V_cell".into(), bins: 40, range: None, samples: thirds };
             both(&with_suffix(&out, "_hist").with_extension("png"), |p| plotting::draw_histogram(&fig, p))?;
-            let map = phi_map(v, &keep, d, &phi);
+            let map = phi_map(v, &keep, d, &phi, &args.dump)?;
             both(&with_suffix(&out, "_map").with_extension("png"), |p| plotting::draw_map(&map, p))?;
         }
     }
@@ -437,7 +454,7 @@ pub fn run_voronoi(args: &VoronoiArgs) -> Result<(), AnalysisError> {
 }
 
 /// Mean local Φ in (x, z) cells of side d.
-fn phi_map(v: &VoronoiRows, keep: &[usize], d: f64, phi: &dyn Fn(usize) -> f64) -> MapFigure {
+fn phi_map(v: &VoronoiRows, keep: &[usize], d: f64, phi: &dyn Fn(usize) -> f64, file: &Path) -> Result<MapFigure, AnalysisError> {
     let (mut x0, mut x1, mut z0, mut z1) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
     for &i in keep {
         x0 = x0.min(v.pos[i][0]);
@@ -445,8 +462,9 @@ fn phi_map(v: &VoronoiRows, keep: &[usize], d: f64, phi: &dyn Fn(usize) -> f64) 
         z0 = z0.min(v.pos[i][2]);
         z1 = z1.max(v.pos[i][2]);
     }
-    let nx = (((x1 - x0) / d).ceil() as usize).max(1);
-    let nz = (((z1 - z0) / d).ceil() as usize).max(1);
+    let nx = checks::bins(x1 - x0, d, &format!("step {}: the Φ map across x from {} to {}", v.step, checks::g(x0), checks::g(x1)), "cells of one mean diameter", file)?;
+    let nz = checks::bins(z1 - z0, d, &format!("step {}: the Φ map up z from {} to {}", v.step, checks::g(z0), checks::g(z1)), "cells of one mean diameter", file)?;
+    checks::bins((nx * nz) as f64, 1.0, &format!("step {}: the Φ map of {nx} x {nz} cells", v.step), "cells of one mean diameter", file)?;
     let (mut sum, mut cnt) = (vec![0.0; nx * nz], vec![0usize; nx * nz]);
     for &i in keep {
         let ix = (((v.pos[i][0] - x0) / d) as usize).min(nx - 1);
@@ -457,7 +475,7 @@ fn phi_map(v: &VoronoiRows, keep: &[usize], d: f64, phi: &dyn Fn(usize) -> f64) 
             cnt[iz * nx + ix] += 1;
         }
     }
-    MapFigure {
+    Ok(MapFigure {
         title: format!("local Φ (mean over y), step {}", v.step),
         x_label: "x".into(),
         y_label: "z".into(),
@@ -467,7 +485,7 @@ fn phi_map(v: &VoronoiRows, keep: &[usize], d: f64, phi: &dyn Fn(usize) -> f64) 
         ny: nz,
         values: sum.iter().zip(&cnt).map(|(s, c)| if *c > 0 { s / *c as f64 } else { f64::NAN }).collect(),
         scale: None,
-    }
+    })
 }
 
 fn mean_std(v: &[f64]) -> (f64, f64) {
@@ -594,7 +612,7 @@ pub fn run_plot(args: &PlotArgs) -> Result<(), AnalysisError> {
                 .sqrt()
                 .max(f64::MIN_POSITIVE)
                     * 3.0;
-                let mut m = phi_map(&v, &keep, d, &|i| p[i]);
+                let mut m = phi_map(&v, &keep, d, &|i| p[i], f)?;
                 m.title = title.clone();
                 plotting::draw_map(&m, path).map_err(plot_err)
             }

@@ -3,6 +3,7 @@
 //! reads LAMMPS's dumps as well as ours. The thesis did this with its own Python scripts (chapter III).
 
 pub mod barycentre;
+pub mod checks;
 pub mod cli;
 pub mod profile;
 pub mod summary;
@@ -19,6 +20,9 @@ pub enum AnalysisError {
     Io { path: PathBuf, source: std::io::Error },
     #[error("{}: {message}", file.display())]
     Input { file: PathBuf, message: String },
+    /// Bad data on a known line of a dump (a NaN position, a negative radius, an inverted box).
+    #[error("{}:{line}: {message}", file.display())]
+    At { file: PathBuf, line: usize, message: String },
     #[error("{0}")]
     Usage(String),
     #[error("voronoi: {0}")]

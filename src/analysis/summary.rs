@@ -74,6 +74,7 @@ impl SnapshotSummary {
 /// Analyses one snapshot. `file` is only used in messages.
 pub fn analyze_snapshot(s: &Snapshot, opt: &AnalyzeOptions, file: &Path) -> Result<SnapshotSummary, AnalysisError> {
     let input = |message: String| AnalysisError::Input { file: file.to_path_buf(), message };
+    super::checks::snapshot(s, file)?;
     let pos = s.positions().map_err(input)?;
     let radius = s.require("radius").or_else(|_| s.require("diameter")).map_err(input)?;
     let is_diameter = s.column("radius").is_none();
@@ -99,6 +100,9 @@ pub fn analyze_snapshot(s: &Snapshot, opt: &AnalyzeOptions, file: &Path) -> Resu
     }
     let n = z.len();
     let d = 2.0 * r.iter().sum::<f64>() / n as f64;
+    if !(d > 0.0) {
+        return Err(input(format!("step {}: every grain analysed has radius 0, so the bins (--bin times the mean diameter) have no width", s.step)));
+    }
     let m = masses(mass_col.map(|_| m_col.as_slice()), &r);
     let zg = barycentre_z(&z, &m);
     let area = match (opt.area, opt.cylinder) {
@@ -120,11 +124,17 @@ pub fn analyze_snapshot(s: &Snapshot, opt: &AnalyzeOptions, file: &Path) -> Resu
         f64::NAN
     };
     let width = opt.bin * d;
+    let why = format!("--bin {} times the mean diameter {d}", opt.bin);
+    super::checks::bins(z_top - z_base, width, &format!("step {}: the Φ(z) profile from z = {} to {}", s.step, super::checks::g(z_base), super::checks::g(z_top)), &why, file)?;
     let profile = phi_z(&sph, area, z_base, z_top, width);
-    let radial = opt.cylinder.filter(|_| window.1 > window.0).map(|c| {
-        let sp: Vec<(f64, f64, f64)> = (0..n).map(|i| ((xy[i][0] - c.cx).hypot(xy[i][1] - c.cy), z[i], r[i])).collect();
-        phi_r(&sp, c.r, window.0, window.1, width)
-    });
+    let radial = match opt.cylinder.filter(|_| window.1 > window.0) {
+        Some(c) => {
+            super::checks::bins(c.r, width, &format!("step {}: the Φ(r) profile out to r = {}", s.step, c.r), &why, file)?;
+            let sp: Vec<(f64, f64, f64)> = (0..n).map(|i| ((xy[i][0] - c.cx).hypot(xy[i][1] - c.cy), z[i], r[i])).collect();
+            Some(phi_r(&sp, c.r, window.0, window.1, width))
+        }
+        None => None,
+    };
     Ok(SnapshotSummary { step: s.step, grains: n, d_mean: d, zg, phi_mean, z_base, z_free, z_top, window, area, profile, radial })
 }
 
@@ -170,6 +180,7 @@ mod tests {
             hi: [l, l, nz as f64 * a + 2.0 * r],
             columns: ["id", "type", "x", "y", "z", "radius"].map(String::from).to_vec(),
             data: cols,
+            line: 0,
         }
     }
 

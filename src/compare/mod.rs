@@ -85,6 +85,10 @@ pub fn compare_series(
     let axes = series::periodic_axes(periodic, first)?;
     let dt = match dt {
         None => (1.0, 1.0),
+        // Times are step x dt: a zero, negative or non-finite dt would pair every snapshot with the first one.
+        Some([x, y]) if !(*x > 0.0 && x.is_finite() && *y > 0.0 && y.is_finite()) => {
+            return Err(CompareError::Input(format!("--dt {x},{y}: both timesteps must be positive and finite")))
+        }
         Some([x, y]) => (*x, *y),
         Some(_) => return Err(CompareError::Input("--dt expects DT_A,DT_B".into())),
     };

@@ -53,7 +53,10 @@ pub fn read_series(spec: &Path) -> Result<Vec<Snapshot>, CompareError> {
     for f in expand(spec)? {
         for s in DumpReader::open(&f)? {
             match s {
-                Ok(s) => snaps.push(s),
+                Ok(s) => {
+                    unique_ids(&s, &f)?;
+                    snaps.push(s)
+                }
                 // A snapshot cut off at the end (a run that stopped while writing) is left out, as `analyze` does.
                 Err(e) if e.is_truncation() => break,
                 Err(e) => return Err(e.into()),
@@ -62,6 +65,27 @@ pub fn read_series(spec: &Path) -> Result<Vec<Snapshot>, CompareError> {
     }
     snaps.sort_by_key(|s| s.step);
     Ok(snaps)
+}
+
+/// Atoms are matched by id: a snapshot that holds an id twice would be compared with whichever row came last
+/// (a file against itself then showed deviations).
+fn unique_ids(s: &Snapshot, file: &Path) -> Result<(), CompareError> {
+    let Some(ids) = s.column("id") else { return Ok(()) };
+    let mut first: HashMap<i64, usize> = HashMap::with_capacity(ids.len());
+    for (i, &id) in ids.iter().enumerate() {
+        if let Some(k) = first.insert(id as i64, i) {
+            return Err(CompareError::Input(format!(
+                "{}:{}: step {}: atom id {} appears twice (atom rows {} and {}); atoms are matched by id",
+                file.display(),
+                s.row_line(i),
+                s.step,
+                id,
+                k + 1,
+                i + 1
+            )));
+        }
+    }
+    Ok(())
 }
 
 fn expand(spec: &Path) -> Result<Vec<PathBuf>, CompareError> {
@@ -139,14 +163,15 @@ pub fn deviation(a: &Snapshot, b: &Snapshot, periodic: [bool; 3]) -> Result<Snap
             sum[k] += d[k];
         }
         let r = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
-        // NaN compares false: a non-finite position is reported as the maximum.
-        if !(r <= max.0) {
+        // A non-finite deviation (a NaN position) is the maximum and stays it: `!(r <= max)` takes a NaN in,
+        // and nothing after replaces it.
+        if !max.0.is_nan() && !(r <= max.0) {
             max = (r, id as i64);
         }
         dev.push(r);
         if let (Some(va), Some(vb), Some(m)) = (&va, &vb, maxv.as_mut()) {
             let dv = ((vb[j][0] - va[i][0]).powi(2) + (vb[j][1] - va[i][1]).powi(2) + (vb[j][2] - va[i][2]).powi(2)).sqrt();
-            if !(dv <= *m) {
+            if !m.is_nan() && !(dv <= *m) {
                 *m = dv;
             }
         }
@@ -161,7 +186,8 @@ pub fn deviation(a: &Snapshot, b: &Snapshot, periodic: [bool; 3]) -> Result<Snap
         .into_iter()
         .map(|(kind, (mut v, dz))| {
             let atoms = v.len();
-            let max = v.iter().cloned().fold(0.0, f64::max);
+            // f64::max would drop a NaN; it is the deviation that matters most.
+            let max = v.iter().cloned().fold(0.0f64, |m, r| if !m.is_nan() && !(r <= m) { r } else { m });
             TypeStats { kind, atoms, max, median: median(&mut v), dz_barycentre: dz / atoms as f64 }
         })
         .collect();

@@ -41,11 +41,19 @@ pub struct Snapshot {
     pub hi: [f64; 3],
     pub columns: Vec<String>,
     pub data: Vec<Vec<f64>>,
+    /// Line of its `ITEM: TIMESTEP` in the file (0 when not read from one): the box bounds of axis a are on line
+    /// `line + 5 + a`, atom row i on `line + 9 + i`, as LAMMPS writes the header.
+    pub line: usize,
 }
 
 impl Snapshot {
     pub fn natoms(&self) -> usize {
         self.data.first().map_or(0, |c| c.len())
+    }
+
+    /// The file line of atom row `i` (0-based), when the snapshot was read from a file.
+    pub fn row_line(&self, i: usize) -> usize {
+        self.line + 9 + i
     }
 
     pub fn column_index(&self, name: &str) -> Option<usize> {
@@ -257,6 +265,7 @@ impl DumpReader {
                 Some(l) => break l,
             }
         };
+        let ln_timestep = ln;
         if first.trim() != "ITEM: TIMESTEP" {
             if self.at_eof()? && "ITEM: TIMESTEP".starts_with(first.trim()) {
                 return Err(self.truncated(None, format!("incomplete line `{first}`")));
@@ -312,7 +321,10 @@ impl DumpReader {
             return Err(self.malformed(ln, "`ITEM: ATOMS` lists no columns"));
         }
         let nc = columns.len();
-        let mut data: Vec<Vec<f64>> = (0..nc).map(|_| Vec::with_capacity(n)).collect();
+        // The count is the file's word: rows are reserved up to a bound and then grow as they are read, so a
+        // header announcing 10^12 atoms fails as a truncated snapshot where the rows stop, not as an abort here.
+        const RESERVED_ROWS: usize = 1 << 20;
+        let mut data: Vec<Vec<f64>> = (0..nc).map(|_| Vec::with_capacity(n.min(RESERVED_ROWS))).collect();
         for i in 0..n {
             let (ln, l) = self.expect_line(st, &format!("atom row {} of {n}", i + 1))?;
             let mut k = 0;
@@ -353,7 +365,7 @@ impl DumpReader {
                 return Err(self.malformed(ln, msg));
             }
         }
-        Ok(Some(Snapshot { step, boundary, lo, hi, columns, data }))
+        Ok(Some(Snapshot { step, boundary, lo, hi, columns, data, line: ln_timestep }))
     }
 
     fn expect_item(&mut self, step: Option<i64>, item: &str) -> Result<(), DumpError> {
