@@ -8,7 +8,14 @@ use clap::{Args, Parser, Subcommand};
 use std::path::PathBuf;
 
 #[derive(Parser, Debug)]
-#[command(name = "sablier", version, about = "Runs LAMMPS granular decks unchanged on a native DEM engine", disable_help_subcommand = true)]
+#[command(
+    name = "sablier",
+    version,
+    about = "Runs LAMMPS granular decks unchanged on a native DEM engine",
+    disable_help_subcommand = true,
+    after_help = "LAMMPS's own options work as in lmp: -in FILE (-i), -var NAME VALUE... (-v), -log FILE|none (-l), \
+                  -echo none|screen|log|both (-e), -screen FILE|none (-sc), -nocite (-nc)."
+)]
 pub struct Cli {
     #[command(subcommand)]
     pub command: Option<Command>,
@@ -79,10 +86,22 @@ pub fn prescan(args: Vec<String>) -> Result<(Vec<String>, Vec<(String, Vec<Strin
     if let Some(prog) = it.next() {
         out.push(prog);
     }
+    // `sablier help [SUBCOMMAND]` as `--help` (clap's own help subcommand is off: it would list itself as one).
+    if it.peek().is_some_and(|a| a == "help") {
+        it.next();
+        out.extend(it.next());
+        out.push("--help".into());
+        return Ok((out, vars));
+    }
     while let Some(a) = it.next() {
         match a.as_str() {
             "-var" | "-v" | "--var" if out.len() == 1 || !out.iter().any(|s| s == "check" || s == "compare") => {
                 let name = it.next().ok_or("-var needs a name and at least one value")?;
+                // `Variable::set` checks the name first: `-var a=7,8 -log none` would make a variable named
+                // `a=7,8` and swallow `-log none` as its values.
+                if name.is_empty() || !name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') {
+                    return Err(format!("Variable name '{name}' must have only alphanumeric characters or underscores (from -var {name})"));
+                }
                 let first = it.next().ok_or(format!("-var {} needs at least one value", name))?;
                 let mut values = vec![first];
                 while let Some(n) = it.peek() {
@@ -102,6 +121,20 @@ pub fn prescan(args: Vec<String>) -> Result<(Vec<String>, Vec<(String, Vec<Strin
         }
     }
     Ok((out, vars))
+}
+
+/// Most threads `--threads` accepts: far beyond any machine this runs on, low enough that a typo (100000) is an
+/// error instead of a pool whose start takes minutes and whose workers never get a core.
+pub const MAX_THREADS: usize = 1024;
+
+pub fn check_threads(n: usize) -> Result<(), String> {
+    if n == 0 {
+        return Err("--threads 0: at least one thread (the one that runs the deck)".into());
+    }
+    if n > MAX_THREADS {
+        return Err(format!("--threads {n}: at most {MAX_THREADS}"));
+    }
+    Ok(())
 }
 
 pub fn parse_overrides(v: &[String]) -> Result<Vec<(String, String)>, String> {

@@ -69,6 +69,20 @@ fn run(args: cli::RunArgs) -> ExitCode {
     // One thread unless asked: on the 2-vCPU machine we measure on, two threads gain 0-15 % in a tap and nothing
     // over a whole cycle (reference/bench.md); the bits are the same for any count.
     let n = args.threads.unwrap_or(1);
+    if let Err(e) = cli::check_threads(n) {
+        eprintln!("error: {e}");
+        return ExitCode::from(1);
+    }
+    if let Some(deck) = &args.input {
+        match sablier::interpreter::override_names::check(deck, &overrides) {
+            Ok(None) => {}
+            Ok(Some(w)) => eprintln!("warning: {w}"),
+            Err(e) => {
+                eprintln!("error: {e}");
+                return ExitCode::from(1);
+            }
+        }
+    }
     {
         if let Err(e) = rayon::ThreadPoolBuilder::new().num_threads(n.max(1)).build_global() {
             eprintln!("error: --threads {}: {}", n, e);
@@ -118,8 +132,8 @@ fn run(args: cli::RunArgs) -> ExitCode {
         Some(p) => p.clone(),
         None => {
             // LAMMPS reads stdin when -in is absent; `jump SELF` then cannot rewind, as in LAMMPS.
-            let mut text = String::new();
-            if std::io::Read::read_to_string(&mut std::io::stdin(), &mut text).is_err() {
+            let mut text = Vec::new();
+            if std::io::Read::read_to_end(&mut std::io::stdin(), &mut text).is_err() {
                 eprintln!("error: cannot read the deck from standard input");
                 return ExitCode::from(1);
             }

@@ -180,6 +180,11 @@ impl Domain {
                 continue;
             }
             let (lo, hi, period) = (self.lo[k], self.hi[k], self.hi[k] - self.lo[k]);
+            // One period at a time, as LAMMPS; callers keep coordinates within a few periods (a non-finite one
+            // would never come back, so it is left alone).
+            if !x[k].is_finite() {
+                continue;
+            }
             while x[k] < lo {
                 x[k] += period;
                 image[k] -= 1;
@@ -200,6 +205,18 @@ impl Domain {
             }
             let p = self.hi[k] - self.lo[k];
             let half = 0.5 * p;
+            // LAMMPS steps one period at a time, and so do we (the same bits) while that is a few steps; a move
+            // of 1e20 box lengths in one step (`fix move linear` with an absurd velocity) would loop for ages, or
+            // forever once x - p == x, as `lmp` does. Beyond `FAR` periods one multiple of the period is taken
+            // off at once; a non-finite coordinate is left as it is (the run then loses the atom).
+            const FAR: f64 = 64.0;
+            if !x[k].is_finite() {
+                continue;
+            }
+            let periods = ((x[k] - near[k]) / p).round();
+            if periods.abs() > FAR {
+                x[k] -= periods * p;
+            }
             while x[k] - near[k] > half {
                 x[k] -= p;
             }

@@ -9,6 +9,7 @@ pub mod commands;
 pub mod contacts;
 pub mod env;
 pub mod error;
+pub mod override_names;
 pub mod plan;
 pub mod restart;
 pub mod run;
@@ -248,7 +249,8 @@ impl Interpreter {
     }
 
     fn open_file(&mut self, path: &Path) -> Result<(), DeckError> {
-        let text = std::fs::read_to_string(path).map_err(|e| DeckError::new(ErrorKind::CannotOpenScript(path.display().to_string(), error::io_reason(&e))))?;
+        let bytes = std::fs::read(path).map_err(|e| DeckError::new(ErrorKind::CannotOpenScript(path.display().to_string(), error::io_reason(&e))))?;
+        let text = reader::decode_deck(&bytes);
         let physical: Vec<String> = text.split('\n').map(|s| s.to_string()).collect();
         let lines = reader::split_logical_lines(&text);
         self.files.push(InputFile { path: path.to_path_buf(), lines, physical, pos: 0 });

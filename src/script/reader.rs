@@ -78,6 +78,27 @@ struct Physical<'a> {
 ///   LAMMPS's quirk, reproduced);
 /// * white-space trimming looks back over the whole buffer, not just the last physical line;
 /// * at end of file the buffer is taken as is (a dangling `&` stays in the text).
+/// A deck file's bytes as text. LAMMPS reads bytes and never asks for UTF-8 (`Input::file`; its
+/// `utils::utf8_subst` then turns a few known characters into ASCII and drops other lead bytes after the comment
+/// is cut off), so a deck written in Latin-1 (`#Densité` in a French comment) runs there. Here: a UTF-8
+/// byte-order mark at the top is dropped (LAMMPS makes it a blank), lines that are valid UTF-8 are kept as they
+/// are, and a line that is not is read as Latin-1, one character per byte, so its words and columns stay where
+/// they were and a `print` of it shows the accented letters (in UTF-8, where `lmp` writes its own mangled bytes).
+pub fn decode_deck(bytes: &[u8]) -> String {
+    let bytes = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes);
+    if let Ok(s) = std::str::from_utf8(bytes) {
+        return s.to_string();
+    }
+    let mut out = String::with_capacity(bytes.len() + bytes.len() / 8);
+    for line in bytes.split_inclusive(|&b| b == b'\n') {
+        match std::str::from_utf8(line) {
+            Ok(s) => out.push_str(s),
+            Err(_) => out.extend(line.iter().map(|&b| char::from(b))),
+        }
+    }
+    out
+}
+
 pub fn split_logical_lines(text: &str) -> Vec<LogicalLine> {
     let mut physical = Vec::new();
     let mut start = 0;

@@ -266,6 +266,17 @@ pub fn displace_atoms(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
             if sys.domain.periodic(d) {
                 let (lo, hi) = (sys.domain.lo[d], sys.domain.hi[d]);
                 let p = hi - lo;
+                // As read_data: one period at a time is LAMMPS's way and its bits, but a displacement of 1e20 box
+                // lengths would loop for ages (forever once x + p == x; `lmp` hangs there).
+                let x0 = sys.atoms.x[k][d];
+                if !(((x0 - lo) / p).abs() <= 1.0e6) {
+                    return Err(DeckError::illegal("Atom coordinate is too far outside the periodic box").at_word(3 + d).with_help(format!(
+                        "atom {} would be at {} = {:e} box lengths from the box along a periodic axis (at most 10^6)",
+                        sys.atoms.tag[k],
+                        ["x", "y", "z"][d],
+                        (x0 - lo) / p
+                    )));
+                }
                 let x = &mut sys.atoms.x[k][d];
                 while *x < lo {
                     *x += p;
