@@ -30,6 +30,27 @@ fn main() -> ExitCode {
         }
     };
     cli.run.vars = vars;
+    // Formulas are parsed and evaluated recursively, as LAMMPS does (`Variable::evaluate`), and `lmp` evaluates
+    // a thousand nested parentheses on its 8 MB stack; our frames are larger, so the deck runs on a thread with
+    // room for `script::formula::DEEP` levels (address space only: the pages are touched as used).
+    let worker = std::thread::Builder::new().name("sablier".into()).stack_size(STACK_BYTES).spawn(move || {
+        sablier::script::formula::allow_deep_nesting();
+        dispatch(cli)
+    });
+    match worker.map(|h| h.join()) {
+        Ok(Ok(code)) => code,
+        Ok(Err(_)) => ExitCode::from(101),
+        Err(e) => {
+            eprintln!("error: cannot start the interpreter thread: {e}");
+            ExitCode::from(1)
+        }
+    }
+}
+
+/// The interpreter thread's stack (see `main`).
+const STACK_BYTES: usize = 512 << 20;
+
+fn dispatch(cli: Cli) -> ExitCode {
     match cli.command {
         Some(Command::Check(c)) => check(c),
         Some(Command::Analyze(a)) => analysis_result(sablier::analysis::cli::run_analyze(&a)),

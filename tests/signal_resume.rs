@@ -56,7 +56,7 @@ fn sigint_restart_resumes_to_the_uninterrupted_result() {
         let name = format!("dump.{}.txt", s);
         assert!(std::fs::read(dir.join("cut").join(&name)).unwrap() == std::fs::read(dir.join("full").join(&name)).unwrap(), "{} differs", name);
     }
-    let partial = std::fs::read_dir(dir.join("cut")).unwrap().flatten().filter(|e| e.file_name().to_string_lossy().ends_with(".partial")).count();
+    let partial = std::fs::read_dir(dir.join("cut")).unwrap().flatten().filter(|e| e.file_name().to_string_lossy().contains(".partial")).count();
     assert_eq!(partial, 0);
     // Resume: the deck's phase 2 reads the latest interrupted.*.restart and finishes the tap of cycle 1
     // with `run 150000 upto start 0 stop 150000`, then relaxes.

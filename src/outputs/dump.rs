@@ -246,9 +246,11 @@ impl DumpCustom {
         let wr = |e: std::io::Error, name: &str| DumpError::Write(name.to_string(), e.to_string());
         if self.per_step() {
             let name = self.file_for(step);
-            let tmp = format!("{}.partial", name);
-            std::fs::write(&tmp, buf.as_bytes()).map_err(|e| DumpError::Open(name.clone(), crate::interpreter::error::io_reason(&e)))?;
-            std::fs::rename(&tmp, &name).map_err(|e| wr(e, &name))?;
+            match crate::formats::write_replacing(std::path::Path::new(&name), buf.as_bytes(), false) {
+                Ok(()) => {}
+                Err(crate::formats::ReplaceError::Create(e)) => return Err(DumpError::Open(name.clone(), crate::interpreter::error::io_reason(&e))),
+                Err(crate::formats::ReplaceError::Write(e)) => return Err(wr(e, &name)),
+            }
         } else {
             self.init()?;
             let name = self.file.clone();

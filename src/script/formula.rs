@@ -322,8 +322,21 @@ pub fn parse(s: &str) -> Result<Expr, FormulaError> {
     parse_range(s, 0, s.len(), 0)
 }
 
-/// Nesting deeper than this is refused, so hostile input cannot overflow the stack.
-const MAX_DEPTH: usize = 200;
+/// Nesting deeper than this is refused, so hostile input cannot overflow the stack. 200 levels fit any thread's
+/// stack (a test thread has 2 MB); the binary runs decks on a thread with a stack sized for `DEEP` levels and
+/// raises the limit there (`lmp` evaluates 1000 levels, and crashes somewhere past 10^4).
+static MAX_DEPTH_NOW: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(200);
+/// The limit for a thread with a large stack (`allow_deep_nesting`).
+pub const DEEP: usize = 5000;
+
+/// Raises the nesting limit to `DEEP`: for a process whose formulas are all parsed on a thread with room for it.
+pub fn allow_deep_nesting() {
+    MAX_DEPTH_NOW.store(DEEP, std::sync::atomic::Ordering::Relaxed);
+}
+
+fn max_depth() -> usize {
+    MAX_DEPTH_NOW.load(std::sync::atomic::Ordering::Relaxed)
+}
 
 /// C `isspace` (the "C" locale).
 fn is_c_space(b: u8) -> bool {
@@ -333,7 +346,7 @@ fn is_c_space(b: u8) -> bool {
 /// Parses `s[start..end]` as a whole formula (LAMMPS evaluates parenthesised text and each
 /// function argument as a separate string, so each must be complete on its own).
 fn parse_range(s: &str, start: usize, end: usize, depth: usize) -> Result<Expr, FormulaError> {
-    if depth > MAX_DEPTH {
+    if depth > max_depth() {
         return Err(FormulaError::new("Formula nested too deeply", start));
     }
     let mut p = Parser_ { s, pos: start, end, depth };
@@ -500,7 +513,7 @@ impl<'a> Parser_<'a> {
 
     fn nest(&mut self) -> Result<(), FormulaError> {
         self.depth += 1;
-        if self.depth > MAX_DEPTH {
+        if self.depth > max_depth() {
             return Err(FormulaError::new("Formula nested too deeply", self.pos));
         }
         Ok(())
