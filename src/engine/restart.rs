@@ -240,6 +240,14 @@ pub fn decode_system(d: &mut Decoder) -> Result<(System, RunState), RestartError
     let dt = d.f64()?;
     let atime = d.f64()?;
     let atimestep = d.i64()?;
+    // A checksum proves the bytes are the ones written, not that a writer (or an editor of the file) wrote sense:
+    // LAMMPS's steps are never negative (`Update::reset_timestep`: "Timestep must be >= 0").
+    if step < 0 || !(0..=step).contains(&atimestep) {
+        return Err(d.corrupt(format!("step {step} (time last set at step {atimestep}): a step is never negative")));
+    }
+    if !(dt.is_finite() && dt > 0.0 && atime.is_finite()) {
+        return Err(d.corrupt(format!("timestep {dt}, time {atime}")));
+    }
     d.tag(b"BOX ")?;
     let mut boundary = [[Side::Periodic; 2]; 3];
     for b in &mut boundary {
@@ -269,8 +277,16 @@ pub fn decode_system(d: &mut Decoder) -> Result<(System, RunState), RestartError
         return Err(d.corrupt(format!("{} atom types", ntypes)));
     }
     let mut atoms = Atoms::default();
+    let mut seen = std::collections::HashSet::with_capacity(n.min(1 << 20));
     for _ in 0..n {
         let tag = d.i64()?;
+        // The data file's rule (`AtomVec::data_atom`): ids 1..2^31-1, each once.
+        if tag <= 0 || tag > i32::MAX as i64 {
+            return Err(d.corrupt(format!("atom id {tag} is not in 1..{}", i32::MAX)));
+        }
+        if !seen.insert(tag) {
+            return Err(d.corrupt(format!("atom id {tag} appears twice")));
+        }
         let kind = d.u64()? as usize;
         if kind == 0 || kind > ntypes {
             return Err(d.corrupt(format!("atom {} has type {} of {}", tag, kind, ntypes)));
@@ -533,5 +549,40 @@ impl System {
         }
         self.layout_changed();
         Ok(mixed)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn system(tags: &[i64], step: i64) -> System {
+        let mut atoms = Atoms::default();
+        for (k, &t) in tags.iter().enumerate() {
+            atoms.push(t, 1, Vec3::new(0.5 + k as f64, 0.5, 0.5), 0.25, 1.0, [0; 3]);
+        }
+        let domain = Domain::new([[Side::Periodic; 2]; 3], Vec3::zeros(), Vec3::new(4.0, 4.0, 4.0));
+        let mut sys = System::new(Units::SI, atoms, domain, 1);
+        sys.step = step;
+        sys.atimestep = step.max(0);
+        sys.dt = 1e-4;
+        sys
+    }
+
+    fn decoded(sys: &System) -> Result<(), RestartError> {
+        let mut e = Encoder::default();
+        encode_system(sys, &mut e);
+        decode_system(&mut Decoder::new("r", &e.buf)).map(|_| ())
+    }
+
+    /// What a valid checksum does not prove: ids twice, ids beyond LAMMPS's range, a negative step.
+    #[test]
+    fn a_well_framed_payload_of_nonsense_is_refused() {
+        decoded(&system(&[1, 2, 3], 500)).unwrap();
+        let msg = |r: Result<(), RestartError>| r.unwrap_err().to_string();
+        assert!(msg(decoded(&system(&[1, 2, 2], 500))).contains("atom id 2 appears twice"));
+        assert!(msg(decoded(&system(&[1, 1 << 62], 500))).contains("atom id 4611686018427387904 is not in 1..2147483647"));
+        assert!(msg(decoded(&system(&[0, 1], 500))).contains("atom id 0 is not in"));
+        assert!(msg(decoded(&system(&[1, 2], i64::MIN))).contains("a step is never negative"));
     }
 }
