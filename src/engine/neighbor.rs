@@ -474,7 +474,9 @@ impl Neighbor {
 
     fn find_pairs(&self, atoms: &Atoms, domain: &Domain, rows: &mut [Vec<(u32, u8)>]) {
         let skin = self.settings.skin;
-        let binsize = self.cutneighmax.max(1e-300);
+        // LAMMPS's cutoff is 0 with no pair cutoff (no atoms yet); our own bins then keep the skin's size, as
+        // they did when the cutoff was always pair cutoff + skin.
+        let binsize = if self.cutneighmax > 0.0 { self.cutneighmax } else { skin.max(1e-300) };
         let prd = domain.prd();
         let mut nb = [1usize; 3];
         for k in 0..3 {

@@ -149,7 +149,7 @@ impl System {
 
     /// LAMMPS's neighbor cutoff (`Neighbor::init`) for the current atoms, which decides its communication cutoff
     /// and sorting: the largest pair cutoff plus the skin, the skin added only to a positive cutoff, and 0 without
-    /// a pair style. (sablier's own list bins by `pair_cutoff + skin` in every case.)
+    /// a pair style (what `neighbor.cutneighmax` holds once a run is set up with a pair style).
     pub fn lammps_cutneighmax(&self) -> f64 {
         match self.pair {
             Some(_) => {
@@ -178,7 +178,11 @@ impl System {
                 }
             }
         }
-        self.neighbor.cutneighmax = self.pair_cutoff() + self.neighbor.settings.skin;
+        // `Neighbor::init` adds the skin only to a positive pair cutoff: with no atoms (or only point particles)
+        // the cutoff stays 0 and the bins fall back to the box length; skin alone, 0.001 in `units si`, asked
+        // for 10^4 bins per metre and refused a 10 m empty box with "Too many neighbor bins".
+        let cut = self.pair_cutoff();
+        self.neighbor.cutneighmax = if cut > 0.0 { cut + self.neighbor.settings.skin } else { 0.0 };
         self.neighbor.pair_active = self.pair.is_some();
         let sort = self.sort.every > 0;
         // The setup is not timed (LAMMPS starts its timer after it).
