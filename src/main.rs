@@ -190,6 +190,12 @@ fn run(args: cli::RunArgs) -> ExitCode {
         it.console.message(&format!("Total wall time: {}:{:02}:{:02}\n", secs / 3600, (secs / 60) % 60, secs % 60));
     }
     it.flush_outputs();
+    it.console.flush();
+    // A log cut short by a full disk: LAMMPS says nothing and exits 0; the run's record is incomplete, so say so.
+    if let Some(why) = it.console.log_failure() {
+        eprintln!("error: {why}");
+        return ExitCode::from(1);
+    }
     code
 }
 

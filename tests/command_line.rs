@@ -70,3 +70,18 @@ fn help_is_a_subcommand_and_lists_the_lammps_options() {
     let o = run(t.path(), &["help", "analyze"]);
     assert!(o.status.success() && String::from_utf8_lossy(&o.stdout).contains("Usage: sablier analyze"), "{}", common::text(&o));
 }
+
+/// A log that stops being written (a full disk, here /dev/full): lmp exits 0 with its log cut short and no word;
+/// sablier runs the deck to its end, then says so and exits 1.
+#[test]
+fn a_log_on_a_full_disk_is_reported_at_the_end() {
+    if !Path::new("/dev/full").exists() {
+        return;
+    }
+    let t = tempfile::tempdir().unwrap();
+    std::fs::write(t.path().join("d.in"), DECK).unwrap();
+    let o = run(t.path(), &["-in", "d.in", "-log", "/dev/full"]);
+    assert_eq!(o.status.code(), Some(1), "{}", common::text(&o));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("nCyc = 3"), "the deck did not run:\n{}", common::text(&o));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("error: cannot write the log file /dev/full: No space left on device; it is cut short"), "{}", common::text(&o));
+}
