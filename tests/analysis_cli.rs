@@ -230,7 +230,8 @@ fn kinetic_energy_of_fix_print_files() {
     for (k, f) in files.iter().enumerate() {
         let name = if files.len() == 1 { "kinetic.csv".to_string() } else { format!("kinetic_{k}.csv") };
         let c = read_csv(&d.join("an").join(name));
-        assert_eq!(c.0, ["time", "ke", "cycle", "segment"]);
+        assert_eq!(c.0, ["time", "ke", "cycle", "segment", "run"]);
+        assert!(col(&c, "run").iter().all(|r| *r == 0.0), "{f}: one run");
         let t = col(&c, "time");
         assert_eq!(t, vec![0.0, 0.01, 0.02, 0.03, 0.04, 0.05], "{f}: the repeated boundary row is dropped once");
         for (i, (ke, cyc)) in col(&c, "ke").iter().zip(col(&c, "cycle")).enumerate() {
@@ -320,4 +321,22 @@ fn radial_profile_in_a_cylinder_holds_the_window_volume() {
         assert!((total - want).abs() < 1e-10 * want, "radical {radical}: {total} vs {want}");
         assert!(col(&v, "faces").iter().all(|f| *f >= 4.0));
     }
+}
+
+/// A `fix print ... append` file that two runs of a deck wrote to (issue 24): the times start again at line 5, so
+/// the file holds two runs; analyze says where, numbers them in `run` and draws each apart (it drew one line
+/// going back to cycle 0).
+#[test]
+fn appended_runs_of_a_print_file_are_told_apart() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    std::fs::write(d.join("kine.txt"), "# Fix print output for fix result\n0 1\n0.1 0.5\n# Fix print output for fix result\n0 1\n0.1 0.25\n0.2 0.125\n").unwrap();
+    let f = fixture("sc_two_snapshots.dump");
+    let out = run(&["analyze", f.to_str().unwrap(), "--out", "an", "--ke", "kine.txt", "--plot"], d);
+    assert!(out.status.success(), "{}", text_of(&out));
+    let err = text(&out.stderr);
+    assert!(err.contains("warning: kine.txt:5: the time goes back from 0.1 to 0: this file holds 2 runs appended one after another"), "{err}");
+    let c = read_csv(&d.join("an/kinetic.csv"));
+    assert_eq!(col(&c, "run"), vec![0.0, 0.0, 1.0, 1.0, 1.0]);
+    assert!(d.join("an/ke.png").is_file());
 }

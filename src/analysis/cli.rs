@@ -233,15 +233,34 @@ pub fn run_analyze(args: &AnalyzeArgs) -> Result<(), AnalysisError> {
         let mut t = PrintTable::read(f)?;
         t.dedup_run_boundaries();
         let (time, ke) = (t.column(0), t.column(args.ke_column));
-        let mut s = String::from("time,ke,cycle,segment\n");
+        // `fix print ... append` keeps adding to one file: a deck run twice (or resumed from an early restart)
+        // starts its times again, and drawn as one series the curve went back to cycle 0. Each place where the
+        // time goes back starts a new run; they are numbered in the CSV and drawn apart.
+        let mut run = vec![0usize; time.len()];
+        for i in 1..time.len() {
+            run[i] = run[i - 1] + (time[i] < time[i - 1]) as usize;
+        }
+        let runs = run.last().map_or(0, |r| r + 1);
+        if runs > 1 {
+            let i = (1..time.len()).find(|&i| run[i] > 0).unwrap_or(0);
+            eprintln!(
+                "warning: {}:{}: the time goes back from {} to {}: this file holds {runs} runs appended one after another (fix print ... append); column `run` numbers them and each is drawn as its own line",
+                f.display(), t.lines[i], time[i - 1], time[i]
+            );
+        }
+        let mut s = String::from("time,ke,cycle,segment,run\n");
         let cyc: Vec<f64> = time.iter().map(|x| args.cycle_time.map_or(f64::NAN, |c| x / c)).collect();
         for i in 0..time.len() {
-            let _ = writeln!(s, "{},{},{},{}", time[i], ke[i], cyc[i], t.segment[i]);
+            let _ = writeln!(s, "{},{},{},{},{}", time[i], ke[i], cyc[i], t.segment[i], run[i]);
         }
         let name = if args.ke.len() == 1 { "kinetic.csv".to_string() } else { format!("kinetic_{k}.csv") };
         write_file(&args.out.join(name), &s)?;
         let x = if args.cycle_time.is_some() { cyc } else { time };
-        ke_series.push(Series { label: file_label(f), x, y: ke });
+        for r in 0..runs {
+            let pick = |v: &[f64]| v.iter().zip(&run).filter(|(_, &q)| q == r).map(|(a, _)| *a).collect::<Vec<f64>>();
+            let label = if runs > 1 { format!("{} (run {})", file_label(f), r + 1) } else { file_label(f) };
+            ke_series.push(Series { label, x: pick(&x), y: pick(&ke) });
+        }
     }
     let first = &sums[0];
     let last = &sums[sums.len() - 1];
