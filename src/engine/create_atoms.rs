@@ -115,6 +115,8 @@ pub enum RandomSitesError {
     NoOverlap,
     #[error("create_atoms random found no point inside region {0} after {1} tries")]
     RegionMissed(String, u64),
+    #[error(transparent)]
+    Alloc(#[from] crate::engine::alloc::AllocError),
 }
 
 /// `create_atoms random N seed region`: uniform points in the box ∩ region extent, retried until inside
@@ -147,7 +149,7 @@ pub fn random_sites(
         return Err(RandomSitesError::NoOverlap);
     }
     let (sublo, subhi) = sub_box(domain, false);
-    let mut out = Vec::with_capacity(n);
+    let mut out = crate::engine::alloc::reserved(n as u128, "create_atoms:sites")?;
     let mut grid = overlap.map(|(d, _, existing)| {
         let mut g = SpacingGrid::new(domain, d);
         for x in existing {

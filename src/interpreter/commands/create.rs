@@ -179,8 +179,9 @@ pub fn create_atoms(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
             a.require(6)?;
             let n = a.int(3)?;
             let seed = a.int(4)?;
-            if n < 0 || seed <= 0 || seed > i32::MAX as i64 {
-                return Err(a.illegal(if n < 0 { 3 } else { 4 }).with_help("create_atoms random needs N >= 0 and a seed in 1..2147483647"));
+            // N is an int in LAMMPS (`utils::inumeric`): 10^12 is its "Illegal create_atoms command".
+            if n < 0 || n > i32::MAX as i64 || seed <= 0 || seed > i32::MAX as i64 {
+                return Err(a.illegal(if n < 0 || n > i32::MAX as i64 { 3 } else { 4 }).with_help("create_atoms random needs N in 0..2147483647 and a seed in 1..2147483647"));
             }
             let region = if a.word(5) == "NULL" { None } else { Some(find_region(it, a, 5, "Create_atoms region ID does not exist")?) };
             (Style::Random { n: n as usize, seed: seed as i32, region }, 6)
@@ -287,7 +288,11 @@ pub fn create_atoms(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
             let d = overlap.map(|d| if scale_lattice { d * it.lattice.spacing[0] } else { d });
             let existing = &it.sys.as_ref().ok_or_else(|| a.illegal(0))?.atoms.x;
             let (pts, skipped) = place::random_sites(*n, *seed, r, &domain, 1_000_000, d.map(|d| (d, maxtry, existing.as_slice())))
-                .map_err(|e| DeckError::illegal(e.to_string()).at_word(5))?;
+                .map_err(|e| match e {
+                    // The count asked for, not the region, is what cannot be had.
+                    place::RandomSitesError::Alloc(_) => DeckError::runtime(e.to_string()).at_word(3),
+                    _ => DeckError::illegal(e.to_string()).at_word(5),
+                })?;
             if skipped > 0 {
                 it.warn_at(overlap_at, format!("Only inserted {} particles out of {} (overlap {} after {} tries each)", n - skipped, n, cfmt::g(d.unwrap_or(0.0), 6), maxtry));
             }
