@@ -59,7 +59,8 @@ pub fn g(x: f64) -> String {
 /// profile, `why` how the width came about).
 pub fn bins(span: f64, width: f64, what: &str, why: &str, file: &Path) -> Result<usize, AnalysisError> {
     let n = (span / width).ceil().max(1.0);
-    if !(width > 0.0 && width.is_finite()) || !(n <= MAX_BINS) {
+    // Negated so that a NaN width or count is refused too.
+    if !(width > 0.0 && width.is_finite() && n <= MAX_BINS) {
         return Err(AnalysisError::Input {
             file: file.to_path_buf(),
             message: format!("{what} would need {n:e} bins of width {width:e} over {span:e} ({why}); at most {MAX_BINS:e}"),

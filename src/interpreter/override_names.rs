@@ -18,11 +18,7 @@ pub fn variables_in(text: &str) -> (Vec<String>, bool) {
         let mut w = body.split_whitespace();
         match (w.next(), w.next()) {
             (Some("variable"), Some(name)) if name.contains('$') => complete = false,
-            (Some("variable"), Some(name)) => {
-                if !names.iter().any(|n| n == name) {
-                    names.push(name.to_string());
-                }
-            }
+            (Some("variable"), Some(name)) if !names.iter().any(|n| n == name) => names.push(name.to_string()),
             (Some("include"), _) => complete = false,
             _ => {}
         }
