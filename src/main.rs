@@ -30,6 +30,27 @@ fn main() -> ExitCode {
         }
     };
     cli.run.vars = vars;
+    // Formulas are parsed and evaluated recursively, as LAMMPS does (`Variable::evaluate`), and `lmp` evaluates
+    // a thousand nested parentheses on its 8 MB stack; our frames are larger, so the deck runs on a thread with
+    // room for `script::formula::DEEP` levels (address space only: the pages are touched as used).
+    let worker = std::thread::Builder::new().name("sablier".into()).stack_size(STACK_BYTES).spawn(move || {
+        sablier::script::formula::allow_deep_nesting();
+        dispatch(cli)
+    });
+    match worker.map(|h| h.join()) {
+        Ok(Ok(code)) => code,
+        Ok(Err(_)) => ExitCode::from(101),
+        Err(e) => {
+            eprintln!("error: cannot start the interpreter thread: {e}");
+            ExitCode::from(1)
+        }
+    }
+}
+
+/// The interpreter thread's stack (see `main`).
+const STACK_BYTES: usize = 512 << 20;
+
+fn dispatch(cli: Cli) -> ExitCode {
     match cli.command {
         Some(Command::Check(c)) => check(c),
         Some(Command::Analyze(a)) => analysis_result(sablier::analysis::cli::run_analyze(&a)),
@@ -71,9 +92,22 @@ fn run(args: cli::RunArgs) -> ExitCode {
         }
     };
     // One thread unless asked: on the 2-vCPU machine we measure on, two threads gain 0-15 % in a tap and nothing
-    // over a whole cycle (reference/bench.md) while a spinning worker holds the second vCPU; the bits are the same
-    // for any count.
+    // over a whole cycle (reference/bench.md); the bits are the same for any count.
     let n = args.threads.unwrap_or(1);
+    if let Err(e) = cli::check_threads(n) {
+        eprintln!("error: {e}");
+        return ExitCode::from(1);
+    }
+    if let Some(deck) = &args.input {
+        match sablier::interpreter::override_names::check(deck, &overrides) {
+            Ok(None) => {}
+            Ok(Some(w)) => eprintln!("warning: {w}"),
+            Err(e) => {
+                eprintln!("error: {e}");
+                return ExitCode::from(1);
+            }
+        }
+    }
     {
         if let Err(e) = rayon::ThreadPoolBuilder::new().num_threads(n.max(1)).build_global() {
             eprintln!("error: --threads {}: {}", n, e);
@@ -123,8 +157,8 @@ fn run(args: cli::RunArgs) -> ExitCode {
         Some(p) => p.clone(),
         None => {
             // LAMMPS reads stdin when -in is absent; `jump SELF` then cannot rewind, as in LAMMPS.
-            let mut text = String::new();
-            if std::io::Read::read_to_string(&mut std::io::stdin(), &mut text).is_err() {
+            let mut text = Vec::new();
+            if std::io::Read::read_to_end(&mut std::io::stdin(), &mut text).is_err() {
                 eprintln!("error: cannot read the deck from standard input");
                 return ExitCode::from(1);
             }
@@ -160,6 +194,12 @@ fn run(args: cli::RunArgs) -> ExitCode {
         it.console.message(&format!("Total wall time: {}:{:02}:{:02}\n", secs / 3600, (secs / 60) % 60, secs % 60));
     }
     it.flush_outputs();
+    it.console.flush();
+    // A log cut short by a full disk: LAMMPS says nothing and exits 0; the run's record is incomplete, so say so.
+    if let Some(why) = it.console.log_failure() {
+        eprintln!("error: {why}");
+        return ExitCode::from(1);
+    }
     code
 }
 

@@ -271,9 +271,24 @@ pub enum PairInitError {
 }
 
 impl PairGranular {
-    pub fn new(ntypes: usize) -> PairGranular {
-        let n = (ntypes + 1) * (ntypes + 1);
-        PairGranular { ntypes, coeff: vec![None; n], explicit: vec![false; n], use_history: false, layout: HistoryLayout::default(), full: false, dense: vec![ZERO_COEFF; n], uniform: None, classic: None, lanes: false, sweep_lanes: false }
+    /// The table for `ntypes` types; a type count from the input whose (n+1)^2 table cannot be had is LAMMPS's
+    /// "Failed to allocate" (it fails on `pair:setflag`, the first of its per-pair arrays).
+    pub fn new(ntypes: usize) -> Result<PairGranular, crate::engine::alloc::AllocError> {
+        use crate::engine::alloc::filled;
+        let n = (ntypes as u128 + 1) * (ntypes as u128 + 1);
+        Ok(PairGranular {
+            ntypes,
+            coeff: filled(n, None, "pair:coeff")?,
+            explicit: filled(n, false, "pair:setflag")?,
+            use_history: false,
+            layout: HistoryLayout::default(),
+            full: false,
+            dense: filled(n, ZERO_COEFF, "pair:coeff")?,
+            uniform: None,
+            classic: None,
+            lanes: false,
+            sweep_lanes: false,
+        })
     }
 
     fn at(&self, i: usize, j: usize) -> usize {
@@ -533,7 +548,8 @@ impl PairGranular {
     /// the tests had made the law ~18 % slower per contact than in the serial pass.
     fn compute_parallel<const VIR: bool, const NEWTON: bool>(&self, atoms: &mut Atoms, list: &mut PairList, scratch: &mut PairScratch, dt: f64, history_update: bool) -> Virial {
         let pool = crate::engine::pool::pool();
-        let nt = pool.threads();
+        // One share per thread of the pool: what `run_pinned` runs (this pass is chosen when `threads()` said so).
+        let nt = pool.size();
         scratch.split.make(list, nt);
         if scratch.shares.len() != nt {
             scratch.shares = (0..nt).map(|_| std::sync::Mutex::new(Share::default())).collect();

@@ -69,7 +69,7 @@ pub fn pair_style(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     it.pair_style = Some(a.word(1).to_string());
     it.pair_substyle = (first == 3).then(|| style.clone());
     if let Some(s) = &mut it.sys {
-        let mut p = PairGranular::new(s.ntypes);
+        let mut p = PairGranular::new(s.ntypes).map_err(|e| DeckError::runtime(e.to_string()).at_word(0))?;
         p.classic = classic;
         s.pair = Some(p);
     }
@@ -132,7 +132,7 @@ pub fn pair_coeff(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     let loc = it.word_location(0).map(|l| format!("{}:{}", l.file.display(), l.line)).unwrap_or_default();
     let sys = it.sys.as_mut().ok_or_else(|| a.illegal(0))?;
     if sys.pair.is_none() {
-        sys.pair = Some(PairGranular::new(ntypes));
+        sys.pair = Some(PairGranular::new(ntypes).map_err(|e| DeckError::runtime(e.to_string()).at_word(0))?);
     }
     let pair = sys.pair.as_mut().ok_or_else(|| a.illegal(0))?;
     let mut count = 0;
