@@ -114,3 +114,28 @@ rows! {
     hybrid_granular: "style:hybrid granular|granular hertz/material 20000 0.5 0.3 tangential mindlin NULL 0.5 0.4";
 }
 
+
+/// `pair_style` given again between runs: the same style keeps the contact history (LAMMPS re-reads its settings
+/// on the pair it has), another style in between drops it (a new pair, a new history fix). Two grains sliding in
+/// contact over the change, dumps byte-identical to lmp's in both cases.
+#[test]
+fn pair_style_again_keeps_history_another_style_drops_it() {
+    let deck = |between: &str| {
+        format!(
+            "units lj\natom_style sphere\natom_modify map array\nboundary f f f\ncomm_modify vel yes\n\
+             region box block -5 5 -5 5 -5 5\ncreate_box 1 box\ncreate_atoms 1 single 0 0 0\ncreate_atoms 1 single 0.95 0.1 0.05\n\
+             set group all diameter 1.0\nset group all density 1.0\nvelocity all set 0 0 0\nset atom 1 vy 0.5\n\
+             pair_style granular\npair_coeff * * hooke 4000 0.5 tangential linear_history 2000 0.5 0.4\n\
+             fix 1 all nve/sphere\ntimestep 0.001\n\
+             dump d all custom 1 dump.out id x y z vx vy vz omegax omegay omegaz fx fy fz\ndump_modify d format float %.17g sort id\n\
+             run 10\n{between}pair_style granular\npair_coeff * * hooke 4000 0.5 tangential linear_history 2000 0.5 0.4\nrun 10\n"
+        )
+    };
+    let mut lmp_dumps = Vec::new();
+    for between in ["", "pair_style gran/hooke 1000 NULL 1 NULL 0.1 1\n"] {
+        let Some((l, s)) = dumps(&deck(between), "auto") else { return };
+        assert!(l == s, "pair_style again (between: {between:?}): sablier's dump differs from lmp's at {}", first_difference(&l, &s));
+        lmp_dumps.push(l);
+    }
+    assert!(lmp_dumps[0] != lmp_dumps[1], "the history kept or dropped made no difference: the deck cannot tell them apart");
+}

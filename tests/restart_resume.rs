@@ -266,3 +266,65 @@ fn comm_cutoff_comes_back_with_read_restart() {
         assert!(String::from_utf8_lossy(&o.stdout).contains("WARNING: Communication cutoff adjusted to 1.25"), "{}", text(&o));
     }
 }
+
+/// A restart file of format version 2, written before the contact models were stored by name (the Hooke model's
+/// five coefficients by position): `tests/fixtures/restart_v2/old.restart`, written by `write.in` with commit
+/// 2346ed6, three grains in contact with their tangential history. Reading it and running on must give the dump
+/// that commit gave (`expected.dump`, byte for byte), so the old coefficients, models and history are all read.
+#[test]
+fn a_version_2_restart_is_read_and_resumes_as_before() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
+    let fx = root().join("tests/fixtures/restart_v2");
+    for f in ["read.in", "old.restart"] {
+        std::fs::copy(fx.join(f), dir.join(f)).unwrap();
+    }
+    let mut cmd = sablier();
+    cmd.current_dir(dir).args(["-in", "read.in", "-log", "none", "-echo", "none"]);
+    let o = cmd.output().unwrap();
+    assert!(o.status.success(), "{}", text(&o));
+    assert!(text(&o).contains("sablier restart format 2"), "{}", text(&o));
+    let got = std::fs::read(dir.join("dump.out")).unwrap();
+    let want = std::fs::read(fx.join("expected.dump")).unwrap();
+    assert!(got == want, "the resumed run differs from the one commit 2346ed6 gave");
+}
+
+/// The history beyond the tangential spring (mindlin_rescale's contact radius, the rolling displacement, the
+/// twist angle) survives write_restart / read_restart: a cluster run 150 + 150 steps in one deck, and split by a
+/// restart after the first 150, gives the same bytes at step 300. The same resume through another pair style
+/// and back (which, as in LAMMPS's `Force::create_pair`, starts from no contact history) must differ, or the test
+/// could not see a lost history.
+#[test]
+fn rolling_twisting_and_rescale_history_survive_a_restart() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
+    let model = "hertz/material 20000 0.5 0.3 tangential mindlin_rescale NULL 0.5 0.4 rolling sds 1000 0.5 0.1 twisting marshall";
+    let head = format!(
+        "units lj\natom_style sphere\natom_modify map array\nboundary p p p\ncomm_modify vel yes\nlattice sc 1.0\n\
+         region box block 0 3 0 3 0 3\ncreate_box 1 box\ncreate_atoms 1 box\nvariable d atom 0.92+0.16*random(0,1,4321)\n\
+         set group all diameter v_d\nset group all density 1.0\nvelocity all create 4.0 87287 loop geom\n\
+         pair_style granular\npair_coeff * * {model}\n"
+    );
+    let tail = "neighbor 0.3 bin\nneigh_modify delay 0 every 1 check yes\nfix 1 all nve/sphere\ntimestep 0.001\n";
+    let dump = "dump d all custom 150 DIR/dump.*.txt id x y z vx vy vz omegax omegay omegaz fx fy fz\ndump_modify d format float %.17g sort id\n";
+    let whole = format!("{head}{tail}run 150\n{}run 150\n", dump.replace("DIR", "whole"));
+    let first = format!("{head}{tail}run 150\nwrite_restart r.restart\n");
+    let second = format!("units lj\nread_restart r.restart\n{tail}{}run 150\n", dump.replace("DIR", "split"));
+    // The same resume through another pair style: its history starts from zero.
+    let fresh = format!("units lj\nread_restart r.restart\npair_style gran/hooke 1000 NULL 1 NULL 0.1 1\npair_style granular\npair_coeff * * {model}\n{tail}{}run 150\n", dump.replace("DIR", "fresh"));
+    for (name, deck) in [("whole.in", &whole), ("first.in", &first), ("second.in", &second), ("fresh.in", &fresh)] {
+        std::fs::write(dir.join(name), deck).unwrap();
+        for d in ["whole", "split", "fresh"] {
+            std::fs::create_dir_all(dir.join(d)).unwrap();
+        }
+        let mut cmd = sablier();
+        cmd.current_dir(dir).args(["-in", name, "-log", "none", "-echo", "none"]);
+        let o = cmd.output().unwrap();
+        assert!(o.status.success(), "{name}: {}", text(&o));
+    }
+    let a = std::fs::read(dir.join("whole/dump.300.txt")).unwrap();
+    let b = std::fs::read(dir.join("split/dump.300.txt")).unwrap();
+    let c = std::fs::read(dir.join("fresh/dump.300.txt")).unwrap();
+    assert!(a == b, "the run split by a restart differs from the whole run");
+    assert!(a != c, "zeroing the contact history at the restart changed nothing: the test could not see it");
+}

@@ -490,6 +490,17 @@ impl Neighbor {
 
     /// Takes the contact history by atom tags while the list still indexes the current storage order;
     /// call before the atoms are reordered (the next `build` uses it).
+    /// A new pair style starts with no contact history: LAMMPS deletes the old style's `FixNeighHistory` with it
+    /// and the next build finds no partner stored.
+    pub fn forget_history(&mut self) {
+        self.stash = Some(HashMap::default());
+        self.stash_directed = false;
+        let l = &mut self.list;
+        l.history.iter_mut().for_each(|h| *h = [0.0; 3]);
+        l.extra.iter_mut().for_each(|x| *x = [0.0; EXTRA_MAX]);
+        l.touch.iter_mut().for_each(|t| *t = false);
+    }
+
     pub fn stash_history(&mut self, atoms: &Atoms) {
         self.stash_history_of(&atoms.tag);
     }

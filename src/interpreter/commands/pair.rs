@@ -66,12 +66,18 @@ pub fn pair_style(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
             Some((kind, c))
         }
     };
+    let same_style = it.pair_style.as_deref() == Some(a.word(1));
     it.pair_style = Some(a.word(1).to_string());
     it.pair_substyle = (first == 3).then(|| style.clone());
     if let Some(s) = &mut it.sys {
         let mut p = PairGranular::new(s.ntypes).map_err(|e| DeckError::runtime(e.to_string()).at_word(0))?;
         p.classic = classic;
         s.pair = Some(p);
+        // LAMMPS keeps the pair (and its contact history) when the same style is given again, and makes a new
+        // one, with no history, for another style (`Force::create_pair`).
+        if !same_style {
+            s.neighbor.forget_history();
+        }
     }
     it.pair_classic = classic;
     Ok(())
