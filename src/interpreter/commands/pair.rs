@@ -15,7 +15,8 @@ pub const PAIR_STYLES: &[&str] = &["granular", "gran/hooke", "gran/hooke/history
 pub const NORMAL_MODELS: &[&str] = &["hooke", "hertz", "hertz/material", "dmt", "jkr"];
 pub const DAMPING_MODELS: &[&str] = &["mass_velocity", "tsuji", "velocity", "viscoelastic"];
 pub const TANGENTIAL_MODELS: &[&str] = &["linear_history", "linear_nohistory", "mindlin", "mindlin_rescale", "mindlin/force", "mindlin_rescale/force"];
-pub const ROLLING_TWISTING_MODELS: &[&str] = &["none", "sds (rolling, twisting)", "marshall (twisting)"];
+pub const ROLLING_MODELS: &[&str] = &["none", "sds"];
+pub const TWISTING_MODELS: &[&str] = &["none", "marshall", "sds"];
 
 pub fn pair_style(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     a.require(2)?;
@@ -31,7 +32,9 @@ pub fn pair_style(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
         "hybrid" | "hybrid/overlay" => {
             // A hybrid of one granular sub-style is that style (LAMMPS gives it the whole neighbor list when its
             // pair_coeff lines cover every type pair); several sub-styles are not supported.
-            a.require(3)?;
+            if !a.has(2) {
+                return Err(DeckError::illegal("Illegal pair_style command").at_word(0));
+            }
             let sub = a.word(2);
             if !matches!(sub, "granular" | "gran/hooke" | "gran/hooke/history" | "gran/hertz/history") {
                 return Err(DeckError::unsupported(format!("pair_style {} sub-style {}", a.word(1), sub)).at_word(2).with_help("sablier's hybrid takes one granular sub-style"));
@@ -88,7 +91,8 @@ pub fn pair_style(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
 /// (`PairGranHookeHistory::settings`, `FixWallGran::FixWallGran`); `illegal` is the style's message.
 pub fn classic_coeffs(a: &Args, at: usize, illegal: &str) -> Result<ClassicCoeffs, DeckError> {
     if !a.has(at + 5) {
-        return Err(DeckError::illegal(illegal.to_string()).at_word(a.len() - 1));
+        // At the last coefficient given, or at the command when there is none (the style word is not the fault).
+        return Err(DeckError::illegal(illegal.to_string()).at_word(if a.len() > at { a.len() - 1 } else { 0 }));
     }
     let kn = a.num(at)?;
     let kt = if a.word(at + 1) == "NULL" { kn * 2.0 / 7.0 } else { a.num(at + 1)? };
