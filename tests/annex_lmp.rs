@@ -195,6 +195,7 @@ fn rough_cylinder() {
 /// horizon, 300 tap + 300 relaxation steps: the same bits as lmp at steps 300 and 600, where LAMMPS against itself
 /// (skin 0.3 vs 0.2) is 5.3e-15 / 4.9e-13 apart (printed; sablier was there too before the bin order of rows).
 #[test]
+#[ignore = "long (a tap cycle or more): `cargo test --release -- --include-ignored`, as .ci/run"]
 fn full_size_box_short_horizon() {
     if !common::lmp_available() {
         return;
@@ -231,6 +232,7 @@ fn full_size_box_short_horizon() {
 /// LAMMPS's bin order differed there in the last bits of four atoms' forces (2e-15 d by step 1000, 0.7 d by
 /// step 20,000). Measured with the bin order: identical to lmp over 20,100 steps.
 #[test]
+#[ignore = "long (a tap cycle or more): `cargo test --release -- --include-ignored`, as .ci/run"]
 fn full_size_smooth_cylinder_short_horizon() {
     if !common::lmp_available() {
         return;
@@ -350,21 +352,25 @@ fn two_cycles(deck: &str, data: &str, cylinder: Option<&str>) {
 }
 
 #[test]
+#[ignore = "long (a tap cycle or more): `cargo test --release -- --include-ignored`, as .ci/run"]
 fn two_cycles_periodic_box_monodisperse() {
     two_cycles("box.in", "box_mono.data", None);
 }
 
 #[test]
+#[ignore = "long (a tap cycle or more): `cargo test --release -- --include-ignored`, as .ci/run"]
 fn two_cycles_periodic_box_polydisperse() {
     two_cycles("box.in", "box_poly.data", None);
 }
 
 #[test]
+#[ignore = "long (a tap cycle or more): `cargo test --release -- --include-ignored`, as .ci/run"]
 fn two_cycles_smooth_cylinder() {
     two_cycles("smooth_cyl.in", "smooth_cyl.data", Some("3"));
 }
 
 #[test]
+#[ignore = "long (a tap cycle or more): `cargo test --release -- --include-ignored`, as .ci/run"]
 fn two_cycles_rough_cylinder() {
     two_cycles("rough_cyl.in", "rough_cyl.data", Some("3"));
 }

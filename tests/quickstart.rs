@@ -6,6 +6,7 @@
 mod common;
 
 #[test]
+#[ignore = "long (a tap cycle or more): `cargo test --release -- --include-ignored`, as .ci/run"]
 fn the_quick_start_gives_the_reference_summary() {
     let root = common::root();
     let t = tempfile::tempdir().unwrap();

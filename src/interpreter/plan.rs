@@ -3,7 +3,7 @@
 
 use serde::Serialize;
 
-use crate::engine::contact::{Damping, Normal, Rolling, Tangential, Twisting};
+use crate::engine::contact::{Normal, Rolling, Tangential, Twisting};
 use crate::engine::fixes::FixKind;
 use crate::engine::neighbor::NeighborSettings;
 
@@ -74,12 +74,7 @@ pub fn describe_run(it: &Interpreter, steps: i64) -> Option<RunPlan> {
                 } else {
                     "mixed (geometric means; see warning)".to_string()
                 };
-                let damping = match c.damping {
-                    Damping::MassVelocity => "eta_n*m_eff",
-                    Damping::Velocity => "eta_n",
-                    Damping::Viscoelastic => "eta_n*m_eff*sqrt(delta*R_eff)",
-                    Damping::Tsuji => "eta_n*sqrt(m_eff*kn)",
-                };
+                let damping = c.damping.formula();
                 let tang = match c.tangential {
                     Tangential::History => format!("tangential spring kt={} + dashpot x_gamma_t={} + Coulomb mu={}", c.kt, c.x_gamma_t, c.mu),
                     Tangential::ForceHistory => format!("tangential force history kt={} x_gamma_t={} mu={}", c.kt, c.x_gamma_t, c.mu),

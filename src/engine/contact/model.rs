@@ -79,6 +79,16 @@ impl Damping {
         Damping::ALL.into_iter().find(|d| d.name() == s)
     }
 
+    /// The normal dashpot coefficient it makes, for `check` and the plan (under tsuji, eta_n is alpha(e)).
+    pub fn formula(self) -> &'static str {
+        match self {
+            Damping::MassVelocity => "eta_n*m_eff",
+            Damping::Velocity => "eta_n",
+            Damping::Viscoelastic => "eta_n*m_eff*sqrt(delta*R_eff)",
+            Damping::Tsuji => "eta_n*sqrt(m_eff*kn)",
+        }
+    }
+
     /// `damping tsuji` reads the second normal coefficient as a restitution coefficient `cor` and
     /// stores Tsuji's damping ratio alpha(cor) in its place (`PairGranular::coeff`); this is that
     /// polynomial, with LAMMPS's operation order (`square`, `cube`, `powint` of math_special.h).
@@ -280,12 +290,7 @@ impl ContactModel {
             Normal::HertzMaterial => format!("hertz/material E={} damp={} poisson={} (kn=4/3 E*={})", self.emod, self.eta_n, self.poisson, self.kn),
             Normal::Dmt | Normal::Jkr => format!("{} E={} damp={} poisson={} cohesion={} (kn={})", self.normal.name(), self.emod, self.eta_n, self.poisson, self.coh, self.kn),
         };
-        let damping = match self.damping {
-            Damping::MassVelocity => "eta_n*m_eff",
-            Damping::Velocity => "eta_n",
-            Damping::Viscoelastic => "eta_n*m_eff*sqrt(delta*R_eff)",
-            Damping::Tsuji => "eta_n*sqrt(m_eff*kn) (eta_n = alpha(e))",
-        };
+        let damping = self.damping.formula();
         let tang = match self.tangential {
             Tangential::NoHistory => format!("tangential dashpot x_gamma_t={} capped by mu={}", self.x_gamma_t, self.mu),
             Tangential::ForceHistory => format!("tangential force history kt={} x_gamma_t={} mu={}", self.kt, self.x_gamma_t, self.mu),
