@@ -34,27 +34,13 @@ fn deck(model: &str, newton: &str) -> String {
     )
 }
 
-/// Runs the deck in lmp and in sablier (with the given SABLIER_KERNEL) in fresh folders; returns the dumps.
+/// Runs the deck in lmp and in sablier (with the given SABLIER_KERNEL) through the differential harness; returns
+/// both dump texts, or None without lmp.
 fn dumps(deck: &str, kernel: &str) -> Option<(String, String)> {
-    if !common::lmp_available() {
-        return None;
-    }
-    let tmp = tempfile::tempdir().expect("tempdir");
-    let mut out = Vec::new();
-    for (name, mut cmd) in [("lmp", common::lmp()), ("sablier", common::sablier())] {
-        let dir = tmp.path().join(name);
-        std::fs::create_dir(&dir).expect("mkdir");
-        std::fs::write(dir.join("in.cluster"), deck).expect("write deck");
-        if name == "sablier" {
-            cmd.env("SABLIER_KERNEL", kernel);
-        }
-        let o = common::run_in(cmd, &dir, "in.cluster", &[]);
-        assert!(o.status.success(), "{name} failed on\n{deck}\n{}", common::text(&o));
-        out.push(std::fs::read_to_string(dir.join("dump.out")).expect("dump"));
-    }
-    let s = out.pop().expect("two");
-    let l = out.pop().expect("two");
-    Some((l, s))
+    let runs = common::differential::run_both_with(&[], deck, &[], &[("SABLIER_KERNEL", kernel)]);
+    let (lmp_dir, _) = runs.lmp.as_ref()?;
+    let read = |d: &std::path::Path| std::fs::read_to_string(d.join("dump.out")).expect("dump");
+    Some((read(lmp_dir.path()), read(runs.sablier.path())))
 }
 
 /// The first line where two dumps differ, for the failure message.

@@ -30,31 +30,13 @@ fn deck(boundary: &str, wall: &str) -> String {
 }
 
 fn check(boundary: &str, wall: &str) {
-    if !common::lmp_available() {
-        return;
-    }
-    let d = deck(boundary, wall);
-    let tmp = tempfile::tempdir().expect("tempdir");
-    let mut out = Vec::new();
-    for (name, cmd) in [("lmp", common::lmp()), ("sablier", common::sablier())] {
-        let dir = tmp.path().join(name);
-        std::fs::create_dir(&dir).expect("mkdir");
-        std::fs::write(dir.join("in.wall"), &d).expect("write deck");
-        let o = common::run_in(cmd, &dir, "in.wall", &[]);
-        assert!(o.status.success(), "{name} failed on\n{d}\n{}", common::text(&o));
-        out.push(std::fs::read_to_string(dir.join("dump.out")).expect("dump"));
-    }
-    let (l, s) = (&out[0], &out[1]);
-    let touched = l.lines().filter(|x| x.split_whitespace().count() == 13).any(|x| {
-        let v: Vec<f64> = x.split_whitespace().map(|w| w.parse().unwrap_or(f64::NAN)).collect();
-        let rho = (v[1] * v[1] + v[2] * v[2]).sqrt();
-        v[3] < 0.55 || rho > 2.95
+    let runs = common::differential::run_both(&[], &deck(boundary, wall), &[]);
+    let ours = runs.agree("dump.out", common::differential::Tolerance::Bytes);
+    let touched = ours.iter().any(|snap| {
+        let (Some(x), Some(y), Some(z)) = (snap.column("x"), snap.column("y"), snap.column("z")) else { return false };
+        (0..snap.natoms()).any(|i| z[i] < 0.55 || (x[i] * x[i] + y[i] * y[i]).sqrt() > 2.95)
     });
     assert!(touched, "no grain reached the wall in `{wall}`");
-    if l != s {
-        let k = l.lines().zip(s.lines()).position(|(a, b)| a != b).unwrap_or(0);
-        panic!("wall/gran {wall}: sablier's dump differs from lmp's at line {}:\n  lmp     {}\n  sablier {}", k + 1, l.lines().nth(k).unwrap_or(""), s.lines().nth(k).unwrap_or(""));
-    }
 }
 
 #[test]

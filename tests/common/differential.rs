@@ -40,8 +40,15 @@ fn prepare(files: &[(&str, &str)], deck: &str) -> TempDir {
 /// Runs `deck` (written as `in.deck` beside `files`) with `-log none -echo none` plus `args`, in sablier and, when
 /// it is available, in lmp; both must succeed.
 pub fn run_both(files: &[(&str, &str)], deck: &str, args: &[&str]) -> Runs {
+    run_both_with(files, deck, args, &[])
+}
+
+/// `run_both` with environment variables for sablier's run (`SABLIER_KERNEL=scalar` ...).
+pub fn run_both_with(files: &[(&str, &str)], deck: &str, args: &[&str], env: &[(&str, &str)]) -> Runs {
     let ours = prepare(files, deck);
-    let o = run_in(sablier(), ours.path(), "in.deck", args);
+    let mut cmd = sablier();
+    cmd.envs(env.iter().copied());
+    let o = run_in(cmd, ours.path(), "in.deck", args);
     assert!(o.status.success(), "sablier failed:\n{}", text(&o));
     let theirs = lmp_available().then(|| {
         let dir = prepare(files, deck);
