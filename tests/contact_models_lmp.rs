@@ -125,3 +125,22 @@ fn pair_style_again_keeps_history_another_style_drops_it() {
     }
     assert!(lmp_dumps[0] != lmp_dumps[1], "the history kept or dropped made no difference: the deck cannot tell them apart");
 }
+
+/// `set ... omega` (a constant, and an atom-style variable per atom) starts two contacts with spin: rolling and
+/// twisting resistance act from the first step. Dumps byte-identical to lmp's.
+#[test]
+fn set_omega_spins_grains_into_rolling_and_twisting_contacts() {
+    let deck = "units lj\natom_style sphere\natom_modify map array\nboundary f f f\ncomm_modify vel yes\n\
+                region box block -5 5 -5 5 -5 5\ncreate_box 1 box\ncreate_atoms 1 single 0 0 0\n\
+                create_atoms 1 single 0.95 0.1 0.05\ncreate_atoms 1 single -0.9 0.2 0.1\n\
+                set group all diameter 1.0\nset group all density 1.0\nvelocity all set 0 0 0\n\
+                set atom 1 omega 0.5 -2.0 3.0\nvariable w atom 4.0*id\nset atom 2*3 omega v_w 0.0 -1.5\n\
+                pair_style granular\n\
+                pair_coeff * * hooke 4000 0.5 tangential linear_history 2000 0.5 0.4 rolling sds 1000 0.5 0.1 twisting sds 500 0.5 0.1\n\
+                fix 1 all nve/sphere\ntimestep 0.001\n\
+                dump d all custom 1 dump.out id x y z vx vy vz omegax omegay omegaz fx fy fz\n\
+                dump_modify d format float %.17g sort id\nrun 50\n";
+    let Some((l, s)) = dumps(deck, "auto") else { return };
+    assert!(l.contains("ITEM: TIMESTEP\n0\n") && l.lines().nth(9).is_some_and(|r| r.split_whitespace().nth(7) == Some("0.5")), "the first snapshot does not hold the spin set");
+    assert!(l == s, "set omega: sablier's dump differs from lmp's at {}", first_difference(&l, &s));
+}

@@ -164,7 +164,22 @@ pub fn set(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
                 }
                 i += 2;
             }
-            _ => return Err(DeckError::unsupported(format!("set keyword {}", key)).at_word(i).with_help("sablier's set supports type, type/fraction, diameter, density, mass, x, y, z, vx, vy, vz")),
+            // Set::set's `omega`: the three components, each a constant or an atom-style variable.
+            "omega" => {
+                if !a.has(i + 3) {
+                    return Err(DeckError::illegal("Illegal set command").at_word(a.len() - 1));
+                }
+                let w = [value(it, a, i + 1, 1, "set")?, value(it, a, i + 2, 1, "set")?, value(it, a, i + 3, 1, "set")?];
+                let sys = it.sys.as_mut().ok_or_else(|| a.illegal(0))?;
+                for k in (0..n).filter(|&k| select[k]) {
+                    for (d, v) in w.iter().enumerate() {
+                        sys.atoms.omega[k][d] = v.at(k);
+                    }
+                    count += 1;
+                }
+                i += 4;
+            }
+            _ => return Err(DeckError::unsupported(format!("set keyword {}", key)).at_word(i).with_help("sablier's set supports type, type/fraction, diameter, density, mass, x, y, z, vx, vy, vz, omega")),
         }
         it.console.message(&format!("  {} settings made for {}\n", count, key));
     }
