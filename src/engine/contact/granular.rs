@@ -9,7 +9,7 @@ use crate::engine::neighbor::{History, PairList, NO_SHIFT};
 use crate::engine::Vec3;
 
 use super::law::{self, Classic, ClassicCoeffs, ClassicGeometry, Coeffs, Geometry, HertzArm, Hist, Setting};
-use super::model::{ContactModel, Damping, Dynamic, Extra, HistoryLayout, HookeLinearHistory, Kinds, KindsAt, Normal, Rolling, Tangential, Twisting, EXTRA_MAX};
+use super::model::{ContactModel, Dynamic, Extra, HistoryLayout, HookeLinearHistory, Kinds, KindsAt, Normal, Tangential, EXTRA_MAX};
 
 /// Below this many atoms the parallel pass costs more in scheduling than it saves (the two-sphere
 /// probes); every test scene is above it, so the tests against lmp run the parallel pass.
@@ -312,10 +312,6 @@ impl PairGranular {
         self.explicit[self.at(i, j)]
     }
 
-    /// `init_one` for every pair: checks i-i are set, mixes unset i-j as current LAMMPS does
-    /// (geometric means, models copied from i-i when i-i and j-j agree) and returns the mixed
-    /// pairs so the caller can warn. LAMMPS 29Sep2021 instead leaves the mixed models
-    /// uninitialised (docs/lammps-semantics.md, "Mixing of unset pairs"); we deliberately do not reproduce that.
     /// LAMMPS's `PairGranular::pulloff_distance` for types i and j at radii ri and rj: how far beyond contact a JKR
     /// pair holds (0 for every other model).
     pub fn pulloff_distance(&self, i: usize, j: usize, ri: f64, rj: f64) -> f64 {
@@ -341,6 +337,10 @@ impl PairGranular {
         }
     }
 
+    /// `init_one` for every pair: checks i-i are set, mixes unset i-j as current LAMMPS does
+    /// (geometric means, models copied from i-i when i-i and j-j agree) and returns the mixed
+    /// pairs so the caller can warn. LAMMPS 29Sep2021 instead leaves the mixed models
+    /// uninitialised (docs/lammps-semantics.md, "Mixing of unset pairs"); we deliberately do not reproduce that.
     pub fn init(&mut self) -> Result<Vec<MixedPair>, PairInitError> {
         self.check_all_set()?;
         let n = self.ntypes;
@@ -361,14 +361,8 @@ impl PairGranular {
                 mixed.push(MixedPair { i, j, coeff: c });
             }
         }
-        let used = || self.coeff.iter().flatten();
-        self.use_history = used().any(|c| c.tangential.keeps_history() || c.tangential == Tangential::ForceHistory);
-        self.layout = HistoryLayout {
-            tangential: self.use_history,
-            rescale: used().any(|c| c.tangential.rescale()),
-            roll: used().any(|c| c.rolling != Rolling::None),
-            twist: used().any(|c| c.twisting != Twisting::None),
-        };
+        self.layout = self.coeff.iter().flatten().map(HistoryLayout::of).fold(HistoryLayout::default(), HistoryLayout::union);
+        self.use_history = self.layout.tangential;
         // LAMMPS quirk: with history on globally, a linear_nohistory pair takes the force-history path.
         if self.use_history {
             for c in self.coeff.iter_mut().flatten() {
@@ -730,19 +724,22 @@ impl PairGranular {
         if self.lanes {
             // SAFETY: the processor has AVX2 (`init` checked).
             unsafe {
-                return match self.uniform.map(|k| k.damping) {
-                    Some(Damping::MassVelocity) if self.uniform == HookeLinearHistory::<true>::KINDS => self.contacts_avx2::<S, HookeLinearHistory<true>>(state, rows, pairs, hist, touch, dt, history_update, sink),
-                    Some(Damping::Velocity) if self.uniform == HookeLinearHistory::<false>::KINDS => self.contacts_avx2::<S, HookeLinearHistory<false>>(state, rows, pairs, hist, touch, dt, history_update, sink),
-                    _ => self.contacts_avx2::<S, Dynamic>(state, rows, pairs, hist, touch, dt, history_update, sink),
+                return if self.uniform == HookeLinearHistory::<true>::KINDS {
+                    self.contacts_avx2::<S, HookeLinearHistory<true>>(state, rows, pairs, hist, touch, dt, history_update, sink)
+                } else if self.uniform == HookeLinearHistory::<false>::KINDS {
+                    self.contacts_avx2::<S, HookeLinearHistory<false>>(state, rows, pairs, hist, touch, dt, history_update, sink)
+                } else {
+                    self.contacts_avx2::<S, Dynamic>(state, rows, pairs, hist, touch, dt, history_update, sink)
                 };
             }
         }
         if let Some((kind, c)) = &self.classic {
             return contacts_classic(*kind, c, state, rows, pairs, hist, dt, history_update, sink);
         }
-        match self.uniform {
-            k if k.is_some() && k == HookeLinearHistory::<true>::KINDS => self.contacts_scalar::<S, HookeLinearHistory<true>>(state, rows, pairs, hist, touch, dt, history_update, sink, 0),
-            _ => self.contacts_scalar::<S, Dynamic>(state, rows, pairs, hist, touch, dt, history_update, sink, 0),
+        if self.uniform == HookeLinearHistory::<true>::KINDS {
+            self.contacts_scalar::<S, HookeLinearHistory<true>>(state, rows, pairs, hist, touch, dt, history_update, sink, 0)
+        } else {
+            self.contacts_scalar::<S, Dynamic>(state, rows, pairs, hist, touch, dt, history_update, sink, 0)
         }
     }
 
@@ -762,7 +759,7 @@ impl PairGranular {
             let Some(kinds) = self.uniform else {
                 return self.contacts_scalar::<S, Dynamic>(state, rows, pairs, hist, touch, dt, history_update, sink, 0);
             };
-            let setting = Setting { kinds, layout: self.layout, history_update, dt, two_pi: law::TWO_PI, dmt_unset_cohesion: true };
+            let setting = Setting::pair(kinds, self.layout, history_update, dt);
             assert!(state.packed.len() == state.x.len());
             while k + 4 <= tp.len() {
                 let four = |f: &dyn Fn(usize) -> usize| [f(0), f(1), f(2), f(3)];
@@ -862,10 +859,10 @@ impl PairGranular {
         // `touched`: the flag the separation sweep set (a pair not touching before holds zero history).
         debug_assert!(touched, "the separation sweep sets the flag of a touching pair");
         let c = &self.dense[State::get(s.kind, i) * (self.ntypes + 1) + State::get(s.kind, j)];
-        let setting = Setting { kinds: c.kinds(), layout: self.layout, history_update, dt, two_pi: law::TWO_PI, dmt_unset_cohesion: true };
+        let setting = Setting::pair(c.kinds(), self.layout, history_update, dt);
         let (g, radi, radj) = pair_geometry(s, i, j, sh, &K::KINDS.unwrap_or(setting.kinds));
         let mut hist = Hist { t: *h, a_last: 0.0, roll: [0.0; 3], twist: 0.0 };
-        let out = law::granular::<f64, K>(&setting, &coeffs_of(c), &g, &mut hist);
+        let out = law::granular::<f64, K>(&setting, &Coeffs::of(c), &g, &mut hist);
         *h = hist.t;
         contact_out(&out, &g.del, radi, radj)
     }
@@ -874,12 +871,12 @@ impl PairGranular {
     #[allow(clippy::too_many_arguments)]
     fn touching_contact_full(&self, s: &State, i: usize, j: usize, sh: &Vec3, h: &mut History, x: &mut Extra, dt: f64, history_update: bool) -> ContactOut {
         let c = &self.dense[State::get(s.kind, i) * (self.ntypes + 1) + State::get(s.kind, j)];
-        let setting = Setting { kinds: c.kinds(), layout: self.layout, history_update, dt, two_pi: law::TWO_PI, dmt_unset_cohesion: true };
+        let setting = Setting::pair(c.kinds(), self.layout, history_update, dt);
         let (g, radi, radj) = pair_geometry(s, i, j, sh, &setting.kinds);
         let l = self.layout;
         let (ra, ta) = (l.roll_at(), l.twist_at());
-        let mut hist = Hist { t: *h, a_last: x[0], roll: [x[ra], x[ra + 1], x[ra + 2]], twist: x[ta.min(4)] };
-        let out = law::granular::<f64, Dynamic>(&setting, &coeffs_of(c), &g, &mut hist);
+        let mut hist = Hist { t: *h, a_last: x[0], roll: [x[ra], x[ra + 1], x[ra + 2]], twist: x[ta] };
+        let out = law::granular::<f64, Dynamic>(&setting, &Coeffs::of(c), &g, &mut hist);
         *h = hist.t;
         if l.rescale {
             x[0] = hist.a_last;
@@ -911,10 +908,7 @@ fn contacts_classic<S: Sink>(kind: Classic, c: &ClassicCoeffs, s: &State, rows: 
         let (g, radi, radj) = pair_geometry(s, i, j, &sh, &ContactModel::ZERO.kinds());
         let geo = ClassicGeometry { del: g.del, rsq: g.rsq, radsum: g.radsum, vr: g.vr, wr: g.wr, meff: g.meff, arm: HertzArm::Pair { radi, radj } };
         let out = law::classic(kind, c, &geo, &mut hist[p - base], dt, history_update);
-        let [fx, fy, fz] = out.f;
-        let [t1, t2, t3] = out.tor;
-        let o = ContactOut { f: out.f, ti: [radi * t1, radi * t2, radi * t3], tj: [radj * t1, radj * t2, radj * t3], virial: [g.del[0] * fx, g.del[1] * fy, g.del[2] * fz], twist: [0.0; 3], roll: [0.0; 3] };
-        sink.take(i, p, j, rows.shift[p], &o);
+        sink.take(i, p, j, rows.shift[p], &with_arms(out.f, out.tor, &g.del, radi, radj));
     }
 }
 
@@ -954,20 +948,18 @@ fn pair_geometry(s: &State, i: usize, j: usize, sh: &Vec3, k: &Kinds) -> (Geomet
     (g, radi, radj)
 }
 
-/// One model's coefficients as the law reads them.
-#[inline(always)]
-fn coeffs_of(c: &ContactModel) -> Coeffs<f64> {
-    Coeffs { kn: c.kn, eta_n: c.eta_n, coh: c.coh, kt: c.kt, x_gamma_t: c.x_gamma_t, mu: c.mu, roll: c.roll, twist: c.twist, limit_damping: c.limit_damping }
-}
-
 /// The law's result as the sinks add it: the lever arms radi - delta/2 and radj - delta/2 of LAMMPS's
 /// `dist_to_contact`, and the virial terms.
 #[inline(always)]
 fn contact_out(out: &law::LawOut<f64>, del: &[f64; 3], radi: f64, radj: f64) -> ContactOut {
-    let [fx, fy, fz] = out.f;
-    let [tor1, tor2, tor3] = out.tor;
-    let di = radi - 0.5 * out.delta;
-    let dj = radj - 0.5 * out.delta;
+    with_arms(out.f, out.tor, del, radi - 0.5 * out.delta, radj - 0.5 * out.delta)
+}
+
+/// A contact's force, its torque term times each atom's lever arm (`di`, `dj`), and the virial terms.
+#[inline(always)]
+fn with_arms(f: [f64; 3], tor: [f64; 3], del: &[f64; 3], di: f64, dj: f64) -> ContactOut {
+    let [fx, fy, fz] = f;
+    let [tor1, tor2, tor3] = tor;
     ContactOut {
         f: [fx, fy, fz],
         ti: [di * tor1, di * tor2, di * tor3],

@@ -50,31 +50,6 @@ impl L4 {
         unsafe { _mm256_storeu_pd(out.as_mut_ptr(), self.0) };
         out
     }
-    /// Correctly rounded, as `f64::sqrt`.
-    #[inline(always)]
-    fn sqrt(self) -> L4 {
-        L4(unsafe { _mm256_sqrt_pd(self.0) })
-    }
-    /// Clears the sign bit, as `f64::abs`.
-    #[inline(always)]
-    fn abs(self) -> L4 {
-        L4(unsafe { _mm256_andnot_pd(_mm256_set1_pd(-0.0), self.0) })
-    }
-    /// `>` of f64: false when either is NaN (ordered, quiet).
-    #[inline(always)]
-    fn gt(self, o: L4) -> M4 {
-        M4(unsafe { _mm256_cmp_pd::<_CMP_GT_OQ>(self.0, o.0) })
-    }
-    /// `<` of f64: false when either is NaN.
-    #[inline(always)]
-    fn lt(self, o: L4) -> M4 {
-        M4(unsafe { _mm256_cmp_pd::<_CMP_LT_OQ>(self.0, o.0) })
-    }
-    /// `!=` of f64: true when either is NaN (unordered).
-    #[inline(always)]
-    fn ne(self, o: L4) -> M4 {
-        M4(unsafe { _mm256_cmp_pd::<_CMP_NEQ_UQ>(self.0, o.0) })
-    }
 }
 
 impl M4 {
@@ -83,24 +58,6 @@ impl M4 {
         let m = |b: bool| if b { f64::from_bits(u64::MAX) } else { 0.0 };
         let (a, b, c, d) = (m(f(0)), m(f(1)), m(f(2)), m(f(3)));
         M4(unsafe { _mm256_setr_pd(a, b, c, d) })
-    }
-    #[inline(always)]
-    fn any(self) -> bool {
-        unsafe { _mm256_movemask_pd(self.0) != 0 }
-    }
-    #[inline(always)]
-    fn and(self, o: M4) -> M4 {
-        M4(unsafe { _mm256_and_pd(self.0, o.0) })
-    }
-    /// This and not `o`.
-    #[inline(always)]
-    fn and_not(self, o: M4) -> M4 {
-        M4(unsafe { _mm256_andnot_pd(o.0, self.0) })
-    }
-    /// `a` where the condition holds, else `b`.
-    #[inline(always)]
-    fn select(self, a: L4, b: L4) -> L4 {
-        L4(unsafe { _mm256_blendv_pd(b.0, a.0, self.0) })
     }
 }
 
@@ -186,19 +143,15 @@ pub(super) unsafe fn rows4(packed: &[Packed], idx: &[usize; 4], shift: Option<[&
 impl Mask for M4 {
     #[inline(always)]
     fn any(self) -> bool {
-        M4::any(self)
+        unsafe { _mm256_movemask_pd(self.0) != 0 }
     }
     #[inline(always)]
     fn and(self, o: M4) -> M4 {
-        M4::and(self, o)
+        M4(unsafe { _mm256_and_pd(self.0, o.0) })
     }
     #[inline(always)]
     fn and_not(self, o: M4) -> M4 {
-        M4::and_not(self, o)
-    }
-    #[inline(always)]
-    fn or(self, o: M4) -> M4 {
-        M4(unsafe { _mm256_or_pd(self.0, o.0) })
+        M4(unsafe { _mm256_andnot_pd(o.0, self.0) })
     }
 }
 
@@ -208,9 +161,10 @@ impl Real for L4 {
     fn splat(v: f64) -> L4 {
         L4::splat(v)
     }
+    /// Correctly rounded, as `f64::sqrt`.
     #[inline(always)]
     fn sqrt(self) -> L4 {
-        L4::sqrt(self)
+        L4(unsafe { _mm256_sqrt_pd(self.0) })
     }
     /// No AVX instruction: libm's cbrt per lane, the bits of the scalar `f64::cbrt`.
     #[inline(always)]
@@ -218,28 +172,29 @@ impl Real for L4 {
         let a = self.to_array();
         L4::from_fn(|l| a[l].cbrt())
     }
+    /// Clears the sign bit, as `f64::abs`.
     #[inline(always)]
     fn abs(self) -> L4 {
-        L4::abs(self)
+        L4(unsafe { _mm256_andnot_pd(_mm256_set1_pd(-0.0), self.0) })
     }
+    /// `>` of f64: false when either is NaN (ordered, quiet).
     #[inline(always)]
     fn gt(self, o: L4) -> M4 {
-        L4::gt(self, o)
+        M4(unsafe { _mm256_cmp_pd::<_CMP_GT_OQ>(self.0, o.0) })
     }
+    /// `<` of f64: false when either is NaN.
     #[inline(always)]
     fn lt(self, o: L4) -> M4 {
-        L4::lt(self, o)
+        M4(unsafe { _mm256_cmp_pd::<_CMP_LT_OQ>(self.0, o.0) })
     }
+    /// `!=` of f64: true when either is NaN (unordered).
     #[inline(always)]
     fn ne(self, o: L4) -> M4 {
-        L4::ne(self, o)
+        M4(unsafe { _mm256_cmp_pd::<_CMP_NEQ_UQ>(self.0, o.0) })
     }
+    /// `a` where the condition holds, else `b`.
     #[inline(always)]
     fn select(m: M4, a: L4, b: L4) -> L4 {
-        m.select(a, b)
-    }
-    #[inline(always)]
-    fn mask(b: bool) -> M4 {
-        M4::from_fn(|_| b)
+        L4(unsafe { _mm256_blendv_pd(b.0, a.0, m.0) })
     }
 }

@@ -6,7 +6,7 @@
 //! a wall differ only there and in the lever arm of the torque. The sub-model kinds (`Kinds`) are the same for
 //! every lane of one call, so each `match` on them is taken once per call; the coefficients may differ per lane.
 
-use super::model::{Damping, HistoryLayout, Kinds, KindsAt, Normal, Rolling, Tangential, Twisting};
+use super::model::{ContactModel, Damping, HistoryLayout, Kinds, KindsAt, Normal, Rolling, Tangential, Twisting};
 use super::real::{Mask, Real};
 
 const PI: f64 = std::f64::consts::PI;
@@ -79,7 +79,8 @@ pub struct LawOut<R> {
 }
 
 /// The law's setting for a whole call: the kinds, the history layout, whether the history is updated
-/// (LAMMPS's `historyupdate`: not at a run's setup) and the timestep.
+/// (LAMMPS's `historyupdate`: not at a run's setup) and the timestep, and what differs between
+/// `PairGranular::compute` and `FixWallGran::granular` (`Setting::pair`, `Setting::wall`).
 #[derive(Clone, Copy)]
 pub struct Setting {
     pub kinds: Kinds,
@@ -90,6 +91,27 @@ pub struct Setting {
     pub two_pi: f64,
     /// DMT's critical force reads LAMMPS's unset cohesion, 0 (pairs), instead of the model's (walls).
     pub dmt_unset_cohesion: bool,
+}
+
+impl Setting {
+    /// A pair's: pair_granular.cpp's 2 pi and its unset DMT cohesion.
+    pub fn pair(kinds: Kinds, layout: HistoryLayout, history_update: bool, dt: f64) -> Setting {
+        Setting { kinds, layout, history_update, dt, two_pi: TWO_PI, dmt_unset_cohesion: true }
+    }
+
+    /// A wall's: fix_wall_gran.cpp's shortened 2 pi, and the model's DMT cohesion (LAMMPS's read there is of
+    /// whatever the stack held).
+    pub fn wall(kinds: Kinds, layout: HistoryLayout, history_update: bool, dt: f64) -> Setting {
+        Setting { kinds, layout, history_update, dt, two_pi: WALL_TWO_PI, dmt_unset_cohesion: false }
+    }
+}
+
+impl Coeffs<f64> {
+    /// One model's coefficients as the law reads them.
+    #[inline(always)]
+    pub fn of(c: &ContactModel) -> Coeffs<f64> {
+        Coeffs { kn: c.kn, eta_n: c.eta_n, coh: c.coh, kt: c.kt, x_gamma_t: c.x_gamma_t, mu: c.mu, roll: c.roll, twist: c.twist, limit_damping: c.limit_damping }
+    }
 }
 
 #[inline(always)]
@@ -108,6 +130,29 @@ fn rotate_frame<R: Real>(h: &mut [R; 3], n: &[R; 3], frame: R::Mask, proj: R) {
         let scalefac = R::select(prjmag.gt(R::splat(0.0)), mag / prjmag, R::splat(0.0));
         for d in 0..3 {
             h[d] = R::select(frame, p[d] * scalefac, h[d]);
+        }
+    }
+}
+
+/// LAMMPS's rescaling of a spring-dashpot force `f` (history `h`, dashpot `damp` on velocity `vel`, stiffness `k`)
+/// that exceeds its Coulomb limit `crit`: the force is cut to the limit and the history set to what gives it (a
+/// displacement, or with `force_history` the elastic force itself); with no history to rescale the force is 0.
+/// The tangential and the rolling resistance of `PairGranular::compute` share it, operation for operation.
+#[inline(always)]
+fn coulomb_cap<R: Real>(h: &mut [R; 3], f: &mut [R; 3], crit: R, damp: R, vel: &[R; 3], k: R, force_history: bool) {
+    let fm = norm3(f);
+    let sliding = fm.gt(crit);
+    if sliding.any() {
+        let zero = R::splat(0.0);
+        let has = norm3(h).ne(zero);
+        let reset = sliding.and(has);
+        let cut = sliding.and_not(has);
+        let inv_k = R::splat(-1.0) / k;
+        let ratio = crit / fm;
+        for d in 0..3 {
+            let back = if force_history { crit * f[d] / fm + damp * vel[d] } else { inv_k * (crit * f[d] / fm + damp * vel[d]) };
+            h[d] = R::select(reset, back, h[d]);
+            f[d] = R::select(cut, zero, R::select(reset, f[d] * ratio, f[d]));
         }
     }
 }
@@ -203,7 +248,7 @@ pub fn granular<R: Real, K: KindsAt>(s: &Setting, c: &Coeffs<R>, g: &Geometry<R>
         // scene LAMMPS would read the last JKR pair's cohesion; sablier does not follow that.) `FixWallGran::granular`
         // has the same unset read, but there the value is whatever the stack held (measured: neither 0 nor the
         // cohesion), so walls use the documented cohesion and the interpreter says that lmp will differ.
-        Normal::Dmt => (fne + R::splat(2.0) * (R::splat(4.0 * PI) * R::select(R::mask(s.dmt_unset_cohesion), zero, c.coh) * reff)).abs(),
+        Normal::Dmt => (fne + R::splat(2.0) * (R::splat(4.0 * PI) * (if s.dmt_unset_cohesion { zero } else { c.coh }) * reff)).abs(),
         _ => fntot.abs(),
     };
     let fscrit = c.mu * fncrit;
@@ -250,21 +295,7 @@ pub fn granular<R: Real, K: KindsAt>(s: &Setting, c: &Coeffs<R>, g: &Geometry<R>
         for d in 0..3 {
             fs[d] = if tk.force_history() { hh[d] - damp_t * vtr[d] } else { nk_t * hh[d] - damp_t * vtr[d] };
         }
-        let fsm = norm3(&fs);
-        let sliding = fsm.gt(fscrit);
-        if sliding.any() {
-            let shrmag = norm3(hh);
-            let has = shrmag.ne(zero);
-            let reset = sliding.and(has);
-            let cut = sliding.and_not(has);
-            let inv_kt = R::splat(-1.0) / k_t;
-            let ratio = fscrit / fsm;
-            for d in 0..3 {
-                let back = if tk.force_history() { fscrit * fs[d] / fsm + damp_t * vtr[d] } else { inv_kt * (fscrit * fs[d] / fsm + damp_t * vtr[d]) };
-                hh[d] = R::select(reset, back, hh[d]);
-                fs[d] = R::select(cut, zero, R::select(reset, fs[d] * ratio, fs[d]));
-            }
-        }
+        coulomb_cap(hh, &mut fs, fscrit, damp_t, &vtr, k_t, tk.force_history());
     } else {
         // Classic gran/hooke: a dashpot capped by Coulomb's limit, no history.
         let vrel = norm3(&vtr);
@@ -297,20 +328,7 @@ pub fn granular<R: Real, K: KindsAt>(s: &Setting, c: &Coeffs<R>, g: &Geometry<R>
         for d in 0..3 {
             fr[d] = nk * hr[d] - damp_roll * vrl[d];
         }
-        let frm = norm3(&fr);
-        let sliding = frm.gt(frcrit);
-        if sliding.any() {
-            let rollmag = norm3(hr);
-            let has = rollmag.ne(zero);
-            let reset = sliding.and(has);
-            let cut = sliding.and_not(has);
-            let inv_k = R::splat(-1.0) / k_roll;
-            let ratio = frcrit / frm;
-            for d in 0..3 {
-                hr[d] = R::select(reset, inv_k * (frcrit * fr[d] / frm + damp_roll * vrl[d]), hr[d]);
-                fr[d] = R::select(cut, zero, R::select(reset, fr[d] * ratio, fr[d]));
-            }
-        }
+        coulomb_cap(hr, &mut fr, frcrit, damp_roll, &vrl, k_roll, false);
     }
     let mut twist = [zero; 3];
     if k.twisting != Twisting::None {

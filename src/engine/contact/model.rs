@@ -386,6 +386,21 @@ pub struct HistoryLayout {
 }
 
 impl HistoryLayout {
+    /// The history one model keeps (the force-history path of a nohistory pair in a history scene counts).
+    pub fn of(c: &ContactModel) -> HistoryLayout {
+        HistoryLayout {
+            tangential: c.tangential.keeps_history() || c.tangential == Tangential::ForceHistory,
+            rescale: c.tangential.rescale(),
+            roll: c.rolling != Rolling::None,
+            twist: c.twisting != Twisting::None,
+        }
+    }
+
+    /// The slots of a table of models: each part that any model keeps (LAMMPS's global flags).
+    pub fn union(self, o: HistoryLayout) -> HistoryLayout {
+        HistoryLayout { tangential: self.tangential | o.tangential, rescale: self.rescale | o.rescale, roll: self.roll | o.roll, twist: self.twist | o.twist }
+    }
+
     /// Slots beyond the tangential three that the scene needs (`PairList::extra` width in use).
     pub fn extra_len(&self) -> usize {
         self.rescale as usize + 3 * self.roll as usize + self.twist as usize

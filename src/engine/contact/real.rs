@@ -16,7 +16,6 @@ pub trait Mask: Copy {
     fn and(self, o: Self) -> Self;
     /// This and not `o`.
     fn and_not(self, o: Self) -> Self;
-    fn or(self, o: Self) -> Self;
 }
 
 /// The arithmetic of the contact law.
@@ -36,8 +35,6 @@ pub trait Real: Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Se
     fn ne(self, o: Self) -> Self::Mask;
     /// `a` where the condition holds, else `b`.
     fn select(m: Self::Mask, a: Self, b: Self) -> Self;
-    /// A mask that holds in every lane or none.
-    fn mask(b: bool) -> Self::Mask;
 
     /// LAMMPS's `MAX(0, x)` macro, `0 > x ? 0 : x` (so NaN stays NaN).
     #[inline(always)]
@@ -59,10 +56,6 @@ impl Mask for bool {
     #[inline(always)]
     fn and_not(self, o: bool) -> bool {
         self & !o
-    }
-    #[inline(always)]
-    fn or(self, o: bool) -> bool {
-        self | o
     }
 }
 
@@ -105,9 +98,5 @@ impl Real for f64 {
         } else {
             b
         }
-    }
-    #[inline(always)]
-    fn mask(b: bool) -> bool {
-        b
     }
 }

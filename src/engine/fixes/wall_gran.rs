@@ -5,7 +5,7 @@
 
 use crate::engine::atoms::Atoms;
 use crate::engine::contact::law::{self, Classic, ClassicCoeffs, ClassicGeometry, Coeffs, Geometry, HertzArm, Hist, Setting};
-use crate::engine::contact::model::{ContactModel, Damping, HistoryLayout, Normal, Rolling, Twisting};
+use crate::engine::contact::model::{ContactModel, Damping, HistoryLayout, Normal};
 
 /// LAMMPS's `BIG`: a NULL plane bound.
 pub const BIG: f64 = 1.0e20;
@@ -199,9 +199,8 @@ impl WallGran {
                     relrot: [oi[0], oi[1], oi[2]],
                     meff: rmass[i],
                 };
-                let layout = HistoryLayout { tangential: m.tangential.keeps_history(), rescale: m.tangential.rescale(), roll: m.rolling != Rolling::None, twist: m.twisting != Twisting::None };
-                let setting = Setting { kinds: m.kinds(), layout, history_update, dt, two_pi: law::WALL_TWO_PI, dmt_unset_cohesion: false };
-                let c = Coeffs { kn: m.kn, eta_n: m.eta_n, coh: m.coh, kt: m.kt, x_gamma_t: m.x_gamma_t, mu: m.mu, roll: m.roll, twist: m.twist, limit_damping: m.limit_damping };
+                let setting = Setting::wall(m.kinds(), HistoryLayout::of(m), history_update, dt);
+                let c = Coeffs::of(m);
                 let hs = &mut self.history[i];
                 if jkr {
                     hs[0] = 1.0;
