@@ -147,7 +147,7 @@ fn bad_region_and_overlap_input_is_a_located_error() {
         ("region s sphere 1 1 x 1\n", "Expected floating point parameter", "bad.in:6:21"),
         ("region p plane 1 1 1 0 0 0\n", "Illegal region plane command", "bad.in:6:22"),
         ("region a sphere 1 1 1 1\nregion u union 1 a\n", "Illegal region command", "bad.in:7:16"),
-        ("region s sphere 3 3 3 1 units box\nfix w all wall/gran/region hooke/history 1e5 NULL 50 NULL 0.5 0 region s\n", "not supported", "bad.in:7:"),
+        ("region a sphere 1 1 1 1 units box\nregion b sphere 4 4 4 1 units box\nregion u union 2 a b side out\nfix w all wall/gran/region hooke/history 1e5 NULL 50 NULL 0.5 0 region u\n", "not supported", "bad.in:9:"),
         ("lattice sc 1\ncreate_atoms 1 box\ndelete_atoms overlap 0.5 all all\n", "Delete_atoms requires a pair style be defined", "bad.in:8:"),
         ("lattice sc 1\ncreate_atoms 1 box\ndelete_atoms overlap 0.5 all nobody\n", "Could not find delete_atoms group ID", "bad.in:8:30"),
     ];
@@ -157,8 +157,8 @@ fn bad_region_and_overlap_input_is_a_located_error() {
         let t = text(&o);
         assert_eq!(o.status.code(), Some(1), "{body}: {t}");
         assert!(t.contains(msg) && t.contains(at), "{body}: expected `{msg}` at {at}:\n{t}");
-        // LAMMPS rejects the same decks (not a sablier-only refusal), except the wall on a sphere,
-        // which LAMMPS supports and we do not.
+        // LAMMPS rejects the same decks (not a sablier-only refusal), except the wall on a side-out union, which
+        // LAMMPS runs with a broken contact distance and we refuse.
         if lmp_available() && !body.contains("wall/gran") {
             let l = run_in(lmp(), dir.path(), "bad.in", &[]);
             assert!(text(&l).contains("ERROR"), "lmp accepted {body}:\n{}", text(&l));

@@ -13,6 +13,7 @@ use super::contact::granular::{MixedPair, PairGranular};
 use super::contact::model::{ContactModel, Damping, Normal, Rolling, Tangential, Twisting, EXTRA_MAX};
 use super::domain::{Domain, Side};
 use super::fixes::move_origin::MoveOrigin;
+use super::fixes::wall_contact::WallHistory;
 use super::fixes::FixKind;
 use super::neighbor::{NeighborSettings, PairList};
 use super::system::{EngineError, System, Units};
@@ -31,8 +32,11 @@ pub struct FixState {
 pub enum FixData {
     /// `fix move`: original positions by tag and the creation step.
     Move { entries: Vec<(i64, Vec3)>, time_origin: i64 },
-    /// `fix wall/gran/region hooke/history`: per atom in storage order.
+    /// `fix wall/gran` (one contact per atom) and, in files of versions 1-3, `fix wall/gran/region`: per atom in
+    /// storage order, three slots of a tangential history.
     Wall { ncontact: Vec<usize>, walls: Vec<[usize; 3]>, history: Vec<[[f64; 3]; 3]> },
+    /// `fix wall/gran/region` (version 4): per atom its contact count, and `tmax` slots of face id and history.
+    WallSlots { tmax: usize, ncontact: Vec<usize>, walls: Vec<usize>, history: Vec<WallHistory> },
 }
 
 /// What a run in progress needs beyond the state (`RestartError` if the file lacks it).
@@ -505,9 +509,9 @@ pub fn fix_states(sys: &System) -> Vec<FixState> {
             FixKind::MoveVariable(m) => origin(&m.origin),
             FixKind::MoveLinear(m) => origin(&m.origin),
             FixKind::MoveWiggle(m) => origin(&m.origin),
-            FixKind::WallGranRegion(w) if w.model.keeps_history() => {
-                let (nc, walls, h) = w.history_state();
-                FixData::Wall { ncontact: nc.to_vec(), walls: walls.to_vec(), history: h.to_vec() }
+            FixKind::WallGranRegion(w) if w.law.keeps_history() => {
+                let (tmax, nc, walls, h) = w.history_state();
+                FixData::WallSlots { tmax, ncontact: nc.to_vec(), walls: walls.to_vec(), history: h.to_vec() }
             }
             // A flat or cylindrical wall: one history per atom (LAMMPS's `history_one`), kept as a one-face contact.
             FixKind::WallGran(w) if w.keeps_history() => {
@@ -550,6 +554,18 @@ pub fn encode_fixes(states: &[FixState], e: &mut Encoder) {
                     }
                 }
             }
+            FixData::WallSlots { tmax, ncontact, walls, history } => {
+                e.u8(2);
+                e.u64(*tmax as u64);
+                e.len(ncontact.len());
+                for (i, &c) in ncontact.iter().enumerate() {
+                    e.u64(c as u64);
+                    for s in i * tmax..(i + 1) * tmax {
+                        e.u64(walls[s] as u64);
+                        e.f64s(&history[s]);
+                    }
+                }
+            }
         }
     }
 }
@@ -588,6 +604,33 @@ pub fn decode_fixes(d: &mut Decoder, natoms: usize) -> Result<Vec<FixState>, Res
                 }
                 FixData::Wall { ncontact: nc, walls, history: hist }
             }
+            2 => {
+                let tmax = d.u64()? as usize;
+                if !(1..=crate::engine::fixes::wall_gran_region::TMAX_MAX).contains(&tmax) {
+                    return Err(d.corrupt(format!("fix {}: {} wall slots per atom", id, tmax)));
+                }
+                let m = d.len(8 + tmax * 80)?;
+                if m != natoms {
+                    return Err(d.corrupt(format!("fix {} keeps history for {} atoms, the file has {}", id, m, natoms)));
+                }
+                let (mut nc, mut walls, mut hist) = (Vec::with_capacity(m), Vec::with_capacity(m * tmax), Vec::with_capacity(m * tmax));
+                for _ in 0..m {
+                    let c = d.u64()? as usize;
+                    if c > tmax {
+                        return Err(d.corrupt(format!("fix {}: {} wall contacts for one atom", id, c)));
+                    }
+                    nc.push(c);
+                    for _ in 0..tmax {
+                        walls.push(d.u64()? as usize);
+                        let mut h = [0.0; 9];
+                        for v in h.iter_mut() {
+                            *v = d.f64()?;
+                        }
+                        hist.push(h);
+                    }
+                }
+                FixData::WallSlots { tmax, ncontact: nc, walls, history: hist }
+            }
             b => return Err(d.corrupt(format!("fix state code {}", b))),
         };
         out.push(FixState { id, style, data });
@@ -602,8 +645,18 @@ pub fn apply_fix_state(kind: &mut FixKind, data: &FixData, natoms: usize) -> boo
         (FixKind::MoveVariable(m), FixData::Move { entries, time_origin }) => m.origin = MoveOrigin::from_entries(entries.clone(), *time_origin),
         (FixKind::MoveLinear(m), FixData::Move { entries, time_origin }) => m.origin = MoveOrigin::from_entries(entries.clone(), *time_origin),
         (FixKind::MoveWiggle(m), FixData::Move { entries, time_origin }) => m.origin = MoveOrigin::from_entries(entries.clone(), *time_origin),
-        (FixKind::WallGranRegion(w), FixData::Wall { ncontact, walls, history }) if ncontact.len() == natoms && w.model.keeps_history() => {
-            w.restore_history(ncontact.clone(), walls.clone(), history.clone())
+        (FixKind::WallGranRegion(w), FixData::WallSlots { tmax, ncontact, walls, history }) if ncontact.len() == natoms && w.law.keeps_history() => {
+            return w.restore_history(*tmax, ncontact.clone(), walls.clone(), history.clone());
+        }
+        // A file of versions 1-3: three slots of a tangential history, of which the region uses its `tmax`.
+        (FixKind::WallGranRegion(w), FixData::Wall { ncontact, walls, history }) if ncontact.len() == natoms && w.law.keeps_history() => {
+            let tmax = w.history_state().0;
+            if tmax > 3 {
+                return false;
+            }
+            let slots = walls.iter().flat_map(|ws| ws[..tmax].iter().copied()).collect();
+            let hist = history.iter().flat_map(|hs| hs[..tmax].iter().map(|h| [0.0, h[0], h[1], h[2], 0.0, 0.0, 0.0, 0.0, 0.0])).collect();
+            return w.restore_history(tmax, ncontact.clone(), slots, hist);
         }
         (FixKind::WallGran(w), FixData::Wall { ncontact, history, .. }) if ncontact.len() == natoms && w.keeps_history() => {
             w.restore_history(history.iter().map(|x| [x[0][0], x[0][1], x[0][2], x[1][0], x[1][1], x[1][2], x[2][0], x[2][1], x[2][2]]).collect())

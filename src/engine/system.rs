@@ -454,6 +454,26 @@ impl System {
         }
     }
 
+    /// The region walls whose region moves, with the variables its motion reads (`Region::prematch`), for the
+    /// caller to evaluate before each post_force (`set_region_pose`).
+    pub fn region_motion_variables(&self) -> Vec<(usize, Vec<String>)> {
+        self.fixes
+            .iter()
+            .enumerate()
+            .filter_map(|(k, f)| match &f.kind {
+                FixKind::WallGranRegion(w) if w.region.dynamic() => Some((k, w.motion_variables())),
+                _ => None,
+            })
+            .collect()
+    }
+
+    /// The pose of fix `k`'s moving region at this step, from its variables' values.
+    pub fn set_region_pose(&mut self, k: usize, values: &[f64]) {
+        if let FixKind::WallGranRegion(w) = &mut self.fixes[k].kind {
+            w.region.set_pose(values);
+        }
+    }
+
     /// The post_force fixes in definition order (gravity, wall/gran/region, viscous).
     pub fn post_force(&mut self, setup: bool) -> Result<(), EngineError> {
         let dt = self.dt;
@@ -461,7 +481,7 @@ impl System {
             let bit = f.groupbit;
             match &mut f.kind {
                 FixKind::Gravity(g) => g.post_force(&mut self.atoms, bit),
-                FixKind::WallGranRegion(w) => w.post_force(&mut self.atoms, bit, dt, !setup)?,
+                FixKind::WallGranRegion(w) => w.post_force(&mut self.atoms, bit, dt, self.step, !setup)?,
                 FixKind::WallGran(w) => w.post_force(&mut self.atoms, bit, dt, self.step, !setup),
                 FixKind::Viscous(v) => v.post_force(&mut self.atoms, bit),
                 _ => {}

@@ -17,7 +17,9 @@ pub const MAGIC: &[u8; 16] = b"SABLIER-RESTART\0";
 /// built for `newton on`.
 /// Version 3: pair models by sub-model names and coefficients (versions 1-2 stored the Hooke model's five
 /// coefficients by position), and the pair list's extra history slots.
-pub const VERSION: u32 = 3;
+/// Version 4: region walls keep their slots per atom as the region needs them (`tmax`) with the walls' full
+/// history (versions 1-3 kept three tangential slots of three).
+pub const VERSION: u32 = 4;
 /// The oldest version still read.
 pub const OLDEST: u32 = 1;
 

@@ -121,17 +121,22 @@ pub fn analyse(sys: &System) -> Vec<ContactReport> {
     }
     for f in &sys.fixes {
         let FixKind::WallGranRegion(w) = &f.kind else { continue };
+        // The collision analysis is of the linear (Hooke) laws; the others are left unanalysed, not misreported.
+        let crate::engine::fixes::wall_contact::WallLaw::Classic(model, c) = &w.law else { continue };
+        if *model == crate::engine::fixes::WallModel::HertzHistory {
+            continue;
+        }
         let reps = representatives(sys, f.groupbit);
         for (t, rep) in reps.iter().enumerate() {
             let Some(rep) = rep else { continue };
             let a = rep.side;
             let law = Law {
-                kn: w.kn,
-                dashpot: NormalDashpot::Linear(a.mass * w.gamman),
-                kt: if w.model.keeps_history() { w.kt } else { 0.0 },
-                gamma_t: TangentialDashpot::Absolute(a.mass * w.gammat),
-                mu: w.xmu,
-                limit_damping: w.limit_damping,
+                kn: c.kn,
+                dashpot: NormalDashpot::Linear(a.mass * c.gamman),
+                kt: if model.keeps_history() { c.kt } else { 0.0 },
+                gamma_t: TangentialDashpot::Absolute(a.mass * c.gammat),
+                mu: c.xmu,
+                limit_damping: c.limit_damping,
             };
             let v_ref = reference_speed(sys, 2.0 * a.radius);
             let Some(analysis) = stability::analyse(&law, a, None, sys.dt, v_ref) else { continue };

@@ -353,7 +353,13 @@ impl FormulaEnv for Env<'_> {
             _ => None,
         };
         let region = match region_at {
-            Some(k) => Some(self.regions.iter().find(|r| r.id == args[k]).ok_or_else(|| err(format!("Region ID '{}' in variable formula does not exist", args[k])))?),
+            Some(k) => {
+                let r = self.regions.iter().find(|r| r.id == args[k]).ok_or_else(|| err(format!("Region ID '{}' in variable formula does not exist", args[k])))?;
+                if r.dynamic() {
+                    return Err(err(format!("sablier does not evaluate the moving region {} inside a variable formula", args[k])));
+                }
+                Some(r)
+            }
             None => None,
         };
         let sys = self.sys()?;

@@ -419,6 +419,23 @@ impl Interpreter {
         crate::script::formula::eval(e, &mut env).map_err(|e| DeckError::new(ErrorKind::Script(e.to_string())))
     }
 
+    /// `Region::prematch` before a command tests atoms against a region: a moving region's variables evaluated now
+    /// set where it is.
+    pub fn pose_region(&mut self, id: &str) -> Result<(), DeckError> {
+        let Some(k) = self.regions.iter().position(|r| r.id == id) else { return Ok(()) };
+        if !self.regions[k].dynamic() {
+            return Ok(());
+        }
+        let mut names = Vec::new();
+        self.regions[k].motion_variables(&mut names);
+        let mut values = Vec::with_capacity(names.len());
+        for n in &names {
+            values.push(self.eval_variable(n)?);
+        }
+        self.regions[k].set_pose(&values);
+        Ok(())
+    }
+
     /// Value of an equal-style (or numeric) variable, full precision (no %.15g round trip).
     pub fn eval_variable(&mut self, name: &str) -> Result<f64, DeckError> {
         match self.vars.get(name) {

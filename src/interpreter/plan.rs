@@ -133,10 +133,12 @@ pub fn describe_run(it: &Interpreter, steps: i64) -> Option<RunPlan> {
             FixKind::Viscous(v) => format!("fix {} {} viscous: drag f -= gamma v, gamma per type {:?}", f.id, f.group, &v.gamma[1..]),
             FixKind::WallGranRegion(w) => {
                 walls = true;
-                format!(
-                    "fix {} {} wall/gran/region {:?} on region {}: kn={} kt={} gamma_n={} gamma_t={} mu={}",
-                    f.id, f.group, w.model, w.region.id, w.kn, w.kt, w.gamman, w.gammat, w.xmu
-                )
+                let law = match &w.law {
+                    crate::engine::fixes::wall_gran::WallLaw::Classic(k, c) => format!("{}: kn={} kt={} gamma_n={} gamma_t={} mu={}", k.name(), c.kn, c.kt, c.gamman, c.gammat, c.xmu),
+                    crate::engine::fixes::wall_gran::WallLaw::Granular(m) => format!("granular: {}", m.describe()),
+                };
+                let motion = if w.region.dynamic() { " (moving: re-evaluated at every step)" } else { "" };
+                format!("fix {} {} wall/gran/region on region {} {}{} {}", f.id, f.group, w.region.style(), w.region.id, motion, law)
             }
             FixKind::WallGran(w) => {
                 walls = true;

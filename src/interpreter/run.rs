@@ -171,6 +171,50 @@ fn move_values(it: &mut Interpreter, fix_id: &str) -> Result<[f64; 6], DeckError
     Ok(out)
 }
 
+/// `Region::prematch` of the moving regions of region walls, before a post_force: their variables evaluated now.
+fn pose_regions(it: &mut Interpreter, moving: &[(usize, Vec<String>)]) -> Result<(), DeckError> {
+    for (k, names) in moving {
+        let mut values = Vec::with_capacity(names.len());
+        for n in names {
+            values.push(it.eval_variable(n)?);
+        }
+        if let Some(s) = it.sys.as_mut() {
+            s.set_region_pose(*k, &values);
+        }
+    }
+    Ok(())
+}
+
+/// `FixWallGranRegion::init`: each region wall finds its region again by ID (and a combination its parts), as the
+/// deck now defines them; LAMMPS's error when one was deleted, its warning when one changed style. The motion's
+/// variables must exist and be equal-style (`Region::init`).
+fn init_region_walls(it: &mut Interpreter) -> Result<(), DeckError> {
+    let Some(sys) = it.sys.as_mut() else { return Ok(()) };
+    let mut warnings = Vec::new();
+    for f in &mut sys.fixes {
+        if let FixKind::WallGranRegion(w) = &mut f.kind {
+            match w.init(&it.regions) {
+                Ok(Some(warn)) => warnings.push(warn),
+                Ok(None) => {}
+                Err(id) => return Err(DeckError::runtime(format!("Region ID {} for fix wall/gran/region does not exist", id)).with_help("the region was deleted after the fix was defined")),
+            }
+        }
+    }
+    for w in warnings {
+        it.warn(w);
+    }
+    let moving = it.sys.as_ref().map(|s| s.region_motion_variables()).unwrap_or_default();
+    for name in moving.iter().flat_map(|(_, v)| v) {
+        if !it.vars.contains(name) {
+            return Err(DeckError::runtime("Variable name for region does not exist").with_help(format!("the region's motion reads v_{}", name)));
+        }
+        if !matches!(it.vars.get(name), Some(crate::interpreter::variables::VarStyle::Equal { .. })) {
+            return Err(DeckError::runtime("Variable for region is not equal style").with_help(format!("v_{} must be an equal-style variable", name)));
+        }
+    }
+    Ok(())
+}
+
 fn run_steps(it: &mut Interpreter, n: i64, start: Option<i64>, stop: Option<i64>) -> Result<(), DeckError> {
     let step0 = it.sys.as_ref().map(|s| s.step).unwrap_or(0);
     let laststep = step0 + n;
@@ -201,6 +245,9 @@ fn run_steps(it: &mut Interpreter, n: i64, start: Option<i64>, stop: Option<i64>
     if it.sys.as_ref().is_some_and(|s| s.fixes.is_empty() && s.pair.is_none()) {
         it.warn("No fixes defined, atoms won't move");
     }
+    init_region_walls(it)?;
+    let moving = it.sys.as_ref().map(|s| s.region_motion_variables()).unwrap_or_default();
+    pose_regions(it, &moving)?;
     let mixed = it.sys.as_mut().map(|s| if resume { s.setup_resume() } else { s.setup() }).transpose().map_err(|e| DeckError::runtime(e.to_string()))?.unwrap_or_default();
     warn_mixed(it, &mixed);
     warn_if_integrated_twice(it);
@@ -295,6 +342,10 @@ fn run_steps(it: &mut Interpreter, n: i64, start: Option<i64>, stop: Option<i64>
         sys.pair_forces(false, virial);
         // Without a pair style LAMMPS stamps no Pair (its force clear is in Other; sablier clears in the pair pass).
         timer.stamp(sys.pair.is_some().then_some(Section::Pair));
+        if !moving.is_empty() {
+            pose_regions(it, &moving)?;
+        }
+        let sys = it.sys.as_mut().ok_or_else(|| DeckError::runtime("no box"))?;
         sys.post_force(false).map_err(|e| DeckError::runtime(e.to_string()))?;
         sys.final_integrate();
         timer.stamp(Some(Section::Modify));

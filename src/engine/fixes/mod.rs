@@ -10,6 +10,7 @@ pub mod move_wiggle;
 pub mod nve_sphere;
 pub mod pour;
 pub mod viscous;
+pub mod wall_contact;
 pub mod wall_gran;
 pub mod wall_gran_region;
 

@@ -3,9 +3,9 @@
 //! (`src/GRANULAR/fix_wall_gran.cpp`, `FixWallGran::post_force`). The law is the one the `gran/*` pair styles
 //! use (`engine::contact::law::classic`); this file is the wall's geometry and per-atom shear history.
 
+use super::wall_contact::{Grain, WallPoint};
+pub use super::wall_contact::{WallHistory, WallLaw};
 use crate::engine::atoms::Atoms;
-use crate::engine::contact::law::{self, Classic, ClassicCoeffs, ClassicGeometry, Coeffs, Geometry, HertzArm, Hist, Setting};
-use crate::engine::contact::model::{ContactModel, Damping, HistoryLayout, Normal};
 
 /// LAMMPS's `BIG`: a NULL plane bound.
 pub const BIG: f64 = 1.0e20;
@@ -29,18 +29,6 @@ pub enum WallMotion {
     Shear { axis: usize, vshear: f64 },
 }
 
-/// The wall's law: a classic one, or a `granular` model of sub-models (the pair style's law, with the wall's
-/// geometry).
-#[derive(Clone, Debug)]
-pub enum WallLaw {
-    Classic(Classic, ClassicCoeffs),
-    Granular(ContactModel),
-}
-
-/// One atom's wall history: [JKR touch flag, tangential 3, last contact radius, rolling 3, twisting], the
-/// classic laws using slots 1..4.
-pub type WallHistory = [f64; 9];
-
 #[derive(Clone, Debug)]
 pub struct WallGran {
     pub law: WallLaw,
@@ -58,28 +46,16 @@ impl WallGran {
     }
 
     pub fn keeps_history(&self) -> bool {
-        match &self.law {
-            WallLaw::Classic(k, _) => k.keeps_history(),
-            WallLaw::Granular(_) => true,
-        }
+        self.law.keeps_history()
     }
 
     pub fn name(&self) -> &'static str {
-        match &self.law {
-            WallLaw::Classic(k, _) => k.name(),
-            WallLaw::Granular(_) => "granular",
-        }
+        self.law.name()
     }
 
-    /// `FixWallGran::init` at each run's setup: a tsuji restitution becomes its damping ratio, with C's `pow`,
-    /// again at every run (LAMMPS 29Sep2021 converts the already converted value: reproduced).
+    /// `FixWallGran::init` at each run's setup (`WallLaw::init`).
     pub fn init(&mut self) {
-        if let WallLaw::Granular(m) = &mut self.law {
-            if m.damping == Damping::Tsuji {
-                let cor = m.eta_n;
-                m.eta_n = 1.2728 - 4.2783 * cor + 11.087 * cor.powf(2.0) - 22.348 * cor.powf(3.0) + 27.467 * cor.powf(4.0) - 18.022 * cor.powf(5.0) + 4.8218 * cor.powf(6.0);
-            }
-        }
+        self.law.init();
     }
 
     /// New atoms start apart from the wall.
@@ -126,7 +102,7 @@ impl WallGran {
             self.history.resize(n, [0.0; 9]);
         }
         let keeps = self.keeps_history();
-        let jkr = matches!(&self.law, WallLaw::Granular(m) if m.normal == Normal::Jkr);
+        let jkr = self.law.jkr();
         // LAMMPS's `rwall` is set by the cylinder branch and kept from one atom to the next.
         let mut rwall = 0.0;
         let Atoms { x, v, omega, radius, rmass, mask, f, torque, .. } = atoms;
@@ -172,10 +148,7 @@ impl WallGran {
             }
             let rsq = dx * dx + dy * dy + dz * dz;
             let rad = radius[i];
-            let reach = match &self.law {
-                WallLaw::Granular(m) if jkr => rad + wall_pulloff(m, rad),
-                _ => rad,
-            };
+            let reach = self.law.reach(rad);
             if rsq > reach * reach {
                 if keeps {
                     self.history[i] = [0.0; 9];
@@ -187,72 +160,9 @@ impl WallGran {
                 self.history[i] = [0.0; 9];
                 continue;
             }
-            let (vi, oi) = (v[i], omega[i]);
-            if let WallLaw::Granular(m) = &self.law {
-                let g = Geometry {
-                    del: [dx, dy, dz],
-                    rsq,
-                    radsum: rad,
-                    reff: if rwall == 0.0 { rad } else { rad * rwall / (rad + rwall) },
-                    vr: [vi[0] - vwall[0], vi[1] - vwall[1], vi[2] - vwall[2]],
-                    wr: [rad * oi[0], rad * oi[1], rad * oi[2]],
-                    relrot: [oi[0], oi[1], oi[2]],
-                    meff: rmass[i],
-                };
-                let setting = Setting::wall(m.kinds(), HistoryLayout::of(m), history_update, dt);
-                let c = Coeffs::of(m);
-                let hs = &mut self.history[i];
-                if jkr {
-                    hs[0] = 1.0;
-                }
-                let mut h = Hist { t: [hs[1], hs[2], hs[3]], a_last: hs[4], roll: [hs[5], hs[6], hs[7]], twist: hs[8] };
-                let out = law::granular::<f64, crate::engine::contact::model::Dynamic>(&setting, &c, &g, &mut h);
-                hs[1..4].copy_from_slice(&h.t);
-                hs[4] = h.a_last;
-                hs[5..8].copy_from_slice(&h.roll);
-                hs[8] = h.twist;
-                for d in 0..3 {
-                    f[i][d] += out.f[d];
-                }
-                for d in 0..3 {
-                    torque[i][d] -= rad * out.tor[d];
-                    torque[i][d] += out.twist[d];
-                    torque[i][d] += out.roll[d];
-                }
-                continue;
-            }
-            let WallLaw::Classic(model, coeffs) = &self.law else { continue };
-            let geo = ClassicGeometry {
-                del: [dx, dy, dz],
-                rsq,
-                radsum: rad,
-                vr: [vi[0] - vwall[0], vi[1] - vwall[1], vi[2] - vwall[2]],
-                wr: [rad * oi[0], rad * oi[1], rad * oi[2]],
-                meff: rmass[i],
-                arm: HertzArm::Wall { radius: rad, rwall },
-            };
-            let hs = &mut self.history[i];
-            let mut h = [hs[1], hs[2], hs[3]];
-            let out = law::classic(*model, coeffs, &geo, &mut h, dt, history_update);
-            if keeps {
-                hs[1..4].copy_from_slice(&h);
-            }
-            for d in 0..3 {
-                f[i][d] += out.f[d];
-            }
-            for d in 0..3 {
-                torque[i][d] -= rad * out.tor[d];
-            }
+            let p = WallPoint { del: [dx, dy, dz], rsq, rwall, vwall };
+            let g = Grain { v: v[i], omega: omega[i], radius: rad, meff: rmass[i], f: &mut f[i], torque: &mut torque[i] };
+            self.law.touch(&p, g, &mut self.history[i], dt, history_update);
         }
     }
-}
-
-/// `FixWallGran::pulloff_distance`: how far beyond contact a JKR grain stays stuck to the wall (the grain's radius
-/// stands for R_eff and for R_eff squared, as LAMMPS writes it).
-fn wall_pulloff(m: &ContactModel, radius: f64) -> f64 {
-    let pi = std::f64::consts::PI;
-    let coh = m.coh;
-    let e = m.kn * 0.75;
-    let a = (9.0 * pi * coh * radius / (4.0 * e)).cbrt();
-    a * a / radius - 2.0 * (pi * coh * a / e).sqrt()
 }

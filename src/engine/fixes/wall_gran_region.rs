@@ -1,33 +1,30 @@
-//! `fix wall/gran/region` with the old-style `hooke` and `hooke/history` laws
-//! (`src/GRANULAR/fix_wall_gran.cpp`, `fix_wall_gran_region.cpp`): a static region's surfaces push
-//! on particles whose centre matches the region (inside for `side in`, outside for `side out`,
-//! anywhere with open faces; see `Region::surface`), with per-particle, per-face shear history.
-//! Operation order follows LAMMPS so single contacts agree bit for bit.
+//! `fix wall/gran/region` (`src/GRANULAR/fix_wall_gran_region.cpp`): a region's surfaces push on particles whose
+//! centre matches the region (inside for `side in`, outside for `side out`, anywhere with open faces; see
+//! `Region::surface`), with per-particle, per-face history, the surface's curvature for the Hertzian laws and, for a
+//! moving region, its velocity at the contact. The law is the walls' (`wall_contact`). Operation order follows
+//! LAMMPS so single contacts agree bit for bit.
 
+use super::wall_contact::{Grain as LawGrain, WallHistory, WallLaw, WallPoint};
 use crate::engine::atoms::Atoms;
-use crate::engine::region::{Contact, Region, CMAX};
+use crate::engine::region::{Contact, Region, Scratch};
 use crate::engine::Vec3;
 
-/// The wall's law: one of the classic laws the pair styles `gran/*` use (`engine::contact::law::classic`).
+/// The classic laws, by name (`hooke`, `hooke/history`, `hertz/history`).
 pub use crate::engine::contact::law::Classic as WallModel;
-use crate::engine::contact::law::{self, ClassicCoeffs, ClassicGeometry, HertzArm};
 
 #[derive(Clone, Debug)]
 pub struct WallGranRegion {
-    pub model: WallModel,
-    pub kn: f64,
-    pub kt: f64,
-    pub gamman: f64,
-    pub gammat: f64,
-    pub xmu: f64,
-    pub limit_damping: bool,
+    pub law: WallLaw,
     pub region: Region,
-    /// Per atom (storage order): number of live contacts, their face ids and histories.
+    /// Most contacts of one atom: the region's `tmax` when the fix was defined (LAMMPS sizes its arrays then).
+    tmax: usize,
+    /// Per atom (storage order): number of live contacts; per atom and slot (`tmax` slots each): face ids and
+    /// histories.
     ncontact: Vec<usize>,
-    walls: Vec<[usize; 3]>,
-    history: Vec<[[f64; 3]; 3]>,
-    /// `Region::contact`: written from slot 0 by each surface query and kept between them.
-    contacts: [Contact; CMAX],
+    walls: Vec<usize>,
+    history: Vec<WallHistory>,
+    /// `Region::contact` of the region and its parts: written by each surface query and kept between them.
+    scratch: Scratch,
     /// The atoms that can reach the wall before the next neighbor build, in storage order (`cull`); `None`:
     /// every atom is tested at every step, as LAMMPS does.
     near: Option<Vec<u32>>,
@@ -37,8 +34,9 @@ pub struct WallGranRegion {
 /// a task (one atomic increment) costs nothing next to it.
 const WALL_CHUNK: usize = 64;
 
-/// Per-atom contact counts, face ids and shear vectors, borrowed for a restart file.
-pub type WallHistory<'a> = (&'a [usize], &'a [[usize; 3]], &'a [[[f64; 3]; 3]]);
+/// Per-atom contact counts, and per atom and slot the face ids and histories, borrowed for a restart file, with
+/// the number of slots per atom.
+pub type WallSlots<'a> = (usize, &'a [usize], &'a [usize], &'a [WallHistory]);
 
 #[derive(Debug, thiserror::Error)]
 pub enum WallError {
@@ -47,30 +45,33 @@ pub enum WallError {
 }
 
 impl WallGranRegion {
-    #[allow(clippy::too_many_arguments)]
-    pub fn new(model: WallModel, kn: f64, kt: f64, gamman: f64, gammat: f64, xmu: f64, limit_damping: bool, region: Region, natoms: usize) -> Self {
-        WallGranRegion {
-            model,
-            kn,
-            kt,
-            gamman,
-            gammat,
-            xmu,
-            limit_damping,
-            region,
-            ncontact: vec![0; natoms],
-            walls: vec![[0; 3]; natoms],
-            history: vec![[[0.0; 3]; 3]; natoms],
-            contacts: [Contact::default(); CMAX],
-            near: None,
-        }
+    pub fn new(law: WallLaw, region: Region, natoms: usize) -> Self {
+        let tmax = region.tmax();
+        let scratch = region.scratch();
+        WallGranRegion { law, region, tmax, ncontact: vec![0; natoms], walls: vec![0; natoms * tmax], history: vec![[0.0; 9]; natoms * tmax], scratch, near: None }
     }
 
     /// New atoms (create_atoms after the fix) start with no wall contact.
     pub fn grow(&mut self, natoms: usize) {
         self.ncontact.resize(natoms, 0);
-        self.walls.resize(natoms, [0; 3]);
-        self.history.resize(natoms, [[0.0; 3]; 3]);
+        self.walls.resize(natoms * self.tmax, 0);
+        self.history.resize(natoms * self.tmax, [0.0; 9]);
+    }
+
+    /// `FixWallGranRegion::init` at each run: the region as the deck now defines it (`Region::refresh`; an error
+    /// names a region that no longer exists) and the law's per-run conversion. Returns LAMMPS's warning when the
+    /// region changed style or parts, whose motion then starts afresh.
+    pub fn init(&mut self, table: &[Region]) -> Result<Option<String>, String> {
+        self.law.init();
+        let before = (self.region.style(), self.region.parts());
+        self.region.refresh(table)?;
+        self.scratch = self.region.scratch();
+        self.near = None;
+        if before != (self.region.style(), self.region.parts()) {
+            self.region.reset_velocity();
+            return Ok(Some(format!("Region properties for region {} changed between runs, resetting its motion", self.region.id)));
+        }
+        Ok(None)
     }
 
     /// After a neighbor build: keeps the group atoms that may touch the wall before the next build, given
@@ -78,11 +79,12 @@ impl WallGranRegion {
     /// `None` keeps every atom). An atom is left out when it is inside the region and farther than its radius
     /// plus `reach` from every face; LAMMPS finds no contact for it at any step until the next build (each
     /// face's distance changes by at most the atom's displacement) and so clears its contact count, which is
-    /// done here once. Only for closed regions: with open faces the contact buffer carries slots from one
-    /// atom's query to the next (`Region::surface`), so every atom keeps its query.
+    /// done here once. Only for closed regions that stay still: with open faces the contact buffer carries slots
+    /// from one atom's query to the next (`Region::surface`), so every atom keeps its query, and a moving region
+    /// can come to any atom.
     pub fn cull(&mut self, atoms: &Atoms, groupbit: u32, reach: Option<f64>) {
         let reach = match reach {
-            Some(r) if !self.region.open_any() => r,
+            Some(r) if !self.region.carries_slots() && !self.region.dynamic() => r,
             _ => {
                 self.near = None;
                 return;
@@ -91,13 +93,13 @@ impl WallGranRegion {
         // A little beyond the displacement bound, against rounding in the distances.
         let reach = reach * (1.0 + 1e-6);
         let mut near = Vec::new();
-        let mut buf = [Contact::default(); CMAX];
+        let mut s = self.region.scratch();
         for i in 0..atoms.len() {
             if atoms.mask[i] & groupbit == 0 {
                 continue;
             }
             let x = atoms.x[i];
-            if !self.region.matches(&x) || self.region.surface(&x, atoms.radius[i] + reach, &mut buf) > 0 {
+            if !self.region.matches(&x) || self.region.surface(&x, self.law.reach(atoms.radius[i]) + reach, &mut s) > 0 {
                 near.push(i as u32);
             } else {
                 self.ncontact[i] = 0;
@@ -109,36 +111,55 @@ impl WallGranRegion {
     /// Keeps per-atom history aligned with the atoms after a reorder or removal.
     pub fn permute(&mut self, order: &[usize]) {
         self.near = None;
+        let t = self.tmax;
         self.ncontact = order.iter().map(|&i| self.ncontact[i]).collect();
-        self.walls = order.iter().map(|&i| self.walls[i]).collect();
-        self.history = order.iter().map(|&i| self.history[i]).collect();
+        self.walls = order.iter().flat_map(|&i| self.walls[i * t..(i + 1) * t].iter().copied()).collect();
+        self.history = order.iter().flat_map(|&i| self.history[i * t..(i + 1) * t].iter().copied()).collect();
     }
 
-    /// Per-atom contact history (contact count, face ids, shear vectors), for restart files
+    /// Per-atom contact history (contact count, face ids, histories), for restart files
     /// (`FixWallGran::pack_restart`).
-    pub fn history_state(&self) -> WallHistory<'_> {
-        (&self.ncontact, &self.walls, &self.history)
+    pub fn history_state(&self) -> WallSlots<'_> {
+        (self.tmax, &self.ncontact, &self.walls, &self.history)
     }
 
-    /// Puts back what `history_state` returned (`FixWallGran::unpack_restart`); the caller checks
-    /// that the arrays have one entry per atom.
-    pub fn restore_history(&mut self, ncontact: Vec<usize>, walls: Vec<[usize; 3]>, history: Vec<[[f64; 3]; 3]>) {
+    /// Puts back what `history_state` returned (`FixWallGran::unpack_restart`); false when it does not fit this
+    /// fix (other slot count or atoms).
+    pub fn restore_history(&mut self, tmax: usize, ncontact: Vec<usize>, walls: Vec<usize>, history: Vec<WallHistory>) -> bool {
+        let n = ncontact.len();
+        if tmax != self.tmax || walls.len() != n * tmax || history.len() != n * tmax || ncontact.iter().any(|&c| c > tmax) {
+            return false;
+        }
         self.ncontact = ncontact;
         self.walls = walls;
         self.history = history;
+        true
     }
 
-    pub fn post_force(&mut self, atoms: &mut Atoms, groupbit: u32, dt: f64, history_update: bool) -> Result<(), WallError> {
+    /// The equal-style variables a moving region reads at every step (empty for a still one).
+    pub fn motion_variables(&self) -> Vec<String> {
+        let mut v = Vec::new();
+        self.region.motion_variables(&mut v);
+        v
+    }
+
+    /// `FixWallGranRegion::post_force` at `step`: a moving region's velocity first (its pose was set for this step
+    /// by the caller, `Region::set_pose`), then each group atom's contacts.
+    pub fn post_force(&mut self, atoms: &mut Atoms, groupbit: u32, dt: f64, step: i64, history_update: bool) -> Result<(), WallError> {
+        if self.region.dynamic() {
+            self.region.set_velocity(step, dt);
+        }
         let near = self.near.take();
-        // The per-atom state leaves `self` for the loop, which reads the law's coefficients from it.
+        // The per-atom state leaves `self` for the loop, which reads the law and the region from it.
         let mut state = (std::mem::take(&mut self.ncontact), std::mem::take(&mut self.walls), std::mem::take(&mut self.history));
         let result = match near.as_deref() {
             // Culled atoms of a closed region: each atom's query writes the contact slots it reads, so threads
             // may each have their own buffer (`cull`).
             Some(near) if near.len() >= PARALLEL_MIN_NEAR && crate::engine::pool::pool().threads() > 1 => self.post_force_parallel(atoms, groupbit, dt, history_update, near, &mut state),
             _ => {
-                let mut buf = self.contacts;
+                let mut scratch = std::mem::replace(&mut self.scratch, Scratch::empty());
                 let n = atoms.len();
+                let t = self.tmax;
                 let Atoms { x, v, omega, radius, rmass, mask, f, torque, .. } = atoms;
                 let (ncontact, walls, history) = (&mut state.0, &mut state.1, &mut state.2);
                 let mut each = |i: usize| {
@@ -146,15 +167,15 @@ impl WallGranRegion {
                         return Ok(());
                     }
                     let g = Grain { x: x[i], v: v[i], omega: omega[i], radius: radius[i], rmass: rmass[i], f: &mut f[i], torque: &mut torque[i] };
-                    let slot = Slot { ncontact: &mut ncontact[i], walls: &mut walls[i], history: &mut history[i] };
-                    self.one_atom(g, slot, &mut buf, dt, history_update)
+                    let slot = Slot { ncontact: &mut ncontact[i], walls: &mut walls[i * t..(i + 1) * t], history: &mut history[i * t..(i + 1) * t] };
+                    self.one_atom(g, slot, &mut scratch, dt, history_update)
                 };
                 // In storage order, stopping at the first error, as LAMMPS's loop does.
                 let result = match near.as_deref() {
                     Some(near) => near.iter().try_for_each(|&i| each(i as usize)),
                     None => (0..n).try_for_each(each),
                 };
-                self.contacts = buf;
+                self.scratch = scratch;
                 result
             }
         };
@@ -166,8 +187,9 @@ impl WallGranRegion {
     /// The culled atoms shared between threads in chunks of `WALL_CHUNK` (each atom in one chunk, so its state is
     /// its chunk's alone).
     #[allow(clippy::type_complexity)]
-    fn post_force_parallel(&self, atoms: &mut Atoms, groupbit: u32, dt: f64, history_update: bool, near: &[u32], state: &mut (Vec<usize>, Vec<[usize; 3]>, Vec<[[f64; 3]; 3]>)) -> Result<(), WallError> {
+    fn post_force_parallel(&self, atoms: &mut Atoms, groupbit: u32, dt: f64, history_update: bool, near: &[u32], state: &mut (Vec<usize>, Vec<usize>, Vec<WallHistory>)) -> Result<(), WallError> {
         use crate::engine::pool::{pool, SharedMut};
+        let t = self.tmax;
         let Atoms { x, v, omega, radius, rmass, mask, f, torque, .. } = atoms;
         let (x, v, omega, radius, rmass, mask) = (&*x, &*v, &*omega, &*radius, &*rmass, &*mask);
         let (pf, pt) = (SharedMut::new(f), SharedMut::new(torque));
@@ -179,21 +201,22 @@ impl WallGranRegion {
         // changes no bit.
         let chunks = near.len().div_ceil(WALL_CHUNK);
         pool().run(chunks, &|c| {
-            let mut buf = [Contact::default(); CMAX];
+            let mut scratch = self.region.scratch();
             for &i in &near[c * WALL_CHUNK..((c + 1) * WALL_CHUNK).min(near.len())] {
                 let i = i as usize;
                 if mask[i] & groupbit == 0 {
                     continue;
                 }
                 // SAFETY: every atom appears once in `near` and the threads take disjoint parts of it, so atom i's
-                // force, torque and wall state are this thread's alone (all arrays have one entry per atom).
+                // force, torque and wall state are this thread's alone (all arrays have one entry, or `tmax`
+                // consecutive slots, per atom).
                 let (g, slot) = unsafe {
                     (
                         Grain { x: x[i], v: v[i], omega: omega[i], radius: radius[i], rmass: rmass[i], f: &mut pf.chunk(i, i + 1)[0], torque: &mut pt.chunk(i, i + 1)[0] },
-                        Slot { ncontact: &mut pn.chunk(i, i + 1)[0], walls: &mut pw.chunk(i, i + 1)[0], history: &mut ph.chunk(i, i + 1)[0] },
+                        Slot { ncontact: &mut pn.chunk(i, i + 1)[0], walls: pw.chunk(i * t, (i + 1) * t), history: ph.chunk(i * t, (i + 1) * t) },
                     )
                 };
-                if self.one_atom(g, slot, &mut buf, dt, history_update).is_err() {
+                if self.one_atom(g, slot, &mut scratch, dt, history_update).is_err() {
                     failed.store(true, std::sync::atomic::Ordering::Relaxed);
                     return;
                 }
@@ -205,22 +228,21 @@ impl WallGranRegion {
         Ok(())
     }
 
-    /// `FixWallGranRegion::post_force` for one group atom: its surface contacts (queried into `buf`), the
+    /// `FixWallGranRegion::post_force` for one group atom: its surface contacts (queried into `scratch`), the
     /// history bookkeeping, and each contact's force and torque added to the atom.
-    fn one_atom(&self, g: Grain, slot: Slot, buf: &mut [Contact; CMAX], dt: f64, history_update: bool) -> Result<(), WallError> {
+    fn one_atom(&self, g: Grain, slot: Slot, scratch: &mut Scratch, dt: f64, history_update: bool) -> Result<(), WallError> {
         let Slot { ncontact, walls, history } = slot;
         let x = g.x;
         if !self.region.matches(&x) {
             return Ok(());
         }
-        let nc = self.region.surface(&x, g.radius, buf);
-        if nc > self.region.tmax() {
+        let nc = self.region.surface(&x, self.law.reach(g.radius), scratch);
+        if nc > self.tmax {
             return Err(WallError::TooManyContacts);
         }
-        let contacts = *buf;
-        let contacts = &contacts[..nc.min(CMAX)];
-        let mut c2r = [0usize; 3];
-        if self.model.keeps_history() {
+        let contacts = &scratch.c[..nc];
+        let mut c2r = [0usize; TMAX_MAX];
+        if self.law.keeps_history() {
             if nc == 0 {
                 *ncontact = 0;
                 return Ok(());
@@ -231,7 +253,7 @@ impl WallGranRegion {
                 if *ncontact == 0 {
                     *ncontact = 1;
                     walls[0] = iwall;
-                    history[0] = [0.0; 3];
+                    history[0] = [0.0; 9];
                 } else if *ncontact > 1 || iwall != walls[0] {
                     update_contacts(ncontact, walls, history, contacts, &mut c2r);
                 }
@@ -239,38 +261,38 @@ impl WallGranRegion {
                 update_contacts(ncontact, walls, history, contacts, &mut c2r);
             }
         }
-        let coeffs = ClassicCoeffs { kn: self.kn, kt: self.kt, gamman: self.gamman, gammat: self.gammat, xmu: self.xmu, dampflag: self.gammat != 0.0, limit_damping: self.limit_damping };
-        let (v, omega, radius) = (g.v, g.omega, g.radius);
+        let dynamic = self.region.dynamic();
+        let jkr = self.law.jkr();
+        let radius = g.radius;
         for (ic, c) in contacts.iter().enumerate() {
-            // Static region: the wall velocity is zero (LAMMPS subtracts it all the same).
-            let geo = ClassicGeometry {
-                del: c.del.into(),
-                rsq: c.r * c.r,
-                radsum: radius,
-                vr: [v[0] - 0.0, v[1] - 0.0, v[2] - 0.0],
-                wr: [radius * omega[0], radius * omega[1], radius * omega[2]],
-                meff: g.rmass,
-                arm: HertzArm::Wall { radius, rwall: 0.0 },
-            };
             // LAMMPS fills c2r as slot -> contact but reads it as contact -> slot; for the at most 2 contacts of a
             // cylinder the map is its own inverse, for a block corner (3 faces) it is not. We read it the way
             // LAMMPS does. (Each read slot was written for this atom just above, so c2r need not outlive it.)
-            let s = c2r[ic].min(2);
+            let s = c2r[ic].min(self.tmax - 1);
+            let rsq = c.r * c.r;
+            // JKR: a grain not yet touching meets the wall at its radius; LAMMPS then clears the first slot's
+            // history, whichever slot this contact has (reproduced).
+            if jkr && history[s][0] == 0.0 && rsq > radius * radius {
+                history[0] = [0.0; 9];
+                continue;
+            }
+            // A still region's velocity is zero (LAMMPS subtracts it all the same).
+            let vwall = if dynamic { self.region.velocity_contact(&x, c) } else { [0.0; 3] };
+            let p = WallPoint { del: c.del.into(), rsq, rwall: c.radius, vwall };
             let mut h = history[s];
-            let out = law::classic(self.model, &coeffs, &geo, &mut h, dt, history_update);
-            if self.model.keeps_history() {
+            let lg = LawGrain { v: g.v, omega: g.omega, radius, meff: g.rmass, f: &mut *g.f, torque: &mut *g.torque };
+            self.law.touch(&p, lg, &mut h, dt, history_update);
+            if self.law.keeps_history() {
                 history[s] = h;
-            }
-            for d in 0..3 {
-                g.f[d] += out.f[d];
-            }
-            for d in 0..3 {
-                g.torque[d] -= radius * out.tor[d];
             }
         }
         Ok(())
     }
 }
+
+/// The most slots an atom can have: a union or intersection of a few regions (the mixer's blades in a cylinder need
+/// 4); `fix wall/gran/region` refuses regions with more.
+pub const TMAX_MAX: usize = 12;
 
 /// Below this many atoms near the wall the parallel pass costs more in scheduling than it saves (the small
 /// test cylinder has 164 of its 248 atoms near the wall, so `tests/threads.rs` runs the parallel wall).
@@ -290,13 +312,13 @@ struct Grain<'a> {
 /// One atom's wall state: live contacts, their face ids and shear histories.
 struct Slot<'a> {
     ncontact: &'a mut usize,
-    walls: &'a mut [usize; 3],
-    history: &'a mut [[f64; 3]; 3],
+    walls: &'a mut [usize],
+    history: &'a mut [WallHistory],
 }
 
 /// `FixWallGranRegion::update_contacts`: drop faces no longer touched (last slot copied over), add new ones
 /// with zeroed history, and map slots to current contacts.
-fn update_contacts(ncontact: &mut usize, walls: &mut [usize; 3], history: &mut [[f64; 3]; 3], contacts: &[Contact], c2r: &mut [usize; 3]) {
+fn update_contacts(ncontact: &mut usize, walls: &mut [usize], history: &mut [WallHistory], contacts: &[Contact], c2r: &mut [usize; TMAX_MAX]) {
     let nc = contacts.len();
     let mut iold = 0;
     while iold < *ncontact {
@@ -317,7 +339,7 @@ fn update_contacts(ncontact: &mut usize, walls: &mut [usize; 3], history: &mut [
             None => {
                 let iadd = *ncontact;
                 c2r[iadd] = inew;
-                history[iadd] = [0.0; 3];
+                history[iadd] = [0.0; 9];
                 walls[iadd] = c.iwall;
                 *ncontact += 1;
             }

@@ -19,14 +19,14 @@ pub fn surface_interior(lo: &Vec3, hi: &Vec3, open: &[bool; 6], x: &Vec3, cutoff
         if delta < cutoff && !open[2 * k] {
             let mut del = Vec3::zeros();
             del[k] = delta;
-            buf[n] = Contact { r: delta, del, iwall: 2 * k };
+            buf[n] = Contact { r: delta, del, iwall: 2 * k, radius: 0.0 };
             n += 1;
         }
         let delta = hi[k] - x[k];
         if delta < cutoff && !open[2 * k + 1] {
             let mut del = Vec3::zeros();
             del[k] = -delta;
-            buf[n] = Contact { r: delta, del, iwall: 2 * k + 1 };
+            buf[n] = Contact { r: delta, del, iwall: 2 * k + 1, radius: 0.0 };
             n += 1;
         }
     }

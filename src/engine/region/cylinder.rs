@@ -34,21 +34,22 @@ pub fn surface_interior(c: &Cyl, open: &[bool; 6], x: &Vec3, cutoff: f64, buf: &
         let mut del = Vec3::zeros();
         del[a] = del1 * (1.0 - c.radius / r);
         del[b] = del2 * (1.0 - c.radius / r);
-        buf[n] = Contact { r: delta, del, iwall: 2 };
+        // LAMMPS's curvature radius of the inner side: -2 R (concave).
+        buf[n] = Contact { r: delta, del, iwall: 2, radius: -2.0 * c.radius };
         n += 1;
     }
     let delta = x[ax] - c.lo;
     if delta < cutoff && !open[0] {
         let mut del = Vec3::zeros();
         del[ax] = delta;
-        buf[n] = Contact { r: delta, del, iwall: 0 };
+        buf[n] = Contact { r: delta, del, iwall: 0, radius: 0.0 };
         n += 1;
     }
     let delta = c.hi - x[ax];
     if delta < cutoff && !open[1] {
         let mut del = Vec3::zeros();
         del[ax] = -delta;
-        buf[n] = Contact { r: delta, del, iwall: 1 };
+        buf[n] = Contact { r: delta, del, iwall: 1, radius: 0.0 };
         n += 1;
     }
     n
@@ -72,8 +73,16 @@ pub fn surface_exterior(c: &Cyl, open: &[bool; 6], x: &Vec3, cutoff: f64, buf: &
     // The nearest point: radial coordinates (pa, pb) and axial coordinate pz.
     let rim = (c.c1 + del1 * radius / r, c.c2 + del2 * radius / r);
     let (mut pa, mut pb, mut pz);
+    // LAMMPS's curvature radius: 2 R on the side of a closed cylinder seen from outside, 0 on the caps and, with
+    // open faces, everywhere (`crad` is only set in the closed branch).
+    let mut crad = 0.0;
     if !open.iter().any(|&o| o) {
-        (pa, pb) = if r > radius { rim } else { (x[a], x[b]) };
+        (pa, pb) = if r > radius {
+            crad = 2.0 * radius;
+            rim
+        } else {
+            (x[a], x[b])
+        };
         pz = if x[ax] < lo {
             lo
         } else if x[ax] > hi {
@@ -138,6 +147,7 @@ pub fn surface_exterior(c: &Cyl, open: &[bool; 6], x: &Vec3, cutoff: f64, buf: &
     p[b] = pb;
     p[ax] = pz;
     buf[0] = super::contact_from_point(x, &p, 0);
+    buf[0].radius = crad;
     if buf[0].r < cutoff {
         1
     } else {

@@ -70,6 +70,9 @@ pub fn set(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
         }
         "region" => {
             let r = it.regions.iter().find(|r| r.id == a.word(2)).ok_or_else(|| DeckError::illegal("Set region ID does not exist").at_word(2))?;
+            if r.dynamic() {
+                return Err(DeckError::unsupported("set region with a moving region").at_word(2));
+            }
             (0..n).map(|i| r.matches(&sys.atoms.x[i])).collect()
         }
         "mol" => return Err(DeckError::unsupported("set mol (atom_style sphere has no molecule IDs)").at_word(1)),

@@ -20,7 +20,8 @@ fn box_text(lo: &Vec3, hi: &Vec3) -> String {
     format!("orthogonal box = ({} {} {}) to ({} {} {})", g(lo[0]), g(lo[1]), g(lo[2]), g(hi[0]), g(hi[1]), g(hi[2]))
 }
 
-fn find_region(it: &Interpreter, a: &Args, i: usize, msg: &str) -> Result<usize, DeckError> {
+fn find_region(it: &mut Interpreter, a: &Args, i: usize, msg: &str) -> Result<usize, DeckError> {
+    it.pose_region(a.word(i)).map_err(|e| e.at_word(i))?;
     it.regions.iter().position(|r| r.id == a.word(i)).ok_or_else(|| {
         let help = crate::interpreter::error::did_you_mean(a.word(i), it.regions.iter().map(|r| r.id.as_str())).unwrap_or_else(|| "define it with `region` first".into());
         DeckError::illegal(msg).at_word(i).with_help(help)
@@ -422,6 +423,9 @@ pub fn delete_atoms(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
         return Err(DeckError::illegal("Delete_atoms command before simulation box is defined").at_word(0));
     }
     a.require(3)?;
+    if a.word(1) == "region" {
+        it.pose_region(a.word(2)).map_err(|e| e.at_word(2))?;
+    }
     let sys = it.sys.as_ref().ok_or_else(|| a.illegal(0))?;
     let n = sys.atoms.len();
     let doomed: Vec<bool> = match a.word(1) {
@@ -430,7 +434,7 @@ pub fn delete_atoms(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
             (0..n).map(|i| sys.atoms.mask[i] & bit != 0).collect()
         }
         "region" => {
-            let k = find_region(it, a, 2, "Could not find delete_atoms region ID")?;
+            let k = it.regions.iter().position(|r| r.id == a.word(2)).ok_or_else(|| DeckError::illegal("Could not find delete_atoms region ID").at_word(2))?;
             let r = &it.regions[k];
             (0..n).map(|i| r.matches(&sys.atoms.x[i])).collect()
         }

@@ -228,7 +228,17 @@ fn parse_wall_law(a: &Args) -> Result<(WallModel, ClassicCoeffs, usize), DeckErr
 }
 
 fn parse_wall(it: &mut Interpreter, a: &Args) -> Result<FixKind, DeckError> {
-    let (model, c, mut i) = parse_wall_law(a)?;
+    use crate::engine::fixes::wall_contact::WallLaw;
+    let (law, mut i) = if a.word(4) == "granular" {
+        let (m, end) = super::pair::parse_wall_model(a, 5)?;
+        (WallLaw::Granular(m), end)
+    } else {
+        let (model, c, i) = parse_wall_law(a)?;
+        if !c.dampflag {
+            it.plan.notes.push(format!("fix {}: dampflag 0 sets gamma_t = 0 (the tangential spring remains)", a.word(1)));
+        }
+        (WallLaw::Classic(model, c), i)
+    };
     if a.word(i) != "region" || !a.has(i + 1) {
         return Err(DeckError::unsupported(format!("fix wall/gran/region wall style {}", a.word(i))).at_word(i.min(a.len() - 1)));
     }
@@ -237,22 +247,31 @@ fn parse_wall(it: &mut Interpreter, a: &Args) -> Result<FixKind, DeckError> {
         return Err(DeckError::illegal("Region ID for fix wall/gran/region does not exist").at_word(i + 1));
     };
     if !region.has_surface() {
-        return Err(DeckError::unsupported(format!("fix wall/gran/region on region {}, which is not a block or a cylinder", rid)).at_word(i + 1));
+        return Err(DeckError::unsupported(format!("fix wall/gran/region on the side-out union {}", rid))
+            .at_word(i + 1)
+            .with_help("LAMMPS 29Sep2021 overwrites the contact distance of a union seen from outside with a flag (region_union.cpp), so such a wall does not push as written; use an intersect of side-out regions"));
     }
-    // LAMMPS's Hertzian region wall reads the surface's curvature radius (`contact[].radius`), which sablier's
-    // region contacts do not carry yet: flat block faces only.
-    if model == WallModel::HertzHistory && !matches!(region.shape, crate::engine::region::Shape::Block { .. }) {
-        return Err(DeckError::unsupported(format!("fix wall/gran/region hertz/history on the curved region {}", rid)).at_word(4).with_help("hertz/history region walls are supported on block regions"));
+    if region.tmax() > crate::engine::fixes::wall_gran_region::TMAX_MAX {
+        return Err(DeckError::unsupported(format!("fix wall/gran/region on region {}, whose {} possible contacts per particle exceed sablier's {}", rid, region.tmax(), crate::engine::fixes::wall_gran_region::TMAX_MAX)).at_word(i + 1));
+    }
+    if region.moves_without_velocity() {
+        it.advise_at(i + 1, format!("region {} is a {} of moving regions: LAMMPS moves its parts but gives its surface no velocity, so the wall pushes grains as a still surface would at each position (no drag from the motion); sablier does the same", rid, region.style()));
+    }
+    if let Some(r) = region.motion.as_ref().and_then(|m| m.rotation.as_ref()) {
+        let len = r.axis.norm();
+        if (len - 1.0).abs() > 1e-12 {
+            it.advise_at(i + 1, format!("region {} rotates about an axis of length {}: LAMMPS rotates it by the angle but takes the wall's angular velocity as the angle's rate times the axis as given, so the surface velocity is {} times the rotation's; sablier does the same (give a unit axis to avoid it)", rid, crate::formats::cfmt::g(len, 6), crate::formats::cfmt::g(len, 6)));
+        }
     }
     i += 2;
     if i < a.len() {
-        return Err(DeckError::unsupported(format!("fix wall/gran/region keyword {}", a.word(i))).at_word(i));
+        return match a.word(i) {
+            "contacts" => Err(DeckError::unsupported("fix wall/gran/region contacts (its per-atom contact array)").at_word(i)),
+            w => Err(DeckError::illegal("Illegal fix wall/gran command").at_word(i).with_help(format!("`{}` is not a keyword of fix wall/gran/region", w))),
+        };
     }
     let n = it.sys.as_ref().map(|s| s.atoms.len()).unwrap_or(0);
-    if !c.dampflag {
-        it.plan.notes.push(format!("fix {}: dampflag 0 sets gamma_t = 0 (the tangential spring remains)", a.word(1)));
-    }
-    Ok(FixKind::WallGranRegion(WallGranRegion::new(model, c.kn, c.kt, c.gamman, c.gammat, c.xmu, c.limit_damping, region, n)))
+    Ok(FixKind::WallGranRegion(WallGranRegion::new(law, region, n)))
 }
 
 /// `fix wall/gran` with a plane or z-cylinder wall, its `wiggle` and `shear` keywords and LAMMPS's checks.

@@ -153,6 +153,9 @@ pub fn parse_pour(it: &mut Interpreter, a: &Args) -> Result<FixKind, DeckError> 
     };
     let (lo, hi) = (sys.domain.lo, sys.domain.hi);
     let outside = || DeckError::illegal("Insertion region extends outside simulation box").at_word(at);
+    if it.regions[k].dynamic() {
+        return Err(DeckError::illegal("Fix pour region cannot be dynamic").at_word(at));
+    }
     let region = match it.regions[k].shape {
         Shape::Block { lo: rlo, hi: rhi } => {
             if (0..3).any(|d| rlo[d] < lo[d] || rhi[d] > hi[d]) {

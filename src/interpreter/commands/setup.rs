@@ -359,6 +359,9 @@ pub fn group(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     if style == "delete" {
         return Err(DeckError::unsupported("group delete").at_word(2));
     }
+    if style == "region" && a.has(3) {
+        it.pose_region(a.word(3)).map_err(|e| e.at_word(3))?;
+    }
     let regions = it.regions.clone();
     let sys = it.sys.as_mut().ok_or_else(|| a.illegal(0))?;
     let bit = match sys.group_bit(&name) {
@@ -459,9 +462,21 @@ pub fn group(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
 }
 
 /// Region styles sablier implements: `region` accepts these and no others (`sablier list` prints them).
-pub const REGION_STYLES: &[&str] = &["block", "cylinder", "intersect", "plane", "sphere", "union"];
+pub const REGION_STYLES: &[&str] = &["block", "cone", "cylinder", "intersect", "plane", "sphere", "union"];
 
 pub fn region(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
+    a.require(2)?;
+    // `region ID delete` (`Domain::delete_region`): a fix that uses it finds the region again by ID at the next run.
+    if a.word(2) == "delete" {
+        if a.len() != 3 {
+            return Err(a.illegal(a.len() - 1));
+        }
+        let Some(k) = it.regions.iter().position(|r| r.id == a.word(1)) else {
+            return Err(DeckError::illegal("Delete region ID does not exist").at_word(1));
+        };
+        it.regions.remove(k);
+        return Ok(());
+    }
     a.require(3)?;
     if !REGION_STYLES.contains(&a.word(2)) {
         return Err(DeckError::unsupported(format!("region style {}", a.word(2)))
@@ -525,6 +540,42 @@ pub fn region(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
             let hi = bound(8, axis, true)?;
             (Shape::Cylinder { axis, c1, c2, radius, lo, hi }, 9)
         }
+        "cone" => {
+            a.require(10)?;
+            let axis = match a.word(3) {
+                "x" => 0,
+                "y" => 1,
+                "z" => 2,
+                _ => return Err(DeckError::illegal("Illegal region cylinder command").at_word(3)),
+            };
+            if (4..10).any(|k| a.word(k).starts_with("v_")) {
+                return Err(DeckError::unsupported("region cone with variable dimensions").at_word(4));
+            }
+            let (p, q) = match axis {
+                0 => (1, 2),
+                1 => (0, 2),
+                _ => (0, 1),
+            };
+            // The radii are scaled by the first of the other axes' spacings, as in LAMMPS.
+            let (c1, c2) = (sc[p] * a.num(4)?, sc[q] * a.num(5)?);
+            let (rlo, rhi) = (sc[p] * a.num(6)?, sc[p] * a.num(7)?);
+            let lo = bound(8, axis, false)?;
+            // LAMMPS 29Sep2021 tests the lo word for EDGE where it means the hi one, and for a y cone takes the box's
+            // hi after INF (`region_cone.cpp`): reproduced.
+            let hi = match a.word(9) {
+                "INF" if axis == 1 => hi_box[1],
+                "INF" => 1.0e20,
+                _ if a.word(8) == "EDGE" => hi_box[axis],
+                _ => bound(9, axis, true)?,
+            };
+            if rlo < 0.0 || rhi < 0.0 || (rlo == 0.0 && rhi == 0.0) {
+                return Err(DeckError::illegal("Illegal radius in region cone command").at_word(6));
+            }
+            if hi == lo {
+                return Err(DeckError::illegal("Illegal cone length in region cone command").at_word(8));
+            }
+            (Shape::Cone(crate::engine::region::Cone { axis, c1, c2, rlo, rhi, lo, hi }), 10)
+        }
         "sphere" => {
             a.require(7)?;
             if (3..7).any(|k| a.word(k).starts_with("v_")) {
@@ -571,7 +622,9 @@ pub fn region(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
         }
         other => return Err(DeckError::unsupported(format!("region style {}", other)).at_word(2).with_help("sablier supports region block, cylinder, sphere, plane, union and intersect")),
     };
-    let mut r = Region { id, shape, interior: true, open: [false; 6] };
+    let combined = matches!(shape, Shape::Union(_) | Shape::Intersect(_));
+    let mut r = Region::new(id, shape, crate::engine::region::next_serial());
+    let mut motion = crate::engine::region::Motion { displacement: [None, None, None], moves: false, rotation: None };
     while i < a.len() {
         match a.word(i) {
             "units" => {
@@ -590,19 +643,62 @@ pub fn region(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
                 };
                 i += 2;
             }
-            "open" if !r.has_surface() => return Err(DeckError::unsupported(format!("region {} with open faces", a.word(2))).at_word(i)),
+            "open" if !matches!(r.shape, Shape::Block { .. } | Shape::Cylinder { .. } | Shape::Cone(_)) => return Err(DeckError::unsupported(format!("region {} with open faces", a.word(2))).at_word(i)),
             "open" => {
                 let f = a.int(i + 1)?;
-                let nmax = if matches!(r.shape, Shape::Cylinder { .. }) { 3 } else { 6 };
-                if f < 1 || f > nmax {
+                if !(1..=6).contains(&f) {
                     return Err(a.illegal(i + 1));
+                }
+                if f > 3 && matches!(r.shape, Shape::Cylinder { .. }) {
+                    return Err(DeckError::illegal("Invalid region cylinder open setting").at_word(i + 1));
+                }
+                if f > 3 && matches!(r.shape, Shape::Cone(_)) {
+                    return Err(DeckError::illegal("Invalid region cone open setting").at_word(i + 1));
                 }
                 r.open[(f - 1) as usize] = true;
                 i += 2;
             }
-            "move" | "rotate" => return Err(DeckError::unsupported(format!("region keyword {}", a.word(i))).at_word(i)),
+            "move" => {
+                if !a.has(i + 3) {
+                    return Err(a.illegal(a.len() - 1));
+                }
+                for k in 0..3 {
+                    let w = a.word(i + 1 + k);
+                    if w != "NULL" {
+                        let Some(name) = w.strip_prefix("v_") else { return Err(a.illegal(i + 1 + k).with_help("move takes v_name or NULL for each axis")) };
+                        motion.displacement[k] = Some(name.to_string());
+                    }
+                }
+                motion.moves = true;
+                i += 4;
+            }
+            "rotate" => {
+                if !a.has(i + 7) {
+                    return Err(a.illegal(a.len() - 1));
+                }
+                let Some(name) = a.word(i + 1).strip_prefix("v_") else { return Err(a.illegal(i + 1).with_help("rotate takes the angle as v_name")) };
+                let point = Vec3::new(a.num(i + 2)?, a.num(i + 3)?, a.num(i + 4)?);
+                let axis = Vec3::new(a.num(i + 5)?, a.num(i + 6)?, a.num(i + 7)?);
+                let len = (axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]).sqrt();
+                if len == 0.0 {
+                    return Err(DeckError::illegal("Region cannot have 0 length rotation vector").at_word(i + 5));
+                }
+                let runit = Vec3::new(axis[0] / len, axis[1] / len, axis[2] / len);
+                motion.rotation = Some(crate::engine::region::Rotation { var: name.to_string(), point, axis, runit });
+                i += 8;
+            }
             _ => return Err(a.illegal(i)),
         }
+    }
+    if motion.moves || motion.rotation.is_some() {
+        if combined {
+            return Err(DeckError::illegal("Region union or intersect cannot be dynamic").at_word(2));
+        }
+        // The rotation point is in lattice units unless `units box` (the axis is a direction, not scaled).
+        if let Some(rot) = motion.rotation.as_mut() {
+            rot.point = Vec3::new(rot.point[0] * sc[0], rot.point[1] * sc[1], rot.point[2] * sc[2]);
+        }
+        r.motion = Some(motion);
     }
     if r.volume() == Some(0.0) {
         it.advise_at(2, format!("region {} has zero volume: only points lying exactly on it are inside it (a lattice plane that falls on it, or nothing)", r.id));
