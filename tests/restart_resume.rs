@@ -109,10 +109,10 @@ fn damaged_and_foreign_files_are_refused() {
     std::fs::copy(root().join("reference/configs/smooth_cyl.data"), dir.join("data.restart")).unwrap();
     assert_refused(&read_only(dir, "data.restart"), "not a sablier restart file");
     // A future format version.
-    let mut v4 = good.clone();
-    v4[16] = 4;
-    std::fs::write(dir.join("v4.restart"), &v4).unwrap();
-    assert_refused(&read_only(dir, "v4.restart"), "has format version 4; this sablier reads version 3");
+    let mut v5 = good.clone();
+    v5[16] = 5;
+    std::fs::write(dir.join("v5.restart"), &v5).unwrap();
+    assert_refused(&read_only(dir, "v5.restart"), "has format version 5; this sablier reads version 4");
     assert_refused(&read_only(dir, "missing.restart"), "Cannot open restart file missing.restart: No such file or directory");
     // The intact file reads and runs.
     let o = read_only(dir, "split/split.restart");
