@@ -289,6 +289,34 @@ fn a_version_2_restart_is_read_and_resumes_as_before() {
     assert!(got == want, "the resumed run differs from the one commit 2346ed6 gave");
 }
 
+/// A restart file of format version 3, whose region walls kept three slots of a tangential history per atom:
+/// `tests/fixtures/restart_v3_wall/old.restart`, written by `write.in` with commit 15e1ca7, three grains in a block's
+/// corner touching two or three faces each. Read and resumed, it must give that commit's dump (`expected.dump`, byte
+/// for byte), so the old slots land in the region wall's new per-atom layout. (Defining the wall under another ID, so
+/// that it starts without the history, gives other bytes: the history matters here.)
+#[test]
+fn a_version_3_region_wall_history_is_read_and_resumes_as_before() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
+    let fx = root().join("tests/fixtures/restart_v3_wall");
+    for f in ["read.in", "old.restart"] {
+        std::fs::copy(fx.join(f), dir.join(f)).unwrap();
+    }
+    let want = std::fs::read(fx.join("expected.dump")).unwrap();
+    let run = |deck: &str| {
+        std::fs::write(dir.join("run.in"), deck).unwrap();
+        let mut cmd = sablier();
+        cmd.current_dir(dir).args(["-in", "run.in", "-log", "none", "-echo", "none"]);
+        let o = cmd.output().unwrap();
+        assert!(o.status.success(), "{}", text(&o));
+        assert!(text(&o).contains("sablier restart format 3"), "{}", text(&o));
+        std::fs::read(dir.join("dump.out")).unwrap()
+    };
+    let deck = std::fs::read_to_string(dir.join("read.in")).unwrap();
+    assert!(run(&deck) == want, "the resumed run differs from the one commit 15e1ca7 gave");
+    assert!(run(&deck.replace("fix w all", "fix w2 all")) != want, "the wall history made no difference: the test could not see it lost");
+}
+
 /// The history beyond the tangential spring (mindlin_rescale's contact radius, the rolling displacement, the
 /// twist angle) survives write_restart / read_restart: a cluster run 150 + 150 steps in one deck, and split by a
 /// restart after the first 150, gives the same bytes at step 300. The same resume through another pair style
