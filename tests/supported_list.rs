@@ -56,6 +56,7 @@ fn template(command: &str, kind: &str) -> Option<&'static str> {
         ("fix wall/gran", "contact model") => "fix v{n} all wall/gran {} 1 1 1 1 1 0 zplane 0 NULL",
         ("compute", "style") => "compute c{n} all {} sum x",
         ("region", "style") => "region r{n} {} 0 1 0 1 0 1",
+        ("group", "style") => "group g{n} {} all every 5 x",
         ("dump", "style") => "dump d{n} all {} 1 d{n}.txt id",
         _ => return None,
     })

@@ -130,6 +130,15 @@ pub fn describe_run(it: &Interpreter, steps: i64) -> Option<RunPlan> {
                 "fix {} {} pour: {} atoms of type {}, {} every {} steps from step {}, LAMMPS's random stream (seed {})",
                 f.id, f.group, p.settings.ninsert, p.settings.ntype, p.nper, p.nfreq, p.next_reneighbor, p.settings.seed
             ),
+            FixKind::GroupDynamic(g) => format!(
+                "fix {} {} (group dynamic): parent {}{}{}, updated at the run's setup and every {} steps",
+                f.id,
+                f.group,
+                f.group,
+                g.region.as_ref().map(|r| format!(", in region {}", r)).unwrap_or_default(),
+                g.var.as_ref().map(|v| format!(", where v_{} != 0", v)).unwrap_or_default(),
+                g.every
+            ),
             FixKind::Viscous(v) => format!("fix {} {} viscous: drag f -= gamma v, gamma per type {:?}", f.id, f.group, &v.gamma[1..]),
             FixKind::WallGranRegion(w) => {
                 walls = true;

@@ -215,6 +215,56 @@ fn init_region_walls(it: &mut Interpreter) -> Result<(), DeckError> {
     Ok(())
 }
 
+/// The dynamic groups (`FixGroup`), in fix order, by fix index.
+fn dynamic_groups(it: &Interpreter) -> Vec<usize> {
+    it.sys.as_ref().map(|s| s.fixes.iter().enumerate().filter(|(_, f)| matches!(f.kind, FixKind::GroupDynamic(_))).map(|(k, _)| k).collect()).unwrap_or_default()
+}
+
+/// `FixGroup::init`: the parent must not be dynamic itself, the region must exist and the variable be atom-style.
+fn init_dynamic_groups(it: &Interpreter, groups: &[usize]) -> Result<(), DeckError> {
+    let Some(sys) = it.sys.as_ref() else { return Ok(()) };
+    for &k in groups {
+        let f = &sys.fixes[k];
+        let FixKind::GroupDynamic(g) = &f.kind else { continue };
+        if sys.fixes.iter().any(|o| o.id == format!("GROUP_{}", f.group)) {
+            return Err(DeckError::runtime("Group dynamic parent group cannot be dynamic").with_help(format!("group {} is dynamic", f.group)));
+        }
+        if let Some(r) = &g.region {
+            if !it.regions.iter().any(|x| &x.id == r) {
+                return Err(DeckError::runtime("Region ID for group dynamic does not exist").with_help(format!("region {} was deleted", r)));
+            }
+        }
+        if let Some(v) = &g.var {
+            if !it.vars.contains(v) {
+                return Err(DeckError::runtime("Variable name for group dynamic does not exist").with_help(format!("variable {}", v)));
+            }
+            if !it.is_atom_variable(v) {
+                return Err(DeckError::runtime("Variable for group dynamic is invalid style").with_help(format!("v_{} must be atom-style", v)));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// `FixGroup::set_group` of fix `k`: the variable over the parent group, the region placed now, then the rule.
+fn set_dynamic_group(it: &mut Interpreter, k: usize) -> Result<(), DeckError> {
+    let Some(sys) = it.sys.as_ref() else { return Ok(()) };
+    let FixKind::GroupDynamic(g) = &sys.fixes[k].kind else { return Ok(()) };
+    let (parent, g) = (sys.fixes[k].groupbit, g.clone());
+    let values = match &g.var {
+        Some(v) => Some(it.eval_atom_variable(v, parent)?),
+        None => None,
+    };
+    if let Some(r) = &g.region {
+        it.pose_region(r)?;
+    }
+    let region = g.region.as_ref().and_then(|r| it.regions.iter().find(|x| &x.id == r)).cloned();
+    if let Some(sys) = it.sys.as_mut() {
+        g.set_group(&mut sys.atoms, parent, region.as_ref(), values.as_deref());
+    }
+    Ok(())
+}
+
 fn run_steps(it: &mut Interpreter, n: i64, start: Option<i64>, stop: Option<i64>) -> Result<(), DeckError> {
     let step0 = it.sys.as_ref().map(|s| s.step).unwrap_or(0);
     let laststep = step0 + n;
@@ -246,11 +296,24 @@ fn run_steps(it: &mut Interpreter, n: i64, start: Option<i64>, stop: Option<i64>
         it.warn("No fixes defined, atoms won't move");
     }
     init_region_walls(it)?;
+    let groups = dynamic_groups(it);
+    init_dynamic_groups(it, &groups)?;
     let moving = it.sys.as_ref().map(|s| s.region_motion_variables()).unwrap_or_default();
     pose_regions(it, &moving)?;
+    // LAMMPS sets a dynamic group in Modify::setup, after the setup's forces and before the post_force of the fixes
+    // defined after it (their `setup` calls it), so those see the new members. sablier's setup applies the
+    // post_force fixes itself: the groups are set before it, on the positions before the setup's periodic wrap,
+    // and again after it.
+    for &k in &groups {
+        set_dynamic_group(it, k)?;
+    }
     let mixed = it.sys.as_mut().map(|s| if resume { s.setup_resume() } else { s.setup() }).transpose().map_err(|e| DeckError::runtime(e.to_string()))?.unwrap_or_default();
     warn_mixed(it, &mixed);
     warn_if_integrated_twice(it);
+    // Modify::setup, after the setup's forces: FixGroup::setup sets each dynamic group (on the wrapped positions).
+    for &k in &groups {
+        set_dynamic_group(it, k)?;
+    }
     let (units, dt) = {
         let s = it.sys.as_ref().ok_or_else(|| DeckError::runtime("no box"))?;
         (s.units.name, s.dt)
@@ -322,6 +385,13 @@ fn run_steps(it: &mut Interpreter, n: i64, start: Option<i64>, stop: Option<i64>
             };
             if let Some(s) = it.sys.as_mut() {
                 s.initial_integrate_fix(k, values.as_ref());
+            }
+        }
+        // post_integrate: the dynamic groups due at this step.
+        for &k in &groups {
+            let due = it.sys.as_ref().is_some_and(|s| matches!(&s.fixes[k].kind, FixKind::GroupDynamic(g) if g.due(s.step)));
+            if due {
+                set_dynamic_group(it, k)?;
             }
         }
         let virial = virial_due(it, in_run, step0) || signals::pending().is_some();

@@ -2,6 +2,7 @@
 //! Output fixes (`fix print`) belong to the interpreter, which owns text.
 
 pub mod gravity;
+pub mod group_dynamic;
 pub mod move_free;
 pub mod move_linear;
 pub mod move_origin;
@@ -15,6 +16,7 @@ pub mod wall_gran;
 pub mod wall_gran_region;
 
 pub use gravity::Gravity;
+pub use group_dynamic::GroupDynamic;
 pub use move_linear::MoveLinear;
 pub use move_variable::MoveVariable;
 pub use move_wiggle::MoveWiggle;
@@ -64,6 +66,8 @@ pub enum FixKind {
     WallGran(WallGran),
     Viscous(Viscous),
     Pour(Pour),
+    /// `group ID dynamic`: LAMMPS's `FixGroup`, named `GROUP_ID`.
+    GroupDynamic(GroupDynamic),
 }
 
 impl FixKind {
@@ -79,6 +83,7 @@ impl FixKind {
             FixKind::NveSphere(_) | FixKind::MoveVariable(_) | FixKind::MoveLinear(_) | FixKind::MoveWiggle(_) => Hooks::INITIAL_INTEGRATE | Hooks::FINAL_INTEGRATE,
             FixKind::Gravity(_) | FixKind::WallGranRegion(_) | FixKind::WallGran(_) | FixKind::Viscous(_) => Hooks::POST_FORCE,
             FixKind::Pour(_) => Hooks::PRE_EXCHANGE,
+            FixKind::GroupDynamic(_) => Hooks::POST_INTEGRATE,
         }
     }
 
@@ -90,7 +95,7 @@ impl FixKind {
             FixKind::WallGranRegion(w) => w.permute(order),
             FixKind::WallGran(w) => w.permute(order),
             // The others derive their per-slot data from the atoms (`System::layout_changed`).
-            FixKind::NveSphere(_) | FixKind::Gravity(_) | FixKind::MoveVariable(_) | FixKind::MoveLinear(_) | FixKind::MoveWiggle(_) | FixKind::Viscous(_) | FixKind::Pour(_) => {}
+            FixKind::NveSphere(_) | FixKind::Gravity(_) | FixKind::MoveVariable(_) | FixKind::MoveLinear(_) | FixKind::MoveWiggle(_) | FixKind::Viscous(_) | FixKind::Pour(_) | FixKind::GroupDynamic(_) => {}
         }
     }
 
@@ -100,7 +105,7 @@ impl FixKind {
         match self {
             FixKind::WallGranRegion(w) => w.grow(natoms),
             FixKind::WallGran(w) => w.grow(natoms),
-            FixKind::NveSphere(_) | FixKind::Gravity(_) | FixKind::MoveVariable(_) | FixKind::MoveLinear(_) | FixKind::MoveWiggle(_) | FixKind::Viscous(_) | FixKind::Pour(_) => {}
+            FixKind::NveSphere(_) | FixKind::Gravity(_) | FixKind::MoveVariable(_) | FixKind::MoveLinear(_) | FixKind::MoveWiggle(_) | FixKind::Viscous(_) | FixKind::Pour(_) | FixKind::GroupDynamic(_) => {}
         }
     }
 
@@ -113,6 +118,7 @@ impl FixKind {
             FixKind::WallGran(_) => "wall/gran",
             FixKind::Viscous(_) => "viscous",
             FixKind::Pour(_) => "pour",
+            FixKind::GroupDynamic(_) => "GROUP",
         }
     }
 }

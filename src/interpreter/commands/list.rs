@@ -19,6 +19,7 @@ const STYLE_TABLES: &[(&str, &str, &[&str])] = &[
     ("fix wall/gran/region", "contact model", fix::WALL_GRAN_MODELS),
     ("compute", "style", compute::COMPUTE_STYLES),
     ("region", "style", setup::REGION_STYLES),
+    ("group", "style", setup::GROUP_STYLES),
     ("dump", "style", output::DUMP_STYLES),
 ];
 

@@ -359,6 +359,9 @@ pub fn group(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     if style == "delete" {
         return Err(DeckError::unsupported("group delete").at_word(2));
     }
+    if style == "dynamic" || style == "static" {
+        return group_dynamic(it, a);
+    }
     if style == "region" && a.has(3) {
         it.pose_region(a.word(3)).map_err(|e| e.at_word(3))?;
     }
@@ -435,6 +438,14 @@ pub fn group(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
             let mut bits = Vec::new();
             for i in 3..a.len() {
                 bits.push(sys.group_bit(a.word(i)).ok_or_else(|| DeckError::illegal("Group ID does not exist").at_word(i))?);
+                if sys.fixes.iter().any(|f| f.id == format!("GROUP_{}", a.word(i))) {
+                    let verb = match style {
+                        "subtract" => "subtract",
+                        "union" => "union",
+                        _ => "intersect",
+                    };
+                    return Err(DeckError::illegal(format!("Cannot {} groups using a dynamic group", verb)).at_word(i));
+                }
             }
             for (k, s) in sel.iter_mut().enumerate() {
                 let m = sys.atoms.mask[k];
@@ -445,8 +456,9 @@ pub fn group(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
                 };
             }
         }
+        "empty" if a.len() != 3 => return Err(a.illegal(3)),
         "empty" => {}
-        other => return Err(DeckError::unsupported(format!("group style {}", other)).at_word(2)),
+        other => return Err(DeckError::unsupported(format!("group style {}", other)).at_word(2).with_help(format!("sablier supports group {}", GROUP_STYLES.join(", ")))),
     }
     let mut count = 0;
     for (k, s) in sel.iter().enumerate() {
@@ -458,6 +470,91 @@ pub fn group(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
         }
     }
     it.console.message(&format!("{} atoms in group {}\n", count, name));
+    Ok(())
+}
+
+/// Group styles sablier implements (`sablier list` prints them).
+pub const GROUP_STYLES: &[&str] = &["dynamic", "empty", "id", "intersect", "region", "static", "subtract", "type", "union"];
+
+/// `group ID dynamic PARENT [region R] [var V] [every N]` and `group ID static` (`Group::assign`): the dynamic
+/// group is LAMMPS's fix `GROUP_ID` on the parent group, added at the end of the fixes (replacing an earlier one of
+/// the same group); `static` removes it and keeps the members it last set.
+fn group_dynamic(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
+    use crate::engine::fixes::{Fix, FixKind, GroupDynamic};
+    let name = a.word(1).to_string();
+    let fix_id = format!("GROUP_{}", name);
+    let sys = it.sys.as_mut().ok_or_else(|| a.illegal(0))?;
+    if a.word(2) == "static" {
+        if a.len() != 3 {
+            return Err(a.illegal(a.len() - 1));
+        }
+        if sys.group_bit(&name).is_none() {
+            sys.groups.push(name.clone());
+        }
+        sys.fixes.retain(|f| f.id != fix_id);
+        let bit = sys.group_bit(&name).unwrap_or(0);
+        let count = sys.atoms.mask.iter().filter(|&&m| m & bit != 0).count();
+        it.console.message(&format!("{} atoms in group {}\n", count, name));
+        return Ok(());
+    }
+    // LAMMPS wants at least one keyword after the parent (`narg < 4` in Group::assign).
+    if a.len() < 5 {
+        return Err(DeckError::illegal("Illegal group command").at_word(a.len() - 1).with_help("give the parent group and at least one of region, var, every"));
+    }
+    if a.word(3) == name {
+        return Err(DeckError::illegal("Group dynamic cannot reference itself").at_word(3));
+    }
+    let Some(parent) = sys.group_bit(a.word(3)) else {
+        return Err(DeckError::illegal("Group dynamic parent group does not exist").at_word(3));
+    };
+    if name == "all" {
+        return Err(DeckError::illegal("Group all cannot be made dynamic").at_word(1));
+    }
+    let (mut region, mut var, mut every) = (None, None, 1i64);
+    let mut i = 4;
+    while i < a.len() {
+        if !a.has(i + 1) {
+            return Err(DeckError::illegal("Illegal group command").at_word(i));
+        }
+        match a.word(i) {
+            "region" => {
+                if !it.regions.iter().any(|r| r.id == a.word(i + 1)) {
+                    return Err(DeckError::illegal("Region ID for group dynamic does not exist").at_word(i + 1));
+                }
+                region = Some(a.word(i + 1).to_string());
+            }
+            "var" => {
+                if !it.vars.contains(a.word(i + 1)) {
+                    return Err(DeckError::illegal("Variable name for group dynamic does not exist").at_word(i + 1));
+                }
+                var = Some(a.word(i + 1).to_string());
+            }
+            "every" => {
+                every = a.int(i + 1)?;
+                if every <= 0 {
+                    return Err(DeckError::illegal("Illegal group command").at_word(i + 1));
+                }
+            }
+            "property" => return Err(DeckError::unsupported("group dynamic property (custom per-atom vectors)").at_word(i)),
+            _ => return Err(DeckError::illegal("Illegal group command").at_word(i)),
+        }
+        i += 2;
+    }
+    let sys = it.sys.as_mut().ok_or_else(|| a.illegal(0))?;
+    let gbit = match sys.group_bit(&name) {
+        Some(b) => b,
+        None => {
+            if sys.groups.len() >= 32 {
+                return Err(DeckError::illegal("Too many groups").at_word(1));
+            }
+            sys.groups.push(name.clone());
+            1u32 << (sys.groups.len() - 1)
+        }
+    };
+    sys.fixes.retain(|f| f.id != fix_id);
+    let kind = FixKind::GroupDynamic(GroupDynamic { gbit, region, var, every });
+    sys.fixes.push(Fix { id: fix_id, group: a.word(3).to_string(), groupbit: parent, kind });
+    it.console.message(&format!("dynamic group {} defined\n", name));
     Ok(())
 }
 
@@ -693,6 +790,21 @@ pub fn region(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     if motion.moves || motion.rotation.is_some() {
         if combined {
             return Err(DeckError::illegal("Region union or intersect cannot be dynamic").at_word(2));
+        }
+        // `Region::init` at the definition: the motion's variables must exist and be equal-style.
+        let mut names: Vec<(usize, &String)> = motion.displacement.iter().enumerate().filter_map(|(k, n)| n.as_ref().map(|n| (k, n))).collect();
+        if let Some(r) = &motion.rotation {
+            names.push((3, &r.var));
+        }
+        for (k, name) in names {
+            let at = (1..a.len()).find(|&w| a.word(w) == format!("v_{}", name)).unwrap_or(2);
+            if !it.vars.contains(name) {
+                return Err(DeckError::illegal("Variable name for region does not exist").at_word(at));
+            }
+            if !matches!(it.vars.get(name), Some(crate::interpreter::variables::VarStyle::Equal { .. })) {
+                let text = if k == 0 { "Variable for region is invalid style" } else { "Variable for region is not equal style" };
+                return Err(DeckError::illegal(text).at_word(at));
+            }
         }
         // The rotation point is in lattice units unless `units box` (the axis is a direction, not scaled).
         if let Some(rot) = motion.rotation.as_mut() {
