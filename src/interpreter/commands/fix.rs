@@ -255,7 +255,7 @@ fn parse_wall(it: &mut Interpreter, a: &Args) -> Result<FixKind, DeckError> {
         return Err(DeckError::unsupported(format!("fix wall/gran/region on region {}, whose {} possible contacts per particle exceed sablier's {}", rid, region.tmax(), crate::engine::fixes::wall_gran_region::TMAX_MAX)).at_word(i + 1));
     }
     if region.moves_without_velocity() {
-        it.advise_at(i + 1, format!("region {} is a {} of moving regions: LAMMPS moves its parts but gives its surface no velocity, so the wall pushes grains as a still surface would at each position (no drag from the motion); sablier does the same", rid, region.style()));
+        it.advise_at(i + 1, format!("region {} is {} of moving regions: LAMMPS moves its parts but gives its surface no velocity, so the wall pushes grains as a still surface would at each position (no drag from the motion); sablier does the same", rid, if region.style() == "union" { "a union" } else { "an intersection" }));
     }
     if let Some(r) = region.motion.as_ref().and_then(|m| m.rotation.as_ref()) {
         let len = r.axis.norm();
