@@ -298,6 +298,18 @@ fn run_steps(it: &mut Interpreter, n: i64, start: Option<i64>, stop: Option<i64>
     init_region_walls(it)?;
     let groups = dynamic_groups(it);
     init_dynamic_groups(it, &groups)?;
+    // A dynamic group updated less often than the run is long is set only at the setup: granular/in.pour.drum's
+    // `every 10000` over `run 2000` is set before anything is poured and its later delete_atoms deletes nothing.
+    for &k in &groups {
+        let Some(sys) = it.sys.as_ref() else { break };
+        let FixKind::GroupDynamic(g) = &sys.fixes[k].kind else { continue };
+        let next = (step0 / g.every + 1) * g.every;
+        if next > laststep {
+            let name = sys.fixes[k].id.trim_start_matches("GROUP_").to_string();
+            let (every, count) = (g.every, sys.atoms.mask.len());
+            it.advise_at(0, format!("dynamic group {} is updated every {} steps, so this run (steps {} to {}) sets it only at its setup, on the {} atoms there are now", name, every, step0, laststep, count));
+        }
+    }
     let moving = it.sys.as_ref().map(|s| s.region_motion_variables()).unwrap_or_default();
     pose_regions(it, &moving)?;
     // LAMMPS sets a dynamic group in Modify::setup, after the setup's forces and before the post_force of the fixes
