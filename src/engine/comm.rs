@@ -24,7 +24,7 @@ pub fn comm_cutoff(sys: &System) -> f64 {
 pub fn ghost_count(sys: &System) -> usize {
     let cutghost = comm_cutoff(sys);
     let (xhold, lo, hi) = sys.neighbor.hold_state();
-    let axes: Vec<usize> = (0..3).filter(|&d| sys.domain.periodic(d)).collect();
+    let axes: Vec<usize> = (0..3).filter(|&d| sys.domain.imaged(d)).collect();
     let mut line = Vec::new();
     let copies: usize = xhold.iter().map(|x| axes.iter().map(|&d| copies_along(x[d], lo[d], hi[d], cutghost, &mut line)).product::<usize>()).sum();
     copies - xhold.len()

@@ -139,6 +139,7 @@ pub fn random_sites(
     }
     let mut lo = domain.lo;
     let mut hi = domain.hi;
+    let zmid = lo[2] + 0.5 * (hi[2] - lo[2]);
     if let Some((rlo, rhi)) = region.and_then(|r| r.extent()) {
         for k in 0..3 {
             lo[k] = lo[k].max(rlo[k]);
@@ -164,7 +165,11 @@ pub fn random_sites(
         for _ in 0..attempts {
             let mut tries = 0u64;
             let x = loop {
-                let x = Vec3::new(lo[0] + rng.uniform() * (hi[0] - lo[0]), lo[1] + rng.uniform() * (hi[1] - lo[1]), lo[2] + rng.uniform() * (hi[2] - lo[2]));
+                let mut x = Vec3::new(lo[0] + rng.uniform() * (hi[0] - lo[0]), lo[1] + rng.uniform() * (hi[1] - lo[1]), lo[2] + rng.uniform() * (hi[2] - lo[2]));
+                // 2-D: the z draw is made and dropped, the atom put mid-box (the box's, not the region's).
+                if domain.dimension == 2 {
+                    x[2] = zmid;
+                }
                 if region.is_none_or(|r| r.matches(&x)) {
                     break x;
                 }
@@ -208,7 +213,7 @@ impl SpacingGrid {
     fn new(domain: &Domain, d: f64) -> SpacingGrid {
         let prd = domain.prd();
         let n = [0, 1, 2].map(|k| ((prd[k] / d.max(1e-300)).floor() as i64).clamp(1, 1 << 20));
-        SpacingGrid { d, lo: domain.lo, prd, periodic: [0, 1, 2].map(|k| domain.periodic(k)), n, cells: Default::default() }
+        SpacingGrid { d, lo: domain.lo, prd, periodic: [0, 1, 2].map(|k| domain.imaged(k)), n, cells: Default::default() }
     }
     fn cell(&self, x: &Vec3) -> [i64; 3] {
         [0, 1, 2].map(|k| (((x[k] - self.lo[k]) / self.prd[k] * self.n[k] as f64).floor() as i64).clamp(0, self.n[k] - 1))
@@ -297,7 +302,7 @@ pub fn overlaps(atoms: &super::atoms::Atoms, domain: &Domain, frac: f64, skip: &
                         let v = c[k] as i64 + dk;
                         let m = nc[k] as i64;
                         key[k] = if v < 0 || v >= m {
-                            if domain.periodic(k) && m > 2 {
+                            if domain.imaged(k) && m > 2 {
                                 v.rem_euclid(m) as usize
                             } else {
                                 ok = false;
@@ -317,7 +322,7 @@ pub fn overlaps(atoms: &super::atoms::Atoms, domain: &Domain, frac: f64, skip: &
                         }
                         let mut d = atoms.x[j] - atoms.x[i];
                         for k in 0..3 {
-                            if domain.periodic(k) {
+                            if domain.imaged(k) {
                                 d[k] -= prd[k] * (d[k] / prd[k]).round();
                             }
                         }

@@ -48,11 +48,14 @@ pub struct Domain {
     min_lo: Vec3,
     min_hi: Vec3,
     small: Vec3,
+    /// `dimension` (2 or 3). A 2-D box keeps z periodic (LAMMPS requires it) but has no images along z: its
+    /// communication makes no z ghosts (`CommBrick::setup` sets `maxneed[2] = 0`) and its bins have one z layer.
+    pub dimension: usize,
 }
 
 impl Domain {
     pub fn new(boundary: [[Side; 2]; 3], lo: Vec3, hi: Vec3) -> Domain {
-        let mut d = Domain { boundary, lo, hi, min_lo: lo, min_hi: hi, small: Vec3::zeros() };
+        let mut d = Domain { boundary, lo, hi, min_lo: lo, min_hi: hi, small: Vec3::zeros(), dimension: 3 };
         d.set_initial_box();
         d
     }
@@ -76,6 +79,12 @@ impl Domain {
         self.boundary[k][0] == Side::Periodic
     }
 
+    /// Whether pairs and ghosts reach across this axis's periodic boundary: a periodic axis within the
+    /// dimension (z of a 2-D box is periodic but never imaged).
+    pub fn imaged(&self, k: usize) -> bool {
+        k < self.dimension && self.periodic(k)
+    }
+
     pub fn any_periodic(&self) -> bool {
         (0..3).any(|k| self.periodic(k))
     }
@@ -84,9 +93,14 @@ impl Domain {
         self.hi - self.lo
     }
 
+    /// The box volume, or its area in 2-D (the `vol` thermo keyword, `Thermo::compute_vol`, and the pressure's).
     pub fn volume(&self) -> f64 {
         let p = self.prd();
-        p[0] * p[1] * p[2]
+        if self.dimension == 2 {
+            p[0] * p[1]
+        } else {
+            p[0] * p[1] * p[2]
+        }
     }
 
     /// True when any side is shrink-wrapped, so the box changes during a run (`box_change`).
@@ -233,6 +247,6 @@ impl Domain {
 
     /// A box exactly as a restart file recorded it (no `set_initial_box`: the floor is the saved one).
     pub fn from_state(boundary: [[Side; 2]; 3], lo: Vec3, hi: Vec3, shrink: [Vec3; 3]) -> Domain {
-        Domain { boundary, lo, hi, min_lo: shrink[0], min_hi: shrink[1], small: shrink[2] }
+        Domain { boundary, lo, hi, min_lo: shrink[0], min_hi: shrink[1], small: shrink[2], dimension: 3 }
     }
 }

@@ -1,5 +1,5 @@
 //! The runtime stability guard: stops a run whose state has gone unphysical (non-finite numbers,
-//! an atom moving a sizeable part of its radius per step, a contact overlapping beyond half the
+//! an atom moving a sizeable part of its radius per step, a contact overlapping by the whole
 //! smaller radius) with a diagnosis, where LAMMPS only says "Non-numeric atom coords - simulation
 //! unstable" (`src/domain.cpp`) or "Lost atoms" (`src/thermo.cpp`) once the numbers are garbage.
 //!
@@ -15,9 +15,11 @@ use super::Vec3;
 /// (tests/move_walls_lmp.rs) reaches 0.26 R per step and is still computed exactly as LAMMPS does, so the
 /// limit sits well above that. (A run whose atoms start faster gets 2x their initial speed instead.)
 pub const MAX_STEP_FRACTION: f64 = 1.0;
-/// A Hooke contact overlapping more than this fraction of the smaller radius is far outside the
-/// model's validity (typical overlaps are 1e-4..1e-2 R).
-pub const MAX_OVERLAP_FRACTION: f64 = 0.5;
+/// A contact overlapping more than this fraction of the smaller radius (the smaller particle's centre reaching
+/// the other's surface) is far outside any contact law's validity (typical overlaps are 1e-4..1e-2 R). Soft
+/// decks go deep on purpose: LAMMPS's examples/pour/in.pour.2d (k = 4000 "to produce a quick simulation")
+/// reaches 0.64 R at its floor impacts and lmp runs it to the end, so the limit is not lower.
+pub const MAX_OVERLAP_FRACTION: f64 = 1.0;
 /// Steps of Σ m v² kept to locate where the growth began.
 const HISTORY: usize = 64;
 

@@ -13,6 +13,10 @@ pub enum LatticeStyle {
     Fcc,
     Hcp,
     Diamond,
+    /// The 2-D styles: square, centred square, hexagonal (a2 = sqrt(3) a1).
+    Sq,
+    Sq2,
+    Hex,
     Custom,
 }
 
@@ -25,9 +29,22 @@ impl LatticeStyle {
             "fcc" => LatticeStyle::Fcc,
             "hcp" => LatticeStyle::Hcp,
             "diamond" => LatticeStyle::Diamond,
+            "sq" => LatticeStyle::Sq,
+            "sq2" => LatticeStyle::Sq2,
+            "hex" => LatticeStyle::Hex,
             "custom" => LatticeStyle::Custom,
             _ => return None,
         })
+    }
+
+    /// The dimension a style belongs to (custom and none fit both): LAMMPS refuses a 3-D style in a 2-D
+    /// simulation and the reverse, at `lattice` and again at `create_atoms`.
+    pub fn dimension(self) -> Option<usize> {
+        match self {
+            LatticeStyle::Sc | LatticeStyle::Bcc | LatticeStyle::Fcc | LatticeStyle::Hcp | LatticeStyle::Diamond => Some(3),
+            LatticeStyle::Sq | LatticeStyle::Sq2 | LatticeStyle::Hex => Some(2),
+            LatticeStyle::None | LatticeStyle::Custom => None,
+        }
     }
 }
 
@@ -45,6 +62,8 @@ pub enum LatticeError {
     Degenerate,
     #[error("No basis atoms in lattice")]
     NoBasis,
+    #[error("Lattice settings are not compatible with 2d simulation")]
+    Not2d,
 }
 
 /// Optional settings of the `lattice` command.
@@ -99,8 +118,9 @@ impl Lattice {
         Lattice { style: LatticeStyle::None, scale: 1.0, basis: Vec::new(), origin: [0.0; 3], spacing: [spacing; 3], primitive: id, priminv: id, rotaterow: id }
     }
 
-    /// Builds the lattice as `Lattice::Lattice` does; `lj` selects the reduced-density meaning of scale.
-    pub fn new(spec: &LatticeSpec, lj: bool) -> Result<Lattice, LatticeError> {
+    /// Builds the lattice as `Lattice::Lattice` does; `lj` selects the reduced-density meaning of scale (a
+    /// number density per area in 2-D: the cell's `dimension`-th root).
+    pub fn new(spec: &LatticeSpec, lj: bool, dimension: usize) -> Result<Lattice, LatticeError> {
         if spec.style == LatticeStyle::None {
             return Ok(Lattice::none(spec.scale));
         }
@@ -109,6 +129,8 @@ impl Lattice {
             LatticeStyle::Bcc => vec![[0.0, 0.0, 0.0], [0.5, 0.5, 0.5]],
             LatticeStyle::Fcc => vec![[0.0, 0.0, 0.0], [0.5, 0.5, 0.0], [0.5, 0.0, 0.5], [0.0, 0.5, 0.5]],
             LatticeStyle::Hcp => vec![[0.0, 0.0, 0.0], [0.5, 0.5, 0.0], [0.5, 5.0 / 6.0, 0.5], [0.0, 1.0 / 3.0, 0.5]],
+            LatticeStyle::Sq => vec![[0.0, 0.0, 0.0]],
+            LatticeStyle::Sq2 | LatticeStyle::Hex => vec![[0.0, 0.0, 0.0], [0.5, 0.5, 0.0]],
             LatticeStyle::Diamond => vec![
                 [0.0, 0.0, 0.0],
                 [0.0, 0.5, 0.5],
@@ -130,6 +152,9 @@ impl Lattice {
             a[1][1] = 3.0f64.sqrt();
             a[2][2] = (8.0f64 / 3.0).sqrt();
         }
+        if spec.style == LatticeStyle::Hex {
+            a[1][1] = 3.0f64.sqrt();
+        }
         if let Some(custom) = spec.a {
             a = custom;
         }
@@ -148,6 +173,12 @@ impl Lattice {
                 return Err(LatticeError::Collinear);
             }
         }
+        if dimension == 2 {
+            let o = &spec.orient;
+            if spec.origin[2] != 0.0 || o[0][2] != 0 || o[1][2] != 0 || o[2][0] != 0 || o[2][1] != 0 || a[0][2] != 0.0 || a[1][2] != 0.0 || a[2][0] != 0.0 || a[2][1] != 0.0 {
+                return Err(LatticeError::Not2d);
+            }
+        }
         if let Some(s) = spec.spacing {
             if s.iter().any(|&v| v <= 0.0) {
                 return Err(LatticeError::BadSpacing);
@@ -156,7 +187,7 @@ impl Lattice {
         let mut scale = spec.scale;
         if lj {
             let volume = dot(&a[0], &cross(&a[1], &a[2]));
-            scale = (basis.len() as f64 / volume / scale).powf(1.0 / 3.0);
+            scale = (basis.len() as f64 / volume / scale).powf(1.0 / dimension as f64);
         }
         // primitive: the vectors as columns.
         let mut p = [[0.0; 3]; 3];
@@ -266,10 +297,10 @@ mod tests {
 
     #[test]
     fn sc_spacing_is_scale_in_si_and_fcc_density_in_lj() {
-        let l = Lattice::new(&LatticeSpec::new(LatticeStyle::Sc, 0.5), false).unwrap();
+        let l = Lattice::new(&LatticeSpec::new(LatticeStyle::Sc, 0.5), false, 3).unwrap();
         assert_eq!(l.spacing, [0.5; 3]);
         // fcc at reduced density 0.8442 (LAMMPS's melt example): a = (4/0.8442)^(1/3) = 1.6796
-        let l = Lattice::new(&LatticeSpec::new(LatticeStyle::Fcc, 0.8442), true).unwrap();
+        let l = Lattice::new(&LatticeSpec::new(LatticeStyle::Fcc, 0.8442), true, 3).unwrap();
         assert!((l.spacing[0] - (4.0f64 / 0.8442).powf(1.0 / 3.0)).abs() < 1e-14);
         assert!((l.nearest_site_distance() - l.spacing[0] / 2f64.sqrt()).abs() < 1e-12);
     }
@@ -278,7 +309,7 @@ mod tests {
     fn origin_and_roundtrip() {
         let mut s = LatticeSpec::new(LatticeStyle::Sc, 1.2);
         s.origin = [0.5, 0.5, 0.0];
-        let l = Lattice::new(&s, false).unwrap();
+        let l = Lattice::new(&s, false, 3).unwrap();
         assert_eq!(l.lattice_to_box([0.0, 0.0, 1.0]), [0.6, 0.6, 1.2]);
         let b = l.box_to_lattice([0.6, 0.6, 1.2]);
         assert!((b[2] - 1.0).abs() < 1e-15 && b[0].abs() < 1e-15);
@@ -288,6 +319,6 @@ mod tests {
     fn bad_orient_is_refused() {
         let mut s = LatticeSpec::new(LatticeStyle::Sc, 1.0);
         s.orient = [[1, 1, 0], [1, 0, 0], [0, 0, 1]];
-        assert_eq!(Lattice::new(&s, false).unwrap_err(), LatticeError::NotOrthogonal);
+        assert_eq!(Lattice::new(&s, false, 3).unwrap_err(), LatticeError::NotOrthogonal);
     }
 }

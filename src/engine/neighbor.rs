@@ -219,8 +219,8 @@ impl LammpsBins {
         let mut nbin = [1i64; 3];
         let mut bininv = [0.0; 3];
         for k in 0..3 {
-            // static_cast<int> truncates; a zero count becomes one bin.
-            nbin[k] = ((bbox[k] * inv) as i64).max(1);
+            // static_cast<int> truncates; a zero count becomes one bin; a 2-D box has one z layer.
+            nbin[k] = if k < domain.dimension { ((bbox[k] * inv) as i64).max(1) } else { 1 };
             let binsize = bbox[k] / nbin[k] as f64;
             bininv[k] = 1.0 / binsize;
         }
@@ -359,6 +359,10 @@ impl Neighbor {
             if optimal * bininv > 100.0 {
                 return Err(BinError::BinTooSmall);
             }
+            // 2-D: one z bin, no ghost layers (`mbinzlo = mbinzhi = 0`).
+            if k >= domain.dimension {
+                continue;
+            }
             // The lowest and highest bins a ghost atom can be in, one more each side for the stencil.
             let low = domain.lo[k] - cutghost - SMALL * bbox[k];
             let mut mlo = ((low - domain.lo[k]) * bininv) as i64;
@@ -392,7 +396,7 @@ impl Neighbor {
             let s = shift_of(idx);
             let mut v = Vec3::zeros();
             for k in 0..3 {
-                if domain.periodic(k) {
+                if domain.imaged(k) {
                     v[k] = s[k] as f64 * prd[k];
                 }
             }
@@ -566,7 +570,7 @@ impl Neighbor {
         }
         // With fewer than 3 bins along a periodic axis the 27-bin stencil would visit the
         // same bin twice; such tiny boxes fall back to testing every image of every pair.
-        let small_periodic = (0..3).any(|k| domain.periodic(k) && nb[k] < 3);
+        let small_periodic = (0..3).any(|k| domain.imaged(k) && nb[k] < 3);
         let cand = |i: usize, j: usize, s: u8, rows_i: &mut Vec<(u32, u8)>| {
             let (ti, tj) = (atoms.kind[i], atoms.kind[j]);
             if self.settings.excluded(ti, tj) {
@@ -591,7 +595,7 @@ impl Neighbor {
                 for j in 0..n {
                     for s in 0..27u8 {
                         let sh = shift_of(s);
-                        if (0..3).any(|k| sh[k] != 0 && !domain.periodic(k)) {
+                        if (0..3).any(|k| sh[k] != 0 && !domain.imaged(k)) {
                             continue;
                         }
                         if s == NO_SHIFT && j <= i {
@@ -637,7 +641,7 @@ impl Neighbor {
                         for k in 0..3 {
                             let c = b[k] as i32 + d[k];
                             if c < 0 || c >= nb[k] as i32 {
-                                if domain.periodic(k) {
+                                if domain.imaged(k) {
                                     // Wrapping to the far side means j's image across the face.
                                     if c < 0 {
                                         nbr[k] = (c + nb[k] as i32) as usize;
@@ -678,7 +682,7 @@ impl Neighbor {
         let prd = domain.prd();
         let mut v = Vec3::zeros();
         for k in 0..3 {
-            if domain.periodic(k) {
+            if domain.imaged(k) {
                 v[k] = sh[k] as f64 * prd[k];
             }
         }

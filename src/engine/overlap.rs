@@ -19,7 +19,7 @@ pub fn condemned(atoms: &Atoms, domain: &Domain, cut: f64, bit1: u32, bit2: u32)
     let cutsq = cut * cut;
     let prd = domain.hi - domain.lo;
     let shifts: Vec<[i32; 3]> = {
-        let range = |k: usize| if domain.periodic(k) { -1..=1 } else { 0..=0 };
+        let range = |k: usize| if domain.imaged(k) { -1..=1 } else { 0..=0 };
         let mut v = Vec::new();
         for sx in range(0) {
             for sy in range(1) {

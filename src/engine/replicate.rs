@@ -27,7 +27,8 @@ pub fn replicate(atoms: &Atoms, domain: &Domain, n: [usize; 3]) -> Result<(Atoms
     let old_prd = domain.prd();
     let lo = domain.lo;
     let hi = Vec3::new(lo[0] + n[0] as f64 * old_prd[0], lo[1] + n[1] as f64 * old_prd[1], lo[2] + n[2] as f64 * old_prd[2]);
-    let new = Domain::new(domain.boundary, lo, hi);
+    let mut new = Domain::new(domain.boundary, lo, hi);
+    new.dimension = domain.dimension;
     let unmapped: Vec<Vec3> = (0..atoms.len()).map(|i| domain.unmap(&atoms.x[i], &atoms.image[i])).collect();
     let mut out = Atoms::default();
     for ix in 0..n[0] {

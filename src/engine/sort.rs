@@ -53,7 +53,8 @@ impl SpatialSort {
         let mut total = 1.0f64;
         for k in 0..3 {
             // C's static_cast<int> truncates toward zero; lengths are positive.
-            let b = ((hi[k] - lo[k]) * bininv).max(1.0);
+            // A 2-D box is sorted in one z layer (`Atom::setup_sort_bins`).
+            let b = if k < domain.dimension { ((hi[k] - lo[k]) * bininv).max(1.0) } else { 1.0 };
             total *= b.trunc();
             nbin[k] = (b as usize).max(1);
             inv[k] = nbin[k] as f64 / (hi[k] - lo[k]);

@@ -26,6 +26,8 @@ pub enum EngineError {
     TooManySortBins,
     #[error(transparent)]
     Bins(#[from] super::neighbor::BinError),
+    #[error("Cannot use fix enforce2d with 3d simulation")]
+    Enforce2dIn3d,
     /// `FixPour::init`'s refusals, in LAMMPS's words.
     #[error("{0}")]
     PourInit(&'static str),
@@ -93,7 +95,7 @@ pub struct System {
 pub struct TempDof {
     /// `compute_modify dynamic/dof` (LAMMPS's `dynamic_user`).
     pub dynamic: bool,
-    /// `compute_modify extra/dof` (default: the dimension, 3).
+    /// `compute_modify extra/dof` (default: the dimension, `Compute::reset_extra_dof`).
     pub extra: f64,
     /// The count at the last run's setup; none before the first run (the current count is used then).
     pub counted: Option<usize>,
@@ -108,6 +110,7 @@ impl Default for TempDof {
 impl System {
     pub fn new(units: Units, atoms: Atoms, domain: Domain, ntypes: usize) -> System {
         let n = atoms.len();
+        let temp_dof = TempDof { extra: domain.dimension as f64, ..TempDof::default() };
         let mut neighbor = Neighbor::default();
         neighbor.settings.skin = units.default_skin;
         System {
@@ -128,7 +131,7 @@ impl System {
             groups: vec!["all".to_string()],
             sort: SpatialSort::default(),
             pair_scratch: PairScratch::default(),
-            temp_dof: TempDof::default(),
+            temp_dof,
             warnings: Vec::new(),
         }
     }
@@ -225,6 +228,9 @@ impl System {
             }
         }
         self.check_pour()?;
+        if self.domain.dimension == 3 && self.fixes.iter().any(|f| matches!(f.kind, FixKind::Enforce2d)) {
+            return Err(EngineError::Enforce2dIn3d);
+        }
         // `Neighbor::init` adds the skin only to a positive pair cutoff: with no atoms (or only point particles)
         // the cutoff stays 0 and the bins fall back to the box length; skin alone, 0.001 in `units si`, asked
         // for 10^4 bins per metre and refused a 10 m empty box with "Too many neighbor bins".
@@ -304,7 +310,7 @@ impl System {
         Ok(())
     }
 
-    /// `FixPour::init` at each run: the deck's first fix gravity must still exist, point down z and have the
+    /// `FixPour::init` at each run: the deck's first fix gravity must still exist, point down z (down y in 2-D) and have the
     /// magnitude the pour's schedule was computed with.
     pub(crate) fn check_pour(&self) -> Result<(), EngineError> {
         const EPSILON: f64 = 0.001;
@@ -312,7 +318,11 @@ impl System {
         for f in &self.fixes {
             let FixKind::Pour(p) = &f.kind else { continue };
             let Some(g) = gravity else { return Err(EngineError::PourInit("No fix gravity defined for fix pour")) };
-            if g.unit[0].abs() > EPSILON || g.unit[1].abs() > EPSILON || (g.unit[2] + 1.0).abs() > EPSILON {
+            if self.domain.dimension == 2 {
+                if g.unit[0].abs() > EPSILON || (g.unit[1] + 1.0).abs() > EPSILON || g.unit[2].abs() > EPSILON {
+                    return Err(EngineError::PourInit("Gravity must point in -y to use with fix pour in 2d"));
+                }
+            } else if g.unit[0].abs() > EPSILON || g.unit[1].abs() > EPSILON || (g.unit[2] + 1.0).abs() > EPSILON {
                 return Err(EngineError::PourInit("Gravity must point in -z to use with fix pour in 3d"));
             }
             if -g.magnitude != p.grav {
@@ -383,7 +393,7 @@ impl System {
                 FixKind::MoveLinear(m) => m.origin.index(&self.atoms, f.groupbit),
                 FixKind::MoveWiggle(m) => m.origin.index(&self.atoms, f.groupbit),
                 FixKind::Gravity(g) => g.refresh(&self.atoms, f.groupbit),
-                FixKind::WallGranRegion(_) | FixKind::WallGran(_) | FixKind::Viscous(_) | FixKind::Pour(_) => {}
+                FixKind::WallGranRegion(_) | FixKind::WallGran(_) | FixKind::Viscous(_) | FixKind::Pour(_) | FixKind::Enforce2d => {}
             }
         }
     }
@@ -464,6 +474,7 @@ impl System {
                 FixKind::WallGranRegion(w) => w.post_force(&mut self.atoms, bit, dt, !setup)?,
                 FixKind::WallGran(w) => w.post_force(&mut self.atoms, bit, dt, self.step, !setup),
                 FixKind::Viscous(v) => v.post_force(&mut self.atoms, bit),
+                FixKind::Enforce2d => super::fixes::enforce2d::post_force(&mut self.atoms, bit),
                 _ => {}
             }
         }
@@ -493,14 +504,14 @@ impl System {
         s
     }
 
-    /// Degrees of freedom of `compute temp` on group all (`ComputeTemp::dof_compute`): 3 N - extra/dof, N as
-    /// counted at the run's setup or, with `dynamic/dof yes`, now.
+    /// Degrees of freedom of `compute temp` on group all (`ComputeTemp::dof_compute`): dimension x N - extra/dof,
+    /// N as counted at the run's setup or, with `dynamic/dof yes`, now.
     pub fn dof(&self) -> f64 {
         let n = match self.temp_dof.counted {
             Some(n) if !self.temp_dof.dynamic => n,
             _ => self.atoms.len(),
         };
-        3.0 * n as f64 - self.temp_dof.extra
+        (self.domain.dimension * n) as f64 - self.temp_dof.extra
     }
 
     /// `ComputeTemp::setup` at a run's setup (`Modify::setup`): the group's atoms counted for the dof.
@@ -529,6 +540,11 @@ impl System {
     pub fn pressure(&self) -> f64 {
         let t = self.temperature();
         let inv_volume = 1.0 / self.domain.volume();
-        self.virial.trace_after(self.dof() * self.units.boltz * t) / 3.0 * inv_volume
+        let kinetic = self.dof() * self.units.boltz * t;
+        if self.domain.dimension == 2 {
+            // `ComputePressure::compute_scalar` in 2-D: the in-plane trace over 2, per unit area.
+            return self.virial.trace_after_2d(kinetic) / 2.0 * inv_volume;
+        }
+        self.virial.trace_after(kinetic) / 3.0 * inv_volume
     }
 }

@@ -89,6 +89,8 @@ pub struct Interpreter {
     jump_skip: bool,
     pub units: Units,
     pub boundary: [[Side; 2]; 3],
+    /// `dimension` (2 or 3), given to the box when it is made.
+    pub dimension: usize,
     pub atom_style: Option<String>,
     pub comm_vel: bool,
     /// The `timer` command's settings (what the run summary prints).
@@ -160,6 +162,7 @@ impl Interpreter {
             jump_skip: false,
             units: Units::LJ,
             boundary: [[Side::Periodic; 2]; 3],
+            dimension: 3,
             atom_style: None,
             comm_vel: false,
             timer: Default::default(),

@@ -130,6 +130,7 @@ pub fn describe_run(it: &Interpreter, steps: i64) -> Option<RunPlan> {
                 "fix {} {} pour: {} atoms of type {}, {} every {} steps from step {}, LAMMPS's random stream (seed {})",
                 f.id, f.group, p.settings.ninsert, p.settings.ntype, p.nper, p.nfreq, p.next_reneighbor, p.settings.seed
             ),
+            FixKind::Enforce2d => format!("fix {} {} enforce2d: vz, fz, omega x/y and torque x/y zeroed after the forces", f.id, f.group),
             FixKind::Viscous(v) => format!("fix {} {} viscous: drag f -= gamma v, gamma per type {:?}", f.id, f.group, &v.gamma[1..]),
             FixKind::WallGranRegion(w) => {
                 walls = true;

@@ -83,6 +83,11 @@ impl Virial {
     pub fn trace_after(&self, kinetic: f64) -> f64 {
         kinetic + self.0[0] + self.0[1] + self.0[2]
     }
+
+    /// The in-plane trace of a 2-D box (xx, then yy, after the kinetic part: `virial_compute(2,2)`).
+    pub fn trace_after_2d(&self, kinetic: f64) -> f64 {
+        kinetic + self.0[0] + self.0[1]
+    }
 }
 
 /// One contact's virial terms kept by a thread other than the first, summed in list order by the finish.

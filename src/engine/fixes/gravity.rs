@@ -29,17 +29,30 @@ impl Gravity {
         Gravity::along(magnitude, unit)
     }
 
-    /// `spherical phi theta` (degrees, 3-D): the direction at polar angle theta from +z and azimuth phi from +x.
-    pub fn spherical(magnitude: f64, phi: f64, theta: f64) -> Gravity {
+    /// `vector x y z` of a 2-D box: the direction normalised in the plane, z dropped (`set_acceleration`).
+    pub fn in_plane(magnitude: f64, dir: Vec3) -> Gravity {
+        let length = (dir[0] * dir[0] + dir[1] * dir[1]).sqrt();
+        Gravity::along(magnitude, Vec3::new(dir[0] / length, dir[1] / length, 0.0))
+    }
+
+    /// `spherical phi theta` (degrees): in 3-D the direction at polar angle theta from +z and azimuth phi from
+    /// +x; in 2-D (`dimension` 2) phi is ignored and theta is the angle from +y: (sin theta, cos theta, 0).
+    /// So examples/pour/in.pour.2d's `spherical 0.0 -180.0` pulls along -y with an x component of
+    /// sin(-pi) = -1.2e-16, which LAMMPS adds to every force, and so do we.
+    pub fn spherical(magnitude: f64, phi: f64, theta: f64, dimension: usize) -> Gravity {
         // LAMMPS converts with MY_PI/180 once and multiplies each angle by it.
         let degree2rad = std::f64::consts::PI / 180.0;
-        let unit = Vec3::new((degree2rad * theta).sin() * (degree2rad * phi).cos(), (degree2rad * theta).sin() * (degree2rad * phi).sin(), (degree2rad * theta).cos());
+        let unit = if dimension == 2 {
+            Vec3::new((degree2rad * theta).sin(), (degree2rad * theta).cos(), 0.0)
+        } else {
+            Vec3::new((degree2rad * theta).sin() * (degree2rad * phi).cos(), (degree2rad * theta).sin() * (degree2rad * phi).sin(), (degree2rad * theta).cos())
+        };
         Gravity::along(magnitude, unit)
     }
 
     /// `chute angle`: `spherical 0 (180 - angle)`, gravity tilted by `angle` from -z towards +x.
-    pub fn chute(magnitude: f64, angle: f64) -> Gravity {
-        Gravity::spherical(magnitude, 0.0, 180.0 - angle)
+    pub fn chute(magnitude: f64, angle: f64, dimension: usize) -> Gravity {
+        Gravity::spherical(magnitude, 0.0, 180.0 - angle, dimension)
     }
 
     fn along(magnitude: f64, unit: Vec3) -> Gravity {

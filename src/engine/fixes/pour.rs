@@ -2,6 +2,10 @@
 //! cylinder every `nfreq` steps at LAMMPS's pre_exchange, with LAMMPS's Park-Miller stream drawn in LAMMPS's order,
 //! so the same atoms (ids, diameters, densities, positions, velocities) appear at the same steps as in `lmp`.
 //!
+//! In 2-D (`dimension 2`) the fall is along -y: disks are placed on a line across the block at a height y, with
+//! z = 0, the count per insertion from the block's area over a disk's (pi r^2), while each disk's mass stays
+//! 4/3 pi r^3 density as LAMMPS 29Sep2021 sets it (`FixPour::pre_exchange`).
+//!
 //! One process holds the whole box, so LAMMPS's gathers of "atoms near the region" are the owned atoms in storage
 //! order, and its sub-box test is the box test.
 
@@ -20,8 +24,10 @@ pub enum PourRegion {
 }
 
 impl PourRegion {
-    fn z_range(&self) -> (f64, f64) {
+    /// The range along the fall axis: z in 3-D, y in 2-D (only a block pours in 2-D).
+    fn fall_range(&self, dimension: usize) -> (f64, f64) {
         match *self {
+            PourRegion::Block { ylo, yhi, .. } if dimension == 2 => (ylo, yhi),
             PourRegion::Block { zlo, zhi, .. } | PourRegion::Cylinder { zlo, zhi, .. } => (zlo, zhi),
         }
     }
@@ -59,8 +65,11 @@ pub struct PourSettings {
     pub volfrac: f64,
     pub maxattempt: i64,
     pub rate: f64,
-    /// vxlo, vxhi, vylo, vyhi, vz.
+    /// vxlo, vxhi, vylo, vyhi, and the speed along the fall axis: vz in 3-D, vy in 2-D (whose `vel vxlo vxhi vy`
+    /// leaves vylo and vyhi at 0).
     pub vel: [f64; 5],
+    /// The simulation's dimension (2 pours along -y).
+    pub dimension: usize,
     /// `id next`: tags continue from the largest tag at definition (`idnext`), not at each insertion.
     pub idnext: bool,
 }
@@ -113,13 +122,16 @@ impl Pour {
             random.uniform();
         }
         let grav = -gravity;
-        let (zlo, zhi) = settings.region.z_range();
-        // Smallest positive t with zhi + vz t + g t^2 / 2 = zlo + rate t.
+        let (zlo, zhi) = settings.region.fall_range(settings.dimension);
+        // Smallest positive t with zhi + vz t + g t^2 / 2 = zlo + rate t (y and vy in 2-D).
         let v_relative = settings.vel[4] - settings.rate;
         let delta = zhi - zlo;
         let t = (-v_relative - (v_relative * v_relative - 2.0 * grav * delta).sqrt()) / grav;
         let nfreq = (t / dt + 0.5) as i64;
+        let two_d = settings.dimension == 2;
         let volume = match settings.region {
+            // 2-D: the block's area in the plane.
+            PourRegion::Block { xlo, xhi, ylo, yhi, .. } if two_d => (xhi - xlo) * (yhi - ylo),
             PourRegion::Block { xlo, xhi, ylo, yhi, zlo, zhi } => {
                 // LAMMPS counts at least a unit depth in y, for quasi-2d boxes.
                 let dy = (yhi - ylo).max(1.0);
@@ -128,6 +140,11 @@ impl Pour {
             PourRegion::Cylinder { rc, zlo, zhi, .. } => std::f64::consts::PI * rc * rc * (zhi - zlo),
         };
         let volume_one = match &settings.diam {
+            Diameters::One(_) | Diameters::Range(..) if two_d => {
+                let r = settings.diam.radius_max();
+                std::f64::consts::PI * r * r
+            }
+            Diameters::Poly(p) if two_d => p.iter().fold(0.0, |sum, &(r, frac)| sum + (std::f64::consts::PI * r * r) * frac),
             Diameters::One(_) | Diameters::Range(..) => {
                 let r = settings.diam.radius_max();
                 4.0 / 3.0 * std::f64::consts::PI * r * r * r
@@ -186,7 +203,8 @@ impl Pour {
         }
         let s = &self.settings;
         let nnew = self.nper.min(s.ninsert - self.ninserted);
-        let (zlo, zhi) = s.region.z_range();
+        let two_d = s.dimension == 2;
+        let (zlo, zhi) = s.region.fall_range(s.dimension);
         let shift = (step - self.nfirst) as f64 * dt * s.rate;
         let lo_current = zlo + shift;
         let hi_current = zhi + shift;
@@ -231,22 +249,35 @@ impl Pour {
             near.push([c[0], c[1], c[2], radtmp]);
             let s = &self.settings;
             let [vxlo, vxhi, vylo, vyhi, vz] = s.vel;
-            let vx = vxlo + self.random.uniform() * (vxhi - vxlo);
-            let vy = vylo + self.random.uniform() * (vyhi - vylo);
-            let vzn = -(vz * vz + 2.0 * self.grav * (c[2] - hi_current)).sqrt();
+            let vnew = if two_d {
+                // One draw (vx); vy is the fall's from the region's top.
+                let vx = vxlo + self.random.uniform() * (vxhi - vxlo);
+                Vec3::new(vx, -(vz * vz + 2.0 * self.grav * (c[1] - hi_current)).sqrt(), 0.0)
+            } else {
+                let vx = vxlo + self.random.uniform() * (vxhi - vxlo);
+                let vy = vylo + self.random.uniform() * (vyhi - vylo);
+                Vec3::new(vx, vy, -(vz * vz + 2.0 * self.grav * (c[2] - hi_current)).sqrt())
+            };
             let (dlo, dhi) = self.settings.density;
             let denstmp = dlo + self.random.uniform() * (dhi - dlo);
             // The owner test of one process: inside the box, or above its top (a particle poured from above a
             // shrink-wrapped top goes to the topmost process). Others are counted but not created, as in LAMMPS.
             let (lo, hi) = (domain.lo, domain.hi);
             let inside_xy = c[0] >= lo[0] && c[0] < hi[0] && c[1] >= lo[1] && c[1] < hi[1];
-            if inside_xy && c[2] >= lo[2] {
+            let inside = inside_xy && c[2] >= lo[2] && c[2] < hi[2];
+            let owned = if two_d {
+                // Above the top along y goes to the topmost process (z = 0 is in the box).
+                inside || (c[1] >= hi[1] && c[0] >= lo[0] && c[0] < hi[0])
+            } else {
+                inside || (inside_xy && c[2] >= hi[2])
+            };
+            if owned {
                 // AtomVecSphere::create_atom, then FixPour's radius and `4.0*MY_PI/3.0 * r*r*r * dens`.
                 let rmass = 4.0 * std::f64::consts::PI / 3.0 * radtmp * radtmp * radtmp * denstmp;
                 atoms.push(self.maxtag_all + 1, self.settings.ntype, Vec3::new(c[0], c[1], c[2]), radtmp, rmass, [0, 0, 0]);
                 let n = atoms.len() - 1;
                 atoms.mask[n] = mask;
-                atoms.v[n] = Vec3::new(vx, vy, vzn);
+                atoms.v[n] = vnew;
                 created += 1;
             }
             self.maxtag_all += 1;
@@ -262,6 +293,7 @@ impl Pour {
     /// the region between the current heights, periodic axes wrapped.
     fn near_region(&self, x: &Vec3, delta: f64, lo_current: f64, hi_current: f64, domain: &Domain) -> bool {
         match self.settings.region {
+            PourRegion::Block { xlo, xhi, .. } if self.settings.dimension == 2 => !outside(domain, 0, x[0], xlo - delta, xhi + delta) && !outside(domain, 1, x[1], lo_current - delta, hi_current + delta),
             PourRegion::Block { xlo, xhi, ylo, yhi, .. } => {
                 !outside(domain, 0, x[0], xlo - delta, xhi + delta) && !outside(domain, 1, x[1], ylo - delta, yhi + delta) && !outside(domain, 2, x[2], lo_current - delta, hi_current + delta)
             }
@@ -276,9 +308,10 @@ impl Pour {
     }
 
     /// `FixPour::xyz_random`: a point at height h, uniform over the block's or the cylinder's cross-section (the
-    /// cylinder by rejection from its bounding square).
+    /// cylinder by rejection from its bounding square); in 2-D, uniform in x at y = h, z = 0.
     fn xyz_random(&mut self, h: f64) -> [f64; 3] {
         match self.settings.region {
+            PourRegion::Block { xlo, xhi, .. } if self.settings.dimension == 2 => [xlo + self.random.uniform() * (xhi - xlo), h, 0.0],
             PourRegion::Block { xlo, xhi, ylo, yhi, .. } => {
                 let x = xlo + self.random.uniform() * (xhi - xlo);
                 let y = ylo + self.random.uniform() * (yhi - ylo);
@@ -373,6 +406,7 @@ mod tests {
             maxattempt: 50,
             rate: 0.0,
             vel: [0.0; 5],
+            dimension: 3,
             idnext: false,
         }
     }

@@ -397,6 +397,14 @@ pub fn velocity(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
                     Some(Value::Const(a.num(3 + d)? * s))
                 };
             }
+            // `Velocity::set`'s 2-d checks.
+            if it.dimension == 2 {
+                match &comps[2] {
+                    Some(Value::Const(v)) if *v != 0.0 => return Err(DeckError::illegal("Cannot set non-zero z velocity for 2d simulation").at_word(5)),
+                    Some(Value::Const(_)) | None => {}
+                    Some(_) => return Err(DeckError::illegal("Cannot set variable z velocity for 2d simulation").at_word(5)),
+                }
+            }
             let sys = it.sys.as_mut().ok_or_else(|| a.illegal(0))?;
             for k in 0..sys.atoms.len() {
                 if sys.atoms.mask[k] & bit == 0 {
@@ -442,10 +450,12 @@ pub fn velocity(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
                     [rng.uniform() - 0.5, rng.uniform() - 0.5, rng.uniform() - 0.5]
                 }
             };
+            let two_d = sys.domain.dimension == 2;
             let at = &mut sys.atoms;
+            // In 2-D the z number is drawn and dropped: vz = 0.
             let mut assign = |k: usize, v: [f64; 3]| {
                 let factor = 1.0 / at.rmass[k].sqrt();
-                at.v[k] = Vec3::new(v[0] * factor, v[1] * factor, v[2] * factor);
+                at.v[k] = Vec3::new(v[0] * factor, v[1] * factor, if two_d { 0.0 } else { v[2] * factor });
             };
             match loop_style {
                 "all" => {
@@ -508,7 +518,7 @@ pub fn velocity(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     Ok(())
 }
 
-/// `compute temp` of a group: Σ m v² / (dof kB) with dof = 3 N - 3.
+/// `compute temp` of a group: Σ m v² / (dof kB) with dof = d N - d in d dimensions.
 fn group_temperature(it: &Interpreter, bit: u32) -> f64 {
     let Some(sys) = it.sys.as_ref() else { return 0.0 };
     let a = &sys.atoms;
@@ -521,7 +531,8 @@ fn group_temperature(it: &Interpreter, bit: u32) -> f64 {
             count += 1;
         }
     }
-    let dof = 3.0 * count as f64 - 3.0;
+    let d = sys.domain.dimension;
+    let dof = (d * count) as f64 - d as f64;
     if dof > 0.0 {
         // LAMMPS multiplies by tfactor = mvv2e / (dof kB) (`ComputeTemp::dof_compute`); dividing by dof kB instead
         // differs in the last bit for some sums (velocity create then scales every atom by another factor).

@@ -54,7 +54,8 @@ pub fn create_box(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     if it.atom_style.is_none() {
         it.advise_at(0, "no atom_style before create_box: LAMMPS would use atom_style atomic and fail on this granular deck; assuming sphere");
     }
-    let domain = Domain::new(it.boundary, lo, hi);
+    let mut domain = Domain::new(it.boundary, lo, hi);
+    super::setup::two_d_box(it, &mut domain, 0)?;
     it.console.message(&format!("Created {}\n  1 by 1 by 1 MPI processor grid\n", box_text(&lo, &hi)));
     let mut sys = System::new(it.units, Atoms::default(), domain, ntypes as usize);
     sys.sort = it.sort.clone();
@@ -68,11 +69,10 @@ pub fn create_box(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
 pub fn lattice(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     a.require(3)?;
     let Some(style) = LatticeStyle::from_name(a.word(1)) else {
-        if matches!(a.word(1), "sq" | "sq2" | "hex") {
-            return Err(DeckError::illegal("Lattice style incompatible with simulation dimension").at_word(1).with_help("sq, sq2 and hex are 2d lattices; sablier runs 3d"));
-        }
-        return Err(a.illegal(1).with_help("lattice styles: none sc bcc fcc hcp diamond custom"));
+        return Err(a.illegal(1).with_help("lattice styles: none sc bcc fcc hcp diamond sq sq2 hex custom"));
     };
+    // LAMMPS checks the style against the dimension before it reads the scale.
+    incompatible_lattice(style, it.dimension, 1)?;
     let scale = a.num(2)?;
     if style == LatticeStyle::None {
         if a.len() > 3 {
@@ -145,11 +145,24 @@ pub fn lattice(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     if style == LatticeStyle::Custom && spec.basis.is_empty() {
         return Err(DeckError::illegal("No basis atoms in lattice").at_word(1).with_help("a custom lattice needs at least one `basis x y z`"));
     }
-    let l = Lattice::new(&spec, it.units.name == "lj").map_err(|e| DeckError::illegal(e.to_string()).at_word(1))?;
+    let l = Lattice::new(&spec, it.units.name == "lj", it.dimension).map_err(|e| DeckError::illegal(e.to_string()).at_word(1))?;
     let g = |v: f64| cfmt::format_f64("%#.8g", v).unwrap_or_else(|_| v.to_string());
     it.console.message(&format!("Lattice spacing in x,y,z = {} {} {}\n", g(l.spacing[0]), g(l.spacing[1]), g(l.spacing[2])));
     it.lattice = l;
     Ok(())
+}
+
+/// LAMMPS's refusal of a 3-D lattice style in a 2-D simulation and of a 2-D one in 3-D (`Lattice::Lattice`,
+/// and again `CreateAtoms::command`, for a lattice defined before `dimension` changed... which cannot happen
+/// after the box exists, but costs nothing to mirror).
+fn incompatible_lattice(style: LatticeStyle, dimension: usize, at: usize) -> Result<(), DeckError> {
+    match style.dimension() {
+        Some(d) if d != dimension => {
+            let help = if d == 2 { "sq, sq2 and hex are 2d lattices: use `dimension 2` before the box" } else { "sc, bcc, fcc, hcp and diamond are 3d lattices: a 2d deck uses sq, sq2, hex or custom" };
+            Err(DeckError::illegal("Lattice style incompatible with simulation dimension").at_word(at).with_help(help))
+        }
+        _ => Ok(()),
+    }
 }
 
 /// `create_atoms type box|region ID|single x y z|random N seed region-ID [basis i t] [units box|lattice] [remap yes|no]`.
@@ -157,6 +170,7 @@ pub fn create_atoms(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     if it.sys.is_none() {
         return Err(DeckError::illegal("Create_atoms command before simulation box is defined").at_word(0).with_help("use `create_box` (or `read_data`) first"));
     }
+    incompatible_lattice(it.lattice.style, it.dimension, 0)?;
     a.require(3)?;
     let ntype = a.int(1)?;
     enum Style {

@@ -9,7 +9,7 @@ use crate::interpreter::error::DeckError;
 use crate::interpreter::{FixPrint, Interpreter};
 
 /// Fix styles sablier implements (for "Unrecognized fix style" help).
-pub const FIX_STYLES: &[&str] = &["gravity", "move", "nve/sphere", "pour", "print", "viscous", "wall/gran", "wall/gran/region"];
+pub const FIX_STYLES: &[&str] = &["enforce2d", "gravity", "move", "nve/sphere", "pour", "print", "viscous", "wall/gran", "wall/gran/region"];
 
 pub fn fix(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     a.require(4)?;
@@ -59,6 +59,12 @@ pub fn fix(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
             }
             FixKind::NveSphere(NveSphere::default())
         }
+        "enforce2d" => {
+            if a.len() != 4 {
+                return Err(DeckError::illegal("Illegal fix enforce2d command").at_word(a.len().min(4)));
+            }
+            FixKind::Enforce2d
+        }
         "gravity" => {
             a.require(5)?;
             if a.word(4).starts_with("v_") {
@@ -74,19 +80,23 @@ pub fn fix(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
                     if d.norm() == 0.0 {
                         return Err(DeckError::illegal("Illegal fix gravity command").at_word(6).with_help("the direction vector is zero"));
                     }
-                    FixKind::Gravity(Gravity::new(g, d))
+                    if it.dimension == 2 {
+                        FixKind::Gravity(Gravity::in_plane(g, d))
+                    } else {
+                        FixKind::Gravity(Gravity::new(g, d))
+                    }
                 }
                 "chute" => {
                     if a.len() != 7 {
                         return Err(DeckError::illegal("Illegal fix gravity command").at_word(a.len().min(7) - 1));
                     }
-                    FixKind::Gravity(Gravity::chute(g, a.num(6)?))
+                    FixKind::Gravity(Gravity::chute(g, a.num(6)?, it.dimension))
                 }
                 "spherical" => {
                     if a.len() != 8 {
                         return Err(DeckError::illegal("Illegal fix gravity command").at_word(a.len().min(8) - 1));
                     }
-                    FixKind::Gravity(Gravity::spherical(g, a.num(6)?, a.num(7)?))
+                    FixKind::Gravity(Gravity::spherical(g, a.num(6)?, a.num(7)?, it.dimension))
                 }
                 _ => return Err(DeckError::illegal("Illegal fix gravity command").at_word(5)),
             }

@@ -130,8 +130,17 @@ pub fn parse_pour(it: &mut Interpreter, a: &Args) -> Result<FixKind, DeckError> 
                 rate = a.num(i + 1)?;
                 i += 2;
             }
+            "vel" if it.dimension == 2 => {
+                // The 2-d form: vxlo vxhi vy (vylo and vyhi stay 0; the fall is along y).
+                need(4)?;
+                vel = [a.num(i + 1)?, a.num(i + 2)?, 0.0, 0.0, a.num(i + 3)?];
+                if vel[0] > vel[1] {
+                    return Err(illegal(i).with_help("vxlo must not exceed vxhi"));
+                }
+                i += 4;
+            }
             "vel" => {
-                // The 3-d form (sablier runs 3-d boxes only): vxlo vxhi vylo vyhi vz.
+                // The 3-d form: vxlo vxhi vylo vyhi vz.
                 need(6)?;
                 for (k, v) in vel.iter_mut().enumerate() {
                     *v = a.num(i + 1 + k)?;
@@ -171,11 +180,14 @@ pub fn parse_pour(it: &mut Interpreter, a: &Args) -> Result<FixKind, DeckError> 
         }
         _ => return Err(DeckError::illegal("Must use a block or cylinder region with fix pour").at_word(at)),
     };
+    if it.dimension == 2 && matches!(region, PourRegion::Cylinder { .. }) {
+        return Err(DeckError::illegal("Must use a block region with fix pour for 2d simulations").at_word(at));
+    }
     // `find_fix_by_style("^gravity")`: the first gravity fix, whose magnitude sets the fall time.
     let Some(g) = sys.fixes.iter().find_map(|f| if let FixKind::Gravity(g) = &f.kind { Some(g.magnitude) } else { None }) else {
         return Err(DeckError::illegal("No fix gravity defined for fix pour").at_word(3).with_help("define `fix ... gravity` before `fix ... pour`"));
     };
-    let settings = PourSettings { ninsert, ntype: ntype as usize, seed: seed as i32, region, diam, density, volfrac, maxattempt, rate, vel, idnext };
+    let settings = PourSettings { ninsert, ntype: ntype as usize, seed: seed as i32, region, diam, density, volfrac, maxattempt, rate, vel, dimension: it.dimension, idnext };
     let pour = Pour::new(settings, g, sys.step, sys.dt, &sys.atoms).map_err(|e| DeckError::illegal(e.to_string()).at_word(7).with_help("raise `vol` or enlarge the region: not one particle fits"))?;
     let line = pour.announcement(sys.step);
     it.console.message(&line);

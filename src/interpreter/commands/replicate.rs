@@ -25,6 +25,9 @@ pub fn replicate(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
         n[k] = v as usize;
     }
     let sys = it.sys.as_ref().expect("checked above");
+    if sys.domain.dimension == 2 && n[2] != 1 {
+        return Err(DeckError::illegal("Cannot replicate 2d simulation in z dimension").at_word(3));
+    }
     // Fixes that keep per-atom state (fix move's original positions, wall contact history) and the pair
     // style's contact history after a run make LAMMPS refuse.
     let stores = sys.fixes.iter().any(|f| !matches!(f.kind, FixKind::NveSphere(_) | FixKind::Gravity(_)))

@@ -48,11 +48,22 @@ pub fn dimension(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
         return Err(a.illegal(1));
     }
     before_box(it, a)?;
-    match a.word(1) {
-        "3" => Ok(()),
-        "2" => Err(DeckError::unsupported("dimension 2").at_word(1)),
-        _ => Err(a.illegal(1)),
+    it.dimension = match a.word(1) {
+        "3" => 3,
+        "2" => 2,
+        _ => return Err(a.illegal(1)),
+    };
+    Ok(())
+}
+
+/// A box of `dimension 2`: LAMMPS requires z periodic (`CreateBox::command`, `ReadData::command`), and its
+/// Domain then never images along z.
+pub fn two_d_box(it: &Interpreter, domain: &mut Domain, at: usize) -> Result<(), DeckError> {
+    domain.dimension = it.dimension;
+    if it.dimension == 2 && !domain.periodic(2) {
+        return Err(DeckError::illegal("Cannot run 2d simulation with nonperiodic Z dimension").at_word(at).with_help("use `boundary ... ... p` for a 2d deck"));
     }
+    Ok(())
 }
 
 pub fn newton(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
@@ -269,6 +280,7 @@ pub fn read_data(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     let lo = Vec3::new(d.lo[0], d.lo[1], d.lo[2]);
     let hi = Vec3::new(d.hi[0], d.hi[1], d.hi[2]);
     let mut domain = Domain::new(it.boundary, lo, hi);
+    two_d_box(it, &mut domain, 0)?;
     let mut atoms = Atoms::default();
     // Per axis: some atom's image flag was reset (LAMMPS warns once per axis, `Atom::data_atoms`).
     let mut reset_image = [false; 3];
