@@ -111,12 +111,15 @@ pub fn set(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
                 }
                 i += 4;
             }
-            "type" | "diameter" | "density" | "mass" | "x" | "y" | "z" | "vx" | "vy" | "vz" => {
+            "type" | "diameter" | "density" | "density/disc" | "mass" | "x" | "y" | "z" | "vx" | "vy" | "vz" => {
                 let v = value(it, a, i + 1, 1, "set")?;
                 if let Value::Const(c) = v {
-                    if key == "density" && c <= 0.0 {
+                    if key.starts_with("density") && c <= 0.0 {
                         return Err(DeckError::illegal("Invalid density in set command").at_word(i + 1));
                     }
+                }
+                if key == "density/disc" && it.dimension != 2 {
+                    return Err(DeckError::illegal("Density/disc option requires 2d simulation").at_word(i));
                 }
                 let ntypes = it.sys.as_ref().map(|s| s.ntypes).unwrap_or(0);
                 let sys = it.sys.as_mut().ok_or_else(|| a.illegal(0))?;
@@ -146,6 +149,15 @@ pub fn set(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
                             let r = at.radius[k];
                             // Set::set: 4*PI/3 * r*r*r * density, or the density itself for a point particle.
                             at.rmass[k] = if r > 0.0 { 4.0 * std::f64::consts::PI / 3.0 * r * r * r * d } else { d };
+                        }
+                        // A disk's mass, PI r^2 density: the only way a 2-d deck gets one (create_atoms, read_data
+                        // and fix pour give spheres' masses in 2-d too).
+                        "density/disc" => {
+                            if d <= 0.0 {
+                                return Err(bad("Invalid density in set command"));
+                            }
+                            let r = at.radius[k];
+                            at.rmass[k] = if r > 0.0 { std::f64::consts::PI * r * r * d } else { d };
                         }
                         "mass" => {
                             if d <= 0.0 {

@@ -65,6 +65,9 @@ pub fn create_box(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     Ok(())
 }
 
+/// Lattice styles `lattice` takes (`sablier list`): sq, sq2 and hex in 2-d, custom in both, the others in 3-d.
+pub const LATTICE_STYLES: &[&str] = &["none", "sc", "bcc", "fcc", "hcp", "diamond", "sq", "sq2", "hex", "custom"];
+
 /// `lattice style scale [origin x y z] [orient dim i j k] [spacing dx dy dz] [a1|a2|a3 x y z] [basis x y z]`.
 pub fn lattice(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     a.require(3)?;

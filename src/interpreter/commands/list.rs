@@ -2,7 +2,7 @@
 //! interpreter dispatches on (LAMMPS's `lmp -h` prints its style factories the same way). `docs/supported.md`
 //! is this output, and `tests/supported_list.rs` fails when the two differ.
 
-use super::{compute, fix, output, pair, setup, COMMANDS, KNOWN_UNSUPPORTED};
+use super::{compute, create, fix, output, pair, setup, COMMANDS, KNOWN_UNSUPPORTED};
 
 /// Every style table, as (command, what the names are, names). A new kind of style is one row here; a new style
 /// is one name in its table, next to the parser that accepts it.
@@ -19,6 +19,7 @@ const STYLE_TABLES: &[(&str, &str, &[&str])] = &[
     ("fix wall/gran/region", "contact model", fix::WALL_GRAN_MODELS),
     ("compute", "style", compute::COMPUTE_STYLES),
     ("region", "style", setup::REGION_STYLES),
+    ("lattice", "style", create::LATTICE_STYLES),
     ("dump", "style", output::DUMP_STYLES),
 ];
 
