@@ -57,6 +57,7 @@ fn template(command: &str, kind: &str) -> Option<&'static str> {
         ("compute", "style") => "compute c{n} all {} sum x",
         ("region", "style") => "region r{n} {} 0 1 0 1 0 1",
         ("dump", "style") => "dump d{n} all {} 1 d{n}.txt id",
+        ("lattice", "style") => "lattice {} 1.0 basis 0 0 0",
         _ => return None,
     })
 }
@@ -118,7 +119,9 @@ fn every_listed_style_is_accepted_by_its_parser() {
     let rows = style_rows(&list());
     assert!(rows.len() >= 10, "{rows:?}");
     let dir = tempfile::tempdir().unwrap();
-    let hits = problems_at_style_words(dir.path(), &uses_of(&rows, ""));
+    let mut hits = problems_at_style_words(dir.path(), &uses_of(&rows, ""));
+    // The sample deck is 3-d: there the 2-d lattice styles (sq, sq2, hex) are known and refused for the dimension.
+    hits.retain(|(name, m)| !(name.starts_with("lattice ") && m.contains("incompatible with simulation dimension")));
     assert!(hits.is_empty(), "listed by `sablier list` but refused by the parser: {hits:?}");
 }
 
