@@ -125,3 +125,20 @@ fn sq2_sq_and_random_disks_match_lmp() {
         same_thermo(&r);
     }
 }
+
+/// `sablier check` of LAMMPS's examples/multi/in.granular (a 2-d box of small and big disks) gets past its 2-d
+/// set-up: `dimension 2`, `lattice sq 0.5`, the box and `create_atoms` raise no problem (before 2-d support the
+/// first two did); what it reports today (change_box, neighbor multi, nph/sphere, deform) is from line 11 on.
+#[test]
+fn check_of_multi_granular_passes_its_2d_setup() {
+    let deck = std::path::Path::new("/usr/share/lammps/examples/multi/in.granular");
+    if !deck.exists() {
+        assert!(std::env::var_os("SABLIER_REQUIRE_LMP").is_none(), "{} is missing (the lammps-examples package)", deck.display());
+        return;
+    }
+    let o = common::sablier().arg("check").arg(deck).arg("--json").output().unwrap();
+    let report: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap_or_else(|e| panic!("{e}: {}", common::text(&o)));
+    let problems = report["problems"].as_array().expect("a problem list");
+    let early: Vec<&serde_json::Value> = problems.iter().filter(|p| p["line"].as_u64().unwrap_or(0) < 11).collect();
+    assert!(early.is_empty(), "problems in the 2-d set-up: {early:?}");
+}
