@@ -100,6 +100,7 @@ pub fn write_restart(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     if it.sys.is_none() {
         return Err(DeckError::illegal("Write_restart command before simulation box is defined").at_word(0));
     }
+    refuse_2d(it, 0)?;
     // LAMMPS's write_restart runs lmp->init() first, Thermo::init with it.
     super::run::thermo_init(it);
     if a.word(1).contains('%') {
@@ -144,7 +145,17 @@ pub fn restart(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
             return Err(DeckError::unsupported("restart file names with % (one file per MPI rank)").at_word(2 + k));
         }
     }
+    refuse_2d(it, 0)?;
     it.restarts.periodic = Some(Periodic { every, files, next: 0 });
+    Ok(())
+}
+
+/// Our restart format (version 3) has no field for the dimension, so a 2-d state read back would run as 3-d:
+/// refused rather than written wrong.
+fn refuse_2d(it: &Interpreter, at: usize) -> Result<(), DeckError> {
+    if it.dimension == 2 {
+        return Err(DeckError::unsupported("restart files of a 2d simulation").at_word(at).with_help("sablier's restart format does not record the dimension yet; use write_data and read_data after `dimension 2`"));
+    }
     Ok(())
 }
 

@@ -287,6 +287,9 @@ pub fn read_data(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     for row in &d.atoms {
         let mut x = Vec3::new(row.x[0], row.x[1], row.x[2]);
         let mut image = row.image;
+        if it.dimension == 2 && image[2] != 0 {
+            return Err(DeckError::illegal("Z-direction image flag must be 0 for 2d-systems").at_word(1).with_help(format!("atom {} (data file line {}) has z image {}", row.id, row.line, image[2])));
+        }
         for k in 0..3 {
             if !domain.periodic(k) {
                 if image[k] != 0 {
