@@ -268,6 +268,13 @@ pub fn run_analyze(args: &AnalyzeArgs) -> Result<(), AnalysisError> {
         "{} snapshots (steps {}..{}), {} grains: z_g {:.6} -> {:.6}, <phi> {:.6} -> {:.6}, free surface {:.6} -> {:.6}",
         sums.len(), first.step, last.step, last.grains, first.zg, last.zg, first.phi_mean, last.phi_mean, first.z_free, last.z_free
     );
+    let two_d = last.two_d;
+    if two_d {
+        println!("2-d dump (every atom at one z, z periodic): heights are along y, phi is the disks' area fraction");
+    }
+    if sums.iter().any(|s| s.two_d != two_d) {
+        eprintln!("warning: the dumps mix 2-d and 3-d snapshots; each was analysed as what it is");
+    }
     if args.plot {
         let x_label = if args.cycle_steps.is_some() { "cycles" } else { "snapshot" };
         let d = last.d_mean;
@@ -276,7 +283,8 @@ pub fn run_analyze(args: &AnalyzeArgs) -> Result<(), AnalysisError> {
             profiles.push(profile_series(&last.profile, d, &format!("step {}", last.step)));
         }
         both(&args.out.join("phi_z.png"), |p| {
-            plotting::draw_lines(&LineFigure { title: "Φ(z)".into(), x_label: "z / d".into(), y_label: "Φ".into(), series: profiles.clone(), ..Default::default() }, p)
+            let (title, x_label) = if two_d { ("Φ(y), area fraction", "y / d") } else { ("Φ(z)", "z / d") };
+            plotting::draw_lines(&LineFigure { title: title.into(), x_label: x_label.into(), y_label: "Φ".into(), series: profiles.clone(), ..Default::default() }, p)
         })?;
         let zg: Vec<f64> = sums.iter().map(|s| s.zg / first.zg).collect();
         both(&args.out.join("zg.png"), |p| {
@@ -285,7 +293,7 @@ pub fn run_analyze(args: &AnalyzeArgs) -> Result<(), AnalysisError> {
         let phi: Vec<f64> = sums.iter().map(|s| s.phi_mean).collect();
         if phi.iter().any(|p| p.is_finite()) {
             both(&args.out.join("phi_mean.png"), |p| {
-                plotting::draw_lines(&LineFigure { title: "bulk volume fraction".into(), x_label: x_label.into(), y_label: "<Φ>".into(), markers: true, series: vec![Series { label: String::new(), x: cycles.clone(), y: phi.clone() }], ..Default::default() }, p)
+                plotting::draw_lines(&LineFigure { title: if two_d { "bulk area fraction".into() } else { "bulk volume fraction".into() }, x_label: x_label.into(), y_label: "<Φ>".into(), markers: true, series: vec![Series { label: String::new(), x: cycles.clone(), y: phi.clone() }], ..Default::default() }, p)
             })?;
         } else {
             // Already warned per snapshot above; the other figures are still worth drawing.

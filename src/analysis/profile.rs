@@ -22,6 +22,23 @@ pub fn sphere_slab_volume(zc: f64, r: f64, a: f64, b: f64) -> f64 {
     (f(b - zc) - f(a - zc)).max(0.0)
 }
 
+/// Area of the disk (centre height `yc`, radius `r`) between the lines `y = a` and `y = b` (`a <= b`): the 2-d
+/// counterpart of `sphere_slab_volume`, for the area fractions of a 2-d dump.
+pub fn disk_strip_area(yc: f64, r: f64, a: f64, b: f64) -> f64 {
+    // Primitive of the chord length 2 sqrt(r² - t²): F(t) = t sqrt(r² - t²) + r² asin(t / r), t clamped to [-r, r].
+    let f = |t: f64| {
+        let t = t.clamp(-r, r);
+        t * (r * r - t * t).max(0.0).sqrt() + r * r * (t / r).clamp(-1.0, 1.0).asin()
+    };
+    if r <= 0.0 {
+        return 0.0;
+    }
+    (f(b - yc) - f(a - yc)).max(0.0)
+}
+
+/// How much of one particle lies between two heights: a sphere's volume in 3-d, a disk's area in 2-d.
+pub type SlabMeasure = fn(f64, f64, f64, f64) -> f64;
+
 /// Area of the intersection of two disks of radii `a` and `r` whose centres are `d` apart.
 pub fn disk_overlap_area(a: f64, r: f64, d: f64) -> f64 {
     if a <= 0.0 || r <= 0.0 {
@@ -135,6 +152,12 @@ impl Profile {
 /// Φ(z) from `zlo` up in bins of `width`, enough bins to reach `zhi` (the last one may end above it), for spheres
 /// `(z, r)` in a container of horizontal cross-section `area`.
 pub fn phi_z(spheres: &[(f64, f64)], area: f64, zlo: f64, zhi: f64, width: f64) -> Profile {
+    phi_z_of(spheres, area, zlo, zhi, width, sphere_slab_volume)
+}
+
+/// `phi_z` with the particles' measure between two heights given: `disk_strip_area` makes it the area fraction
+/// Φ(y) of disks in a 2-d box (`area` is then the box's width).
+pub fn phi_z_of(spheres: &[(f64, f64)], area: f64, zlo: f64, zhi: f64, width: f64, slab: SlabMeasure) -> Profile {
     let nb = (((zhi - zlo) / width).ceil() as usize).max(1);
     let mut vol = vec![0.0; nb];
     for &(z, r) in spheres {
@@ -142,7 +165,7 @@ pub fn phi_z(spheres: &[(f64, f64)], area: f64, zlo: f64, zhi: f64, width: f64) 
         let k1 = (((z + r - zlo) / width).floor().max(0.0) as usize).min(nb - 1);
         for (k, v) in vol.iter_mut().enumerate().take(k1 + 1).skip(k0) {
             let a = zlo + k as f64 * width;
-            *v += sphere_slab_volume(z, r, a, a + width);
+            *v += slab(z, r, a, a + width);
         }
     }
     let bin_vol = area * width;
@@ -151,7 +174,12 @@ pub fn phi_z(spheres: &[(f64, f64)], area: f64, zlo: f64, zhi: f64, width: f64) 
 
 /// Solid volume of the spheres between heights `a` and `b`.
 pub fn solid_volume_between(spheres: &[(f64, f64)], a: f64, b: f64) -> f64 {
-    spheres.iter().map(|&(z, r)| sphere_slab_volume(z, r, a, b)).sum()
+    solid_between_of(spheres, a, b, sphere_slab_volume)
+}
+
+/// `solid_volume_between` with the particles' measure given (disks' area in 2-d).
+pub fn solid_between_of(spheres: &[(f64, f64)], a: f64, b: f64, slab: SlabMeasure) -> f64 {
+    spheres.iter().map(|&(z, r)| slab(z, r, a, b)).sum()
 }
 
 /// Φ(r) in annuli from the axis out to `rmax`, counting only the part of each sphere between `zlo` and `zhi`.
@@ -227,6 +255,19 @@ mod tests {
         }
         assert!((total - ball(r)).abs() < 1e-14);
         assert!(p.phi[7] > 0.0 && p.phi[17] > 0.0 && p.phi[7] < p.phi[12] && p.phi[6] == 0.0 && p.phi[18] == 0.0);
+    }
+
+    #[test]
+    fn disk_strips_tile_the_disk() {
+        // Whole disk, half disk, and strips that tile it add up to pi r^2.
+        let r = 0.7;
+        assert!((disk_strip_area(1.0, r, -5.0, 5.0) - PI * r * r).abs() < 1e-14);
+        assert!((disk_strip_area(1.0, r, 1.0, 9.0) - 0.5 * PI * r * r).abs() < 1e-14);
+        let sum: f64 = (0..10).map(|k| disk_strip_area(1.0, r, 0.3 + 0.14 * k as f64, 0.3 + 0.14 * (k + 1) as f64)).sum();
+        assert!((sum - PI * r * r).abs() < 1e-13, "{sum}");
+        // A strip through the centre of width 2h: 2 (h sqrt(r² - h²) + r² asin(h / r)).
+        let h = 0.2;
+        assert!((disk_strip_area(1.0, r, 1.0 - h, 1.0 + h) - 2.0 * (h * (r * r - h * h).sqrt() + r * r * (h / r).asin())).abs() < 1e-14);
     }
 
     #[test]

@@ -7,9 +7,14 @@
 //!   in each cell, max(z + r) (cells without grains are ignored, so a cylinder's corners do not count);
 //! * bulk window: from `above_base`·d above the base to `below_surface`·d below the free surface (3 and 3 by
 //!   default); ⟨Φ⟩ is the exact solid volume in that slab over the slab volume (not an average of bins).
+//!
+//! A 2-d dump (LAMMPS's `dimension 2`: every atom at the same z, z periodic) is analysed in its plane: the
+//! vertical axis is y, the grains are disks, Φ is an area fraction (the exact disk area between two heights over
+//! the box's width times the height), and the free surface is taken over cells of side 2d along x. The columns
+//! keep their names (zg, z_free ... are then heights along y).
 
 use super::barycentre::{barycentre_z, masses};
-use super::profile::{phi_r, phi_z, solid_volume_between, Profile};
+use super::profile::{disk_strip_area, phi_r, phi_z_of, solid_between_of, sphere_slab_volume, Profile, SlabMeasure};
 use super::AnalysisError;
 use crate::formats::dump_text::Snapshot;
 use std::f64::consts::PI;
@@ -58,6 +63,8 @@ pub struct SnapshotSummary {
     pub area: f64,
     pub profile: Profile,
     pub radial: Option<Profile>,
+    /// A 2-d dump: heights along y, area fractions of disks.
+    pub two_d: bool,
 }
 
 impl SnapshotSummary {
@@ -80,6 +87,12 @@ pub fn analyze_snapshot(s: &Snapshot, opt: &AnalyzeOptions, file: &Path) -> Resu
     let is_diameter = s.column("radius").is_none();
     let types = s.column("type");
     let mass_col = s.column("mass");
+    // LAMMPS's 2-d boxes are periodic in z with every atom at one z (z = 0 under fix enforce2d).
+    let two_d = s.natoms() > 0 && s.boundary[2][0] == 'p' && (0..s.natoms()).all(|i| pos[i][2] == pos[0][2]);
+    let (up, across) = if two_d { (1, [0, 2]) } else { (2, [0, 1]) };
+    if two_d && opt.cylinder.is_some() {
+        return Err(input(format!("step {}: a 2-d dump (every atom at z = {}, z periodic) has no cylinder: drop --cylinder", s.step, pos[0][2])));
+    }
     let mut z = Vec::new();
     let mut xy = Vec::new();
     let mut r = Vec::new();
@@ -87,8 +100,8 @@ pub fn analyze_snapshot(s: &Snapshot, opt: &AnalyzeOptions, file: &Path) -> Resu
     for i in 0..s.natoms() {
         let t = types.map_or(1, |t| t[i] as i64);
         if opt.types.contains(&t) {
-            z.push(pos[i][2]);
-            xy.push([pos[i][0], pos[i][1]]);
+            z.push(pos[i][up]);
+            xy.push([pos[i][across[0]], pos[i][across[1]]]);
             r.push(if is_diameter { 0.5 * radius[i] } else { radius[i] });
             if let Some(m) = mass_col {
                 m_col.push(m[i]);
@@ -108,25 +121,28 @@ pub fn analyze_snapshot(s: &Snapshot, opt: &AnalyzeOptions, file: &Path) -> Resu
     let area = match (opt.area, opt.cylinder) {
         (Some(a), _) => a,
         (None, Some(c)) => PI * c.r * c.r,
+        // 2-d: the "cross-section" is the box's width along x.
+        (None, None) if two_d => s.box_length()[0],
         (None, None) => {
             let l = s.box_length();
             l[0] * l[1]
         }
     };
+    let slab: SlabMeasure = if two_d { disk_strip_area } else { sphere_slab_volume };
     let z_base = opt.base.unwrap_or_else(|| z.iter().zip(&r).map(|(z, r)| z - r).fold(f64::INFINITY, f64::min));
     let z_top = z.iter().zip(&r).map(|(z, r)| z + r).fold(f64::NEG_INFINITY, f64::max);
     let z_free = free_surface(&xy, &z, &r, 2.0 * d);
     let window = (z_base + opt.above_base * d, z_free - opt.below_surface * d);
     let sph: Vec<(f64, f64)> = z.iter().copied().zip(r.iter().copied()).collect();
     let phi_mean = if window.1 > window.0 {
-        solid_volume_between(&sph, window.0, window.1) / (area * (window.1 - window.0))
+        solid_between_of(&sph, window.0, window.1, slab) / (area * (window.1 - window.0))
     } else {
         f64::NAN
     };
     let width = opt.bin * d;
     let why = format!("--bin {} times the mean diameter {d}", opt.bin);
     super::checks::bins(z_top - z_base, width, &format!("step {}: the Φ(z) profile from z = {} to {}", s.step, super::checks::g(z_base), super::checks::g(z_top)), &why, file)?;
-    let profile = phi_z(&sph, area, z_base, z_top, width);
+    let profile = phi_z_of(&sph, area, z_base, z_top, width, slab);
     let radial = match opt.cylinder.filter(|_| window.1 > window.0) {
         Some(c) => {
             super::checks::bins(c.r, width, &format!("step {}: the Φ(r) profile out to r = {}", s.step, c.r), &why, file)?;
@@ -135,7 +151,7 @@ pub fn analyze_snapshot(s: &Snapshot, opt: &AnalyzeOptions, file: &Path) -> Resu
         }
         None => None,
     };
-    Ok(SnapshotSummary { step: s.step, grains: n, d_mean: d, zg, phi_mean, z_base, z_free, z_top, window, area, profile, radial })
+    Ok(SnapshotSummary { step: s.step, grains: n, d_mean: d, zg, phi_mean, z_base, z_free, z_top, window, area, profile, radial, two_d })
 }
 
 /// Mean over occupied cells (side `cell`) of the top of the highest grain in each cell.
@@ -182,6 +198,39 @@ mod tests {
             data: cols,
             line: 0,
         }
+    }
+
+    /// A 2-d dump (every z = 0, z periodic): touching disks on a square lattice, 8 columns by 20 rows, in a box
+    /// 8 wide: the bulk area fraction over a whole number of rows is pi/4 (not the 3-d pi/6 of the spheres), the
+    /// heights are along y and the profile integrates to the disks' total area over the width.
+    #[test]
+    fn two_d_dump_gives_area_fractions_along_y() {
+        let r = 0.5;
+        let mut s = lattice(&[[0.0; 3]], 2.0 * r, r, 8, 1);
+        // Turn the n x n x 1 stack into 8 columns (x) by 20 rows (y) in a 2-d box: y = r + row, z = 0.
+        let (mut x, mut y) = (Vec::new(), Vec::new());
+        for row in 0..20 {
+            for col in 0..8 {
+                x.push(col as f64 + r);
+                y.push(r + row as f64);
+            }
+        }
+        let n = x.len();
+        s.data = vec![(1..=n).map(|i| i as f64).collect(), vec![1.0; n], x, y, vec![0.0; n], vec![r; n]];
+        s.boundary = [['p', 'p'], ['f', 'm'], ['p', 'p']];
+        s.lo = [0.0, 0.0, -0.5];
+        s.hi = [8.0, 20.0, 0.5];
+        let sum = analyze_snapshot(&s, &AnalyzeOptions::default(), Path::new("sq2d")).unwrap();
+        assert!(sum.two_d);
+        assert!((sum.z_free - 20.0).abs() < 1e-12 && sum.z_base.abs() < 1e-12, "{} {}", sum.z_free, sum.z_base);
+        assert_eq!((sum.window, sum.area), ((3.0, 17.0), 8.0));
+        assert!((sum.phi_mean - PI / 4.0).abs() < 1e-12, "{}", sum.phi_mean);
+        assert!((sum.zg - 10.0).abs() < 1e-12);
+        let integral: f64 = sum.profile.phi.iter().sum::<f64>() * sum.profile.width * sum.area;
+        assert!((integral - n as f64 * PI * r * r).abs() < 1e-10 * integral, "{integral}");
+        // The same positions in a 3-d box (z fixed, not periodic) are spheres again.
+        s.boundary[2] = ['f', 'f'];
+        assert!(!analyze_snapshot(&s, &AnalyzeOptions::default(), Path::new("sq3d")).unwrap().two_d);
     }
 
     #[test]
