@@ -10,6 +10,7 @@
 mod common;
 
 use common::differential::{run_both, Runs, Tolerance};
+use common::{sablier, text};
 
 /// The thermo rows (and the `Step` header) of a program's screen text.
 fn thermo(o: &std::process::Output) -> Vec<String> {
@@ -106,7 +107,24 @@ fn hex_lattice_disks_match_lmp() {
         for c in ["z", "vz", "fz", "omegax", "omegay"] {
             assert!(s.column(c).unwrap().iter().all(|&v| v == 0.0), "{c} left the plane");
         }
+        if newton == "on" {
+            analyze_says_2d(&r);
+        }
     }
+}
+
+/// `sablier analyze` of the disks' dump knows it for a 2-d one and gives area fractions: the lattice's, 60 disks
+/// of diameter 1 and 60 of 0.9 over the area 150, is 60 pi (0.25 + 0.2025) / 150 = 0.5686; the bulk window of
+/// the first snapshot (3 mean diameters in from the bottom and top rows) holds a few rows of it, so within 10 %.
+fn analyze_says_2d(r: &Runs) {
+    let dir = r.sablier.path();
+    let o = sablier().current_dir(dir).args(["analyze", "dump.disks", "--types", "1,2", "--out", "an"]).output().unwrap();
+    assert!(o.status.success(), "{}", text(&o));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("2-d dump (every atom at one z, z periodic): heights are along y"), "{}", text(&o));
+    let csv = std::fs::read_to_string(dir.join("an/summary.csv")).unwrap();
+    let phi: f64 = csv.lines().nth(1).unwrap().split(',').nth(3).unwrap().parse().unwrap();
+    let lattice = 60.0 * std::f64::consts::PI * (0.25 + 0.2025) / 150.0;
+    assert!((phi / lattice - 1.0).abs() < 0.1, "phi {phi} vs the lattice's {lattice}");
 }
 
 /// The other 2-d lattices and a random fill: sq2 (two sites per cell) with `velocity ... loop all`, sq with
