@@ -139,6 +139,7 @@ pub fn describe_run(it: &Interpreter, steps: i64) -> Option<RunPlan> {
                 g.var.as_ref().map(|v| format!(", where v_{} != 0", v)).unwrap_or_default(),
                 g.every
             ),
+            FixKind::Enforce2d => format!("fix {} {} enforce2d: vz, fz, omega x/y and torque x/y zeroed after the forces", f.id, f.group),
             FixKind::Viscous(v) => format!("fix {} {} viscous: drag f -= gamma v, gamma per type {:?}", f.id, f.group, &v.gamma[1..]),
             FixKind::WallGranRegion(w) => {
                 walls = true;

@@ -1,6 +1,7 @@
 //! Fixes that act on the dynamics, called in LAMMPS's hook order by `system.rs`.
 //! Output fixes (`fix print`) belong to the interpreter, which owns text.
 
+pub mod enforce2d;
 pub mod gravity;
 pub mod group_dynamic;
 pub mod move_free;
@@ -68,6 +69,8 @@ pub enum FixKind {
     Pour(Pour),
     /// `group ID dynamic`: LAMMPS's `FixGroup`, named `GROUP_ID`.
     GroupDynamic(GroupDynamic),
+    /// `fix enforce2d` (no state: `enforce2d.rs`).
+    Enforce2d,
 }
 
 impl FixKind {
@@ -81,7 +84,7 @@ impl FixKind {
     pub fn setmask(&self) -> Hooks {
         match self {
             FixKind::NveSphere(_) | FixKind::MoveVariable(_) | FixKind::MoveLinear(_) | FixKind::MoveWiggle(_) => Hooks::INITIAL_INTEGRATE | Hooks::FINAL_INTEGRATE,
-            FixKind::Gravity(_) | FixKind::WallGranRegion(_) | FixKind::WallGran(_) | FixKind::Viscous(_) => Hooks::POST_FORCE,
+            FixKind::Gravity(_) | FixKind::WallGranRegion(_) | FixKind::WallGran(_) | FixKind::Viscous(_) | FixKind::Enforce2d => Hooks::POST_FORCE,
             FixKind::Pour(_) => Hooks::PRE_EXCHANGE,
             FixKind::GroupDynamic(_) => Hooks::POST_INTEGRATE,
         }
@@ -95,7 +98,7 @@ impl FixKind {
             FixKind::WallGranRegion(w) => w.permute(order),
             FixKind::WallGran(w) => w.permute(order),
             // The others derive their per-slot data from the atoms (`System::layout_changed`).
-            FixKind::NveSphere(_) | FixKind::Gravity(_) | FixKind::MoveVariable(_) | FixKind::MoveLinear(_) | FixKind::MoveWiggle(_) | FixKind::Viscous(_) | FixKind::Pour(_) | FixKind::GroupDynamic(_) => {}
+            FixKind::NveSphere(_) | FixKind::Gravity(_) | FixKind::MoveVariable(_) | FixKind::MoveLinear(_) | FixKind::MoveWiggle(_) | FixKind::Viscous(_) | FixKind::Pour(_) | FixKind::GroupDynamic(_) | FixKind::Enforce2d => {}
         }
     }
 
@@ -105,7 +108,7 @@ impl FixKind {
         match self {
             FixKind::WallGranRegion(w) => w.grow(natoms),
             FixKind::WallGran(w) => w.grow(natoms),
-            FixKind::NveSphere(_) | FixKind::Gravity(_) | FixKind::MoveVariable(_) | FixKind::MoveLinear(_) | FixKind::MoveWiggle(_) | FixKind::Viscous(_) | FixKind::Pour(_) | FixKind::GroupDynamic(_) => {}
+            FixKind::NveSphere(_) | FixKind::Gravity(_) | FixKind::MoveVariable(_) | FixKind::MoveLinear(_) | FixKind::MoveWiggle(_) | FixKind::Viscous(_) | FixKind::Pour(_) | FixKind::GroupDynamic(_) | FixKind::Enforce2d => {}
         }
     }
 
@@ -119,6 +122,7 @@ impl FixKind {
             FixKind::Viscous(_) => "viscous",
             FixKind::Pour(_) => "pour",
             FixKind::GroupDynamic(_) => "GROUP",
+            FixKind::Enforce2d => "enforce2d",
         }
     }
 }

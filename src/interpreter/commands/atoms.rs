@@ -114,12 +114,15 @@ pub fn set(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
                 }
                 i += 4;
             }
-            "type" | "diameter" | "density" | "mass" | "x" | "y" | "z" | "vx" | "vy" | "vz" => {
+            "type" | "diameter" | "density" | "density/disc" | "mass" | "x" | "y" | "z" | "vx" | "vy" | "vz" => {
                 let v = value(it, a, i + 1, 1, "set")?;
                 if let Value::Const(c) = v {
-                    if key == "density" && c <= 0.0 {
+                    if key.starts_with("density") && c <= 0.0 {
                         return Err(DeckError::illegal("Invalid density in set command").at_word(i + 1));
                     }
+                }
+                if key == "density/disc" && it.dimension != 2 {
+                    return Err(DeckError::illegal("Density/disc option requires 2d simulation").at_word(i));
                 }
                 let ntypes = it.sys.as_ref().map(|s| s.ntypes).unwrap_or(0);
                 let sys = it.sys.as_mut().ok_or_else(|| a.illegal(0))?;
@@ -149,6 +152,15 @@ pub fn set(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
                             let r = at.radius[k];
                             // Set::set: 4*PI/3 * r*r*r * density, or the density itself for a point particle.
                             at.rmass[k] = if r > 0.0 { 4.0 * std::f64::consts::PI / 3.0 * r * r * r * d } else { d };
+                        }
+                        // A disk's mass, PI r^2 density: the only way a 2-d deck gets one (create_atoms, read_data
+                        // and fix pour give spheres' masses in 2-d too).
+                        "density/disc" => {
+                            if d <= 0.0 {
+                                return Err(bad("Invalid density in set command"));
+                            }
+                            let r = at.radius[k];
+                            at.rmass[k] = if r > 0.0 { std::f64::consts::PI * r * r * d } else { d };
                         }
                         "mass" => {
                             if d <= 0.0 {
@@ -400,6 +412,14 @@ pub fn velocity(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
                     Some(Value::Const(a.num(3 + d)? * s))
                 };
             }
+            // `Velocity::set`'s 2-d checks.
+            if it.dimension == 2 {
+                match &comps[2] {
+                    Some(Value::Const(v)) if *v != 0.0 => return Err(DeckError::illegal("Cannot set non-zero z velocity for 2d simulation").at_word(5)),
+                    Some(Value::Const(_)) | None => {}
+                    Some(_) => return Err(DeckError::illegal("Cannot set variable z velocity for 2d simulation").at_word(5)),
+                }
+            }
             let sys = it.sys.as_mut().ok_or_else(|| a.illegal(0))?;
             for k in 0..sys.atoms.len() {
                 if sys.atoms.mask[k] & bit == 0 {
@@ -445,10 +465,12 @@ pub fn velocity(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
                     [rng.uniform() - 0.5, rng.uniform() - 0.5, rng.uniform() - 0.5]
                 }
             };
+            let two_d = sys.domain.dimension == 2;
             let at = &mut sys.atoms;
+            // In 2-D the z number is drawn and dropped: vz = 0.
             let mut assign = |k: usize, v: [f64; 3]| {
                 let factor = 1.0 / at.rmass[k].sqrt();
-                at.v[k] = Vec3::new(v[0] * factor, v[1] * factor, v[2] * factor);
+                at.v[k] = Vec3::new(v[0] * factor, v[1] * factor, if two_d { 0.0 } else { v[2] * factor });
             };
             match loop_style {
                 "all" => {
@@ -511,7 +533,7 @@ pub fn velocity(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     Ok(())
 }
 
-/// `compute temp` of a group: Σ m v² / (dof kB) with dof = 3 N - 3.
+/// `compute temp` of a group: Σ m v² / (dof kB) with dof = d N - d in d dimensions.
 fn group_temperature(it: &Interpreter, bit: u32) -> f64 {
     let Some(sys) = it.sys.as_ref() else { return 0.0 };
     let a = &sys.atoms;
@@ -524,7 +546,8 @@ fn group_temperature(it: &Interpreter, bit: u32) -> f64 {
             count += 1;
         }
     }
-    let dof = 3.0 * count as f64 - 3.0;
+    let d = sys.domain.dimension;
+    let dof = (d * count) as f64 - d as f64;
     if dof > 0.0 {
         // LAMMPS multiplies by tfactor = mvv2e / (dof kB) (`ComputeTemp::dof_compute`); dividing by dof kB instead
         // differs in the last bit for some sums (velocity create then scales every atom by another factor).
