@@ -48,17 +48,20 @@ pub struct Domain {
     min_lo: Vec3,
     min_hi: Vec3,
     small: Vec3,
+    /// A fix changes the box during runs (`fix deform`: LAMMPS's `Fix::box_change`), set at each run's setup.
+    /// With shrink-wrapping it makes `box_changes`, which narrows the rebuild check and re-lays the bins.
+    pub deformed_by_fix: bool,
 }
 
 impl Domain {
     pub fn new(boundary: [[Side; 2]; 3], lo: Vec3, hi: Vec3) -> Domain {
-        let mut d = Domain { boundary, lo, hi, min_lo: lo, min_hi: hi, small: Vec3::zeros() };
+        let mut d = Domain { boundary, lo, hi, min_lo: lo, min_hi: hi, small: Vec3::zeros(), deformed_by_fix: false };
         d.set_initial_box();
         d
     }
 
-    /// `Domain::set_initial_box`: remember the `m` floor and pad `s` sides.
-    fn set_initial_box(&mut self) {
+    /// `Domain::set_initial_box`: remember the `m` floor and pad `s` sides (also after `change_box` sets a side).
+    pub fn set_initial_box(&mut self) {
         for k in 0..3 {
             self.small[k] = SMALL * (self.hi[k] - self.lo[k]);
             if self.boundary[k][0] == Side::Shrink {
@@ -89,9 +92,27 @@ impl Domain {
         p[0] * p[1] * p[2]
     }
 
-    /// True when any side is shrink-wrapped, so the box changes during a run (`box_change`).
+    /// True when the box changes during a run (`Domain::box_change`): a shrink-wrapped side or a fix deform.
     pub fn box_changes(&self) -> bool {
+        self.shrink_wraps() || self.deformed_by_fix
+    }
+
+    /// True when any side is shrink-wrapped (LAMMPS's `nonperiodic == 2`).
+    pub fn shrink_wraps(&self) -> bool {
         self.boundary.iter().any(|s| s[0].shrinks() || s[1].shrinks())
+    }
+
+    /// `Domain::x2lamda` of an orthogonal box: the fraction of the box along each axis, (x - lo) * (1 / prd).
+    pub fn x2lamda(&self, x: &Vec3) -> Vec3 {
+        let p = self.prd();
+        let inv = Vec3::new(1.0 / p[0], 1.0 / p[1], 1.0 / p[2]);
+        Vec3::new(inv[0] * (x[0] - self.lo[0]), inv[1] * (x[1] - self.lo[1]), inv[2] * (x[2] - self.lo[2]))
+    }
+
+    /// `Domain::lamda2x` of an orthogonal box: prd * lamda + lo.
+    pub fn lamda2x(&self, l: &Vec3) -> Vec3 {
+        let p = self.prd();
+        Vec3::new(p[0] * l[0] + self.lo[0], p[1] * l[1] + self.lo[1], p[2] * l[2] + self.lo[2])
     }
 
     /// The `pp pp fm` text of dump headers.
@@ -127,7 +148,7 @@ impl Domain {
 
     /// `Domain::reset_box`: shrink-wrap to atom centres (+ small), never below the initial box for `m`.
     pub fn reset_box(&mut self, atoms: &Atoms) {
-        if atoms.is_empty() || !self.box_changes() {
+        if atoms.is_empty() || !self.shrink_wraps() {
             return;
         }
         let mut emin = Vec3::repeat(f64::INFINITY);
@@ -233,6 +254,6 @@ impl Domain {
 
     /// A box exactly as a restart file recorded it (no `set_initial_box`: the floor is the saved one).
     pub fn from_state(boundary: [[Side; 2]; 3], lo: Vec3, hi: Vec3, shrink: [Vec3; 3]) -> Domain {
-        Domain { boundary, lo, hi, min_lo: shrink[0], min_hi: shrink[1], small: shrink[2] }
+        Domain { boundary, lo, hi, min_lo: shrink[0], min_hi: shrink[1], small: shrink[2], deformed_by_fix: false }
     }
 }

@@ -387,17 +387,7 @@ impl Neighbor {
         self.xhold.extend_from_slice(&atoms.x);
         self.boxlo_hold = domain.lo;
         self.boxhi_hold = domain.hi;
-        let prd = domain.prd();
-        for idx in 0..27u8 {
-            let s = shift_of(idx);
-            let mut v = Vec3::zeros();
-            for k in 0..3 {
-                if domain.periodic(k) {
-                    v[k] = s[k] as f64 * prd[k];
-                }
-            }
-            self.list.shifts[idx as usize] = v;
-        }
+        self.set_shifts(domain);
         let mut rows: Vec<Vec<(u32, u8)>> = vec![Vec::new(); atoms.len()];
         if self.pair_active && !atoms.is_empty() {
             self.find_pairs(atoms, domain, &mut rows);
@@ -452,6 +442,22 @@ impl Neighbor {
             list.start.push(list.j.len());
         }
         list.seal(atoms.len());
+    }
+
+    /// The image shifts for the box as it is now. Called at each build and whenever a fix changes the box between
+    /// builds (`fix deform`): LAMMPS's forward communication places each ghost at x + the current period.
+    pub fn set_shifts(&mut self, domain: &Domain) {
+        let prd = domain.prd();
+        for idx in 0..27u8 {
+            let s = shift_of(idx);
+            let mut v = Vec3::zeros();
+            for k in 0..3 {
+                if domain.periodic(k) {
+                    v[k] = s[k] as f64 * prd[k];
+                }
+            }
+            self.list.shifts[idx as usize] = v;
+        }
     }
 
     /// LAMMPS's half/size/bin/newton selection, from the candidates `find_pairs` gives (each in-box pair once in

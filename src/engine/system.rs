@@ -217,6 +217,13 @@ impl System {
                 w.init();
             }
         }
+        // Domain::init: a fix deform makes the box change during the run (Domain::box_change).
+        self.domain.deformed_by_fix = self.fixes.iter().any(|f| matches!(f.kind, FixKind::Deform(_)));
+        for f in &mut self.fixes {
+            if let FixKind::NveLimit(n) = &mut f.kind {
+                n.init();
+            }
+        }
         if self.fixes.iter().any(|f| matches!(f.kind, FixKind::NveSphere(_))) {
             for i in 0..self.atoms.len() {
                 if self.atoms.radius[i] <= 0.0 {
@@ -383,7 +390,7 @@ impl System {
                 FixKind::MoveLinear(m) => m.origin.index(&self.atoms, f.groupbit),
                 FixKind::MoveWiggle(m) => m.origin.index(&self.atoms, f.groupbit),
                 FixKind::Gravity(g) => g.refresh(&self.atoms, f.groupbit),
-                FixKind::WallGranRegion(_) | FixKind::WallGran(_) | FixKind::Viscous(_) | FixKind::Pour(_) => {}
+                FixKind::WallGranRegion(_) | FixKind::WallGran(_) | FixKind::Viscous(_) | FixKind::Pour(_) | FixKind::Deform(_) | FixKind::SetForce(_) | FixKind::NveLimit(_) => {}
             }
         }
     }
@@ -405,6 +412,7 @@ impl System {
             }
             FixKind::MoveLinear(m) => m.initial_integrate(&mut self.atoms, &self.domain, bit, dt, self.step),
             FixKind::MoveWiggle(m) => m.initial_integrate(&mut self.atoms, &self.domain, bit, dt, self.step),
+            FixKind::NveLimit(n) => n.initial_integrate(&mut self.atoms, bit, dt),
             _ => {}
         }
     }
@@ -464,6 +472,7 @@ impl System {
                 FixKind::WallGranRegion(w) => w.post_force(&mut self.atoms, bit, dt, !setup)?,
                 FixKind::WallGran(w) => w.post_force(&mut self.atoms, bit, dt, self.step, !setup),
                 FixKind::Viscous(v) => v.post_force(&mut self.atoms, bit),
+                FixKind::SetForce(s) => s.post_force(&mut self.atoms, bit),
                 _ => {}
             }
         }
@@ -479,9 +488,36 @@ impl System {
                 FixKind::MoveVariable(m) => m.final_integrate(&mut self.atoms, bit, dt),
                 FixKind::MoveLinear(m) => m.final_integrate(&mut self.atoms, bit, dt),
                 FixKind::MoveWiggle(m) => m.final_integrate(&mut self.atoms, bit, dt),
+                FixKind::NveLimit(n) => n.final_integrate(&mut self.atoms, bit, dt),
                 _ => {}
             }
         }
+    }
+
+    /// end_of_step of fix `k` (the caller loops in definition order, with the interpreter's fix print between):
+    /// fix deform changes the box at the steps it is due. `variables`: the length change of each `variable`
+    /// dimension, evaluated by the caller at this step.
+    pub fn end_of_step_fix(&mut self, k: usize, span: super::fixes::deform::RunSpan, variables: [f64; 3]) {
+        let step = self.step;
+        let f = &mut self.fixes[k];
+        let bit = f.groupbit;
+        if let FixKind::Deform(d) = &mut f.kind {
+            if step % d.nevery != 0 {
+                return;
+            }
+            d.end_of_step(step, span, variables, &mut self.atoms, &mut self.domain, bit);
+            self.neighbor.set_shifts(&self.domain);
+        }
+    }
+
+    /// `FixDeform::init` at each run's setup, with the run's clock.
+    pub fn init_deform(&mut self, span: super::fixes::deform::RunSpan) -> Result<(), super::fixes::deform::DeformError> {
+        for f in &mut self.fixes {
+            if let FixKind::Deform(d) = &mut f.kind {
+                d.init(&self.domain, span)?;
+            }
+        }
+        Ok(())
     }
 
     /// Σ m v² over all atoms, the sum behind temp, ke and press.

@@ -115,6 +115,9 @@ pub struct Interpreter {
     pub prints: Vec<FixPrint>,
     /// The six variable names of each `fix move variable`, by fix ID.
     pub move_vars: HashMap<String, [Option<String>; 6]>,
+    /// Equal-style variables of fix deform (slot 2k: dimension k's length change, 2k + 1: its rate) and of fix
+    /// setforce / aveforce (slot k: component k), by fix ID.
+    pub fix_vars: HashMap<String, Vec<(usize, String)>>,
     /// Fix IDs in definition order (engine fixes and prints together).
     pub fix_order: Vec<String>,
     /// Running counter of fix definitions, for hook order between engine fixes and prints.
@@ -176,6 +179,7 @@ impl Interpreter {
             dumps: Vec::new(),
             prints: Vec::new(),
             move_vars: HashMap::new(),
+            fix_vars: HashMap::new(),
             fix_order: Vec::new(),
             fix_counter: 0,
             thermo: Thermo::default(),

@@ -146,6 +146,12 @@ pub fn describe_run(it: &Interpreter, steps: i64) -> Option<RunPlan> {
                 };
                 format!("fix {} {} wall/gran {:?} {:?} {}", f.id, f.group, w.shape, w.motion, law)
             }
+            FixKind::Deform(d) => {
+                let dims: Vec<String> = (0..3).filter(|&k| d.controls(k)).map(|k| format!("{} {:?}", ["x", "y", "z"][k], d.style(k))).collect();
+                format!("fix {} {} deform every {} steps: {}, remap {:?}", f.id, f.group, d.nevery, dims.join(", "), d.remap)
+            }
+            FixKind::SetForce(s) => format!("fix {} {} {}: {:?}{}", f.id, f.group, f.kind.style(), s.components, s.region.as_ref().map(|r| format!(" in region {}", r.id)).unwrap_or_default()),
+            FixKind::NveLimit(n) => format!("fix {} {} nve/limit: velocity Verlet of x and v, each step's move capped at {}", f.id, f.group, n.xlimit),
         };
         fixes.push(d);
     }

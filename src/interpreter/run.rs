@@ -201,6 +201,13 @@ fn run_steps(it: &mut Interpreter, n: i64, start: Option<i64>, stop: Option<i64>
     if it.sys.as_ref().is_some_and(|s| s.fixes.is_empty() && s.pair.is_none()) {
         it.warn("No fixes defined, atoms won't move");
     }
+    init_fix_variables(it)?;
+    let span = deform_span(it);
+    if let Some(s) = it.sys.as_mut() {
+        s.init_deform(span).map_err(|e| DeckError::runtime(e.to_string()))?;
+    }
+    // FixSetForce::setup runs post_force in the setup's force pass: its variables are evaluated first.
+    force_values(it)?;
     let mixed = it.sys.as_mut().map(|s| if resume { s.setup_resume() } else { s.setup() }).transpose().map_err(|e| DeckError::runtime(e.to_string()))?.unwrap_or_default();
     warn_mixed(it, &mixed);
     warn_if_integrated_twice(it);
@@ -243,6 +250,10 @@ fn run_steps(it: &mut Interpreter, n: i64, start: Option<i64>, stop: Option<i64>
         .map(|s| s.fixes.iter().enumerate().filter(|(_, f)| matches!(f.kind, FixKind::MoveVariable(_))).map(|(k, f)| (k, f.id.clone())).collect())
         .unwrap_or_default();
     let nfix = it.sys.as_ref().map(|s| s.fixes.len()).unwrap_or(0);
+    // Engine fixes with an end_of_step (fix deform), by index: when there are some, they and the fix prints run in
+    // definition order (Modify::end_of_step), since a print may read the box a deform just changed.
+    let end_of_step_fixes: Vec<usize> = it.sys.as_ref().map(|s| (0..s.fixes.len()).filter(|&k| s.fixes[k].kind.setmask().has(crate::engine::fixes::Hooks::END_OF_STEP)).collect()).unwrap_or_default();
+    let has_force_vars = it.sys.as_ref().is_some_and(|s| s.fixes.iter().any(|f| matches!(f.kind, FixKind::SetForce(_)) && it.fix_vars.contains_key(&f.id)));
     // LAMMPS starts its timer after the setup (`Run::command`: setup, then `timer->init()` and the loop), so
     // "Loop time" and the `cpu` thermo keyword leave out the setup's list build, forces and output.
     let t0 = Instant::now();
@@ -295,6 +306,10 @@ fn run_steps(it: &mut Interpreter, n: i64, start: Option<i64>, stop: Option<i64>
         sys.pair_forces(false, virial);
         // Without a pair style LAMMPS stamps no Pair (its force clear is in Other; sablier clears in the pair pass).
         timer.stamp(sys.pair.is_some().then_some(Section::Pair));
+        if has_force_vars {
+            force_values(it)?;
+        }
+        let sys = it.sys.as_mut().ok_or_else(|| DeckError::runtime("no box"))?;
         sys.post_force(false).map_err(|e| DeckError::runtime(e.to_string()))?;
         sys.final_integrate();
         timer.stamp(Some(Section::Modify));
@@ -303,7 +318,11 @@ fn run_steps(it: &mut Interpreter, n: i64, start: Option<i64>, stop: Option<i64>
         }
         timer.stamp(None);
         let step = sys.step;
-        end_of_step_prints(it, false)?;
+        if end_of_step_fixes.is_empty() {
+            end_of_step_prints(it, false)?;
+        } else {
+            end_of_step_in_order(it, &end_of_step_fixes, span)?;
+        }
         timer.stamp(Some(Section::Modify));
         write_dumps(it, false)?;
         restart::periodic_write(it, in_run, step0)?;
@@ -451,11 +470,98 @@ fn make_progress(it: &Interpreter, n: i64) -> Option<indicatif::ProgressBar> {
     Some(p)
 }
 
+/// `FixDeform::init`, `FixSetForce::init`, `FixAveForce::init` on their variables, and `FixDeform::init`'s
+/// "More than one fix deform": every variable a fix names exists and is equal-style.
+fn init_fix_variables(it: &mut Interpreter) -> Result<(), DeckError> {
+    let Some(sys) = it.sys.as_ref() else { return Ok(()) };
+    if sys.fixes.iter().filter(|f| matches!(f.kind, FixKind::Deform(_))).count() > 1 {
+        return Err(DeckError::illegal("More than one fix deform"));
+    }
+    for f in &sys.fixes {
+        let Some(vars) = it.fix_vars.get(&f.id) else { continue };
+        let style = f.kind.style();
+        for (_, n) in vars {
+            match it.vars.get(n) {
+                Some(VarStyle::Equal { .. }) => {}
+                Some(_) => return Err(DeckError::illegal(format!("Variable for fix {} is invalid style", style)).with_help(format!("fix {} needs an equal-style variable", f.id))),
+                None => return Err(DeckError::illegal(format!("Variable name for fix {} does not exist", style)).with_help(format!("fix {} refers to v_{}", f.id, n))),
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The run's clock as fix deform reads it.
+fn deform_span(it: &Interpreter) -> crate::engine::fixes::deform::RunSpan {
+    let dt = it.sys.as_ref().map(|s| s.dt).unwrap_or(0.0);
+    crate::engine::fixes::deform::RunSpan { firststep: it.clock.firststep, beginstep: it.clock.beginstep, endstep: it.clock.endstep, dt }
+}
+
+/// The equal-style variables of fix setforce / aveforce evaluated into their values (`FixSetForce::post_force`
+/// evaluates them at each call, before touching a force).
+fn force_values(it: &mut Interpreter) -> Result<(), DeckError> {
+    let Some(sys) = it.sys.as_ref() else { return Ok(()) };
+    let jobs: Vec<(usize, Vec<(usize, String)>)> = sys.fixes.iter().enumerate().filter(|(_, f)| matches!(f.kind, FixKind::SetForce(_))).filter_map(|(k, f)| it.fix_vars.get(&f.id).map(|v| (k, v.clone()))).collect();
+    for (k, vars) in jobs {
+        for (c, name) in vars {
+            let v = it.eval_variable(&name)?;
+            if let Some(FixKind::SetForce(s)) = it.sys.as_mut().map(|s| &mut s.fixes[k].kind) {
+                s.values[c] = v;
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Modify::end_of_step with fix deform: the engine's end_of_step fixes and the fix prints in definition order.
+fn end_of_step_in_order(it: &mut Interpreter, fixes: &[usize], span: crate::engine::fixes::deform::RunSpan) -> Result<(), DeckError> {
+    let order = it.fix_order.clone();
+    for id in &order {
+        if let Some(p) = it.prints.iter().position(|p| &p.id == id) {
+            print_one(it, p)?;
+            continue;
+        }
+        let Some(sys) = it.sys.as_ref() else { return Ok(()) };
+        let Some(&k) = fixes.iter().find(|&&k| &sys.fixes[k].id == id) else { continue };
+        let due = match &sys.fixes[k].kind {
+            FixKind::Deform(d) => sys.step % d.nevery == 0,
+            _ => false,
+        };
+        if !due {
+            continue;
+        }
+        // FixDeform::end_of_step evaluates each variable dimension's length change, then its rate.
+        let mut lengths = [0.0; 3];
+        for (slot, name) in it.fix_vars.get(id).cloned().unwrap_or_default() {
+            let v = it.eval_variable(&name)?;
+            if slot % 2 == 0 {
+                lengths[slot / 2] = v;
+            }
+        }
+        if let Some(sys) = it.sys.as_mut() {
+            sys.end_of_step_fix(k, span, lengths);
+        }
+    }
+    Ok(())
+}
+
 /// `fix print` at setup (`setup()` calls `end_of_step`) or at the end of a step.
 fn end_of_step_prints(it: &mut Interpreter, _setup: bool) -> Result<(), DeckError> {
     let step = it.sys.as_ref().map(|s| s.step).unwrap_or(0);
     let due: Vec<usize> = (0..it.prints.len()).filter(|&k| step % it.prints[k].every == 0).collect();
     for k in due {
+        print_one(it, k)?;
+    }
+    Ok(())
+}
+
+/// Fix print `k` at this step, when due.
+fn print_one(it: &mut Interpreter, k: usize) -> Result<(), DeckError> {
+    let step = it.sys.as_ref().map(|s| s.step).unwrap_or(0);
+    if step % it.prints[k].every != 0 {
+        return Ok(());
+    }
+    {
         let text = it.prints[k].text.clone();
         let line = it.substitute_all(&text)?;
         let p = &it.prints[k];

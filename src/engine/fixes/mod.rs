@@ -1,24 +1,30 @@
 //! Fixes that act on the dynamics, called in LAMMPS's hook order by `system.rs`.
 //! Output fixes (`fix print`) belong to the interpreter, which owns text.
 
+pub mod deform;
 pub mod gravity;
 pub mod move_free;
 pub mod move_linear;
 pub mod move_origin;
 pub mod move_variable;
 pub mod move_wiggle;
+pub mod nve_limit;
 pub mod nve_sphere;
 pub mod pour;
+pub mod setforce;
 pub mod viscous;
 pub mod wall_gran;
 pub mod wall_gran_region;
 
+pub use deform::Deform;
 pub use gravity::Gravity;
 pub use move_linear::MoveLinear;
 pub use move_variable::MoveVariable;
 pub use move_wiggle::MoveWiggle;
+pub use nve_limit::NveLimit;
 pub use nve_sphere::NveSphere;
 pub use pour::Pour;
+pub use setforce::SetForce;
 pub use viscous::Viscous;
 pub use wall_gran::WallGran;
 pub use wall_gran_region::{WallGranRegion, WallModel};
@@ -63,21 +69,27 @@ pub enum FixKind {
     WallGran(WallGran),
     Viscous(Viscous),
     Pour(Pour),
+    Deform(Deform),
+    /// fix setforce and fix aveforce (`SetForce::average`).
+    SetForce(SetForce),
+    NveLimit(NveLimit),
 }
 
 impl FixKind {
     /// Whether the fix integrates its atoms' motion (LAMMPS's `time_integrate`): nve/sphere and move.
     pub fn integrates(&self) -> bool {
-        matches!(self, FixKind::NveSphere(_) | FixKind::MoveVariable(_) | FixKind::MoveLinear(_) | FixKind::MoveWiggle(_))
+        matches!(self, FixKind::NveSphere(_) | FixKind::MoveVariable(_) | FixKind::MoveLinear(_) | FixKind::MoveWiggle(_) | FixKind::NveLimit(_))
     }
 
     /// Which hooks the fix takes part in (its LAMMPS class's `setmask`); the system calls a fix at a hook only
     /// when its mask has it.
     pub fn setmask(&self) -> Hooks {
         match self {
-            FixKind::NveSphere(_) | FixKind::MoveVariable(_) | FixKind::MoveLinear(_) | FixKind::MoveWiggle(_) => Hooks::INITIAL_INTEGRATE | Hooks::FINAL_INTEGRATE,
-            FixKind::Gravity(_) | FixKind::WallGranRegion(_) | FixKind::WallGran(_) | FixKind::Viscous(_) => Hooks::POST_FORCE,
+            FixKind::NveSphere(_) | FixKind::MoveVariable(_) | FixKind::MoveLinear(_) | FixKind::MoveWiggle(_) | FixKind::NveLimit(_) => Hooks::INITIAL_INTEGRATE | Hooks::FINAL_INTEGRATE,
+            FixKind::Gravity(_) | FixKind::WallGranRegion(_) | FixKind::WallGran(_) | FixKind::Viscous(_) | FixKind::SetForce(_) => Hooks::POST_FORCE,
             FixKind::Pour(_) => Hooks::PRE_EXCHANGE,
+            // Without tilt there are no box flips, so no pre_exchange (`force_reneighbor` stays 0).
+            FixKind::Deform(_) => Hooks::END_OF_STEP,
         }
     }
 
@@ -89,7 +101,7 @@ impl FixKind {
             FixKind::WallGranRegion(w) => w.permute(order),
             FixKind::WallGran(w) => w.permute(order),
             // The others derive their per-slot data from the atoms (`System::layout_changed`).
-            FixKind::NveSphere(_) | FixKind::Gravity(_) | FixKind::MoveVariable(_) | FixKind::MoveLinear(_) | FixKind::MoveWiggle(_) | FixKind::Viscous(_) | FixKind::Pour(_) => {}
+            FixKind::NveSphere(_) | FixKind::Gravity(_) | FixKind::MoveVariable(_) | FixKind::MoveLinear(_) | FixKind::MoveWiggle(_) | FixKind::Viscous(_) | FixKind::Pour(_) | FixKind::Deform(_) | FixKind::SetForce(_) | FixKind::NveLimit(_) => {}
         }
     }
 
@@ -99,7 +111,7 @@ impl FixKind {
         match self {
             FixKind::WallGranRegion(w) => w.grow(natoms),
             FixKind::WallGran(w) => w.grow(natoms),
-            FixKind::NveSphere(_) | FixKind::Gravity(_) | FixKind::MoveVariable(_) | FixKind::MoveLinear(_) | FixKind::MoveWiggle(_) | FixKind::Viscous(_) | FixKind::Pour(_) => {}
+            FixKind::NveSphere(_) | FixKind::Gravity(_) | FixKind::MoveVariable(_) | FixKind::MoveLinear(_) | FixKind::MoveWiggle(_) | FixKind::Viscous(_) | FixKind::Pour(_) | FixKind::Deform(_) | FixKind::SetForce(_) | FixKind::NveLimit(_) => {}
         }
     }
 
@@ -112,6 +124,10 @@ impl FixKind {
             FixKind::WallGran(_) => "wall/gran",
             FixKind::Viscous(_) => "viscous",
             FixKind::Pour(_) => "pour",
+            FixKind::Deform(_) => "deform",
+            FixKind::SetForce(s) if s.average => "aveforce",
+            FixKind::SetForce(_) => "setforce",
+            FixKind::NveLimit(_) => "nve/limit",
         }
     }
 }

@@ -9,7 +9,7 @@ use crate::interpreter::error::DeckError;
 use crate::interpreter::{FixPrint, Interpreter};
 
 /// Fix styles sablier implements (for "Unrecognized fix style" help).
-pub const FIX_STYLES: &[&str] = &["gravity", "move", "nve/sphere", "pour", "print", "viscous", "wall/gran", "wall/gran/region"];
+pub const FIX_STYLES: &[&str] = &["aveforce", "deform", "gravity", "move", "nve/limit", "nve/sphere", "pour", "print", "setforce", "viscous", "wall/gran", "wall/gran/region"];
 
 pub fn fix(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     a.require(4)?;
@@ -96,8 +96,22 @@ pub fn fix(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
         "wall/gran" => parse_wall_gran(it, a)?,
         "viscous" => parse_viscous(it, a)?,
         "pour" => super::pour::parse_pour(it, a)?,
+        "deform" => super::deform::parse_deform(it, a)?,
+        "setforce" | "aveforce" => super::deform::parse_setforce(it, a, style == "aveforce")?,
+        "nve/limit" => super::deform::parse_nve_limit(a)?,
         _ => return Err(a.illegal(3)),
     };
+    // The equal-style variables the fix evaluates at each use (by slot), looked up when a run starts.
+    let vars = match style {
+        "deform" => super::deform::deform_variables(a),
+        "setforce" | "aveforce" => super::deform::force_variables(a),
+        _ => Vec::new(),
+    };
+    if vars.is_empty() {
+        it.fix_vars.remove(&id);
+    } else {
+        it.fix_vars.insert(id.clone(), vars);
+    }
     let order = it.fix_counter;
     it.fix_counter += 1;
     let mut f = Fix { id: id.clone(), group, groupbit, kind };
@@ -418,6 +432,7 @@ pub fn unfix(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     it.prints.retain(|p| p.id != id);
     found |= it.prints.len() != before;
     it.move_vars.remove(id);
+    it.fix_vars.remove(id);
     it.fix_order.retain(|x| x != id);
     if !found {
         return Err(DeckError::illegal("Could not find fix ID to delete").at_word(1));

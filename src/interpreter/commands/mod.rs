@@ -2,8 +2,10 @@
 //! factories), so "Unknown command" errors and the supported list come from one place.
 
 mod atoms;
+mod change_box;
 mod compute;
 mod create;
+mod deform;
 mod flow;
 mod output;
 mod pair;
@@ -28,6 +30,7 @@ pub const COMMANDS: &[(&str, Handler)] = &[
     ("atom_modify", setup::atom_modify),
     ("atom_style", setup::atom_style),
     ("boundary", setup::boundary),
+    ("change_box", change_box::change_box),
     ("comm_modify", setup::comm_modify),
     ("compute", compute::compute),
     ("compute_modify", compute::compute_modify),
@@ -80,7 +83,7 @@ pub const COMMANDS: &[(&str, Handler)] = &[
 
 /// LAMMPS commands we know exist but do not implement: a clearer error than "Unknown command".
 const KNOWN_UNSUPPORTED: &[&str] = &[
-    "angle_coeff", "angle_style", "atom_style", "balance", "bond_coeff", "bond_style", "change_box", "clear",
+    "angle_coeff", "angle_style", "atom_style", "balance", "bond_coeff", "bond_style", "clear",
     "create_bonds", "delete_bonds", "dielectric", "dihedral_style", "fix_modify", "group2ndx", "improper_style",
     "kspace_style", "mass", "min_style", "minimize", "molecule", "partition", "plugin", "python", "quit", "read_dump",
     "rerun", "reset_timestep", "run_style", "special_bonds", "suffix", "write_coeff", "write_dump",
