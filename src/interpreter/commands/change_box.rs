@@ -145,8 +145,8 @@ pub fn change_box(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     // LAMMPS 29Sep2021 tests the operations' style against FINAL and DELTA (an enum of flavors), which every
     // x/y/z operation passes: any of them turns the lattice scaling on. Only final and delta read it.
     let scale = if lattice && ops.iter().any(|o| matches!(o, Op::Xyz { .. })) { it.lattice.spacing } else { [1.0; 3] };
-    let mut warnings = Vec::new();
-    let mut lines = String::new();
+    // The box lines and warnings in the order LAMMPS prints them: Ok a box line, Err a warning.
+    let mut said: Vec<Result<String, &str>> = Vec::new();
     {
         let sys = it.sys.as_mut().ok_or_else(|| a.illegal(0))?;
         // First the atoms into the current box and the box shrink-wrapped around them.
@@ -180,7 +180,7 @@ pub fn change_box(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
                         volume_preserve(d, d1, vdim[1], volume)?;
                     }
                     initial_box(d)?;
-                    lines.push_str(&box_line(d));
+                    said.push(Ok(box_line(d)));
                 }
                 Op::Boundary(w) => {
                     let was: [bool; 3] = std::array::from_fn(|k| d.periodic(k));
@@ -212,7 +212,7 @@ pub fn change_box(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
                             }
                         }
                         if reset {
-                            warnings.push("Resetting image flags for non-periodic dimensions");
+                            said.push(Err("Resetting image flags for non-periodic dimensions"));
                         }
                     }
                     initial_box(&mut sys.domain)?;
@@ -243,9 +243,11 @@ pub fn change_box(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
         }
         sys.domain.reset_box(&sys.atoms);
     }
-    it.console.message(&lines);
-    for w in warnings {
-        it.warn(w);
+    for s in said {
+        match s {
+            Ok(line) => it.console.message(&line),
+            Err(w) => it.warn(w),
+        }
     }
     Ok(())
 }
