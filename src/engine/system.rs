@@ -29,6 +29,8 @@ pub enum EngineError {
     /// `FixPour::init`'s refusals, in LAMMPS's words.
     #[error("{0}")]
     PourInit(&'static str),
+    #[error("More than one fix freeze")]
+    MoreThanOneFreeze,
 }
 
 /// Unit-system constants that enter thermo output (`src/update.cpp`).
@@ -166,9 +168,58 @@ impl System {
         m
     }
 
+    /// The group bit of the first fix freeze (`modify->find_fix_by_style("^freeze")`), 0 without one.
+    fn freeze_bit(&self) -> u32 {
+        self.fixes.iter().find(|f| matches!(f.kind, FixKind::Freeze(_))).map(|f| f.groupbit).unwrap_or(0)
+    }
+
+    /// The largest pair cutoff under fix freeze (`init_style` and `init_one` of the granular styles): per type the
+    /// largest radius of dynamic atoms (fix pour's included) and of frozen ones; a type pair's cutoff is the
+    /// largest sum but frozen + frozen. pair_style granular gives a pair without a dynamic side (or a type with no
+    /// atom) 2 x the largest radius of any kind; the classic styles take the sums as they are.
+    fn pair_cutoff_frozen(&self, freeze: u32) -> f64 {
+        let n = self.ntypes;
+        let mut dynamic = vec![0.0f64; n + 1];
+        let mut frozen = vec![0.0f64; n + 1];
+        if let Some(p) = self.fixes.iter().find_map(|f| if let FixKind::Pour(p) = &f.kind { Some(p) } else { None }) {
+            for (t, r) in dynamic.iter_mut().enumerate().skip(1) {
+                *r = p.radius_for_type(t);
+            }
+        }
+        for ((&t, &r), &m) in self.atoms.kind.iter().zip(&self.atoms.radius).zip(&self.atoms.mask) {
+            if t <= n {
+                let slot = if m & freeze != 0 { &mut frozen[t] } else { &mut dynamic[t] };
+                *slot = slot.max(r);
+            }
+        }
+        let classic = self.pair.as_ref().is_some_and(|p| p.classic.is_some());
+        let pulloff = |i: usize, j: usize, ri: f64, rj: f64| self.pair.as_ref().map(|p| p.pulloff_distance(i, j, ri, rj)).unwrap_or(0.0);
+        let mut cutmax: f64 = 0.0;
+        for i in 1..=n {
+            for j in i..=n {
+                let (di, dj, fi, fj) = (dynamic[i], dynamic[j], frozen[i], frozen[j]);
+                let cut = if classic {
+                    (di + dj).max(fi + dj).max(di + fj)
+                } else if (di > 0.0 && dj > 0.0) || (di > 0.0 && fj > 0.0) || (fi > 0.0 && dj > 0.0) {
+                    let mut c = di + dj + pulloff(i, j, di, dj);
+                    c = c.max(fi + dj + pulloff(i, j, fi, dj));
+                    c.max(di + fj + pulloff(i, j, di, fj))
+                } else {
+                    (1..=n).fold(0.0f64, |m, k| m.max(2.0 * dynamic[k]).max(2.0 * frozen[k]))
+                };
+                cutmax = cutmax.max(cut);
+            }
+        }
+        cutmax
+    }
+
     /// The largest pair cutoff: the largest radius sum of present atoms over type pairs (2 x the largest radius for
     /// an empty type, as `PairGranular::init_one`).
     fn pair_cutoff(&self) -> f64 {
+        let freeze = self.freeze_bit();
+        if freeze != 0 {
+            return self.pair_cutoff_frozen(freeze);
+        }
         let maxrad = self.maxrad_per_type();
         let global_max = maxrad.iter().cloned().fold(0.0, f64::max);
         let mut cutmax: f64 = 0.0;
@@ -207,6 +258,13 @@ impl System {
     /// `run` init + `Verlet::setup`: resolve the pair table, wrap, shrink-wrap, drop lost atoms,
     /// build the list and compute forces without history updates. Returns mixed pairs.
     pub fn setup(&mut self) -> Result<Vec<MixedPair>, EngineError> {
+        if self.fixes.iter().filter(|f| matches!(f.kind, FixKind::Freeze(_))).count() > 1 {
+            return Err(EngineError::MoreThanOneFreeze);
+        }
+        let freeze = self.freeze_bit();
+        if let Some(p) = &mut self.pair {
+            p.freeze = freeze;
+        }
         let mixed = match &mut self.pair {
             Some(p) => p.init()?,
             None => Vec::new(),
@@ -390,7 +448,7 @@ impl System {
                 FixKind::MoveLinear(m) => m.origin.index(&self.atoms, f.groupbit),
                 FixKind::MoveWiggle(m) => m.origin.index(&self.atoms, f.groupbit),
                 FixKind::Gravity(g) => g.refresh(&self.atoms, f.groupbit),
-                FixKind::WallGranRegion(_) | FixKind::WallGran(_) | FixKind::Viscous(_) | FixKind::Pour(_) | FixKind::Deform(_) | FixKind::SetForce(_) | FixKind::NveLimit(_) => {}
+                FixKind::WallGranRegion(_) | FixKind::WallGran(_) | FixKind::Viscous(_) | FixKind::Pour(_) | FixKind::Deform(_) | FixKind::SetForce(_) | FixKind::NveLimit(_) | FixKind::Freeze(_) => {}
             }
         }
     }
@@ -473,6 +531,7 @@ impl System {
                 FixKind::WallGran(w) => w.post_force(&mut self.atoms, bit, dt, self.step, !setup),
                 FixKind::Viscous(v) => v.post_force(&mut self.atoms, bit),
                 FixKind::SetForce(s) => s.post_force(&mut self.atoms, bit),
+                FixKind::Freeze(z) => z.post_force(&mut self.atoms, bit),
                 _ => {}
             }
         }

@@ -151,6 +151,7 @@ pub fn describe_run(it: &Interpreter, steps: i64) -> Option<RunPlan> {
                 format!("fix {} {} deform every {} steps: {}, remap {:?}", f.id, f.group, d.nevery, dims.join(", "), d.remap)
             }
             FixKind::SetForce(s) => format!("fix {} {} {}: {:?}{}", f.id, f.group, f.kind.style(), s.components, s.region.as_ref().map(|r| format!(" in region {}", r.id)).unwrap_or_default()),
+            FixKind::Freeze(_) => format!("fix {} {} freeze: force and torque zeroed; contacts with these atoms take the partner's mass as effective mass", f.id, f.group),
             FixKind::NveLimit(n) => format!("fix {} {} nve/limit: velocity Verlet of x and v, each step's move capped at {}", f.id, f.group, n.xlimit),
         };
         fixes.push(d);

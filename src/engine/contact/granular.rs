@@ -25,6 +25,8 @@ pub(super) struct State<'a> {
     radius: &'a [f64],
     rmass: &'a [f64],
     kind: &'a [usize],
+    /// Group masks, read only under fix freeze (`PairGranular::freeze`).
+    mask: &'a [u32],
 }
 
 impl State<'_> {
@@ -218,6 +220,11 @@ pub struct PairGranular {
     /// The separation sweep runs on four lanes (`separation_lanes.rs`): the processor has AVX2 and
     /// `SABLIER_KERNEL` does not say otherwise (any contact model). Set by `init`.
     sweep_lanes: bool,
+    /// The group bit of the deck's first fix freeze (0: none), set before each run's `init`: a contact with a
+    /// frozen atom takes the other atom's mass as its effective mass (`PairGranular::compute`'s freeze_group_bit).
+    /// Granular scenes with a freeze take the `full` pass, classic ones a copy of their loop, so scenes without
+    /// one keep their loops as they were.
+    pub freeze: u32,
 }
 
 /// Which kernel computes the contacts. `SABLIER_KERNEL=scalar` (read at each run's setup) forces the scalar one
@@ -283,6 +290,7 @@ impl PairGranular {
             use_history: false,
             layout: HistoryLayout::default(),
             full: false,
+            freeze: 0,
             dense: filled(n, ZERO_COEFF, "pair:coeff")?,
             uniform: None,
             classic: None,
@@ -375,7 +383,7 @@ impl PairGranular {
             self.use_history = kind.keeps_history();
             self.layout = HistoryLayout { tangential: self.use_history, ..HistoryLayout::default() };
         }
-        self.full = self.classic.is_none() && (self.layout.extra_len() > 0 || self.coeff.iter().flatten().any(|c| c.normal == Normal::Jkr));
+        self.full = self.classic.is_none() && (self.layout.extra_len() > 0 || self.coeff.iter().flatten().any(|c| c.normal == Normal::Jkr) || self.freeze != 0);
         self.dense = self.coeff.iter().map(|c| c.unwrap_or(ZERO_COEFF)).collect();
         let first = self.coeff[self.at(1.min(n), 1.min(n))].map(|c| c.kinds());
         self.uniform = first.filter(|k| (1..=n).all(|i| (1..=n).all(|j| self.coeff[self.at(i, j)].is_some_and(|c| c.kinds() == *k))));
@@ -407,7 +415,7 @@ impl PairGranular {
         // built from them, `PairList::seal` checked every partner; a stale list is a bug, stopped
         // here rather than read out of bounds).
         assert!(
-            list.natoms == n && list.start.len() == n + 1 && [atoms.x.len(), atoms.v.len(), atoms.omega.len(), atoms.radius.len(), atoms.rmass.len(), atoms.kind.len()].iter().all(|&l| l == n),
+            list.natoms == n && list.start.len() == n + 1 && [atoms.x.len(), atoms.v.len(), atoms.omega.len(), atoms.radius.len(), atoms.rmass.len(), atoms.kind.len(), atoms.mask.len()].iter().all(|&l| l == n),
             "pair list out of step with the atoms"
         );
         debug_assert!(list.j.iter().all(|&j| (j as usize) < n));
@@ -462,8 +470,8 @@ impl PairGranular {
                 k += 1;
             }
         }
-        let Atoms { x, v, f, omega, torque, radius, rmass, kind, .. } = atoms;
-        let state = State { packed: &scratch.packed, x, v, omega, radius, rmass, kind };
+        let Atoms { x, v, f, omega, torque, radius, rmass, kind, mask, .. } = atoms;
+        let state = State { packed: &scratch.packed, x, v, omega, radius, rmass, kind, mask };
         let ng = if list.newton { list.ghosts.parent.len() } else { 0 };
         let (gf, gt) = (zeroed(&mut scratch.ghost_f, ng), zeroed(&mut scratch.ghost_t, ng));
         let mut virial = Virial::default();
@@ -513,8 +521,8 @@ impl PairGranular {
         prepare_atoms(&atoms.x, &atoms.radius, &mut atoms.f, &mut atoms.torque, &mut scratch.packed);
         let rows = Rows { start: &list.start, j: &list.j, shift: &list.shift, shifts: &list.shifts };
         let k = self.separations(&scratch.packed, &list.owner, &rows, 0..list.j.len(), &mut list.touch, &mut list.history, &mut scratch.touching);
-        let Atoms { x, v, f, omega, torque, radius, rmass, kind, .. } = atoms;
-        let state = State { packed: &scratch.packed, x, v, omega, radius, rmass, kind };
+        let Atoms { x, v, f, omega, torque, radius, rmass, kind, mask, .. } = atoms;
+        let state = State { packed: &scratch.packed, x, v, omega, radius, rmass, kind, mask };
         let pairs = Touching { p: &scratch.touching[..k], owner: &list.owner, base: 0 };
         if list.newton {
             let ng = list.ghosts.parent.len();
@@ -561,8 +569,8 @@ impl PairGranular {
                 unsafe { prepare_atoms(&x[a0..a1], &radius[a0..a1], pf.chunk(a0, a1), pt.chunk(a0, a1), pk.chunk(a0, a1)) };
             });
         }
-        let Atoms { x, v, f, omega, torque, radius, rmass, kind, .. } = atoms;
-        let state = State { packed: &scratch.packed, x, v, omega, radius, rmass, kind };
+        let Atoms { x, v, f, omega, torque, radius, rmass, kind, mask, .. } = atoms;
+        let state = State { packed: &scratch.packed, x, v, omega, radius, rmass, kind, mask };
         let rows = Rows { start: &list.start, j: &list.j, shift: &list.shift, shifts: &list.shifts };
         let (split, shares) = (&scratch.split, &scratch.shares);
         let (packed, owner) = (&scratch.packed[..], &list.owner[..]);
@@ -734,7 +742,11 @@ impl PairGranular {
             }
         }
         if let Some((kind, c)) = &self.classic {
-            return contacts_classic(*kind, c, state, rows, pairs, hist, dt, history_update, sink);
+            return if self.freeze != 0 {
+                contacts_classic::<S, true>(*kind, c, state, rows, pairs, hist, dt, history_update, sink, self.freeze)
+            } else {
+                contacts_classic::<S, false>(*kind, c, state, rows, pairs, hist, dt, history_update, sink, 0)
+            };
         }
         if self.uniform == HookeLinearHistory::<true>::KINDS {
             self.contacts_scalar::<S, HookeLinearHistory<true>>(state, rows, pairs, hist, touch, dt, history_update, sink, 0)
@@ -872,7 +884,10 @@ impl PairGranular {
     fn touching_contact_full(&self, s: &State, i: usize, j: usize, sh: &Vec3, h: &mut History, x: &mut Extra, dt: f64, history_update: bool) -> ContactOut {
         let c = &self.dense[State::get(s.kind, i) * (self.ntypes + 1) + State::get(s.kind, j)];
         let setting = Setting::pair(c.kinds(), self.layout, history_update, dt);
-        let (g, radi, radj) = pair_geometry(s, i, j, sh, &setting.kinds);
+        let (mut g, radi, radj) = pair_geometry(s, i, j, sh, &setting.kinds);
+        if self.freeze != 0 {
+            g.meff = frozen_meff(s, i, j, g.meff, self.freeze);
+        }
         let l = self.layout;
         let (ra, ta) = (l.roll_at(), l.twist_at());
         let mut hist = Hist { t: *h, a_last: x[0], roll: [x[ra], x[ra + 1], x[ra + 2]], twist: x[ta] };
@@ -897,7 +912,7 @@ impl PairGranular {
 /// The second sweep under a classic pair style, pair by pair (`PairGranHookeHistory::compute` and its siblings):
 /// LAMMPS's lever arm is the radius itself (`torque[i] -= radi*tor1`), not `radi - delta/2`.
 #[allow(clippy::too_many_arguments)]
-fn contacts_classic<S: Sink>(kind: Classic, c: &ClassicCoeffs, s: &State, rows: &Rows, pairs: &Touching, hist: &mut [History], dt: f64, history_update: bool, sink: &mut S) {
+fn contacts_classic<S: Sink, const FREEZE: bool>(kind: Classic, c: &ClassicCoeffs, s: &State, rows: &Rows, pairs: &Touching, hist: &mut [History], dt: f64, history_update: bool, sink: &mut S, freeze: u32) {
     let (tp, owner, base) = (pairs.p, pairs.owner, pairs.base);
     for &p in tp {
         let p = p as usize;
@@ -905,11 +920,27 @@ fn contacts_classic<S: Sink>(kind: Classic, c: &ClassicCoeffs, s: &State, rows: 
         let j = rows.j[p] as usize;
         let sh = rows.shifts[rows.shift[p] as usize];
         // The classic laws read neither the effective radius nor the relative spin: a Hooke model's kinds say so.
-        let (g, radi, radj) = pair_geometry(s, i, j, &sh, &ContactModel::ZERO.kinds());
+        let (mut g, radi, radj) = pair_geometry(s, i, j, &sh, &ContactModel::ZERO.kinds());
+        if FREEZE {
+            g.meff = frozen_meff(s, i, j, g.meff, freeze);
+        }
         let geo = ClassicGeometry { del: g.del, rsq: g.rsq, radsum: g.radsum, vr: g.vr, wr: g.wr, meff: g.meff, arm: HertzArm::Pair { radi, radj } };
         let out = law::classic(kind, c, &geo, &mut hist[p - base], dt, history_update);
         sink.take(i, p, j, rows.shift[p], &with_arms(out.f, out.tor, &g.del, radi, radj));
     }
+}
+
+/// The effective mass of a contact under fix freeze: a frozen atom's partner's mass (i tested first, then j).
+#[inline(always)]
+fn frozen_meff(s: &State, i: usize, j: usize, meff: f64, freeze: u32) -> f64 {
+    let mut m = meff;
+    if State::get(s.mask, i) & freeze != 0 {
+        m = State::get(s.rmass, j);
+    }
+    if State::get(s.mask, j) & freeze != 0 {
+        m = State::get(s.rmass, i);
+    }
+    m
 }
 
 /// A pair's geometry as `PairGranular::compute` derives it (j's position with its image shift, as LAMMPS's ghost

@@ -2,6 +2,7 @@
 //! Output fixes (`fix print`) belong to the interpreter, which owns text.
 
 pub mod deform;
+pub mod freeze;
 pub mod gravity;
 pub mod move_free;
 pub mod move_linear;
@@ -17,6 +18,7 @@ pub mod wall_gran;
 pub mod wall_gran_region;
 
 pub use deform::Deform;
+pub use freeze::Freeze;
 pub use gravity::Gravity;
 pub use move_linear::MoveLinear;
 pub use move_variable::MoveVariable;
@@ -73,6 +75,7 @@ pub enum FixKind {
     /// fix setforce and fix aveforce (`SetForce::average`).
     SetForce(SetForce),
     NveLimit(NveLimit),
+    Freeze(Freeze),
 }
 
 impl FixKind {
@@ -86,7 +89,7 @@ impl FixKind {
     pub fn setmask(&self) -> Hooks {
         match self {
             FixKind::NveSphere(_) | FixKind::MoveVariable(_) | FixKind::MoveLinear(_) | FixKind::MoveWiggle(_) | FixKind::NveLimit(_) => Hooks::INITIAL_INTEGRATE | Hooks::FINAL_INTEGRATE,
-            FixKind::Gravity(_) | FixKind::WallGranRegion(_) | FixKind::WallGran(_) | FixKind::Viscous(_) | FixKind::SetForce(_) => Hooks::POST_FORCE,
+            FixKind::Gravity(_) | FixKind::WallGranRegion(_) | FixKind::WallGran(_) | FixKind::Viscous(_) | FixKind::SetForce(_) | FixKind::Freeze(_) => Hooks::POST_FORCE,
             FixKind::Pour(_) => Hooks::PRE_EXCHANGE,
             // Without tilt there are no box flips, so no pre_exchange (`force_reneighbor` stays 0).
             FixKind::Deform(_) => Hooks::END_OF_STEP,
@@ -101,7 +104,7 @@ impl FixKind {
             FixKind::WallGranRegion(w) => w.permute(order),
             FixKind::WallGran(w) => w.permute(order),
             // The others derive their per-slot data from the atoms (`System::layout_changed`).
-            FixKind::NveSphere(_) | FixKind::Gravity(_) | FixKind::MoveVariable(_) | FixKind::MoveLinear(_) | FixKind::MoveWiggle(_) | FixKind::Viscous(_) | FixKind::Pour(_) | FixKind::Deform(_) | FixKind::SetForce(_) | FixKind::NveLimit(_) => {}
+            FixKind::NveSphere(_) | FixKind::Gravity(_) | FixKind::MoveVariable(_) | FixKind::MoveLinear(_) | FixKind::MoveWiggle(_) | FixKind::Viscous(_) | FixKind::Pour(_) | FixKind::Deform(_) | FixKind::SetForce(_) | FixKind::NveLimit(_) | FixKind::Freeze(_) => {}
         }
     }
 
@@ -111,7 +114,7 @@ impl FixKind {
         match self {
             FixKind::WallGranRegion(w) => w.grow(natoms),
             FixKind::WallGran(w) => w.grow(natoms),
-            FixKind::NveSphere(_) | FixKind::Gravity(_) | FixKind::MoveVariable(_) | FixKind::MoveLinear(_) | FixKind::MoveWiggle(_) | FixKind::Viscous(_) | FixKind::Pour(_) | FixKind::Deform(_) | FixKind::SetForce(_) | FixKind::NveLimit(_) => {}
+            FixKind::NveSphere(_) | FixKind::Gravity(_) | FixKind::MoveVariable(_) | FixKind::MoveLinear(_) | FixKind::MoveWiggle(_) | FixKind::Viscous(_) | FixKind::Pour(_) | FixKind::Deform(_) | FixKind::SetForce(_) | FixKind::NveLimit(_) | FixKind::Freeze(_) => {}
         }
     }
 
@@ -128,6 +131,7 @@ impl FixKind {
             FixKind::SetForce(s) if s.average => "aveforce",
             FixKind::SetForce(_) => "setforce",
             FixKind::NveLimit(_) => "nve/limit",
+            FixKind::Freeze(_) => "freeze",
         }
     }
 }

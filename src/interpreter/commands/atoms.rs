@@ -329,7 +329,7 @@ pub fn velocity(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
         "set" => 3,
         "scale" => 1,
         "zero" => 1,
-        "ramp" => return Err(DeckError::unsupported("velocity ramp").at_word(2)),
+        "ramp" => 6,
         _ => return Err(a.illegal(2)),
     };
     a.require(3 + nargs)?;
@@ -410,6 +410,32 @@ pub fn velocity(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
                             sys.atoms.v[k][d] = c.at(k);
                         }
                     }
+                }
+            }
+        }
+        "ramp" => {
+            // Velocity::ramp: component vdim goes linearly from vlo to vhi as coordinate dim goes from clo to chi
+            // (clamped outside), every number scaled by the lattice spacing of its own axis with `units lattice`.
+            let axis = |i: usize, names: [&str; 3]| names.iter().position(|n| *n == a.word(i)).ok_or_else(|| a.illegal(i));
+            let vdim = axis(3, ["vx", "vy", "vz"])?;
+            let cdim = axis(6, ["x", "y", "z"])?;
+            let (vs, cs) = if lattice { (it.lattice.spacing[vdim], it.lattice.spacing[cdim]) } else { (1.0, 1.0) };
+            let (v_lo, v_hi) = (vs * a.num(4)?, vs * a.num(5)?);
+            let (c_lo, c_hi) = (cs * a.num(7)?, cs * a.num(8)?);
+            let sys = it.sys.as_mut().ok_or_else(|| a.illegal(0))?;
+            for k in 0..sys.atoms.len() {
+                if sys.atoms.mask[k] & bit == 0 {
+                    continue;
+                }
+                // C's MAX and MIN macros (a > b ? a : b), not f64::max (which may pick either zero).
+                let fraction = (sys.atoms.x[k][cdim] - c_lo) / (c_hi - c_lo);
+                let fraction = if fraction > 0.0 { fraction } else { 0.0 };
+                let fraction = if fraction < 1.0 { fraction } else { 1.0 };
+                let vramp = v_lo + fraction * (v_hi - v_lo);
+                if sum {
+                    sys.atoms.v[k][vdim] += vramp;
+                } else {
+                    sys.atoms.v[k][vdim] = vramp;
                 }
             }
         }

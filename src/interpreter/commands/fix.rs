@@ -9,7 +9,7 @@ use crate::interpreter::error::DeckError;
 use crate::interpreter::{FixPrint, Interpreter};
 
 /// Fix styles sablier implements (for "Unrecognized fix style" help).
-pub const FIX_STYLES: &[&str] = &["aveforce", "deform", "gravity", "move", "nve/limit", "nve/sphere", "pour", "print", "setforce", "viscous", "wall/gran", "wall/gran/region"];
+pub const FIX_STYLES: &[&str] = &["aveforce", "deform", "freeze", "gravity", "move", "nve/limit", "nve/sphere", "pour", "print", "setforce", "viscous", "wall/gran", "wall/gran/region"];
 
 pub fn fix(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     a.require(4)?;
@@ -99,6 +99,12 @@ pub fn fix(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
         "deform" => super::deform::parse_deform(it, a)?,
         "setforce" | "aveforce" => super::deform::parse_setforce(it, a, style == "aveforce")?,
         "nve/limit" => super::deform::parse_nve_limit(a)?,
+        "freeze" => {
+            if a.len() != 4 {
+                return Err(DeckError::illegal("Illegal fix freeze command").at_word(4));
+            }
+            FixKind::Freeze(crate::engine::fixes::Freeze)
+        }
         _ => return Err(a.illegal(3)),
     };
     // The equal-style variables the fix evaluates at each use (by slot), looked up when a run starts.
