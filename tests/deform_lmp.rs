@@ -112,3 +112,17 @@ fn pour_flatwall_example_change_box_boundary() {
     let runs = run_both(&[], &d, &[]);
     same(&runs, 8);
 }
+
+/// fix freeze under pair_style granular and gran/hooke/history: the frozen floor's forces and torques are zeroed
+/// (setup included), each contact with it takes the falling grain's mass as effective mass, and the neighbor
+/// cutoff leaves out frozen-frozen pairs (larger frozen grains: 0.94 + skin instead of 1.0 + skin, other bins,
+/// so other force sums). With the pair style blind to the fix, atom 26's force differs at step 100.
+/// The floor slides under `velocity ramp` (units box), the bed is ramped with `sum yes`.
+#[test]
+fn freeze_floor_under_granular_and_classic_pairs() {
+    for (pair, coeff) in [("granular", "hooke 1000.0 50.0 tangential linear_history 800.0 1.0 0.5 damping mass_velocity"), ("gran/hooke/history 1000.0 NULL 50.0 NULL 0.5 1", "")] {
+        let d = deck("frozen_floor.in").replace("${pair}", pair).replace("${coeff}", coeff);
+        let runs = run_both(&[], &d, &[]);
+        same(&runs, 7);
+    }
+}
