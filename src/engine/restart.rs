@@ -619,6 +619,7 @@ impl System {
     /// one that wrote it stopped (a normal `setup` would wrap atoms, rebuild and recompute forces
     /// with full-step velocities, which changes the bits).
     pub fn setup_resume(&mut self) -> Result<Vec<MixedPair>, EngineError> {
+        self.init_box_and_force_fixes()?;
         let mixed = match &mut self.pair {
             Some(p) => p.init()?,
             None => Vec::new(),

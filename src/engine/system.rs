@@ -168,6 +168,26 @@ impl System {
         m
     }
 
+    /// What `lmp->init()` derives from fix freeze, fix deform and fix nve/limit at each run's setup (a resumed one
+    /// too): the pair style's freeze bit (`PairGranular::init_style`), whether the box changes (`Domain::init`),
+    /// the nve/limit count (`FixNVELimit::init`).
+    pub(crate) fn init_box_and_force_fixes(&mut self) -> Result<(), EngineError> {
+        if self.fixes.iter().filter(|f| matches!(f.kind, FixKind::Freeze(_))).count() > 1 {
+            return Err(EngineError::MoreThanOneFreeze);
+        }
+        let freeze = self.freeze_bit();
+        if let Some(p) = &mut self.pair {
+            p.freeze = freeze;
+        }
+        self.domain.deformed_by_fix = self.fixes.iter().any(|f| matches!(f.kind, FixKind::Deform(_)));
+        for f in &mut self.fixes {
+            if let FixKind::NveLimit(n) = &mut f.kind {
+                n.init();
+            }
+        }
+        Ok(())
+    }
+
     /// The group bit of the first fix freeze (`modify->find_fix_by_style("^freeze")`), 0 without one.
     fn freeze_bit(&self) -> u32 {
         self.fixes.iter().find(|f| matches!(f.kind, FixKind::Freeze(_))).map(|f| f.groupbit).unwrap_or(0)
@@ -258,13 +278,7 @@ impl System {
     /// `run` init + `Verlet::setup`: resolve the pair table, wrap, shrink-wrap, drop lost atoms,
     /// build the list and compute forces without history updates. Returns mixed pairs.
     pub fn setup(&mut self) -> Result<Vec<MixedPair>, EngineError> {
-        if self.fixes.iter().filter(|f| matches!(f.kind, FixKind::Freeze(_))).count() > 1 {
-            return Err(EngineError::MoreThanOneFreeze);
-        }
-        let freeze = self.freeze_bit();
-        if let Some(p) = &mut self.pair {
-            p.freeze = freeze;
-        }
+        self.init_box_and_force_fixes()?;
         let mixed = match &mut self.pair {
             Some(p) => p.init()?,
             None => Vec::new(),
@@ -273,13 +287,6 @@ impl System {
         for f in &mut self.fixes {
             if let FixKind::WallGran(w) = &mut f.kind {
                 w.init();
-            }
-        }
-        // Domain::init: a fix deform makes the box change during the run (Domain::box_change).
-        self.domain.deformed_by_fix = self.fixes.iter().any(|f| matches!(f.kind, FixKind::Deform(_)));
-        for f in &mut self.fixes {
-            if let FixKind::NveLimit(n) = &mut f.kind {
-                n.init();
             }
         }
         if self.fixes.iter().any(|f| matches!(f.kind, FixKind::NveSphere(_))) {
