@@ -197,6 +197,8 @@ impl System {
     /// largest radius of dynamic atoms (fix pour's included) and of frozen ones; a type pair's cutoff is the
     /// largest sum but frozen + frozen. pair_style granular gives a pair without a dynamic side (or a type with no
     /// atom) 2 x the largest radius of any kind; the classic styles take the sums as they are.
+    // The condition is written as PairGranular::init_one writes it.
+    #[allow(clippy::nonminimal_bool)]
     fn pair_cutoff_frozen(&self, freeze: u32) -> f64 {
         let n = self.ntypes;
         let mut dynamic = vec![0.0f64; n + 1];

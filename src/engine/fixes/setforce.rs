@@ -54,7 +54,8 @@ impl SetForce {
                 return;
             }
             for k in 0..3 {
-                value[k] = sum[k] / ncount as f64 + value[k];
+                // LAMMPS writes sum / count + value; the sum commutes, so the bits are the same.
+                value[k] += sum[k] / ncount as f64;
             }
         }
         for i in 0..atoms.len() {
