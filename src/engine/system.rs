@@ -168,7 +168,7 @@ impl System {
 
     /// The largest pair cutoff: the largest radius sum of present atoms over type pairs (2 x the largest radius for
     /// an empty type, as `PairGranular::init_one`).
-    fn pair_cutoff(&self) -> f64 {
+    pub(crate) fn pair_cutoff(&self) -> f64 {
         let maxrad = self.maxrad_per_type();
         let global_max = maxrad.iter().cloned().fold(0.0, f64::max);
         let mut cutmax: f64 = 0.0;
@@ -527,8 +527,12 @@ impl System {
     /// `press` thermo keyword (granular virial only, fixes contribute none), from the virial as last tallied;
     /// `virial_step` says at which step (LAMMPS refuses a pressure at a step that did not tally it).
     pub fn pressure(&self) -> f64 {
-        let t = self.temperature();
+        self.pressure_with(self.dof(), self.temperature())
+    }
+
+    /// `press` from a given temperature and its dof (thermo_temp's, or `thermo_modify temp`'s compute).
+    pub fn pressure_with(&self, dof: f64, t: f64) -> f64 {
         let inv_volume = 1.0 / self.domain.volume();
-        self.virial.trace_after(self.dof() * self.units.boltz * t) / 3.0 * inv_volume
+        self.virial.trace_after(dof * self.units.boltz * t) / 3.0 * inv_volume
     }
 }

@@ -11,8 +11,7 @@ use super::variables::VarStyle;
 use super::Interpreter;
 
 struct AtomEnv<'a, 'b> {
-    inner: Env<'a>,
-    rng: &'b mut Option<RanMars>,
+    inner: &'b mut Env<'a>,
     i: usize,
     depth: usize,
 }
@@ -41,10 +40,10 @@ impl FormulaEnv for AtomEnv<'_, '_> {
         self.inner.step_clock()
     }
     fn random_uniform(&mut self, seed: i64) -> f64 {
-        self.rng.get_or_insert_with(|| RanMars::new(seed)).uniform()
+        self.inner.atom_rng.get_or_insert_with(|| RanMars::new(seed)).uniform()
     }
     fn random_gaussian(&mut self, seed: i64) -> f64 {
-        self.rng.get_or_insert_with(|| RanMars::new(seed)).gaussian()
+        self.inner.atom_rng.get_or_insert_with(|| RanMars::new(seed)).gaussian()
     }
     fn compute_or_fix(&mut self, kind: char, id: &str, index: Option<usize>) -> Result<f64, EvalError> {
         self.inner.compute_or_fix(kind, id, index)
@@ -75,27 +74,35 @@ impl FormulaEnv for AtomEnv<'_, '_> {
     }
 }
 
-impl Interpreter {
-    /// Values of atom-style variable `name` for every atom (0 outside the group bit), evaluated in
-    /// storage order as LAMMPS does, which fixes the order random numbers are drawn in.
-    pub fn eval_atom_variable(&mut self, name: &str, groupbit: u32) -> Result<Vec<f64>, DeckError> {
+impl Env<'_> {
+    /// Values of atom-style variable `name` for every atom (0 outside the group bit), evaluated in storage order
+    /// as LAMMPS does (`Variable::compute_atom`), which fixes the order random numbers are drawn in.
+    pub fn atom_values(&mut self, name: &str, groupbit: u32) -> Result<Vec<f64>, EvalError> {
         let expr = match self.vars.get(name) {
-            Some(VarStyle::Atom { expr, .. }) => expr.clone().map_err(|m| DeckError::new(ErrorKind::Script(super::env::name_variable_error(name, m))))?,
-            _ => return Err(DeckError::illegal(format!("Variable {} is not atom-style", name))),
+            Some(VarStyle::Atom { expr, .. }) => expr.clone().map_err(|m| EvalError::new(super::env::name_variable_error(name, m)))?,
+            _ => return Err(EvalError::new(format!("Variable {} is not atom-style", name))),
         };
-        let n = self.sys.as_ref().map(|s| s.atoms.len()).unwrap_or(0);
+        let sys = self.sys()?;
+        let n = sys.atoms.len();
         let mut out = vec![0.0; n];
-        let norm = self.thermo_norm();
         for (i, slot) in out.iter_mut().enumerate() {
-            let inside = self.sys.as_ref().is_some_and(|s| s.atoms.mask[i] & groupbit != 0);
-            if !inside {
+            if sys.atoms.mask[i] & groupbit == 0 {
                 continue;
             }
-            let inner = Env { vars: &self.vars, computes: &self.computes, sys: self.sys.as_ref(), regions: &self.regions, clock: self.clock, rng: &mut self.rng, norm, depth: 0, invoked: &self.invoked };
-            let mut env = AtomEnv { inner, rng: &mut self.atom_rng, i, depth: 0 };
-            *slot = crate::script::formula::eval(&expr, &mut env).map_err(|e| DeckError::new(ErrorKind::Script(super::env::name_variable_error(name, e.to_string()))))?;
+            let mut env = AtomEnv { inner: self, i, depth: 0 };
+            *slot = crate::script::formula::eval(&expr, &mut env).map_err(|e| EvalError::new(super::env::name_variable_error(name, e.to_string())))?;
         }
         Ok(out)
+    }
+}
+
+impl Interpreter {
+    /// Values of atom-style variable `name` for every atom (0 outside the group bit), `Env::atom_values`.
+    pub fn eval_atom_variable(&mut self, name: &str, groupbit: u32) -> Result<Vec<f64>, DeckError> {
+        if !self.is_atom_variable(name) {
+            return Err(DeckError::illegal(format!("Variable {} is not atom-style", name)));
+        }
+        self.env().atom_values(name, groupbit).map_err(|e| DeckError::new(ErrorKind::Script(e.message)))
     }
 
     /// Whether `name` is an atom-style variable (for `v_name` arguments of set, velocity ...).

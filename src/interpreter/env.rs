@@ -84,7 +84,7 @@ impl Invoked {
         self.thermo.set([None; 3]);
     }
 
-    fn record(&self, c: ThermoCompute, step: i64, value: f64, dof: f64) {
+    pub(crate) fn record(&self, c: ThermoCompute, step: i64, value: f64, dof: f64) {
         let mut t = self.thermo.get();
         t[c as usize] = Some((step, value, dof));
         self.thermo.set(t);
@@ -92,9 +92,9 @@ impl Invoked {
 
     /// A user compute's value (formulas, thermo columns): computed and recorded during a run, the last
     /// invocation's between runs.
-    pub fn user(&self, id: &str, running: bool, step: i64, compute: impl FnOnce() -> f64) -> Result<f64, EvalError> {
+    pub fn user(&self, id: &str, running: bool, step: i64, compute: impl FnOnce() -> Result<f64, EvalError>) -> Result<f64, EvalError> {
         if running {
-            let v = compute();
+            let v = compute()?;
             self.user.borrow_mut().insert(id.to_string(), (step, v));
             return Ok(v);
         }
@@ -106,12 +106,12 @@ impl Invoked {
 
     /// A thermo compute's (value, dof) for a keyword: the LAMMPS errors first, then computed during a run (and
     /// recorded), the last invocation's between runs.
-    fn thermo(&self, c: ThermoCompute, running: bool, step: i64, compute: impl FnOnce() -> (f64, f64)) -> Result<(f64, f64), EvalError> {
+    fn thermo(&self, c: ThermoCompute, running: bool, step: i64, compute: impl FnOnce() -> Result<(f64, f64), EvalError>) -> Result<(f64, f64), EvalError> {
         if !self.ready.get()[c as usize] {
             return Err(err(format!("Thermo keyword in variable requires thermo to use/init {}", c.name())));
         }
         if running {
-            let (v, dof) = compute();
+            let (v, dof) = compute()?;
             self.record(c, step, v, dof);
             return Ok((v, dof));
         }
@@ -135,13 +135,17 @@ pub struct Env<'a> {
     pub norm: bool,
     pub depth: usize,
     pub invoked: &'a Invoked,
+    /// The atom-style generator (`random()` in atom-style variables, which a reduce or a dump may evaluate).
+    pub atom_rng: &'a mut Option<crate::script::random::RanMars>,
+    /// `thermo_modify temp ID`: the user temperature thermo's temp, ke and press use instead of thermo_temp.
+    pub thermo_temp: Option<&'a str>,
 }
 
 fn err(msg: impl Into<String>) -> EvalError {
     EvalError::new(msg.into())
 }
 
-impl Env<'_> {
+impl<'a> Env<'a> {
     /// Value of a variable as a number, the way `v_name` in a formula sees it.
     pub fn numeric_value(&mut self, name: &str) -> Result<f64, EvalError> {
         let v = self.vars.get(name).ok_or_else(|| err(format!("Invalid variable reference v_{} in variable formula", name)))?;
@@ -163,30 +167,33 @@ impl Env<'_> {
         }
     }
 
-    fn sys(&self) -> Result<&System, EvalError> {
+    pub(crate) fn sys(&self) -> Result<&'a System, EvalError> {
         self.sys.ok_or_else(|| err("Variable evaluation before simulation box is defined"))
     }
 
     /// temp, ke, etotal, press, pe through thermo's computes (`Thermo::evaluate_keyword`), in its order of checks.
-    fn thermo_keyword(&self, word: &str, sys: &System) -> Result<f64, EvalError> {
+    /// The temperature is thermo_temp's or, after `thermo_modify temp ID`, that compute's, for press too.
+    fn thermo_keyword(&mut self, word: &str, sys: &System) -> Result<f64, EvalError> {
         use ThermoCompute::*;
         let (running, step) = (self.clock.running, sys.step);
-        let temp = || self.invoked.thermo(Temp, running, step, || (sys.temperature(), sys.dof()));
+        let invoked = self.invoked;
+        let temp = |env: &mut Self| invoked.thermo(Temp, running, step, || env.thermo_temperature(sys));
         let ke = |(t, dof): (f64, f64)| t * (0.5 * dof * sys.units.boltz);
         Ok(match word {
-            "temp" => temp()?.0,
-            "ke" => ke(temp()?),
-            "pe" => self.invoked.thermo(Pe, running, step, || (0.0, 0.0))?.0,
+            "temp" => temp(self)?.0,
+            "ke" => ke(temp(self)?),
+            "pe" => invoked.thermo(Pe, running, step, || Ok((0.0, 0.0)))?.0,
             "etotal" => {
-                let pe = self.invoked.thermo(Pe, running, step, || (0.0, 0.0))?.0;
-                pe + ke(temp()?)
+                let pe = invoked.thermo(Pe, running, step, || Ok((0.0, 0.0)))?.0;
+                pe + ke(temp(self)?)
             }
             "press" => {
-                self.invoked
+                invoked
                     .thermo(Press, running, step, || {
                         // The pressure compute invokes the temperature it needs.
-                        self.invoked.record(Temp, step, sys.temperature(), sys.dof());
-                        (sys.pressure(), 0.0)
+                        let (t, dof) = self.thermo_temperature(sys)?;
+                        invoked.record(Temp, step, t, dof);
+                        Ok((sys.pressure_with(dof, t), 0.0))
                     })
                     .and_then(|(p, _)| {
                         // LAMMPS's ComputePressure: during a run, only at a step whose forces tallied the virial.
@@ -199,6 +206,17 @@ impl Env<'_> {
             }
             _ => unreachable!("thermo_keyword is called for temp, ke, etotal, press, pe"),
         })
+    }
+
+    /// Thermo's temperature and its dof: thermo_temp (`compute temp` on all) or the `thermo_modify temp` compute.
+    fn thermo_temperature(&mut self, sys: &System) -> Result<(f64, f64), EvalError> {
+        match self.thermo_temp {
+            Some(id) => {
+                let c = self.computes.iter().find(|c| c.id == id).ok_or_else(|| err("Could not find thermo_modify temperature ID"))?;
+                self.temp_scalar(c)
+            }
+            None => Ok((sys.temperature(), sys.dof())),
+        }
     }
 
     fn group_bit(&self, g: &str) -> Result<u32, EvalError> {
@@ -313,7 +331,7 @@ impl FormulaEnv for Env<'_> {
             }
             "time" => sys.time(),
             "atoms" => sys.atoms.len() as f64,
-            "temp" | "ke" | "etotal" | "press" | "pe" => self.thermo_keyword(word, sys)?,
+            "temp" | "ke" | "etotal" | "press" | "pe" => return self.thermo_keyword(word, sys).map(|x| if self.norm && crate::outputs::thermo::column(word).is_some_and(|c| c.extensive) { x / sys.atoms.len().max(1) as f64 } else { x }),
             "evdwl" | "ecoul" | "epair" | "emol" | "ebond" | "eangle" | "edihed" | "eimp" | "elong" | "etail" => {
                 // LAMMPS: the energy must have been tallied at this step (eflag; the same steps as the virial here),
                 // then thermo must use pe (not for etail). Granular pairs have no energy.
@@ -440,11 +458,14 @@ impl FormulaEnv for Env<'_> {
     fn compute_or_fix(&mut self, kind: char, id: &str, index: Option<usize>) -> Result<f64, EvalError> {
         if kind == 'c' {
             if let Some(c) = self.computes.iter().find(|c| c.id == id) {
-                if index.is_some() {
-                    return Err(err(format!("Mismatched compute in variable formula: c_{} is a scalar", id)));
+                let shape = c.shape();
+                match index {
+                    None if !shape.scalar => return Err(err("Mismatched compute in variable formula")),
+                    Some(i) if shape.vector == 0 => return Err(err(format!("Mismatched compute in variable formula: c_{}[{}] of a compute without a global vector", id, i))),
+                    Some(i) if i > shape.vector => return Err(err("Variable formula compute vector is accessed out-of-range")),
+                    _ => {}
                 }
-                let sys = self.sys()?;
-                return self.invoked.user(id, self.clock.running, sys.step, || c.scalar(&sys.atoms, 1.0));
+                return self.compute_reference(c, index);
             }
         }
         let what = if kind == 'c' { "Compute" } else { "Fix" };

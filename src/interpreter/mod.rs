@@ -7,6 +7,7 @@ pub mod atom_vars;
 pub mod check;
 pub mod commands;
 pub mod contacts;
+pub mod compute_eval;
 pub mod env;
 pub mod error;
 pub mod override_names;
@@ -412,10 +413,27 @@ impl Interpreter {
         }
     }
 
+    /// The formulas' view of the interpreter: variables, computes, the system, the generators, thermo's norm.
+    pub fn env(&mut self) -> Env<'_> {
+        let norm = self.thermo_norm();
+        Env {
+            vars: &self.vars,
+            computes: &self.computes,
+            sys: self.sys.as_ref(),
+            regions: &self.regions,
+            clock: self.clock,
+            rng: &mut self.rng,
+            norm,
+            depth: 0,
+            invoked: &self.invoked,
+            atom_rng: &mut self.atom_rng,
+            thermo_temp: self.thermo.temp.as_deref(),
+        }
+    }
+
     /// Evaluates a parsed formula against the current state.
     pub fn eval_expr(&mut self, e: &crate::script::formula::Expr) -> Result<f64, DeckError> {
-        let norm = self.thermo_norm();
-        let mut env = Env { vars: &self.vars, computes: &self.computes, sys: self.sys.as_ref(), regions: &self.regions, clock: self.clock, rng: &mut self.rng, norm, depth: 0, invoked: &self.invoked };
+        let mut env = self.env();
         crate::script::formula::eval(e, &mut env).map_err(|e| DeckError::new(ErrorKind::Script(e.to_string())))
     }
 
@@ -425,8 +443,7 @@ impl Interpreter {
             Some(variables::VarStyle::Equal { expr, .. }) => {
                 let prefixed = |m: String| DeckError::new(ErrorKind::Script(env::name_variable_error(name, m)));
                 let expr = expr.clone().map_err(prefixed)?;
-                let norm = self.thermo_norm();
-        let mut env = Env { vars: &self.vars, computes: &self.computes, sys: self.sys.as_ref(), regions: &self.regions, clock: self.clock, rng: &mut self.rng, norm, depth: 0, invoked: &self.invoked };
+                let mut env = self.env();
                 crate::script::formula::eval(&expr, &mut env).map_err(|e| prefixed(e.to_string()))
             }
             Some(other) => Ok(env::atof(&env::string_value(other))),

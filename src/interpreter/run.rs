@@ -11,7 +11,7 @@ use crate::outputs::run_summary::RunSummary;
 use crate::outputs::thermo;
 
 use super::args::Args;
-use super::env::{Env, RunClock};
+use super::env::RunClock;
 use super::error::DeckError;
 use super::restart::{self, InRun};
 use super::signals;
@@ -204,6 +204,7 @@ fn run_steps(it: &mut Interpreter, n: i64, start: Option<i64>, stop: Option<i64>
     let mixed = it.sys.as_mut().map(|s| if resume { s.setup_resume() } else { s.setup() }).transpose().map_err(|e| DeckError::runtime(e.to_string()))?.unwrap_or_default();
     warn_mixed(it, &mixed);
     warn_if_integrated_twice(it);
+    super::compute_eval::setup_computes(it)?;
     let (units, dt) = {
         let s = it.sys.as_ref().ok_or_else(|| DeckError::runtime("no box"))?;
         (s.units.name, s.dt)
@@ -477,12 +478,21 @@ fn write_dumps(it: &mut Interpreter, setup: bool) -> Result<(), DeckError> {
     let Some(sys) = it.sys.as_ref() else { return Ok(()) };
     let step = sys.step;
     for k in 0..it.dumps.len() {
-        let d = &mut it.dumps[k];
-        if d.due(step, setup) {
-            let bit = sys.group_bit(&d.group).unwrap_or(1);
-            if let Err(e) = d.write(sys, bit) {
-                return Err(dump_error(it, k, e));
-            }
+        if !it.dumps[k].due(step, setup) {
+            continue;
+        }
+        let bit = it.sys.as_ref().and_then(|s| s.group_bit(&it.dumps[k].group)).unwrap_or(1);
+        // The computes and atom-style variables of `c_`/`v_` columns, evaluated once for this snapshot.
+        let words = it.dumps[k].extra.clone();
+        let mut extra = Vec::with_capacity(words.len());
+        for w in &words {
+            let src = super::compute_eval::AtomSource::parse(w).ok_or_else(|| DeckError::runtime(format!("Invalid attribute {} in dump custom command", w)))?;
+            let mut env = it.env();
+            extra.push(src.values(&mut env, bit).map_err(|e| dump_error(it, k, crate::outputs::dump::DumpError::Format(e.to_string())))?);
+        }
+        let Some(sys) = it.sys.as_ref() else { return Ok(()) };
+        if let Err(e) = it.dumps[k].write(sys, bit, &extra) {
+            return Err(dump_error(it, k, e));
         }
     }
     Ok(())
@@ -514,10 +524,14 @@ fn thermo_line(it: &mut Interpreter) -> Result<(), DeckError> {
     for c in &cols {
         let v = if let Some(name) = c.keyword.strip_prefix("v_") {
             it.eval_variable(name)?
-        } else if let Some(cid) = c.keyword.strip_prefix("c_") {
-            let comp = it.computes.iter().find(|k| k.id == cid).ok_or_else(|| DeckError::runtime(format!("Could not find thermo custom compute ID {}", cid)))?;
-            let sys = it.sys.as_ref().ok_or_else(|| DeckError::runtime("no box"))?;
-            let x = it.invoked.user(cid, it.clock.running, sys.step, || comp.scalar(&sys.atoms, 1.0)).map_err(|e| DeckError::runtime(e.to_string()))?;
+        } else if let Some(rest) = c.keyword.strip_prefix("c_") {
+            let (cid, index) = match rest.split_once('[') {
+                Some((id, tail)) => (id, tail.trim_end_matches(']').parse::<usize>().ok()),
+                None => (rest, None),
+            };
+            let mut env = it.env();
+            let comp = env.computes.iter().find(|k| k.id == cid).ok_or_else(|| DeckError::runtime(format!("Could not find thermo custom compute ID {}", cid)))?;
+            let x = env.compute_reference(comp, index).map_err(|e| DeckError::runtime(e.to_string()))?;
             if norm && c.extensive {
                 x / natoms
             } else {
@@ -525,7 +539,7 @@ fn thermo_line(it: &mut Interpreter) -> Result<(), DeckError> {
             }
         } else {
             // The keyword comes per atom already when `norm` is on (as in a formula).
-            let mut env = Env { vars: &it.vars, computes: &it.computes, sys: it.sys.as_ref(), regions: &it.regions, clock: it.clock, rng: &mut it.rng, norm, depth: 0, invoked: &it.invoked };
+            let mut env = it.env();
             crate::script::formula::FormulaEnv::keyword(&mut env, &c.keyword).map_err(|e| DeckError::runtime(e.to_string()))?
         };
         vals.push(v);

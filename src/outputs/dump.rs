@@ -22,6 +22,8 @@ pub enum Field {
     Radius,
     Diameter,
     Mass,
+    /// A column the interpreter evaluates (`c_ID`, `c_ID[N]`, `v_name`): the k-th of `DumpCustom::extra`.
+    Extra(usize),
 }
 
 impl Field {
@@ -62,7 +64,7 @@ impl Field {
         "tqz", "radius", "diameter", "mass",
     ];
 
-    fn is_int(self) -> bool {
+    pub fn is_int(self) -> bool {
         matches!(self, Field::Id | Field::Type | Field::Image(_))
     }
 }
@@ -83,6 +85,8 @@ pub struct DumpCustom {
     pub format_float: Option<String>,
     pub format_int: Option<String>,
     pub format_column: Vec<Option<String>>,
+    /// The words of the `Field::Extra` columns, in order.
+    pub extra: Vec<String>,
     pub sort_id: bool,
     pub first: bool,
     pub pad: usize,
@@ -117,6 +121,7 @@ impl DumpCustom {
             format_float: None,
             format_int: None,
             format_column: vec![None; n],
+            extra: Vec::new(),
             sort_id: false,
             first: false,
             pad: 0,
@@ -182,9 +187,10 @@ impl DumpCustom {
             .collect())
     }
 
-    /// Writes one snapshot of the atoms in `groupbit`. Per-step files are written to a temporary
-    /// name and renamed, so a crash never leaves a torn snapshot that looks whole.
-    pub fn write(&mut self, sys: &System, groupbit: u32) -> Result<(), DumpError> {
+    /// Writes one snapshot of the atoms in `groupbit`; `extra[k]` holds the per-atom values of `Field::Extra(k)`.
+    /// Per-step files are written to a temporary name and renamed, so a crash never leaves a torn snapshot that
+    /// looks whole.
+    pub fn write(&mut self, sys: &System, groupbit: u32, extra: &[Vec<f64>]) -> Result<(), DumpError> {
         let step = sys.step;
         // Each column's conversion parsed once per write (it was parsed, and its text allocated, per value: a
         // %.17g dump of the full box took 45 ms against lmp's 11).
@@ -232,6 +238,7 @@ impl DumpCustom {
                     Field::Radius => Value::Float(a.radius[i]),
                     Field::Diameter => Value::Float(2.0 * a.radius[i]),
                     Field::Mass => Value::Float(a.rmass[i]),
+                    Field::Extra(k) => Value::Float(extra.get(k).and_then(|v| v.get(i)).copied().unwrap_or(0.0)),
                 };
                 match val {
                     Value::Int(v) => convs[c].push_i64(&mut buf, v),

@@ -77,6 +77,8 @@ pub struct Thermo {
     /// This Thermo has said that later warnings will be suppressed (LAMMPS's `warnbefore`; a new thermo_style
     /// is a new Thermo).
     pub warned_cap: bool,
+    /// `thermo_modify temp ID`: the temperature compute of temp, ke, etotal and press (None: thermo_temp).
+    pub temp: Option<String>,
     /// `thermo_modify lost`: what a thermo line does when atoms were lost (LAMMPS's `lostflag`).
     pub lost: LostPolicy,
     /// This Thermo has warned about lost atoms once (LAMMPS's `lostbefore`; `lost warn` warns once).
@@ -105,6 +107,7 @@ impl Default for Thermo {
             format_column: Vec::new(),
             modified: false,
             warned_cap: false,
+            temp: None,
             lost: LostPolicy::Error,
             lost_warned: false,
         }

@@ -1,23 +1,39 @@
-//! `compute ID group style ...` and `uncompute` for the global scalars of `engine::compute`
-//! (`src/compute.cpp`, `modify.cpp`): ke, erotate/sphere, reduce.
+//! `compute ID group style ...`, `compute_modify` and `uncompute` (`src/compute.cpp`, `modify.cpp`, and each
+//! style's constructor for its arguments and errors): the styles of `engine::compute`.
 
-use crate::engine::compute::{AtomAttr, Compute, ComputeKind, ReduceMode};
+use crate::engine::compute::{AtomAttr, Compute, ComputeKind, Coord, Property, Reduce, ReduceInput, ReduceMode, Temp, TempStyle};
 use crate::interpreter::args::Args;
+use crate::interpreter::compute_eval::{check_peratom, expand_star};
 use crate::interpreter::error::DeckError;
 use crate::interpreter::Interpreter;
 
-pub const COMPUTE_STYLES: &[&str] = &["erotate/sphere", "ke", "reduce"];
+pub const COMPUTE_STYLES: &[&str] = &[
+    "contact/atom",
+    "coord/atom",
+    "erotate/sphere",
+    "erotate/sphere/atom",
+    "ke",
+    "ke/atom",
+    "pe/atom",
+    "property/atom",
+    "reduce",
+    "reduce/region",
+    "temp",
+    "temp/region",
+    "temp/sphere",
+];
 
 /// `compute_modify ID keyword value ...` (`Compute::modify_params`): `extra/dof N` (alias `extra`) and
-/// `dynamic/dof yes|no` (alias `dynamic`). They matter to a temperature, which here is thermo's `thermo_temp`
-/// (temp, ke, press); the user computes (ke, erotate/sphere, reduce) accept them and have no dof to change, as
-/// in LAMMPS.
+/// `dynamic/dof yes|no` (alias `dynamic`). They change a temperature's degrees of freedom: thermo's `thermo_temp`
+/// or a user temp, temp/sphere, temp/region. The other computes accept them and have no dof to change, as in
+/// LAMMPS.
 pub fn compute_modify(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     a.require(3)?;
     let id = a.word(1);
     let temp = id == "thermo_temp";
     // LAMMPS creates thermo_temp, thermo_press and thermo_pe with the box.
-    let known = temp || id == "thermo_press" || id == "thermo_pe" || it.computes.iter().any(|c| c.id == id);
+    let user = it.computes.iter().position(|c| c.id == id);
+    let known = temp || id == "thermo_press" || id == "thermo_pe" || user.is_some();
     if !known || it.sys.is_none() {
         return Err(DeckError::illegal("Could not find compute_modify ID").at_word(1));
     }
@@ -26,10 +42,16 @@ pub fn compute_modify(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
         if !a.has(i + 1) {
             return Err(DeckError::illegal("Illegal compute_modify command").at_word(i));
         }
+        let user_temp = user.and_then(|k| match &mut it.computes[k].kind {
+            ComputeKind::Temp(t) => Some(t),
+            _ => None,
+        });
         match a.word(i) {
             "extra" | "extra/dof" => {
                 let extra = a.num(i + 1)?;
-                if let (true, Some(sys)) = (temp, it.sys.as_mut()) {
+                if let Some(t) = user_temp {
+                    t.extra_dof = extra;
+                } else if let (true, Some(sys)) = (temp, it.sys.as_mut()) {
                     sys.temp_dof.extra = extra;
                 }
             }
@@ -39,7 +61,9 @@ pub fn compute_modify(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
                     "no" => false,
                     _ => return Err(DeckError::illegal("Illegal compute_modify command").at_word(i + 1)),
                 };
-                if let (true, Some(sys)) = (temp, it.sys.as_mut()) {
+                if let Some(t) = user_temp {
+                    t.dynamic = dynamic;
+                } else if let (true, Some(sys)) = (temp, it.sys.as_mut()) {
                     sys.temp_dof.dynamic = dynamic;
                 }
             }
@@ -61,28 +85,96 @@ pub fn compute(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     }
     let group = a.word(2).to_string();
     let groupbit = sys.group_bit(&group).ok_or_else(|| DeckError::illegal("Could not find compute group ID").at_word(2))?;
-    let kind = match a.word(3) {
-        "ke" | "erotate/sphere" => {
-            if a.len() != 4 {
-                return Err(DeckError::illegal(format!("Illegal compute {} command", a.word(3))).at_word(4));
+    let ntypes = sys.ntypes;
+    let style = a.word(3);
+    let illegal = |k: usize| DeckError::illegal(format!("Illegal compute {} command", style)).at_word(k);
+    // The styles without arguments.
+    let bare = |kind: ComputeKind| if a.len() == 4 { Ok(kind) } else { Err(illegal(4)) };
+    let kind = match style {
+        "ke" => bare(ComputeKind::Ke)?,
+        "erotate/sphere" => bare(ComputeKind::ErotateSphere)?,
+        "ke/atom" => bare(ComputeKind::KeAtom)?,
+        "erotate/sphere/atom" => bare(ComputeKind::ErotateSphereAtom)?,
+        "contact/atom" => bare(ComputeKind::ContactAtom)?,
+        "temp" => bare(ComputeKind::Temp(Temp::new(TempStyle::Plain, 3)))?,
+        "pe/atom" => {
+            for k in 4..a.len() {
+                if !matches!(a.word(k), "pair" | "bond" | "angle" | "dihedral" | "improper" | "kspace" | "fix") {
+                    return Err(illegal(k));
+                }
             }
-            if a.word(3) == "ke" {
-                ComputeKind::Ke
-            } else {
-                ComputeKind::ErotateSphere
-            }
+            ComputeKind::PeAtom
         }
-        "reduce" => {
-            a.require(6)?;
-            let mode = ReduceMode::from_name(a.word(4)).ok_or_else(|| DeckError::illegal("Illegal compute reduce command").at_word(4))?;
-            if a.len() > 6 {
-                return Err(DeckError::unsupported("compute reduce with more than one input (a vector)").at_word(6));
+        "temp/sphere" => {
+            let (mut rotate, mut bias) = (false, None);
+            let mut k = 4;
+            while k < a.len() {
+                if !a.has(k + 1) {
+                    return Err(illegal(k));
+                }
+                match (a.word(k), a.word(k + 1)) {
+                    ("bias", b) => bias = Some(b.to_string()),
+                    ("dof", "rotate") => rotate = true,
+                    ("dof", "all") => rotate = false,
+                    _ => return Err(illegal(k)),
+                }
+                k += 2;
             }
-            let attr = AtomAttr::from_name(a.word(5)).ok_or_else(|| {
-                DeckError::unsupported(format!("compute reduce input {}", a.word(5))).at_word(5).with_help("sablier reduces x y z vx vy vz fx fy fz")
-            })?;
-            ComputeKind::Reduce { mode, attr }
+            ComputeKind::Temp(Temp::new(TempStyle::Sphere { rotate, bias }, 3))
         }
+        "temp/region" => {
+            if a.len() != 5 {
+                return Err(illegal(4.min(a.len() - 1)));
+            }
+            if !it.regions.iter().any(|r| r.id == a.word(4)) {
+                return Err(DeckError::illegal("Region ID for compute temp/region does not exist").at_word(4));
+            }
+            ComputeKind::Temp(Temp::new(TempStyle::Region(a.word(4).to_string()), 3))
+        }
+        "property/atom" => {
+            if a.len() < 5 {
+                return Err(illegal(3));
+            }
+            let mut props = Vec::new();
+            for k in 4..a.len() {
+                let p = Property::from_name(a.word(k)).ok_or_else(|| {
+                    let e = DeckError::unsupported(format!("compute property/atom attribute {}", a.word(k))).at_word(k);
+                    e.with_help(format!("atom_style sphere stores {}", Property::NAMES.join(" ")))
+                })?;
+                props.push(p);
+            }
+            ComputeKind::PropertyAtom(props)
+        }
+        "coord/atom" => {
+            a.require(5)?;
+            if a.word(4) != "cutoff" {
+                if a.word(4) == "orientorder" {
+                    return Err(DeckError::unsupported("compute coord/atom orientorder").at_word(4));
+                }
+                return Err(DeckError::illegal("Invalid cstyle in compute coord/atom").at_word(4));
+            }
+            let cutoff = a.num(5)?;
+            let mut k = 6;
+            let mut group2bit = sys.group_bit("all").unwrap_or(1);
+            if a.len() > 7 && a.word(6) == "group" {
+                group2bit = sys.group_bit(a.word(7)).ok_or_else(|| DeckError::illegal("Compute coord/atom group2 ID does not exist").at_word(7))?;
+                k = 8;
+            }
+            let mut ranges = Vec::new();
+            for w in k..a.len() {
+                let (lo, hi) = type_bounds(a.word(w), ntypes).ok_or_else(|| DeckError::illegal(format!("Numeric index {} is out of bounds (1-{})", a.word(w), ntypes)).at_word(w))?;
+                if lo > hi {
+                    return Err(illegal(w));
+                }
+                ranges.push((lo, hi));
+            }
+            if ranges.is_empty() {
+                ranges.push((1, ntypes));
+            }
+            ComputeKind::CoordAtom(Coord { cutoff, group2bit, ranges })
+        }
+        "reduce" | "reduce/region" => reduce(it, a)?,
+        "stress/atom" => return Err(DeckError::unsupported("compute stress/atom (the per-atom virial of granular pairs)").at_word(3)),
         other => {
             let mut e = DeckError::unsupported(format!("compute style {}", other)).at_word(3);
             e = e.with_help(format!("sablier implements compute {}", COMPUTE_STYLES.join(", ")));
@@ -91,6 +183,102 @@ pub fn compute(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     };
     it.computes.push(Compute { id, group, groupbit, kind });
     Ok(())
+}
+
+/// `utils::bounds` for types: `N`, `*`, `N*`, `*M`, `N*M`.
+fn type_bounds(s: &str, ntypes: usize) -> Option<(usize, usize)> {
+    let num = |t: &str, dflt: usize| if t.is_empty() { Some(dflt) } else { t.parse::<usize>().ok() };
+    let (lo, hi) = match s.split_once('*') {
+        Some((l, h)) => (num(l, 1)?, num(h, ntypes)?),
+        None => {
+            let n = s.parse::<usize>().ok()?;
+            (n, n)
+        }
+    };
+    (lo >= 1 && hi <= ntypes).then_some((lo, hi))
+}
+
+/// `compute ID group reduce mode input1 input2 ... [replace col1 col2]` and `reduce/region region mode ...`.
+fn reduce(it: &Interpreter, a: &Args) -> Result<ComputeKind, DeckError> {
+    let style = a.word(3);
+    let with_region = style == "reduce/region";
+    let first = if with_region { 5 } else { 4 };
+    a.require(first + 2)?;
+    let region = if with_region {
+        if !it.regions.iter().any(|r| r.id == a.word(4)) {
+            return Err(DeckError::illegal("Region ID for compute reduce/region does not exist").at_word(4));
+        }
+        Some(a.word(4).to_string())
+    } else {
+        None
+    };
+    let mode = ReduceMode::from_name(a.word(first)).ok_or_else(|| DeckError::illegal("Illegal compute reduce command").at_word(first))?;
+    // The word of each input, with `c_ID[*]` expanded; `at[k]`: the word of the deck it came from.
+    let mut words = Vec::new();
+    let mut at = Vec::new();
+    let mut k = first + 1;
+    while k < a.len() && a.word(k) != "replace" {
+        let e = expand_star(&[a.word(k).to_string()], &it.computes);
+        at.extend(std::iter::repeat_n(k, e.len()));
+        words.extend(e);
+        k += 1;
+    }
+    let mut inputs = Vec::new();
+    for (w, &pos) in words.iter().zip(&at) {
+        if let Some(attr) = AtomAttr::from_name(w) {
+            inputs.push(ReduceInput::Attr(attr));
+            continue;
+        }
+        match crate::interpreter::compute_eval::AtomSource::parse(w) {
+            Some(crate::interpreter::compute_eval::AtomSource::Compute { id, col }) => {
+                let Some(c) = it.computes.iter().find(|c| c.id == id) else {
+                    return Err(DeckError::illegal("Compute ID for compute reduce does not exist").at_word(pos));
+                };
+                if c.shape().peratom.is_none() {
+                    return Err(DeckError::illegal("Compute reduce compute calculates global values").at_word(pos));
+                }
+                check_peratom(&it.computes, &id, col, "Compute reduce").map_err(|m| DeckError::illegal(m).at_word(pos))?;
+                inputs.push(ReduceInput::Compute { id, col });
+            }
+            Some(crate::interpreter::compute_eval::AtomSource::Variable(name)) => {
+                if it.vars.get(&name).is_none() {
+                    return Err(DeckError::illegal("Variable name for compute reduce does not exist").at_word(pos));
+                }
+                if !it.is_atom_variable(&name) {
+                    return Err(DeckError::illegal("Compute reduce variable is not atom-style variable").at_word(pos));
+                }
+                inputs.push(ReduceInput::Variable(name));
+            }
+            None if w.starts_with("f_") => return Err(DeckError::unsupported("compute reduce of a fix's per-atom values (no sablier fix has any)").at_word(pos)),
+            None => return Err(DeckError::illegal("Illegal compute reduce command").at_word(pos)),
+        }
+    }
+    let mut replace = vec![None; inputs.len()];
+    while k < a.len() {
+        if a.word(k) != "replace" || !a.has(k + 2) {
+            return Err(DeckError::illegal("Illegal compute reduce command").at_word(k));
+        }
+        if !matches!(mode, ReduceMode::Min | ReduceMode::Max) {
+            return Err(DeckError::illegal("Compute reduce replace requires min or max mode").at_word(k));
+        }
+        let col = |w: usize| -> Result<usize, DeckError> {
+            let c = a.int(w)? - 1;
+            if c < 0 || c as usize >= inputs.len() {
+                return Err(DeckError::illegal("Illegal compute reduce command").at_word(w));
+            }
+            Ok(c as usize)
+        };
+        let (c1, c2) = (col(k + 1)?, col(k + 2)?);
+        if c1 == c2 {
+            return Err(DeckError::illegal("Illegal compute reduce command").at_word(k + 2));
+        }
+        if replace[c1].is_some() || replace[c2].is_some() {
+            return Err(DeckError::illegal("Invalid replace values in compute reduce").at_word(k + 1));
+        }
+        replace[c1] = Some(c2);
+        k += 3;
+    }
+    Ok(ComputeKind::Reduce(Reduce { mode, inputs, replace, region }))
 }
 
 pub fn uncompute(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {

@@ -38,24 +38,47 @@ pub fn dump(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
         return Err(DeckError::illegal("Illegal dump custom command").at_word(5).with_help("list the per-atom fields after the file name"));
     }
     let mut fields = Vec::new();
+    let mut extra = Vec::new();
+    let mut words = Vec::new();
     for i in 6..a.len() {
-        match Field::parse(a.word(i)) {
-            Some(f) => fields.push(f),
-            None => {
+        for w in crate::interpreter::compute_eval::expand_star(&[a.word(i).to_string()], &it.computes) {
+            if let Some(f) = Field::parse(&w) {
+                fields.push(f);
+            } else if let Some(src) = crate::interpreter::compute_eval::AtomSource::parse(&w) {
+                dump_source_check(it, &src).map_err(|m| DeckError::illegal(m).at_word(i))?;
+                fields.push(Field::Extra(extra.len()));
+                extra.push(w.clone());
+            } else {
                 let mut e = DeckError::illegal(format!("Invalid attribute {} in dump custom command", a.word(i))).at_word(i);
                 if let Some(h) = crate::interpreter::error::did_you_mean(a.word(i), Field::NAMES.iter().copied()) {
                     e = e.with_help(h);
                 }
                 return Err(e);
             }
+            words.push(w);
         }
     }
-    let columns = (6..a.len()).map(|i| a.word(i)).collect::<Vec<_>>().join(" ");
+    let columns = words.join(" ");
     if let Some(loc) = it.word_location(5) {
         it.dump_sites.insert(id.clone(), loc);
     }
-    it.dumps.push(DumpCustom::new(id, group, every, file, fields, columns));
+    let mut d = DumpCustom::new(id, group, every, file, fields, columns);
+    d.extra = extra;
+    it.dumps.push(d);
     Ok(())
+}
+
+/// `DumpCustom::parse_fields`'s checks of a `c_ID`, `c_ID[N]` or `v_name` column.
+fn dump_source_check(it: &Interpreter, src: &crate::interpreter::compute_eval::AtomSource) -> Result<(), String> {
+    use crate::interpreter::compute_eval::AtomSource;
+    match src {
+        AtomSource::Compute { id, col } => crate::interpreter::compute_eval::check_peratom(&it.computes, id, *col, "Dump custom"),
+        AtomSource::Variable(name) => match it.vars.get(name) {
+            None => Err("Could not find dump custom variable name".into()),
+            Some(_) if !it.is_atom_variable(name) => Err("Dump custom variable is not atom-style variable".into()),
+            _ => Ok(()),
+        },
+    }
 }
 
 /// dump_modify keywords handled below.
@@ -213,11 +236,8 @@ pub fn thermo_style(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
                     Some(c) => cols.push(c),
                     None => {
                         let w = a.word(i);
-                        if let Some(cid) = w.strip_prefix("c_") {
-                            let Some(c) = it.computes.iter().find(|c| c.id == cid) else {
-                                return Err(DeckError::illegal("Could not find thermo custom compute ID").at_word(i).with_help("define the compute before thermo_style"));
-                            };
-                            cols.push(thermo::Column { keyword: w.to_string(), header: w.to_string(), kind: thermo::Kind::Float, extensive: c.extensive() });
+                        if let Some(rest) = w.strip_prefix("c_") {
+                            cols.push(thermo_compute_column(it, w, rest).map_err(|m| DeckError::illegal(m).at_word(i))?);
                             continue;
                         }
                         let msg = if w.starts_with("c_") || w.starts_with("f_") {
@@ -241,6 +261,7 @@ pub fn thermo_style(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
         it.warn("New thermo_style command, previous thermo_modify settings will be lost");
     }
     it.invoked.new_style();
+    it.thermo.temp = None;
     it.thermo.norm = None;
     it.thermo.format_float = None;
     it.thermo.format_int = None;
@@ -249,6 +270,28 @@ pub fn thermo_style(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     it.thermo.modified = false;
     it.thermo.warned_cap = false;
     Ok(())
+}
+
+/// A `c_ID` or `c_ID[I]` thermo column (`Thermo::parse_fields`'s checks): a global scalar, or an element of a
+/// global vector; extensive ones are divided by the atom count under `norm yes`.
+fn thermo_compute_column(it: &Interpreter, word: &str, rest: &str) -> Result<thermo::Column, String> {
+    let (id, index) = match rest.split_once('[') {
+        Some((id, tail)) => {
+            let n: usize = tail.strip_suffix(']').and_then(|t| t.parse().ok()).ok_or_else(|| format!("Unknown keyword '{}' in thermo_style custom command", word))?;
+            (id, Some(n))
+        }
+        None => (rest, None),
+    };
+    let c = it.computes.iter().find(|c| c.id == id).ok_or("Could not find thermo custom compute ID")?;
+    let shape = c.shape();
+    let extensive = match index {
+        None if !shape.scalar => return Err("Thermo compute does not compute scalar".into()),
+        None => c.extensive(),
+        Some(_) if shape.vector == 0 => return Err("Thermo compute does not compute vector".into()),
+        Some(n) if n == 0 || n > shape.vector => return Err("Thermo compute vector is accessed out-of-range".into()),
+        Some(_) => c.extensive_vector(),
+    };
+    Ok(thermo::Column { keyword: word.to_string(), header: word.to_string(), kind: thermo::Kind::Float, extensive })
 }
 
 pub fn thermo_modify(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
@@ -324,7 +367,29 @@ pub fn thermo_modify(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
                 }
                 i += 2;
             }
-            "temp" | "press" | "lost/bond" | "line" => return Err(DeckError::unsupported(format!("thermo_modify {}", a.word(i))).at_word(i)),
+            "temp" => {
+                if !a.has(i + 1) {
+                    return Err(DeckError::illegal("Illegal thermo_modify command").at_word(i));
+                }
+                let uses_temp = it.thermo.columns.iter().any(|c| crate::interpreter::env::ThermoCompute::used_by(&c.keyword).contains(&crate::interpreter::env::ThermoCompute::Temp));
+                if !uses_temp {
+                    return Err(DeckError::illegal("Thermo style does not use temp").at_word(i));
+                }
+                let id = a.word(i + 1);
+                let Some(c) = it.computes.iter().find(|c| c.id == id) else {
+                    return Err(DeckError::illegal("Could not find thermo_modify temperature ID").at_word(i + 1));
+                };
+                if c.temperature().is_none() {
+                    return Err(DeckError::illegal("Thermo_modify temperature ID does not compute temperature").at_word(i + 1));
+                }
+                let not_all = c.group != "all";
+                if not_all {
+                    it.warn("Temperature for thermo pressure is not for group all");
+                }
+                it.thermo.temp = Some(id.to_string());
+                i += 2;
+            }
+            "press" | "lost/bond" | "line" => return Err(DeckError::unsupported(format!("thermo_modify {}", a.word(i))).at_word(i)),
             _ => return Err(a.illegal(i)),
         }
     }

@@ -1,0 +1,213 @@
+//! Invoking the computes for outputs and formulas (`Compute::compute_scalar`, `compute_vector`,
+//! `compute_peratom` as thermo, dumps, variables and `compute reduce` call them): the engine's sums over the
+//! state, with what only the interpreter has (other computes, atom-style variables, the run's clock).
+//! A compute is evaluated when an output or a formula asks for it, never otherwise.
+
+use crate::engine::compute::{Compute, ComputeError, ComputeKind, Ctx, ReduceInput, TempStyle};
+use crate::engine::system::System;
+use crate::script::eval::EvalError;
+
+use super::env::Env;
+use super::error::DeckError;
+use super::Interpreter;
+
+fn err(e: ComputeError) -> EvalError {
+    EvalError::new(e.0)
+}
+
+fn ctx<'a>(sys: &'a System, regions: &'a [crate::engine::region::Region]) -> Ctx<'a> {
+    Ctx { atoms: &sys.atoms, domain: &sys.domain, regions, list: &sys.neighbor.list, dimension: 3, boltz: sys.units.boltz, mvv2e: 1.0 }
+}
+
+/// The region of a temp/sphere's temp/region bias (`ComputeTempSphere::init`'s checks, in its words).
+fn bias_region<'a>(computes: &'a [Compute], c: &Compute) -> Result<Option<&'a str>, String> {
+    let ComputeKind::Temp(t) = &c.kind else { return Ok(None) };
+    let TempStyle::Sphere { bias: Some(id), .. } = &t.style else { return Ok(None) };
+    let b = computes.iter().find(|k| &k.id == id).ok_or("Could not find compute ID for temperature bias")?;
+    let Some(bt) = b.temperature() else { return Err("Bias compute does not calculate temperature".into()) };
+    let TempStyle::Region(rid) = &bt.style else { return Err("Bias compute does not calculate a velocity bias".into()) };
+    if b.groupbit != c.groupbit {
+        return Err("Bias compute group does not match compute group".into());
+    }
+    Ok(Some(rid))
+}
+
+impl Env<'_> {
+    /// A temperature's scalar and degrees of freedom.
+    pub fn temp_scalar(&mut self, c: &Compute) -> Result<(f64, f64), EvalError> {
+        let sys = self.sys()?;
+        let ComputeKind::Temp(t) = &c.kind else { return Err(EvalError::new("Thermo_modify temperature ID does not compute temperature")) };
+        let bias = bias_region(self.computes, c).map_err(EvalError::new)?;
+        t.scalar(c, &ctx(sys, self.regions), bias).map_err(err)
+    }
+
+    /// `c_ID` (index None) or `c_ID[i]` (1-based) of a global scalar or vector, computed during a run and
+    /// recorded, the recorded value between runs (`Invoked::user`).
+    pub fn compute_reference(&mut self, c: &Compute, index: Option<usize>) -> Result<f64, EvalError> {
+        let sys = self.sys()?;
+        let key = match index {
+            Some(i) => format!("{}[{}]", c.id, i),
+            None => c.id.clone(),
+        };
+        let invoked = self.invoked;
+        let (running, step) = (self.clock.running, sys.step);
+        invoked.user(&key, running, step, || match index {
+            None => self.compute_scalar(c),
+            Some(i) => self.compute_vector(c)?.get(i.wrapping_sub(1)).copied().ok_or_else(|| EvalError::new("Compute vector is accessed out-of-range")),
+        })
+    }
+
+    /// The global scalar (`compute_scalar`).
+    pub fn compute_scalar(&mut self, c: &Compute) -> Result<f64, EvalError> {
+        let sys = self.sys()?;
+        if let Some(x) = c.simple_scalar(&sys.atoms, 1.0) {
+            return Ok(x);
+        }
+        match &c.kind {
+            ComputeKind::Temp(_) => Ok(self.temp_scalar(c)?.0),
+            ComputeKind::Reduce(r) if r.inputs.len() == 1 => Ok(self.reduce(c)?[0]),
+            _ => Err(EvalError::new(format!("Compute {} does not compute a global scalar", c.id))),
+        }
+    }
+
+    /// The global vector (`compute_vector`).
+    pub fn compute_vector(&mut self, c: &Compute) -> Result<Vec<f64>, EvalError> {
+        let sys = self.sys()?;
+        match &c.kind {
+            ComputeKind::Temp(t) => {
+                let bias = bias_region(self.computes, c).map_err(EvalError::new)?;
+                Ok(t.vector(c, &ctx(sys, self.regions), bias).map_err(err)?.to_vec())
+            }
+            ComputeKind::Reduce(r) if r.inputs.len() > 1 => self.reduce(c),
+            _ => Err(EvalError::new(format!("Compute {} does not compute a global vector", c.id))),
+        }
+    }
+
+    /// The per-atom columns (`compute_peratom`): one vector per column, one value per stored atom.
+    pub fn compute_peratom(&mut self, c: &Compute) -> Result<Vec<Vec<f64>>, EvalError> {
+        let sys = self.sys()?;
+        c.peratom(&ctx(sys, self.regions)).ok_or_else(|| EvalError::new(format!("Compute {} does not compute per-atom values", c.id)))
+    }
+
+    /// One per-atom column: `c_ID` (col None: the vector, or an array's first column) or `c_ID[col]` (1-based).
+    pub fn peratom_column(&mut self, id: &str, col: Option<usize>) -> Result<Vec<f64>, EvalError> {
+        let c = self.computes.iter().find(|c| c.id == id).ok_or_else(|| EvalError::new(format!("Could not find compute ID {}", id)))?;
+        let mut cols = self.compute_peratom(c)?;
+        let k = col.unwrap_or(1).wrapping_sub(1);
+        if k >= cols.len() {
+            return Err(EvalError::new("Compute array is accessed out-of-range"));
+        }
+        Ok(cols.swap_remove(k))
+    }
+
+    /// compute reduce / reduce/region: each input's per-atom values, then the reduction over the selected atoms.
+    fn reduce(&mut self, c: &Compute) -> Result<Vec<f64>, EvalError> {
+        let ComputeKind::Reduce(r) = &c.kind else { return Err(EvalError::new("not a reduce")) };
+        let sys = self.sys()?;
+        let a = &sys.atoms;
+        let region = match &r.region {
+            Some(id) => Some(self.regions.iter().find(|g| &g.id == id).ok_or_else(|| EvalError::new("Region ID for compute reduce/region does not exist"))?),
+            None => None,
+        };
+        let selected: Vec<bool> = (0..a.len()).map(|i| a.mask[i] & c.groupbit != 0 && region.is_none_or(|g| g.matches(&a.x[i]))).collect();
+        let mut inputs = Vec::with_capacity(r.inputs.len());
+        for input in &r.inputs {
+            inputs.push(match input {
+                ReduceInput::Attr(attr) => (0..a.len()).map(|i| attr.value(a, i)).collect(),
+                ReduceInput::Compute { id, col } => self.peratom_column(id, *col)?,
+                ReduceInput::Variable(name) => self.atom_values(name, c.groupbit)?,
+            });
+        }
+        Ok(r.values(&inputs, &selected))
+    }
+}
+
+/// A dump column or reduce input that the interpreter evaluates: `c_ID`, `c_ID[N]`, `v_name`.
+#[derive(Clone, Debug, PartialEq)]
+pub enum AtomSource {
+    Compute { id: String, col: Option<usize> },
+    Variable(String),
+}
+
+impl AtomSource {
+    /// `c_ID`, `c_ID[N]` or `v_name`; None for other words. `[*]` is expanded by the caller.
+    pub fn parse(word: &str) -> Option<AtomSource> {
+        if let Some(name) = word.strip_prefix("v_") {
+            return Some(AtomSource::Variable(name.to_string()));
+        }
+        let rest = word.strip_prefix("c_")?;
+        match rest.split_once('[') {
+            Some((id, tail)) => {
+                let n: usize = tail.strip_suffix(']')?.parse().ok()?;
+                Some(AtomSource::Compute { id: id.to_string(), col: Some(n) })
+            }
+            None => Some(AtomSource::Compute { id: rest.to_string(), col: None }),
+        }
+    }
+
+    pub fn values(&self, env: &mut Env, groupbit: u32) -> Result<Vec<f64>, EvalError> {
+        match self {
+            AtomSource::Compute { id, col } => env.peratom_column(id, *col),
+            AtomSource::Variable(name) => env.atom_values(name, groupbit),
+        }
+    }
+}
+
+/// Expands `c_ID[*]` into `c_ID[1]` … `c_ID[n]` for a per-atom array of n columns (`utils::expand_args`); other
+/// words are kept.
+pub fn expand_star(words: &[String], computes: &[Compute]) -> Vec<String> {
+    let mut out = Vec::new();
+    for w in words {
+        if let Some(id) = w.strip_prefix("c_").and_then(|r| r.strip_suffix("[*]")) {
+            if let Some(n) = computes.iter().find(|c| c.id == id).and_then(|c| c.shape().peratom).filter(|&n| n > 0) {
+                out.extend((1..=n).map(|k| format!("c_{}[{}]", id, k)));
+                continue;
+            }
+        }
+        out.push(w.clone());
+    }
+    out
+}
+
+/// Checks a per-atom reference against the compute's shape, with the caller's LAMMPS words (`what`: "Dump
+/// custom", "Compute reduce").
+pub fn check_peratom(computes: &[Compute], id: &str, col: Option<usize>, what: &str) -> Result<(), String> {
+    let c = computes.iter().find(|c| c.id == id).ok_or_else(|| format!("Could not find {} compute ID", what.to_lowercase()))?;
+    match (c.shape().peratom, col) {
+        (None, _) => Err(format!("{} compute does not compute per-atom info", what)),
+        (Some(0), Some(_)) => Err(format!("{} compute does not calculate a per-atom array", what)),
+        (Some(n), None) if n > 0 => Err(format!("{} compute does not calculate a per-atom vector", what)),
+        (Some(n), Some(k)) if k == 0 || k > n => Err(format!("{} compute array is accessed out-of-range", what)),
+        _ => Ok(()),
+    }
+}
+
+/// At a run's setup (`Modify::init` and `Modify::setup`): the computes' own checks, then each temperature counts
+/// its degrees of freedom for the run.
+pub fn setup_computes(it: &mut Interpreter) -> Result<(), DeckError> {
+    let Some(sys) = it.sys.as_ref() else { return Ok(()) };
+    let pair_cut = sys.pair.is_some().then(|| sys.pair_cutoff());
+    let cx = ctx(sys, &it.regions);
+    let mut counted = Vec::new();
+    for (k, c) in it.computes.iter().enumerate() {
+        match &c.kind {
+            ComputeKind::ContactAtom if pair_cut.is_none() => return Err(DeckError::illegal("Compute contact/atom requires a pair style be defined")),
+            ComputeKind::CoordAtom(coord) => match pair_cut {
+                None => return Err(DeckError::illegal("Compute coord/atom requires a pair style be defined")),
+                Some(cut) if coord.cutoff > cut => return Err(DeckError::illegal("Compute coord/atom cutoff is longer than pairwise cutoff")),
+                _ => {}
+            },
+            ComputeKind::Temp(t) => {
+                let bias = bias_region(&it.computes, c).map_err(DeckError::illegal)?;
+                let mut t = t.clone();
+                t.setup(c, &cx, bias).map_err(|e| DeckError::illegal(e.0))?;
+                counted.push((k, t));
+            }
+            _ => {}
+        }
+    }
+    for (k, t) in counted {
+        it.computes[k].kind = ComputeKind::Temp(t);
+    }
+    Ok(())
+}
