@@ -242,11 +242,11 @@ impl LammpsBins {
     }
 }
 
-fn shift_index(s: [i32; 3]) -> u8 {
+pub(crate) fn shift_index(s: [i32; 3]) -> u8 {
     ((s[2] + 1) * 9 + (s[1] + 1) * 3 + (s[0] + 1)) as u8
 }
 
-fn shift_of(idx: u8) -> [i32; 3] {
+pub(crate) fn shift_of(idx: u8) -> [i32; 3] {
     let i = idx as i32;
     [i % 3 - 1, (i / 3) % 3 - 1, i / 9 - 1]
 }

@@ -308,6 +308,11 @@ impl PairGranular {
         self.coeff[self.at(i, j)].as_ref()
     }
 
+    /// Whether the global virial is LAMMPS's F·r sum under `newton on` (`virial_fdotr`): gran/hooke only.
+    fn fdotr(&self) -> bool {
+        matches!(self.classic, Some((Classic::Hooke, _)))
+    }
+
     pub fn is_explicit(&self, i: usize, j: usize) -> bool {
         self.explicit[self.at(i, j)]
     }
@@ -522,6 +527,7 @@ impl PairGranular {
             let mut sink = ToGhosts::<VIR> { f, torque, gf, gt, of_pair: &list.ghosts.of_pair, virial: Virial::default() };
             self.contacts_dispatch(&state, &rows, &pairs, &mut list.history, &list.touch, dt, history_update, &mut sink);
             let ToGhosts { f, torque, gf, gt, virial, .. } = sink;
+            let virial = if VIR && self.fdotr() { virial_fdotr(x, f, list, gf) } else { virial };
             reverse_comm(&list.ghosts, f, torque, gf, gt);
             return virial;
         }
@@ -675,7 +681,7 @@ impl PairGranular {
                 }
             });
         }
-        let virial = virial.into_inner().unwrap_or_else(|e| e.into_inner());
+        let mut virial = virial.into_inner().unwrap_or_else(|e| e.into_inner());
         if NEWTON {
             // The ghosts' sums in list order (share after share), then their reverse communication: after every
             // pair term of the owned atoms, as in LAMMPS.
@@ -689,6 +695,9 @@ impl PairGranular {
                         b[d] += e.t[d];
                     }
                 }
+            }
+            if VIR && self.fdotr() {
+                virial = virial_fdotr(x, f, list, gf);
             }
             reverse_comm(&list.ghosts, f, torque, gf, gt);
         }
@@ -1087,6 +1096,85 @@ impl<const VIR: bool> Sink for ToGhosts<'_, VIR> {
 fn zeroed(v: &mut Vec<Vec3>, n: usize) -> &mut [Vec3] {
     v.clear();
     v.resize(n, Vec3::zeros());
+    v
+}
+
+/// `Pair::virial_fdotr_compute`, which LAMMPS uses for the global virial instead of the pairwise tally when
+/// `newton on` and the style allows it (`gran/hooke` does, unlike gran/hooke/history and granular, whose
+/// constructors set `no_virial_fdotr_compute`): Σ f·x per axis over the owned atoms in storage order, then over
+/// the ghost atoms in LAMMPS's order, before their forces go back to their owners. Ghosts without force add
+/// nothing, so only the list's ghosts are summed, ordered as `CommBrick::borders` makes them: swap by swap, and
+/// within a swap in the order of the atoms (then earlier ghosts) they were copied from.
+fn virial_fdotr(x: &[Vec3], f: &[Vec3], list: &PairList, gf: &[Vec3]) -> Virial {
+    use crate::engine::neighbor::{shift_index, shift_of, GhostParent};
+    let g = &list.ghosts;
+    let ng = g.parent.len();
+    let mut v = Virial::default();
+    for (xi, fi) in x.iter().zip(f) {
+        for d in 0..3 {
+            v.0[d] += fi[d] * xi[d];
+        }
+    }
+    if ng == 0 {
+        return v;
+    }
+    // Each ghost's atom and shift: from the pairs that reach it, then up the parents (a parent's shift lacks the
+    // child's highest non-zero component, its swap's dimension).
+    let mut atom = vec![u32::MAX; ng];
+    let mut shift = vec![[0i32; 3]; ng];
+    for p in 0..list.j.len() {
+        let k = g.of_pair[p];
+        if k != u32::MAX && atom[k as usize] == u32::MAX {
+            let (mut k, mut s) = (k as usize, shift_of(list.shift[p]));
+            loop {
+                atom[k] = list.j[p];
+                shift[k] = s;
+                let d = (0..3).rev().find(|&d| s[d] != 0).unwrap_or(0);
+                s[d] = 0;
+                match g.parent[k] {
+                    GhostParent::Ghost(q) if atom[q as usize] == u32::MAX => k = q as usize,
+                    _ => break,
+                }
+            }
+        }
+    }
+    let swap = |k: usize| {
+        let s = shift[k];
+        let d = (0..3).rev().find(|&d| s[d] != 0).unwrap_or(0);
+        2 * d + usize::from(s[d] < 0)
+    };
+    // LAMMPS's index of each ghost: by swap, then by the index of what it was copied from.
+    let n = x.len();
+    let mut rank = vec![usize::MAX; ng];
+    let mut next = n;
+    for w in 0..6 {
+        let mut these: Vec<(usize, usize)> = (0..ng)
+            .filter(|&k| swap(k) == w)
+            .map(|k| {
+                let from = match g.parent[k] {
+                    GhostParent::Atom(a) => a as usize,
+                    GhostParent::Ghost(q) => rank[q as usize],
+                };
+                (from, k)
+            })
+            .collect();
+        these.sort_unstable();
+        for (_, k) in these {
+            rank[k] = next;
+            next += 1;
+        }
+    }
+    let mut order: Vec<usize> = (0..ng).collect();
+    order.sort_unstable_by_key(|&k| rank[k]);
+    for k in order {
+        let xa = x[atom[k] as usize];
+        let s = shift[k];
+        // The ghost's coordinates as `AtomVec::pack_border` makes them: the owner's plus the period, per axis.
+        let xg = xa + list.shifts[shift_index(s) as usize];
+        for d in 0..3 {
+            v.0[d] += gf[k][d] * xg[d];
+        }
+    }
     v
 }
 
