@@ -1,7 +1,7 @@
 //! The computes against lmp, bit for bit: the temperatures (temp with extra/dof and dynamic/dof, temp/sphere with
 //! `dof rotate` and a temp/region bias, temp/region), `thermo_modify temp` (temp, ke and press from a user
 //! temperature), the per-atom computes (ke/atom, erotate/sphere/atom, pe/atom, every property/atom attribute,
-//! contact/atom, coord/atom with type ranges) in dump columns next to atom-style variables, and reduce /
+//! contact/atom, coord/atom with type ranges) in dump columns next to atom-style variables (which read per-atom computes too), and reduce /
 //! reduce/region over any mix of them (several inputs, `[*]`, `replace`). Two types of spheres, 108, falling
 //! onto a granular floor in a box periodic across, 1000 steps: thermo rows at %.17g and dumps at %.17g must be the
 //! same bytes. Then the shipped granregion.box example's first run (temp, c_1, c_2, press with poured atoms and
@@ -28,7 +28,7 @@ compute r1 all property/atom radius\ncompute ca all contact/atom\ncompute co all
 compute co1 all coord/atom cutoff 0.85\ncompute s1 all reduce sum c_ka c_ea c_ca c_co[1] c_co[2] c_co[3] v_vz2\n\
 compute s2 all reduce max c_ka z vz replace 2 1 replace 3 1\ncompute s3 all reduce/region mid ave c_pr[6] c_pr[7] c_pr[8]\n\
 compute s4 all reduce min c_co1\ncompute s5 all reduce sumsq c_pr[*]\ncompute s6 all reduce avesq vx\n\
-variable tv equal c_t+c_ts[2]\n";
+variable tv equal c_t+c_ts[2]\nvariable zr atom z+c_r1*c_pr[4]+c_ka\n";
 
 /// The screen lines after each thermo header, header included.
 fn thermo_rows(out: &std::process::Output) -> Vec<String> {
@@ -54,7 +54,7 @@ fn temperatures_per_atom_computes_and_reductions_agree_with_lmp() {
          thermo_style custom step atoms temp c_t c_ts c_tr c_treg c_tsb c_ts[1] c_ts[4] c_t[3] c_s1[1] c_s1[2] c_s1[3] c_s1[4] c_s1[5] c_s1[6] c_s1[7] \
          c_s2[1] c_s2[2] c_s2[3] c_s3[1] c_s3[3] c_s4 c_s5[6] c_s5[20] c_s6 v_tv press ke\n\
          thermo_modify format float %.17g temp ts\n\
-         dump d all custom 200 d.txt id c_ka c_ea c_pa c_pr[*] c_r1 c_ca c_co[*] c_co1 v_vz2\ndump_modify d format float %.17g sort id\nrun 1000\n"
+         dump d all custom 200 d.txt id c_ka c_ea c_pa c_pr[*] c_r1 c_ca c_co[*] c_co1 v_vz2 v_zr\ndump_modify d format float %.17g sort id\nrun 1000\n"
     );
     let runs = run_both(&[], &deck, &[]);
     assert_same_thermo(&runs, 12);

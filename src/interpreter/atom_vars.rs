@@ -14,6 +14,8 @@ struct AtomEnv<'a, 'b> {
     inner: &'b mut Env<'a>,
     i: usize,
     depth: usize,
+    /// The per-atom computes the formula has read, computed once for all atoms (LAMMPS invokes them once).
+    peratom: &'b mut std::collections::HashMap<String, Vec<Vec<f64>>>,
 }
 
 impl FormulaEnv for AtomEnv<'_, '_> {
@@ -46,6 +48,23 @@ impl FormulaEnv for AtomEnv<'_, '_> {
         self.inner.atom_rng.get_or_insert_with(|| RanMars::new(seed)).gaussian()
     }
     fn compute_or_fix(&mut self, kind: char, id: &str, index: Option<usize>) -> Result<f64, EvalError> {
+        // A per-atom compute gives this atom's value: `c_ID` of a per-atom vector, `c_ID[N]` of an array's column.
+        let computes = self.inner.computes;
+        if let Some(c) = computes.iter().filter(|_| kind == 'c').find(|c| c.id == id) {
+            if let Some(cols) = c.shape().peratom {
+                let k = match (cols, index) {
+                    (0, None) => 0,
+                    (n, Some(k)) if n > 0 && (1..=n).contains(&k) => k - 1,
+                    (n, Some(_)) if n > 0 => return Err(EvalError::new("Variable formula compute array is accessed out-of-range")),
+                    _ => return Err(EvalError::new("Mismatched compute in variable formula")),
+                };
+                if !self.peratom.contains_key(id) {
+                    let v = self.inner.compute_peratom(c)?;
+                    self.peratom.insert(id.to_string(), v);
+                }
+                return Ok(self.peratom[id][k][self.i]);
+            }
+        }
         self.inner.compute_or_fix(kind, id, index)
     }
     fn atom_value(&mut self, name: &str, id: usize) -> Result<f64, EvalError> {
@@ -85,11 +104,12 @@ impl Env<'_> {
         let sys = self.sys()?;
         let n = sys.atoms.len();
         let mut out = vec![0.0; n];
+        let mut peratom = std::collections::HashMap::new();
         for (i, slot) in out.iter_mut().enumerate() {
             if sys.atoms.mask[i] & groupbit == 0 {
                 continue;
             }
-            let mut env = AtomEnv { inner: self, i, depth: 0 };
+            let mut env = AtomEnv { inner: self, i, depth: 0, peratom: &mut peratom };
             *slot = crate::script::formula::eval(&expr, &mut env).map_err(|e| EvalError::new(super::env::name_variable_error(name, e.to_string())))?;
         }
         Ok(out)
