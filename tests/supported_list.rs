@@ -55,6 +55,7 @@ fn template(command: &str, kind: &str) -> Option<&'static str> {
         ("fix wall/gran/region", "contact model") => "fix w{n} all wall/gran/region {} 1 1 1 1 1 0 region c",
         ("fix wall/gran", "contact model") => "fix v{n} all wall/gran {} 1 1 1 1 1 0 zplane 0 NULL",
         ("compute", "style") => "compute c{n} all {} sum x",
+        ("compute property/atom", "attribute") => "compute p{n} all property/atom {}",
         ("region", "style") => "region r{n} {} 0 1 0 1 0 1",
         ("dump", "style") => "dump d{n} all {} 1 d{n}.txt id",
         _ => return None,

@@ -18,6 +18,7 @@ const STYLE_TABLES: &[(&str, &str, &[&str])] = &[
     ("fix wall/gran", "contact model", fix::WALL_GRAN_MODELS),
     ("fix wall/gran/region", "contact model", fix::WALL_GRAN_MODELS),
     ("compute", "style", compute::COMPUTE_STYLES),
+    ("compute property/atom", "attribute", crate::engine::compute::Property::NAMES),
     ("region", "style", setup::REGION_STYLES),
     ("dump", "style", output::DUMP_STYLES),
 ];
