@@ -169,16 +169,24 @@ pub fn expand_star(words: &[String], computes: &[Compute]) -> Vec<String> {
     out
 }
 
-/// Checks a per-atom reference against the compute's shape, with the caller's LAMMPS words (`what`: "Dump
-/// custom", "Compute reduce").
-pub fn check_peratom(computes: &[Compute], id: &str, col: Option<usize>, what: &str) -> Result<(), String> {
-    let c = computes.iter().find(|c| c.id == id).ok_or_else(|| format!("Could not find {} compute ID", what.to_lowercase()))?;
+/// What is wrong with a per-atom reference `c_ID` / `c_ID[N]`, if anything; the callers word it as LAMMPS does.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PeratomProblem {
+    Missing,
+    NotPeratom,
+    NotVector,
+    NotArray,
+    OutOfRange,
+}
+
+pub fn peratom_problem(computes: &[Compute], id: &str, col: Option<usize>) -> Option<PeratomProblem> {
+    let Some(c) = computes.iter().find(|c| c.id == id) else { return Some(PeratomProblem::Missing) };
     match (c.shape().peratom, col) {
-        (None, _) => Err(format!("{} compute does not compute per-atom info", what)),
-        (Some(0), Some(_)) => Err(format!("{} compute does not calculate a per-atom array", what)),
-        (Some(n), None) if n > 0 => Err(format!("{} compute does not calculate a per-atom vector", what)),
-        (Some(n), Some(k)) if k == 0 || k > n => Err(format!("{} compute array is accessed out-of-range", what)),
-        _ => Ok(()),
+        (None, _) => Some(PeratomProblem::NotPeratom),
+        (Some(0), Some(_)) => Some(PeratomProblem::NotArray),
+        (Some(n), None) if n > 0 => Some(PeratomProblem::NotVector),
+        (Some(n), Some(k)) if k == 0 || k > n => Some(PeratomProblem::OutOfRange),
+        _ => None,
     }
 }
 

@@ -3,7 +3,7 @@
 
 use crate::engine::compute::{AtomAttr, Compute, ComputeKind, Coord, Property, Reduce, ReduceInput, ReduceMode, Temp, TempStyle};
 use crate::interpreter::args::Args;
-use crate::interpreter::compute_eval::{check_peratom, expand_star};
+use crate::interpreter::compute_eval::{expand_star, peratom_problem, PeratomProblem};
 use crate::interpreter::error::DeckError;
 use crate::interpreter::Interpreter;
 
@@ -231,13 +231,17 @@ fn reduce(it: &Interpreter, a: &Args) -> Result<ComputeKind, DeckError> {
         }
         match crate::interpreter::compute_eval::AtomSource::parse(w) {
             Some(crate::interpreter::compute_eval::AtomSource::Compute { id, col }) => {
-                let Some(c) = it.computes.iter().find(|c| c.id == id) else {
-                    return Err(DeckError::illegal("Compute ID for compute reduce does not exist").at_word(pos));
+                let msg = match peratom_problem(&it.computes, &id, col) {
+                    None => None,
+                    Some(PeratomProblem::Missing) => Some("Compute ID for compute reduce does not exist"),
+                    Some(PeratomProblem::NotPeratom) => Some("Compute reduce compute calculates global values"),
+                    Some(PeratomProblem::NotVector) => Some("Compute reduce compute does not calculate a per-atom vector"),
+                    Some(PeratomProblem::NotArray) => Some("Compute reduce compute does not calculate a per-atom array"),
+                    Some(PeratomProblem::OutOfRange) => Some("Compute reduce compute array is accessed out-of-range"),
                 };
-                if c.shape().peratom.is_none() {
-                    return Err(DeckError::illegal("Compute reduce compute calculates global values").at_word(pos));
+                if let Some(m) = msg {
+                    return Err(DeckError::illegal(m).at_word(pos));
                 }
-                check_peratom(&it.computes, &id, col, "Compute reduce").map_err(|m| DeckError::illegal(m).at_word(pos))?;
                 inputs.push(ReduceInput::Compute { id, col });
             }
             Some(crate::interpreter::compute_eval::AtomSource::Variable(name)) => {

@@ -44,6 +44,8 @@ pub fn dump(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
         for w in crate::interpreter::compute_eval::expand_star(&[a.word(i).to_string()], &it.computes) {
             if let Some(f) = Field::parse(&w) {
                 fields.push(f);
+            } else if w.starts_with("f_") {
+                return Err(DeckError::unsupported(format!("dump custom column {} (no sablier fix has per-atom values)", w)).at_word(i));
             } else if let Some(src) = crate::interpreter::compute_eval::AtomSource::parse(&w) {
                 dump_source_check(it, &src).map_err(|m| DeckError::illegal(m).at_word(i))?;
                 fields.push(Field::Extra(extra.len()));
@@ -70,12 +72,19 @@ pub fn dump(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
 
 /// `DumpCustom::parse_fields`'s checks of a `c_ID`, `c_ID[N]` or `v_name` column.
 fn dump_source_check(it: &Interpreter, src: &crate::interpreter::compute_eval::AtomSource) -> Result<(), String> {
-    use crate::interpreter::compute_eval::AtomSource;
+    use crate::interpreter::compute_eval::{peratom_problem, AtomSource, PeratomProblem};
     match src {
-        AtomSource::Compute { id, col } => crate::interpreter::compute_eval::check_peratom(&it.computes, id, *col, "Dump custom"),
+        AtomSource::Compute { id, col } => match peratom_problem(&it.computes, id, *col) {
+            None => Ok(()),
+            Some(PeratomProblem::Missing) => Err(format!("Could not find dump custom compute ID: {}", id)),
+            Some(PeratomProblem::NotPeratom) => Err(format!("Dump custom compute {} does not compute per-atom info", id)),
+            Some(PeratomProblem::NotVector) => Err(format!("Dump custom compute {} does not calculate per-atom vector", id)),
+            Some(PeratomProblem::NotArray) => Err(format!("Dump custom compute {} does not calculate per-atom array", id)),
+            Some(PeratomProblem::OutOfRange) => Err(format!("Dump custom compute {} vector is accessed out-of-range", id)),
+        },
         AtomSource::Variable(name) => match it.vars.get(name) {
-            None => Err("Could not find dump custom variable name".into()),
-            Some(_) if !it.is_atom_variable(name) => Err("Dump custom variable is not atom-style variable".into()),
+            None => Err(format!("Could not find dump custom variable name {}", name)),
+            Some(_) if !it.is_atom_variable(name) => Err(format!("Dump custom variable {} is not atom-style variable", name)),
             _ => Ok(()),
         },
     }
