@@ -128,7 +128,7 @@ boundary p p f
 comm_modify vel yes
 read_data base.data
 pair_style lj/cut 2.5
-compute c all temp
+compute c all msd
 fix 1 all nve/sphere
 fix w all wall/lj93 zlo EDGE 1.0 1.0 2.5
 velocity all ramp vx 0 1 z 0 1
@@ -146,7 +146,7 @@ fn check_lists_every_unsupported_command_at_once() {
     std::fs::write(dir.path().join("base.data"), DATA).unwrap();
     let expected = [
         (7, 12, "lj/cut", "pair_style lj/cut (not supported by sablier)"),
-        (8, 15, "temp", "compute style temp (not supported by sablier)"),
+        (8, 15, "msd", "compute style msd (not supported by sablier)"),
         (10, 11, "wall/lj93", "Unrecognized fix style 'wall/lj93'"),
         (11, 14, "ramp", "velocity ramp (not supported by sablier)"),
         (12, 16, "rotate", "fix move rotate (not supported by sablier)"),
