@@ -93,3 +93,24 @@ fn gran_hooke_pressure_is_lammps_f_dot_r_virial() {
     let runs = run_both(&[], &deck, &[]);
     assert_same_thermo(&runs, 31);
 }
+
+/// Computes in formulas between runs give the value of their last invocation, at the last step (a `velocity`
+/// after the run does not change it); `c_ID[i]` of a global vector,
+/// reduce of an atom-style variable. The `P` lines printed by both programs must be the same.
+#[test]
+fn computes_in_formulas_between_runs_agree_with_lmp() {
+    let deck = format!(
+        "{PACKING}compute t all temp\ncompute ts all temp/sphere\ncompute ka all ke/atom\ncompute s all reduce max c_ka vz\n\
+         variable a atom c_ka*2\ncompute s2 all reduce sum v_a\nthermo_style custom step c_t c_ts[3] c_s[2] c_s2\n\
+         thermo_modify format float %.17g\nrun 20\n\
+         print \"P $(c_t:%.17g) $(c_ts[3]:%.17g) $(c_s[2]:%.17g) $(c_s2:%.17g)\"\n\
+         velocity all set 0 0 0\nprint \"P $(c_t:%.17g)\"\n"
+    );
+    let runs = run_both(&[], &deck, &[]);
+    let prints = |o: &std::process::Output| String::from_utf8_lossy(&o.stdout).lines().filter(|l| l.starts_with("P ")).map(str::to_string).collect::<Vec<_>>();
+    let ours = prints(&runs.sablier_output);
+    assert_eq!(ours.len(), 2, "{ours:?}");
+    if let Some((_, lmp)) = &runs.lmp {
+        assert_eq!(ours, prints(lmp));
+    }
+}

@@ -458,11 +458,21 @@ impl FormulaEnv for Env<'_> {
     fn compute_or_fix(&mut self, kind: char, id: &str, index: Option<usize>) -> Result<f64, EvalError> {
         if kind == 'c' {
             if let Some(c) = self.computes.iter().find(|c| c.id == id) {
+                // Variable::evaluate's cases for an equal-style formula, in its words.
                 let shape = c.shape();
                 match index {
-                    None if !shape.scalar => return Err(err("Mismatched compute in variable formula")),
-                    Some(i) if shape.vector == 0 => return Err(err(format!("Mismatched compute in variable formula: c_{}[{}] of a compute without a global vector", id, i))),
-                    Some(i) if i > shape.vector => return Err(err("Variable formula compute vector is accessed out-of-range")),
+                    None if shape.scalar => {}
+                    None if shape.vector > 0 => return Err(err("Compute global vector in equal-style variable formula")),
+                    None if shape.peratom.is_some() => return Err(err("Per-atom compute in equal-style variable formula")),
+                    Some(i) if shape.vector > 0 && i > shape.vector => return Err(err("Variable formula compute vector is accessed out-of-range")),
+                    Some(i) if shape.peratom == Some(0) => {
+                        // c_ID[i] of a per-atom vector: the value of the atom with ID i (`peratom2global`), 0 if none.
+                        let sys = self.sys()?;
+                        let col = self.compute_peratom(c)?;
+                        return Ok(sys.atoms.tag.iter().position(|&t| t == i as i64).map(|k| col[0][k]).unwrap_or(0.0));
+                    }
+                    Some(_) if shape.vector == 0 => return Err(err("Mismatched compute in variable formula")),
+                    None => return Err(err("Mismatched compute in variable formula")),
                     _ => {}
                 }
                 return self.compute_reference(c, index);
