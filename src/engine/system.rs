@@ -240,7 +240,7 @@ impl System {
 
     /// The largest pair cutoff: the largest radius sum of present atoms over type pairs (2 x the largest radius for
     /// an empty type, as `PairGranular::init_one`).
-    fn pair_cutoff(&self) -> f64 {
+    pub(crate) fn pair_cutoff(&self) -> f64 {
         let freeze = self.freeze_bit();
         if freeze != 0 {
             return self.pair_cutoff_frozen(freeze);
@@ -662,9 +662,13 @@ impl System {
     /// `press` thermo keyword (granular virial only, fixes contribute none), from the virial as last tallied;
     /// `virial_step` says at which step (LAMMPS refuses a pressure at a step that did not tally it).
     pub fn pressure(&self) -> f64 {
-        let t = self.temperature();
+        self.pressure_with(self.dof(), self.temperature())
+    }
+
+    /// `press` from a given temperature and its dof (thermo_temp's, or `thermo_modify temp`'s compute).
+    pub fn pressure_with(&self, dof: f64, t: f64) -> f64 {
         let inv_volume = 1.0 / self.domain.volume();
-        let kinetic = self.dof() * self.units.boltz * t;
+        let kinetic = dof * self.units.boltz * t;
         if self.domain.dimension == 2 {
             // `ComputePressure::compute_scalar` in 2-D: the in-plane trace over 2, per unit area.
             return self.virial.trace_after_2d(kinetic) / 2.0 * inv_volume;
