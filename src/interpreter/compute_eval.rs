@@ -16,7 +16,7 @@ fn err(e: ComputeError) -> EvalError {
 }
 
 fn ctx<'a>(sys: &'a System, regions: &'a [crate::engine::region::Region]) -> Ctx<'a> {
-    Ctx { atoms: &sys.atoms, domain: &sys.domain, regions, list: &sys.neighbor.list, dimension: 3, boltz: sys.units.boltz, mvv2e: 1.0 }
+    Ctx { atoms: &sys.atoms, domain: &sys.domain, regions, list: &sys.neighbor.list, dimension: sys.domain.dimension, boltz: sys.units.boltz, mvv2e: 1.0 }
 }
 
 /// The region of a temp/sphere's temp/region bias (`ComputeTempSphere::init`'s checks, in its words).

@@ -90,13 +90,15 @@ pub fn compute(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     let illegal = |k: usize| DeckError::illegal(format!("Illegal compute {} command", style)).at_word(k);
     // The styles without arguments.
     let bare = |kind: ComputeKind| if a.len() == 4 { Ok(kind) } else { Err(illegal(4)) };
+    // LAMMPS's temperature computes take the dimension when they are defined (`domain->dimension` in dof_compute).
+    let dim = it.dimension;
     let kind = match style {
         "ke" => bare(ComputeKind::Ke)?,
         "erotate/sphere" => bare(ComputeKind::ErotateSphere)?,
         "ke/atom" => bare(ComputeKind::KeAtom)?,
         "erotate/sphere/atom" => bare(ComputeKind::ErotateSphereAtom)?,
         "contact/atom" => bare(ComputeKind::ContactAtom)?,
-        "temp" => bare(ComputeKind::Temp(Temp::new(TempStyle::Plain, 3)))?,
+        "temp" => bare(ComputeKind::Temp(Temp::new(TempStyle::Plain, dim)))?,
         "pe/atom" => {
             for k in 4..a.len() {
                 if !matches!(a.word(k), "pair" | "bond" | "angle" | "dihedral" | "improper" | "kspace" | "fix") {
@@ -120,7 +122,7 @@ pub fn compute(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
                 }
                 k += 2;
             }
-            ComputeKind::Temp(Temp::new(TempStyle::Sphere { rotate, bias }, 3))
+            ComputeKind::Temp(Temp::new(TempStyle::Sphere { rotate, bias }, dim))
         }
         "temp/region" => {
             if a.len() != 5 {
@@ -129,7 +131,7 @@ pub fn compute(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
             if !it.regions.iter().any(|r| r.id == a.word(4)) {
                 return Err(DeckError::illegal("Region ID for compute temp/region does not exist").at_word(4));
             }
-            ComputeKind::Temp(Temp::new(TempStyle::Region(a.word(4).to_string()), 3))
+            ComputeKind::Temp(Temp::new(TempStyle::Region(a.word(4).to_string()), dim))
         }
         "property/atom" => {
             if a.len() < 5 {
