@@ -242,7 +242,7 @@ fn check(c: cli::CheckArgs) -> ExitCode {
     let mut it = Interpreter::new(Console::silent(), opts);
     let r = it.run_file(Path::new(&c.deck));
     if let Err(e) = r {
-        it.problems.push(e);
+        sablier::interpreter::check::record(&mut it, e);
     }
     let report = sablier::interpreter::check::Report::from_interpreter(&it, &c.deck);
     if c.json {
@@ -250,7 +250,7 @@ fn check(c: cli::CheckArgs) -> ExitCode {
     } else {
         print!("{}", report.text());
         for p in &it.problems {
-            eprint!("{}", p.located_report());
+            eprint!("{}", p.error.located_report());
         }
     }
     if it.problems.is_empty() {

@@ -9,6 +9,7 @@ pub mod commands;
 pub mod contacts;
 pub mod env;
 pub mod error;
+pub mod lammps_names;
 pub mod override_names;
 pub mod plan;
 pub mod restart;
@@ -132,7 +133,9 @@ pub struct Interpreter {
     pub rng: crate::script::random::EqualRandom,
     pub cur: Current,
     /// In check mode: every problem found, in deck order.
-    pub problems: Vec<DeckError>,
+    pub problems: Vec<check::Found>,
+    /// In check mode: what failed commands would have defined (`check::on_failure`).
+    pub standins: check::StandIns,
     pub warnings: Vec<String>,
     /// LAMMPS's limit on printed warnings (`thermo_modify warn`).
     pub warn_cap: WarningCap,
@@ -187,6 +190,7 @@ impl Interpreter {
             rng: crate::script::random::EqualRandom::default(),
             cur: Current::default(),
             problems: Vec::new(),
+            standins: Default::default(),
             warnings: Vec::new(),
             warn_cap: WarningCap::default(),
             jumps_taken: HashSet::new(),
@@ -294,10 +298,7 @@ impl Interpreter {
             let r = self.execute_line(&path, &line, &physical).and_then(|()| signals::stop_if_signalled(self, None));
             if let Err(e) = r {
                 if self.check_only() {
-                    // check walks each loop body twice (a jump is taken once): report a problem once.
-                    if !self.problems.iter().any(|p| p.kind == e.kind && p.location == e.location) {
-                        self.problems.push(e);
-                    }
+                    check::on_failure(self, e);
                     continue;
                 }
                 return Err(e);
@@ -320,7 +321,7 @@ impl Interpreter {
         }
         self.cur.words = words.clone();
         let r = commands::dispatch(self, &words);
-        r.map_err(|e| self.locate_current(e))
+        r.map_err(|e| check::explain_missing_file(self, self.locate_current(e)))
     }
 
     /// `$` substitution of a line at parse time, resolving against our variables.

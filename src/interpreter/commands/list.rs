@@ -2,7 +2,7 @@
 //! interpreter dispatches on (LAMMPS's `lmp -h` prints its style factories the same way). `docs/supported.md`
 //! is this output, and `tests/supported_list.rs` fails when the two differ.
 
-use super::{compute, fix, output, pair, setup, COMMANDS, KNOWN_UNSUPPORTED};
+use super::{compute, fix, output, pair, setup, COMMANDS};
 
 /// Every style table, as (command, what the names are, names). A new kind of style is one row here; a new style
 /// is one name in its table, next to the parser that accepts it.
@@ -66,7 +66,7 @@ pub fn markdown() -> String {
     }
     s.push_str("\n## LAMMPS commands recognised but not implemented\n\n");
     s.push_str("These stop a deck with \"not implemented by sablier yet\" rather than LAMMPS's \"Unknown command\":\n");
-    let known: Vec<&str> = KNOWN_UNSUPPORTED.iter().copied().filter(|n| !COMMANDS.iter().any(|(c, _)| c == n)).collect();
+    let known = super::known_unsupported();
     s.push_str(&wrapped(&code_list(&known)));
     s
 }

@@ -18,6 +18,7 @@ pub mod list;
 
 use super::args::Args;
 use super::error::{did_you_mean, DeckError, ErrorKind};
+use super::lammps_names;
 use super::Interpreter;
 use crate::script::line::Word;
 
@@ -78,21 +79,13 @@ pub const COMMANDS: &[(&str, Handler)] = &[
     ("write_restart", super::restart::write_restart),
 ];
 
-/// LAMMPS commands we know exist but do not implement: a clearer error than "Unknown command".
-const KNOWN_UNSUPPORTED: &[&str] = &[
-    "angle_coeff", "angle_style", "atom_style", "balance", "bond_coeff", "bond_style", "change_box", "clear",
-    "create_bonds", "delete_bonds", "dielectric", "dihedral_style", "fix_modify", "group2ndx", "improper_style",
-    "kspace_style", "mass", "min_style", "minimize", "molecule", "partition", "plugin", "python", "quit", "read_dump",
-    "rerun", "reset_timestep", "run_style", "special_bonds", "suffix", "write_coeff", "write_dump",
-];
-
 pub fn dispatch(it: &mut Interpreter, words: &[Word]) -> Result<(), DeckError> {
     let args = Args::new(words);
     let name = args.command();
     if let Some((_, h)) = COMMANDS.iter().find(|(n, _)| *n == name) {
-        return h(it, &args);
+        return h(it, &args).map_err(|e| as_lammps_would_judge(e, &args));
     }
-    if KNOWN_UNSUPPORTED.contains(&name) {
+    if lammps_names::is_command(name) {
         return Err(DeckError::unsupported(format!("Command {}", name)).at_word(0).with_help("this LAMMPS command is not implemented by sablier yet; run this deck with `lmp`"));
     }
     // LAMMPS prints the whole line after "Unknown command:".
@@ -104,6 +97,50 @@ pub fn dispatch(it: &mut Interpreter, words: &[Word]) -> Result<(), DeckError> {
         e = e.with_help("a lone short word often is the first letters of a command split over two lines (e.g. `f` + `ix ...` = `fix ...`)");
     }
     Err(e)
+}
+
+/// sablier's parsers refuse words they do not implement in two ways: LAMMPS's own "Unrecognized fix style" /
+/// "Illegal X command" at the word, or "(not supported by sablier)" for a style. Which it is depends on whether
+/// LAMMPS knows the word (its build's styles, its keywords), decided here once for every parser: a word LAMMPS
+/// knows is a feature sablier lacks, a word it does not know is the error LAMMPS would give, in its words
+/// (`utils::check_packages_for_style`: "Unrecognized pair style 'X'").
+fn as_lammps_would_judge(e: DeckError, a: &Args) -> DeckError {
+    let Some(i) = e.word else { return e };
+    let word = a.word(i);
+    let command = a.command();
+    let kind = match &e.kind {
+        ErrorKind::Illegal(msg) if msg.starts_with("Unrecognized fix style") && lammps_names::is_style("fix", word) => ErrorKind::Unsupported(format!("fix style {}", word)),
+        ErrorKind::Illegal(msg)
+            if (*msg == format!("Illegal {} command", command) || msg.starts_with("Unknown keyword")) && lammps_names::is_keyword(command, word) =>
+        {
+            ErrorKind::Unsupported(format!("{} keyword {}", command, word))
+        }
+        ErrorKind::Unsupported(msg) => {
+            // The style word of `pair_style X`, `atom_style X`, `compute ID group X`, `region ID X`, `dump ID group X N`.
+            let style = match command {
+                "pair_style" | "atom_style" if i == 1 => Some((&command[..command.len() - 6], command)),
+                "compute" | "dump" if i == 3 => Some((command, command)),
+                "region" if i == 2 && word != "delete" => Some(("region", "region")),
+                _ => None,
+            };
+            match style {
+                Some((short, table)) if msg.starts_with(&format!("{} ", command)) && !lammps_names::is_style(table, word) => {
+                    ErrorKind::Illegal(format!("Unrecognized {} style '{}'", short, word))
+                }
+                _ => return e,
+            }
+        }
+        _ => return e,
+    };
+    DeckError { kind, ..e }
+}
+
+/// LAMMPS commands sablier does not implement, in LAMMPS's order.
+pub fn known_unsupported() -> Vec<&'static str> {
+    let all = lammps_names::INPUT_COMMANDS.iter().chain(lammps_names::COMMAND_STYLES);
+    let mut v: Vec<&str> = all.copied().filter(|n| !COMMANDS.iter().any(|(c, _)| c == n)).collect();
+    v.dedup();
+    v
 }
 
 /// The names of supported commands (for `--help` style listings and the README).
