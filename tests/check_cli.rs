@@ -1,6 +1,7 @@
 //! `sablier check DECK [--json]` through the binary: the shipped repaired thesis decks pass (with their data
 //! files beside them, in a temporary folder and in `inputs/` as shipped) and fail, with located problems, when
-//! their data file is missing; a deck with several unsupported commands gets all of them listed in one pass;
+//! their data file is missing (one problem: a stand-in box judges the rest); a deck with several unsupported commands
+//! gets all of them listed in one pass;
 //! check writes no file.
 
 mod common;
@@ -91,7 +92,7 @@ fn annex_decks_from_the_inputs_folder() {
 #[test]
 fn annex_decks_without_their_data_file_report_it_first() {
     // Each deck alone in a folder: the missing data file is reported first (at the file name of read_data),
-    // then what follows from having no box, each problem once.
+    // and nothing else.
     let inputs = common::root().join("inputs");
     for (deck, data, line, col) in [("annex1.in", "configuration.box", 45, 14), ("annex2.in", "configuration.smooth", 49, 12), ("annex3.in", "configuration.cylindre", 57, 14)] {
         let dir = tempfile::tempdir().unwrap();
@@ -105,12 +106,11 @@ fn annex_decks_without_their_data_file_report_it_first() {
         assert_eq!(first["message"].as_str(), Some(format!("Cannot open file {data}: No such file or directory").as_str()), "{first:#}");
         assert_eq!((first["file"].as_str(), first["line"].as_u64(), first["column"].as_u64()), (Some(deck), Some(line), Some(col)), "{first:#}");
         assert_eq!(first["word_length"].as_u64(), Some(data.len() as u64));
-        assert!(problems.iter().any(|p| p["message"].as_str() == Some("Group command before simulation box is defined")), "{problems:#?}");
-        // Each problem once, even those inside the tap loop (check walks a loop body twice).
-        let mut seen = std::collections::HashSet::new();
-        for p in problems {
-            assert!(seen.insert((p["line"].as_u64(), p["column"].as_u64(), p["message"].to_string())), "listed twice: {p:#}");
-        }
+        assert_eq!(first["kind"].as_str(), Some("error"), "{first:#}");
+        // A stand-in box judges the rest of the deck: the groups, pairs, fixes and runs that need a box are no
+        // problem of their own; its guessed type count leaves pairs unset at each run, which follows from it.
+        assert!(problems[1..].iter().all(|p| p["kind"] == "follows" && p["follows_from"]["line"].as_u64() == Some(line)), "{problems:#?}");
+        assert!(j["notes"].as_array().unwrap().iter().any(|n| n.as_str().is_some_and(|n| n.contains("stand-in box"))), "{j:#}");
 
         let o = check(dir.path(), &[deck]);
         assert_eq!(o.status.code(), Some(1));
@@ -147,7 +147,7 @@ fn check_lists_every_unsupported_command_at_once() {
     let expected = [
         (7, 12, "lj/cut", "pair_style lj/cut (not supported by sablier)"),
         (8, 15, "temp", "compute style temp (not supported by sablier)"),
-        (10, 11, "wall/lj93", "Unrecognized fix style 'wall/lj93'"),
+        (10, 11, "wall/lj93", "fix style wall/lj93 (not supported by sablier)"),
         (11, 14, "ramp", "velocity ramp (not supported by sablier)"),
         (12, 16, "rotate", "fix move rotate (not supported by sablier)"),
     ];
@@ -156,9 +156,9 @@ fn check_lists_every_unsupported_command_at_once() {
     assert_eq!(o.status.code(), Some(1), "{}", common::text(&o));
     let stdout = String::from_utf8_lossy(&o.stdout);
     let stderr = String::from_utf8_lossy(&o.stderr);
-    assert!(stdout.contains(&format!("verdict: {} problem(s)", expected.len())), "{stdout}");
+    assert!(stdout.contains(&format!("verdict: {} features missing, 0 deck errors\n", expected.len())), "{stdout}");
     for (line, col, word, msg) in expected {
-        assert!(stdout.contains(&format!("  deck.in:{line}:{col}: {msg}\n")), "{stdout}");
+        assert!(stdout.contains(&format!("  deck.in:{line}:{col}: unsupported by sablier: {msg}\n")), "{stdout}");
         assert!(stderr.contains(&format!("error: {msg}\n  --> deck.in:{line}:{col}\n")), "{stderr}");
         let src = SEVERAL_UNSUPPORTED.lines().nth(line - 1).unwrap();
         let caret = format!("{}{}", " ".repeat(col - 1), "^".repeat(word.len()));

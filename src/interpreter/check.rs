@@ -346,7 +346,7 @@ fn uses(thing: &Thing, message: &str, raw: &str, w: &[String]) -> bool {
         Thing::Variable(name) => {
             reference("v_", name) || raw.contains(&format!("${{{name}}}")) || (name.len() == 1 && raw.contains(&format!("${name}"))) || message.contains(&format!("variable {name}"))
         }
-        Thing::Box { types } => message.contains("before simulation box is defined") || (!types && message.contains("atom type")),
+        Thing::Box { types } => message.contains("before simulation box is defined") || (!types && (message.contains("atom type") || message.contains("pair coeffs"))),
         Thing::BoxChange => message.contains("periodic") || message.contains("boundary"),
         Thing::Dimension => message.contains("dimension") || message.contains("2d"),
         Thing::Lattice => message.contains("lattice"),
