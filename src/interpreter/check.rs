@@ -320,9 +320,26 @@ fn data_header(path: &Path) -> Option<([f64; 3], [f64; 3], usize)> {
 fn follows_from(it: &Interpreter, e: &DeckError, w: &[String]) -> Option<usize> {
     let message = e.kind.to_string();
     let raw = &it.cur.raw;
-    it.standins.entries.iter().rev().find(|(t, _)| uses(t, &message, raw, w)).map(|(_, root)| *root)
+    // What the message names (the box, the dimension) is the cause before an ID the line merely uses; among
+    // equals, the latest failure.
+    let by_message = it.standins.entries.iter().rev().find(|(t, _)| names(t, &message, w));
+    by_message.or_else(|| it.standins.entries.iter().rev().find(|(t, _)| uses(t, &message, raw, w))).map(|(_, root)| *root)
 }
 
+/// Whether the message is about a thing with no ID that a failed command would have set.
+fn names(thing: &Thing, message: &str, w: &[String]) -> bool {
+    match thing {
+        Thing::Box { types } => message.contains("before simulation box is defined") || (!types && (message.contains("atom type") || message.contains("pair coeffs"))),
+        Thing::BoxChange => message.contains("periodic") || message.contains("boundary"),
+        Thing::Dimension => message.contains("dimension") || message.contains("2d"),
+        Thing::Lattice => message.contains("lattice"),
+        Thing::PairStyle => w.first().is_some_and(|c| c == "pair_coeff") || message.contains("pair style") || message.contains("Pair style"),
+        Thing::AtomStyle => message.contains("atom style") || message.contains("atom attribute"),
+        _ => false,
+    }
+}
+
+/// Whether the command uses an ID a failed command would have defined.
 fn uses(thing: &Thing, message: &str, raw: &str, w: &[String]) -> bool {
     let cmd = w.first().map(|s| s.as_str()).unwrap_or("");
     let at = |i: usize, name: &str| w.get(i).is_some_and(|s| s == name);
@@ -346,12 +363,7 @@ fn uses(thing: &Thing, message: &str, raw: &str, w: &[String]) -> bool {
         Thing::Variable(name) => {
             reference("v_", name) || raw.contains(&format!("${{{name}}}")) || (name.len() == 1 && raw.contains(&format!("${name}"))) || message.contains(&format!("variable {name}"))
         }
-        Thing::Box { types } => message.contains("before simulation box is defined") || (!types && (message.contains("atom type") || message.contains("pair coeffs"))),
-        Thing::BoxChange => message.contains("periodic") || message.contains("boundary"),
-        Thing::Dimension => message.contains("dimension") || message.contains("2d"),
-        Thing::Lattice => message.contains("lattice"),
-        Thing::PairStyle => cmd == "pair_coeff" || message.contains("pair style") || message.contains("Pair style"),
-        Thing::AtomStyle => message.contains("atom style") || message.contains("atom attribute"),
+        _ => false,
     }
 }
 

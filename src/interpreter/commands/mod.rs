@@ -85,6 +85,10 @@ pub fn dispatch(it: &mut Interpreter, words: &[Word]) -> Result<(), DeckError> {
     if let Some((_, h)) = COMMANDS.iter().find(|(n, _)| *n == name) {
         return h(it, &args).map_err(|e| as_lammps_would_judge(e, &args));
     }
+    // LAMMPS 29Sep2021 still has `box` (its tilt keyword), and refuses it once the box exists, before its words.
+    if name == "box" && it.sys.is_some() {
+        return Err(DeckError::illegal("Box command after simulation box is defined").at_word(0));
+    }
     if lammps_names::is_command(name) {
         return Err(DeckError::unsupported(format!("Command {}", name)).at_word(0).with_help("this LAMMPS command is not implemented by sablier yet; run this deck with `lmp`"));
     }
