@@ -251,6 +251,9 @@ fn check(c: cli::CheckArgs) -> ExitCode {
         print!("{}", report.text());
         for p in &it.problems {
             eprint!("{}", p.error.located_report());
+            if let Some(line) = p.origin.and_then(|k| it.problems.get(k)).and_then(|o| o.error.location.as_ref()).map(|l| l.line) {
+                eprintln!("  = note: follows from the problem at line {line}");
+            }
         }
     }
     if it.problems.is_empty() {

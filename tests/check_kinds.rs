@@ -319,8 +319,8 @@ fn a_missing_data_file_leaves_a_stand_in_box() {
 
 #[test]
 fn stand_ins_collapse_what_follows_from_a_failed_command() {
-    // A compute, a group and a variable that failed: their later uses follow from them; a deleted region that
-    // could not be deleted is gone all the same, so the next definition of its ID is judged on its own.
+    // A compute and a group that failed: their later uses follow from them (the group stands in, empty, so the
+    // velocity command on it is no problem at all).
     let deck = "units lj\natom_style sphere\nregion box block 0 10 0 10 0 10\ncreate_box 1 box\n\
 compute 1 all temp/body\ncompute_modify 1 dynamic/dof yes\nthermo_style custom step c_1\n\
 group dyn dynamic all region box every 10\nvelocity dyn create 1.0 4928459\n\

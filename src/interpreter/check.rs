@@ -75,17 +75,21 @@ const RESCANNED: &[&str] = &[
 /// Records the failure of the current command in check mode: its kind, every other unsupported word of the line,
 /// and what it would have defined (`recover`).
 pub fn on_failure(it: &mut Interpreter, e: DeckError) {
-    // check walks each loop body twice (a jump is taken once): report a problem once.
-    if it.problems.iter().any(|p| p.error.kind == e.kind && p.error.location == e.location) {
-        return;
-    }
     let words = it.cur.words.clone();
     let texts = command_texts(it, &words);
-    let origin = follows_from(it, &e, &texts);
-    let idx = push(it, e.clone(), origin);
-    let root = origin.unwrap_or(idx);
-    let done = matches!(e.kind, ErrorKind::Unsupported(_)) && rescan(it, &words, &e);
-    it.cur.words = words;
+    // check walks each loop body twice (a jump is taken once): report a problem once, but stand in for the
+    // command each time (a region that could not be deleted must be gone on every pass).
+    let seen = it.problems.iter().position(|p| p.error.kind == e.kind && p.error.location == e.location);
+    let (root, done) = match seen {
+        Some(k) => (it.problems[k].origin.unwrap_or(k), false),
+        None => {
+            let origin = follows_from(it, &e, &texts);
+            let idx = push(it, e.clone(), origin);
+            let done = matches!(e.kind, ErrorKind::Unsupported(_)) && rescan(it, &words, &e);
+            it.cur.words = words;
+            (origin.unwrap_or(idx), done)
+        }
+    };
     register(it, &texts, root);
     if !done {
         recover(it, &texts);
@@ -135,14 +139,18 @@ fn rescan(it: &mut Interpreter, words: &[Word], first: &DeckError) -> bool {
         for k in at + 1..=words.len() {
             let trial: Vec<Word> = words[..at].iter().chain(&words[k..]).cloned().collect();
             it.cur.words = trial.clone();
+            let said = (it.warnings.len(), it.plan.notes.len());
             match super::commands::dispatch(it, &trial) {
                 Ok(()) => return true,
                 Err(e) => {
+                    // A failed attempt is check's, not the deck's: what it said goes with it.
+                    it.warnings.truncate(said.0);
+                    it.plan.notes.truncate(said.1);
                     let e = it.locate_current(e);
                     match (&e.kind, e.word) {
                         // At the place of the dropped word, a word is another unsupported keyword if LAMMPS has
                         // it as one, or once the dropped one's arguments are gone too and it is not a number.
-                        (ErrorKind::Unsupported(_), Some(j)) if j > at || (j == at && (lammps_names::is_keyword(&trial[0].text, &trial[j].text) || k > at + 1 && trial[j].text.parse::<f64>().is_err())) => {
+                        (ErrorKind::Unsupported(_), Some(j)) if j > at || (j == at && j < trial.len() && (lammps_names::is_keyword(&trial[0].text, &trial[j].text) || k > at + 1 && trial[j].text.parse::<f64>().is_err())) => {
                             next = Some((e, j + (k - at)));
                             break;
                         }
@@ -361,7 +369,7 @@ fn uses(thing: &Thing, message: &str, raw: &str, w: &[String]) -> bool {
                 || (cmd == "group" && (at(1, id) || w.iter().skip(3).any(|s| s == id)))
         }
         Thing::Variable(name) => {
-            reference("v_", name) || raw.contains(&format!("${{{name}}}")) || (name.len() == 1 && raw.contains(&format!("${name}"))) || message.contains(&format!("variable {name}"))
+            reference("v_", name) || (matches!(cmd, "next" | "variable") && w.iter().skip(1).any(|s| s == name)) || raw.contains(&format!("${{{name}}}")) || (name.len() == 1 && raw.contains(&format!("${name}"))) || message.contains(&format!("variable {name}"))
         }
         _ => false,
     }
