@@ -97,14 +97,40 @@ pub const COMMAND_STYLES: &[&str] = &[
     "write_coeff", "write_data", "write_dump", "write_restart",
 ];
 
-/// Keywords of commands whose parsers sablier keeps partial (`Neighbor::modify_params`, `Comm::modify_params`,
-/// `Atom::modify_params`, `Thermo::modify_params`, and the thermo keywords of `Thermo::parse_fields`).
+/// The keywords (and keyword-like values) each command's parser compares its words with, by command or by
+/// `fix STYLE` (`Neighbor::modify_params`, `Comm::modify_params`, `Atom::modify_params`, `Thermo::modify_params`,
+/// `Thermo::parse_fields`, `Region::options`, `Velocity::options`, `CreateAtoms::command`, `FixPour::options`,
+/// `FixWallGran::FixWallGran`, `Dump::modify_params`, `DumpCustom::parse_fields`, `Set::command`, ...).
 const KEYWORDS: &[(&str, &[&str])] = &[
     ("neigh_modify", &["binsize", "check", "cluster", "collection/interval", "collection/type", "delay", "every", "exclude", "include", "once", "one", "page"]),
     ("comm_modify", &["cutoff", "cutoff/multi", "cutoff/multi/old", "group", "mode", "reduce/multi", "vel"]),
     ("atom_modify", &["first", "id", "map", "sort"]),
     ("thermo_modify", &["flush", "format", "line", "lost", "lost/bond", "norm", "press", "temp", "warn"]),
     ("thermo_style", THERMO_KEYWORDS),
+    ("region", &["move", "open", "rotate", "side", "units"]),
+    ("velocity", &["bias", "dist", "loop", "mom", "rigid", "rot", "sum", "temp", "units"]),
+    ("create_atoms", &["basis", "mol", "ratio", "remap", "rotate", "subset", "units", "var", "set"]),
+    ("delete_atoms", &["bond", "compress", "mol"]),
+    ("displace_atoms", &["units"]),
+    ("lattice", &["a1", "a2", "a3", "basis", "orient", "origin", "spacing"]),
+    ("read_data", &["add", "extra/angle/per/atom", "extra/angle/types", "extra/atom/types", "extra/bond/per/atom", "extra/bond/types", "extra/dihedral/per/atom", "extra/dihedral/types", "extra/improper/per/atom", "extra/improper/types", "extra/special/per/atom", "fix", "group", "nocoeff", "offset", "shift"]),
+    ("create_box", &["angle/types", "bond/types", "dihedral/types", "extra/angle/per/atom", "extra/bond/per/atom", "extra/dihedral/per/atom", "extra/improper/per/atom", "extra/special/per/atom", "improper/types"]),
+    ("dump_modify", &["append", "buffer", "delay", "every", "fileper", "first", "flush", "format", "header", "image", "label", "line", "maxfiles", "nfile", "pad", "pbc", "precision", "region", "refresh", "scale", "sfactor", "sort", "tfactor", "thermo", "thresh", "time", "units", "unwrap", "element", "colormap"]),
+    ("dump", &["angmomx", "angmomy", "angmomz", "diameter", "element", "fx", "fy", "fz", "id", "ix", "iy", "iz", "mass", "mol", "mu", "mux", "muy", "muz", "omegax", "omegay", "omegaz", "proc", "procp1", "q", "radius", "tqx", "tqy", "tqz", "type", "vx", "vy", "vz", "x", "xs", "xsu", "xu", "y", "ys", "ysu", "yu", "z", "zs", "zsu", "zu"]),
+    ("set", &["angle", "angmom", "bond", "charge", "density", "density/disc", "diameter", "dihedral", "dipole", "dipole/random", "image", "improper", "length", "mass", "mol", "omega", "quat", "quat/random", "shape", "spin", "spin/random", "theta", "theta/random", "tri", "type", "type/fraction", "type/ratio", "type/subset", "volume", "vx", "vy", "vz", "x", "y", "z"]),
+    ("write_data", &["nocoeff", "nofix", "noinit", "pair"]),
+    ("write_restart", &["fileper", "nfile", "noinit"]),
+    ("fix pour", &["dens", "diam", "id", "ignore", "mol", "molfrac", "rate", "region", "rigid", "shake", "vel", "vol"]),
+    ("fix wall/gran", &["contacts", "limit_damping", "shear", "wiggle", "xplane", "yplane", "zcylinder", "zplane"]),
+    ("fix wall/gran/region", &["contacts", "limit_damping", "region"]),
+    ("fix deform", &["flip", "remap", "units", "x", "y", "z", "xy", "xz", "yz"]),
+    ("fix move", &["linear", "rotate", "units", "variable", "wiggle"]),
+    ("fix gravity", &["chute", "disable", "spherical", "vector"]),
+    ("fix print", &["append", "file", "screen", "title"]),
+    ("fix nve/sphere", &["disc", "update"]),
+    ("fix viscous", &["scale"]),
+    ("fix setforce", &["region"]),
+    ("fix aveforce", &["region"]),
 ];
 
 const THERMO_KEYWORDS: &[&str] = &[
@@ -136,7 +162,8 @@ pub fn is_style(kind: &str, name: &str) -> bool {
     table.contains(&name)
 }
 
-/// Whether `word` is one of the keywords LAMMPS's `command` accepts (for the commands listed in `KEYWORDS`).
+/// Whether `word` is one of the keywords LAMMPS's `command` (a command, or `fix STYLE`) accepts, for those listed
+/// in `KEYWORDS`.
 pub fn is_keyword(command: &str, word: &str) -> bool {
     KEYWORDS.iter().any(|(c, ws)| *c == command && ws.contains(&word))
 }

@@ -112,12 +112,19 @@ fn as_lammps_would_judge(e: DeckError, a: &Args) -> DeckError {
     let Some(i) = e.word else { return e };
     let word = a.word(i);
     let command = a.command();
+    // Keywords of a fix belong to its style.
+    let owner = if command == "fix" { format!("fix {}", a.word(3)) } else { command.to_string() };
+    // A keyword that ends the line is more likely one missing its value, which LAMMPS refuses too (thermo's
+    // keywords take none).
+    let keyword_slot = i > if command == "fix" { 3 } else { 0 } && (i + 1 < a.len() || command == "thermo_style");
     let kind = match &e.kind {
         ErrorKind::Illegal(msg) if msg.starts_with("Unrecognized fix style") && lammps_names::is_style("fix", word) => ErrorKind::Unsupported(format!("fix style {}", word)),
         ErrorKind::Illegal(msg)
-            if (*msg == format!("Illegal {} command", command) || msg.starts_with("Unknown keyword")) && lammps_names::is_keyword(command, word) =>
+            if keyword_slot
+                && (msg.starts_with("Illegal ") || msg.starts_with("Unknown keyword") || msg.starts_with("Invalid attribute") || msg.starts_with("Invalid keyword"))
+                && lammps_names::is_keyword(&owner, word) =>
         {
-            ErrorKind::Unsupported(format!("{} keyword {}", command, word))
+            ErrorKind::Unsupported(format!("{} keyword {}", owner, word))
         }
         ErrorKind::Unsupported(msg) => {
             // The style word of `pair_style X`, `atom_style X`, `compute ID group X`, `region ID X`, `dump ID group X N`.
