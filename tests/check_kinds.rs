@@ -206,6 +206,7 @@ nonsense_command 1 2
 fix f all frobnicate/sphere
 variable v equal c_nothere
 atom_style body nparticle 2 6
+comm_modify vel yes reduce/multi
 run 0
 ";
 
@@ -232,6 +233,9 @@ fn each_problem_has_its_kind() {
         ("error", 12, 1, "Unknown command: nonsense_command 1 2"),
         ("error", 13, 11, "Unrecognized fix style 'frobnicate/sphere'"),
         ("error", 15, 1, "Atom_style command after simulation box is defined"),
+        // A keyword without a value may end the line (a keyword missing its value is LAMMPS's error:
+        // tests/deck_errors.rs, fix_move_variable_with_units_wrapped_away).
+        ("unsupported", 16, 21, "comm_modify keyword reduce/multi (not supported by sablier)"),
     ];
     let want: Vec<(String, u64, u64, String)> = want.into_iter().map(|(k, l, c, m)| (k.to_string(), l, c, m.to_string())).collect();
     assert_eq!(got, want, "{text}");
@@ -249,7 +253,7 @@ fn each_problem_has_its_kind() {
     let ps = j["problems"].as_array().unwrap();
     assert_eq!(ps[1]["follows_from"], serde_json::json!({"file": "deck.in", "line": 5}));
     assert_eq!(ps[3]["follows_from"], serde_json::json!({"file": "deck.in", "line": 7}));
-    assert!(text.contains("verdict: 4 features missing, 5 deck errors (2 more problems follow from them)\n"), "{text}");
+    assert!(text.contains("verdict: 5 features missing, 5 deck errors (2 more problems follow from them)\n"), "{text}");
     assert!(text.contains("  deck.in:7:11: unsupported by sablier: fix style rigid (not supported by sablier)\n      deck.in:8:7: follows from line 7: Could not find fix ID to delete\n"), "{text}");
 }
 

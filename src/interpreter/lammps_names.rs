@@ -167,3 +167,11 @@ pub fn is_style(kind: &str, name: &str) -> bool {
 pub fn is_keyword(command: &str, word: &str) -> bool {
     KEYWORDS.iter().any(|(c, ws)| *c == command && ws.contains(&word))
 }
+
+/// The keywords above that take no value, so one may end a line.
+const NO_VALUE: &[&str] = &["reduce/multi", "nocoeff", "nofix", "noinit", "disc", "ignore", "compress"];
+
+/// Whether a keyword of `command` (as in `is_keyword`) takes no value.
+pub fn takes_no_value(command: &str, word: &str) -> bool {
+    command == "thermo_style" || NO_VALUE.contains(&word)
+}

@@ -114,9 +114,9 @@ fn as_lammps_would_judge(e: DeckError, a: &Args) -> DeckError {
     let command = a.command();
     // Keywords of a fix belong to its style.
     let owner = if command == "fix" { format!("fix {}", a.word(3)) } else { command.to_string() };
-    // A keyword that ends the line is more likely one missing its value, which LAMMPS refuses too (thermo's
-    // keywords take none).
-    let keyword_slot = i > if command == "fix" { 3 } else { 0 } && (i + 1 < a.len() || command == "thermo_style");
+    // A keyword that ends the line is more likely one missing its value, which LAMMPS refuses too, unless it
+    // takes none.
+    let keyword_slot = i > if command == "fix" { 3 } else { 0 } && (i + 1 < a.len() || lammps_names::takes_no_value(command, word));
     let kind = match &e.kind {
         ErrorKind::Illegal(msg) if msg.starts_with("Unrecognized fix style") && lammps_names::is_style("fix", word) => ErrorKind::Unsupported(format!("fix style {}", word)),
         ErrorKind::Illegal(msg)
