@@ -21,18 +21,50 @@ pub fn comm_cutoff(sys: &System) -> f64 {
 /// A ghost made along one axis keeps its atom's coordinates along the others, so each copy of an atom makes the
 /// same images along a later axis: an atom ends with the product over axes of its images along each, counted
 /// per atom along one axis at a time, without making the ghosts.
+///
+/// With `comm_modify mode multi` the number of swaps is the same, but each atom's slabs are its collection's
+/// (`CommBrick::setup`: `cutghostmulti`, the largest cutoff between its collection and any other, or with
+/// `reduce/multi` any of a cutoff no larger; at least its `cutoff/multi`), and a ghost keeps its atom's collection.
 pub fn ghost_count(sys: &System) -> usize {
     let cutghost = comm_cutoff(sys);
     let (xhold, lo, hi) = sys.neighbor.hold_state();
     let axes: Vec<usize> = (0..3).filter(|&d| sys.domain.periodic(d)).collect();
+    let slabs = multi_slabs(sys);
+    let a = &sys.atoms;
     let mut line = Vec::new();
-    let copies: usize = xhold.iter().map(|x| axes.iter().map(|&d| copies_along(x[d], lo[d], hi[d], cutghost, &mut line)).product::<usize>()).sum();
+    let copies: usize = xhold
+        .iter()
+        .enumerate()
+        .map(|(i, x)| {
+            let slab = match (&slabs, &sys.neighbor.multi) {
+                (Some(s), Some(p)) if i < a.len() => s[p.collection(a.kind[i], a.radius[i])],
+                _ => cutghost,
+            };
+            axes.iter().map(|&d| copies_along(x[d], lo[d], hi[d], cutghost, slab, &mut line)).product::<usize>()
+        })
+        .sum();
     copies - xhold.len()
 }
 
-/// The copies (the atom itself and its ghosts) that the swaps along one periodic axis make of a coordinate `c`;
+/// `cutghostmulti` of each collection under `comm_modify mode multi` (`None` in mode single).
+fn multi_slabs(sys: &System) -> Option<Vec<f64>> {
+    let m = sys.neighbor.settings.comm_multi.as_ref()?;
+    let plan = sys.neighbor.multi.as_ref()?;
+    let n = plan.cutsq.len();
+    Some(
+        (0..n)
+            .map(|i| {
+                let user = if m.user.len() == n { m.user[i] } else { 0.0 };
+                (0..n).filter(|&j| !(m.reduce && plan.cutsq[j][j] > plan.cutsq[i][i])).fold(user, |c, j| c.max(plan.cutsq[i][j].sqrt()))
+            })
+            .collect(),
+    )
+}
+
+/// The copies (the atom itself and its ghosts) that the swaps along one periodic axis make of a coordinate `c`:
+/// `cutghost` sets the number of swaps, `slab` (the same in mode single) how far from each face atoms are sent;
 /// `line` is scratch space.
-fn copies_along(c: f64, lo: f64, hi: f64, cutghost: f64, line: &mut Vec<f64>) -> usize {
+fn copies_along(c: f64, lo: f64, hi: f64, cutghost: f64, slab: f64, line: &mut Vec<f64>) -> usize {
     const BIG: f64 = 1.0e20;
     let prd = hi - lo;
     let maxneed = (cutghost / prd) as usize + 1;
@@ -46,9 +78,9 @@ fn copies_along(c: f64, lo: f64, hi: f64, cutghost: f64, line: &mut Vec<f64>) ->
             nlast = line.len();
         }
         let (slo, shi, shift) = if ineed % 2 == 0 {
-            (if ineed < 2 { -BIG } else { mid }, lo + cutghost, prd)
+            (if ineed < 2 { -BIG } else { mid }, lo + slab, prd)
         } else {
-            (hi - cutghost, if ineed < 2 { BIG } else { mid }, -prd)
+            (hi - slab, if ineed < 2 { BIG } else { mid }, -prd)
         };
         for i in nfirst..nlast {
             let x = line[i];
@@ -69,12 +101,12 @@ mod tests {
     #[test]
     fn copies_follow_the_slabs() {
         let mut line = Vec::new();
-        assert_eq!(copies_along(0.0, 0.0, 3.0, 1.2, &mut line), 2);
-        assert_eq!(copies_along(1.2, 0.0, 3.0, 1.2, &mut line), 2, "the slab's bound is included");
-        assert_eq!(copies_along(1.5, 0.0, 3.0, 1.2, &mut line), 1);
-        assert_eq!(copies_along(2.0, 0.0, 3.0, 1.2, &mut line), 2);
+        assert_eq!(copies_along(0.0, 0.0, 3.0, 1.2, 1.2, &mut line), 2);
+        assert_eq!(copies_along(1.2, 0.0, 3.0, 1.2, 1.2, &mut line), 2, "the slab's bound is included");
+        assert_eq!(copies_along(1.5, 0.0, 3.0, 1.2, 1.2, &mut line), 1);
+        assert_eq!(copies_along(2.0, 0.0, 3.0, 1.2, 1.2, &mut line), 2);
         // Cutoff 3.5 > L: x = 0 goes to 3 (first even swap: x <= 3.5) and to -3 (first odd swap: x >= -0.5);
         // the second pair looks at 3 and -3 only: 3 is in [1.5, 3.5] -> 6; -3 in neither [-0.5, 1.5] nor above.
-        assert_eq!(copies_along(0.0, 0.0, 3.0, 3.5, &mut line), 4);
+        assert_eq!(copies_along(0.0, 0.0, 3.0, 3.5, 3.5, &mut line), 4);
     }
 }

@@ -42,12 +42,59 @@ pub struct NeighborSettings {
     /// `comm_modify cutoff` (0: none): the ghost cutoff is the larger of it and the neighbor cutoff; on one
     /// process it changes only how many bins LAMMPS lays out beyond the box (`Neighbor::check_bins`).
     pub ghost_cutoff: f64,
+    /// `neighbor ... multi`: LAMMPS's binning by collections (`None`: `bin`, the thesis scenes' path).
+    pub multi: Option<Collections>,
+    /// `comm_modify mode multi` (with `neighbor ... multi` only): on one process it changes only which ghost atoms
+    /// LAMMPS makes, so the run summary's Nghost (`engine::comm::ghost_count`).
+    pub comm_multi: Option<CommMulti>,
+}
+
+/// `comm_modify mode multi`'s settings (`Comm::modify_params`).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct CommMulti {
+    /// `reduce/multi`: each collection's ghost cutoff counts only collections of its cutoff or smaller.
+    pub reduce: bool,
+    /// `cutoff/multi`: a ghost cutoff per collection (-1: none given), or empty.
+    pub user: Vec<f64>,
+}
+
+/// How `neighbor ... multi` groups atoms (`Neighbor::init`, `Neighbor::build_collection`): each collection has its
+/// own bins, sized by its own cutoff, and a row lists its partners collection by collection.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Collections {
+    /// One collection per type (LAMMPS's default), or `neigh_modify collection/type`'s: the collection of each
+    /// type, indexed by type (entry 0 unused).
+    ByType(Option<Vec<usize>>),
+    /// `neigh_modify collection/interval`: each collection's largest atom cutoff, increasing; an atom goes to the
+    /// first that holds its cutoff, which the granular styles take as its diameter (`PairGranular::atom2cut`).
+    Interval(Vec<f64>),
+}
+
+/// What one run's setup derives from `Collections` (`Neighbor::init`): the cutoff between collections and, with
+/// `collection/type`, the collection of each type.
+#[derive(Clone, Debug)]
+pub struct MultiPlan {
+    pub collections: Collections,
+    /// `cutcollectionsq`: the squared neighbor cutoff between two collections.
+    pub cutsq: Vec<Vec<f64>>,
+    /// By type (entry 0 unused), for collections by type.
+    pub of_type: Vec<usize>,
+}
+
+impl MultiPlan {
+    pub fn collection(&self, kind: usize, radius: f64) -> usize {
+        match &self.collections {
+            Collections::ByType(_) => self.of_type.get(kind).copied().unwrap_or(0),
+            // Checked at the run's setup (`System::setup`), so every atom has a collection; the last one otherwise.
+            Collections::Interval(bounds) => bounds.iter().position(|&b| b >= 2.0 * radius).unwrap_or(bounds.len() - 1),
+        }
+    }
 }
 
 impl Default for NeighborSettings {
     fn default() -> Self {
         // LAMMPS 29Sep2021 defaults: every 1 delay 10 check yes; the si skin is 0.001.
-        NeighborSettings { skin: 0.001, every: 1, delay: 10, check: true, exclude: Vec::new(), binsize: 0.0, ghost_cutoff: 0.0 }
+        NeighborSettings { skin: 0.001, every: 1, delay: 10, check: true, exclude: Vec::new(), binsize: 0.0, ghost_cutoff: 0.0, multi: None, comm_multi: None }
     }
 }
 
@@ -270,6 +317,8 @@ pub struct Neighbor {
     pub pair_active: bool,
     /// `newton` (pair) for the next build: LAMMPS's half/size/bin/newton list instead of newtoff.
     pub newton: bool,
+    /// With `neighbor ... multi`: the collections of the current run (set at its setup).
+    pub multi: Option<MultiPlan>,
     /// History taken by tags before the atoms were reordered (sort, lost atoms), for the next build.
     stash: Option<HashMap<(i64, i64), Kept>>,
     /// The stash holds each pair from both sides, keyed by (owner's tag now, partner's tag when stashed), and
@@ -406,16 +455,20 @@ impl Neighbor {
         // and each bin's atoms in increasing index, so partners come by bin, then by index. That is index order
         // right after a spatial sort (same bins), not after atoms have crossed bins or a shrink-wrapped box has
         // moved the bin edges; the order decides how each force sum rounds.
-        let bins = LammpsBins::new(domain, self.cutneighmax, self.settings.binsize);
-        let home: Vec<[i64; 3]> = atoms.x.iter().map(|x| bins.coord(x)).collect();
-        if self.newton {
-            self.newton_rows(atoms, &bins, &home, &mut rows);
-        }
-        for row in rows.iter_mut() {
-            row.sort_by_cached_key(|&(j, s)| {
-                let b = if s == NO_SHIFT { home[j as usize] } else { bins.coord(&(atoms.x[j as usize] + self.list.shifts[s as usize])) };
-                (b[2], b[1], b[0], j, s)
-            });
+        if let Some(plan) = &self.multi {
+            self.multi_rows(atoms, domain, plan, &mut rows);
+        } else {
+            let bins = LammpsBins::new(domain, self.cutneighmax, self.settings.binsize);
+            let home: Vec<[i64; 3]> = atoms.x.iter().map(|x| bins.coord(x)).collect();
+            if self.newton {
+                self.newton_rows(atoms, &bins, &home, &mut rows);
+            }
+            for row in rows.iter_mut() {
+                row.sort_by_cached_key(|&(j, s)| {
+                    let b = if s == NO_SHIFT { home[j as usize] } else { bins.coord(&(atoms.x[j as usize] + self.list.shifts[s as usize])) };
+                    (b[2], b[1], b[0], j, s)
+                });
+            }
         }
         let list = &mut self.list;
         list.newton = self.newton;
@@ -485,6 +538,69 @@ impl Neighbor {
         }
         for (r, e) in moved {
             rows[r].push(e);
+        }
+    }
+
+    /// LAMMPS's multi lists (`npair_half_size_multi_newton.cpp`, `..._newtoff.cpp`) from `find_pairs`'s candidates.
+    /// Each collection has its own bins (`NBinMulti::setup_bins`: half its own cutoff). A row visits the collections
+    /// in order and, in each, the stencil's bins of that collection by (z, y, x), each bin's atoms by index; so
+    /// partners come by collection, then by bin in their collection's bins, then by index. With one collection this
+    /// is `bin`'s order. With `newton on` a pair between collections of different cutoffs is the smaller one's (it
+    /// looks through a full stencil of the larger one's bins; the larger one looks at none of the smaller's), and a
+    /// pair between collections of one cutoff (the same bins) is chosen as `bin` chooses.
+    fn multi_rows(&self, atoms: &Atoms, domain: &Domain, plan: &MultiPlan, rows: &mut [Vec<(u32, u8)>]) {
+        let n = plan.cutsq.len();
+        let coll: Vec<usize> = (0..atoms.len()).map(|i| plan.collection(atoms.kind[i], atoms.radius[i])).collect();
+        // The user's bin size goes to the collection of the smallest cutoff only (the first of equals).
+        let cmin = (0..n).fold(0, |m, c| if plan.cutsq[c][c] < plan.cutsq[m][m] { c } else { m });
+        let bins: Vec<LammpsBins> = (0..n).map(|c| LammpsBins::new(domain, plan.cutsq[c][c].sqrt(), if c == cmin { self.settings.binsize } else { 0.0 })).collect();
+        let at = |j: u32, s: u8, c: usize| {
+            let x = atoms.x[j as usize];
+            if s == NO_SHIFT {
+                bins[c].coord(&x)
+            } else {
+                bins[c].coord(&(x + self.list.shifts[s as usize]))
+            }
+        };
+        if self.newton {
+            let later = |b: &[i64; 3], a: &[i64; 3]| (b[2], b[1], b[0]) > (a[2], a[1], a[0]);
+            let mut moved: Vec<(usize, (u32, u8))> = Vec::new();
+            for (i, row) in rows.iter_mut().enumerate() {
+                let (ci, xi) = (coll[i], atoms.x[i]);
+                row.retain(|&(j, s)| {
+                    let cj = coll[j as usize];
+                    let (cii, cjj) = (plan.cutsq[ci][ci], plan.cutsq[cj][cj]);
+                    // Listed by i (smaller cutoff: full stencil), or by j, or (equal cutoffs) as `bin` decides.
+                    let mine = if cii != cjj {
+                        cii < cjj
+                    } else if s == NO_SHIFT {
+                        !later(&bins[cj].coord(&xi), &at(j, s, cj))
+                    } else {
+                        let (bi, bj) = (bins[cj].coord(&xi), at(j, s, cj));
+                        let xj = atoms.x[j as usize] + self.list.shifts[s as usize];
+                        if bj != bi {
+                            later(&bj, &bi)
+                        } else {
+                            !(xj[2] < xi[2] || (xj[2] == xi[2] && (xj[1] < xi[1] || (xj[1] == xi[1] && xj[0] < xi[0]))))
+                        }
+                    };
+                    // An in-box pair not i's is j's; an image pair not i's is listed from j's side already.
+                    if !mine && s == NO_SHIFT {
+                        moved.push((j as usize, (i as u32, NO_SHIFT)));
+                    }
+                    mine
+                });
+            }
+            for (r, e) in moved {
+                rows[r].push(e);
+            }
+        }
+        for row in rows.iter_mut() {
+            row.sort_by_cached_key(|&(j, s)| {
+                let c = coll[j as usize];
+                let b = at(j, s, c);
+                (c, b[2], b[1], b[0], j, s)
+            });
         }
     }
 

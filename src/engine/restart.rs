@@ -96,7 +96,8 @@ fn decode_settings(d: &mut Decoder) -> Result<NeighborSettings, RestartError> {
     }
     // Version 1 had neither `neigh_modify binsize` nor `comm_modify cutoff` (both ignored then: the defaults).
     let (binsize, ghost_cutoff) = if d.version >= 2 { (d.f64()?, d.f64()?) } else { (0.0, 0.0) };
-    Ok(NeighborSettings { skin, every, delay, check, exclude, binsize, ghost_cutoff })
+    // `neighbor ... multi` is not stored (LAMMPS's restart files keep no neighbor style): a resumed deck gives it again.
+    Ok(NeighborSettings { skin, every, delay, check, exclude, binsize, ghost_cutoff, multi: None, comm_multi: None })
 }
 
 /// Version 1-2 codes of the damping and tangential models (the Hooke models of those versions).
@@ -633,6 +634,7 @@ impl System {
             return Err(EngineError::NotExtended);
         }
         self.check_pour()?;
+        self.setup_multi()?;
         // Modify::setup_pre_exchange is part of every run's setup, a resumed one too: a fix pour defined again
         // after read_restart inserts at the run's first step, as in LAMMPS.
         let step = self.step;

@@ -7,7 +7,7 @@ use super::contact::granular::{MixedPair, PairInitError, PairScratch};
 use super::contact::PairGranular;
 use super::domain::Domain;
 use super::fixes::{Fix, FixKind, Hooks};
-use super::neighbor::Neighbor;
+use super::neighbor::{Collections, MultiPlan, Neighbor};
 use super::sort::{self, SpatialSort};
 use super::timer::{Section, Timer};
 use super::Vec3;
@@ -29,6 +29,9 @@ pub enum EngineError {
     /// `FixPour::init`'s refusals, in LAMMPS's words.
     #[error("{0}")]
     PourInit(&'static str),
+    /// `neighbor ... multi` collections that cannot be set up, in LAMMPS's words where it has them.
+    #[error("{0}")]
+    Multi(&'static str),
 }
 
 /// Unit-system constants that enter thermo output (`src/update.cpp`).
@@ -174,17 +177,103 @@ impl System {
         let mut cutmax: f64 = 0.0;
         for i in 1..=self.ntypes {
             for j in i..=self.ntypes {
-                let ri = if maxrad[i] > 0.0 { maxrad[i] } else { global_max };
-                let rj = if maxrad[j] > 0.0 { maxrad[j] } else { global_max };
-                // JKR pairs stay in contact beyond radsum: PairGranular::init_one adds the pull-off distance.
-                let pulloff = match &self.pair {
-                    Some(p) if maxrad[i] > 0.0 && maxrad[j] > 0.0 => p.pulloff_distance(i, j, ri, rj),
-                    _ => 0.0,
-                };
-                cutmax = cutmax.max(ri + rj + pulloff);
+                cutmax = cutmax.max(self.type_pair_cutoff(&maxrad, global_max, i, j));
             }
         }
         cutmax
+    }
+
+    /// The pair cutoff of types `i` and `j` (`PairGranular::init_one`), from `maxrad_per_type` and its largest value.
+    fn type_pair_cutoff(&self, maxrad: &[f64], global_max: f64, i: usize, j: usize) -> f64 {
+        let ri = if maxrad[i] > 0.0 { maxrad[i] } else { global_max };
+        let rj = if maxrad[j] > 0.0 { maxrad[j] } else { global_max };
+        // JKR pairs stay in contact beyond radsum: PairGranular::init_one adds the pull-off distance.
+        let pulloff = match &self.pair {
+            Some(p) if maxrad[i] > 0.0 && maxrad[j] > 0.0 => p.pulloff_distance(i, j, ri, rj),
+            _ => 0.0,
+        };
+        ri + rj + pulloff
+    }
+
+    /// `neighbor ... multi` and `comm_modify mode multi` at a run's setup (`Neighbor::init`, `Comm::init`): the
+    /// collections' cutoffs for the builds of this run.
+    pub(crate) fn setup_multi(&mut self) -> Result<(), EngineError> {
+        // `Comm::init`'s checks of the communication's multi mode.
+        if let Some(m) = &self.neighbor.settings.comm_multi {
+            if self.neighbor.settings.multi.is_none() {
+                return Err(EngineError::Multi("Cannot use comm mode multi without multi-style neighbor lists"));
+            }
+            if m.reduce && !self.neighbor.newton {
+                return Err(EngineError::Multi("Cannot use multi/reduce communication with Newton off"));
+            }
+        }
+        self.neighbor.multi = match &self.neighbor.settings.multi {
+            Some(c) => {
+                let plan = self.multi_plan(c)?;
+                // LAMMPS gives the user's bin size to the first collection of the smallest cutoff only, so two such
+                // collections would have different bins, which `multi_rows` does not model.
+                let d: Vec<f64> = (0..plan.cutsq.len()).map(|k| plan.cutsq[k][k]).collect();
+                let least = d.iter().cloned().fold(f64::INFINITY, f64::min);
+                if self.neighbor.settings.binsize > 0.0 && d.iter().filter(|&&v| v == least).count() > 1 {
+                    return Err(EngineError::Multi("neigh_modify binsize with two multi collections of the smallest cutoff is not supported"));
+                }
+                Some(plan)
+            }
+            None => None,
+        };
+        Ok(())
+    }
+
+    /// `Neighbor::init` for `neighbor ... multi`: the cutoff between collections (LAMMPS's `cutcollectionsq`). By
+    /// type: the largest `cutneighsq` of their types. By interval (the granular styles' cutoff depends on the
+    /// atoms' sizes, `finitecutflag`): the two bounds' half sum plus the skin, squared.
+    fn multi_plan(&self, c: &Collections) -> Result<MultiPlan, EngineError> {
+        let skin = self.neighbor.settings.skin;
+        let squared = |cut: f64| {
+            let cut = if cut > 0.0 { cut + skin } else { 0.0 };
+            cut * cut
+        };
+        match c {
+            Collections::ByType(map) => {
+                let of_type: Vec<usize> = match map {
+                    Some(m) => m.clone(),
+                    None => (0..=self.ntypes).map(|t| t.saturating_sub(1)).collect(),
+                };
+                let n = of_type.iter().skip(1).max().map_or(1, |&m| m + 1);
+                let maxrad = self.maxrad_per_type();
+                let global_max = maxrad.iter().cloned().fold(0.0, f64::max);
+                let mut cutsq = vec![vec![0.0; n]; n];
+                for i in 1..=self.ntypes {
+                    for j in 1..=self.ntypes {
+                        let cut = if self.pair.is_some() { self.type_pair_cutoff(&maxrad, global_max, i, j) } else { 0.0 };
+                        let (a, b) = (of_type[i], of_type[j]);
+                        let v = squared(cut);
+                        if v > cutsq[a][b] {
+                            cutsq[a][b] = v;
+                            cutsq[b][a] = v;
+                        }
+                    }
+                }
+                Ok(MultiPlan { collections: c.clone(), cutsq, of_type })
+            }
+            Collections::Interval(bounds) => {
+                // `PairGranular::radii2cut` adds the largest JKR pull-off distance, which sablier does not derive here.
+                if let Some(p) = &self.pair {
+                    if (1..=self.ntypes).any(|i| (1..=self.ntypes).any(|j| p.pulloff_distance(i, j, 1.0, 1.0) != 0.0)) {
+                        return Err(EngineError::Multi("neigh_modify collection/interval with a JKR pair (its pull-off distance) is not supported"));
+                    }
+                }
+                let largest = self.maxrad_per_type().iter().cloned().fold(0.0, f64::max);
+                if self.atoms.radius.iter().any(|&r| 2.0 * r > bounds[bounds.len() - 1]) || 2.0 * largest > bounds[bounds.len() - 1] {
+                    return Err(EngineError::Multi("Atom cutoff exceeds interval cutoffs for multi"));
+                }
+                let cutsq = bounds.iter().map(|&a| bounds.iter().map(|&b| {
+                    let cut = 0.5 * a + 0.5 * b + skin;
+                    cut * cut
+                }).collect()).collect();
+                Ok(MultiPlan { collections: c.clone(), cutsq, of_type: Vec::new() })
+            }
+        }
     }
 
     /// LAMMPS's neighbor cutoff (`Neighbor::init`) for the current atoms, which decides its communication cutoff
@@ -231,6 +320,7 @@ impl System {
         let cut = self.pair_cutoff();
         self.neighbor.cutneighmax = if cut > 0.0 { cut + self.neighbor.settings.skin } else { 0.0 };
         self.neighbor.pair_active = self.pair.is_some();
+        self.setup_multi()?;
         // Modify::setup_pre_exchange, before the setup's exchange.
         let step = self.step;
         for f in &mut self.fixes {

@@ -4,6 +4,7 @@
 
 use crate::engine::atoms::Atoms;
 use crate::engine::domain::{Domain, Side};
+use crate::engine::neighbor::{Collections, CommMulti};
 use crate::engine::region::{Region, Shape};
 use crate::engine::system::{System, Units};
 use crate::engine::Vec3;
@@ -166,6 +167,9 @@ pub fn comm_modify(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
                 i += 2;
             }
             "cutoff" => {
+                if it.pending_neigh().comm_multi.is_some() {
+                    return Err(DeckError::illegal("Use cutoff/multi keyword to set cutoff in multi mode").at_word(i));
+                }
                 let c = a.num(i + 1)?;
                 if c < 0.0 {
                     return Err(DeckError::illegal("Invalid cutoff in comm_modify command").at_word(i + 1));
@@ -175,8 +179,70 @@ pub fn comm_modify(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
                 it.set_neigh(n);
                 i += 2
             }
-            // One process: `multi` only changes which ghosts exist beyond the pairs' reach, not a result.
-            "mode" if matches!(a.word(i + 1), "single" | "multi") => i += 2,
+            // One process: `multi` changes no result, only which ghosts LAMMPS makes (the run summary's Nghost:
+            // `engine::comm::ghost_count`).
+            "mode" if a.word(i + 1) == "single" => {
+                let mut n = it.pending_neigh();
+                // LAMMPS forgets the ghost cutoff given in the other mode.
+                if n.comm_multi.take().is_some() {
+                    n.ghost_cutoff = 0.0;
+                }
+                it.set_neigh(n);
+                i += 2
+            }
+            "mode" if a.word(i + 1) == "multi" => {
+                let mut n = it.pending_neigh();
+                if n.multi.is_none() {
+                    return Err(DeckError::illegal("Cannot use comm mode 'multi' without 'multi' style neighbor lists").at_word(i + 1));
+                }
+                if n.comm_multi.is_none() {
+                    n.ghost_cutoff = 0.0;
+                    n.comm_multi = Some(CommMulti::default());
+                }
+                it.set_neigh(n);
+                i += 2
+            }
+            "mode" if a.word(i + 1) == "multi/old" => return Err(DeckError::unsupported("comm_modify mode multi/old").at_word(i + 1)),
+            "reduce/multi" => {
+                let mut n = it.pending_neigh();
+                let Some(m) = n.comm_multi.as_mut() else {
+                    return Err(DeckError::illegal("Use reduce/multi in mode multi only").at_word(i));
+                };
+                m.reduce = true;
+                it.set_neigh(n);
+                i += 1
+            }
+            "cutoff/multi" => {
+                let mut n = it.pending_neigh();
+                if n.comm_multi.is_none() {
+                    return Err(DeckError::illegal("Use cutoff keyword to set cutoff in single mode").at_word(i));
+                }
+                let Some(sys) = it.sys.as_ref() else {
+                    return Err(DeckError::illegal("Cannot set cutoff/multi before simulation box is defined").at_word(i));
+                };
+                let ncollections = match &n.multi {
+                    Some(Collections::ByType(None)) | None => sys.ntypes,
+                    Some(Collections::ByType(Some(m))) => m.iter().skip(1).max().map_or(1, |&c| c + 1),
+                    Some(Collections::Interval(b)) => b.len(),
+                };
+                a.require(i + 3)?;
+                let (lo, hi) = a.bounds(i + 1, ncollections)?;
+                let c = a.num(i + 2)?;
+                // The largest widens LAMMPS's ghost cutoff (`cutghostuser`); a negative one is refused only afterwards.
+                n.ghost_cutoff = n.ghost_cutoff.max(c);
+                if c < 0.0 {
+                    it.set_neigh(n);
+                    return Err(DeckError::illegal("Invalid cutoff in comm_modify command").at_word(i + 2));
+                }
+                let m = n.comm_multi.get_or_insert_with(CommMulti::default);
+                // Cutoffs given for another number of collections are forgotten (`Comm::modify_params`).
+                if m.user.len() != ncollections {
+                    m.user = vec![-1.0; ncollections];
+                }
+                m.user[lo - 1..hi].iter_mut().for_each(|u| *u = c);
+                it.set_neigh(n);
+                i += 3
+            }
             // Another group must also be `atom_modify first`'s, which sablier refuses: LAMMPS's two errors.
             "group" if a.word(i + 1) == "all" => i += 2,
             "group" if a.has(i + 1) => {
@@ -619,11 +685,15 @@ pub fn neighbor(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     if skin < 0.0 {
         return Err(a.illegal(1));
     }
+    let mut n = it.pending_neigh();
     match a.word(2) {
-        "bin" | "nsq" => {}
-        "multi" | "multi/old" => return Err(DeckError::unsupported(format!("neighbor style {}", a.word(2))).at_word(2)),
+        "bin" | "nsq" => n.multi = None,
+        // LAMMPS keeps collections given by neigh_modify when `multi` is given again (`custom_collection_flag`).
+        "multi" => n.multi = n.multi.take().or(Some(Collections::ByType(None))),
+        "multi/old" => return Err(DeckError::unsupported("neighbor style multi/old").at_word(2).with_help("`neighbor ... multi` (LAMMPS's current multi) is supported")),
         _ => return Err(a.illegal(2)),
     }
+    it.set_neigh(n);
     it.plan.neighbor_skin = Some(skin);
     if let Some(s) = &mut it.sys {
         s.neighbor.settings.skin = skin;
@@ -670,6 +740,40 @@ pub fn neigh_modify(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
                 a.yes_no(i + 1)?;
                 i += 2
             }
+            "collection/interval" | "collection/type" => {
+                let kind = a.word(i);
+                if settings.multi.is_none() {
+                    return Err(DeckError::illegal(format!("Cannot use {kind} command without multi setting")).at_word(i));
+                }
+                let invalid = |k: usize| DeckError::illegal(format!("Invalid {kind} command")).at_word(k);
+                if !a.has(i + 1) {
+                    return Err(invalid(i));
+                }
+                let n = a.int(i + 1)?;
+                if n < 1 {
+                    // LAMMPS's wording for both keywords.
+                    return Err(DeckError::illegal("Invalid collection/interval command").at_word(i + 1));
+                }
+                let n = n as usize;
+                if !a.has(i + 1 + n) {
+                    return Err(invalid(i));
+                }
+                settings.multi = Some(if kind == "collection/interval" {
+                    let mut bounds: Vec<f64> = Vec::with_capacity(n);
+                    for k in 0..n {
+                        let b = a.num(i + 2 + k)?;
+                        if bounds.last().is_some_and(|&p| p >= b) {
+                            return Err(DeckError::illegal("Nonsequential interval cutoffs in collection/interval setting").at_word(i + 2 + k));
+                        }
+                        bounds.push(b);
+                    }
+                    Collections::Interval(bounds)
+                } else {
+                    let ntypes = it.sys.as_ref().map_or(0, |s| s.ntypes);
+                    Collections::ByType(Some(collections_by_type(a, i + 2, n, ntypes)?))
+                });
+                i += 2 + n;
+            }
             "exclude" => {
                 if a.word(i + 1) == "type" {
                     let p = a.int(i + 2)?;
@@ -691,6 +795,39 @@ pub fn neigh_modify(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     }
     it.set_neigh(settings);
     Ok(())
+}
+
+/// `neigh_modify collection/type N list1 ... listN`: each list is types and ranges (`utils::bounds`) joined by
+/// commas; every type must be in exactly one collection. Returns each type's collection (entry 0 unused).
+fn collections_by_type(a: &Args, first: usize, n: usize, ntypes: usize) -> Result<Vec<usize>, DeckError> {
+    let mut of_type: Vec<Option<usize>> = vec![None; ntypes + 1];
+    for c in 0..n {
+        let k = first + c;
+        for part in a.word(k).split(',') {
+            let bad = || DeckError::illegal(format!("Numeric index {part} is out of bounds (1-{ntypes})")).at_word(k);
+            let parse = |s: &str| s.parse::<usize>().map_err(|_| DeckError::illegal(format!("Invalid range string: {part}")).at_word(k));
+            let (lo, hi) = match part.split_once('*') {
+                None => {
+                    let t = parse(part)?;
+                    (t, t)
+                }
+                Some((l, h)) => (if l.is_empty() { 1 } else { parse(l)? }, if h.is_empty() { ntypes } else { parse(h)? }),
+            };
+            if lo < 1 || hi > ntypes || lo > hi {
+                return Err(bad());
+            }
+            for t in lo..=hi {
+                if of_type[t].replace(c).is_some() {
+                    // LAMMPS's spelling ("commnd"), kept so its users find it.
+                    return Err(DeckError::illegal("Type specified more than once in collection/type commnd").at_word(k));
+                }
+            }
+        }
+    }
+    if of_type.iter().skip(1).any(|t| t.is_none()) {
+        return Err(DeckError::illegal("Type missing in collection/type commnd").at_word(first - 2));
+    }
+    Ok(of_type.into_iter().map(|t| t.unwrap_or(0)).collect())
 }
 
 fn nonneg(a: &Args, i: usize) -> Result<u64, DeckError> {
