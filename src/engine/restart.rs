@@ -639,8 +639,10 @@ impl System {
         // after read_restart inserts at the run's first step, as in LAMMPS.
         let step = self.step;
         for f in &mut self.fixes {
-            if let FixKind::Pour(p) = &mut f.kind {
-                p.setup_pre_exchange(step);
+            match &mut f.kind {
+                FixKind::Pour(p) => p.setup_pre_exchange(step),
+                FixKind::Balance(b) => b.setup_pre_exchange(step),
+                _ => {}
             }
         }
         self.layout_changed();

@@ -324,8 +324,10 @@ impl System {
         // Modify::setup_pre_exchange, before the setup's exchange.
         let step = self.step;
         for f in &mut self.fixes {
-            if let FixKind::Pour(p) = &mut f.kind {
-                p.setup_pre_exchange(step);
+            match &mut f.kind {
+                FixKind::Pour(p) => p.setup_pre_exchange(step),
+                FixKind::Balance(b) => b.setup_pre_exchange(step),
+                _ => {}
             }
         }
         let sort = self.sort.every > 0;
@@ -422,6 +424,11 @@ impl System {
             }
             let mask = 1 | self.fixes[k].groupbit;
             let before = self.atoms.len();
+            // fix balance's own pbc and box reset are the ones the rebuild does next (they change nothing twice).
+            if let FixKind::Balance(b) = &mut self.fixes[k].kind {
+                b.pre_exchange(step);
+                continue;
+            }
             let FixKind::Pour(p) = &mut self.fixes[k].kind else { continue };
             let Some(ins) = p.pre_exchange(step, dt, &mut self.atoms, &self.domain, mask) else { continue };
             // LAMMPS adds every placed particle to the count, created here or not (one outside the box is lost).
@@ -473,7 +480,7 @@ impl System {
                 FixKind::MoveLinear(m) => m.origin.index(&self.atoms, f.groupbit),
                 FixKind::MoveWiggle(m) => m.origin.index(&self.atoms, f.groupbit),
                 FixKind::Gravity(g) => g.refresh(&self.atoms, f.groupbit),
-                FixKind::WallGranRegion(_) | FixKind::WallGran(_) | FixKind::Viscous(_) | FixKind::Pour(_) => {}
+                FixKind::WallGranRegion(_) | FixKind::WallGran(_) | FixKind::Viscous(_) | FixKind::Pour(_) | FixKind::Balance(_) => {}
             }
         }
     }
@@ -503,10 +510,14 @@ impl System {
     /// distance check is in no section (LAMMPS's Other); without a rebuild, Comm gets LAMMPS's forward
     /// communication, which one process without ghost atoms does not need.
     pub fn neighbor_step(&mut self, timer: &mut Timer) -> Result<bool, EngineError> {
-        // `Neighbor::decide`: a fix's forced re-neighboring (fix pour's insertion step) comes first and does not
-        // count the step in `ago`.
+        // `Neighbor::decide`: a fix's forced re-neighboring (fix pour's insertion step, fix balance's every N steps)
+        // comes first and does not count the step in `ago`.
         let step = self.step;
-        let forced = self.fixes.iter().any(|f| matches!(&f.kind, FixKind::Pour(p) if p.forces_rebuild(step)));
+        let forced = self.fixes.iter().any(|f| match &f.kind {
+            FixKind::Pour(p) => p.forces_rebuild(step),
+            FixKind::Balance(b) => b.forces_rebuild(step),
+            _ => false,
+        });
         let rebuild = forced || self.neighbor.decide(&self.atoms, &self.domain);
         timer.stamp(None);
         if rebuild {

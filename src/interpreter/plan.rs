@@ -130,6 +130,8 @@ pub fn describe_run(it: &Interpreter, steps: i64) -> Option<RunPlan> {
                 "fix {} {} pour: {} atoms of type {}, {} every {} steps from step {}, LAMMPS's random stream (seed {})",
                 f.id, f.group, p.settings.ninsert, p.settings.ntype, p.nper, p.nfreq, p.next_reneighbor, p.settings.seed
             ),
+            FixKind::Balance(b) if b.nevery > 0 => format!("fix {} {} balance: one process, nothing to balance; re-neighbors every {} steps, as LAMMPS does", f.id, f.group, b.nevery),
+            FixKind::Balance(_) => format!("fix {} {} balance: one process, nothing to balance (Nfreq 0: forces no re-neighboring)", f.id, f.group),
             FixKind::Viscous(v) => format!("fix {} {} viscous: drag f -= gamma v, gamma per type {:?}", f.id, f.group, &v.gamma[1..]),
             FixKind::WallGranRegion(w) => {
                 walls = true;

@@ -1,6 +1,7 @@
 //! Fixes that act on the dynamics, called in LAMMPS's hook order by `system.rs`.
 //! Output fixes (`fix print`) belong to the interpreter, which owns text.
 
+pub mod balance;
 pub mod gravity;
 pub mod move_free;
 pub mod move_linear;
@@ -13,6 +14,7 @@ pub mod viscous;
 pub mod wall_gran;
 pub mod wall_gran_region;
 
+pub use balance::Balance;
 pub use gravity::Gravity;
 pub use move_linear::MoveLinear;
 pub use move_variable::MoveVariable;
@@ -63,6 +65,7 @@ pub enum FixKind {
     WallGran(WallGran),
     Viscous(Viscous),
     Pour(Pour),
+    Balance(Balance),
 }
 
 impl FixKind {
@@ -77,7 +80,7 @@ impl FixKind {
         match self {
             FixKind::NveSphere(_) | FixKind::MoveVariable(_) | FixKind::MoveLinear(_) | FixKind::MoveWiggle(_) => Hooks::INITIAL_INTEGRATE | Hooks::FINAL_INTEGRATE,
             FixKind::Gravity(_) | FixKind::WallGranRegion(_) | FixKind::WallGran(_) | FixKind::Viscous(_) => Hooks::POST_FORCE,
-            FixKind::Pour(_) => Hooks::PRE_EXCHANGE,
+            FixKind::Pour(_) | FixKind::Balance(_) => Hooks::PRE_EXCHANGE,
         }
     }
 
@@ -89,7 +92,7 @@ impl FixKind {
             FixKind::WallGranRegion(w) => w.permute(order),
             FixKind::WallGran(w) => w.permute(order),
             // The others derive their per-slot data from the atoms (`System::layout_changed`).
-            FixKind::NveSphere(_) | FixKind::Gravity(_) | FixKind::MoveVariable(_) | FixKind::MoveLinear(_) | FixKind::MoveWiggle(_) | FixKind::Viscous(_) | FixKind::Pour(_) => {}
+            FixKind::NveSphere(_) | FixKind::Gravity(_) | FixKind::MoveVariable(_) | FixKind::MoveLinear(_) | FixKind::MoveWiggle(_) | FixKind::Viscous(_) | FixKind::Pour(_) | FixKind::Balance(_) => {}
         }
     }
 
@@ -99,7 +102,7 @@ impl FixKind {
         match self {
             FixKind::WallGranRegion(w) => w.grow(natoms),
             FixKind::WallGran(w) => w.grow(natoms),
-            FixKind::NveSphere(_) | FixKind::Gravity(_) | FixKind::MoveVariable(_) | FixKind::MoveLinear(_) | FixKind::MoveWiggle(_) | FixKind::Viscous(_) | FixKind::Pour(_) => {}
+            FixKind::NveSphere(_) | FixKind::Gravity(_) | FixKind::MoveVariable(_) | FixKind::MoveLinear(_) | FixKind::MoveWiggle(_) | FixKind::Viscous(_) | FixKind::Pour(_) | FixKind::Balance(_) => {}
         }
     }
 
@@ -112,6 +115,7 @@ impl FixKind {
             FixKind::WallGran(_) => "wall/gran",
             FixKind::Viscous(_) => "viscous",
             FixKind::Pour(_) => "pour",
+            FixKind::Balance(_) => "balance",
         }
     }
 }

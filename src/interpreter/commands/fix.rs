@@ -9,7 +9,7 @@ use crate::interpreter::error::DeckError;
 use crate::interpreter::{FixPrint, Interpreter};
 
 /// Fix styles sablier implements (for "Unrecognized fix style" help).
-pub const FIX_STYLES: &[&str] = &["gravity", "move", "nve/sphere", "pour", "print", "viscous", "wall/gran", "wall/gran/region"];
+pub const FIX_STYLES: &[&str] = &["balance", "gravity", "move", "nve/sphere", "pour", "print", "viscous", "wall/gran", "wall/gran/region"];
 
 pub fn fix(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     a.require(4)?;
@@ -96,6 +96,7 @@ pub fn fix(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
         "wall/gran" => parse_wall_gran(it, a)?,
         "viscous" => parse_viscous(it, a)?,
         "pour" => super::pour::parse_pour(it, a)?,
+        "balance" => super::balance::parse_fix_balance(a)?,
         _ => return Err(a.illegal(3)),
     };
     let order = it.fix_counter;

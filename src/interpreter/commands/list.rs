@@ -19,6 +19,8 @@ const STYLE_TABLES: &[(&str, &str, &[&str])] = &[
     ("fix wall/gran/region", "contact model", fix::WALL_GRAN_MODELS),
     ("compute", "style", compute::COMPUTE_STYLES),
     ("region", "style", setup::REGION_STYLES),
+    ("neighbor", "style", setup::NEIGHBOR_STYLES),
+    ("comm_style", "style", &["brick"]),
     ("dump", "style", output::DUMP_STYLES),
 ];
 

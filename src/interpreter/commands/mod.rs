@@ -2,6 +2,7 @@
 //! factories), so "Unknown command" errors and the supported list come from one place.
 
 mod atoms;
+mod balance;
 mod compute;
 mod create;
 mod flow;
@@ -27,8 +28,10 @@ type Handler = fn(&mut Interpreter, &Args) -> Result<(), DeckError>;
 pub const COMMANDS: &[(&str, Handler)] = &[
     ("atom_modify", setup::atom_modify),
     ("atom_style", setup::atom_style),
+    ("balance", balance::balance),
     ("boundary", setup::boundary),
     ("comm_modify", setup::comm_modify),
+    ("comm_style", balance::comm_style),
     ("compute", compute::compute),
     ("compute_modify", compute::compute_modify),
     ("create_atoms", create::create_atoms),

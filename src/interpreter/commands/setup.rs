@@ -677,6 +677,9 @@ pub fn region(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     Ok(())
 }
 
+/// `neighbor` styles sablier builds lists with (`multi/old` is not one).
+pub const NEIGHBOR_STYLES: &[&str] = &["bin", "multi", "nsq"];
+
 pub fn neighbor(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     if a.len() != 3 {
         return Err(a.illegal(a.len().min(3)));
