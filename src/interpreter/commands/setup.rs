@@ -158,7 +158,8 @@ pub fn atom_modify(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
 }
 
 pub fn comm_modify(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
-    a.require(3)?;
+    // One keyword is enough (`reduce/multi` takes no value).
+    a.require(2)?;
     let mut i = 1;
     while i < a.len() {
         match a.word(i) {
