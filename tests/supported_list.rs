@@ -57,6 +57,8 @@ fn template(command: &str, kind: &str) -> Option<&'static str> {
         ("compute", "style") => "compute c{n} all {} sum x",
         ("region", "style") => "region r{n} {} 0 1 0 1 0 1",
         ("dump", "style") => "dump d{n} all {} 1 d{n}.txt id",
+        ("neighbor", "style") => "neighbor 0.3 {}",
+        ("comm_style", "style") => "comm_style {}",
         _ => return None,
     })
 }
