@@ -179,9 +179,11 @@ mod tests {
         for ok in ["x", "xy", "zyx", "xz"] {
             assert!(shift_string_ok(ok), "{ok}");
         }
-        for bad in ["xx", "xa", "xyzx", "", "q"] {
-            assert!(!shift_string_ok(bad) || bad.is_empty(), "{bad}");
+        for bad in ["xx", "xa", "xyzx", "q"] {
+            assert!(!shift_string_ok(bad), "{bad}");
         }
+        // An empty string (a quoted "") passes LAMMPS's checks too: no dimension is balanced.
+        assert!(shift_string_ok(""));
     }
 
     /// fmt's `{:.8}` of LAMMPS's statistics keeps the trailing zeros: `%#.8g`.
