@@ -820,8 +820,8 @@ fn collections_by_type(a: &Args, first: usize, n: usize, ntypes: usize) -> Resul
             if lo < 1 || hi > ntypes || lo > hi {
                 return Err(bad());
             }
-            for t in lo..=hi {
-                if of_type[t].replace(c).is_some() {
+            for slot in &mut of_type[lo..=hi] {
+                if slot.replace(c).is_some() {
                     // LAMMPS's spelling ("commnd"), kept so its users find it.
                     return Err(DeckError::illegal("Type specified more than once in collection/type commnd").at_word(k));
                 }
