@@ -131,7 +131,7 @@ pair_style lj/cut 2.5
 compute c all msd
 fix 1 all nve/sphere
 fix w all wall/lj93 zlo EDGE 1.0 1.0 2.5
-velocity all ramp vx 0 1 z 0 1
+fix t all temp/berendsen 1 1 1
 fix m all move rotate 0 0 0 0 0 1 10
 run 10
 ";
@@ -148,7 +148,7 @@ fn check_lists_every_unsupported_command_at_once() {
         (7, 12, "lj/cut", "pair_style lj/cut (not supported by sablier)"),
         (8, 15, "msd", "compute style msd (not supported by sablier)"),
         (10, 11, "wall/lj93", "fix style wall/lj93 (not supported by sablier)"),
-        (11, 14, "ramp", "velocity ramp (not supported by sablier)"),
+        (11, 11, "temp/berendsen", "fix style temp/berendsen (not supported by sablier)"),
         (12, 16, "rotate", "fix move rotate (not supported by sablier)"),
     ];
 

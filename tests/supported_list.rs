@@ -60,6 +60,8 @@ fn template(command: &str, kind: &str) -> Option<&'static str> {
         ("group", "style") => "group g{n} {} all every 5 x",
         ("dump", "style") => "dump d{n} all {} 1 d{n}.txt id",
         ("lattice", "style") => "lattice {} 1.0 basis 0 0 0",
+        ("neighbor", "style") => "neighbor 0.3 {}",
+        ("comm_style", "style") => "comm_style {}",
         _ => return None,
     })
 }

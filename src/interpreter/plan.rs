@@ -140,6 +140,8 @@ pub fn describe_run(it: &Interpreter, steps: i64) -> Option<RunPlan> {
                 g.every
             ),
             FixKind::Enforce2d => format!("fix {} {} enforce2d: vz, fz, omega x/y and torque x/y zeroed after the forces", f.id, f.group),
+            FixKind::Balance(b) if b.nevery > 0 => format!("fix {} {} balance: one process, nothing to balance; re-neighbors every {} steps, as LAMMPS does", f.id, f.group, b.nevery),
+            FixKind::Balance(_) => format!("fix {} {} balance: one process, nothing to balance (Nfreq 0: forces no re-neighboring)", f.id, f.group),
             FixKind::Viscous(v) => format!("fix {} {} viscous: drag f -= gamma v, gamma per type {:?}", f.id, f.group, &v.gamma[1..]),
             FixKind::WallGranRegion(w) => {
                 walls = true;

@@ -4,6 +4,7 @@
 pub mod enforce2d;
 pub mod deform;
 pub mod freeze;
+pub mod balance;
 pub mod gravity;
 pub mod group_dynamic;
 pub mod move_free;
@@ -22,6 +23,7 @@ pub mod wall_gran_region;
 
 pub use deform::Deform;
 pub use freeze::Freeze;
+pub use balance::Balance;
 pub use gravity::Gravity;
 pub use group_dynamic::GroupDynamic;
 pub use move_linear::MoveLinear;
@@ -84,6 +86,7 @@ pub enum FixKind {
     SetForce(SetForce),
     NveLimit(NveLimit),
     Freeze(Freeze),
+    Balance(Balance),
 }
 
 impl FixKind {
@@ -98,7 +101,7 @@ impl FixKind {
         match self {
             FixKind::NveSphere(_) | FixKind::MoveVariable(_) | FixKind::MoveLinear(_) | FixKind::MoveWiggle(_) | FixKind::NveLimit(_) => Hooks::INITIAL_INTEGRATE | Hooks::FINAL_INTEGRATE,
             FixKind::Gravity(_) | FixKind::WallGranRegion(_) | FixKind::WallGran(_) | FixKind::Viscous(_) | FixKind::Enforce2d | FixKind::SetForce(_) | FixKind::Freeze(_) => Hooks::POST_FORCE,
-            FixKind::Pour(_) => Hooks::PRE_EXCHANGE,
+            FixKind::Pour(_) | FixKind::Balance(_) => Hooks::PRE_EXCHANGE,
             FixKind::GroupDynamic(_) => Hooks::POST_INTEGRATE,
             // Without tilt there are no box flips, so no pre_exchange (`force_reneighbor` stays 0).
             FixKind::Deform(_) => Hooks::END_OF_STEP,
@@ -113,7 +116,7 @@ impl FixKind {
             FixKind::WallGranRegion(w) => w.permute(order),
             FixKind::WallGran(w) => w.permute(order),
             // The others derive their per-slot data from the atoms (`System::layout_changed`).
-            FixKind::NveSphere(_) | FixKind::Gravity(_) | FixKind::MoveVariable(_) | FixKind::MoveLinear(_) | FixKind::MoveWiggle(_) | FixKind::Viscous(_) | FixKind::Pour(_) | FixKind::GroupDynamic(_) | FixKind::Enforce2d | FixKind::Deform(_) | FixKind::SetForce(_) | FixKind::NveLimit(_) | FixKind::Freeze(_) => {}
+            FixKind::NveSphere(_) | FixKind::Gravity(_) | FixKind::MoveVariable(_) | FixKind::MoveLinear(_) | FixKind::MoveWiggle(_) | FixKind::Viscous(_) | FixKind::Pour(_) | FixKind::GroupDynamic(_) | FixKind::Enforce2d | FixKind::Deform(_) | FixKind::SetForce(_) | FixKind::NveLimit(_) | FixKind::Freeze(_) | FixKind::Balance(_) => {}
         }
     }
 
@@ -123,7 +126,7 @@ impl FixKind {
         match self {
             FixKind::WallGranRegion(w) => w.grow(natoms),
             FixKind::WallGran(w) => w.grow(natoms),
-            FixKind::NveSphere(_) | FixKind::Gravity(_) | FixKind::MoveVariable(_) | FixKind::MoveLinear(_) | FixKind::MoveWiggle(_) | FixKind::Viscous(_) | FixKind::Pour(_) | FixKind::GroupDynamic(_) | FixKind::Enforce2d | FixKind::Deform(_) | FixKind::SetForce(_) | FixKind::NveLimit(_) | FixKind::Freeze(_) => {}
+            FixKind::NveSphere(_) | FixKind::Gravity(_) | FixKind::MoveVariable(_) | FixKind::MoveLinear(_) | FixKind::MoveWiggle(_) | FixKind::Viscous(_) | FixKind::Pour(_) | FixKind::GroupDynamic(_) | FixKind::Enforce2d | FixKind::Deform(_) | FixKind::SetForce(_) | FixKind::NveLimit(_) | FixKind::Freeze(_) | FixKind::Balance(_) => {}
         }
     }
 
@@ -143,6 +146,7 @@ impl FixKind {
             FixKind::SetForce(_) => "setforce",
             FixKind::NveLimit(_) => "nve/limit",
             FixKind::Freeze(_) => "freeze",
+            FixKind::Balance(_) => "balance",
         }
     }
 }

@@ -9,7 +9,7 @@ use crate::interpreter::error::DeckError;
 use crate::interpreter::{FixPrint, Interpreter};
 
 /// Fix styles sablier implements (for "Unrecognized fix style" help).
-pub const FIX_STYLES: &[&str] = &["aveforce", "deform", "enforce2d", "freeze", "gravity", "move", "nve/limit", "nve/sphere", "pour", "print", "setforce", "viscous", "wall/gran", "wall/gran/region"];
+pub const FIX_STYLES: &[&str] = &["aveforce", "balance", "deform", "enforce2d", "freeze", "gravity", "move", "nve/limit", "nve/sphere", "pour", "print", "setforce", "viscous", "wall/gran", "wall/gran/region"];
 
 pub fn fix(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     a.require(4)?;
@@ -115,6 +115,7 @@ pub fn fix(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
             }
             FixKind::Freeze(crate::engine::fixes::Freeze)
         }
+        "balance" => super::balance::parse_fix_balance(a)?,
         _ => return Err(a.illegal(3)),
     };
     // The equal-style variables the fix evaluates at each use (by slot), looked up when a run starts.

@@ -22,6 +22,8 @@ const STYLE_TABLES: &[(&str, &str, &[&str])] = &[
     ("region", "style", setup::REGION_STYLES),
     ("group", "style", setup::GROUP_STYLES),
     ("lattice", "style", create::LATTICE_STYLES),
+    ("neighbor", "style", setup::NEIGHBOR_STYLES),
+    ("comm_style", "style", &["brick"]),
     ("dump", "style", output::DUMP_STYLES),
 ];
 

@@ -3,6 +3,7 @@
 
 mod atoms;
 mod change_box;
+mod balance;
 mod compute;
 mod create;
 mod deform;
@@ -30,9 +31,11 @@ type Handler = fn(&mut Interpreter, &Args) -> Result<(), DeckError>;
 pub const COMMANDS: &[(&str, Handler)] = &[
     ("atom_modify", setup::atom_modify),
     ("atom_style", setup::atom_style),
+    ("balance", balance::balance),
     ("boundary", setup::boundary),
     ("change_box", change_box::change_box),
     ("comm_modify", setup::comm_modify),
+    ("comm_style", balance::comm_style),
     ("compute", compute::compute),
     ("compute_modify", compute::compute_modify),
     ("create_atoms", create::create_atoms),
