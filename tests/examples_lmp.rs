@@ -1,0 +1,91 @@
+//! LAMMPS's own granular examples (Debian's `lammps-examples`, `/usr/share/lammps/examples`), run **unchanged**
+//! but for their run lengths, against the real `lmp` (LAMMPS 29 Sep 2021 update 2). Each deck is read from the
+//! installed examples; the test replaces every `run N` by `run M` and adds, before the first run, a dump of every
+//! atom at `%.17g` sorted by id. Both programs run that same deck; the dumps must be **byte-identical**.
+//!
+//! - `granregion/in.granregion.box`: all five runs at full length (25000 steps): a block container turned about z
+//!   and about (1, 1, 1), `region ... delete` between runs, `compute temp/sphere`, `dynamic/dof`.
+//! - `granregion/in.granregion.funnel`: its three runs shortened to 3000 steps: `fix pour` into a union of an open
+//!   cone and an open cylinder, `neighbor multi`, `balance`, `fix balance`, the plug removed by redefining regions.
+//! - `granregion/in.granregion.mixer`: its two runs shortened to 3000 steps: two turning blades (`rotate`) in an
+//!   intersection with a cylinder.
+//! - `granular/in.pour.drum`: its first run, shortened to 300 steps: a rotating drum of granular region walls,
+//!   `change_box`, a dynamic group, `compute property/atom`, two pours. Longer, its JKR grains drift from `lmp` by
+//!   an ulp (step 400 of a 600-step run: 2 atoms, 7e-15; in the second run from its first steps), the open JKR gap
+//!   of `tests/contact_models_lmp.rs`.
+//!
+//! `pour/in.pour` (`tests/dynamic_atoms_lmp.rs`), `pour/in.pour.2d` (`tests/two_d_lmp.rs`) and
+//! `granular/in.pour.flatwall` (`tests/deform_lmp.rs`) have their own tests. Without the examples installed the
+//! tests are skipped with a note, unless SABLIER_REQUIRE_LMP is set (CI installs them).
+
+mod common;
+
+use common::differential::{run_both, Tolerance};
+use std::path::Path;
+
+const EXAMPLES: &str = "/usr/share/lammps/examples";
+
+/// The example's deck with each `run N` made `run steps` and a comparison dump every `every` steps; with `runs`,
+/// the deck stops after that many runs.
+fn shortened(folder: &str, deck: &str, steps: u32, every: u32, keep: Option<usize>) -> Option<String> {
+    let path = Path::new(EXAMPLES).join(folder).join(deck);
+    let Ok(text) = std::fs::read_to_string(&path) else {
+        assert!(std::env::var_os("SABLIER_REQUIRE_LMP").is_none(), "{} is missing: install lammps-examples", path.display());
+        eprintln!("note: {} is not installed, skipped", path.display());
+        return None;
+    };
+    let mut out = String::new();
+    let mut dumped = false;
+    let mut runs = 0;
+    for line in text.lines() {
+        let words: Vec<&str> = line.split_whitespace().collect();
+        if words.first() == Some(&"run") && words.len() >= 2 {
+            if !dumped {
+                out.push_str(&format!("dump sabcmp all custom {every} dump.cmp id x y z vx vy vz omegax omegay omegaz fx fy fz\n"));
+                out.push_str("dump_modify sabcmp format float %.17g sort id\n");
+                dumped = true;
+            }
+            let rest = words[2..].join(" ");
+            out.push_str(&format!("run {steps} {rest}\n"));
+            runs += 1;
+            if Some(runs) == keep {
+                break;
+            }
+        } else {
+            out.push_str(line);
+            out.push('\n');
+        }
+    }
+    assert!(runs > 0, "{deck} has no run command");
+    Some(out)
+}
+
+fn agree(folder: &str, deck: &str, steps: u32, every: u32, keep: Option<usize>) -> usize {
+    let Some(text) = shortened(folder, deck, steps, every, keep) else { return 0 };
+    let runs = run_both(&[], &text, &[]);
+    let snaps = runs.agree("dump.cmp", Tolerance::Bytes);
+    // Grains were there to compare (the pours inserted them), or the test says nothing.
+    let atoms = snaps.last().map(|s| s.natoms()).unwrap_or(0);
+    assert!(atoms > 50, "{deck}: only {atoms} atoms at the end");
+    atoms
+}
+
+#[test]
+fn granregion_box_as_shipped() {
+    agree("granregion", "in.granregion.box", 5000, 1000, None);
+}
+
+#[test]
+fn granregion_funnel_shortened() {
+    agree("granregion", "in.granregion.funnel", 3000, 500, None);
+}
+
+#[test]
+fn granregion_mixer_shortened() {
+    agree("granregion", "in.granregion.mixer", 3000, 500, None);
+}
+
+#[test]
+fn pour_drum_shortened() {
+    agree("granular", "in.pour.drum", 300, 50, Some(1));
+}
