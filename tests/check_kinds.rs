@@ -199,7 +199,7 @@ pair_style lj/cut 2.5
 pair_coeff * * 1.0 1.0
 fix r all rigid single
 unfix r
-neigh_modify delay 0 collection/interval 2 1 20 every 1 include all
+fix 1 all nve/sphere update dipole disc
 region r2 block 0 1 0 1 0 1 frobnicate 3
 group g region nowhere
 nonsense_command 1 2
@@ -224,18 +224,17 @@ fn each_problem_has_its_kind() {
         ("follows", 6, 1, "Pair_coeff command before pair_style is defined"),
         ("unsupported", 7, 11, "fix style rigid (not supported by sablier)"),
         ("follows", 8, 7, "Could not find fix ID to delete"),
-        // Two keywords LAMMPS has on one line: both reported.
-        ("unsupported", 9, 22, "neigh_modify keyword collection/interval (not supported by sablier)"),
-        ("unsupported", 9, 57, "neigh_modify keyword include (not supported by sablier)"),
+        // Two keywords LAMMPS has on one line: both reported; a keyword without a value may end the line (a
+        // keyword missing its value is LAMMPS's error: tests/deck_errors.rs, fix_move_variable_with_units_wrapped_away).
+        ("unsupported", 9, 22, "fix nve/sphere keyword update (not supported by sablier)"),
+        ("unsupported", 9, 36, "fix nve/sphere keyword disc (not supported by sablier)"),
         // LAMMPS's own words for what it would refuse too.
         ("error", 10, 29, "Illegal region command"),
         ("error", 11, 16, "Group region ID does not exist"),
         ("error", 12, 1, "Unknown command: nonsense_command 1 2"),
         ("error", 13, 11, "Unrecognized fix style 'frobnicate/sphere'"),
         ("error", 15, 1, "Atom_style command after simulation box is defined"),
-        // A keyword without a value may end the line (a keyword missing its value is LAMMPS's error:
-        // tests/deck_errors.rs, fix_move_variable_with_units_wrapped_away).
-        ("unsupported", 16, 21, "comm_modify keyword reduce/multi (not supported by sablier)"),
+        ("error", 16, 21, "Use reduce/multi in mode multi only"),
     ];
     let want: Vec<(String, u64, u64, String)> = want.into_iter().map(|(k, l, c, m)| (k.to_string(), l, c, m.to_string())).collect();
     assert_eq!(got, want, "{text}");
@@ -253,7 +252,7 @@ fn each_problem_has_its_kind() {
     let ps = j["problems"].as_array().unwrap();
     assert_eq!(ps[1]["follows_from"], serde_json::json!({"file": "deck.in", "line": 5}));
     assert_eq!(ps[3]["follows_from"], serde_json::json!({"file": "deck.in", "line": 7}));
-    assert!(text.contains("verdict: 5 features missing, 5 deck errors (2 more problems follow from them)\n"), "{text}");
+    assert!(text.contains("verdict: 4 features missing, 6 deck errors (2 more problems follow from them)\n"), "{text}");
     assert!(text.contains("  deck.in:7:11: unsupported by sablier: fix style rigid (not supported by sablier)\n      deck.in:8:7: follows from line 7: Could not find fix ID to delete\n"), "{text}");
 }
 
@@ -327,7 +326,7 @@ fn stand_ins_collapse_what_follows_from_a_failed_command() {
     // velocity command on it is no problem at all).
     let deck = "units lj\natom_style sphere\nregion box block 0 10 0 10 0 10\ncreate_box 1 box\n\
 compute 1 all temp/body\ncompute_modify 1 dynamic/dof yes\nthermo_style custom step c_1\n\
-group dyn dynamic all region box every 10\nvelocity dyn create 1.0 4928459\n\
+group dyn dynamic all property p every 10\nvelocity dyn create 1.0 4928459\n\
 variable s atom c_1*2\nvariable t equal v_s+1\nrun 0\n";
     let dir = tempfile::tempdir().unwrap();
     std::fs::write(dir.path().join("deck.in"), deck).unwrap();
