@@ -376,7 +376,7 @@ fn run_steps(it: &mut Interpreter, n: i64, start: Option<i64>, stop: Option<i64>
     // Engine fixes with an end_of_step (fix deform), by index: when there are some, they and the fix prints run in
     // definition order (Modify::end_of_step), since a print may read the box a deform just changed.
     let end_of_step_fixes: Vec<usize> = it.sys.as_ref().map(|s| (0..s.fixes.len()).filter(|&k| s.fixes[k].kind.setmask().has(crate::engine::fixes::Hooks::END_OF_STEP)).collect()).unwrap_or_default();
-    let has_force_vars = it.sys.as_ref().is_some_and(|s| s.fixes.iter().any(|f| matches!(f.kind, FixKind::SetForce(_)) && it.fix_vars.contains_key(&f.id)));
+    let has_force_vars = it.sys.as_ref().is_some_and(|s| s.fixes.iter().any(|f| matches!(f.kind, FixKind::SetForce(_) | FixKind::Gravity(_)) && it.fix_vars.contains_key(&f.id)));
     // LAMMPS starts its timer after the setup (`Run::command`: setup, then `timer->init()` and the loop), so
     // "Loop time" and the `cpu` thermo keyword leave out the setup's list build, forces and output.
     let t0 = Instant::now();
@@ -634,12 +634,16 @@ fn deform_span(it: &Interpreter) -> crate::engine::fixes::deform::RunSpan {
 /// evaluates them at each call, before touching a force).
 fn force_values(it: &mut Interpreter) -> Result<(), DeckError> {
     let Some(sys) = it.sys.as_ref() else { return Ok(()) };
-    let jobs: Vec<(usize, Vec<(usize, String)>)> = sys.fixes.iter().enumerate().filter(|(_, f)| matches!(f.kind, FixKind::SetForce(_))).filter_map(|(k, f)| it.fix_vars.get(&f.id).map(|v| (k, v.clone()))).collect();
+    let jobs: Vec<(usize, Vec<(usize, String)>)> = sys.fixes.iter().enumerate().filter(|(_, f)| matches!(f.kind, FixKind::SetForce(_) | FixKind::Gravity(_))).filter_map(|(k, f)| it.fix_vars.get(&f.id).map(|v| (k, v.clone()))).collect();
     for (k, vars) in jobs {
         for (c, name) in vars {
             let v = it.eval_variable(&name)?;
-            if let Some(FixKind::SetForce(s)) = it.sys.as_mut().map(|s| &mut s.fixes[k].kind) {
-                s.values[c] = v;
+            let Some(sys) = it.sys.as_mut() else { continue };
+            let bit = sys.fixes[k].groupbit;
+            match &mut sys.fixes[k].kind {
+                FixKind::SetForce(s) => s.values[c] = v,
+                FixKind::Gravity(g) => g.set_magnitude(v, &sys.atoms, bit),
+                _ => {}
             }
         }
     }

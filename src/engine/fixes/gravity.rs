@@ -59,6 +59,18 @@ impl Gravity {
         Gravity { acc: Vec3::new(magnitude * unit[0], magnitude * unit[1], magnitude * unit[2]), magnitude, unit, force: Vec::new(), runs: Vec::new() }
     }
 
+    /// A variable magnitude's value at this step (`FixGravity::post_force` then `set_acceleration`): the
+    /// acceleration and the per-atom forces follow it.
+    pub fn set_magnitude(&mut self, magnitude: f64, atoms: &Atoms, groupbit: u32) {
+        if magnitude.to_bits() == self.magnitude.to_bits() && self.force.len() == 3 * atoms.len() {
+            return;
+        }
+        let u = self.unit;
+        self.magnitude = magnitude;
+        self.acc = Vec3::new(magnitude * u[0], magnitude * u[1], magnitude * u[2]);
+        self.refresh(atoms, groupbit);
+    }
+
     /// Recomputes the forces and the group's runs for the atoms as they are now stored (the system calls it
     /// whenever their order, number, masses or groups may have changed).
     pub fn refresh(&mut self, atoms: &Atoms, groupbit: u32) {

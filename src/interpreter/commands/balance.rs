@@ -64,18 +64,7 @@ pub fn balance(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
                 if style != Style::None || !a.has(i + 3) {
                     return Err(illegal(i));
                 }
-                if a.word(i + 1).len() > 3 {
-                    return Err(illegal(i + 1));
-                }
-                if a.int(i + 2)? <= 0 {
-                    return Err(illegal(i + 2));
-                }
-                if a.num(i + 3)? < 1.0 {
-                    return Err(illegal(i + 3));
-                }
-                if !shift_string_ok(a.word(i + 1)) {
-                    return Err(DeckError::illegal("Balance shift string is invalid").at_word(i + 1));
-                }
+                check_shift(a, i, &illegal, "Balance shift string is invalid")?;
                 style = Style::Shift;
                 i += 4;
             }
@@ -135,18 +124,7 @@ pub fn parse_fix_balance(a: &Args) -> Result<FixKind, DeckError> {
             if !a.has(i + 3) {
                 return Err(illegal(a.len()));
             }
-            if a.word(i + 1).len() > 3 {
-                return Err(illegal(i + 1));
-            }
-            if a.int(i + 2)? <= 0 {
-                return Err(illegal(i + 2));
-            }
-            if a.num(i + 3)? < 1.0 {
-                return Err(illegal(i + 3));
-            }
-            if !shift_string_ok(a.word(i + 1)) {
-                return Err(DeckError::illegal("Fix balance shift string is invalid").at_word(i + 1));
-            }
+            check_shift(a, i, &illegal, "Fix balance shift string is invalid")?;
             i += 4;
         }
         "rcb" => return Err(DeckError::illegal("Fix balance rcb cannot be used with comm_style brick").at_word(6).with_help("sablier supports comm_style brick only")),
@@ -194,4 +172,22 @@ mod tests {
         assert_eq!(cfmt::format_f64("%#.8g", 0.0).unwrap(), "0.0000000");
         assert_eq!(cfmt::format_f64("%#.8g", 1.0).unwrap(), "1.0000000");
     }
+}
+
+/// The three values after `shift` at word `i` (dimensions, iterations, stop threshold), as `Balance::options` and
+/// `FixBalance` check them.
+fn check_shift(a: &Args, i: usize, illegal: &dyn Fn(usize) -> DeckError, invalid: &str) -> Result<(), DeckError> {
+    if a.word(i + 1).len() > 3 {
+        return Err(illegal(i + 1));
+    }
+    if a.int(i + 2)? <= 0 {
+        return Err(illegal(i + 2));
+    }
+    if a.num(i + 3)? < 1.0 {
+        return Err(illegal(i + 3));
+    }
+    if !shift_string_ok(a.word(i + 1)) {
+        return Err(DeckError::illegal(invalid).at_word(i + 1));
+    }
+    Ok(())
 }

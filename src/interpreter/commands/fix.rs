@@ -67,10 +67,12 @@ pub fn fix(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
         }
         "gravity" => {
             a.require(5)?;
-            if a.word(4).starts_with("v_") {
-                return Err(DeckError::unsupported("fix gravity with a variable magnitude").at_word(4));
+            // A `v_name` magnitude is evaluated before each post_force (`FixGravity::post_force`); its value
+            // replaces this placeholder at the run's setup.
+            let g = if a.word(4).starts_with("v_") { 0.0 } else { a.num(4)? };
+            if (6..a.len()).any(|k| a.word(k).starts_with("v_")) {
+                return Err(DeckError::unsupported("fix gravity with variable direction or angles").at_word((6..a.len()).find(|&k| a.word(k).starts_with("v_")).unwrap_or(6)));
             }
-            let g = a.num(4)?;
             match a.word(5) {
                 "vector" => {
                     if a.len() != 9 {
@@ -122,6 +124,7 @@ pub fn fix(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     let vars = match style {
         "deform" => super::deform::deform_variables(a),
         "setforce" | "aveforce" => super::deform::force_variables(a),
+        "gravity" => a.word(4).strip_prefix("v_").map(|n| vec![(0, n.to_string())]).unwrap_or_default(),
         _ => Vec::new(),
     };
     if vars.is_empty() {

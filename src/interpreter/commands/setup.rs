@@ -431,6 +431,18 @@ pub fn read_data(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     Ok(())
 }
 
+/// The bit of group `name`, defining it if it is new (LAMMPS's `Group::find_or_create`, 32 groups at most).
+fn group_bit_or_new(sys: &mut crate::engine::system::System, name: &str) -> Result<u32, DeckError> {
+    if let Some(b) = sys.group_bit(name) {
+        return Ok(b);
+    }
+    if sys.groups.len() >= 32 {
+        return Err(DeckError::illegal("Too many groups").at_word(1));
+    }
+    sys.groups.push(name.to_string());
+    Ok(1u32 << (sys.groups.len() - 1))
+}
+
 pub fn group(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     a.require(3)?;
     if it.sys.is_none() {
@@ -449,16 +461,7 @@ pub fn group(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     }
     let regions = it.regions.clone();
     let sys = it.sys.as_mut().ok_or_else(|| a.illegal(0))?;
-    let bit = match sys.group_bit(&name) {
-        Some(b) => b,
-        None => {
-            if sys.groups.len() >= 32 {
-                return Err(DeckError::illegal("Too many groups").at_word(1));
-            }
-            sys.groups.push(name.clone());
-            1u32 << (sys.groups.len() - 1)
-        }
-    };
+    let bit = group_bit_or_new(sys, &name)?;
     let n = sys.atoms.len();
     let mut sel = vec![false; n];
     match style {
@@ -623,16 +626,7 @@ fn group_dynamic(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
         i += 2;
     }
     let sys = it.sys.as_mut().ok_or_else(|| a.illegal(0))?;
-    let gbit = match sys.group_bit(&name) {
-        Some(b) => b,
-        None => {
-            if sys.groups.len() >= 32 {
-                return Err(DeckError::illegal("Too many groups").at_word(1));
-            }
-            sys.groups.push(name.clone());
-            1u32 << (sys.groups.len() - 1)
-        }
-    };
+    let gbit = group_bit_or_new(sys, &name)?;
     sys.fixes.retain(|f| f.id != fix_id);
     let kind = FixKind::GroupDynamic(GroupDynamic { gbit, region, var, every });
     sys.fixes.push(Fix { id: fix_id, group: a.word(3).to_string(), groupbit: parent, kind });
