@@ -14,6 +14,11 @@ pub const FIX_STYLES: &[&str] = &["aveforce", "balance", "deform", "enforce2d", 
 pub fn fix(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     a.require(4)?;
     if it.sys.is_none() {
+        // `Modify::add_fix` lets these styles come before the box (pour/in.pour.2d.molecule's property/atom).
+        const BEFORE_BOX: &[&str] = &["GPU", "OMP", "INTEL", "property/atom", "cmap", "cmap3", "rx", "deprecated", "STORE/KIM"];
+        if BEFORE_BOX.contains(&a.word(3)) {
+            return Err(DeckError::unsupported(format!("fix style {}", a.word(3))).at_word(3));
+        }
         return Err(DeckError::illegal("Fix command before simulation box is defined").at_word(0));
     }
     let id = a.word(1).to_string();
