@@ -34,3 +34,16 @@ fn a_missing_or_atom_style_gravity_variable_is_lammps_error() {
         }
     }
 }
+
+/// `disable` keeps the fix (and its magnitude, which fix pour reads) but adds no force, and `thermo_modify
+/// lost/bond` is taken (spheres have no bonds): the same deck so changed is lmp's bytes, and differs from the
+/// deck with gravity.
+#[test]
+fn disabled_gravity_adds_no_force() {
+    let deck = std::fs::read_to_string(common::root().join("tests/decks/gravity_variable.in")).unwrap();
+    let off = deck.replace("fix 2 all gravity v_g spherical 10 170", "fix 2 all gravity v_g spherical 10 170 disable").replace("thermo_modify lost ignore", "thermo_modify lost ignore lost/bond warn");
+    let r = run_both(&[], &off, &[]);
+    let ours = r.agree("dump.out", Tolerance::Bytes);
+    let on = run_both(&[], &deck, &[]).ours("dump.out");
+    assert!(on.iter().zip(&ours).any(|(a, b)| a.column("vz") != b.column("vz")), "disable changed nothing");
+}

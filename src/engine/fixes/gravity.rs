@@ -20,6 +20,8 @@ pub struct Gravity {
     force: Vec<f64>,
     /// The group's atoms (`runs::group_runs`).
     runs: Vec<(usize, usize)>,
+    /// `disable`: no force (the magnitude stays for fix pour's schedule).
+    pub disabled: bool,
 }
 
 impl Gravity {
@@ -56,7 +58,7 @@ impl Gravity {
     }
 
     fn along(magnitude: f64, unit: Vec3) -> Gravity {
-        Gravity { acc: Vec3::new(magnitude * unit[0], magnitude * unit[1], magnitude * unit[2]), magnitude, unit, force: Vec::new(), runs: Vec::new() }
+        Gravity { acc: Vec3::new(magnitude * unit[0], magnitude * unit[1], magnitude * unit[2]), magnitude, unit, force: Vec::new(), runs: Vec::new(), disabled: false }
     }
 
     /// A variable magnitude's value at this step (`FixGravity::post_force` then `set_acceleration`): the
@@ -81,6 +83,9 @@ impl Gravity {
     }
 
     pub fn post_force(&mut self, atoms: &mut Atoms, groupbit: u32) {
+        if self.disabled {
+            return;
+        }
         // A safety net: the count is checked, masses and groups are the system's to report.
         if self.force.len() != 3 * atoms.len() {
             self.refresh(atoms, groupbit);

@@ -72,16 +72,19 @@ pub fn fix(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
         }
         "gravity" => {
             a.require(5)?;
+            // `disable` (after the direction): the fix keeps its magnitude for fix pour but adds no force.
+            let disable = a.word(a.len() - 1) == "disable";
+            let len = if disable { a.len() - 1 } else { a.len() };
             // A `v_name` magnitude is evaluated before each post_force (`FixGravity::post_force`); its value
             // replaces this placeholder at the run's setup.
             let g = if a.word(4).starts_with("v_") { 0.0 } else { a.num(4)? };
-            if (6..a.len()).any(|k| a.word(k).starts_with("v_")) {
-                return Err(DeckError::unsupported("fix gravity with variable direction or angles").at_word((6..a.len()).find(|&k| a.word(k).starts_with("v_")).unwrap_or(6)));
+            if (6..len).any(|k| a.word(k).starts_with("v_")) {
+                return Err(DeckError::unsupported("fix gravity with variable direction or angles").at_word((6..len).find(|&k| a.word(k).starts_with("v_")).unwrap_or(6)));
             }
-            match a.word(5) {
+            let kind = match a.word(5) {
                 "vector" => {
-                    if a.len() != 9 {
-                        return Err(DeckError::illegal("Illegal fix gravity command").at_word(a.len().min(9) - 1));
+                    if len != 9 {
+                        return Err(DeckError::illegal("Illegal fix gravity command").at_word(len.min(9) - 1));
                     }
                     let d = Vec3::new(a.num(6)?, a.num(7)?, a.num(8)?);
                     if d.norm() == 0.0 {
@@ -94,18 +97,25 @@ pub fn fix(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
                     }
                 }
                 "chute" => {
-                    if a.len() != 7 {
-                        return Err(DeckError::illegal("Illegal fix gravity command").at_word(a.len().min(7) - 1));
+                    if len != 7 {
+                        return Err(DeckError::illegal("Illegal fix gravity command").at_word(len.min(7) - 1));
                     }
                     FixKind::Gravity(Gravity::chute(g, a.num(6)?, it.dimension))
                 }
                 "spherical" => {
-                    if a.len() != 8 {
-                        return Err(DeckError::illegal("Illegal fix gravity command").at_word(a.len().min(8) - 1));
+                    if len != 8 {
+                        return Err(DeckError::illegal("Illegal fix gravity command").at_word(len.min(8) - 1));
                     }
                     FixKind::Gravity(Gravity::spherical(g, a.num(6)?, a.num(7)?, it.dimension))
                 }
                 _ => return Err(DeckError::illegal("Illegal fix gravity command").at_word(5)),
+            };
+            match kind {
+                FixKind::Gravity(mut g) => {
+                    g.disabled = disable;
+                    FixKind::Gravity(g)
+                }
+                k => k,
             }
         }
         "move" => parse_move(it, a, &id, groupbit)?,

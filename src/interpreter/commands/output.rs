@@ -398,7 +398,14 @@ pub fn thermo_modify(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
                 it.thermo.temp = Some(id.to_string());
                 i += 2;
             }
-            "press" | "lost/bond" | "line" => return Err(DeckError::unsupported(format!("thermo_modify {}", a.word(i))).at_word(i)),
+            // Spheres have no bonds, so there is no bond atom to lose: the setting is taken and changes nothing.
+            "lost/bond" => {
+                if !matches!(a.word(i + 1), "ignore" | "warn" | "error") {
+                    return Err(a.illegal(i + 1));
+                }
+                i += 2;
+            }
+            "press" | "line" => return Err(DeckError::unsupported(format!("thermo_modify {}", a.word(i))).at_word(i)),
             _ => return Err(a.illegal(i)),
         }
     }
