@@ -21,18 +21,7 @@ fn a_variable_gravity_magnitude_is_evaluated_at_every_step() {
 fn a_missing_or_atom_style_gravity_variable_is_lammps_error() {
     let head = "units lj\natom_style sphere\nregion box block 0 4 0 4 0 4\ncreate_box 1 box\ncreate_atoms 1 single 1 1 1\nfix 1 all nve/sphere\n";
     let cases = [("fix 2 all gravity v_nope vector 0 0 -1\nrun 1\n", "Variable name for fix gravity does not exist"), ("variable a atom x\nfix 2 all gravity v_a vector 0 0 -1\nrun 1\n", "Variable for fix gravity is invalid style")];
-    let dir = tempfile::tempdir().unwrap();
-    for (body, msg) in cases {
-        std::fs::write(dir.path().join("bad.in"), format!("{head}{body}")).unwrap();
-        let o = common::run_in(common::sablier(), dir.path(), "bad.in", &[]);
-        let t = common::text(&o);
-        assert_eq!(o.status.code(), Some(1), "{body}: {t}");
-        assert!(t.contains(msg) && !t.contains("panicked"), "{body}: expected `{msg}`:\n{t}");
-        if common::lmp_available() {
-            let l = common::run_in(common::lmp(), dir.path(), "bad.in", &[]);
-            assert!(common::text(&l).contains(msg), "lmp on {body}:\n{}", common::text(&l));
-        }
-    }
+    common::assert_refused_like_lmp(head, &cases);
 }
 
 /// `disable` keeps the fix (and its magnitude, which fix pour reads) but adds no force, and `thermo_modify

@@ -38,16 +38,5 @@ fn dynamic_group_misuse_is_lammps_error() {
         ("variable v equal 1\ngroup b dynamic all var v\nrun 0\n", "Variable for group dynamic is invalid style"),
         ("group b dynamic all every 5\ngroup c dynamic b every 5\nrun 0\n", "Group dynamic parent group cannot be dynamic"),
     ];
-    let dir = tempfile::tempdir().unwrap();
-    for (body, msg) in cases {
-        std::fs::write(dir.path().join("bad.in"), format!("{head}{body}")).unwrap();
-        let o = common::run_in(common::sablier(), dir.path(), "bad.in", &[]);
-        let t = common::text(&o);
-        assert_eq!(o.status.code(), Some(1), "{body}: {t}");
-        assert!(t.contains(msg) && !t.contains("panicked"), "{body}: expected `{msg}`:\n{t}");
-        if common::lmp_available() {
-            let l = common::run_in(common::lmp(), dir.path(), "bad.in", &[]);
-            assert!(common::text(&l).contains(msg), "lmp on {body}:\n{}", common::text(&l));
-        }
-    }
+    common::assert_refused_like_lmp(head, &cases);
 }

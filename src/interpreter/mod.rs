@@ -454,12 +454,14 @@ impl Interpreter {
         }
         let mut names = Vec::new();
         self.regions[k].motion_variables(&mut names);
-        let mut values = Vec::with_capacity(names.len());
-        for n in &names {
-            values.push(self.eval_variable(n)?);
-        }
+        let values = self.eval_variables(&names)?;
         self.regions[k].set_pose(&values);
         Ok(())
+    }
+
+    /// The values of equal-style variables, evaluated now in the order given (a region's motion variables).
+    pub fn eval_variables(&mut self, names: &[String]) -> Result<Vec<f64>, DeckError> {
+        names.iter().map(|n| self.eval_variable(n)).collect()
     }
 
     /// Value of an equal-style (or numeric) variable, full precision (no %.15g round trip).

@@ -174,10 +174,7 @@ fn move_values(it: &mut Interpreter, fix_id: &str) -> Result<[f64; 6], DeckError
 /// `Region::prematch` of the moving regions of region walls, before a post_force: their variables evaluated now.
 fn pose_regions(it: &mut Interpreter, moving: &[(usize, Vec<String>)]) -> Result<(), DeckError> {
     for (k, names) in moving {
-        let mut values = Vec::with_capacity(names.len());
-        for n in names {
-            values.push(it.eval_variable(n)?);
-        }
+        let values = it.eval_variables(names)?;
         if let Some(s) = it.sys.as_mut() {
             s.set_region_pose(*k, &values);
         }

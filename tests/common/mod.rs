@@ -78,3 +78,20 @@ pub fn is_thermo_row(line: &str) -> bool {
     let w: Vec<&str> = line.split_whitespace().collect();
     w.len() >= 5 && w[0].parse::<i64>().is_ok() && w.iter().all(|x| x.parse::<f64>().is_ok())
 }
+
+/// Each `head` + body deck, written as `bad.in` in a fresh folder, must stop sablier with exit 1 and `message`
+/// (no panic), and, when `lmp` is available, make lmp print the same message: LAMMPS's own verdict on the deck.
+pub fn assert_refused_like_lmp(head: &str, cases: &[(&str, &str)]) {
+    let dir = tempfile::tempdir().unwrap();
+    for (body, msg) in cases {
+        std::fs::write(dir.path().join("bad.in"), format!("{head}{body}")).unwrap();
+        let o = run_in(sablier(), dir.path(), "bad.in", &[]);
+        let t = text(&o);
+        assert_eq!(o.status.code(), Some(1), "{body}: {t}");
+        assert!(t.contains(msg) && !t.contains("panicked"), "{body}: expected `{msg}`:\n{t}");
+        if lmp_available() {
+            let l = run_in(lmp(), dir.path(), "bad.in", &[]);
+            assert!(text(&l).contains(msg), "lmp on {body}:\n{}", text(&l));
+        }
+    }
+}
