@@ -324,6 +324,35 @@ pub struct Neighbor {
     /// The stash holds each pair from both sides, keyed by (owner's tag now, partner's tag when stashed), and
     /// is read from the row owner's side only (after `retag_stash`).
     stash_directed: bool,
+    buffers: BuildBuffers,
+}
+
+/// A candidate pair of `find_pairs`: partner `j` (image `s`) for the row of `i`.
+#[derive(Clone, Copy, Debug)]
+struct Cand {
+    i: u32,
+    j: u32,
+    s: u8,
+}
+
+/// A pair on its way into the list: its row `i`, partner `j` (image `s`) and the partner's LAMMPS bin `key`.
+#[derive(Clone, Copy, Debug, Default)]
+struct Keyed {
+    key: [i64; 3],
+    j: u32,
+    s: u8,
+    i: u32,
+}
+
+/// What a build works in, kept between builds so that a run that re-neighbors often does not allocate each time.
+#[derive(Clone, Debug, Default)]
+struct BuildBuffers {
+    cands: Vec<Cand>,
+    home: Vec<[i64; 3]>,
+    keyed: Vec<Keyed>,
+    ordered: Vec<Keyed>,
+    row_len: Vec<usize>,
+    row_at: Vec<usize>,
 }
 
 /// One pair's history taken by tags for the next build.
@@ -441,28 +470,31 @@ impl Neighbor {
         self.boxlo_hold = domain.lo;
         self.boxhi_hold = domain.hi;
         self.set_shifts(domain);
-        let mut rows: Vec<Vec<(u32, u8)>> = vec![Vec::new(); atoms.len()];
-        if self.pair_active && !atoms.is_empty() {
-            self.find_pairs(atoms, domain, &mut rows);
+        let n = atoms.len();
+        let mut buf = std::mem::take(&mut self.buffers);
+        buf.cands.clear();
+        if self.pair_active && n > 0 {
+            self.find_pairs(atoms, domain, &mut buf.cands);
         }
         // LAMMPS's order within a row: its binned list visits the stencil's bins in increasing bin index (z-major)
         // and each bin's atoms in increasing index, so partners come by bin, then by index. That is index order
         // right after a spatial sort (same bins), not after atoms have crossed bins or a shrink-wrapped box has
         // moved the bin edges; the order decides how each force sum rounds.
         if let Some(plan) = &self.multi {
+            let mut rows: Vec<Vec<(u32, u8)>> = vec![Vec::new(); n];
+            for c in &buf.cands {
+                rows[c.i as usize].push((c.j, c.s));
+            }
             self.multi_rows(atoms, domain, plan, &mut rows);
+            buf.row_len.clear();
+            buf.row_len.extend(rows.iter().map(|r| r.len()));
+            buf.ordered.clear();
+            buf.ordered.extend(rows.iter().enumerate().flat_map(|(i, r)| r.iter().map(move |&(j, s)| Keyed { key: [0; 3], j, s, i: i as u32 })));
         } else {
             let bins = LammpsBins::new(domain, self.cutneighmax, self.settings.binsize);
-            let home: Vec<[i64; 3]> = atoms.x.iter().map(|x| bins.coord(x)).collect();
-            if self.newton {
-                self.newton_rows(atoms, &bins, &home, &mut rows);
-            }
-            for row in rows.iter_mut() {
-                row.sort_by_cached_key(|&(j, s)| {
-                    let b = if s == NO_SHIFT { home[j as usize] } else { bins.coord(&(atoms.x[j as usize] + self.list.shifts[s as usize])) };
-                    (b[2], b[1], b[0], j, s)
-                });
-            }
+            buf.home.clear();
+            buf.home.extend(atoms.x.iter().map(|x| bins.coord(x)));
+            self.order_rows(atoms, &bins, &mut buf);
         }
         let list = &mut self.list;
         list.newton = self.newton;
@@ -474,21 +506,27 @@ impl Neighbor {
         list.touch.clear();
         list.start.push(0);
         let signs = list.extra_signs;
-        for (i, row) in rows.iter().enumerate() {
-            for &(j, s) in row.iter() {
+        let mut at = 0;
+        for (i, &len) in buf.row_len.iter().enumerate() {
+            for e in &buf.ordered[at..at + len] {
+                let j = e.j;
                 list.j.push(j);
-                list.shift.push(s);
-                let ti = atoms.tag[i];
-                let tj = atoms.tag[j as usize];
+                list.shift.push(e.s);
                 // Keyed by the partner's tag only, as LAMMPS's fix neigh/history does: a pair keeps its
                 // history when one atom is wrapped across a periodic boundary and the image changes.
-                let (h, x, t) = if let Some(k) = old.get(&(ti, tj)) {
-                    (k.h, k.x, k.touch)
-                } else if let (false, Some(k)) = (directed, old.get(&(tj, ti))) {
-                    let k = k.flipped(signs);
-                    (k.h, k.x, k.touch)
-                } else {
+                let (h, x, t) = if old.is_empty() {
                     ([0.0; 3], [0.0; EXTRA_MAX], false)
+                } else {
+                    let ti = atoms.tag[i];
+                    let tj = atoms.tag[j as usize];
+                    if let Some(k) = old.get(&(ti, tj)) {
+                        (k.h, k.x, k.touch)
+                    } else if let (false, Some(k)) = (directed, old.get(&(tj, ti))) {
+                        let k = k.flipped(signs);
+                        (k.h, k.x, k.touch)
+                    } else {
+                        ([0.0; 3], [0.0; EXTRA_MAX], false)
+                    }
                 };
                 list.history.push(h);
                 if signs.is_some() {
@@ -496,8 +534,10 @@ impl Neighbor {
                 }
                 list.touch.push(t);
             }
+            at += len;
             list.start.push(list.j.len());
         }
+        self.buffers = buf;
         list.seal(atoms.len());
     }
 
@@ -517,37 +557,69 @@ impl Neighbor {
         }
     }
 
-    /// LAMMPS's half/size/bin/newton selection, from the candidates `find_pairs` gives (each in-box pair once in
-    /// the lower index's row, each image pair from both sides): an atom lists the partners in its own bin after it
-    /// (owned atoms of higher index; ghosts "above and to the right", by z, then y, then x) and every partner in
-    /// the bins of the upper half stencil, i.e. in a later bin by (z, y, x). So an in-box pair goes to the row of
-    /// the atom in the earlier bin, and exactly one side of an image pair is kept.
-    fn newton_rows(&self, atoms: &Atoms, bins: &LammpsBins, home: &[[i64; 3]], rows: &mut [Vec<(u32, u8)>]) {
+    /// Each candidate to its row, in LAMMPS's order (`bin` style). With `newton`, LAMMPS's half/size/bin/newton
+    /// selection from `find_pairs`'s candidates (each in-box pair once as (lower, higher index), each image pair
+    /// from both sides): an atom lists the partners in its own bin after it (owned atoms of higher index; ghosts
+    /// "above and to the right", by z, then y, then x) and every partner in the bins of the upper half stencil,
+    /// i.e. in a later bin by (z, y, x). So an in-box pair goes to the row of the atom in the earlier bin, and
+    /// exactly one side of an image pair is kept. Without it, in-box pairs stay in the lower index's row. Then each
+    /// row is sorted by (partner's bin by z, y, x; partner index; image), a key unique within a row.
+    fn order_rows(&self, atoms: &Atoms, bins: &LammpsBins, buf: &mut BuildBuffers) {
         let later = |b: &[i64; 3], a: &[i64; 3]| (b[2], b[1], b[0]) > (a[2], a[1], a[0]);
-        let mut moved: Vec<(usize, (u32, u8))> = Vec::new();
-        for (i, row) in rows.iter_mut().enumerate() {
-            let xi = atoms.x[i];
-            let bi = home[i];
-            row.retain(|&(j, s)| {
-                if s == NO_SHIFT {
-                    // j > i: stays unless j's bin comes first, then it is j's (i is in a later bin of j's stencil).
-                    let keep = !later(&bi, &home[j as usize]);
-                    if !keep {
-                        moved.push((j as usize, (i as u32, NO_SHIFT)));
-                    }
-                    keep
+        let home = &buf.home;
+        let shifts = &self.list.shifts;
+        buf.keyed.clear();
+        for c in &buf.cands {
+            let (i, j) = (c.i as usize, c.j as usize);
+            if c.s == NO_SHIFT {
+                // i < j: stays unless j's bin comes first, then it is j's (i is in a later bin of j's stencil).
+                if self.newton && later(&home[i], &home[j]) {
+                    buf.keyed.push(Keyed { key: home[i], j: c.i, s: NO_SHIFT, i: c.j });
                 } else {
-                    let xj = atoms.x[j as usize] + self.list.shifts[s as usize];
-                    let bj = bins.coord(&xj);
-                    if bj != bi {
-                        return later(&bj, &bi);
-                    }
-                    !(xj[2] < xi[2] || (xj[2] == xi[2] && (xj[1] < xi[1] || (xj[1] == xi[1] && xj[0] < xi[0]))))
+                    buf.keyed.push(Keyed { key: home[j], j: c.j, s: NO_SHIFT, i: c.i });
                 }
-            });
+            } else {
+                let xj = atoms.x[j] + shifts[c.s as usize];
+                let bj = bins.coord(&xj);
+                if self.newton {
+                    let (xi, bi) = (atoms.x[i], home[i]);
+                    let keep = if bj != bi {
+                        later(&bj, &bi)
+                    } else {
+                        !(xj[2] < xi[2] || (xj[2] == xi[2] && (xj[1] < xi[1] || (xj[1] == xi[1] && xj[0] < xi[0]))))
+                    };
+                    if !keep {
+                        continue;
+                    }
+                }
+                buf.keyed.push(Keyed { key: bj, j: c.j, s: c.s, i: c.i });
+            }
         }
-        for (r, e) in moved {
-            rows[r].push(e);
+        // Grouped by row (a counting sort), then each row by its key.
+        let n = atoms.len();
+        buf.row_len.clear();
+        buf.row_len.resize(n, 0);
+        for e in &buf.keyed {
+            buf.row_len[e.i as usize] += 1;
+        }
+        buf.row_at.clear();
+        let mut at = 0;
+        buf.row_at.extend(buf.row_len.iter().map(|&l| {
+            let a = at;
+            at += l;
+            a
+        }));
+        buf.ordered.clear();
+        buf.ordered.resize(buf.keyed.len(), Keyed::default());
+        for e in &buf.keyed {
+            let r = &mut buf.row_at[e.i as usize];
+            buf.ordered[*r] = *e;
+            *r += 1;
+        }
+        let mut at = 0;
+        for &len in &buf.row_len {
+            buf.ordered[at..at + len].sort_unstable_by_key(|e| (e.key[2], e.key[1], e.key[0], e.j, e.s));
+            at += len;
         }
     }
 
@@ -680,7 +752,11 @@ impl Neighbor {
         map
     }
 
-    fn find_pairs(&self, atoms: &Atoms, domain: &Domain, rows: &mut [Vec<(u32, u8)>]) {
+    /// The candidate pairs within the neighbor cutoff: each in-box pair once as (lower, higher index), each pair
+    /// through a periodic image from both sides (as LAMMPS's newton-off half list holds them with ghost atoms),
+    /// each side tested with its own arithmetic. Bins of at least the cutoff, visited by half a 27-bin stencil,
+    /// so each pair of neighboring bins (and image) is met once.
+    fn find_pairs(&self, atoms: &Atoms, domain: &Domain, out: &mut Vec<Cand>) {
         let skin = self.settings.skin;
         // LAMMPS's cutoff is 0 with no pair cutoff (no atoms yet); our own bins then keep the skin's size, as
         // they did when the cutoff was always pair cutoff + skin.
@@ -690,125 +766,144 @@ impl Neighbor {
         for k in 0..3 {
             nb[k] = ((prd[k] / binsize).floor() as usize).max(1);
         }
-        // With fewer than 3 bins along a periodic axis the 27-bin stencil would visit the
-        // same bin twice; such tiny boxes fall back to testing every image of every pair.
-        let small_periodic = (0..3).any(|k| domain.imaged(k) && nb[k] < 3);
-        let cand = |i: usize, j: usize, s: u8, rows_i: &mut Vec<(u32, u8)>| {
-            let (ti, tj) = (atoms.kind[i], atoms.kind[j]);
-            if self.settings.excluded(ti, tj) {
-                return;
-            }
-            let xj = atoms.x[j] + self.list_shift(domain, s);
-            let xi = atoms.x[i];
-            let dx = xi[0] - xj[0];
-            let dy = xi[1] - xj[1];
-            let dz = xi[2] - xj[2];
+        let shifts = &self.list.shifts;
+        let excluding = !self.settings.exclude.is_empty();
+        // The test of one side of a pair: i's position and radius, j's (shifted to its image).
+        let near = |pi: &[f64; 4], pj: &[f64; 4], sh: &Vec3| {
+            let (xj, yj, zj) = (pj[0] + sh[0], pj[1] + sh[1], pj[2] + sh[2]);
+            let dx = pi[0] - xj;
+            let dy = pi[1] - yj;
+            let dz = pi[2] - zj;
             let rsq = dx * dx + dy * dy + dz * dz;
-            let radsum = atoms.radius[i] + atoms.radius[j];
-            let cut = radsum + skin;
-            if rsq <= cut * cut {
-                rows_i.push((j as u32, s));
-            }
+            let cut = pi[3] + pj[3] + skin;
+            rsq <= cut * cut
+        };
+        let allowed = |i: usize, j: usize| !excluding || !self.settings.excluded(atoms.kind[i], atoms.kind[j]);
+        let pack = |i: usize| {
+            let x = atoms.x[i];
+            [x[0], x[1], x[2], atoms.radius[i]]
         };
         let n = atoms.len();
-        if small_periodic {
+        // With fewer than 3 bins along a periodic axis the stencil would visit the same bin twice; such tiny
+        // boxes fall back to testing every image of every pair.
+        if (0..3).any(|k| domain.imaged(k) && nb[k] < 3) {
             for i in 0..n {
-                let mut row = Vec::new();
                 for j in 0..n {
                     for s in 0..27u8 {
                         let sh = shift_of(s);
-                        if (0..3).any(|k| sh[k] != 0 && !domain.imaged(k)) {
+                        if (0..3).any(|k| sh[k] != 0 && !domain.imaged(k)) || (s == NO_SHIFT && j <= i) {
                             continue;
                         }
-                        if s == NO_SHIFT && j <= i {
-                            continue;
+                        if allowed(i, j) && near(&pack(i), &pack(j), &shifts[s as usize]) {
+                            out.push(Cand { i: i as u32, j: j as u32, s });
                         }
-                        cand(i, j, s, &mut row);
                     }
                 }
-                rows[i] = row;
             }
             return;
         }
-        let bin_of = |x: &Vec3| -> [usize; 3] {
+        let bin_of = |x: &Vec3| -> usize {
             let mut b = [0usize; 3];
             for k in 0..3 {
                 let c = ((x[k] - domain.lo[k]) / prd[k] * nb[k] as f64).floor();
                 b[k] = (c.max(0.0) as usize).min(nb[k] - 1);
             }
-            b
+            (b[2] * nb[1] + b[1]) * nb[0] + b[0]
         };
+        // The atoms by bin, each bin's in increasing index (a counting sort), with their positions and radii
+        // packed in that order.
         let nbins = nb[0] * nb[1] * nb[2];
-        let mut head = vec![usize::MAX; nbins];
-        let mut next = vec![usize::MAX; n];
-        let mut bins = vec![[0usize; 3]; n];
-        // Insert in reverse so each bin lists atoms in increasing index order.
-        for i in (0..n).rev() {
-            let b = bin_of(&atoms.x[i]);
-            bins[i] = b;
-            let id = (b[2] * nb[1] + b[1]) * nb[0] + b[0];
-            next[i] = head[id];
-            head[id] = i;
+        let bin: Vec<usize> = atoms.x.iter().map(bin_of).collect();
+        let mut first = vec![0usize; nbins + 1];
+        for &b in &bin {
+            first[b + 1] += 1;
         }
-        for i in 0..n {
-            let b = bins[i];
-            let mut row = Vec::new();
-            for dz in -1i32..=1 {
-                for dy in -1i32..=1 {
-                    for dx in -1i32..=1 {
-                        let d = [dx, dy, dz];
-                        let mut nbr = [0usize; 3];
-                        let mut sh = [0i32; 3];
-                        let mut ok = true;
-                        for k in 0..3 {
-                            let c = b[k] as i32 + d[k];
-                            if c < 0 || c >= nb[k] as i32 {
-                                if domain.imaged(k) {
-                                    // Wrapping to the far side means j's image across the face.
-                                    if c < 0 {
-                                        nbr[k] = (c + nb[k] as i32) as usize;
-                                        sh[k] = -1;
-                                    } else {
-                                        nbr[k] = (c - nb[k] as i32) as usize;
-                                        sh[k] = 1;
-                                    }
-                                } else {
-                                    ok = false;
-                                }
-                            } else {
-                                nbr[k] = c as usize;
+        for b in 0..nbins {
+            first[b + 1] += first[b];
+        }
+        let mut fill = first.clone();
+        let mut by_bin = vec![0u32; n];
+        for (i, &b) in bin.iter().enumerate() {
+            by_bin[fill[b]] = i as u32;
+            fill[b] += 1;
+        }
+        let packed: Vec<[f64; 4]> = by_bin.iter().map(|&i| pack(i as usize)).collect();
+        // The upper half of the stencil: offsets after (0, 0, 0) by (z, y, x); for a bin away from every face,
+        // each is a fixed step in the bin index.
+        let half: Vec<[i32; 3]> = (0..27).map(shift_of).filter(|d| (d[2], d[1], d[0]) > (0, 0, 0)).collect();
+        let step: Vec<isize> = half.iter().map(|d| (d[2] as isize * nb[1] as isize + d[1] as isize) * nb[0] as isize + d[0] as isize).collect();
+        let zero = Vec3::zeros();
+        // Only the bins that hold atoms (a poured column fills few of a tall box's bins).
+        let mut p0 = 0;
+        while p0 < n {
+            let a = bin[by_bin[p0] as usize];
+            let (a0, a1) = (first[a], first[a + 1]);
+            p0 = a1;
+            let b = [a % nb[0], (a / nb[0]) % nb[1], a / (nb[0] * nb[1])];
+            for p in a0..a1 {
+                for q in p + 1..a1 {
+                    let (i, j) = (by_bin[p], by_bin[q]);
+                    if allowed(i as usize, j as usize) && near(&packed[p], &packed[q], &zero) {
+                        out.push(Cand { i, j, s: NO_SHIFT });
+                    }
+                }
+            }
+            let inner = (0..3).all(|k| b[k] >= 1 && b[k] + 1 < nb[k]);
+            for (d, &st) in half.iter().zip(&step) {
+                let (o, s) = if inner {
+                    ((a as isize + st) as usize, NO_SHIFT)
+                } else {
+                    let mut nbr = [0usize; 3];
+                    let mut sh = [0i32; 3];
+                    let mut inside = true;
+                    for k in 0..3 {
+                        let c = b[k] as i32 + d[k];
+                        if c < 0 || c >= nb[k] as i32 {
+                            if !domain.imaged(k) {
+                                inside = false;
+                                break;
                             }
+                            // Wrapping to the far side means the partner's image across the face.
+                            let (c, s) = if c < 0 { (c + nb[k] as i32, -1) } else { (c - nb[k] as i32, 1) };
+                            nbr[k] = c as usize;
+                            sh[k] = s;
+                        } else {
+                            nbr[k] = c as usize;
                         }
-                        if !ok {
+                    }
+                    if !inside {
+                        continue;
+                    }
+                    ((nbr[2] * nb[1] + nbr[1]) * nb[0] + nbr[0], shift_index(sh))
+                };
+                let (o0, o1) = (first[o], first[o + 1]);
+                if o0 == o1 {
+                    continue;
+                }
+                for p in a0..a1 {
+                    for q in o0..o1 {
+                        let (i, j) = (by_bin[p], by_bin[q]);
+                        if !allowed(i as usize, j as usize) {
                             continue;
                         }
-                        let s = shift_index(sh);
-                        let mut j = head[(nbr[2] * nb[1] + nbr[1]) * nb[0] + nbr[0]];
-                        while j != usize::MAX {
-                            // In-box pairs once (j > i); pairs through a periodic image once from each
-                            // side, as LAMMPS's newton-off half list holds them with ghost atoms.
-                            if s != NO_SHIFT || j > i {
-                                cand(i, j, s, &mut row);
+                        if s == NO_SHIFT {
+                            // The distance is symmetric in i and j, so one test decides the pair.
+                            if near(&packed[p], &packed[q], &zero) {
+                                out.push(if i < j { Cand { i, j, s } } else { Cand { i: j, j: i, s } });
                             }
-                            j = next[j];
+                        } else {
+                            if near(&packed[p], &packed[q], &shifts[s as usize]) {
+                                out.push(Cand { i, j, s });
+                            }
+                            let back = 26 - s;
+                            if near(&packed[q], &packed[p], &shifts[back as usize]) {
+                                out.push(Cand { i: j, j: i, s: back });
+                            }
                         }
                     }
                 }
             }
-            rows[i] = row;
         }
-    }
-
-    fn list_shift(&self, domain: &Domain, s: u8) -> Vec3 {
-        let sh = shift_of(s);
-        let prd = domain.prd();
-        let mut v = Vec3::zeros();
-        for k in 0..3 {
-            if domain.imaged(k) {
-                v[k] = sh[k] as f64 * prd[k];
-            }
-        }
-        v
     }
 
     /// What the rebuild check remembers (positions and box at the last build), for restart files.

@@ -79,12 +79,12 @@ impl WallGranRegion {
     /// `None` keeps every atom). An atom is left out when it is inside the region and farther than its radius
     /// plus `reach` from every face; LAMMPS finds no contact for it at any step until the next build (each
     /// face's distance changes by at most the atom's displacement) and so clears its contact count, which is
-    /// done here once. Only for closed regions that stay still: with open faces the contact buffer carries slots
-    /// from one atom's query to the next (`Region::surface`), so every atom keeps its query, and a moving region
-    /// can come to any atom.
+    /// done here once. Only for closed regions that stay still or turn onto themselves (`turns_in_place`): with
+    /// open faces the contact buffer carries slots from one atom's query to the next (`Region::surface`), so every
+    /// atom keeps its query, and any other moving region can come to any atom.
     pub fn cull(&mut self, atoms: &Atoms, groupbit: u32, reach: Option<f64>) {
         let reach = match reach {
-            Some(r) if !self.region.carries_slots() && !self.region.dynamic() => r,
+            Some(r) if !self.region.carries_slots() && (!self.region.dynamic() || self.region.turns_in_place()) => r,
             _ => {
                 self.near = None;
                 return;
@@ -99,7 +99,7 @@ impl WallGranRegion {
                 continue;
             }
             let x = atoms.x[i];
-            if !self.region.matches(&x) || self.region.surface(&x, self.law.reach(atoms.radius[i]) + reach, &mut s) > 0 {
+            if self.region.match_surface(&x, self.law.reach(atoms.radius[i]) + reach, &mut s) != Some(0) {
                 near.push(i as u32);
             } else {
                 self.ncontact[i] = 0;
@@ -233,10 +233,7 @@ impl WallGranRegion {
     fn one_atom(&self, g: Grain, slot: Slot, scratch: &mut Scratch, dt: f64, history_update: bool) -> Result<(), WallError> {
         let Slot { ncontact, walls, history } = slot;
         let x = g.x;
-        if !self.region.matches(&x) {
-            return Ok(());
-        }
-        let nc = self.region.surface(&x, self.law.reach(g.radius), scratch);
+        let Some(nc) = self.region.match_surface(&x, self.law.reach(g.radius), scratch) else { return Ok(()) };
         if nc > self.tmax {
             return Err(WallError::TooManyContacts);
         }

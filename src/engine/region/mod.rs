@@ -60,10 +60,28 @@ pub struct Motion {
 }
 
 /// Where a moving region is at the current step (`dx dy dz theta` of `Region::pretransform`).
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Pose {
     pub d: Vec3,
     pub theta: f64,
+    /// (sin, cos) of `theta` and of `-theta`, taken once per pose: LAMMPS's `Region::rotate` takes them for every
+    /// point it turns, with the same library calls, so the values (and every bit after) are the same.
+    turn: (f64, f64),
+    unturn: (f64, f64),
+}
+
+impl Default for Pose {
+    fn default() -> Pose {
+        Pose { d: Vec3::zeros(), theta: 0.0, turn: (0.0, 1.0), unturn: (0.0, 1.0) }
+    }
+}
+
+impl Pose {
+    fn set_theta(&mut self, theta: f64) {
+        self.theta = theta;
+        self.turn = (theta.sin(), theta.cos());
+        self.unturn = ((-theta).sin(), (-theta).cos());
+    }
 }
 
 /// `Region::set_velocity`'s state: the previous step's pose and the velocities differenced from it.
@@ -169,6 +187,27 @@ impl Region {
 
     /// A union or intersection whose parts move: LAMMPS moves the parts but gives the combined surface no velocity
     /// (`velocity_contact` of the combination, which has no motion of its own).
+    /// A region that only turns, about an axis that maps its shape onto itself (a cylinder or cone about its own
+    /// axis, a sphere about its centre, a plane about its normal): which points it contains, and their distances to
+    /// its faces, do not change as it turns (the drum of LAMMPS's granular/in.pour.drum).
+    pub fn turns_in_place(&self) -> bool {
+        let Some(m) = &self.motion else { return false };
+        let Some(r) = &m.rotation else { return false };
+        if m.moves {
+            return false;
+        }
+        let (p, u) = (&r.point, &r.runit);
+        match &self.shape {
+            Shape::Cylinder { axis, c1, c2, .. } | Shape::Cone(cone::Cone { axis, c1, c2, .. }) => {
+                let (a, b) = other_axes(*axis);
+                u[a] == 0.0 && u[b] == 0.0 && p[a] == *c1 && p[b] == *c2
+            }
+            Shape::Sphere { centre, .. } => p == centre,
+            Shape::Plane { normal, .. } => normal.cross(u) == Vec3::zeros(),
+            _ => false,
+        }
+    }
+
     pub fn moves_without_velocity(&self) -> bool {
         self.motion.is_none() && self.dynamic()
     }
@@ -243,7 +282,22 @@ impl Region {
     }
 
     fn surface_as(&self, interior: bool, x: &Vec3, cutoff: f64, s: &mut Scratch) -> usize {
+        self.surface_from(interior, x, &self.to_region_frame(x), cutoff, s)
+    }
+
+    /// `match` and then `surface` of one point, as `fix wall/gran/region` asks them, with the point taken into the
+    /// region's frame once for both: `None` when the point does not match.
+    pub fn match_surface(&self, x: &Vec3, cutoff: f64, s: &mut Scratch) -> Option<usize> {
         let xn = self.to_region_frame(x);
+        if !self.open_any() && self.inside(&xn) == !self.interior {
+            return None;
+        }
+        Some(self.surface_from(self.interior, x, &xn, cutoff, s))
+    }
+
+    /// `surface_as` of `x`, whose image in the region's frame is `xn`.
+    fn surface_from(&self, interior: bool, x: &Vec3, xn: &Vec3, cutoff: f64, s: &mut Scratch) -> usize {
+        let xn = *xn;
         let n = if !self.open_any() {
             if interior {
                 self.surface_interior(&xn, cutoff, s)
@@ -396,7 +450,7 @@ impl Region {
                 }
             }
             if m.rotation.is_some() {
-                self.pose.theta = values[k];
+                self.pose.set_theta(values[k]);
                 k += 1;
             }
         }
@@ -496,14 +550,14 @@ impl Region {
             p = Vec3::new(p[0] - self.pose.d[0], p[1] - self.pose.d[1], p[2] - self.pose.d[2]);
         }
         if let Some(r) = &m.rotation {
-            p = rotate(r, p, -self.pose.theta);
+            p = rotate(r, p, self.pose.unturn);
         }
         p
     }
 
     /// `forward_transform` of a rotating region: rotate, then move.
     fn forward(&self, r: &Rotation, x: Vec3) -> Vec3 {
-        let mut p = rotate(r, x, self.pose.theta);
+        let mut p = rotate(r, x, self.pose.turn);
         if self.motion.as_ref().is_some_and(|m| m.moves) {
             p = Vec3::new(p[0] + self.pose.d[0], p[1] + self.pose.d[1], p[2] + self.pose.d[2]);
         }
@@ -511,9 +565,10 @@ impl Region {
     }
 }
 
-/// `Region::rotate`: x turned by `angle` (right-hand rule) about the line through `point` along `runit`.
-fn rotate(r: &Rotation, x: Vec3, angle: f64) -> Vec3 {
-    let (sine, cosine) = (angle.sin(), angle.cos());
+/// `Region::rotate`: x turned by the angle whose (sin, cos) is `trig` (right-hand rule) about the line through
+/// `point` along `runit`.
+fn rotate(r: &Rotation, x: Vec3, trig: (f64, f64)) -> Vec3 {
+    let (sine, cosine) = trig;
     let (p, u) = (&r.point, &r.runit);
     let d = [x[0] - p[0], x[1] - p[1], x[2] - p[2]];
     let x0dotr = d[0] * u[0] + d[1] * u[1] + d[2] * u[2];
@@ -654,6 +709,26 @@ mod tests {
         r.motion = Some(Motion { displacement: [None, None, None], moves: false, rotation: Some(rot) });
         r.set_pose(&[theta]);
         r
+    }
+
+    #[test]
+    fn only_shapes_that_turn_onto_themselves_turn_in_place() {
+        // `rotating` turns about the z axis through the origin.
+        let cyl = |c1: f64| Shape::Cylinder { axis: 2, c1, c2: 0.0, radius: 1.0, lo: -1.0, hi: 1.0 };
+        assert!(rotating(cyl(0.0), true, 0.3).turns_in_place());
+        assert!(!rotating(cyl(0.5), true, 0.3).turns_in_place(), "an axis off the cylinder's own sweeps it round");
+        let xcyl = Shape::Cylinder { axis: 0, c1: 0.0, c2: 0.0, radius: 1.0, lo: -1.0, hi: 1.0 };
+        assert!(!rotating(xcyl, true, 0.3).turns_in_place());
+        assert!(rotating(Shape::Sphere { centre: Vec3::zeros(), radius: 1.0 }, true, 0.3).turns_in_place());
+        assert!(!rotating(Shape::Sphere { centre: Vec3::new(0.0, 0.0, 1.0), radius: 1.0 }, true, 0.3).turns_in_place());
+        // A plane turning about its normal stays itself wherever the axis crosses it.
+        assert!(rotating(Shape::Plane { point: Vec3::new(3.0, 1.0, 0.0), normal: Vec3::new(0.0, 0.0, 1.0) }, true, 0.3).turns_in_place());
+        assert!(!rotating(Shape::Plane { point: Vec3::zeros(), normal: Vec3::new(1.0, 0.0, 0.0) }, true, 0.3).turns_in_place());
+        assert!(!rotating(Shape::Block { lo: Vec3::new(-1.0, -1.0, -1.0), hi: Vec3::new(1.0, 1.0, 1.0) }, true, 0.3).turns_in_place());
+        let mut moving = rotating(cyl(0.0), true, 0.3);
+        moving.motion.as_mut().unwrap().moves = true;
+        assert!(!moving.turns_in_place(), "a displacement moves the surface");
+        assert!(!Region::new("still".into(), cyl(0.0), 0).turns_in_place());
     }
 
     #[test]
