@@ -88,6 +88,10 @@ rows! {
     hertz_material_mindlin_force: "hertz/material 20000 0.5 0.3 tangential mindlin/force 10000 0.5 0.4";
     hertz_material_mindlin_rescale_force: "hertz/material 20000 0.5 0.3 tangential mindlin_rescale/force NULL 0.5 0.4";
     dmt_mindlin: "dmt 20000 0.5 0.3 5 tangential mindlin NULL 0.5 0.4";
+    // JKR reads C's cbrt (glibc's, not Rust's: src/engine/libm.rs). Not with linear_nohistory alone: lmp then
+    // keeps no history values and stops at its first reneighboring with "Neighbor history overflow".
+    jkr_linear_history: "jkr 20000 0.5 0.3 20 tangential linear_history 2000 0.5 0.4";
+    jkr_mindlin_tsuji_rolling_twisting: "jkr 20000 0.5 0.3 20 tangential mindlin NULL 0.5 0.4 rolling sds 1000 0.5 0.1 twisting marshall damping tsuji";
     hooke_rolling_sds: "hooke 4000 0.5 tangential linear_history 2000 0.5 0.4 rolling sds 1000 0.5 0.1";
     hooke_twisting_marshall: "hertz/material 20000 0.5 0.3 tangential mindlin NULL 0.5 0.4 twisting marshall";
     hooke_twisting_sds: "hooke 4000 0.5 tangential linear_history 2000 0.5 0.4 twisting sds 500 0.5 0.1";

@@ -9,10 +9,10 @@
 //!   cone and an open cylinder, `neighbor multi`, `balance`, `fix balance`, the plug removed by redefining regions.
 //! - `granregion/in.granregion.mixer`: its two runs shortened to 3000 steps: two turning blades (`rotate`) in an
 //!   intersection with a cylinder.
-//! - `granular/in.pour.drum`: its first run, shortened to 300 steps: a rotating drum of granular region walls,
-//!   `change_box`, a dynamic group, `compute property/atom`, two pours. Longer, its JKR grains drift from `lmp` by
-//!   an ulp (step 400 of a 600-step run: 2 atoms, 7e-15; in the second run from its first steps), the open JKR gap
-//!   of `tests/contact_models_lmp.rs`.
+//! - `granular/in.pour.drum`: its first run shortened to 1200 steps (three pour waves): granular region walls,
+//!   `change_box`, a dynamic group, `compute property/atom`, two pours, Hertz and JKR grains. The whole deck as
+//!   shipped (2000 + 3000 steps, the drum turning in the second run) is byte-identical too at every 100th step,
+//!   measured by hand; it takes minutes, too long for CI (~10 CPU seconds per 2000 steps for both programs).
 //!
 //! `pour/in.pour` (`tests/dynamic_atoms_lmp.rs`), `pour/in.pour.2d` (`tests/two_d_lmp.rs`) and
 //! `granular/in.pour.flatwall` (`tests/deform_lmp.rs`) have their own tests. Without the examples installed the
@@ -86,6 +86,6 @@ fn granregion_mixer_shortened() {
 }
 
 #[test]
-fn pour_drum_shortened() {
-    agree("granular", "in.pour.drum", 300, 50, Some(1));
+fn pour_drum_first_run_shortened() {
+    agree("granular", "in.pour.drum", 1200, 200, Some(1));
 }

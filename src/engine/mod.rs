@@ -13,6 +13,7 @@ pub mod fixes;
 pub mod guard;
 pub mod huge_pages;
 pub mod lattice;
+pub mod libm;
 pub mod neighbor;
 pub mod overlap;
 pub mod parallel;

@@ -7,6 +7,7 @@ use super::lanes::{self, L4, M4};
 use crate::engine::atoms::Atoms;
 use crate::engine::neighbor::{History, PairList, NO_SHIFT};
 use crate::engine::Vec3;
+use crate::engine::libm;
 
 use super::law::{self, Classic, ClassicCoeffs, ClassicGeometry, Coeffs, Geometry, HertzArm, Hist, Setting};
 use super::model::{ContactModel, Dynamic, Extra, HistoryLayout, HookeLinearHistory, Kinds, KindsAt, Normal, Tangential, EXTRA_MAX};
@@ -343,7 +344,7 @@ impl PairGranular {
         }
         let pi = std::f64::consts::PI;
         let e = c.kn * 0.75;
-        let a = (9.0 * pi * c.coh * reff * reff / (4.0 * e)).cbrt();
+        let a = libm::cbrt(9.0 * pi * c.coh * reff * reff / (4.0 * e));
         a * a / reff - 2.0 * (pi * c.coh * a / e).sqrt()
     }
 
@@ -1532,7 +1533,7 @@ fn jkr_touching(i: &Packed, j: &Packed, sh: &Vec3, c: &ContactModel, touched: bo
     let e = c.kn * 0.75;
     let r2 = reff * reff;
     let pi = std::f64::consts::PI;
-    let a = (9.0 * pi * c.coh * r2 / (4.0 * e)).cbrt();
+    let a = libm::cbrt(9.0 * pi * c.coh * r2 / (4.0 * e));
     let delta_pulloff = a * a / reff - 2.0 * (pi * c.coh * a / e).sqrt();
     let dist_pulloff = radsum - delta_pulloff;
     rsq < dist_pulloff * dist_pulloff

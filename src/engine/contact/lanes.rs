@@ -166,11 +166,11 @@ impl Real for L4 {
     fn sqrt(self) -> L4 {
         L4(unsafe { _mm256_sqrt_pd(self.0) })
     }
-    /// No AVX instruction: libm's cbrt per lane, the bits of the scalar `f64::cbrt`.
+    /// No AVX instruction: C's cbrt per lane, the bits of the scalar kernel's.
     #[inline(always)]
     fn cbrt(self) -> L4 {
         let a = self.to_array();
-        L4::from_fn(|l| a[l].cbrt())
+        L4::from_fn(|l| crate::engine::libm::cbrt(a[l]))
     }
     /// Clears the sign bit, as `f64::abs`.
     #[inline(always)]

@@ -23,7 +23,7 @@ pub trait Real: Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Se
     type Mask: Mask;
     fn splat(v: f64) -> Self;
     fn sqrt(self) -> Self;
-    /// libm's `cbrt` in every lane (LAMMPS's JKR contact radius).
+    /// C's `cbrt` in every lane (LAMMPS's JKR contact radius): `engine::libm::cbrt`, not Rust's.
     fn cbrt(self) -> Self;
     /// Clears the sign bit, as C's `fabs`.
     fn abs(self) -> Self;
@@ -71,7 +71,7 @@ impl Real for f64 {
     }
     #[inline(always)]
     fn cbrt(self) -> f64 {
-        f64::cbrt(self)
+        crate::engine::libm::cbrt(self)
     }
     #[inline(always)]
     fn abs(self) -> f64 {

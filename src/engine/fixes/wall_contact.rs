@@ -139,6 +139,6 @@ fn wall_pulloff(m: &ContactModel, radius: f64) -> f64 {
     let pi = std::f64::consts::PI;
     let coh = m.coh;
     let e = m.kn * 0.75;
-    let a = (9.0 * pi * coh * radius / (4.0 * e)).cbrt();
+    let a = crate::engine::libm::cbrt(9.0 * pi * coh * radius / (4.0 * e));
     a * a / radius - 2.0 * (pi * coh * a / e).sqrt()
 }
