@@ -14,8 +14,13 @@
 //!   shipped (2000 + 3000 steps, the drum turning in the second run) is byte-identical too at every 100th step,
 //!   measured by hand; it takes minutes, too long for CI (~10 CPU seconds per 2000 steps for both programs).
 //!
-//! `pour/in.pour` (`tests/dynamic_atoms_lmp.rs`), `pour/in.pour.2d` (`tests/two_d_lmp.rs`) and
-//! `granular/in.pour.flatwall` (`tests/deform_lmp.rs`) have their own tests. Without the examples installed the
+//! - `granular/in.pour.flatwall`: its run shortened to 1500 steps (of 5000): soft JKR and Hertz grains poured on a
+//!   granular wall. They interpenetrate: from step 773 a contact overlaps by more than the smaller radius (2.6 R
+//!   at step 1275, measured on lmp's dump every 5 steps), where sablier warns once and goes on as lmp does. The
+//!   whole run as shipped is byte-identical too at every 100th step, measured by hand (a minute per program).
+//!
+//! `pour/in.pour` (`tests/dynamic_atoms_lmp.rs`) and `pour/in.pour.2d` (`tests/two_d_lmp.rs`) have their own
+//! tests. Without the examples installed the
 //! tests are skipped with a note, unless SABLIER_REQUIRE_LMP is set (CI installs them).
 
 mod common;
@@ -60,14 +65,15 @@ fn shortened(folder: &str, deck: &str, steps: u32, every: u32, keep: Option<usiz
     Some(out)
 }
 
-fn agree(folder: &str, deck: &str, steps: u32, every: u32, keep: Option<usize>) -> usize {
-    let Some(text) = shortened(folder, deck, steps, every, keep) else { return 0 };
+/// Runs the shortened deck in both programs; the dumps must be the same bytes. Returns sablier's screen text.
+fn agree(folder: &str, deck: &str, steps: u32, every: u32, keep: Option<usize>) -> String {
+    let Some(text) = shortened(folder, deck, steps, every, keep) else { return String::new() };
     let runs = run_both(&[], &text, &[]);
     let snaps = runs.agree("dump.cmp", Tolerance::Bytes);
     // Grains were there to compare (the pours inserted them), or the test says nothing.
     let atoms = snaps.last().map(|s| s.natoms()).unwrap_or(0);
     assert!(atoms > 50, "{deck}: only {atoms} atoms at the end");
-    atoms
+    common::text(&runs.sablier_output)
 }
 
 #[test]
@@ -88,4 +94,12 @@ fn granregion_mixer_shortened() {
 #[test]
 fn pour_drum_first_run_shortened() {
     agree("granular", "in.pour.drum", 1200, 200, Some(1));
+}
+
+#[test]
+fn pour_flatwall_shortened_through_its_deep_overlaps() {
+    let screen = agree("granular", "in.pour.flatwall", 1500, 250, None);
+    if !screen.is_empty() {
+        assert_eq!(screen.matches("overlap by").count(), 1, "one warning of the deep contacts: {screen}");
+    }
 }

@@ -227,8 +227,9 @@ fn restitution_0_05_to_0_999_against_the_formula() {
 
 /// Head-on at approach speeds 1..100 sqrt(g d) (g = 1, d = 1: 2u = 1, 10, 100) with the Annex 1 grain-grain
 /// coefficients at dt = 1e-4: a linear law's e does not depend on speed, the deepest overlap grows as
-/// v sqrt(m_eff/k) (0.32 R at 100). At 400 the overlap would pass 1.2 R: the model has left its domain; lmp
-/// computes a number, sablier's guard stops the run (overlap above the radius) and says why.
+/// v sqrt(m_eff/k) (0.32 R at 100). At 400 the overlap passes 1.2 R: the model has left its domain; lmp
+/// computes a number and so does sablier (the same bits), whose guard warns once (overlap above the radius)
+/// and says why.
 #[test]
 fn head_on_impacts_up_to_100_sqrt_gd_and_beyond() {
     let annex = "hooke 2e5 5.717 tangential linear_history 68264 279.07 0.33 damping mass_velocity";
@@ -249,11 +250,9 @@ fn head_on_impacts_up_to_100_sqrt_gd_and_beyond() {
     let s = head_on_scene(annex, 1e-4, 200.0, 3.5, t_col);
     let (ours, theirs) = both(&s);
     eprintln!("v_n 400: sablier: {}", ours.text.lines().filter(|l| l.contains("unstable") || l.contains("contact")).collect::<Vec<_>>().join(" | "));
-    assert!(!ours.ok && ours.text.contains("overlap by"), "the guard must stop a contact deeper than R: {}", ours.text);
-    if let Some(t) = theirs {
-        let last = t.snaps.last().unwrap();
-        eprintln!("v_n 400: lmp exit ok {}, final relative velocity {:.4}", t.ok, col(last, "vx", 0) - col(last, "vx", 1));
-    }
+    assert!(ours.ok, "a deep contact is a warning, not an error: {}", ours.text);
+    assert_eq!(ours.text.matches("overlap by").count(), 1, "the guard must warn once of a contact deeper than R: {}", ours.text);
+    assert_same(&ours, &theirs, "v 400");
 }
 
 /// Oblique impacts, v_n = 0.2, v_t = 1 (79 degrees from the normal: grazing), mu from 0 to 1e4, Annex 1

@@ -1,7 +1,9 @@
-//! The runtime stability guard: stops a run whose state has gone unphysical (non-finite numbers,
-//! an atom moving a sizeable part of its radius per step, a contact overlapping by the whole
-//! smaller radius) with a diagnosis, where LAMMPS only says "Non-numeric atom coords - simulation
-//! unstable" (`src/domain.cpp`) or "Lost atoms" (`src/thermo.cpp`) once the numbers are garbage.
+//! The runtime stability guard: stops a run whose state has gone unphysical (non-finite numbers, an atom
+//! moving a sizeable part of its radius per step) with a diagnosis, where LAMMPS only says "Non-numeric atom
+//! coords - simulation unstable" (`src/domain.cpp`) or "Lost atoms" (`src/thermo.cpp`) once the numbers are
+//! garbage. A contact overlapping by more than the smaller radius is reported once per run, as a warning with
+//! the same diagnosis, and the run goes on: the law still gives LAMMPS's numbers there, and LAMMPS's own
+//! examples/granular/in.pour.flatwall (soft JKR grains) reaches 2.6 R and runs to its end in lmp.
 //!
 //! Cost: one pass over the atoms per step (speed, finiteness, Σ m v²), no work per pair in the force
 //! loop; contacts are scanned only at neighbor rebuilds (which an unstable run triggers every step,
@@ -16,9 +18,9 @@ use super::Vec3;
 /// limit sits well above that. (A run whose atoms start faster gets 2x their initial speed instead.)
 pub const MAX_STEP_FRACTION: f64 = 1.0;
 /// A contact overlapping more than this fraction of the smaller radius (the smaller particle's centre reaching
-/// the other's surface) is far outside any contact law's validity (typical overlaps are 1e-4..1e-2 R). Soft
-/// decks go deep on purpose: LAMMPS's examples/pour/in.pour.2d (k = 4000 "to produce a quick simulation")
-/// reaches 0.64 R at its floor impacts and lmp runs it to the end, so the limit is not lower.
+/// the other's surface) is far outside any contact law's validity (typical overlaps are 1e-4..1e-2 R): sablier
+/// warns. Soft decks go deep on purpose: LAMMPS's examples/pour/in.pour.2d (k = 4000 "to produce a quick
+/// simulation") reaches 0.64 R at its floor impacts, so the limit is not lower.
 pub const MAX_OVERLAP_FRACTION: f64 = 1.0;
 /// Steps of Σ m v² kept to locate where the growth began.
 const HISTORY: usize = 64;
@@ -60,6 +62,9 @@ pub struct Guard {
     /// Σ m v² of the last steps, with their step numbers (ring buffer).
     mv2: Vec<(i64, f64)>,
     overlap_limit: f64,
+    /// The deep-overlap finding of this run not yet handed to the caller (`take_warning`), and whether one was.
+    warning: Option<Instability>,
+    warned: bool,
     /// Largest (v/R)² allowed, per unit R²: (0.2/dt)², raised to 4x the fastest atom at the run's start so that
     /// a deck that starts fast (an atom shot out of the box on purpose) is not mistaken for a blow-up.
     speed_limit: f64,
@@ -72,7 +77,7 @@ impl Guard {
         let a = &sys.atoms;
         let fastest = (0..a.len()).map(|i| a.v[i].norm_squared() / (a.radius[i] * a.radius[i])).filter(|s| s.is_finite()).fold(0.0, f64::max);
         let base = MAX_STEP_FRACTION * MAX_STEP_FRACTION / (sys.dt * sys.dt);
-        let mut g = Guard { last_healthy: sys.step - 1, mv2: Vec::with_capacity(HISTORY), overlap_limit: MAX_OVERLAP_FRACTION, speed_limit: base.max(4.0 * fastest) };
+        let mut g = Guard { last_healthy: sys.step - 1, mv2: Vec::with_capacity(HISTORY), overlap_limit: MAX_OVERLAP_FRACTION, warning: None, warned: false, speed_limit: base.max(4.0 * fastest) };
         if let Some(d) = deepest_contact(sys) {
             g.overlap_limit = MAX_OVERLAP_FRACTION.max(1.5 * d.fraction);
         }
@@ -119,15 +124,21 @@ impl Guard {
         if bad {
             return Err(self.diagnose(sys));
         }
-        if rebuilt {
+        if rebuilt && !self.warned {
             if let Some(d) = deepest_contact(sys) {
                 if d.fraction > self.overlap_limit {
-                    return Err(self.diagnose(sys));
+                    self.warning = Some(self.diagnose(sys));
+                    self.warned = true;
                 }
             }
         }
         self.last_healthy = sys.step;
         Ok(())
+    }
+
+    /// The deep overlap found by the last `after_step`, once per run: a warning, not an error.
+    pub fn take_warning(&mut self) -> Option<Instability> {
+        self.warning.take()
     }
 
     /// The step where Σ m v² began its run-away growth: going back from the last entry, the earliest
@@ -194,7 +205,7 @@ impl Guard {
                     trouble = Trouble::DeepOverlap;
                     let d = deepest.unwrap_or(Deepest { i: 0, j: 0, overlap: 0.0, fraction: 0.0 });
                     headline = format!(
-                        "Simulation unstable: atoms {} and {} overlap by {} of the smaller radius at step {} (limit {})",
+                        "Contact outside any law's validity: atoms {} and {} overlap by {} of the smaller radius at step {} (limit {})",
                         a.tag[d.i],
                         a.tag[d.j],
                         g(d.fraction),

@@ -443,11 +443,16 @@ fn run_steps(it: &mut Interpreter, n: i64, start: Option<i64>, stop: Option<i64>
         sys.post_force(false).map_err(|e| DeckError::runtime(e.to_string()))?;
         sys.final_integrate();
         timer.stamp(Some(Section::Modify));
+        let mut deep = None;
         if let Some(g) = guard.as_mut() {
             g.after_step(sys, rebuilt).map_err(unstable)?;
+            deep = g.take_warning();
         }
         timer.stamp(None);
         let step = sys.step;
+        if let Some(w) = deep {
+            it.advise(format!("{} (the run goes on)\n    {}", w.headline, w.detail));
+        }
         if end_of_step_fixes.is_empty() {
             end_of_step_prints(it, false)?;
         } else {
