@@ -88,3 +88,24 @@ fn granular_tsuji_rolling_twisting_on_a_sheared_floor() {
 fn granular_mindlin_rescale_in_a_z_cylinder() {
     check("f f f", "granular hertz/material 1e5 0.5 0.3 tangential mindlin_rescale NULL 1.0 0.5 zcylinder 3.0\nfix floor all wall/gran granular hertz/material 1e5 0.5 0.3 tangential linear_nohistory 0.5 0.4 zplane 0 NULL");
 }
+
+/// A JKR floor: its contact radius and pull-off distance take C's cbrt, as `FixWallGran::granular` does.
+#[test]
+fn granular_jkr_on_a_floor() {
+    check("p p f", "granular jkr 1e5 0.5 0.3 5 tangential mindlin NULL 1.0 0.5 zplane 0 NULL");
+}
+
+/// A DMT wall: LAMMPS 29Sep2021's friction limit reads an uninitialised cohesion there (undefined), so sablier
+/// runs it with the cohesion given and warns at the fix's `granular` word.
+#[test]
+fn granular_dmt_wall_warns_of_lammps_undefined_cohesion() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = deck("p p f", "granular dmt 1e5 0.5 0.3 5 tangential mindlin NULL 1.0 0.5 zplane 0 NULL").replace("run 400", "run 20");
+    std::fs::write(dir.path().join("in.deck"), &d).unwrap();
+    let out = common::run_in(common::sablier(), dir.path(), "in.deck", &[]);
+    let text = common::text(&out);
+    assert!(out.status.success(), "{text}");
+    let line = d.lines().position(|l| l.starts_with("fix w all wall/gran")).unwrap() + 1;
+    assert!(text.contains("WARNING: fix w wall/gran granular dmt: LAMMPS 29Sep2021 computes the wall's critical friction force from an uninitialised cohesion"), "{text}");
+    assert!(text.contains(&format!("in.deck:{line}:")), "located at the fix line {line}: {text}");
+}

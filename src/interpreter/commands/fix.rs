@@ -280,6 +280,7 @@ fn parse_wall(it: &mut Interpreter, a: &Args) -> Result<FixKind, DeckError> {
     use crate::engine::fixes::wall_contact::WallLaw;
     let (law, mut i) = if a.word(4) == "granular" {
         let (m, end) = super::pair::parse_wall_model(a, 5)?;
+        advise_dmt_wall(it, a, &m);
         (WallLaw::Granular(m), end)
     } else {
         let (model, c, i) = parse_wall_law(a)?;
@@ -323,12 +324,22 @@ fn parse_wall(it: &mut Interpreter, a: &Args) -> Result<FixKind, DeckError> {
     Ok(FixKind::WallGranRegion(WallGranRegion::new(law, region, n)))
 }
 
+/// A DMT wall's friction limit is undefined in LAMMPS 29Sep2021: `FixWallGran::granular` computes DMT's pull-off
+/// force from a local `coh` that only its JKR branch assigns, so lmp reads whatever its stack held (measured: the
+/// friction cap fits neither 0 nor the cohesion). sablier takes the cohesion given, and says so.
+fn advise_dmt_wall(it: &mut Interpreter, a: &Args, m: &crate::engine::contact::ContactModel) {
+    if m.normal == crate::engine::contact::Normal::Dmt {
+        it.advise_at(4, format!("fix {} {} granular dmt: LAMMPS 29Sep2021 computes the wall's critical friction force from an uninitialised cohesion (undefined behaviour, lmp's friction varies); sablier uses the cohesion given, Fncrit = |Fne + 8 pi coh R|", a.word(1), a.word(3)));
+    }
+}
+
 /// `fix wall/gran` with a plane or z-cylinder wall, its `wiggle` and `shear` keywords and LAMMPS's checks.
 fn parse_wall_gran(it: &mut Interpreter, a: &Args) -> Result<FixKind, DeckError> {
     use crate::engine::fixes::wall_gran::{WallMotion, WallShape, BIG};
     use crate::engine::fixes::wall_gran::WallLaw;
     let (law, mut i) = if a.word(4) == "granular" {
         let (m, end) = super::pair::parse_wall_model(a, 5)?;
+        advise_dmt_wall(it, a, &m);
         (WallLaw::Granular(m), end)
     } else {
         let (model, c, i) = parse_wall_law(a)?;
