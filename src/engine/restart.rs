@@ -471,12 +471,16 @@ pub fn decode_system(d: &mut Decoder) -> Result<(System, RunState), RestartError
     // pressure bits.
     use crate::engine::contact::granular::Virial;
     (sys.virial, sys.virial_step) = if d.version >= 2 {
-        let v = Virial([d.f64()?, d.f64()?, d.f64()?]);
+        // Version 5 keeps the whole tensor; before, the diagonal (a resumed run then shows zero shear terms
+        // until its next tally).
+        let (xx, yy, zz) = (d.f64()?, d.f64()?, d.f64()?);
+        let off = if d.version >= 5 { [d.f64()?, d.f64()?, d.f64()?] } else { [0.0; 3] };
+        let v = Virial([xx, yy, zz, off[0], off[1], off[2]]);
         let tallied = d.bool()?;
         let at = d.i64()?;
         (v, tallied.then_some(at))
     } else {
-        (Virial([d.f64()?, 0.0, 0.0]), Some(sys.step))
+        (Virial([d.f64()?, 0.0, 0.0, 0.0, 0.0, 0.0]), Some(sys.step))
     };
     d.tag(b"SORT")?;
     sys.sort.every = d.i64()?;

@@ -75,8 +75,14 @@ pub struct System {
     pub pair: Option<PairGranular>,
     pub neighbor: Neighbor,
     pub fixes: Vec<Fix>,
-    /// The pair virial's diagonal, as last tallied (LAMMPS's `Pair::virial`), for pressure.
+    /// The pair virial tensor, as last tallied (LAMMPS's `Pair::virial`), for pressure.
     pub virial: crate::engine::contact::granular::Virial,
+    /// The pair style's per-atom virial as last tallied (`Pair::vatom` after the ghosts' reverse communication),
+    /// for `compute stress/atom`, and the step that tallied it (`update->vflag_atom`).
+    pub virial_atom: Vec<[f64; 6]>,
+    pub virial_atom_step: Option<i64>,
+    /// A `compute stress/atom` exists: the run's setup tallies the per-atom virial (set by the interpreter).
+    pub wants_virial_atom: bool,
     /// The step whose force evaluation tallied `virial` (LAMMPS's `update->vflag_global`): the force pass tallies
     /// it only when asked, at the steps where something reads the pressure, as LAMMPS does.
     pub virial_step: Option<i64>,
@@ -132,6 +138,9 @@ impl System {
             fixes: Vec::new(),
             virial: Default::default(),
             virial_step: None,
+            virial_atom: Vec::new(),
+            virial_atom_step: None,
+            wants_virial_atom: false,
             natoms_read: n,
             groups: vec!["all".to_string()],
             sort: SpatialSort::default(),
@@ -417,7 +426,8 @@ impl System {
         self.neighbor.ndanger = 0;
         self.layout_changed();
         // The setup step is a thermo step: the virial is always tallied there.
-        self.compute_forces(true, true)?;
+        let vatom = self.wants_virial_atom;
+        self.compute_forces(true, true, vatom)?;
         self.count_temp_dof();
         Ok(mixed)
     }
@@ -615,25 +625,34 @@ impl System {
         Ok(rebuild)
     }
 
-    /// force_clear, pair, then post_force fixes in definition order; the virial is tallied when `virial`.
-    pub fn compute_forces(&mut self, setup: bool, virial: bool) -> Result<(), EngineError> {
-        self.pair_forces(setup, virial);
+    /// force_clear, pair, then post_force fixes in definition order; the virial is tallied when `virial`, the
+    /// per-atom virial when `vatom`.
+    pub fn compute_forces(&mut self, setup: bool, virial: bool, vatom: bool) -> Result<(), EngineError> {
+        self.pair_forces(setup, virial, vatom);
         self.post_force(setup)
     }
 
     /// force_clear and the pair style (LAMMPS's Pair section, with the clear, which LAMMPS leaves in Other: here
     /// the pair pass clears in the pass over the atoms it makes anyway).
-    pub fn pair_forces(&mut self, setup: bool, virial: bool) {
+    pub fn pair_forces(&mut self, setup: bool, virial: bool, vatom: bool) {
         let dt = self.dt;
+        let rows = vatom.then_some(&mut self.virial_atom);
         // force_clear: the pair style clears f and torque in the pass over the atoms it makes anyway.
         let tallied = match &self.pair {
-            Some(p) => p.compute(&mut self.atoms, &mut self.neighbor.list, &mut self.pair_scratch, dt, !setup, virial),
+            Some(p) => p.compute(&mut self.atoms, &mut self.neighbor.list, &mut self.pair_scratch, dt, !setup, virial, rows),
             None => {
                 self.atoms.f.iter_mut().for_each(|f| *f = Vec3::zeros());
                 self.atoms.torque.iter_mut().for_each(|t| *t = Vec3::zeros());
+                if let Some(r) = rows {
+                    r.clear();
+                    r.resize(self.atoms.len(), [0.0; 6]);
+                }
                 virial.then(Default::default)
             }
         };
+        if vatom {
+            self.virial_atom_step = Some(self.step);
+        }
         if let Some(v) = tallied {
             self.virial = v;
             self.virial_step = Some(self.step);
@@ -768,12 +787,11 @@ impl System {
 
     /// `press` from a given temperature and its dof (thermo_temp's, or `thermo_modify temp`'s compute).
     pub fn pressure_with(&self, dof: f64, t: f64) -> f64 {
-        let inv_volume = 1.0 / self.domain.volume();
-        let kinetic = dof * self.units.boltz * t;
-        if self.domain.dimension == 2 {
-            // `ComputePressure::compute_scalar` in 2-D: the in-plane trace over 2, per unit area.
-            return self.virial.trace_after_2d(kinetic) / 2.0 * inv_volume;
-        }
-        self.virial.trace_after(kinetic) / 3.0 * inv_volume
+        crate::engine::compute::Pressure::THERMO.scalar(self.pair_virial(), Some((t, dof)), self.units.boltz, &self.domain)
+    }
+
+    /// The pair style's virial for a pressure (None without a pair style, which then adds nothing).
+    pub fn pair_virial(&self) -> Option<&[f64; 6]> {
+        self.pair.as_ref().map(|_| &self.virial.0)
     }
 }

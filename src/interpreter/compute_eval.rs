@@ -16,7 +16,17 @@ fn err(e: ComputeError) -> EvalError {
 }
 
 fn ctx<'a>(sys: &'a System, regions: &'a [crate::engine::region::Region]) -> Ctx<'a> {
-    Ctx { atoms: &sys.atoms, domain: &sys.domain, regions, list: &sys.neighbor.list, dimension: sys.domain.dimension, boltz: sys.units.boltz, mvv2e: 1.0 }
+    Ctx {
+        atoms: &sys.atoms,
+        domain: &sys.domain,
+        regions,
+        list: &sys.neighbor.list,
+        dimension: sys.domain.dimension,
+        boltz: sys.units.boltz,
+        mvv2e: 1.0,
+        virial_atom: (&sys.virial_atom, sys.virial_atom_step),
+        step: sys.step,
+    }
 }
 
 /// The region of a temp/sphere's temp/region bias (`ComputeTempSphere::init`'s checks, in its words).
@@ -66,6 +76,14 @@ impl Env<'_> {
         match &c.kind {
             ComputeKind::Temp(_) => Ok(self.temp_scalar(c)?.0),
             ComputeKind::Reduce(r) if r.inputs.len() == 1 => Ok(self.reduce(c)?[0]),
+            ComputeKind::Pressure(p) => {
+                virial_tallied(sys)?;
+                let kinetic = match (&p.temp, p.ke) {
+                    (Some(id), true) => Some(self.temperature_of(id)?),
+                    _ => None,
+                };
+                Ok(p.scalar(sys.pair_virial(), kinetic, sys.units.boltz, &sys.domain))
+            }
             _ => Err(EvalError::new(format!("Compute {} does not compute a global scalar", c.id))),
         }
     }
@@ -79,13 +97,65 @@ impl Env<'_> {
                 Ok(t.vector(c, &ctx(sys, self.regions), bias).map_err(err)?.to_vec())
             }
             ComputeKind::Reduce(r) if r.inputs.len() > 1 => self.reduce(c),
+            ComputeKind::Pressure(p) => {
+                virial_tallied(sys)?;
+                let ke = match (&p.temp, p.ke) {
+                    (Some(id), true) => Some(self.ke_tensor_of(id)?),
+                    _ => None,
+                };
+                Ok(p.vector(sys.pair_virial(), ke, &sys.domain).to_vec())
+            }
             _ => Err(EvalError::new(format!("Compute {} does not compute a global vector", c.id))),
+        }
+    }
+
+    /// A temperature by ID for a pressure or stress (`thermo_temp` is thermo's own, `compute temp` on all): its
+    /// scalar and degrees of freedom.
+    pub fn temperature_of(&mut self, id: &str) -> Result<(f64, f64), EvalError> {
+        let sys = self.sys()?;
+        if id == "thermo_temp" {
+            return Ok((sys.temperature(), sys.dof()));
+        }
+        let c = self.computes.iter().find(|c| c.id == id).ok_or_else(|| EvalError::new("Could not find compute pressure temperature ID"))?;
+        self.temp_scalar(c)
+    }
+
+    /// A temperature's kinetic energy tensor by ID (`compute_vector`), `thermo_temp` included.
+    pub fn ke_tensor_of(&mut self, id: &str) -> Result<[f64; 6], EvalError> {
+        let sys = self.sys()?;
+        if id == "thermo_temp" {
+            let all = Compute { id: id.to_string(), group: "all".into(), groupbit: 1, kind: ComputeKind::Temp(crate::engine::compute::Temp::new(TempStyle::Plain, sys.domain.dimension)) };
+            let ComputeKind::Temp(t) = &all.kind else { return Ok([0.0; 6]) };
+            return t.vector(&all, &ctx(sys, self.regions), None).map_err(err);
+        }
+        let c = self.computes.iter().find(|c| c.id == id).ok_or_else(|| EvalError::new("Could not find compute pressure temperature ID"))?;
+        let v = self.compute_vector(c)?;
+        Ok(std::array::from_fn(|k| v.get(k).copied().unwrap_or(0.0)))
+    }
+
+    /// The region of a temperature's velocity bias (temp/region, or temp/sphere's temp/region bias), for the
+    /// kinetic part of a stress/atom (`remove_bias`).
+    fn bias_of(&self, id: &str) -> Result<Option<&str>, EvalError> {
+        let Some(c) = self.computes.iter().find(|c| c.id == id) else { return Ok(None) };
+        match &c.kind {
+            ComputeKind::Temp(t) => match &t.style {
+                TempStyle::Region(rid) => Ok(Some(rid)),
+                _ => bias_region(self.computes, c).map_err(EvalError::new),
+            },
+            _ => Ok(None),
         }
     }
 
     /// The per-atom columns (`compute_peratom`): one vector per column, one value per stored atom.
     pub fn compute_peratom(&mut self, c: &Compute) -> Result<Vec<Vec<f64>>, EvalError> {
         let sys = self.sys()?;
+        if let ComputeKind::StressAtom(st) = &c.kind {
+            let bias = match &st.temp {
+                Some(id) if st.ke => self.bias_of(id)?,
+                _ => None,
+            };
+            return st.columns(c, &ctx(sys, self.regions), bias).map_err(err);
+        }
         c.peratom(&ctx(sys, self.regions)).ok_or_else(|| EvalError::new(format!("Compute {} does not compute per-atom values", c.id)))
     }
 
@@ -119,6 +189,14 @@ impl Env<'_> {
             });
         }
         Ok(r.values(&inputs, &selected))
+    }
+}
+
+/// `ComputePressure`'s check: the forces of this step tallied the virial (`update->vflag_global`).
+fn virial_tallied(sys: &System) -> Result<(), EvalError> {
+    match sys.virial_step == Some(sys.step) {
+        true => Ok(()),
+        false => Err(EvalError::new("Virial was not tallied on needed timestep")),
     }
 }
 

@@ -38,7 +38,7 @@ impl ThermoCompute {
         use ThermoCompute::*;
         match keyword {
             "temp" | "ke" => &[Temp],
-            "press" => &[Press],
+            "press" | "pxx" | "pyy" | "pzz" | "pxy" | "pxz" | "pyz" => &[Press],
             "etotal" => &[Temp, Pe],
             "enthalpy" => &[Temp, Press, Pe],
             "pe" | "evdwl" | "ecoul" | "epair" | "ebond" | "eangle" | "edihed" | "eimp" | "emol" | "elong" | "etail" => &[Pe],
@@ -61,6 +61,8 @@ pub struct Invoked {
     thermo: std::cell::Cell<[Option<(i64, f64, f64)>; 3]>,
     /// User computes (`c_ID`) by ID: the step and scalar of the last invocation.
     user: std::cell::RefCell<std::collections::HashMap<String, (i64, f64)>>,
+    /// Thermo's pressure tensor (`pxx` ... `pyz`): the step and vector of its last invocation.
+    press_vector: std::cell::Cell<Option<(i64, [f64; 6])>>,
 }
 
 impl Invoked {
@@ -68,6 +70,7 @@ impl Invoked {
     /// computes formulas may read (`Thermo::init`).
     pub fn init(&self, keywords: &[String]) {
         self.thermo.set([None; 3]);
+        self.press_vector.set(None);
         self.user.borrow_mut().clear();
         let mut r = [false; 3];
         for k in keywords {
@@ -82,6 +85,23 @@ impl Invoked {
     pub fn new_style(&self) {
         self.ready.set([false; 3]);
         self.thermo.set([None; 3]);
+        self.press_vector.set(None);
+    }
+
+    /// Thermo's pressure tensor for a `pxx` ... `pyz` keyword: as `thermo`, for the vector.
+    fn press_vector(&self, running: bool, step: i64, compute: impl FnOnce() -> Result<[f64; 6], EvalError>) -> Result<[f64; 6], EvalError> {
+        if !self.ready.get()[ThermoCompute::Press as usize] {
+            return Err(err("Thermo keyword in variable requires thermo to use/init press"));
+        }
+        if running {
+            let v = compute()?;
+            self.press_vector.set(Some((step, v)));
+            return Ok(v);
+        }
+        match self.press_vector.get() {
+            Some((s, v)) if s == step => Ok(v),
+            _ => Err(err("Compute used in variable thermo keyword between runs is not current")),
+        }
     }
 
     pub(crate) fn record(&self, c: ThermoCompute, step: i64, value: f64, dof: f64) {
@@ -139,6 +159,8 @@ pub struct Env<'a> {
     pub atom_rng: &'a mut Option<crate::script::random::RanMars>,
     /// `thermo_modify temp ID`: the user temperature thermo's temp, ke and press use instead of thermo_temp.
     pub thermo_temp: Option<&'a str>,
+    /// `thermo_modify press ID`: the user pressure thermo's press and pxx ... pyz use instead of thermo_press.
+    pub thermo_press: Option<&'a str>,
 }
 
 fn err(msg: impl Into<String>) -> EvalError {
@@ -187,9 +209,17 @@ impl<'a> Env<'a> {
                 let pe = invoked.thermo(Pe, running, step, || Ok((0.0, 0.0)))?.0;
                 pe + ke(temp(self)?)
             }
+            "pxx" | "pyy" | "pzz" | "pxy" | "pxz" | "pyz" => {
+                let k = ["pxx", "pyy", "pzz", "pxy", "pxz", "pyz"].iter().position(|w| *w == word).unwrap_or(0);
+                invoked.press_vector(running, step, || self.thermo_press_vector(sys))?[k]
+            }
             "press" => {
                 invoked
                     .thermo(Press, running, step, || {
+                        if let Some(id) = self.thermo_press {
+                            let c = self.computes.iter().find(|c| c.id == id).ok_or_else(|| err("Could not find thermo_modify pressure ID"))?;
+                            return Ok((self.compute_scalar(c)?, 0.0));
+                        }
                         // The pressure compute invokes the temperature it needs.
                         let (t, dof) = self.thermo_temperature(sys)?;
                         invoked.record(Temp, step, t, dof);
@@ -204,8 +234,26 @@ impl<'a> Env<'a> {
                         }
                     })?
             }
-            _ => unreachable!("thermo_keyword is called for temp, ke, etotal, press, pe"),
+            _ => unreachable!("thermo_keyword is called for temp, ke, etotal, press, pe, pxx ... pyz"),
         })
+    }
+
+    /// Thermo's pressure tensor: thermo_press (every part, on thermo's temperature) or the `thermo_modify press`
+    /// compute, at a step whose forces tallied the virial.
+    fn thermo_press_vector(&mut self, sys: &System) -> Result<[f64; 6], EvalError> {
+        if let Some(id) = self.thermo_press {
+            let c = self.computes.iter().find(|c| c.id == id).ok_or_else(|| err("Could not find thermo_modify pressure ID"))?;
+            let v = self.compute_vector(c)?;
+            return Ok(std::array::from_fn(|k| v.get(k).copied().unwrap_or(0.0)));
+        }
+        if sys.virial_step != Some(sys.step) {
+            return Err(err("Virial was not tallied on needed timestep"));
+        }
+        let ke = match self.thermo_temp {
+            Some(id) => self.ke_tensor_of(id)?,
+            None => self.ke_tensor_of("thermo_temp")?,
+        };
+        Ok(crate::engine::compute::Pressure::THERMO.vector(sys.pair_virial(), Some(ke), &sys.domain))
     }
 
     /// Thermo's temperature and its dof: thermo_temp (`compute temp` on all) or the `thermo_modify temp` compute.
@@ -331,7 +379,7 @@ impl FormulaEnv for Env<'_> {
             }
             "time" => sys.time(),
             "atoms" => sys.atoms.len() as f64,
-            "temp" | "ke" | "etotal" | "press" | "pe" => return self.thermo_keyword(word, sys).map(|x| if self.norm && crate::outputs::thermo::column(word).is_some_and(|c| c.extensive) { x / sys.atoms.len().max(1) as f64 } else { x }),
+            "temp" | "ke" | "etotal" | "press" | "pe" | "pxx" | "pyy" | "pzz" | "pxy" | "pxz" | "pyz" => return self.thermo_keyword(word, sys).map(|x| if self.norm && crate::outputs::thermo::column(word).is_some_and(|c| c.extensive) { x / sys.atoms.len().max(1) as f64 } else { x }),
             "evdwl" | "ecoul" | "epair" | "emol" | "ebond" | "eangle" | "edihed" | "eimp" | "elong" | "etail" => {
                 // LAMMPS: the energy must have been tallied at this step (eflag; the same steps as the virial here),
                 // then thermo must use pe (not for etail). Granular pairs have no energy.

@@ -436,6 +436,7 @@ impl Interpreter {
             invoked: &self.invoked,
             atom_rng: &mut self.atom_rng,
             thermo_temp: self.thermo.temp.as_deref(),
+            thermo_press: self.thermo.press.as_deref(),
         }
     }
 

@@ -323,6 +323,10 @@ fn run_steps(it: &mut Interpreter, n: i64, start: Option<i64>, stop: Option<i64>
     for &k in &groups {
         set_dynamic_group(it, k)?;
     }
+    let stress_atom = it.computes.iter().any(|c| matches!(c.kind, crate::engine::compute::ComputeKind::StressAtom(_)));
+    if let Some(s) = it.sys.as_mut() {
+        s.wants_virial_atom = stress_atom;
+    }
     let mixed = it.sys.as_mut().map(|s| if resume { s.setup_resume() } else { s.setup() }).transpose().map_err(|e| DeckError::runtime(e.to_string()))?.unwrap_or_default();
     warn_mixed(it, &mixed);
     warn_if_integrated_twice(it);
@@ -416,6 +420,7 @@ fn run_steps(it: &mut Interpreter, n: i64, start: Option<i64>, stop: Option<i64>
             }
         }
         let virial = virial_due(it, in_run, step0) || signals::pending().is_some();
+        let vatom = vatom_due(it);
         let sys = it.sys.as_mut().ok_or_else(|| DeckError::runtime("no box"))?;
         timer.stamp(Some(Section::Modify));
         let rebuilt = sys.neighbor_step(&mut timer).map_err(rebuild_error)?;
@@ -430,7 +435,7 @@ fn run_steps(it: &mut Interpreter, n: i64, start: Option<i64>, stop: Option<i64>
             warn_if_no_ghosts(it);
         }
         let sys = it.sys.as_mut().ok_or_else(|| DeckError::runtime("no box"))?;
-        sys.pair_forces(false, virial);
+        sys.pair_forces(false, virial, vatom);
         // Without a pair style LAMMPS stamps no Pair (its force clear is in Other; sablier clears in the pair pass).
         timer.stamp(sys.pair.is_some().then_some(Section::Pair));
         if !moving.is_empty() {
@@ -516,6 +521,21 @@ fn virial_due(it: &Interpreter, in_run: InRun, firststep: i64) -> bool {
         || step == in_run.laststep
         || it.prints.iter().any(|p| step % p.every == 0)
         || it.restarts.periodic.as_ref().is_some_and(|p| p.due(step, firststep))
+        || pressure_in_dump_due(it, step)
+}
+
+/// Whether this step's force pass tallies the per-atom virial (LAMMPS's `vflag_atom`): with a `compute
+/// stress/atom`, at the steps an output may invoke it (dumps, thermo, fix print), as `Modify::addstep_compute`
+/// adds every output step to the computes that need a tally. Without one, never.
+fn vatom_due(it: &Interpreter) -> bool {
+    let Some(step) = it.sys.as_ref().filter(|s| s.wants_virial_atom).map(|s| s.step) else { return false };
+    let every = it.thermo.every;
+    (every > 0 && step % every == 0) || it.dumps.iter().any(|d| d.due(step, false)) || it.prints.iter().any(|p| step % p.every == 0)
+}
+
+/// Whether a `compute pressure` of the deck may be invoked by a dump's columns (through a variable) at this step.
+fn pressure_in_dump_due(it: &Interpreter, step: i64) -> bool {
+    it.computes.iter().any(|c| matches!(c.kind, crate::engine::compute::ComputeKind::Pressure(_))) && it.dumps.iter().any(|d| d.due(step, false))
 }
 
 /// What `lmp->init()` (a run's setup, write_restart, write_data, delete_atoms overlap) does to the computes: none

@@ -49,6 +49,12 @@ pub fn column(keyword: &str) -> Option<Column> {
         "yhi" => ("Yhi", Kind::Float, false),
         "zlo" => ("Zlo", Kind::Float, false),
         "zhi" => ("Zhi", Kind::Float, false),
+        "pxx" => ("Pxx", Kind::Float, false),
+        "pyy" => ("Pyy", Kind::Float, false),
+        "pzz" => ("Pzz", Kind::Float, false),
+        "pxy" => ("Pxy", Kind::Float, false),
+        "pxz" => ("Pxz", Kind::Float, false),
+        "pyz" => ("Pyz", Kind::Float, false),
         "nbuild" => ("Nbuild", Kind::Int, false),
         "ndanger" => ("Ndanger", Kind::Int, false),
         _ => {
@@ -79,6 +85,8 @@ pub struct Thermo {
     pub warned_cap: bool,
     /// `thermo_modify temp ID`: the temperature compute of temp, ke, etotal and press (None: thermo_temp).
     pub temp: Option<String>,
+    /// `thermo_modify press ID`: the pressure compute of press and pxx ... pyz (None: thermo_press).
+    pub press: Option<String>,
     /// `thermo_modify lost`: what a thermo line does when atoms were lost (LAMMPS's `lostflag`).
     pub lost: LostPolicy,
     /// This Thermo has warned about lost atoms once (LAMMPS's `lostbefore`; `lost warn` warns once).
@@ -108,6 +116,7 @@ impl Default for Thermo {
             modified: false,
             warned_cap: false,
             temp: None,
+            press: None,
             lost: LostPolicy::Error,
             lost_warned: false,
         }

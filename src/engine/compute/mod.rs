@@ -5,7 +5,9 @@
 //! Nothing here runs unless an output asks for it at that step, as LAMMPS's invoked flags arrange.
 
 pub mod per_atom;
+pub mod pressure;
 pub mod reduce;
+pub mod stress_atom;
 pub mod temp;
 
 use super::atoms::Atoms;
@@ -14,6 +16,8 @@ use super::neighbor::PairList;
 use super::region::Region;
 
 pub use per_atom::{Coord, Property};
+pub use pressure::Pressure;
+pub use stress_atom::StressAtom;
 pub use reduce::{Reduce, ReduceInput, ReduceMode};
 pub use temp::{Temp, TempStyle};
 
@@ -68,6 +72,10 @@ pub enum ComputeKind {
     CoordAtom(Coord),
     /// reduce and reduce/region: a scalar for one input, a vector for several.
     Reduce(Reduce),
+    /// pressure: a scalar and the 6-vector of the pressure tensor.
+    Pressure(Pressure),
+    /// stress/atom: six per-atom columns, each atom's stress times volume.
+    StressAtom(StressAtom),
 }
 
 #[derive(Clone, Debug)]
@@ -99,6 +107,10 @@ pub struct Ctx<'a> {
     pub boltz: f64,
     /// `force->mvv2e`: 1 in the unit styles sablier runs (lj, si).
     pub mvv2e: f64,
+    /// The pair style's per-atom virial as last tallied (`Pair::vatom`, owned atoms after the ghosts' sums), and
+    /// the step that tallied it; empty before any.
+    pub virial_atom: (&'a [[f64; 6]], Option<i64>),
+    pub step: i64,
 }
 
 /// A compute's failure at the moment it is invoked, in LAMMPS's words.
@@ -119,6 +131,8 @@ impl Compute {
             ComputeKind::PropertyAtom(p) => (false, 0, Some(if p.len() == 1 { 0 } else { p.len() })),
             ComputeKind::CoordAtom(c) => (false, 0, Some(if c.ranges.len() == 1 { 0 } else { c.ranges.len() })),
             ComputeKind::Reduce(r) => (r.inputs.len() == 1, if r.inputs.len() == 1 { 0 } else { r.inputs.len() }, None),
+            ComputeKind::Pressure(_) => (true, 6, None),
+            ComputeKind::StressAtom(_) => (false, 0, Some(6)),
         };
         Shape { scalar, vector, peratom }
     }

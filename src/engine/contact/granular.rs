@@ -42,28 +42,28 @@ impl State<'_> {
 }
 
 /// What one touching pair adds: force on i (minus on j), the torque terms subtracted from i and j,
-/// and the diagonal virial terms (dx Fx, dy Fy, dz Fz).
+/// and the virial terms in `Pair::ev_tally_xyz`'s order (dx Fx, dy Fy, dz Fz, dx Fy, dx Fz, dy Fz).
 #[derive(Clone, Copy, Debug, Default)]
 pub struct ContactOut {
     pub(super) f: [f64; 3],
     pub(super) ti: [f64; 3],
     pub(super) tj: [f64; 3],
-    pub(super) virial: [f64; 3],
+    pub(super) virial: [f64; 6],
     /// Twisting and rolling torques (added to i, subtracted from j after `ti`/`tj`): only in `full` scenes.
     pub(super) twist: [f64; 3],
     pub(super) roll: [f64; 3],
 }
 
-/// The pair virial's diagonal, tallied as LAMMPS's `Pair::ev_tally_xyz` does with `newton off`: each owned atom
+/// The pair virial tensor (xx yy zz xy xz yz, LAMMPS's `Pair::virial`), tallied as LAMMPS's `Pair::ev_tally_xyz` does with `newton off`: each owned atom
 /// of a pair adds half of the pair's terms, so a pair of two owned atoms adds the half twice and a pair through
 /// a periodic image (its other side is its own list entry) once. Two halves are not one whole in floating point:
 /// summing d·F per pair instead left the pressure 1-3 ulp off lmp's in every colliding deck.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct Virial(pub [f64; 3]);
+pub struct Virial(pub [f64; 6]);
 
 impl Virial {
     #[inline(always)]
-    fn tally(&mut self, v: &[f64; 3], direct: bool) {
+    fn tally(&mut self, v: &[f64; 6], direct: bool) {
         for (s, &x) in self.0.iter_mut().zip(v) {
             let h = 0.5 * x;
             *s += h;
@@ -73,29 +73,28 @@ impl Virial {
         }
     }
 
+    /// `ev_tally_xyz`'s per-atom tally (`vatom`): half of the pair's terms to one of its atoms.
+    #[inline(always)]
+    fn tally_atom(a: &mut [f64; 6], v: &[f64; 6]) {
+        for (s, &x) in a.iter_mut().zip(v) {
+            *s += 0.5 * x;
+        }
+    }
+
     /// `ev_tally_xyz` with `newton on`: every pair adds its whole terms once.
     #[inline(always)]
-    fn tally_whole(&mut self, v: &[f64; 3]) {
+    fn tally_whole(&mut self, v: &[f64; 6]) {
         for (s, &x) in self.0.iter_mut().zip(v) {
             *s += x;
         }
     }
 
-    /// The trace, summed as LAMMPS's `ComputePressure` sums it (xx, then yy, then zz, after the kinetic part).
-    pub fn trace_after(&self, kinetic: f64) -> f64 {
-        kinetic + self.0[0] + self.0[1] + self.0[2]
-    }
-
-    /// The in-plane trace of a 2-D box (xx, then yy, after the kinetic part: `virial_compute(2,2)`).
-    pub fn trace_after_2d(&self, kinetic: f64) -> f64 {
-        kinetic + self.0[0] + self.0[1]
-    }
 }
 
 /// One contact's virial terms kept by a thread other than the first, summed in list order by the finish.
 #[derive(Clone, Copy, Debug, Default)]
 struct VirialTerm {
-    v: [f64; 3],
+    v: [f64; 6],
     direct: bool,
 }
 
@@ -113,6 +112,8 @@ pub struct PairScratch {
     /// With `newton on`: the force and torque of each ghost atom (`PairList::ghosts`) during the pass.
     ghost_f: Vec<Vec3>,
     ghost_t: Vec<Vec3>,
+    /// With `newton on` and the per-atom virial asked for: each ghost's per-atom virial during the pass.
+    ghost_v: Vec<[f64; 6]>,
 }
 
 impl Clone for PairScratch {
@@ -410,8 +411,11 @@ impl PairGranular {
     /// Pair forces and torques for every listed pair: `atoms.f` and `atoms.torque` are cleared (LAMMPS's
     /// `force_clear`, done here in the pass that packs positions) and receive each pair's terms. With `virial`
     /// (LAMMPS's `vflag`, on at the steps where something reads the pressure) it also returns the virial's
-    /// diagonal; without, the kernel is compiled with no virial arithmetic at all. `history_update` is false at
-    /// run setup (LAMMPS's `update->setupflag`).
+    /// tensor; without, the kernel is compiled with no virial arithmetic at all. With `vatom` (LAMMPS's
+    /// `vflag_atom`, at the steps a `compute stress/atom` is invoked) the pass is the serial one and also tallies
+    /// each atom's half of its pairs' terms into `vatom` (cleared first, one row per atom; under `newton on` the
+    /// ghosts' rows are added to their atoms' as the forces are). `history_update` is false at run setup
+    /// (LAMMPS's `update->setupflag`).
     ///
     /// Two sweeps: `separations` finds the listed pairs that touch,
     /// four listed pairs at a time on lanes (`separation_lanes.rs`), then `contacts` runs the contact law on
@@ -419,7 +423,8 @@ impl PairGranular {
     /// second sweep adds each result to its atoms at once, in list order. With more, each thread runs both
     /// sweeps on its share of rows (`compute_parallel`). Either way every atom receives the same terms in the
     /// same order as in LAMMPS's single loop, so the results are the same bits for any thread count.
-    pub fn compute(&self, atoms: &mut Atoms, list: &mut PairList, scratch: &mut PairScratch, dt: f64, history_update: bool, virial: bool) -> Option<Virial> {
+    #[allow(clippy::too_many_arguments)]
+    pub fn compute(&self, atoms: &mut Atoms, list: &mut PairList, scratch: &mut PairScratch, dt: f64, history_update: bool, virial: bool, vatom: Option<&mut Vec<[f64; 6]>>) -> Option<Virial> {
         let n = atoms.len();
         // The kernel reads partners without bounds checks: the list must index these atoms (it does when
         // built from them, `PairList::seal` checked every partner; a stale list is a bug, stopped
@@ -436,14 +441,21 @@ impl PairGranular {
         }
         scratch.packed.resize(n, Packed::default());
         let serial = crate::engine::pool::pool().threads() <= 1 || atoms.len() < PARALLEL_MIN_ATOMS;
+        if let Some(va) = vatom {
+            // The per-atom virial is the cold path of the steps that output it: one thread, the same bits.
+            va.clear();
+            va.resize(n, [0.0; 6]);
+            let sum = if self.full { self.compute_full(atoms, list, scratch, dt, history_update, va) } else { self.compute_serial::<true, true>(atoms, list, scratch, dt, history_update, va) };
+            return virial.then_some(sum);
+        }
         if self.full {
-            let sum = self.compute_full(atoms, list, scratch, dt, history_update);
+            let sum = self.compute_full(atoms, list, scratch, dt, history_update, &mut []);
             return virial.then_some(sum);
         }
         // Without `virial` the sum returned is the empty one.
         let sum = match (serial, virial) {
-            (true, true) => self.compute_serial::<true>(atoms, list, scratch, dt, history_update),
-            (true, false) => self.compute_serial::<false>(atoms, list, scratch, dt, history_update),
+            (true, true) => self.compute_serial::<true, false>(atoms, list, scratch, dt, history_update, &mut []),
+            (true, false) => self.compute_serial::<false, false>(atoms, list, scratch, dt, history_update, &mut []),
             (false, true) if list.newton => self.compute_parallel::<true, true>(atoms, list, scratch, dt, history_update),
             (false, false) if list.newton => self.compute_parallel::<false, true>(atoms, list, scratch, dt, history_update),
             (false, true) => self.compute_parallel::<true, false>(atoms, list, scratch, dt, history_update),
@@ -455,8 +467,9 @@ impl PairGranular {
     /// The serial pass of the `full` scenes (rolling, twisting, JKR, mindlin_rescale): the general separation
     /// test (JKR's pull-off distance for a pair already in contact), the extra history slots, and the twisting and
     /// rolling torques added after the tangential one, as `PairGranular::compute` adds them. One thread: these
-    /// scenes are the examples' small ones; the parallel sinks keep one torque term per contact.
-    fn compute_full(&self, atoms: &mut Atoms, list: &mut PairList, scratch: &mut PairScratch, dt: f64, history_update: bool) -> Virial {
+    /// scenes are the examples' small ones; the parallel sinks keep one torque term per contact. `vatom`: the
+    /// per-atom virial's rows when asked for (else empty).
+    fn compute_full(&self, atoms: &mut Atoms, list: &mut PairList, scratch: &mut PairScratch, dt: f64, history_update: bool, vatom: &mut [[f64; 6]]) -> Virial {
         prepare_atoms(&atoms.x, &atoms.radius, &mut atoms.f, &mut atoms.torque, &mut scratch.packed);
         let np = list.j.len();
         if list.extra.len() != np {
@@ -484,6 +497,10 @@ impl PairGranular {
         let state = State { packed: &scratch.packed, x, v, omega, radius, rmass, kind, mask };
         let ng = if list.newton { list.ghosts.parent.len() } else { 0 };
         let (gf, gt) = (zeroed(&mut scratch.ghost_f, ng), zeroed(&mut scratch.ghost_t, ng));
+        let per_atom = !vatom.is_empty();
+        scratch.ghost_v.clear();
+        scratch.ghost_v.resize(if per_atom { ng } else { 0 }, [0.0; 6]);
+        let gv = &mut scratch.ghost_v;
         let mut virial = Virial::default();
         for &p in &scratch.touching[..k] {
             let p = p as usize;
@@ -520,14 +537,27 @@ impl PairGranular {
             } else {
                 virial.tally(&o.virial, direct);
             }
+            if per_atom {
+                Virial::tally_atom(&mut vatom[i], &o.virial);
+                if direct {
+                    Virial::tally_atom(&mut vatom[j], &o.virial);
+                } else if list.newton {
+                    Virial::tally_atom(&mut gv[list.ghosts.of_pair[p] as usize], &o.virial);
+                }
+            }
         }
         if list.newton {
             reverse_comm(&list.ghosts, f, torque, gf, gt);
+            if per_atom {
+                reverse_comm_virial(&list.ghosts, vatom, gv);
+            }
         }
         virial
     }
 
-    fn compute_serial<const VIR: bool>(&self, atoms: &mut Atoms, list: &mut PairList, scratch: &mut PairScratch, dt: f64, history_update: bool) -> Virial {
+    /// One thread in list order; `ATOM`: also the per-atom virial into `vatom` (one row per atom, cleared).
+    #[allow(clippy::too_many_arguments)]
+    fn compute_serial<const VIR: bool, const ATOM: bool>(&self, atoms: &mut Atoms, list: &mut PairList, scratch: &mut PairScratch, dt: f64, history_update: bool, vatom: &mut [[f64; 6]]) -> Virial {
         prepare_atoms(&atoms.x, &atoms.radius, &mut atoms.f, &mut atoms.torque, &mut scratch.packed);
         let rows = Rows { start: &list.start, j: &list.j, shift: &list.shift, shifts: &list.shifts };
         let k = self.separations(&scratch.packed, &list.owner, &rows, 0..list.j.len(), &mut list.touch, &mut list.history, &mut scratch.touching);
@@ -537,14 +567,19 @@ impl PairGranular {
         if list.newton {
             let ng = list.ghosts.parent.len();
             let (gf, gt) = (zeroed(&mut scratch.ghost_f, ng), zeroed(&mut scratch.ghost_t, ng));
-            let mut sink = ToGhosts::<VIR> { f, torque, gf, gt, of_pair: &list.ghosts.of_pair, virial: Virial::default() };
+            scratch.ghost_v.clear();
+            scratch.ghost_v.resize(if ATOM { ng } else { 0 }, [0.0; 6]);
+            let mut sink = ToGhosts::<VIR, ATOM> { f, torque, gf, gt, of_pair: &list.ghosts.of_pair, virial: Virial::default(), vatom, gv: &mut scratch.ghost_v };
             self.contacts_dispatch(&state, &rows, &pairs, &mut list.history, &list.touch, dt, history_update, &mut sink);
-            let ToGhosts { f, torque, gf, gt, virial, .. } = sink;
+            let ToGhosts { f, torque, gf, gt, virial, vatom, gv, .. } = sink;
             let virial = if VIR && self.fdotr() { virial_fdotr(x, f, list, gf) } else { virial };
             reverse_comm(&list.ghosts, f, torque, gf, gt);
+            if ATOM {
+                reverse_comm_virial(&list.ghosts, vatom, gv);
+            }
             return virial;
         }
-        let mut sink = AddTo::<VIR> { f, torque, virial: Virial::default() };
+        let mut sink = AddTo::<VIR, ATOM> { f, torque, virial: Virial::default(), vatom };
         self.contacts_dispatch(&state, &rows, &pairs, &mut list.history, &list.touch, dt, history_update, &mut sink);
         sink.virial
     }
@@ -844,16 +879,18 @@ impl PairGranular {
                 let (tj1, tj2, tj3) = (dj * tor1, dj * tor2, dj * tor3);
                 let [fx, fy, fz] = out.f;
                 let (v1, v2, v3) = (del[0] * fx, del[1] * fy, del[2] * fz);
+                let (v4, v5, v6) = (del[0] * fy, del[0] * fz, del[1] * fz);
                 // One by one, not with `array::map`: its closure is compiled without AVX and would call the store.
                 let (fx, fy, fz) = (fx.to_array(), fy.to_array(), fz.to_array());
                 let (v1, v2, v3) = (v1.to_array(), v2.to_array(), v3.to_array());
+                let (v4, v5, v6) = (v4.to_array(), v5.to_array(), v6.to_array());
                 let (ti1, ti2, ti3) = (ti1.to_array(), ti2.to_array(), ti3.to_array());
                 let (tj1, tj2, tj3) = (tj1.to_array(), tj2.to_array(), tj3.to_array());
                 let [h0, h1, h2] = hl.t;
                 let (h0, h1, h2) = (h0.to_array(), h1.to_array(), h2.to_array());
                 for l in 0..4 {
                     hist[p[l] - base] = [h0[l], h1[l], h2[l]];
-                    let o = ContactOut { f: [fx[l], fy[l], fz[l]], ti: [ti1[l], ti2[l], ti3[l]], tj: [tj1[l], tj2[l], tj3[l]], virial: [v1[l], v2[l], v3[l]], twist: [0.0; 3], roll: [0.0; 3] };
+                    let o = ContactOut { f: [fx[l], fy[l], fz[l]], ti: [ti1[l], ti2[l], ti3[l]], tj: [tj1[l], tj2[l], tj3[l]], virial: [v1[l], v2[l], v3[l], v4[l], v5[l], v6[l]], twist: [0.0; 3], roll: [0.0; 3] };
                     sink.take(i[l], p[l], State::get(rows.j, p[l]) as usize, State::get(rows.shift, p[l]), &o);
                 }
                 k += 4;
@@ -1009,7 +1046,7 @@ fn with_arms(f: [f64; 3], tor: [f64; 3], del: &[f64; 3], di: f64, dj: f64) -> Co
         f: [fx, fy, fz],
         ti: [di * tor1, di * tor2, di * tor3],
         tj: [dj * tor1, dj * tor2, dj * tor3],
-        virial: [del[0] * fx, del[1] * fy, del[2] * fz],
+        virial: [del[0] * fx, del[1] * fy, del[2] * fz, del[0] * fy, del[0] * fz, del[1] * fz],
         twist: [0.0; 3],
         roll: [0.0; 3],
     }
@@ -1078,14 +1115,15 @@ trait Sink {
 }
 
 /// The serial pass's sink: adds each result to its atoms at once, in the order given, and sums the virial in
-/// the same order.
-struct AddTo<'a, const VIR: bool> {
+/// the same order; with `ATOM`, each owned atom's half of the terms to its row of `vatom`.
+struct AddTo<'a, const VIR: bool, const ATOM: bool> {
     f: &'a mut [Vec3],
     torque: &'a mut [Vec3],
     virial: Virial,
+    vatom: &'a mut [[f64; 6]],
 }
 
-impl<const VIR: bool> Sink for AddTo<'_, VIR> {
+impl<const VIR: bool, const ATOM: bool> Sink for AddTo<'_, VIR, ATOM> {
     #[inline(always)]
     fn take(&mut self, i: usize, _p: usize, j: usize, shift: u8, c: &ContactOut) {
         let direct = shift == NO_SHIFT;
@@ -1093,21 +1131,30 @@ impl<const VIR: bool> Sink for AddTo<'_, VIR> {
         if VIR {
             self.virial.tally(&c.virial, direct);
         }
+        if ATOM {
+            Virial::tally_atom(&mut self.vatom[i], &c.virial);
+            if direct {
+                Virial::tally_atom(&mut self.vatom[j], &c.virial);
+            }
+        }
     }
 }
 
 /// The serial pass's sink under `newton on`: as `AddTo`, except that an image pair's partner side goes to its
-/// ghost atom, and the virial takes each pair's whole terms (`ev_tally_xyz` with newton on).
-struct ToGhosts<'a, const VIR: bool> {
+/// ghost atom, and the virial takes each pair's whole terms (`ev_tally_xyz` with newton on); with `ATOM`, each
+/// side's half of the terms to its atom's or ghost's row (`gv`).
+struct ToGhosts<'a, const VIR: bool, const ATOM: bool> {
     f: &'a mut [Vec3],
     torque: &'a mut [Vec3],
     gf: &'a mut [Vec3],
     gt: &'a mut [Vec3],
     of_pair: &'a [u32],
     virial: Virial,
+    vatom: &'a mut [[f64; 6]],
+    gv: &'a mut [[f64; 6]],
 }
 
-impl<const VIR: bool> Sink for ToGhosts<'_, VIR> {
+impl<const VIR: bool, const ATOM: bool> Sink for ToGhosts<'_, VIR, ATOM> {
     #[inline(always)]
     fn take(&mut self, i: usize, p: usize, j: usize, shift: u8, c: &ContactOut) {
         let direct = shift == NO_SHIFT;
@@ -1124,6 +1171,11 @@ impl<const VIR: bool> Sink for ToGhosts<'_, VIR> {
         }
         if VIR {
             self.virial.tally_whole(&c.virial);
+        }
+        if ATOM {
+            Virial::tally_atom(&mut self.vatom[i], &c.virial);
+            let side = if direct { &mut self.vatom[j] } else { &mut self.gv[self.of_pair[p] as usize] };
+            Virial::tally_atom(side, &c.virial);
         }
     }
 }
@@ -1147,9 +1199,7 @@ fn virial_fdotr(x: &[Vec3], f: &[Vec3], list: &PairList, gf: &[Vec3]) -> Virial 
     let ng = g.parent.len();
     let mut v = Virial::default();
     for (xi, fi) in x.iter().zip(f) {
-        for d in 0..3 {
-            v.0[d] += fi[d] * xi[d];
-        }
+        fdotr_add(&mut v, fi, xi);
     }
     if ng == 0 {
         return v;
@@ -1207,11 +1257,20 @@ fn virial_fdotr(x: &[Vec3], f: &[Vec3], list: &PairList, gf: &[Vec3]) -> Virial 
         let s = shift[k];
         // The ghost's coordinates as `AtomVec::pack_border` makes them: the owner's plus the period, per axis.
         let xg = xa + list.shifts[shift_index(s) as usize];
-        for d in 0..3 {
-            v.0[d] += gf[k][d] * xg[d];
-        }
+        fdotr_add(&mut v, &gf[k], &xg);
     }
     v
+}
+
+/// One atom's terms of `Pair::virial_fdotr_compute`, in its order.
+#[inline(always)]
+fn fdotr_add(v: &mut Virial, f: &Vec3, x: &Vec3) {
+    v.0[0] += f[0] * x[0];
+    v.0[1] += f[1] * x[1];
+    v.0[2] += f[2] * x[2];
+    v.0[3] += f[1] * x[0];
+    v.0[4] += f[2] * x[0];
+    v.0[5] += f[2] * x[1];
 }
 
 /// LAMMPS's reverse communication of force and torque after the pair pass (`CommBrick::reverse_comm`, one
@@ -1227,6 +1286,22 @@ fn reverse_comm(g: &crate::engine::neighbor::Ghosts, f: &mut [Vec3], torque: &mu
         for d in 0..3 {
             tf[d] += df[d];
             tt[d] += dt[d];
+        }
+    }
+}
+
+/// The per-atom virial's reverse communication (`ComputeStressAtom`'s `reverse_comm_compute`): in the order of
+/// the forces' (`reverse_comm`).
+fn reverse_comm_virial(g: &crate::engine::neighbor::Ghosts, vatom: &mut [[f64; 6]], gv: &mut [[f64; 6]]) {
+    use crate::engine::neighbor::GhostParent;
+    for &k in &g.order {
+        let d = gv[k as usize];
+        let t = match g.parent[k as usize] {
+            GhostParent::Atom(a) => &mut vatom[a as usize],
+            GhostParent::Ghost(q) => &mut gv[q as usize],
+        };
+        for (s, x) in t.iter_mut().zip(d) {
+            *s += x;
         }
     }
 }
@@ -1265,7 +1340,7 @@ struct Newton<'a, const ON: bool> {
 impl<const ON: bool> Newton<'_, ON> {
     /// The pair's virial terms: whole under `newton on`, else half per owned atom.
     #[inline(always)]
-    fn tally(&self, sum: &mut Virial, v: &[f64; 3], direct: bool) {
+    fn tally(&self, sum: &mut Virial, v: &[f64; 6], direct: bool) {
         if ON {
             sum.tally_whole(v);
         } else {

@@ -1,7 +1,7 @@
 //! `compute ID group style ...`, `compute_modify` and `uncompute` (`src/compute.cpp`, `modify.cpp`, and each
 //! style's constructor for its arguments and errors): the styles of `engine::compute`.
 
-use crate::engine::compute::{AtomAttr, Compute, ComputeKind, Coord, Property, Reduce, ReduceInput, ReduceMode, Temp, TempStyle};
+use crate::engine::compute::{AtomAttr, Compute, ComputeKind, Coord, Pressure, Property, Reduce, ReduceInput, ReduceMode, StressAtom, Temp, TempStyle};
 use crate::interpreter::args::Args;
 use crate::interpreter::compute_eval::{expand_star, peratom_problem, PeratomProblem};
 use crate::interpreter::error::DeckError;
@@ -15,9 +15,11 @@ pub const COMPUTE_STYLES: &[&str] = &[
     "ke",
     "ke/atom",
     "pe/atom",
+    "pressure",
     "property/atom",
     "reduce",
     "reduce/region",
+    "stress/atom",
     "temp",
     "temp/region",
     "temp/sphere",
@@ -176,7 +178,11 @@ pub fn compute(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
             ComputeKind::CoordAtom(Coord { cutoff, group2bit, ranges })
         }
         "reduce" | "reduce/region" => reduce(it, a)?,
-        "stress/atom" => return Err(DeckError::unsupported("compute stress/atom (the per-atom virial of granular pairs)").at_word(3)),
+        "pressure" => ComputeKind::Pressure(pressure(it, a, &group)?),
+        "stress/atom" => {
+            let (temp, parts) = virial_parts(it, a, "stress/atom")?;
+            ComputeKind::StressAtom(StressAtom { temp, ke: parts.ke, pair: parts.pair, fix: parts.fix })
+        }
         other => {
             let mut e = DeckError::unsupported(format!("compute style {}", other)).at_word(3);
             e = e.with_help(format!("sablier implements compute {}", COMPUTE_STYLES.join(", ")));
@@ -185,6 +191,70 @@ pub fn compute(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     };
     it.computes.push(Compute { id, group, groupbit, kind });
     Ok(())
+}
+
+/// The parts a pressure or stress/atom sums, from its keywords (all of them when there are none).
+struct Parts {
+    ke: bool,
+    pair: bool,
+    fix: bool,
+}
+
+/// `compute ID all pressure TEMP-ID|NULL [keywords]` (`ComputePressure`'s constructor, its checks in its order).
+fn pressure(it: &Interpreter, a: &Args, group: &str) -> Result<Pressure, DeckError> {
+    if !a.has(4) {
+        return Err(DeckError::illegal("Illegal compute pressure command").at_word(3));
+    }
+    if group != "all" {
+        return Err(DeckError::illegal("Compute pressure must use group all").at_word(2));
+    }
+    let (temp, parts) = virial_parts(it, a, "pressure")?;
+    if parts.ke && temp.is_none() {
+        return Err(DeckError::illegal("Compute pressure requires temperature ID to include kinetic energy").at_word(3));
+    }
+    Ok(Pressure { temp, ke: parts.ke, pair: parts.pair, fix: parts.fix })
+}
+
+/// The temperature ID and the keywords of compute pressure and stress/atom: `ke`, `pair`, `fix`, `virial` (pair and
+/// fix), and the bonded and kspace parts, which an atomic granular deck does not have (accepted, adding nothing,
+/// as LAMMPS does). `pair/hybrid` needs a hybrid pair style, which sablier has not.
+fn virial_parts(it: &Interpreter, a: &Args, style: &str) -> Result<(Option<String>, Parts), DeckError> {
+    if !a.has(4) {
+        return Err(DeckError::illegal(format!("Illegal compute {} command", style)).at_word(3));
+    }
+    let word = a.word(4);
+    let temp = if word == "NULL" {
+        None
+    } else {
+        let c = it.computes.iter().find(|c| c.id == word);
+        let is_temp = word == "thermo_temp" || c.is_some_and(|c| c.temperature().is_some());
+        if word != "thermo_temp" && c.is_none() {
+            return Err(DeckError::illegal(format!("Could not find compute {} temperature ID", style)).at_word(4));
+        }
+        if !is_temp {
+            return Err(DeckError::illegal(format!("Compute {} temperature ID does not compute temperature", style)).at_word(4));
+        }
+        Some(word.to_string())
+    };
+    if a.len() == 5 {
+        return Ok((temp, Parts { ke: true, pair: true, fix: true }));
+    }
+    let mut p = Parts { ke: false, pair: false, fix: false };
+    for k in 5..a.len() {
+        match a.word(k) {
+            "ke" => p.ke = true,
+            "pair" => p.pair = true,
+            "fix" => p.fix = true,
+            "virial" => {
+                p.pair = true;
+                p.fix = true;
+            }
+            "bond" | "angle" | "dihedral" | "improper" | "kspace" => {}
+            "pair/hybrid" if style == "pressure" => return Err(DeckError::unsupported("compute pressure pair/hybrid (sablier has no pair_style hybrid)").at_word(k)),
+            _ => return Err(DeckError::illegal(format!("Illegal compute {} command", style)).at_word(k)),
+        }
+    }
+    Ok((temp, p))
 }
 
 /// `utils::bounds` for types: `N`, `*`, `N*`, `*M`, `N*M`.

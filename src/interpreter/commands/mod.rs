@@ -14,6 +14,7 @@ mod pour;
 mod replicate;
 mod setup;
 mod fix;
+mod fix_modify;
 
 pub use setup::apply_pending;
 
@@ -47,6 +48,7 @@ pub const COMMANDS: &[(&str, Handler)] = &[
     ("dump_modify", output::dump_modify),
     ("echo", flow::echo),
     ("fix", fix::fix),
+    ("fix_modify", fix_modify::fix_modify),
     ("group", setup::group),
     ("if", flow::if_command),
     ("include", flow::include),

@@ -271,6 +271,7 @@ pub fn thermo_style(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     }
     it.invoked.new_style();
     it.thermo.temp = None;
+    it.thermo.press = None;
     it.thermo.norm = None;
     it.thermo.format_float = None;
     it.thermo.format_int = None;
@@ -396,6 +397,31 @@ pub fn thermo_modify(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
                     it.warn("Temperature for thermo pressure is not for group all");
                 }
                 it.thermo.temp = Some(id.to_string());
+                // LAMMPS resets the temperature of the pressure thermo uses: thermo_press (which follows
+                // `thermo.temp`) or a `thermo_modify press` compute, changed for good.
+                if let Some(p) = it.thermo.press.clone() {
+                    if let Some(crate::engine::compute::ComputeKind::Pressure(pc)) = it.computes.iter_mut().find(|c| c.id == p).map(|c| &mut c.kind) {
+                        pc.temp = Some(id.to_string());
+                    }
+                }
+                i += 2;
+            }
+            "press" => {
+                if !a.has(i + 1) {
+                    return Err(DeckError::illegal("Illegal thermo_modify command").at_word(i));
+                }
+                let uses_press = it.thermo.columns.iter().any(|c| crate::interpreter::env::ThermoCompute::used_by(&c.keyword).contains(&crate::interpreter::env::ThermoCompute::Press));
+                if !uses_press {
+                    return Err(DeckError::illegal("Thermo style does not use press").at_word(i));
+                }
+                let id = a.word(i + 1);
+                let Some(c) = it.computes.iter().find(|c| c.id == id) else {
+                    return Err(DeckError::illegal("Could not find thermo_modify pressure ID").at_word(i + 1));
+                };
+                if !matches!(c.kind, crate::engine::compute::ComputeKind::Pressure(_)) {
+                    return Err(DeckError::illegal("Thermo_modify pressure ID does not compute pressure").at_word(i + 1));
+                }
+                it.thermo.press = Some(id.to_string());
                 i += 2;
             }
             // Spheres have no bonds, so there is no bond atom to lose: the setting is taken and changes nothing.
@@ -405,7 +431,7 @@ pub fn thermo_modify(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
                 }
                 i += 2;
             }
-            "press" | "line" => return Err(DeckError::unsupported(format!("thermo_modify {}", a.word(i))).at_word(i)),
+            "line" => return Err(DeckError::unsupported(format!("thermo_modify {}", a.word(i))).at_word(i)),
             _ => return Err(a.illegal(i)),
         }
     }
