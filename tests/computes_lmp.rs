@@ -9,8 +9,7 @@
 
 mod common;
 
-use common::differential::{run_both, Tolerance};
-use common::*;
+use common::differential::{assert_same_thermo, run_both, Tolerance};
 
 const PACKING: &str = "units lj\natom_style sphere\nboundary p p fm\nnewton off\ncomm_modify vel yes\n\
 region box block 0 6 0 6 0 12 units box\ncreate_box 2 box\nlattice sc 1.0\nregion fill block 0 5.5 0 5.5 1 3.5\n\
@@ -29,23 +28,6 @@ compute co1 all coord/atom cutoff 0.85\ncompute s1 all reduce sum c_ka c_ea c_ca
 compute s2 all reduce max c_ka z vz replace 2 1 replace 3 1\ncompute s3 all reduce/region mid ave c_pr[6] c_pr[7] c_pr[8]\n\
 compute s4 all reduce min c_co1\ncompute s5 all reduce sumsq c_pr[*]\ncompute s6 all reduce avesq vx\n\
 variable tv equal c_t+c_ts[2]\nvariable zr atom z+c_r1*c_pr[4]+c_ka\n";
-
-/// The screen lines after each thermo header, header included.
-fn thermo_rows(out: &std::process::Output) -> Vec<String> {
-    String::from_utf8_lossy(&out.stdout).lines().filter(|l| l.starts_with("Step") || is_thermo_row(l)).map(str::to_string).collect()
-}
-
-fn assert_same_thermo(runs: &common::differential::Runs, min_rows: usize) {
-    let ours = thermo_rows(&runs.sablier_output);
-    assert!(ours.len() >= min_rows, "too few thermo rows: {ours:#?}");
-    if let Some((_, lmp)) = &runs.lmp {
-        let theirs = thermo_rows(lmp);
-        for (a, b) in ours.iter().zip(&theirs) {
-            assert_eq!(a, b, "thermo rows differ (sablier, lmp)");
-        }
-        assert_eq!(ours.len(), theirs.len(), "thermo row counts differ");
-    }
-}
 
 #[test]
 fn temperatures_per_atom_computes_and_reductions_agree_with_lmp() {

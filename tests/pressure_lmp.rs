@@ -8,7 +8,7 @@
 
 mod common;
 
-use common::differential::{run_both_with, Tolerance};
+use common::differential::{assert_same_thermo, run_both_with, thermo_rows, Tolerance};
 use common::*;
 
 const DECK_3D: &str = "units lj\natom_style sphere\nboundary p p fm\nnewton NEWTON\ncomm_modify vel yes\n\
@@ -28,23 +28,6 @@ dump d all custom 200 d.txt id c_s[*] c_s2[*] c_s3[1] c_s3[5] c_s4[6]\ndump_modi
 run 1000\nthermo_modify press p3\nrun 200\n";
 
 const GRANULAR: &str = "pair_style granular\npair_coeff * * hooke 2e5 5.7 tangential linear_history 6e4 0.5 0.3 damping mass_velocity";
-
-/// The screen lines after each thermo header, header included.
-fn thermo_rows(out: &std::process::Output) -> Vec<String> {
-    String::from_utf8_lossy(&out.stdout).lines().filter(|l| l.starts_with("Step") || is_thermo_row(l)).map(str::to_string).collect()
-}
-
-fn assert_same_thermo(runs: &common::differential::Runs, min_rows: usize) {
-    let ours = thermo_rows(&runs.sablier_output);
-    assert!(ours.len() >= min_rows, "too few thermo rows: {ours:#?}");
-    if let Some((_, lmp)) = &runs.lmp {
-        let theirs = thermo_rows(lmp);
-        for (a, b) in ours.iter().zip(&theirs) {
-            assert_eq!(a, b, "thermo rows differ (sablier, lmp)");
-        }
-        assert_eq!(ours.len(), theirs.len(), "thermo row counts differ");
-    }
-}
 
 /// Runs the 3-D deck with `pair` and `newton` in both programs and compares thermo and the stress dump; with
 /// `threads`, sablier also runs it on that many threads (the parallel pass forced), which must give the same bytes.

@@ -29,7 +29,7 @@ pub enum ThermoCompute {
 }
 
 impl ThermoCompute {
-    fn name(self) -> &'static str {
+    pub fn name(self) -> &'static str {
         ["temp", "press", "pe"][self as usize]
     }
 

@@ -2,7 +2,7 @@
 //! input files, the dumps read back with `sablier::formats::dump_text` (the reader users' dumps go through) and
 //! compared with a stated tolerance. A new differential test is a deck, its files and one `agree` call.
 
-use super::{lmp, lmp_available, run_in, sablier, text};
+use super::{is_thermo_row, lmp, lmp_available, run_in, sablier, text};
 use sablier::formats::dump_text::{DumpReader, Snapshot};
 use std::path::Path;
 use std::process::Output;
@@ -119,5 +119,23 @@ impl Runs {
             Tolerance::Abs { abs, why } => assert_snapshots_agree(name, &ours, &read_dump(&lmp_dir.path().join(name)), abs, why),
         }
         ours
+    }
+}
+
+/// The screen lines after each thermo header, header included.
+pub fn thermo_rows(out: &Output) -> Vec<String> {
+    String::from_utf8_lossy(&out.stdout).lines().filter(|l| l.starts_with("Step") || is_thermo_row(l)).map(str::to_string).collect()
+}
+
+/// sablier's thermo rows (at least `min_rows`, headers included) are lmp's, line for line.
+pub fn assert_same_thermo(runs: &Runs, min_rows: usize) {
+    let ours = thermo_rows(&runs.sablier_output);
+    assert!(ours.len() >= min_rows, "too few thermo rows: {ours:#?}");
+    if let Some((_, lmp)) = &runs.lmp {
+        let theirs = thermo_rows(lmp);
+        for (a, b) in ours.iter().zip(&theirs) {
+            assert_eq!(a, b, "thermo rows differ (sablier, lmp)");
+        }
+        assert_eq!(ours.len(), theirs.len(), "thermo row counts differ");
     }
 }

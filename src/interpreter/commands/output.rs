@@ -378,14 +378,7 @@ pub fn thermo_modify(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
                 i += 2;
             }
             "temp" => {
-                if !a.has(i + 1) {
-                    return Err(DeckError::illegal("Illegal thermo_modify command").at_word(i));
-                }
-                let uses_temp = it.thermo.columns.iter().any(|c| crate::interpreter::env::ThermoCompute::used_by(&c.keyword).contains(&crate::interpreter::env::ThermoCompute::Temp));
-                if !uses_temp {
-                    return Err(DeckError::illegal("Thermo style does not use temp").at_word(i));
-                }
-                let id = a.word(i + 1);
+                let id = thermo_compute_id(it, a, i, crate::interpreter::env::ThermoCompute::Temp)?;
                 let Some(c) = it.computes.iter().find(|c| c.id == id) else {
                     return Err(DeckError::illegal("Could not find thermo_modify temperature ID").at_word(i + 1));
                 };
@@ -407,14 +400,7 @@ pub fn thermo_modify(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
                 i += 2;
             }
             "press" => {
-                if !a.has(i + 1) {
-                    return Err(DeckError::illegal("Illegal thermo_modify command").at_word(i));
-                }
-                let uses_press = it.thermo.columns.iter().any(|c| crate::interpreter::env::ThermoCompute::used_by(&c.keyword).contains(&crate::interpreter::env::ThermoCompute::Press));
-                if !uses_press {
-                    return Err(DeckError::illegal("Thermo style does not use press").at_word(i));
-                }
-                let id = a.word(i + 1);
+                let id = thermo_compute_id(it, a, i, crate::interpreter::env::ThermoCompute::Press)?;
                 let Some(c) = it.computes.iter().find(|c| c.id == id) else {
                     return Err(DeckError::illegal("Could not find thermo_modify pressure ID").at_word(i + 1));
                 };
@@ -436,6 +422,18 @@ pub fn thermo_modify(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
         }
     }
     Ok(())
+}
+
+/// The compute ID of `thermo_modify temp|press ID` at word `i`, once the style is known to use thermo's compute
+/// `c` (`Thermo::modify_params`' first checks).
+fn thermo_compute_id<'a>(it: &Interpreter, a: &'a Args, i: usize, c: crate::interpreter::env::ThermoCompute) -> Result<&'a str, DeckError> {
+    if !a.has(i + 1) {
+        return Err(DeckError::illegal("Illegal thermo_modify command").at_word(i));
+    }
+    if !it.thermo.columns.iter().any(|k| crate::interpreter::env::ThermoCompute::used_by(&k.keyword).contains(&c)) {
+        return Err(DeckError::illegal(format!("Thermo style does not use {}", c.name())).at_word(i));
+    }
+    Ok(a.word(i + 1))
 }
 
 /// `write_data file [nocoeff] [nofix] [pair ii|ij]`: after LAMMPS's init (pbc, shrink-wrap) the sphere-style
