@@ -113,3 +113,25 @@ fn pressure_and_fix_modify_errors_are_lammps_errors() {
         ],
     );
 }
+
+#[test]
+fn thermo_modify_press_then_temp_and_formulas_between_runs_agree_with_lmp() {
+    // `thermo_modify press p3` makes thermo's press and pxx ... that compute; a later `thermo_modify temp t` changes
+    // p3's own temperature (Thermo::modify_params resets the pressure's id_temp). Between runs, pxx and press are
+    // the last thermo line's (the values of its invocation), a new thermo_style's pressure is another compute.
+    let head = DECK_3D.replace("NEWTON", "off").replace("PAIR", GRANULAR);
+    let head = &head[..head.find("thermo_style").unwrap()];
+    let deck = format!(
+        "{head}thermo_style custom step temp press pxx pyy pxy c_p3 c_p3[2]\nthermo_modify format float %.17g press p3\n\
+         thermo_modify temp t\nrun 300\nvariable a equal pxx\nvariable b equal pyz+press\nprint \"A $a B $b\"\n\
+         thermo_style custom step press pxy\nthermo_modify format float %.17g\nrun 0\nprint \"C $(pxz:%.17g)\"\n"
+    );
+    let runs = run_both_with(&[], &deck, &[], &[]);
+    assert_same_thermo(&runs, 6);
+    let printed = |o: &std::process::Output| String::from_utf8_lossy(&o.stdout).lines().filter(|l| l.starts_with("A ") || l.starts_with("C ")).map(str::to_string).collect::<Vec<_>>();
+    let ours = printed(&runs.sablier_output);
+    assert_eq!(ours.len(), 2, "{ours:?}");
+    if let Some((_, lmp)) = &runs.lmp {
+        assert_eq!(ours, printed(lmp));
+    }
+}
