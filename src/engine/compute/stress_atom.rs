@@ -42,14 +42,7 @@ impl StressAtom {
             // A biased atom outside the region has zero velocity for the sum: its terms add +0, which changes
             // nothing (the sums above start from +0, so they are never -0).
             if self.ke && r.is_none_or(|r| r.matches(&a.x[i])) {
-                let m = ctx.mvv2e * a.rmass[i];
-                let v = &a.v[i];
-                s[0] += m * v[0] * v[0];
-                s[1] += m * v[1] * v[1];
-                s[2] += m * v[2] * v[2];
-                s[3] += m * v[0] * v[1];
-                s[4] += m * v[0] * v[2];
-                s[5] += m * v[1] * v[2];
+                super::temp::add_mvv(&mut s, ctx.mvv2e * a.rmass[i], &a.v[i]);
             }
             // Stress times volume is minus the pressure times volume (nktv2p is 1 in lj and si): the product
             // with -1 makes a zero -0, as LAMMPS prints it.

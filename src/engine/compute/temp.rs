@@ -157,14 +157,7 @@ impl Temp {
     pub fn vector(&self, c: &Compute, ctx: &Ctx, bias: Option<&str>) -> Result<[f64; 6], ComputeError> {
         let a = ctx.atoms;
         let mut t = [0.0; 6];
-        let mut add = |m: f64, v: &super::super::Vec3| {
-            t[0] += m * v[0] * v[0];
-            t[1] += m * v[1] * v[1];
-            t[2] += m * v[2] * v[2];
-            t[3] += m * v[0] * v[1];
-            t[4] += m * v[0] * v[2];
-            t[5] += m * v[1] * v[2];
-        };
+        let mut add = |m: f64, v: &super::super::Vec3| add_mvv(&mut t, m, v);
         let zero = super::super::Vec3::zeros();
         match &self.style {
             TempStyle::Plain => {
@@ -202,4 +195,15 @@ fn sphere_dof(dimension: usize, rotate: bool, radius: f64) -> i64 {
         (false, false) => trans + rot,
         (false, true) => rot,
     }
+}
+
+/// One atom's m v v terms (xx yy zz xy xz yz) added to a tensor, in the order of LAMMPS's compute_vector loops and
+/// of `ComputeStressAtom`'s kinetic part.
+pub(super) fn add_mvv(t: &mut [f64; 6], m: f64, v: &super::super::Vec3) {
+    t[0] += m * v[0] * v[0];
+    t[1] += m * v[1] * v[1];
+    t[2] += m * v[2] * v[2];
+    t[3] += m * v[0] * v[1];
+    t[4] += m * v[0] * v[2];
+    t[5] += m * v[1] * v[2];
 }
