@@ -205,7 +205,7 @@ impl System {
     /// atom) 2 x the largest radius of any kind; the classic styles take the sums as they are.
     // The condition is written as PairGranular::init_one writes it.
     #[allow(clippy::nonminimal_bool)]
-    fn pair_cutoff_frozen(&self, freeze: u32) -> f64 {
+    fn pair_cutoffs_frozen(&self, freeze: u32) -> Vec<f64> {
         let n = self.ntypes;
         let mut dynamic = vec![0.0f64; n + 1];
         let mut frozen = vec![0.0f64; n + 1];
@@ -222,7 +222,7 @@ impl System {
         }
         let classic = self.pair.as_ref().is_some_and(|p| p.classic.is_some());
         let pulloff = |i: usize, j: usize, ri: f64, rj: f64| self.pair.as_ref().map(|p| p.pulloff_distance(i, j, ri, rj)).unwrap_or(0.0);
-        let mut cutmax: f64 = 0.0;
+        let mut table = vec![0.0; (n + 1) * (n + 1)];
         for i in 1..=n {
             for j in i..=n {
                 let (di, dj, fi, fj) = (dynamic[i], dynamic[j], frozen[i], frozen[j]);
@@ -235,28 +235,35 @@ impl System {
                 } else {
                     (1..=n).fold(0.0f64, |m, k| m.max(2.0 * dynamic[k]).max(2.0 * frozen[k]))
                 };
-                cutmax = cutmax.max(cut);
+                table[i * (n + 1) + j] = cut;
+                table[j * (n + 1) + i] = cut;
             }
         }
-        cutmax
+        table
     }
 
     /// The largest pair cutoff: the largest radius sum of present atoms over type pairs (2 x the largest radius for
     /// an empty type, as `PairGranular::init_one`).
     pub(crate) fn pair_cutoff(&self) -> f64 {
+        self.pair_cutoffs().into_iter().fold(0.0, f64::max)
+    }
+
+    /// The pair cutoff of each type pair (`init_one`), index `i * (ntypes + 1) + j`, 0 in row and column 0.
+    pub fn pair_cutoffs(&self) -> Vec<f64> {
         let freeze = self.freeze_bit();
         if freeze != 0 {
-            return self.pair_cutoff_frozen(freeze);
+            return self.pair_cutoffs_frozen(freeze);
         }
+        let n = self.ntypes;
         let maxrad = self.maxrad_per_type();
         let global_max = maxrad.iter().cloned().fold(0.0, f64::max);
-        let mut cutmax: f64 = 0.0;
-        for i in 1..=self.ntypes {
-            for j in i..=self.ntypes {
-                cutmax = cutmax.max(self.type_pair_cutoff(&maxrad, global_max, i, j));
+        let mut table = vec![0.0; (n + 1) * (n + 1)];
+        for i in 1..=n {
+            for j in 1..=n {
+                table[i * (n + 1) + j] = self.type_pair_cutoff(&maxrad, global_max, i, j);
             }
         }
-        cutmax
+        table
     }
 
     /// The pair cutoff of types `i` and `j` (`PairGranular::init_one`), from `maxrad_per_type` and its largest value.

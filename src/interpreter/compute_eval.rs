@@ -205,6 +205,17 @@ pub fn setup_computes(it: &mut Interpreter) -> Result<(), DeckError> {
                 Some(cut) if coord.cutoff > cut => return Err(DeckError::illegal("Compute coord/atom cutoff is longer than pairwise cutoff")),
                 _ => {}
             },
+            ComputeKind::PairLocal(p) => {
+                let needs_single = p.values.iter().any(|v| *v != crate::engine::compute::PairValue::Dist);
+                match &sys.pair {
+                    None if needs_single => return Err(DeckError::illegal("No pair style is defined for compute pair/local")),
+                    Some(pair) if p.values.iter().any(|v| matches!(v, crate::engine::compute::PairValue::P(n) if *n >= crate::engine::contact::single::extra_count(pair))) => {
+                        return Err(DeckError::illegal("Pair style does not have extra field requested by compute pair/local"))
+                    }
+                    _ => {}
+                }
+            }
+            ComputeKind::PropertyLocal(_) if sys.pair.is_none() => return Err(DeckError::illegal("No pair style is defined for compute property/local")),
             ComputeKind::Temp(t) => {
                 let bias = bias_region(&it.computes, c).map_err(DeckError::illegal)?;
                 let mut t = t.clone();
@@ -218,4 +229,16 @@ pub fn setup_computes(it: &mut Interpreter) -> Result<(), DeckError> {
         it.computes[k].kind = ComputeKind::Temp(t);
     }
     Ok(())
+}
+
+/// The rows of a local compute (pair/local, property/local) for the current state: one vector per row, a value
+/// per column. `None` for the other computes. `ghost`: the ghosts' velocities of this step, if taken.
+pub fn local_rows(sys: &System, c: &Compute, ghost: Option<&crate::engine::compute::GhostVelocities>) -> Option<Vec<Vec<f64>>> {
+    let cutsq: Vec<f64> = sys.pair_cutoffs().iter().map(|&r| r * r).collect();
+    let cx = crate::engine::compute::PairCtx { atoms: &sys.atoms, list: &sys.neighbor.list, pair: sys.pair.as_ref(), cutsq: &cutsq, ntypes: sys.ntypes, groupbit: c.groupbit, ghost };
+    match &c.kind {
+        ComputeKind::PairLocal(p) => Some(p.compute(&cx)),
+        ComputeKind::PropertyLocal(p) => Some(p.compute(&cx)),
+        _ => None,
+    }
 }

@@ -116,6 +116,8 @@ pub struct Interpreter {
     /// A classic style (`gran/hooke` ...): its law and coefficients, set by `pair_style`.
     pub pair_classic: Option<(crate::engine::contact::law::Classic, crate::engine::contact::law::ClassicCoeffs)>,
     pub dumps: Vec<DumpCustom>,
+    /// The ghosts' velocities at this step's forward communication, for a `dump local` of pair/local due now.
+    pub ghost_velocities: Option<crate::engine::compute::GhostVelocities>,
     pub prints: Vec<FixPrint>,
     /// The six variable names of each `fix move variable`, by fix ID.
     pub move_vars: HashMap<String, [Option<String>; 6]>,
@@ -184,6 +186,7 @@ impl Interpreter {
             pair_substyle: None,
             pair_classic: None,
             dumps: Vec::new(),
+            ghost_velocities: None,
             prints: Vec::new(),
             move_vars: HashMap::new(),
             fix_vars: HashMap::new(),

@@ -373,6 +373,8 @@ fn run_steps(it: &mut Interpreter, n: i64, start: Option<i64>, stop: Option<i64>
     // Engine fixes with an end_of_step (fix deform), by index: when there are some, they and the fix prints run in
     // definition order (Modify::end_of_step), since a print may read the box a deform just changed.
     let end_of_step_fixes: Vec<usize> = it.sys.as_ref().map(|s| (0..s.fixes.len()).filter(|&k| s.fixes[k].kind.setmask().has(crate::engine::fixes::Hooks::END_OF_STEP)).collect()).unwrap_or_default();
+    let local_pair_dumps = it.dumps.iter().any(|d| d.local) && it.computes.iter().any(|c| matches!(&c.kind, crate::engine::compute::ComputeKind::PairLocal(p) if p.needs_single()));
+    it.ghost_velocities = None;
     let has_force_vars = it.sys.as_ref().is_some_and(|s| s.fixes.iter().any(|f| matches!(f.kind, FixKind::SetForce(_) | FixKind::Gravity(_)) && it.fix_vars.contains_key(&f.id)));
     // LAMMPS starts its timer after the setup (`Run::command`: setup, then `timer->init()` and the loop), so
     // "Loop time" and the `cpu` thermo keyword leave out the setup's list build, forces and output.
@@ -428,6 +430,9 @@ fn run_steps(it: &mut Interpreter, n: i64, start: Option<i64>, stop: Option<i64>
             // LAMMPS resets a changing box and its communication (`Comm::setup`) at every re-neighboring, with
             // the warning each time the cutoff is 0.
             warn_if_no_ghosts(it);
+        }
+        if local_pair_dumps {
+            keep_ghost_velocities(it);
         }
         let sys = it.sys.as_mut().ok_or_else(|| DeckError::runtime("no box"))?;
         sys.pair_forces(false, virial);
@@ -724,7 +729,11 @@ fn write_dumps(it: &mut Interpreter, setup: bool) -> Result<(), DeckError> {
         // The computes and atom-style variables of `c_`/`v_` columns, evaluated once for this snapshot.
         let words = it.dumps[k].extra.clone();
         let mut extra = Vec::with_capacity(words.len());
-        for w in &words {
+        let local = it.dumps[k].local;
+        if local {
+            extra = local_columns(it, &words, setup);
+        }
+        for w in words.iter().filter(|_| !local) {
             let src = super::compute_eval::AtomSource::parse(w).ok_or_else(|| DeckError::runtime(format!("Invalid attribute {} in dump custom command", w)))?;
             let mut env = it.env();
             extra.push(src.values(&mut env, bit).map_err(|e| dump_error(it, k, crate::outputs::dump::DumpError::Format(e.to_string())))?);
@@ -735,6 +744,44 @@ fn write_dumps(it: &mut Interpreter, setup: bool) -> Result<(), DeckError> {
         }
     }
     Ok(())
+}
+
+/// Before the pair pass of a step whose end writes a `dump local` of pair/local: the velocities the ghost atoms
+/// now hold (`GhostVelocities`).
+fn keep_ghost_velocities(it: &mut Interpreter) {
+    let Some(sys) = it.sys.as_ref() else { return };
+    let step = sys.step;
+    if !it.dumps.iter().any(|d| d.local && d.due(step, false)) {
+        return;
+    }
+    let g = it.ghost_velocities.get_or_insert_with(Default::default);
+    g.step = step;
+    g.v.clone_from(&sys.atoms.v);
+    g.omega.clone_from(&sys.atoms.omega);
+}
+
+/// The columns of a `dump local`: each local compute invoked once for the snapshot (`DumpLocal::count`), its rows
+/// read by every column that names it.
+fn local_columns(it: &Interpreter, words: &[String], setup: bool) -> Vec<Vec<f64>> {
+    let Some(sys) = it.sys.as_ref() else { return Vec::new() };
+    let mut rows: std::collections::HashMap<&str, Vec<Vec<f64>>> = std::collections::HashMap::new();
+    let mut out = Vec::with_capacity(words.len());
+    for w in words {
+        let Some(super::compute_eval::AtomSource::Compute { id, col }) = super::compute_eval::AtomSource::parse(w) else {
+            out.push(Vec::new());
+            continue;
+        };
+        let Some(c) = it.computes.iter().find(|c| c.id == id) else {
+            out.push(Vec::new());
+            continue;
+        };
+        // The ghosts are current at a run's setup and stale at the end of a step (`GhostVelocities`).
+        let ghost = it.ghost_velocities.as_ref().filter(|g| g.step == sys.step && it.clock.running && !setup);
+        let r = rows.entry(c.id.as_str()).or_insert_with(|| super::compute_eval::local_rows(sys, c, ghost).unwrap_or_default());
+        let k = col.map_or(0, |n| n - 1);
+        out.push(r.iter().map(|row| row.get(k).copied().unwrap_or(0.0)).collect());
+    }
+    out
 }
 
 /// A dump that cannot be opened or written is reported at its file name in the `dump` command.

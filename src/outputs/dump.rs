@@ -1,5 +1,5 @@
-//! `dump custom` text snapshots (`src/dump_custom.cpp`, `src/dump.cpp`): `*` per-step files,
-//! `%d`/`%g` defaults, `dump_modify format`, `sort id`, box bounds `%-1.16e`.
+//! `dump custom` and `dump local` text snapshots (`src/dump_custom.cpp`, `dump_local.cpp`, `src/dump.cpp`): `*`
+//! per-step files, `%d`/`%g` defaults, `dump_modify format`, `sort id`, box bounds `%-1.16e`.
 
 use std::fs::File;
 use std::io::{BufWriter, Write};
@@ -24,6 +24,8 @@ pub enum Field {
     Mass,
     /// A column the interpreter evaluates (`c_ID`, `c_ID[N]`, `v_name`): the k-th of `DumpCustom::extra`.
     Extra(usize),
+    /// `dump local`'s `index`: the row's number, from 1.
+    Index,
 }
 
 impl Field {
@@ -65,7 +67,7 @@ impl Field {
     ];
 
     pub fn is_int(self) -> bool {
-        matches!(self, Field::Id | Field::Type | Field::Image(_))
+        matches!(self, Field::Id | Field::Type | Field::Image(_) | Field::Index)
     }
 }
 
@@ -92,6 +94,8 @@ pub struct DumpCustom {
     pub pad: usize,
     /// Last step written, so a run boundary never duplicates a snapshot.
     pub last_written: Option<i64>,
+    /// `dump local`: rows of local computes (`Field::Extra` columns hold them, one value per row) instead of atoms.
+    pub local: bool,
     out: Option<BufWriter<File>>,
 }
 
@@ -126,6 +130,7 @@ impl DumpCustom {
             first: false,
             pad: 0,
             last_written: None,
+            local: false,
             out: None,
         }
     }
@@ -201,17 +206,17 @@ impl DumpCustom {
             .map(|(f, field)| if field.is_int() { cfmt::Conv::int(f) } else { cfmt::Conv::float(f) })
             .collect::<Result<_, _>>()
             .map_err(|e| DumpError::Format(e.to_string()))?;
-        let a = &sys.atoms;
-        let mut idx: Vec<usize> = (0..a.len()).filter(|&i| a.mask[i] & groupbit != 0).collect();
-        if self.sort_id {
-            idx.sort_by_key(|&i| a.tag[i]);
-        }
+        let buf = if self.local { self.local_text(sys, extra, &convs)? } else { self.atoms_text(sys, groupbit, extra, &convs)? };
+        self.emit(step, &buf)
+    }
+
+    /// The header every snapshot starts with, up to and with the box bounds; `what` is `ATOMS` or `ENTRIES`.
+    fn header(buf: &mut String, sys: &System, what: &str, n: usize) -> Result<(), DumpError> {
         let d = &sys.domain;
-        let mut buf = String::with_capacity(64 * idx.len() + 256);
         buf.push_str("ITEM: TIMESTEP\n");
-        buf.push_str(&format!("{}\n", step));
-        buf.push_str("ITEM: NUMBER OF ATOMS\n");
-        buf.push_str(&format!("{}\n", idx.len()));
+        buf.push_str(&format!("{}\n", sys.step));
+        buf.push_str(&format!("ITEM: NUMBER OF {}\n", what));
+        buf.push_str(&format!("{}\n", n));
         buf.push_str(&format!("ITEM: BOX BOUNDS {}\n", d.boundary_string()));
         for k in 0..3 {
             let lo = cfmt::format_f64("%-1.16e", d.lo[k]).map_err(|e| DumpError::Format(e.to_string()))?;
@@ -221,6 +226,43 @@ impl DumpCustom {
             buf.push_str(&hi);
             buf.push('\n');
         }
+        Ok(())
+    }
+
+    /// `DumpLocal::write_header` and `convert_string`: the column words each followed by a space, and every value
+    /// too (LAMMPS appends a space to each format), so lines end in a space. `extra[k]` holds column k's rows.
+    fn local_text(&self, sys: &System, extra: &[Vec<f64>], convs: &[cfmt::Conv]) -> Result<String, DumpError> {
+        let rows = extra.first().map_or(0, |c| c.len());
+        if extra.iter().any(|c| c.len() != rows) {
+            return Err(DumpError::Format("Dump local count is not consistent across input fields".into()));
+        }
+        let mut buf = String::with_capacity(32 * rows * self.fields.len() + 256);
+        Self::header(&mut buf, sys, "ENTRIES", rows)?;
+        buf.push_str(&format!("ITEM: ENTRIES {} \n", self.columns));
+        for r in 0..rows {
+            for (c, f) in self.fields.iter().enumerate() {
+                match *f {
+                    // LAMMPS packs every value as a double and prints `index` through static_cast<int>.
+                    Field::Index => convs[c].push_i64(&mut buf, r as i64 + 1),
+                    Field::Extra(k) => convs[c].push_f64(&mut buf, extra[k][r]),
+                    _ => {}
+                }
+                buf.push(' ');
+            }
+            buf.push('\n');
+        }
+        Ok(buf)
+    }
+
+    fn atoms_text(&self, sys: &System, groupbit: u32, extra: &[Vec<f64>], convs: &[cfmt::Conv]) -> Result<String, DumpError> {
+        let a = &sys.atoms;
+        let mut idx: Vec<usize> = (0..a.len()).filter(|&i| a.mask[i] & groupbit != 0).collect();
+        if self.sort_id {
+            idx.sort_by_key(|&i| a.tag[i]);
+        }
+        let d = &sys.domain;
+        let mut buf = String::with_capacity(64 * idx.len() + 256);
+        Self::header(&mut buf, sys, "ATOMS", idx.len())?;
         buf.push_str(&format!("ITEM: ATOMS {}\n", self.columns));
         let prd = d.prd();
         for &i in &idx {
@@ -239,6 +281,7 @@ impl DumpCustom {
                     Field::Diameter => Value::Float(2.0 * a.radius[i]),
                     Field::Mass => Value::Float(a.rmass[i]),
                     Field::Extra(k) => Value::Float(extra.get(k).and_then(|v| v.get(i)).copied().unwrap_or(0.0)),
+                    Field::Index => Value::Int(i as i64 + 1),
                 };
                 match val {
                     Value::Int(v) => convs[c].push_i64(&mut buf, v),
@@ -250,6 +293,11 @@ impl DumpCustom {
             }
             buf.push('\n');
         }
+        Ok(buf)
+    }
+
+    /// Writes one snapshot's text to its file.
+    fn emit(&mut self, step: i64, buf: &str) -> Result<(), DumpError> {
         let wr = |e: std::io::Error, name: &str| DumpError::Write(name.to_string(), e.to_string());
         if self.per_step() {
             let name = self.file_for(step);

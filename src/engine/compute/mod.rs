@@ -4,6 +4,7 @@
 //! operation order, so thermo columns, dumps and `c_ID` in formulas carry LAMMPS's bits for the same state.
 //! Nothing here runs unless an output asks for it at that step, as LAMMPS's invoked flags arrange.
 
+pub mod local;
 pub mod per_atom;
 pub mod reduce;
 pub mod temp;
@@ -13,6 +14,7 @@ use super::domain::Domain;
 use super::neighbor::PairList;
 use super::region::Region;
 
+pub use local::{CutStyle, GhostVelocities, PairCtx, PairLocal, PairProp, PairValue, PropertyLocal};
 pub use per_atom::{Coord, Property};
 pub use reduce::{Reduce, ReduceInput, ReduceMode};
 pub use temp::{Temp, TempStyle};
@@ -68,6 +70,9 @@ pub enum ComputeKind {
     CoordAtom(Coord),
     /// reduce and reduce/region: a scalar for one input, a vector for several.
     Reduce(Reduce),
+    /// pair/local and property/local: a row per listed pair.
+    PairLocal(PairLocal),
+    PropertyLocal(PropertyLocal),
 }
 
 #[derive(Clone, Debug)]
@@ -86,6 +91,8 @@ pub struct Shape {
     pub vector: usize,
     /// Per-atom columns: `None` no per-atom output, `Some(0)` a per-atom vector, `Some(n)` an n-column array.
     pub peratom: Option<usize>,
+    /// Local columns, as `peratom` (`local_flag`, `size_local_cols`).
+    pub local: Option<usize>,
 }
 
 /// What the computes read besides the atoms: the box, the regions, the pair list (contact/atom reads it as
@@ -112,6 +119,12 @@ pub(crate) fn region<'a>(ctx: &Ctx<'a>, id: &str, what: &str) -> Result<&'a Regi
 
 impl Compute {
     pub fn shape(&self) -> Shape {
+        let cols = |n: usize| Some(if n == 1 { 0 } else { n });
+        let local = match &self.kind {
+            ComputeKind::PairLocal(p) => cols(p.values.len()),
+            ComputeKind::PropertyLocal(p) => cols(p.values.len()),
+            _ => None,
+        };
         let (scalar, vector, peratom) = match &self.kind {
             ComputeKind::Ke | ComputeKind::ErotateSphere => (true, 0, None),
             ComputeKind::Temp(_) => (true, 6, None),
@@ -119,8 +132,9 @@ impl Compute {
             ComputeKind::PropertyAtom(p) => (false, 0, Some(if p.len() == 1 { 0 } else { p.len() })),
             ComputeKind::CoordAtom(c) => (false, 0, Some(if c.ranges.len() == 1 { 0 } else { c.ranges.len() })),
             ComputeKind::Reduce(r) => (r.inputs.len() == 1, if r.inputs.len() == 1 { 0 } else { r.inputs.len() }, None),
+            ComputeKind::PairLocal(_) | ComputeKind::PropertyLocal(_) => (false, 0, None),
         };
-        Shape { scalar, vector, peratom }
+        Shape { scalar, vector, peratom, local }
     }
 
     /// Whether thermo output divides the scalar by the atom count under `thermo_modify norm yes` (`extscalar`).

@@ -11,15 +11,15 @@ use super::real::{Mask, Real};
 
 const PI: f64 = std::f64::consts::PI;
 /// LAMMPS's `#define`s of pair_granular.cpp, as written there (not recomputed: their last digits are LAMMPS's).
-const PI27SQ: f64 = 266.47931882941264802866;
-const THREEROOT3: f64 = 5.19615242270663202362;
-const SIXROOT6: f64 = 14.69693845669906728801;
-const INVROOT6: f64 = 0.40824829046386307274;
+pub(super) const PI27SQ: f64 = 266.47931882941264802866;
+pub(super) const THREEROOT3: f64 = 5.19615242270663202362;
+pub(super) const SIXROOT6: f64 = 14.69693845669906728801;
+pub(super) const INVROOT6: f64 = 0.40824829046386307274;
 /// 2 pi in JKR's normal force: pair_granular.cpp's MY_2PI; fix_wall_gran.cpp writes its own `TWOPI` with fewer
 /// digits (`WALL_TWO_PI`), which its walls use.
 pub const TWO_PI: f64 = 6.28318530717958647692;
 pub const WALL_TWO_PI: f64 = 6.28318530717959;
-const TWOTHIRDS: f64 = 2.0 / 3.0;
+pub(super) const TWOTHIRDS: f64 = 2.0 / 3.0;
 /// The frame-rotation threshold of the history (`EPSILON`).
 const EPSILON: f64 = 1e-10;
 

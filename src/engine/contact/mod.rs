@@ -5,6 +5,7 @@ pub mod granular;
 pub mod law;
 pub mod model;
 pub mod real;
+pub mod single;
 #[cfg(target_arch = "x86_64")]
 mod lanes;
 #[cfg(target_arch = "x86_64")]

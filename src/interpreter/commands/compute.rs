@@ -1,7 +1,7 @@
 //! `compute ID group style ...`, `compute_modify` and `uncompute` (`src/compute.cpp`, `modify.cpp`, and each
 //! style's constructor for its arguments and errors): the styles of `engine::compute`.
 
-use crate::engine::compute::{AtomAttr, Compute, ComputeKind, Coord, Property, Reduce, ReduceInput, ReduceMode, Temp, TempStyle};
+use crate::engine::compute::{AtomAttr, Compute, ComputeKind, Coord, CutStyle, PairLocal, PairProp, PairValue, Property, PropertyLocal, Reduce, ReduceInput, ReduceMode, Temp, TempStyle};
 use crate::interpreter::args::Args;
 use crate::interpreter::compute_eval::{expand_star, peratom_problem, PeratomProblem};
 use crate::interpreter::error::DeckError;
@@ -14,8 +14,10 @@ pub const COMPUTE_STYLES: &[&str] = &[
     "erotate/sphere/atom",
     "ke",
     "ke/atom",
+    "pair/local",
     "pe/atom",
     "property/atom",
+    "property/local",
     "reduce",
     "reduce/region",
     "temp",
@@ -176,6 +178,8 @@ pub fn compute(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
             ComputeKind::CoordAtom(Coord { cutoff, group2bit, ranges })
         }
         "reduce" | "reduce/region" => reduce(it, a)?,
+        "pair/local" => pair_local(a)?,
+        "property/local" => property_local(a)?,
         "stress/atom" => return Err(DeckError::unsupported("compute stress/atom (the per-atom virial of granular pairs)").at_word(3)),
         other => {
             let mut e = DeckError::unsupported(format!("compute style {}", other)).at_word(3);
@@ -185,6 +189,89 @@ pub fn compute(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     };
     it.computes.push(Compute { id, group, groupbit, kind });
     Ok(())
+}
+
+/// The optional `cutoff type|radius` after a local compute's values (`ComputePairLocal`'s constructor).
+fn local_cutoff(a: &Args, mut k: usize, style: &str) -> Result<CutStyle, DeckError> {
+    let illegal = |k: usize| DeckError::illegal(format!("Illegal compute {} command", style)).at_word(k);
+    let mut cut = CutStyle::Type;
+    while k < a.len() {
+        if a.word(k) != "cutoff" || !a.has(k + 1) {
+            return Err(illegal(k));
+        }
+        cut = match a.word(k + 1) {
+            "type" => CutStyle::Type,
+            "radius" => CutStyle::Radius,
+            _ => return Err(illegal(k + 1)),
+        };
+        k += 2;
+    }
+    Ok(cut)
+}
+
+/// `compute ID group pair/local value ... [cutoff type|radius]`: dist, eng, force, fx, fy, fz, pN. Whether the
+/// pair style has N extra values is checked at the run's setup (`ComputePairLocal::init`).
+fn pair_local(a: &Args) -> Result<ComputeKind, DeckError> {
+    let mut values = Vec::new();
+    let mut k = 4;
+    while k < a.len() {
+        let w = a.word(k);
+        if let Some(v) = PairValue::from_name(w) {
+            values.push(v);
+        } else if let Some(n) = w.strip_prefix('p') {
+            // atoi: leading digits, 0 when there are none.
+            let digits: String = n.chars().take_while(|c| c.is_ascii_digit()).collect();
+            let n: usize = digits.parse().unwrap_or(0);
+            if n == 0 {
+                return Err(DeckError::illegal("Invalid keyword in compute pair/local command").at_word(k));
+            }
+            values.push(PairValue::P(n - 1));
+        } else {
+            break;
+        }
+        k += 1;
+    }
+    if values.is_empty() {
+        return Err(DeckError::illegal("Illegal compute pair/local command").at_word(k.min(a.len() - 1)));
+    }
+    Ok(ComputeKind::PairLocal(PairLocal { values, cutoff: local_cutoff(a, k, "pair/local")? }))
+}
+
+/// `compute ID group property/local attribute ... [cutoff type|radius]`: the pair attributes (patom1 patom2
+/// ptype1 ptype2 within the force cutoff, natom1 natom2 ntype1 ntype2 for every listed pair). The bond, angle,
+/// dihedral and improper ones need a molecular atom style, which sablier does not have.
+fn property_local(a: &Args) -> Result<ComputeKind, DeckError> {
+    let mut values = Vec::new();
+    let mut force = None;
+    let mut k = 4;
+    while k < a.len() {
+        let w = a.word(k);
+        let (v, f) = match w {
+            "patom1" => (PairProp::Atom(0), true),
+            "patom2" => (PairProp::Atom(1), true),
+            "ptype1" => (PairProp::Type(0), true),
+            "ptype2" => (PairProp::Type(1), true),
+            "natom1" => (PairProp::Atom(0), false),
+            "natom2" => (PairProp::Atom(1), false),
+            "ntype1" => (PairProp::Type(0), false),
+            "ntype2" => (PairProp::Type(1), false),
+            "batom1" | "batom2" | "btype" | "aatom1" | "aatom2" | "aatom3" | "atype" | "datom1" | "datom2" | "datom3" | "datom4" | "dtype" | "iatom1"
+            | "iatom2" | "iatom3" | "iatom4" | "itype" => {
+                return Err(DeckError::unsupported(format!("compute property/local {} (bonds, angles, dihedrals and impropers need a molecular atom style)", w)).at_word(k))
+            }
+            _ => break,
+        };
+        if force.is_some_and(|g| g != f) {
+            return Err(DeckError::illegal("Compute property/local cannot use these inputs together").at_word(k));
+        }
+        force = Some(f);
+        values.push(v);
+        k += 1;
+    }
+    if values.is_empty() {
+        return Err(DeckError::illegal("Illegal compute property/local command").at_word(k.min(a.len() - 1)));
+    }
+    Ok(ComputeKind::PropertyLocal(PropertyLocal { values, force_cutoff: force.unwrap_or(true), cutoff: local_cutoff(a, k, "property/local")? }))
 }
 
 /// `utils::bounds` for types: `N`, `*`, `N*`, `*M`, `N*M`.

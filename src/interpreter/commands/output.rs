@@ -8,7 +8,7 @@ use crate::outputs::dump::{DumpCustom, Field};
 use crate::outputs::thermo::{self, column};
 
 /// Dump styles sablier writes: `dump` accepts these and no others (`sablier list` prints them).
-pub const DUMP_STYLES: &[&str] = &["custom"];
+pub const DUMP_STYLES: &[&str] = &["custom", "local"];
 
 pub fn dump(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     a.require(6)?;
@@ -33,6 +33,9 @@ pub fn dump(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     let file = a.word(5).to_string();
     if file.ends_with(".gz") || file.ends_with(".zst") || file.ends_with(".bin") || file.contains('%') {
         return Err(DeckError::unsupported(format!("dump file name {} (compressed, binary or multi-processor)", file)).at_word(5));
+    }
+    if a.word(3) == "local" {
+        return dump_local(it, a, id, group, every, file);
     }
     if a.len() < 7 {
         return Err(DeckError::illegal("Illegal dump custom command").at_word(5).with_help("list the per-atom fields after the file name"));
@@ -66,6 +69,61 @@ pub fn dump(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     }
     let mut d = DumpCustom::new(id, group, every, file, fields, columns);
     d.extra = extra;
+    it.dumps.push(d);
+    Ok(())
+}
+
+/// `dump ID group local N file value ...` (`DumpLocal::parse_fields`): `index` and the columns of local computes,
+/// `c_ID` of a local vector or `c_ID[N]` of an array's column (`[*]` expanded).
+fn dump_local(it: &mut Interpreter, a: &Args, id: String, group: String, every: i64, file: String) -> Result<(), DeckError> {
+    if a.len() < 7 {
+        return Err(DeckError::illegal("No dump local arguments specified").at_word(5));
+    }
+    let (mut fields, mut extra, mut words) = (Vec::new(), Vec::new(), Vec::new());
+    for i in 6..a.len() {
+        let expanded = match a.word(i).strip_prefix("c_").and_then(|r| r.strip_suffix("[*]")) {
+            Some(cid) => match it.computes.iter().find(|c| c.id == cid).and_then(|c| c.shape().local).filter(|&n| n > 0) {
+                Some(n) => (1..=n).map(|k| format!("c_{}[{}]", cid, k)).collect(),
+                None => vec![a.word(i).to_string()],
+            },
+            None => vec![a.word(i).to_string()],
+        };
+        for w in expanded {
+            if w == "index" {
+                fields.push(Field::Index);
+            } else if w.starts_with("f_") {
+                return Err(DeckError::unsupported(format!("dump local column {} (no sablier fix has local values)", w)).at_word(i));
+            } else if let Some(crate::interpreter::compute_eval::AtomSource::Compute { id: cid, col }) = crate::interpreter::compute_eval::AtomSource::parse(&w) {
+                let Some(c) = it.computes.iter().find(|c| c.id == cid) else {
+                    return Err(DeckError::illegal("Could not find dump local compute ID").at_word(i));
+                };
+                let msg = match (c.shape().local, col) {
+                    (None, _) => Some("Dump local compute does not compute local info"),
+                    (Some(n), None) if n > 0 => Some("Dump local compute does not calculate local vector"),
+                    (Some(0), Some(_)) => Some("Dump local compute does not calculate local array"),
+                    (Some(n), Some(k)) if k == 0 || k > n => Some("Dump local compute vector is accessed out-of-range"),
+                    _ => None,
+                };
+                if let Some(m) = msg {
+                    return Err(DeckError::illegal(m).at_word(i));
+                }
+                fields.push(Field::Extra(extra.len()));
+                extra.push(w.clone());
+            } else {
+                return Err(DeckError::illegal("Invalid attribute in dump local command").at_word(i));
+            }
+            words.push(w);
+        }
+    }
+    if extra.is_empty() {
+        return Err(DeckError::illegal("Dump local attributes contain no compute or fix").at_word(6));
+    }
+    if let Some(loc) = it.word_location(5) {
+        it.dump_sites.insert(id.clone(), loc);
+    }
+    let mut d = DumpCustom::new(id, group, every, file, fields, words.join(" "));
+    d.extra = extra;
+    d.local = true;
     it.dumps.push(d);
     Ok(())
 }
@@ -153,6 +211,7 @@ pub fn dump_modify(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
             }
             "sort" => {
                 match a.word(i + 1) {
+                    "id" if d.local => return Err(DeckError::illegal("Dump local cannot sort by atom ID").at_word(i + 1)),
                     "id" => d.sort_id = true,
                     "off" => d.sort_id = false,
                     _ => return Err(DeckError::unsupported(format!("dump_modify sort {}", a.word(i + 1))).at_word(i + 1)),
