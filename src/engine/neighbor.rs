@@ -455,7 +455,7 @@ impl Neighbor {
             let bins = LammpsBins::new(domain, self.cutneighmax, self.settings.binsize);
             let home: Vec<[i64; 3]> = atoms.x.iter().map(|x| bins.coord(x)).collect();
             if self.newton {
-                self.newton_rows(atoms, &bins, &home, &mut rows);
+                self.newton_rows(atoms, &bins, &home, &atoms.x, &mut rows);
             }
             for row in rows.iter_mut() {
                 row.sort_by_cached_key(|&(j, s)| {
@@ -501,6 +501,35 @@ impl Neighbor {
         list.seal(atoms.len());
     }
 
+    /// An occasional half list built between re-neighborings (`Neighbor::build_one` of a list that is not a copy
+    /// of the pair style's, as a compute's list is beside a pair style with history): the pairs within radsum +
+    /// skin at the current positions, ordered and split between rows by the bins of the last build (LAMMPS bins the
+    /// atoms only when it re-neighbors). Rows as (owner, partner, shift). `None` where the last build's positions
+    /// do not cover the atoms, or with `neighbor multi`.
+    pub fn occasional_pairs(&self, atoms: &Atoms, domain: &Domain) -> Option<Vec<(u32, u32, u8)>> {
+        if self.xhold.len() != atoms.len() || self.multi.is_some() {
+            return None;
+        }
+        let mut rows: Vec<Vec<(u32, u8)>> = vec![Vec::new(); atoms.len()];
+        if self.pair_active && !atoms.is_empty() {
+            self.find_pairs(atoms, domain, &mut rows);
+        }
+        let bins = LammpsBins::new(domain, self.cutneighmax, self.settings.binsize);
+        let home: Vec<[i64; 3]> = self.xhold.iter().map(|x| bins.coord(x)).collect();
+        if self.newton {
+            self.newton_rows(atoms, &bins, &home, &self.xhold, &mut rows);
+        }
+        let mut out = Vec::new();
+        for (i, row) in rows.iter_mut().enumerate() {
+            row.sort_by_cached_key(|&(j, s)| {
+                let b = if s == NO_SHIFT { home[j as usize] } else { bins.coord(&(self.xhold[j as usize] + self.list.shifts[s as usize])) };
+                (b[2], b[1], b[0], j, s)
+            });
+            out.extend(row.iter().map(|&(j, s)| (i as u32, j, s)));
+        }
+        Some(out)
+    }
+
     /// The image shifts for the box as it is now. Called at each build and whenever a fix changes the box between
     /// builds (`fix deform`): LAMMPS's forward communication places each ghost at x + the current period.
     pub fn set_shifts(&mut self, domain: &Domain) {
@@ -522,7 +551,9 @@ impl Neighbor {
     /// (owned atoms of higher index; ghosts "above and to the right", by z, then y, then x) and every partner in
     /// the bins of the upper half stencil, i.e. in a later bin by (z, y, x). So an in-box pair goes to the row of
     /// the atom in the earlier bin, and exactly one side of an image pair is kept.
-    fn newton_rows(&self, atoms: &Atoms, bins: &LammpsBins, home: &[[i64; 3]], rows: &mut [Vec<(u32, u8)>]) {
+    /// `binned`: the positions the atoms were binned at (the build's own, or the last build's for an occasional
+    /// list); the tie-break between a ghost and its owner in one bin reads the current ones.
+    fn newton_rows(&self, atoms: &Atoms, bins: &LammpsBins, home: &[[i64; 3]], binned: &[Vec3], rows: &mut [Vec<(u32, u8)>]) {
         let later = |b: &[i64; 3], a: &[i64; 3]| (b[2], b[1], b[0]) > (a[2], a[1], a[0]);
         let mut moved: Vec<(usize, (u32, u8))> = Vec::new();
         for (i, row) in rows.iter_mut().enumerate() {
@@ -538,7 +569,7 @@ impl Neighbor {
                     keep
                 } else {
                     let xj = atoms.x[j as usize] + self.list.shifts[s as usize];
-                    let bj = bins.coord(&xj);
+                    let bj = bins.coord(&(binned[j as usize] + self.list.shifts[s as usize]));
                     if bj != bi {
                         return later(&bj, &bi);
                     }

@@ -231,11 +231,30 @@ pub fn setup_computes(it: &mut Interpreter) -> Result<(), DeckError> {
     Ok(())
 }
 
+/// Each local compute's own occasional list with the pair list generation it was built for.
+pub type LocalLists = std::collections::HashMap<String, (u64, Option<Vec<(u32, u32, u8)>>)>;
+
 /// The rows of a local compute (pair/local, property/local) for the current state: one vector per row, a value
 /// per column. `None` for the other computes. `ghost`: the ghosts' velocities of this step, if taken.
-pub fn local_rows(sys: &System, c: &Compute, ghost: Option<&crate::engine::compute::GhostVelocities>) -> Option<Vec<Vec<f64>>> {
+/// `lists`: each compute's own occasional list (`local::own_list`), built at its first invocation after each
+/// re-neighboring (`Neighbor::build_one`) and kept until the next.
+pub fn local_rows(sys: &System, c: &Compute, ghost: Option<&crate::engine::compute::GhostVelocities>, lists: &mut LocalLists) -> Option<Vec<Vec<f64>>> {
+    if !matches!(c.kind, ComputeKind::PairLocal(_) | ComputeKind::PropertyLocal(_)) {
+        return None;
+    }
     let cutsq: Vec<f64> = sys.pair_cutoffs().iter().map(|&r| r * r).collect();
-    let cx = crate::engine::compute::PairCtx { atoms: &sys.atoms, list: &sys.neighbor.list, pair: sys.pair.as_ref(), cutsq: &cutsq, ntypes: sys.ntypes, groupbit: c.groupbit, ghost };
+    let generation = sys.neighbor.list.generation;
+    let occasional = match &sys.pair {
+        Some(p) if crate::engine::compute::local::own_list(p) => {
+            let e = lists.entry(c.id.clone()).or_insert((u64::MAX, None));
+            if e.0 != generation {
+                *e = (generation, sys.neighbor.occasional_pairs(&sys.atoms, &sys.domain));
+            }
+            e.1.as_deref()
+        }
+        _ => None,
+    };
+    let cx = crate::engine::compute::PairCtx { atoms: &sys.atoms, list: &sys.neighbor.list, pair: sys.pair.as_ref(), cutsq: &cutsq, ntypes: sys.ntypes, groupbit: c.groupbit, ghost, occasional };
     match &c.kind {
         ComputeKind::PairLocal(p) => Some(p.compute(&cx)),
         ComputeKind::PropertyLocal(p) => Some(p.compute(&cx)),

@@ -118,6 +118,8 @@ pub struct Interpreter {
     pub dumps: Vec<DumpCustom>,
     /// The ghosts' velocities at this step's forward communication, for a `dump local` of pair/local due now.
     pub ghost_velocities: Option<crate::engine::compute::GhostVelocities>,
+    /// The local computes' own occasional neighbor lists (`compute_eval::local_rows`).
+    pub local_lists: compute_eval::LocalLists,
     pub prints: Vec<FixPrint>,
     /// The six variable names of each `fix move variable`, by fix ID.
     pub move_vars: HashMap<String, [Option<String>; 6]>,
@@ -187,6 +189,7 @@ impl Interpreter {
             pair_classic: None,
             dumps: Vec::new(),
             ghost_velocities: None,
+            local_lists: Default::default(),
             prints: Vec::new(),
             move_vars: HashMap::new(),
             fix_vars: HashMap::new(),

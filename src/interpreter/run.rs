@@ -762,7 +762,14 @@ fn keep_ghost_velocities(it: &mut Interpreter) {
 
 /// The columns of a `dump local`: each local compute invoked once for the snapshot (`DumpLocal::count`), its rows
 /// read by every column that names it.
-fn local_columns(it: &Interpreter, words: &[String], setup: bool) -> Vec<Vec<f64>> {
+fn local_columns(it: &mut Interpreter, words: &[String], setup: bool) -> Vec<Vec<f64>> {
+    let mut lists = std::mem::take(&mut it.local_lists);
+    let out = local_columns_with(it, words, setup, &mut lists);
+    it.local_lists = lists;
+    out
+}
+
+fn local_columns_with(it: &Interpreter, words: &[String], setup: bool, lists: &mut super::compute_eval::LocalLists) -> Vec<Vec<f64>> {
     let Some(sys) = it.sys.as_ref() else { return Vec::new() };
     let mut rows: std::collections::HashMap<&str, Vec<Vec<f64>>> = std::collections::HashMap::new();
     let mut out = Vec::with_capacity(words.len());
@@ -777,7 +784,7 @@ fn local_columns(it: &Interpreter, words: &[String], setup: bool) -> Vec<Vec<f64
         };
         // The ghosts are current at a run's setup and stale at the end of a step (`GhostVelocities`).
         let ghost = it.ghost_velocities.as_ref().filter(|g| g.step == sys.step && it.clock.running && !setup);
-        let r = rows.entry(c.id.as_str()).or_insert_with(|| super::compute_eval::local_rows(sys, c, ghost).unwrap_or_default());
+        let r = rows.entry(c.id.as_str()).or_insert_with(|| super::compute_eval::local_rows(sys, c, ghost, lists).unwrap_or_default());
         let k = col.map_or(0, |n| n - 1);
         out.push(r.iter().map(|row| row.get(k).copied().unwrap_or(0.0)).collect());
     }

@@ -88,11 +88,28 @@ pub struct PairCtx<'a> {
     pub groupbit: u32,
     /// The ghosts' stale velocities, when they differ from the atoms' (`GhostVelocities`).
     pub ghost: Option<&'a GhostVelocities>,
+    /// The compute's own occasional list (`Neighbor::occasional_pairs`) as (owner, partner, shift), when it is not
+    /// a copy of the pair style's: beside a pair style with history LAMMPS builds it apart.
+    pub occasional: Option<&'a [(u32, u32, u8)]>,
 }
 
-/// One listed pair that passed the group, owner and cutoff tests: its index in the list, separation and rsq.
+/// Whether a pair compute's occasional list is its own rather than a copy of the pair style's: LAMMPS copies a
+/// list only from one of the same kind (`Neighbor::morph_copy`), and a pair style that keeps history asks for a
+/// history list, which a compute does not.
+pub fn own_list(pair: &PairGranular) -> bool {
+    match &pair.classic {
+        Some((kind, _)) => kind.keeps_history(),
+        None => pair.layout.tangential || pair.layout.extra_len() > 0,
+    }
+}
+
+/// One listed pair that passed the group, owner and cutoff tests: its atoms and shift, its entry in the pair
+/// style's list (where its history is), separation and rsq.
 struct Row {
-    p: usize,
+    i: usize,
+    j: usize,
+    shift: u8,
+    p: Option<usize>,
     del: [f64; 3],
     rsq: f64,
 }
@@ -104,17 +121,25 @@ fn rows(ctx: &PairCtx, cutoff: Option<CutStyle>) -> Vec<Row> {
     if list.natoms != a.len() || list.owner.len() != list.len() {
         return out;
     }
-    for p in 0..list.len() {
-        let (i, j) = (list.owner[p] as usize, list.j[p] as usize);
+    let own: Vec<(u32, u32, u8)>;
+    let pairs = match ctx.occasional {
+        Some(o) => o,
+        None => {
+            own = (0..list.len()).map(|p| (list.owner[p], list.j[p], list.shift[p])).collect();
+            &own
+        }
+    };
+    for (q, &(i, j, shift)) in pairs.iter().enumerate() {
+        let (i, j) = (i as usize, j as usize);
         if a.mask[i] & ctx.groupbit == 0 || a.mask[j] & ctx.groupbit == 0 {
             continue;
         }
-        let sh = list.shifts[list.shift[p] as usize];
+        let sh = list.shifts[shift as usize];
         let xj = [a.x[j][0] + sh[0], a.x[j][1] + sh[1], a.x[j][2] + sh[2]];
         let xi = a.x[i];
         // Without newton a pair with a ghost partner appears in both owners' rows; LAMMPS keeps one by the tags'
         // parity (as `Neighbor::neigh_half_nsq` does), and for an atom's own image the upper one.
-        if !list.newton && list.shift[p] != NO_SHIFT {
+        if !list.newton && shift != NO_SHIFT {
             let (itag, jtag) = (a.tag[i], a.tag[j]);
             let skip = if itag > jtag {
                 (itag + jtag) % 2 == 0
@@ -138,7 +163,11 @@ fn rows(ctx: &PairCtx, cutoff: Option<CutStyle>) -> Vec<Row> {
             }
         };
         if inside {
-            out.push(Row { p, del, rsq });
+            let p = match ctx.occasional {
+                None => Some(q),
+                Some(_) => (list.start[i]..list.start[i + 1]).find(|&p| list.j[p] as usize == j && list.shift[p] == shift),
+            };
+            out.push(Row { i, j, shift, p, del, rsq });
         }
     }
     out
@@ -156,14 +185,14 @@ impl PairLocal {
         rows(ctx, Some(self.cutoff))
             .into_iter()
             .map(|r| {
-                let j = ctx.list.j[r.p] as usize;
-                let image = ctx.list.shift[r.p] != NO_SHIFT;
+                let j = r.j;
+                let image = r.shift != NO_SHIFT;
                 let pj = match ctx.ghost {
                     Some(g) if image && j < g.v.len() && j < g.omega.len() => Partner { v: g.v[j], omega: g.omega[j] },
                     _ => Partner { v: ctx.atoms.v[j], omega: ctx.atoms.omega[j] },
                 };
                 let s = match (single_on, ctx.pair) {
-                    (true, Some(pair)) => single::single(pair, ctx.atoms, ctx.list, r.p, r.del, r.rsq, pj),
+                    (true, Some(pair)) => single::single(pair, ctx.atoms, ctx.list, r.i, r.j, r.p, r.del, r.rsq, pj),
                     _ => Single::default(),
                 };
                 self.values
@@ -188,7 +217,7 @@ impl PropertyLocal {
         rows(ctx, self.force_cutoff.then_some(self.cutoff))
             .into_iter()
             .map(|r| {
-                let ends = [ctx.list.owner[r.p] as usize, ctx.list.j[r.p] as usize];
+                let ends = [r.i, r.j];
                 self.values
                     .iter()
                     .map(|v| match *v {

@@ -48,11 +48,12 @@ pub struct Partner {
     pub omega: Vec3,
 }
 
-/// The listed pair `p` of `list` (owner i, partner j at its image shift), with its separation `del` = x_i -
-/// x_j(ghost) and `rsq` as pair/local computed them.
-pub fn single(pair: &PairGranular, atoms: &Atoms, list: &PairList, p: usize, del: [f64; 3], rsq: f64, pj: Partner) -> Single {
-    let i = list.owner[p] as usize;
-    let j = list.j[p] as usize;
+/// The pair of atoms i and j (j at an image shift), with its separation `del` = x_i - x_j(ghost) and `rsq` as
+/// pair/local computed them; `p`: the pair's entry in the pair style's `list`, where its history is (LAMMPS's
+/// search of row i for j), `None` when the pair style's list does not hold it (then it does not touch).
+#[allow(clippy::too_many_arguments)]
+pub fn single(pair: &PairGranular, atoms: &Atoms, list: &PairList, i: usize, j: usize, p: Option<usize>, del: [f64; 3], rsq: f64, pj: Partner) -> Single {
+    let p = p.unwrap_or(usize::MAX);
     let meff = |mi: f64, mj: f64| {
         let mut m = mi * mj / (mi + mj);
         if atoms.mask[i] & pair.freeze != 0 {
