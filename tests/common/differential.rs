@@ -120,4 +120,18 @@ impl Runs {
         }
         ours
     }
+    /// Asserts that sablier's text file `name` (a `dump local`, a fix's output file) has lmp's bytes, naming the first
+    /// line that differs; returns sablier's text for the test's own checks.
+    pub fn same_text(&self, name: &str) -> String {
+        let ours = std::fs::read_to_string(self.sablier.path().join(name)).unwrap_or_else(|e| panic!("{name}: {e}"));
+        if let Some((lmp_dir, _)) = &self.lmp {
+            let theirs = std::fs::read_to_string(lmp_dir.path().join(name)).unwrap_or_else(|e| panic!("lmp's {name}: {e}"));
+            if let Some((k, (a, b))) = ours.lines().zip(theirs.lines()).enumerate().find(|(_, (a, b))| a != b) {
+                panic!("{name}: line {} differs\nsablier: {a}\nlmp:     {b}", k + 1);
+            }
+            assert_eq!(ours.lines().count(), theirs.lines().count(), "{name}: line counts differ (sablier, lmp)");
+            assert_eq!(ours, theirs, "{name}: the lines agree but the bytes differ");
+        }
+        ours
+    }
 }
