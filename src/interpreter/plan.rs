@@ -179,7 +179,14 @@ pub fn describe_run(it: &Interpreter, steps: i64) -> Option<RunPlan> {
     if !sys.domain.any_periodic() {
         left_out.push("periodic images".into());
     }
-    let mut outputs: Vec<String> = it.dumps.iter().map(|d| format!("dump {} every {} -> {} ({})", d.id, d.every, d.file, d.columns)).collect();
+    let mut outputs: Vec<String> = it.dumps.iter().map(|d| format!("dump {}{} every {} -> {} ({})", d.id, if d.local { " local" } else { "" }, d.every, d.file, d.columns)).collect();
+    // The local computes a dump invokes, each at its dump's steps.
+    for c in it.computes.iter().filter(|c| c.shape().local.is_some()) {
+        let every: Vec<String> = it.dumps.iter().filter(|d| d.local && d.extra.iter().any(|w| w == &format!("c_{}", c.id) || w.starts_with(&format!("c_{}[", c.id)))).map(|d| d.every.to_string()).collect();
+        if !every.is_empty() {
+            outputs.push(format!("compute {} (a row per listed pair) every {}", c.id, every.join(", ")));
+        }
+    }
     outputs.push(format!("thermo every {} ({})", it.thermo.every, it.thermo.columns.iter().map(|c| c.keyword.clone()).collect::<Vec<_>>().join(" ")));
     let excluded = sys.neighbor.settings.exclude.iter().map(|(a, b)| format!("{}-{}", a, b)).collect();
     Some(RunPlan {

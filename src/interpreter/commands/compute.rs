@@ -25,6 +25,12 @@ pub const COMPUTE_STYLES: &[&str] = &[
     "temp/sphere",
 ];
 
+/// The values of `compute pair/local` (`pN`: the pair style's N-th extra value of `single()`, 10 for the classic
+/// granular styles, 12 for granular).
+pub const PAIR_LOCAL_VALUES: &[&str] = &["dist", "eng", "force", "fx", "fy", "fz", "pN"];
+/// The pair attributes of `compute property/local`.
+pub const PROPERTY_LOCAL_ATTRIBUTES: &[&str] = &["patom1", "patom2", "ptype1", "ptype2", "natom1", "natom2", "ntype1", "ntype2"];
+
 /// `compute_modify ID keyword value ...` (`Compute::modify_params`): `extra/dof N` (alias `extra`) and
 /// `dynamic/dof yes|no` (alias `dynamic`). They change a temperature's degrees of freedom: thermo's `thermo_temp`
 /// or a user temp, temp/sphere, temp/region. The other computes accept them and have no dof to change, as in

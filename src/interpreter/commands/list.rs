@@ -19,6 +19,8 @@ const STYLE_TABLES: &[(&str, &str, &[&str])] = &[
     ("fix wall/gran/region", "contact model", fix::WALL_GRAN_MODELS),
     ("compute", "style", compute::COMPUTE_STYLES),
     ("compute property/atom", "attribute", crate::engine::compute::Property::NAMES),
+    ("compute pair/local", "value", compute::PAIR_LOCAL_VALUES),
+    ("compute property/local", "attribute", compute::PROPERTY_LOCAL_ATTRIBUTES),
     ("region", "style", setup::REGION_STYLES),
     ("group", "style", setup::GROUP_STYLES),
     ("lattice", "style", create::LATTICE_STYLES),
