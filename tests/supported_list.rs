@@ -62,12 +62,14 @@ fn template(command: &str, kind: &str) -> Option<&'static str> {
         ("lattice", "style") => "lattice {} 1.0 basis 0 0 0",
         ("neighbor", "style") => "neighbor 0.3 {}",
         ("comm_style", "style") => "comm_style {}",
+        ("compute pair/local", "value") => "compute pl{n} all pair/local {}",
+        ("compute property/local", "attribute") => "compute pp{n} all property/local {}",
         _ => return None,
     })
 }
 
 const PREAMBLE: &str = "units si\natom_style sphere\nboundary p p p\ncomm_modify vel yes\nread_data data\n\
-    region c block 0 10 0 10 0 10\npair_style granular\n";
+    region c block 0 10 0 10 0 10\npair_style granular\ncompute sl all pair/local dist\n";
 
 const DATA: &str = "test\n\n2 atoms\n1 atom types\n\n0 10 xlo xhi\n0 10 ylo yhi\n0 10 zlo zhi\n\nAtoms\n\n\
     1 1 1 1 2 2 2\n2 1 1 1 5 5 5\n";
@@ -112,6 +114,8 @@ fn uses_of(rows: &[(String, String, Vec<String>)], extra: &str) -> Vec<(String, 
             let n = uses.len();
             let line = t.replace("{n}", &n.to_string());
             let col = line.find("{}").unwrap() + 1;
+            // dump local takes local computes' columns, not atom attributes.
+            let line = if command == "dump" && name == "local" { line.replace(".txt id", ".txt c_sl") } else { line };
             uses.push((format!("{command} {kind} {name}"), line.replace("{}", &name), col));
         }
     }

@@ -27,7 +27,7 @@ pub const COMPUTE_STYLES: &[&str] = &[
 
 /// The values of `compute pair/local` (`pN`: the pair style's N-th extra value of `single()`, 10 for the classic
 /// granular styles, 12 for granular).
-pub const PAIR_LOCAL_VALUES: &[&str] = &["dist", "eng", "force", "fx", "fy", "fz", "pN"];
+pub const PAIR_LOCAL_VALUES: &[&str] = &["dist", "eng", "force", "fx", "fy", "fz", "p1", "p2", "p3", "p4", "p5", "p6", "p7", "p8", "p9", "p10", "p11", "p12"];
 /// The pair attributes of `compute property/local`.
 pub const PROPERTY_LOCAL_ATTRIBUTES: &[&str] = &["patom1", "patom2", "ptype1", "ptype2", "natom1", "natom2", "ntype1", "ntype2"];
 
