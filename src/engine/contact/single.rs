@@ -126,30 +126,36 @@ fn classic(kind: Classic, c: &ClassicCoeffs, atoms: &Atoms, i: usize, j: usize, 
         let h = shear;
         let shrmag = (h[0] * h[0] + h[1] * h[1] + h[2] * h[2]).sqrt();
         let (kt, gt) = (c.kt, c.gammat);
-        let mut fs3: [f64; 3] = if kind == Classic::HertzHistory {
+        let fs3: [f64; 3] = if kind == Classic::HertzHistory {
             std::array::from_fn(|d| -polyhertz * (kt * h[d] + meff * gt * vtr[d]))
         } else {
             std::array::from_fn(|d| -(kt * h[d] + meff * gt * vtr[d]))
         };
-        let mut fs = (fs3[0] * fs3[0] + fs3[1] * fs3[1] + fs3[2] * fs3[2]).sqrt();
-        let fnn = c.xmu * (ccel * r).abs();
-        if fs > fnn {
-            if shrmag != 0.0 {
-                for v in &mut fs3 {
-                    *v *= fnn / fs;
-                }
-                fs *= fnn / fs;
-            } else {
-                fs3 = [0.0; 3];
-                fs = 0.0;
-            }
-        }
+        let (fs3, fs) = capped(fs3, c.xmu * (ccel * r).abs(), shrmag);
         s[..3].copy_from_slice(&fs3);
         s[3] = fs;
     }
     s[4..7].copy_from_slice(&vn);
     s[7..10].copy_from_slice(&vt);
     Single { fforce: ccel, svector: s }
+}
+
+/// single()'s Coulomb limit: a force `f` beyond `crit` is scaled to it, or zeroed when there is no stored history
+/// to scale (its magnitude `mag` is 0); returns the force and its magnitude (scaled as LAMMPS scales it, last).
+fn capped(mut f: [f64; 3], crit: f64, mag: f64) -> ([f64; 3], f64) {
+    let mut fs = (f[0] * f[0] + f[1] * f[1] + f[2] * f[2]).sqrt();
+    if fs > crit {
+        if mag != 0.0 {
+            for v in &mut f {
+                *v *= crit / fs;
+            }
+            fs *= crit / fs;
+        } else {
+            f = [0.0; 3];
+            fs = 0.0;
+        }
+    }
+    (f, fs)
 }
 
 /// A granular pair's stored history: the tangential three and the extra slots (rolling at `roll_at`, twisting at
@@ -256,23 +262,12 @@ fn granular(c: &ContactModel, tangential_history: bool, atoms: &Atoms, i: usize,
         }
         let t = &h.t;
         let shrmag = (t[0] * t[0] + t[1] * t[1] + t[2] * t[2]).sqrt();
-        let mut fs3: [f64; 3] = if matches!(c.tangential, Tangential::History | Tangential::Mindlin | Tangential::MindlinRescale) {
+        let fs3: [f64; 3] = if matches!(c.tangential, Tangential::History | Tangential::Mindlin | Tangential::MindlinRescale) {
             std::array::from_fn(|d| -k_tangential * t[d] - damp_tangential * vtr[d])
         } else {
             std::array::from_fn(|d| t[d] - damp_tangential * vtr[d])
         };
-        let mut fs = (fs3[0] * fs3[0] + fs3[1] * fs3[1] + fs3[2] * fs3[2]).sqrt();
-        if fs > fscrit {
-            if shrmag != 0.0 {
-                for v in &mut fs3 {
-                    *v *= fscrit / fs;
-                }
-                fs *= fscrit / fs;
-            } else {
-                fs3 = [0.0; 3];
-                fs = 0.0;
-            }
-        }
+        let (fs3, fs) = capped(fs3, fscrit, shrmag);
         s[..3].copy_from_slice(&fs3);
         s[3] = fs;
     } else {
@@ -290,20 +285,8 @@ fn granular(c: &ContactModel, tangential_history: bool, atoms: &Atoms, i: usize,
         let rh = [h.extra[ra], h.extra[ra + 1], h.extra[ra + 2]];
         let rollmag = (rh[0] * rh[0] + rh[1] * rh[1] + rh[2] * rh[2]).sqrt();
         let (k_roll, damp_roll) = (c.roll[0], c.roll[1]);
-        let mut fr3: [f64; 3] = std::array::from_fn(|d| -k_roll * rh[d] - damp_roll * vrl[d]);
-        let frcrit = c.roll[2] * fncrit;
-        let mut fr = (fr3[0] * fr3[0] + fr3[1] * fr3[1] + fr3[2] * fr3[2]).sqrt();
-        if fr > frcrit {
-            if rollmag != 0.0 {
-                for v in &mut fr3 {
-                    *v *= frcrit / fr;
-                }
-                fr *= frcrit / fr;
-            } else {
-                fr3 = [0.0; 3];
-                fr = 0.0;
-            }
-        }
+        let fr3: [f64; 3] = std::array::from_fn(|d| -k_roll * rh[d] - damp_roll * vrl[d]);
+        let (fr3, fr) = capped(fr3, c.roll[2] * fncrit, rollmag);
         s[4..7].copy_from_slice(&fr3);
         s[7] = fr;
     }
