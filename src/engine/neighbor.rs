@@ -494,7 +494,7 @@ impl Neighbor {
             let bins = LammpsBins::new(domain, self.cutneighmax, self.settings.binsize);
             buf.home.clear();
             buf.home.extend(atoms.x.iter().map(|x| bins.coord(x)));
-            self.order_rows(atoms, &bins, &mut buf);
+            self.order_rows(atoms, &bins, &atoms.x, &mut buf);
         }
         let list = &mut self.list;
         list.newton = self.newton;
@@ -541,6 +541,25 @@ impl Neighbor {
         list.seal(atoms.len());
     }
 
+    /// An occasional half list built between re-neighborings (`Neighbor::build_one` of a list that is not a copy
+    /// of the pair style's, as a compute's list is beside a pair style with history): the pairs within radsum +
+    /// skin at the current positions, ordered and split between rows by the bins of the last build (LAMMPS bins the
+    /// atoms only when it re-neighbors). Rows as (owner, partner, shift). `None` where the last build's positions
+    /// do not cover the atoms, or with `neighbor multi`.
+    pub fn occasional_pairs(&self, atoms: &Atoms, domain: &Domain) -> Option<Vec<(u32, u32, u8)>> {
+        if self.xhold.len() != atoms.len() || self.multi.is_some() {
+            return None;
+        }
+        let mut buf = BuildBuffers::default();
+        if self.pair_active && !atoms.is_empty() {
+            self.find_pairs(atoms, domain, &mut buf.cands);
+        }
+        let bins = LammpsBins::new(domain, self.cutneighmax, self.settings.binsize);
+        buf.home.extend(self.xhold.iter().map(|x| bins.coord(x)));
+        self.order_rows(atoms, &bins, &self.xhold, &mut buf);
+        Some(buf.ordered.iter().map(|e| (e.i, e.j, e.s)).collect())
+    }
+
     /// The image shifts for the box as it is now. Called at each build and whenever a fix changes the box between
     /// builds (`fix deform`): LAMMPS's forward communication places each ghost at x + the current period.
     pub fn set_shifts(&mut self, domain: &Domain) {
@@ -564,7 +583,10 @@ impl Neighbor {
     /// i.e. in a later bin by (z, y, x). So an in-box pair goes to the row of the atom in the earlier bin, and
     /// exactly one side of an image pair is kept. Without it, in-box pairs stay in the lower index's row. Then each
     /// row is sorted by (partner's bin by z, y, x; partner index; image), a key unique within a row.
-    fn order_rows(&self, atoms: &Atoms, bins: &LammpsBins, buf: &mut BuildBuffers) {
+    /// `binned`: the positions the atoms were binned at (`buf.home` holds their bins): the build's own, or the
+    /// last build's for an occasional list; the tie-break between a ghost and its owner in one bin reads the
+    /// current ones.
+    fn order_rows(&self, atoms: &Atoms, bins: &LammpsBins, binned: &[Vec3], buf: &mut BuildBuffers) {
         let later = |b: &[i64; 3], a: &[i64; 3]| (b[2], b[1], b[0]) > (a[2], a[1], a[0]);
         let home = &buf.home;
         let shifts = &self.list.shifts;
@@ -580,7 +602,7 @@ impl Neighbor {
                 }
             } else {
                 let xj = atoms.x[j] + shifts[c.s as usize];
-                let bj = bins.coord(&xj);
+                let bj = bins.coord(&(binned[j] + shifts[c.s as usize]));
                 if self.newton {
                     let (xi, bi) = (atoms.x[i], home[i]);
                     let keep = if bj != bi {

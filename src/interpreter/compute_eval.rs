@@ -283,6 +283,17 @@ pub fn setup_computes(it: &mut Interpreter) -> Result<(), DeckError> {
                 Some(cut) if coord.cutoff > cut => return Err(DeckError::illegal("Compute coord/atom cutoff is longer than pairwise cutoff")),
                 _ => {}
             },
+            ComputeKind::PairLocal(p) => {
+                let needs_single = p.values.iter().any(|v| *v != crate::engine::compute::PairValue::Dist);
+                match &sys.pair {
+                    None if needs_single => return Err(DeckError::illegal("No pair style is defined for compute pair/local")),
+                    Some(pair) if p.values.iter().any(|v| matches!(v, crate::engine::compute::PairValue::P(n) if *n >= crate::engine::contact::single::extra_count(pair))) => {
+                        return Err(DeckError::illegal("Pair style does not have extra field requested by compute pair/local"))
+                    }
+                    _ => {}
+                }
+            }
+            ComputeKind::PropertyLocal(_) if sys.pair.is_none() => return Err(DeckError::illegal("No pair style is defined for compute property/local")),
             ComputeKind::Temp(t) => {
                 let bias = bias_region(&it.computes, c).map_err(DeckError::illegal)?;
                 let mut t = t.clone();
@@ -296,4 +307,35 @@ pub fn setup_computes(it: &mut Interpreter) -> Result<(), DeckError> {
         it.computes[k].kind = ComputeKind::Temp(t);
     }
     Ok(())
+}
+
+/// Each local compute's own occasional list with the pair list generation it was built for.
+pub type LocalLists = std::collections::HashMap<String, (u64, Option<Vec<(u32, u32, u8)>>)>;
+
+/// The rows of a local compute (pair/local, property/local) for the current state: one vector per row, a value
+/// per column. `None` for the other computes. `ghost`: the ghosts' velocities of this step, if taken.
+/// `lists`: each compute's own occasional list (`local::own_list`), built at its first invocation after each
+/// re-neighboring (`Neighbor::build_one`) and kept until the next.
+pub fn local_rows(sys: &System, c: &Compute, ghost: Option<&crate::engine::compute::GhostVelocities>, lists: &mut LocalLists) -> Option<Vec<Vec<f64>>> {
+    if !matches!(c.kind, ComputeKind::PairLocal(_) | ComputeKind::PropertyLocal(_)) {
+        return None;
+    }
+    let cutsq: Vec<f64> = sys.pair_cutoffs().iter().map(|&r| r * r).collect();
+    let generation = sys.neighbor.list.generation;
+    let occasional = match &sys.pair {
+        Some(p) if crate::engine::compute::local::own_list(p) => {
+            let e = lists.entry(c.id.clone()).or_insert((u64::MAX, None));
+            if e.0 != generation {
+                *e = (generation, sys.neighbor.occasional_pairs(&sys.atoms, &sys.domain));
+            }
+            e.1.as_deref()
+        }
+        _ => None,
+    };
+    let cx = crate::engine::compute::PairCtx { atoms: &sys.atoms, list: &sys.neighbor.list, pair: sys.pair.as_ref(), cutsq: &cutsq, ntypes: sys.ntypes, groupbit: c.groupbit, ghost, occasional };
+    match &c.kind {
+        ComputeKind::PairLocal(p) => Some(p.compute(&cx)),
+        ComputeKind::PropertyLocal(p) => Some(p.compute(&cx)),
+        _ => None,
+    }
 }

@@ -4,6 +4,7 @@
 //! operation order, so thermo columns, dumps and `c_ID` in formulas carry LAMMPS's bits for the same state.
 //! Nothing here runs unless an output asks for it at that step, as LAMMPS's invoked flags arrange.
 
+pub mod local;
 pub mod per_atom;
 pub mod pressure;
 pub mod reduce;
@@ -15,6 +16,7 @@ use super::domain::Domain;
 use super::neighbor::PairList;
 use super::region::Region;
 
+pub use local::{CutStyle, GhostVelocities, PairCtx, PairLocal, PairProp, PairValue, PropertyLocal};
 pub use per_atom::{Coord, Property};
 pub use pressure::Pressure;
 pub use stress_atom::StressAtom;
@@ -76,6 +78,9 @@ pub enum ComputeKind {
     Pressure(Pressure),
     /// stress/atom: six per-atom columns, each atom's stress times volume.
     StressAtom(StressAtom),
+    /// pair/local and property/local: a row per listed pair.
+    PairLocal(PairLocal),
+    PropertyLocal(PropertyLocal),
 }
 
 #[derive(Clone, Debug)]
@@ -94,6 +99,8 @@ pub struct Shape {
     pub vector: usize,
     /// Per-atom columns: `None` no per-atom output, `Some(0)` a per-atom vector, `Some(n)` an n-column array.
     pub peratom: Option<usize>,
+    /// Local columns, as `peratom` (`local_flag`, `size_local_cols`).
+    pub local: Option<usize>,
 }
 
 /// What the computes read besides the atoms: the box, the regions, the pair list (contact/atom reads it as
@@ -124,6 +131,12 @@ pub(crate) fn region<'a>(ctx: &Ctx<'a>, id: &str, what: &str) -> Result<&'a Regi
 
 impl Compute {
     pub fn shape(&self) -> Shape {
+        let cols = |n: usize| Some(if n == 1 { 0 } else { n });
+        let local = match &self.kind {
+            ComputeKind::PairLocal(p) => cols(p.values.len()),
+            ComputeKind::PropertyLocal(p) => cols(p.values.len()),
+            _ => None,
+        };
         let (scalar, vector, peratom) = match &self.kind {
             ComputeKind::Ke | ComputeKind::ErotateSphere => (true, 0, None),
             ComputeKind::Temp(_) => (true, 6, None),
@@ -133,8 +146,9 @@ impl Compute {
             ComputeKind::Reduce(r) => (r.inputs.len() == 1, if r.inputs.len() == 1 { 0 } else { r.inputs.len() }, None),
             ComputeKind::Pressure(_) => (true, 6, None),
             ComputeKind::StressAtom(_) => (false, 0, Some(6)),
+            ComputeKind::PairLocal(_) | ComputeKind::PropertyLocal(_) => (false, 0, None),
         };
-        Shape { scalar, vector, peratom }
+        Shape { scalar, vector, peratom, local }
     }
 
     /// Whether thermo output divides the scalar by the atom count under `thermo_modify norm yes` (`extscalar`).
