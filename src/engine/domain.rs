@@ -54,11 +54,39 @@ pub struct Domain {
     /// A fix changes the box during runs (`fix deform`: LAMMPS's `Fix::box_change`), set at each run's setup.
     /// With shrink-wrapping it makes `box_changes`, which narrows the rebuild check and re-lays the bins.
     pub deformed_by_fix: bool,
+    /// A triclinic (parallelepiped) box (`Domain::triclinic`): its edge vectors are (xprd, 0, 0), (xy, yprd, 0)
+    /// and (xz, yz, zprd). Chosen by `create_box`, `read_data` or `change_box`, so once per run, never per atom.
+    pub triclinic: bool,
+    pub xy: f64,
+    pub xz: f64,
+    pub yz: f64,
+    /// `fix deform ... remap v`: the group whose atoms crossing a periodic face take the box's rate of change
+    /// (`Domain::deform_vremap`, `deform_groupbit`), and that rate (`h_rate`, LAMMPS's Voigt order xx yy zz yz xz xy).
+    pub vremap: Option<u32>,
+    pub h_rate: [f64; 6],
 }
 
 impl Domain {
+    /// The fields of an orthogonal box at rest, for the constructors.
+    const ORTHO: Domain = Domain {
+        boundary: [[Side::Periodic; 2]; 3],
+        lo: Vec3::new(0.0, 0.0, 0.0),
+        hi: Vec3::new(0.0, 0.0, 0.0),
+        min_lo: Vec3::new(0.0, 0.0, 0.0),
+        min_hi: Vec3::new(0.0, 0.0, 0.0),
+        small: Vec3::new(0.0, 0.0, 0.0),
+        dimension: 3,
+        deformed_by_fix: false,
+        triclinic: false,
+        xy: 0.0,
+        xz: 0.0,
+        yz: 0.0,
+        vremap: None,
+        h_rate: [0.0; 6],
+    };
+
     pub fn new(boundary: [[Side; 2]; 3], lo: Vec3, hi: Vec3) -> Domain {
-        let mut d = Domain { boundary, lo, hi, min_lo: lo, min_hi: hi, small: Vec3::zeros(), dimension: 3, deformed_by_fix: false };
+        let mut d = Domain { boundary, lo, hi, min_lo: lo, min_hi: hi, small: Vec3::zeros(), dimension: 3, deformed_by_fix: false, ..Domain::ORTHO };
         d.set_initial_box();
         d
     }
@@ -116,15 +144,21 @@ impl Domain {
         self.boundary.iter().any(|s| s[0].shrinks() || s[1].shrinks())
     }
 
-    /// `Domain::x2lamda` of an orthogonal box: the fraction of the box along each axis, (x - lo) * (1 / prd).
+    /// `Domain::x2lamda`: the fraction of the box along each edge. Orthogonal: (x - lo) * (1 / prd).
     pub fn x2lamda(&self, x: &Vec3) -> Vec3 {
+        if self.triclinic {
+            return self.x2lamda_tilted(x);
+        }
         let p = self.prd();
         let inv = Vec3::new(1.0 / p[0], 1.0 / p[1], 1.0 / p[2]);
         Vec3::new(inv[0] * (x[0] - self.lo[0]), inv[1] * (x[1] - self.lo[1]), inv[2] * (x[2] - self.lo[2]))
     }
 
-    /// `Domain::lamda2x` of an orthogonal box: prd * lamda + lo.
+    /// `Domain::lamda2x`: orthogonal, prd * lamda + lo.
     pub fn lamda2x(&self, l: &Vec3) -> Vec3 {
+        if self.triclinic {
+            return self.lamda2x_tilted(l);
+        }
         let p = self.prd();
         Vec3::new(p[0] * l[0] + self.lo[0], p[1] * l[1] + self.lo[1], p[2] * l[2] + self.lo[2])
     }
@@ -140,6 +174,9 @@ impl Domain {
 
     /// `Domain::pbc`: wrap periodic coordinates into the box and count images.
     pub fn pbc(&self, atoms: &mut Atoms) {
+        if self.vremap.is_some() {
+            return self.pbc_each(atoms, self.lo, self.hi, self.prd());
+        }
         for k in 0..3 {
             if !self.periodic(k) {
                 continue;
@@ -201,6 +238,10 @@ impl Domain {
     /// Unwrapped coordinate (`Domain::unmap`).
     pub fn unmap(&self, x: &Vec3, image: &[i32; 3]) -> Vec3 {
         let p = self.prd();
+        if self.triclinic {
+            let b = image.map(|i| i as f64);
+            return Vec3::new(x[0] + p[0] * b[0] + self.xy * b[1] + self.xz * b[2], x[1] + p[1] * b[1] + self.yz * b[2], x[2] + p[2] * b[2]);
+        }
         Vec3::new(
             x[0] + image[0] as f64 * p[0],
             x[1] + image[1] as f64 * p[1],
@@ -210,6 +251,13 @@ impl Domain {
 
     /// `Domain::remap`: wrap `x` into the box along periodic axes, counting the images crossed.
     pub fn remap(&self, x: &mut Vec3, image: &mut [i32; 3]) {
+        if self.triclinic {
+            // In fractional coordinates, period 1; the round trip through them is LAMMPS's even for an atom inside.
+            let mut l = self.x2lamda_tilted(x);
+            Domain::wrap_unit(&self.boundary, &mut l, image);
+            *x = self.lamda2x_tilted(&l);
+            return;
+        }
         for k in 0..3 {
             if !self.periodic(k) {
                 continue;
@@ -234,6 +282,24 @@ impl Domain {
 
     /// `Domain::remap_near`: put `x` in the periodic image closest to `near`.
     pub fn remap_near(&self, x: &mut Vec3, near: &Vec3) {
+        if self.triclinic {
+            // LAMMPS's remap_near for a tilted box works in fractional coordinates, period 1.
+            let mut l = self.x2lamda_tilted(x);
+            let n = self.x2lamda_tilted(near);
+            for k in 0..3 {
+                if !self.periodic(k) || !l[k].is_finite() {
+                    continue;
+                }
+                while l[k] - n[k] > 0.5 {
+                    l[k] -= 1.0;
+                }
+                while n[k] - l[k] > 0.5 {
+                    l[k] += 1.0;
+                }
+            }
+            *x = self.lamda2x_tilted(&l);
+            return;
+        }
         for k in 0..3 {
             if !self.periodic(k) {
                 continue;
@@ -261,6 +327,186 @@ impl Domain {
         }
     }
 
+    /// The edge matrix `h` (`Domain::set_global_box`, Voigt order xx yy zz yz xz xy) and its inverse `h_inv`.
+    pub fn h(&self) -> [f64; 6] {
+        let p = self.prd();
+        [p[0], p[1], p[2], self.yz, self.xz, self.xy]
+    }
+
+    pub fn h_inv(&self) -> [f64; 6] {
+        let h = self.h();
+        let mut inv = [1.0 / h[0], 1.0 / h[1], 1.0 / h[2], 0.0, 0.0, 0.0];
+        if self.triclinic {
+            inv[3] = -h[3] / (h[1] * h[2]);
+            inv[4] = (h[3] * h[5] - h[1] * h[4]) / (h[0] * h[1] * h[2]);
+            inv[5] = -h[5] / (h[0] * h[1]);
+        }
+        inv
+    }
+
+    /// `Domain::x2lamda` with the tilt terms, as LAMMPS writes the sums.
+    pub fn x2lamda_tilted(&self, x: &Vec3) -> Vec3 {
+        let hi = self.h_inv();
+        let d = x - self.lo;
+        Vec3::new(hi[0] * d[0] + hi[5] * d[1] + hi[4] * d[2], hi[1] * d[1] + hi[3] * d[2], hi[2] * d[2])
+    }
+
+    /// `Domain::lamda2x` with the tilt terms.
+    pub fn lamda2x_tilted(&self, l: &Vec3) -> Vec3 {
+        let h = self.h();
+        Vec3::new(h[0] * l[0] + h[5] * l[1] + h[4] * l[2] + self.lo[0], h[1] * l[1] + h[3] * l[2] + self.lo[1], h[2] * l[2] + self.lo[2])
+    }
+
+    /// The tilted box's bounding box (`boxlo_bound`, `boxhi_bound`), where LAMMPS lays its neighbor bins; the box
+    /// itself when orthogonal.
+    pub fn bounds(&self) -> (Vec3, Vec3) {
+        if !self.triclinic {
+            return (self.lo, self.hi);
+        }
+        let (mut lo, mut hi) = (self.lo, self.hi);
+        lo[0] = lo[0].min(lo[0] + self.xy);
+        lo[0] = lo[0].min(lo[0] + self.xz);
+        lo[1] = lo[1].min(lo[1] + self.yz);
+        hi[0] = hi[0].max(hi[0] + self.xy);
+        hi[0] = hi[0].max(hi[0] + self.xz);
+        hi[1] = hi[1].max(hi[1] + self.yz);
+        (lo, hi)
+    }
+
+    /// `Domain::bbox` of the fractional box [lo, hi]: the bounding box of its eight corners in box coordinates.
+    pub fn bbox(&self, lo: &Vec3, hi: &Vec3) -> (Vec3, Vec3) {
+        let mut bl = Vec3::repeat(1.0e20);
+        let mut bh = Vec3::repeat(-1.0e20);
+        for c in self.corners_of(lo, hi) {
+            for k in 0..3 {
+                bl[k] = bl[k].min(c[k]);
+                bh[k] = bh[k].max(c[k]);
+            }
+        }
+        (bl, bh)
+    }
+
+    /// The corners of the fractional box [lo, hi] in LAMMPS's order (`Domain::bbox`, `box_corners`): x fastest.
+    fn corners_of(&self, lo: &Vec3, hi: &Vec3) -> [Vec3; 8] {
+        std::array::from_fn(|c| {
+            let pick = |k: usize| if c >> k & 1 == 1 { hi[k] } else { lo[k] };
+            self.lamda2x(&Vec3::new(pick(0), pick(1), pick(2)))
+        })
+    }
+
+    /// `Domain::box_corners`: the eight corners of the box (the rebuild check of a changing tilted box).
+    pub fn corners(&self) -> [Vec3; 8] {
+        self.corners_of(&Vec3::zeros(), &Vec3::repeat(1.0))
+    }
+
+    /// Fractional coordinates of every atom, in place (`Domain::x2lamda(nlocal)`), before pbc and exchange.
+    pub fn to_lamda(&self, atoms: &mut Atoms) {
+        for x in atoms.x.iter_mut() {
+            *x = self.x2lamda_tilted(x);
+        }
+    }
+
+    /// Back from fractional coordinates (`Domain::lamda2x`).
+    pub fn from_lamda(&self, atoms: &mut Atoms) {
+        for x in atoms.x.iter_mut() {
+            *x = self.lamda2x_tilted(x);
+        }
+    }
+
+    /// `Domain::pbc` of a tilted box, on fractional coordinates (`to_lamda` first): period 1 along each edge. With
+    /// `remap v` an atom crossing a face takes the box's rate of change along that edge (x, then the y face's
+    /// xy and yy rates, then the z face's xz, yz and zz).
+    pub fn pbc_lamda(&self, atoms: &mut Atoms) {
+        self.pbc_each(atoms, Vec3::zeros(), Vec3::repeat(1.0), Vec3::repeat(1.0));
+    }
+
+    /// `Domain::pbc` atom by atom, as LAMMPS loops, with the velocity jumps of `remap v`.
+    fn pbc_each(&self, atoms: &mut Atoms, lo: Vec3, hi: Vec3, period: Vec3) {
+        let r = self.h_rate;
+        // The rates a face along edge k adds (LAMMPS's order of the additions: x, y, z components).
+        let jump = |v: &mut Vec3, k: usize, up: bool| {
+            let add = |v: &mut f64, rate: f64| if up { *v += rate } else { *v -= rate };
+            match k {
+                0 => add(&mut v[0], r[0]),
+                1 => {
+                    add(&mut v[0], r[5]);
+                    add(&mut v[1], r[1]);
+                }
+                _ => {
+                    add(&mut v[0], r[4]);
+                    add(&mut v[1], r[3]);
+                    add(&mut v[2], r[2]);
+                }
+            }
+        };
+        for i in 0..atoms.len() {
+            let vre = self.vremap.is_some_and(|b| atoms.mask[i] & b != 0);
+            for k in 0..3 {
+                if !self.periodic(k) {
+                    continue;
+                }
+                if atoms.x[i][k] < lo[k] {
+                    atoms.x[i][k] += period[k];
+                    if vre {
+                        jump(&mut atoms.v[i], k, true);
+                    }
+                    atoms.image[i][k] -= 1;
+                }
+                if atoms.x[i][k] >= hi[k] {
+                    atoms.x[i][k] -= period[k];
+                    atoms.x[i][k] = atoms.x[i][k].max(lo[k]);
+                    if vre {
+                        jump(&mut atoms.v[i], k, false);
+                    }
+                    atoms.image[i][k] += 1;
+                }
+            }
+        }
+    }
+
+    /// `Domain::remap`'s wrap in fractional coordinates (period 1), counting images.
+    fn wrap_unit(boundary: &[[Side; 2]; 3], l: &mut Vec3, image: &mut [i32; 3]) {
+        for k in 0..3 {
+            if boundary[k][0] != Side::Periodic || !l[k].is_finite() {
+                continue;
+            }
+            while l[k] < 0.0 {
+                l[k] += 1.0;
+                image[k] -= 1;
+            }
+            while l[k] >= 1.0 {
+                l[k] -= 1.0;
+                image[k] += 1;
+            }
+            l[k] = l[k].max(0.0);
+        }
+    }
+
+    /// An atom an exchange would drop, from fractional coordinates (`CommBrick::exchange` of a tilted box
+    /// compares with `sublo_lamda`, `subhi_lamda`).
+    pub fn outside_lamda(l: &Vec3) -> bool {
+        (0..3).any(|k| l[k] < 0.0 || l[k] >= 1.0)
+    }
+
+    /// The thermo keywords `cella` .. `cellgamma` (`Thermo::compute_cella` ..): edge lengths and angles in degrees.
+    pub fn cell(&self, word: &str) -> f64 {
+        let h = self.h();
+        let b = (h[1] * h[1] + h[5] * h[5]).sqrt();
+        let c = (h[2] * h[2] + h[3] * h[3] + h[4] * h[4]).sqrt();
+        let deg = |cos: f64| cos.acos() * 180.0 / std::f64::consts::PI;
+        match (word, self.triclinic) {
+            ("cella", _) => h[0],
+            ("cellb", false) => h[1],
+            ("cellc", false) => h[2],
+            ("cellb", true) => b,
+            ("cellc", true) => c,
+            ("cellalpha", true) => deg((h[5] * h[4] + h[1] * h[3]) / ((h[1] * h[1] + h[5] * h[5]) * (h[2] * h[2] + h[3] * h[3] + h[4] * h[4])).sqrt()),
+            ("cellbeta", true) => deg(h[4] / c),
+            ("cellgamma", true) => deg(h[5] / b),
+            _ => 90.0,
+        }
+    }
+
     /// The `m` floor and `s` padding (`min_lo`, `min_hi`, `small`), for restart files.
     pub fn shrink_state(&self) -> [Vec3; 3] {
         [self.min_lo, self.min_hi, self.small]
@@ -268,6 +514,6 @@ impl Domain {
 
     /// A box exactly as a restart file recorded it (no `set_initial_box`: the floor is the saved one).
     pub fn from_state(boundary: [[Side; 2]; 3], lo: Vec3, hi: Vec3, shrink: [Vec3; 3]) -> Domain {
-        Domain { boundary, lo, hi, min_lo: shrink[0], min_hi: shrink[1], small: shrink[2], dimension: 3, deformed_by_fix: false }
+        Domain { boundary, lo, hi, min_lo: shrink[0], min_hi: shrink[1], small: shrink[2], dimension: 3, deformed_by_fix: false, ..Domain::ORTHO }
     }
 }

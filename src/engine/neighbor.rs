@@ -133,6 +133,9 @@ pub struct PairList {
     pub touch: Vec<bool>,
     /// Image shift vectors for the current box (only periodic axes are non-zero).
     pub shifts: [Vec3; 27],
+    /// A tilted box's images, or any box's under `fix deform ... remap v`: the ghosts' positions and velocities as
+    /// LAMMPS's communication makes them (`None`: `shifts` alone, the orthogonal scenes' path).
+    pub images: Option<Box<Images>>,
     /// The atom count the list indexes, every partner below it: checked once here, after each build or
     /// restart read, so the force loop may read partners without bounds checks (it compares counts).
     pub natoms: usize,
@@ -253,14 +256,16 @@ impl LammpsBins {
     fn optimal(domain: &Domain, cutneighmax: f64, user: f64) -> f64 {
         let half = if user > 0.0 { user } else { 0.5 * cutneighmax };
         if half == 0.0 {
-            domain.hi[0] - domain.lo[0]
+            let (lo, hi) = domain.bounds();
+            hi[0] - lo[0]
         } else {
             half
         }
     }
 
     fn new(domain: &Domain, cutneighmax: f64, user: f64) -> LammpsBins {
-        let (lo, hi) = (domain.lo, domain.hi);
+        // A tilted box's bins cover its bounding box (`Neighbor::setup_bins`: `boxlo_bound`, `boxhi_bound`).
+        let (lo, hi) = domain.bounds();
         let bbox = hi - lo;
         let inv = 1.0 / Self::optimal(domain, cutneighmax, user);
         let mut nbin = [1i64; 3];
@@ -293,6 +298,123 @@ pub(crate) fn shift_index(s: [i32; 3]) -> u8 {
     ((s[2] + 1) * 9 + (s[1] + 1) * 3 + (s[0] + 1)) as u8
 }
 
+/// The displacement of image `idx` of an atom (only along imaged axes). A tilted box's images are along its edge
+/// vectors, summed as LAMMPS's forward communication sums a ghost's shift (`AtomVec::pack_comm`: x gets
+/// xprd, xy and xz terms in that order, y gets yprd and yz).
+pub(crate) fn image_shift(domain: &Domain, idx: u8) -> Vec3 {
+    let s = shift_of(idx);
+    let prd = domain.prd();
+    let on = |k: usize| if domain.imaged(k) { s[k] as f64 } else { 0.0 };
+    let mut v = Vec3::zeros();
+    if domain.triclinic {
+        let (a, b, c) = (on(0), on(1), on(2));
+        v[0] = a * prd[0] + b * domain.xy + c * domain.xz;
+        v[1] = b * prd[1] + c * domain.yz;
+        v[2] = c * prd[2];
+        return v;
+    }
+    for k in 0..3 {
+        if domain.imaged(k) {
+            v[k] = s[k] as f64 * prd[k];
+        }
+    }
+    v
+}
+
+/// Ghost atoms as LAMMPS's brick communication places them, for a tilted box or under `remap v`.
+///
+/// A ghost made along several axes is a copy of a copy: swap by swap (x, then y, then z) its position takes that
+/// swap's shift, `AtomVec::pack_comm`'s dx = pbc[0] xprd + pbc[5] xy + pbc[4] xz, dy = pbc[1] yprd + pbc[3] yz,
+/// dz = pbc[2] zprd (a y swap sets pbc[5], a z swap pbc[4] and pbc[3]), and under `remap v` its velocity the same
+/// sums of `h_rate` (`pack_comm_vel`). At a re-neighboring step a tilted box's ghosts come from `borders` in
+/// fractional coordinates instead: lamda + the image, then `lamda2x` (Verlet converts after `borders`).
+#[derive(Clone, Debug, Default)]
+pub struct Images {
+    /// Per axis, the shift of the swap sending +1 (index 0) or -1 (index 1) images.
+    pos: [[Vec3; 2]; 3],
+    vel: [[Vec3; 2]; 3],
+    imaged: [bool; 3],
+    /// The deforming group's bit under `remap v` (0: velocities are the atoms' own).
+    pub vremap: u32,
+    tilted: bool,
+    h: [f64; 6],
+    lo: Vec3,
+    /// Fractional coordinates at the last build, and whether the next force evaluation is that build's (its
+    /// ghosts are `borders`' ones).
+    pub lamda: Vec<Vec3>,
+    pub fresh: bool,
+}
+
+impl Images {
+    fn follow(&mut self, domain: &Domain) {
+        let prd = domain.prd();
+        let (r, (xy, xz, yz)) = (domain.h_rate, (domain.xy, domain.xz, domain.yz));
+        for k in 0..3 {
+            for (m, sign) in [1.0f64, -1.0].into_iter().enumerate() {
+                let mut pbc = [0.0f64; 6];
+                pbc[k] = sign;
+                if k == 1 {
+                    pbc[5] = sign;
+                }
+                if k == 2 {
+                    pbc[4] = sign;
+                    pbc[3] = sign;
+                }
+                self.pos[k][m] = if domain.triclinic {
+                    Vec3::new(pbc[0] * prd[0] + pbc[5] * xy + pbc[4] * xz, pbc[1] * prd[1] + pbc[3] * yz, pbc[2] * prd[2])
+                } else {
+                    Vec3::new(pbc[0] * prd[0], pbc[1] * prd[1], pbc[2] * prd[2])
+                };
+                self.vel[k][m] = Vec3::new(pbc[0] * r[0] + pbc[5] * r[5] + pbc[4] * r[4], pbc[1] * r[1] + pbc[3] * r[3], pbc[2] * r[2]);
+            }
+            self.imaged[k] = domain.imaged(k);
+        }
+        self.vremap = domain.vremap.unwrap_or(0);
+        self.tilted = domain.triclinic;
+        self.h = domain.h();
+        self.lo = domain.lo;
+    }
+
+    /// The position of atom `j`'s image `s` (`x`: the atoms' positions).
+    #[inline]
+    pub fn position(&self, x: &[Vec3], j: usize, s: u8) -> Vec3 {
+        let e = shift_of(s);
+        if s == NO_SHIFT {
+            return x[j];
+        }
+        if self.fresh && self.tilted {
+            let mut l = self.lamda[j];
+            for k in 0..3 {
+                if e[k] != 0 && self.imaged[k] {
+                    l[k] += e[k] as f64;
+                }
+            }
+            let h = self.h;
+            return Vec3::new(h[0] * l[0] + h[5] * l[1] + h[4] * l[2] + self.lo[0], h[1] * l[1] + h[3] * l[2] + self.lo[1], h[2] * l[2] + self.lo[2]);
+        }
+        self.chain(&self.pos, x[j], e)
+    }
+
+    /// The velocity of atom `j`'s image `s` under `remap v` (`mask`: the atoms' group bits).
+    #[inline]
+    pub fn velocity(&self, v: &[Vec3], mask: &[u32], j: usize, s: u8) -> Vec3 {
+        if s == NO_SHIFT || mask[j] & self.vremap == 0 {
+            return v[j];
+        }
+        self.chain(&self.vel, v[j], shift_of(s))
+    }
+
+    fn chain(&self, add: &[[Vec3; 2]; 3], mut g: Vec3, e: [i32; 3]) -> Vec3 {
+        for k in 0..3 {
+            if e[k] != 0 && self.imaged[k] {
+                let d = add[k][usize::from(e[k] < 0)];
+                g = Vec3::new(g[0] + d[0], g[1] + d[1], g[2] + d[2]);
+            }
+        }
+        g
+    }
+}
+
 pub(crate) fn shift_of(idx: u8) -> [i32; 3] {
     let i = idx as i32;
     [i % 3 - 1, (i / 3) % 3 - 1, i / 9 - 1]
@@ -309,6 +431,8 @@ pub struct Neighbor {
     xhold: Vec<Vec3>,
     boxlo_hold: Vec3,
     boxhi_hold: Vec3,
+    /// A tilted box's corners at the last build (`Neighbor::corners_hold`).
+    corners_hold: [Vec3; 8],
     pub ago: u64,
     /// Rebuilds during the current run (the setup build is not counted, as in LAMMPS).
     pub nbuilds: u64,
@@ -359,7 +483,21 @@ impl Neighbor {
 
     fn check_distance(&mut self, atoms: &Atoms, domain: &Domain) -> bool {
         let skin = self.settings.skin;
-        let deltasq = if domain.box_changes() && domain.any_periodic() {
+        let deltasq = if domain.box_changes() && domain.any_periodic() && domain.triclinic {
+            // `Neighbor::check_distance` of a tilted box: the two largest corner moves, with LAMMPS's
+            // `else if` (a move larger than the largest so far does not pass the old largest on).
+            let (mut d1, mut d2) = (0.0f64, 0.0f64);
+            for (c, h) in domain.corners().iter().zip(&self.corners_hold) {
+                let d = (c - h).norm_squared().sqrt();
+                if d > d1 {
+                    d1 = d;
+                } else if d > d2 {
+                    d2 = d;
+                }
+            }
+            let delta = (0.5 * (skin - (d1 + d2))).max(0.0);
+            delta * delta
+        } else if domain.box_changes() && domain.any_periodic() {
             let d1 = (domain.lo - self.boxlo_hold).norm_squared().sqrt();
             let d2 = (domain.hi - self.boxhi_hold).norm_squared().sqrt();
             let delta = (0.5 * (skin - (d1 + d2))).max(0.0);
@@ -394,7 +532,8 @@ impl Neighbor {
         const MAXSMALLINT: f64 = i32::MAX as f64;
         const SMALL: f64 = 1.0e-6;
         let optimal = LammpsBins::optimal(domain, self.cutneighmax, self.settings.binsize);
-        let bbox = domain.hi - domain.lo;
+        let (blo, bhi) = domain.bounds();
+        let bbox = bhi - blo;
         // As LAMMPS: times the inverse (a division could round the other way at the limit).
         let inv = 1.0 / optimal;
         if (0..3).any(|k| bbox[k] * inv > MAXSMALLINT) {
@@ -413,13 +552,13 @@ impl Neighbor {
                 continue;
             }
             // The lowest and highest bins a ghost atom can be in, one more each side for the stencil.
-            let low = domain.lo[k] - cutghost - SMALL * bbox[k];
-            let mut mlo = ((low - domain.lo[k]) * bininv) as i64;
-            if low < domain.lo[k] {
+            let low = blo[k] - cutghost - SMALL * bbox[k];
+            let mut mlo = ((low - blo[k]) * bininv) as i64;
+            if low < blo[k] {
                 mlo -= 1;
             }
-            let high = domain.hi[k] + cutghost + SMALL * bbox[k];
-            let mhi = ((high - domain.lo[k]) * bininv) as i64;
+            let high = bhi[k] + cutghost + SMALL * bbox[k];
+            let mhi = ((high - blo[k]) * bininv) as i64;
             mbins = mbins.saturating_mul(mhi - mlo + 3);
         }
         if mbins.saturating_add(1) > i32::MAX as i64 {
@@ -440,7 +579,13 @@ impl Neighbor {
         self.xhold.extend_from_slice(&atoms.x);
         self.boxlo_hold = domain.lo;
         self.boxhi_hold = domain.hi;
+        if domain.triclinic {
+            self.corners_hold = domain.corners();
+        }
         self.set_shifts(domain);
+        if let Some(im) = self.list.images.as_mut() {
+            im.fresh = domain.triclinic;
+        }
         let mut rows: Vec<Vec<(u32, u8)>> = vec![Vec::new(); atoms.len()];
         if self.pair_active && !atoms.is_empty() {
             self.find_pairs(atoms, domain, &mut rows);
@@ -454,7 +599,9 @@ impl Neighbor {
         } else {
             let bins = LammpsBins::new(domain, self.cutneighmax, self.settings.binsize);
             let home: Vec<[i64; 3]> = atoms.x.iter().map(|x| bins.coord(x)).collect();
-            if self.newton {
+            if self.newton && domain.triclinic {
+                self.newton_rows_tilted(atoms, &mut rows);
+            } else if self.newton {
                 self.newton_rows(atoms, &bins, &home, &mut rows);
             }
             for row in rows.iter_mut() {
@@ -504,16 +651,14 @@ impl Neighbor {
     /// The image shifts for the box as it is now. Called at each build and whenever a fix changes the box between
     /// builds (`fix deform`): LAMMPS's forward communication places each ghost at x + the current period.
     pub fn set_shifts(&mut self, domain: &Domain) {
-        let prd = domain.prd();
         for idx in 0..27u8 {
-            let s = shift_of(idx);
-            let mut v = Vec3::zeros();
-            for k in 0..3 {
-                if domain.imaged(k) {
-                    v[k] = s[k] as f64 * prd[k];
-                }
-            }
-            self.list.shifts[idx as usize] = v;
+            self.list.shifts[idx as usize] = image_shift(domain, idx);
+        }
+        if domain.triclinic || domain.vremap.is_some() {
+            let im = self.list.images.get_or_insert_with(Box::default);
+            im.follow(domain);
+        } else {
+            self.list.images = None;
         }
     }
 
@@ -543,6 +688,35 @@ impl Neighbor {
                         return later(&bj, &bi);
                     }
                     !(xj[2] < xi[2] || (xj[2] == xi[2] && (xj[1] < xi[1] || (xj[1] == xi[1] && xj[0] < xi[0]))))
+                }
+            });
+        }
+        for (r, e) in moved {
+            rows[r].push(e);
+        }
+    }
+
+    /// LAMMPS's half/size/bin/newton/tri selection (`npair_half_size_bin_newton_tri.cpp`): every partner of the
+    /// upper half stencil whose position is above the atom's by (z, y, x), ties to the higher index (a ghost's is
+    /// above every owned one). So an in-box pair goes to the row of the atom below, an image pair to the side whose
+    /// ghost is above.
+    fn newton_rows_tilted(&self, atoms: &Atoms, rows: &mut [Vec<(u32, u8)>]) {
+        let above = |a: &Vec3, b: &Vec3| (a[2], a[1], a[0]) > (b[2], b[1], b[0]);
+        let same = |a: &Vec3, b: &Vec3| a[0] == b[0] && a[1] == b[1] && a[2] == b[2];
+        let mut moved: Vec<(usize, (u32, u8))> = Vec::new();
+        for (i, row) in rows.iter_mut().enumerate() {
+            let xi = atoms.x[i];
+            row.retain(|&(j, s)| {
+                let xj = atoms.x[j as usize] + self.list.shifts[s as usize];
+                if s == NO_SHIFT {
+                    // j > i: i's unless j is below.
+                    let keep = above(&xj, &xi) || same(&xj, &xi);
+                    if !keep {
+                        moved.push((j as usize, (i as u32, NO_SHIFT)));
+                    }
+                    keep
+                } else {
+                    above(&xj, &xi) || same(&xj, &xi)
                 }
             });
         }
@@ -686,9 +860,19 @@ impl Neighbor {
         // they did when the cutoff was always pair cutoff + skin.
         let binsize = if self.cutneighmax > 0.0 { self.cutneighmax } else { skin.max(1e-300) };
         let prd = domain.prd();
+        // A tilted box is binned in fractional coordinates, each bin at least a cutoff thick across (the box's
+        // width between opposite faces: 1 / |row k of h_inv|), so the 27 neighbouring bins still hold every pair.
+        let tilted = domain.triclinic;
+        let across = if tilted {
+            let hi = domain.h_inv();
+            let w = |a: f64, b: f64, c: f64| 1.0 / (a * a + b * b + c * c).sqrt();
+            Vec3::new(w(hi[0], hi[5], hi[4]), w(0.0, hi[1], hi[3]), w(0.0, 0.0, hi[2]))
+        } else {
+            prd
+        };
         let mut nb = [1usize; 3];
         for k in 0..3 {
-            nb[k] = ((prd[k] / binsize).floor() as usize).max(1);
+            nb[k] = ((across[k] / binsize).floor() as usize).max(1);
         }
         // With fewer than 3 bins along a periodic axis the 27-bin stencil would visit the
         // same bin twice; such tiny boxes fall back to testing every image of every pair.
@@ -698,7 +882,7 @@ impl Neighbor {
             if self.settings.excluded(ti, tj) {
                 return;
             }
-            let xj = atoms.x[j] + self.list_shift(domain, s);
+            let xj = atoms.x[j] + image_shift(domain, s);
             let xi = atoms.x[i];
             let dx = xi[0] - xj[0];
             let dy = xi[1] - xj[1];
@@ -732,8 +916,9 @@ impl Neighbor {
         }
         let bin_of = |x: &Vec3| -> [usize; 3] {
             let mut b = [0usize; 3];
+            let l = if tilted { domain.x2lamda_tilted(x) } else { Vec3::zeros() };
             for k in 0..3 {
-                let c = ((x[k] - domain.lo[k]) / prd[k] * nb[k] as f64).floor();
+                let c = if tilted { (l[k] * nb[k] as f64).floor() } else { ((x[k] - domain.lo[k]) / prd[k] * nb[k] as f64).floor() };
                 b[k] = (c.max(0.0) as usize).min(nb[k] - 1);
             }
             b
@@ -799,17 +984,6 @@ impl Neighbor {
         }
     }
 
-    fn list_shift(&self, domain: &Domain, s: u8) -> Vec3 {
-        let sh = shift_of(s);
-        let prd = domain.prd();
-        let mut v = Vec3::zeros();
-        for k in 0..3 {
-            if domain.imaged(k) {
-                v[k] = sh[k] as f64 * prd[k];
-            }
-        }
-        v
-    }
 
     /// What the rebuild check remembers (positions and box at the last build), for restart files.
     pub fn hold_state(&self) -> (&[Vec3], Vec3, Vec3) {

@@ -47,7 +47,9 @@ impl SpatialSort {
             return Ok(None);
         }
         let bininv = 1.0 / binsize;
-        let (lo, hi) = (domain.lo, domain.hi);
+        // A tilted box's bins are laid on the bounding box of its corners (`Domain::bbox`), but LAMMPS sorts while
+        // the atoms are in fractional coordinates (Verlet converts them before exchange and sort): its quirk, kept.
+        let (lo, hi) = if domain.triclinic { domain.bbox(&super::Vec3::zeros(), &super::Vec3::repeat(1.0)) } else { (domain.lo, domain.hi) };
         let mut nbin = [1usize; 3];
         let mut inv = [0.0f64; 3];
         let mut total = 1.0f64;
@@ -106,14 +108,16 @@ pub struct TooManyBins;
 /// The storage order after `Comm::exchange` on one process drops the atoms outside the box: axis by axis, each lost atom's slot is refilled by the last atom (LAMMPS's
 /// `avec->copy(nlocal-1, i)`), so survivors do not keep their relative order. None when none is lost.
 pub fn exchange_order(atoms: &Atoms, domain: &Domain) -> Option<Vec<usize>> {
-    if !(0..atoms.len()).any(|i| domain.outside(&atoms.x[i])) {
+    // A tilted box's atoms are in fractional coordinates here, as in LAMMPS's exchange.
+    let outside = |x: &super::Vec3| if domain.triclinic { Domain::outside_lamda(x) } else { domain.outside(x) };
+    if !(0..atoms.len()).any(|i| outside(&atoms.x[i])) {
         return None;
     }
     let mut slots: Vec<usize> = (0..atoms.len()).collect();
     // Every axis, periodic ones too: `pbc` wraps by one period only, so an atom that crossed more than a
     // box length in one step is still outside and lost (`Domain::outside`).
     for k in 0..3 {
-        let (lo, hi) = (domain.lo[k], domain.hi[k]);
+        let (lo, hi) = if domain.triclinic { (0.0, 1.0) } else { (domain.lo[k], domain.hi[k]) };
         let mut i = 0;
         while i < slots.len() {
             let x = atoms.x[slots[i]][k];

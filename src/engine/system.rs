@@ -186,6 +186,11 @@ impl System {
             p.freeze = freeze;
         }
         self.domain.deformed_by_fix = self.fixes.iter().any(|f| matches!(f.kind, FixKind::Deform(_)));
+        // `Domain::init`: a fix deform with `remap v` makes crossing atoms and their images take the box's rate.
+        self.domain.vremap = self.fixes.iter().find_map(|f| match &f.kind {
+            FixKind::Deform(d) if d.remap == super::fixes::deform::Remap::V => Some(f.groupbit),
+            _ => None,
+        });
         for f in &mut self.fixes {
             if let FixKind::NveLimit(n) = &mut f.kind {
                 n.init();
@@ -442,8 +447,16 @@ impl System {
         if self.atoms.x.iter().any(|x| !(x[0].is_finite() && x[1].is_finite() && x[2].is_finite())) {
             return Err(EngineError::NonNumeric);
         }
-        self.domain.pbc(&mut self.atoms);
-        self.domain.reset_box(&self.atoms);
+        // A tilted box wraps, exchanges and sorts in fractional coordinates and converts back after (Verlet's
+        // `triclinic` branches): the round trip changes the owned atoms' last bits, as in LAMMPS.
+        let tilted = self.domain.triclinic;
+        if tilted {
+            self.domain.to_lamda(&mut self.atoms);
+            self.domain.pbc_lamda(&mut self.atoms);
+        } else {
+            self.domain.pbc(&mut self.atoms);
+            self.domain.reset_box(&self.atoms);
+        }
         // LAMMPS lays out its bins here (`Neighbor::setup_bins`, before exchange and sort).
         if !setup {
             self.neighbor.check_bins(&self.domain)?;
@@ -457,6 +470,14 @@ impl System {
             if let Some(order) = self.sort.order(self.step, &self.atoms, &self.domain, cut).map_err(|_| EngineError::TooManySortBins)? {
                 self.reorder(&order);
             }
+        }
+        if tilted {
+            // The ghosts of this build are made from these fractional coordinates (`CommBrick::borders`).
+            self.neighbor.set_shifts(&self.domain);
+            if let Some(im) = self.neighbor.list.images.as_mut() {
+                im.lamda.clone_from(&self.atoms.x);
+            }
+            self.domain.from_lamda(&mut self.atoms);
         }
         if setup {
             self.neighbor.check_bins(&self.domain)?;
@@ -511,6 +532,10 @@ impl System {
             // fix balance's own pbc and box reset are the ones the rebuild does next (they change nothing twice).
             if let FixKind::Balance(b) = &mut self.fixes[k].kind {
                 b.pre_exchange(step);
+                continue;
+            }
+            if let FixKind::Deform(d) = &mut self.fixes[k].kind {
+                d.pre_exchange(&mut self.atoms, &mut self.domain);
                 continue;
             }
             let FixKind::Pour(p) = &mut self.fixes[k].kind else { continue };
@@ -601,6 +626,7 @@ impl System {
         let forced = self.fixes.iter().any(|f| match &f.kind {
             FixKind::Pour(p) => p.forces_rebuild(step),
             FixKind::Balance(b) => b.forces_rebuild(step),
+            FixKind::Deform(d) => d.forces_rebuild(step),
             _ => false,
         });
         let rebuild = forced || self.neighbor.decide(&self.atoms, &self.domain);
@@ -715,6 +741,7 @@ impl System {
         for f in &mut self.fixes {
             if let FixKind::Deform(d) = &mut f.kind {
                 d.init(&self.domain, span)?;
+                self.domain.h_rate = d.h_rate();
             }
         }
         Ok(())

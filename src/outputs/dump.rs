@@ -212,13 +212,24 @@ impl DumpCustom {
         buf.push_str(&format!("{}\n", step));
         buf.push_str("ITEM: NUMBER OF ATOMS\n");
         buf.push_str(&format!("{}\n", idx.len()));
-        buf.push_str(&format!("ITEM: BOX BOUNDS {}\n", d.boundary_string()));
+        // A tilted box is written as its bounding box and tilts (`DumpCustom::header_item_triclinic`).
+        let (blo, bhi) = d.bounds();
+        if d.triclinic {
+            buf.push_str(&format!("ITEM: BOX BOUNDS xy xz yz {}\n", d.boundary_string()));
+        } else {
+            buf.push_str(&format!("ITEM: BOX BOUNDS {}\n", d.boundary_string()));
+        }
         for k in 0..3 {
-            let lo = cfmt::format_f64("%-1.16e", d.lo[k]).map_err(|e| DumpError::Format(e.to_string()))?;
-            let hi = cfmt::format_f64("%-1.16e", d.hi[k]).map_err(|e| DumpError::Format(e.to_string()))?;
+            let lo = cfmt::format_f64("%-1.16e", blo[k]).map_err(|e| DumpError::Format(e.to_string()))?;
+            let hi = cfmt::format_f64("%-1.16e", bhi[k]).map_err(|e| DumpError::Format(e.to_string()))?;
             buf.push_str(&lo);
             buf.push(' ');
             buf.push_str(&hi);
+            if d.triclinic {
+                let t = cfmt::format_f64("%-1.16e", [d.xy, d.xz, d.yz][k]).map_err(|e| DumpError::Format(e.to_string()))?;
+                buf.push(' ');
+                buf.push_str(&t);
+            }
             buf.push('\n');
         }
         buf.push_str(&format!("ITEM: ATOMS {}\n", self.columns));
@@ -229,6 +240,7 @@ impl DumpCustom {
                     Field::Id => Value::Int(a.tag[i]),
                     Field::Type => Value::Int(a.kind[i] as i64),
                     Field::X(k) => Value::Float(a.x[i][k]),
+                    Field::Xu(k) if d.triclinic => Value::Float(d.unmap(&a.x[i], &a.image[i])[k]),
                     Field::Xu(k) => Value::Float(a.x[i][k] + a.image[i][k] as f64 * prd[k]),
                     Field::Image(k) => Value::Int(a.image[i][k] as i64),
                     Field::V(k) => Value::Float(a.v[i][k]),

@@ -4,6 +4,9 @@
 
 #[cfg(target_arch = "x86_64")]
 use super::lanes::{self, L4, M4};
+
+#[path = "sheared.rs"]
+mod sheared;
 use crate::engine::atoms::Atoms;
 use crate::engine::neighbor::{History, PairList, NO_SHIFT};
 use crate::engine::Vec3;
@@ -436,6 +439,12 @@ impl PairGranular {
         }
         scratch.packed.resize(n, Packed::default());
         let serial = crate::engine::pool::pool().threads() <= 1 || atoms.len() < PARALLEL_MIN_ATOMS;
+        // A tilted box's or `remap v`'s ghosts (chosen once per evaluation, not per pair). The full scenes'
+        // extra history is not kept there: refused at the run's setup.
+        if list.images.is_some() {
+            let sum = if virial { self.compute_imaged::<true>(atoms, list, scratch, dt, history_update) } else { self.compute_imaged::<false>(atoms, list, scratch, dt, history_update) };
+            return virial.then_some(sum);
+        }
         if self.full {
             let sum = self.compute_full(atoms, list, scratch, dt, history_update);
             return virial.then_some(sum);

@@ -1,7 +1,9 @@
-//! `fix deform N x|y|z style args ... [remap x|v|none] [flip yes|no] [units box|lattice]` on an orthogonal box
-//! (`src/fix_deform.cpp`): at the end of every N-th step the box takes its target size, and with `remap x` the
-//! group's atoms move with it (affinely, through their fractional coordinates). The targets are the same
-//! floating-point expressions as `FixDeform::init` (start and stop at each run) and `FixDeform::end_of_step`.
+//! `fix deform N x|y|z|xy|xz|yz style args ... [remap x|v|none] [flip yes|no] [units box|lattice]`
+//! (`src/fix_deform.cpp`): at the end of every N-th step the box takes its target size and tilt, and with `remap x`
+//! the group's atoms move with it (affinely, through their fractional coordinates); with `remap v` atoms crossing a
+//! periodic face and their images take the box's rate (`Domain::h_rate`). The targets are the same floating-point
+//! expressions as `FixDeform::init` (start and stop at each run) and `FixDeform::end_of_step`; a tilt beyond half
+//! the box flips it at the next re-neighboring (`FixDeform::pre_exchange`).
 
 use crate::engine::atoms::Atoms;
 use crate::engine::domain::Domain;
@@ -37,6 +39,30 @@ pub enum Remap {
     X,
     /// Atoms stay where they are.
     None,
+    /// Atoms stay where they are; velocities jump by the box's rate across periodic faces (`Domain::V_REMAP`).
+    V,
+}
+
+/// How one tilt factor changes (`FixDeform::Set` for indices 3..5: yz, xz, xy).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum TiltStyle {
+    None,
+    Final(f64),
+    Delta(f64),
+    Vel(f64),
+    Erate(f64),
+    Trate(f64),
+    Wiggle { amplitude: f64, period: f64 },
+}
+
+#[derive(Clone, Copy, Debug)]
+struct Tilt {
+    style: TiltStyle,
+    initial: f64,
+    start: f64,
+    stop: f64,
+    target: f64,
+    flip: f64,
 }
 
 #[derive(Clone, Copy, Debug)]
@@ -61,6 +87,14 @@ pub struct Deform {
     pub nevery: i64,
     dims: [Dim; 3],
     pub remap: Remap,
+    /// yz, xz, xy (LAMMPS's set[3..6], the order of `h`).
+    tilts: [Tilt; 3],
+    /// `flip yes` (the default).
+    pub flip: bool,
+    /// A flip found at the end of a step, done at the next re-neighboring (`flip`, `next_reneighbor`).
+    flip_due: Option<([i32; 3], i64)>,
+    /// `Domain::h_rate` as this fix sets it (xx yy zz yz xz xy).
+    h_rate: [f64; 6],
 }
 
 /// The run's clock as `FixDeform` reads it (`update->firststep`, `beginstep`, `endstep`, `dt`).
@@ -79,12 +113,19 @@ pub enum DeformError {
     VolumeInvalid,
     #[error("Final box dimension due to fix deform is < 0.0")]
     Negative,
+    #[error("Cannot use fix deform trate on a box with zero tilt")]
+    TrateZeroTilt,
 }
 
 impl Deform {
     /// `FixDeform::FixDeform` after parsing: `styles` already scaled by the lattice where LAMMPS scales them; the
     /// initial box is the one at the command.
     pub fn new(nevery: i64, styles: [DimStyle; 3], remap: Remap, domain: &Domain) -> Result<Deform, DeformError> {
+        Deform::with_tilts(nevery, styles, [TiltStyle::None; 3], remap, true, domain)
+    }
+
+    /// `new` with tilt styles (yz, xz, xy) and `flip`.
+    pub fn with_tilts(nevery: i64, styles: [DimStyle; 3], tilt_styles: [TiltStyle; 3], remap: Remap, flip: bool, domain: &Domain) -> Result<Deform, DeformError> {
         let vol = domain.prd()[0] * domain.prd()[1] * domain.prd()[2];
         let dim = |k: usize| Dim {
             style: styles[k],
@@ -133,7 +174,44 @@ impl Deform {
                 Linked::OneFromTwo { dynamic1: o1, dynamic2: o2 }
             });
         }
-        Ok(Deform { nevery, dims, remap })
+        let initial = [domain.yz, domain.xz, domain.xy];
+        let tilts = std::array::from_fn(|k| Tilt { style: tilt_styles[k], initial: initial[k], start: 0.0, stop: 0.0, target: 0.0, flip: 0.0 });
+        Ok(Deform { nevery, dims, remap, tilts, flip, flip_due: None, h_rate: [0.0; 6] })
+    }
+
+    /// Whether the fix changes a tilt with `flip yes`, so may flip the box (LAMMPS's `force_reneighbor`, which
+    /// adds `pre_exchange` to the fix's mask).
+    pub fn may_flip(&self) -> bool {
+        self.flip && self.tilts.iter().any(|t| t.style != TiltStyle::None)
+    }
+
+    /// Whether a flip is due at `step` (`next_reneighbor`).
+    pub fn forces_rebuild(&self, step: i64) -> bool {
+        self.flip_due.is_some_and(|(_, at)| at == step)
+    }
+
+    /// `Domain::h_rate` of the current step, for `remap v`.
+    pub fn h_rate(&self) -> [f64; 6] {
+        self.h_rate
+    }
+
+    /// `FixDeform::pre_exchange`: the flip found at the end of the last step. The box takes the flipped tilts,
+    /// the image flags follow (`Domain::image_flip`), every atom is wrapped into the new box (`Domain::remap`).
+    pub fn pre_exchange(&mut self, atoms: &mut Atoms, domain: &mut Domain) {
+        let Some(([fxy, fxz, fyz], _)) = self.flip_due.take() else { return };
+        domain.yz = self.tilts[0].flip;
+        domain.xz = self.tilts[1].flip;
+        domain.xy = self.tilts[2].flip;
+        for k in 0..3 {
+            self.tilts[k].target = self.tilts[k].flip;
+        }
+        for img in atoms.image.iter_mut() {
+            img[1] -= fyz * img[2];
+            img[0] -= fxy * img[1] + fxz * img[2];
+        }
+        for (x, img) in atoms.x.iter_mut().zip(atoms.image.iter_mut()) {
+            domain.remap(x, img);
+        }
     }
 
     /// Which dimensions the fix controls.
@@ -197,6 +275,40 @@ impl Deform {
                 DimStyle::None | DimStyle::Volume | DimStyle::Variable => {}
             }
         }
+        let now = [domain.yz, domain.xz, domain.xy];
+        for k in 0..3 {
+            let len = |m: usize| self.dims[m].hi_start - self.dims[m].lo_start;
+            // The erate of yz and xz is per z length, of xy per y length.
+            let across = if k == 2 { len(1) } else { len(2) };
+            let t = &mut self.tilts[k];
+            t.start = if span.firststep == span.beginstep { now[k] } else { t.initial };
+            match t.style {
+                TiltStyle::Final(f) => t.stop = f,
+                TiltStyle::Delta(d) => t.stop = t.start + d,
+                TiltStyle::Vel(v) => t.stop = t.start + delt * v,
+                TiltStyle::Erate(r) => t.stop = t.start + delt * r * across,
+                TiltStyle::Trate(r) => t.stop = t.start * (r * delt).exp(),
+                TiltStyle::Wiggle { amplitude, period } => t.stop = t.start + amplitude * (2.0 * std::f64::consts::PI * delt / period).sin(),
+                TiltStyle::None => {}
+            }
+            if matches!(t.style, TiltStyle::Trate(_)) && t.start == 0.0 {
+                return Err(DeformError::TrateZeroTilt);
+            }
+        }
+        // The constant rates (`h_rate`) of the styles that have one; the others set theirs at each step.
+        self.h_rate = [0.0; 6];
+        for (k, d) in self.dims.iter().enumerate() {
+            if matches!(d.style, DimStyle::Final { .. } | DimStyle::Delta { .. } | DimStyle::Scale(_) | DimStyle::Vel(_) | DimStyle::Erate(_)) {
+                let (dlo, dhi) = if delt != 0.0 { ((d.lo_stop - d.lo_start) / delt, (d.hi_stop - d.hi_start) / delt) } else { (0.0, 0.0) };
+                self.h_rate[k] = dhi - dlo;
+            }
+        }
+        for k in 0..3 {
+            let t = &self.tilts[k];
+            if matches!(t.style, TiltStyle::Final(_) | TiltStyle::Delta(_) | TiltStyle::Vel(_) | TiltStyle::Erate(_)) {
+                self.h_rate[3 + k] = if delt != 0.0 { (t.stop - t.start) / delt } else { 0.0 };
+            }
+        }
         Ok(())
     }
 
@@ -222,11 +334,13 @@ impl Deform {
                     let delt = (step - span.beginstep) as f64 * span.dt;
                     d.lo_target = 0.5 * (lo + hi) - 0.5 * ((hi - lo) * (r * delt).exp());
                     d.hi_target = 0.5 * (lo + hi) + 0.5 * ((hi - lo) * (r * delt).exp());
+                    self.h_rate[k] = r * domain.h()[k];
                 }
                 DimStyle::Wiggle { amplitude, period } => {
                     let delt = (step - span.beginstep) as f64 * span.dt;
                     d.lo_target = lo - 0.5 * amplitude * (twopi * delt / period).sin();
                     d.hi_target = hi + 0.5 * amplitude * (twopi * delt / period).sin();
+                    self.h_rate[k] = twopi / period * amplitude * (twopi * delt / period).cos();
                 }
                 DimStyle::Variable => {
                     let del = variables[k];
@@ -254,6 +368,12 @@ impl Deform {
             self.dims[k].lo_target = mid - half;
             self.dims[k].hi_target = mid + half;
         }
+        if domain.triclinic {
+            self.tilt_targets(step, span, delta, domain);
+            if self.flip {
+                self.find_flip(step, domain);
+            }
+        }
         let remap = self.remap == Remap::X;
         if remap {
             for i in 0..atoms.len() {
@@ -268,6 +388,13 @@ impl Deform {
                 domain.hi[k] = self.dims[k].hi_target;
             }
         }
+        if domain.triclinic {
+            let [yz, xz, xy] = self.tilts.map(|t| (t.style != TiltStyle::None).then_some(t.target));
+            domain.yz = yz.unwrap_or(domain.yz);
+            domain.xz = xz.unwrap_or(domain.xz);
+            domain.xy = xy.unwrap_or(domain.xy);
+        }
+        domain.h_rate = self.h_rate;
         if remap {
             for i in 0..atoms.len() {
                 if atoms.mask[i] & groupbit != 0 {
@@ -275,5 +402,90 @@ impl Deform {
                 }
             }
         }
+    }
+
+    /// The tilt targets of `FixDeform::end_of_step`, each then moved by whole box lengths to the one nearest the
+    /// current tilt (so a flipped box keeps deforming from its flipped shape), with LAMMPS's loops and test.
+    fn tilt_targets(&mut self, step: i64, span: RunSpan, delta: f64, domain: &Domain) {
+        let h = domain.h();
+        let twopi = 2.0 * std::f64::consts::PI;
+        let now = [domain.yz, domain.xz, domain.xy];
+        for k in 0..3 {
+            let t = &mut self.tilts[k];
+            let delt = (step - span.beginstep) as f64 * span.dt;
+            t.target = match t.style {
+                TiltStyle::None => now[k],
+                TiltStyle::Trate(r) => {
+                    self.h_rate[3 + k] = r * h[3 + k];
+                    t.start * (r * delt).exp()
+                }
+                TiltStyle::Wiggle { amplitude, period } => {
+                    self.h_rate[3 + k] = twopi / period * amplitude * (twopi * delt / period).cos();
+                    t.start + amplitude * (twopi * delt / period).sin()
+                }
+                _ => t.start + delta * (t.stop - t.start),
+            };
+            // yz against y, xz and xy against x.
+            let idenom = if k == 0 { 1 } else { 0 };
+            let denom = self.dims[idenom].hi_target - self.dims[idenom].lo_target;
+            let current = h[3 + k] / h[idenom];
+            while t.target / denom - current > 0.0 {
+                t.target -= denom;
+            }
+            while t.target / denom - current < 0.0 {
+                t.target += denom;
+            }
+            if (t.target / denom - 1.0 - current).abs() < (t.target / denom - current).abs() {
+                t.target -= denom;
+            }
+        }
+    }
+
+    /// The flip test of `FixDeform::end_of_step`: a tilt beyond half its box length is brought back by one
+    /// length (yz first, which carries xz with xy), the flip done at the next step's re-neighboring.
+    fn find_flip(&mut self, step: i64, domain: &Domain) {
+        let xprd = self.dims[0].hi_target - self.dims[0].lo_target;
+        let yprd = self.dims[1].hi_target - self.dims[1].lo_target;
+        let (xinv, yinv) = (1.0 / xprd, 1.0 / yprd);
+        let [yz, xz, xy] = self.tilts.map(|t| t.target);
+        let out = |v: f64, inv: f64| v * inv < -0.5 || v * inv > 0.5;
+        if !(out(yz, yinv) || out(xz, xinv) || out(xy, xinv)) {
+            return;
+        }
+        let (mut fyz_t, mut fxz_t, mut fxy_t) = (yz, xz, xy);
+        let (mut fxy, mut fxz, mut fyz) = (0, 0, 0);
+        if domain.periodic(1) {
+            if fyz_t * yinv < -0.5 {
+                fyz_t += yprd;
+                fxz_t += fxy_t;
+                fyz = 1;
+            } else if fyz_t * yinv > 0.5 {
+                fyz_t -= yprd;
+                fxz_t -= fxy_t;
+                fyz = -1;
+            }
+        }
+        if domain.periodic(0) {
+            if fxz_t * xinv < -0.5 {
+                fxz_t += xprd;
+                fxz = 1;
+            }
+            if fxz_t * xinv > 0.5 {
+                fxz_t -= xprd;
+                fxz = -1;
+            }
+            if fxy_t * xinv < -0.5 {
+                fxy_t += xprd;
+                fxy = 1;
+            }
+            if fxy_t * xinv > 0.5 {
+                fxy_t -= xprd;
+                fxy = -1;
+            }
+        }
+        self.tilts[0].flip = fyz_t;
+        self.tilts[1].flip = fxz_t;
+        self.tilts[2].flip = fxy_t;
+        self.flip_due = (fxy != 0 || fxz != 0 || fyz != 0).then_some(([fxy, fxz, fyz], step + 1));
     }
 }

@@ -103,7 +103,8 @@ impl FixKind {
             FixKind::Gravity(_) | FixKind::WallGranRegion(_) | FixKind::WallGran(_) | FixKind::Viscous(_) | FixKind::Enforce2d | FixKind::SetForce(_) | FixKind::Freeze(_) => Hooks::POST_FORCE,
             FixKind::Pour(_) | FixKind::Balance(_) => Hooks::PRE_EXCHANGE,
             FixKind::GroupDynamic(_) => Hooks::POST_INTEGRATE,
-            // Without tilt there are no box flips, so no pre_exchange (`force_reneighbor` stays 0).
+            // Only a fix that may flip the box has a pre_exchange (`force_reneighbor`).
+            FixKind::Deform(d) if d.may_flip() => Hooks::END_OF_STEP | Hooks::PRE_EXCHANGE,
             FixKind::Deform(_) => Hooks::END_OF_STEP,
         }
     }

@@ -25,21 +25,33 @@ enum Op {
     Boundary(usize),
     Set,
     Remap,
+    /// `xy|xz|yz final|delta value`: index 3..5 of `h` (yz, xz, xy), and whether the value is a delta.
+    Tilt { h: usize, value: f64, delta: bool },
+    Ortho,
+    Triclinic,
 }
 
 /// What `ChangeBox::save_box_state` keeps: the box the next `remap` converts from.
 struct Saved {
     lo: Vec3,
     prd: Vec3,
+    /// A tilted box's inverse edge matrix (`h_inv`), `None` for an orthogonal one.
+    h_inv: Option<[f64; 6]>,
 }
 
 fn saved(d: &Domain) -> Saved {
-    Saved { lo: d.lo, prd: d.prd() }
+    Saved { lo: d.lo, prd: d.prd(), h_inv: d.triclinic.then(|| d.h_inv()) }
 }
 
 fn box_line(d: &Domain) -> String {
     let g = |v: f64| cfmt::format_f64("%#.8g", v).unwrap_or_else(|_| v.to_string());
-    format!("  orthogonal box = ({} {} {}) to ({} {} {})\n", g(d.lo[0]), g(d.lo[1]), g(d.lo[2]), g(d.hi[0]), g(d.hi[1]), g(d.hi[2]))
+    let corners = format!("({} {} {}) to ({} {} {})", g(d.lo[0]), g(d.lo[1]), g(d.lo[2]), g(d.hi[0]), g(d.hi[1]), g(d.hi[2]));
+    if d.triclinic {
+        // `Domain::print_box`: tilts in LAMMPS's order xy xz yz.
+        format!("  triclinic box = {corners} with tilt ({} {} {})\n", g(d.xy), g(d.xz), g(d.yz))
+    } else {
+        format!("  orthogonal box = {corners}\n")
+    }
 }
 
 /// `Domain::set_initial_box`'s check, then its padding of shrink-wrapped sides.
@@ -110,7 +122,30 @@ pub fn change_box(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
                     _ => return Err(a.illegal(i + 1)),
                 }
             }
-            "xy" | "xz" | "yz" => return Err(DeckError::illegal("Cannot change box tilt factors for orthogonal box").at_word(i)),
+            w @ ("xy" | "xz" | "yz") => {
+                if !a.has(i + 1) {
+                    return Err(a.illegal(a.len()));
+                }
+                let h = match w {
+                    "yz" => 3,
+                    "xz" => 4,
+                    _ => 5,
+                };
+                let dimension = it.sys.as_ref().map_or(3, |s| s.domain.dimension);
+                if dimension == 2 && h != 5 {
+                    return Err(DeckError::illegal("Cannot change_box in xz or yz for 2d simulation").at_word(i));
+                }
+                let delta = match a.word(i + 1) {
+                    "final" => false,
+                    "delta" => true,
+                    _ => return Err(a.illegal(i + 1)),
+                };
+                if !a.has(i + 2) {
+                    return Err(a.illegal(a.len()));
+                }
+                ops.push(Op::Tilt { h, value: a.num(i + 2)?, delta });
+                i += 3;
+            }
             "boundary" => {
                 if !a.has(i + 3) {
                     return Err(a.illegal(a.len()));
@@ -118,7 +153,13 @@ pub fn change_box(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
                 ops.push(Op::Boundary(i + 1));
                 i += 4;
             }
-            "ortho" | "triclinic" => return Err(DeckError::unsupported(format!("change_box {}", a.word(i))).at_word(i).with_help("sablier's boxes are orthogonal")),
+            w @ ("ortho" | "triclinic") => {
+                if !it.dumps.is_empty() {
+                    return Err(DeckError::illegal("Cannot change box ortho/triclinic with dumps defined").at_word(i));
+                }
+                ops.push(if w == "ortho" { Op::Ortho } else { Op::Triclinic });
+                i += 1;
+            }
             "set" => {
                 ops.push(Op::Set);
                 i += 1;
@@ -144,14 +185,22 @@ pub fn change_box(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     }
     // LAMMPS 29Sep2021 tests the operations' style against FINAL and DELTA (an enum of flavors), which every
     // x/y/z operation passes: any of them turns the lattice scaling on. Only final and delta read it.
-    let scale = if lattice && ops.iter().any(|o| matches!(o, Op::Xyz { .. })) { it.lattice.spacing } else { [1.0; 3] };
+    let scale = if lattice && ops.iter().any(|o| matches!(o, Op::Xyz { .. } | Op::Tilt { .. })) { it.lattice.spacing } else { [1.0; 3] };
+    // Only moving atoms is refused after a restart with per-atom fix state; ortho and triclinic move none.
     // The box lines and warnings in the order LAMMPS prints them: Ok a box line, Err a warning.
     let mut said: Vec<Result<String, &str>> = Vec::new();
     {
         let sys = it.sys.as_mut().ok_or_else(|| a.illegal(0))?;
-        // First the atoms into the current box and the box shrink-wrapped around them.
-        sys.domain.pbc(&mut sys.atoms);
-        sys.domain.reset_box(&sys.atoms);
+        // First the atoms into the current box and the box shrink-wrapped around them (a tilted box in
+        // fractional coordinates, the round trip changing their last bits as in LAMMPS).
+        if sys.domain.triclinic {
+            sys.domain.to_lamda(&mut sys.atoms);
+            sys.domain.pbc_lamda(&mut sys.atoms);
+            sys.domain.from_lamda(&mut sys.atoms);
+        } else {
+            sys.domain.pbc(&mut sys.atoms);
+            sys.domain.reset_box(&sys.atoms);
+        }
         let mut from = saved(&sys.domain);
         for op in &ops {
             let d = &mut sys.domain;
@@ -217,13 +266,52 @@ pub fn change_box(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
                     }
                     initial_box(&mut sys.domain)?;
                 }
+                Op::Tilt { h, value, delta } => {
+                    if !d.triclinic {
+                        return Err(DeckError::illegal("Cannot change box tilt factors for orthogonal box").at_word(0));
+                    }
+                    // yz takes the y lattice spacing, xz and xy the x one.
+                    let v = if h == 3 { scale[1] * value } else { scale[0] * value };
+                    let t = match h {
+                        3 => &mut d.yz,
+                        4 => &mut d.xz,
+                        _ => &mut d.xy,
+                    };
+                    if delta {
+                        *t += v;
+                    } else {
+                        *t = v;
+                    }
+                    initial_box(d)?;
+                    said.push(Ok(box_line(d)));
+                }
+                Op::Ortho => {
+                    if d.xy != 0.0 || d.yz != 0.0 || d.xz != 0.0 {
+                        return Err(DeckError::illegal("Cannot change box to orthogonal when tilt is non-zero").at_word(0));
+                    }
+                    d.triclinic = false;
+                    initial_box(d)?;
+                    said.push(Ok(box_line(d)));
+                }
+                Op::Triclinic => {
+                    if d.shrink_wraps() {
+                        return Err(DeckError::unsupported("a triclinic box with shrink-wrapped boundaries").at_word(0).with_help("sablier's tilted boxes have p or f sides"));
+                    }
+                    d.triclinic = true;
+                    initial_box(d)?;
+                    said.push(Ok(box_line(d)));
+                }
                 Op::Set => from = saved(d),
                 Op::Remap => {
                     // Domain::x2lamda with the saved box's lo and inverse lengths, then lamda2x in the current box.
                     let inv = Vec3::new(1.0 / from.prd[0], 1.0 / from.prd[1], 1.0 / from.prd[2]);
                     for (x, &m) in sys.atoms.x.iter_mut().zip(&sys.atoms.mask) {
                         if m & groupbit != 0 {
-                            let l = Vec3::new(inv[0] * (x[0] - from.lo[0]), inv[1] * (x[1] - from.lo[1]), inv[2] * (x[2] - from.lo[2]));
+                            let d = x.clone_owned() - from.lo;
+                            let l = match from.h_inv {
+                                Some(hi) => Vec3::new(hi[0] * d[0] + hi[5] * d[1] + hi[4] * d[2], hi[1] * d[1] + hi[3] * d[2], hi[2] * d[2]),
+                                None => Vec3::new(inv[0] * (x[0] - from.lo[0]), inv[1] * (x[1] - from.lo[1]), inv[2] * (x[2] - from.lo[2])),
+                            };
                             *x = sys.domain.lamda2x(&l);
                         }
                     }
@@ -234,14 +322,23 @@ pub fn change_box(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
         if sys.domain.shrink_wraps() {
             sys.domain.reset_box(&sys.atoms);
         }
-        // Every operation may move atoms out of the box: all of them are wrapped back (Domain::remap, not pbc, as
-        // the box may have moved far), then shrink-wrapped. Atoms outside a fixed side stay until the next run's
-        // exchange drops them (on one process LAMMPS's Irregular keeps them).
+        // Every operation but ortho and triclinic may move atoms out of the box: all of them are wrapped back
+        // (Domain::remap, not pbc, as the box may have moved far), then shrink-wrapped. Atoms outside a fixed side
+        // stay until the next run's exchange drops them (on one process LAMMPS's Irregular keeps them). With only
+        // ortho and triclinic LAMMPS returns before (`move_atoms`), so the atoms keep their bits.
+        let moves = !ops.iter().all(|o| matches!(o, Op::Ortho | Op::Triclinic));
         let d = sys.domain.clone();
-        for (x, img) in sys.atoms.x.iter_mut().zip(sys.atoms.image.iter_mut()) {
+        for (x, img) in sys.atoms.x.iter_mut().zip(sys.atoms.image.iter_mut()).filter(|_| moves) {
             d.remap(x, img);
         }
-        sys.domain.reset_box(&sys.atoms);
+        if moves {
+            sys.domain.reset_box(&sys.atoms);
+        }
+        // The migration of a tilted box's atoms, in fractional coordinates and back.
+        if moves && d.triclinic {
+            d.to_lamda(&mut sys.atoms);
+            d.from_lamda(&mut sys.atoms);
+        }
     }
     for s in said {
         match s {

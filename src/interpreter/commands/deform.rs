@@ -3,7 +3,7 @@
 //! Words count from `fix` (or `change_box`) = 0, so LAMMPS's `arg[k]` of a fix is word k + 1.
 
 use crate::engine::domain::Side;
-use crate::engine::fixes::deform::{Deform, DimStyle, Remap};
+use crate::engine::fixes::deform::{Deform, DimStyle, Remap, TiltStyle};
 use crate::engine::fixes::setforce::Component;
 use crate::engine::fixes::{FixKind, NveLimit, SetForce};
 use crate::interpreter::args::Args;
@@ -22,13 +22,49 @@ pub fn parse_deform(it: &Interpreter, a: &Args) -> Result<FixKind, DeckError> {
     }
     let sys = it.sys.as_ref().ok_or_else(|| a.illegal(0))?;
     let mut styles = [DimStyle::None; 3];
+    let mut tilts = [TiltStyle::None; 3];
     let mut i = 5;
     while i < a.len() {
         let k = match a.word(i) {
             "x" => 0,
             "y" => 1,
             "z" => 2,
-            "xy" | "xz" | "yz" => return Err(DeckError::illegal("Fix deform tilt factors require triclinic box").at_word(i).with_help("sablier's boxes are orthogonal")),
+            w @ ("xy" | "xz" | "yz") => {
+                if !sys.domain.triclinic {
+                    return Err(DeckError::illegal("Fix deform tilt factors require triclinic box").at_word(i));
+                }
+                // LAMMPS's set index 3..5 is yz, xz, xy.
+                let t = match w {
+                    "yz" => 0,
+                    "xz" => 1,
+                    _ => 2,
+                };
+                if !a.has(i + 1) {
+                    return Err(illegal(i));
+                }
+                let need = |n: usize| if a.has(i + n - 1) { Ok(()) } else { Err(illegal(a.len())) };
+                need(3)?;
+                let (style, used) = match a.word(i + 1) {
+                    "final" => (TiltStyle::Final(a.num(i + 2)?), 3),
+                    "delta" => (TiltStyle::Delta(a.num(i + 2)?), 3),
+                    "vel" => (TiltStyle::Vel(a.num(i + 2)?), 3),
+                    "erate" => (TiltStyle::Erate(a.num(i + 2)?), 3),
+                    "trate" => (TiltStyle::Trate(a.num(i + 2)?), 3),
+                    "wiggle" => {
+                        need(4)?;
+                        let (amplitude, period) = (a.num(i + 2)?, a.num(i + 3)?);
+                        if period <= 0.0 {
+                            return Err(illegal(i + 3).with_help("the period must be positive"));
+                        }
+                        (TiltStyle::Wiggle { amplitude, period }, 4)
+                    }
+                    "variable" => return Err(DeckError::unsupported("fix deform tilt variable").at_word(i + 1).with_help("tilt styles final, delta, vel, erate, trate and wiggle are supported")),
+                    _ => return Err(illegal(i + 1)),
+                };
+                tilts[t] = style;
+                i += used;
+                continue;
+            }
             _ => break,
         };
         if !a.has(i + 1) {
@@ -83,7 +119,7 @@ pub fn parse_deform(it: &Interpreter, a: &Args) -> Result<FixKind, DeckError> {
         styles[k] = style;
         i += used;
     }
-    let (mut remap, mut lattice) = (Remap::X, true);
+    let (mut remap, mut lattice, mut flip) = (Remap::X, true, true);
     while i < a.len() {
         if !a.has(i + 1) {
             return Err(illegal(i));
@@ -91,18 +127,11 @@ pub fn parse_deform(it: &Interpreter, a: &Args) -> Result<FixKind, DeckError> {
         match (a.word(i), a.word(i + 1)) {
             ("remap", "x") => remap = Remap::X,
             ("remap", "none") => remap = Remap::None,
-            ("remap", "v") => {
-                // remap v changes the velocity of atoms crossing a periodic side and of their ghosts by the box's
-                // rate, which sablier's images do not carry: without periodic axes it does nothing.
-                if sys.domain.any_periodic() {
-                    return Err(DeckError::unsupported("fix deform remap v in a periodic box").at_word(i + 1).with_help("use remap x or remap none"));
-                }
-                remap = Remap::None;
-            }
+            ("remap", "v") => remap = Remap::V,
             ("units", "box") => lattice = false,
             ("units", "lattice") => lattice = true,
-            // flip matters only for tilt factors, which need a triclinic box.
-            ("flip", "yes" | "no") => {}
+            ("flip", "yes") => flip = true,
+            ("flip", "no") => flip = false,
             _ => return Err(illegal(i + 1)),
         }
         i += 2;
@@ -128,7 +157,22 @@ pub fn parse_deform(it: &Interpreter, a: &Args) -> Result<FixKind, DeckError> {
             };
         }
     }
-    let d = Deform::new(nevery, styles, remap, &sys.domain).map_err(|e| DeckError::illegal(e.to_string()).at_word(0))?;
+    // Tilts with distance units take the lattice spacing of their edge's direction: x for xy and xz, y for yz.
+    let tilt_scaled = tilts.iter().any(|t| matches!(t, TiltStyle::Final(_) | TiltStyle::Delta(_) | TiltStyle::Vel(_) | TiltStyle::Wiggle { .. }));
+    if (scaled || tilt_scaled) && lattice {
+        let sp = it.lattice.spacing;
+        for (k, t) in tilts.iter_mut().enumerate() {
+            let f = if k == 0 { sp[1] } else { sp[0] };
+            *t = match *t {
+                TiltStyle::Final(v) => TiltStyle::Final(v * f),
+                TiltStyle::Delta(v) => TiltStyle::Delta(v * f),
+                TiltStyle::Vel(v) => TiltStyle::Vel(v * f),
+                TiltStyle::Wiggle { amplitude, period } => TiltStyle::Wiggle { amplitude: amplitude * f, period },
+                other => other,
+            };
+        }
+    }
+    let d = Deform::with_tilts(nevery, styles, tilts, remap, flip, &sys.domain).map_err(|e| DeckError::illegal(e.to_string()).at_word(0))?;
     Ok(FixKind::Deform(d))
 }
 
@@ -141,6 +185,11 @@ pub fn deform_variables(a: &Args) -> Vec<(usize, String)> {
             "x" => 0,
             "y" => 1,
             "z" => 2,
+            // A tilt's words are skipped (its variable style is refused when parsed).
+            "xy" | "xz" | "yz" => {
+                i += if matches!(a.word(i + 1), "wiggle" | "variable") { 4 } else { 3 };
+                continue;
+            }
             _ => break,
         };
         let used = match a.word(i + 1) {
