@@ -194,6 +194,7 @@ mod tests {
             boundary: [['p', 'p'], ['p', 'p'], ['f', 'm']],
             lo: [0.0, 0.0, 0.0],
             hi: [l, l, nz as f64 * a + 2.0 * r],
+            tilt: None,
             columns: ["id", "type", "x", "y", "z", "radius"].map(String::from).to_vec(),
             data: cols,
             line: 0,

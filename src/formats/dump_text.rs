@@ -39,8 +39,11 @@ pub struct Snapshot {
     pub step: i64,
     /// Boundary letters per axis, `[lo, hi]`: `p`, `f`, `s` or `m` (as written after `BOX BOUNDS`).
     pub boundary: [[char; 2]; 3],
+    /// The box bounds as written: for a tilted box its bounding box (LAMMPS's `boxlo_bound`, `boxhi_bound`).
     pub lo: [f64; 3],
     pub hi: [f64; 3],
+    /// A tilted box's `xy xz yz` (`BOX BOUNDS xy xz yz`), `None` for an orthogonal one.
+    pub tilt: Option<[f64; 3]>,
     pub columns: Vec<String>,
     pub data: Vec<Vec<f64>>,
     /// Line of its `ITEM: TIMESTEP` in the file (0 when not read from one): the box bounds of axis a are on line
@@ -283,10 +286,13 @@ impl DumpReader {
         let Some(rest) = l.strip_prefix("ITEM: BOX BOUNDS") else {
             return Err(self.header_error(ln, &l, st, "ITEM: BOX BOUNDS")?);
         };
-        let words: Vec<&str> = rest.split_whitespace().collect();
-        if words.iter().any(|w| matches!(*w, "xy" | "xz" | "yz")) {
-            return Err(self.malformed(ln, "triclinic boxes are not supported (BOX BOUNDS xy xz yz)"));
+        let mut words: Vec<&str> = rest.split_whitespace().collect();
+        // A tilted box: `xy xz yz` before the boundary letters, a third number (the tilt) on each bounds line.
+        let tilted = words.len() >= 3 && words[..3] == ["xy", "xz", "yz"];
+        if tilted {
+            words.drain(..3);
         }
+        let mut tilt = [0.0; 3];
         let mut boundary = [['f'; 2]; 3];
         if !words.is_empty() {
             if words.len() != 3 || !words.iter().all(|w| w.len() == 2 && w.chars().all(|c| "pfsm".contains(c))) {
@@ -305,7 +311,8 @@ impl DumpReader {
         for a in 0..3 {
             let (ln, l) = self.expect_line(st, "box bounds")?;
             let v: Vec<f64> = l.split_whitespace().map_while(|w| w.parse().ok()).collect();
-            if v.len() < 2 || l.split_whitespace().count() != 2 {
+            let want = if tilted { 3 } else { 2 };
+            if v.len() < want || l.split_whitespace().count() != want {
                 if self.at_eof()? {
                     return Err(self.truncated(st, format!("incomplete box bounds `{l}`")));
                 }
@@ -313,6 +320,9 @@ impl DumpReader {
             }
             lo[a] = v[0];
             hi[a] = v[1];
+            if tilted {
+                tilt[a] = v[2];
+            }
         }
         let (ln, l) = self.expect_line(st, "`ITEM: ATOMS`")?;
         let Some(rest) = l.strip_prefix("ITEM: ATOMS") else {
@@ -367,7 +377,7 @@ impl DumpReader {
                 return Err(self.malformed(ln, msg));
             }
         }
-        Ok(Some(Snapshot { step, boundary, lo, hi, columns, data, line: ln_timestep }))
+        Ok(Some(Snapshot { step, boundary, lo, hi, tilt: tilted.then_some(tilt), columns, data, line: ln_timestep }))
     }
 
     fn expect_item(&mut self, step: Option<i64>, item: &str) -> Result<(), DumpError> {
