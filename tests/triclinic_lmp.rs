@@ -94,3 +94,15 @@ fn tilt_refusals() {
         assert!(!o.status.success() && t.contains(words), "{tail}: {t}");
     }
 }
+
+/// `velocity ... rot yes` and `velocity ... zero angular` (`Velocity::zero_rotation`: the group's angular velocity
+/// from its unwrapped centre of mass, angular momentum and inertia tensor, taken off as v -= w x r), on the
+/// tilted 3-D bed: the velocities at steps 0 and 50 agree with lmp's byte for byte.
+#[test]
+fn velocity_rot_and_zero_angular() {
+    let d = deck("shear3d.in")
+        .replace("loop geom", "loop geom rot yes")
+        .replace("fix 1 all nve/sphere", "velocity all zero angular\nfix 1 all nve/sphere")
+        .replace("run 300", "run 50");
+    same(&run_both(&[], &d, &[]), &["dump.out"], 2);
+}

@@ -24,6 +24,8 @@ pub enum EngineError {
     NotExtended,
     #[error("Too many atom sorting bins")]
     TooManySortBins,
+    #[error("sablier's tilted boxes and remap v take no rolling, twisting, JKR or rescaled-radius history yet")]
+    ImagedFullModel,
     #[error(transparent)]
     Bins(#[from] super::neighbor::BinError),
     #[error("Cannot use fix enforce2d with 3d simulation")]
@@ -396,6 +398,9 @@ impl System {
             }
         }
         self.check_pour()?;
+        if (self.domain.triclinic || self.domain.vremap.is_some()) && self.pair.as_ref().is_some_and(|p| p.keeps_extra_history()) {
+            return Err(EngineError::ImagedFullModel);
+        }
         if self.domain.dimension == 3 && self.fixes.iter().any(|f| matches!(f.kind, FixKind::Enforce2d)) {
             return Err(EngineError::Enforce2dIn3d);
         }

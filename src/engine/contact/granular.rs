@@ -410,6 +410,12 @@ impl PairGranular {
         Ok(mixed)
     }
 
+    /// Whether the model needs more than the tangential history or tests contact as JKR does (the `full` pass), which
+    /// the tilted boxes' pass (`sheared.rs`) does not do.
+    pub fn keeps_extra_history(&self) -> bool {
+        self.classic.is_none() && (self.layout.extra_len() > 0 || self.coeff.iter().flatten().any(|c| c.normal == Normal::Jkr))
+    }
+
     /// Pair forces and torques for every listed pair: `atoms.f` and `atoms.torque` are cleared (LAMMPS's
     /// `force_clear`, done here in the pass that packs positions) and receive each pair's terms. With `virial`
     /// (LAMMPS's `vflag`, on at the steps where something reads the pressure) it also returns the virial's

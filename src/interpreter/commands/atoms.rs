@@ -464,7 +464,7 @@ pub fn velocity(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
         }
         "zero" => match a.word(3) {
             "linear" => zero_momentum(it, bit),
-            "angular" => return Err(DeckError::unsupported("velocity zero angular").at_word(3)),
+            "angular" => zero_rotation(it, bit).map_err(|e| e.at_word(3))?,
             _ => return Err(a.illegal(3)),
         },
         "scale" => {
@@ -477,9 +477,6 @@ pub fn velocity(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
             let seed = a.int(4)?;
             if seed <= 0 || seed > i32::MAX as i64 {
                 return Err(DeckError::illegal("Illegal velocity create command").at_word(4).with_help("the seed must be a positive integer"));
-            }
-            if rot {
-                return Err(DeckError::unsupported("velocity create rot yes").at_word(3));
             }
             let sys = it.sys.as_mut().ok_or_else(|| a.illegal(0))?;
             let hold: Vec<Vec3> = sys.atoms.v.clone();
@@ -544,6 +541,9 @@ pub fn velocity(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
             if mom {
                 zero_momentum(it, bit);
             }
+            if rot {
+                zero_rotation(it, bit).map_err(|e| e.at_word(0))?;
+            }
             let t_now = group_temperature(it, bit);
             rescale(it, bit, t_now, t);
             if sum {
@@ -596,6 +596,82 @@ fn rescale(it: &mut Interpreter, bit: u32, t_old: f64, t_new: f64) {
 }
 
 /// Removes the group's centre-of-mass velocity (`Velocity::zero_momentum`).
+/// `Velocity::zero_rotation`: the group's angular velocity about its centre of mass (unwrapped coordinates:
+/// `Group::xcm`, `angmom`, `inertia`, `omega`), taken off every atom's velocity as v -= w x r. The inverse of the
+/// inertia tensor is LAMMPS's cofactor formula; a tensor of determinant <= 1e-6 (a flat or linear group, where
+/// LAMMPS diagonalises it by Jacobi rotations) is refused.
+fn zero_rotation(it: &mut Interpreter, bit: u32) -> Result<(), DeckError> {
+    let Some(sys) = it.sys.as_mut() else { return Ok(()) };
+    let (a, d) = (&mut sys.atoms, &sys.domain);
+    let members: Vec<usize> = (0..a.len()).filter(|&k| a.mask[k] & bit != 0).collect();
+    if members.is_empty() {
+        return Err(DeckError::illegal("Cannot zero momentum of no atoms"));
+    }
+    let mut mass = 0.0;
+    for &k in &members {
+        mass += a.rmass[k];
+    }
+    let mut cm = [0.0; 3];
+    for &k in &members {
+        let u = d.unmap(&a.x[k], &a.image[k]);
+        for c in 0..3 {
+            cm[c] += u[c] * a.rmass[k];
+        }
+    }
+    if mass > 0.0 {
+        cm = cm.map(|c| c / mass);
+    }
+    let r: Vec<[f64; 3]> = (0..a.len())
+        .map(|k| {
+            let u = d.unmap(&a.x[k], &a.image[k]);
+            [u[0] - cm[0], u[1] - cm[1], u[2] - cm[2]]
+        })
+        .collect();
+    let rel = |k: usize| r[k];
+    let (mut l, mut t) = ([0.0; 3], [[0.0f64; 3]; 3]);
+    for &k in &members {
+        let ([dx, dy, dz], m, v) = (rel(k), a.rmass[k], a.v[k]);
+        l[0] += m * (dy * v[2] - dz * v[1]);
+        l[1] += m * (dz * v[0] - dx * v[2]);
+        l[2] += m * (dx * v[1] - dy * v[0]);
+    }
+    for &k in &members {
+        let ([dx, dy, dz], m) = (rel(k), a.rmass[k]);
+        t[0][0] += m * (dy * dy + dz * dz);
+        t[1][1] += m * (dx * dx + dz * dz);
+        t[2][2] += m * (dx * dx + dy * dy);
+        t[0][1] -= m * dx * dy;
+        t[1][2] -= m * dy * dz;
+        t[0][2] -= m * dx * dz;
+    }
+    t[1][0] = t[0][1];
+    t[2][1] = t[1][2];
+    t[2][0] = t[0][2];
+    let det = t[0][0] * t[1][1] * t[2][2] + t[0][1] * t[1][2] * t[2][0] + t[0][2] * t[1][0] * t[2][1] - t[0][0] * t[1][2] * t[2][1] - t[0][1] * t[1][0] * t[2][2] - t[2][0] * t[1][1] * t[0][2];
+    if !(det > 1.0e-6) {
+        return Err(DeckError::unsupported("zeroing the rotation of a group whose inertia tensor is singular (a flat or linear group)"));
+    }
+    let mut inv = [
+        [t[1][1] * t[2][2] - t[1][2] * t[2][1], -(t[0][1] * t[2][2] - t[0][2] * t[2][1]), t[0][1] * t[1][2] - t[0][2] * t[1][1]],
+        [-(t[1][0] * t[2][2] - t[1][2] * t[2][0]), t[0][0] * t[2][2] - t[0][2] * t[2][0], -(t[0][0] * t[1][2] - t[0][2] * t[1][0])],
+        [t[1][0] * t[2][1] - t[1][1] * t[2][0], -(t[0][0] * t[2][1] - t[0][1] * t[2][0]), t[0][0] * t[1][1] - t[0][1] * t[1][0]],
+    ];
+    for row in inv.iter_mut() {
+        for e in row.iter_mut() {
+            *e /= det;
+        }
+    }
+    let w: [f64; 3] = std::array::from_fn(|r| inv[r][0] * l[0] + inv[r][1] * l[1] + inv[r][2] * l[2]);
+    for &k in &members {
+        let [dx, dy, dz] = rel(k);
+        let v = &mut a.v[k];
+        v[0] -= w[1] * dz - w[2] * dy;
+        v[1] -= w[2] * dx - w[0] * dz;
+        v[2] -= w[0] * dy - w[1] * dx;
+    }
+    Ok(())
+}
+
 fn zero_momentum(it: &mut Interpreter, bit: u32) {
     let Some(sys) = it.sys.as_mut() else { return };
     let a = &mut sys.atoms;
