@@ -29,6 +29,8 @@ pub struct DataFile {
     pub ntypes: usize,
     pub lo: [f64; 3],
     pub hi: [f64; 3],
+    /// The `xy xz yz` header line of a tilted box.
+    pub tilt: Option<[f64; 3]>,
     pub atoms: Vec<AtomRow>,
     pub velocities: Vec<VelocityRow>,
     /// Style hint after `Atoms #`, if any.
@@ -100,7 +102,11 @@ pub fn parse(text: &str, file: &str) -> Result<DataFile, DataError> {
         } else if w.len() >= 3 && w.last() == Some(&"types") {
             // bond/angle/... type counts: irrelevant for sphere.
         } else if w.len() == 6 && w[3..] == ["xy", "xz", "yz"] {
-            return Err(err(n, "Triclinic boxes are not supported by sablier".into()));
+            let mut t = [0.0; 3];
+            for k in 0..3 {
+                t[k] = float(w[k]).filter(|v| v.is_finite()).ok_or_else(|| err(n, format!("Invalid tilt factor '{}'", w[k])))?;
+            }
+            d.tilt = Some(t);
         } else {
             let hint = raw.split_once('#').map(|(_, h)| h.trim().to_string()).filter(|h| !h.is_empty());
             section = Some((body.to_string(), hint, n));

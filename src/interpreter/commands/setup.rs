@@ -347,6 +347,14 @@ pub fn read_data(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     let lo = Vec3::new(d.lo[0], d.lo[1], d.lo[2]);
     let hi = Vec3::new(d.hi[0], d.hi[1], d.hi[2]);
     let mut domain = Domain::new(it.boundary, lo, hi);
+    // The `xy xz yz` line makes the box triclinic (`ReadData::header`).
+    if let Some([xy, xz, yz]) = d.tilt {
+        if domain.shrink_wraps() {
+            return Err(DeckError::unsupported("a triclinic box with shrink-wrapped boundaries").at_word(1));
+        }
+        (domain.triclinic, domain.xy, domain.xz, domain.yz) = (true, xy, xz, yz);
+    }
+    let tilted = domain.triclinic;
     two_d_box(it, &mut domain, 0)?;
     let mut atoms = Atoms::default();
     // Per axis: some atom's image flag was reset (LAMMPS warns once per axis, `Atom::data_atoms`).
@@ -368,7 +376,7 @@ pub fn read_data(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
                         .at_word(1)
                         .with_help(format!("atom {} (data file line {}) lies outside the box along a fixed (f) axis", row.id, row.line)));
                 }
-            } else {
+            } else if !tilted {
                 let p = hi[k] - lo[k];
                 // LAMMPS wraps one period at a time (`Domain::remap`); so do we, but an atom millions of
                 // periods away would take forever (or never move, once x + p == x), and overflow its image.
@@ -387,6 +395,10 @@ pub fn read_data(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
                 }
             }
         }
+        if tilted {
+            // `Domain::remap` of a tilted box: in fractional coordinates, along its edges.
+            domain.remap(&mut x, &mut image);
+        }
         let radius = 0.5 * row.diameter;
         atoms.push(row.id, row.kind, x, radius, Atoms::sphere_mass(row.diameter, row.density), image);
     }
@@ -403,7 +415,12 @@ pub fn read_data(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     domain.reset_box(&atoms);
     let g = |v: f64| cfmt::format_f64("%#.8g", v).unwrap_or_else(|_| v.to_string());
     let mut msg = String::from("Reading data file ...\n");
-    msg += &format!("  orthogonal box = ({} {} {}) to ({} {} {})\n", g(lo[0]), g(lo[1]), g(lo[2]), g(hi[0]), g(hi[1]), g(hi[2]));
+    let corners = format!("({} {} {}) to ({} {} {})", g(lo[0]), g(lo[1]), g(lo[2]), g(hi[0]), g(hi[1]), g(hi[2]));
+    if tilted {
+        msg += &format!("  triclinic box = {corners} with tilt ({} {} {})\n", g(domain.xy), g(domain.xz), g(domain.yz));
+    } else {
+        msg += &format!("  orthogonal box = {corners}\n");
+    }
     msg += "  1 by 1 by 1 MPI processor grid\n  reading atoms ...\n";
     msg += &format!("  {} atoms\n", atoms.len());
     if !d.velocities.is_empty() {
