@@ -9,31 +9,15 @@
 
 mod common;
 
-use common::differential::{run_both, Runs, Tolerance};
+use common::differential::{run_both, Runs};
 
 fn deck(name: &str) -> String {
     std::fs::read_to_string(common::root().join("tests/decks/deform").join(name)).expect("deck")
 }
 
-/// Thermo rows of a screen text: lines of numbers only, the first an integer step.
-fn thermo_rows(text: &str) -> Vec<String> {
-    let row = |l: &str| {
-        let w: Vec<&str> = l.split_whitespace().collect();
-        w.len() >= 3 && w[0].parse::<i64>().is_ok() && w.iter().all(|x| x.parse::<f64>().is_ok())
-    };
-    text.lines().filter(|l| row(l)).map(|l| l.split_whitespace().collect::<Vec<_>>().join(" ")).collect()
-}
-
 /// The dump and the thermo rows agree with lmp's byte for byte; returns sablier's screen text.
 fn same(runs: &Runs, rows: usize) -> String {
-    let ours = common::text(&runs.sablier_output);
-    runs.agree("dump.out", Tolerance::Bytes);
-    if let Some((_, o)) = &runs.lmp {
-        let theirs = common::text(o);
-        assert_eq!(thermo_rows(&theirs).len(), rows, "lmp: {theirs}");
-        assert_eq!(thermo_rows(&ours), thermo_rows(&theirs), "thermo rows differ\nsablier: {ours}");
-    }
-    ours
+    common::differential::same_dumps_and_thermo(runs, &["dump.out"], rows)
 }
 
 /// Each of fix deform's orthogonal styles, two or three at once, every step or every third, with remap x in a

@@ -10,34 +10,14 @@
 
 mod common;
 
-use common::differential::{run_both, Runs, Tolerance};
+use common::differential::run_both;
+use common::thermo_rows;
 
 fn deck(name: &str) -> String {
     std::fs::read_to_string(common::root().join("tests/decks/triclinic").join(name)).expect("deck")
 }
 
-/// Thermo rows of a screen text: lines of numbers only, the first an integer step.
-fn thermo_rows(text: &str) -> Vec<String> {
-    let row = |l: &str| {
-        let w: Vec<&str> = l.split_whitespace().collect();
-        w.len() >= 3 && w[0].parse::<i64>().is_ok() && w.iter().all(|x| x.parse::<f64>().is_ok())
-    };
-    text.lines().filter(|l| row(l)).map(|l| l.split_whitespace().collect::<Vec<_>>().join(" ")).collect()
-}
-
-/// The dumps and the thermo rows agree with lmp's byte for byte; returns sablier's screen text.
-fn same(runs: &Runs, dumps: &[&str], rows: usize) -> String {
-    let ours = common::text(&runs.sablier_output);
-    for d in dumps {
-        runs.agree(d, Tolerance::Bytes);
-    }
-    if let Some((_, o)) = &runs.lmp {
-        let theirs = common::text(o);
-        assert_eq!(thermo_rows(&theirs).len(), rows, "lmp: {theirs}");
-        assert_eq!(thermo_rows(&ours), thermo_rows(&theirs), "thermo rows differ\nsablier: {ours}");
-    }
-    ours
-}
+use common::differential::same_dumps_and_thermo as same;
 
 /// 125 grains sheared at xy erate 0.5 for 300 steps, remap v then remap x: every atom at every 50th step. Pairs
 /// across the tilted y face see the partner's image at x + xy and, with remap v, moving at + xy rate; without the

@@ -121,3 +121,19 @@ impl Runs {
         ours
     }
 }
+
+/// The dumps `dumps` byte for byte and the screen's thermo rows (`rows` of them in lmp's) agree with lmp's;
+/// returns sablier's screen text.
+#[allow(dead_code)]
+pub fn same_dumps_and_thermo(runs: &Runs, dumps: &[&str], rows: usize) -> String {
+    let ours = text(&runs.sablier_output);
+    for d in dumps {
+        runs.agree(d, Tolerance::Bytes);
+    }
+    if let Some((_, o)) = &runs.lmp {
+        let theirs = text(o);
+        assert_eq!(super::thermo_rows(&theirs).len(), rows, "lmp: {theirs}");
+        assert_eq!(super::thermo_rows(&ours), super::thermo_rows(&theirs), "thermo rows differ\nsablier: {ours}");
+    }
+    ours
+}

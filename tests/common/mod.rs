@@ -38,6 +38,16 @@ pub fn lmp() -> Command {
     Command::new("lmp")
 }
 
+/// Thermo rows of a screen text: lines of numbers only, the first an integer step, words joined by one space.
+#[allow(dead_code)]
+pub fn thermo_rows(text: &str) -> Vec<String> {
+    let row = |l: &str| {
+        let w: Vec<&str> = l.split_whitespace().collect();
+        w.len() >= 3 && w[0].parse::<i64>().is_ok() && w.iter().all(|x| x.parse::<f64>().is_ok())
+    };
+    text.lines().filter(|l| row(l)).map(|l| l.split_whitespace().collect::<Vec<_>>().join(" ")).collect()
+}
+
 pub fn text(o: &Output) -> String {
     format!("{}{}", String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr))
 }
