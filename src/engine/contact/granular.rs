@@ -4,6 +4,9 @@
 
 #[cfg(target_arch = "x86_64")]
 use super::lanes::{self, L4, M4};
+
+#[path = "sheared.rs"]
+mod sheared;
 use crate::engine::atoms::Atoms;
 use crate::engine::neighbor::{History, PairList, NO_SHIFT};
 use crate::engine::Vec3;
@@ -409,6 +412,12 @@ impl PairGranular {
         Ok(mixed)
     }
 
+    /// Whether the model needs more than the tangential history or tests contact as JKR does (the `full` pass), which
+    /// the tilted boxes' pass (`sheared.rs`) does not do.
+    pub fn keeps_extra_history(&self) -> bool {
+        self.classic.is_none() && (self.layout.extra_len() > 0 || self.coeff.iter().flatten().any(|c| c.normal == Normal::Jkr))
+    }
+
     /// Pair forces and torques for every listed pair: `atoms.f` and `atoms.torque` are cleared (LAMMPS's
     /// `force_clear`, done here in the pass that packs positions) and receive each pair's terms. With `virial`
     /// (LAMMPS's `vflag`, on at the steps where something reads the pressure) it also returns the virial's
@@ -442,6 +451,12 @@ impl PairGranular {
         }
         scratch.packed.resize(n, Packed::default());
         let serial = crate::engine::pool::pool().threads() <= 1 || atoms.len() < PARALLEL_MIN_ATOMS;
+        // A tilted box's or `remap v`'s ghosts (chosen once per evaluation, not per pair). The full scenes'
+        // extra history and the per-atom virial are not kept there: refused at the run's setup.
+        if list.images.is_some() {
+            let sum = if virial { self.compute_imaged::<true>(atoms, list, scratch, dt, history_update) } else { self.compute_imaged::<false>(atoms, list, scratch, dt, history_update) };
+            return virial.then_some(sum);
+        }
         if let Some(va) = vatom {
             // The per-atom virial is the cold path of the steps that output it: one thread, the same bits.
             va.clear();
