@@ -150,7 +150,7 @@ fn run(args: cli::RunArgs) -> ExitCode {
         }
     };
     console.message(&format!("{}\n  sablier {} native engine\n", BANNER, env!("CARGO_PKG_VERSION")));
-    let opts = Options { vars: args.vars, overrides, check_only: false, progress: !args.no_progress };
+    let opts = Options { vars: args.vars, overrides, check_only: false, progress: !args.no_progress, universe: Default::default() };
     let mut it = Interpreter::new(console, opts);
     sablier::interpreter::signals::install();
     let input = match &args.input {
@@ -238,7 +238,7 @@ fn check(c: cli::CheckArgs) -> ExitCode {
             }
         }
     }
-    let opts = Options { vars, overrides, check_only: true, progress: false };
+    let opts = Options { vars, overrides, check_only: true, progress: false, universe: Default::default() };
     let mut it = Interpreter::new(Console::silent(), opts);
     let r = it.run_file(Path::new(&c.deck));
     if let Err(e) = r {

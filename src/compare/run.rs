@@ -147,7 +147,7 @@ pub fn run_deck(deck: &Path, a: &CompareArgs) -> Result<RunReport, CompareError>
     let text = std::fs::read_to_string(deck).map_err(|e| input(format!("{}: {}", deck.display(), e)))?;
     let deck_name = deck.file_name().and_then(|n| n.to_str()).ok_or_else(|| input("the deck needs a file name"))?.to_string();
     // The plan (skin, dump files) from a check pass with the same variables.
-    let mut it = Interpreter::new(Console::silent(), Options { vars: vars.clone(), overrides: overrides.clone(), check_only: true, progress: false });
+    let mut it = Interpreter::new(Console::silent(), Options { vars: vars.clone(), overrides: overrides.clone(), check_only: true, universe: Default::default(), progress: false });
     it.run_file(deck).map_err(|e| input(format!("{}: {}", deck.display(), e)))?;
     let plan = it.plan.runs.first().ok_or_else(|| input("the deck has no `run`"))?;
     let skin = plan.skin;

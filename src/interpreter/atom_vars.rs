@@ -30,6 +30,10 @@ impl FormulaEnv for AtomEnv<'_, '_> {
             self.depth -= 1;
             return v;
         }
+        if let Some(VarStyle::AtomFile { values, .. }) = self.inner.vars.get(name) {
+            let tag = self.inner.sys()?.atoms.tag[self.i];
+            return Ok(values.get(&tag).copied().unwrap_or(0.0));
+        }
         self.inner.variable(name)
     }
     fn keyword(&mut self, word: &str) -> Result<f64, EvalError> {
@@ -99,6 +103,10 @@ impl Env<'_> {
     pub fn atom_values(&mut self, name: &str, groupbit: u32) -> Result<Vec<f64>, EvalError> {
         let expr = match self.vars.get(name) {
             Some(VarStyle::Atom { expr, .. }) => expr.clone().map_err(|m| EvalError::new(super::env::name_variable_error(name, m)))?,
+            Some(VarStyle::AtomFile { values, .. }) => {
+                let a = &self.sys()?.atoms;
+                return Ok((0..a.len()).map(|i| if a.mask[i] & groupbit == 0 { 0.0 } else { values.get(&a.tag[i]).copied().unwrap_or(0.0) }).collect());
+            }
             _ => return Err(EvalError::new(format!("Variable {} is not atom-style", name))),
         };
         let sys = self.sys()?;
@@ -127,6 +135,6 @@ impl Interpreter {
 
     /// Whether `name` is an atom-style variable (for `v_name` arguments of set, velocity ...).
     pub fn is_atom_variable(&self, name: &str) -> bool {
-        matches!(self.vars.get(name), Some(VarStyle::Atom { .. }))
+        matches!(self.vars.get(name), Some(VarStyle::Atom { .. } | VarStyle::AtomFile { .. }))
     }
 }

@@ -162,9 +162,28 @@ impl<'a> Env<'a> {
                 Ok(atof(&cfmt::g(val?, 15)))
             }
             VarStyle::Internal(x) => Ok(*x),
-            VarStyle::Atom { .. } => Err(err(format!("Atom-style variable {} in equal-style variable formula", name))),
+            VarStyle::Atom { .. } | VarStyle::AtomFile { .. } => Err(err(format!("Atom-style variable {} in equal-style variable formula", name))),
+            VarStyle::Format { .. } => {
+                let text = self.format_value(name)?.ok_or_else(|| err(format!("Variable {}: Invalid variable evaluation in variable formula", name)))?;
+                Ok(atof(&text))
+            }
             other => Ok(atof(&string_value(other))),
         }
+    }
+
+    /// A format-style variable's text (`Variable::retrieve`): its equal-style variable evaluated at full precision
+    /// and printed with its format; `None` when that variable is missing or not equal-style, as LAMMPS returns.
+    pub fn format_value(&mut self, name: &str) -> Result<Option<String>, EvalError> {
+        let Some(VarStyle::Format { var, fmt }) = self.vars.get(name) else { return Ok(None) };
+        let x = match self.vars.get(var) {
+            Some(VarStyle::Equal { expr, .. }) => {
+                let expr = expr.clone().map_err(|m| err(name_variable_error(var, m)))?;
+                formula::eval(&expr, self).map_err(|e| err(name_variable_error(var, e.to_string())))?
+            }
+            Some(VarStyle::Internal(x)) => *x,
+            _ => return Ok(None),
+        };
+        cfmt::format_line(fmt, &[cfmt::Value::Float(x)]).map(Some).map_err(|_| err(format!("Variable {}: Incorrect conversion in format string", name)))
     }
 
     pub(crate) fn sys(&self) -> Result<&'a System, EvalError> {
@@ -250,6 +269,12 @@ pub fn string_value(v: &VarStyle) -> String {
         VarStyle::Str(s) => s.clone(),
         VarStyle::Internal(x) => cfmt::g(*x, 15),
         VarStyle::Equal { text, .. } | VarStyle::Atom { text, .. } => text.clone(),
+        VarStyle::World { values, which } | VarStyle::Universe { values, which } => values.get(*which).cloned().unwrap_or_default(),
+        VarStyle::ULoop { which, pad, .. } => format!("{:0width$}", which + 1, width = *pad),
+        VarStyle::Getenv(name) => std::env::var(name).unwrap_or_default(),
+        VarStyle::File(r) => r.value.clone(),
+        // Evaluated by `Env::format_value`; atomfile values are per atom.
+        VarStyle::Format { .. } | VarStyle::AtomFile { .. } => String::new(),
     }
 }
 

@@ -16,6 +16,7 @@ pub mod plan;
 pub mod restart;
 pub mod run;
 pub mod signals;
+pub mod universe;
 pub mod variables;
 pub mod warning_cap;
 
@@ -49,6 +50,8 @@ pub struct Options {
     pub check_only: bool,
     /// Show a progress bar on a terminal.
     pub progress: bool,
+    /// The partitions running this deck (`-partition`) and this one's place among them.
+    pub universe: universe::Universe,
 }
 
 /// One open input file with its logical lines and read position (for `jump SELF`).
@@ -95,6 +98,9 @@ pub struct Interpreter {
     pub dimension: usize,
     pub atom_style: Option<String>,
     pub comm_vel: bool,
+    /// `atom_modify map` was given: LAMMPS keeps an ID-to-index map only then (atomic styles), and atomfile
+    /// variables need it.
+    pub atom_map: bool,
     /// The `timer` command's settings (what the run summary prints).
     pub timer: crate::engine::timer::TimerSettings,
     /// `atom_modify sort` given before the box exists.
@@ -172,6 +178,7 @@ impl Interpreter {
             dimension: 3,
             atom_style: None,
             comm_vel: false,
+            atom_map: false,
             timer: Default::default(),
             sort: Default::default(),
             sys: None,
@@ -409,7 +416,11 @@ impl Interpreter {
                         let x = self.eval_variable(name)?;
                         Ok(crate::formats::cfmt::g(x, 15))
                     }
-                    variables::VarStyle::Atom { .. } => Err(DeckError::illegal(format!("Variable {}: atom-style variable in substitution", name))),
+                    variables::VarStyle::Atom { .. } | variables::VarStyle::AtomFile { .. } => Err(DeckError::illegal(format!("Variable {}: atom-style variable in substitution", name))),
+                    variables::VarStyle::Format { .. } => {
+                        let text = self.env().format_value(name).map_err(|e| DeckError::new(ErrorKind::Script(e.message)))?;
+                        text.ok_or_else(|| DeckError::new(ErrorKind::IllegalVariable(name.to_string())))
+                    }
                     other => Ok(env::string_value(&other)),
                 }
             }
@@ -473,6 +484,7 @@ impl Interpreter {
                 let mut env = self.env();
                 crate::script::formula::eval(&expr, &mut env).map_err(|e| prefixed(e.to_string()))
             }
+            Some(variables::VarStyle::Format { .. }) => self.env().numeric_value(name).map_err(|e| DeckError::new(ErrorKind::Script(e.message))),
             Some(other) => Ok(env::atof(&env::string_value(other))),
             None => Err(DeckError::new(ErrorKind::IllegalVariable(name.to_string()))),
         }

@@ -5,7 +5,7 @@ use std::rc::Rc;
 
 use crate::interpreter::args::Args;
 use crate::interpreter::error::DeckError;
-use crate::interpreter::variables::{parse_formula, VarStyle};
+use crate::interpreter::variables::{parse_formula, read_atomfile, FileReader, NextSources, VarStyle};
 use crate::interpreter::Interpreter;
 use crate::outputs::console::Echo;
 use crate::script::reader::LogicalLine;
@@ -108,17 +108,161 @@ pub fn variable(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
             let x = a.num(3)?;
             it.vars.insert(&name, VarStyle::Internal(x));
         }
-        other => {
-            return Err(DeckError::unsupported(format!("Variable style {}", other)).at_word(2).with_help("sablier supports index, loop, equal, string, atom and internal variables"));
+        "world" | "universe" | "uloop" => shared_variable(it, a, &name, style, vals)?,
+        "getenv" => {
+            if vals.len() != 1 {
+                return Err(a.illegal(2));
+            }
+            // Redefining a getenv variable replaces it (LAMMPS removes and re-adds it, so it moves to the end).
+            it.vars.remove(&name);
+            it.vars.insert(&name, VarStyle::Getenv(vals.remove(0)));
         }
+        "format" => {
+            if vals.len() != 2 {
+                return Err(a.illegal(2));
+            }
+            if it.vars.contains(&name) {
+                return Ok(());
+            }
+            // `Variable::set` accepts `%[0-9 ]*\.[0-9]+[efgEFG]` anywhere in the string.
+            if !has_float_conversion(&vals[1]) {
+                return Err(DeckError::illegal("Incorrect conversion in format string").at_word(4));
+            }
+            it.vars.insert(&name, VarStyle::Format { var: vals[0].clone(), fmt: vals[1].clone() });
+        }
+        "file" | "atomfile" => {
+            if vals.len() != 1 {
+                return Err(a.illegal(2));
+            }
+            if it.vars.contains(&name) {
+                return Ok(());
+            }
+            let mut reader = FileReader::open(&vals[0]).map_err(|m| DeckError::illegal(m).at_word(3))?;
+            let v = if style == "file" {
+                reader.value = reader.next_word().map_err(|m| DeckError::illegal(m).at_word(3))?.ok_or_else(|| DeckError::illegal("File variable could not read value").at_word(3))?;
+                VarStyle::File(reader)
+            } else {
+                if it.sys.is_none() || !it.atom_map {
+                    return Err(DeckError::illegal("Cannot use atomfile-style variable unless an atom map exists").at_word(2));
+                }
+                let values = read_atomfile(&mut reader, &Sources(it, None)).map_err(|m| DeckError::illegal(m).at_word(3))?;
+                let values = values.ok_or_else(|| DeckError::illegal("Atomfile variable could not read values").at_word(3))?;
+                VarStyle::AtomFile { reader, values: Rc::new(values) }
+            };
+            it.vars.insert(&name, v);
+        }
+        "python" => {
+            return Err(DeckError::unsupported("Variable style python").at_word(2).with_help("sablier embeds no Python interpreter; compute the value in the deck or pass it with -var"));
+        }
+        // LAMMPS 29Sep2021 knows no other style (`timer` came later): its own error.
+        _ => return Err(DeckError::illegal("Illegal variable command").at_word(2)),
     }
     Ok(())
+}
+
+/// world, universe and uloop variables: values shared out among the partitions (`Variable::set`).
+fn shared_variable(it: &mut Interpreter, a: &Args, name: &str, style: &str, vals: Vec<String>) -> Result<(), DeckError> {
+    let u = it.opts.universe.clone();
+    if it.vars.contains(name) {
+        return Ok(());
+    }
+    let v = match style {
+        "world" => {
+            if vals.is_empty() {
+                return Err(a.illegal(2));
+            }
+            if vals.len() != u.worlds {
+                return Err(DeckError::illegal("World variable count doesn't match # of partitions").at_word(3));
+            }
+            VarStyle::World { values: vals, which: u.world }
+        }
+        "universe" => {
+            if vals.is_empty() {
+                return Err(a.illegal(2));
+            }
+            VarStyle::Universe { values: vals, which: u.world }
+        }
+        _ => {
+            if vals.is_empty() || vals.len() > 2 || (vals.len() == 2 && vals[1] != "pad") {
+                return Err(a.illegal(2));
+            }
+            let n = a.int(3)?;
+            let pad = if vals.len() == 2 { n.to_string().len() } else { 0 };
+            VarStyle::ULoop { n: n.max(0) as usize, which: u.world, pad }
+        }
+    };
+    let count = |v: &VarStyle| match v {
+        VarStyle::Universe { values, .. } => Some(values.len()),
+        VarStyle::ULoop { n, .. } => Some(*n),
+        _ => None,
+    };
+    let own = count(&v).unwrap_or(u.worlds);
+    if own < u.worlds {
+        return Err(DeckError::illegal("Universe/uloop variable count < # of partitions").at_word(3));
+    }
+    if count(&v).is_some() {
+        u.reset_counter().map_err(|m| DeckError::illegal(m).at_word(2))?;
+        if it.vars.names().filter_map(|n| it.vars.get(n).and_then(count)).any(|m| m != own) {
+            return Err(DeckError::illegal("All universe/uloop variables must have same # of values").at_word(3));
+        }
+    }
+    it.vars.insert(name, v);
+    Ok(())
+}
+
+/// Whether a format string holds a conversion `Variable::set` accepts: `%`, digits or blanks, `.`, digits, e/f/g.
+fn has_float_conversion(f: &str) -> bool {
+    let b = f.as_bytes();
+    (0..b.len()).filter(|&i| b[i] == b'%').any(|i| {
+        let mut j = i + 1;
+        while j < b.len() && (b[j].is_ascii_digit() || b[j] == b' ') {
+            j += 1;
+        }
+        if j >= b.len() || b[j] != b'.' {
+            return false;
+        }
+        j += 1;
+        let digits = j;
+        while j < b.len() && b[j].is_ascii_digit() {
+            j += 1;
+        }
+        j > digits && j < b.len() && b"efgEFG".contains(&b[j])
+    })
+}
+
+/// `next`'s view of the interpreter: the universe counter and the atoms an atomfile may name.
+struct Sources<'a>(&'a Interpreter, Option<usize>);
+
+impl NextSources for Sources<'_> {
+    fn next_universe_index(&mut self) -> Result<usize, String> {
+        let i = self.0.opts.universe.take_next()?;
+        self.1 = Some(i);
+        Ok(i)
+    }
+    fn atom_exists(&self, tag: i64) -> bool {
+        self.0.sys.as_ref().is_some_and(|s| s.atoms.tag.contains(&tag))
+    }
+    fn max_tag(&self) -> i64 {
+        self.0.sys.as_ref().and_then(|s| s.atoms.tag.iter().copied().max()).unwrap_or(0)
+    }
 }
 
 pub fn next(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     a.require(2)?;
     let names: Vec<String> = (1..a.len()).map(|i| a.word(i).to_string()).collect();
-    match it.vars.next(&names) {
+    let mut vars = std::mem::take(&mut it.vars);
+    let mut sources = Sources(it, None);
+    let r = vars.next(&names, &mut sources);
+    let drawn = sources.1;
+    it.vars = vars;
+    if let Some(i) = drawn {
+        // `Variable::next` reports each universe value handed out (1-based) on the universe screen and log.
+        let line = format!("Increment via next: value {} on partition {}\n", i + 1, it.opts.universe.world);
+        if it.opts.universe.announce(&line).is_none() {
+            it.console.message(&line);
+        }
+    }
+    match r {
         Ok(true) => {
             it.set_jump_skip();
             Ok(())

@@ -128,7 +128,7 @@ pub fn atom_modify(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     let mut i = 1;
     while i < a.len() {
         match a.word(i) {
-            // The atom map is how LAMMPS finds atoms by ID; we always have one.
+            // The atom map is how LAMMPS finds atoms by ID; we always have one, but atomfile variables ask for it.
             "map" if a.has(i + 1) => {
                 if it.sys.is_some() {
                     return Err(DeckError::illegal("Atom_modify map command after simulation box is defined").at_word(i));
@@ -136,6 +136,7 @@ pub fn atom_modify(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
                 if !matches!(a.word(i + 1), "array" | "hash" | "yes") {
                     return Err(a.illegal(i + 1));
                 }
+                it.atom_map = true;
                 i += 2
             }
             // `first all` is LAMMPS's default order; a named group changes the storage order, which we do not do.
