@@ -1,5 +1,5 @@
-//! Command line: LAMMPS's own options (`-in`, `-var`, `-log`, `-echo`, `-screen`, with their
-//! abbreviations) for the run mode, and sablier's subcommands. LAMMPS-style single-dash options
+//! Command line: LAMMPS's own options (`-in`, `-var`, `-log`, `-echo`, `-screen`, `-partition`, `-plog`,
+//! `-pscreen`, with their abbreviations) for the run mode, and sablier's subcommands. LAMMPS-style single-dash options
 //! are rewritten to long options before clap sees them (otherwise `-in` parses as `-i n`), and
 //! `-var` is taken apart by hand because its first value is always taken, even when it starts
 //! with `-`.
@@ -14,7 +14,9 @@ use std::path::PathBuf;
     about = "Runs LAMMPS granular decks unchanged on a native DEM engine",
     disable_help_subcommand = true,
     after_help = "LAMMPS's own options work as in lmp: -in FILE (-i), -var NAME VALUE... (-v), -log FILE|none (-l), \
-                  -echo none|screen|log|both (-e), -screen FILE|none (-sc), -nocite (-nc)."
+                  -echo none|screen|log|both (-e), -screen FILE|none (-sc), -nocite (-nc), \
+                  -partition NxM ... (-p: N copies of the deck at once, M threads each, see `world`, `universe` and `uloop` variables), \
+                  -plog FILE|none (-pl: partition logs FILE.K instead of log.lammps.K), -pscreen FILE|none (-ps: partition screens FILE.K instead of screen.K)."
 )]
 pub struct Cli {
     #[command(subcommand)]
@@ -46,9 +48,21 @@ pub struct RunArgs {
     /// No progress bar even on a terminal.
     #[arg(long)]
     pub no_progress: bool,
+    /// Partition log files FILE.K (LAMMPS `-plog`), or `none`.
+    #[arg(long)]
+    pub plog: Option<String>,
+    /// Partition screen files FILE.K (LAMMPS `-pscreen`), or `none`.
+    #[arg(long)]
+    pub pscreen: Option<String>,
+    /// Which partition this process runs (set by the launcher of a `-partition` run for its children).
+    #[arg(long, hide = true)]
+    pub partition_world: Option<usize>,
     /// Filled in from `-var NAME V1 V2 ...` by the pre-scan.
     #[arg(skip)]
     pub vars: Vec<(String, Vec<String>)>,
+    /// Filled in from `-partition NxM ...` by the pre-scan: the partition strings as given.
+    #[arg(skip)]
+    pub partition: Option<Vec<String>>,
 }
 
 #[derive(Subcommand, Debug)]
@@ -80,10 +94,19 @@ pub struct CheckArgs {
     pub vars: Vec<String>,
 }
 
-/// Splits LAMMPS-style arguments: returns the rewritten argument list and the `-var` groups.
-pub fn prescan(args: Vec<String>) -> Result<(Vec<String>, Vec<(String, Vec<String>)>), String> {
+/// What the pre-scan takes out of LAMMPS-style arguments before clap sees them.
+#[derive(Debug, Default)]
+pub struct Prescanned {
+    pub args: Vec<String>,
+    pub vars: Vec<(String, Vec<String>)>,
+    pub partition: Option<Vec<String>>,
+}
+
+/// Splits LAMMPS-style arguments: the rewritten argument list, the `-var` groups and the `-partition` strings.
+pub fn prescan(args: Vec<String>) -> Result<Prescanned, String> {
     let mut out = Vec::with_capacity(args.len());
     let mut vars = Vec::new();
+    let mut partition: Option<Vec<String>> = None;
     let mut it = args.into_iter().peekable();
     if let Some(prog) = it.next() {
         out.push(prog);
@@ -93,7 +116,7 @@ pub fn prescan(args: Vec<String>) -> Result<(Vec<String>, Vec<(String, Vec<Strin
         it.next();
         out.extend(it.next());
         out.push("--help".into());
-        return Ok((out, vars));
+        return Ok(Prescanned { args: out, vars, partition });
     }
     while let Some(a) = it.next() {
         match a.as_str() {
@@ -114,6 +137,23 @@ pub fn prescan(args: Vec<String>) -> Result<(Vec<String>, Vec<(String, Vec<Strin
                 }
                 vars.push((name, values));
             }
+            // `LAMMPS::LAMMPS`: every following word up to the next one starting with `-` is a partition string.
+            "-partition" | "-p" if out.len() == 1 || !out.iter().any(|s| s == "check" || s == "compare") => {
+                let mut list = partition.take().unwrap_or_default();
+                let before = list.len();
+                while let Some(n) = it.peek() {
+                    if n.starts_with('-') {
+                        break;
+                    }
+                    list.push(it.next().unwrap_or_default());
+                }
+                if list.len() == before {
+                    return Err("Invalid command-line argument: -partition needs at least one NxM".into());
+                }
+                partition = Some(list);
+            }
+            "-plog" | "-pl" => out.push("--plog".into()),
+            "-pscreen" | "-ps" => out.push("--pscreen".into()),
             "-in" | "-i" => out.push("--in".into()),
             "-log" | "-l" => out.push("--log".into()),
             "-echo" | "-e" => out.push("--echo".into()),
@@ -122,7 +162,36 @@ pub fn prescan(args: Vec<String>) -> Result<(Vec<String>, Vec<(String, Vec<Strin
             _ => out.push(a),
         }
     }
-    Ok((out, vars))
+    Ok(Prescanned { args: out, vars, partition })
+}
+
+/// `Universe::add_world`: `NxM` is N partitions of M processors (threads here), `M` one partition of M.
+/// Returns the thread count of each partition, in order.
+pub fn parse_partitions(list: &[String]) -> Result<Vec<usize>, String> {
+    let mut worlds = Vec::new();
+    for p in list {
+        let invalid = || format!("Invalid partition string '{p}'");
+        if p.is_empty() || !p.chars().all(|c| c.is_ascii_digit() || c == 'x') || p.starts_with('x') || p.ends_with('x') {
+            return Err(invalid());
+        }
+        // LAMMPS reads the numbers with atoi, which stops at a second `x`.
+        let atoi = |s: &str| s.chars().take_while(|c| c.is_ascii_digit()).collect::<String>().parse::<usize>().unwrap_or(0);
+        let (n, per) = match p.split_once('x') {
+            None => (1, atoi(p)),
+            Some((n, per)) => (atoi(n), atoi(per)),
+        };
+        if n < 1 || per < 1 {
+            return Err(invalid());
+        }
+        if per > MAX_THREADS || n > MAX_THREADS {
+            return Err(format!("{}: at most {MAX_THREADS} partitions of at most {MAX_THREADS} threads", invalid()));
+        }
+        worlds.extend(std::iter::repeat(per).take(n));
+    }
+    if worlds.len() > MAX_THREADS {
+        return Err(format!("-partition: at most {MAX_THREADS} partitions"));
+    }
+    Ok(worlds)
 }
 
 /// Most threads `--threads` accepts: far beyond any machine this runs on, low enough that a typo (100000) is an

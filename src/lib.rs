@@ -10,5 +10,6 @@ pub mod engine;
 pub mod formats;
 pub mod interpreter;
 pub mod outputs;
+pub mod partition;
 pub mod plotting;
 pub mod script;

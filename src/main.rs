@@ -15,21 +15,28 @@ static ALLOCATOR: sablier::engine::huge_pages::HugePages = sablier::engine::huge
 
 fn main() -> ExitCode {
     let raw: Vec<String> = std::env::args().collect();
-    let (args, vars) = match cli::prescan(raw) {
+    let scanned = match cli::prescan(raw.clone()) {
         Ok(v) => v,
         Err(e) => {
             eprintln!("error: {}", e);
             return ExitCode::from(1);
         }
     };
-    let mut cli = match Cli::try_parse_from(args) {
+    let mut cli = match Cli::try_parse_from(scanned.args) {
         Ok(c) => c,
         Err(e) => {
             let _ = e.print();
             return if e.use_stderr() { ExitCode::from(1) } else { ExitCode::SUCCESS };
         }
     };
-    cli.run.vars = vars;
+    cli.run.vars = scanned.vars;
+    cli.run.partition = scanned.partition;
+    // A `-partition` run: this process launches one child per partition (`partition::launch`) and runs none.
+    if cli.command.is_none() && cli.run.partition_world.is_none() {
+        if let Some(list) = &cli.run.partition {
+            return launch_partitions(&raw, list, &cli.run);
+        }
+    }
     // Formulas are parsed and evaluated recursively, as LAMMPS does (`Variable::evaluate`), and `lmp` evaluates
     // a thousand nested parentheses on its 8 MB stack; our frames are larger, so the deck runs on a thread with
     // room for `script::formula::DEEP` levels (address space only: the pages are touched as used).
@@ -83,7 +90,53 @@ fn analysis_result(r: Result<(), sablier::analysis::AnalysisError>) -> ExitCode 
 
 const BANNER: &str = "LAMMPS (29 Sep 2021 - Update 2)";
 
+fn launch_partitions(raw: &[String], list: &[String], args: &cli::RunArgs) -> ExitCode {
+    let worlds = match cli::parse_partitions(list) {
+        Ok(w) => w,
+        Err(e) => {
+            eprintln!("ERROR: {e}");
+            return ExitCode::from(1);
+        }
+    };
+    if args.input.is_none() {
+        eprintln!("ERROR: Must use -in switch with multiple partitions");
+        return ExitCode::from(1);
+    }
+    match sablier::partition::launch(raw, worlds.len(), &partition_names(args)) {
+        Ok(0) => ExitCode::SUCCESS,
+        Ok(code) => ExitCode::from(u8::try_from(code).unwrap_or(1)),
+        Err(e) => {
+            eprintln!("ERROR: {e}");
+            ExitCode::from(1)
+        }
+    }
+}
+
+fn partition_names(args: &cli::RunArgs) -> sablier::partition::Names<'_> {
+    sablier::partition::Names { screen: args.screen.as_deref(), log: args.log.as_deref(), pscreen: args.pscreen.as_deref(), plog: args.plog.as_deref() }
+}
+
 fn run(args: cli::RunArgs) -> ExitCode {
+    // LAMMPS::LAMMPS: -pscreen and -plog only with -partition.
+    if args.partition.is_none() {
+        for (flag, given) in [("-pscreen", &args.pscreen), ("-plog", &args.plog)] {
+            if given.is_some() {
+                eprintln!("ERROR: Can only use {flag} with multiple partitions");
+                return ExitCode::from(1);
+            }
+        }
+    }
+    // In a partition (a child of the launcher): its index, the thread count of its world, its files.
+    let world = match (&args.partition, args.partition_world) {
+        (Some(list), Some(k)) => match cli::parse_partitions(list) {
+            Ok(w) if k < w.len() => Some((k, w.len(), w[k])),
+            Ok(_) | Err(_) => {
+                eprintln!("ERROR: --partition-world {k} is not one of -partition {}", list.join(" "));
+                return ExitCode::from(1);
+            }
+        },
+        _ => None,
+    };
     let overrides = match cli::parse_overrides(&args.overrides) {
         Ok(o) => o,
         Err(e) => {
@@ -93,7 +146,7 @@ fn run(args: cli::RunArgs) -> ExitCode {
     };
     // One thread unless asked: on the 2-vCPU machine we measure on, two threads gain 0-15 % in a tap and nothing
     // over a whole cycle (reference/bench.md); the bits are the same for any count.
-    let n = args.threads.unwrap_or(1);
+    let n = args.threads.or(world.map(|(_, _, per)| per)).unwrap_or(1);
     if let Err(e) = cli::check_threads(n) {
         eprintln!("error: {e}");
         return ExitCode::from(1);
@@ -116,7 +169,15 @@ fn run(args: cli::RunArgs) -> ExitCode {
         // The step loop's own spinning pool (engine/pool.rs); rayon keeps the analysis commands.
         sablier::engine::pool::init(n);
     }
-    let screen: Option<Box<dyn Write>> = match args.screen.as_deref() {
+    let (world_screen, world_log) = match world {
+        Some((k, _, _)) => {
+            let (s, l) = partition_names(&args).world_files(k);
+            let name = |p: Option<PathBuf>| Some(p.map(|p| p.display().to_string()).unwrap_or_else(|| "none".into()));
+            (name(s), name(l))
+        }
+        None => (args.screen.clone(), args.log.clone()),
+    };
+    let screen: Option<Box<dyn Write>> = match world_screen.as_deref() {
         Some("none") => None,
         Some(f) => match std::fs::File::create(f) {
             Ok(fh) => Some(Box::new(std::io::BufWriter::new(fh))),
@@ -127,7 +188,7 @@ fn run(args: cli::RunArgs) -> ExitCode {
         },
         None => Some(Box::new(LineStdout)),
     };
-    let log: Option<PathBuf> = match args.log.as_deref() {
+    let log: Option<PathBuf> = match world_log.as_deref() {
         Some("none") => None,
         Some(f) => Some(PathBuf::from(f)),
         None => Some(PathBuf::from("log.lammps")),
@@ -149,8 +210,17 @@ fn run(args: cli::RunArgs) -> ExitCode {
             return ExitCode::from(1);
         }
     };
-    console.message(&format!("{}\n  sablier {} native engine\n", BANNER, env!("CARGO_PKG_VERSION")));
-    let opts = Options { vars: args.vars, overrides, check_only: false, progress: !args.no_progress, universe: Default::default() };
+    let mut universe = sablier::interpreter::universe::Universe::default();
+    match world {
+        Some((k, worlds, _)) => {
+            console.message(&format!("{}\nProcessor partition = {}\n  sablier {} native engine\n", sablier::partition::PARTITION_BANNER, k, env!("CARGO_PKG_VERSION")));
+            universe = partition_names(&args).universe(worlds, k);
+        }
+        None => console.message(&format!("{}\n  sablier {} native engine\n", BANNER, env!("CARGO_PKG_VERSION"))),
+    }
+    // Partitions share the terminal: a progress bar from each would overwrite the others'.
+    let progress = !args.no_progress && world.is_none();
+    let opts = Options { vars: args.vars, overrides, check_only: false, progress, universe };
     let mut it = Interpreter::new(console, opts);
     sablier::interpreter::signals::install();
     let input = match &args.input {
