@@ -247,6 +247,8 @@ fn run(args: cli::RunArgs) -> ExitCode {
     // LAMMPS ends an errored run at the ERROR and `Last command:` lines (MPI_Abort): no wall time after them.
     let (code, errored) = match result {
         Ok(()) => (ExitCode::SUCCESS, false),
+        // `quit N`: LAMMPS's Error::done closes the outputs and exits with N, without the wall-time line.
+        Err(sablier::interpreter::error::DeckError { kind: sablier::interpreter::error::ErrorKind::Quit(status), .. }) => (ExitCode::from((status & 0xff) as u8), true),
         Err(e) if matches!(e.kind, sablier::interpreter::error::ErrorKind::Interrupted(_)) => {
             it.console.message(&format!("{}\n", e.kind));
             eprintln!("{}", e.kind);

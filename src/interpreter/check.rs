@@ -98,6 +98,10 @@ pub fn on_failure(it: &mut Interpreter, e: DeckError) {
 
 /// Records a problem found outside a command (the deck itself cannot be opened).
 pub fn record(it: &mut Interpreter, e: DeckError) {
+    // `quit` ends the deck where it stands: not a problem.
+    if matches!(e.kind, ErrorKind::Quit(_)) {
+        return;
+    }
     push(it, e, None);
 }
 

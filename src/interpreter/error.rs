@@ -35,6 +35,9 @@ pub enum ErrorKind {
     /// SIGINT or SIGTERM: not an error in the deck; exit status 130 (`signals.rs`).
     #[error("{0}")]
     Interrupted(String),
+    /// The deck's `quit [status]`: not an error; the run ends at once with that exit status (`Error::done`).
+    #[error("quit {0}")]
+    Quit(i32),
 }
 
 #[derive(Clone, Debug, PartialEq)]

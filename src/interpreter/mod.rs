@@ -312,7 +312,7 @@ impl Interpreter {
             self.console.echo_line(&line.text);
             let r = self.execute_line(&path, &line, &physical).and_then(|()| signals::stop_if_signalled(self, None));
             if let Err(e) = r {
-                if self.check_only() {
+                if self.check_only() && !matches!(e.kind, ErrorKind::Quit(_)) {
                     check::on_failure(self, e);
                     continue;
                 }

@@ -4,7 +4,7 @@
 use std::rc::Rc;
 
 use crate::interpreter::args::Args;
-use crate::interpreter::error::DeckError;
+use crate::interpreter::error::{DeckError, ErrorKind};
 use crate::interpreter::variables::{parse_formula, read_atomfile, FileReader, NextSources, VarStyle};
 use crate::interpreter::Interpreter;
 use crate::outputs::console::Echo;
@@ -269,6 +269,16 @@ pub fn next(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
         }
         Ok(false) => Ok(()),
         Err(m) => Err(DeckError::illegal(m).at_word(1)),
+    }
+}
+
+/// `quit [status]` (`Input::quit`): ends the run here with that exit status; LAMMPS's `Error::done` closes the
+/// outputs and exits without the wall-time line.
+pub fn quit(_it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
+    match a.len() {
+        1 => Err(DeckError::new(ErrorKind::Quit(0))),
+        2 => Err(DeckError::new(ErrorKind::Quit(a.int(1)? as i32))),
+        _ => Err(DeckError::illegal("Illegal quit command").at_word(2)),
     }
 }
 

@@ -8,6 +8,7 @@ mod compute;
 mod create;
 mod deform;
 mod flow;
+mod integrate;
 mod output;
 mod pair;
 mod pour;
@@ -62,12 +63,15 @@ pub const COMMANDS: &[(&str, Handler)] = &[
     ("pair_style", pair::pair_style),
     ("print", flow::print),
     ("processors", setup::processors),
+    ("quit", flow::quit),
     ("read_data", setup::read_data),
     ("read_restart", super::restart::read_restart),
     ("region", setup::region),
     ("replicate", replicate::replicate),
+    ("reset_timestep", integrate::reset_timestep),
     ("restart", super::restart::restart),
     ("run", super::run::run_command),
+    ("run_style", integrate::run_style),
     ("set", atoms::set),
     ("shell", flow::shell),
     ("thermo", output::thermo),
