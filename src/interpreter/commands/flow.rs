@@ -10,6 +10,9 @@ use crate::interpreter::Interpreter;
 use crate::outputs::console::Echo;
 use crate::script::reader::LogicalLine;
 
+/// The variable styles `variable` accepts (`python` is refused: no embedded interpreter).
+pub const VARIABLE_STYLES: &[&str] = &["index", "loop", "world", "universe", "uloop", "string", "getenv", "file", "atomfile", "format", "equal", "atom", "internal"];
+
 pub fn variable(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     a.require(3)?;
     let name = a.word(1).to_string();
@@ -200,8 +203,16 @@ fn shared_variable(it: &mut Interpreter, a: &Args, name: &str, style: &str, vals
     if own < u.worlds {
         return Err(DeckError::illegal("Universe/uloop variable count < # of partitions").at_word(3));
     }
+    let shared = match &v {
+        VarStyle::World { .. } => format!("one value per partition, this one's: {}", crate::interpreter::env::string_value(&v)),
+        _ => format!("{own} values handed out among {} partition(s) through {}", u.worlds, crate::interpreter::universe::COUNTER),
+    };
+    it.plan.notes.push(format!("variable {name} {style}: {shared}"));
+    // `check` writes no files.
     if count(&v).is_some() {
-        u.reset_counter().map_err(|m| DeckError::illegal(m).at_word(2))?;
+        if !it.check_only() {
+            u.reset_counter().map_err(|m| DeckError::illegal(m).at_word(2))?;
+        }
         if it.vars.names().filter_map(|n| it.vars.get(n).and_then(count)).any(|m| m != own) {
             return Err(DeckError::illegal("All universe/uloop variables must have same # of values").at_word(3));
         }
@@ -235,6 +246,10 @@ struct Sources<'a>(&'a Interpreter, Option<usize>);
 
 impl NextSources for Sources<'_> {
     fn next_universe_index(&mut self) -> Result<usize, String> {
+        // `check` walks a loop once and touches no counter file: it takes the first value after the partitions'.
+        if self.0.check_only() {
+            return Ok(self.0.opts.universe.worlds);
+        }
         let i = self.0.opts.universe.take_next()?;
         self.1 = Some(i);
         Ok(i)
@@ -274,12 +289,15 @@ pub fn next(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
 
 /// `quit [status]` (`Input::quit`): ends the run here with that exit status; LAMMPS's `Error::done` closes the
 /// outputs and exits without the wall-time line.
-pub fn quit(_it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
-    match a.len() {
-        1 => Err(DeckError::new(ErrorKind::Quit(0))),
-        2 => Err(DeckError::new(ErrorKind::Quit(a.int(1)? as i32))),
-        _ => Err(DeckError::illegal("Illegal quit command").at_word(2)),
-    }
+pub fn quit(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
+    let status = match a.len() {
+        1 => 0,
+        2 => a.int(1)? as i32,
+        _ => return Err(DeckError::illegal("Illegal quit command").at_word(2)),
+    };
+    let at = it.word_location(0).map(|l| format!(" at line {}", l.line)).unwrap_or_default();
+    it.plan.notes.push(format!("quit{at}: the deck ends there with exit status {status}"));
+    Err(DeckError::new(ErrorKind::Quit(status)))
 }
 
 pub fn label(_it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {

@@ -38,8 +38,10 @@ pub fn reset_timestep(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     if sys.fixes.iter().any(|f| matches!(f.kind, FixKind::Pour(_))) {
         return Err(DeckError::illegal("Cannot reset timestep with a time-dependent fix defined").at_word(0));
     }
+    let note = format!("reset_timestep {step}: the step counter restarts at {step}; the elapsed time goes on");
     sys.step = step;
     sys.atimestep = step;
+    it.plan.notes.push(note);
     // No compute is current after the counter moved (`invoked_* = -1`): formulas between runs must say so.
     it.invoked = Default::default();
     Ok(())

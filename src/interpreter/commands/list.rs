@@ -2,7 +2,7 @@
 //! interpreter dispatches on (LAMMPS's `lmp -h` prints its style factories the same way). `docs/supported.md`
 //! is this output, and `tests/supported_list.rs` fails when the two differ.
 
-use super::{compute, create, fix, output, pair, setup, COMMANDS};
+use super::{compute, create, fix, flow, output, pair, setup, COMMANDS};
 
 /// Every style table, as (command, what the names are, names). A new kind of style is one row here; a new style
 /// is one name in its table, next to the parser that accepts it.
@@ -25,6 +25,8 @@ const STYLE_TABLES: &[(&str, &str, &[&str])] = &[
     ("neighbor", "style", setup::NEIGHBOR_STYLES),
     ("comm_style", "style", &["brick"]),
     ("dump", "style", output::DUMP_STYLES),
+    ("variable", "style", flow::VARIABLE_STYLES),
+    ("run_style", "style", &["verlet"]),
 ];
 
 fn code_list(names: &[&str]) -> String {
