@@ -11,29 +11,23 @@ mod common;
 use std::path::Path;
 use std::process::Command;
 
-/// Two spheres that collide, the approach speed set by a per-partition variable (as the thesis' tap period is).
+/// Two spheres that collide (tests/decks/script/two_spheres.in), the approach speed set by a per-partition
+/// variable (as the thesis' tap period is).
 const WORLD_DECK: &str = r#"
 variable v world 0.1 0.3
-units lj
-atom_style sphere
-boundary p p f
-region b block 0 4 0 4 0 4
-create_box 1 b
-create_atoms 1 single 1 1 1
-create_atoms 1 single 1.9 1.05 1
-set type 1 diameter 1.0 density 1.0
-velocity all set $v 0 0
-comm_modify vel yes
-pair_style gran/hooke/history 2000 NULL 50 NULL 0.5 0
-pair_coeff * *
-fix 1 all nve/sphere
-timestep 0.001
+include two_spheres.in
 thermo 10
 dump d all custom 10 d.$v.txt id x y vx fx omegaz
 dump_modify d format float %.17g
 run 20
 print "done v=$v"
 "#;
+
+/// Writes the world deck and the two-sphere deck it includes into `dir`.
+fn world_deck(dir: &Path) {
+    std::fs::write(dir.join("in.w"), WORLD_DECK).unwrap();
+    std::fs::copy(common::root().join("tests/decks/script/two_spheres.in"), dir.join("two_spheres.in")).unwrap();
+}
 
 fn read(p: &Path) -> String {
     std::fs::read_to_string(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
@@ -60,7 +54,7 @@ fn mpirun_lmp(dir: &Path, np: usize, args: &[&str]) -> Option<std::process::Outp
 #[test]
 fn world_partitions_match_separate_lmp_runs() {
     let dir = tempfile::tempdir().unwrap();
-    std::fs::write(dir.path().join("in.w"), WORLD_DECK).unwrap();
+    world_deck(dir.path());
     let o = sablier_in(dir.path(), &["-partition", "2x1", "-in", "in.w"]);
     assert_eq!(String::from_utf8_lossy(&o.stdout), "LAMMPS (29 Sep 2021)\nRunning on 2 partitions of processors\n");
     assert_eq!(read(&dir.path().join("log.lammps")), "LAMMPS (29 Sep 2021)\nRunning on 2 partitions of processors\n");
@@ -76,14 +70,14 @@ fn world_partitions_match_separate_lmp_runs() {
     }
     for v in ["0.1", "0.3"] {
         let alone = tempfile::tempdir().unwrap();
-        std::fs::write(alone.path().join("in.w"), WORLD_DECK).unwrap();
+        world_deck(alone.path());
         let l = common::run_in(common::lmp(), alone.path(), "in.w", &["-var", "v", v]);
         assert!(l.status.success(), "{}", common::text(&l));
         let name = format!("d.{v}.txt");
         assert_eq!(read(&dir.path().join(&name)), read(&alone.path().join(&name)), "{name} differs from lmp's run with -var v {v}");
     }
     let m = tempfile::tempdir().unwrap();
-    std::fs::write(m.path().join("in.w"), WORLD_DECK).unwrap();
+    world_deck(m.path());
     if let Some(o) = mpirun_lmp(m.path(), 2, &["-partition", "2x1", "-in", "in.w"]) {
         assert_eq!(String::from_utf8_lossy(&o.stdout), "LAMMPS (29 Sep 2021)\nRunning on 2 partitions of processors\n");
         assert_eq!(read(&m.path().join("log.lammps")), read(&dir.path().join("log.lammps")));

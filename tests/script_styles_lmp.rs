@@ -108,26 +108,14 @@ print "exhausted"
     }
 }
 
-/// Two spheres in contact, dumped every 5 steps over three runs: `reset_timestep 10` at step 10 (the dump at 10
+/// Two spheres in contact (tests/decks/script/two_spheres.in), dumped every 5 steps over three runs: `reset_timestep 10` at step 10 (the dump at 10
 /// is not written again, LAMMPS's `last_dump`), then `reset_timestep 3` (next dumps at 5 and 10, the elapsed
 /// time going on from 0.02); `quit 3` ends the deck with status 3 and no wall-time line.
 #[test]
 fn reset_timestep_and_quit_as_lmp() {
     let deck = r#"
-units lj
-atom_style sphere
-boundary p p f
-region b block 0 4 0 4 0 4
-create_box 1 b
-create_atoms 1 single 1 1 1
-create_atoms 1 single 1.9 1.05 1
-set type 1 diameter 1.0 density 1.0
-velocity all set 0.1 0 0
-comm_modify vel yes
-pair_style gran/hooke/history 2000 NULL 50 NULL 0.5 0
-pair_coeff * *
-fix 1 all nve/sphere
-timestep 0.001
+variable v equal 0.1
+include two_spheres.in
 thermo 5
 thermo_style custom step time atoms ke
 thermo_modify format float %.17g
@@ -147,6 +135,7 @@ print "not here"
     let run = |cmd: std::process::Command| {
         let dir = tempfile::tempdir().unwrap();
         std::fs::write(dir.path().join("in.deck"), deck).unwrap();
+        std::fs::copy(common::root().join("tests/decks/script/two_spheres.in"), dir.path().join("two_spheres.in")).unwrap();
         let o = common::run_in(cmd, dir.path(), "in.deck", &[]);
         (dir, o)
     };

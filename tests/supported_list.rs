@@ -62,6 +62,9 @@ fn template(command: &str, kind: &str) -> Option<&'static str> {
         ("lattice", "style") => "lattice {} 1.0 basis 0 0 0",
         ("neighbor", "style") => "neighbor 0.3 {}",
         ("comm_style", "style") => "comm_style {}",
+        // Two values suit every style's first word; styles that take one refuse the second at its own word.
+        ("variable", "style") => "variable v{n} {} 1 pad",
+        ("run_style", "style") => "run_style {}",
         _ => return None,
     })
 }

@@ -114,7 +114,7 @@ pub fn variable(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
         "world" | "universe" | "uloop" => shared_variable(it, a, &name, style, vals)?,
         "getenv" => {
             if vals.len() != 1 {
-                return Err(a.illegal(2));
+                return Err(DeckError::illegal("Illegal variable command").at_word(4.min(a.len() - 1)));
             }
             // Redefining a getenv variable replaces it (LAMMPS removes and re-adds it, so it moves to the end).
             it.vars.remove(&name);
@@ -122,7 +122,7 @@ pub fn variable(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
         }
         "format" => {
             if vals.len() != 2 {
-                return Err(a.illegal(2));
+                return Err(DeckError::illegal("Illegal variable command").at_word(5.min(a.len() - 1)));
             }
             if it.vars.contains(&name) {
                 return Ok(());
@@ -135,7 +135,7 @@ pub fn variable(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
         }
         "file" | "atomfile" => {
             if vals.len() != 1 {
-                return Err(a.illegal(2));
+                return Err(DeckError::illegal("Illegal variable command").at_word(4.min(a.len() - 1)));
             }
             if it.vars.contains(&name) {
                 return Ok(());
