@@ -186,7 +186,7 @@ pub fn parse_partitions(list: &[String]) -> Result<Vec<usize>, String> {
         if per > MAX_THREADS || n > MAX_THREADS {
             return Err(format!("{}: at most {MAX_THREADS} partitions of at most {MAX_THREADS} threads", invalid()));
         }
-        worlds.extend(std::iter::repeat(per).take(n));
+        worlds.extend(std::iter::repeat_n(per, n));
     }
     if worlds.len() > MAX_THREADS {
         return Err(format!("-partition: at most {MAX_THREADS} partitions"));
