@@ -64,6 +64,9 @@ fn template(command: &str, kind: &str) -> Option<&'static str> {
         ("comm_style", "style") => "comm_style {}",
         ("compute pair/local", "value") => "compute pl{n} all pair/local {}",
         ("compute property/local", "attribute") => "compute pp{n} all property/local {}",
+        // Two values suit every style's first word; styles that take one refuse the second at its own word.
+        ("variable", "style") => "variable v{n} {} 1 pad",
+        ("run_style", "style") => "run_style {}",
         _ => return None,
     })
 }
