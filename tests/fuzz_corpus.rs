@@ -50,3 +50,10 @@ fn restart_corpus() {
     // At least the seed (a real 3-atom payload) decodes.
     assert!(decoded > 0);
 }
+
+#[test]
+fn analysis_corpus() {
+    let reached = corpus("analysis", 50).iter().filter(|d| targets::analysis(d)).count();
+    // Some inputs must get through to the profiles and cells, or the corpus guards only the reader's errors.
+    assert!(reached > 20, "{reached} dumps analysed");
+}

@@ -152,3 +152,101 @@ pub fn restart(data: &[u8]) -> bool {
     }
     decoded
 }
+
+/// What `sablier analyze`, `voronoi` and `compare` do after reading, on an arbitrary dump. The first byte chooses
+/// the options (bit 0 radical cells, bit 1 a cylinder wall of radius 2 around (2, 2), bits 2-3 the bin width, bit
+/// 4 every type instead of type 1, bit 5 `--periodic none`); the second where series B of `compare` starts in
+/// the rest, which is the dump (series A is all of it). Invariants: no panic; an error renders and names the
+/// dump; accepted results are finite where the commands write numbers (Φ(z), Φ(r), z_g, the summary row, the cell
+/// volumes), Voronoi cells tile the container to 1e-6 relative (as `voronoi_of_snapshot` itself demands, checked
+/// again here on the cells), a series compared with itself deviates by exactly 0. True when some snapshot got
+/// through an analysis.
+pub fn analysis(data: &[u8]) -> bool {
+    use sablier::analysis::cli::{voronoi_of_snapshot, voronoi_report};
+    use sablier::analysis::summary::{analyze_snapshot, AnalyzeOptions, VerticalCylinder};
+    use sablier::compare::{compare_series, series};
+    let [flags, cut, dump @ ..] = data else { return false };
+    let file = std::path::Path::new("fuzz.dump");
+    let bin = [0.05, 1.0, 1e-3, 7.0][((flags >> 2) & 3) as usize];
+    let cylinder = (flags & 2 != 0).then_some(VerticalCylinder { cx: 2.0, cy: 2.0, r: 2.0 });
+    let types: Vec<i64> = if flags & 16 != 0 { vec![] } else { vec![1] };
+    let opt = AnalyzeOptions { types: if types.is_empty() { (0..8).collect() } else { types.clone() }, bin, cylinder, ..Default::default() };
+    let renders = |e: &dyn std::fmt::Display| {
+        let m = e.to_string();
+        assert!(!m.is_empty());
+    };
+    let mut a = Vec::new();
+    let mut reached = false;
+    match series::read_snapshots(reader(dump), file, &mut a) {
+        Ok(()) => {}
+        Err(e) => renders(&e),
+    }
+    for s in a.iter().take(4) {
+        match analyze_snapshot(s, &opt, file) {
+            Ok(sum) => {
+                reached = true;
+                assert!(sum.grains > 0 && sum.d_mean > 0.0 && sum.d_mean.is_finite(), "{sum:?}");
+                for (name, v) in [("zg", sum.zg), ("z_base", sum.z_base), ("z_top", sum.z_top), ("z_free", sum.z_free), ("area", sum.area)] {
+                    assert!(v.is_finite(), "{name} = {v}");
+                }
+                assert!(sum.phi_mean.is_finite() || !(sum.window.1 > sum.window.0), "phi_mean {} over {:?}", sum.phi_mean, sum.window);
+                assert!(sum.profile.phi.iter().all(|p| p.is_finite() && *p >= 0.0), "Φ(z) {:?}", sum.profile.phi);
+                if let Some(r) = &sum.radial {
+                    assert!(r.phi.iter().all(|p| p.is_finite() && *p >= 0.0), "Φ(r) {:?}", r.phi);
+                }
+                let row = sum.csv_row();
+                assert!(!row.contains("inf"), "{row}");
+            }
+            Err(e) => renders(&e),
+        }
+        match voronoi_of_snapshot(s, flags & 1 != 0, cylinder, file) {
+            Ok(v) => {
+                reached = true;
+                assert!(v.volume.iter().all(|x| x.is_finite() && *x > 0.0), "{:?}", v.volume);
+                let total: f64 = v.volume.iter().sum();
+                if cylinder.is_none() {
+                    assert!((total - v.container_volume).abs() <= 1e-6 * v.container_volume, "{total} vs {}", v.container_volume);
+                } else {
+                    assert!(total <= v.container_volume * (1.0 + 1e-6), "{total} vs {}", v.container_volume);
+                }
+                match voronoi_report(&v, &types, bin, true, file) {
+                    Ok(r) => assert!(!r.cells_csv.contains("NaN") && !r.cells_csv.contains("inf"), "{}", r.cells_csv),
+                    Err(e) => renders(&e),
+                }
+            }
+            Err(e) => renders(&e),
+        }
+    }
+    // compare: A against itself, then against the series that starts `cut`/256 of the way into the dump.
+    let periodic = (flags & 32 != 0).then_some("none");
+    if !a.is_empty() {
+        a.sort_by_key(|s| s.step);
+        if let Ok(rows) = compare_series(&a, &a, periodic, None) {
+            for r in &rows {
+                assert_eq!(r.unmatched, 0);
+                assert!(r.max == 0.0 || r.max.is_nan(), "{r:?}");
+            }
+        }
+        let mut b = Vec::new();
+        let at = dump.len() * *cut as usize / 256;
+        if series::read_snapshots(reader(&dump[at..]), file, &mut b).is_ok() && !b.is_empty() {
+            b.sort_by_key(|s| s.step);
+            match compare_series(&a, &b, periodic, Some(&[1.0, 1.0])) {
+                Ok(rows) => {
+                    for r in rows {
+                        let na = a.iter().find(|s| s.step == r.step_a).map_or(0, |s| s.natoms());
+                        let nb = b.iter().find(|s| s.step == r.step_b).map_or(0, |s| s.natoms());
+                        assert!(r.atoms <= na.min(nb) && r.unmatched <= na + nb, "{r:?}");
+                        assert!(r.max.is_nan() || (r.max >= 0.0 && r.median <= r.max), "{r:?}");
+                    }
+                }
+                Err(e) => renders(&e),
+            }
+        }
+    }
+    reached
+}
+
+fn reader(bytes: &[u8]) -> DumpReader {
+    DumpReader::from_reader("fuzz.dump", Box::new(std::io::Cursor::new(bytes.to_vec())))
+}

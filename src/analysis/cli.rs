@@ -412,72 +412,98 @@ pub fn run_voronoi(args: &VoronoiArgs) -> Result<(), AnalysisError> {
         if let Some(dir) = out.parent().filter(|d| !d.as_os_str().is_empty()) {
             std::fs::create_dir_all(dir).map_err(io_err(dir))?;
         }
-        let keep: Vec<usize> =
-            (0..v.id.len()).filter(|&i| args.types.is_empty() || args.types.contains(&(v.typ[i] as i64))).collect();
-        let phi = |i: usize| 4.0 / 3.0 * PI * v.radius[i].powi(3) / v.volume[i];
-        let mut csv = String::from("id,volume,phi_local,faces,type,x,y,z\n");
-        for &i in &keep {
-            let _ = writeln!(
-                csv,
-                "{},{:.12e},{:.10},{},{},{},{},{}",
-                v.id[i], v.volume[i], phi(i), v.faces[i], v.typ[i], v.pos[i][0], v.pos[i][1], v.pos[i][2]
-            );
-        }
-        write_file(&out, &csv)?;
-        // Summary statistics, and the distribution of local Φ per height.
-        let total: f64 = v.volume.iter().sum();
-        let phis: Vec<f64> = keep.iter().map(|&i| phi(i)).filter(|p| p.is_finite()).collect();
-        let (m, sd) = mean_std(&phis);
-        let vs: f64 = keep.iter().map(|&i| 4.0 / 3.0 * PI * v.radius[i].powi(3)).sum();
-        let vc: f64 = keep.iter().map(|&i| v.volume[i]).sum();
-        let faces = keep.iter().map(|&i| v.faces[i] as f64).sum::<f64>() / keep.len().max(1) as f64;
-        println!(
-            "step {}: {} cells ({} reported), sum of volumes {:.12e} (container {:.12e}), local phi {:.6} ± {:.6}, \
-             sum V_sphere / sum V_cell {:.6}, mean faces {:.3}",
-            v.step, v.id.len(), keep.len(), total, v.container_volume, m, sd, vs / vc, faces
-        );
-        let d = 2.0 * keep.iter().map(|&i| v.radius[i]).sum::<f64>() / keep.len().max(1) as f64;
-        let h = args.bin * d;
-        let zs: Vec<f64> = keep.iter().map(|&i| v.pos[i][2]).collect();
-        let (zlo, zhi) = zs.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), z| (a.min(*z), b.max(*z)));
-        let nb = if h > 0.0 && zhi >= zlo {
-            checks::bins(zhi - zlo, h, &format!("step {}: the by-height table from z = {} to {}", v.step, checks::g(zlo), checks::g(zhi)), &format!("--bin {} times the mean diameter {d}", args.bin), &args.dump)? + 1
-        } else {
-            0
-        };
-        let mut by = String::from("z_lo,z_hi,cells,phi_mean,phi_std,phi_cells\n");
-        for b in 0..nb {
-            let (a, bb) = (zlo + b as f64 * h, zlo + (b + 1) as f64 * h);
-            let sel: Vec<usize> = keep.iter().copied().filter(|&i| v.pos[i][2] >= a && v.pos[i][2] < bb).collect();
-            let p: Vec<f64> = sel.iter().map(|&i| phi(i)).collect();
-            let (m, sd) = mean_std(&p);
-            let vs: f64 = sel.iter().map(|&i| 4.0 / 3.0 * PI * v.radius[i].powi(3)).sum();
-            let vc: f64 = sel.iter().map(|&i| v.volume[i]).sum();
-            let _ = writeln!(by, "{a},{bb},{},{m},{sd},{}", sel.len(), vs / vc);
-        }
-        write_file(&with_suffix(&out, "_by_height"), &by)?;
-        let bins = 50;
-        let dens = plotting::density(&phis, 0.0, 1.0, bins);
-        let mut hist = String::from("phi_lo,phi_hi,density\n");
-        for (k, dv) in dens.iter().enumerate() {
-            let _ = writeln!(hist, "{},{},{}", k as f64 / bins as f64, (k + 1) as f64 / bins as f64, dv);
-        }
-        write_file(&with_suffix(&out, "_hist"), &hist)?;
-        if args.plot {
+        let r = voronoi_report(v, &args.types, args.bin, args.plot, &args.dump)?;
+        write_file(&out, &r.cells_csv)?;
+        println!("{}", r.summary);
+        write_file(&with_suffix(&out, "_by_height"), &r.by_height_csv)?;
+        write_file(&with_suffix(&out, "_hist"), &r.hist_csv)?;
+        if let Some(map) = &r.map {
+            let (zlo, zhi) = r.z_range;
             let thirds: Vec<(String, Vec<f64>)> = (0..3)
                 .map(|t| {
                     let (a, b) = (zlo + (zhi - zlo) * t as f64 / 3.0, zlo + (zhi - zlo) * (t + 1) as f64 / 3.0);
                     let name = ["bottom third", "middle third", "top third"][t];
-                    (name.to_string(), keep.iter().filter(|&&i| v.pos[i][2] >= a && v.pos[i][2] <= b).map(|&i| phi(i)).collect())
+                    (name.to_string(), r.keep.iter().filter(|&&i| v.pos[i][2] >= a && v.pos[i][2] <= b).map(|&i| r.phi[i]).collect())
                 })
                 .collect();
             let fig = HistogramFigure { title: format!("local Φ, step {}", v.step), x_label: "V_sphere / V_cell".into(), bins: 40, range: None, samples: thirds };
             both(&with_suffix(&out, "_hist").with_extension("png"), |p| plotting::draw_histogram(&fig, p))?;
-            let map = phi_map(v, &keep, d, &phi, &args.dump)?;
-            both(&with_suffix(&out, "_map").with_extension("png"), |p| plotting::draw_map(&map, p))?;
+            both(&with_suffix(&out, "_map").with_extension("png"), |p| plotting::draw_map(map, p))?;
         }
     }
     Ok(())
+}
+
+/// What `sablier voronoi` writes and prints for one tessellated snapshot, before it touches a file (so the fuzz
+/// target checks the same numbers).
+#[derive(Debug, Clone, PartialEq)]
+pub struct VoronoiReport {
+    /// The rows reported (of the `--types` asked, all when none).
+    pub keep: Vec<usize>,
+    /// Local Φ of every cell: the sphere's volume over its cell's.
+    pub phi: Vec<f64>,
+    pub cells_csv: String,
+    /// The line printed on stdout.
+    pub summary: String,
+    pub by_height_csv: String,
+    pub hist_csv: String,
+    /// Lowest and highest centre of the rows reported.
+    pub z_range: (f64, f64),
+    /// The (x, z) map of local Φ, made when `map` is asked.
+    pub map: Option<MapFigure>,
+}
+
+/// The tables of one tessellated snapshot: the cells of `types` (all when empty), the summary line, local Φ by
+/// height in bins of `bin` mean diameters, the Φ histogram, and with `map` the (x, z) map.
+pub fn voronoi_report(v: &VoronoiRows, types: &[i64], bin: f64, map: bool, file: &Path) -> Result<VoronoiReport, AnalysisError> {
+    let keep: Vec<usize> = (0..v.id.len()).filter(|&i| types.is_empty() || types.contains(&(v.typ[i] as i64))).collect();
+    let phi: Vec<f64> = (0..v.id.len()).map(|i| 4.0 / 3.0 * PI * v.radius[i].powi(3) / v.volume[i]).collect();
+    let mut csv = String::from("id,volume,phi_local,faces,type,x,y,z\n");
+    for &i in &keep {
+        let _ = writeln!(
+            csv,
+            "{},{:.12e},{:.10},{},{},{},{},{}",
+            v.id[i], v.volume[i], phi[i], v.faces[i], v.typ[i], v.pos[i][0], v.pos[i][1], v.pos[i][2]
+        );
+    }
+    // Summary statistics, and the distribution of local Φ per height.
+    let total: f64 = v.volume.iter().sum();
+    let phis: Vec<f64> = keep.iter().map(|&i| phi[i]).filter(|p| p.is_finite()).collect();
+    let (m, sd) = mean_std(&phis);
+    let vs: f64 = keep.iter().map(|&i| 4.0 / 3.0 * PI * v.radius[i].powi(3)).sum();
+    let vc: f64 = keep.iter().map(|&i| v.volume[i]).sum();
+    let faces = keep.iter().map(|&i| v.faces[i] as f64).sum::<f64>() / keep.len().max(1) as f64;
+    let summary = format!(
+        "step {}: {} cells ({} reported), sum of volumes {:.12e} (container {:.12e}), local phi {:.6} ± {:.6}, \
+         sum V_sphere / sum V_cell {:.6}, mean faces {:.3}",
+        v.step, v.id.len(), keep.len(), total, v.container_volume, m, sd, vs / vc, faces
+    );
+    let d = 2.0 * keep.iter().map(|&i| v.radius[i]).sum::<f64>() / keep.len().max(1) as f64;
+    let h = bin * d;
+    let (zlo, zhi) = keep.iter().map(|&i| v.pos[i][2]).fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), z| (a.min(z), b.max(z)));
+    let nb = if h > 0.0 && zhi >= zlo {
+        checks::bins(zhi - zlo, h, &format!("step {}: the by-height table from z = {} to {}", v.step, checks::g(zlo), checks::g(zhi)), &format!("--bin {bin} times the mean diameter {d}"), file)? + 1
+    } else {
+        0
+    };
+    let mut by = String::from("z_lo,z_hi,cells,phi_mean,phi_std,phi_cells\n");
+    for b in 0..nb {
+        let (a, bb) = (zlo + b as f64 * h, zlo + (b + 1) as f64 * h);
+        let sel: Vec<usize> = keep.iter().copied().filter(|&i| v.pos[i][2] >= a && v.pos[i][2] < bb).collect();
+        let p: Vec<f64> = sel.iter().map(|&i| phi[i]).collect();
+        let (m, sd) = mean_std(&p);
+        let vs: f64 = sel.iter().map(|&i| 4.0 / 3.0 * PI * v.radius[i].powi(3)).sum();
+        let vc: f64 = sel.iter().map(|&i| v.volume[i]).sum();
+        let _ = writeln!(by, "{a},{bb},{},{m},{sd},{}", sel.len(), vs / vc);
+    }
+    let bins = 50;
+    let dens = plotting::density(&phis, 0.0, 1.0, bins);
+    let mut hist = String::from("phi_lo,phi_hi,density\n");
+    for (k, dv) in dens.iter().enumerate() {
+        let _ = writeln!(hist, "{},{},{}", k as f64 / bins as f64, (k + 1) as f64 / bins as f64, dv);
+    }
+    let map = if map { Some(phi_map(v, &keep, d, &|i| phi[i], file)?) } else { None };
+    Ok(VoronoiReport { keep, phi, cells_csv: csv, summary, by_height_csv: by, hist_csv: hist, z_range: (zlo, zhi), map })
 }
 
 /// Mean local Φ in (x, z) cells of side d.

@@ -51,20 +51,27 @@ pub struct SnapshotDeviation {
 pub fn read_series(spec: &Path) -> Result<Vec<Snapshot>, CompareError> {
     let mut snaps = Vec::new();
     for f in expand(spec)? {
-        for s in DumpReader::open(&f)? {
-            match s {
-                Ok(s) => {
-                    unique_ids(&s, &f)?;
-                    snaps.push(s)
-                }
-                // A snapshot cut off at the end (a run that stopped while writing) is left out, as `analyze` does.
-                Err(e) if e.is_truncation() => break,
-                Err(e) => return Err(e.into()),
-            }
-        }
+        read_snapshots(DumpReader::open(&f)?, &f, &mut snaps)?;
     }
     snaps.sort_by_key(|s| s.step);
     Ok(snaps)
+}
+
+/// The snapshots of one file of a series, added to `into`, each checked for repeated ids; `file` names it in
+/// messages. Apart from `read_series` so that the fuzz target reads an in-memory dump the same way.
+pub fn read_snapshots(reader: DumpReader, file: &Path, into: &mut Vec<Snapshot>) -> Result<(), CompareError> {
+    for s in reader {
+        match s {
+            Ok(s) => {
+                unique_ids(&s, file)?;
+                into.push(s)
+            }
+            // A snapshot cut off at the end (a run that stopped while writing) is left out, as `analyze` does.
+            Err(e) if e.is_truncation() => break,
+            Err(e) => return Err(e.into()),
+        }
+    }
+    Ok(())
 }
 
 /// Atoms are matched by id: a snapshot that holds an id twice would be compared with whichever row came last
