@@ -135,3 +135,64 @@ fn compare_refuses_duplicate_ids_and_a_zero_dt() {
     write(t.path(), "a.dump", &four(None));
     fails_with(&run(t.path(), &["compare", "a.dump", "a.dump", "--dt", "0,0"]), "--dt 0,0: both timesteps must be positive and finite");
 }
+
+/// `run` under a 4 GB address-space limit: what these counts ask would otherwise be granted by an overcommitting
+/// kernel and then filled, so a regression fails the test (an abort, or the reservation's own error) instead of
+/// taking the machine's memory.
+fn run_capped(dir: &Path, args: &[&str]) -> Output {
+    std::process::Command::new("sh")
+        .current_dir(dir)
+        .arg("-c")
+        .arg("ulimit -v 4000000 && exec \"$0\" \"$@\"")
+        .arg(env!("CARGO_BIN_EXE_sablier"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+/// MemAvailable + SwapFree, as sablier's budget reads it (0 where there is no /proc/meminfo).
+fn available_bytes() -> u128 {
+    let text = std::fs::read_to_string("/proc/meminfo").unwrap_or_default();
+    let kb = |key: &str| text.lines().find_map(|l| l.strip_prefix(key)).and_then(|v| v.trim().trim_end_matches("kB").trim().parse::<u128>().ok()).unwrap_or(0);
+    (kb("MemAvailable:") + kb("SwapFree:")) * 1024
+}
+
+/// Counts between 5e8 and 2e9 pass the 2^31 guards, and a 24 GB machine granted their reservations (12 GB of
+/// sites for `create_atoms random 500000000`): the run then filled memory until it was killed. The memory
+/// budget refuses them before any atom is made, at the count, in LAMMPS's words; `lmp` creates atoms until its
+/// own allocation fails. (A machine with that much memory free skips the case.)
+#[test]
+fn atom_counts_no_memory_holds_are_refused_before_any_atom_is_made() {
+    let t = tempfile::tempdir().unwrap();
+    let head = "units si\natom_style sphere\nboundary p p f\nregion box block 0 1 0 1 0 1\ncreate_box 1 box\n";
+    // 5e8 atoms x (24 bytes of site + 168 of per-atom arrays).
+    write(t.path(), "random.in", &format!("{head}create_atoms 1 random 500000000 4567 NULL\n"));
+    // An fcc lattice of 0.0015 m in a 1 m box: 669^3 cells of 4 sites scanned.
+    write(t.path(), "lattice.in", &format!("{head}lattice fcc 0.0015\ncreate_atoms 1 box\n"));
+    for (deck, bytes, at) in [("random.in", 96_000_000_000u128, "random.in:6:23"), ("lattice.in", 239_534_647_200, "lattice.in:7:16")] {
+        if available_bytes() >= bytes {
+            eprintln!("note: {bytes} bytes are available here; {deck} would be created");
+            continue;
+        }
+        let want = format!("Failed to allocate {bytes} bytes for array create_atoms:atoms");
+        for args in [vec!["-in", deck, "-log", "none", "-echo", "none"], vec!["check", deck]] {
+            let o = run_capped(t.path(), &args);
+            fails_with(&o, &want);
+            assert!(common::text(&o).contains(at), "not located at {at}:\n{}", common::text(&o));
+        }
+    }
+}
+
+/// A dump header of 5e8 or 2e9 atoms over 4000 columns: the reader reserved 2^20 rows of every column (32 GB
+/// here) before reading one; now 2^20 values in all, and the snapshot is cut off where its rows stop.
+#[test]
+fn a_huge_atom_count_over_many_columns_reserves_little() {
+    let t = tempfile::tempdir().unwrap();
+    let cols: Vec<String> = (0..4000).map(|k| format!("c{k}")).collect();
+    for n in ["500000000", "2000000000"] {
+        let text = format!("ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n{n}\nITEM: BOX BOUNDS pp pp ff\n0 4\n0 4\n0 4\nITEM: ATOMS id type x y z radius {}\n1 1 1 1 1 0.5{}\n", cols.join(" "), " 0".repeat(4000));
+        write(t.path(), "wide.dump", &text);
+        fails_with(&run_capped(t.path(), &["analyze", "wide.dump", "--out", "an"]), "no complete snapshot");
+        fails_with(&run_capped(t.path(), &["compare", "wide.dump", "wide.dump"]), "no snapshot");
+    }
+}

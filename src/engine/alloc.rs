@@ -33,9 +33,33 @@ pub fn reserved<T>(n: u128, name: &'static str) -> Result<Vec<T>, AllocError> {
     if (len as u128).saturating_mul(std::mem::size_of::<T>() as u128) > isize::MAX as u128 {
         return Err(err());
     }
+    budget(err().bytes, name)?;
     let mut v = Vec::new();
     v.try_reserve_exact(len).map_err(|_| err())?;
     Ok(v)
+}
+
+/// Refuses `bytes` for the arrays `name` when the machine could not hold them now: more than its available
+/// memory (`available_bytes`). The kernel grants a reservation far beyond that (it overcommits: 12 GB for
+/// `create_atoms random 500000000` was granted on a 24 GB machine), and the run then filled it until the
+/// out-of-memory killer stopped it, or another process; refused here, the count that asked is named at once.
+/// Without /proc/meminfo only the reservation itself can refuse.
+pub fn budget(bytes: u128, name: &'static str) -> Result<(), AllocError> {
+    match available_bytes() {
+        Some(free) if bytes > free => Err(AllocError { bytes, name }),
+        _ => Ok(()),
+    }
+}
+
+/// Memory the system could give now: `MemAvailable` plus `SwapFree` of Linux's /proc/meminfo (read at each call:
+/// it is asked only before allocations whose size comes from the input).
+pub fn available_bytes() -> Option<u128> {
+    let text = std::fs::read_to_string("/proc/meminfo").ok()?;
+    let kb = |key: &str| -> Option<u128> {
+        let line = text.lines().find(|l| l.starts_with(key))?;
+        line[key.len()..].trim().trim_end_matches("kB").trim().parse().ok()
+    };
+    Some((kb("MemAvailable:")? + kb("SwapFree:").unwrap_or(0)) * 1024)
 }
 
 #[cfg(test)]
@@ -48,5 +72,16 @@ mod tests {
         assert_eq!(e.to_string(), format!("Failed to allocate {} bytes for array pair:setflag", (1u128 << 70) * 4));
         assert!(reserved::<f64>(3_000_000_000_000_000_000, "dump").is_err());
         assert_eq!(filled(3, 1.5f64, "x").unwrap(), vec![1.5; 3]);
+    }
+
+    #[test]
+    fn the_budget_is_the_memory_available_now() {
+        let Some(free) = available_bytes() else { return };
+        // Some memory is free on any machine running this test, and not 2^80 bytes of it.
+        assert!(free > 0 && free < 1u128 << 80, "{free}");
+        assert!(budget(free / 2, "half").is_ok());
+        // Four times what was free a moment ago (the figure moves between two reads).
+        let more = 4 * free + (1 << 34);
+        assert_eq!(budget(more, "more").unwrap_err(), AllocError { bytes: more, name: "more" });
     }
 }

@@ -22,6 +22,15 @@ pub struct Atoms {
 }
 
 impl Atoms {
+    /// Bytes of one atom in these arrays: a floor under what an atom costs a run (neighbor lists, bins and contact
+    /// history come on top), so a count whose atoms would not fit even so is refused before any is made.
+    pub const BYTES_PER_ATOM: usize = std::mem::size_of::<i64>()
+        + std::mem::size_of::<usize>()
+        + std::mem::size_of::<u32>()
+        + 5 * std::mem::size_of::<Vec3>()
+        + 2 * std::mem::size_of::<f64>()
+        + std::mem::size_of::<[i32; 3]>();
+
     pub fn len(&self) -> usize {
         self.tag.len()
     }

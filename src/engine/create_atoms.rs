@@ -32,9 +32,15 @@ fn in_box(x: &Vec3, lo: &Vec3, hi: &Vec3) -> bool {
     (0..3).all(|k| x[k] >= lo[k] && x[k] < hi[k])
 }
 
+/// Bytes one created atom needs: its site while the sites are gathered, then its per-atom arrays.
+fn bytes_per_site<Site>() -> u128 {
+    (std::mem::size_of::<Site>() + super::atoms::Atoms::BYTES_PER_ATOM) as u128
+}
+
 /// Lattice sites in the box (and region), in LAMMPS's creation order: z slowest, then y, x, basis.
-/// Returns the position and basis index of each.
-pub fn lattice_sites(lattice: &Lattice, region: Option<&Region>, domain: &Domain) -> Vec<(Vec3, usize)> {
+/// Returns the position and basis index of each, or the allocation error when even the atom arrays of every
+/// site scanned would not fit in the memory available (`alloc::budget`).
+pub fn lattice_sites(lattice: &Lattice, region: Option<&Region>, domain: &Domain) -> Result<Vec<(Vec3, usize)>, crate::engine::alloc::AllocError> {
     let (sublo, subhi) = sub_box(domain, true);
     // Bounding box to scan: the (unshifted) box, cut down to the region's extent when it has one.
     let mut blo = domain.lo;
@@ -74,6 +80,9 @@ pub fn lattice_sites(lattice: &Lattice, region: Option<&Region>, domain: &Domain
     };
     let (ilo, jlo, klo) = (bound(lmin[0], true), bound(lmin[1], true), bound(lmin[2], true));
     let (ihi, jhi, khi) = (bound(lmax[0], false), bound(lmax[1], false), bound(lmax[2], false));
+    // The sites scanned bound those created (a region only removes some).
+    let scanned = [(ilo, ihi), (jlo, jhi), (klo, khi)].iter().map(|&(a, b)| (b - a + 1).max(0) as u128).product::<u128>() * lattice.basis.len() as u128;
+    crate::engine::alloc::budget(scanned * bytes_per_site::<(Vec3, usize)>(), "create_atoms:atoms")?;
     let mut out = Vec::new();
     for k in klo..=khi {
         for j in jlo..=jhi {
@@ -93,7 +102,7 @@ pub fn lattice_sites(lattice: &Lattice, region: Option<&Region>, domain: &Domain
             }
         }
     }
-    out
+    Ok(out)
 }
 
 /// Number of lattice cells `lattice_sites` would scan, to refuse absurd requests before allocating.
@@ -150,6 +159,7 @@ pub fn random_sites(
         return Err(RandomSitesError::NoOverlap);
     }
     let (sublo, subhi) = sub_box(domain, false);
+    crate::engine::alloc::budget(n as u128 * bytes_per_site::<Vec3>(), "create_atoms:atoms")?;
     let mut out = crate::engine::alloc::reserved(n as u128, "create_atoms:sites")?;
     let mut grid = overlap.map(|(d, _, existing)| {
         let mut g = SpacingGrid::new(domain, d);

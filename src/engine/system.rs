@@ -36,6 +36,8 @@ pub enum EngineError {
     /// `neighbor ... multi` collections that cannot be set up, in LAMMPS's words where it has them.
     #[error("{0}")]
     Multi(&'static str),
+    #[error(transparent)]
+    Alloc(#[from] super::alloc::AllocError),
 }
 
 /// Unit-system constants that enter thermo output (`src/update.cpp`).
@@ -397,6 +399,11 @@ impl System {
         // `Neighbor::init` adds the skin only to a positive pair cutoff: with no atoms (or only point particles)
         // the cutoff stays 0 and the bins fall back to the box length; skin alone, 0.001 in `units si`, asked
         // for 10^4 bins per metre and refused a 10 m empty box with "Too many neighbor bins".
+        // `Neighbor::init` allocates its (ntypes+1)² table of cutoffs here, and with a data file's 5e8 atom types
+        // fails with these words; the per-type arrays and the loops over type pairs below would fill memory and
+        // time first.
+        let n = self.ntypes as u128 + 1;
+        super::alloc::budget(n * n * std::mem::size_of::<f64>() as u128, "neigh:cutneighsq")?;
         let cut = self.pair_cutoff();
         self.neighbor.cutneighmax = if cut > 0.0 { cut + self.neighbor.settings.skin } else { 0.0 };
         self.neighbor.pair_active = self.pair.is_some();

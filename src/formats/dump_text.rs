@@ -323,10 +323,11 @@ impl DumpReader {
             return Err(self.malformed(ln, "`ITEM: ATOMS` lists no columns"));
         }
         let nc = columns.len();
-        // The count is the file's word: rows are reserved up to a bound and then grow as they are read, so a
-        // header announcing 10^12 atoms fails as a truncated snapshot where the rows stop, not as an abort here.
-        const RESERVED_ROWS: usize = 1 << 20;
-        let mut data: Vec<Vec<f64>> = (0..nc).map(|_| Vec::with_capacity(n.min(RESERVED_ROWS))).collect();
+        // The count is the file's word: values are reserved up to a bound (8 MB over all columns) and then grow as
+        // they are read, so a header announcing 10^12 atoms (or 2e9 atoms of 4000 columns) fails as a truncated
+        // snapshot where the rows stop, not as an abort here.
+        const RESERVED_VALUES: usize = 1 << 20;
+        let mut data: Vec<Vec<f64>> = (0..nc).map(|_| Vec::with_capacity(n.min(RESERVED_VALUES / nc))).collect();
         for i in 0..n {
             let (ln, l) = self.expect_line(st, &format!("atom row {} of {n}", i + 1))?;
             let mut k = 0;

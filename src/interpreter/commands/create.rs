@@ -272,7 +272,7 @@ pub fn create_atoms(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
                 return Err(DeckError::illegal("Create_atoms lattice size overflow on 1 or more procs").at_word(2).with_help("the lattice is far too fine for this box"));
             }
             let r = region.map(|k| &it.regions[k]);
-            sites = place::lattice_sites(&it.lattice, r, &domain);
+            sites = place::lattice_sites(&it.lattice, r, &domain).map_err(|e| DeckError::runtime(e.to_string()).at_word(2).with_help(memory_help(e.bytes)))?;
         }
         Style::Single(x) => {
             let mut x = *x;
@@ -305,9 +305,9 @@ pub fn create_atoms(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
             let d = overlap.map(|d| if scale_lattice { d * it.lattice.spacing[0] } else { d });
             let existing = &it.sys.as_ref().ok_or_else(|| a.illegal(0))?.atoms.x;
             let (pts, skipped) = place::random_sites(*n, *seed, r, &domain, 1_000_000, d.map(|d| (d, maxtry, existing.as_slice())))
-                .map_err(|e| match e {
+                .map_err(|e| match &e {
                     // The count asked for, not the region, is what cannot be had.
-                    place::RandomSitesError::Alloc(_) => DeckError::runtime(e.to_string()).at_word(3),
+                    place::RandomSitesError::Alloc(a) => DeckError::runtime(e.to_string()).at_word(3).with_help(memory_help(a.bytes)),
                     _ => DeckError::illegal(e.to_string()).at_word(5),
                 })?;
             if skipped > 0 {
@@ -348,6 +348,12 @@ pub fn create_atoms(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
         warn_periodic_misfit(it, &sites);
     }
     Ok(())
+}
+
+/// What a refused count would have needed, against what the machine has.
+fn memory_help(bytes: u128) -> String {
+    let have = crate::engine::alloc::available_bytes().map_or_else(|| "an unknown amount".to_string(), |b| format!("{b} bytes"));
+    format!("these atoms need {bytes} bytes at least ({} per atom for its arrays, and its site while they are placed); this machine has {have} available", crate::engine::atoms::Atoms::BYTES_PER_ATOM)
 }
 
 /// A lattice whose period does not divide a periodic box length puts the sites next to the upper
