@@ -153,4 +153,7 @@ fn readme_command_line_block_is_sablier_help() {
         "the README's command-line block differs from `sablier --help`: paste the output of \
          `cargo run --release -- --help` into README.md, section \"Command line\""
     );
+    // The section also says how the command gets on the PATH.
+    let section = readme.split("## Command line\n").nth(1).and_then(|r| r.split("\n## ").next()).unwrap_or("");
+    assert!(section.contains("`cargo install --path .`"), "README's \"Command line\" does not say how to install sablier");
 }
