@@ -196,3 +196,21 @@ fn a_huge_atom_count_over_many_columns_reserves_little() {
         fails_with(&run_capped(t.path(), &["compare", "wide.dump", "wide.dump"]), "no snapshot");
     }
 }
+
+/// Found by the `analysis` fuzz target: 64 unit spheres at one end of a periodic box 4 wide and 4e20 long. Their
+/// cells reach 2e20 along y, and the search for neighbours that could still cut them went on through periodic
+/// images 4 apart for ~1e20 shells (a hang); now it stops after 27 visits per bin with an error.
+#[test]
+fn voronoi_of_a_box_too_long_for_its_grains_ends_with_an_error() {
+    let t = tempfile::tempdir().unwrap();
+    let mut rows = Vec::new();
+    for k in 0..64 {
+        let (x, y, z) = (k % 4, (k / 4) % 4, k / 16);
+        rows.push([(k + 1).to_string(), "1".into(), format!("{}.5", x), format!("{}.5", y), format!("{}.5", z), "0.5".into()]);
+    }
+    let rows: Vec<[&str; 6]> = rows.iter().map(|r| [r[0].as_str(), &r[1], &r[2], &r[3], &r[4], &r[5]]).collect();
+    write(t.path(), "long.dump", &dump("64", [0.0; 3], [4.0, 4e20, 6.0], &rows));
+    let t0 = std::time::Instant::now();
+    fails_with(&run(t.path(), &["voronoi", "long.dump", "--radical", "--out", "v.csv"]), "is too elongated for its particles to bound the cells");
+    assert!(t0.elapsed().as_secs() < 20, "{:?}", t0.elapsed());
+}

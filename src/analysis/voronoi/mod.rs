@@ -29,6 +29,8 @@ pub enum VoronoiError {
     BadContainer { lo: [f64; 3], hi: [f64; 3] },
     #[error("particle {i} (0-based row) at {pos:?} is outside the cylinder wall of radius {r}")]
     OutsideCylinder { i: usize, pos: [f64; 3], r: f64 },
+    #[error("the cell of particle {i} (0-based row) at {pos:?} still reaches {reach:e} after {bins} bins were searched: the box ({lengths:?}) is too elongated for its particles to bound the cells")]
+    Unbounded { i: usize, pos: [f64; 3], reach: f64, bins: u64, lengths: [f64; 3] },
 }
 
 /// A vertical cylinder wall `(x - cx)² + (y - cy)² <= r²`.
@@ -193,6 +195,11 @@ fn build_cell(
     let hmin = g.h.iter().copied().fold(f64::INFINITY, f64::min);
     let mut emptied = false;
     let mut k: i64 = 0;
+    // The shells' count comes from the input: in a periodic box 4 wide and 4e20 long around 64 atoms, cells reach
+    // 2e20 and the bound below ends the search only after 1e20 shells of 4-wide bins (a hang). A cell bounded by
+    // the box needs each bin at most once per neighbouring image (27 per bin); beyond that the box is refused.
+    let cap = 27 * (g.start.len() as u64) + 100_000;
+    let mut visited: u64 = 0;
     'shells: loop {
         // Offsets whose largest component is k, within range on non-periodic axes.
         let mut range = [(0i64, 0i64); 3];
@@ -218,6 +225,10 @@ fn build_cell(
                     &mut ends.iter().copied().filter(|dx| (x0..=x1).contains(dx))
                 };
                 for dx in row {
+                    visited += 1;
+                    if visited > cap {
+                        return Err(VoronoiError::Unbounded { i, pos: p, reach, bins: visited, lengths: l });
+                    }
                     let d = [dx, dy, dz];
                     let mut b = [0i64; 3];
                     let mut shift = [0.0; 3];
