@@ -286,14 +286,15 @@ pub fn run_analyze(args: &AnalyzeArgs) -> Result<(), AnalysisError> {
             let (title, x_label) = if two_d { ("Φ(y), area fraction", "y / d") } else { ("Φ(z)", "z / d") };
             plotting::draw_lines(&LineFigure { title: title.into(), x_label: x_label.into(), y_label: "Φ".into(), series: profiles.clone(), ..Default::default() }, p)
         })?;
+        let whole_x = cycles.iter().all(|c| c.fract() == 0.0);
         let zg: Vec<f64> = sums.iter().map(|s| s.zg / first.zg).collect();
         both(&args.out.join("zg.png"), |p| {
-            plotting::draw_lines(&LineFigure { title: "barycentre".into(), x_label: x_label.into(), y_label: "z_g / z_0".into(), markers: true, series: vec![Series { label: String::new(), x: cycles.clone(), y: zg.clone() }], ..Default::default() }, p)
+            plotting::draw_lines(&LineFigure { title: "barycentre".into(), x_label: x_label.into(), y_label: "z_g / z_0".into(), markers: true, whole_x, series: vec![Series { label: String::new(), x: cycles.clone(), y: zg.clone() }], ..Default::default() }, p)
         })?;
         let phi: Vec<f64> = sums.iter().map(|s| s.phi_mean).collect();
         if phi.iter().any(|p| p.is_finite()) {
             both(&args.out.join("phi_mean.png"), |p| {
-                plotting::draw_lines(&LineFigure { title: if two_d { "bulk area fraction".into() } else { "bulk volume fraction".into() }, x_label: x_label.into(), y_label: "<Φ>".into(), markers: true, series: vec![Series { label: String::new(), x: cycles.clone(), y: phi.clone() }], ..Default::default() }, p)
+                plotting::draw_lines(&LineFigure { title: if two_d { "bulk area fraction".into() } else { "bulk volume fraction".into() }, x_label: x_label.into(), y_label: "<Φ>".into(), markers: true, whole_x, series: vec![Series { label: String::new(), x: cycles.clone(), y: phi.clone() }], ..Default::default() }, p)
             })?;
         } else {
             // Already warned per snapshot above; the other figures are still worth drawing.

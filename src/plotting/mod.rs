@@ -51,6 +51,31 @@ pub struct LineFigure {
     pub series: Vec<Series>,
     /// Corner of the legend box (upper right unless the data lives there).
     pub legend: LegendAt,
+    /// The x values are whole numbers (cycles, snapshots): label only whole numbers, so that two snapshots are
+    /// not ticked at 0.1, 0.2, ...
+    pub whole_x: bool,
+}
+
+/// One number of decimals for a whole linear axis from `lo` to `hi` (about ten ticks), so its labels do not mix
+/// "0.6" with "0.65".
+fn axis_decimals(lo: f64, hi: f64) -> usize {
+    let step = (hi - lo) / 10.0;
+    if !(step.is_finite() && step > 0.0) {
+        return 0;
+    }
+    (-step.log10().floor()).clamp(0.0, 12.0) as usize
+}
+
+/// The label of a tick at `v`: with `decimals` decimals, or on a whole-number axis the whole numbers only (the
+/// ticks between them unlabelled).
+fn tick_label(v: f64, decimals: usize, whole: bool) -> String {
+    if whole {
+        if (v - v.round()).abs() > 1e-9 * v.abs().max(1.0) {
+            return String::new();
+        }
+        return format!("{:.0}", v.round());
+    }
+    format!("{:.*}", decimals, v)
 }
 
 /// Where a figure's legend goes.
@@ -120,20 +145,27 @@ pub fn draw_lines(fig: &LineFigure, path: &Path) -> Result<(), PlotError> {
     let ys = fig.series.iter().flat_map(|s| s.y.iter().copied());
     let (x0, x1) = finite_range(xs, fig.log_x).ok_or_else(|| perr(path, "no finite x values to plot"))?;
     let (y0, y1) = finite_range(ys, fig.log_y).ok_or_else(|| perr(path, "no finite y values to plot"))?;
+    let labels = Labels { x: (!fig.log_x).then(|| axis_decimals(x0, x1)), y: (!fig.log_y).then(|| axis_decimals(y0, y1)) };
     macro_rules! go {
         ($root:expr) => {
             match (fig.log_x, fig.log_y) {
-                (false, false) => lines_on($root, fig, x0..x1, y0..y1),
-                (true, false) => lines_on($root, fig, (x0..x1).log_scale(), y0..y1),
-                (false, true) => lines_on($root, fig, x0..x1, (y0..y1).log_scale()),
-                (true, true) => lines_on($root, fig, (x0..x1).log_scale(), (y0..y1).log_scale()),
+                (false, false) => lines_on($root, fig, &labels, x0..x1, y0..y1),
+                (true, false) => lines_on($root, fig, &labels, (x0..x1).log_scale(), y0..y1),
+                (false, true) => lines_on($root, fig, &labels, x0..x1, (y0..y1).log_scale()),
+                (true, true) => lines_on($root, fig, &labels, (x0..x1).log_scale(), (y0..y1).log_scale()),
             }
         };
     }
     with_backend(path, |r| go!(r), |r| go!(r))
 }
 
-fn lines_on<DB: DrawingBackend, X, Y>(root: DrawingArea<DB, Shift>, fig: &LineFigure, xr: X, yr: Y) -> Result<(), String>
+/// The decimals of each linear axis's labels (`None`: a log axis, labelled by plotters).
+struct Labels {
+    x: Option<usize>,
+    y: Option<usize>,
+}
+
+fn lines_on<DB: DrawingBackend, X, Y>(root: DrawingArea<DB, Shift>, fig: &LineFigure, labels: &Labels, xr: X, yr: Y) -> Result<(), String>
 where
     X: AsRangedCoord<Value = f64>,
     Y: AsRangedCoord<Value = f64>,
@@ -149,15 +181,27 @@ where
         .y_label_area_size(75)
         .build_cartesian_2d(xr, yr)
         .map_err(e)?;
-    chart
-        .configure_mesh()
-        .x_desc(fig.x_label.as_str())
+    let xf = |v: &f64| match labels.x {
+        Some(d) => tick_label(*v, d, fig.whole_x),
+        None => format!("{v}"),
+    };
+    let yf = |v: &f64| match labels.y {
+        Some(d) => tick_label(*v, d, false),
+        None => format!("{v}"),
+    };
+    let mut mesh = chart.configure_mesh();
+    mesh.x_desc(fig.x_label.as_str())
         .y_desc(fig.y_label.as_str())
         .label_style(("sans-serif", 15))
         .axis_desc_style(("sans-serif", 18))
-        .light_line_style(RGBColor(235, 235, 235))
-        .draw()
-        .map_err(e)?;
+        .light_line_style(RGBColor(235, 235, 235));
+    if labels.x.is_some() {
+        mesh.x_label_formatter(&xf);
+    }
+    if labels.y.is_some() {
+        mesh.y_label_formatter(&yf);
+    }
+    mesh.draw().map_err(e)?;
     for (k, s) in fig.series.iter().enumerate() {
         let color = PALETTE[k % PALETTE.len()];
         let pts: Vec<(f64, f64)> = s
@@ -355,6 +399,18 @@ fn map_on<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, fig: &MapFigure, v0:
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn axis_labels_share_their_decimals_and_whole_axes_label_whole_numbers() {
+        let d = axis_decimals(0.6, 0.7);
+        assert_eq!((tick_label(0.6, d, false), tick_label(0.65, d, false)), ("0.60".to_string(), "0.65".to_string()));
+        assert_eq!(axis_decimals(-0.04, 1.04), 1);
+        // Two snapshots, 0 and 1: only they are labelled.
+        assert_eq!(tick_label(0.1, 1, true), "");
+        assert_eq!(tick_label(1.0, 1, true), "1");
+        assert_eq!(tick_label(-0.0, 1, true), "0");
+        assert_eq!(axis_decimals(0.0, 2000.0), 0);
+    }
 
     #[test]
     fn density_integrates_to_one() {
