@@ -100,7 +100,7 @@ pub fn write_restart(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     if it.sys.is_none() {
         return Err(DeckError::illegal("Write_restart command before simulation box is defined").at_word(0));
     }
-    refuse_2d(it, 0)?;
+    refuse_unrecorded(it, 0)?;
     // LAMMPS's write_restart runs lmp->init() first, Thermo::init with it.
     super::run::thermo_init(it);
     if a.word(1).contains('%') {
@@ -145,16 +145,19 @@ pub fn restart(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
             return Err(DeckError::unsupported("restart file names with % (one file per MPI rank)").at_word(2 + k));
         }
     }
-    refuse_2d(it, 0)?;
+    refuse_unrecorded(it, 0)?;
     it.restarts.periodic = Some(Periodic { every, files, next: 0 });
     Ok(())
 }
 
-/// Our restart format (version 3) has no field for the dimension, so a 2-d state read back would run as 3-d:
-/// refused rather than written wrong.
-fn refuse_2d(it: &Interpreter, at: usize) -> Result<(), DeckError> {
+/// Our restart format has no field for the dimension or the tilt factors, so a 2-d or tilted state read back would
+/// run as a 3-d orthogonal one: refused rather than written wrong.
+fn refuse_unrecorded(it: &Interpreter, at: usize) -> Result<(), DeckError> {
     if it.dimension == 2 {
         return Err(DeckError::unsupported("restart files of a 2d simulation").at_word(at).with_help("sablier's restart format does not record the dimension yet; use write_data and read_data after `dimension 2`"));
+    }
+    if it.sys.as_ref().is_some_and(|s| s.domain.triclinic) {
+        return Err(DeckError::unsupported("restart files of a triclinic box").at_word(at).with_help("sablier's restart format does not record the tilt factors yet"));
     }
     Ok(())
 }
@@ -162,10 +165,13 @@ fn refuse_2d(it: &Interpreter, at: usize) -> Result<(), DeckError> {
 /// The `restart N` file due at the end of this step, if any, written.
 pub fn periodic_write(it: &mut Interpreter, in_run: InRun, firststep: i64) -> Result<(), DeckError> {
     let Some(step) = it.sys.as_ref().map(|s| s.step) else { return Ok(()) };
-    let Some(p) = it.restarts.periodic.as_mut() else { return Ok(()) };
+    let Some(p) = it.restarts.periodic.as_ref() else { return Ok(()) };
     if !p.due(step, firststep) {
         return Ok(());
     }
+    // The box may have been tilted since the `restart` command.
+    refuse_unrecorded(it, 0)?;
+    let Some(p) = it.restarts.periodic.as_mut() else { return Ok(()) };
     let name = if p.files.len() == 2 {
         let n = p.files[p.next].clone();
         p.next = 1 - p.next;

@@ -73,7 +73,8 @@ fn tick_label(v: f64, decimals: usize, whole: bool) -> String {
         if (v - v.round()).abs() > 1e-9 * v.abs().max(1.0) {
             return String::new();
         }
-        return format!("{:.0}", v.round());
+        // + 0.0 turns -0 into 0.
+        return format!("{:.0}", v.round() + 0.0);
     }
     format!("{:.*}", decimals, v)
 }
