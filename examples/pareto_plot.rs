@@ -75,6 +75,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         series,
         // Small scenes on the left (walls of seconds), full size on the right at 50-80x the floor.
         legend: LegendAt::LowerRight,
+        whole_x: false,
     };
     draw_lines(&fig, Path::new(out)).map_err(|e| format!("{}: {}", e.path.display(), e.message))?;
     Ok(())

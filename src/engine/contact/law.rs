@@ -134,6 +134,18 @@ fn rotate_frame<R: Real>(h: &mut [R; 3], n: &[R; 3], frame: R::Mask, proj: R) {
     }
 }
 
+/// The normal damping sub-model's factor (`damp_normal` of `PairGranular::compute`) from the effective mass, the
+/// contact radius and the normal stiffness factor; the pair's `single()` reads it too.
+#[inline(always)]
+pub(super) fn damp_normal<R: Real>(damping: Damping, meff: R, a: R, knfac: R) -> R {
+    match damping {
+        Damping::Velocity => R::splat(1.0),
+        Damping::MassVelocity => meff,
+        Damping::Viscoelastic => a * meff,
+        Damping::Tsuji => (meff * knfac).sqrt(),
+    }
+}
+
 /// LAMMPS's rescaling of a spring-dashpot force `f` (history `h`, dashpot `damp` on velocity `vel`, stiffness `k`)
 /// that exceeds its Coulomb limit `crit`: the force is cut to the limit and the history set to what gives it (a
 /// displacement, or with `force_history` the elastic force itself); with no history to rescale the force is 0.
@@ -222,13 +234,7 @@ pub fn granular<R: Real, K: KindsAt>(s: &Setting, c: &Coeffs<R>, g: &Geometry<R>
             a = aa;
         }
     }
-    let damp_normal = match k.damping {
-        Damping::Velocity => R::splat(1.0),
-        Damping::MassVelocity => meff,
-        Damping::Viscoelastic => a * meff,
-        Damping::Tsuji => (meff * knfac).sqrt(),
-    };
-    let damp_normal_prefactor = c.eta_n * damp_normal;
+    let damp_normal_prefactor = c.eta_n * damp_normal(k.damping, meff, a, knfac);
     let fdamp = -damp_normal_prefactor * vnnr;
     let mut fntot = fne + fdamp;
     fntot = R::select(c.limit_damping.and(fntot.lt(zero)), zero, fntot);

@@ -6,7 +6,7 @@
 
 use super::granular::PairGranular;
 use super::law::{Classic, ClassicCoeffs, INVROOT6, PI27SQ, SIXROOT6, THREEROOT3, TWOTHIRDS, TWO_PI};
-use super::model::{ContactModel, Damping, Normal, Rolling, Tangential, Twisting};
+use super::model::{ContactModel, Normal, Rolling, Tangential, Twisting};
 use crate::engine::atoms::Atoms;
 use crate::engine::neighbor::PairList;
 use crate::engine::Vec3;
@@ -233,13 +233,7 @@ fn granular(c: &ContactModel, tangential_history: bool, atoms: &Atoms, i: usize,
         knfac = k;
         fne = f;
     }
-    let damp_normal = match c.damping {
-        Damping::Velocity => 1.0,
-        Damping::MassVelocity => meff,
-        Damping::Viscoelastic => a * meff,
-        Damping::Tsuji => (meff * knfac).sqrt(),
-    };
-    let damp_normal_prefactor = c.eta_n * damp_normal;
+    let damp_normal_prefactor = c.eta_n * super::law::damp_normal(c.damping, meff, a, knfac);
     let fdamp = -damp_normal_prefactor * vnnr;
     let mut fntot = fne + fdamp;
     if c.limit_damping && fntot < 0.0 {
