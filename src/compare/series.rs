@@ -112,16 +112,20 @@ fn expand(spec: &Path) -> Result<Vec<PathBuf>, CompareError> {
     Ok(out)
 }
 
-/// Pairs snapshots of the same simulated time: step_a dt_a = step_b dt_b (same step when both dt are equal).
+/// Pairs snapshots of the same simulated time: step_a dt_a = step_b dt_b (same step when both dt are equal). A time
+/// that a series holds more than once (two runs dumping the same step) pairs its k-th snapshot with the other's
+/// k-th, so a series compared with itself pairs each snapshot with itself.
 pub fn match_snapshots<'a>(a: &'a [Snapshot], b: &'a [Snapshot], dt: (f64, f64)) -> Vec<(&'a Snapshot, &'a Snapshot)> {
     let mut out = Vec::new();
+    let mut taken = vec![false; b.len()];
     for sa in a {
         let t = sa.step as f64 * dt.0;
-        if let Some(sb) = b.iter().find(|sb| {
-            let u = sb.step as f64 * dt.1;
-            (t - u).abs() <= 1e-9 * t.abs().max(u.abs()).max(dt.0.min(dt.1))
+        if let Some(k) = (0..b.len()).find(|&k| {
+            let u = b[k].step as f64 * dt.1;
+            !taken[k] && (t - u).abs() <= 1e-9 * t.abs().max(u.abs()).max(dt.0.min(dt.1))
         }) {
-            out.push((sa, sb));
+            taken[k] = true;
+            out.push((sa, &b[k]));
         }
     }
     out
