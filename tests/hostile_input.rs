@@ -84,7 +84,7 @@ fn a_nan_position_or_a_bad_radius_is_named_by_its_line() {
     write(t.path(), "inf.dump", &four(Some((3, ["4", "1", "inf", "3", "1", "0.5"]))));
     fails_with(&run(t.path(), &["analyze", "inf.dump", "--out", "an"]), "inf.dump:13: step 0: atom row 4 (id 4): x is inf");
     write(t.path(), "neg.dump", &four(Some((2, ["3", "1", "1", "3", "1", "-0.5"]))));
-    fails_with(&run(t.path(), &["analyze", "neg.dump", "--out", "an"]), "neg.dump:12: step 0: atom row 3 (id 3): radius is -0.5; it must be finite and not negative");
+    fails_with(&run(t.path(), &["analyze", "neg.dump", "--out", "an"]), "neg.dump:12: step 0: atom row 3 (id 3): radius is -0.5; it must be finite, not negative, and small enough that its cube is finite");
 }
 
 #[test]

@@ -150,7 +150,7 @@ impl Driver {
 /// lmp's screen output, minus the banner and the wall time, the first error normalised to
 /// `ERROR: message` (no `on proc 0`, no source location) and nothing after it.
 fn lmp(deck: &str) -> Option<Vec<String>> {
-    screen(Command::new("lmp"), deck, 3)
+    screen(common::lmp(), deck, 3)
 }
 
 /// The same from the `sablier` binary (its banner is two lines; its located report goes to stderr).

@@ -15,7 +15,6 @@
 
 use sablier::analysis::voronoi::{compute_cells, Container};
 use sablier::formats::dump_text::DumpReader;
-use std::process::Command;
 
 mod common;
 
@@ -63,7 +62,7 @@ fn run_lmp(boundary: &str, l: [f64; 3], pos: &[[f64; 3]], rad: &[f64]) -> LmpCel
          dump_modify d format float %.17g sort id\nrun 0\n"
     );
     std::fs::write(dir.path().join("in.vor"), deck).unwrap();
-    let out = Command::new("lmp").args(["-in", "in.vor", "-log", "none"]).current_dir(dir.path()).output().unwrap();
+    let out = common::lmp().args(["-in", "in.vor", "-log", "none"]).current_dir(dir.path()).output().unwrap();
     assert!(out.status.success(), "lmp failed: {}", String::from_utf8_lossy(&out.stdout));
     let snap = DumpReader::open(dir.path().join("dump.vor")).unwrap().next().unwrap().unwrap();
     let col = |n: &str| snap.column(n).unwrap().to_vec();

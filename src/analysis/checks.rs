@@ -38,8 +38,9 @@ pub fn snapshot(s: &Snapshot, file: &Path) -> Result<(), AnalysisError> {
     }
     for name in ["radius", "diameter"] {
         if let Some(c) = s.column(name) {
-            if let Some(i) = c.iter().position(|v| !(v.is_finite() && *v >= 0.0)) {
-                return Err(at(s.row_line(i), format!("step {}: {}: {name} is {}; it must be finite and not negative", s.step, who(i), c[i])));
+            // A grain's volume (r cubed) must be a number too: Φ and the barycentre weigh by it.
+            if let Some(i) = c.iter().position(|v| !(v.is_finite() && *v >= 0.0 && (v * v * v).is_finite())) {
+                return Err(at(s.row_line(i), format!("step {}: {}: {name} is {}; it must be finite, not negative, and small enough that its cube is finite", s.step, who(i), g(c[i]))));
             }
         }
     }

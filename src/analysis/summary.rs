@@ -118,6 +118,17 @@ pub fn analyze_snapshot(s: &Snapshot, opt: &AnalyzeOptions, file: &Path) -> Resu
     }
     let m = masses(mass_col.map(|_| m_col.as_slice()), &r);
     let zg = barycentre_z(&z, &m);
+    if !zg.is_finite() {
+        // Finite radii and heights can still overflow the mass-weighted sums (a radius of 1e127 has an infinite cube).
+        let rmax = r.iter().fold(0.0f64, |a, b| a.max(*b));
+        let zmax = z.iter().fold(0.0f64, |a, b| a.max(b.abs()));
+        return Err(input(format!(
+            "step {}: the barycentre overflows double precision (largest radius {}, largest |height| {}): the grains' sizes or positions are not physical",
+            s.step,
+            super::checks::g(rmax),
+            super::checks::g(zmax)
+        )));
+    }
     let area = match (opt.area, opt.cylinder) {
         (Some(a), _) => a,
         (None, Some(c)) => PI * c.r * c.r,

@@ -9,7 +9,7 @@ pub mod differential;
 /// Whether `lmp` can be run. When it cannot and `SABLIER_REQUIRE_LMP` is set (as `.ci/run` does), the test
 /// fails instead of skipping: a CI run without the oracle must not look green.
 pub fn lmp_available() -> bool {
-    let ok = Command::new("lmp").arg("-h").output().map(|o| o.status.success()).unwrap_or(false);
+    let ok = lmp().arg("-h").output().map(|o| o.status.success()).unwrap_or(false);
     if !ok {
         if std::env::var_os("SABLIER_REQUIRE_LMP").is_some() {
             panic!("SABLIER_REQUIRE_LMP is set but `lmp` cannot be run (apt-get install -y lammps)");
@@ -34,8 +34,18 @@ pub fn run_in(mut cmd: Command, dir: &Path, deck: &str, extra: &[&str]) -> Outpu
     cmd.output().expect("cannot start the program")
 }
 
+/// `lmp`, with an Open MPI session directory of its own. Debian's lmp initialises MPI even when run alone, and
+/// singletons started at once share /tmp/ompi.HOST.UID: one exiting can remove it while another creates it
+/// ("A call to mkdir was unable to create the desired directory ... File exists", then orte_init fails).
 pub fn lmp() -> Command {
-    Command::new("lmp")
+    static N: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let k = N.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let base = std::env::temp_dir().join("sablier-tests-ompi").join(format!("{}-{k}", std::process::id()));
+    let mut c = Command::new("lmp");
+    if std::fs::create_dir_all(&base).is_ok() {
+        c.env("OMPI_MCA_orte_tmpdir_base", &base);
+    }
+    c
 }
 
 /// Thermo rows of a screen text: lines of numbers only, the first an integer step, words joined by one space.
