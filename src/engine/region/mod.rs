@@ -185,8 +185,6 @@ impl Region {
         self.motion.is_some() || self.subs().iter().any(|r| r.dynamic())
     }
 
-    /// A union or intersection whose parts move: LAMMPS moves the parts but gives the combined surface no velocity
-    /// (`velocity_contact` of the combination, which has no motion of its own).
     /// A region that only turns, about an axis that maps its shape onto itself (a cylinder or cone about its own
     /// axis, a sphere about its centre, a plane about its normal): which points it contains, and their distances to
     /// its faces, do not change as it turns (the drum of LAMMPS's granular/in.pour.drum).
@@ -208,6 +206,8 @@ impl Region {
         }
     }
 
+    /// A union or intersection whose parts move: LAMMPS moves the parts but gives the combined surface no velocity
+    /// (`velocity_contact` of the combination, which has no motion of its own).
     pub fn moves_without_velocity(&self) -> bool {
         self.motion.is_none() && self.dynamic()
     }
@@ -262,11 +262,15 @@ impl Region {
     }
 
     fn matches_as(&self, interior: bool, x: &Vec3) -> bool {
-        let xr = self.to_region_frame(x);
+        self.matches_in_frame(interior, &self.to_region_frame(x))
+    }
+
+    /// `matches_as` of a point already in the region's own frame (`xr`).
+    fn matches_in_frame(&self, interior: bool, xr: &Vec3) -> bool {
         if self.open_any() {
             return true;
         }
-        self.inside(&xr) != !interior
+        self.inside(xr) != !interior
     }
 
     /// `Region::surface`: the surfaces within `cutoff` of `x`, written into `s.c` from index 0;
@@ -289,10 +293,7 @@ impl Region {
     /// region's frame once for both: `None` when the point does not match.
     pub fn match_surface(&self, x: &Vec3, cutoff: f64, s: &mut Scratch) -> Option<usize> {
         let xn = self.to_region_frame(x);
-        if !self.open_any() && self.inside(&xn) == !self.interior {
-            return None;
-        }
-        Some(self.surface_from(self.interior, x, &xn, cutoff, s))
+        self.matches_in_frame(self.interior, &xn).then(|| self.surface_from(self.interior, x, &xn, cutoff, s))
     }
 
     /// `surface_as` of `x`, whose image in the region's frame is `xn`.
