@@ -219,13 +219,14 @@ impl System {
         self.fixes.iter().find(|f| matches!(f.kind, FixKind::Freeze(_))).map(|f| f.groupbit).unwrap_or(0)
     }
 
-    /// The largest pair cutoff under fix freeze (`init_style` and `init_one` of the granular styles): per type the
-    /// largest radius of dynamic atoms (fix pour's included) and of frozen ones; a type pair's cutoff is the
-    /// largest sum but frozen + frozen. pair_style granular gives a pair without a dynamic side (or a type with no
-    /// atom) 2 x the largest radius of any kind; the classic styles take the sums as they are.
+    /// The pair cutoffs under fix freeze (`init_style` and `init_one` of the granular styles), each type pair `(i, j)`
+    /// given to `f` both ways: per type the largest radius of dynamic atoms (fix pour's included) and of frozen ones;
+    /// a type pair's cutoff is the largest sum but frozen + frozen. pair_style granular gives a pair without a
+    /// dynamic side (or a type with no atom) 2 x the largest radius of any kind; the classic styles take the sums as
+    /// they are.
     // The condition is written as PairGranular::init_one writes it.
     #[allow(clippy::nonminimal_bool)]
-    fn pair_cutoffs_frozen(&self, freeze: u32) -> Vec<f64> {
+    fn each_pair_cutoff_frozen(&self, freeze: u32, mut f: impl FnMut(usize, usize, f64)) {
         let n = self.ntypes;
         let mut dynamic = vec![0.0f64; n + 1];
         let mut frozen = vec![0.0f64; n + 1];
@@ -242,7 +243,7 @@ impl System {
         }
         let classic = self.pair.as_ref().is_some_and(|p| p.classic.is_some());
         let pulloff = |i: usize, j: usize, ri: f64, rj: f64| self.pair.as_ref().map(|p| p.pulloff_distance(i, j, ri, rj)).unwrap_or(0.0);
-        let mut table = vec![0.0; (n + 1) * (n + 1)];
+        let largest = (1..=n).fold(0.0f64, |m, k| m.max(2.0 * dynamic[k]).max(2.0 * frozen[k]));
         for i in 1..=n {
             for j in i..=n {
                 let (di, dj, fi, fj) = (dynamic[i], dynamic[j], frozen[i], frozen[j]);
@@ -253,36 +254,42 @@ impl System {
                     c = c.max(fi + dj + pulloff(i, j, fi, dj));
                     c.max(di + fj + pulloff(i, j, di, fj))
                 } else {
-                    (1..=n).fold(0.0f64, |m, k| m.max(2.0 * dynamic[k]).max(2.0 * frozen[k]))
+                    largest
                 };
-                table[i * (n + 1) + j] = cut;
-                table[j * (n + 1) + i] = cut;
+                f(i, j, cut);
+                f(j, i, cut);
             }
         }
-        table
+    }
+
+    /// Each type pair's cutoff (`init_one`) given to `f` as `(i, j, cut)`, for every ordered pair of types.
+    fn each_pair_cutoff(&self, mut f: impl FnMut(usize, usize, f64)) {
+        let freeze = self.freeze_bit();
+        if freeze != 0 {
+            return self.each_pair_cutoff_frozen(freeze, f);
+        }
+        let maxrad = self.maxrad_per_type();
+        let global_max = maxrad.iter().cloned().fold(0.0, f64::max);
+        for i in 1..=self.ntypes {
+            for j in 1..=self.ntypes {
+                f(i, j, self.type_pair_cutoff(&maxrad, global_max, i, j));
+            }
+        }
     }
 
     /// The largest pair cutoff: the largest radius sum of present atoms over type pairs (2 x the largest radius for
     /// an empty type, as `PairGranular::init_one`).
     pub(crate) fn pair_cutoff(&self) -> f64 {
-        self.pair_cutoffs().into_iter().fold(0.0, f64::max)
+        let mut cutmax = 0.0f64;
+        self.each_pair_cutoff(|_, _, c| cutmax = cutmax.max(c));
+        cutmax
     }
 
     /// The pair cutoff of each type pair (`init_one`), index `i * (ntypes + 1) + j`, 0 in row and column 0.
     pub fn pair_cutoffs(&self) -> Vec<f64> {
-        let freeze = self.freeze_bit();
-        if freeze != 0 {
-            return self.pair_cutoffs_frozen(freeze);
-        }
         let n = self.ntypes;
-        let maxrad = self.maxrad_per_type();
-        let global_max = maxrad.iter().cloned().fold(0.0, f64::max);
         let mut table = vec![0.0; (n + 1) * (n + 1)];
-        for i in 1..=n {
-            for j in 1..=n {
-                table[i * (n + 1) + j] = self.type_pair_cutoff(&maxrad, global_max, i, j);
-            }
-        }
+        self.each_pair_cutoff(|i, j, c| table[i * (n + 1) + j] = c);
         table
     }
 
