@@ -92,7 +92,6 @@ impl Virial {
             *s += x;
         }
     }
-
 }
 
 /// One contact's virial terms kept by a thread other than the first, summed in list order by the finish.

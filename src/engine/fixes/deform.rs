@@ -466,22 +466,19 @@ impl Deform {
             }
         }
         if domain.periodic(0) {
-            if fxz_t * xinv < -0.5 {
-                fxz_t += xprd;
-                fxz = 1;
-            }
-            if fxz_t * xinv > 0.5 {
-                fxz_t -= xprd;
-                fxz = -1;
-            }
-            if fxy_t * xinv < -0.5 {
-                fxy_t += xprd;
-                fxy = 1;
-            }
-            if fxy_t * xinv > 0.5 {
-                fxy_t -= xprd;
-                fxy = -1;
-            }
+            // Both tests in turn, not `else if`, as LAMMPS writes them.
+            let fold = |t: &mut f64, flag: &mut i32| {
+                if *t * xinv < -0.5 {
+                    *t += xprd;
+                    *flag = 1;
+                }
+                if *t * xinv > 0.5 {
+                    *t -= xprd;
+                    *flag = -1;
+                }
+            };
+            fold(&mut fxz_t, &mut fxz);
+            fold(&mut fxy_t, &mut fxy);
         }
         self.tilts[0].flip = fyz_t;
         self.tilts[1].flip = fxz_t;
