@@ -36,6 +36,18 @@ impl Side {
     }
 }
 
+/// `Domain::x2lamda` of a tilted box, with its inverse edge matrix `hi` (Voigt order) and origin `lo`, summed as
+/// LAMMPS writes it.
+pub fn x2lamda(hi: &[f64; 6], lo: &Vec3, x: &Vec3) -> Vec3 {
+    let d = x - lo;
+    Vec3::new(hi[0] * d[0] + hi[5] * d[1] + hi[4] * d[2], hi[1] * d[1] + hi[3] * d[2], hi[2] * d[2])
+}
+
+/// `Domain::lamda2x` of a tilted box, with its edge matrix `h` (Voigt order) and origin `lo`.
+pub fn lamda2x(h: &[f64; 6], lo: &Vec3, l: &Vec3) -> Vec3 {
+    Vec3::new(h[0] * l[0] + h[5] * l[1] + h[4] * l[2] + lo[0], h[1] * l[1] + h[3] * l[2] + lo[1], h[2] * l[2] + lo[2])
+}
+
 /// LAMMPS's `SMALL` for shrink-wrap padding, relative to the initial box length.
 const SMALL: f64 = 1.0e-4;
 
@@ -346,15 +358,12 @@ impl Domain {
 
     /// `Domain::x2lamda` with the tilt terms, as LAMMPS writes the sums.
     pub fn x2lamda_tilted(&self, x: &Vec3) -> Vec3 {
-        let hi = self.h_inv();
-        let d = x - self.lo;
-        Vec3::new(hi[0] * d[0] + hi[5] * d[1] + hi[4] * d[2], hi[1] * d[1] + hi[3] * d[2], hi[2] * d[2])
+        x2lamda(&self.h_inv(), &self.lo, x)
     }
 
     /// `Domain::lamda2x` with the tilt terms.
     pub fn lamda2x_tilted(&self, l: &Vec3) -> Vec3 {
-        let h = self.h();
-        Vec3::new(h[0] * l[0] + h[5] * l[1] + h[4] * l[2] + self.lo[0], h[1] * l[1] + h[3] * l[2] + self.lo[1], h[2] * l[2] + self.lo[2])
+        lamda2x(&self.h(), &self.lo, l)
     }
 
     /// The tilted box's bounding box (`boxlo_bound`, `boxhi_bound`), where LAMMPS lays its neighbor bins; the box
@@ -401,15 +410,17 @@ impl Domain {
 
     /// Fractional coordinates of every atom, in place (`Domain::x2lamda(nlocal)`), before pbc and exchange.
     pub fn to_lamda(&self, atoms: &mut Atoms) {
+        let hi = self.h_inv();
         for x in atoms.x.iter_mut() {
-            *x = self.x2lamda_tilted(x);
+            *x = x2lamda(&hi, &self.lo, x);
         }
     }
 
     /// Back from fractional coordinates (`Domain::lamda2x`).
     pub fn from_lamda(&self, atoms: &mut Atoms) {
+        let h = self.h();
         for x in atoms.x.iter_mut() {
-            *x = self.lamda2x_tilted(x);
+            *x = lamda2x(&h, &self.lo, x);
         }
     }
 

@@ -389,8 +389,7 @@ impl Images {
                     l[k] += e[k] as f64;
                 }
             }
-            let h = self.h;
-            return Vec3::new(h[0] * l[0] + h[5] * l[1] + h[4] * l[2] + self.lo[0], h[1] * l[1] + h[3] * l[2] + self.lo[1], h[2] * l[2] + self.lo[2]);
+            return super::domain::lamda2x(&self.h, &self.lo, &l);
         }
         self.chain(&self.pos, x[j], e)
     }
@@ -940,8 +939,9 @@ impl Neighbor {
         // A tilted box is binned in fractional coordinates, each bin at least a cutoff thick across (the box's
         // width between opposite faces: 1 / |row k of h_inv|), so the 27 neighbouring bins still hold every pair.
         let tilted = domain.triclinic;
+        let h_inv = domain.h_inv();
         let across = if tilted {
-            let hi = domain.h_inv();
+            let hi = h_inv;
             let w = |a: f64, b: f64, c: f64| 1.0 / (a * a + b * b + c * c).sqrt();
             Vec3::new(w(hi[0], hi[5], hi[4]), w(0.0, hi[1], hi[3]), w(0.0, 0.0, hi[2]))
         } else {
@@ -989,7 +989,7 @@ impl Neighbor {
         }
         let bin_of = |x: &Vec3| -> usize {
             let mut b = [0usize; 3];
-            let l = if tilted { domain.x2lamda_tilted(x) } else { Vec3::zeros() };
+            let l = if tilted { super::domain::x2lamda(&h_inv, &domain.lo, x) } else { Vec3::zeros() };
             for k in 0..3 {
                 let c = if tilted { (l[k] * nb[k] as f64).floor() } else { ((x[k] - domain.lo[k]) / prd[k] * nb[k] as f64).floor() };
                 b[k] = (c.max(0.0) as usize).min(nb[k] - 1);
