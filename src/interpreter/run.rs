@@ -526,10 +526,8 @@ pub fn warn_if_no_ghosts(it: &mut Interpreter) {
 /// Between those, the pass does no virial arithmetic (LAMMPS's `ev_set`).
 fn virial_due(it: &Interpreter, in_run: InRun, firststep: i64) -> bool {
     let Some(step) = it.sys.as_ref().map(|s| s.step) else { return false };
-    let every = it.thermo.every;
-    (every > 0 && step % every == 0)
+    thermo_or_print_due(it, step)
         || step == in_run.laststep
-        || it.prints.iter().any(|p| step % p.every == 0)
         || it.restarts.periodic.as_ref().is_some_and(|p| p.due(step, firststep))
         || pressure_in_dump_due(it, step)
 }
@@ -539,8 +537,13 @@ fn virial_due(it: &Interpreter, in_run: InRun, firststep: i64) -> bool {
 /// adds every output step to the computes that need a tally. Without one, never.
 fn vatom_due(it: &Interpreter) -> bool {
     let Some(step) = it.sys.as_ref().filter(|s| s.wants_virial_atom).map(|s| s.step) else { return false };
+    thermo_or_print_due(it, step) || it.dumps.iter().any(|d| d.due(step, false))
+}
+
+/// Whether a thermo row or a `fix print` line falls due at `step`.
+fn thermo_or_print_due(it: &Interpreter, step: i64) -> bool {
     let every = it.thermo.every;
-    (every > 0 && step % every == 0) || it.dumps.iter().any(|d| d.due(step, false)) || it.prints.iter().any(|p| step % p.every == 0)
+    (every > 0 && step % every == 0) || it.prints.iter().any(|p| step % p.every == 0)
 }
 
 /// Whether a `compute pressure` of the deck may be invoked by a dump's columns (through a variable) at this step.
