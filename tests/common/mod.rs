@@ -34,8 +34,8 @@ pub fn run_in(mut cmd: Command, dir: &Path, deck: &str, extra: &[&str]) -> Outpu
     cmd.output().expect("cannot start the program")
 }
 
-/// `lmp`, with an Open MPI session directory of its own. Debian's lmp initialises MPI even when run alone, and
-/// singletons started at once share /tmp/ompi.HOST.UID: one exiting can remove it while another creates it
+/// `lmp`, with a directory of its own for Open MPI's run-time files. Debian's lmp initialises MPI even when run
+/// alone, and singletons started at once share /tmp/ompi.HOST.UID: one exiting can remove it while another creates it
 /// ("A call to mkdir was unable to create the desired directory ... File exists", then orte_init fails).
 pub fn lmp() -> Command {
     static N: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
