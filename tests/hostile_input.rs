@@ -214,3 +214,23 @@ fn voronoi_of_a_box_too_long_for_its_grains_ends_with_an_error() {
     fails_with(&run(t.path(), &["voronoi", "long.dump", "--radical", "--out", "v.csv"]), "is too elongated for its particles to bound the cells");
     assert!(t0.elapsed().as_secs() < 20, "{:?}", t0.elapsed());
 }
+
+/// A box long on two axes (4e15 x 4 x 6e15 around the same 64 grains, found by the `analysis` fuzz target): the
+/// bins sized as if the grains filled it numbered a million, and the search ended only after 28 million visits
+/// (4 s a cell). With at most 8 bins per grain the refusal comes after ~1e5 visits, whatever the box.
+#[test]
+fn voronoi_of_a_box_long_on_two_axes_gives_up_after_a_search_its_size() {
+    let t = tempfile::tempdir().unwrap();
+    let mut rows = Vec::new();
+    for k in 0..64 {
+        let (x, y, z) = (k % 4, (k / 4) % 4, k / 16);
+        rows.push([(k + 1).to_string(), "1".into(), format!("{}.5", x), format!("{}.5", y), format!("{}.5", z), "0.5".into()]);
+    }
+    let rows: Vec<[&str; 6]> = rows.iter().map(|r| [r[0].as_str(), &r[1], &r[2], &r[3], &r[4], &r[5]]).collect();
+    write(t.path(), "flat.dump", &dump("64", [0.0; 3], [4e15, 4.0, 6e15], &rows));
+    let o = run(t.path(), &["voronoi", "flat.dump", "--out", "v.csv"]);
+    fails_with(&o, "is too elongated for its particles to bound the cells");
+    let err = String::from_utf8_lossy(&o.stderr).to_string();
+    let searched: u64 = err.split(" bins were searched").next().and_then(|s| s.rsplit(' ').next()).and_then(|n| n.parse().ok()).unwrap_or_else(|| panic!("no count of bins in {err}"));
+    assert!(searched < 200_000, "{searched} bins searched: {err}");
+}

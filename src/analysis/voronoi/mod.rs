@@ -88,6 +88,16 @@ impl Grid {
         let mut h = [0.0; 3];
         for a in 0..3 {
             n[a] = ((l[a] / target).floor() as i64).clamp(1, 1 << 10);
+        }
+        // The spacing assumes the particles fill the box; 64 of them in a box 4e15 x 4 x 6e15 would get a million
+        // bins, and the search's cap (27 visits per bin) would let one cell visit 28 million of them. At most 8
+        // bins per particle (coarser along the longest axes) keeps every cap proportional to the input.
+        let most = 8 * pos.len().max(1) as i64;
+        while n[0] * n[1] * n[2] > most {
+            let a = (0..3).max_by_key(|&a| n[a]).unwrap_or(0);
+            n[a] = (n[a] / 2).max(1);
+        }
+        for a in 0..3 {
             h[a] = l[a] / n[a] as f64;
         }
         let nb = (n[0] * n[1] * n[2]) as usize;
