@@ -103,6 +103,9 @@ impl WallGran {
         }
         let keeps = self.keeps_history();
         let jkr = self.law.jkr();
+        if let (WallShape::Plane { axis, .. }, false) = (self.shape, jkr) {
+            return self.plane_sweep(atoms, groupbit, axis, [wlo, whi], vwall, dt, history_update);
+        }
         // LAMMPS's `rwall` is set by the cylinder branch and kept from one atom to the next.
         let mut rwall = 0.0;
         let Atoms { x, v, omega, radius, rmass, mask, f, torque, .. } = atoms;
@@ -163,6 +166,38 @@ impl WallGran {
             let p = WallPoint { del: [dx, dy, dz], rsq, rwall, vwall };
             let g = Grain { v: v[i], omega: omega[i], radius: rad, meff: rmass[i], f: &mut f[i], torque: &mut torque[i] };
             self.law.touch(&p, g, &mut self.history[i], dt, history_update);
+        }
+    }
+
+    /// `post_force` for a flat wall and a law whose reach is the grain's radius (all but JKR): the shape's and
+    /// the law's questions answered once, not per atom, for the walls most decks have (the per-atom loop was 50
+    /// instructions for a grain far from the wall). The same arithmetic: `rsq` of a vector with two zero
+    /// components is the square of the third, bit for bit.
+    #[allow(clippy::too_many_arguments)]
+    fn plane_sweep(&mut self, atoms: &mut Atoms, groupbit: u32, axis: usize, [wlo, whi]: [f64; 2], vwall: [f64; 3], dt: f64, history_update: bool) {
+        let n = atoms.len();
+        let keeps = self.keeps_history();
+        let Atoms { x, v, omega, radius, rmass, mask, f, torque, .. } = atoms;
+        let (x, mask, radius, history) = (&x[..n], &mask[..n], &radius[..n], &mut self.history[..n]);
+        for i in 0..n {
+            if mask[i] & groupbit == 0 {
+                continue;
+            }
+            let c = x[i][axis];
+            let (del1, del2) = (c - wlo, whi - c);
+            let d = if del1 < del2 { del1 } else { -del2 };
+            let (rsq, rad) = (d * d, radius[i]);
+            if rsq > rad * rad {
+                if keeps {
+                    history[i] = [0.0; 9];
+                }
+                continue;
+            }
+            let mut del = [0.0; 3];
+            del[axis] = d;
+            let p = WallPoint { del, rsq, rwall: 0.0, vwall };
+            let g = Grain { v: v[i], omega: omega[i], radius: rad, meff: rmass[i], f: &mut f[i], torque: &mut torque[i] };
+            self.law.touch(&p, g, &mut history[i], dt, history_update);
         }
     }
 }
