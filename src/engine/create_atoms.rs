@@ -12,14 +12,14 @@ use super::Vec3;
 /// the upper periodic boundary is not created twice (it is the same as the site on the lower one).
 const EPSILON: f64 = 1.0e-6;
 
-/// The half-open box `[lo, hi)` a created atom must fall in (`sublo`/`subhi` on one process).
+/// The half-open box `[lo, hi)` a created atom must fall in (`sublo`/`subhi` on one process): in box coordinates,
+/// or for a tilted box in fractional ones, [0, 1) (`sublo_lamda`), where LAMMPS's shift is `EPSILON` itself.
 pub fn sub_box(domain: &Domain, shift_periodic: bool) -> (Vec3, Vec3) {
-    let mut lo = domain.lo;
-    let mut hi = domain.hi;
+    let (mut lo, mut hi) = if domain.triclinic { (Vec3::zeros(), Vec3::repeat(1.0)) } else { (domain.lo, domain.hi) };
     if shift_periodic {
         for k in 0..3 {
             if domain.periodic(k) {
-                let eps = (domain.hi[k] - domain.lo[k]) * EPSILON;
+                let eps = if domain.triclinic { EPSILON } else { (domain.hi[k] - domain.lo[k]) * EPSILON };
                 lo[k] -= eps;
                 hi[k] -= 2.0 * eps;
             }
@@ -28,8 +28,10 @@ pub fn sub_box(domain: &Domain, shift_periodic: bool) -> (Vec3, Vec3) {
     (lo, hi)
 }
 
-fn in_box(x: &Vec3, lo: &Vec3, hi: &Vec3) -> bool {
-    (0..3).all(|k| x[k] >= lo[k] && x[k] < hi[k])
+/// Whether `x` (box coordinates) lies in `sub_box`'s `[lo, hi)`, taken to fractional coordinates in a tilted box.
+fn in_box(domain: &Domain, x: &Vec3, lo: &Vec3, hi: &Vec3) -> bool {
+    let c = if domain.triclinic { domain.x2lamda(x) } else { *x };
+    (0..3).all(|k| c[k] >= lo[k] && c[k] < hi[k])
 }
 
 /// Bytes one created atom needs: its site while the sites are gathered, then its per-atom arrays.
@@ -42,9 +44,9 @@ fn bytes_per_site<Site>() -> u128 {
 /// site scanned would not fit in the memory available (`alloc::budget`).
 pub fn lattice_sites(lattice: &Lattice, region: Option<&Region>, domain: &Domain) -> Result<Vec<(Vec3, usize)>, crate::engine::alloc::AllocError> {
     let (sublo, subhi) = sub_box(domain, true);
-    // Bounding box to scan: the (unshifted) box, cut down to the region's extent when it has one.
-    let mut blo = domain.lo;
-    let mut bhi = domain.hi;
+    // Bounding box to scan: the (unshifted) box, or a tilted box's bounding box (`Domain::bbox` of the fractional
+    // box), cut down to the region's extent when it has one.
+    let (mut blo, mut bhi) = if domain.triclinic { domain.bbox(&Vec3::zeros(), &Vec3::repeat(1.0)) } else { (domain.lo, domain.hi) };
     if let Some((rlo, rhi)) = region.and_then(|r| r.extent()) {
         for k in 0..3 {
             if rlo[k] > blo[k] {
@@ -95,7 +97,7 @@ pub fn lattice_sites(lattice: &Lattice, region: Option<&Region>, domain: &Domain
                             continue;
                         }
                     }
-                    if in_box(&x, &sublo, &subhi) {
+                    if in_box(domain, &x, &sublo, &subhi) {
                         out.push((x, m));
                     }
                 }
@@ -112,10 +114,20 @@ pub fn lattice_cells(lattice: &Lattice, domain: &Domain) -> f64 {
     (0..3).map(|k| (b[k] - a[k]).abs() + 3.0).product()
 }
 
-/// `create_atoms single`: the point if it lies in the box.
-pub fn single_site(x: Vec3, domain: &Domain) -> Option<Vec3> {
+/// `create_atoms single`: the point if it lies in the box. In a tilted box, a point `remapped` into it passes along
+/// every periodic axis whatever its rounding (`CreateAtoms::add_single` sets such a fraction to 0 for the test).
+pub fn single_site(x: Vec3, domain: &Domain, remapped: bool) -> Option<Vec3> {
     let (lo, hi) = sub_box(domain, false);
-    in_box(&x, &lo, &hi).then_some(x)
+    if domain.triclinic && remapped {
+        let mut l = domain.x2lamda(&x);
+        for k in (0..3).filter(|&k| domain.periodic(k)) {
+            if l[k] < 0.0 || l[k] >= 1.0 {
+                l[k] = 0.0;
+            }
+        }
+        return (0..3).all(|k| l[k] >= lo[k] && l[k] < hi[k]).then_some(x);
+    }
+    in_box(domain, &x, &lo, &hi).then_some(x)
 }
 
 #[derive(Debug, thiserror::Error, PartialEq)]
@@ -146,8 +158,8 @@ pub fn random_sites(
     for _ in 0..30 {
         rng.uniform();
     }
-    let mut lo = domain.lo;
-    let mut hi = domain.hi;
+    // A tilted box draws in its bounding box (`boxlo_bound`) and keeps only the points inside the box itself.
+    let (mut lo, mut hi) = domain.bounds();
     let zmid = lo[2] + 0.5 * (hi[2] - lo[2]);
     if let Some((rlo, rhi)) = region.and_then(|r| r.extent()) {
         for k in 0..3 {
@@ -180,7 +192,11 @@ pub fn random_sites(
                 if domain.dimension == 2 {
                     x[2] = zmid;
                 }
-                if region.is_none_or(|r| r.matches(&x)) {
+                let inside = !domain.triclinic || {
+                    let l = domain.x2lamda(&x);
+                    (0..3).all(|k| l[k] >= 0.0 && l[k] < 1.0)
+                };
+                if region.is_none_or(|r| r.matches(&x)) && inside {
                     break x;
                 }
                 tries += 1;
@@ -198,7 +214,7 @@ pub fn random_sites(
                 if let Some(g) = grid.as_mut() {
                     g.insert(x);
                 }
-                if in_box(&x, &sublo, &subhi) {
+                if in_box(domain, &x, &sublo, &subhi) {
                     out.push(x);
                 }
             }

@@ -185,6 +185,10 @@ pub fn encode_system(sys: &System, e: &mut Encoder) {
     for v in dom.shrink_state() {
         vec3(e, &v);
     }
+    e.bool(dom.triclinic);
+    e.f64(dom.xy);
+    e.f64(dom.xz);
+    e.f64(dom.yz);
     e.tag(b"GRPS");
     e.len(sys.groups.len());
     for g in &sys.groups {
@@ -318,7 +322,15 @@ pub fn decode_system(d: &mut Decoder) -> Result<(System, RunState), RestartError
     let lo = read_vec3(d)?;
     let hi = read_vec3(d)?;
     let shrink = [read_vec3(d)?, read_vec3(d)?, read_vec3(d)?];
-    let domain = Domain::from_state(boundary, lo, hi, shrink);
+    let mut domain = Domain::from_state(boundary, lo, hi, shrink);
+    // Version 6 keeps the tilt (`Domain::triclinic`, `xy xz yz`); older files had orthogonal boxes only.
+    if d.version >= 6 {
+        domain.triclinic = d.bool()?;
+        (domain.xy, domain.xz, domain.yz) = (d.f64()?, d.f64()?, d.f64()?);
+        if !(domain.xy.is_finite() && domain.xz.is_finite() && domain.yz.is_finite()) || !domain.triclinic && (domain.xy, domain.xz, domain.yz) != (0.0, 0.0, 0.0) {
+            return Err(d.corrupt(format!("tilt factors {} {} {}", domain.xy, domain.xz, domain.yz)));
+        }
+    }
     d.tag(b"GRPS")?;
     let ng = d.len(8)?;
     if ng == 0 || ng > 32 {

@@ -771,9 +771,9 @@ impl System {
     }
 
     /// end_of_step of fix `k` (the caller loops in definition order, with the interpreter's fix print between):
-    /// fix deform changes the box at the steps it is due. `variables`: the length change of each `variable`
-    /// dimension, evaluated by the caller at this step.
-    pub fn end_of_step_fix(&mut self, k: usize, span: super::fixes::deform::RunSpan, variables: [f64; 3]) {
+    /// fix deform changes the box at the steps it is due. `variables`: the values of its `variable` styles,
+    /// evaluated by the caller at this step.
+    pub fn end_of_step_fix(&mut self, k: usize, span: super::fixes::deform::RunSpan, variables: &super::fixes::deform::Variables) {
         let step = self.step;
         let f = &mut self.fixes[k];
         let bit = f.groupbit;

@@ -150,14 +150,11 @@ pub fn restart(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     Ok(())
 }
 
-/// Our restart format has no field for the dimension or the tilt factors, so a 2-d or tilted state read back would
-/// run as a 3-d orthogonal one: refused rather than written wrong.
+/// Our restart format has no field for the dimension, so a 2-d state read back would run as a 3-d one: refused
+/// rather than written wrong.
 fn refuse_unrecorded(it: &Interpreter, at: usize) -> Result<(), DeckError> {
     if it.dimension == 2 {
         return Err(DeckError::unsupported("restart files of a 2d simulation").at_word(at).with_help("sablier's restart format does not record the dimension yet; use write_data and read_data after `dimension 2`"));
-    }
-    if it.sys.as_ref().is_some_and(|s| s.domain.triclinic) {
-        return Err(DeckError::unsupported("restart files of a triclinic box").at_word(at).with_help("sablier's restart format does not record the tilt factors yet"));
     }
     Ok(())
 }
@@ -169,7 +166,6 @@ pub fn periodic_write(it: &mut Interpreter, in_run: InRun, firststep: i64) -> Re
     if !p.due(step, firststep) {
         return Ok(());
     }
-    // The box may have been tilted since the `restart` command.
     refuse_unrecorded(it, 0)?;
     let Some(p) = it.restarts.periodic.as_mut() else { return Ok(()) };
     let name = if p.files.len() == 2 {
@@ -209,9 +205,7 @@ pub fn read_restart(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     let (sys, in_run, comm_vel, fixes, file) = decode(&name, &bytes, version).map_err(|e| DeckError::illegal(e.to_string()).at_word(1))?;
     let units = sys.units;
     let mut msg = format!("Reading restart file ...\n  restart file = {}, sablier restart format {}\n", name, version);
-    let g = |v: f64| crate::formats::cfmt::format_f64("%#.8g", v).unwrap_or_else(|_| v.to_string());
-    let d = &sys.domain;
-    msg += &format!("  orthogonal box = ({} {} {}) to ({} {} {})\n", g(d.lo[0]), g(d.lo[1]), g(d.lo[2]), g(d.hi[0]), g(d.hi[1]), g(d.hi[2]));
+    msg += &super::commands::change_box::print_box("  ", &sys.domain);
     msg += &format!("  1 by 1 by 1 MPI processor grid\n  {} atoms\n", sys.atoms.len());
     if let Some((r, _)) = &in_run {
         msg += &format!("  written during a run at step {}: continue it with `run {} upto start {} stop {}`\n", sys.step, r.laststep, r.beginstep, r.endstep);
@@ -234,7 +228,7 @@ pub fn read_restart(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     }
     it.plan.newton_bond_off = !file.newton_bond;
     it.units = units;
-    it.boundary = d.boundary;
+    it.boundary = sys.domain.boundary;
     it.atom_style = Some("sphere".into());
     it.comm_vel = comm_vel;
     // LAMMPS's restart keeps the pair style and its coefficients; a hybrid of one sub-style is read back as it.

@@ -697,16 +697,13 @@ fn end_of_step_in_order(it: &mut Interpreter, fixes: &[usize], span: crate::engi
         if !due {
             continue;
         }
-        // FixDeform::end_of_step evaluates each variable dimension's length change, then its rate.
-        let mut lengths = [0.0; 3];
+        // FixDeform::end_of_step evaluates each variable dimension's length change, then its rate, then the tilts'.
+        let mut values = crate::engine::fixes::deform::Variables::default();
         for (slot, name) in it.fix_vars.get(id).cloned().unwrap_or_default() {
-            let v = it.eval_variable(&name)?;
-            if slot % 2 == 0 {
-                lengths[slot / 2] = v;
-            }
+            values.set(slot, it.eval_variable(&name)?);
         }
         if let Some(sys) = it.sys.as_mut() {
-            sys.end_of_step_fix(k, span, lengths);
+            sys.end_of_step_fix(k, span, &values);
         }
     }
     Ok(())

@@ -18,6 +18,9 @@ pub fn render(sys: &System) -> String {
     s += &format!("LAMMPS data file via write_data, version {}, timestep = {}\n\n", LAMMPS_VERSION, sys.step);
     s += &format!("{} atoms\n{} atom types\n", a.len(), sys.ntypes);
     s += &format!("\n{} {} xlo xhi\n{} {} ylo yhi\n{} {} zlo zhi\n", shortest(d.lo[0]), shortest(d.hi[0]), shortest(d.lo[1]), shortest(d.hi[1]), shortest(d.lo[2]), shortest(d.hi[2]));
+    if d.triclinic {
+        s += &format!("{} {} {} xy xz yz\n", shortest(d.xy), shortest(d.xz), shortest(d.yz));
+    }
     if a.is_empty() {
         return s;
     }

@@ -53,6 +53,28 @@ pub enum TiltStyle {
     Erate(f64),
     Trate(f64),
     Wiggle { amplitude: f64, period: f64 },
+    /// The change of tilt and its rate from two equal-style variables, evaluated by the interpreter.
+    Variable,
+}
+
+/// The values of a fix deform's `variable` styles at one step, as `FixDeform::end_of_step` evaluates them: per
+/// dimension x y z its length change and rate, per tilt yz xz xy its tilt change and rate.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Variables {
+    pub dims: [[f64; 2]; 3],
+    pub tilts: [[f64; 2]; 3],
+}
+
+impl Variables {
+    /// The slot numbering of `interpreter::commands::deform::deform_variables`: 2k and 2k + 1 for dimension k,
+    /// 6 + 2t and 7 + 2t for tilt t.
+    pub fn set(&mut self, slot: usize, v: f64) {
+        match slot {
+            0..6 => self.dims[slot / 2][slot % 2] = v,
+            6..12 => self.tilts[(slot - 6) / 2][slot % 2] = v,
+            _ => {}
+        }
+    }
 }
 
 #[derive(Clone, Copy, Debug)]
@@ -289,7 +311,7 @@ impl Deform {
                 TiltStyle::Erate(r) => t.stop = t.start + delt * r * across,
                 TiltStyle::Trate(r) => t.stop = t.start * (r * delt).exp(),
                 TiltStyle::Wiggle { amplitude, period } => t.stop = t.start + amplitude * (2.0 * std::f64::consts::PI * delt / period).sin(),
-                TiltStyle::None => {}
+                TiltStyle::None | TiltStyle::Variable => {}
             }
             if matches!(t.style, TiltStyle::Trate(_)) && t.start == 0.0 {
                 return Err(DeformError::TrateZeroTilt);
@@ -313,9 +335,9 @@ impl Deform {
     }
 
     /// `FixDeform::end_of_step` at `step`: every controlled dimension takes its target, and with `remap x` the
-    /// group's atoms keep their fractional coordinates. `variables[k]`: the value of dimension k's length
-    /// variable (style `variable`), evaluated by the caller at this step.
-    pub fn end_of_step(&mut self, step: i64, span: RunSpan, variables: [f64; 3], atoms: &mut Atoms, domain: &mut Domain, groupbit: u32) {
+    /// group's atoms keep their fractional coordinates. `variables`: the values of the `variable` styles,
+    /// evaluated by the caller at this step.
+    pub fn end_of_step(&mut self, step: i64, span: RunSpan, variables: &Variables, atoms: &mut Atoms, domain: &mut Domain, groupbit: u32) {
         // LAMMPS's `delta` is a double from the step difference, divided by the run's length.
         let mut delta = (step - span.beginstep) as f64;
         if delta != 0.0 {
@@ -343,9 +365,10 @@ impl Deform {
                     self.h_rate[k] = twopi / period * amplitude * (twopi * delt / period).cos();
                 }
                 DimStyle::Variable => {
-                    let del = variables[k];
+                    let [del, rate] = variables.dims[k];
                     d.lo_target = lo - 0.5 * del;
                     d.hi_target = hi + 0.5 * del;
+                    self.h_rate[k] = rate;
                 }
                 DimStyle::Volume => {}
                 _ => {
@@ -369,7 +392,7 @@ impl Deform {
             self.dims[k].hi_target = mid + half;
         }
         if domain.triclinic {
-            self.tilt_targets(step, span, delta, domain);
+            self.tilt_targets(step, span, delta, &variables.tilts, domain);
             if self.flip {
                 self.find_flip(step, domain);
             }
@@ -406,7 +429,7 @@ impl Deform {
 
     /// The tilt targets of `FixDeform::end_of_step`, each then moved by whole box lengths to the one nearest the
     /// current tilt (so a flipped box keeps deforming from its flipped shape), with LAMMPS's loops and test.
-    fn tilt_targets(&mut self, step: i64, span: RunSpan, delta: f64, domain: &Domain) {
+    fn tilt_targets(&mut self, step: i64, span: RunSpan, delta: f64, variables: &[[f64; 2]; 3], domain: &Domain) {
         let h = domain.h();
         let twopi = 2.0 * std::f64::consts::PI;
         let now = [domain.yz, domain.xz, domain.xy];
@@ -422,6 +445,10 @@ impl Deform {
                 TiltStyle::Wiggle { amplitude, period } => {
                     self.h_rate[3 + k] = twopi / period * amplitude * (twopi * delt / period).cos();
                     t.start + amplitude * (twopi * delt / period).sin()
+                }
+                TiltStyle::Variable => {
+                    self.h_rate[3 + k] = variables[k][1];
+                    t.start + variables[k][0]
                 }
                 _ => t.start + delta * (t.stop - t.start),
             };

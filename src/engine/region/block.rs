@@ -134,7 +134,7 @@ fn inside_face(lo: &Vec3, hi: &Vec3, xproj: &Vec3, i: usize) -> bool {
 }
 
 /// `Region::point_on_line_segment`: the point of segment ab nearest to c.
-fn point_on_segment(a: &Vec3, b: &Vec3, c: &Vec3) -> Vec3 {
+pub(super) fn point_on_segment(a: &Vec3, b: &Vec3, c: &Vec3) -> Vec3 {
     let ba = Vec3::new(b[0] - a[0], b[1] - a[1], b[2] - a[2]);
     let ca = Vec3::new(c[0] - a[0], c[1] - a[1], c[2] - a[2]);
     let t = (ca[0] * ba[0] + ca[1] * ba[1] + ca[2] * ba[2]) / (ba[0] * ba[0] + ba[1] * ba[1] + ba[2] * ba[2]);

@@ -1,4 +1,4 @@
-//! Geometric regions (`src/region.cpp`, `region_{block,cylinder,cone,sphere,plane,union,intersect}.cpp`): the
+//! Geometric regions (`src/region.cpp`, `region_{block,cylinder,cone,sphere,plane,prism,union,intersect}.cpp`): the
 //! shapes, inside tests for groups and counts, the `move` / `rotate` motion LAMMPS re-evaluates at every step, and
 //! `Region::surface`, which hands out to the shape modules the surface contacts `fix wall/gran/region` uses.
 
@@ -8,9 +8,11 @@ mod block;
 pub mod cone;
 mod cylinder;
 mod plane;
+pub mod prism;
 mod sphere;
 
 pub use cone::Cone;
+pub use prism::Prism;
 
 static SERIAL: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(1);
 
@@ -34,6 +36,7 @@ pub enum Shape {
     Sphere { centre: Vec3, radius: f64 },
     /// A half space: the side the unit `normal` points into, the plane itself included.
     Plane { point: Vec3, normal: Vec3 },
+    Prism(Prism),
     /// Copies of the sub-regions. LAMMPS keeps their IDs and finds them again at every run's init, so a
     /// sub-region deleted and defined again between runs is the new one: `Region::refresh` does the same.
     Union(Vec<Region>),
@@ -101,7 +104,7 @@ pub struct Region {
     /// `side in` (default) or `out`.
     pub interior: bool,
     /// `open` faces; numbering as in the region doc (cylinder and cone: 1 lo cap, 2 hi cap, 3 side;
-    /// block: 1..6 = xlo xhi ylo yhi zlo zhi), stored 0-based.
+    /// block and prism: 1..6 = xlo xhi ylo yhi zlo zhi), stored 0-based.
     pub open: [bool; 6],
     pub motion: Option<Motion>,
     pub pose: Pose,
@@ -150,6 +153,7 @@ impl Region {
             Shape::Cone(_) => "cone",
             Shape::Sphere { .. } => "sphere",
             Shape::Plane { .. } => "plane",
+            Shape::Prism(_) => "prism",
             Shape::Union(_) => "union",
             Shape::Intersect(_) => "intersect",
         }
@@ -233,6 +237,7 @@ impl Region {
             }
             Shape::Block { lo, hi } => (0..3).all(|k| x[k] >= lo[k] && x[k] <= hi[k]),
             Shape::Cone(c) => c.inside(x),
+            Shape::Prism(p) => p.inside(x),
             Shape::Sphere { centre, radius } => {
                 // The square root as LAMMPS takes it, so a point exactly on the sphere is decided alike.
                 let d = x - centre;
@@ -332,6 +337,7 @@ impl Region {
             Shape::Cone(c) => cone::surface_interior(c, &self.open, x, cutoff, Self::simple(s)),
             Shape::Sphere { centre, radius } => sphere::surface_interior(centre, *radius, x, cutoff, Self::simple(s)),
             Shape::Plane { point, normal } => plane::surface_interior(point, normal, x, cutoff, Self::simple(s)),
+            Shape::Prism(p) => prism::surface_interior(p, &self.open, x, cutoff, Self::simple(s)),
             // `RegUnion::surface_interior`: a part's contact counts where no other closed part contains its point.
             Shape::Union(subs) => combine(subs, x, cutoff, s, true, |r, p| !(r.matches(p) && !r.open_any())),
             // `RegIntersect::surface_interior`: a part's contact counts where every other part contains its point.
@@ -348,6 +354,7 @@ impl Region {
             Shape::Cone(c) => cone::surface_exterior(c, &self.open, x, cutoff, Self::simple(s)),
             Shape::Sphere { centre, radius } => sphere::surface_exterior(centre, *radius, x, cutoff, Self::simple(s)),
             Shape::Plane { point, normal } => plane::surface_exterior(point, normal, x, cutoff, Self::simple(s)),
+            Shape::Prism(p) => prism::surface_exterior(p, &self.open, x, cutoff, Self::simple(s)),
             // The outside of a combination: the parts' sides flipped, then the interior rule of the other
             // combination (`RegUnion/RegIntersect::surface_exterior`). Refused for unions by `has_surface`.
             Shape::Union(subs) => combine(subs, x, cutoff, s, false, |r, p| r.matches_as(!r.interior, p)),
@@ -359,7 +366,7 @@ impl Region {
     pub fn tmax(&self) -> usize {
         match (&self.shape, self.interior) {
             (Shape::Cylinder { .. } | Shape::Cone(_), true) => 2,
-            (Shape::Block { .. }, true) => 3,
+            (Shape::Block { .. } | Shape::Prism(_), true) => 3,
             (Shape::Union(subs) | Shape::Intersect(subs), true) => subs.iter().map(|r| r.tmax()).sum(),
             (Shape::Union(subs) | Shape::Intersect(subs), false) => subs.len(),
             _ => 1,
@@ -369,7 +376,7 @@ impl Region {
     /// Size of the contact buffer (`cmax` in LAMMPS): the face numbers of a combination's parts are offset by it.
     pub fn cmax(&self) -> usize {
         match &self.shape {
-            Shape::Block { .. } => 6,
+            Shape::Block { .. } | Shape::Prism(_) => 6,
             Shape::Cylinder { .. } | Shape::Cone(_) => 3,
             Shape::Sphere { .. } | Shape::Plane { .. } => 1,
             Shape::Union(subs) | Shape::Intersect(subs) => subs.iter().map(|r| r.cmax()).sum(),
@@ -383,6 +390,7 @@ impl Region {
         }
         Some(match &self.shape {
             Shape::Block { lo, hi } => (*lo, *hi),
+            Shape::Prism(p) => p.extent(),
             Shape::Cylinder { axis, c1, c2, radius, lo, hi } => axial_box(*axis, *c1, *c2, *radius, *lo, *hi),
             Shape::Cone(c) => axial_box(c.axis, c.c1, c.c2, c.maxradius(), c.lo, c.hi),
             Shape::Sphere { centre, radius } => (centre - Vec3::repeat(*radius), centre + Vec3::repeat(*radius)),
@@ -419,6 +427,7 @@ impl Region {
             Shape::Cylinder { radius, lo, hi, .. } => Some(std::f64::consts::PI * radius * radius * (hi - lo).max(0.0)),
             Shape::Block { lo, hi } => Some((0..3).map(|k| (hi[k] - lo[k]).max(0.0)).product()),
             Shape::Sphere { radius, .. } => Some(4.0 / 3.0 * std::f64::consts::PI * radius.powi(3)),
+            Shape::Prism(p) => Some(p.volume()),
             _ => None,
         }
     }

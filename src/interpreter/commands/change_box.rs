@@ -44,13 +44,18 @@ fn saved(d: &Domain) -> Saved {
 }
 
 fn box_line(d: &Domain) -> String {
+    print_box("  ", d)
+}
+
+/// `Domain::print_box`: the box after `prefix`, orthogonal or triclinic, tilts in LAMMPS's order xy xz yz.
+pub fn print_box(prefix: &str, d: &Domain) -> String {
+    // {fmt}'s `{:.8}` keeps trailing zeros, like C's %#.8g.
     let g = |v: f64| cfmt::format_f64("%#.8g", v).unwrap_or_else(|_| v.to_string());
     let corners = format!("({} {} {}) to ({} {} {})", g(d.lo[0]), g(d.lo[1]), g(d.lo[2]), g(d.hi[0]), g(d.hi[1]), g(d.hi[2]));
     if d.triclinic {
-        // `Domain::print_box`: tilts in LAMMPS's order xy xz yz.
-        format!("  triclinic box = {corners} with tilt ({} {} {})\n", g(d.xy), g(d.xz), g(d.yz))
+        format!("{prefix}triclinic box = {corners} with tilt ({} {} {})\n", g(d.xy), g(d.xz), g(d.yz))
     } else {
-        format!("  orthogonal box = {corners}\n")
+        format!("{prefix}orthogonal box = {corners}\n")
     }
 }
 

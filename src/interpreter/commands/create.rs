@@ -14,12 +14,6 @@ use crate::interpreter::args::Args;
 use crate::interpreter::error::DeckError;
 use crate::interpreter::Interpreter;
 
-fn box_text(lo: &Vec3, hi: &Vec3) -> String {
-    // {fmt}'s `{:.8}` keeps trailing zeros, like C's %#.8g.
-    let g = |v: f64| cfmt::format_f64("%#.8g", v).unwrap_or_else(|_| v.to_string());
-    format!("orthogonal box = ({} {} {}) to ({} {} {})", g(lo[0]), g(lo[1]), g(lo[2]), g(hi[0]), g(hi[1]), g(hi[2]))
-}
-
 fn find_region(it: &mut Interpreter, a: &Args, i: usize, msg: &str) -> Result<usize, DeckError> {
     it.pose_region(a.word(i)).map_err(|e| e.at_word(i))?;
     it.regions.iter().position(|r| r.id == a.word(i)).ok_or_else(|| {
@@ -42,7 +36,16 @@ pub fn create_box(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     if a.len() > 3 {
         return Err(DeckError::unsupported(format!("create_box keyword {}", a.word(3))).at_word(3).with_help("sablier's atom_style sphere has no bonds, angles or extra per-atom storage"));
     }
-    let Some((lo, hi)) = it.regions[k].extent() else {
+    // A prism makes a triclinic box of its own bounds and tilts; any other region gives its bounding box.
+    let prism = match &it.regions[k].shape {
+        crate::engine::region::Shape::Prism(p) => Some(p.clone()),
+        _ => None,
+    };
+    let extent = match &prism {
+        Some(p) => Some((p.lo, p.hi)),
+        None => it.regions[k].extent(),
+    };
+    let Some((lo, hi)) = extent else {
         return Err(DeckError::illegal("Create_box region does not support a bounding box").at_word(2).with_help("a `side out` region has no bounding box; use a side in block"));
     };
     for d in 0..3 {
@@ -56,8 +59,14 @@ pub fn create_box(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
         it.advise_at(0, "no atom_style before create_box: LAMMPS would use atom_style atomic and fail on this granular deck; assuming sphere");
     }
     let mut domain = Domain::new(it.boundary, lo, hi);
-    super::setup::two_d_box(it, &mut domain, 0)?;
-    it.console.message(&format!("Created {}\n  1 by 1 by 1 MPI processor grid\n", box_text(&lo, &hi)));
+    if let Some(p) = &prism {
+        if domain.shrink_wraps() {
+            return Err(DeckError::unsupported("a triclinic box with shrink-wrapped boundaries").at_word(2).with_help("sablier's tilted boxes have p or f sides"));
+        }
+        (domain.triclinic, domain.xy, domain.xz, domain.yz) = (true, p.xy, p.xz, p.yz);
+    }
+    super::setup::two_d_box(it, &mut domain, 2)?;
+    it.console.message(&format!("{}  1 by 1 by 1 MPI processor grid\n", super::change_box::print_box("Created ", &domain)));
     let mut sys = System::new(it.units, Atoms::default(), domain, ntypes as usize);
     sys.sort = it.sort.clone();
     sys.natoms_read = 0;
@@ -281,7 +290,9 @@ pub fn create_atoms(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
                     x[k] *= it.lattice.spacing[k];
                 }
             }
-            if remap {
+            if remap && domain.triclinic {
+                domain.remap(&mut x, &mut [0; 3]);
+            } else if remap {
                 for k in 0..3 {
                     if domain.periodic(k) {
                         let p = domain.hi[k] - domain.lo[k];
@@ -294,7 +305,7 @@ pub fn create_atoms(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
                     }
                 }
             }
-            match place::single_site(x, &domain) {
+            match place::single_site(x, &domain, remap) {
                 Some(x) => sites.push((x, 0)),
                 None => it.advise_at(3, format!("create_atoms single: the point ({}, {}, {}) is outside the box: no atom created", cfmt::g(x[0], 8), cfmt::g(x[1], 8), cfmt::g(x[2], 8))),
             }
@@ -330,9 +341,9 @@ pub fn create_atoms(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     sys.natoms_read = sys.atoms.len();
     sys.atoms_appended(before);
     let units = if scale_lattice { "lattice" } else { "box" };
-    let lo = sys.domain.lo;
-    let hi = sys.domain.hi;
-    it.console.message(&format!("Created {} atoms\n  using {} units in {}\n  create_atoms CPU = 0.000 seconds\n", created, units, box_text(&lo, &hi)));
+    let used = super::change_box::print_box(&format!("  using {} units in ", units), &sys.domain);
+    let (lo, hi) = (sys.domain.lo, sys.domain.hi);
+    it.console.message(&format!("Created {} atoms\n{}  create_atoms CPU = 0.000 seconds\n", created, used));
     it.atoms_changed = true;
     if created == 0 {
         let why = match &style {

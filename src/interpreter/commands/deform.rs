@@ -58,7 +58,15 @@ pub fn parse_deform(it: &Interpreter, a: &Args) -> Result<FixKind, DeckError> {
                         }
                         (TiltStyle::Wiggle { amplitude, period }, 4)
                     }
-                    "variable" => return Err(DeckError::unsupported("fix deform tilt variable").at_word(i + 1).with_help("tilt styles final, delta, vel, erate, trate and wiggle are supported")),
+                    "variable" => {
+                        need(4)?;
+                        for w in [i + 2, i + 3] {
+                            if !a.word(w).starts_with("v_") {
+                                return Err(illegal(w).with_help("fix deform variable takes v_tilt v_rate"));
+                            }
+                        }
+                        (TiltStyle::Variable, 4)
+                    }
                     _ => return Err(illegal(i + 1)),
                 };
                 tilts[t] = style;
@@ -120,6 +128,7 @@ pub fn parse_deform(it: &Interpreter, a: &Args) -> Result<FixKind, DeckError> {
         i += used;
     }
     let (mut remap, mut lattice, mut flip) = (Remap::X, true, true);
+    // `FixDeform::init` (checked here, as it depends only on the words): a yz variable cannot be told to flip.
     while i < a.len() {
         if !a.has(i + 1) {
             return Err(illegal(i));
@@ -135,6 +144,9 @@ pub fn parse_deform(it: &Interpreter, a: &Args) -> Result<FixKind, DeckError> {
             _ => return Err(illegal(i + 1)),
         }
         i += 2;
+    }
+    if flip && tilts[0] == TiltStyle::Variable && tilts[2] != TiltStyle::None {
+        return Err(DeckError::illegal("Fix deform cannot use yz variable with xy").at_word(0));
     }
     // No tensile deformation on shrink-wrapped dimensions: shrink-wrapping would change the length.
     for (k, s) in styles.iter().enumerate() {
@@ -176,24 +188,24 @@ pub fn parse_deform(it: &Interpreter, a: &Args) -> Result<FixKind, DeckError> {
     Ok(FixKind::Deform(d))
 }
 
-/// The variables of a fix deform as (slot, name): slot 2k is dimension k's length change, 2k + 1 its rate.
+/// The variables of a fix deform as (slot, name): slot 2k is dimension k's length change, 2k + 1 its rate; slots
+/// 6 + 2t and 7 + 2t the same for tilt t (yz, xz, xy), so evaluating in slot order is LAMMPS's order.
 pub fn deform_variables(a: &Args) -> Vec<(usize, String)> {
-    let mut out: [Option<(String, String)>; 3] = Default::default();
+    let mut out: [Option<(String, String)>; 6] = Default::default();
     let mut i = 5;
     while i + 1 < a.len() {
         let k = match a.word(i) {
             "x" => 0,
             "y" => 1,
             "z" => 2,
-            // A tilt's words are skipped (its variable style is refused when parsed).
-            "xy" | "xz" | "yz" => {
-                i += if matches!(a.word(i + 1), "wiggle" | "variable") { 4 } else { 3 };
-                continue;
-            }
+            "yz" => 3,
+            "xz" => 4,
+            "xy" => 5,
             _ => break,
         };
         let used = match a.word(i + 1) {
-            "final" | "delta" | "wiggle" | "variable" => 4,
+            "wiggle" | "variable" => 4,
+            "final" | "delta" if k < 3 => 4,
             "volume" => 2,
             _ => 3,
         };

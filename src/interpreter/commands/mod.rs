@@ -2,7 +2,7 @@
 //! factories), so "Unknown command" errors and the supported list come from one place.
 
 mod atoms;
-mod change_box;
+pub(crate) mod change_box;
 mod balance;
 mod compute;
 mod create;

@@ -502,9 +502,6 @@ pub fn write_data(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     if it.sys.is_none() {
         return Err(DeckError::illegal("Write_data command before simulation box is defined").at_word(0));
     }
-    if it.sys.as_ref().is_some_and(|s| s.domain.triclinic) {
-        return Err(DeckError::unsupported("write_data of a triclinic box").at_word(0).with_help("sablier's data writer does not write the xy xz yz line yet"));
-    }
     // LAMMPS's write_data runs lmp->init() first (unless `noinit`), Thermo::init with it.
     let init = !(2..a.len()).any(|k| a.word(k) == "noinit");
     if init {

@@ -64,6 +64,15 @@ pub fn two_d_box(it: &Interpreter, domain: &mut Domain, at: usize) -> Result<(),
     if it.dimension == 2 && !domain.periodic(2) {
         return Err(DeckError::illegal("Cannot run 2d simulation with nonperiodic Z dimension").at_word(at).with_help("use `boundary ... ... p` for a 2d deck"));
     }
+    // `Domain::set_initial_box`'s tilt checks; `box tilt small` is LAMMPS's default, so a large skew along a
+    // periodic axis is an error.
+    if it.dimension == 2 && (domain.xz != 0.0 || domain.yz != 0.0) {
+        return Err(DeckError::illegal("Cannot skew triclinic box in z for 2d simulation").at_word(at));
+    }
+    let (p, l) = (domain.hi - domain.lo, domain.periodic(0));
+    if domain.triclinic && (((domain.xy / p[0]).abs() > 0.5 || (domain.xz / p[0]).abs() > 0.5) && l || (domain.yz / p[1]).abs() > 0.5 && domain.periodic(1)) {
+        return Err(DeckError::illegal("Triclinic box skew is too large").at_word(at).with_help("LAMMPS allows a tilt of at most half the box length along a periodic axis"));
+    }
     Ok(())
 }
 
@@ -653,7 +662,7 @@ fn group_dynamic(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
 }
 
 /// Region styles sablier implements: `region` accepts these and no others (`sablier list` prints them).
-pub const REGION_STYLES: &[&str] = &["block", "cone", "cylinder", "intersect", "plane", "sphere", "union"];
+pub const REGION_STYLES: &[&str] = &["block", "cone", "cylinder", "intersect", "plane", "prism", "sphere", "union"];
 
 pub fn region(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     a.require(2)?;
@@ -704,6 +713,26 @@ pub fn region(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
                 }
             }
             (Shape::Block { lo, hi }, 9)
+        }
+        "prism" => {
+            a.require(12)?;
+            // `RegPrism` asks for a box before INF as well as EDGE (a block only before EDGE).
+            if it.sys.is_none() {
+                if let Some(w) = (3..9).find(|&w| a.word(w) == "INF") {
+                    return Err(DeckError::illegal("Cannot use region INF or EDGE when box does not exist").at_word(w));
+                }
+            }
+            let lo = Vec3::new(bound(3, 0, false)?, bound(5, 1, false)?, bound(7, 2, false)?);
+            let hi = Vec3::new(bound(4, 0, true)?, bound(6, 1, true)?, bound(8, 2, true)?);
+            // xy and xz scale with the x spacing, yz with the y spacing.
+            let (xy, xz, yz) = (sc[0] * a.num(9)?, sc[0] * a.num(10)?, sc[1] * a.num(11)?);
+            // Zero thickness would make the inverse blow up; a tilt needs both axes it couples bounded on one end.
+            let unbounded = |k: usize| lo[k] == -1.0e20 && hi[k] == 1.0e20;
+            let bad_tilt = (xy != 0.0 && (unbounded(0) || unbounded(1))) || (xz != 0.0 && (unbounded(0) || unbounded(2))) || (yz != 0.0 && (unbounded(1) || unbounded(2)));
+            if (0..3).any(|k| lo[k] >= hi[k]) || bad_tilt {
+                return Err(DeckError::illegal("Illegal region prism command").at_word(2));
+            }
+            (Shape::Prism(crate::engine::region::Prism::new(lo, hi, xy, xz, yz)), 12)
         }
         "cylinder" => {
             a.require(9)?;
@@ -811,7 +840,7 @@ pub fn region(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
             let shape = if style == "union" { Shape::Union(subs) } else { Shape::Intersect(subs) };
             (shape, 4 + n as usize)
         }
-        other => return Err(DeckError::unsupported(format!("region style {}", other)).at_word(2).with_help("sablier supports region block, cylinder, sphere, plane, union and intersect")),
+        other => return Err(DeckError::unsupported(format!("region style {}", other)).at_word(2).with_help("sablier supports region block, cylinder, sphere, plane, prism, union and intersect")),
     };
     let combined = matches!(shape, Shape::Union(_) | Shape::Intersect(_));
     let mut r = Region::new(id, shape, crate::engine::region::next_serial());
@@ -834,7 +863,7 @@ pub fn region(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
                 };
                 i += 2;
             }
-            "open" if !matches!(r.shape, Shape::Block { .. } | Shape::Cylinder { .. } | Shape::Cone(_)) => return Err(DeckError::unsupported(format!("region {} with open faces", a.word(2))).at_word(i)),
+            "open" if !matches!(r.shape, Shape::Block { .. } | Shape::Prism(_) | Shape::Cylinder { .. } | Shape::Cone(_)) => return Err(DeckError::unsupported(format!("region {} with open faces", a.word(2))).at_word(i)),
             "open" => {
                 let f = a.int(i + 1)?;
                 if !(1..=6).contains(&f) {
