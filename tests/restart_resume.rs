@@ -109,10 +109,12 @@ fn damaged_and_foreign_files_are_refused() {
     std::fs::copy(root().join("reference/configs/smooth_cyl.data"), dir.join("data.restart")).unwrap();
     assert_refused(&read_only(dir, "data.restart"), "not a sablier restart file");
     // A future format version.
-    let mut v6 = good.clone();
-    v6[16] = 6;
-    std::fs::write(dir.join("v6.restart"), &v6).unwrap();
-    assert_refused(&read_only(dir, "v6.restart"), "has format version 6; this sablier reads version 5");
+    let current = sablier::formats::restart::VERSION;
+    let mut future = good.clone();
+    assert_eq!(future[16] as u32, current, "the version byte moved");
+    future[16] = (current + 1) as u8;
+    std::fs::write(dir.join("future.restart"), &future).unwrap();
+    assert_refused(&read_only(dir, "future.restart"), &format!("has format version {}; this sablier reads version {current}", current + 1));
     assert_refused(&read_only(dir, "missing.restart"), "Cannot open restart file missing.restart: No such file or directory");
     // The intact file reads and runs.
     let o = read_only(dir, "split/split.restart");

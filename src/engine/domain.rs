@@ -209,6 +209,20 @@ impl Domain {
         }
     }
 
+    /// `Domain::pbc` and `reset_box` as the commands between runs call them (change_box, write_data,
+    /// write_restart): a tilted box wraps in fractional coordinates and converts back, the round trip changing the
+    /// atoms' last bits as in LAMMPS.
+    pub fn wrap_between_runs(&mut self, atoms: &mut Atoms) {
+        if self.triclinic {
+            self.to_lamda(atoms);
+            self.pbc_lamda(atoms);
+            self.from_lamda(atoms);
+        } else {
+            self.pbc(atoms);
+            self.reset_box(atoms);
+        }
+    }
+
     /// `Domain::reset_box`: shrink-wrap to atom centres (+ small), never below the initial box for `m`.
     pub fn reset_box(&mut self, atoms: &Atoms) {
         if atoms.is_empty() || !self.shrink_wraps() {

@@ -201,17 +201,31 @@ impl System {
             p.freeze = freeze;
         }
         self.domain.deformed_by_fix = self.fixes.iter().any(|f| matches!(f.kind, FixKind::Deform(_)));
-        // `Domain::init`: a fix deform with `remap v` makes crossing atoms and their images take the box's rate.
-        self.domain.vremap = self.fixes.iter().find_map(|f| match &f.kind {
-            FixKind::Deform(d) if d.remap == super::fixes::deform::Remap::V => Some(f.groupbit),
-            _ => None,
-        });
+        self.domain.vremap = self.deform_vremap();
         for f in &mut self.fixes {
             if let FixKind::NveLimit(n) = &mut f.kind {
                 n.init();
             }
         }
         Ok(())
+    }
+
+    /// `Domain::init`: a fix deform with `remap v` makes crossing atoms and their images take the box's rate.
+    fn deform_vremap(&self) -> Option<u32> {
+        self.fixes.iter().find_map(|f| match &f.kind {
+            FixKind::Deform(d) if d.remap == super::fixes::deform::Remap::V => Some(f.groupbit),
+            _ => None,
+        })
+    }
+
+    /// What the `lmp->init()` of write_data and write_restart leaves for their wrap of the atoms: `Domain::init`'s
+    /// remap-v group, and no box rate, as `FixDeform::init` computes its rates over a run of no length (LAMMPS
+    /// clears `beginstep` and `endstep` after each run), so atoms crossing a face then keep their velocities.
+    pub fn init_outside_run(&mut self) {
+        self.domain.vremap = self.deform_vremap();
+        if self.fixes.iter().any(|f| matches!(f.kind, FixKind::Deform(_))) {
+            self.domain.h_rate = [0.0; 6];
+        }
     }
 
     /// The group bit of the first fix freeze (`modify->find_fix_by_style("^freeze")`), 0 without one.

@@ -112,7 +112,11 @@ pub fn write_restart(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     if it.check_only() {
         return Ok(());
     }
-    let Some(sys) = it.sys.as_ref() else { return Ok(()) };
+    let Some(sys) = it.sys.as_mut() else { return Ok(()) };
+    // `WriteRestart::command`'s init and pbc: the atoms wrapped without the box's rate (a tilted box's through
+    // fractional coordinates); the next run's setup, which wraps with that run's rate, then finds them inside.
+    sys.init_outside_run();
+    sys.domain.wrap_between_runs(&mut sys.atoms);
     let name = file_for_step(a.word(1), sys.step, false);
     write(it, Path::new(&name), None).map_err(|e| DeckError::illegal(e.to_string()).at_word(1))
 }

@@ -198,14 +198,7 @@ pub fn change_box(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
         let sys = it.sys.as_mut().ok_or_else(|| a.illegal(0))?;
         // First the atoms into the current box and the box shrink-wrapped around them (a tilted box in
         // fractional coordinates, the round trip changing their last bits as in LAMMPS).
-        if sys.domain.triclinic {
-            sys.domain.to_lamda(&mut sys.atoms);
-            sys.domain.pbc_lamda(&mut sys.atoms);
-            sys.domain.from_lamda(&mut sys.atoms);
-        } else {
-            sys.domain.pbc(&mut sys.atoms);
-            sys.domain.reset_box(&sys.atoms);
-        }
+        sys.domain.wrap_between_runs(&mut sys.atoms);
         let mut from = saved(&sys.domain);
         for op in &ops {
             let d = &mut sys.domain;

@@ -41,8 +41,10 @@ pub fn create_box(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
         crate::engine::region::Shape::Prism(p) => Some(p.clone()),
         _ => None,
     };
+    // A `side out` prism has no bounding box either (`RegPrism`'s bboxflag), which create_box checks first.
     let extent = match &prism {
-        Some(p) => Some((p.lo, p.hi)),
+        Some(p) if it.regions[k].interior => Some((p.lo, p.hi)),
+        Some(_) => None,
         None => it.regions[k].extent(),
     };
     let Some((lo, hi)) = extent else {

@@ -532,11 +532,12 @@ pub fn write_data(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     // Without `noinit`, LAMMPS's init wraps the atoms and shrink-wraps the box first; with it, they are written as
     // they are (`WriteData::command`).
     if init {
-        sys.domain.pbc(&mut sys.atoms);
-        let atoms = sys.atoms.clone();
-        sys.domain.reset_box(&atoms);
+        sys.init_outside_run();
+        sys.domain.wrap_between_runs(&mut sys.atoms);
     }
-    if sys.atoms.len() != sys.natoms_read || init && sys.atoms.x.iter().any(|x| sys.domain.outside(x)) {
+    let d = &sys.domain;
+    let outside = |x: &crate::engine::Vec3| if d.triclinic { crate::engine::domain::Domain::outside_lamda(&d.x2lamda(x)) } else { d.outside(x) };
+    if sys.atoms.len() != sys.natoms_read || init && sys.atoms.x.iter().any(outside) {
         return Err(DeckError::runtime("Atom count is inconsistent, cannot write data file").at_word(0));
     }
     crate::outputs::write_data::write(std::path::Path::new(&file), sys)
