@@ -502,9 +502,6 @@ pub fn write_data(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     if it.sys.is_none() {
         return Err(DeckError::illegal("Write_data command before simulation box is defined").at_word(0));
     }
-    if it.sys.as_ref().is_some_and(|s| s.domain.triclinic) {
-        return Err(DeckError::unsupported("write_data of a triclinic box").at_word(0).with_help("sablier's data writer does not write the xy xz yz line yet"));
-    }
     // LAMMPS's write_data runs lmp->init() first (unless `noinit`), Thermo::init with it.
     let init = !(2..a.len()).any(|k| a.word(k) == "noinit");
     if init {
@@ -535,11 +532,12 @@ pub fn write_data(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     // Without `noinit`, LAMMPS's init wraps the atoms and shrink-wraps the box first; with it, they are written as
     // they are (`WriteData::command`).
     if init {
-        sys.domain.pbc(&mut sys.atoms);
-        let atoms = sys.atoms.clone();
-        sys.domain.reset_box(&atoms);
+        sys.init_outside_run();
+        sys.domain.wrap_between_runs(&mut sys.atoms);
     }
-    if sys.atoms.len() != sys.natoms_read || init && sys.atoms.x.iter().any(|x| sys.domain.outside(x)) {
+    let d = &sys.domain;
+    let outside = |x: &crate::engine::Vec3| if d.triclinic { crate::engine::domain::Domain::outside_lamda(&d.x2lamda(x)) } else { d.outside(x) };
+    if sys.atoms.len() != sys.natoms_read || init && sys.atoms.x.iter().any(outside) {
         return Err(DeckError::runtime("Atom count is inconsistent, cannot write data file").at_word(0));
     }
     crate::outputs::write_data::write(std::path::Path::new(&file), sys)
