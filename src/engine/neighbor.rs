@@ -13,6 +13,8 @@ use super::atoms::Atoms;
 use super::domain::Domain;
 use super::Vec3;
 
+mod multi;
+
 /// Why LAMMPS would not bin the atoms for the list (`Neighbor::check_bins`), with its words.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
 pub enum BinError {
@@ -616,25 +618,17 @@ impl Neighbor {
         }
         let n = atoms.len();
         let mut buf = std::mem::take(&mut self.buffers);
-        buf.cands.clear();
-        if self.pair_active && n > 0 {
-            self.find_pairs(atoms, domain, &mut buf.cands);
-        }
         // LAMMPS's order within a row: its binned list visits the stencil's bins in increasing bin index (z-major)
         // and each bin's atoms in increasing index, so partners come by bin, then by index. That is index order
         // right after a spatial sort (same bins), not after atoms have crossed bins or a shrink-wrapped box has
         // moved the bin edges; the order decides how each force sum rounds.
         if let Some(plan) = &self.multi {
-            let mut rows: Vec<Vec<(u32, u8)>> = vec![Vec::new(); n];
-            for c in &buf.cands {
-                rows[c.i as usize].push((c.j, c.s));
-            }
-            self.multi_rows(atoms, domain, plan, &mut rows);
-            buf.row_len.clear();
-            buf.row_len.extend(rows.iter().map(|r| r.len()));
-            buf.ordered.clear();
-            buf.ordered.extend(rows.iter().enumerate().flat_map(|(i, r)| r.iter().map(move |&(j, s)| Keyed { key: [0; 3], j, s, i: i as u32 })));
+            self.multi_rows(atoms, domain, plan, &mut buf.row_len, &mut buf.ordered);
         } else {
+            buf.cands.clear();
+            if self.pair_active && n > 0 {
+                self.find_pairs(atoms, domain, &mut buf.cands);
+            }
             let bins = LammpsBins::new(domain, self.cutneighmax, self.settings.binsize);
             buf.home.clear();
             buf.home.extend(atoms.x.iter().map(|x| bins.coord(x)));
@@ -794,69 +788,6 @@ impl Neighbor {
         for &len in &buf.row_len {
             buf.ordered[at..at + len].sort_unstable_by_key(|e| (e.key[2], e.key[1], e.key[0], e.j, e.s));
             at += len;
-        }
-    }
-
-    /// LAMMPS's multi lists (`npair_half_size_multi_newton.cpp`, `..._newtoff.cpp`) from `find_pairs`'s candidates.
-    /// Each collection has its own bins (`NBinMulti::setup_bins`: half its own cutoff). A row visits the collections
-    /// in order and, in each, the stencil's bins of that collection by (z, y, x), each bin's atoms by index; so
-    /// partners come by collection, then by bin in their collection's bins, then by index. With one collection this
-    /// is `bin`'s order. With `newton on` a pair between collections of different cutoffs is the smaller one's (it
-    /// looks through a full stencil of the larger one's bins; the larger one looks at none of the smaller's), and a
-    /// pair between collections of one cutoff (the same bins) is chosen as `bin` chooses.
-    fn multi_rows(&self, atoms: &Atoms, domain: &Domain, plan: &MultiPlan, rows: &mut [Vec<(u32, u8)>]) {
-        let n = plan.cutsq.len();
-        let coll: Vec<usize> = (0..atoms.len()).map(|i| plan.collection(atoms.kind[i], atoms.radius[i])).collect();
-        // The user's bin size goes to the collection of the smallest cutoff only (the first of equals).
-        let cmin = (0..n).fold(0, |m, c| if plan.cutsq[c][c] < plan.cutsq[m][m] { c } else { m });
-        let bins: Vec<LammpsBins> = (0..n).map(|c| LammpsBins::new(domain, plan.cutsq[c][c].sqrt(), if c == cmin { self.settings.binsize } else { 0.0 })).collect();
-        let at = |j: u32, s: u8, c: usize| {
-            let x = atoms.x[j as usize];
-            if s == NO_SHIFT {
-                bins[c].coord(&x)
-            } else {
-                bins[c].coord(&(x + self.list.shifts[s as usize]))
-            }
-        };
-        if self.newton {
-            let later = |b: &[i64; 3], a: &[i64; 3]| (b[2], b[1], b[0]) > (a[2], a[1], a[0]);
-            let mut moved: Vec<(usize, (u32, u8))> = Vec::new();
-            for (i, row) in rows.iter_mut().enumerate() {
-                let (ci, xi) = (coll[i], atoms.x[i]);
-                row.retain(|&(j, s)| {
-                    let cj = coll[j as usize];
-                    let (cii, cjj) = (plan.cutsq[ci][ci], plan.cutsq[cj][cj]);
-                    // Listed by i (smaller cutoff: full stencil), or by j, or (equal cutoffs) as `bin` decides.
-                    let mine = if cii != cjj {
-                        cii < cjj
-                    } else if s == NO_SHIFT {
-                        !later(&bins[cj].coord(&xi), &at(j, s, cj))
-                    } else {
-                        let (bi, bj) = (bins[cj].coord(&xi), at(j, s, cj));
-                        let xj = atoms.x[j as usize] + self.list.shifts[s as usize];
-                        if bj != bi {
-                            later(&bj, &bi)
-                        } else {
-                            !(xj[2] < xi[2] || (xj[2] == xi[2] && (xj[1] < xi[1] || (xj[1] == xi[1] && xj[0] < xi[0]))))
-                        }
-                    };
-                    // An in-box pair not i's is j's; an image pair not i's is listed from j's side already.
-                    if !mine && s == NO_SHIFT {
-                        moved.push((j as usize, (i as u32, NO_SHIFT)));
-                    }
-                    mine
-                });
-            }
-            for (r, e) in moved {
-                rows[r].push(e);
-            }
-        }
-        for row in rows.iter_mut() {
-            row.sort_by_cached_key(|&(j, s)| {
-                let c = coll[j as usize];
-                let b = at(j, s, c);
-                (c, b[2], b[1], b[0], j, s)
-            });
         }
     }
 
