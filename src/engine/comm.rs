@@ -3,6 +3,7 @@
 //! them (Nghost) and its warnings follow its communication cutoff.
 
 use super::system::System;
+use super::Vec3;
 
 /// `Comm::get_comm_cutoff`: the larger of `comm_modify cutoff` and LAMMPS's neighbor cutoff
 /// (`System::lammps_cutneighmax`: 0 without a pair style).
@@ -25,14 +26,29 @@ pub fn comm_cutoff(sys: &System) -> f64 {
 /// With `comm_modify mode multi` the number of swaps is the same, but each atom's slabs are its collection's
 /// (`CommBrick::setup`: `cutghostmulti`, the largest cutoff between its collection and any other, or with
 /// `reduce/multi` any of a cutoff no larger; at least its `cutoff/multi`), and a ghost keeps its atom's collection.
+///
+/// A tilted box is bordered in fractional coordinates (the box [0, 1) along each edge, a ghost one period away
+/// along its edge only), each cutoff scaled by the box's inverse edge matrix at that build (its length along x:
+/// the norm of the inverse's first row, along y of the second, along z the zz term), so these are counted there.
 pub fn ghost_count(sys: &System) -> usize {
     let cutghost = comm_cutoff(sys);
     let (xhold, lo, hi) = sys.neighbor.hold_state();
+    let (x, lo, hi, scale) = match sys.neighbor.tilted_hold() {
+        Some((lamda, hi_inv)) => {
+            let len = [
+                (hi_inv[0] * hi_inv[0] + hi_inv[5] * hi_inv[5] + hi_inv[4] * hi_inv[4]).sqrt(),
+                (hi_inv[1] * hi_inv[1] + hi_inv[3] * hi_inv[3]).sqrt(),
+                hi_inv[2],
+            ];
+            (lamda, Vec3::zeros(), Vec3::repeat(1.0), len)
+        }
+        None => (xhold, lo, hi, [1.0; 3]),
+    };
     let axes: Vec<usize> = (0..3).filter(|&d| sys.domain.imaged(d)).collect();
     let slabs = multi_slabs(sys);
     let a = &sys.atoms;
     let mut line = Vec::new();
-    let copies: usize = xhold
+    let copies: usize = x
         .iter()
         .enumerate()
         .map(|(i, x)| {
@@ -40,10 +56,10 @@ pub fn ghost_count(sys: &System) -> usize {
                 (Some(s), Some(p)) if i < a.len() => s[p.collection(a.kind[i], a.radius[i])],
                 _ => cutghost,
             };
-            axes.iter().map(|&d| copies_along(x[d], lo[d], hi[d], cutghost, slab, &mut line)).product::<usize>()
+            axes.iter().map(|&d| copies_along(x[d], lo[d], hi[d], cutghost * scale[d], slab * scale[d], &mut line)).product::<usize>()
         })
         .sum();
-    copies - xhold.len()
+    copies - x.len()
 }
 
 /// `cutghostmulti` of each collection under `comm_modify mode multi` (`None` in mode single).

@@ -434,6 +434,9 @@ pub struct Neighbor {
     boxhi_hold: Vec3,
     /// A tilted box's corners at the last build (`Neighbor::corners_hold`).
     corners_hold: [Vec3; 8],
+    /// A tilted box's inverse edge matrix at the last build: LAMMPS's `CommBrick::setup` of that build scales
+    /// the ghost cutoff to fractional units with it.
+    h_inv_hold: [f64; 6],
     pub ago: u64,
     /// Rebuilds during the current run (the setup build is not counted, as in LAMMPS).
     pub nbuilds: u64,
@@ -611,6 +614,7 @@ impl Neighbor {
         self.boxhi_hold = domain.hi;
         if domain.triclinic {
             self.corners_hold = domain.corners();
+            self.h_inv_hold = domain.h_inv();
         }
         self.set_shifts(domain);
         if let Some(im) = self.list.images.as_mut() {
@@ -1026,6 +1030,14 @@ impl Neighbor {
     /// What the rebuild check remembers (positions and box at the last build), for restart files.
     pub fn hold_state(&self) -> (&[Vec3], Vec3, Vec3) {
         (&self.xhold, self.boxlo_hold, self.boxhi_hold)
+    }
+
+    /// A tilted box's last build in fractional coordinates, as `CommBrick::borders` saw it: each atom's (after
+    /// pbc, exchange and sort) and the box's inverse edge matrix. `None` for an orthogonal box, or when the list
+    /// was read from a restart (no build has run yet).
+    pub fn tilted_hold(&self) -> Option<(&[Vec3], [f64; 6])> {
+        let im = self.list.images.as_ref().filter(|im| im.tilted)?;
+        (im.lamda.len() == self.xhold.len()).then_some((im.lamda.as_slice(), self.h_inv_hold))
     }
 
     /// Restores what `hold_state` returned, so a resumed run decides its next rebuild as the
