@@ -40,13 +40,25 @@ fn thermo_row(l: &str) -> bool {
     w.len() == 3 && w[0].parse::<i64>().is_ok() && w[1..].iter().all(|x| x.parse::<f64>().is_ok())
 }
 
+/// The run summary's lines of ghost, neighbor and rebuild counts.
+fn summary_line(l: &str) -> bool {
+    ["Nghost:", "Neighs:", "Total # of neighbors", "Neighbor list builds"].iter().any(|p| l.starts_with(p))
+}
+
 /// The thermo rows and the run summary's ghost, neighbor and rebuild counts of a run's screen output.
 fn screen_rows(o: &std::process::Output) -> Vec<String> {
     let s = String::from_utf8_lossy(&o.stdout);
-    s.lines()
-        .filter(|l| thermo_row(l) || ["Nghost:", "Neighs:", "Total # of neighbors", "Neighbor list builds"].iter().any(|p| l.starts_with(p)))
-        .map(str::to_string)
-        .collect()
+    s.lines().filter(|l| thermo_row(l) || summary_line(l)).map(str::to_string).collect()
+}
+
+/// sablier's run summary counts are lmp's (when lmp ran), and there are some.
+fn same_summary(what: &str, r: &Runs) {
+    let lines = |o: &std::process::Output| -> Vec<String> { String::from_utf8_lossy(&o.stdout).lines().filter(|l| summary_line(l)).map(str::to_string).collect() };
+    let ours = lines(&r.sablier_output);
+    assert_eq!(ours.len(), 4, "{what}: the run summary was not read: {ours:?}");
+    if let Some((_, o)) = &r.lmp {
+        assert_eq!(ours, lines(o), "{what}: run summary");
+    }
 }
 
 /// sablier's dump and screen rows are lmp's; returns lmp's dump bytes (None without lmp).
@@ -209,5 +221,138 @@ fn what_is_missing_is_named() {
         let o = run_in(sablier(), dir.path(), "in.deck", &[]);
         let t = text(&o);
         assert!(!o.status.success() && t.contains(word) && t.contains("in.deck:"), "{body}: {t}");
+    }
+}
+
+/// LAMMPS's multi example deck `name` as shipped but for `edits` (a line starting with the first word is replaced
+/// by the second text, empty: dropped) and its run made `run {steps}`, with a dump of every atom at %.17g every 100
+/// steps and thermo at %.17g; with its data file when it reads one. `None` without the examples installed.
+fn multi_example(name: &str, steps: u32, edits: &[(&str, &str)]) -> Option<(String, Vec<(String, String)>)> {
+    let dir = std::path::Path::new("/usr/share/lammps/examples/multi");
+    let Ok(text) = std::fs::read_to_string(dir.join(name)) else {
+        assert!(std::env::var_os("SABLIER_REQUIRE_LMP").is_none(), "examples/multi/{name} is missing: install lammps-examples");
+        eprintln!("note: examples/multi/{name} is not installed, skipped");
+        return None;
+    };
+    let mut deck = String::new();
+    let mut files = Vec::new();
+    for line in text.lines() {
+        let words: Vec<&str> = line.split_whitespace().collect();
+        let first = words.first().copied().unwrap_or("");
+        if let Some((_, by)) = edits.iter().find(|(w, _)| line.starts_with(w)) {
+            deck.push_str(by);
+        } else if first == "run" {
+            deck.push_str("dump cmp all custom 100 dump.out id x y z vx vy vz omegaz fx fy\ndump_modify cmp format float %.17g sort id\n");
+            deck.push_str(&format!("run {steps}\n"));
+        } else {
+            deck.push_str(line);
+            deck.push('\n');
+            if first == "thermo_style" {
+                deck.push_str("thermo_modify format float %.17g\n");
+            }
+            if first == "read_data" {
+                let data = std::fs::read_to_string(dir.join(words[1])).unwrap();
+                files.push((words[1].to_string(), data));
+            }
+        }
+    }
+    Some((deck, files))
+}
+
+/// examples/multi/in.powerlaw (10,000 disks of diameters 1 to 164 in a 2-D periodic box made triclinic and sheared
+/// by fix deform xy, six collections by interval, comm mode multi with reduce/multi), its 1000 steps cut to 400
+/// (one re-neighboring, at step 400 in both): every atom at every 100th step and the thermo rows (temp, press, pxy)
+/// are lmp's bytes. This pins the tilted box's rule (`npair_half_size_multi_newton_tri`: a partner of equal cutoff
+/// is i's when above it by y, x) and the bins where owned atoms and ghosts share a bin across the tilted faces
+/// (owned first, ghosts in the order borders made them). The whole run as shipped is byte-identical too, measured
+/// by hand (4 re-neighborings).
+#[test]
+fn powerlaw_example_is_lmps() {
+    let Some((deck, files)) = multi_example("in.powerlaw", 400, &[]) else { return };
+    let files: Vec<(&str, &str)> = files.iter().map(|(a, b)| (a.as_str(), b.as_str())).collect();
+    let r = run_both(&files, &deck, &[]);
+    let snaps = r.agree("dump.out", Tolerance::Bytes);
+    assert_eq!(snaps.len(), 5, "dumps at 0, 100, ..., 400");
+    common::differential::assert_same_thermo(&r, 6);
+    same_summary("in.powerlaw", &r);
+}
+
+/// examples/multi/in.granular (small and big disks, two collections by interval, a 2-D triclinic box sheared by fix
+/// deform xy) with its `fix nph/sphere` replaced by `fix nve/sphere` (the barostat is not what this test is about),
+/// 2000 steps cut to 600 (15 re-neighborings): lmp's bytes at every 100th step and its thermo rows.
+#[test]
+fn granular_example_without_its_barostat_is_lmps() {
+    let Some((deck, files)) = multi_example("in.granular", 600, &[("fix             1 all nph/sphere", "fix 1 all nve/sphere\n")]) else { return };
+    assert!(deck.contains("fix 1 all nve/sphere") && !deck.contains("nph"), "the example changed: {deck}");
+    let files: Vec<(&str, &str)> = files.iter().map(|(a, b)| (a.as_str(), b.as_str())).collect();
+    let r = run_both(&files, &deck, &[]);
+    let snaps = r.agree("dump.out", Tolerance::Bytes);
+    assert_eq!(snaps.len(), 7);
+    common::differential::assert_same_thermo(&r, 8);
+    same_summary("in.granular with nve/sphere", &r);
+}
+
+/// A 3-D bidisperse box (diameters 0.5 and 1.1 by type), tilted (change_box triclinic, sheared by fix deform xy and
+/// yz), with `neighbor multi` and collections by type (`collection/type 2 1 2`: one each) or by interval, newton on
+/// (`npair_half_size_multi_newton_tri` in 3-D: above by z, y, x) and off: lmp's bytes at every 50th step of 600.
+#[test]
+fn multi_in_a_tilted_3d_box_is_lmps() {
+    let deck = |newton: &str, collections: &str| {
+        format!(
+            "units lj\natom_style sphere\natom_modify map array\nboundary p p p\nnewton {newton}\ncomm_modify vel yes\n\
+             region box block 0 7 0 7 0 7 units box\ncreate_box 2 box\nchange_box all triclinic\n\
+             lattice sc 1.0 origin 0.5 0.5 0.5\ncreate_atoms 1 box\nset type 1 type/fraction 2 0.3 4321\n\
+             set type 1 diameter 0.5\nset type 2 diameter 1.1\npair_style granular\n\
+             pair_coeff * * hooke 2e5 5.7 tangential linear_history 6e4 0.5 0.3 damping mass_velocity\n\
+             fix 1 all nve/sphere\nfix 2 all deform 1 xy erate 0.05 yz erate -0.03 remap x\ntimestep 1e-4\n\
+             velocity all create 30 777\nneighbor 0.2 multi\nneigh_modify delay 0 {collections}\natom_modify sort 100 0.0\n\
+             dump d all custom 50 dump.out id type x y z vx vy vz omegax omegay omegaz fx fy fz\n\
+             dump_modify d format float %.17g sort id\nthermo_style custom step ke press pxy\nthermo_modify format float %.17g\n\
+             thermo 100\nrun 600\n"
+        )
+    };
+    for (newton, c) in [("on", "collection/type 2 1 2"), ("on", "collection/interval 2 0.6 1.2"), ("off", "collection/type 2 1 2")] {
+        let r = run_both(&[], &deck(newton, c), &[]);
+        same_as_lmp(&format!("newton {newton}, {c}"), &r);
+    }
+}
+
+/// A polydisperse 3-D box: small grains of three diameters (0.35, 0.55, 0.8) on a lattice, three grains of diameter
+/// 3.6 in holes cut for them, thrown about under gravity between flat walls in z (periodic in x, y). Ten to one in
+/// size: LAMMPS's bins of the big grains' collection are 4 per axis, while sablier's pair search for it has 2 cells
+/// per axis (its pairs through the periodic faces come from wrapping both ways). Collections by interval with comm
+/// mode multi (`reduce/multi`), by type with newton off: lmp's bytes at every 100th step of 2,000 (52
+/// re-neighborings), its thermo rows and its run summary (Nghost follows each collection's ghost cutoff). lmp's
+/// dumps with `bin` differ (checked), so the comparison sees multi's order.
+#[test]
+fn polydisperse_multi_is_lmps() {
+    let deck = |newton: &str, neighbor: &str| {
+        format!(
+            "units lj\natom_style sphere\natom_modify map array\nboundary p p f\nnewton {newton}\ncomm_modify vel yes\n\
+             region box block 0 8 0 8 0 9 units box\ncreate_box 4 box\nlattice sc 1.0 origin 0.5 0.5 0.5\n\
+             region fill block 0 8 0 8 0 8 units box\ncreate_atoms 1 region fill\n\
+             region s1 sphere 2 2 2 2.1 units box\nregion s2 sphere 6 5 5.5 2.1 units box\nregion s3 sphere 1.5 6.5 6 2.1 units box\n\
+             delete_atoms region s1\ndelete_atoms region s2\ndelete_atoms region s3\n\
+             create_atoms 4 single 2 2 2 units box\ncreate_atoms 4 single 6 5 5.5 units box\ncreate_atoms 4 single 1.5 6.5 6 units box\n\
+             set type 1 type/fraction 2 0.35 1234\nset type 1 type/fraction 3 0.4 4321\n\
+             set type 1 diameter 0.35\nset type 2 diameter 0.55\nset type 3 diameter 0.8\nset type 4 diameter 3.6\n\
+             pair_style granular\npair_coeff * * hooke 2e5 5.7 tangential linear_history 6e4 0.5 0.3 damping mass_velocity\n\
+             fix 1 all nve/sphere\nfix g all gravity 1.0 vector 0 0 -1\n\
+             fix w all wall/gran granular hooke 2e5 5.7 tangential linear_history 6e4 0.5 0.3 damping mass_velocity zplane 0 9\n\
+             timestep 1e-4\nvelocity all create 20 777\n{neighbor}\natom_modify sort 100 0.0\n\
+             dump d all custom 100 dump.out id type x y z vx vy vz omegax omegay omegaz fx fy fz\n\
+             dump_modify d format float %.17g sort id\nthermo_style custom step ke press\nthermo_modify format float %.17g\n\
+             thermo 200\nrun 2000\n"
+        )
+    };
+    let interval = "neighbor 0.3 multi\nneigh_modify delay 0 collection/interval 3 0.6 1.0 4.0\ncomm_modify mode multi reduce/multi";
+    let r = run_both(&[], &deck("on", interval), &[]);
+    let multi = same_as_lmp("collections by interval, comm mode multi", &r);
+    let r = run_both(&[], &deck("off", "neighbor 0.3 multi\nneigh_modify delay 0 collection/type 3 1*2 3 4"), &[]);
+    same_as_lmp("collections by type, newton off", &r);
+    let r = run_both(&[], &deck("on", "neighbor 0.3 bin\nneigh_modify delay 0"), &[]);
+    let bin = same_as_lmp("bin", &r);
+    if multi.is_some() {
+        assert_ne!(multi, bin, "lmp's multi and bin dumps agree: the test would not see multi's order");
     }
 }
