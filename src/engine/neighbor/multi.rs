@@ -11,6 +11,10 @@
 use super::{shift_of, Cand, Domain, Keyed, LammpsBins, MultiPlan, Neighbor, Vec3, NO_SHIFT};
 use crate::engine::atoms::Atoms;
 
+/// Where a pair sorts in the list: its row, then the partner's collection, its bin in that collection's grid by
+/// (z, y, x) and its place among a bin's ghosts (`ghost_rank`).
+type RowKey = (u32, usize, i64, i64, i64, (u8, u8, u8));
+
 /// A collection's cells for finding pairs: counts per axis, each atom by cell (counting sort, index order).
 struct Cells {
     nb: [usize; 3],
@@ -92,7 +96,7 @@ impl Neighbor {
             let code = |k: usize| if e[k] == 0 || !domain.imaged(k) { 0 } else if e[k] > 0 { 1 } else { 2 };
             (code(2), code(1), code(0))
         };
-        let mut keyed: Vec<((u32, usize, i64, i64, i64, (u8, u8, u8)), u32, u8)> = kept
+        let mut keyed: Vec<(RowKey, u32, u8)> = kept
             .iter()
             .map(|&(i, j, s)| {
                 let c = coll[j as usize];
@@ -194,8 +198,7 @@ impl Neighbor {
         // An atom looks into its own collection's cells and those of collections of larger grains (ties by
         // collection index), so each pair of collections is searched from one side.
         let larger = |a: usize, b: usize| (rmax[b], b) > (rmax[a], a);
-        for i in 0..n {
-            let ci = coll[i];
+        for (i, &ci) in coll.iter().enumerate() {
             for (cj, g) in grids.iter().enumerate() {
                 if cj != ci && !larger(ci, cj) || g.atoms.is_empty() {
                     continue;
