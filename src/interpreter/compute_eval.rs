@@ -15,7 +15,7 @@ fn err(e: ComputeError) -> EvalError {
     EvalError::new(e.0)
 }
 
-fn ctx<'a>(sys: &'a System, regions: &'a [crate::engine::region::Region]) -> Ctx<'a> {
+pub(crate) fn ctx<'a>(sys: &'a System, regions: &'a [crate::engine::region::Region]) -> Ctx<'a> {
     Ctx {
         atoms: &sys.atoms,
         domain: &sys.domain,
@@ -76,6 +76,13 @@ impl Env<'_> {
         match &c.kind {
             ComputeKind::Temp(_) => Ok(self.temp_scalar(c)?.0),
             ComputeKind::Reduce(r) if r.inputs.len() == 1 => Ok(self.reduce(c)?[0]),
+            ComputeKind::ChunkAtom(ch) => {
+                let values = self.chunk_values(ch.source(), c.groupbit)?;
+                let sys = self.sys()?;
+                let cx = ctx(sys, self.regions);
+                ch.peratom(&cx, values.as_deref());
+                Ok(ch.state.borrow().nchunk as f64)
+            }
             ComputeKind::Pressure(p) => {
                 virial_tallied(sys)?;
                 let kinetic = match (&p.temp, p.ke) {
@@ -97,6 +104,7 @@ impl Env<'_> {
                 Ok(t.vector(c, &ctx(sys, self.regions), bias).map_err(err)?.to_vec())
             }
             ComputeKind::Reduce(r) if r.inputs.len() > 1 => self.reduce(c),
+            ComputeKind::Msd(m) => Ok(m.vector(&ctx(sys, self.regions), c.groupbit).to_vec()),
             ComputeKind::Pressure(p) => {
                 virial_tallied(sys)?;
                 let ke = match (&p.temp, p.ke) {
@@ -155,6 +163,11 @@ impl Env<'_> {
                 _ => None,
             };
             return st.columns(c, &ctx(sys, self.regions), bias).map_err(err);
+        }
+        if let ComputeKind::ChunkAtom(ch) = &c.kind {
+            let values = self.chunk_values(ch.source(), c.groupbit)?;
+            let sys = self.sys()?;
+            return Ok(vec![ch.peratom(&ctx(sys, self.regions), values.as_deref())]);
         }
         c.peratom(&ctx(sys, self.regions)).ok_or_else(|| EvalError::new(format!("Compute {} does not compute per-atom values", c.id)))
     }

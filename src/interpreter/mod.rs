@@ -5,6 +5,7 @@
 pub mod args;
 pub mod atom_vars;
 pub mod check;
+pub mod chunks;
 pub mod commands;
 pub mod contacts;
 pub mod compute_eval;
@@ -127,6 +128,8 @@ pub struct Interpreter {
     /// The local computes' own occasional neighbor lists (`compute_eval::local_rows`).
     pub local_lists: compute_eval::LocalLists,
     pub prints: Vec<FixPrint>,
+    /// `fix ave/chunk` definitions, run among the end-of-step outputs in fix definition order.
+    pub ave_chunks: Vec<chunks::AveChunk>,
     /// The six variable names of each `fix move variable`, by fix ID.
     pub move_vars: HashMap<String, [Option<String>; 6]>,
     /// Equal-style variables of fix deform (slot 2k: dimension k's length change, 2k + 1: its rate) and of fix
@@ -198,6 +201,7 @@ impl Interpreter {
             ghost_velocities: None,
             local_lists: Default::default(),
             prints: Vec::new(),
+            ave_chunks: Vec::new(),
             move_vars: HashMap::new(),
             fix_vars: HashMap::new(),
             fix_order: Vec::new(),

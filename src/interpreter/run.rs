@@ -335,6 +335,7 @@ fn run_steps(it: &mut Interpreter, n: i64, start: Option<i64>, stop: Option<i64>
         set_dynamic_group(it, k)?;
     }
     super::compute_eval::setup_computes(it)?;
+    super::chunks::setup(it)?;
     let (units, dt) = {
         let s = it.sys.as_ref().ok_or_else(|| DeckError::runtime("no box"))?;
         (s.units.name, s.dt)
@@ -688,6 +689,10 @@ fn end_of_step_in_order(it: &mut Interpreter, fixes: &[usize], span: crate::engi
             print_one(it, p)?;
             continue;
         }
+        if let Some(k) = it.ave_chunks.iter().position(|f| &f.id == id) {
+            super::chunks::end_of_step(it, k)?;
+            continue;
+        }
         let Some(sys) = it.sys.as_ref() else { return Ok(()) };
         let Some(&k) = fixes.iter().find(|&&k| &sys.fixes[k].id == id) else { continue };
         let due = match &sys.fixes[k].kind {
@@ -714,6 +719,17 @@ fn end_of_step_in_order(it: &mut Interpreter, fixes: &[usize], span: crate::engi
 
 /// `fix print` at setup (`setup()` calls `end_of_step`) or at the end of a step.
 fn end_of_step_prints(it: &mut Interpreter, _setup: bool) -> Result<(), DeckError> {
+    if !it.ave_chunks.is_empty() {
+        // fix ave/chunk and fix print in definition order (`Modify::end_of_step`, and `setup` at a run's start).
+        for id in it.fix_order.clone() {
+            if let Some(k) = it.prints.iter().position(|p| p.id == id) {
+                print_one(it, k)?;
+            } else if let Some(k) = it.ave_chunks.iter().position(|f| f.id == id) {
+                super::chunks::end_of_step(it, k)?;
+            }
+        }
+        return Ok(());
+    }
     let step = it.sys.as_ref().map(|s| s.step).unwrap_or(0);
     let due: Vec<usize> = (0..it.prints.len()).filter(|&k| step % it.prints[k].every == 0).collect();
     for k in due {

@@ -1,5 +1,6 @@
 //! What a run writes: screen and log text, dump files, thermo lines, fix print files.
 
+pub mod ave_chunk;
 pub mod console;
 pub mod dump;
 pub mod run_summary;

@@ -4,7 +4,9 @@
 //! operation order, so thermo columns, dumps and `c_ID` in formulas carry LAMMPS's bits for the same state.
 //! Nothing here runs unless an output asks for it at that step, as LAMMPS's invoked flags arrange.
 
+pub mod chunk;
 pub mod local;
+pub mod msd;
 pub mod per_atom;
 pub mod pressure;
 pub mod reduce;
@@ -81,6 +83,10 @@ pub enum ComputeKind {
     /// pair/local and property/local: a row per listed pair.
     PairLocal(PairLocal),
     PropertyLocal(PropertyLocal),
+    /// chunk/atom: a per-atom vector of chunk numbers, and Nchunk as its scalar.
+    ChunkAtom(chunk::ChunkAtom),
+    /// msd: the 4-vector of mean squared displacements.
+    Msd(msd::Msd),
 }
 
 #[derive(Clone, Debug)]
@@ -147,6 +153,8 @@ impl Compute {
             ComputeKind::Pressure(_) => (true, 6, None),
             ComputeKind::StressAtom(_) => (false, 0, Some(6)),
             ComputeKind::PairLocal(_) | ComputeKind::PropertyLocal(_) => (false, 0, None),
+            ComputeKind::ChunkAtom(_) => (true, 0, Some(0)),
+            ComputeKind::Msd(_) => (false, 4, None),
         };
         Shape { scalar, vector, peratom, local }
     }

@@ -1,6 +1,7 @@
 //! Fixes that act on the dynamics, called in LAMMPS's hook order by `system.rs`.
 //! Output fixes (`fix print`) belong to the interpreter, which owns text.
 
+pub mod ave_chunk;
 pub mod enforce2d;
 pub mod deform;
 pub mod freeze;

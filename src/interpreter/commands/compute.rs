@@ -8,12 +8,14 @@ use crate::interpreter::error::DeckError;
 use crate::interpreter::Interpreter;
 
 pub const COMPUTE_STYLES: &[&str] = &[
+    "chunk/atom",
     "contact/atom",
     "coord/atom",
     "erotate/sphere",
     "erotate/sphere/atom",
     "ke",
     "ke/atom",
+    "msd",
     "pair/local",
     "pe/atom",
     "pressure",
@@ -192,6 +194,10 @@ pub fn compute(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
             ComputeKind::StressAtom(StressAtom { temp, ke: parts.ke, pair: parts.pair, fix: parts.fix })
         }
         "pair/local" => pair_local(a)?,
+        "chunk/atom" => super::chunk::chunk_atom(it, a, groupbit, ntypes)?,
+        "msd" => super::chunk::msd(it, a, groupbit)?,
+        // LAMMPS added compute count/type after 29Sep2021, the version sablier follows.
+        "count/type" => return Err(DeckError::illegal("LAMMPS 29Sep2021 has no compute count/type").at_word(3)),
         "property/local" => property_local(a)?,
         other => {
             let mut e = DeckError::unsupported(format!("compute style {}", other)).at_word(3);

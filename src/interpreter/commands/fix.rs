@@ -9,7 +9,7 @@ use crate::interpreter::error::DeckError;
 use crate::interpreter::{FixPrint, Interpreter};
 
 /// Fix styles sablier implements (for "Unrecognized fix style" help).
-pub const FIX_STYLES: &[&str] = &["aveforce", "balance", "deform", "enforce2d", "freeze", "gravity", "move", "nve/limit", "nve/sphere", "pour", "print", "setforce", "viscous", "wall/gran", "wall/gran/region"];
+pub const FIX_STYLES: &[&str] = &["ave/chunk", "aveforce", "balance", "deform", "enforce2d", "freeze", "gravity", "move", "nve/limit", "nve/sphere", "pour", "print", "setforce", "viscous", "wall/gran", "wall/gran/region"];
 
 pub fn fix(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     a.require(4)?;
@@ -48,6 +48,21 @@ pub fn fix(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     }
     if existing_print.is_some() && style != "print" {
         return Err(DeckError::illegal("Replacing a fix, but new style != old style").at_word(3));
+    }
+    let existing_chunk = it.ave_chunks.iter().position(|f| f.id == id);
+    if existing_chunk.is_some() != (style == "ave/chunk") && (existing_chunk.is_some() || existing_engine.is_some() || existing_print.is_some()) {
+        return Err(DeckError::illegal("Replacing a fix, but new style != old style").at_word(3));
+    }
+    if style == "ave/chunk" {
+        let f = super::chunk::ave_chunk(it, a, id.clone(), group, groupbit)?;
+        match existing_chunk {
+            Some(k) => it.ave_chunks[k] = f,
+            None => it.ave_chunks.push(f),
+        }
+        it.fix_counter += 1;
+        it.fix_order.retain(|x| x != &id);
+        it.fix_order.push(id);
+        return Ok(());
     }
     if style == "print" {
         let p = parse_print(it, a, id)?;
@@ -496,6 +511,14 @@ pub fn unfix(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     let before = it.prints.len();
     it.prints.retain(|p| p.id != id);
     found |= it.prints.len() != before;
+    if let Some(k) = it.ave_chunks.iter().position(|f| f.id == id) {
+        // The chunk compute's lock goes with the fix that held it (`~FixAveChunk`).
+        let chunk = it.ave_chunks.remove(k).spec.chunk;
+        if let Some(crate::engine::compute::ComputeKind::ChunkAtom(ch)) = it.computes.iter().find(|c| c.id == chunk).map(|c| &c.kind) {
+            ch.unlock(id);
+        }
+        found = true;
+    }
     it.move_vars.remove(id);
     it.fix_vars.remove(id);
     it.fix_order.retain(|x| x != id);

@@ -3,6 +3,7 @@
 
 mod atoms;
 mod change_box;
+mod chunk;
 mod balance;
 mod compute;
 mod create;
