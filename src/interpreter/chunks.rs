@@ -48,13 +48,23 @@ pub fn setup(it: &mut Interpreter) -> Result<(), DeckError> {
             _ => {}
         }
     }
+    // Each compute's setup in definition order: a com/chunk's after its chunk/atom's.
     for k in 0..it.computes.len() {
-        let ComputeKind::ChunkAtom(ch) = &it.computes[k].kind else { continue };
-        let (bit, source) = (it.computes[k].groupbit, ch.source().map(str::to_string));
+        let ci = match &it.computes[k].kind {
+            ComputeKind::ChunkAtom(_) => k,
+            ComputeKind::ComChunk(cc) => it.computes.iter().position(|c| c.id == cc.chunk && matches!(c.kind, ComputeKind::ChunkAtom(_))).ok_or_else(|| DeckError::illegal("Chunk/atom compute does not exist for compute com/chunk"))?,
+            _ => continue,
+        };
+        let ComputeKind::ChunkAtom(ch) = &it.computes[ci].kind else { continue };
+        let (bit, source) = (it.computes[ci].groupbit, ch.source().map(str::to_string));
         let values = it.env().chunk_values(source.as_deref(), bit).map_err(|e| DeckError::runtime(e.to_string()))?;
         let Some(sys) = it.sys.as_ref() else { return Ok(()) };
-        let ComputeKind::ChunkAtom(ch) = &it.computes[k].kind else { continue };
-        ch.setup(&ctx(sys, &it.regions), values.as_deref());
+        let ComputeKind::ChunkAtom(ch) = &it.computes[ci].kind else { continue };
+        let cx = ctx(sys, &it.regions);
+        match &it.computes[k].kind {
+            ComputeKind::ComChunk(cc) => cc.setup(&cx, it.computes[k].groupbit, ch, values.as_deref()),
+            _ => ch.setup(&cx, values.as_deref()),
+        }
     }
     let step = it.sys.as_ref().map(|s| s.step).unwrap_or(0);
     for f in &mut it.ave_chunks {
@@ -111,16 +121,24 @@ pub fn end_of_step(it: &mut Interpreter, k: usize) -> Result<(), DeckError> {
         ch.setup_chunks(&cx, vals);
     }
     ch.compute_ichunk(&cx, vals);
-    let st = ch.state.borrow();
+    let mut st = ch.state.borrow_mut();
+    let roundtrips = std::mem::take(&mut st.roundtrips);
     let sample = Sample { atoms: &sys.atoms, groupbit, ichunk: &st.ichunk, per_atom: &per_atom, volumes: &st.volumes, boltz: sys.units.boltz, mvv2e: 1.0, mv2d: 1.0 };
     let done = f.state.sample(&spec, &sample, step);
-    if !done {
-        return Ok(());
-    }
-    if spec.nrepeat > 1 && spec.ave == crate::engine::fixes::ave_chunk::Ave::One {
-        drop(st);
+    drop(st);
+    ch.state.borrow_mut().roundtrips += roundtrips;
+    if done && spec.nrepeat > 1 && spec.ave == crate::engine::fixes::ave_chunk::Ave::One {
         ch.unlock(&id);
     }
+    let result = if done { write_block(it, k, ci, step) } else { Ok(()) };
+    settle(it);
+    result
+}
+
+/// The block fix ave/chunk `k` just finished, to its file.
+fn write_block(it: &Interpreter, k: usize, ci: usize, step: i64) -> Result<(), DeckError> {
+    let f = &it.ave_chunks[k];
+    let ComputeKind::ChunkAtom(ch) = &it.computes[ci].kind else { return Ok(()) };
     let Some(path) = f.file.clone() else { return Ok(()) };
     let st = ch.state.borrow();
     let n = f.state.nchunk;
@@ -143,4 +161,22 @@ pub fn end_of_step(it: &mut Interpreter, k: usize) -> Result<(), DeckError> {
         fh.write_all(text.as_bytes()).map_err(write_err)?;
     }
     Ok(())
+}
+
+/// Applies to the atoms the position round trips of `units reduced` binning done since the last call
+/// (`ChunkState::roundtrips`): x = lamda2x(x2lamda(x)) for every atom, as LAMMPS's in-place conversion leaves them.
+pub fn settle(it: &mut Interpreter) {
+    let mut n = 0;
+    for c in &it.computes {
+        if let ComputeKind::ChunkAtom(ch) = &c.kind {
+            n += std::mem::take(&mut ch.state.borrow_mut().roundtrips);
+        }
+    }
+    let Some(sys) = it.sys.as_mut().filter(|_| n > 0) else { return };
+    for _ in 0..n {
+        for i in 0..sys.atoms.len() {
+            let l = sys.domain.x2lamda(&sys.atoms.x[i]);
+            sys.atoms.x[i] = sys.domain.lamda2x(&l);
+        }
+    }
 }

@@ -67,6 +67,29 @@ impl Env<'_> {
         })
     }
 
+    /// `c_ID[i][j]` (1-based) of a global array, computed during a run, the last invocation's array between runs
+    /// if it was at this step (any element of it: LAMMPS's `invoked_array` is the compute's, not the element's);
+    /// a row beyond the array's current rows is 0 (arrays whose rows vary with the step, as LAMMPS reads them
+    /// in thermo and formulas).
+    pub fn compute_array_element(&mut self, c: &Compute, i: usize, j: usize) -> Result<f64, EvalError> {
+        let sys = self.sys()?;
+        let rows = match &c.kind {
+            ComputeKind::ComChunk(cc) if !self.clock.running => cc.current(sys.step).ok_or_else(|| EvalError::new("Compute used in variable between runs is not current"))?,
+            _ => self.compute_array(c)?,
+        };
+        Ok(rows.get(i.wrapping_sub(1)).and_then(|r| r.get(j.wrapping_sub(1))).copied().unwrap_or(0.0))
+    }
+
+    /// The global array (`compute_array`): a row per chunk.
+    pub fn compute_array(&mut self, c: &Compute) -> Result<Vec<[f64; 3]>, EvalError> {
+        let ComputeKind::ComChunk(cc) = &c.kind else { return Err(EvalError::new(format!("Compute {} does not compute a global array", c.id))) };
+        let ch = self.computes.iter().find(|k| k.id == cc.chunk).ok_or_else(|| EvalError::new("Chunk/atom compute does not exist for compute com/chunk"))?;
+        let ComputeKind::ChunkAtom(chunk) = &ch.kind else { return Err(EvalError::new("Compute com/chunk does not use chunk/atom compute")) };
+        let values = self.chunk_values(chunk.source(), ch.groupbit)?;
+        let sys = self.sys()?;
+        Ok(cc.array(&ctx(sys, self.regions), c.groupbit, chunk, values.as_deref()))
+    }
+
     /// The global scalar (`compute_scalar`).
     pub fn compute_scalar(&mut self, c: &Compute) -> Result<f64, EvalError> {
         let sys = self.sys()?;

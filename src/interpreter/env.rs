@@ -564,4 +564,21 @@ impl FormulaEnv for Env<'_> {
         let what = if kind == 'c' { "Compute" } else { "Fix" };
         Err(err(format!("Invalid {} ID '{}' in variable formula", what.to_lowercase(), id)))
     }
+
+    fn compute_or_fix_array(&mut self, kind: char, id: &str, i: usize, j: usize) -> Result<f64, EvalError> {
+        if kind == 'c' {
+            if let Some(c) = self.computes.iter().find(|c| c.id == id) {
+                let cols = c.shape().array;
+                if cols == 0 {
+                    return Err(err("Mismatched compute in variable formula"));
+                }
+                if j == 0 || j > cols {
+                    return Err(err("Variable formula compute array is accessed out-of-range"));
+                }
+                return self.compute_array_element(c, i, j);
+            }
+            return Err(err(format!("Invalid compute ID '{}' in variable formula", id)));
+        }
+        Err(err(format!("Array reference {kind}_{id}[][] in variable formula is not supported")))
+    }
 }

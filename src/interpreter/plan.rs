@@ -187,6 +187,11 @@ pub fn describe_run(it: &Interpreter, steps: i64) -> Option<RunPlan> {
             outputs.push(format!("compute {} (a row per listed pair) every {}", c.id, every.join(", ")));
         }
     }
+    for f in &it.ave_chunks {
+        let s = &f.spec;
+        let file = f.file.as_ref().map(|p| format!(" -> {}", p.display())).unwrap_or_default();
+        outputs.push(format!("fix {} ave/chunk: per chunk of compute {}, {} sample(s) {} steps apart, averaged every {} steps ({:?}, {:?}){}", f.id, s.chunk, s.nrepeat, s.nevery, s.nfreq, s.norm, s.ave, file));
+    }
     outputs.push(format!("thermo every {} ({})", it.thermo.every, it.thermo.columns.iter().map(|c| c.keyword.clone()).collect::<Vec<_>>().join(" ")));
     let excluded = sys.neighbor.settings.exclude.iter().map(|(a, b)| format!("{}-{}", a, b)).collect();
     Some(RunPlan {

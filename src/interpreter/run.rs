@@ -367,6 +367,7 @@ fn run_steps(it: &mut Interpreter, n: i64, start: Option<i64>, stop: Option<i64>
     let header = it.thermo.header();
     it.console.message(&header);
     thermo_line(it)?;
+    super::chunks::settle(it);
     let mut guard = it.sys.as_ref().map(Guard::start).transpose().map_err(unstable)?;
     let progress = make_progress(it, n);
     let move_fixes: Vec<(usize, String)> = it
@@ -476,6 +477,8 @@ fn run_steps(it: &mut Interpreter, n: i64, start: Option<i64>, stop: Option<i64>
         if (every > 0 && step % every == 0) || step == laststep {
             thermo_line(it)?;
         }
+        // Positions that `units reduced` chunk binning in dumps or thermo left as LAMMPS's in-place binning does.
+        super::chunks::settle(it);
         timer.stamp(Some(Section::Output));
         // A stop writes a restart the resumed run's first thermo line reads the pressure from: the stop waits
         // for a step that tallied the virial (the next one, when the signal came during this step's forces).
@@ -862,13 +865,18 @@ fn thermo_line(it: &mut Interpreter) -> Result<(), DeckError> {
         let v = if let Some(name) = c.keyword.strip_prefix("v_") {
             it.eval_variable(name)?
         } else if let Some(rest) = c.keyword.strip_prefix("c_") {
-            let (cid, index) = match rest.split_once('[') {
-                Some((id, tail)) => (id, tail.trim_end_matches(']').parse::<usize>().ok()),
-                None => (rest, None),
-            };
+            let (cid, tail) = rest.split_once('[').unwrap_or((rest, ""));
+            let tail = tail.trim_end_matches(']');
             let mut env = it.env();
             let comp = env.computes.iter().find(|k| k.id == cid).ok_or_else(|| DeckError::runtime(format!("Could not find thermo custom compute ID {}", cid)))?;
-            let x = env.compute_reference(comp, index).map_err(|e| DeckError::runtime(e.to_string()))?;
+            let x = match tail.split_once("][") {
+                Some((i, j)) => {
+                    let (i, j) = (i.parse::<usize>().unwrap_or(0), j.parse::<usize>().unwrap_or(0));
+                    env.compute_array_element(comp, i, j)
+                }
+                None => env.compute_reference(comp, tail.parse::<usize>().ok()),
+            }
+            .map_err(|e| DeckError::runtime(e.to_string()))?;
             if norm && c.extensive {
                 x / natoms
             } else {

@@ -127,6 +127,11 @@ pub struct ChunkState {
     sphere: (f64, f64, [f64; 3], f64),
     /// bin/cylinder: rmin, rmax, centre, 1/(shell width) and the number of layers along the axis.
     cyl: (f64, f64, [f64; 3], f64, usize),
+    /// How many times `units reduced` binning has run since the interpreter last took the count: LAMMPS bins in
+    /// place (`domain->x2lamda(nlocal)`, then `lamda2x`), so each binning leaves every atom at
+    /// lamda2x(x2lamda(x)), which may differ from x in the last bit and changes the trajectory. The interpreter
+    /// applies the same round trips to the atoms (`interpreter::chunks::settle`).
+    pub roundtrips: u32,
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -163,6 +168,7 @@ impl ChunkAtom {
             store: HashMap::new(),
             sphere: (0.0, 0.0, [0.0; 3], 0.0),
             cyl: (0.0, 0.0, [0.0; 3], 0.0, 0),
+            roundtrips: 0,
         };
         ChunkAtom { spec, state: RefCell::new(state) }
     }
@@ -550,17 +556,17 @@ impl ChunkAtom {
         let d = ax.dim;
         match self.spec.discard {
             Discard::Mixed => {
-                // Mixed: an atom beyond a bound given by a coordinate is discarded, beyond the box's side it is
-                // put in the end bin.
+                // Mixed: below a `lower` bound the atom goes in the first bin, below a coordinate bound it is
+                // discarded. Above the last bin it is always discarded: LAMMPS tests `!maxflag`, and its `upper`
+                // is 2, not 0 (enum LOWER, CENTER, UPPER, COORD), so the box's top is treated as a coordinate
+                // bound. It matters when a lock keeps the bins while the box grows.
                 match self.spec.bound_lo[d] {
                     Bound::Box => ibin = ibin.max(0),
                     Bound::Coord(_) if ibin < 0 => return None,
                     _ => {}
                 }
-                match self.spec.bound_hi[d] {
-                    Bound::Box => ibin = ibin.min(top),
-                    Bound::Coord(_) if ibin > top => return None,
-                    _ => {}
+                if ibin > top {
+                    return None;
                 }
             }
             Discard::No => ibin = ibin.max(0).min(top),
@@ -572,6 +578,9 @@ impl ChunkAtom {
 
     fn atom2bins(&self, st: &mut ChunkState, cx: &Ctx, axes: &[Axis]) {
         let a = cx.atoms;
+        if self.spec.scale == Scale::Reduced {
+            st.roundtrips += 1;
+        }
         for i in 0..a.len() {
             if st.exclude[i] {
                 continue;

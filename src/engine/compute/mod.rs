@@ -5,6 +5,7 @@
 //! Nothing here runs unless an output asks for it at that step, as LAMMPS's invoked flags arrange.
 
 pub mod chunk;
+pub mod com_chunk;
 pub mod local;
 pub mod msd;
 pub mod per_atom;
@@ -87,6 +88,8 @@ pub enum ComputeKind {
     ChunkAtom(chunk::ChunkAtom),
     /// msd: the 4-vector of mean squared displacements.
     Msd(msd::Msd),
+    /// com/chunk: a global array, a row (x, y, z) per chunk.
+    ComChunk(com_chunk::ComChunk),
 }
 
 #[derive(Clone, Debug)]
@@ -107,6 +110,9 @@ pub struct Shape {
     pub peratom: Option<usize>,
     /// Local columns, as `peratom` (`local_flag`, `size_local_cols`).
     pub local: Option<usize>,
+    /// Columns of a global array whose rows vary with the step (`array_flag`, `size_array_cols`,
+    /// `size_array_rows_variable`); 0: none.
+    pub array: usize,
 }
 
 /// What the computes read besides the atoms: the box, the regions, the pair list (contact/atom reads it as
@@ -155,8 +161,10 @@ impl Compute {
             ComputeKind::PairLocal(_) | ComputeKind::PropertyLocal(_) => (false, 0, None),
             ComputeKind::ChunkAtom(_) => (true, 0, Some(0)),
             ComputeKind::Msd(_) => (false, 4, None),
+            ComputeKind::ComChunk(_) => (false, 0, None),
         };
-        Shape { scalar, vector, peratom, local }
+        let array = if matches!(self.kind, ComputeKind::ComChunk(_)) { 3 } else { 0 };
+        Shape { scalar, vector, peratom, local, array }
     }
 
     /// Whether thermo output divides the scalar by the atom count under `thermo_modify norm yes` (`extscalar`).

@@ -2,6 +2,7 @@
 //! and `fix ave/chunk` (`FixAveChunk`'s), with their errors in LAMMPS's words.
 
 use crate::engine::compute::chunk::{Axis, Bound, ChunkAtom, ChunkBy, ChunkSpec, Discard, Origin, Scale, When};
+use crate::engine::compute::com_chunk::ComChunk;
 use crate::engine::compute::msd::Msd;
 use crate::engine::compute::ComputeKind;
 use crate::engine::fixes::ave_chunk::{Ave, AveChunkSpec, AveChunkState, ChunkValue, Norm};
@@ -310,6 +311,19 @@ fn check_source(it: &Interpreter, w: &str, what: &str, k: usize) -> Result<(), D
 fn capital(s: &str) -> String {
     let mut c = s.chars();
     c.next().map(|f| f.to_uppercase().collect::<String>() + c.as_str()).unwrap_or_default()
+}
+
+/// `compute ID group com/chunk chunkID`: the chunk compute must exist and be a chunk/atom (checked by the
+/// constructor's `init`).
+pub fn com_chunk(it: &Interpreter, a: &Args) -> Result<ComputeKind, DeckError> {
+    if a.len() != 5 {
+        return Err(DeckError::illegal("Illegal compute com/chunk command").at_word(a.len().min(5) - 1));
+    }
+    match it.computes.iter().find(|c| c.id == a.word(4)) {
+        None => Err(DeckError::illegal("Chunk/atom compute does not exist for compute com/chunk").at_word(4)),
+        Some(c) if !matches!(c.kind, ComputeKind::ChunkAtom(_)) => Err(DeckError::illegal("Compute com/chunk does not use chunk/atom compute").at_word(4)),
+        Some(_) => Ok(ComputeKind::ComChunk(ComChunk::new(a.word(4).to_string()))),
+    }
 }
 
 pub fn msd(it: &Interpreter, a: &Args, groupbit: u32) -> Result<ComputeKind, DeckError> {

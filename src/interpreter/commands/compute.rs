@@ -9,6 +9,7 @@ use crate::interpreter::Interpreter;
 
 pub const COMPUTE_STYLES: &[&str] = &[
     "chunk/atom",
+    "com/chunk",
     "contact/atom",
     "coord/atom",
     "erotate/sphere",
@@ -196,8 +197,9 @@ pub fn compute(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
         "pair/local" => pair_local(a)?,
         "chunk/atom" => super::chunk::chunk_atom(it, a, groupbit, ntypes)?,
         "msd" => super::chunk::msd(it, a, groupbit)?,
-        // LAMMPS added compute count/type after 29Sep2021, the version sablier follows.
-        "count/type" => return Err(DeckError::illegal("LAMMPS 29Sep2021 has no compute count/type").at_word(3)),
+        "com/chunk" => super::chunk::com_chunk(it, a)?,
+        // LAMMPS added compute count/type after 29Sep2021, the version sablier follows: its verdict, in its words.
+        "count/type" => return Err(DeckError::illegal("Unrecognized compute style 'count/type'").at_word(3).with_help("compute count/type came after LAMMPS 29Sep2021, the version sablier follows")),
         "property/local" => property_local(a)?,
         other => {
             let mut e = DeckError::unsupported(format!("compute style {}", other)).at_word(3);

@@ -344,15 +344,29 @@ pub fn thermo_style(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
 /// A `c_ID` or `c_ID[I]` thermo column (`Thermo::parse_fields`'s checks): a global scalar, or an element of a
 /// global vector; extensive ones are divided by the atom count under `norm yes`.
 fn thermo_compute_column(it: &Interpreter, word: &str, rest: &str) -> Result<thermo::Column, String> {
-    let (id, index) = match rest.split_once('[') {
+    let unknown = || format!("Unknown keyword '{}' in thermo_style custom command", word);
+    let (id, index, index2) = match rest.split_once('[') {
         Some((id, tail)) => {
-            let n: usize = tail.strip_suffix(']').and_then(|t| t.parse().ok()).ok_or_else(|| format!("Unknown keyword '{}' in thermo_style custom command", word))?;
-            (id, Some(n))
+            let tail = tail.strip_suffix(']').ok_or_else(unknown)?;
+            match tail.split_once("][") {
+                Some((i, j)) => (id, Some(i.parse::<usize>().map_err(|_| unknown())?), Some(j.parse::<usize>().map_err(|_| unknown())?)),
+                None => (id, Some(tail.parse::<usize>().map_err(|_| unknown())?), None),
+            }
         }
-        None => (rest, None),
+        None => (rest, None, None),
     };
     let c = it.computes.iter().find(|c| c.id == id).ok_or("Could not find thermo custom compute ID")?;
     let shape = c.shape();
+    if let (Some(i), Some(j)) = (index, index2) {
+        // Rows may be any number (the array's rows vary with the step); columns are checked.
+        if shape.array == 0 {
+            return Err("Thermo compute does not compute array".into());
+        }
+        if i == 0 || j == 0 || j > shape.array {
+            return Err("Thermo compute array is accessed out-of-range".into());
+        }
+        return Ok(thermo::Column { keyword: word.to_string(), header: word.to_string(), kind: thermo::Kind::Float, extensive: false });
+    }
     let extensive = match index {
         None if !shape.scalar => return Err("Thermo compute does not compute scalar".into()),
         None => c.extensive(),
