@@ -148,3 +148,41 @@ fn chunk_errors_and_plan() {
     assert!(o.status.success(), "{t}");
     assert!(t.contains("fix a ave/chunk: per chunk of compute ct, 5 sample(s) 10 steps apart, averaged every 100 steps"), "{t}");
 }
+
+/// A box that grows (gravity upward, `boundary p p fm`): bins in reduced units follow it (and their binning leaves
+/// the positions as LAMMPS's in-place x2lamda/lamda2x does), box-unit bins locked by `ave running` keep their
+/// layout and drop the atoms that rise above the last bin (discard mixed), `bound z 0.5 upper` drops those below;
+/// a cylinder and a sphere in reduced units; msd with `com yes average yes` over two runs with an atom created
+/// between them (its reference is where it was created).
+#[test]
+fn growing_box_and_reduced_bins_agree_with_lmp() {
+    let deck = PACKING
+        .replace("0 6 0 6 0 12 units box", "0 6 0 6 0 4 units box")
+        .replace("0 5.5 0 5.5 1 3.5", "0 5.5 0 5.5 0.5 3.5")
+        .replace("vector 0 0 -1", "vector 0 0 1")
+        .replace("fix w all wall/gran hooke/history 2e5 NULL 5.7 NULL 0.5 1 zplane 0 NULL\n", "")
+        + "compute cz all chunk/atom bin/1d z lower 0.5 units box\n\
+           compute czr all chunk/atom bin/1d z lower 0.1 units reduced\n\
+           compute cyr all chunk/atom bin/cylinder z lower 0.25 0.5 0.5 0 0.5 3 units reduced\n\
+           compute csr all chunk/atom bin/sphere 0.5 0.5 0.5 0 0.5 3 units reduced\n\
+           compute czb all chunk/atom bin/1d z lower 0.5 units box bound z 0.5 upper\n\
+           compute m all msd com yes average yes\n\
+           fix a1 all ave/chunk 10 5 100 cz mass vz density/mass file a1.txt ave running\n\
+           fix a2 all ave/chunk 10 5 100 czr density/mass vz file a2.txt\n\
+           fix a3 all ave/chunk 10 1 100 cyr density/number vz file a3.txt format \" %.17g\"\n\
+           fix a4 all ave/chunk 10 1 100 csr density/number vz file a4.txt format \" %.17g\"\n\
+           fix a5 all ave/chunk 10 1 50 czb vz file a5.txt ave window 2\n\
+           thermo 100\nthermo_style custom step atoms zhi c_m[4] c_czr\nthermo_modify format float %.17g\n\
+           run 600\ncreate_atoms 1 single 3 3 0.5\nset atom 109 diameter 0.8\nrun 300\n";
+    assert!(deck.contains("vector 0 0 1") && !deck.contains("zplane"), "PACKING no longer reads as this test expects");
+    let runs = run_both(&[], &deck, &[]);
+    assert_same_thermo(&runs, 13);
+    let mut files = Vec::new();
+    for f in ["a1.txt", "a2.txt", "a3.txt", "a4.txt", "a5.txt"] {
+        files.push(runs.same_text(f));
+    }
+    // The grains rise out of the locked layers and above `bound`'s lower limit: the last windows count fewer
+    // atoms than the 108 and 109 there are.
+    let a5 = blocks(&files[4]);
+    assert!(a5.last().is_some_and(|b| b.2 < 100.0), "{a5:?}");
+}
