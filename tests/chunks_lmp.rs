@@ -186,3 +186,36 @@ fn growing_box_and_reduced_bins_agree_with_lmp() {
     let a5 = blocks(&files[4]);
     assert!(a5.last().is_some_and(|b| b.2 < 100.0), "{a5:?}");
 }
+
+/// `units lattice` with a lattice spacing other than 1 (`lattice sc 0.5` after the atoms are made): 1d, 3d and
+/// sphere bins scale by it, a cylinder only along its axis (LAMMPS 29Sep2021 never reaches its branch scaling the
+/// centre and radii; sablier warns). In an atom-style formula `c_ID` of a chunk/atom is its global scalar,
+/// Nchunk, for every atom (`Variable::evaluate` tries the scalar first), while dumps and reduce read the chunks.
+#[test]
+fn lattice_units_and_chunk_numbers_in_formulas_agree_with_lmp() {
+    let deck = format!(
+        "{PACKING}lattice sc 0.5\n\
+         compute cl all chunk/atom bin/1d z 0.3 0.6 units lattice\n\
+         compute cyl all chunk/atom bin/cylinder z lower 1 2 2 0 2 3 units lattice\n\
+         compute csl all chunk/atom bin/sphere 2 2 0 0.2 3 3 units lattice discard yes\n\
+         compute c3l all chunk/atom bin/3d x lower 2 y upper 2 z center 0.7 units lattice\n\
+         variable cc atom c_cl*2+c_cyl\ncompute s all reduce sum c_cl c_cyl c_csl v_cc\n\
+         fix a1 all ave/chunk 10 1 50 cl mass vz file a1.txt format \" %.17g\"\n\
+         fix a2 all ave/chunk 10 1 50 cyl density/number vz file a2.txt format \" %.17g\"\n\
+         fix a3 all ave/chunk 10 1 50 csl density/mass vz file a3.txt format \" %.17g\"\n\
+         fix a4 all ave/chunk 10 1 50 c3l density/mass vz file a4.txt format \" %.17g\"\n\
+         dump d all custom 50 d.txt id c_cl c_cyl c_csl c_c3l v_cc\ndump_modify d sort id\n\
+         thermo 50\nthermo_style custom step c_s[1] c_s[2] c_s[3] c_s[4] c_cl c_cyl c_csl c_c3l\n\
+         thermo_modify format float %.17g\nrun 200\n"
+    );
+    let runs = run_both(&[], &deck, &[]);
+    assert_same_thermo(&runs, 6);
+    for f in ["a1.txt", "a2.txt", "a3.txt", "a4.txt", "d.txt"] {
+        runs.same_text(f);
+    }
+    let t = text(&runs.sablier_output);
+    assert!(t.contains("bin/cylinder units lattice: LAMMPS 29Sep2021 scales only the bins along the axis"), "{t}");
+    // Nchunk of cl (17) twice plus that of cyl (30), for every atom.
+    let d = runs.ours("d.txt");
+    assert!(d[0].column("v_cc").unwrap().iter().all(|&v| v == 64.0), "{:?}", d[0].column("v_cc"));
+}

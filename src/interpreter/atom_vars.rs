@@ -55,7 +55,10 @@ impl FormulaEnv for AtomEnv<'_, '_> {
         // A per-atom compute gives this atom's value: `c_ID` of a per-atom vector, `c_ID[N]` of an array's column.
         let computes = self.inner.computes;
         if let Some(c) = computes.iter().filter(|_| kind == 'c').find(|c| c.id == id) {
-            if let Some(cols) = c.shape().peratom {
+            // `Variable::evaluate` tries a global scalar before a per-atom vector: `c_ID` of a chunk/atom (which has
+            // both) is Nchunk for every atom, as in LAMMPS.
+            let scalar_first = index.is_none() && c.shape().scalar;
+            if let Some(cols) = c.shape().peratom.filter(|_| !scalar_first) {
                 let k = match (cols, index) {
                     (0, None) => 0,
                     (n, Some(k)) if n > 0 && (1..=n).contains(&k) => k - 1,

@@ -251,14 +251,10 @@ pub fn chunk_atom(it: &Interpreter, a: &Args, groupbit: u32, ntypes: usize) -> R
                 scale_axis(ax, sc[ax.dim], &mut spec.bound_lo, &mut spec.bound_hi);
             }
         }
-        ChunkBy::Cylinder { axis, centre, rmin, rmax, .. } => {
+        ChunkBy::Cylinder { axis, .. } => {
+            // Only the axis: LAMMPS 29Sep2021 tests bin/cylinder with the 1d bins first, in an if-else chain, so
+            // its branch scaling the centre and radii never runs; they stay in box units.
             scale_axis(axis, sc[axis.dim], &mut spec.bound_lo, &mut spec.bound_hi);
-            let (c1, c2) = crate::engine::compute::chunk::cyl_dims(axis.dim);
-            centre[c1] *= sc[c1];
-            centre[c2] *= sc[c2];
-            // The radii scale with the first dimension across the axis.
-            *rmin *= sc[c1];
-            *rmax *= sc[c1];
         }
         ChunkBy::Sphere { origin, rmin, rmax, .. } => {
             for d in 0..3 {
@@ -270,6 +266,15 @@ pub fn chunk_atom(it: &Interpreter, a: &Args, groupbit: u32, ntypes: usize) -> R
         _ => {}
     }
     Ok(ComputeKind::ChunkAtom(ChunkAtom::new(spec)))
+}
+
+/// Whether a compute chunk/atom is a bin/cylinder in lattice units with a lattice spacing other than 1, whose
+/// centre and radii LAMMPS leaves unscaled (a deck probably meant them scaled).
+pub fn unscaled_cylinder(it: &Interpreter, kind: &ComputeKind) -> bool {
+    match kind {
+        ComputeKind::ChunkAtom(ch) => matches!(ch.spec.by, ChunkBy::Cylinder { .. }) && ch.spec.scale == Scale::Lattice && it.lattice.spacing != [1.0; 3],
+        _ => false,
+    }
 }
 
 /// Scales a binned axis and its `bound` coordinates by `s` (the lattice spacing along it).

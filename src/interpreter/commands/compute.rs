@@ -207,6 +207,9 @@ pub fn compute(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
             return Err(e);
         }
     };
+    if super::chunk::unscaled_cylinder(it, &kind) {
+        it.warn_at(4, "Compute chunk/atom bin/cylinder units lattice: LAMMPS 29Sep2021 scales only the bins along the axis by the lattice; the centre and radii stay in box units");
+    }
     it.computes.push(Compute { id, group, groupbit, kind });
     Ok(())
 }
