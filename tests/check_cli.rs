@@ -128,7 +128,7 @@ boundary p p f
 comm_modify vel yes
 read_data base.data
 pair_style lj/cut 2.5
-compute c all msd
+compute c all rdf 10
 fix 1 all nve/sphere
 fix w all wall/lj93 zlo EDGE 1.0 1.0 2.5
 fix t all temp/berendsen 1 1 1
@@ -146,7 +146,7 @@ fn check_lists_every_unsupported_command_at_once() {
     std::fs::write(dir.path().join("base.data"), DATA).unwrap();
     let expected = [
         (7, 12, "lj/cut", "pair_style lj/cut (not supported by sablier)"),
-        (8, 15, "msd", "compute style msd (not supported by sablier)"),
+        (8, 15, "rdf", "compute style rdf (not supported by sablier)"),
         (10, 11, "wall/lj93", "fix style wall/lj93 (not supported by sablier)"),
         (11, 11, "temp/berendsen", "fix style temp/berendsen (not supported by sablier)"),
         (12, 16, "rotate", "fix move rotate (not supported by sablier)"),
