@@ -219,3 +219,34 @@ fn lattice_units_and_chunk_numbers_in_formulas_agree_with_lmp() {
     let d = runs.ours("d.txt");
     assert!(d[0].column("v_cc").unwrap().iter().all(|&v| v == 64.0), "{:?}", d[0].column("v_cc"));
 }
+
+/// `ids once` with an atom created between runs (it has no chunk: LAMMPS's kept ids give a new atom 0), and
+/// com/chunk's masses summed once (`ids once`): the files and the thermo rows agree with lmp's, except the second
+/// run's first row, where LAMMPS 29Sep2021 reads its per-atom chunk array in the atom order from before the
+/// setup's sort (stale, and not reproduced); sablier must not fail there either.
+#[test]
+fn ids_once_with_atoms_created_between_runs_agree_with_lmp() {
+    let deck = format!(
+        "{PACKING}compute cl all chunk/atom bin/1d z lower 0.5 units box nchunk once ids once\n\
+         compute ct all chunk/atom type ids once\ncompute com all com/chunk cl\ncompute comt all com/chunk ct\n\
+         fix a1 all ave/chunk 10 1 50 cl mass vz file a1.txt format \" %.17g\"\n\
+         fix a2 all ave/chunk 10 1 50 ct mass vz file a2.txt format \" %.17g\"\n\
+         thermo 50\nthermo_style custom step atoms c_com[2][3] c_com[3][3] c_comt[1][1] c_comt[2][1]\n\
+         thermo_modify format float %.17g\nrun 100\ncreate_atoms 2 single 3 3 5\nset atom 109 diameter 0.8\nrun 100\n"
+    );
+    let runs = run_both(&[], &deck, &[]);
+    for f in ["a1.txt", "a2.txt"] {
+        runs.same_text(f);
+    }
+    let ours = common::differential::thermo_rows(&runs.sablier_output);
+    assert_eq!(ours.len(), 8, "{ours:#?}");
+    if let Some((_, lmp)) = &runs.lmp {
+        let theirs = common::differential::thermo_rows(lmp);
+        assert_eq!(theirs.len(), ours.len());
+        for (k, (a, b)) in ours.iter().zip(&theirs).enumerate() {
+            if k != 5 {
+                assert_eq!(a, b, "thermo row {k} differs (sablier, lmp)");
+            }
+        }
+    }
+}

@@ -320,11 +320,14 @@ impl ChunkAtom {
     pub fn compute_ichunk(&self, cx: &Ctx, values: Option<&[f64]>) {
         let step = cx.step;
         let mut st = self.state.borrow_mut();
-        if st.invoked_ichunk == Some(step) {
-            return;
-        }
         let a = cx.atoms;
         let n = a.len();
+        // Atoms created between runs at the same step make the stored chunks stale. LAMMPS 29Sep2021 then keeps
+        // its array, indexed in the atom order before the run's setup sorted the atoms, for that one step; here
+        // the chunks are taken again (from the kept ids under `ids once`, where a new atom has none).
+        if st.invoked_ichunk == Some(step) && st.ichunk.len() == n {
+            return;
+        }
         let restore = (self.spec.ids == When::Once && st.invoked_ichunk.is_some()) || (self.spec.ids == When::Nfreq && st.lock.as_ref().is_some_and(|l| step > l.0));
         if restore {
             st.invoked_ichunk = Some(step);
@@ -332,7 +335,7 @@ impl ChunkAtom {
             st.ichunk = (0..n).map(|i| st.store.get(&a.tag[i]).copied().unwrap_or(0)).collect();
             return;
         }
-        if st.invoked_setup.is_none_or(|s| step > s) || st.invoked_ichunk.is_none() {
+        if st.invoked_setup.is_none_or(|s| step > s) || st.invoked_ichunk.is_none() || st.exclude.len() != n {
             self.assign_chunk_ids(&mut st, cx, values);
         }
         st.invoked_ichunk = Some(step);

@@ -73,7 +73,7 @@ impl ComChunk {
         let mut com = vec![[0.0; 3]; nchunk];
         let a = cx.atoms;
         for i in (0..a.len()).filter(|&i| a.mask[i] & groupbit != 0) {
-            let Some(index) = (ichunk[i] as usize).checked_sub(1) else { continue };
+            let Some(index) = ichunk.get(i).and_then(|&c| (c as usize).checked_sub(1)).filter(|&k| k < nchunk) else { continue };
             let m = a.rmass[i];
             let u = cx.domain.unmap(&a.x[i], &a.image[i]);
             for k in 0..3 {

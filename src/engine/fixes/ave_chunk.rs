@@ -183,7 +183,8 @@ impl AveChunkState {
             self.count_one[m] = 0.0;
             self.values_one[m].iter_mut().for_each(|x| *x = 0.0);
         }
-        let sel = |i: usize| a.mask[i] & s.groupbit != 0 && s.ichunk[i] > 0;
+        // A chunk beyond this block's Nchunk cannot occur while the fix holds its lock; it is skipped, not a panic.
+        let sel = |i: usize| a.mask[i] & s.groupbit != 0 && s.ichunk.get(i).is_some_and(|&c| c > 0 && c as usize <= nchunk);
         for i in (0..a.len()).filter(|&i| sel(i)) {
             self.count_one[s.ichunk[i] as usize - 1] += 1.0;
         }
