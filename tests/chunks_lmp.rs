@@ -250,3 +250,26 @@ fn ids_once_with_atoms_created_between_runs_agree_with_lmp() {
         }
     }
 }
+
+/// `bias`: a temp/region's bias removes the velocity of its atoms outside its region from `temp` only; a
+/// temp/sphere with that bias removes nothing in LAMMPS 29Sep2021 (it has no `remove_bias_all`), and sablier warns.
+#[test]
+fn ave_chunk_temperature_bias_agrees_with_lmp() {
+    let deck = format!(
+        "{PACKING}region mid block 0 3 0 6 0 12 units box\ncompute treg all temp/region mid\n\
+         compute tsb all temp/sphere bias treg\ncompute cz all chunk/atom bin/1d z lower 0.5 units box\n\
+         fix b1 all ave/chunk 10 1 100 cz temp vx file b1.txt bias treg format \" %.17g\"\n\
+         fix b2 all ave/chunk 10 1 100 cz temp vx file b2.txt bias tsb format \" %.17g\"\n\
+         fix b3 all ave/chunk 10 1 100 cz temp vx file b3.txt format \" %.17g\"\n\
+         fix b4 all ave/chunk 10 5 100 cz temp vx file b4.txt bias treg norm sample format \" %.17g\"\nrun 300\n"
+    );
+    let runs = run_both(&[], &deck, &[]);
+    let files: Vec<String> = ["b1.txt", "b2.txt", "b3.txt", "b4.txt"].iter().map(|f| runs.same_text(f)).collect();
+    let column = |f: &str, k: usize| f.lines().filter(|l| l.starts_with("  ")).map(|l| l.split_whitespace().nth(k).unwrap().to_string()).collect::<Vec<_>>();
+    // Same samples, same arithmetic: temp/region's bias changes the temperatures and not vx; temp/sphere's nothing.
+    assert_ne!(column(&files[0], 3), column(&files[2], 3));
+    assert_eq!(column(&files[0], 4), column(&files[2], 4));
+    assert_eq!(files[1].replace("fix b2", "fix b3"), files[2]);
+    let t = text(&runs.sablier_output);
+    assert!(t.contains("LAMMPS 29Sep2021's temp/sphere removes no bias for fix ave/chunk"), "{t}");
+}

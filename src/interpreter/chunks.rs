@@ -103,6 +103,24 @@ pub fn end_of_step(it: &mut Interpreter, k: usize) -> Result<(), DeckError> {
             per_atom.push(src.values(&mut env, groupbit).map_err(fail)?);
         }
     }
+    // `bias`: who loses its velocity to the bias for the temp sum: a temp/region's group outside its region. A
+    // temp/sphere has no `remove_bias_all` in LAMMPS 29Sep2021 (the base class's does nothing), so its bias
+    // removes nothing here (the fix's definition warned).
+    let unbiased_zero = match &spec.bias {
+        Some(id) if spec.values.contains(&ChunkValue::Temp) => {
+            let c = it.computes.iter().find(|c| &c.id == id).ok_or_else(|| DeckError::runtime("Could not find compute ID for temperature bias"))?;
+            match c.temperature().map(|t| &t.style) {
+                Some(crate::engine::compute::TempStyle::Region(rid)) => {
+                    let r = it.regions.iter().find(|r| &r.id == rid).ok_or_else(|| DeckError::runtime("Region ID for compute temp/region does not exist"))?;
+                    let Some(sys) = it.sys.as_ref() else { return Ok(()) };
+                    let a = &sys.atoms;
+                    Some((0..a.len()).map(|i| a.mask[i] & c.groupbit != 0 && !r.matches(&a.x[i])).collect::<Vec<bool>>())
+                }
+                _ => None,
+            }
+        }
+        _ => None,
+    };
     let Some(sys) = it.sys.as_ref() else { return Ok(()) };
     let ComputeKind::ChunkAtom(ch) = &it.computes[ci].kind else { return Ok(()) };
     let cx = ctx(sys, &it.regions);
@@ -123,7 +141,7 @@ pub fn end_of_step(it: &mut Interpreter, k: usize) -> Result<(), DeckError> {
     ch.compute_ichunk(&cx, vals);
     let mut st = ch.state.borrow_mut();
     let roundtrips = std::mem::take(&mut st.roundtrips);
-    let sample = Sample { atoms: &sys.atoms, groupbit, ichunk: &st.ichunk, per_atom: &per_atom, volumes: &st.volumes, boltz: sys.units.boltz, mvv2e: 1.0, mv2d: 1.0 };
+    let sample = Sample { atoms: &sys.atoms, groupbit, ichunk: &st.ichunk, per_atom: &per_atom, volumes: &st.volumes, unbiased_zero: unbiased_zero.as_deref(), boltz: sys.units.boltz, mvv2e: 1.0, mv2d: 1.0 };
     let done = f.state.sample(&spec, &sample, step);
     drop(st);
     ch.state.borrow_mut().roundtrips += roundtrips;

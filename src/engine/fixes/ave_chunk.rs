@@ -44,6 +44,8 @@ pub struct AveChunkSpec {
     pub ave: Ave,
     pub adof: f64,
     pub cdof: f64,
+    /// `bias ID`: a temperature whose velocity bias `temp` removes before its sum.
+    pub bias: Option<String>,
 }
 
 /// The per-chunk accumulators (`count_*`, `values_*`) and where the averaging stands.
@@ -79,6 +81,9 @@ pub struct Sample<'a> {
     pub ichunk: &'a [i32],
     pub per_atom: &'a [Vec<f64>],
     pub volumes: &'a crate::engine::compute::chunk::Volumes,
+    /// With `bias`: the atoms whose velocity the bias removes (temp/region: those of its group outside its region,
+    /// whose `v - v` is 0), for `temp` only, as `FixAveChunk` brackets only that sum with remove/restore_bias_all.
+    pub unbiased_zero: Option<&'a [bool]>,
     pub boltz: f64,
     pub mvv2e: f64,
     pub mv2d: f64,
@@ -200,6 +205,7 @@ impl AveChunkState {
                     ChunkValue::F(k) => a.f[i][*k],
                     ChunkValue::DensityNumber => 1.0,
                     ChunkValue::DensityMass | ChunkValue::Mass => a.rmass[i],
+                    ChunkValue::Temp if s.unbiased_zero.is_some_and(|z| z[i]) => 0.0,
                     ChunkValue::Temp => {
                         let v = &a.v[i];
                         (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]) * a.rmass[i]

@@ -394,8 +394,9 @@ pub fn ave_chunk(it: &mut Interpreter, a: &Args, id: String, group: String, grou
     if values.is_empty() {
         return Err(DeckError::illegal("No values in fix ave/chunk command").at_word(8.min(a.len() - 1)));
     }
-    let mut spec = AveChunkSpec { nevery, nrepeat, nfreq, chunk, values, norm: Norm::All, ave: Ave::One, adof: it.dimension as f64, cdof: 0.0 };
+    let mut spec = AveChunkSpec { nevery, nrepeat, nfreq, chunk, values, norm: Norm::All, ave: Ave::One, adof: it.dimension as f64, cdof: 0.0, bias: None };
     let (mut file, mut overwrite, mut format) = (None, false, " %g".to_string());
+    let mut sphere_bias = None;
     let mut titles: [Option<String>; 3] = [None, None, None];
     while i < expanded.len() {
         let k = origin[i];
@@ -426,7 +427,21 @@ pub fn ave_chunk(it: &mut Interpreter, a: &Args, id: String, group: String, grou
                 };
                 i += 2;
             }
-            "bias" => return Err(DeckError::unsupported("fix ave/chunk bias").at_word(k)),
+            "bias" => {
+                let id = next(1)?;
+                // The constructor's checks: a temperature with a velocity bias (temp/region, or temp/sphere with one).
+                let c = it.computes.iter().find(|c| c.id == id).ok_or_else(|| DeckError::illegal("Could not find compute ID for temperature bias").at_word(k + 1))?;
+                let t = c.temperature().ok_or_else(|| DeckError::illegal("Bias compute does not calculate temperature").at_word(k + 1))?;
+                let biased = t.is_bias() || matches!(&t.style, crate::engine::compute::TempStyle::Sphere { bias: Some(_), .. });
+                if !biased {
+                    return Err(DeckError::illegal("Bias compute does not calculate a velocity bias").at_word(k + 1));
+                }
+                if !t.is_bias() {
+                    sphere_bias = Some(k + 1);
+                }
+                spec.bias = Some(id);
+                i += 2;
+            }
             "adof" => {
                 spec.adof = a.num(k + 1)?;
                 i += 2;
@@ -474,6 +489,9 @@ pub fn ave_chunk(it: &mut Interpreter, a: &Args, id: String, group: String, grou
         if !it.check_only() {
             std::fs::write(f, &header).map_err(|e| DeckError::illegal(format!("Cannot open fix ave/chunk file {}: {}", f.display(), crate::interpreter::error::io_reason(&e))).at_word(a.len() - 1))?;
         }
+    }
+    if let (Some(k), true) = (sphere_bias, spec.values.contains(&ChunkValue::Temp)) {
+        it.warn_at(k, "Fix ave/chunk bias of a temp/sphere: LAMMPS 29Sep2021's temp/sphere removes no bias for fix ave/chunk, so temp sums the full velocities (give the temp/region itself as the bias)");
     }
     let step = it.sys.as_ref().map(|s| s.step).unwrap_or(0);
     let state = AveChunkState::new(&spec, step);
