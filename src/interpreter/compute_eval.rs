@@ -15,7 +15,7 @@ fn err(e: ComputeError) -> EvalError {
     EvalError::new(e.0)
 }
 
-fn ctx<'a>(sys: &'a System, regions: &'a [crate::engine::region::Region]) -> Ctx<'a> {
+pub(crate) fn ctx<'a>(sys: &'a System, regions: &'a [crate::engine::region::Region]) -> Ctx<'a> {
     Ctx {
         atoms: &sys.atoms,
         domain: &sys.domain,
@@ -67,6 +67,29 @@ impl Env<'_> {
         })
     }
 
+    /// `c_ID[i][j]` (1-based) of a global array, computed during a run, the last invocation's array between runs
+    /// if it was at this step (any element of it: LAMMPS's `invoked_array` is the compute's, not the element's);
+    /// a row beyond the array's current rows is 0 (arrays whose rows vary with the step, as LAMMPS reads them
+    /// in thermo and formulas).
+    pub fn compute_array_element(&mut self, c: &Compute, i: usize, j: usize) -> Result<f64, EvalError> {
+        let sys = self.sys()?;
+        let rows = match &c.kind {
+            ComputeKind::ComChunk(cc) if !self.clock.running => cc.current(sys.step).ok_or_else(|| EvalError::new("Compute used in variable between runs is not current"))?,
+            _ => self.compute_array(c)?,
+        };
+        Ok(rows.get(i.wrapping_sub(1)).and_then(|r| r.get(j.wrapping_sub(1))).copied().unwrap_or(0.0))
+    }
+
+    /// The global array (`compute_array`): a row per chunk.
+    pub fn compute_array(&mut self, c: &Compute) -> Result<Vec<[f64; 3]>, EvalError> {
+        let ComputeKind::ComChunk(cc) = &c.kind else { return Err(EvalError::new(format!("Compute {} does not compute a global array", c.id))) };
+        let ch = self.computes.iter().find(|k| k.id == cc.chunk).ok_or_else(|| EvalError::new("Chunk/atom compute does not exist for compute com/chunk"))?;
+        let ComputeKind::ChunkAtom(chunk) = &ch.kind else { return Err(EvalError::new("Compute com/chunk does not use chunk/atom compute")) };
+        let values = self.chunk_values(chunk.source(), ch.groupbit)?;
+        let sys = self.sys()?;
+        Ok(cc.array(&ctx(sys, self.regions), c.groupbit, chunk, values.as_deref()))
+    }
+
     /// The global scalar (`compute_scalar`).
     pub fn compute_scalar(&mut self, c: &Compute) -> Result<f64, EvalError> {
         let sys = self.sys()?;
@@ -76,6 +99,13 @@ impl Env<'_> {
         match &c.kind {
             ComputeKind::Temp(_) => Ok(self.temp_scalar(c)?.0),
             ComputeKind::Reduce(r) if r.inputs.len() == 1 => Ok(self.reduce(c)?[0]),
+            ComputeKind::ChunkAtom(ch) => {
+                let values = self.chunk_values(ch.source(), c.groupbit)?;
+                let sys = self.sys()?;
+                let cx = ctx(sys, self.regions);
+                ch.peratom(&cx, values.as_deref());
+                Ok(ch.state.borrow().nchunk as f64)
+            }
             ComputeKind::Pressure(p) => {
                 virial_tallied(sys)?;
                 let kinetic = match (&p.temp, p.ke) {
@@ -97,6 +127,7 @@ impl Env<'_> {
                 Ok(t.vector(c, &ctx(sys, self.regions), bias).map_err(err)?.to_vec())
             }
             ComputeKind::Reduce(r) if r.inputs.len() > 1 => self.reduce(c),
+            ComputeKind::Msd(m) => Ok(m.vector(&ctx(sys, self.regions), c.groupbit).to_vec()),
             ComputeKind::Pressure(p) => {
                 virial_tallied(sys)?;
                 let ke = match (&p.temp, p.ke) {
@@ -155,6 +186,11 @@ impl Env<'_> {
                 _ => None,
             };
             return st.columns(c, &ctx(sys, self.regions), bias).map_err(err);
+        }
+        if let ComputeKind::ChunkAtom(ch) = &c.kind {
+            let values = self.chunk_values(ch.source(), c.groupbit)?;
+            let sys = self.sys()?;
+            return Ok(vec![ch.peratom(&ctx(sys, self.regions), values.as_deref())]);
         }
         c.peratom(&ctx(sys, self.regions)).ok_or_else(|| EvalError::new(format!("Compute {} does not compute per-atom values", c.id)))
     }

@@ -8,12 +8,15 @@ use crate::interpreter::error::DeckError;
 use crate::interpreter::Interpreter;
 
 pub const COMPUTE_STYLES: &[&str] = &[
+    "chunk/atom",
+    "com/chunk",
     "contact/atom",
     "coord/atom",
     "erotate/sphere",
     "erotate/sphere/atom",
     "ke",
     "ke/atom",
+    "msd",
     "pair/local",
     "pe/atom",
     "pressure",
@@ -192,6 +195,11 @@ pub fn compute(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
             ComputeKind::StressAtom(StressAtom { temp, ke: parts.ke, pair: parts.pair, fix: parts.fix })
         }
         "pair/local" => pair_local(a)?,
+        "chunk/atom" => super::chunk::chunk_atom(it, a, groupbit, ntypes)?,
+        "msd" => super::chunk::msd(it, a, groupbit)?,
+        "com/chunk" => super::chunk::com_chunk(it, a)?,
+        // LAMMPS added compute count/type after 29Sep2021, the version sablier follows: its verdict, in its words.
+        "count/type" => return Err(DeckError::illegal("Unrecognized compute style 'count/type'").at_word(3).with_help("compute count/type came after LAMMPS 29Sep2021, the version sablier follows")),
         "property/local" => property_local(a)?,
         other => {
             let mut e = DeckError::unsupported(format!("compute style {}", other)).at_word(3);
@@ -199,6 +207,9 @@ pub fn compute(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
             return Err(e);
         }
     };
+    if super::chunk::unscaled_cylinder(it, &kind) {
+        it.warn_at(4, "Compute chunk/atom bin/cylinder units lattice: LAMMPS 29Sep2021 scales only the bins along the axis by the lattice; the centre and radii stay in box units");
+    }
     it.computes.push(Compute { id, group, groupbit, kind });
     Ok(())
 }

@@ -3,6 +3,7 @@
 
 mod atoms;
 pub(crate) mod change_box;
+mod chunk;
 mod balance;
 mod compute;
 mod create;
