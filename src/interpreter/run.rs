@@ -745,33 +745,76 @@ fn print_one(it: &mut Interpreter, k: usize) -> Result<(), DeckError> {
     Ok(())
 }
 
-/// The dumps due at this step (`setup`: at a run's setup, `DumpCustom::due`).
+/// The dumps due at this step (`setup`: at a run's setup, `DumpCustom::due`); a dump timed by `every v_name`
+/// then takes its next step from the variable (`Output::setup`, `Output::write`).
 fn write_dumps(it: &mut Interpreter, setup: bool) -> Result<(), DeckError> {
     let Some(sys) = it.sys.as_ref() else { return Ok(()) };
     let step = sys.step;
     for k in 0..it.dumps.len() {
-        if !it.dumps[k].due(step, setup) {
-            continue;
+        let timed = it.dumps[k].every_var.is_some() && (setup || it.dumps[k].next_var == Some(step));
+        if it.dumps[k].due(step, setup) {
+            let mut d = std::mem::replace(&mut it.dumps[k], placeholder_dump());
+            let r = write_dump_now_with(it, &mut d, setup);
+            it.dumps[k] = d;
+            r.map_err(|e| dump_error(it, k, e))?;
         }
-        let bit = it.sys.as_ref().and_then(|s| s.group_bit(&it.dumps[k].group)).unwrap_or(1);
-        // The computes and atom-style variables of `c_`/`v_` columns, evaluated once for this snapshot.
-        let words = it.dumps[k].extra.clone();
-        let mut extra = Vec::with_capacity(words.len());
-        let local = it.dumps[k].local;
-        if local {
-            extra = local_columns(it, &words, setup);
-        }
-        for w in words.iter().filter(|_| !local) {
-            let src = super::compute_eval::AtomSource::parse(w).ok_or_else(|| DeckError::runtime(format!("Invalid attribute {} in dump custom command", w)))?;
-            let mut env = it.env();
-            extra.push(src.values(&mut env, bit).map_err(|e| dump_error(it, k, crate::outputs::dump::DumpError::Format(e.to_string())))?);
-        }
-        let Some(sys) = it.sys.as_ref() else { return Ok(()) };
-        if let Err(e) = it.dumps[k].write(sys, bit, &extra) {
-            return Err(dump_error(it, k, e));
+        if timed {
+            next_dump_step(it, k, step)?;
         }
     }
     Ok(())
+}
+
+/// An empty dump, held in a dump's place while it is written (so the interpreter can evaluate its columns).
+fn placeholder_dump() -> crate::outputs::dump::DumpCustom {
+    crate::outputs::dump::DumpCustom::new(String::new(), String::new(), 1, String::new(), Vec::new(), String::new())
+}
+
+/// `dump_modify every v_name`: the next step to write, which must lie ahead.
+fn next_dump_step(it: &mut Interpreter, k: usize, step: i64) -> Result<(), DeckError> {
+    let Some(name) = it.dumps[k].every_var.clone() else { return Ok(()) };
+    let located = |it: &Interpreter, e: DeckError| match it.dump_sites.get(&it.dumps[k].id) {
+        Some(loc) if e.location.is_none() => e.at(loc.clone()),
+        _ => e,
+    };
+    if it.vars.get(&name).is_none() {
+        return Err(located(it, DeckError::illegal("Variable name for dump every does not exist")));
+    }
+    // `Variable::equalstyle`: equal and internal variables.
+    if !matches!(it.vars.get(&name), Some(super::variables::VarStyle::Equal { .. } | super::variables::VarStyle::Internal(_))) {
+        return Err(located(it, DeckError::illegal("Variable for dump every is invalid style")));
+    }
+    let next = it.eval_variable(&name)? as i64;
+    if next <= step {
+        return Err(located(it, DeckError::runtime("Dump every variable returned a bad timestep")));
+    }
+    it.dumps[k].next_var = Some(next);
+    Ok(())
+}
+
+/// Writes one snapshot of `d` now (a due dump, or `write_dump`'s), its `c_`/`v_` columns and thresholds
+/// evaluated for it.
+pub fn write_dump_now(it: &mut Interpreter, d: &mut crate::outputs::dump::DumpCustom) -> Result<(), DeckError> {
+    write_dump_now_with(it, d, false).map_err(|e| DeckError::runtime(e.to_string()))
+}
+
+fn write_dump_now_with(it: &mut Interpreter, d: &mut crate::outputs::dump::DumpCustom, setup: bool) -> Result<(), crate::outputs::dump::DumpError> {
+    use crate::outputs::dump::DumpError;
+    let bit = it.sys.as_ref().and_then(|s| s.group_bit(&d.group)).unwrap_or(1);
+    // The computes and atom-style variables of `c_`/`v_` columns, evaluated once for this snapshot.
+    let extra = if d.local {
+        local_columns(it, &d.extra, setup)
+    } else {
+        let mut extra = Vec::with_capacity(d.extra.len());
+        for w in &d.extra {
+            let src = super::compute_eval::AtomSource::parse(w).ok_or_else(|| DumpError::Format(format!("Invalid attribute {} in dump custom command", w)))?;
+            let mut env = it.env();
+            extra.push(src.values(&mut env, bit).map_err(|e| DumpError::Format(e.to_string()))?);
+        }
+        extra
+    };
+    let Some(sys) = it.sys.as_ref() else { return Ok(()) };
+    d.write(sys, bit, &extra)
 }
 
 /// Before the pair pass of a step whose end writes a `dump local` of pair/local: the velocities the ghost atoms

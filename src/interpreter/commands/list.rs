@@ -27,6 +27,8 @@ const STYLE_TABLES: &[(&str, &str, &[&str])] = &[
     ("neighbor", "style", setup::NEIGHBOR_STYLES),
     ("comm_style", "style", &["brick"]),
     ("dump", "style", output::DUMP_STYLES),
+    ("dump custom", "attribute", crate::outputs::dump::Field::NAMES),
+    ("dump_modify", "keyword", output::DUMP_MODIFY_OURS),
     ("variable", "style", flow::VARIABLE_STYLES),
     ("run_style", "style", &["verlet"]),
 ];

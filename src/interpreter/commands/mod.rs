@@ -88,6 +88,7 @@ pub const COMMANDS: &[(&str, Handler)] = &[
     ("variable", flow::variable),
     ("velocity", atoms::velocity),
     ("write_data", output::write_data),
+    ("write_dump", output::write_dump),
     ("write_restart", super::restart::write_restart),
 ];
 

@@ -1,4 +1,4 @@
-//! Output commands: dump custom, dump_modify, undump, thermo, thermo_style, thermo_modify
+//! Output commands: dump, dump_modify, undump, write_dump, thermo, thermo_style, thermo_modify
 //! (`src/output.cpp`, `dump_custom.cpp`, `thermo.cpp`).
 
 use crate::interpreter::args::Args;
@@ -8,7 +8,7 @@ use crate::outputs::dump::{DumpCustom, Field};
 use crate::outputs::thermo::{self, column};
 
 /// Dump styles sablier writes: `dump` accepts these and no others (`sablier list` prints them).
-pub const DUMP_STYLES: &[&str] = &["custom", "local"];
+pub const DUMP_STYLES: &[&str] = &["atom", "custom", "local", "xyz"];
 
 pub fn dump(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     a.require(6)?;
@@ -19,31 +19,73 @@ pub fn dump(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     if it.dumps.iter().any(|d| d.id == id) {
         return Err(DeckError::illegal(format!("Reuse of dump ID '{}'", id)).at_word(1));
     }
-    let group = a.word(2).to_string();
+    let d = new_dump(it, a, id.clone(), Layout { group: 2, every: Some(4), file: 5, end: a.len() })?;
+    if let Some(loc) = it.word_location(5) {
+        it.dump_sites.insert(id, loc);
+    }
+    it.dumps.push(d);
+    Ok(())
+}
+
+/// Where a dump's words are: `dump ID group style N file args` or `write_dump group style file args [modify ...]`
+/// (which has no N and writes once).
+struct Layout {
+    group: usize,
+    every: Option<usize>,
+    file: usize,
+    end: usize,
+}
+
+/// A dump from its command's words (`Dump::Dump` and the style's constructor).
+fn new_dump(it: &Interpreter, a: &Args, id: String, at: Layout) -> Result<DumpCustom, DeckError> {
+    let group = a.word(at.group).to_string();
     if it.sys.as_ref().and_then(|s| s.group_bit(&group)).is_none() {
-        return Err(DeckError::illegal("Could not find dump group ID").at_word(2));
+        return Err(DeckError::illegal("Could not find dump group ID").at_word(at.group));
     }
-    if !DUMP_STYLES.contains(&a.word(3)) {
-        return Err(DeckError::unsupported(format!("dump style {}", a.word(3))).at_word(3).with_help(format!("sablier writes dump {}", DUMP_STYLES.join(", "))));
+    let style = at.group + 1;
+    if !DUMP_STYLES.contains(&a.word(style)) {
+        return Err(DeckError::unsupported(format!("dump style {}", a.word(style))).at_word(style).with_help(format!("sablier writes dump {}", DUMP_STYLES.join(", "))));
     }
-    let every = a.int(4)?;
-    if every <= 0 {
-        return Err(DeckError::illegal("Illegal dump command").at_word(4));
+    let every = match at.every {
+        Some(i) => {
+            let n = a.int(i)?;
+            if n <= 0 {
+                return Err(DeckError::illegal("Illegal dump command").at_word(i));
+            }
+            n
+        }
+        None => 1,
+    };
+    let file = a.word(at.file).to_string();
+    // LAMMPS's Debian build pipes `.gz` dumps through gzip (`-DLAMMPS_GZIP`); zstd and binary it has not.
+    if file.ends_with(".zst") || file.ends_with(".bin") || file.contains('%') {
+        return Err(DeckError::unsupported(format!("dump file name {} (zstd, binary or multi-processor)", file)).at_word(at.file));
     }
-    let file = a.word(5).to_string();
-    if file.ends_with(".gz") || file.ends_with(".zst") || file.ends_with(".bin") || file.contains('%') {
-        return Err(DeckError::unsupported(format!("dump file name {} (compressed, binary or multi-processor)", file)).at_word(5));
+    let fields_at = at.file + 1;
+    match a.word(style) {
+        "local" => dump_local(it, a, id, group, every, file, fields_at, at.end),
+        "atom" | "xyz" => {
+            if at.end != fields_at {
+                let w = if a.word(style) == "atom" { "Illegal dump atom command" } else { "Illegal dump xyz command" };
+                return Err(DeckError::illegal(w).at_word(fields_at));
+            }
+            Ok(if a.word(style) == "atom" { DumpCustom::new_atom(id, group, every, file) } else { DumpCustom::new_xyz(id, group, every, file) })
+        }
+        _ => dump_custom(it, a, id, group, every, file, fields_at, at.end),
     }
-    if a.word(3) == "local" {
-        return dump_local(it, a, id, group, every, file);
-    }
-    if a.len() < 7 {
-        return Err(DeckError::illegal("Illegal dump custom command").at_word(5).with_help("list the per-atom fields after the file name"));
+}
+
+/// `dump ID group custom N file field ...` (`DumpCustom::parse_fields`): the per-atom attributes, `c_ID`,
+/// `c_ID[N]` (`[*]` expanded) and `v_name` of atom-style variables.
+#[allow(clippy::too_many_arguments)]
+fn dump_custom(it: &Interpreter, a: &Args, id: String, group: String, every: i64, file: String, from: usize, end: usize) -> Result<DumpCustom, DeckError> {
+    if end <= from {
+        return Err(DeckError::illegal("Illegal dump custom command").at_word(from - 1).with_help("list the per-atom fields after the file name"));
     }
     let mut fields = Vec::new();
     let mut extra = Vec::new();
     let mut words = Vec::new();
-    for i in 6..a.len() {
+    for i in from..end {
         for w in crate::interpreter::compute_eval::expand_star(&[a.word(i).to_string()], &it.computes) {
             if let Some(f) = Field::parse(&w) {
                 fields.push(f);
@@ -63,24 +105,20 @@ pub fn dump(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
             words.push(w);
         }
     }
-    let columns = words.join(" ");
-    if let Some(loc) = it.word_location(5) {
-        it.dump_sites.insert(id.clone(), loc);
-    }
-    let mut d = DumpCustom::new(id, group, every, file, fields, columns);
+    let mut d = DumpCustom::new(id, group, every, file, fields, words.join(" "));
     d.extra = extra;
-    it.dumps.push(d);
-    Ok(())
+    Ok(d)
 }
 
 /// `dump ID group local N file value ...` (`DumpLocal::parse_fields`): `index` and the columns of local computes,
 /// `c_ID` of a local vector or `c_ID[N]` of an array's column (`[*]` expanded).
-fn dump_local(it: &mut Interpreter, a: &Args, id: String, group: String, every: i64, file: String) -> Result<(), DeckError> {
-    if a.len() < 7 {
-        return Err(DeckError::illegal("No dump local arguments specified").at_word(5));
+#[allow(clippy::too_many_arguments)]
+fn dump_local(it: &Interpreter, a: &Args, id: String, group: String, every: i64, file: String, from: usize, end: usize) -> Result<DumpCustom, DeckError> {
+    if end <= from {
+        return Err(DeckError::illegal("No dump local arguments specified").at_word(from - 1));
     }
     let (mut fields, mut extra, mut words) = (Vec::new(), Vec::new(), Vec::new());
-    for i in 6..a.len() {
+    for i in from..end {
         let expanded = match a.word(i).strip_prefix("c_").and_then(|r| r.strip_suffix("[*]")) {
             Some(cid) => match it.computes.iter().find(|c| c.id == cid).and_then(|c| c.shape().local).filter(|&n| n > 0) {
                 Some(n) => (1..=n).map(|k| format!("c_{}[{}]", cid, k)).collect(),
@@ -116,16 +154,13 @@ fn dump_local(it: &mut Interpreter, a: &Args, id: String, group: String, every: 
         }
     }
     if extra.is_empty() {
-        return Err(DeckError::illegal("Dump local attributes contain no compute or fix").at_word(6));
-    }
-    if let Some(loc) = it.word_location(5) {
-        it.dump_sites.insert(id.clone(), loc);
+        return Err(DeckError::illegal("Dump local attributes contain no compute or fix").at_word(from));
     }
     let mut d = DumpCustom::new(id, group, every, file, fields, words.join(" "));
     d.extra = extra;
     d.local = true;
-    it.dumps.push(d);
-    Ok(())
+    d.style = crate::outputs::dump::Style::Local;
+    Ok(d)
 }
 
 /// `DumpCustom::parse_fields`'s checks of a `c_ID`, `c_ID[N]` or `v_name` column.
@@ -149,12 +184,9 @@ fn dump_source_check(it: &Interpreter, src: &crate::interpreter::compute_eval::A
 }
 
 /// dump_modify keywords handled below.
-const DUMP_MODIFY_OURS: &[&str] = &["every", "first", "flush", "format", "pad", "sort"];
+pub const DUMP_MODIFY_OURS: &[&str] = &["append", "delay", "element", "every", "first", "flush", "format", "header", "image", "pad", "scale", "sort", "thresh", "time", "units"];
 /// dump_modify keywords LAMMPS has that sablier does not implement: "not supported", not "Illegal".
-const DUMP_MODIFY_ELSEWHERE: &[&str] = &[
-    "append", "buffer", "delay", "element", "fileper", "image", "label", "maxfiles", "nfile", "pbc", "precision", "region", "refresh", "scale", "skip",
-    "thermo", "thresh", "time", "units", "unwrap",
-];
+const DUMP_MODIFY_ELSEWHERE: &[&str] = &["buffer", "fileper", "label", "maxfiles", "nfile", "pbc", "precision", "refresh", "region", "skip", "thermo", "unwrap"];
 
 pub fn dump_modify(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     a.require(3)?;
@@ -162,11 +194,32 @@ pub fn dump_modify(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     let Some(k) = it.dumps.iter().position(|d| d.id == id) else {
         return Err(DeckError::illegal("Could not find dump_modify ID").at_word(1));
     };
-    let mut i = 2;
-    while i < a.len() {
-        let d = &mut it.dumps[k];
+    let mut d = std::mem::replace(&mut it.dumps[k], DumpCustom::new(String::new(), String::new(), 1, String::new(), Vec::new(), String::new()));
+    let r = modify_dump(it, &mut d, a, 2, a.len());
+    it.dumps[k] = d;
+    r
+}
+
+/// The `dump_modify` keywords from word `from` to `end` (`Dump::modify_params`, then the style's
+/// `modify_param`: a keyword the style does not take is "Illegal dump_modify command", as there).
+fn modify_dump(it: &Interpreter, d: &mut DumpCustom, a: &Args, from: usize, end: usize) -> Result<(), DeckError> {
+    use crate::outputs::dump::{Reference, Sort, Style, Thresh, ThreshOp};
+    let illegal = |i: usize| DeckError::illegal("Illegal dump_modify command").at_word(i.min(a.len().saturating_sub(1)));
+    let yes_no = |i: usize| -> Result<bool, DeckError> {
+        match (i < end).then(|| a.word(i)) {
+            Some("yes") => Ok(true),
+            Some("no") => Ok(false),
+            _ => Err(illegal(i)),
+        }
+    };
+    let mut i = from;
+    while i < end {
         match a.word(i) {
             "format" => {
+                if i + 1 >= end {
+                    return Err(illegal(i));
+                }
+                let templated = matches!(d.style, Style::Atom | Style::Xyz);
                 match a.word(i + 1) {
                     "none" => {
                         d.format_line = None;
@@ -174,85 +227,221 @@ pub fn dump_modify(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
                         d.format_int = None;
                         d.format_column.iter_mut().for_each(|c| *c = None);
                         i += 2;
+                        continue;
                     }
-                    "line" => {
-                        if !a.has(i + 2) {
-                            return Err(a.illegal(i + 1));
-                        }
-                        d.format_line = Some(a.word(i + 2).split_whitespace().map(|s| s.to_string()).collect());
-                        i += 3;
-                    }
-                    "float" => {
-                        d.format_float = Some(a.word(i + 2).to_string());
-                        i += 3;
-                    }
+                    _ if i + 2 >= end => return Err(illegal(i + 1)),
+                    "line" => d.format_line = Some(a.word(i + 2).to_string()),
+                    _ if templated => return Err(illegal(i + 1)),
+                    "float" => d.format_float = Some(a.word(i + 2).to_string()),
                     "int" => {
+                        if !a.word(i + 2).contains('d') {
+                            return Err(DeckError::illegal("Dump_modify int format does not contain d character").at_word(i + 2));
+                        }
                         d.format_int = Some(a.word(i + 2).to_string());
-                        i += 3;
                     }
                     w => {
-                        let n: usize = w.parse().map_err(|_| DeckError::illegal("Illegal dump_modify command").at_word(i + 1))?;
+                        let n: usize = w.parse().map_err(|_| illegal(i + 1))?;
                         if n == 0 || n > d.format_column.len() {
-                            return Err(DeckError::illegal("Illegal dump_modify command").at_word(i + 1));
+                            return Err(illegal(i + 1));
                         }
                         d.format_column[n - 1] = Some(a.word(i + 2).to_string());
-                        i += 3;
                     }
-                }
-                if i > a.len() {
-                    return Err(a.illegal(a.len() - 1));
                 }
                 // Validate the formats now so a bad one fails at the command, not mid-run.
                 for f in d.format_float.iter().chain(d.format_int.iter()) {
                     if !f.contains('%') {
-                        return Err(DeckError::illegal(format!("Invalid dump_modify format '{}'", f)).at_word(i - 1));
+                        return Err(DeckError::illegal(format!("Invalid dump_modify format '{}'", f)).at_word(i + 2));
                     }
                 }
+                i += 3;
             }
             "sort" => {
-                match a.word(i + 1) {
-                    "id" if d.local => return Err(DeckError::illegal("Dump local cannot sort by atom ID").at_word(i + 1)),
-                    "id" => d.sort_id = true,
-                    "off" => d.sort_id = false,
-                    _ => return Err(DeckError::unsupported(format!("dump_modify sort {}", a.word(i + 1))).at_word(i + 1)),
+                if i + 1 >= end {
+                    return Err(illegal(i));
                 }
+                d.sort = match a.word(i + 1) {
+                    "id" if d.local => return Err(DeckError::illegal("Dump local cannot sort by atom ID").at_word(i + 1)),
+                    "id" => Sort::Id,
+                    "off" => Sort::Off,
+                    _ if d.local => return Err(DeckError::unsupported(format!("dump_modify sort {} of a dump local", a.word(i + 1))).at_word(i + 1)),
+                    _ => {
+                        let n = a.int(i + 1)?;
+                        if n == 0 {
+                            return Err(illegal(i + 1));
+                        }
+                        let col = n.unsigned_abs() as usize;
+                        // `Dump::init`'s check, made here where the column count is already known.
+                        if col > d.size_one() {
+                            return Err(DeckError::illegal("Dump sort column is invalid").at_word(i + 1));
+                        }
+                        Sort::Column { col: col - 1, descending: n < 0 }
+                    }
+                };
                 i += 2;
             }
             "first" => {
-                d.first = a.yes_no(i + 1)?;
+                d.first = yes_no(i + 1)?;
+                i += 2;
+            }
+            "header" => {
+                d.header = yes_no(i + 1)?;
+                i += 2;
+            }
+            "units" => {
+                d.units = yes_no(i + 1)?;
+                i += 2;
+            }
+            "time" => {
+                d.time = yes_no(i + 1)?;
+                i += 2;
+            }
+            "append" => {
+                d.append = yes_no(i + 1)?;
+                i += 2;
+            }
+            "flush" => {
+                yes_no(i + 1)?;
+                i += 2;
+            }
+            "scale" | "image" if d.style == Style::Atom => {
+                let on = yes_no(i + 1)?;
+                if a.word(i) == "scale" {
+                    d.scale = on;
+                } else {
+                    d.image = on;
+                }
+                d.atom_columns();
+                i += 2;
+            }
+            "delay" => {
+                if i + 1 >= end {
+                    return Err(illegal(i));
+                }
+                let n = a.int(i + 1)?;
+                d.delay = (n >= 0).then_some(n);
                 i += 2;
             }
             "pad" => {
                 let p = a.int(i + 1)?;
                 if p < 0 {
-                    return Err(a.illegal(i + 1));
+                    return Err(illegal(i + 1));
                 }
                 d.pad = p as usize;
                 i += 2;
             }
-            "flush" => {
-                a.yes_no(i + 1)?;
+            "every" => {
+                if i + 1 >= end {
+                    return Err(illegal(i));
+                }
+                if let Some(name) = a.word(i + 1).strip_prefix("v_") {
+                    d.every_var = Some(name.to_string());
+                    d.next_var = None;
+                    d.every = 0;
+                } else {
+                    let n = a.int(i + 1)?;
+                    if n <= 0 {
+                        return Err(illegal(i + 1));
+                    }
+                    d.every = n;
+                    d.every_var = None;
+                }
                 i += 2;
             }
-            "every" => {
-                let n = a.int(i + 1)?;
-                if n <= 0 {
-                    return Err(a.illegal(i + 1));
+            "element" if matches!(d.style, Style::Custom | Style::Xyz) => {
+                let ntypes = it.sys.as_ref().map_or(0, |s| s.ntypes);
+                if end - i < ntypes + 1 {
+                    let m = if d.style == Style::Xyz { "Dump modify element names do not match atom types" } else { "Number of dump_modify element names does not match number of atom types" };
+                    return Err(DeckError::illegal(m).at_word(i));
                 }
-                d.every = n;
-                i += 2;
+                d.typenames = Some((1..=ntypes).map(|t| a.word(i + t).to_string()).collect());
+                i += ntypes + 1;
+            }
+            "thresh" if d.style == Style::Custom => {
+                if i + 1 >= end {
+                    return Err(illegal(i));
+                }
+                if a.word(i + 1) == "none" {
+                    d.thresh.clear();
+                    i += 2;
+                    continue;
+                }
+                if i + 3 >= end {
+                    return Err(illegal(i));
+                }
+                let w = a.word(i + 1);
+                let field = match Field::parse(w) {
+                    Some(f) => f,
+                    None => match crate::interpreter::compute_eval::AtomSource::parse(w) {
+                        Some(src) if !w.starts_with("f_") => {
+                            dump_source_check(it, &src).map_err(|m| DeckError::illegal(m.replace("Dump custom", "Dump modify")).at_word(i + 1))?;
+                            d.extra.push(w.to_string());
+                            Field::Extra(d.extra.len() - 1)
+                        }
+                        _ if w.starts_with("f_") => return Err(DeckError::unsupported(format!("dump_modify thresh {} (fix values)", w)).at_word(i + 1)),
+                        _ => return Err(DeckError::illegal("Invalid attribute in dump modify command").at_word(i + 1)),
+                    },
+                };
+                let op = ThreshOp::parse(a.word(i + 2)).ok_or_else(|| DeckError::illegal("Invalid dump_modify thresh operator").at_word(i + 2))?;
+                let reference = if a.word(i + 3) == "LAST" {
+                    // LAMMPS 29Sep2021 files a LAST threshold's store under the index of the count of LAST
+                    // thresholds (`thresh_last[nthreshlast]`), not under its own: after a threshold on a number,
+                    // that earlier threshold is turned into a LAST one and this one reads uninitialized memory.
+                    if d.thresh.iter().any(|t| matches!(t.reference, Reference::Value(_))) {
+                        return Err(DeckError::unsupported("dump_modify thresh ... LAST after a threshold on a number")
+                            .at_word(i + 3)
+                            .with_help("LAMMPS 29Sep2021 mixes up the two thresholds' stores (its result is undefined): give the LAST thresholds first"));
+                    }
+                    Reference::Last { values: Default::default(), first: true }
+                } else {
+                    Reference::Value(a.num(i + 3)?)
+                };
+                d.thresh.push(Thresh { field, word: w.to_string(), op, reference });
+                i += 4;
             }
             other if DUMP_MODIFY_ELSEWHERE.contains(&other) => return Err(DeckError::unsupported(format!("dump_modify keyword {}", other)).at_word(i)),
             other => {
-                let mut e = DeckError::illegal("Illegal dump_modify command").at_word(i);
-                if let Some(h) = crate::interpreter::error::did_you_mean(other, DUMP_MODIFY_OURS.iter().chain(DUMP_MODIFY_ELSEWHERE).copied()) {
-                    e = e.with_help(h);
+                let mut e = illegal(i);
+                if !DUMP_MODIFY_OURS.contains(&other) {
+                    if let Some(h) = crate::interpreter::error::did_you_mean(other, DUMP_MODIFY_OURS.iter().chain(DUMP_MODIFY_ELSEWHERE).copied()) {
+                        e = e.with_help(h);
+                    }
+                } else {
+                    e = e.with_help(format!("dump {} takes no dump_modify {}", d.style.name(), other));
                 }
                 return Err(e);
             }
         }
     }
     Ok(())
+}
+
+/// `write_dump group style file args [modify keyword value ...]` (`WriteDump::command`): one snapshot now, from a
+/// dump made for it and then deleted.
+pub fn write_dump(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
+    if a.len() < 4 {
+        return Err(DeckError::illegal("Illegal write_dump command").at_word(0));
+    }
+    if it.sys.is_none() {
+        return Err(DeckError::illegal("Write_dump command before simulation box is defined").at_word(0));
+    }
+    let modify = (1..a.len()).find(|&k| a.word(k) == "modify").unwrap_or(a.len());
+    let mut d = new_dump(it, a, "WRITE_DUMP".into(), Layout { group: 1, every: None, file: 3, end: modify })?;
+    if modify < a.len() {
+        if modify + 1 == a.len() {
+            return Err(DeckError::illegal("Illegal dump_modify command").at_word(modify));
+        }
+        modify_dump(it, &mut d, a, modify + 1, a.len())?;
+    }
+    if it.clock.started.is_none() {
+        it.warn("Calling write_dump before a full system init.");
+    }
+    if it.check_only() {
+        return Ok(());
+    }
+    d.init().map_err(|e| DeckError::runtime(e.to_string()).at_word(3))?;
+    let r = crate::interpreter::run::write_dump_now(it, &mut d);
+    d.close();
+    r.map_err(|e| it.err_at(3, e))
 }
 
 pub fn undump(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
@@ -262,7 +451,7 @@ pub fn undump(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     let before = it.dumps.len();
     let id = a.word(1);
     if let Some(d) = it.dumps.iter_mut().find(|d| d.id == id) {
-        d.flush();
+        d.close();
     }
     it.dumps.retain(|d| d.id != id);
     if it.dumps.len() == before {
