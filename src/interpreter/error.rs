@@ -49,6 +49,9 @@ pub struct DeckError {
     pub help: Option<String>,
     /// Index of the offending word in the current command, located by the interpreter.
     pub word: Option<usize>,
+    /// The parser knows LAMMPS refuses this word here too, although LAMMPS knows it elsewhere (a `dump_modify`
+    /// keyword of another dump style): the error stays LAMMPS's, not "not supported".
+    pub lammps_refuses: bool,
 }
 
 impl std::fmt::Display for DeckError {
@@ -61,7 +64,7 @@ impl std::error::Error for DeckError {}
 
 impl DeckError {
     pub fn new(kind: ErrorKind) -> DeckError {
-        DeckError { kind, location: None, last_command: None, help: None, word: None }
+        DeckError { kind, location: None, last_command: None, help: None, word: None, lammps_refuses: false }
     }
     pub fn illegal(msg: impl Into<String>) -> DeckError {
         DeckError::new(ErrorKind::Illegal(msg.into()))
@@ -74,6 +77,11 @@ impl DeckError {
     }
     pub fn with_help(mut self, help: impl Into<String>) -> DeckError {
         self.help = Some(help.into());
+        self
+    }
+    /// Marks the error as LAMMPS's own verdict on the word (see `lammps_refuses`).
+    pub fn lammps_too(mut self) -> DeckError {
+        self.lammps_refuses = true;
         self
     }
     pub fn at_word(mut self, i: usize) -> DeckError {

@@ -11,6 +11,7 @@ pub mod compute_eval;
 pub mod env;
 pub mod error;
 pub mod lammps_names;
+pub mod measures;
 pub mod override_names;
 pub mod plan;
 pub mod restart;

@@ -168,7 +168,10 @@ pub fn describe_run(it: &Interpreter, steps: i64) -> Option<RunPlan> {
             FixKind::Freeze(_) => format!("fix {} {} freeze: force and torque zeroed; contacts with these atoms take the partner's mass as effective mass", f.id, f.group),
             FixKind::NveLimit(n) => format!("fix {} {} nve/limit: velocity Verlet of x and v, each step's move capped at {}", f.id, f.group, n.xlimit),
         };
-        fixes.push(d);
+        fixes.push(match super::measures::fix_when(&f.kind) {
+            Some(w) => format!("{}; {}", d, w),
+            None => d,
+        });
     }
     for p in &it.prints {
         fixes.push(format!("fix {} print every {}: \"{}\"{}", p.id, p.every, p.text, p.file.as_ref().map(|f| format!(" -> {}", f.display())).unwrap_or_default()));
@@ -179,15 +182,11 @@ pub fn describe_run(it: &Interpreter, steps: i64) -> Option<RunPlan> {
     if !sys.domain.any_periodic() {
         left_out.push("periodic images".into());
     }
-    let mut outputs: Vec<String> = it.dumps.iter().map(|d| format!("dump {}{} every {} -> {} ({})", d.id, if d.local { " local" } else { "" }, d.every, d.file, d.columns)).collect();
-    // The local computes a dump invokes, each at its dump's steps.
-    for c in it.computes.iter().filter(|c| c.shape().local.is_some()) {
-        let every: Vec<String> = it.dumps.iter().filter(|d| d.local && d.extra.iter().any(|w| w == &format!("c_{}", c.id) || w.starts_with(&format!("c_{}[", c.id)))).map(|d| d.every.to_string()).collect();
-        if !every.is_empty() {
-            outputs.push(format!("compute {} (a row per listed pair) every {}", c.id, every.join(", ")));
-        }
+    let mut outputs: Vec<String> = it.dumps.iter().map(super::measures::dump_line).collect();
+    for c in &it.computes {
+        outputs.push(super::measures::compute_line(it, c));
     }
-    outputs.push(format!("thermo every {} ({})", it.thermo.every, it.thermo.columns.iter().map(|c| c.keyword.clone()).collect::<Vec<_>>().join(" ")));
+    outputs.push(super::measures::thermo_line(it));
     let excluded = sys.neighbor.settings.exclude.iter().map(|(a, b)| format!("{}-{}", a, b)).collect();
     Some(RunPlan {
         atoms: sys.atoms.len(),

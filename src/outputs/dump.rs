@@ -17,7 +17,12 @@ pub enum Field {
     /// `xs ys zs`: the fraction of the box (`Domain::x2lamda`), as `dump atom` writes by default.
     Xs(usize),
     Xu(usize),
+    /// `xsu ysu zsu`: the box fraction plus the image count, added as `DumpCustom::pack_xsu` adds it (through the
+    /// image word's biased value, so the last bits are LAMMPS's).
+    Xsu(usize),
     Image(usize),
+    /// `proc` and `procp1`: the writing process, 0 or 1 on one process.
+    Proc(i64),
     V(usize),
     F(usize),
     Omega(usize),
@@ -33,6 +38,9 @@ pub enum Field {
     Index,
 }
 
+/// LAMMPS's image-count bias (`IMGMAX`, `1 << (IMGBITS - 1)` with the default 10 bits per dimension).
+const IMGMAX: i64 = 512;
+
 impl Field {
     pub fn parse(word: &str) -> Option<Field> {
         Some(match word {
@@ -47,6 +55,11 @@ impl Field {
             "xu" => Field::Xu(0),
             "yu" => Field::Xu(1),
             "zu" => Field::Xu(2),
+            "xsu" => Field::Xsu(0),
+            "ysu" => Field::Xsu(1),
+            "zsu" => Field::Xsu(2),
+            "proc" => Field::Proc(0),
+            "procp1" => Field::Proc(1),
             "ix" => Field::Image(0),
             "iy" => Field::Image(1),
             "iz" => Field::Image(2),
@@ -71,12 +84,12 @@ impl Field {
     }
 
     pub const NAMES: &'static [&'static str] = &[
-        "id", "type", "x", "y", "z", "xs", "ys", "zs", "xu", "yu", "zu", "ix", "iy", "iz", "vx", "vy", "vz", "fx", "fy", "fz", "omegax", "omegay", "omegaz", "tqx", "tqy",
+        "id", "type", "proc", "procp1", "x", "y", "z", "xs", "ys", "zs", "xu", "yu", "zu", "xsu", "ysu", "zsu", "ix", "iy", "iz", "vx", "vy", "vz", "fx", "fy", "fz", "omegax", "omegay", "omegaz", "tqx", "tqy",
         "tqz", "radius", "diameter", "mass", "element",
     ];
 
     pub fn is_int(self) -> bool {
-        matches!(self, Field::Id | Field::Type | Field::Image(_) | Field::Index)
+        matches!(self, Field::Id | Field::Type | Field::Image(_) | Field::Proc(_) | Field::Index)
     }
 }
 
@@ -523,7 +536,11 @@ impl DumpCustom {
             Field::Xs(k) => Value::Float(d.x2lamda(&a.x[i])[k]),
             Field::Xu(k) if d.triclinic => Value::Float(d.unmap(&a.x[i], &a.image[i])[k]),
             Field::Xu(k) => Value::Float(a.x[i][k] + a.image[i][k] as f64 * d.prd()[k]),
+            // `(image & IMGMASK) - IMGMAX` added to the double in two steps: the fraction is first added to the
+            // biased count (512 + n with LAMMPS's default 10-bit image fields), rounding to its spacing.
+            Field::Xsu(k) => Value::Float(d.x2lamda(&a.x[i])[k] + (IMGMAX + a.image[i][k] as i64) as f64 - IMGMAX as f64),
             Field::Image(k) => Value::Int(a.image[i][k] as i64),
+            Field::Proc(p) => Value::Int(p),
             Field::V(k) => Value::Float(a.v[i][k]),
             Field::F(k) => Value::Float(a.f[i][k]),
             Field::Omega(k) => Value::Float(a.omega[i][k]),

@@ -122,7 +122,7 @@ pub fn dispatch(it: &mut Interpreter, words: &[Word]) -> Result<(), DeckError> {
 /// knows is a feature sablier lacks, a word it does not know is the error LAMMPS would give, in its words
 /// (`utils::check_packages_for_style`: "Unrecognized pair style 'X'").
 fn as_lammps_would_judge(e: DeckError, a: &Args) -> DeckError {
-    let Some(i) = e.word else { return e };
+    let Some(i) = e.word.filter(|_| !e.lammps_refuses) else { return e };
     let word = a.word(i);
     let command = a.command();
     // Keywords of a fix belong to its style.

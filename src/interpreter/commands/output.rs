@@ -75,6 +75,10 @@ fn new_dump(it: &Interpreter, a: &Args, id: String, at: Layout) -> Result<DumpCu
     }
 }
 
+/// `dump custom` attributes of other atom styles: with `atom_style sphere` (the only one sablier has) LAMMPS refuses
+/// them as unallocated.
+const NOT_IN_SPHERE: &[&str] = &["mol", "q", "mux", "muy", "muz", "mu", "angmomx", "angmomy", "angmomz"];
+
 /// `dump ID group custom N file field ...` (`DumpCustom::parse_fields`): the per-atom attributes, `c_ID`,
 /// `c_ID[N]` (`[*]` expanded) and `v_name` of atom-style variables.
 #[allow(clippy::too_many_arguments)]
@@ -91,6 +95,8 @@ fn dump_custom(it: &Interpreter, a: &Args, id: String, group: String, every: i64
                 fields.push(f);
             } else if w.starts_with("f_") {
                 return Err(DeckError::unsupported(format!("dump custom column {} (no sablier fix has per-atom values)", w)).at_word(i));
+            } else if NOT_IN_SPHERE.contains(&w.as_str()) {
+                return Err(DeckError::illegal("Dumping an atom property that isn't allocated").at_word(i).with_help(format!("atom_style sphere stores no {}", w)));
             } else if let Some(src) = crate::interpreter::compute_eval::AtomSource::parse(&w) {
                 dump_source_check(it, &src).map_err(|m| DeckError::illegal(m).at_word(i))?;
                 fields.push(Field::Extra(extra.len()));
@@ -406,7 +412,7 @@ fn modify_dump(it: &Interpreter, d: &mut DumpCustom, a: &Args, from: usize, end:
                         e = e.with_help(h);
                     }
                 } else {
-                    e = e.with_help(format!("dump {} takes no dump_modify {}", d.style.name(), other));
+                    e = e.with_help(format!("dump {} takes no dump_modify {}", d.style.name(), other)).lammps_too();
                 }
                 return Err(e);
             }
