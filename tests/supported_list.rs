@@ -59,6 +59,9 @@ fn template(command: &str, kind: &str) -> Option<&'static str> {
         ("region", "style") => "region r{n} {} 0 1 0 1 0 1",
         ("group", "style") => "group g{n} {} all every 5 x",
         ("dump", "style") => "dump d{n} all {} 1 d{n}.txt id",
+        ("dump custom", "attribute") => "dump a{n} all custom 1 a{n}.txt {}",
+        // Three values: enough for any keyword, so a refusal, if any, is at a value.
+        ("dump_modify", "keyword") => "write_dump all custom w{n}.txt id modify {} yes yes yes",
         ("lattice", "style") => "lattice {} 1.0 basis 0 0 0",
         ("neighbor", "style") => "neighbor 0.3 {}",
         ("comm_style", "style") => "comm_style {}",
@@ -119,6 +122,8 @@ fn uses_of(rows: &[(String, String, Vec<String>)], extra: &str) -> Vec<(String, 
             let col = line.find("{}").unwrap() + 1;
             // dump local takes local computes' columns, not atom attributes.
             let line = if command == "dump" && name == "local" { line.replace(".txt id", ".txt c_sl") } else { line };
+            // `scale` and `image` are dump atom's.
+            let line = if command == "dump_modify" && (name == "scale" || name == "image") { line.replace("custom w", "atom w").replace(".txt id", ".txt") } else { line };
             uses.push((format!("{command} {kind} {name}"), line.replace("{}", &name), col));
         }
     }
