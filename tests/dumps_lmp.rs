@@ -59,7 +59,7 @@ write_dump all xyz w.xyz modify element Fe Cu
 run 400
 ";
 
-/// The `dump_modify` settings: thresholds on numbers, on `LAST` (with `|^`, `!=`, `==`), sorting by a column
+/// The `dump_modify` settings: `region`, thresholds on numbers, on `LAST` (with `|^`, `!=`, `==`), sorting by a column
 /// up and down, `every v_name` with `first yes`, `pad` and `header no`, `units`, `time`, `delay`, `format`
 /// (`float`, `int`, one column, `line`), a period changed between runs, `append yes` onto a file an earlier dump
 /// wrote, and gzipped single, per-step and `write_dump` files.
@@ -71,6 +71,9 @@ dump l all custom 50 l.txt id vz v_hi
 dump_modify l thresh v_hi |^ LAST thresh type == 2 sort -1
 dump i all custom 50 i.txt id ix iy
 dump_modify i thresh ix != LAST thresh iy == LAST
+region low block INF INF INF INF INF 1.5 units box
+dump r all custom 50 r.txt id z vz
+dump_modify r region low thresh vz < 0 sort id
 dump v all custom 100 v.*.txt id type x
 dump_modify v every v_nx first yes pad 6 header no
 dump u all custom 100 u.txt id y
@@ -179,7 +182,7 @@ fn dump_modify_settings_are_lmp_bytes() {
     }
     let read = |f: &str| std::fs::read_to_string(runs.sablier.path().join(f)).unwrap();
     // Thresholds that choose some atoms and not others, differently from one snapshot to the next.
-    for f in ["t.txt", "l.txt", "i.txt"] {
+    for f in ["t.txt", "l.txt", "i.txt", "r.txt"] {
         let n = counts(&read(f));
         assert_eq!(n.len(), 17, "{f}: a snapshot every 50 steps");
         assert!(n.iter().any(|&k| k > 0) && n.iter().all(|&k| k < 108) && n.iter().any(|&k| k != n[1]), "{f}: {n:?}");
@@ -279,8 +282,8 @@ fn unsupported_dump_modify_keywords_are_located_errors() {
     let head = "units lj\natom_style sphere\nregion box block 0 4 0 4 0 4\ncreate_box 1 box\ncreate_atoms 1 single 1 1 1\n\
                 dump d all custom 1 d.txt id x vx\n";
     let cases: &[(&str, &str, usize)] = &[
-        ("dump_modify d region box", "dump_modify keyword region", 15),
-        ("dump_modify d sort id unwrap yes", "dump_modify keyword unwrap", 23),
+        ("dump_modify d nfile 2", "dump_modify keyword nfile", 15),
+        ("dump_modify d sort id refresh c_x", "dump_modify keyword refresh", 23),
         ("dump_modify d pbc yes", "dump_modify keyword pbc", 15),
         ("dump_modify d buffer no", "dump_modify keyword buffer", 15),
         ("dump_modify d maxfiles 3", "dump_modify keyword maxfiles", 15),
@@ -302,6 +305,7 @@ fn unsupported_dump_modify_keywords_are_located_errors() {
             ("dump d all custom 1 d.txt id angmomx\n", "Dumping an atom property that isn't allocated"),
             ("dump d all atom 1 d.txt\ndump_modify d thresh x > 1\n", "Illegal dump_modify command"),
             ("dump d all custom 1 d.txt id x\ndump_modify d sort 3\nrun 0\n", "Dump sort column is invalid"),
+            ("dump d all custom 1 d.txt id x\ndump_modify d region nowhere\n", "Dump_modify region ID nowhere does not exist"),
         ],
     );
 }

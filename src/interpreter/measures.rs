@@ -43,6 +43,9 @@ pub fn dump_line(d: &DumpCustom) -> String {
         Sort::Id => notes.push("sorted by atom ID".to_string()),
         Sort::Column { col, descending } => notes.push(format!("sorted by value {} {}", col + 1, if descending { "descending" } else { "ascending" })),
     }
+    if let Some(r) = &d.region {
+        notes.push(format!("only atoms in region {}", r));
+    }
     for t in &d.thresh {
         let op = match t.op {
             ThreshOp::Lt => "<",

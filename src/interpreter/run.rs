@@ -813,8 +813,14 @@ fn write_dump_now_with(it: &mut Interpreter, d: &mut crate::outputs::dump::DumpC
         }
         extra
     };
+    // `dump_modify region`: the region posed for this step (`Region::prematch`), then each atom tested.
+    if let Some(id) = &d.region {
+        it.pose_region(id).map_err(|e| DumpError::Format(e.to_string()))?;
+    }
+    let region = d.region.as_ref().and_then(|id| it.regions.iter().find(|r| &r.id == id));
     let Some(sys) = it.sys.as_ref() else { return Ok(()) };
-    d.write(sys, bit, &extra)
+    let inside: Option<Vec<bool>> = region.map(|r| sys.atoms.x.iter().map(|x| r.matches(x)).collect());
+    d.write(sys, bit, &extra, inside.as_deref())
 }
 
 /// Before the pair pass of a step whose end writes a `dump local` of pair/local: the velocities the ghost atoms

@@ -240,6 +240,8 @@ pub struct DumpCustom {
     /// `dump_modify element`: a name per type (from type 1).
     pub typenames: Option<Vec<String>>,
     pub thresh: Vec<Thresh>,
+    /// `dump_modify region ID`: only atoms inside the region (`DumpCustom::count`, before the thresholds).
+    pub region: Option<String>,
     /// `dump_modify header no` writes no header; `units yes` writes `ITEM: UNITS` once per file, `time yes`
     /// `ITEM: TIME` in every header; `delay N` writes nothing before step N; `append yes` opens at the end.
     pub header: bool,
@@ -293,6 +295,7 @@ impl DumpCustom {
             image: false,
             typenames: None,
             thresh: Vec::new(),
+            region: None,
             header: true,
             units: false,
             time: false,
@@ -424,7 +427,8 @@ impl DumpCustom {
     /// Per-step files are written to a temporary name and renamed, so a crash never leaves a torn snapshot that
     /// looks whole. Before a `delay` step nothing is written, but the step counts as dumped (`Dump::write` returns
     /// early; `Output` records it).
-    pub fn write(&mut self, sys: &System, groupbit: u32, extra: &[Vec<f64>]) -> Result<(), DumpError> {
+    /// `inside` is, with `dump_modify region`, whether each atom is in the region.
+    pub fn write(&mut self, sys: &System, groupbit: u32, extra: &[Vec<f64>], inside: Option<&[bool]>) -> Result<(), DumpError> {
         let step = sys.step;
         if self.delay.is_some_and(|d| step < d) {
             self.last_written = Some(step);
@@ -440,9 +444,9 @@ impl DumpCustom {
             }
             Style::Custom => {
                 let convs = self.convs()?;
-                self.atoms_text(sys, groupbit, extra, &convs)?
+                self.atoms_text(sys, groupbit, extra, inside, &convs)?
             }
-            Style::Atom | Style::Xyz => self.template_text(sys, groupbit, extra)?,
+            Style::Atom | Style::Xyz => self.template_text(sys, groupbit, extra, None)?,
         };
         self.emit(step, &buf)
     }
@@ -555,9 +559,9 @@ impl DumpCustom {
 
     /// The atoms a snapshot writes, in its order (`DumpCustom::count`, then `Dump::sort`): those of the group
     /// that pass every threshold, in storage order, sorted by ID or stably by a packed column.
-    fn chosen(&mut self, sys: &System, groupbit: u32, extra: &[Vec<f64>]) -> Vec<usize> {
+    fn chosen(&mut self, sys: &System, groupbit: u32, extra: &[Vec<f64>], inside: Option<&[bool]>) -> Vec<usize> {
         let a = &sys.atoms;
-        let mut keep: Vec<bool> = (0..a.len()).map(|i| a.mask[i] & groupbit != 0).collect();
+        let mut keep: Vec<bool> = (0..a.len()).map(|i| a.mask[i] & groupbit != 0 && inside.is_none_or(|r| r.get(i) == Some(&true))).collect();
         let mut thresh = std::mem::take(&mut self.thresh);
         for t in &mut thresh {
             let vals: Vec<f64> = (0..a.len()).map(|i| self.value(sys, i, t.field, extra).number()).collect();
@@ -604,8 +608,8 @@ impl DumpCustom {
         idx
     }
 
-    fn atoms_text(&mut self, sys: &System, groupbit: u32, extra: &[Vec<f64>], convs: &[cfmt::Conv]) -> Result<String, DumpError> {
-        let idx = self.chosen(sys, groupbit, extra);
+    fn atoms_text(&mut self, sys: &System, groupbit: u32, extra: &[Vec<f64>], inside: Option<&[bool]>, convs: &[cfmt::Conv]) -> Result<String, DumpError> {
+        let idx = self.chosen(sys, groupbit, extra, inside);
         let a = &sys.atoms;
         let mut buf = String::with_capacity(64 * idx.len() + 256);
         if self.header {
@@ -642,8 +646,8 @@ impl DumpCustom {
 
     /// `dump atom` and `dump xyz`: one printf line per atom (`DumpAtom::convert_*`, `DumpXYZ::convert_string`),
     /// the default `%d %d %g %g %g` (with `%d %d %d` of the images) or `%s %g %g %g`, or the `format line` given.
-    fn template_text(&mut self, sys: &System, groupbit: u32, extra: &[Vec<f64>]) -> Result<String, DumpError> {
-        let idx = self.chosen(sys, groupbit, extra);
+    fn template_text(&mut self, sys: &System, groupbit: u32, extra: &[Vec<f64>], inside: Option<&[bool]>) -> Result<String, DumpError> {
+        let idx = self.chosen(sys, groupbit, extra, inside);
         let mut buf = String::with_capacity(64 * idx.len() + 256);
         if self.header {
             if self.style == Style::Xyz {

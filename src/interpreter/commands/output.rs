@@ -190,9 +190,9 @@ fn dump_source_check(it: &Interpreter, src: &crate::interpreter::compute_eval::A
 }
 
 /// dump_modify keywords handled below.
-pub const DUMP_MODIFY_OURS: &[&str] = &["append", "delay", "element", "every", "first", "flush", "format", "header", "image", "pad", "scale", "sort", "thresh", "time", "units"];
+pub const DUMP_MODIFY_OURS: &[&str] = &["append", "delay", "element", "every", "first", "flush", "format", "header", "image", "pad", "region", "scale", "sort", "thresh", "time", "units"];
 /// dump_modify keywords LAMMPS has that sablier does not implement: "not supported", not "Illegal".
-const DUMP_MODIFY_ELSEWHERE: &[&str] = &["buffer", "fileper", "label", "maxfiles", "nfile", "pbc", "precision", "refresh", "region", "skip", "thermo", "unwrap"];
+const DUMP_MODIFY_ELSEWHERE: &[&str] = &["buffer", "fileper", "label", "maxfiles", "nfile", "pbc", "precision", "refresh", "skip", "thermo", "unwrap"];
 
 pub fn dump_modify(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     a.require(3)?;
@@ -361,6 +361,17 @@ fn modify_dump(it: &Interpreter, d: &mut DumpCustom, a: &Args, from: usize, end:
                 }
                 d.typenames = Some((1..=ntypes).map(|t| a.word(i + t).to_string()).collect());
                 i += ntypes + 1;
+            }
+            "region" if d.style == Style::Custom => {
+                if i + 1 >= end {
+                    return Err(illegal(i));
+                }
+                d.region = match a.word(i + 1) {
+                    "none" => None,
+                    r if it.regions.iter().any(|g| g.id == r) => Some(r.to_string()),
+                    _ => return Err(DeckError::illegal(format!("Dump_modify region ID {} does not exist", a.word(i + 1))).at_word(i + 1)),
+                };
+                i += 2;
             }
             "thresh" if d.style == Style::Custom => {
                 if i + 1 >= end {
