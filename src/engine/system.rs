@@ -30,6 +30,8 @@ pub enum EngineError {
     ImagedVirialAtom,
     #[error(transparent)]
     Bins(#[from] super::neighbor::BinError),
+    #[error("{0}")]
+    Deform(String),
     #[error("Cannot use fix enforce2d with 3d simulation")]
     Enforce2dIn3d,
     /// `FixPour::init`'s refusals, in LAMMPS's words.
@@ -42,6 +44,8 @@ pub enum EngineError {
     Multi(&'static str),
     #[error(transparent)]
     Alloc(#[from] super::alloc::AllocError),
+    #[error(transparent)]
+    Barostat(#[from] super::fixes::nph_sphere::NhError),
 }
 
 /// Unit-system constants that enter thermo output (`src/update.cpp`).
@@ -200,7 +204,7 @@ impl System {
         if let Some(p) = &mut self.pair {
             p.freeze = freeze;
         }
-        self.domain.deformed_by_fix = self.fixes.iter().any(|f| matches!(f.kind, FixKind::Deform(_)));
+        self.domain.deformed_by_fix = self.fixes.iter().any(|f| matches!(f.kind, FixKind::Deform(_) | FixKind::NphSphere(_)));
         // `Domain::init`: a fix deform with `remap v` makes crossing atoms and their images take the box's rate.
         self.domain.vremap = self.fixes.iter().find_map(|f| match &f.kind {
             FixKind::Deform(d) if d.remap == super::fixes::deform::Remap::V => Some(f.groupbit),
@@ -425,6 +429,11 @@ impl System {
             }
         }
         self.check_pour()?;
+        for f in &self.fixes {
+            if let FixKind::NphSphere(n) = &f.kind {
+                n.check_extended(&self.atoms, f.groupbit)?;
+            }
+        }
         if (self.domain.triclinic || self.domain.vremap.is_some()) && self.pair.as_ref().is_some_and(|p| p.keeps_extra_history()) {
             return Err(EngineError::ImagedFullModel);
         }
@@ -465,6 +474,7 @@ impl System {
         let vatom = self.wants_virial_atom;
         self.compute_forces(true, true, vatom)?;
         self.count_temp_dof();
+        self.setup_barostats()?;
         Ok(mixed)
     }
 
@@ -579,6 +589,10 @@ impl System {
                 d.pre_exchange(&mut self.atoms, &mut self.domain);
                 continue;
             }
+            if let FixKind::NphSphere(n) = &mut self.fixes[k].kind {
+                n.pre_exchange(&mut self.atoms, &mut self.domain);
+                continue;
+            }
             let FixKind::Pour(p) = &mut self.fixes[k].kind else { continue };
             let Some(ins) = p.pre_exchange(step, dt, &mut self.atoms, &self.domain, mask) else { continue };
             // LAMMPS adds every placed particle to the count, created here or not (one outside the box is lost).
@@ -630,18 +644,18 @@ impl System {
                 FixKind::MoveLinear(m) => m.origin.index(&self.atoms, f.groupbit),
                 FixKind::MoveWiggle(m) => m.origin.index(&self.atoms, f.groupbit),
                 FixKind::Gravity(g) => g.refresh(&self.atoms, f.groupbit),
-                FixKind::WallGranRegion(_) | FixKind::WallGran(_) | FixKind::Viscous(_) | FixKind::Pour(_) | FixKind::GroupDynamic(_) | FixKind::Enforce2d | FixKind::Deform(_) | FixKind::SetForce(_) | FixKind::NveLimit(_) | FixKind::Freeze(_) | FixKind::Balance(_) => {}
+                FixKind::WallGranRegion(_) | FixKind::WallGran(_) | FixKind::Viscous(_) | FixKind::Pour(_) | FixKind::GroupDynamic(_) | FixKind::Enforce2d | FixKind::Deform(_) | FixKind::SetForce(_) | FixKind::NveLimit(_) | FixKind::Freeze(_) | FixKind::Balance(_) | FixKind::NphSphere(_) => {}
             }
         }
     }
 
     /// initial_integrate of fix `k` (definition order is the caller's loop). `values` are the
     /// six evaluated variables of a `fix move variable`.
-    pub fn initial_integrate_fix(&mut self, k: usize, values: Option<&[f64; 6]>) {
+    pub fn initial_integrate_fix(&mut self, k: usize, values: Option<&[f64; 6]>) -> Result<(), EngineError> {
         let dt = self.dt;
         let f = &mut self.fixes[k];
         if !f.kind.setmask().has(Hooks::INITIAL_INTEGRATE) {
-            return;
+            return Ok(());
         }
         let bit = f.groupbit;
         match &mut f.kind {
@@ -653,8 +667,15 @@ impl System {
             FixKind::MoveLinear(m) => m.initial_integrate(&mut self.atoms, &self.domain, bit, dt, self.step),
             FixKind::MoveWiggle(m) => m.initial_integrate(&mut self.atoms, &self.domain, bit, dt, self.step),
             FixKind::NveLimit(n) => n.initial_integrate(&mut self.atoms, bit, dt),
+            FixKind::NphSphere(n) => {
+                let virial = self.pair.as_ref().map(|_| &self.virial.0);
+                n.initial_integrate(&mut self.atoms, &mut self.domain, virial, self.units.boltz, self.step, bit)?;
+                // The ghosts follow the new box as they follow fix deform's (LAMMPS's forward communication).
+                self.neighbor.set_shifts(&self.domain);
+            }
             _ => {}
         }
+        Ok(())
     }
 
     /// Neighbor decision after initial_integrate; rebuilds when needed. Returns whether it did. The decision's
@@ -755,11 +776,15 @@ impl System {
         Ok(())
     }
 
-    pub fn final_integrate(&mut self) {
+    pub fn final_integrate(&mut self) -> Result<(), EngineError> {
         let dt = self.dt;
         for f in self.fixes.iter_mut().filter(|f| f.kind.setmask().has(Hooks::FINAL_INTEGRATE)) {
             let bit = f.groupbit;
             match &mut f.kind {
+                FixKind::NphSphere(n) => {
+                    let virial = self.pair.as_ref().map(|_| &self.virial.0);
+                    n.final_integrate(&mut self.atoms, &self.domain, virial, self.units.boltz, bit)?;
+                }
                 FixKind::NveSphere(n) => n.final_integrate(&mut self.atoms, bit, dt),
                 FixKind::MoveVariable(m) => m.final_integrate(&mut self.atoms, bit, dt),
                 FixKind::MoveLinear(m) => m.final_integrate(&mut self.atoms, bit, dt),
@@ -768,6 +793,7 @@ impl System {
                 _ => {}
             }
         }
+        Ok(())
     }
 
     /// end_of_step of fix `k` (the caller loops in definition order, with the interpreter's fix print between):
@@ -787,11 +813,31 @@ impl System {
     }
 
     /// `FixDeform::init` at each run's setup, with the run's clock.
-    pub fn init_deform(&mut self, span: super::fixes::deform::RunSpan) -> Result<(), super::fixes::deform::DeformError> {
+    pub fn init_deform(&mut self, span: super::fixes::deform::RunSpan) -> Result<(), EngineError> {
+        let mut deformed = [false; 6];
         for f in &mut self.fixes {
             if let FixKind::Deform(d) = &mut f.kind {
-                d.init(&self.domain, span)?;
+                d.init(&self.domain, span).map_err(|e| EngineError::Deform(e.to_string()))?;
                 self.domain.h_rate = d.h_rate();
+                deformed = std::array::from_fn(|k| deformed[k] || d.dimflag()[k]);
+            }
+        }
+        // `FixNH::init`, with its check against fix deform on the same component.
+        for f in &mut self.fixes {
+            if let FixKind::NphSphere(n) = &mut f.kind {
+                n.init(&self.domain, span, deformed)?;
+            }
+        }
+        Ok(())
+    }
+
+    /// `FixNH::setup` of each barostat, after the setup's forces.
+    fn setup_barostats(&mut self) -> Result<(), EngineError> {
+        let (step, boltz) = (self.step, self.units.boltz);
+        let virial = self.pair.as_ref().map(|_| &self.virial.0);
+        for f in &mut self.fixes {
+            if let FixKind::NphSphere(n) = &mut f.kind {
+                n.setup(&self.atoms, &self.domain, virial, boltz, step)?;
             }
         }
         Ok(())

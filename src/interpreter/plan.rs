@@ -139,6 +139,7 @@ pub fn describe_run(it: &Interpreter, steps: i64) -> Option<RunPlan> {
                 g.var.as_ref().map(|v| format!(", where v_{} != 0", v)).unwrap_or_default(),
                 g.every
             ),
+            FixKind::NphSphere(n) => format!("fix {} {} nph/sphere: {}", f.id, f.group, n.describe()),
             FixKind::Enforce2d => format!("fix {} {} enforce2d: vz, fz, omega x/y and torque x/y zeroed after the forces", f.id, f.group),
             FixKind::Balance(b) if b.nevery > 0 => format!("fix {} {} balance: one process, nothing to balance; re-neighbors every {} steps, as LAMMPS does", f.id, f.group, b.nevery),
             FixKind::Balance(_) => format!("fix {} {} balance: one process, nothing to balance (Nfreq 0: forces no re-neighboring)", f.id, f.group),

@@ -379,6 +379,8 @@ fn run_steps(it: &mut Interpreter, n: i64, start: Option<i64>, stop: Option<i64>
     let end_of_step_fixes: Vec<usize> = it.sys.as_ref().map(|s| (0..s.fixes.len()).filter(|&k| s.fixes[k].kind.setmask().has(crate::engine::fixes::Hooks::END_OF_STEP)).collect()).unwrap_or_default();
     let local_pair_dumps = it.dumps.iter().any(|d| d.local) && it.computes.iter().any(|c| matches!(&c.kind, crate::engine::compute::ComputeKind::PairLocal(p) if p.needs_single()));
     it.ghost_velocities = None;
+    // A barostat reads the pressure at every step (`FixNH`'s `pressure->addstep(ntimestep+1)`).
+    let barostat = it.sys.as_ref().is_some_and(|s| s.fixes.iter().any(|f| matches!(f.kind, FixKind::NphSphere(_))));
     let has_force_vars = it.sys.as_ref().is_some_and(|s| s.fixes.iter().any(|f| matches!(f.kind, FixKind::SetForce(_) | FixKind::Gravity(_)) && it.fix_vars.contains_key(&f.id)));
     // LAMMPS starts its timer after the setup (`Run::command`: setup, then `timer->init()` and the loop), so
     // "Loop time" and the `cpu` thermo keyword leave out the setup's list build, forces and output.
@@ -411,7 +413,7 @@ fn run_steps(it: &mut Interpreter, n: i64, start: Option<i64>, stop: Option<i64>
                 None => None,
             };
             if let Some(s) = it.sys.as_mut() {
-                s.initial_integrate_fix(k, values.as_ref());
+                s.initial_integrate_fix(k, values.as_ref()).map_err(|e| DeckError::runtime(e.to_string()))?;
             }
         }
         // post_integrate: the dynamic groups due at this step.
@@ -421,7 +423,7 @@ fn run_steps(it: &mut Interpreter, n: i64, start: Option<i64>, stop: Option<i64>
                 set_dynamic_group(it, k)?;
             }
         }
-        let virial = virial_due(it, in_run, step0) || signals::pending().is_some();
+        let virial = barostat || virial_due(it, in_run, step0) || signals::pending().is_some();
         let vatom = vatom_due(it);
         let sys = it.sys.as_mut().ok_or_else(|| DeckError::runtime("no box"))?;
         timer.stamp(Some(Section::Modify));
@@ -451,7 +453,7 @@ fn run_steps(it: &mut Interpreter, n: i64, start: Option<i64>, stop: Option<i64>
         }
         let sys = it.sys.as_mut().ok_or_else(|| DeckError::runtime("no box"))?;
         sys.post_force(false).map_err(|e| DeckError::runtime(e.to_string()))?;
-        sys.final_integrate();
+        sys.final_integrate().map_err(|e| DeckError::runtime(e.to_string()))?;
         timer.stamp(Some(Section::Modify));
         let mut deep = None;
         if let Some(g) = guard.as_mut() {

@@ -199,7 +199,7 @@ fn sphere_dof(dimension: usize, rotate: bool, radius: f64) -> i64 {
 
 /// One atom's m v v terms (xx yy zz xy xz yz) added to a tensor, in the order of LAMMPS's compute_vector loops and
 /// of `ComputeStressAtom`'s kinetic part.
-pub(super) fn add_mvv(t: &mut [f64; 6], m: f64, v: &super::super::Vec3) {
+pub(crate) fn add_mvv(t: &mut [f64; 6], m: f64, v: &super::super::Vec3) {
     t[0] += m * v[0] * v[0];
     t[1] += m * v[1] * v[1];
     t[2] += m * v[2] * v[2];

@@ -205,13 +205,15 @@ impl Deform {
         for k in 0..3 {
             self.tilts[k].target = self.tilts[k].flip;
         }
-        for img in atoms.image.iter_mut() {
-            img[1] -= fyz * img[2];
-            img[0] -= fxy * img[1] + fxz * img[2];
-        }
+        flip_images(atoms, [fxy, fxz, fyz]);
         for (x, img) in atoms.x.iter_mut().zip(atoms.image.iter_mut()) {
             domain.remap(x, img);
         }
+    }
+
+    /// Which box components the fix changes (LAMMPS's `dimflag`, xx yy zz yz xz xy).
+    pub fn dimflag(&self) -> [bool; 6] {
+        std::array::from_fn(|k| if k < 3 { self.controls(k) } else { self.tilts[k - 3].style != TiltStyle::None })
     }
 
     /// Which dimensions the fix controls.
@@ -484,5 +486,13 @@ impl Deform {
         self.tilts[1].flip = fxz_t;
         self.tilts[2].flip = fxy_t;
         self.flip_due = (fxy != 0 || fxz != 0 || fyz != 0).then_some(([fxy, fxz, fyz], step + 1));
+    }
+}
+
+/// `Domain::image_flip`: the image flags of a box flipped by (xy, xz, yz) box lengths, y's first (x's reads it).
+pub(crate) fn flip_images(atoms: &mut Atoms, [fxy, fxz, fyz]: [i32; 3]) {
+    for img in atoms.image.iter_mut() {
+        img[1] -= fyz * img[2];
+        img[0] -= fxy * img[1] + fxz * img[2];
     }
 }

@@ -14,6 +14,7 @@ pub mod move_variable;
 pub mod move_wiggle;
 pub mod nve_limit;
 pub mod nve_sphere;
+pub mod nph_sphere;
 pub mod pour;
 pub mod setforce;
 pub mod viscous;
@@ -31,6 +32,7 @@ pub use move_variable::MoveVariable;
 pub use move_wiggle::MoveWiggle;
 pub use nve_limit::NveLimit;
 pub use nve_sphere::NveSphere;
+pub use nph_sphere::NphSphere;
 pub use pour::Pour;
 pub use setforce::SetForce;
 pub use viscous::Viscous;
@@ -87,12 +89,13 @@ pub enum FixKind {
     NveLimit(NveLimit),
     Freeze(Freeze),
     Balance(Balance),
+    NphSphere(Box<NphSphere>),
 }
 
 impl FixKind {
     /// Whether the fix integrates its atoms' motion (LAMMPS's `time_integrate`): nve/sphere and move.
     pub fn integrates(&self) -> bool {
-        matches!(self, FixKind::NveSphere(_) | FixKind::MoveVariable(_) | FixKind::MoveLinear(_) | FixKind::MoveWiggle(_) | FixKind::NveLimit(_))
+        matches!(self, FixKind::NveSphere(_) | FixKind::NphSphere(_) | FixKind::MoveVariable(_) | FixKind::MoveLinear(_) | FixKind::MoveWiggle(_) | FixKind::NveLimit(_))
     }
 
     /// Which hooks the fix takes part in (its LAMMPS class's `setmask`); the system calls a fix at a hook only
@@ -106,6 +109,8 @@ impl FixKind {
             // Only a fix that may flip the box has a pre_exchange (`force_reneighbor`).
             FixKind::Deform(d) if d.may_flip() => Hooks::END_OF_STEP | Hooks::PRE_EXCHANGE,
             FixKind::Deform(_) => Hooks::END_OF_STEP,
+            FixKind::NphSphere(n) if n.flips => Hooks::INITIAL_INTEGRATE | Hooks::FINAL_INTEGRATE | Hooks::PRE_EXCHANGE,
+            FixKind::NphSphere(_) => Hooks::INITIAL_INTEGRATE | Hooks::FINAL_INTEGRATE,
         }
     }
 
@@ -117,7 +122,7 @@ impl FixKind {
             FixKind::WallGranRegion(w) => w.permute(order),
             FixKind::WallGran(w) => w.permute(order),
             // The others derive their per-slot data from the atoms (`System::layout_changed`).
-            FixKind::NveSphere(_) | FixKind::Gravity(_) | FixKind::MoveVariable(_) | FixKind::MoveLinear(_) | FixKind::MoveWiggle(_) | FixKind::Viscous(_) | FixKind::Pour(_) | FixKind::GroupDynamic(_) | FixKind::Enforce2d | FixKind::Deform(_) | FixKind::SetForce(_) | FixKind::NveLimit(_) | FixKind::Freeze(_) | FixKind::Balance(_) => {}
+            FixKind::NveSphere(_) | FixKind::Gravity(_) | FixKind::MoveVariable(_) | FixKind::MoveLinear(_) | FixKind::MoveWiggle(_) | FixKind::Viscous(_) | FixKind::Pour(_) | FixKind::GroupDynamic(_) | FixKind::Enforce2d | FixKind::Deform(_) | FixKind::SetForce(_) | FixKind::NveLimit(_) | FixKind::Freeze(_) | FixKind::Balance(_) | FixKind::NphSphere(_) => {}
         }
     }
 
@@ -127,7 +132,7 @@ impl FixKind {
         match self {
             FixKind::WallGranRegion(w) => w.grow(natoms),
             FixKind::WallGran(w) => w.grow(natoms),
-            FixKind::NveSphere(_) | FixKind::Gravity(_) | FixKind::MoveVariable(_) | FixKind::MoveLinear(_) | FixKind::MoveWiggle(_) | FixKind::Viscous(_) | FixKind::Pour(_) | FixKind::GroupDynamic(_) | FixKind::Enforce2d | FixKind::Deform(_) | FixKind::SetForce(_) | FixKind::NveLimit(_) | FixKind::Freeze(_) | FixKind::Balance(_) => {}
+            FixKind::NveSphere(_) | FixKind::Gravity(_) | FixKind::MoveVariable(_) | FixKind::MoveLinear(_) | FixKind::MoveWiggle(_) | FixKind::Viscous(_) | FixKind::Pour(_) | FixKind::GroupDynamic(_) | FixKind::Enforce2d | FixKind::Deform(_) | FixKind::SetForce(_) | FixKind::NveLimit(_) | FixKind::Freeze(_) | FixKind::Balance(_) | FixKind::NphSphere(_) => {}
         }
     }
 
@@ -148,6 +153,7 @@ impl FixKind {
             FixKind::NveLimit(_) => "nve/limit",
             FixKind::Freeze(_) => "freeze",
             FixKind::Balance(_) => "balance",
+            FixKind::NphSphere(_) => "nph/sphere",
         }
     }
 }

@@ -9,7 +9,7 @@ use crate::interpreter::error::DeckError;
 use crate::interpreter::{FixPrint, Interpreter};
 
 /// Fix styles sablier implements (for "Unrecognized fix style" help).
-pub const FIX_STYLES: &[&str] = &["aveforce", "balance", "deform", "enforce2d", "freeze", "gravity", "move", "nve/limit", "nve/sphere", "pour", "print", "setforce", "viscous", "wall/gran", "wall/gran/region"];
+pub const FIX_STYLES: &[&str] = &["aveforce", "balance", "deform", "enforce2d", "freeze", "gravity", "move", "nph/sphere", "nve/limit", "nve/sphere", "pour", "print", "setforce", "viscous", "wall/gran", "wall/gran/region"];
 
 pub fn fix(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     a.require(4)?;
@@ -126,6 +126,7 @@ pub fn fix(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
         "deform" => super::deform::parse_deform(it, a)?,
         "setforce" | "aveforce" => super::deform::parse_setforce(it, a, style == "aveforce")?,
         "nve/limit" => super::deform::parse_nve_limit(a)?,
+        "nph/sphere" => super::nph::parse_nph_sphere(it, a)?,
         "freeze" => {
             if a.len() != 4 {
                 return Err(DeckError::illegal("Illegal fix freeze command").at_word(4));

@@ -9,6 +9,7 @@ mod create;
 mod deform;
 mod flow;
 mod integrate;
+mod nph;
 mod output;
 mod pair;
 mod pour;
