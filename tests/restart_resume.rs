@@ -109,10 +109,10 @@ fn damaged_and_foreign_files_are_refused() {
     std::fs::copy(root().join("reference/configs/smooth_cyl.data"), dir.join("data.restart")).unwrap();
     assert_refused(&read_only(dir, "data.restart"), "not a sablier restart file");
     // A future format version.
-    let mut v6 = good.clone();
-    v6[16] = 6;
-    std::fs::write(dir.join("v6.restart"), &v6).unwrap();
-    assert_refused(&read_only(dir, "v6.restart"), "has format version 6; this sablier reads version 5");
+    let mut v7 = good.clone();
+    v7[16] = 7;
+    std::fs::write(dir.join("v7.restart"), &v7).unwrap();
+    assert_refused(&read_only(dir, "v7.restart"), "has format version 7; this sablier reads version 6");
     assert_refused(&read_only(dir, "missing.restart"), "Cannot open restart file missing.restart: No such file or directory");
     // The intact file reads and runs.
     let o = read_only(dir, "split/split.restart");

@@ -14,6 +14,7 @@ use super::contact::model::{ContactModel, Damping, Normal, Rolling, Tangential, 
 use super::domain::{Domain, Side};
 use super::fixes::move_origin::MoveOrigin;
 use super::fixes::wall_contact::WallHistory;
+use super::fixes::nph_sphere::BarostatState;
 use super::fixes::FixKind;
 use super::neighbor::{NeighborSettings, PairList};
 use super::system::{EngineError, System, Units};
@@ -37,6 +38,15 @@ pub enum FixData {
     Wall { ncontact: Vec<usize>, walls: Vec<[usize; 3]>, history: Vec<[[f64; 3]; 3]> },
     /// `fix wall/gran/region` (version 4): per atom its contact count, and `tmax` slots of face id and history.
     WallSlots { tmax: usize, ncontact: Vec<usize>, walls: Vec<usize>, history: Vec<WallHistory> },
+    /// `fix nph/sphere` (version 6): FixNH's global state.
+    Barostat(BarostatState),
+}
+
+impl FixData {
+    /// Per-atom state or the fix's global state: LAMMPS's two messages when a fix takes it back.
+    pub fn is_global(&self) -> bool {
+        matches!(self, FixData::Barostat(_))
+    }
 }
 
 /// What a run in progress needs beyond the state (`RestartError` if the file lacks it).
@@ -523,6 +533,7 @@ pub fn fix_states(sys: &System) -> Vec<FixState> {
                 let h = w.history();
                 FixData::Wall { ncontact: h.iter().map(|x| x.iter().any(|&v| v != 0.0) as usize).collect(), walls: vec![[0; 3]; h.len()], history: h.iter().map(|x| [[x[0], x[1], x[2]], [x[3], x[4], x[5]], [x[6], x[7], x[8]]]).collect() }
             }
+            FixKind::NphSphere(n) => FixData::Barostat(n.restart_state()),
             _ => continue,
         };
         out.push(FixState { id: f.id.clone(), style: f.kind.style().to_string(), data });
@@ -569,6 +580,22 @@ pub fn encode_fixes(states: &[FixState], e: &mut Encoder) {
                         e.u64(walls[s] as u64);
                         e.f64s(&history[s]);
                     }
+                }
+            }
+            FixData::Barostat(b) => {
+                e.u8(3);
+                e.f64s(&b.omega);
+                e.f64s(&b.omega_dot);
+                e.f64s(&[b.vol0, b.t0]);
+                e.len(b.etap.len());
+                e.f64s(&b.etap);
+                e.f64s(&b.etap_dot);
+                match &b.h0_inv {
+                    Some(h) => {
+                        e.u8(1);
+                        e.f64s(h);
+                    }
+                    None => e.u8(0),
                 }
             }
         }
@@ -636,6 +663,26 @@ pub fn decode_fixes(d: &mut Decoder, natoms: usize) -> Result<Vec<FixState>, Res
                 }
                 FixData::WallSlots { tmax, ncontact: nc, walls, history: hist }
             }
+            3 => {
+                let mut six = || -> Result<[f64; 6], RestartError> {
+                    let (a, b) = (d.f64_3()?, d.f64_3()?);
+                    Ok([a[0], a[1], a[2], b[0], b[1], b[2]])
+                };
+                let (omega, omega_dot) = (six()?, six()?);
+                let (vol0, t0) = (d.f64()?, d.f64()?);
+                let m = d.len(16)?;
+                let mut chain = |m: usize| (0..m).map(|_| d.f64()).collect::<Result<Vec<f64>, RestartError>>();
+                let (etap, etap_dot) = (chain(m)?, chain(m)?);
+                let h0_inv = match d.u8()? {
+                    0 => None,
+                    1 => {
+                        let (a, b) = (d.f64_3()?, d.f64_3()?);
+                        Some([a[0], a[1], a[2], b[0], b[1], b[2]])
+                    }
+                    c => return Err(d.corrupt(format!("fix {}: reference cell flag {}", id, c))),
+                };
+                FixData::Barostat(BarostatState { omega, omega_dot, vol0, t0, etap, etap_dot, h0_inv })
+            }
             b => return Err(d.corrupt(format!("fix state code {}", b))),
         };
         out.push(FixState { id, style, data });
@@ -666,6 +713,7 @@ pub fn apply_fix_state(kind: &mut FixKind, data: &FixData, natoms: usize) -> boo
         (FixKind::WallGran(w), FixData::Wall { ncontact, history, .. }) if ncontact.len() == natoms && w.keeps_history() => {
             w.restore_history(history.iter().map(|x| [x[0][0], x[0][1], x[0][2], x[1][0], x[1][1], x[1][2], x[2][0], x[2][1], x[2][2]]).collect())
         }
+        (FixKind::NphSphere(n), FixData::Barostat(b)) => n.restore(b),
         _ => return false,
     }
     true
@@ -705,6 +753,9 @@ impl System {
         }
         self.layout_changed();
         self.count_temp_dof();
+        // FixNH::setup at every run's setup: on the file's state (cell variables, chain, virial, velocities)
+        // it derives the masses and the chain's accelerations the stopped run had, so the run goes on unchanged.
+        self.setup_barostats()?;
         Ok(mixed)
     }
 }

@@ -814,6 +814,22 @@ impl System {
 
     /// `FixDeform::init` at each run's setup, with the run's clock.
     pub fn init_deform(&mut self, span: super::fixes::deform::RunSpan) -> Result<(), EngineError> {
+        // `Domain::init` first: one fix per box component (its `box_change` flags), which also stops fix deform
+        // beside a barostat on the same component before FixNH::init's own check could.
+        let mut changers = [0; 6];
+        for f in &self.fixes {
+            let flags = match &f.kind {
+                FixKind::Deform(d) => d.dimflag(),
+                FixKind::NphSphere(n) => n.p_flag(),
+                _ => continue,
+            };
+            for k in 0..6 {
+                changers[k] += usize::from(flags[k]);
+            }
+        }
+        if let Some(k) = (0..6).find(|&k| changers[k] > 1) {
+            return Err(EngineError::Deform(format!("Must not have multiple fixes change box parameter {}", ["x", "y", "z", "yz", "xz", "xy"][k])));
+        }
         let mut deformed = [false; 6];
         for f in &mut self.fixes {
             if let FixKind::Deform(d) = &mut f.kind {
@@ -832,7 +848,7 @@ impl System {
     }
 
     /// `FixNH::setup` of each barostat, after the setup's forces.
-    fn setup_barostats(&mut self) -> Result<(), EngineError> {
+    pub(crate) fn setup_barostats(&mut self) -> Result<(), EngineError> {
         let (step, boltz) = (self.step, self.units.boltz);
         let virial = self.pair.as_ref().map(|_| &self.virial.0);
         for f in &mut self.fixes {

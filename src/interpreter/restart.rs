@@ -328,7 +328,8 @@ pub fn restore_fix(it: &mut Interpreter, fix: &mut Fix) {
     let state = it.restarts.stored_fixes.remove(k);
     let natoms = it.sys.as_ref().map(|s| s.atoms.len()).unwrap_or(0);
     if engine_restart::apply_fix_state(&mut fix.kind, &state.data, natoms) {
-        it.console.message(&format!("Resetting peratom fix info from restart file:\n  fix style: {}, fix ID: {}\n", style, fix.id));
+        let kind = if state.data.is_global() { "global" } else { "peratom" };
+        it.console.message(&format!("Resetting {} fix info from restart file:\n  fix style: {}, fix ID: {}\n", kind, style, fix.id));
     } else {
         it.advise(format!("fix {} ({}) does not match the state the restart file kept for it; it starts afresh", fix.id, style));
     }
@@ -339,11 +340,19 @@ pub fn discard_unclaimed(it: &mut Interpreter) {
     if it.restarts.stored_fixes.is_empty() {
         return;
     }
-    let mut msg = String::from("Unused restart file peratom fix info:\n");
-    for s in std::mem::take(&mut it.restarts.stored_fixes) {
-        msg += &format!("  fix style: {}, fix ID: {}\n", s.style, s.id);
+    let unused = std::mem::take(&mut it.restarts.stored_fixes);
+    // LAMMPS lists the global states first, then the per-atom ones.
+    for (global, kind) in [(true, "global"), (false, "peratom")] {
+        let mut msg = format!("Unused restart file {} fix info:\n", kind);
+        let mut any = false;
+        for s in unused.iter().filter(|s| s.data.is_global() == global) {
+            msg += &format!("  fix style: {}, fix ID: {}\n", s.style, s.id);
+            any = true;
+        }
+        if any {
+            it.console.message(&msg);
+        }
     }
-    it.console.message(&msg);
 }
 
 /// Whether the first run after reading a mid-run restart can go on from the stored list and

@@ -175,6 +175,19 @@ pub struct NphSphere {
     t_vector: [f64; 6],
 }
 
+/// What FixNH keeps in a restart file (`pack_restart_data`): the cell's variables, the reference volume and
+/// temperature, the chain's positions and velocities, and for a deviatoric target the reference cell.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BarostatState {
+    pub omega: [f64; 6],
+    pub omega_dot: [f64; 6],
+    pub vol0: f64,
+    pub t0: f64,
+    pub etap: Vec<f64>,
+    pub etap_dot: Vec<f64>,
+    pub h0_inv: Option<[f64; 6]>,
+}
+
 impl NphSphere {
     /// FixNH's constructor after the keywords: the checks, the pressure style and the frequencies.
     pub fn new(set: Barostat, domain: &Domain) -> Result<NphSphere, NhError> {
@@ -276,6 +289,37 @@ impl NphSphere {
             t_vector: [0.0; 6],
             set,
         })
+    }
+
+    /// The state a restart file keeps (`FixNH::pack_restart_data`).
+    pub fn restart_state(&self) -> BarostatState {
+        let n = self.set.mpchain;
+        BarostatState {
+            omega: self.omega,
+            omega_dot: self.omega_dot,
+            vol0: self.vol0,
+            t0: self.t0,
+            etap: self.etap.clone(),
+            etap_dot: self.etap_dot[..n].to_vec(),
+            h0_inv: self.set.deviatoric.then_some(self.h0_inv),
+        }
+    }
+
+    /// `FixNH::restart`: the cell's variables and references are taken whatever the settings; the chain only when
+    /// it has the same length, the reference cell only when the file has one.
+    pub fn restore(&mut self, s: &BarostatState) {
+        self.omega = s.omega;
+        self.omega_dot = s.omega_dot;
+        self.vol0 = s.vol0;
+        self.t0 = s.t0;
+        let n = self.set.mpchain;
+        if s.etap.len() == n && s.etap_dot.len() == n {
+            self.etap.copy_from_slice(&s.etap);
+            self.etap_dot[..n].copy_from_slice(&s.etap_dot);
+        }
+        if let Some(h) = s.h0_inv {
+            self.h0_inv = h;
+        }
     }
 
     /// One line for `check`'s plan: what is barostatted and how.

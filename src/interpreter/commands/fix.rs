@@ -29,6 +29,9 @@ pub fn fix(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
         let help = crate::interpreter::error::did_you_mean(&group, sys.groups.iter().map(|s| s.as_str())).unwrap_or_else(|| format!("defined groups: {}", sys.groups.join(", ")));
         return Err(DeckError::illegal("Could not find fix group ID").at_word(2).with_help(help));
     };
+    if style == "box/relax" {
+        return Err(DeckError::unsupported("fix style box/relax (it acts only within minimize, and sablier has no energy minimization)").at_word(3).with_help("fix nph/sphere drives the box towards a target pressure by dynamics instead"));
+    }
     if !FIX_STYLES.contains(&style) {
         let mut e = DeckError::illegal(format!("Unrecognized fix style '{}'", style)).at_word(3);
         if let Some(h) = crate::interpreter::error::did_you_mean(style, FIX_STYLES.iter().copied()) {

@@ -102,6 +102,9 @@ pub fn dispatch(it: &mut Interpreter, words: &[Word]) -> Result<(), DeckError> {
     if name == "box" && it.sys.is_some() {
         return Err(DeckError::illegal("Box command after simulation box is defined").at_word(0));
     }
+    if matches!(name, "minimize" | "min_style" | "min_modify") {
+        return Err(DeckError::unsupported(format!("Command {} (sablier has no energy minimization)", name)).at_word(0).with_help("run the minimization with `lmp` and read its result into sablier (write_data, then read_data)"));
+    }
     if lammps_names::is_command(name) {
         return Err(DeckError::unsupported(format!("Command {}", name)).at_word(0).with_help("this LAMMPS command is not implemented by sablier yet; run this deck with `lmp`"));
     }
