@@ -9,7 +9,7 @@ use crate::interpreter::error::DeckError;
 use crate::interpreter::{FixPrint, Interpreter};
 
 /// Fix styles sablier implements (for "Unrecognized fix style" help).
-pub const FIX_STYLES: &[&str] = &["ave/chunk", "aveforce", "balance", "deform", "enforce2d", "freeze", "gravity", "move", "nve/limit", "nve/sphere", "pour", "print", "setforce", "viscous", "wall/gran", "wall/gran/region"];
+pub const FIX_STYLES: &[&str] = &["ave/chunk", "aveforce", "balance", "deform", "enforce2d", "freeze", "gravity", "move", "nph/sphere", "nve/limit", "nve/sphere", "pour", "print", "setforce", "viscous", "wall/gran", "wall/gran/region"];
 
 pub fn fix(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     a.require(4)?;
@@ -29,6 +29,9 @@ pub fn fix(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
         let help = crate::interpreter::error::did_you_mean(&group, sys.groups.iter().map(|s| s.as_str())).unwrap_or_else(|| format!("defined groups: {}", sys.groups.join(", ")));
         return Err(DeckError::illegal("Could not find fix group ID").at_word(2).with_help(help));
     };
+    if style == "box/relax" {
+        return Err(DeckError::unsupported("fix style box/relax (it acts only within minimize, and sablier has no energy minimization)").at_word(3).with_help("fix nph/sphere drives the box towards a target pressure by dynamics instead"));
+    }
     if !FIX_STYLES.contains(&style) {
         let mut e = DeckError::illegal(format!("Unrecognized fix style '{}'", style)).at_word(3);
         if let Some(h) = crate::interpreter::error::did_you_mean(style, FIX_STYLES.iter().copied()) {
@@ -141,6 +144,7 @@ pub fn fix(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
         "deform" => super::deform::parse_deform(it, a)?,
         "setforce" | "aveforce" => super::deform::parse_setforce(it, a, style == "aveforce")?,
         "nve/limit" => super::deform::parse_nve_limit(a)?,
+        "nph/sphere" => super::nph::parse_nph_sphere(it, a)?,
         "freeze" => {
             if a.len() != 4 {
                 return Err(DeckError::illegal("Illegal fix freeze command").at_word(4));
