@@ -94,8 +94,12 @@ pub struct Analysis {
     /// c dt of the tangential dashpot: above 1 the sticking velocity flips sign every step.
     pub tangential_damping_per_step: f64,
     pub coulomb: Coulomb,
-    /// Impact speed at which a nonlinear law (viscoelastic, limit_damping) was evaluated.
+    /// Impact speed at which a nonlinear law (viscoelastic, limit_damping, Hertz-type, DMT, JKR) was evaluated.
     pub v_ref: Option<f64>,
+    /// How t_col and e_n were obtained: the closed form, or which integration.
+    pub method: String,
+    /// Why an integrated collision has no outcome (it diverged, or the spheres pass through each other).
+    pub failure: Option<String>,
 }
 
 /// Below this many steps per collision the contact is under-resolved (LAMMPS's granular
@@ -162,9 +166,9 @@ fn integrate_collision(law: &Law, m: f64, v0: f64) -> (Option<f64>, f64, f64) {
     (None, 0.0, gmax)
 }
 
-/// Analyses `law` between `a` and `b` (None: a wall) at timestep `dt`; `v_ref` is the impact speed
-/// for nonlinear laws. Returns None when neither side moves freely (the contact has no dynamics).
-pub fn analyse(law: &Law, a: Side, b: Option<Side>, dt: f64, v_ref: f64) -> Option<Analysis> {
+/// The masses a contact between `a` and `b` (None: a wall) moves: LAMMPS's m_eff, the reduced mass of the free
+/// sides, and the mass a tangential force at the contact point sees. None when neither side moves freely.
+fn masses(a: Side, b: Option<Side>) -> Option<(f64, f64, f64)> {
     let sides: Vec<Side> = std::iter::once(a).chain(b).collect();
     let m_eff = match b {
         Some(b) => a.mass * b.mass / (a.mass + b.mass),
@@ -174,9 +178,14 @@ pub fn analyse(law: &Law, a: Side, b: Option<Side>, dt: f64, v_ref: f64) -> Opti
     if inv_m == 0.0 {
         return None;
     }
-    let m_dyn = 1.0 / inv_m;
     let inv_mt: f64 = sides.iter().filter(|s| s.free).map(|s| 1.0 / s.mass + 1.0 / (INERTIA * s.mass)).sum();
-    let m_t = 1.0 / inv_mt;
+    Some((m_eff, 1.0 / inv_m, 1.0 / inv_mt))
+}
+
+/// Analyses `law` between `a` and `b` (None: a wall) at timestep `dt`; `v_ref` is the impact speed
+/// for nonlinear laws. Returns None when neither side moves freely (the contact has no dynamics).
+pub fn analyse(law: &Law, a: Side, b: Option<Side>, dt: f64, v_ref: f64) -> Option<Analysis> {
+    let (m_eff, m_dyn, m_t) = masses(a, b)?;
     let nonlinear = law.limit_damping || matches!(law.dashpot, NormalDashpot::Viscoelastic { .. });
     let (t_col, e_n, gamma_max) = if nonlinear {
         integrate_collision(law, m_dyn, v_ref)
@@ -185,26 +194,132 @@ pub fn analyse(law: &Law, a: Side, b: Option<Side>, dt: f64, v_ref: f64) -> Opti
         let (t, e) = damped_oscillator(law.kn, g, m_dyn);
         (t, e, g)
     };
-    let dt_max_normal = h_max(law.kn / m_dyn, gamma_max / m_dyn);
     let gamma_t = match law.gamma_t {
         TangentialDashpot::TimesNormal(x) => x * gamma_max,
         TangentialDashpot::Absolute(g) => g,
     };
-    let c_t = gamma_t / m_t;
-    let dt_max_tangential = h_max(law.kt / m_t, c_t);
+    let method = if nonlinear { "integrated (RK4, 20000 steps per linear collision time)" } else { "closed form (damped oscillator)" };
     // Peak normal force per unit approach speed, undamped: sqrt(k M) (the dashpot lowers it slightly).
-    let peak_fn = (law.kn * m_dyn).sqrt();
+    let o = Outcome { t_col, e_n, kn: law.kn, gamma_n: gamma_max, kt: law.kt, gamma_t, peak_fn: (law.kn * m_dyn).sqrt(), v_ref: nonlinear.then_some(v_ref), method };
+    Some(report(&o, law.mu, m_eff, m_dyn, m_t, dt))
+}
+
+/// A law with no closed-form collision (Hertz-type, DMT, JKR): the normal force of a head-on contact at overlap
+/// `d` and approach speed `v` (repulsive positive) as the engine's own law evaluates it, where the contact ends,
+/// and the tangential spring and dashpot at an overlap (a Mindlin spring and the dashpots grow with it).
+pub struct Numeric<'a> {
+    pub force: &'a dyn Fn(f64, f64) -> f64,
+    /// The overlap above which a contact starts (0; a JKR wall's contact starts where it ends) and the overlap
+    /// below which it ends (0, or JKR's pull-off overlap).
+    pub start: f64,
+    pub end: f64,
+    /// The overlap at which the centres meet: a pair's radius sum, a wall's radius.
+    pub through: f64,
+    pub tangential: &'a dyn Fn(f64) -> (f64, f64),
+    pub mu: f64,
+}
+
+/// One head-on collision stepped as `fix nve/sphere` steps it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Collision {
+    /// From touching (the overlap `start`) to the overlap crossing `end`, both interpolated between steps; None when the
+    /// contact did not end within the step budget (overdamped, or stuck by adhesion).
+    pub t_col: Option<f64>,
+    /// Separation speed over impact speed; 0 when the contact did not end.
+    pub e_n: f64,
+    pub delta_max: f64,
+    pub force_max: f64,
+    /// Why the collision has no outcome: it diverged (the step is unstable for this law), or the overlap reached
+    /// `through` (the spheres pass through each other).
+    pub failure: Option<&'static str>,
+}
+
+/// The two-sphere collision integrated at timestep `dt` with the reduced mass `m`, from overlap 0 at approach
+/// speed `v0`: velocity Verlet as `fix nve/sphere` (half kick, drift, force at the new overlap and the half-step
+/// velocity, half kick), so t_col and e_n are what a run at this dt gives, discretisation error included.
+/// `through` is the overlap at which the centres meet (a pair's radius sum, a wall's radius).
+#[allow(clippy::too_many_arguments)]
+pub fn collide(force: &dyn Fn(f64, f64) -> f64, start: f64, end: f64, through: f64, m: f64, v0: f64, dt: f64) -> Collision {
+    // Enough for a contact resolved by a thousandth of a step up to a million steps per collision.
+    const BUDGET: usize = 10_000_000;
+    let half = 0.5 * dt / m;
+    let (mut d, mut v, mut f) = (start, v0, 0.0f64);
+    let (mut delta_max, mut force_max) = (start, 0.0f64);
+    // `v` is the approach speed and `f` repulsive: a kick slows the approach.
+    for step in 0..BUDGET {
+        v -= half * f;
+        let d_new = d + dt * v;
+        if !d_new.is_finite() || (d_new - start).abs() > 1e6 * (delta_max - start + v0 * dt) {
+            return Collision { t_col: None, e_n: 0.0, delta_max, force_max, failure: Some("diverged: the step is unstable for this law") };
+        }
+        if d_new >= through {
+            return Collision { t_col: None, e_n: 0.0, delta_max, force_max, failure: Some("the spheres pass through each other: the law cannot stop this impact") };
+        }
+        if step > 0 && d_new < end {
+            // Out of contact: no force any more, the half-step velocity is the separation speed.
+            let t = (step as f64 + (d - end) / (d - d_new)) * dt;
+            return Collision { t_col: Some(t), e_n: (-v / v0).max(0.0), delta_max, force_max, failure: None };
+        }
+        d = d_new;
+        f = force(d, v);
+        delta_max = delta_max.max(d);
+        force_max = force_max.max(f);
+        v -= half * f;
+    }
+    Collision { t_col: None, e_n: 0.0, delta_max, force_max, failure: None }
+}
+
+/// Analyses a nonlinear law between `a` and `b` (None: a wall): its collision at impact speed `v_ref` integrated
+/// at the deck's `dt` (`collide`), the margins from the law's tangent stiffness and dashpot at the deepest overlap.
+pub fn analyse_numeric(law: &Numeric, a: Side, b: Option<Side>, dt: f64, v_ref: f64) -> Option<Analysis> {
+    let (m_eff, m_dyn, m_t) = masses(a, b)?;
+    let c = collide(law.force, law.start, law.end, law.through, m_dyn, v_ref, dt);
+    let d = c.delta_max.max(f64::MIN_POSITIVE);
+    // Central differences of the law about the deepest overlap (where the stiffness, and so the demand on dt, is
+    // largest for every normal law here) at rest and at +-1e-6 of the impact speed.
+    let (hd, hv) = (1e-6 * d, 1e-6 * v_ref);
+    let kn = ((law.force)(d + hd, 0.0) - (law.force)(d - hd, 0.0)) / (2.0 * hd);
+    let gamma_n = ((law.force)(d, hv) - (law.force)(d, -hv)) / (2.0 * hv);
+    let (kt, gamma_t) = (law.tangential)(d);
+    let method = "integrated at the deck's dt (velocity Verlet, as fix nve/sphere)";
+    let peak_fn = if v_ref > 0.0 { c.force_max / v_ref } else { 0.0 };
+    let o = Outcome { t_col: c.t_col, e_n: c.e_n, kn: kn.max(0.0), gamma_n: gamma_n.max(0.0), kt, gamma_t, peak_fn, v_ref: Some(v_ref), method };
+    let mut out = report(&o, law.mu, m_eff, m_dyn, m_t, dt);
+    out.failure = c.failure.map(str::to_string);
+    Some(out)
+}
+
+/// What one collision gave, however it was obtained: its duration and restitution, the normal and tangential
+/// stiffness and dashpot that set the margins, the peak normal force per unit impact speed.
+struct Outcome {
+    t_col: Option<f64>,
+    e_n: f64,
+    kn: f64,
+    gamma_n: f64,
+    kt: f64,
+    gamma_t: f64,
+    peak_fn: f64,
+    v_ref: Option<f64>,
+    method: &'static str,
+}
+
+fn report(o: &Outcome, mu: f64, m_eff: f64, m_dyn: f64, m_t: f64, dt: f64) -> Analysis {
+    let dt_max_normal = h_max(o.kn / m_dyn, o.gamma_n / m_dyn);
+    let gamma_t = o.gamma_t;
+    let c_t = gamma_t / m_t;
+    let dt_max_tangential = h_max(o.kt / m_t, c_t);
+    let peak_fn = o.peak_fn;
     // With a tangential spring, LAMMPS resets the stored spring at the Coulomb cap net of the dashpot force
     // (`PairGranular::compute`, `FixWallGran::hooke_history`), so while sliding the force can only build up
     // through the spring, and the dashpot's response to the slip's own deceleration (c_t F per unit time)
     // pulls it back: the sliding force levels off at kt v_slip / c_t whatever mu. Without a spring the
     // force is min(mu F_n, gamma_t v_slip).
-    let sliding_force_per_slip = if law.kt > 0.0 && c_t > 0.0 { law.kt / c_t } else { gamma_t };
-    let sliding = if sliding_force_per_slip > 0.0 { law.mu * peak_fn / sliding_force_per_slip } else { f64::INFINITY };
-    let limit = if law.kt > 0.0 { format!("the sliding force levels off at kt/c_t v_slip = {} v_slip", g3(sliding_force_per_slip)) } else { format!("the dashpot gives at most {} v_slip", g3(gamma_t)) };
-    let regime = if law.mu == 0.0 {
+    let sliding_force_per_slip = if o.kt > 0.0 && c_t > 0.0 { o.kt / c_t } else { gamma_t };
+    let sliding = if sliding_force_per_slip > 0.0 { mu * peak_fn / sliding_force_per_slip } else { f64::INFINITY };
+    let limit = if o.kt > 0.0 { format!("the sliding force levels off at kt/c_t v_slip = {} v_slip", g3(sliding_force_per_slip)) } else { format!("the dashpot gives at most {} v_slip", g3(gamma_t)) };
+    let regime = if mu == 0.0 {
         "frictionless: no tangential force survives the Coulomb cap".to_string()
-    } else if gamma_t == 0.0 && law.kt == 0.0 {
+    } else if gamma_t == 0.0 && o.kt == 0.0 {
         "no tangential force".to_string()
     } else if sliding < 0.1 {
         format!("Coulomb: impacts with v_t/v_n above {} slide at mu F_n for the whole contact ({})", g3(sliding), limit)
@@ -213,20 +328,22 @@ pub fn analyse(law: &Law, a: Side, b: Option<Side>, dt: f64, v_ref: f64) -> Opti
     } else {
         format!("rate-limited: friction reaches mu F_n throughout only for v_t/v_n above {}; below, {}", g3(sliding), limit)
     };
-    Some(Analysis {
+    Analysis {
         m_eff,
         m_dyn,
-        t_col,
-        e_n,
-        steps_per_collision: t_col.map(|t| t / dt),
+        t_col: o.t_col,
+        e_n: o.e_n,
+        steps_per_collision: o.t_col.map(|t| t / dt),
         margin_normal: dt_max_normal / dt,
         margin_tangential: dt_max_tangential / dt,
         dt_max_normal,
         dt_max_tangential,
         tangential_damping_per_step: c_t * dt,
-        coulomb: Coulomb { mu: law.mu, sliding_above_vt_over_vn: sliding, sliding_force_per_slip, regime },
-        v_ref: nonlinear.then_some(v_ref),
-    })
+        coulomb: Coulomb { mu, sliding_above_vt_over_vn: sliding, sliding_force_per_slip, regime },
+        v_ref: o.v_ref,
+        method: o.method.to_string(),
+        failure: None,
+    }
 }
 
 fn g3(x: f64) -> String {
@@ -237,6 +354,8 @@ fn g3(x: f64) -> String {
 pub fn warnings(a: &Analysis) -> Vec<String> {
     let mut w = Vec::new();
     match a.steps_per_collision {
+        None if a.failure.is_some() => w.push(format!("the collision at this dt fails: {}", a.failure.as_deref().unwrap_or_default())),
+        None if a.method.starts_with("integrated at") => w.push("the spheres do not separate: the normal dashpot or the adhesion holds them (e_n = 0)".to_string()),
         None => w.push("overdamped: the normal dashpot stops the approach before the spring can separate the spheres (e_n = 0)".to_string()),
         Some(s) if s < MIN_STEPS => w.push(format!("under-resolved: a collision lasts {} steps (fewer than {}), so t_col and e_n are off by several per cent", g3(s), MIN_STEPS)),
         _ => {}
@@ -282,4 +401,5 @@ mod tests {
         assert!((tn.unwrap() - t.unwrap()).abs() / t.unwrap() < 1e-6, "{:?} {:?}", tn, t);
         assert!((en - e).abs() < 1e-6, "{} {}", en, e);
     }
+
 }
