@@ -102,6 +102,37 @@ rows! {
     gran_hertz_history: "style:gran/hertz/history 40000 NULL 50 NULL 0.4 1|";
     hybrid_gran_hooke: "style:hybrid gran/hooke 4000 NULL 50 NULL 0.4 1|gran/hooke";
     hybrid_granular: "style:hybrid granular|granular hertz/material 20000 0.5 0.3 tangential mindlin NULL 0.5 0.4";
+    // A neighbor cutoff given by the deck (`PairGranular::init_one`), above the radii's (1.08 at most): the bins,
+    // stencil and ghosts follow it, so the neighbor order and every force sum's rounding change (lmp's dumps of the
+    // plain deck, of 1.5 and of 2.5 all differ: `cutoff_changes_the_neighbor_order`).
+    pair_coeff_cutoff: "hooke 4000 0.5 tangential linear_history 2000 0.5 0.4 cutoff 1.5";
+    pair_style_granular_global_cutoff: "style:granular 1.5|hooke 4000 0.5 tangential linear_history 2000 0.5 0.4";
+    pair_coeff_cutoff_over_global: "style:granular 1.5|hooke 4000 0.5 tangential linear_history 2000 0.5 0.4 cutoff 2.5";
+}
+
+/// The cutoff rows above are not vacuous: in lmp a given cutoff changes the neighbor order (bins of half the
+/// cutoff plus the skin), `pair_style granular CUT` gives the same run as `pair_coeff ... cutoff CUT`, and a
+/// `pair_coeff` cutoff overrides the global one. A cutoff below the radii's is refused (lmp then misses contacts
+/// as its bins happen to fall, which sablier does not follow).
+#[test]
+fn cutoff_changes_the_neighbor_order() {
+    let plain = "hooke 4000 0.5 tangential linear_history 2000 0.5 0.4";
+    let Some((l_plain, _)) = dumps(&deck(plain, "off"), "auto") else { return };
+    let Some((l_cut, _)) = dumps(&deck(&format!("{plain} cutoff 1.5"), "off"), "auto") else { return };
+    let Some((l_global, _)) = dumps(&deck(&format!("style:granular 1.5|{plain}"), "off"), "auto") else { return };
+    let Some((l_over, _)) = dumps(&deck(&format!("style:granular 1.5|{plain} cutoff 2.5"), "off"), "auto") else { return };
+    assert!(l_cut != l_plain, "pair_coeff cutoff 1.5 made no difference to lmp's run");
+    assert!(l_global == l_cut, "pair_style granular 1.5 and pair_coeff cutoff 1.5 differ in lmp");
+    assert!(l_over != l_global, "pair_coeff cutoff 2.5 did not override the global 1.5 in lmp");
+}
+
+#[test]
+fn cutoff_below_the_radii_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("in.deck"), deck("hooke 4000 0.5 tangential linear_history 2000 0.5 0.4 cutoff 0.5", "off")).unwrap();
+    let out = common::run_in(common::sablier(), dir.path(), "in.deck", &[]);
+    let text = common::text(&out);
+    assert!(!out.status.success() && text.contains("the neighbor cutoff 0.5 given by pair_style granular or pair_coeff cutoff is below"), "{text}");
 }
 
 

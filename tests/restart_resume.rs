@@ -109,10 +109,11 @@ fn damaged_and_foreign_files_are_refused() {
     std::fs::copy(root().join("reference/configs/smooth_cyl.data"), dir.join("data.restart")).unwrap();
     assert_refused(&read_only(dir, "data.restart"), "not a sablier restart file");
     // A future format version.
-    let mut v6 = good.clone();
-    v6[16] = 6;
-    std::fs::write(dir.join("v6.restart"), &v6).unwrap();
-    assert_refused(&read_only(dir, "v6.restart"), "has format version 6; this sablier reads version 5");
+    let version = sablier::formats::restart::VERSION;
+    let mut future = good.clone();
+    future[16..20].copy_from_slice(&(version + 1).to_le_bytes());
+    std::fs::write(dir.join("future.restart"), &future).unwrap();
+    assert_refused(&read_only(dir, "future.restart"), &format!("has format version {}; this sablier reads version {version}", version + 1));
     assert_refused(&read_only(dir, "missing.restart"), "Cannot open restart file missing.restart: No such file or directory");
     // The intact file reads and runs.
     let o = read_only(dir, "split/split.restart");

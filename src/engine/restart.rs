@@ -231,10 +231,15 @@ pub fn encode_system(sys: &System, e: &mut Encoder) {
                 e.bool(c.limit_damping);
             }
             e.len(set.len());
-            for (i, j, c) in set {
+            for &(i, j, c) in &set {
                 e.u64(i as u64);
                 e.u64(j as u64);
                 encode_model(e, &c);
+            }
+            // Version 6: the global cutoff and each set pair's (negative: not given).
+            e.f64(p.cutoff_global);
+            for &(i, j, _) in &set {
+                e.f64(p.cutoff_of(i, j));
             }
         }
     }
@@ -390,6 +395,7 @@ pub fn decode_system(d: &mut Decoder) -> Result<(System, RunState), RestartError
             p.classic = Some((kind, super::contact::law::ClassicCoeffs { kn: v[0], kt: v[1], gamman: v[2], gammat: v[3], xmu: v[4], dampflag, limit_damping }));
         }
         let count = d.len(16 + 40 + 3)?;
+        let mut set = Vec::with_capacity(count);
         for _ in 0..count {
             let i = d.u64()? as usize;
             let j = d.u64()? as usize;
@@ -408,6 +414,14 @@ pub fn decode_system(d: &mut Decoder) -> Result<(System, RunState), RestartError
                 ContactModel::hooke(v[0], v[1], damping, tangential, v[2], v[3], v[4], limit_damping)
             };
             p.set(i, j, c);
+            set.push((i, j));
+        }
+        if d.version >= 6 {
+            p.cutoff_global = d.f64()?;
+            for (i, j) in set {
+                let cut = d.f64()?;
+                p.set_cutoff(i, j, cut);
+            }
         }
         sys.pair = Some(p);
     }

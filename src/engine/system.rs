@@ -40,6 +40,10 @@ pub enum EngineError {
     /// `neighbor ... multi` collections that cannot be set up, in LAMMPS's words where it has them.
     #[error("{0}")]
     Multi(&'static str),
+    /// A neighbor cutoff given by the deck below the one the radii give: LAMMPS's size-based lists then find a
+    /// contact only where its bins and ghost layer happen to reach, which sablier's pair search does not follow.
+    #[error("the neighbor cutoff {0} given by pair_style granular or pair_coeff cutoff is below the {1} that the atoms' radii need (sablier supports a cutoff at least that large)")]
+    CutoffBelowContact(f64, f64),
     #[error(transparent)]
     Alloc(#[from] super::alloc::AllocError),
 }
@@ -226,7 +230,7 @@ impl System {
     /// they are.
     // The condition is written as PairGranular::init_one writes it.
     #[allow(clippy::nonminimal_bool)]
-    fn each_pair_cutoff_frozen(&self, freeze: u32, mut f: impl FnMut(usize, usize, f64)) {
+    fn each_pair_cutoff_frozen(&self, freeze: u32, use_fixed: bool, mut f: impl FnMut(usize, usize, f64)) {
         let n = self.ntypes;
         let mut dynamic = vec![0.0f64; n + 1];
         let mut frozen = vec![0.0f64; n + 1];
@@ -247,7 +251,10 @@ impl System {
         for i in 1..=n {
             for j in i..=n {
                 let (di, dj, fi, fj) = (dynamic[i], dynamic[j], frozen[i], frozen[j]);
-                let cut = if classic {
+                let fixed = self.pair.as_ref().filter(|_| use_fixed).and_then(|p| p.fixed_cutoff(i, j));
+                let cut = if let Some(c) = fixed {
+                    c
+                } else if classic {
                     (di + dj).max(fi + dj).max(di + fj)
                 } else if (di > 0.0 && dj > 0.0) || (di > 0.0 && fj > 0.0) || (fi > 0.0 && dj > 0.0) {
                     let mut c = di + dj + pulloff(i, j, di, dj);
@@ -263,18 +270,30 @@ impl System {
     }
 
     /// Each type pair's cutoff (`init_one`) given to `f` as `(i, j, cut)`, for every ordered pair of types.
-    fn each_pair_cutoff(&self, mut f: impl FnMut(usize, usize, f64)) {
+    fn each_pair_cutoff(&self, f: impl FnMut(usize, usize, f64)) {
+        self.each_pair_cutoff_as(true, f)
+    }
+
+    /// `each_pair_cutoff` with the deck's fixed cutoffs (`use_fixed`) or as the radii alone give them.
+    fn each_pair_cutoff_as(&self, use_fixed: bool, mut f: impl FnMut(usize, usize, f64)) {
         let freeze = self.freeze_bit();
         if freeze != 0 {
-            return self.each_pair_cutoff_frozen(freeze, f);
+            return self.each_pair_cutoff_frozen(freeze, use_fixed, f);
         }
         let maxrad = self.maxrad_per_type();
         let global_max = maxrad.iter().cloned().fold(0.0, f64::max);
         for i in 1..=self.ntypes {
             for j in 1..=self.ntypes {
-                f(i, j, self.type_pair_cutoff(&maxrad, global_max, i, j));
+                f(i, j, self.type_pair_cutoff(&maxrad, global_max, i, j, use_fixed));
             }
         }
+    }
+
+    /// The largest pair cutoff the radii give, whatever cutoff the deck fixes.
+    fn radii_pair_cutoff(&self) -> f64 {
+        let mut cutmax = 0.0f64;
+        self.each_pair_cutoff_as(false, |_, _, c| cutmax = cutmax.max(c));
+        cutmax
     }
 
     /// The largest pair cutoff: the largest radius sum of present atoms over type pairs (2 x the largest radius for
@@ -294,7 +313,11 @@ impl System {
     }
 
     /// The pair cutoff of types `i` and `j` (`PairGranular::init_one`), from `maxrad_per_type` and its largest value.
-    fn type_pair_cutoff(&self, maxrad: &[f64], global_max: f64, i: usize, j: usize) -> f64 {
+    fn type_pair_cutoff(&self, maxrad: &[f64], global_max: f64, i: usize, j: usize, use_fixed: bool) -> f64 {
+        // `pair_coeff ... cutoff` or `pair_style granular CUT` replaces the radii's cutoff.
+        if let Some(c) = self.pair.as_ref().filter(|_| use_fixed).and_then(|p| p.fixed_cutoff(i, j)) {
+            return c;
+        }
         let ri = if maxrad[i] > 0.0 { maxrad[i] } else { global_max };
         let rj = if maxrad[j] > 0.0 { maxrad[j] } else { global_max };
         // JKR pairs stay in contact beyond radsum: PairGranular::init_one adds the pull-off distance.
@@ -355,7 +378,7 @@ impl System {
                 let mut cutsq = vec![vec![0.0; n]; n];
                 for i in 1..=self.ntypes {
                     for j in 1..=self.ntypes {
-                        let cut = if self.pair.is_some() { self.type_pair_cutoff(&maxrad, global_max, i, j) } else { 0.0 };
+                        let cut = if self.pair.is_some() { self.type_pair_cutoff(&maxrad, global_max, i, j, true) } else { 0.0 };
                         let (a, b) = (of_type[i], of_type[j]);
                         let v = squared(cut);
                         if v > cutsq[a][b] {
@@ -371,6 +394,10 @@ impl System {
                 if let Some(p) = &self.pair {
                     if (1..=self.ntypes).any(|i| (1..=self.ntypes).any(|j| p.pulloff_distance(i, j, 1.0, 1.0) != 0.0)) {
                         return Err(EngineError::Multi("neigh_modify collection/interval with a JKR pair (its pull-off distance) is not supported"));
+                    }
+                    // The interval bounds stand for cutoffs from the radii, which a fixed cutoff replaces.
+                    if p.has_fixed_cutoff() {
+                        return Err(EngineError::Multi("neigh_modify collection/interval with a cutoff given to pair_style granular or pair_coeff is not supported"));
                     }
                 }
                 let largest = self.maxrad_per_type().iter().cloned().fold(0.0, f64::max);
@@ -443,6 +470,14 @@ impl System {
         let n = self.ntypes as u128 + 1;
         super::alloc::budget(n * n * std::mem::size_of::<f64>() as u128, "neigh:cutneighsq")?;
         let cut = self.pair_cutoff();
+        if self.pair.as_ref().is_some_and(|p| p.has_fixed_cutoff()) {
+            // At least the radii's cutoff, LAMMPS's stencil and ghosts hold every pair within the radius sum plus
+            // the skin, as sablier's search does; below it they hold only some.
+            let reach = self.radii_pair_cutoff();
+            if cut < reach {
+                return Err(EngineError::CutoffBelowContact(cut, reach));
+            }
+        }
         self.neighbor.cutneighmax = if cut > 0.0 { cut + self.neighbor.settings.skin } else { 0.0 };
         self.neighbor.pair_active = self.pair.is_some();
         self.setup_multi()?;

@@ -20,7 +20,8 @@ pub const MAGIC: &[u8; 16] = b"SABLIER-RESTART\0";
 /// Version 4: region walls keep their slots per atom as the region needs them (`tmax`) with the walls' full
 /// history (versions 1-3 kept three tangential slots of three).
 /// Version 5: the pair virial is the whole tensor (xx yy zz xy xz yz) for the pressure tensor's components.
-pub const VERSION: u32 = 5;
+/// Version 6: the neighbor cutoffs `pair_style granular` and `pair_coeff ... cutoff` give.
+pub const VERSION: u32 = 6;
 /// The oldest version still read.
 pub const OLDEST: u32 = 1;
 

@@ -94,6 +94,11 @@ pub fn describe_run(it: &Interpreter, steps: i64) -> Option<RunPlan> {
                 } else {
                     c.describe()
                 };
+                // A cutoff the deck gives replaces the radii's; below the radius sum it misses contacts.
+                let terms = match p.fixed_cutoff(i, j) {
+                    Some(cut) => format!("{}; neighbor cutoff {} (given by the deck, not from the radii)", terms, cut),
+                    None => terms,
+                };
                 pairs.push(PairPlan { types: format!("{}-{}", i, j), source, terms });
             }
         }

@@ -234,6 +234,10 @@ pub struct PairGranular {
     /// Granular scenes with a freeze take the `full` pass, classic ones a copy of their loop, so scenes without
     /// one keep their loops as they were.
     pub freeze: u32,
+    /// `pair_coeff ... cutoff c` per type pair (index as `coeff`, negative: not given) and `pair_style granular c`
+    /// (negative: not given): a neighbor cutoff that replaces the one from the radii (`PairGranular::init_one`).
+    cutoff_type: Vec<f64>,
+    pub cutoff_global: f64,
 }
 
 /// Which kernel computes the contacts. `SABLIER_KERNEL=scalar` (read at each run's setup) forces the scalar one
@@ -305,6 +309,8 @@ impl PairGranular {
             classic: None,
             lanes: false,
             sweep_lanes: false,
+            cutoff_type: filled(n, -1.0, "pair:cutoff_type")?,
+            cutoff_global: -1.0,
         })
     }
 
@@ -319,6 +325,44 @@ impl PairGranular {
         self.coeff[b] = Some(c);
         self.explicit[a] = true;
         self.explicit[b] = true;
+    }
+
+    /// `pair_coeff ... cutoff c` for i-j and j-i; negative when the line has no cutoff keyword (it resets an
+    /// earlier line's, as LAMMPS's `coeff` stores its default -1).
+    pub fn set_cutoff(&mut self, i: usize, j: usize, cut: f64) {
+        let (a, b) = (self.at(i, j), self.at(j, i));
+        self.cutoff_type[a] = cut;
+        self.cutoff_type[b] = cut;
+    }
+
+    /// The cutoff `pair_coeff` gave i-j (negative: none).
+    pub fn cutoff_of(&self, i: usize, j: usize) -> f64 {
+        self.cutoff_type[self.at(i, j)]
+    }
+
+    /// The neighbor cutoff of types i and j when the deck fixes it (`PairGranular::init_one`): the pair's own
+    /// cutoff if positive, else the global one if positive, else 0 (a cutoff of 0 given to the pair with no
+    /// global one); None when neither is given and the cutoff follows from the radii. An unset pair takes the
+    /// larger of its types' own cutoffs (current LAMMPS's mixing; 29Sep2021 reads uninitialised memory there).
+    pub fn fixed_cutoff(&self, i: usize, j: usize) -> Option<f64> {
+        if self.classic.is_some() {
+            return None;
+        }
+        let own = if self.is_explicit(i, j) { self.cutoff_of(i, j) } else { self.cutoff_of(i, i).max(self.cutoff_of(j, j)) };
+        if own < 0.0 && self.cutoff_global < 0.0 {
+            None
+        } else if own > 0.0 {
+            Some(own)
+        } else if self.cutoff_global > 0.0 {
+            Some(self.cutoff_global)
+        } else {
+            Some(0.0)
+        }
+    }
+
+    /// Whether any type pair's neighbor cutoff is fixed by the deck rather than by the radii.
+    pub fn has_fixed_cutoff(&self) -> bool {
+        self.classic.is_none() && (self.cutoff_global >= 0.0 || self.cutoff_type.iter().any(|&c| c >= 0.0))
     }
 
     pub fn get(&self, i: usize, j: usize) -> Option<&ContactModel> {

@@ -52,10 +52,6 @@ pub fn pair_style(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
             if a.len() > first + 1 {
                 return Err(a.illegal(first + 1));
             }
-            if a.has(first) {
-                a.num(first)?;
-                return Err(DeckError::unsupported("pair_style granular with a global cutoff").at_word(first));
-            }
             None
         }
         w => {
@@ -75,6 +71,11 @@ pub fn pair_style(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     if let Some(s) = &mut it.sys {
         let mut p = PairGranular::new(s.ntypes).map_err(|e| DeckError::runtime(e.to_string()).at_word(0))?;
         p.classic = classic;
+        // `pair_style granular CUT`: every type pair's neighbor cutoff that pair_coeff does not give
+        // (`PairGranular::settings`).
+        if classic.is_none() && a.has(first) {
+            p.cutoff_global = a.num(first)?;
+        }
         s.pair = Some(p);
         // LAMMPS keeps the pair (and its contact history) when the same style is given again, and makes a new
         // one, with no history, for another style (`Force::create_pair`).
@@ -138,7 +139,7 @@ pub fn pair_coeff(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     }
     let (ilo, ihi) = a.bounds(1, ntypes)?;
     let (jlo, jhi) = a.bounds(2, ntypes)?;
-    let c = if classic { ContactModel::ZERO } else { parse_model(a, words)? };
+    let (c, cutoff) = if classic { (ContactModel::ZERO, -1.0) } else { parse_model(a, words)? };
     let loc = it.word_location(0).map(|l| format!("{}:{}", l.file.display(), l.line)).unwrap_or_default();
     let sys = it.sys.as_mut().ok_or_else(|| a.illegal(0))?;
     if sys.pair.is_none() {
@@ -149,6 +150,7 @@ pub fn pair_coeff(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     for i in ilo..=ihi {
         for j in jlo.max(i)..=jhi {
             pair.set(i, j, c);
+            pair.set_cutoff(i, j, cutoff);
             it.plan.pair_lines.push((i, j, loc.clone()));
             count += 1;
         }
@@ -167,8 +169,9 @@ pub fn pair_coeff(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
 
 /// `PairGranular::coeff`'s reading of the sub-model words after `pair_coeff I J`, with its messages, and the
 /// coefficients stored as it stores them (derived stiffnesses for the material models, alpha(e) under tsuji).
-fn parse_model(a: &Args, first: usize) -> Result<ContactModel, DeckError> {
-    parse_submodels(a, first, false).map(|(m, _)| m)
+/// Also returns the line's `cutoff` (negative without the keyword).
+fn parse_model(a: &Args, first: usize) -> Result<(ContactModel, f64), DeckError> {
+    parse_submodels(a, first, false).map(|(m, _, cut)| (m, cut))
 }
 
 /// The words LAMMPS's `fix wall/gran granular` stops its model at.
@@ -179,11 +182,12 @@ const WALL_STYLES: &[&str] = &["xplane", "yplane", "zplane", "zcylinder", "regio
 /// Poisson's ratio in its own way (`E/(2(1-nu))*4/3`, `E/4*(2-nu)*(1+nu)`) and converts a tsuji restitution at
 /// each run's setup, not here.
 pub fn parse_wall_model(a: &Args, first: usize) -> Result<(ContactModel, usize), DeckError> {
-    parse_submodels(a, first, true)
+    parse_submodels(a, first, true).map(|(m, i, _)| (m, i))
 }
 
-fn parse_submodels(a: &Args, first: usize, wall: bool) -> Result<(ContactModel, usize), DeckError> {
+fn parse_submodels(a: &Args, first: usize, wall: bool) -> Result<(ContactModel, usize, f64), DeckError> {
     let mut i = first;
+    let mut cutoff = -1.0;
     let mut m = ContactModel::ZERO;
     m.damping = Damping::Viscoelastic;
     let (mut normal, mut tangential): (Option<Normal>, Option<Tangential>) = (None, None);
@@ -293,10 +297,12 @@ fn parse_submodels(a: &Args, first: usize, wall: bool) -> Result<(ContactModel, 
                 m.limit_damping = true;
                 i += 1;
             }
+            // A wall has no neighbor list: FixWallGran stops at this word ("Illegal fix wall/gran command").
+            "cutoff" if wall => return Err(DeckError::illegal("Illegal fix wall/gran command").at_word(i)),
             "cutoff" => {
                 need(a, i, 1, "Illegal pair_coeff command, not enough parameters")?;
-                a.num(i + 1)?;
-                return Err(DeckError::unsupported("pair_coeff cutoff (a per-pair neighbor cutoff)").at_word(i).with_help("sablier derives the cutoff from the radii, as LAMMPS does without this keyword"));
+                cutoff = a.num(i + 1)?;
+                i += 2;
             }
             _ => return Err(DeckError::illegal("Illegal pair_coeff command").at_word(i)),
         }
@@ -323,7 +329,7 @@ fn parse_submodels(a: &Args, first: usize, wall: bool) -> Result<(ContactModel, 
         if kt_null.is_some() {
             m.kt = m.emod / 4.0 * (2.0 - m.poisson) * (1.0 + m.poisson);
         }
-        return Ok((m, i));
+        return Ok((m, i, cutoff));
     }
     // With tsuji the coefficient given is a restitution coefficient; LAMMPS stores alpha(cor) instead.
     if m.damping == Damping::Tsuji {
@@ -335,5 +341,5 @@ fn parse_submodels(a: &Args, first: usize, wall: bool) -> Result<(ContactModel, 
     if kt_null.is_some() {
         m.kt = 8.0 * mix_stiffness_g(m.emod, m.emod, m.poisson, m.poisson);
     }
-    Ok((m, i))
+    Ok((m, i, cutoff))
 }
