@@ -252,8 +252,11 @@ fn move_units(a: &Args, mut i: usize) -> Result<(), DeckError> {
     Ok(())
 }
 
-/// The contact models `fix wall/gran` and `fix wall/gran/region` parse, one row each (`sablier list` prints them).
-pub const WALL_GRAN_MODELS: &[&str] = &["hooke", "hooke/history", "hertz/history"];
+/// The contact models `fix wall/gran` and `fix wall/gran/region` parse, one row each (`sablier list` prints them):
+/// the classic laws, and `granular` followed by `pair_coeff`'s sub-models (the same parser, `parse_wall_model`).
+pub const WALL_GRAN_MODELS: &[&str] = &["granular", "hooke", "hooke/history", "hertz/history"];
+/// The wall styles of `fix wall/gran` (`region` is `fix wall/gran/region`'s).
+pub const WALL_GRAN_STYLES: &[&str] = &["xplane", "yplane", "zplane", "zcylinder"];
 
 /// The interaction style and coefficients of `fix wall/gran[/region]` (`FixWallGran::FixWallGran`): returns the
 /// law, its coefficients and the index of the first word after them.
