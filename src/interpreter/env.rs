@@ -2,6 +2,7 @@
 //! trip), thermo keywords (`Thermo::evaluate_keyword`) and group functions (`Group::count` ...).
 
 use crate::engine::compute::Compute;
+use crate::engine::fixes::values::Element;
 use crate::engine::region::Region;
 use crate::engine::system::System;
 use crate::formats::cfmt;
@@ -161,6 +162,8 @@ pub struct Env<'a> {
     pub thermo_temp: Option<&'a str>,
     /// `thermo_modify press ID`: the user pressure thermo's press and pxx ... pyz use instead of thermo_press.
     pub thermo_press: Option<&'a str>,
+    /// The fixes whose values formulas read as `f_ID` (`output_fixes.rs`).
+    pub fixes: &'a [super::output_fixes::OutputFix],
 }
 
 fn err(msg: impl Into<String>) -> EvalError {
@@ -284,6 +287,16 @@ impl<'a> Env<'a> {
             }
             None => Ok((sys.temperature(), sys.dof())),
         }
+    }
+
+    /// `f_ID`, `f_ID[I]`, `f_ID[I][J]` in a formula (`Variable::evaluate`'s checks, in its words).
+    pub fn fix_reference(&self, id: &str, el: Element) -> Result<f64, EvalError> {
+        let Some((fix, o)) = super::output_fixes::find(self.fixes, id) else {
+            return Err(err(format!("Invalid fix ID '{}' in variable formula", id)));
+        };
+        let step = self.sys.map(|s| s.step).unwrap_or(0);
+        el.check_equal(&o, self.clock.running, step).map_err(err)?;
+        Ok(el.value(fix))
     }
 
     fn group_bit(&self, g: &str) -> Result<u32, EvalError> {
@@ -561,7 +574,18 @@ impl FormulaEnv for Env<'_> {
                 return self.compute_reference(c, index);
             }
         }
+        if kind == 'f' {
+            let el = index.map_or(Element::Scalar, Element::Vector);
+            return self.fix_reference(id, el);
+        }
         let what = if kind == 'c' { "Compute" } else { "Fix" };
         Err(err(format!("Invalid {} ID '{}' in variable formula", what.to_lowercase(), id)))
+    }
+
+    fn compute_or_fix_array(&mut self, kind: char, id: &str, i: usize, j: usize) -> Result<f64, EvalError> {
+        if kind == 'f' {
+            return self.fix_reference(id, Element::Array(i, j));
+        }
+        Err(err(format!("Array reference {kind}_{id}[][] in variable formula is not supported")))
     }
 }

@@ -11,6 +11,7 @@ pub mod compute_eval;
 pub mod env;
 pub mod error;
 pub mod lammps_names;
+pub mod output_fixes;
 pub mod override_names;
 pub mod plan;
 pub mod restart;
@@ -127,6 +128,8 @@ pub struct Interpreter {
     /// The local computes' own occasional neighbor lists (`compute_eval::local_rows`).
     pub local_lists: compute_eval::LocalLists,
     pub prints: Vec<FixPrint>,
+    /// fix ave/time and fix halt, in definition order (`output_fixes.rs`).
+    pub output_fixes: Vec<output_fixes::OutputFix>,
     /// The six variable names of each `fix move variable`, by fix ID.
     pub move_vars: HashMap<String, [Option<String>; 6]>,
     /// Equal-style variables of fix deform (slot 2k: dimension k's length change, 2k + 1: its rate) and of fix
@@ -198,6 +201,7 @@ impl Interpreter {
             ghost_velocities: None,
             local_lists: Default::default(),
             prints: Vec::new(),
+            output_fixes: Vec::new(),
             move_vars: HashMap::new(),
             fix_vars: HashMap::new(),
             fix_order: Vec::new(),
@@ -454,6 +458,7 @@ impl Interpreter {
             atom_rng: &mut self.atom_rng,
             thermo_temp: self.thermo.temp.as_deref(),
             thermo_press: self.thermo.press.as_deref(),
+            fixes: &self.output_fixes,
         }
     }
 

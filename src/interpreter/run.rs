@@ -359,8 +359,14 @@ fn run_steps(it: &mut Interpreter, n: i64, start: Option<i64>, stop: Option<i64>
         it.thermo.columns = thermo::one_columns(vol);
     }
     thermo_init(it);
-    // Setup: fix prints (end_of_step via setup), then dumps, then thermo header and first line.
-    end_of_step_prints(it, true)?;
+    super::output_fixes::init(it)?;
+    // Setup: fix prints and fix ave/time (their setup is their end_of_step), then dumps, then thermo header and
+    // first line.
+    if it.output_fixes.is_empty() {
+        end_of_step_prints(it, true)?;
+    } else {
+        end_of_step_in_order(it, &[], span, true)?;
+    }
     write_dumps(it, true)?;
     it.console.message(&format!("Per MPI rank memory allocation (min/avg/max) = {} | {} | {} Mbytes\n", mem_mb(it), mem_mb(it), mem_mb(it)));
     let header = it.thermo.header();
@@ -388,6 +394,7 @@ fn run_steps(it: &mut Interpreter, n: i64, start: Option<i64>, stop: Option<i64>
     let cpu0 = timer::process_cpu_seconds();
     // `timer timeout`: the step at which the run next looks at the clock, and the steps done when it stops.
     let mut next_check = it.timer.first_check();
+    let timeout_at_start = it.timer.timeout;
     let mut done = n;
     for i in 0..n {
         let (stop, reached) = it.timer.check(i, &mut next_check);
@@ -463,10 +470,10 @@ fn run_steps(it: &mut Interpreter, n: i64, start: Option<i64>, stop: Option<i64>
         if let Some(w) = deep {
             it.advise(format!("{} (the run goes on)\n    {}", w.headline, w.detail));
         }
-        if end_of_step_fixes.is_empty() {
+        if end_of_step_fixes.is_empty() && it.output_fixes.is_empty() {
             end_of_step_prints(it, false)?;
         } else {
-            end_of_step_in_order(it, &end_of_step_fixes, span)?;
+            end_of_step_in_order(it, &end_of_step_fixes, span, false)?;
         }
         timer.stamp(Some(Section::Modify));
         write_dumps(it, false)?;
@@ -496,6 +503,7 @@ fn run_steps(it: &mut Interpreter, n: i64, start: Option<i64>, stop: Option<i64>
     if let Some(p) = progress {
         p.finish_and_clear();
     }
+    super::output_fixes::post_run(it, timeout_at_start);
     finish_run(it, t0, done, &timer, cpu0)
 }
 
@@ -680,12 +688,17 @@ fn force_values(it: &mut Interpreter) -> Result<(), DeckError> {
     Ok(())
 }
 
-/// Modify::end_of_step with fix deform: the engine's end_of_step fixes and the fix prints in definition order.
-fn end_of_step_in_order(it: &mut Interpreter, fixes: &[usize], span: crate::engine::fixes::deform::RunSpan) -> Result<(), DeckError> {
+/// Modify::end_of_step with fix deform, fix ave/time or fix halt: the engine's end_of_step fixes, the fix prints
+/// and the output fixes in definition order (`setup`: Modify::setup, where only prints and ave/time act).
+fn end_of_step_in_order(it: &mut Interpreter, fixes: &[usize], span: crate::engine::fixes::deform::RunSpan, setup: bool) -> Result<(), DeckError> {
     let order = it.fix_order.clone();
     for id in &order {
         if let Some(p) = it.prints.iter().position(|p| &p.id == id) {
             print_one(it, p)?;
+            continue;
+        }
+        if let Some(k) = it.output_fixes.iter().position(|f| &f.id == id) {
+            super::output_fixes::end_of_step(it, k, setup)?;
             continue;
         }
         let Some(sys) = it.sys.as_ref() else { return Ok(()) };
@@ -853,6 +866,14 @@ fn thermo_line(it: &mut Interpreter) -> Result<(), DeckError> {
             let mut env = it.env();
             let comp = env.computes.iter().find(|k| k.id == cid).ok_or_else(|| DeckError::runtime(format!("Could not find thermo custom compute ID {}", cid)))?;
             let x = env.compute_reference(comp, index).map_err(|e| DeckError::runtime(e.to_string()))?;
+            if norm && c.extensive {
+                x / natoms
+            } else {
+                x
+            }
+        } else if let Some((id, el)) = c.keyword.strip_prefix("f_").and_then(crate::engine::fixes::values::Element::parse) {
+            let (fix, _) = super::output_fixes::find(&it.output_fixes, id).ok_or_else(|| DeckError::runtime("Could not find thermo fix ID"))?;
+            let x = el.value(fix);
             if norm && c.extensive {
                 x / natoms
             } else {

@@ -1,11 +1,13 @@
 //! Fixes that act on the dynamics, called in LAMMPS's hook order by `system.rs`.
 //! Output fixes (`fix print`) belong to the interpreter, which owns text.
 
+pub mod ave_time;
 pub mod enforce2d;
 pub mod deform;
 pub mod freeze;
 pub mod balance;
 pub mod gravity;
+pub mod halt;
 pub mod group_dynamic;
 pub mod move_free;
 pub mod move_linear;
@@ -16,6 +18,7 @@ pub mod nve_limit;
 pub mod nve_sphere;
 pub mod pour;
 pub mod setforce;
+pub mod values;
 pub mod viscous;
 pub mod wall_contact;
 pub mod wall_gran;

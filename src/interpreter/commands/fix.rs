@@ -9,7 +9,7 @@ use crate::interpreter::error::DeckError;
 use crate::interpreter::{FixPrint, Interpreter};
 
 /// Fix styles sablier implements (for "Unrecognized fix style" help).
-pub const FIX_STYLES: &[&str] = &["aveforce", "balance", "deform", "enforce2d", "freeze", "gravity", "move", "nve/limit", "nve/sphere", "pour", "print", "setforce", "viscous", "wall/gran", "wall/gran/region"];
+pub const FIX_STYLES: &[&str] = &["ave/time", "aveforce", "balance", "deform", "enforce2d", "freeze", "gravity", "halt", "move", "nve/limit", "nve/sphere", "pour", "print", "setforce", "viscous", "wall/gran", "wall/gran/region"];
 
 pub fn fix(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     a.require(4)?;
@@ -48,6 +48,20 @@ pub fn fix(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     }
     if existing_print.is_some() && style != "print" {
         return Err(DeckError::illegal("Replacing a fix, but new style != old style").at_word(3));
+    }
+    let existing_output = it.output_fixes.iter().position(|f| f.id == id);
+    if existing_output.is_some_and(|k| it.output_fixes[k].style() != style) {
+        return Err(DeckError::illegal("Replacing a fix, but new style != old style").at_word(3));
+    }
+    if matches!(style, "ave/time" | "halt") {
+        let f = if style == "halt" { crate::interpreter::output_fixes::parse_halt(it, a, &id)? } else { crate::interpreter::output_fixes::parse_ave_time(it, a, &id)? };
+        match existing_output {
+            Some(k) => it.output_fixes[k] = f,
+            None => it.output_fixes.push(f),
+        }
+        it.fix_order.retain(|x| x != &id);
+        it.fix_order.push(id);
+        return Ok(());
     }
     if style == "print" {
         let p = parse_print(it, a, id)?;
@@ -496,6 +510,9 @@ pub fn unfix(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     let before = it.prints.len();
     it.prints.retain(|p| p.id != id);
     found |= it.prints.len() != before;
+    let before = it.output_fixes.len();
+    it.output_fixes.retain(|f| f.id != id);
+    found |= it.output_fixes.len() != before;
     it.move_vars.remove(id);
     it.fix_vars.remove(id);
     it.fix_order.retain(|x| x != id);

@@ -308,6 +308,10 @@ pub fn thermo_style(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
                             cols.push(thermo_compute_column(it, w, rest).map_err(|m| DeckError::illegal(m).at_word(i))?);
                             continue;
                         }
+                        if let Some(rest) = w.strip_prefix("f_") {
+                            cols.push(thermo_fix_column(it, w, rest).map_err(|m| DeckError::illegal(m).at_word(i))?);
+                            continue;
+                        }
                         let msg = if w.starts_with("c_") || w.starts_with("f_") {
                             return Err(DeckError::unsupported(format!("thermo keyword {} (computes and fix outputs)", w)).at_word(i));
                         } else {
@@ -361,6 +365,16 @@ fn thermo_compute_column(it: &Interpreter, word: &str, rest: &str) -> Result<the
         Some(_) => c.extensive_vector(),
     };
     Ok(thermo::Column { keyword: word.to_string(), header: word.to_string(), kind: thermo::Kind::Float, extensive })
+}
+
+/// An `f_ID`, `f_ID[I]` or `f_ID[I][J]` thermo column (`Thermo::parse_fields`' checks); extensive values are
+/// divided by the atom count under `norm yes` (`Thermo::compute_fix`).
+fn thermo_fix_column(it: &Interpreter, word: &str, rest: &str) -> Result<thermo::Column, String> {
+    use crate::engine::fixes::values::Element;
+    let (id, el) = Element::parse(rest).ok_or_else(|| format!("Unknown keyword '{}' in thermo_style custom command", word))?;
+    let (_, o) = crate::interpreter::output_fixes::find(&it.output_fixes, id).ok_or("Could not find thermo custom fix ID")?;
+    el.check_thermo(&o)?;
+    Ok(thermo::Column { keyword: word.to_string(), header: word.to_string(), kind: thermo::Kind::Float, extensive: el.extensive(&o) })
 }
 
 pub fn thermo_modify(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
