@@ -15,7 +15,7 @@ fn err(e: ComputeError) -> EvalError {
     EvalError::new(e.0)
 }
 
-fn ctx<'a>(sys: &'a System, regions: &'a [crate::engine::region::Region]) -> Ctx<'a> {
+pub fn ctx<'a>(sys: &'a System, regions: &'a [crate::engine::region::Region]) -> Ctx<'a> {
     Ctx {
         atoms: &sys.atoms,
         domain: &sys.domain,
@@ -204,28 +204,31 @@ fn virial_tallied(sys: &System) -> Result<(), EvalError> {
 #[derive(Clone, Debug, PartialEq)]
 pub enum AtomSource {
     Compute { id: String, col: Option<usize> },
+    Fix { id: String, col: Option<usize> },
     Variable(String),
 }
 
 impl AtomSource {
-    /// `c_ID`, `c_ID[N]` or `v_name`; None for other words. `[*]` is expanded by the caller.
+    /// `c_ID`, `c_ID[N]`, `f_ID`, `f_ID[N]` or `v_name`; None for other words. `[*]` is expanded by the caller.
     pub fn parse(word: &str) -> Option<AtomSource> {
         if let Some(name) = word.strip_prefix("v_") {
             return Some(AtomSource::Variable(name.to_string()));
         }
-        let rest = word.strip_prefix("c_")?;
-        match rest.split_once('[') {
-            Some((id, tail)) => {
-                let n: usize = tail.strip_suffix(']')?.parse().ok()?;
-                Some(AtomSource::Compute { id: id.to_string(), col: Some(n) })
-            }
-            None => Some(AtomSource::Compute { id: rest.to_string(), col: None }),
-        }
+        let (fix, rest) = match word.strip_prefix("c_") {
+            Some(rest) => (false, rest),
+            None => (true, word.strip_prefix("f_")?),
+        };
+        let (id, col) = match rest.split_once('[') {
+            Some((id, tail)) => (id.to_string(), Some(tail.strip_suffix(']')?.parse().ok()?)),
+            None => (rest.to_string(), None),
+        };
+        Some(if fix { AtomSource::Fix { id, col } } else { AtomSource::Compute { id, col } })
     }
 
     pub fn values(&self, env: &mut Env, groupbit: u32) -> Result<Vec<f64>, EvalError> {
         match self {
             AtomSource::Compute { id, col } => env.peratom_column(id, *col),
+            AtomSource::Fix { id, col } => env.fix_peratom(id, *col),
             AtomSource::Variable(name) => env.atom_values(name, groupbit),
         }
     }

@@ -17,6 +17,8 @@ pub struct RunClock {
     pub firststep: i64,
     pub beginstep: i64,
     pub endstep: i64,
+    /// The step this run ends at (`update->laststep`), for `cpuremain`.
+    pub laststep: i64,
     /// Wall-clock start of the current run, for the `cpu` thermo keyword.
     pub started: Option<std::time::Instant>,
 }
@@ -164,6 +166,8 @@ pub struct Env<'a> {
     pub thermo_press: Option<&'a str>,
     /// The fixes whose values formulas read as `f_ID` (`output_fixes.rs`).
     pub fixes: &'a [super::output_fixes::OutputFix],
+    /// This partition's index from 0 (`universe->iworld`), the `part` keyword.
+    pub part: usize,
 }
 
 fn err(msg: impl Into<String>) -> EvalError {
@@ -299,6 +303,13 @@ impl<'a> Env<'a> {
         Ok(el.value(fix))
     }
 
+    /// `f_ID` / `f_ID[I]` of a per-atom fix, for the atoms in storage order.
+    pub fn fix_peratom(&self, id: &str, col: Option<usize>) -> Result<Vec<f64>, EvalError> {
+        let sys = self.sys()?;
+        let v = super::output_fixes::find(self.fixes, id).and_then(|(f, _)| f.peratom_values()).ok_or_else(|| err(format!("Fix {} does not calculate per-atom values", id)))?;
+        Ok(v.column(&sys.atoms.tag, col.map_or(0, |k| k - 1)))
+    }
+
     fn group_bit(&self, g: &str) -> Result<u32, EvalError> {
         self.sys()?.group_bit(g).ok_or_else(|| err(format!("Group ID '{}' in variable formula does not exist", g)))
     }
@@ -415,6 +426,21 @@ impl FormulaEnv for Env<'_> {
                 }
                 clock.started.map(|t| t.elapsed().as_secs_f64()).unwrap_or(0.0)
             }
+            "cpuremain" => {
+                if !clock.running {
+                    return Err(err("This variable thermo keyword cannot be used between runs"));
+                }
+                // `Thermo::compute_cpuremain`: the time so far scaled by the steps left over the steps done, 0 on
+                // the run's first step.
+                let done = sys.step - clock.firststep;
+                let elapsed = clock.started.map(|t| t.elapsed().as_secs_f64()).unwrap_or(0.0);
+                if done == 0 {
+                    0.0
+                } else {
+                    elapsed * (clock.laststep - sys.step) as f64 / done as f64
+                }
+            }
+            "part" => self.part as f64,
             "time" => sys.time(),
             "atoms" => sys.atoms.len() as f64,
             "temp" | "ke" | "etotal" | "press" | "pe" | "pxx" | "pyy" | "pzz" | "pxy" | "pxz" | "pyz" => return self.thermo_keyword(word, sys).map(|x| if self.norm && crate::outputs::thermo::column(word).is_some_and(|c| c.extensive) { x / sys.atoms.len().max(1) as f64 } else { x }),

@@ -4,6 +4,7 @@
 
 pub mod args;
 pub mod atom_vars;
+pub mod ave_histo;
 pub mod check;
 pub mod commands;
 pub mod contacts;
@@ -13,6 +14,7 @@ pub mod error;
 pub mod lammps_names;
 pub mod output_fixes;
 pub mod override_names;
+pub mod peratom_fixes;
 pub mod plan;
 pub mod restart;
 pub mod run;
@@ -459,6 +461,7 @@ impl Interpreter {
             thermo_temp: self.thermo.temp.as_deref(),
             thermo_press: self.thermo.press.as_deref(),
             fixes: &self.output_fixes,
+            part: self.opts.universe.world,
         }
     }
 

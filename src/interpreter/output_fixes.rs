@@ -1,6 +1,6 @@
 //! The fixes that watch the run and give values or stop it, run by the interpreter because they evaluate
 //! computes and variables and write text: `fix ave/time` (`src/fix_ave_time.cpp`) and `fix halt`
-//! (`src/fix_halt.cpp`). Their end_of_step runs in the fixes' definition order with fix print and the engine's.
+//! (`src/fix_halt.cpp`), with the per-atom `fix ave/atom` and `fix store/state` (`peratom_fixes.rs`). Their end_of_step runs in the fixes' definition order with fix print and the engine's.
 
 use std::io::{Seek, Write};
 
@@ -21,6 +21,9 @@ pub struct OutputFix {
 pub enum OutputKind {
     AveTime(AveTimeFix),
     Halt(Halt),
+    AveAtom(super::peratom_fixes::AveAtomFix),
+    StoreState(super::peratom_fixes::StoreStateFix),
+    AveHisto(super::ave_histo::AveHistoFix),
 }
 
 impl OutputFix {
@@ -28,6 +31,26 @@ impl OutputFix {
         match self.kind {
             OutputKind::AveTime(_) => "ave/time",
             OutputKind::Halt(_) => "halt",
+            OutputKind::AveAtom(_) => "ave/atom",
+            OutputKind::StoreState(_) => "store/state",
+            OutputKind::AveHisto(_) => "ave/histo",
+        }
+    }
+
+    /// One line of `check`'s plan: what the fix computes and how often.
+    pub fn describe(&self) -> String {
+        let id = &self.id;
+        match &self.kind {
+            OutputKind::AveTime(a) => {
+                let words: Vec<&str> = a.inputs.iter().map(|i| i.word.as_str()).collect();
+                let file = a.file.as_ref().map(|f| format!(" -> {}", f.path)).unwrap_or_default();
+                format!("fix {id} ave/time: {} averaged over {} samples {} steps apart, every {} steps ({:?}){file}", words.join(" "), a.avg.nrepeat, a.avg.nevery, a.avg.nfreq, a.avg.ave)
+            }
+            OutputKind::Halt(h) => format!("fix {id} halt every {} steps: stops when {:?} {:?} {} (error {:?})", h.nevery, h.attribute, h.op, h.value, h.on_halt),
+            OutputKind::AveAtom(a) => format!("fix {id} {} ave/atom: {} per-atom values, {} samples {} steps apart, every {} steps", a.group, a.inputs.len(), a.avg.nrepeat, a.avg.nevery, a.avg.nfreq),
+            OutputKind::StoreState(s) if s.store.nevery == 0 => format!("fix {id} {} store/state: {} per-atom values stored once", s.group, s.inputs.len()),
+            OutputKind::StoreState(s) => format!("fix {id} {} store/state: {} per-atom values stored every {} steps", s.group, s.inputs.len(), s.store.nevery),
+            OutputKind::AveHisto(h) => format!("fix {id} {} ave/histo: {} inputs into {} bins, {} samples {} steps apart, every {} steps", h.group, h.inputs.len(), h.histo.nbins(), h.histo.nrepeat, h.histo.nevery, h.histo.nfreq),
         }
     }
 
@@ -36,6 +59,9 @@ impl OutputFix {
         match &self.kind {
             OutputKind::AveTime(a) => Some(&a.avg),
             OutputKind::Halt(_) => None,
+            OutputKind::AveAtom(a) => Some(&a.avg),
+            OutputKind::StoreState(s) => Some(&s.store),
+            OutputKind::AveHisto(h) => Some(&h.histo),
         }
     }
 }
@@ -371,6 +397,9 @@ pub fn init(it: &mut Interpreter) -> Result<(), DeckError> {
     for f in &mut it.output_fixes {
         match &mut f.kind {
             OutputKind::AveTime(a) => a.avg.init(step),
+            OutputKind::AveAtom(a) => a.avg.init(step),
+            OutputKind::StoreState(_) => {}
+            OutputKind::AveHisto(h) => h.histo.init(step),
             OutputKind::Halt(h) => {
                 if let Attribute::Variable(name) = &h.attribute {
                     match it.vars.get(name) {
@@ -386,6 +415,16 @@ pub fn init(it: &mut Interpreter) -> Result<(), DeckError> {
             }
         }
     }
+    // `DumpCustom::init_style`: a fix column must be current at every dump step.
+    for d in &it.dumps {
+        for w in &d.extra {
+            let Some(id) = w.strip_prefix("f_").map(|r| r.split('[').next().unwrap_or(r)) else { continue };
+            let (_, o) = find(&it.output_fixes, id).ok_or_else(|| DeckError::illegal("Could not find dump custom fix ID"))?;
+            if o.peratom_freq > 0 && d.every % o.peratom_freq != 0 {
+                return Err(DeckError::illegal("Dump custom and fix not computed at compatible times"));
+            }
+        }
+    }
     // `Thermo::init`: a fix column must be current at every thermo step.
     let every = it.thermo.every;
     for c in &it.thermo.columns {
@@ -396,6 +435,17 @@ pub fn init(it: &mut Interpreter) -> Result<(), DeckError> {
         }
     }
     Ok(())
+}
+
+/// Whether a fix ave/time samples or a fix halt evaluates at `step`, so that computes they may invoke (a
+/// pressure) find their tallies (LAMMPS's `Modify::addstep_compute` of their next step).
+pub fn may_invoke_at(it: &Interpreter, step: i64) -> bool {
+    it.output_fixes.iter().any(|f| match &f.kind {
+        OutputKind::AveTime(a) => a.avg.nvalid == step,
+        OutputKind::Halt(h) => halt_due(h, step),
+        OutputKind::AveHisto(h) => h.histo.nvalid == step,
+        k => super::peratom_fixes::may_invoke_at(k, step),
+    })
 }
 
 /// Whether `k` is due at `step` (`Modify::end_of_step` calls a fix at multiples of its `nevery`; fix ave/time
@@ -422,6 +472,8 @@ pub fn end_of_step(it: &mut Interpreter, k: usize, setup: bool) -> Result<(), De
         }
         OutputKind::Halt(h) if !setup && halt_due(h, step) => halt_check(it, k, step)?,
         OutputKind::Halt(_) => {}
+        OutputKind::AveAtom(_) | OutputKind::StoreState(_) => super::peratom_fixes::end_of_step(it, k, setup)?,
+        OutputKind::AveHisto(_) => super::ave_histo::end_of_step(it, k)?,
     }
     Ok(())
 }

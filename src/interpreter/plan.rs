@@ -173,6 +173,7 @@ pub fn describe_run(it: &Interpreter, steps: i64) -> Option<RunPlan> {
     for p in &it.prints {
         fixes.push(format!("fix {} print every {}: \"{}\"{}", p.id, p.every, p.text, p.file.as_ref().map(|f| format!(" -> {}", f.display())).unwrap_or_default()));
     }
+    fixes.extend(it.output_fixes.iter().map(|f| f.describe()));
     if !walls {
         left_out.push("region walls".into());
     }

@@ -265,7 +265,7 @@ fn set_dynamic_group(it: &mut Interpreter, k: usize) -> Result<(), DeckError> {
 fn run_steps(it: &mut Interpreter, n: i64, start: Option<i64>, stop: Option<i64>) -> Result<(), DeckError> {
     let step0 = it.sys.as_ref().map(|s| s.step).unwrap_or(0);
     let laststep = step0 + n;
-    it.clock = RunClock { running: true, firststep: step0, beginstep: start.unwrap_or(step0), endstep: stop.unwrap_or(laststep), started: Some(Instant::now()) };
+    it.clock = RunClock { running: true, firststep: step0, beginstep: start.unwrap_or(step0), endstep: stop.unwrap_or(laststep), laststep, started: Some(Instant::now()) };
     let in_run = InRun { beginstep: it.clock.beginstep, endstep: it.clock.endstep, laststep };
     for k in 0..it.dumps.len() {
         if let Err(e) = it.dumps[k].init() {
@@ -535,6 +535,7 @@ pub fn warn_if_no_ghosts(it: &mut Interpreter) {
 fn virial_due(it: &Interpreter, in_run: InRun, firststep: i64) -> bool {
     let Some(step) = it.sys.as_ref().map(|s| s.step) else { return false };
     thermo_or_print_due(it, step)
+        || super::output_fixes::may_invoke_at(it, step)
         || step == in_run.laststep
         || it.restarts.periodic.as_ref().is_some_and(|p| p.due(step, firststep))
         || pressure_in_dump_due(it, step)
@@ -545,7 +546,7 @@ fn virial_due(it: &Interpreter, in_run: InRun, firststep: i64) -> bool {
 /// adds every output step to the computes that need a tally. Without one, never.
 fn vatom_due(it: &Interpreter) -> bool {
     let Some(step) = it.sys.as_ref().filter(|s| s.wants_virial_atom).map(|s| s.step) else { return false };
-    thermo_or_print_due(it, step) || it.dumps.iter().any(|d| d.due(step, false))
+    thermo_or_print_due(it, step) || super::output_fixes::may_invoke_at(it, step) || it.dumps.iter().any(|d| d.due(step, false))
 }
 
 /// Whether a thermo row or a `fix print` line falls due at `step`.

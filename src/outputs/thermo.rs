@@ -29,6 +29,8 @@ pub fn column(keyword: &str) -> Option<Column> {
         "dt" => ("Dt", Kind::Float, false),
         "time" => ("Time", Kind::Float, false),
         "cpu" => ("CPU", Kind::Float, false),
+        "cpuremain" => ("CPULeft", Kind::Float, false),
+        "part" => ("Part", Kind::Int, false),
         "atoms" => ("Atoms", Kind::Int, false),
         "temp" => ("Temp", Kind::Float, false),
         "press" => ("Press", Kind::Float, false),

@@ -61,7 +61,7 @@ impl Property {
         })
     }
 
-    fn value(self, ctx: &Ctx, i: usize) -> f64 {
+    pub fn value(self, ctx: &Ctx, i: usize) -> f64 {
         let a = ctx.atoms;
         let d = ctx.domain;
         match self {

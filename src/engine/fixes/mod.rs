@@ -1,6 +1,8 @@
 //! Fixes that act on the dynamics, called in LAMMPS's hook order by `system.rs`.
 //! Output fixes (`fix print`) belong to the interpreter, which owns text.
 
+pub mod ave_atom;
+pub mod ave_histo;
 pub mod ave_time;
 pub mod enforce2d;
 pub mod deform;

@@ -55,8 +55,8 @@ pub trait FixValues {
     fn array(&self, _i: usize, _j: usize) -> f64 {
         0.0
     }
-    /// Column `col` of the per-atom values (0 for a per-atom vector), one value per atom in storage order.
-    fn peratom(&self, _col: usize) -> Option<&[f64]> {
+    /// The per-atom values, rows following their atoms by tag.
+    fn peratom_values(&self) -> Option<&super::ave_atom::PerAtomValues> {
         None
     }
 }

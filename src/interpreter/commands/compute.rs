@@ -418,7 +418,7 @@ fn reduce(it: &Interpreter, a: &Args) -> Result<ComputeKind, DeckError> {
                 }
                 inputs.push(ReduceInput::Variable(name));
             }
-            None if w.starts_with("f_") => return Err(DeckError::unsupported("compute reduce of a fix's per-atom values (no sablier fix has any)").at_word(pos)),
+            Some(crate::interpreter::compute_eval::AtomSource::Fix { .. }) => return Err(DeckError::unsupported("compute reduce of a fix's per-atom values").at_word(pos)),
             None => return Err(DeckError::illegal("Illegal compute reduce command").at_word(pos)),
         }
     }

@@ -45,10 +45,19 @@ pub fn dump(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     let mut words = Vec::new();
     for i in 6..a.len() {
         for w in crate::interpreter::compute_eval::expand_star(&[a.word(i).to_string()], &it.computes) {
+            // `f_ID[*]`: every column of a per-atom fix.
+            let star = w.strip_prefix("f_").and_then(|r| r.strip_suffix("[*]"));
+            if let Some(n) = star.and_then(|id| crate::interpreter::output_fixes::find(&it.output_fixes, id)).and_then(|(_, o)| o.peratom).filter(|&n| n > 0) {
+                for k in 1..=n {
+                    let w = format!("{}[{}]", &w[..w.len() - 3], k);
+                    fields.push(Field::Extra(extra.len()));
+                    extra.push(w.clone());
+                    words.push(w);
+                }
+                continue;
+            }
             if let Some(f) = Field::parse(&w) {
                 fields.push(f);
-            } else if w.starts_with("f_") {
-                return Err(DeckError::unsupported(format!("dump custom column {} (no sablier fix has per-atom values)", w)).at_word(i));
             } else if let Some(src) = crate::interpreter::compute_eval::AtomSource::parse(&w) {
                 dump_source_check(it, &src).map_err(|m| DeckError::illegal(m).at_word(i))?;
                 fields.push(Field::Extra(extra.len()));
@@ -140,6 +149,16 @@ fn dump_source_check(it: &Interpreter, src: &crate::interpreter::compute_eval::A
             Some(PeratomProblem::NotArray) => Err(format!("Dump custom compute {} does not calculate per-atom array", id)),
             Some(PeratomProblem::OutOfRange) => Err(format!("Dump custom compute {} vector is accessed out-of-range", id)),
         },
+        AtomSource::Fix { id, col } => {
+            let (_, o) = crate::interpreter::output_fixes::find(&it.output_fixes, id).ok_or_else(|| format!("Could not find dump custom fix ID: {}", id))?;
+            match (o.peratom, col) {
+                (None, _) => Err(format!("Dump custom fix {} does not compute per-atom info", id)),
+                (Some(n), None) if n > 0 => Err(format!("Dump custom fix {} does not compute per-atom vector", id)),
+                (Some(0), Some(_)) => Err(format!("Dump custom fix {} does not compute per-atom array", id)),
+                (Some(n), Some(k)) if *k == 0 || *k > n => Err(format!("Dump custom fix {} vector is accessed out-of-range", id)),
+                _ => Ok(()),
+            }
+        }
         AtomSource::Variable(name) => match it.vars.get(name) {
             None => Err(format!("Could not find dump custom variable name {}", name)),
             Some(_) if !it.is_atom_variable(name) => Err(format!("Dump custom variable {} is not atom-style variable", name)),

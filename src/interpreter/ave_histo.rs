@@ -1,0 +1,418 @@
+//! `fix ave/histo` (`src/fix_ave_histo.cpp`) in the interpreter: parsing with LAMMPS's checks and words, the
+//! inputs evaluated at each sample (global scalars, global vectors in `mode vector`, per-atom values of the
+//! group), and the file. Local inputs (`kind local`) are a located error.
+
+use std::io::{Seek, Write};
+
+use crate::engine::compute::per_atom::Property;
+use crate::engine::fixes::ave_histo::{AveHisto, Beyond};
+use crate::engine::fixes::ave_time::Ave;
+use crate::formats::cfmt;
+
+use super::args::Args;
+use super::error::DeckError;
+use super::output_fixes::{find, OutputFix, OutputKind};
+use super::Interpreter;
+
+/// One input: an atom attribute, or `c_` / `f_` / `v_` with an optional index (from 1).
+#[derive(Clone, Debug)]
+pub struct Input {
+    pub attr: Option<Property>,
+    pub kind: char,
+    pub id: String,
+    pub index: Option<usize>,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Kind {
+    Global,
+    PerAtom,
+}
+
+pub struct AveHistoFix {
+    pub group: String,
+    pub inputs: Vec<Input>,
+    pub kind: Kind,
+    pub vector_mode: bool,
+    pub histo: AveHisto,
+    pub file: Option<File>,
+}
+
+pub struct File {
+    fh: std::fs::File,
+    path: String,
+    /// `overwrite`: each output replaces the last, after the header.
+    overwrite: Option<u64>,
+}
+
+const ATTRS: &[&str] = &["x", "y", "z", "vx", "vy", "vz", "fx", "fy", "fz"];
+
+/// `fix ID group ave/histo Nevery Nrepeat Nfreq lo hi Nbins value ... keyword args ...`.
+pub fn parse(it: &Interpreter, a: &Args, id: &str) -> Result<OutputFix, DeckError> {
+    let illegal = |i: usize| DeckError::illegal("Illegal fix ave/histo command").at_word(i.min(a.len().saturating_sub(1)));
+    if a.len() < 11 {
+        return Err(illegal(a.len()));
+    }
+    let (nevery, nrepeat, nfreq) = (a.int(4)?, a.int(5)?, a.int(6)?);
+    let (lo, hi, nbins) = (a.num(7)?, a.num(8)?, a.int(9)?);
+    let mut i = 10;
+    while i < a.len() && (ATTRS.contains(&a.word(i)) || ["c_", "f_", "v_"].iter().any(|p| a.word(i).starts_with(p))) {
+        i += 1;
+    }
+    let values_end = i;
+    if values_end == 10 {
+        return Err(DeckError::illegal("No values in fix ave/histo command").at_word(10));
+    }
+    let (mut file, mut kind, mut ave, mut start, mut vector_mode, mut beyond, mut overwrite) = (None, None, Ave::One, 0, false, Beyond::Ignore, false);
+    let mut titles: [Option<String>; 3] = [None, None, None];
+    while i < a.len() {
+        let need = |n: usize| if a.has(i + n) { Ok(()) } else { Err(illegal(i)) };
+        match a.word(i) {
+            "file" => {
+                need(1)?;
+                file = Some((a.word(i + 1).to_string(), i + 1));
+                i += 2;
+            }
+            "kind" => {
+                need(1)?;
+                kind = Some(match a.word(i + 1) {
+                    "global" => Kind::Global,
+                    "peratom" => Kind::PerAtom,
+                    "local" => return Err(DeckError::unsupported("fix ave/histo kind local").at_word(i + 1)),
+                    _ => return Err(illegal(i + 1)),
+                });
+                i += 2;
+            }
+            "ave" => {
+                need(1)?;
+                ave = match a.word(i + 1) {
+                    "one" => Ave::One,
+                    "running" => Ave::Running,
+                    "window" => {
+                        need(2)?;
+                        let n = a.int(i + 2)?;
+                        if n <= 0 {
+                            return Err(illegal(i + 2));
+                        }
+                        i += 1;
+                        Ave::Window(n as usize)
+                    }
+                    _ => return Err(illegal(i + 1)),
+                };
+                i += 2;
+            }
+            "start" => {
+                need(1)?;
+                start = a.int(i + 1)?;
+                i += 2;
+            }
+            "mode" => {
+                need(1)?;
+                vector_mode = match a.word(i + 1) {
+                    "scalar" => false,
+                    "vector" => true,
+                    _ => return Err(illegal(i + 1)),
+                };
+                i += 2;
+            }
+            "beyond" => {
+                need(1)?;
+                beyond = match a.word(i + 1) {
+                    "ignore" => Beyond::Ignore,
+                    "end" => Beyond::End,
+                    "extra" => Beyond::Extra,
+                    _ => return Err(illegal(i + 1)),
+                };
+                i += 2;
+            }
+            "overwrite" => {
+                overwrite = true;
+                i += 1;
+            }
+            "title1" | "title2" | "title3" => {
+                need(1)?;
+                titles[(a.word(i).as_bytes()[5] - b'1') as usize] = Some(a.word(i + 1).to_string());
+                i += 2;
+            }
+            _ => return Err(illegal(i)),
+        }
+    }
+    let inputs = expand(it, a, 10, values_end, vector_mode)?;
+    if nevery <= 0 || nrepeat <= 0 || nfreq <= 0 || nfreq % nevery != 0 || nrepeat * nevery > nfreq {
+        return Err(illegal(4));
+    }
+    if ave != Ave::Running && overwrite {
+        return Err(illegal(4));
+    }
+    // The kind of each input (`kindglobal`, `kindperatom`); without `kind`, the first input decides.
+    for &(ref inp, w) in &inputs {
+        let (global, peratom, local) = match (inp.attr, inp.kind) {
+            (Some(_), _) => (false, true, false),
+            (None, 'c') => {
+                let c = it.computes.iter().find(|c| c.id == inp.id).ok_or_else(|| DeckError::illegal("Fix ave/histo input is invalid compute").at_word(w))?;
+                let s = c.shape();
+                (s.scalar || s.vector > 0, s.peratom.is_some(), s.local.is_some())
+            }
+            (None, 'f') => {
+                let (_, o) = find(&it.output_fixes, &inp.id).ok_or_else(|| DeckError::illegal("Fix ave/histo input is invalid fix").at_word(w))?;
+                (o.scalar || o.vector > 0 || o.array.0 > 0, o.peratom.is_some(), false)
+            }
+            _ => match it.vars.get(&inp.id) {
+                None => return Err(DeckError::illegal("Fix ave/histo input is invalid variable").at_word(w)),
+                Some(super::variables::VarStyle::Equal { .. }) => (true, false, false),
+                Some(_) if it.is_atom_variable(&inp.id) => (false, true, false),
+                Some(_) => return Err(DeckError::illegal("Fix ave/histo input is invalid kind of variable").at_word(w)),
+            },
+        };
+        match kind {
+            None => {
+                if global as u8 + peratom as u8 + local as u8 > 1 {
+                    return Err(DeckError::illegal("Fix ave/histo input kind is ambiguous").at_word(w));
+                }
+                if local {
+                    return Err(DeckError::unsupported("fix ave/histo of local values").at_word(w));
+                }
+                kind = Some(if peratom { Kind::PerAtom } else { Kind::Global });
+            }
+            Some(Kind::Global) if !global => return Err(DeckError::illegal("Fix ave/histo input kind is invalid").at_word(w)),
+            Some(Kind::PerAtom) if !peratom => return Err(DeckError::illegal("Fix ave/histo input kind is invalid").at_word(w)),
+            _ => {}
+        }
+    }
+    let kind = kind.unwrap_or(Kind::Global);
+    if kind == Kind::PerAtom && !vector_mode {
+        return Err(DeckError::illegal("Fix ave/histo cannot input per-atom values in scalar mode").at_word(10));
+    }
+    for &(ref inp, w) in &inputs {
+        check(it, inp, kind, vector_mode, nevery).map_err(|m| DeckError::illegal(m).at_word(w))?;
+    }
+    if nbins <= 0 {
+        return Err(illegal(9));
+    }
+    let step = it.sys.as_ref().map(|s| s.step).unwrap_or(0);
+    let histo = AveHisto::new(nevery, nrepeat, nfreq, lo, hi, nbins as usize, ave, start, beyond, step);
+    let file = match file {
+        Some((path, w)) if !it.check_only() => Some(open(id, &path, w, titles, overwrite)?),
+        _ => None,
+    };
+    let inputs = inputs.into_iter().map(|(inp, _)| inp).collect();
+    Ok(OutputFix { id: id.to_string(), kind: OutputKind::AveHisto(AveHistoFix { group: a.word(2).to_string(), inputs, kind, vector_mode, histo, file }) })
+}
+
+/// The inputs with `c_ID[*]` / `f_ID[*]` expanded (`utils::expand_args`: a global vector's elements in scalar
+/// mode, a per-atom array's columns), each with its word's index.
+fn expand(it: &Interpreter, a: &Args, from: usize, to: usize, vector_mode: bool) -> Result<Vec<(Input, usize)>, DeckError> {
+    let mut out = Vec::new();
+    for i in from..to {
+        let w = a.word(i);
+        if ATTRS.contains(&w) {
+            out.push((Input { attr: Property::from_name(w), kind: 'a', id: String::new(), index: None }, i));
+            continue;
+        }
+        let kind = w.as_bytes()[0] as char;
+        let rest = &w[2..];
+        if let Some(id) = rest.strip_suffix("[*]").filter(|_| kind != 'v') {
+            let n = match kind {
+                'c' => it.computes.iter().find(|c| c.id == id).and_then(|c| {
+                    let s = c.shape();
+                    if !vector_mode && s.vector > 0 {
+                        Some(s.vector)
+                    } else {
+                        s.peratom
+                    }
+                }),
+                _ => find(&it.output_fixes, id).and_then(|(_, o)| if !vector_mode && o.vector > 0 { Some(o.vector) } else if vector_mode && o.array.0 > 0 { Some(o.array.1) } else { o.peratom }),
+            };
+            if let Some(n) = n.filter(|&n| n > 0) {
+                out.extend((1..=n).map(|k| (Input { attr: None, kind, id: id.to_string(), index: Some(k) }, i)));
+                continue;
+            }
+        }
+        let (id, index) = match rest.split_once('[') {
+            Some((id, tail)) => {
+                let k = tail.strip_suffix(']').and_then(|k| k.parse::<usize>().ok()).filter(|&k| k > 0);
+                (id, Some(k.ok_or_else(|| DeckError::illegal("Invalid fix ave/histo command").at_word(i))?))
+            }
+            None => (rest, None),
+        };
+        out.push((Input { attr: None, kind, id: id.to_string(), index }, i));
+    }
+    Ok(out)
+}
+
+/// The constructor's checks of one input for its kind and mode, in LAMMPS's words.
+fn check(it: &Interpreter, inp: &Input, kind: Kind, vector_mode: bool, nevery: i64) -> Result<(), String> {
+    if inp.attr.is_some() {
+        return Ok(());
+    }
+    match (inp.kind, kind, vector_mode) {
+        ('c', Kind::Global, false) => {
+            let s = it.computes.iter().find(|c| c.id == inp.id).ok_or("Compute ID for fix ave/histo does not exist")?.shape();
+            match inp.index {
+                None if !s.scalar => Err("Fix ave/histo compute does not calculate a global scalar".into()),
+                Some(_) if s.vector == 0 => Err("Fix ave/histo compute does not calculate a global vector".into()),
+                Some(k) if k > s.vector => Err("Fix ave/histo compute vector is accessed out-of-range".into()),
+                _ => Ok(()),
+            }
+        }
+        ('c', Kind::Global, true) => {
+            let s = it.computes.iter().find(|c| c.id == inp.id).ok_or("Compute ID for fix ave/histo does not exist")?.shape();
+            match inp.index {
+                None if s.vector == 0 => Err("Fix ave/histo compute does not calculate a global vector".into()),
+                Some(_) => Err("Fix ave/histo compute does not calculate a global array".into()),
+                _ => Ok(()),
+            }
+        }
+        ('c', Kind::PerAtom, _) => {
+            let s = it.computes.iter().find(|c| c.id == inp.id).ok_or("Compute ID for fix ave/histo does not exist")?.shape();
+            match (s.peratom, inp.index) {
+                (None, _) => Err("Fix ave/histo compute does not calculate per-atom values".into()),
+                (Some(n), None) if n != 0 => Err("Fix ave/histo compute does not calculate a per-atom vector".into()),
+                (Some(0), Some(_)) => Err("Fix ave/histo compute does not calculate a per-atom array".into()),
+                (Some(n), Some(k)) if k > n => Err("Fix ave/histo compute array is accessed out-of-range".into()),
+                _ => Ok(()),
+            }
+        }
+        ('f', _, _) => {
+            let (_, o) = find(&it.output_fixes, &inp.id).ok_or("Fix ID for fix ave/histo does not exist")?;
+            let (r, freq) = match (kind, vector_mode, inp.index) {
+                (Kind::Global, false, None) if !o.scalar => (Err("Fix ave/histo fix does not calculate a global scalar"), o.global_freq),
+                (Kind::Global, false, Some(_)) if o.vector == 0 => (Err("Fix ave/histo fix does not calculate a global vector"), o.global_freq),
+                (Kind::Global, false, Some(k)) if k > o.vector => (Err("Fix ave/histo fix vector is accessed out-of-range"), o.global_freq),
+                (Kind::Global, true, None) if o.vector == 0 => (Err("Fix ave/histo fix does not calculate a global vector"), o.global_freq),
+                (Kind::Global, true, Some(_)) if o.array.0 == 0 => (Err("Fix ave/histo fix does not calculate a global array"), o.global_freq),
+                (Kind::Global, true, Some(k)) if k > o.array.1 => (Err("Fix ave/histo fix array is accessed out-of-range"), o.global_freq),
+                (Kind::PerAtom, _, _) => match (o.peratom, inp.index) {
+                    (None, _) => (Err("Fix ave/histo fix does not calculate per-atom values"), 1),
+                    (Some(n), None) if n != 0 => (Err("Fix ave/histo fix does not calculate a per-atom vector"), 1),
+                    (Some(0), Some(_)) => (Err("Fix ave/histo fix does not calculate a per-atom array"), 1),
+                    (Some(n), Some(k)) if k > n => (Err("Fix ave/histo fix array is accessed out-of-range"), 1),
+                    // LAMMPS checks a per-atom input against the fix's global_freq (1 for the per-atom fixes).
+                    _ => (Ok(()), o.global_freq),
+                },
+                _ => (Ok(()), o.global_freq),
+            };
+            r?;
+            if freq > 0 && nevery % freq != 0 {
+                return Err("Fix for fix ave/histo not computed at compatible time".into());
+            }
+            Ok(())
+        }
+        (_, Kind::Global, false) => match it.vars.get(&inp.id) {
+            None => Err("Variable name for fix ave/histo does not exist".into()),
+            Some(super::variables::VarStyle::Equal { .. }) if inp.index.is_none() => Ok(()),
+            Some(_) if inp.index.is_none() => Err("Fix ave/histo variable is not equal-style variable".into()),
+            Some(_) => Err("Fix ave/histo variable is not vector-style variable".into()),
+        },
+        (_, Kind::Global, true) => match it.vars.get(&inp.id) {
+            None => Err("Variable name for fix ave/histo does not exist".into()),
+            Some(_) => Err("Fix ave/histo variable is not vector-style variable".into()),
+        },
+        (_, Kind::PerAtom, _) => match it.vars.get(&inp.id) {
+            None => Err("Variable name for fix ave/histo does not exist".into()),
+            Some(_) if inp.index.is_some() => Err("Fix ave/histo variable cannot be indexed".into()),
+            Some(_) if !it.is_atom_variable(&inp.id) => Err("Fix ave/histo variable is not atom-style variable".into()),
+            Some(_) => Ok(()),
+        },
+    }
+}
+
+fn open(id: &str, path: &str, word: usize, titles: [Option<String>; 3], overwrite: bool) -> Result<File, DeckError> {
+    let mut fh = std::fs::File::create(path).map_err(|e| DeckError::illegal(format!("Cannot open fix ave/histo file {}: {}", path, super::error::io_reason(&e))).at_word(word))?;
+    let [t1, t2, t3] = titles;
+    let head = format!(
+        "{}\n{}\n{}\n",
+        t1.unwrap_or_else(|| format!("# Histogrammed data for fix {}", id)),
+        t2.unwrap_or_else(|| "# TimeStep Number-of-bins Total-counts Missing-counts Min-value Max-value".into()),
+        t3.unwrap_or_else(|| "# Bin Coord Count Count/Total".into())
+    );
+    fh.write_all(head.as_bytes()).map_err(|e| DeckError::runtime(format!("Error writing file header: {}", super::error::io_reason(&e))))?;
+    Ok(File { fh, path: path.to_string(), overwrite: overwrite.then_some(head.len() as u64) })
+}
+
+/// This sample's values, in LAMMPS's order (inputs in turn; a vector's elements, the group's atoms in storage
+/// order).
+fn values(it: &mut Interpreter, inputs: &[Input], kind: Kind, vector_mode: bool, group: &str) -> Result<Vec<f64>, DeckError> {
+    let runtime = |e: crate::script::eval::EvalError| DeckError::runtime(e.to_string());
+    let mut out = Vec::new();
+    let bit = it.sys.as_ref().and_then(|s| s.group_bit(group)).unwrap_or(0);
+    for inp in inputs {
+        if kind == Kind::PerAtom {
+            let src = match (inp.attr, inp.kind) {
+                (Some(p), _) => super::peratom_fixes::Input::Attr(p),
+                (None, 'c') => super::peratom_fixes::Input::Compute { id: inp.id.clone(), col: inp.index },
+                (None, 'f') => super::peratom_fixes::Input::Fix { id: inp.id.clone(), col: inp.index },
+                _ => super::peratom_fixes::Input::Variable(inp.id.clone()),
+            };
+            let col = super::peratom_fixes::column(it, &src, bit)?;
+            let Some(sys) = it.sys.as_ref() else { continue };
+            out.extend(col.iter().zip(&sys.atoms.mask).filter(|(_, m)| *m & bit != 0).map(|(v, _)| *v));
+            continue;
+        }
+        match inp.kind {
+            'c' => {
+                let mut env = it.env();
+                let c = env.computes.iter().find(|c| c.id == inp.id).ok_or_else(|| DeckError::runtime("Compute ID for fix ave/histo does not exist"))?;
+                if vector_mode {
+                    out.extend(env.compute_vector(c).map_err(runtime)?);
+                } else {
+                    out.push(env.compute_reference(c, inp.index).map_err(runtime)?);
+                }
+            }
+            'f' => {
+                let (fix, o) = find(&it.output_fixes, &inp.id).ok_or_else(|| DeckError::runtime("Fix ID for fix ave/histo does not exist"))?;
+                match (vector_mode, inp.index) {
+                    (false, None) => out.push(fix.scalar()),
+                    (false, Some(k)) => out.push(fix.vector(k - 1)),
+                    (true, None) => out.extend((0..o.vector).map(|i| fix.vector(i))),
+                    (true, Some(k)) => out.extend((0..o.array.0).map(|i| fix.array(i, k - 1))),
+                }
+            }
+            _ => out.push(it.eval_variable(&inp.id)?),
+        }
+    }
+    Ok(out)
+}
+
+/// Fix `k`'s setup and end_of_step (the same: `FixAveHisto::setup` calls `end_of_step`).
+pub fn end_of_step(it: &mut Interpreter, k: usize) -> Result<(), DeckError> {
+    let step = it.sys.as_ref().map(|s| s.step).unwrap_or(0);
+    let OutputKind::AveHisto(f) = &it.output_fixes[k].kind else { return Ok(()) };
+    match f.histo.due(step) {
+        Err(_) => return Err(DeckError::runtime("Invalid timestep reset for fix ave/histo")),
+        Ok(false) => return Ok(()),
+        Ok(true) => {}
+    }
+    let (inputs, kind, vector_mode, group) = (f.inputs.clone(), f.kind, f.vector_mode, f.group.clone());
+    let vals = values(it, &inputs, kind, vector_mode, &group)?;
+    let OutputKind::AveHisto(f) = &mut it.output_fixes[k].kind else { return Ok(()) };
+    f.histo.begin_sample();
+    vals.iter().for_each(|&v| f.histo.add(v));
+    if f.histo.end_sample(step) {
+        write(f, step)?;
+    }
+    Ok(())
+}
+
+/// One output: `step nbins total missing min max`, then `bin coord count fraction` per bin (`%g`).
+fn write(f: &mut AveHistoFix, step: i64) -> Result<(), DeckError> {
+    let Some(file) = f.file.as_mut() else { return Ok(()) };
+    let h = &f.histo;
+    let g = |x: f64| cfmt::format_line("%g", &[cfmt::Value::Float(x)]).unwrap_or_default();
+    let s = &h.stats_total;
+    let mut text = format!("{} {} {} {} {} {}\n", step, h.nbins(), g(s[0]), g(s[1]), g(s[2]), g(s[3]));
+    for i in 0..h.nbins() {
+        let (count, frac) = if s[0] != 0.0 { (h.bin_total[i], h.bin_total[i] / s[0]) } else { (0.0, 0.0) };
+        text += &format!("{} {} {} {}\n", i + 1, g(h.coord[i]), g(count), g(frac));
+    }
+    let io = |e: std::io::Error| DeckError::runtime(format!("Error writing out histogram data to {}: {}", file.path, super::error::io_reason(&e)));
+    if let Some(pos) = file.overwrite {
+        file.fh.seek(std::io::SeekFrom::Start(pos)).map_err(io)?;
+    }
+    file.fh.write_all(text.as_bytes()).map_err(io)?;
+    if file.overwrite.is_some() {
+        let end = file.fh.stream_position().map_err(io)?;
+        file.fh.set_len(end).map_err(io)?;
+    }
+    Ok(())
+}
