@@ -28,6 +28,7 @@ fix a4 all ave/time 100 1 100 c_ts mode vector file a4.txt format \" %.17g\" tit
 fix a5 all ave/time 100 2 200 f_a1[1] f_a2[2] f_a3[3] file a5.txt format \" %.17g\"\n\
 fix a6 all ave/time 100 1 100 f_a4 ave window 2 mode vector file a6.txt format \" %.17g\"\n\
 fix a7 all ave/time 50 1 100 v_k\n\
+fix a8 all ave/time 100 1 100 c_ts mode vector ave running overwrite file a8.txt\n\
 variable fa equal f_a1[2]+f_a3[1]+f_a7\n";
 
 #[test]
@@ -43,6 +44,8 @@ fn ave_time_files_and_thermo_columns_agree_with_lmp() {
         // Each file has rows beyond its header (an empty average would agree trivially).
         assert!(text.lines().filter(|l| !l.starts_with('#')).count() >= 7, "{f}:\n{text}");
     }
+    // `overwrite`: the header and the last output only.
+    assert_eq!(runs.same_text("a8.txt").lines().count(), 3 + 7);
     assert_same_thermo(&runs, 18);
     // The averages are not zero once each has published (a3 starts at step 200).
     let rows = thermo_rows(&runs.sablier_output);
@@ -225,6 +228,23 @@ fn bad_histograms_are_refused_like_lmp() {
             ("fix h all ave/histo 10 5 100 0 1 5 z v_k mode vector\nrun 1\n", "Fix ave/histo input kind is invalid"),
             ("fix h all ave/histo 10 5 100 0 1 5 c_nope\nrun 1\n", "Fix ave/histo input is invalid compute"),
             ("fix h all ave/histo 10 5 100 0 1 5 c_ts[9]\nrun 1\n", "Fix ave/histo compute vector is accessed out-of-range"),
+        ],
+    );
+}
+
+/// Per-atom fixes in atom-style variables (`f_ID`, `f_ID[I]`), reduced to a thermo column at %.17g.
+#[test]
+fn per_atom_fixes_in_atom_variables_agree_with_lmp() {
+    let deck = format!(
+        "{BOX}fix s0 all store/state 0 z vz\nfix a all ave/atom 10 1 10 vz\nvariable q atom f_s0[1]*2+f_a-f_s0[2]\n\
+         compute r all reduce sum v_q\nthermo 10\nthermo_style custom step c_r atoms ke temp\nthermo_modify format float %.17g\nrun 100\n"
+    );
+    assert_same_thermo(&run_both(&[], &deck, &[]), 12);
+    common::assert_refused_like_lmp(
+        BOX,
+        &[
+            ("fix s0 all store/state 0 z\nvariable b equal f_s0\nthermo_style custom step v_b\nrun 0\n", "Per-atom fix in equal-style variable formula"),
+            ("fix a all ave/atom 10 5 100 vz\nvariable q atom f_a\ncompute r all reduce sum v_q\nthermo 10\nthermo_style custom step c_r\nrun 20\n", "Fix in variable not computed at compatible time"),
         ],
     );
 }

@@ -69,6 +69,27 @@ impl FormulaEnv for AtomEnv<'_, '_> {
                 return Ok(self.peratom[id][k][self.i]);
             }
         }
+        // A per-atom fix (ave/atom, store/state) likewise, current at multiples of its `peratom_freq` during a run.
+        if let Some(o) = super::output_fixes::find(self.inner.fixes, id).map(|(_, o)| o).filter(|o| kind == 'f' && o.peratom.is_some()) {
+            let cols = o.peratom.unwrap_or(0);
+            let k = match (cols, index) {
+                (0, None) => 0,
+                (n, Some(k)) if n > 0 && (1..=n).contains(&k) => k - 1,
+                (n, Some(_)) if n > 0 => return Err(EvalError::new("Variable formula fix array is accessed out-of-range")),
+                _ => return Err(EvalError::new("Mismatched fix in variable formula")),
+            };
+            let step = self.inner.sys()?.step;
+            if self.inner.clock.running && o.peratom_freq > 0 && step % o.peratom_freq != 0 {
+                return Err(EvalError::new("Fix in variable not computed at compatible time"));
+            }
+            // Fix IDs hold no spaces, so this key cannot be a compute's.
+            let key = format!("fix {id}");
+            if !self.peratom.contains_key(&key) {
+                let v = (0..cols.max(1)).map(|c| self.inner.fix_peratom(id, Some(c + 1))).collect::<Result<Vec<_>, _>>()?;
+                self.peratom.insert(key.clone(), v);
+            }
+            return Ok(self.peratom[&key][k][self.i]);
+        }
         self.inner.compute_or_fix(kind, id, index)
     }
     fn atom_value(&mut self, name: &str, id: usize) -> Result<f64, EvalError> {

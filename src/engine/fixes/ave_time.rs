@@ -45,6 +45,7 @@ pub struct AveTime {
 pub struct InvalidReset;
 
 impl AveTime {
+    #[allow(clippy::too_many_arguments)]
     pub fn new(nevery: i64, nrepeat: i64, nfreq: i64, ave: Ave, startstep: i64, vector_mode: bool, off: Vec<bool>, ext: Vec<bool>, nrows: usize, step: i64) -> AveTime {
         let n = off.len() * nrows;
         let mut a = AveTime { nevery, nrepeat, nfreq, ave, startstep, vector_mode, off, ext, nrows, irepeat: 0, nvalid: 0, nvalid_last: -1, sum: vec![0.0; n], total: vec![0.0; n], window: Vec::new(), iwindow: 0, window_full: false, norm: 0 };

@@ -130,6 +130,8 @@ impl Element {
                 }
             }
             Element::Scalar if o.vector > 0 || o.array.0 > 0 => return Err("Fix global vector in equal-style variable formula"),
+            Element::Scalar if o.peratom == Some(0) => return Err("Per-atom fix in equal-style variable formula"),
+            Element::Vector(_) if o.peratom.is_some_and(|n| n > 0) => return Err("Per-atom fix in equal-style variable formula"),
             _ => return Err("Mismatched fix in variable formula"),
         }
         if stale {
