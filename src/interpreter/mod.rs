@@ -4,6 +4,7 @@
 
 pub mod args;
 pub mod atom_vars;
+pub mod ave_histo;
 pub mod check;
 pub mod chunks;
 pub mod commands;
@@ -13,7 +14,9 @@ pub mod env;
 pub mod error;
 pub mod lammps_names;
 pub mod measures;
+pub mod output_fixes;
 pub mod override_names;
+pub mod peratom_fixes;
 pub mod plan;
 pub mod restart;
 pub mod run;
@@ -131,6 +134,8 @@ pub struct Interpreter {
     pub prints: Vec<FixPrint>,
     /// `fix ave/chunk` definitions, run among the end-of-step outputs in fix definition order.
     pub ave_chunks: Vec<chunks::AveChunk>,
+    /// fix ave/time and fix halt, in definition order (`output_fixes.rs`).
+    pub output_fixes: Vec<output_fixes::OutputFix>,
     /// The six variable names of each `fix move variable`, by fix ID.
     pub move_vars: HashMap<String, [Option<String>; 6]>,
     /// Equal-style variables of fix deform (slot 2k: dimension k's length change, 2k + 1: its rate) and of fix
@@ -203,6 +208,7 @@ impl Interpreter {
             local_lists: Default::default(),
             prints: Vec::new(),
             ave_chunks: Vec::new(),
+            output_fixes: Vec::new(),
             move_vars: HashMap::new(),
             fix_vars: HashMap::new(),
             fix_order: Vec::new(),
@@ -459,6 +465,8 @@ impl Interpreter {
             atom_rng: &mut self.atom_rng,
             thermo_temp: self.thermo.temp.as_deref(),
             thermo_press: self.thermo.press.as_deref(),
+            fixes: &self.output_fixes,
+            part: self.opts.universe.world,
         }
     }
 

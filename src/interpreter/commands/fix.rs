@@ -9,7 +9,7 @@ use crate::interpreter::error::DeckError;
 use crate::interpreter::{FixPrint, Interpreter};
 
 /// Fix styles sablier implements (for "Unrecognized fix style" help).
-pub const FIX_STYLES: &[&str] = &["ave/chunk", "aveforce", "balance", "deform", "enforce2d", "freeze", "gravity", "move", "nph/sphere", "nve/limit", "nve/sphere", "pour", "print", "setforce", "viscous", "wall/gran", "wall/gran/region"];
+pub const FIX_STYLES: &[&str] = &["ave/atom", "ave/chunk", "ave/histo", "ave/time", "aveforce", "balance", "deform", "enforce2d", "freeze", "gravity", "halt", "move", "nph/sphere", "nve/limit", "nve/sphere", "pour", "print", "setforce", "store/state", "viscous", "wall/gran", "wall/gran/region"];
 
 pub fn fix(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     a.require(4)?;
@@ -52,8 +52,12 @@ pub fn fix(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     if existing_print.is_some() && style != "print" {
         return Err(DeckError::illegal("Replacing a fix, but new style != old style").at_word(3));
     }
+    let existing_output = it.output_fixes.iter().position(|f| f.id == id);
+    if existing_output.is_some_and(|k| it.output_fixes[k].style() != style) {
+        return Err(DeckError::illegal("Replacing a fix, but new style != old style").at_word(3));
+    }
     let existing_chunk = it.ave_chunks.iter().position(|f| f.id == id);
-    if existing_chunk.is_some() != (style == "ave/chunk") && (existing_chunk.is_some() || existing_engine.is_some() || existing_print.is_some()) {
+    if existing_chunk.is_some() != (style == "ave/chunk") && (existing_chunk.is_some() || existing_engine.is_some() || existing_print.is_some() || existing_output.is_some()) {
         return Err(DeckError::illegal("Replacing a fix, but new style != old style").at_word(3));
     }
     if style == "ave/chunk" {
@@ -63,6 +67,26 @@ pub fn fix(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
             None => it.ave_chunks.push(f),
         }
         it.fix_counter += 1;
+        it.fix_order.retain(|x| x != &id);
+        it.fix_order.push(id);
+        return Ok(());
+    }
+    let existing_output = it.output_fixes.iter().position(|f| f.id == id);
+    if existing_output.is_some_and(|k| it.output_fixes[k].style() != style) {
+        return Err(DeckError::illegal("Replacing a fix, but new style != old style").at_word(3));
+    }
+    if matches!(style, "ave/time" | "halt" | "ave/atom" | "store/state" | "ave/histo") {
+        let f = match style {
+            "halt" => crate::interpreter::output_fixes::parse_halt(it, a, &id)?,
+            "ave/atom" => crate::interpreter::peratom_fixes::parse_ave_atom(it, a, &id)?,
+            "ave/histo" => crate::interpreter::ave_histo::parse(it, a, &id)?,
+            "store/state" => crate::interpreter::peratom_fixes::parse_store_state(it, a, &id)?,
+            _ => crate::interpreter::output_fixes::parse_ave_time(it, a, &id)?,
+        };
+        match existing_output {
+            Some(k) => it.output_fixes[k] = f,
+            None => it.output_fixes.push(f),
+        }
         it.fix_order.retain(|x| x != &id);
         it.fix_order.push(id);
         return Ok(());
@@ -526,6 +550,9 @@ pub fn unfix(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
         }
         found = true;
     }
+    let before = it.output_fixes.len();
+    it.output_fixes.retain(|f| f.id != id);
+    found |= it.output_fixes.len() != before;
     it.move_vars.remove(id);
     it.fix_vars.remove(id);
     it.fix_order.retain(|x| x != id);

@@ -91,10 +91,19 @@ fn dump_custom(it: &Interpreter, a: &Args, id: String, group: String, every: i64
     let mut words = Vec::new();
     for i in from..end {
         for w in crate::interpreter::compute_eval::expand_star(&[a.word(i).to_string()], &it.computes) {
+            // `f_ID[*]`: every column of a per-atom fix.
+            let star = w.strip_prefix("f_").and_then(|r| r.strip_suffix("[*]"));
+            if let Some(n) = star.and_then(|id| crate::interpreter::output_fixes::find(&it.output_fixes, id)).and_then(|(_, o)| o.peratom).filter(|&n| n > 0) {
+                for k in 1..=n {
+                    let w = format!("{}[{}]", &w[..w.len() - 3], k);
+                    fields.push(Field::Extra(extra.len()));
+                    extra.push(w.clone());
+                    words.push(w);
+                }
+                continue;
+            }
             if let Some(f) = Field::parse(&w) {
                 fields.push(f);
-            } else if w.starts_with("f_") {
-                return Err(DeckError::unsupported(format!("dump custom column {} (no sablier fix has per-atom values)", w)).at_word(i));
             } else if NOT_IN_SPHERE.contains(&w.as_str()) {
                 return Err(DeckError::illegal("Dumping an atom property that isn't allocated").at_word(i).with_help(format!("atom_style sphere stores no {}", w)));
             } else if let Some(src) = crate::interpreter::compute_eval::AtomSource::parse(&w) {
@@ -181,6 +190,16 @@ fn dump_source_check(it: &Interpreter, src: &crate::interpreter::compute_eval::A
             Some(PeratomProblem::NotArray) => Err(format!("Dump custom compute {} does not calculate per-atom array", id)),
             Some(PeratomProblem::OutOfRange) => Err(format!("Dump custom compute {} vector is accessed out-of-range", id)),
         },
+        AtomSource::Fix { id, col } => {
+            let (_, o) = crate::interpreter::output_fixes::find(&it.output_fixes, id).ok_or_else(|| format!("Could not find dump custom fix ID: {}", id))?;
+            match (o.peratom, col) {
+                (None, _) => Err(format!("Dump custom fix {} does not compute per-atom info", id)),
+                (Some(n), None) if n > 0 => Err(format!("Dump custom fix {} does not compute per-atom vector", id)),
+                (Some(0), Some(_)) => Err(format!("Dump custom fix {} does not compute per-atom array", id)),
+                (Some(n), Some(k)) if *k == 0 || *k > n => Err(format!("Dump custom fix {} vector is accessed out-of-range", id)),
+                _ => Ok(()),
+            }
+        }
         AtomSource::Variable(name) => match it.vars.get(name) {
             None => Err(format!("Could not find dump custom variable name {}", name)),
             Some(_) if !it.is_atom_variable(name) => Err(format!("Dump custom variable {} is not atom-style variable", name)),
@@ -514,6 +533,10 @@ pub fn thermo_style(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
                             cols.push(thermo_compute_column(it, w, rest).map_err(|m| DeckError::illegal(m).at_word(i))?);
                             continue;
                         }
+                        if let Some(rest) = w.strip_prefix("f_") {
+                            cols.push(thermo_fix_column(it, w, rest).map_err(|m| DeckError::illegal(m).at_word(i))?);
+                            continue;
+                        }
                         let msg = if w.starts_with("c_") || w.starts_with("f_") {
                             return Err(DeckError::unsupported(format!("thermo keyword {} (computes and fix outputs)", w)).at_word(i));
                         } else {
@@ -581,6 +604,16 @@ fn thermo_compute_column(it: &Interpreter, word: &str, rest: &str) -> Result<the
         Some(_) => c.extensive_vector(),
     };
     Ok(thermo::Column { keyword: word.to_string(), header: word.to_string(), kind: thermo::Kind::Float, extensive })
+}
+
+/// An `f_ID`, `f_ID[I]` or `f_ID[I][J]` thermo column (`Thermo::parse_fields`' checks); extensive values are
+/// divided by the atom count under `norm yes` (`Thermo::compute_fix`).
+fn thermo_fix_column(it: &Interpreter, word: &str, rest: &str) -> Result<thermo::Column, String> {
+    use crate::engine::fixes::values::Element;
+    let (id, el) = Element::parse(rest).ok_or_else(|| format!("Unknown keyword '{}' in thermo_style custom command", word))?;
+    let (_, o) = crate::interpreter::output_fixes::find(&it.output_fixes, id).ok_or("Could not find thermo custom fix ID")?;
+    el.check_thermo(&o)?;
+    Ok(thermo::Column { keyword: word.to_string(), header: word.to_string(), kind: thermo::Kind::Float, extensive: el.extensive(&o) })
 }
 
 pub fn thermo_modify(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
