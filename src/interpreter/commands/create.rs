@@ -67,7 +67,7 @@ pub fn create_box(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
         }
         (domain.triclinic, domain.xy, domain.xz, domain.yz) = (true, p.xy, p.xz, p.yz);
     }
-    super::setup::two_d_box(it, &mut domain, 2)?;
+    super::setup::two_d_box(it, &mut domain, 0)?;
     it.console.message(&format!("{}  1 by 1 by 1 MPI processor grid\n", super::change_box::print_box("Created ", &domain)));
     let mut sys = System::new(it.units, Atoms::default(), domain, ntypes as usize);
     sys.sort = it.sort.clone();
