@@ -19,6 +19,10 @@
 //!   at step 1275, measured on lmp's dump every 5 steps), where sablier warns once and goes on as lmp does. The
 //!   whole run as shipped is byte-identical too at every 100th step, measured by hand (a minute per program).
 //!
+//! - `multi/in.granular`: its run shortened to 400 steps (of 2000): 3290 grains of four sizes in a 2-d box with
+//!   `neighbor multi`, compressed by `fix nph/sphere` and sheared by `fix deform`. The whole run as shipped is
+//!   byte-identical too at every 250th step, measured by hand (~25 s per program).
+//!
 //! `pour/in.pour` (`tests/dynamic_atoms_lmp.rs`) and `pour/in.pour.2d` (`tests/two_d_lmp.rs`) have their own
 //! tests. Without the examples installed the
 //! tests are skipped with a note, unless SABLIER_REQUIRE_LMP is set (CI installs them).
@@ -89,6 +93,11 @@ fn granregion_funnel_shortened() {
 #[test]
 fn granregion_mixer_shortened() {
     agree("granregion", "in.granregion.mixer", 3000, 500, None);
+}
+
+#[test]
+fn multi_granular_shortened() {
+    agree("multi", "in.granular", 400, 100, None);
 }
 
 #[test]

@@ -103,16 +103,7 @@ impl AveAtom {
     /// `FixAveAtom::nextvalid`: `step` itself when it is a multiple of nfreq and one sample is enough, else the
     /// first sample of the next epoch.
     pub fn next_valid(&self, step: i64) -> i64 {
-        let mut nvalid = (step / self.nfreq) * self.nfreq + self.nfreq;
-        if nvalid - self.nfreq == step && self.nrepeat == 1 {
-            nvalid = step;
-        } else {
-            nvalid -= (self.nrepeat - 1) * self.nevery;
-        }
-        if nvalid < step {
-            nvalid += self.nfreq;
-        }
-        nvalid
+        super::sampling::next_valid(step, self.nevery, self.nrepeat, self.nfreq, 0)
     }
 
     /// `FixAveAtom::init` at a run's setup: a clock left behind the current step starts a new epoch.
@@ -125,10 +116,7 @@ impl AveAtom {
 
     /// Whether `step` samples; an error when the clock was moved back or past the next sample.
     pub fn due(&self, step: i64) -> Result<bool, InvalidReset> {
-        if step < self.nvalid_last || step > self.nvalid {
-            return Err(InvalidReset);
-        }
-        Ok(step == self.nvalid)
+        super::sampling::due(step, self.nvalid_last, self.nvalid)
     }
 
     /// Starts a sample at a due step for the atoms `tags`: the sums restart with the epoch.

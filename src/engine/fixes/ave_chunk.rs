@@ -102,16 +102,7 @@ impl AveChunkSpec {
 
     /// `nextvalid`: the next step that samples, from `step`.
     pub fn nextvalid(&self, step: i64) -> i64 {
-        let mut nvalid = (step / self.nfreq) * self.nfreq + self.nfreq;
-        if nvalid - self.nfreq == step && self.nrepeat == 1 {
-            nvalid = step;
-        } else {
-            nvalid -= (self.nrepeat - 1) * self.nevery;
-        }
-        if nvalid < step {
-            nvalid += self.nfreq;
-        }
-        nvalid
+        super::sampling::next_valid(step, self.nevery, self.nrepeat, self.nfreq, 0)
     }
 }
 

@@ -93,19 +93,7 @@ impl AveHisto {
 
     /// `FixAveHisto::nextvalid`, the same clock as fix ave/time's.
     pub fn next_valid(&self, step: i64) -> i64 {
-        let mut nvalid = (step / self.nfreq) * self.nfreq + self.nfreq;
-        while nvalid < self.startstep {
-            nvalid += self.nfreq;
-        }
-        if nvalid - self.nfreq == step && self.nrepeat == 1 {
-            nvalid = step;
-        } else {
-            nvalid -= (self.nrepeat - 1) * self.nevery;
-        }
-        if nvalid < step {
-            nvalid += self.nfreq;
-        }
-        nvalid
+        super::sampling::next_valid(step, self.nevery, self.nrepeat, self.nfreq, self.startstep)
     }
 
     /// `FixAveHisto::init` at a run's setup.
@@ -117,10 +105,7 @@ impl AveHisto {
     }
 
     pub fn due(&self, step: i64) -> Result<bool, InvalidReset> {
-        if step < self.nvalid_last || step > self.nvalid {
-            return Err(InvalidReset);
-        }
-        Ok(step == self.nvalid)
+        super::sampling::due(step, self.nvalid_last, self.nvalid)
     }
 
     /// Starts a sample at a due step: the counts restart with the epoch.

@@ -40,9 +40,7 @@ pub struct AveTime {
     norm: usize,
 }
 
-/// Why a step cannot be sampled.
-#[derive(Debug, PartialEq, Eq)]
-pub struct InvalidReset;
+pub use super::sampling::InvalidReset;
 
 impl AveTime {
     #[allow(clippy::too_many_arguments)]
@@ -60,19 +58,7 @@ impl AveTime {
     /// `FixAveTime::nextvalid`: the first step from `step` that samples; `step` itself when it is a multiple of
     /// nfreq and one sample is enough, else the first sample of the next epoch (at or after `start`).
     pub fn next_valid(&self, step: i64) -> i64 {
-        let mut nvalid = (step / self.nfreq) * self.nfreq + self.nfreq;
-        while nvalid < self.startstep {
-            nvalid += self.nfreq;
-        }
-        if nvalid - self.nfreq == step && self.nrepeat == 1 {
-            nvalid = step;
-        } else {
-            nvalid -= (self.nrepeat - 1) * self.nevery;
-        }
-        if nvalid < step {
-            nvalid += self.nfreq;
-        }
-        nvalid
+        super::sampling::next_valid(step, self.nevery, self.nrepeat, self.nfreq, self.startstep)
     }
 
     /// `FixAveTime::init` at a run's setup: a clock moved behind the next sample starts a new epoch.
@@ -85,10 +71,7 @@ impl AveTime {
 
     /// Whether `step` samples (`end_of_step`'s first checks); an error when the clock was moved back or past it.
     pub fn due(&self, step: i64) -> Result<bool, InvalidReset> {
-        if step < self.nvalid_last || step > self.nvalid {
-            return Err(InvalidReset);
-        }
-        Ok(step == self.nvalid)
+        super::sampling::due(step, self.nvalid_last, self.nvalid)
     }
 
     /// Adds one sample: `values` row major, `nrows` x `nvalues`. Returns true when the epoch ends here, the

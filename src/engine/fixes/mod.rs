@@ -21,6 +21,7 @@ pub mod nve_limit;
 pub mod nve_sphere;
 pub mod nph_sphere;
 pub mod pour;
+pub mod sampling;
 pub mod setforce;
 pub mod values;
 pub mod viscous;
