@@ -380,7 +380,10 @@ fn warn_periodic_misfit(it: &mut Interpreter, sites: &[(Vec3, usize)]) {
         return;
     }
     let mut messages = Vec::new();
-    for k in 0..3 {
+    // A 2-d box is never imaged along z (its one layer of sites has no neighbours there), and its z extent may well
+    // be thinner than the lattice: pairing every site with every other across z would cost n^2 for nothing.
+    let axes = if d.dimension == 2 { 2 } else { 3 };
+    for k in 0..axes {
         if !d.periodic(k) {
             continue;
         }
@@ -392,7 +395,7 @@ fn warn_periodic_misfit(it: &mut Interpreter, sites: &[(Vec3, usize)]) {
             for b in &near_lo {
                 let mut dx = *b - *a;
                 dx[k] += p;
-                for j in 0..3 {
+                for j in 0..axes {
                     if j != k && d.periodic(j) {
                         let pj = d.hi[j] - d.lo[j];
                         dx[j] -= pj * (dx[j] / pj).round();
