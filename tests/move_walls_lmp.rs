@@ -1,4 +1,4 @@
-//! `fix move linear|wiggle` and `fix wall/gran/region` on blocks and open cylinders, against real `lmp`.
+//! `fix move linear|wiggle` and `fix wall/gran/region` on blocks and open cylinders, against real `lmp`; `fix move rotate` is in `move_rotate_lmp.rs`.
 //!
 //! Each scene is a tiny deck run by `lmp` and by `sablier` in its own temporary folder, with
 //! `dump custom id type x y z vx vy vz omegax omegay omegaz` at `%.17g`, sorted by id. The dumps must be
@@ -239,8 +239,10 @@ fn spheres_bouncing_off_the_outside_of_regions() {
 #[test]
 fn bad_fix_move_arguments_are_located() {
     let cases = [
-        ("fix m all move rotate 0 0 0 0 0 1 1", "fix move rotate", "6:16"),
-        ("fix m all move trans/rot 0 0 0 0 0 1 1", "fix move trans/rot", "6:16"),
+        ("fix m all move rotate 0 0 0 0 0 1", "Illegal fix move command", "6:33"),
+        ("fix m all move rotate 0 0 0 0 0 0 1", "Zero length rotation vector with fix move", "6:29"),
+        ("fix m all move rotate 0 0 0 0 0 1 -1", "Illegal fix move command", "6:35"),
+        ("fix m all move trans/rot 0 0 0 0 0 0 0 0 1", "Illegal fix move command", "6:42"),
         ("fix m all move linear 1 2", "Illegal fix move command", "6:25"),
         ("fix m all move linear 1 NULL abc", "Expected floating point parameter instead of 'abc'", "6:30"),
         ("fix m all move wiggle 0 0 1 0", "Illegal fix move command", "6:29"),

@@ -199,6 +199,7 @@ pub fn encode_system(sys: &System, e: &mut Encoder) {
     e.f64(dom.xy);
     e.f64(dom.xz);
     e.f64(dom.yz);
+    e.u8(dom.dimension as u8);
     e.tag(b"GRPS");
     e.len(sys.groups.len());
     for g in &sys.groups {
@@ -345,6 +346,15 @@ pub fn decode_system(d: &mut Decoder) -> Result<(System, RunState), RestartError
         if !(domain.xy.is_finite() && domain.xz.is_finite() && domain.yz.is_finite()) || !domain.triclinic && (domain.xy, domain.xz, domain.yz) != (0.0, 0.0, 0.0) {
             return Err(d.corrupt(format!("tilt factors {} {} {}", domain.xy, domain.xz, domain.yz)));
         }
+    }
+    // Version 7 keeps the dimension (LAMMPS's restart header has it); older files were all 3-d.
+    if d.version >= 7 {
+        domain.dimension = match d.u8()? {
+            3 => 3,
+            // LAMMPS keeps a 2-d box periodic in z and untilted out of the plane.
+            2 if domain.periodic(2) && domain.xz == 0.0 && domain.yz == 0.0 => 2,
+            k => return Err(d.corrupt(format!("dimension {k}"))),
+        };
     }
     d.tag(b"GRPS")?;
     let ng = d.len(8)?;
@@ -550,6 +560,7 @@ pub fn fix_states(sys: &System) -> Vec<FixState> {
             FixKind::MoveVariable(m) => origin(&m.origin),
             FixKind::MoveLinear(m) => origin(&m.origin),
             FixKind::MoveWiggle(m) => origin(&m.origin),
+            FixKind::MoveRotate(m) => origin(&m.origin),
             FixKind::WallGranRegion(w) if w.law.keeps_history() => {
                 let (tmax, nc, walls, h) = w.history_state();
                 FixData::WallSlots { tmax, ncontact: nc.to_vec(), walls: walls.to_vec(), history: h.to_vec() }
@@ -723,6 +734,7 @@ pub fn apply_fix_state(kind: &mut FixKind, data: &FixData, natoms: usize) -> boo
         (FixKind::MoveVariable(m), FixData::Move { entries, time_origin }) => m.origin = MoveOrigin::from_entries(entries.clone(), *time_origin),
         (FixKind::MoveLinear(m), FixData::Move { entries, time_origin }) => m.origin = MoveOrigin::from_entries(entries.clone(), *time_origin),
         (FixKind::MoveWiggle(m), FixData::Move { entries, time_origin }) => m.origin = MoveOrigin::from_entries(entries.clone(), *time_origin),
+        (FixKind::MoveRotate(m), FixData::Move { entries, time_origin }) => m.origin = MoveOrigin::from_entries(entries.clone(), *time_origin),
         (FixKind::WallGranRegion(w), FixData::WallSlots { tmax, ncontact, walls, history }) if ncontact.len() == natoms && w.law.keeps_history() => {
             return w.restore_history(*tmax, ncontact.clone(), walls.clone(), history.clone());
         }

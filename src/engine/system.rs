@@ -692,6 +692,7 @@ impl System {
                 FixKind::MoveVariable(m) => m.origin.index(&self.atoms, f.groupbit),
                 FixKind::MoveLinear(m) => m.origin.index(&self.atoms, f.groupbit),
                 FixKind::MoveWiggle(m) => m.origin.index(&self.atoms, f.groupbit),
+                FixKind::MoveRotate(m) => m.origin.index(&self.atoms, f.groupbit),
                 FixKind::Gravity(g) => g.refresh(&self.atoms, f.groupbit),
                 FixKind::WallGranRegion(_) | FixKind::WallGran(_) | FixKind::Viscous(_) | FixKind::Pour(_) | FixKind::GroupDynamic(_) | FixKind::Enforce2d | FixKind::Deform(_) | FixKind::SetForce(_) | FixKind::NveLimit(_) | FixKind::Freeze(_) | FixKind::Balance(_) | FixKind::NphSphere(_) => {}
             }
@@ -715,6 +716,7 @@ impl System {
             }
             FixKind::MoveLinear(m) => m.initial_integrate(&mut self.atoms, &self.domain, bit, dt, self.step),
             FixKind::MoveWiggle(m) => m.initial_integrate(&mut self.atoms, &self.domain, bit, dt, self.step),
+            FixKind::MoveRotate(m) => m.initial_integrate(&mut self.atoms, &self.domain, bit, dt, self.step),
             FixKind::NveLimit(n) => n.initial_integrate(&mut self.atoms, bit, dt),
             FixKind::NphSphere(n) => {
                 let virial = self.pair.as_ref().map(|_| &self.virial.0);

@@ -22,7 +22,8 @@ pub const MAGIC: &[u8; 16] = b"SABLIER-RESTART\0";
 /// Version 5: the pair virial is the whole tensor (xx yy zz xy xz yz) for the pressure tensor's components.
 /// Version 6: the box's tilt (triclinic flag and xy xz yz), so tilted boxes restart; fix nph/sphere's global
 /// state among the fixes' states; the neighbor cutoffs `pair_style granular` and `pair_coeff ... cutoff` give.
-pub const VERSION: u32 = 6;
+/// Version 7: the dimension, so 2-d runs restart.
+pub const VERSION: u32 = 7;
 /// The oldest version still read.
 pub const OLDEST: u32 = 1;
 

@@ -125,6 +125,13 @@ pub fn describe_run(it: &Interpreter, steps: i64) -> Option<RunPlan> {
                 let a: Vec<String> = m.amplitude.iter().map(|c| c.map(|x| x.to_string()).unwrap_or_else(|| "free".into())).collect();
                 format!("fix {} {} move wiggle: A = ({}), period {} from the fix's creation (not per run); free components integrated by the fix, spin left unchanged", f.id, f.group, a.join(", "), m.period)
             }
+            FixKind::MoveRotate(m) => {
+                let moving = m.translate.map(|v| format!(", the axis point moving at ({}, {}, {})", v[0], v[1], v[2])).unwrap_or_default();
+                format!(
+                    "fix {} {} move {}: about the axis through ({}, {}, {}) along ({}, {}, {}), period {} from the fix's creation{}; spheres spin with the rotation, forces and torques on the group ignored",
+                    f.id, f.group, if m.translate.is_some() { "trans/rot" } else { "rotate" }, m.point[0], m.point[1], m.point[2], m.axis[0], m.axis[1], m.axis[2], m.period, moving
+                )
+            }
             FixKind::MoveVariable(m) => {
                 let names = it.move_vars.get(&f.id).cloned().unwrap_or_default();
                 let labels = ["x", "y", "z", "vx", "vy", "vz"];

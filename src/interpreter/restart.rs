@@ -100,7 +100,6 @@ pub fn write_restart(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     if it.sys.is_none() {
         return Err(DeckError::illegal("Write_restart command before simulation box is defined").at_word(0));
     }
-    refuse_unrecorded(it, 0)?;
     // LAMMPS's write_restart runs lmp->init() first, Thermo::init with it.
     super::run::thermo_init(it);
     if a.word(1).contains('%') {
@@ -149,17 +148,7 @@ pub fn restart(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
             return Err(DeckError::unsupported("restart file names with % (one file per MPI rank)").at_word(2 + k));
         }
     }
-    refuse_unrecorded(it, 0)?;
     it.restarts.periodic = Some(Periodic { every, files, next: 0 });
-    Ok(())
-}
-
-/// Our restart format has no field for the dimension, so a 2-d state read back would run as a 3-d one: refused
-/// rather than written wrong.
-fn refuse_unrecorded(it: &Interpreter, at: usize) -> Result<(), DeckError> {
-    if it.dimension == 2 {
-        return Err(DeckError::unsupported("restart files of a 2d simulation").at_word(at).with_help("sablier's restart format does not record the dimension yet; use write_data and read_data after `dimension 2`"));
-    }
     Ok(())
 }
 
@@ -170,7 +159,6 @@ pub fn periodic_write(it: &mut Interpreter, in_run: InRun, firststep: i64) -> Re
     if !p.due(step, firststep) {
         return Ok(());
     }
-    refuse_unrecorded(it, 0)?;
     let Some(p) = it.restarts.periodic.as_mut() else { return Ok(()) };
     let name = if p.files.len() == 2 {
         let n = p.files[p.next].clone();
@@ -233,6 +221,8 @@ pub fn read_restart(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     it.plan.newton_bond_off = !file.newton_bond;
     it.units = units;
     it.boundary = sys.domain.boundary;
+    // The file's dimension replaces the deck's, as LAMMPS's read_restart sets it from the header.
+    it.dimension = sys.domain.dimension;
     it.atom_style = Some("sphere".into());
     it.comm_vel = comm_vel;
     // LAMMPS's restart keeps the pair style and its coefficients; a hybrid of one sub-style is read back as it.

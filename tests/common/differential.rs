@@ -2,7 +2,7 @@
 //! input files, the dumps read back with `sablier::formats::dump_text` (the reader users' dumps go through) and
 //! compared with a stated tolerance. A new differential test is a deck, its files and one `agree` call.
 
-use super::{is_thermo_row, lmp, lmp_available, run_in, sablier, text};
+use super::{lmp, lmp_available, run_in, sablier, text};
 use sablier::formats::dump_text::{DumpReader, Snapshot};
 use std::path::Path;
 use std::process::Output;
@@ -136,9 +136,23 @@ impl Runs {
     }
 }
 
-/// The screen lines after each thermo header, header included.
+/// The thermo headers and the rows under them: a row is a line of numbers with as many words as the last header
+/// has columns (so short `thermo_style custom` rows count, and other numeric lines do not).
 pub fn thermo_rows(out: &Output) -> Vec<String> {
-    String::from_utf8_lossy(&out.stdout).lines().filter(|l| l.starts_with("Step") || is_thermo_row(l)).map(str::to_string).collect()
+    let mut columns = None;
+    let mut rows = Vec::new();
+    for l in String::from_utf8_lossy(&out.stdout).lines() {
+        let words: Vec<&str> = l.split_whitespace().collect();
+        if l.starts_with("Step") {
+            columns = Some(words.len());
+            rows.push(l.to_string());
+        } else if columns == Some(words.len()) && words[0].parse::<i64>().is_ok() && words.iter().all(|x| x.parse::<f64>().is_ok()) {
+            rows.push(l.to_string());
+        } else if !words.is_empty() && words[0] == "Loop" {
+            columns = None;
+        }
+    }
+    rows
 }
 
 /// sablier's thermo rows (at least `min_rows`, headers included) are lmp's, line for line.

@@ -15,6 +15,7 @@ pub mod group_dynamic;
 pub mod move_free;
 pub mod move_linear;
 pub mod move_origin;
+pub mod move_rotate;
 pub mod move_variable;
 pub mod move_wiggle;
 pub mod nve_limit;
@@ -35,6 +36,7 @@ pub use balance::Balance;
 pub use gravity::Gravity;
 pub use group_dynamic::GroupDynamic;
 pub use move_linear::MoveLinear;
+pub use move_rotate::MoveRotate;
 pub use move_variable::MoveVariable;
 pub use move_wiggle::MoveWiggle;
 pub use nve_limit::NveLimit;
@@ -82,6 +84,7 @@ pub enum FixKind {
     MoveVariable(MoveVariable),
     MoveLinear(MoveLinear),
     MoveWiggle(MoveWiggle),
+    MoveRotate(MoveRotate),
     WallGranRegion(WallGranRegion),
     WallGran(WallGran),
     Viscous(Viscous),
@@ -102,14 +105,14 @@ pub enum FixKind {
 impl FixKind {
     /// Whether the fix integrates its atoms' motion (LAMMPS's `time_integrate`): nve/sphere and move.
     pub fn integrates(&self) -> bool {
-        matches!(self, FixKind::NveSphere(_) | FixKind::NphSphere(_) | FixKind::MoveVariable(_) | FixKind::MoveLinear(_) | FixKind::MoveWiggle(_) | FixKind::NveLimit(_))
+        matches!(self, FixKind::NveSphere(_) | FixKind::NphSphere(_) | FixKind::MoveVariable(_) | FixKind::MoveLinear(_) | FixKind::MoveWiggle(_) | FixKind::MoveRotate(_) | FixKind::NveLimit(_))
     }
 
     /// Which hooks the fix takes part in (its LAMMPS class's `setmask`); the system calls a fix at a hook only
     /// when its mask has it.
     pub fn setmask(&self) -> Hooks {
         match self {
-            FixKind::NveSphere(_) | FixKind::MoveVariable(_) | FixKind::MoveLinear(_) | FixKind::MoveWiggle(_) | FixKind::NveLimit(_) => Hooks::INITIAL_INTEGRATE | Hooks::FINAL_INTEGRATE,
+            FixKind::NveSphere(_) | FixKind::MoveVariable(_) | FixKind::MoveLinear(_) | FixKind::MoveWiggle(_) | FixKind::MoveRotate(_) | FixKind::NveLimit(_) => Hooks::INITIAL_INTEGRATE | Hooks::FINAL_INTEGRATE,
             FixKind::Gravity(_) | FixKind::WallGranRegion(_) | FixKind::WallGran(_) | FixKind::Viscous(_) | FixKind::Enforce2d | FixKind::SetForce(_) | FixKind::Freeze(_) => Hooks::POST_FORCE,
             FixKind::Pour(_) | FixKind::Balance(_) => Hooks::PRE_EXCHANGE,
             FixKind::GroupDynamic(_) => Hooks::POST_INTEGRATE,
@@ -129,7 +132,7 @@ impl FixKind {
             FixKind::WallGranRegion(w) => w.permute(order),
             FixKind::WallGran(w) => w.permute(order),
             // The others derive their per-slot data from the atoms (`System::layout_changed`).
-            FixKind::NveSphere(_) | FixKind::Gravity(_) | FixKind::MoveVariable(_) | FixKind::MoveLinear(_) | FixKind::MoveWiggle(_) | FixKind::Viscous(_) | FixKind::Pour(_) | FixKind::GroupDynamic(_) | FixKind::Enforce2d | FixKind::Deform(_) | FixKind::SetForce(_) | FixKind::NveLimit(_) | FixKind::Freeze(_) | FixKind::Balance(_) | FixKind::NphSphere(_) => {}
+            FixKind::NveSphere(_) | FixKind::Gravity(_) | FixKind::MoveVariable(_) | FixKind::MoveLinear(_) | FixKind::MoveWiggle(_) | FixKind::MoveRotate(_) | FixKind::Viscous(_) | FixKind::Pour(_) | FixKind::GroupDynamic(_) | FixKind::Enforce2d | FixKind::Deform(_) | FixKind::SetForce(_) | FixKind::NveLimit(_) | FixKind::Freeze(_) | FixKind::Balance(_) | FixKind::NphSphere(_) => {}
         }
     }
 
@@ -139,7 +142,7 @@ impl FixKind {
         match self {
             FixKind::WallGranRegion(w) => w.grow(natoms),
             FixKind::WallGran(w) => w.grow(natoms),
-            FixKind::NveSphere(_) | FixKind::Gravity(_) | FixKind::MoveVariable(_) | FixKind::MoveLinear(_) | FixKind::MoveWiggle(_) | FixKind::Viscous(_) | FixKind::Pour(_) | FixKind::GroupDynamic(_) | FixKind::Enforce2d | FixKind::Deform(_) | FixKind::SetForce(_) | FixKind::NveLimit(_) | FixKind::Freeze(_) | FixKind::Balance(_) | FixKind::NphSphere(_) => {}
+            FixKind::NveSphere(_) | FixKind::Gravity(_) | FixKind::MoveVariable(_) | FixKind::MoveLinear(_) | FixKind::MoveWiggle(_) | FixKind::MoveRotate(_) | FixKind::Viscous(_) | FixKind::Pour(_) | FixKind::GroupDynamic(_) | FixKind::Enforce2d | FixKind::Deform(_) | FixKind::SetForce(_) | FixKind::NveLimit(_) | FixKind::Freeze(_) | FixKind::Balance(_) | FixKind::NphSphere(_) => {}
         }
     }
 
@@ -147,7 +150,7 @@ impl FixKind {
         match self {
             FixKind::NveSphere(_) => "nve/sphere",
             FixKind::Gravity(_) => "gravity",
-            FixKind::MoveVariable(_) | FixKind::MoveLinear(_) | FixKind::MoveWiggle(_) => "move",
+            FixKind::MoveVariable(_) | FixKind::MoveLinear(_) | FixKind::MoveWiggle(_) | FixKind::MoveRotate(_) => "move",
             FixKind::WallGranRegion(_) => "wall/gran/region",
             FixKind::WallGran(_) => "wall/gran",
             FixKind::Viscous(_) => "viscous",

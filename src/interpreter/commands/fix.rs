@@ -1,7 +1,7 @@
 //! `fix` and `unfix` (`src/modify.cpp`): the fix style table, group lookup, replacement of a
 //! fix with the same ID in place, and each style's arguments.
 
-use crate::engine::fixes::{Fix, FixKind, Gravity, MoveLinear, MoveVariable, MoveWiggle, NveSphere, Viscous, WallGranRegion, WallModel};
+use crate::engine::fixes::{Fix, FixKind, Gravity, MoveLinear, MoveRotate, MoveVariable, MoveWiggle, NveSphere, Viscous, WallGranRegion, WallModel};
 use crate::engine::contact::law::ClassicCoeffs;
 use crate::engine::Vec3;
 use crate::interpreter::args::Args;
@@ -206,10 +206,12 @@ pub fn fix(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
 }
 
 /// The motions `fix move` parses, one row each (`sablier list` prints them).
-pub const FIX_MOVE_STYLES: &[&str] = &["linear", "variable", "wiggle"];
+pub const FIX_MOVE_STYLES: &[&str] = &["linear", "rotate", "trans/rot", "variable", "wiggle"];
 
-/// `fix ID group move linear|wiggle|variable ...` with LAMMPS's argument counts (`FixMove::FixMove`).
-/// Words here count from `fix` = 0, so LAMMPS's `arg[k]` is word k + 1.
+/// `fix ID group move linear|wiggle|rotate|trans/rot|variable ...` with LAMMPS's argument counts and checks
+/// (`FixMove::FixMove`). Words here count from `fix` = 0, so LAMMPS's `arg[k]` is word k + 1. Distances are in
+/// lattice units unless `units box` (LAMMPS's default `scaleflag` = 1): velocities and amplitudes of linear and
+/// wiggle and the axis point of rotate are scaled by the lattice spacings, a variable's values never.
 fn parse_move(it: &mut Interpreter, a: &Args, id: &str, groupbit: u32) -> Result<FixKind, DeckError> {
     let illegal = |i: usize| DeckError::illegal("Illegal fix move command").at_word(i.min(a.len().saturating_sub(1)));
     a.require(5)?;
@@ -225,25 +227,37 @@ fn parse_move(it: &mut Interpreter, a: &Args, id: &str, groupbit: u32) -> Result
     };
     let sys = it.sys.as_ref().ok_or_else(|| a.illegal(0))?;
     let step = sys.step;
+    let two_d = sys.domain.dimension == 2;
+    let lattice = it.lattice.spacing;
     let kind = match a.word(4) {
         "linear" => {
             if a.len() < 8 {
                 return Err(illegal(a.len()).with_help("fix move linear needs Vx Vy Vz (each a number or NULL)"));
             }
-            let v = triple(5)?;
-            move_units(a, 8)?;
+            let mut v = triple(5)?;
+            if two_d && v[2].is_some_and(|z| z != 0.0) {
+                return Err(DeckError::illegal("Fix move cannot set linear z motion for 2d problem").at_word(7));
+            }
+            if move_units(a, 8)? {
+                scale_given(&mut v, lattice);
+            }
             FixKind::MoveLinear(MoveLinear::new(v, &sys.atoms, &sys.domain, groupbit, step))
         }
         "wiggle" => {
             if a.len() < 9 {
                 return Err(illegal(a.len()).with_help("fix move wiggle needs Ax Ay Az period (amplitudes a number or NULL)"));
             }
-            let amp = triple(5)?;
+            let mut amp = triple(5)?;
             let period = a.num(8)?;
             if period <= 0.0 {
                 return Err(illegal(8).with_help("the period must be positive"));
             }
-            move_units(a, 9)?;
+            if two_d && amp[2].is_some_and(|z| z != 0.0) {
+                return Err(DeckError::illegal("Fix move cannot set wiggle z motion for 2d problem").at_word(7));
+            }
+            if move_units(a, 9)? {
+                scale_given(&mut amp, lattice);
+            }
             FixKind::MoveWiggle(MoveWiggle::new(amp, period, &sys.atoms, &sys.domain, groupbit, step))
         }
         "variable" => {
@@ -261,30 +275,74 @@ fn parse_move(it: &mut Interpreter, a: &Args, id: &str, groupbit: u32) -> Result
                 };
                 *name = Some(n.to_string());
             }
+            if two_d && (names[2].is_some() || names[5].is_some()) {
+                return Err(DeckError::illegal("Fix move cannot define z or vz variable for 2d problem").at_word(if names[2].is_some() { 7 } else { 10 }));
+            }
             move_units(a, 11)?;
             let given = [0, 1, 2, 3, 4, 5].map(|k| names[k].is_some());
             let m = MoveVariable::new(given, &sys.atoms, &sys.domain, groupbit, step);
             it.move_vars.insert(id.to_string(), names);
             return Ok(FixKind::MoveVariable(m));
         }
-        "rotate" | "trans/rot" | "transrot" => {
-            return Err(DeckError::unsupported(format!("fix move {}", a.word(4))).at_word(4).with_help("sablier implements fix move linear, wiggle and variable"))
+        "rotate" | "trans/rot" => {
+            // trans/rot puts the axis point's velocity before rotate's seven numbers.
+            let moving = a.word(4) == "trans/rot";
+            let first = if moving { 8 } else { 5 };
+            if a.len() < first + 7 {
+                let help = if moving { "fix move trans/rot needs Vx Vy Vz Px Py Pz Rx Ry Rz period" } else { "fix move rotate needs Px Py Pz Rx Ry Rz period" };
+                return Err(illegal(a.len()).with_help(help));
+            }
+            let three = |i: usize| -> Result<[f64; 3], DeckError> { Ok([a.num(i)?, a.num(i + 1)?, a.num(i + 2)?]) };
+            let mut translate = if moving { Some(three(5)?) } else { None };
+            let mut point = three(first)?;
+            let axis = three(first + 3)?;
+            let period = a.num(first + 6)?;
+            if period <= 0.0 {
+                return Err(illegal(first + 6).with_help("the period must be positive"));
+            }
+            if two_d && (axis[0] != 0.0 || axis[1] != 0.0) {
+                return Err(DeckError::illegal("Fix move cannot rotate around non z-axis for 2d problem").at_word(first + 3));
+            }
+            if two_d && translate.is_some_and(|v| v[2] != 0.0) {
+                return Err(DeckError::illegal("Fix move cannot set linear z motion for 2d problem").at_word(7));
+            }
+            if move_units(a, first + 7)? {
+                for k in 0..3 {
+                    point[k] *= lattice[k];
+                }
+                if let Some(v) = translate.as_mut() {
+                    for k in 0..3 {
+                        v[k] *= lattice[k];
+                    }
+                }
+            }
+            if axis == [0.0; 3] {
+                return Err(DeckError::illegal("Zero length rotation vector with fix move").at_word(first + 3));
+            }
+            if moving {
+                it.warn_at(4, "fix move trans/rot is a style of LAMMPS versions after 29Sep2021: that lmp refuses this deck. sablier moves the axis point at V and adds V to the rotation's velocity, as the later LAMMPS documents it");
+            }
+            let sys = it.sys.as_ref().ok_or_else(|| a.illegal(0))?;
+            FixKind::MoveRotate(MoveRotate::new(point, axis, period, translate, &sys.atoms, &sys.domain, groupbit, step))
         }
-        _ => return Err(illegal(4).with_help("the styles are linear, wiggle, rotate and variable")),
+        _ => return Err(illegal(4).with_help("the styles are linear, wiggle, rotate, variable (and trans/rot of later LAMMPS versions)")),
     };
     // A replaced `fix move variable` must not keep evaluating its old variables.
     it.move_vars.remove(id);
     Ok(kind)
 }
 
-/// The optional `units box|lattice` of fix move, from word `i` on. The lattice scale is 1 (sablier has
-/// no `lattice` command and LAMMPS's default lattice is `none 1.0`), so both mean box units.
-fn move_units(a: &Args, mut i: usize) -> Result<(), DeckError> {
+/// The optional `units box|lattice` of fix move, from word `i` on: true when the distances are in lattice
+/// units (the default; with LAMMPS's default lattice `none 1.0` that is a factor 1).
+fn move_units(a: &Args, mut i: usize) -> Result<bool, DeckError> {
+    let mut lattice = true;
     while i < a.len() {
         if a.word(i) == "units" && a.has(i + 1) {
-            if !matches!(a.word(i + 1), "box" | "lattice") {
-                return Err(DeckError::illegal("Illegal fix move command").at_word(i + 1).with_help("units is box or lattice"));
-            }
+            lattice = match a.word(i + 1) {
+                "box" => false,
+                "lattice" => true,
+                _ => return Err(DeckError::illegal("Illegal fix move command").at_word(i + 1).with_help("units is box or lattice")),
+            };
             i += 2;
         } else {
             return Err(DeckError::illegal("Illegal fix move command")
@@ -292,7 +350,16 @@ fn move_units(a: &Args, mut i: usize) -> Result<(), DeckError> {
                 .with_help("only `units box|lattice` may follow the motion arguments; a lost `#` often turns a comment into arguments here"));
         }
     }
-    Ok(())
+    Ok(lattice)
+}
+
+/// Multiplies each given component by its lattice spacing (`FixMove::FixMove`'s scaling; NULL stays free).
+fn scale_given(v: &mut [Option<f64>; 3], lattice: [f64; 3]) {
+    for (c, s) in v.iter_mut().zip(lattice) {
+        if let Some(x) = c.as_mut() {
+            *x *= s;
+        }
+    }
 }
 
 /// The contact models `fix wall/gran` and `fix wall/gran/region` parse, one row each (`sablier list` prints them):
