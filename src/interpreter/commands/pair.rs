@@ -185,7 +185,72 @@ pub fn parse_wall_model(a: &Args, first: usize) -> Result<(ContactModel, usize),
     parse_submodels(a, first, true).map(|(m, i, _)| (m, i))
 }
 
+/// The messages of the sub-model reader, in the wording of the command being read: `PairGranular::coeff` says
+/// "Illegal pair_coeff command" throughout, while `FixWallGran::FixWallGran` (also behind `wall/gran/region`)
+/// mixes "Illegal fix wall/gran command", "Illegal wall/gran command" and, for its tangential and limit_damping
+/// words copied from the pair, "Illegal pair_coeff command". A user greps for the words LAMMPS prints, so we keep
+/// each one as it is, typo ("JRK") included.
+struct Words {
+    unknown: &'static str,
+    hooke: &'static str,
+    hertz: &'static str,
+    hertz_material: &'static str,
+    dmt: &'static str,
+    jkr: &'static str,
+    damping_short: &'static str,
+    damping_unknown: &'static str,
+    roll_twist_short: &'static str,
+    rolling_short: &'static str,
+    rolling_unknown: &'static str,
+    twist_short: &'static str,
+    twist_unknown: &'static str,
+    limit_jkr: &'static str,
+    missing: &'static str,
+    negative: &'static str,
+}
+
+const PAIR_WORDS: Words = Words {
+    unknown: "Illegal pair_coeff command",
+    hooke: "Illegal pair_coeff command, not enough parameters provided for Hooke option",
+    hertz: "Illegal pair_coeff command, not enough parameters provided for Hertz option",
+    hertz_material: "Illegal pair_coeff command, not enough parameters provided for Hertz/material option",
+    dmt: "Illegal pair_coeff command, not enough parameters provided for Hertz option",
+    jkr: "Illegal pair_coeff command, not enough parameters provided for JKR option",
+    damping_short: "Illegal pair_coeff command, not enough parameters provided for damping model",
+    damping_unknown: "Illegal pair_coeff command, unrecognized damping model",
+    roll_twist_short: "Illegal pair_coeff command, not enough parameters",
+    rolling_short: "Illegal pair_coeff command, not enough parameters provided for rolling model",
+    rolling_unknown: "Illegal pair_coeff command, rolling friction model not recognized",
+    twist_short: "Illegal pair_coeff command, not enough parameters provided for twist model",
+    twist_unknown: "Illegal pair_coeff command, twisting friction model not recognized",
+    limit_jkr: "Illegal pair_coeff command, Cannot limit damping with JKR model",
+    missing: "Illegal pair_coeff command, must specify normal or tangential contact model",
+    negative: "Illegal pair_coeff command: coefficients must be non-negative",
+};
+
+const WALL_WORDS: Words = Words {
+    unknown: "Illegal fix wall/gran command",
+    hooke: "Illegal fix wall/gran command, not enough parameters provided for Hooke option",
+    hertz: "Illegal fix wall/gran command, not enough parameters provided for Hertz option",
+    hertz_material: "Illegal fix wall/gran command, not enough parameters provided for Hertz option",
+    dmt: "Illegal fix wall/gran command, not enough parameters provided for Hertz option",
+    jkr: "Illegal wall/gran command, not enough parameters provided for JKR option",
+    damping_short: "Illegal wall/gran command, not enough parameters provided for damping model",
+    damping_unknown: "Illegal wall/gran command, unrecognized damping model",
+    roll_twist_short: "Illegal wall/gran command, not enough parameters",
+    rolling_short: "Illegal wall/gran command, not enough parameters provided for rolling model",
+    rolling_unknown: "Illegal wall/gran command, rolling friction model not recognized",
+    twist_short: "Illegal wall/gran command, not enough parameters provided for twist model",
+    twist_unknown: "Illegal wall/gran command, twisting friction model not recognized",
+    limit_jkr: "Illegal pair_coeff command, cannot limit damping with JRK model",
+    // LAMMPS's wall checks neither (it runs with an unset model or a negative stiffness); we refuse both, in
+    // the wall's own words.
+    missing: "Illegal fix wall/gran command, must specify normal or tangential contact model",
+    negative: "Illegal fix wall/gran command: coefficients must be non-negative",
+};
+
 fn parse_submodels(a: &Args, first: usize, wall: bool) -> Result<(ContactModel, usize, f64), DeckError> {
+    let words = if wall { &WALL_WORDS } else { &PAIR_WORDS };
     let mut i = first;
     let mut cutoff = -1.0;
     let mut m = ContactModel::ZERO;
@@ -203,10 +268,11 @@ fn parse_submodels(a: &Args, first: usize, wall: bool) -> Result<(ContactModel, 
         }
         if let Some(nm) = Normal::from_name(w) {
             let msg = match nm {
-                Normal::Hooke => "Illegal pair_coeff command, not enough parameters provided for Hooke option",
-                Normal::Hertz | Normal::Dmt => "Illegal pair_coeff command, not enough parameters provided for Hertz option",
-                Normal::HertzMaterial => "Illegal pair_coeff command, not enough parameters provided for Hertz/material option",
-                Normal::Jkr => "Illegal pair_coeff command, not enough parameters provided for JKR option",
+                Normal::Hooke => words.hooke,
+                Normal::Hertz => words.hertz,
+                Normal::Dmt => words.dmt,
+                Normal::HertzMaterial => words.hertz_material,
+                Normal::Jkr => words.jkr,
             };
             need(a, i, nm.nargs(), msg)?;
             normal = Some(nm);
@@ -226,8 +292,8 @@ fn parse_submodels(a: &Args, first: usize, wall: bool) -> Result<(ContactModel, 
         }
         match w {
             "damping" => {
-                need(a, i, 1, "Illegal pair_coeff command, not enough parameters provided for damping model")?;
-                m.damping = Damping::from_name(a.word(i + 1)).ok_or_else(|| DeckError::illegal("Illegal pair_coeff command, unrecognized damping model").at_word(i + 1))?;
+                need(a, i, 1, words.damping_short)?;
+                m.damping = Damping::from_name(a.word(i + 1)).ok_or_else(|| DeckError::illegal(words.damping_unknown).at_word(i + 1))?;
                 i += 2;
             }
             "tangential" => {
@@ -258,23 +324,23 @@ fn parse_submodels(a: &Args, first: usize, wall: bool) -> Result<(ContactModel, 
                 m.tangential = t;
             }
             "rolling" => {
-                need(a, i, 1, "Illegal pair_coeff command, not enough parameters")?;
+                need(a, i, 1, words.roll_twist_short)?;
                 match a.word(i + 1) {
                     "none" => {
                         m.rolling = Rolling::None;
                         i += 2;
                     }
                     "sds" => {
-                        need_at(a, i, 4, i + 1, "Illegal pair_coeff command, not enough parameters provided for rolling model")?;
+                        need_at(a, i, 4, i + 1, words.rolling_short)?;
                         m.rolling = Rolling::Sds;
                         m.roll = [a.num(i + 2)?, a.num(i + 3)?, a.num(i + 4)?];
                         i += 5;
                     }
-                    _ => return Err(DeckError::illegal("Illegal pair_coeff command, rolling friction model not recognized").at_word(i + 1)),
+                    _ => return Err(DeckError::illegal(words.rolling_unknown).at_word(i + 1)),
                 }
             }
             "twisting" => {
-                need(a, i, 1, "Illegal pair_coeff command, not enough parameters")?;
+                need(a, i, 1, words.roll_twist_short)?;
                 match a.word(i + 1) {
                     "none" => {
                         m.twisting = Twisting::None;
@@ -285,12 +351,12 @@ fn parse_submodels(a: &Args, first: usize, wall: bool) -> Result<(ContactModel, 
                         i += 2;
                     }
                     "sds" => {
-                        need_at(a, i, 4, i + 1, "Illegal pair_coeff command, not enough parameters provided for twist model")?;
+                        need_at(a, i, 4, i + 1, words.twist_short)?;
                         m.twisting = Twisting::Sds;
                         m.twist = [a.num(i + 2)?, a.num(i + 3)?, a.num(i + 4)?];
                         i += 5;
                     }
-                    _ => return Err(DeckError::illegal("Illegal pair_coeff command, twisting friction model not recognized").at_word(i + 1)),
+                    _ => return Err(DeckError::illegal(words.twist_unknown).at_word(i + 1)),
                 }
             }
             "limit_damping" => {
@@ -304,18 +370,18 @@ fn parse_submodels(a: &Args, first: usize, wall: bool) -> Result<(ContactModel, 
                 cutoff = a.num(i + 1)?;
                 i += 2;
             }
-            _ => return Err(DeckError::illegal("Illegal pair_coeff command").at_word(i)),
+            _ => return Err(DeckError::illegal(words.unknown).at_word(i)),
         }
     }
     if normal.is_none() || tangential.is_none() {
-        return Err(DeckError::illegal("Illegal pair_coeff command, must specify normal or tangential contact model").at_word(first));
+        return Err(DeckError::illegal(words.missing).at_word(first));
     }
     let neg = [m.kn, m.eta_n, m.emod, m.coh, m.kt, m.x_gamma_t, m.mu, m.roll[0], m.roll[1], m.roll[2], m.twist[0], m.twist[1], m.twist[2]].iter().any(|&x| x < 0.0);
     if neg {
-        return Err(DeckError::illegal("Illegal pair_coeff command: coefficients must be non-negative").at_word(first));
+        return Err(DeckError::illegal(words.negative).at_word(first));
     }
     if m.limit_damping && m.normal == Normal::Jkr {
-        return Err(DeckError::illegal("Illegal pair_coeff command, Cannot limit damping with JKR model").at_word(0));
+        return Err(DeckError::illegal(words.limit_jkr).at_word(0));
     }
     if m.limit_damping && m.normal == Normal::Dmt {
         return Err(DeckError::illegal("Illegal pair_coeff command, Cannot limit damping with DMT model").at_word(0));
