@@ -7,6 +7,9 @@
 //! an open cone and an open cylinder (granregion.funnel's union), a mixer of two turning side-out blades in a
 //! cylinder (granregion.mixer's intersect, whose surface LAMMPS gives no velocity), the outside of a cylinder
 //! (curvature 2R), and `region delete` with a region defined again between runs (granregion.box's sequence).
+//! Then one row per region shape (plane, sphere inside and out, cone, cylinder) with `granular` sub-model walls,
+//! which together cover every normal model but DMT, every damping model, every tangential model, both rolling
+//! and twisting models, and limit_damping.
 //!
 //! Each row also runs sablier without the wall and checks that the dumps then differ, so no row is vacuous.
 //! Skipped with a note without `lmp`, unless SABLIER_REQUIRE_LMP is set.
@@ -151,4 +154,71 @@ fn a_wall_whose_region_was_deleted_is_lammps_error() {
         let l = common::run_in(common::lmp(), dir.path(), "in.deck", &[]);
         assert!(common::text(&l).contains("Region ID for fix wall/gran/region does not exist"));
     }
+}
+
+// Region walls with `granular` sub-models (`FixWallGranRegion` hands each region contact to
+// `FixWallGran::granular`): one row per region shape, each with a different combination of normal, damping,
+// tangential, rolling and twisting models, so that every sub-model meets a curved or flat region surface. DMT is
+// left out: LAMMPS 29Sep2021's wall friction limit reads an uninitialised cohesion there (see wall_gran_lmp.rs).
+
+#[test]
+fn granular_plane_hertz_material_mindlin_rolling_twisting_marshall() {
+    check(
+        SEED_FULL,
+        "region b plane 0 0 -2.6 0 0.1 1 side in units box\n\
+         fix w all wall/gran/region granular hertz/material 1e5 0.5 0.3 tangential mindlin NULL 1.0 0.5 rolling sds 1000 0.5 0.1 twisting marshall region b",
+        RUN,
+    );
+}
+
+#[test]
+fn granular_sphere_jkr_mindlin_rescale_tsuji_twisting_sds() {
+    check(
+        "-1.3 1.3 -1.3 1.3 -1.3 1.3",
+        "region c sphere 0 0 0 3.2 side in units box\n\
+         fix w all wall/gran/region granular jkr 1e5 0.5 0.3 5 tangential mindlin_rescale NULL 1.0 0.5 damping tsuji rolling sds 1000 0.5 0.1 twisting sds 500 0.5 0.1 region c",
+        RUN,
+    );
+}
+
+#[test]
+fn granular_cone_hooke_velocity_linear_history_rolling() {
+    check(
+        "-1.0 1.0 -1.0 1.0 0.2 2.9",
+        "region co cone z 0 0 1.0 3.5 -2 3.5 side in units box\n\
+         fix w all wall/gran/region granular hooke 4000 0.5 tangential linear_history 2000 0.5 0.4 damping velocity rolling sds 1000 0.5 0.1 twisting marshall region co",
+        RUN,
+    );
+}
+
+#[test]
+fn granular_cylinder_hertz_mass_velocity_mindlin_force() {
+    check(
+        SEED_FULL,
+        "region c cylinder z 0 0 3.0 -2.6 6 side in units box\n\
+         fix w all wall/gran/region granular hertz 200000 0.5 tangential mindlin/force 2000 0.5 0.4 damping mass_velocity region c",
+        RUN,
+    );
+}
+
+#[test]
+fn granular_cylinder_hertz_material_mindlin_rescale_force_limit_damping() {
+    check(
+        SEED_FULL,
+        "region c cylinder z 0 0 3.0 -2.6 6 side in units box\n\
+         fix w all wall/gran/region granular hertz/material 1e5 0.5 0.3 tangential mindlin_rescale/force NULL 1.0 0.5 limit_damping region c",
+        RUN,
+    );
+}
+
+#[test]
+fn granular_outside_of_a_sphere_linear_nohistory() {
+    check(
+        SEED_FULL,
+        "region s sphere 0 0 -2.2 1.2 side out units box\n\
+         fix w all wall/gran/region granular hooke 4000 0.5 tangential linear_nohistory 0.5 0.4 region s\n\
+         region cont block -3 3 -3 3 -5 3 units box\n\
+         fix w2 all wall/gran/region granular hertz/material 1e5 0.5 0.3 tangential mindlin NULL 1.0 0.5 region cont",
+        RUN,
+    );
 }
