@@ -92,6 +92,10 @@ rows! {
     // keeps no history values and stops at its first reneighboring with "Neighbor history overflow".
     jkr_linear_history: "jkr 20000 0.5 0.3 20 tangential linear_history 2000 0.5 0.4";
     jkr_mindlin_tsuji_rolling_twisting: "jkr 20000 0.5 0.3 20 tangential mindlin NULL 0.5 0.4 rolling sds 1000 0.5 0.1 twisting marshall damping tsuji";
+    // Hooke with velocity-type damping reads no effective radius but for Mindlin's contact radius and Marshall's
+    // twisting stiffness: these rows guard that it is formed for them (it was 0, so the spring vanished).
+    hooke_velocity_mindlin: "hooke 4000 0.5 tangential mindlin 2000 0.5 0.4 damping velocity";
+    hooke_mass_velocity_mindlin_rescale_force_twisting_marshall: "hooke 4000 0.5 tangential mindlin_rescale/force 2000 0.5 0.4 damping mass_velocity twisting marshall";
     hooke_rolling_sds: "hooke 4000 0.5 tangential linear_history 2000 0.5 0.4 rolling sds 1000 0.5 0.1";
     hooke_twisting_marshall: "hertz/material 20000 0.5 0.3 tangential mindlin NULL 0.5 0.4 twisting marshall";
     hooke_twisting_sds: "hooke 4000 0.5 tangential linear_history 2000 0.5 0.4 twisting sds 500 0.5 0.1";

@@ -323,9 +323,11 @@ pub struct Kinds {
 }
 
 impl Kinds {
-    /// The effective radius enters the law (Hertz-type stiffness, viscoelastic damping, rolling, adhesion).
+    /// The effective radius enters the law (Hertz-type stiffness, viscoelastic damping, rolling, adhesion, and the
+    /// contact radius sqrt(delta R_eff) that a Mindlin stiffness and Marshall's twisting read: without them a Hooke
+    /// pair with velocity damping took a = 0 there, so its Mindlin spring was no spring at all).
     pub fn needs_reff(&self) -> bool {
-        self.normal != Normal::Hooke || self.damping == Damping::Viscoelastic || self.rolling != Rolling::None
+        self.normal != Normal::Hooke || self.damping == Damping::Viscoelastic || self.rolling != Rolling::None || self.tangential.mindlin() || self.twisting == Twisting::Marshall
     }
 
     /// The relative spin enters the law (rolling and twisting).
