@@ -119,7 +119,17 @@ fn check_move_variables(it: &mut Interpreter) -> Result<(), DeckError> {
 fn setup_pair(it: &mut Interpreter) -> Result<(), DeckError> {
     let Some(sys) = it.sys.as_mut() else { return Ok(()) };
     let Some(pair) = sys.pair.as_mut() else { return Ok(()) };
-    let mixed = pair.init().map_err(|e| DeckError::illegal(e.to_string()))?;
+    let mixed = match pair.init() {
+        Ok(m) => m,
+        Err(e @ crate::engine::contact::granular::PairInitError::JkrWithoutHistory) => {
+            let lines: Vec<&str> = it.plan.pair_lines.iter().map(|(_, _, l)| l.as_str()).collect();
+            return Err(DeckError::illegal(e.to_string()).with_help(format!(
+                "LAMMPS 29Sep2021 stops here: a jkr pair keeps a neighbor history with no slot in it when no pair has a tangential history, rolling or twisting model (pair_coeff at {}); give the jkr pairs linear_history or mindlin instead of linear_nohistory",
+                lines.join(", ")
+            )));
+        }
+        Err(e) => return Err(DeckError::illegal(e.to_string())),
+    };
     warn_mixed(it, &mixed);
     Ok(())
 }

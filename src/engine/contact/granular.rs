@@ -286,6 +286,12 @@ pub enum PairInitError {
     NotAllSet,
     #[error("Granular pair style functional forms are different, cannot mix coefficients for types {0} and {1}. This combination must be set explicitly via a pair_coeff command")]
     CannotMix(usize, usize),
+    /// `PairGranular::init_style` asks for a neighbor history whenever some pair is JKR (its `touch` flag), but with
+    /// no sub-model keeping values its history has zero slots per partner, and LAMMPS 29Sep2021's
+    /// `FixNeighHistory::pre_exchange` then stops at the first neighbor list with a JKR contact. sablier refuses
+    /// the scene at the same `run`, in LAMMPS's words, rather than give results lmp cannot.
+    #[error("Neighbor history overflow, boost neigh_modify one")]
+    JkrWithoutHistory,
     #[error("SABLIER_KERNEL=lanes, but the AVX2 contact kernel cannot run here (a processor without AVX2, or a pair model it does not compute)")]
     LanesUnavailable,
 }
@@ -440,6 +446,9 @@ impl PairGranular {
         if let Some((kind, _)) = self.classic {
             self.use_history = kind.keeps_history();
             self.layout = HistoryLayout { tangential: self.use_history, ..HistoryLayout::default() };
+        }
+        if self.classic.is_none() && self.layout == HistoryLayout::default() && self.coeff.iter().flatten().any(|c| c.normal == Normal::Jkr) {
+            return Err(PairInitError::JkrWithoutHistory);
         }
         self.full = self.classic.is_none() && (self.layout.extra_len() > 0 || self.coeff.iter().flatten().any(|c| c.normal == Normal::Jkr) || self.freeze != 0);
         self.dense = self.coeff.iter().map(|c| c.unwrap_or(ZERO_COEFF)).collect();
