@@ -357,3 +357,48 @@ fn rolling_twisting_and_rescale_history_survive_a_restart() {
     assert!(a == b, "the run split by a restart differs from the whole run");
     assert!(a != c, "zeroing the contact history at the restart changed nothing: the test could not see it");
 }
+
+/// The neighbor cutoffs a deck gives (`pair_style granular CUT`, `pair_coeff ... cutoff CUT`, both) survive
+/// write_restart / read_restart: a cluster run 150 steps, written, read back and run 150 more by sablier gives lmp's
+/// bytes for the same 300 steps run in one go. The cutoff shapes the run (bins, stencil, neighbor order and so every
+/// force sum's rounding: lmp's dump without a cutoff differs), so a cutoff lost in the file would show. lmp's own
+/// read_restart is no oracle here: `PairGranular::write_restart` keeps the per-pair cutoff but not the global one
+/// (its "master list distance cutoff" comes back 0 for `pair_style granular 1.5`, 1.8 for `cutoff 1.5`), and its
+/// granular restarts do not resume bit for bit anyway; sablier continues the run that wrote the file.
+#[test]
+fn pair_cutoffs_survive_a_restart() {
+    let head = "units lj\natom_style sphere\natom_modify map array\nboundary p p p\ncomm_modify vel yes\nlattice sc 1.0\n\
+                region box block 0 3 0 3 0 3\ncreate_box 1 box\ncreate_atoms 1 box\nvariable d atom 0.92+0.16*random(0,1,4321)\n\
+                set group all diameter v_d\nset group all density 1.0\nvelocity all create 4.0 87287 loop geom\n";
+    let tail = "neighbor 0.3 bin\nneigh_modify delay 0 every 1 check yes\nfix 1 all nve/sphere\ntimestep 0.001\n";
+    let dump = "dump d all custom 150 dump.out id x y z vx vy vz omegax omegay omegaz fx fy fz\ndump_modify d format float %.17g sort id\n";
+    let model = "hooke 4000 0.5 tangential linear_history 2000 0.5 0.4";
+    let cases = [("global", "1.5", ""), ("pair_coeff", "", " cutoff 1.5"), ("pair_coeff over global", "1.5", " cutoff 2.5"), ("none", "", "")];
+    let with_lmp = common::lmp_available();
+    let mut lmp_whole = Vec::new();
+    for (name, global, coeff) in cases {
+        let pair = format!("pair_style granular {global}\npair_coeff * * {model}{coeff}\n");
+        let dir = tempfile::tempdir().unwrap();
+        let d = dir.path();
+        std::fs::write(d.join("first.in"), format!("{head}{pair}{tail}run 150\nwrite_restart r.restart\n")).unwrap();
+        std::fs::write(d.join("second.in"), format!("units lj\nread_restart r.restart\n{tail}{dump}run 150\n")).unwrap();
+        std::fs::write(d.join("whole.in"), format!("{head}{pair}{tail}run 150\n{dump}run 150\n")).unwrap();
+        for deck in ["first.in", "second.in"] {
+            let o = common::run_in(sablier(), d, deck, &[]);
+            assert!(o.status.success(), "{name}, {deck}: {}", text(&o));
+        }
+        let split = std::fs::read(d.join("dump.out")).unwrap();
+        if !with_lmp {
+            continue;
+        }
+        let o = common::run_in(common::lmp(), d, "whole.in", &[]);
+        assert!(o.status.success(), "lmp {name}: {}", text(&o));
+        let whole = std::fs::read(d.join("dump.out")).unwrap();
+        assert!(split == whole, "{name}: sablier's run split by a restart differs from lmp's run in one go");
+        lmp_whole.push(whole);
+    }
+    if with_lmp {
+        assert!(lmp_whole[0] != lmp_whole[3] && lmp_whole[2] != lmp_whole[0], "the cutoffs made no difference to lmp's run: the test could not see one lost");
+        assert!(lmp_whole[0] == lmp_whole[1], "pair_style granular 1.5 and pair_coeff cutoff 1.5 differ in lmp");
+    }
+}
