@@ -402,3 +402,56 @@ fn pair_cutoffs_survive_a_restart() {
         assert!(lmp_whole[0] == lmp_whole[1], "pair_style granular 1.5 and pair_coeff cutoff 1.5 differ in lmp");
     }
 }
+
+/// Reads `tests/fixtures/<fixture>/old.restart` (written by its `write.in` with the commit named in the test) with
+/// its `read.in`, or that deck with the wall fix renamed, and returns the resumed run's dump and thermo rows.
+fn resume_fixture(fixture: &str, version: u32, rename_wall: bool) -> (Vec<u8>, Vec<String>) {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
+    let fx = root().join("tests/fixtures").join(fixture);
+    std::fs::copy(fx.join("old.restart"), dir.join("old.restart")).unwrap();
+    let mut deck = std::fs::read_to_string(fx.join("read.in")).unwrap();
+    if rename_wall {
+        deck = deck.replace("fix w all", "fix w2 all");
+    }
+    std::fs::write(dir.join("run.in"), deck).unwrap();
+    let o = common::run_in(sablier(), dir, "run.in", &[]);
+    assert!(o.status.success(), "{}", text(&o));
+    assert!(text(&o).contains(&format!("sablier restart format {version}")), "{}", text(&o));
+    (std::fs::read(dir.join("dump.out")).unwrap(), common::thermo_rows(&text(&o)))
+}
+
+/// The expected dump and thermo rows of a fixture: what the commit that wrote it gave when it read it back.
+fn fixture_expectation(fixture: &str) -> (Vec<u8>, Vec<String>) {
+    let fx = root().join("tests/fixtures").join(fixture);
+    let thermo = std::fs::read_to_string(fx.join("expected.thermo")).unwrap();
+    (std::fs::read(fx.join("expected.dump")).unwrap(), thermo.lines().map(str::to_string).collect())
+}
+
+/// A restart file of format version 4 (region walls keep their slots per atom, with the full sub-model history;
+/// the pair virial was three diagonal components): `tests/fixtures/restart_v4/old.restart`, written by `write.in`
+/// with commit 7a58c43 (the last at version 4): three grains in a block's corner, a granular pair model with
+/// mindlin_rescale, rolling and twisting history, and a granular region wall with rolling and twisting history.
+/// Read and resumed, it must give the dump and thermo rows that commit gave (byte for byte); the same resume with
+/// the wall under another ID (no history) must not.
+#[test]
+fn a_version_4_restart_with_sub_model_wall_history_resumes_as_before() {
+    let (dump, thermo) = resume_fixture("restart_v4", 4, false);
+    let (want_dump, want_thermo) = fixture_expectation("restart_v4");
+    assert!(dump == want_dump, "the resumed run differs from the one commit 7a58c43 gave");
+    assert_eq!(thermo, want_thermo);
+    assert!(resume_fixture("restart_v4", 4, true).0 != want_dump, "the wall history made no difference: the test could not see it lost");
+}
+
+/// A restart file of format version 5 (the pair virial as a whole tensor, before the box's tilt, fix nph/sphere's
+/// state and the pair cutoffs were kept): `tests/fixtures/restart_v5/old.restart`, written by `write.in` with commit
+/// e6c12b0 (the last at version 5), the same scene as the version 4 fixture with the pressure tensor in thermo.
+/// Read and resumed, it must give that commit's dump and thermo rows (byte for byte).
+#[test]
+fn a_version_5_restart_resumes_as_before() {
+    let (dump, thermo) = resume_fixture("restart_v5", 5, false);
+    let (want_dump, want_thermo) = fixture_expectation("restart_v5");
+    assert!(dump == want_dump, "the resumed run differs from the one commit e6c12b0 gave");
+    assert_eq!(thermo, want_thermo);
+    assert!(resume_fixture("restart_v5", 5, true).0 != want_dump, "the wall history made no difference: the test could not see it lost");
+}
