@@ -11,8 +11,11 @@
 //! operations in `PairGranular::compute`'s and `FixWallGran::granular`'s order, so there is no rounding to
 //! tolerate. Independent of lmp, each probe must have touched (a non-zero force at some dumped step), and a
 //! twisting probe's spin about its normal must stay constant (to 1e-12 relative, see below) when the row has no
-//! twisting model (no other sub-model makes a torque about the normal) and change when it has one. Combinations LAMMPS refuses or cannot
-//! run are checked to be refused by sablier too, at the word. Skipped with a note without `lmp`, unless
+//! twisting model (no other sub-model makes a torque about the normal) and change when it has one.
+//!
+//! DMT rows have no wall probes and the JKR + linear_nohistory row no pair probes (LAMMPS's behaviour there is
+//! undefined or an error, see `Row`). Combinations LAMMPS refuses or cannot run are checked to be refused by sablier
+//! too, at their line. The 30 decks take about 20 s on two cores. Skipped with a note without `lmp`, unless
 //! SABLIER_REQUIRE_LMP is set.
 
 mod common;
@@ -176,7 +179,9 @@ fn deck(row: &Row) -> String {
             c[0], c[1], c[2], m = row.model
         ));
     }
-    let pair = if row.pair { format!("pair_style granular\npair_coeff * * {}\n", row.model) } else { format!("pair_style granular\npair_coeff * * hooke 4000 0.5 tangential linear_history 2000 0.5 0.4\n") };
+    // A row without pair probes still has a pair style, as the granular decks have, with a law no probe feels
+    // (every wall probe is far from every other grain).
+    let pair = if row.pair { format!("pair_style granular\npair_coeff * * {}\n", row.model) } else { "pair_style granular\npair_coeff * * hooke 4000 0.5 tangential linear_history 2000 0.5 0.4\n".to_string() };
     format!(
         "units lj\natom_style sphere\natom_modify map array\nboundary f f f\ncomm_modify vel yes\n\
          region box block -5 50 -10 10 -10 10 units box\ncreate_box 1 box\n{atoms}\
