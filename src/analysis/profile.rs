@@ -195,10 +195,12 @@ pub fn phi_r(spheres: &[(f64, f64, f64)], rmax: f64, zlo: f64, zhi: f64, width: 
         }
         let k0 = (((d - r) / width).floor().max(0.0) as usize).min(nb - 1);
         let k1 = (((d + r) / width).floor().max(0.0) as usize).min(nb - 1);
-        // Volume inside radius ρ, differenced between the annulus' radii.
+        // Volume inside radius ρ, differenced between the annulus' radii. It never decreases with ρ, but its
+        // quadrature can by an ulp where an annulus holds (almost) nothing of the sphere: held non-decreasing, so no
+        // annulus gets a negative volume and the annuli still sum to the sphere's part inside the wall.
         let mut inner = if k0 == 0 { 0.0 } else { sphere_cylinder_volume(d, z, r, k0 as f64 * width, zlo, zhi) };
         for (k, v) in vol.iter_mut().enumerate().take(k1 + 1).skip(k0) {
-            let outer = sphere_cylinder_volume(d, z, r, (k + 1) as f64 * width, zlo, zhi);
+            let outer = sphere_cylinder_volume(d, z, r, (k + 1) as f64 * width, zlo, zhi).max(inner);
             *v += outer - inner;
             inner = outer;
         }
