@@ -227,3 +227,34 @@ fn a_short_comm_cutoff_is_adjusted_with_lmps_warning() {
         assert_eq!(compared(&deck, sablier()), l);
     }
 }
+
+/// The computes LAMMPS defines with every box, `c_thermo_temp`, `c_thermo_press` (and their vector elements) and
+/// `c_thermo_pe`, in thermo columns and in formulas, before and after `thermo_modify temp`: in a thermo line they
+/// share the `temp` / `press` / `pxx` ... / `pe` keywords' computes (so they follow `thermo_modify temp`), in a
+/// formula `c_thermo_temp` stays the temperature of all atoms while `c_thermo_press` takes the new temperature.
+/// Compared with lmp's rows at %.17g, and checked to tell the two temperatures apart.
+#[test]
+fn thermo_computes_by_id_are_lmps() {
+    let deck = format!(
+        "{HEAD}compute_modify thermo_temp dynamic/dof yes\ncompute tt all temp/sphere\n\
+         variable t2 equal 2*c_thermo_temp\nvariable p1 equal c_thermo_press[1]+c_thermo_temp[4]\n\
+         thermo_style custom step temp c_thermo_temp press c_thermo_press c_thermo_press[1] pxx c_thermo_press[4] c_thermo_temp[1] c_thermo_temp[6] c_thermo_pe v_t2 v_p1\n\
+         thermo_modify format float %.17g\nthermo 100\nrun 300\nthermo_modify temp tt\nrun 200\n"
+    );
+    let ours = compared(&deck, sablier());
+    let last: Vec<f64> = ours.last().unwrap().split_whitespace().map(|w| w.parse().unwrap()).collect();
+    // After thermo_modify temp: the column c_thermo_temp is tt's temperature, the formula's is thermo_temp's.
+    assert_eq!(last[1], last[2]);
+    assert!((last[11] - 2.0 * last[1]).abs() > 1e-3 * last[11], "v_t2 = {} follows tt ({})", last[11], last[1]);
+    assert!(ours.iter().filter(|l| l.starts_with("Step")).count() == 2 && ours.len() >= 8, "{ours:?}");
+    if lmp_available() {
+        assert_eq!(ours, compared(&deck, lmp()));
+    }
+    let bad = |line: &str| {
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::write(dir.path().join("deck.in"), format!("{HEAD}{line}\nrun 0\n")).unwrap();
+        text(&run_in(sablier(), dir.path(), "deck.in", &[]))
+    };
+    assert!(bad("thermo_style custom step c_thermo_pe[1]").contains("Thermo compute does not compute vector"));
+    assert!(bad("thermo_style custom step c_thermo_press[7]").contains("Thermo compute vector is accessed out-of-range"));
+}

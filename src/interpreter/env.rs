@@ -145,6 +145,9 @@ impl Invoked {
     }
 }
 
+/// The computes LAMMPS defines with every box (`Output::Output`); `Env::thermo_compute` evaluates them.
+pub const THERMO_COMPUTES: [&str; 3] = ["thermo_temp", "thermo_press", "thermo_pe"];
+
 pub struct Env<'a> {
     pub vars: &'a Variables,
     pub computes: &'a [Compute],
@@ -283,6 +286,34 @@ impl<'a> Env<'a> {
     }
 
     /// Thermo's temperature and its dof: thermo_temp (`compute temp` on all) or the `thermo_modify temp` compute.
+    /// `c_thermo_temp`, `c_thermo_press`, `c_thermo_pe` and their vector elements: the computes LAMMPS creates
+    /// with the box (`Output::Output`: temp on all, pressure on thermo's temperature, pe), computed as thermo's
+    /// keywords are. None for any other ID. `thermo_modify temp` changes the temperature of thermo_press (LAMMPS
+    /// resets it there too) but not thermo_temp itself; `thermo_modify press` does not change thermo_press.
+    pub fn thermo_compute(&mut self, id: &str, index: Option<usize>) -> Option<Result<f64, EvalError>> {
+        const TENSOR: [&str; 6] = ["pxx", "pyy", "pzz", "pxy", "pxz", "pyz"];
+        if !THERMO_COMPUTES.contains(&id) {
+            return None;
+        }
+        let sys = match self.sys() {
+            Ok(s) => s,
+            Err(e) => return Some(Err(e)),
+        };
+        let own_press = self.thermo_press.take();
+        let r = match (id, index) {
+            ("thermo_pe", None) => self.thermo_keyword("pe", sys),
+            ("thermo_pe", Some(_)) => Err(err("Mismatched compute in variable formula")),
+            (_, Some(i)) if i == 0 || i > 6 => Err(err("Variable formula compute vector is accessed out-of-range")),
+            ("thermo_temp", None) if self.thermo_temp.is_some() => Ok(sys.temperature()),
+            ("thermo_temp", None) => self.thermo_keyword("temp", sys),
+            ("thermo_temp", Some(i)) => self.ke_tensor_of("thermo_temp").map(|t| t[i - 1]),
+            (_, None) => self.thermo_keyword("press", sys),
+            (_, Some(i)) => self.thermo_keyword(TENSOR[i - 1], sys),
+        };
+        self.thermo_press = own_press;
+        Some(r)
+    }
+
     fn thermo_temperature(&mut self, sys: &System) -> Result<(f64, f64), EvalError> {
         match self.thermo_temp {
             Some(id) => {
@@ -598,6 +629,11 @@ impl FormulaEnv for Env<'_> {
                     _ => {}
                 }
                 return self.compute_reference(c, index);
+            }
+        }
+        if kind == 'c' {
+            if let Some(r) = self.thermo_compute(id, index) {
+                return r;
             }
         }
         if kind == 'f' {

@@ -940,13 +940,18 @@ fn thermo_line(it: &mut Interpreter) -> Result<(), DeckError> {
             let (cid, tail) = rest.split_once('[').unwrap_or((rest, ""));
             let tail = tail.trim_end_matches(']');
             let mut env = it.env();
-            let comp = env.computes.iter().find(|k| k.id == cid).ok_or_else(|| DeckError::runtime(format!("Could not find thermo custom compute ID {}", cid)))?;
-            let x = match tail.split_once("][") {
+            let builtin = if env.computes.iter().any(|k| k.id == cid) { None } else { env.thermo_compute(cid, tail.parse::<usize>().ok()) };
+            let x = if let Some(x) = builtin {
+                x
+            } else {
+                let comp = env.computes.iter().find(|k| k.id == cid).ok_or_else(|| DeckError::runtime(format!("Could not find thermo custom compute ID {}", cid)))?;
+                match tail.split_once("][") {
                 Some((i, j)) => {
                     let (i, j) = (i.parse::<usize>().unwrap_or(0), j.parse::<usize>().unwrap_or(0));
                     env.compute_array_element(comp, i, j)
                 }
-                None => env.compute_reference(comp, tail.parse::<usize>().ok()),
+                    None => env.compute_reference(comp, tail.parse::<usize>().ok()),
+                }
             }
             .map_err(|e| DeckError::runtime(e.to_string()))?;
             if norm && c.extensive {

@@ -584,7 +584,30 @@ fn thermo_compute_column(it: &Interpreter, word: &str, rest: &str) -> Result<the
         }
         None => (rest, None, None),
     };
-    let c = it.computes.iter().find(|c| c.id == id).ok_or("Could not find thermo custom compute ID")?;
+    let Some(c) = it.computes.iter().find(|c| c.id == id) else {
+        // thermo_temp and thermo_press: a scalar and a 6-vector, intensive; thermo_pe: an extensive scalar.
+        if !crate::interpreter::env::THERMO_COMPUTES.contains(&id) {
+            return Err("Could not find thermo custom compute ID".into());
+        }
+        // In a thermo line LAMMPS shares one compute slot between `c_thermo_temp` and `temp`, `c_thermo_press` and
+        // `press`, `c_thermo_press[i]` and pxx ... pyz, `c_thermo_pe` and `pe` (`Thermo::add_compute` finds the
+        // same ID and kind), so these columns are those keywords, `thermo_modify temp|press` included; only
+        // `c_thermo_temp[i]` reads thermo_temp's own kinetic energy tensor.
+        const TENSOR: [&str; 6] = ["pxx", "pyy", "pzz", "pxy", "pxz", "pyz"];
+        let keyword = match (id, index, index2) {
+            (_, Some(_), Some(_)) => return Err("Thermo compute does not compute array".into()),
+            ("thermo_pe", Some(_), None) => return Err("Thermo compute does not compute vector".into()),
+            (_, Some(n), None) if n == 0 || n > 6 => return Err("Thermo compute vector is accessed out-of-range".into()),
+            // ComputeTemp's tensor is extensive (`extvector = 1`): divided by the atoms under `norm yes`.
+            ("thermo_temp", Some(_), None) => return Ok(thermo::Column { keyword: word.to_string(), header: word.to_string(), kind: thermo::Kind::Float, extensive: true }),
+            ("thermo_temp", None, _) => "temp",
+            ("thermo_pe", None, _) => "pe",
+            (_, None, _) => "press",
+            (_, Some(n), None) => TENSOR[n - 1],
+        };
+        let shared = thermo::column(keyword).ok_or("Could not find thermo custom compute ID")?;
+        return Ok(thermo::Column { keyword: keyword.to_string(), header: word.to_string(), ..shared });
+    };
     let shape = c.shape();
     if let (Some(i), Some(j)) = (index, index2) {
         // Rows may be any number (the array's rows vary with the step); columns are checked.
