@@ -378,7 +378,7 @@ fn values(it: &mut Interpreter, inputs: &[Input], kind: Kind, vector_mode: bool,
 pub fn end_of_step(it: &mut Interpreter, k: usize) -> Result<(), DeckError> {
     let step = it.sys.as_ref().map(|s| s.step).unwrap_or(0);
     let OutputKind::AveHisto(f) = &it.output_fixes[k].kind else { return Ok(()) };
-    match f.histo.due(step) {
+    match f.histo.clock.due(step) {
         Err(_) => return Err(DeckError::runtime("Invalid timestep reset for fix ave/histo")),
         Ok(false) => return Ok(()),
         Ok(true) => {}

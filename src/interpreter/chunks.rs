@@ -71,7 +71,7 @@ pub fn setup(it: &mut Interpreter) -> Result<(), DeckError> {
         if !it.computes.iter().any(|c| c.id == f.spec.chunk && matches!(c.kind, ComputeKind::ChunkAtom(_))) {
             return Err(DeckError::illegal("Chunk/atom compute does not exist for fix ave/chunk"));
         }
-        f.state.init(&f.spec, step);
+        f.state.init(step);
     }
     Ok(())
 }
@@ -126,7 +126,7 @@ pub fn end_of_step(it: &mut Interpreter, k: usize) -> Result<(), DeckError> {
     let cx = ctx(sys, &it.regions);
     let f = &mut it.ave_chunks[k];
     let vals = chunk_values.as_deref();
-    if f.state.irepeat == 0 {
+    if f.state.clock.epoch_starts() {
         let nchunk = ch.setup_chunks(&cx, vals);
         f.state.start_block(&spec, nchunk);
         if spec.nrepeat > 1 && spec.ave == crate::engine::fixes::ave_chunk::Ave::One {

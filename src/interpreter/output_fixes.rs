@@ -44,13 +44,13 @@ impl OutputFix {
             OutputKind::AveTime(a) => {
                 let words: Vec<&str> = a.inputs.iter().map(|i| i.word.as_str()).collect();
                 let file = a.file.as_ref().map(|f| format!(" -> {}", f.path)).unwrap_or_default();
-                format!("fix {id} ave/time: {} averaged over {} samples {} steps apart, every {} steps ({:?}){file}", words.join(" "), a.avg.nrepeat, a.avg.nevery, a.avg.nfreq, a.avg.ave)
+                format!("fix {id} ave/time: {} averaged over {} samples {} steps apart, every {} steps ({:?}){file}", words.join(" "), a.avg.clock.nrepeat, a.avg.clock.nevery, a.avg.clock.nfreq, a.avg.ave)
             }
             OutputKind::Halt(h) => format!("fix {id} halt every {} steps: stops when {:?} {:?} {} (error {:?})", h.nevery, h.attribute, h.op, h.value, h.on_halt),
-            OutputKind::AveAtom(a) => format!("fix {id} {} ave/atom: {} per-atom values, {} samples {} steps apart, every {} steps", a.group, a.inputs.len(), a.avg.nrepeat, a.avg.nevery, a.avg.nfreq),
+            OutputKind::AveAtom(a) => format!("fix {id} {} ave/atom: {} per-atom values, {} samples {} steps apart, every {} steps", a.group, a.inputs.len(), a.avg.clock.nrepeat, a.avg.clock.nevery, a.avg.clock.nfreq),
             OutputKind::StoreState(s) if s.store.nevery == 0 => format!("fix {id} {} store/state: {} per-atom values stored once", s.group, s.inputs.len()),
             OutputKind::StoreState(s) => format!("fix {id} {} store/state: {} per-atom values stored every {} steps", s.group, s.inputs.len(), s.store.nevery),
-            OutputKind::AveHisto(h) => format!("fix {id} {} ave/histo: {} inputs into {} bins, {} samples {} steps apart, every {} steps", h.group, h.inputs.len(), h.histo.nbins(), h.histo.nrepeat, h.histo.nevery, h.histo.nfreq),
+            OutputKind::AveHisto(h) => format!("fix {id} {} ave/histo: {} inputs into {} bins, {} samples {} steps apart, every {} steps", h.group, h.inputs.len(), h.histo.nbins(), h.histo.clock.nrepeat, h.histo.clock.nevery, h.histo.clock.nfreq),
         }
     }
 
@@ -396,10 +396,10 @@ pub fn init(it: &mut Interpreter) -> Result<(), DeckError> {
     let step = it.sys.as_ref().map(|s| s.step).unwrap_or(0);
     for f in &mut it.output_fixes {
         match &mut f.kind {
-            OutputKind::AveTime(a) => a.avg.init(step),
-            OutputKind::AveAtom(a) => a.avg.init(step),
+            OutputKind::AveTime(a) => a.avg.clock.init(step),
+            OutputKind::AveAtom(a) => a.avg.clock.init(step),
             OutputKind::StoreState(_) => {}
-            OutputKind::AveHisto(h) => h.histo.init(step),
+            OutputKind::AveHisto(h) => h.histo.clock.init(step),
             OutputKind::Halt(h) => {
                 if let Attribute::Variable(name) = &h.attribute {
                     match it.vars.get(name) {
@@ -441,9 +441,9 @@ pub fn init(it: &mut Interpreter) -> Result<(), DeckError> {
 /// pressure) find their tallies (LAMMPS's `Modify::addstep_compute` of their next step).
 pub fn may_invoke_at(it: &Interpreter, step: i64) -> bool {
     it.output_fixes.iter().any(|f| match &f.kind {
-        OutputKind::AveTime(a) => a.avg.nvalid == step,
+        OutputKind::AveTime(a) => a.avg.clock.nvalid == step,
         OutputKind::Halt(h) => halt_due(h, step),
-        OutputKind::AveHisto(h) => h.histo.nvalid == step,
+        OutputKind::AveHisto(h) => h.histo.clock.nvalid == step,
         k => super::peratom_fixes::may_invoke_at(k, step),
     })
 }
@@ -459,7 +459,7 @@ pub fn end_of_step(it: &mut Interpreter, k: usize, setup: bool) -> Result<(), De
     let step = it.sys.as_ref().map(|s| s.step).unwrap_or(0);
     match &it.output_fixes[k].kind {
         OutputKind::AveTime(a) => {
-            match a.avg.due(step) {
+            match a.avg.clock.due(step) {
                 Err(_) => return Err(DeckError::runtime("Invalid timestep reset for fix ave/time")),
                 Ok(false) => return Ok(()),
                 Ok(true) => {}

@@ -261,7 +261,7 @@ pub fn end_of_step(it: &mut Interpreter, k: usize, setup: bool) -> Result<(), De
     let step = it.sys.as_ref().map(|s| s.step).unwrap_or(0);
     match &it.output_fixes[k].kind {
         OutputKind::AveAtom(a) => {
-            match a.avg.due(step) {
+            match a.avg.clock.due(step) {
                 Err(_) => return Err(DeckError::runtime("Invalid timestep reset for fix ave/atom")),
                 Ok(false) => return Ok(()),
                 Ok(true) => {}
@@ -294,7 +294,7 @@ pub fn end_of_step(it: &mut Interpreter, k: usize, setup: bool) -> Result<(), De
 /// `Modify::addstep_compute`: whether fix `f` evaluates its inputs at `step`.
 pub fn may_invoke_at(f: &OutputKind, step: i64) -> bool {
     match f {
-        OutputKind::AveAtom(a) => a.avg.nvalid == step,
+        OutputKind::AveAtom(a) => a.avg.clock.nvalid == step,
         OutputKind::StoreState(s) => s.store.due(step) || s.store.first,
         _ => false,
     }

@@ -3,7 +3,7 @@
 //! `nfreq`; store/state copies its inputs once, or every N steps. The interpreter evaluates the inputs; this is
 //! the storage, the clock and the arithmetic.
 
-use super::ave_time::InvalidReset;
+use super::sampling::SampleClock;
 use super::values::{FixValues, Outputs};
 
 /// Per-atom rows that follow their atoms by tag, so that sorting and losing atoms, which reorder the atom
@@ -82,62 +82,29 @@ impl PerAtomValues {
 
 #[derive(Clone, Debug)]
 pub struct AveAtom {
-    pub nevery: i64,
-    pub nrepeat: i64,
-    pub nfreq: i64,
-    irepeat: i64,
-    /// The next step that samples (LAMMPS's `nvalid`) and the last one that did (`nvalid_last`).
-    pub nvalid: i64,
-    nvalid_last: i64,
+    pub clock: SampleClock,
     /// The running sums during an epoch, the averages after it (LAMMPS publishes the one array).
     pub values: PerAtomValues,
 }
 
 impl AveAtom {
     pub fn new(nevery: i64, nrepeat: i64, nfreq: i64, ncols: usize, step: i64) -> AveAtom {
-        let mut a = AveAtom { nevery, nrepeat, nfreq, irepeat: 0, nvalid: 0, nvalid_last: -1, values: PerAtomValues::new(ncols) };
-        a.nvalid = a.next_valid(step);
-        a
-    }
-
-    /// `FixAveAtom::nextvalid`: `step` itself when it is a multiple of nfreq and one sample is enough, else the
-    /// first sample of the next epoch.
-    pub fn next_valid(&self, step: i64) -> i64 {
-        super::sampling::next_valid(step, self.nevery, self.nrepeat, self.nfreq, 0)
-    }
-
-    /// `FixAveAtom::init` at a run's setup: a clock left behind the current step starts a new epoch.
-    pub fn init(&mut self, step: i64) {
-        if self.nvalid < step {
-            self.irepeat = 0;
-            self.nvalid = self.next_valid(step);
-        }
-    }
-
-    /// Whether `step` samples; an error when the clock was moved back or past the next sample.
-    pub fn due(&self, step: i64) -> Result<bool, InvalidReset> {
-        super::sampling::due(step, self.nvalid_last, self.nvalid)
+        AveAtom { clock: SampleClock::new(nevery, nrepeat, nfreq, 0, step), values: PerAtomValues::new(ncols) }
     }
 
     /// Starts a sample at a due step for the atoms `tags`: the sums restart with the epoch.
     pub fn begin_sample(&mut self, tags: &[i64]) {
-        self.nvalid_last = self.nvalid;
         self.values.align(tags);
-        if self.irepeat == 0 {
+        if self.clock.begin_sample() {
             self.values.zero();
         }
     }
 
     /// Ends a sample (after `values.add` of each input): at the epoch's last sample the sums become averages.
     pub fn end_sample(&mut self, step: i64) {
-        self.irepeat += 1;
-        if self.irepeat < self.nrepeat {
-            self.nvalid += self.nevery;
-            return;
+        if self.clock.end_sample(step) {
+            self.values.divide(self.clock.nrepeat as f64);
         }
-        self.irepeat = 0;
-        self.nvalid = step + self.nfreq - (self.nrepeat - 1) * self.nevery;
-        self.values.divide(self.nrepeat as f64);
     }
 }
 
@@ -147,7 +114,7 @@ fn peratom_outputs(ncols: usize, freq: i64) -> Outputs {
 
 impl FixValues for AveAtom {
     fn outputs(&self) -> Outputs {
-        peratom_outputs(self.values.ncols, self.nfreq)
+        peratom_outputs(self.values.ncols, self.clock.nfreq)
     }
 
     fn peratom_values(&self) -> Option<&PerAtomValues> {
@@ -204,14 +171,14 @@ mod tests {
     #[test]
     fn an_epoch_divides_its_sum_by_nrepeat() {
         let mut a = AveAtom::new(1, 2, 2, 1, 0);
-        assert_eq!(a.nvalid, 1);
+        assert_eq!(a.clock.nvalid, 1);
         for step in [1, 2] {
-            assert_eq!(a.due(step), Ok(true));
+            assert_eq!(a.clock.due(step), Ok(true));
             a.begin_sample(&[7]);
             a.values.add(0, &[step as f64], &[true]);
             a.end_sample(step);
         }
         assert_eq!(a.values.column(&[7], 0), [1.5]);
-        assert_eq!(a.nvalid, 3);
+        assert_eq!(a.clock.nvalid, 3);
     }
 }

@@ -3,6 +3,7 @@
 //! average or a window of blocks (`ave one|running|window`). The arithmetic is LAMMPS's, in its order, so the
 //! file the interpreter writes from a finished block has LAMMPS's bytes.
 
+use super::sampling::SampleClock;
 use crate::engine::atoms::Atoms;
 
 /// A value of fix ave/chunk.
@@ -51,9 +52,7 @@ pub struct AveChunkSpec {
 /// The per-chunk accumulators (`count_*`, `values_*`) and where the averaging stands.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct AveChunkState {
-    pub nvalid: i64,
-    nvalid_last: Option<i64>,
-    pub irepeat: i64,
+    pub clock: SampleClock,
     pub nchunk: usize,
     maxchunk: usize,
     count_one: Vec<f64>,
@@ -99,11 +98,6 @@ impl AveChunkSpec {
     pub fn locks(&self) -> bool {
         self.nrepeat > 1 || self.ave != Ave::One
     }
-
-    /// `nextvalid`: the next step that samples, from `step`.
-    pub fn nextvalid(&self, step: i64) -> i64 {
-        super::sampling::next_valid(step, self.nevery, self.nrepeat, self.nfreq, 0)
-    }
 }
 
 fn volume(v: &crate::engine::compute::chunk::Volumes, m: usize) -> f64 {
@@ -115,26 +109,20 @@ fn volume(v: &crate::engine::compute::chunk::Volumes, m: usize) -> f64 {
 
 impl AveChunkState {
     pub fn new(spec: &AveChunkSpec, step: i64) -> AveChunkState {
-        let mut st = AveChunkState { nchunk: 1, ..Default::default() };
+        let clock = SampleClock::new(spec.nevery, spec.nrepeat, spec.nfreq, 0, step);
+        let mut st = AveChunkState { clock, nchunk: 1, ..Default::default() };
         st.allocate(spec);
-        st.nvalid = spec.nextvalid(step);
         st
     }
 
     /// `init` at a run's setup: a sampling step already passed starts the next block afresh.
-    pub fn init(&mut self, spec: &AveChunkSpec, step: i64) {
-        if self.nvalid < step {
-            self.irepeat = 0;
-            self.nvalid = spec.nextvalid(step);
-        }
+    pub fn init(&mut self, step: i64) {
+        self.clock.init(step);
     }
 
     /// Whether `step` samples, or LAMMPS's error for a step outside the expected window.
     pub fn due(&self, step: i64) -> Result<bool, String> {
-        if self.nvalid_last.is_some_and(|l| step < l) || step > self.nvalid {
-            return Err("Invalid timestep reset for fix ave/chunk".into());
-        }
-        Ok(step == self.nvalid)
+        self.clock.due(step).map_err(|_| "Invalid timestep reset for fix ave/chunk".into())
     }
 
     /// `allocate`: the arrays grow to `nchunk`; growing clears the totals (and the window), as LAMMPS's.
@@ -172,7 +160,7 @@ impl AveChunkState {
 
     /// One sample at `step`; true when it completes a block (the totals are then ready to write).
     pub fn sample(&mut self, spec: &AveChunkSpec, s: &Sample, step: i64) -> bool {
-        self.nvalid_last = Some(self.nvalid);
+        self.clock.begin_sample();
         let nchunk = self.nchunk;
         let a = s.atoms;
         for m in 0..nchunk {
@@ -242,13 +230,9 @@ impl AveChunkState {
                 }
             }
         }
-        self.irepeat += 1;
-        if self.irepeat < spec.nrepeat {
-            self.nvalid += spec.nevery;
+        if !self.clock.end_sample(step) {
             return false;
         }
-        self.irepeat = 0;
-        self.nvalid = step + spec.nfreq - (spec.nrepeat - 1) * spec.nevery;
         self.finish_block(spec, s);
         true
     }

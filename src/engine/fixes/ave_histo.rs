@@ -3,7 +3,8 @@
 //! one|running|window M`). Its global vector is (total count, missing count, minimum, maximum), its array one row
 //! per bin (coordinate, count, count / total). The interpreter evaluates the inputs and writes the file.
 
-use super::ave_time::{Ave, InvalidReset};
+use super::ave_time::Ave;
+use super::sampling::SampleClock;
 use super::values::{Extensive, FixValues, Outputs};
 
 /// What happens to a value outside [lo, hi] (`beyond`).
@@ -19,19 +20,13 @@ pub enum Beyond {
 
 #[derive(Clone, Debug)]
 pub struct AveHisto {
-    pub nevery: i64,
-    pub nrepeat: i64,
-    pub nfreq: i64,
+    pub clock: SampleClock,
     pub ave: Ave,
-    pub startstep: i64,
     pub beyond: Beyond,
     lo: f64,
     hi: f64,
     bininv: f64,
     pub coord: Vec<f64>,
-    irepeat: i64,
-    pub nvalid: i64,
-    nvalid_last: i64,
     /// This epoch's (count, missing, min, max) and bins.
     stats: [f64; 4],
     bin: Vec<f64>,
@@ -60,20 +55,14 @@ impl AveHisto {
             Ave::Window(m) => m,
             _ => 0,
         };
-        let mut h = AveHisto {
-            nevery,
-            nrepeat,
-            nfreq,
+        AveHisto {
+            clock: SampleClock::new(nevery, nrepeat, nfreq, startstep, step),
             ave,
-            startstep,
             beyond,
             lo,
             hi,
             bininv: 1.0 / binsize,
             coord,
-            irepeat: 0,
-            nvalid: 0,
-            nvalid_last: -1,
             stats: [0.0; 4],
             bin: vec![0.0; n],
             stats_total: [0.0; 4],
@@ -82,36 +71,16 @@ impl AveHisto {
             bin_list: vec![vec![0.0; n]; window],
             iwindow: 0,
             window_full: false,
-        };
-        h.nvalid = h.next_valid(step);
-        h
+        }
     }
 
     pub fn nbins(&self) -> usize {
         self.bin.len()
     }
 
-    /// `FixAveHisto::nextvalid`, the same clock as fix ave/time's.
-    pub fn next_valid(&self, step: i64) -> i64 {
-        super::sampling::next_valid(step, self.nevery, self.nrepeat, self.nfreq, self.startstep)
-    }
-
-    /// `FixAveHisto::init` at a run's setup.
-    pub fn init(&mut self, step: i64) {
-        if self.nvalid < step {
-            self.irepeat = 0;
-            self.nvalid = self.next_valid(step);
-        }
-    }
-
-    pub fn due(&self, step: i64) -> Result<bool, InvalidReset> {
-        super::sampling::due(step, self.nvalid_last, self.nvalid)
-    }
-
     /// Starts a sample at a due step: the counts restart with the epoch.
     pub fn begin_sample(&mut self) {
-        self.nvalid_last = self.nvalid;
-        if self.irepeat == 0 {
+        if self.clock.begin_sample() {
             self.stats = [0.0, 0.0, BIG, -BIG];
             self.bin.iter_mut().for_each(|b| *b = 0.0);
         }
@@ -148,13 +117,9 @@ impl AveHisto {
 
     /// Ends a sample; true when the epoch ends here and the totals are new.
     pub fn end_sample(&mut self, step: i64) -> bool {
-        self.irepeat += 1;
-        if self.irepeat < self.nrepeat {
-            self.nvalid += self.nevery;
+        if !self.clock.end_sample(step) {
             return false;
         }
-        self.irepeat = 0;
-        self.nvalid = step + self.nfreq - (self.nrepeat - 1) * self.nevery;
         match self.ave {
             Ave::One => {
                 self.stats_total = self.stats;
@@ -201,7 +166,7 @@ impl AveHisto {
 
 impl FixValues for AveHisto {
     fn outputs(&self) -> Outputs {
-        Outputs { vector: 4, extvector: Extensive::No, array: (self.bin.len(), 3), extarray: false, global_freq: self.nfreq, ..Outputs::default() }
+        Outputs { vector: 4, extvector: Extensive::No, array: (self.bin.len(), 3), extarray: false, global_freq: self.clock.nfreq, ..Outputs::default() }
     }
 
     fn vector(&self, i: usize) -> f64 {

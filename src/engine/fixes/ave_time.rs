@@ -13,12 +13,8 @@ pub enum Ave {
 
 #[derive(Clone, Debug)]
 pub struct AveTime {
-    pub nevery: i64,
-    pub nrepeat: i64,
-    pub nfreq: i64,
+    pub clock: SampleClock,
     pub ave: Ave,
-    /// `start`: the first multiple of nfreq that may publish.
-    pub startstep: i64,
     /// `mode vector`: each input is a column of `nrows` rows.
     pub vector_mode: bool,
     /// Columns given to `off`: not averaged, their last sample published as it is.
@@ -26,10 +22,6 @@ pub struct AveTime {
     /// Whether each input is extensive (the fix's own `extscalar` / `extlist`, `extvector` / `extarray`).
     pub ext: Vec<bool>,
     pub nrows: usize,
-    irepeat: i64,
-    /// The next step that samples (LAMMPS's `nvalid`) and the last one that did (`nvalid_last`).
-    pub nvalid: i64,
-    nvalid_last: i64,
     /// This epoch's sums, `nrows` x `nvalues`, row major.
     sum: Vec<f64>,
     total: Vec<f64>,
@@ -41,45 +33,25 @@ pub struct AveTime {
 }
 
 pub use super::sampling::InvalidReset;
+use super::sampling::SampleClock;
 
 impl AveTime {
     #[allow(clippy::too_many_arguments)]
     pub fn new(nevery: i64, nrepeat: i64, nfreq: i64, ave: Ave, startstep: i64, vector_mode: bool, off: Vec<bool>, ext: Vec<bool>, nrows: usize, step: i64) -> AveTime {
         let n = off.len() * nrows;
-        let mut a = AveTime { nevery, nrepeat, nfreq, ave, startstep, vector_mode, off, ext, nrows, irepeat: 0, nvalid: 0, nvalid_last: -1, sum: vec![0.0; n], total: vec![0.0; n], window: Vec::new(), iwindow: 0, window_full: false, norm: 0 };
-        a.nvalid = a.next_valid(step);
-        a
+        let clock = SampleClock::new(nevery, nrepeat, nfreq, startstep, step);
+        AveTime { clock, ave, vector_mode, off, ext, nrows, sum: vec![0.0; n], total: vec![0.0; n], window: Vec::new(), iwindow: 0, window_full: false, norm: 0 }
     }
 
     fn nvalues(&self) -> usize {
         self.off.len()
     }
 
-    /// `FixAveTime::nextvalid`: the first step from `step` that samples; `step` itself when it is a multiple of
-    /// nfreq and one sample is enough, else the first sample of the next epoch (at or after `start`).
-    pub fn next_valid(&self, step: i64) -> i64 {
-        super::sampling::next_valid(step, self.nevery, self.nrepeat, self.nfreq, self.startstep)
-    }
-
-    /// `FixAveTime::init` at a run's setup: a clock moved behind the next sample starts a new epoch.
-    pub fn init(&mut self, step: i64) {
-        if self.nvalid < step {
-            self.irepeat = 0;
-            self.nvalid = self.next_valid(step);
-        }
-    }
-
-    /// Whether `step` samples (`end_of_step`'s first checks); an error when the clock was moved back or past it.
-    pub fn due(&self, step: i64) -> Result<bool, InvalidReset> {
-        super::sampling::due(step, self.nvalid_last, self.nvalid)
-    }
-
     /// Adds one sample: `values` row major, `nrows` x `nvalues`. Returns true when the epoch ends here, the
     /// published values (`published`) then being new.
     pub fn sample(&mut self, step: i64, values: &[f64]) -> bool {
-        self.nvalid_last = self.nvalid;
         let nv = self.nvalues();
-        if self.irepeat == 0 {
+        if self.clock.begin_sample() {
             self.sum.iter_mut().for_each(|s| *s = 0.0);
         }
         for (k, (s, &v)) in self.sum.iter_mut().zip(values).enumerate() {
@@ -89,14 +61,10 @@ impl AveTime {
                 *s += v;
             }
         }
-        self.irepeat += 1;
-        if self.irepeat < self.nrepeat {
-            self.nvalid += self.nevery;
+        if !self.clock.end_sample(step) {
             return false;
         }
-        self.irepeat = 0;
-        self.nvalid = step + self.nfreq - (self.nrepeat - 1) * self.nevery;
-        let repeat = self.nrepeat as f64;
+        let repeat = self.clock.nrepeat as f64;
         for (k, s) in self.sum.iter_mut().enumerate() {
             if !self.off[k % nv] {
                 *s /= repeat;
@@ -155,7 +123,7 @@ impl FixValues for AveTime {
     /// an array (the constructor's output flags).
     fn outputs(&self) -> Outputs {
         let nv = self.nvalues();
-        let mut o = Outputs { global_freq: self.nfreq, peratom_freq: 0, ..Outputs::default() };
+        let mut o = Outputs { global_freq: self.clock.nfreq, peratom_freq: 0, ..Outputs::default() };
         match (self.vector_mode, nv) {
             (false, 1) => {
                 o.scalar = true;
@@ -203,11 +171,11 @@ mod tests {
     #[test]
     fn the_first_sample_backs_up_from_the_next_multiple_of_nfreq() {
         let a = AveTime::new(10, 5, 100, Ave::One, 0, false, vec![false], vec![false], 1, 0);
-        assert_eq!(a.nvalid, 60);
+        assert_eq!(a.clock.nvalid, 60);
         let b = AveTime::new(100, 1, 100, Ave::One, 0, false, vec![false], vec![false], 1, 0);
-        assert_eq!(b.nvalid, 0);
+        assert_eq!(b.clock.nvalid, 0);
         let c = AveTime::new(10, 1, 100, Ave::One, 250, false, vec![false], vec![false], 1, 0);
-        assert_eq!(c.nvalid, 300);
+        assert_eq!(c.clock.nvalid, 300);
     }
 
     #[test]
