@@ -10,6 +10,7 @@ use crate::engine::fixes::ave_time::Ave;
 use crate::formats::cfmt;
 
 use super::args::Args;
+use super::ave_keywords::{AveFix, AveKeywords};
 use super::error::DeckError;
 use super::output_fixes::{find, OutputFix, OutputKind};
 use super::Interpreter;
@@ -63,16 +64,14 @@ pub fn parse(it: &Interpreter, a: &Args, id: &str) -> Result<OutputFix, DeckErro
     if values_end == 10 {
         return Err(DeckError::illegal("No values in fix ave/histo command").at_word(10));
     }
-    let (mut file, mut kind, mut ave, mut start, mut vector_mode, mut beyond, mut overwrite) = (None, None, Ave::One, 0, false, Beyond::Ignore, false);
-    let mut titles: [Option<String>; 3] = [None, None, None];
+    let (mut kw, mut kind, mut beyond) = (AveKeywords::default(), None, Beyond::Ignore);
     while i < a.len() {
+        if let Some(n) = kw.parse(AveFix::Histo, a, i)? {
+            i += n;
+            continue;
+        }
         let need = |n: usize| if a.has(i + n) { Ok(()) } else { Err(illegal(i)) };
         match a.word(i) {
-            "file" => {
-                need(1)?;
-                file = Some((a.word(i + 1).to_string(), i + 1));
-                i += 2;
-            }
             "kind" => {
                 need(1)?;
                 kind = Some(match a.word(i + 1) {
@@ -81,38 +80,6 @@ pub fn parse(it: &Interpreter, a: &Args, id: &str) -> Result<OutputFix, DeckErro
                     "local" => return Err(DeckError::unsupported("fix ave/histo kind local").at_word(i + 1)),
                     _ => return Err(illegal(i + 1)),
                 });
-                i += 2;
-            }
-            "ave" => {
-                need(1)?;
-                ave = match a.word(i + 1) {
-                    "one" => Ave::One,
-                    "running" => Ave::Running,
-                    "window" => {
-                        need(2)?;
-                        let n = a.int(i + 2)?;
-                        if n <= 0 {
-                            return Err(illegal(i + 2));
-                        }
-                        i += 1;
-                        Ave::Window(n as usize)
-                    }
-                    _ => return Err(illegal(i + 1)),
-                };
-                i += 2;
-            }
-            "start" => {
-                need(1)?;
-                start = a.int(i + 1)?;
-                i += 2;
-            }
-            "mode" => {
-                need(1)?;
-                vector_mode = match a.word(i + 1) {
-                    "scalar" => false,
-                    "vector" => true,
-                    _ => return Err(illegal(i + 1)),
-                };
                 i += 2;
             }
             "beyond" => {
@@ -125,18 +92,10 @@ pub fn parse(it: &Interpreter, a: &Args, id: &str) -> Result<OutputFix, DeckErro
                 };
                 i += 2;
             }
-            "overwrite" => {
-                overwrite = true;
-                i += 1;
-            }
-            "title1" | "title2" | "title3" => {
-                need(1)?;
-                titles[(a.word(i).as_bytes()[5] - b'1') as usize] = Some(a.word(i + 1).to_string());
-                i += 2;
-            }
             _ => return Err(illegal(i)),
         }
     }
+    let AveKeywords { ave, start, vector_mode, file, overwrite, titles, .. } = kw;
     let inputs = expand(it, a, 10, values_end, vector_mode)?;
     if nevery <= 0 || nrepeat <= 0 || nfreq <= 0 || nfreq % nevery != 0 || nrepeat * nevery > nfreq {
         return Err(illegal(4));

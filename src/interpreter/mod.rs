@@ -5,6 +5,7 @@
 pub mod args;
 pub mod atom_vars;
 pub mod ave_histo;
+pub mod ave_keywords;
 pub mod check;
 pub mod chunks;
 pub mod commands;

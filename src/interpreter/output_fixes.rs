@@ -9,6 +9,8 @@ use crate::engine::fixes::halt::{Attribute, Halt, OnHalt, Operator};
 use crate::engine::fixes::values::{Element, FixValues, Outputs};
 use crate::formats::cfmt;
 
+use super::ave_keywords::{AveFix, AveKeywords};
+
 use super::args::Args;
 use super::error::DeckError;
 use super::Interpreter;
@@ -113,74 +115,25 @@ pub fn parse_ave_time(it: &mut Interpreter, a: &Args, id: &str) -> Result<Output
     if values_end == 7 {
         return Err(DeckError::illegal("No values in fix ave/time command").at_word(7));
     }
-    let (mut file, mut ave, mut start, mut vector_mode, mut offlist, mut overwrite) = (None, Ave::One, 0, false, Vec::new(), false);
-    let (mut format, mut titles) = (" %g".to_string(), [None, None, None]);
+    let mut kw = AveKeywords::default();
+    let mut offlist = Vec::new();
     while i < a.len() {
-        let need = |n: usize| if a.has(i + n) { Ok(()) } else { Err(illegal(a, i)) };
+        if let Some(n) = kw.parse(AveFix::Time, a, i)? {
+            i += n;
+            continue;
+        }
         match a.word(i) {
-            "file" => {
-                need(1)?;
-                file = Some((a.word(i + 1).to_string(), i + 1));
-                i += 2;
-            }
-            "ave" => {
-                need(1)?;
-                ave = match a.word(i + 1) {
-                    "one" => Ave::One,
-                    "running" => Ave::Running,
-                    "window" => {
-                        need(2)?;
-                        let n = a.int(i + 2)?;
-                        if n <= 0 {
-                            return Err(illegal(a, i + 2));
-                        }
-                        i += 1;
-                        Ave::Window(n as usize)
-                    }
-                    _ => return Err(illegal(a, i + 1)),
-                };
-                i += 2;
-            }
-            "start" => {
-                need(1)?;
-                start = a.int(i + 1)?;
-                i += 2;
-            }
-            "mode" => {
-                need(1)?;
-                vector_mode = match a.word(i + 1) {
-                    "scalar" => false,
-                    "vector" => true,
-                    _ => return Err(illegal(a, i + 1)),
-                };
-                i += 2;
-            }
             "off" => {
-                need(1)?;
-                offlist.push((a.int(i + 1)?, i + 1));
-                i += 2;
-            }
-            "overwrite" => {
-                overwrite = true;
-                i += 1;
-            }
-            "format" => {
-                need(1)?;
-                format = a.word(i + 1).to_string();
-                i += 2;
-            }
-            "title1" | "title2" | "title3" => {
-                // LAMMPS's message names the fix it was copied from.
                 if !a.has(i + 1) {
-                    return Err(DeckError::illegal("Illegal fix ave/spatial command").at_word(i));
+                    return Err(illegal(a, i));
                 }
-                let k = (a.word(i).as_bytes()[5] - b'1') as usize;
-                titles[k] = Some(a.word(i + 1).to_string());
+                offlist.push((a.int(i + 1)?, i + 1));
                 i += 2;
             }
             _ => return Err(illegal(a, i)),
         }
     }
+    let AveKeywords { ave, start, vector_mode, file, overwrite, format, titles } = kw;
     let inputs = expand_inputs(it, a, 7, values_end, vector_mode)?;
     let nvalues = inputs.len();
     let mut off = vec![false; nvalues];

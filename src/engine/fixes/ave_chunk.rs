@@ -3,6 +3,7 @@
 //! average or a window of blocks (`ave one|running|window`). The arithmetic is LAMMPS's, in its order, so the
 //! file the interpreter writes from a finished block has LAMMPS's bytes.
 
+pub use super::sampling::Ave;
 use super::sampling::SampleClock;
 use crate::engine::atoms::Atoms;
 
@@ -25,13 +26,6 @@ pub enum Norm {
     Sample,
     /// `norm none`: sample normalisation without dividing by the count (LAMMPS's `SAMPLE` with `NOSCALE`).
     None,
-}
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Ave {
-    One,
-    Running,
-    Window(usize),
 }
 
 #[derive(Clone, Debug, PartialEq)]

@@ -4,13 +4,6 @@
 
 use super::values::{Extensive, FixValues, Outputs};
 
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum Ave {
-    One,
-    Running,
-    Window(usize),
-}
-
 #[derive(Clone, Debug)]
 pub struct AveTime {
     pub clock: SampleClock,
@@ -33,6 +26,7 @@ pub struct AveTime {
 }
 
 pub use super::sampling::InvalidReset;
+pub use super::sampling::Ave;
 use super::sampling::SampleClock;
 
 impl AveTime {

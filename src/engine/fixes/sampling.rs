@@ -3,6 +3,14 @@
 //! it in each fix (`nextvalid`, the checks at the top of `end_of_step`, the `irepeat` bookkeeping); it is one
 //! struct here so the four fixes cannot drift apart.
 
+/// How the epochs combine (`ave one|running|window M`): the last one, all so far, or the last M.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Ave {
+    One,
+    Running,
+    Window(usize),
+}
+
 /// Why a step cannot be sampled: the clock was reset behind the last sample or past the next one.
 #[derive(Debug, PartialEq, Eq)]
 pub struct InvalidReset;

@@ -5,6 +5,7 @@ use crate::engine::compute::chunk::{Axis, Bound, ChunkAtom, ChunkBy, ChunkSpec, 
 use crate::engine::compute::com_chunk::ComChunk;
 use crate::engine::compute::msd::Msd;
 use crate::engine::compute::ComputeKind;
+use crate::interpreter::ave_keywords::{AveFix, AveKeywords};
 use crate::engine::fixes::ave_chunk::{Ave, AveChunkSpec, AveChunkState, ChunkValue, Norm};
 use crate::interpreter::args::Args;
 use crate::interpreter::chunks::AveChunk;
@@ -395,11 +396,15 @@ pub fn ave_chunk(it: &mut Interpreter, a: &Args, id: String, group: String, grou
         return Err(DeckError::illegal("No values in fix ave/chunk command").at_word(8.min(a.len() - 1)));
     }
     let mut spec = AveChunkSpec { nevery, nrepeat, nfreq, chunk, values, norm: Norm::All, ave: Ave::One, adof: it.dimension as f64, cdof: 0.0, bias: None };
-    let (mut file, mut overwrite, mut format) = (None, false, " %g".to_string());
+    let mut kw = AveKeywords::default();
     let mut sphere_bias = None;
-    let mut titles: [Option<String>; 3] = [None, None, None];
     while i < expanded.len() {
         let k = origin[i];
+        // The keywords follow the values, which alone are wildcard-expanded: word i is word k of the command.
+        if let Some(n) = kw.parse(AveFix::Chunk, a, k)? {
+            i += n;
+            continue;
+        }
         let next = |n: usize| if i + n < expanded.len() { Ok(expanded[i + n].clone()) } else { Err(illegal(k)) };
         match expanded[i].as_str() {
             "norm" => {
@@ -407,22 +412,6 @@ pub fn ave_chunk(it: &mut Interpreter, a: &Args, id: String, group: String, grou
                     "all" => Norm::All,
                     "sample" => Norm::Sample,
                     "none" => Norm::None,
-                    _ => return Err(illegal(k + 1)),
-                };
-                i += 2;
-            }
-            "ave" => {
-                spec.ave = match next(1)?.as_str() {
-                    "one" => Ave::One,
-                    "running" => Ave::Running,
-                    "window" => {
-                        let n: i64 = next(2)?.parse().map_err(|_| illegal(k + 2))?;
-                        if n <= 0 {
-                            return Err(illegal(k + 2));
-                        }
-                        i += 1;
-                        Ave::Window(n as usize)
-                    }
                     _ => return Err(illegal(k + 1)),
                 };
                 i += 2;
@@ -450,27 +439,12 @@ pub fn ave_chunk(it: &mut Interpreter, a: &Args, id: String, group: String, grou
                 spec.cdof = a.num(k + 1)?;
                 i += 2;
             }
-            "file" => {
-                file = Some(std::path::PathBuf::from(next(1)?));
-                i += 2;
-            }
-            "overwrite" => {
-                overwrite = true;
-                i += 1;
-            }
-            "format" => {
-                format = next(1)?;
-                crate::formats::cfmt::format_line(&format, &[crate::formats::cfmt::Value::Float(0.0)]).map_err(|e| DeckError::illegal(format!("Illegal fix ave/chunk format: {}", e)).at_word(k + 1))?;
-                i += 2;
-            }
-            t @ ("title1" | "title2" | "title3") => {
-                let n = (t.as_bytes()[5] - b'1') as usize;
-                titles[n] = Some(next(1)?);
-                i += 2;
-            }
             _ => return Err(illegal(k)),
         }
     }
+    let AveKeywords { ave, file, overwrite, format, titles, .. } = kw;
+    spec.ave = ave;
+    let file = file.map(|(f, _)| std::path::PathBuf::from(f));
     if nevery <= 0 || nrepeat <= 0 || nfreq <= 0 || nfreq % nevery != 0 || nrepeat * nevery > nfreq {
         return Err(illegal(4));
     }
