@@ -95,6 +95,31 @@ write_dump all custom w.txt.gz id type vx modify sort -3
 run 400
 ";
 
+/// The serial forms of LAMMPS's parallel-output keywords and `pbc`: `pbc yes` on custom and atom dumps every 10
+/// steps (atoms cross the periodic sides between re-neighborings, so wrapping changes x and the image counts), a
+/// `%` file name with `fileper` and with `nfile` (one processor: one file, `%` -> 0), `maxfiles` keeping the last
+/// files of per-step dumps, `buffer`, `label` of a dump local and `refresh` of a compute without a refresh.
+const PARALLEL_AND_PBC: &str = "compute ke all ke/atom
+compute pl all pair/local dist
+dump p all custom 10 p.txt id x y z ix iy iz vx
+dump_modify p pbc yes sort id format float %.17g
+dump u all custom 10 u.txt id x y z ix iy iz
+dump_modify u sort id format float %.17g
+dump pa all atom 50 pa.txt
+dump_modify pa pbc yes scale no image yes sort id
+dump q all custom 100 q.%.txt id x y
+dump_modify q fileper 4 buffer yes sort id
+dump n all custom 100 n%.*.txt id x
+dump_modify n nfile 3 maxfiles 2 sort id
+dump m all custom 50 m.*.txt id z
+dump_modify m maxfiles 3 buffer no sort id
+dump loc all local 100 loc.txt index c_pl
+dump_modify loc label PAIRS
+dump r all custom 100 r.txt id c_ke
+dump_modify r refresh c_ke sort id
+run 400
+";
+
 fn deck(body: &str) -> String {
     format!("{SCENE}{body}")
 }
@@ -201,6 +226,23 @@ fn dump_modify_settings_are_lmp_bytes() {
 /// `sablier check` of a deck with dumps of each style, computes read by dumps, thermo and nothing, and fixes:
 /// the text plan names each with what it computes and when, and `check --json` has the same lines.
 #[test]
+fn pbc_and_the_parallel_output_keywords_are_lmp_bytes() {
+    let runs = run_both(&[], &deck(PARALLEL_AND_PBC), &[]);
+    let files = same_files(&runs);
+    // maxfiles 2 and 3: only the last per-step files are left (steps 300, 400 and 300, 350, 400).
+    assert_eq!(files, ["loc.txt", "m.300.txt", "m.350.txt", "m.400.txt", "n0.300.txt", "n0.400.txt", "p.txt", "pa.txt", "q.0.txt", "r.txt", "u.txt"]);
+    for f in &files {
+        runs.same_text(f);
+    }
+    // `pbc yes` must have wrapped something: some row of p.txt differs from the same row of the unwrapped u.txt.
+    let read = |f: &str| std::fs::read_to_string(runs.sablier.path().join(f)).unwrap();
+    let (p, u) = (read("p.txt"), read("u.txt"));
+    let differing = p.lines().zip(u.lines()).filter(|(a, b)| a.split(' ').take(7).ne(b.split(' ').take(7))).count();
+    assert!(differing > 0, "no atom was outside the box at a dump step: pbc yes is untested");
+    assert!(read("loc.txt").contains("ITEM: NUMBER OF PAIRS\n") && read("loc.txt").contains("ITEM: PAIRS index c_pl \n"));
+}
+
+#[test]
 fn check_plan_lists_each_dump_compute_and_fix() {
     let dir = tempfile::tempdir().unwrap();
     let body = "compute ke all ke/atom
@@ -273,21 +315,18 @@ run 400
     assert_eq!(common::files_below(dir.path()).len(), 1, "check writes no file");
 }
 
-/// The `dump_modify` keywords LAMMPS has and sablier does not implement, and the LAST threshold after a numeric
-/// one (whose store LAMMPS 29Sep2021 mixes up), stop the deck with the keyword's location; a column of another
-/// atom style is LAMMPS's own refusal.
+/// The LAST threshold after a numeric one (whose store LAMMPS 29Sep2021 mixes up) stops the deck with its
+/// location; the keywords of dump styles sablier has not, the parallel-output keywords without their `%` or `*`, a
+/// column of another atom style and the other misuses are LAMMPS's own refusals, in its words.
 #[test]
 fn unsupported_dump_modify_keywords_are_located_errors() {
     let dir = tempfile::tempdir().unwrap();
     let head = "units lj\natom_style sphere\nregion box block 0 4 0 4 0 4\ncreate_box 1 box\ncreate_atoms 1 single 1 1 1\n\
                 dump d all custom 1 d.txt id x vx\n";
     let cases: &[(&str, &str, usize)] = &[
-        ("dump_modify d nfile 2", "dump_modify keyword nfile", 15),
-        ("dump_modify d sort id refresh c_x", "dump_modify keyword refresh", 23),
-        ("dump_modify d pbc yes", "dump_modify keyword pbc", 15),
-        ("dump_modify d buffer no", "dump_modify keyword buffer", 15),
-        ("dump_modify d maxfiles 3", "dump_modify keyword maxfiles", 15),
         ("dump_modify d thresh vx > 0 thresh x < LAST", "LAST after a threshold on a number", 40),
+        ("dump_modify d sort id precision 100", "Illegal dump_modify command", 23),
+        ("dump_modify d nfile 2", "Cannot use dump_modify nfile without % in dump file name", 15),
     ];
     for (line, msg, col) in cases {
         std::fs::write(dir.path().join("bad.in"), format!("{head}{line}\nrun 1\n")).unwrap();
@@ -297,6 +336,27 @@ fn unsupported_dump_modify_keywords_are_located_errors() {
         assert!(t.contains(msg) && !t.contains("panicked"), "{line}: expected `{msg}`:\n{t}");
         assert!(t.contains(&format!("bad.in:7:{col}")), "{line}: expected the location bad.in:7:{col}:\n{t}");
     }
+    let d = "dump d all custom 1 d.txt id x\n";
+    let cases: Vec<(String, &str)> = [
+        ("dump_modify d nfile 2\n", "Cannot use dump_modify nfile without % in dump file name"),
+        ("dump_modify d fileper 2\n", "Cannot use dump_modify fileper without % in dump file name"),
+        ("dump_modify d maxfiles 3\n", "Cannot use dump_modify maxfiles without * in dump file name"),
+        ("dump_modify d precision 1000\n", "Illegal dump_modify command"),
+        ("dump_modify d unwrap yes\n", "Illegal dump_modify command"),
+        ("dump_modify d thermo yes\n", "Illegal dump_modify command"),
+        ("dump_modify d skip v_a\n", "Illegal dump_modify command"),
+        ("dump_modify d colormap x\n", "Illegal dump_modify command"),
+        ("dump_modify d label PAIRS\n", "Illegal dump_modify command"),
+        ("dump_modify d pbc maybe\n", "Illegal dump_modify command"),
+        ("dump_modify d refresh c_a refresh c_b\n", "Dump_modify can only have one refresh"),
+        ("dump_modify d refresh c_nope\nrun 0\n", "Dump could not find refresh compute ID"),
+    ]
+    .iter()
+    .map(|(body, msg)| (format!("{d}{body}"), *msg))
+    .collect();
+    let cases: Vec<(&str, &str)> = cases.iter().map(|(b, m)| (b.as_str(), *m)).collect();
+    let head = "units lj\natom_style sphere\nregion box block 0 4 0 4 0 4\ncreate_box 1 box\ncreate_atoms 1 single 1 1 1\n";
+    common::assert_refused_like_lmp(head, &cases);
     let head = "units lj\natom_style sphere\nregion box block 0 4 0 4 0 4\ncreate_box 1 box\ncreate_atoms 1 single 1 1 1\n";
     common::assert_refused_like_lmp(
         head,

@@ -130,6 +130,13 @@ fn uses_of(rows: &[(String, String, Vec<String>)], extra: &str) -> Vec<(String, 
             let line = if command == "dump" && name == "local" { line.replace(".txt id", ".txt c_sl") } else { line };
             // `scale` and `image` are dump atom's.
             let line = if command == "dump_modify" && (name == "scale" || name == "image") { line.replace("custom w", "atom w").replace(".txt id", ".txt") } else { line };
+            // `fileper` and `nfile` need a `%` in the file name, `maxfiles` a `*`; `label` is dump local's.
+            let line = match (command.as_str(), name.as_str()) {
+                ("dump_modify", "fileper" | "nfile") => line.replace(".txt id", ".%.txt id"),
+                ("dump_modify", "maxfiles") => line.replace(".txt id", ".*.txt id"),
+                ("dump_modify", "label") => line.replace("custom w", "local w").replace(".txt id", ".txt c_sl"),
+                _ => line,
+            };
             uses.push((format!("{command} {kind} {name}"), line.replace("{}", &name), col));
         }
     }

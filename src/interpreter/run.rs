@@ -361,6 +361,10 @@ fn run_steps(it: &mut Interpreter, n: i64, start: Option<i64>, stop: Option<i64>
     }
     thermo_init(it);
     super::output_fixes::init(it)?;
+    // Dump::init: a `dump_modify refresh` compute must exist by the run.
+    if it.dumps.iter().any(|d| d.refresh.as_ref().is_some_and(|c| !it.computes.iter().any(|k| &k.id == c))) {
+        return Err(DeckError::runtime("Dump could not find refresh compute ID"));
+    }
     // Setup: fix prints and fix ave/time (their setup is their end_of_step), then dumps, then thermo header and
     // first line.
     if it.output_fixes.is_empty() {

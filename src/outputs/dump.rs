@@ -2,6 +2,7 @@
 //! `dump_local.cpp`, `src/dump.cpp`): `*` per-step files, `.gz` files, `%d`/`%g` defaults, the `dump_modify`
 //! settings (`format`, `sort`, `thresh`, `header`, `units`, `time`, `delay`, `append`), box bounds `%-1.16e`.
 
+use crate::engine::atoms::Atoms;
 use std::fs::File;
 use std::io::{BufWriter, Write};
 
@@ -253,6 +254,20 @@ pub struct DumpCustom {
     pub last_written: Option<i64>,
     /// `dump local`: rows of local computes (`Field::Extra` columns hold them, one value per row) instead of atoms.
     pub local: bool,
+    /// `dump local`'s word for its rows (`dump_modify label`): `ITEM: NUMBER OF ENTRIES`, `ITEM: ENTRIES ...`.
+    pub label: String,
+    /// `dump_modify pbc yes`: positions written wrapped into the periodic box, on a copy (`Dump::write`).
+    pub pbc: bool,
+    /// Whether the name had a `%` (LAMMPS's `multiproc`): one file per processor cluster, so `fileper` and
+    /// `nfile` apply. Serially that is one file, the `%` replaced by 0.
+    pub multiproc: bool,
+    /// `dump_modify maxfiles N` of a per-step dump: only the last N files are kept (`Dump::openfile`).
+    pub maxfiles: Option<usize>,
+    /// The files kept under `maxfiles`, oldest at `fileidx` once the ring is full.
+    kept: Vec<String>,
+    fileidx: usize,
+    /// `dump_modify refresh c_ID`: the compute told after each snapshot (checked to exist at each write).
+    pub refresh: Option<String>,
     out: Option<Sink>,
     /// Whether the open file has its `ITEM: UNITS` (LAMMPS's `unit_count`, reset at each open).
     units_written: bool,
@@ -303,6 +318,13 @@ impl DumpCustom {
             append: false,
             last_written: None,
             local: false,
+            label: "ENTRIES".to_string(),
+            pbc: false,
+            multiproc: false,
+            maxfiles: None,
+            kept: Vec::new(),
+            fileidx: 0,
+            refresh: None,
             out: None,
             units_written: false,
         }
@@ -437,6 +459,20 @@ impl DumpCustom {
         if self.per_step() {
             self.units_written = false;
         }
+        // `pbc yes` wraps a copy of the atoms after they are chosen (thresholds and regions see them as they are)
+        // and before they are packed, as `Dump::write` does; a tilted box wraps in fractional coordinates.
+        let wrapped = (self.pbc && self.style != Style::Local).then(|| {
+            let mut a = sys.atoms.clone();
+            if sys.domain.triclinic {
+                sys.domain.to_lamda(&mut a);
+                sys.domain.pbc_lamda(&mut a);
+                sys.domain.from_lamda(&mut a);
+            } else {
+                sys.domain.pbc(&mut a);
+            }
+            a
+        });
+        let view = wrapped.as_ref().unwrap_or(&sys.atoms);
         let buf = match self.style {
             Style::Local => {
                 let convs = self.convs()?;
@@ -444,9 +480,9 @@ impl DumpCustom {
             }
             Style::Custom => {
                 let convs = self.convs()?;
-                self.atoms_text(sys, groupbit, extra, inside, &convs)?
+                self.atoms_text(sys, view, groupbit, extra, inside, &convs)?
             }
-            Style::Atom | Style::Xyz => self.template_text(sys, groupbit, extra, None)?,
+            Style::Atom | Style::Xyz => self.template_text(sys, view, groupbit, extra, None)?,
         };
         self.emit(step, &buf)
     }
@@ -512,8 +548,9 @@ impl DumpCustom {
         }
         let mut buf = String::with_capacity(32 * rows * self.fields.len() + 256);
         if self.header {
-            self.header(&mut buf, sys, "ENTRIES", rows)?;
-            buf.push_str(&format!("ITEM: ENTRIES {} \n", self.columns));
+            let label = self.label.clone();
+            self.header(&mut buf, sys, &label, rows)?;
+            buf.push_str(&format!("ITEM: {} {} \n", label, self.columns));
         }
         for r in 0..rows {
             for (c, f) in self.fields.iter().enumerate() {
@@ -531,8 +568,8 @@ impl DumpCustom {
     }
 
     /// One atom's value of a column, as LAMMPS packs it.
-    fn value(&self, sys: &System, i: usize, f: Field, extra: &[Vec<f64>]) -> Value {
-        let (a, d) = (&sys.atoms, &sys.domain);
+    fn value(&self, sys: &System, a: &Atoms, i: usize, f: Field, extra: &[Vec<f64>]) -> Value {
+        let d = &sys.domain;
         match f {
             Field::Id => Value::Int(a.tag[i]),
             Field::Type | Field::Element => Value::Int(a.kind[i] as i64),
@@ -559,12 +596,13 @@ impl DumpCustom {
 
     /// The atoms a snapshot writes, in its order (`DumpCustom::count`, then `Dump::sort`): those of the group
     /// that pass every threshold, in storage order, sorted by ID or stably by a packed column.
-    fn chosen(&mut self, sys: &System, groupbit: u32, extra: &[Vec<f64>], inside: Option<&[bool]>) -> Vec<usize> {
+    /// `view` is what is written (the wrapped copy under `pbc yes`): the sort reads it, the selection does not.
+    fn chosen(&mut self, sys: &System, view: &Atoms, groupbit: u32, extra: &[Vec<f64>], inside: Option<&[bool]>) -> Vec<usize> {
         let a = &sys.atoms;
         let mut keep: Vec<bool> = (0..a.len()).map(|i| a.mask[i] & groupbit != 0 && inside.is_none_or(|r| r.get(i) == Some(&true))).collect();
         let mut thresh = std::mem::take(&mut self.thresh);
         for t in &mut thresh {
-            let vals: Vec<f64> = (0..a.len()).map(|i| self.value(sys, i, t.field, extra).number()).collect();
+            let vals: Vec<f64> = (0..a.len()).map(|i| self.value(sys, a, i, t.field, extra).number()).collect();
             match &mut t.reference {
                 Reference::Value(r) => {
                     for i in 0..a.len() {
@@ -593,7 +631,7 @@ impl DumpCustom {
             Sort::Id => idx.sort_by_key(|&i| a.tag[i]),
             Sort::Column { col, descending } => {
                 let field = self.packed()[col];
-                let key: Vec<f64> = idx.iter().map(|&i| self.value(sys, i, field, extra).number()).collect();
+                let key: Vec<f64> = idx.iter().map(|&i| self.value(sys, view, i, field, extra).number()).collect();
                 let mut order: Vec<usize> = (0..idx.len()).collect();
                 // `utils::merge_sort` is stable, and equal (or unordered) values compare as equal.
                 let cmp = |x: f64, y: f64| if x < y { std::cmp::Ordering::Less } else if x > y { std::cmp::Ordering::Greater } else { std::cmp::Ordering::Equal };
@@ -608,9 +646,8 @@ impl DumpCustom {
         idx
     }
 
-    fn atoms_text(&mut self, sys: &System, groupbit: u32, extra: &[Vec<f64>], inside: Option<&[bool]>, convs: &[cfmt::Conv]) -> Result<String, DumpError> {
-        let idx = self.chosen(sys, groupbit, extra, inside);
-        let a = &sys.atoms;
+    fn atoms_text(&mut self, sys: &System, a: &Atoms, groupbit: u32, extra: &[Vec<f64>], inside: Option<&[bool]>, convs: &[cfmt::Conv]) -> Result<String, DumpError> {
+        let idx = self.chosen(sys, a, groupbit, extra, inside);
         let mut buf = String::with_capacity(64 * idx.len() + 256);
         if self.header {
             self.header(&mut buf, sys, "ATOMS", idx.len())?;
@@ -621,7 +658,7 @@ impl DumpCustom {
                 if *f == Field::Element {
                     buf.push_str(self.type_name(a.kind[i]).as_str());
                 } else {
-                    match self.value(sys, i, *f, extra) {
+                    match self.value(sys, a, i, *f, extra) {
                         Value::Int(v) => convs[c].push_i64(&mut buf, v),
                         Value::Float(v) => convs[c].push_f64(&mut buf, v),
                     }
@@ -646,8 +683,8 @@ impl DumpCustom {
 
     /// `dump atom` and `dump xyz`: one printf line per atom (`DumpAtom::convert_*`, `DumpXYZ::convert_string`),
     /// the default `%d %d %g %g %g` (with `%d %d %d` of the images) or `%s %g %g %g`, or the `format line` given.
-    fn template_text(&mut self, sys: &System, groupbit: u32, extra: &[Vec<f64>], inside: Option<&[bool]>) -> Result<String, DumpError> {
-        let idx = self.chosen(sys, groupbit, extra, inside);
+    fn template_text(&mut self, sys: &System, a: &Atoms, groupbit: u32, extra: &[Vec<f64>], inside: Option<&[bool]>) -> Result<String, DumpError> {
+        let idx = self.chosen(sys, a, groupbit, extra, inside);
         let mut buf = String::with_capacity(64 * idx.len() + 256);
         if self.header {
             if self.style == Style::Xyz {
@@ -665,14 +702,14 @@ impl DumpCustom {
                 let Some(rest) = line.trim_start().strip_prefix("%s") else {
                     return Err(DumpError::Format(format!("dump xyz format line '{}' must start with %s (the element)", line)));
                 };
-                buf.push_str(&self.type_name(sys.atoms.kind[i]));
-                let vals: Vec<cfmt::Value> = (0..3).map(|k| cfmt::Value::Float(sys.atoms.x[i][k])).collect();
+                buf.push_str(&self.type_name(a.kind[i]));
+                let vals: Vec<cfmt::Value> = (0..3).map(|k| cfmt::Value::Float(a.x[i][k])).collect();
                 buf.push_str(&cfmt::format_line(rest, &vals).map_err(fmt_err)?);
             } else {
                 let vals: Vec<cfmt::Value> = self
                     .fields
                     .iter()
-                    .map(|f| match self.value(sys, i, *f, extra) {
+                    .map(|f| match self.value(sys, a, i, *f, extra) {
                         Value::Int(v) => cfmt::Value::Int(v),
                         Value::Float(v) => cfmt::Value::Float(v),
                     })
@@ -690,6 +727,7 @@ impl DumpCustom {
         let wr = |e: std::io::Error, name: &str| DumpError::Write(name.to_string(), e.to_string());
         if self.per_step() {
             let name = self.file_for(step);
+            self.keep_within_maxfiles(&name);
             let path = std::path::Path::new(&name);
             let r = if self.append {
                 crate::outputs::open_text(path, true).map_err(crate::formats::ReplaceError::Create).and_then(|mut f| f.write_all(&self.encoded(buf)).map_err(crate::formats::ReplaceError::Write))
@@ -712,6 +750,26 @@ impl DumpCustom {
         }
         self.last_written = Some(step);
         Ok(())
+    }
+
+    /// `dump_modify maxfiles`: None keeps every file.
+    pub fn set_maxfiles(&mut self, n: Option<usize>) {
+        self.maxfiles = n;
+        self.kept.clear();
+        self.fileidx = 0;
+    }
+
+    /// `maxfiles N`: the new file joins the last N, and the oldest of them is removed first once there are N
+    /// (`Dump::openfile`'s ring of names). A file already gone is no error, as LAMMPS ignores `remove`'s result.
+    fn keep_within_maxfiles(&mut self, name: &str) {
+        let Some(n) = self.maxfiles else { return };
+        if self.kept.len() < n {
+            self.kept.push(name.to_string());
+        } else {
+            let _ = std::fs::remove_file(&self.kept[self.fileidx]);
+            self.kept[self.fileidx] = name.to_string();
+            self.fileidx = (self.fileidx + 1) % n;
+        }
     }
 
     /// A per-step file's bytes: the text, or its gzip stream.

@@ -56,13 +56,17 @@ fn new_dump(it: &Interpreter, a: &Args, id: String, at: Layout) -> Result<DumpCu
         }
         None => 1,
     };
-    let file = a.word(at.file).to_string();
+    let given = a.word(at.file);
     // LAMMPS's Debian build pipes `.gz` dumps through gzip (`-DLAMMPS_GZIP`); zstd and binary it has not.
-    if file.ends_with(".zst") || file.ends_with(".bin") || file.contains('%') {
-        return Err(DeckError::unsupported(format!("dump file name {} (zstd, binary or multi-processor)", file)).at_word(at.file));
+    if given.ends_with(".zst") || given.ends_with(".bin") {
+        return Err(DeckError::unsupported(format!("dump file name {} (zstd or binary)", given)).at_word(at.file));
     }
+    // A `%` names one file per processor (per cluster with `fileper`/`nfile`) after its rank: serially the one
+    // file of processor 0 (`Dump::Dump`'s `multiname`).
+    let multiproc = given.contains('%');
+    let file = given.replacen('%', "0", 1);
     let fields_at = at.file + 1;
-    match a.word(style) {
+    let mut d = match a.word(style) {
         "local" => dump_local(it, a, id, group, every, file, fields_at, at.end),
         "atom" | "xyz" => {
             if at.end != fields_at {
@@ -72,7 +76,9 @@ fn new_dump(it: &Interpreter, a: &Args, id: String, at: Layout) -> Result<DumpCu
             Ok(if a.word(style) == "atom" { DumpCustom::new_atom(id, group, every, file) } else { DumpCustom::new_xyz(id, group, every, file) })
         }
         _ => dump_custom(it, a, id, group, every, file, fields_at, at.end),
-    }
+    }?;
+    d.multiproc = multiproc;
+    Ok(d)
 }
 
 /// `dump custom` attributes of other atom styles: with `atom_style sphere` (the only one sablier has) LAMMPS refuses
@@ -209,9 +215,11 @@ fn dump_source_check(it: &Interpreter, src: &crate::interpreter::compute_eval::A
 }
 
 /// dump_modify keywords handled below.
-pub const DUMP_MODIFY_OURS: &[&str] = &["append", "delay", "element", "every", "first", "flush", "format", "header", "image", "pad", "region", "scale", "sort", "thresh", "time", "units"];
-/// dump_modify keywords LAMMPS has that sablier does not implement: "not supported", not "Illegal".
-const DUMP_MODIFY_ELSEWHERE: &[&str] = &["buffer", "fileper", "label", "maxfiles", "nfile", "pbc", "precision", "refresh", "skip", "thermo", "unwrap"];
+pub const DUMP_MODIFY_OURS: &[&str] = &["append", "buffer", "delay", "element", "every", "fileper", "first", "flush", "format", "header", "image", "label", "maxfiles", "nfile", "pad", "pbc", "refresh", "region", "scale", "sort", "thresh", "time", "units"];
+/// dump_modify keywords of LAMMPS 29Sep2021's other dump styles (xtc, dcd, netcdf, molfile, h5md, image),
+/// which sablier does not have: for the styles it has these are "Illegal dump_modify command", as in LAMMPS,
+/// with a help line naming the style that takes them.
+const DUMP_MODIFY_OTHER_STYLES: &[(&str, &str)] = &[("precision", "xtc"), ("sfactor", "xtc"), ("tfactor", "xtc"), ("unwrap", "xtc, dcd, molfile or h5md"), ("thermo", "netcdf")];
 
 pub fn dump_modify(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     a.require(3)?;
@@ -434,11 +442,71 @@ fn modify_dump(it: &Interpreter, d: &mut DumpCustom, a: &Args, from: usize, end:
                 d.thresh.push(Thresh { field, word: w.to_string(), op, reference });
                 i += 4;
             }
-            other if DUMP_MODIFY_ELSEWHERE.contains(&other) => return Err(DeckError::unsupported(format!("dump_modify keyword {}", other)).at_word(i)),
+            "buffer" => {
+                // Serially there is nothing to gather: LAMMPS's buffering changes how processors send their lines
+                // to the writer, not the bytes (every style here allows it, `buffer_allow`).
+                yes_no(i + 1)?;
+                i += 2;
+            }
+            kw @ ("fileper" | "nfile") => {
+                if i + 1 >= end {
+                    return Err(illegal(i));
+                }
+                if !d.multiproc {
+                    return Err(DeckError::illegal(format!("Cannot use dump_modify {} without % in dump file name", kw)).at_word(i));
+                }
+                // One processor makes one cluster, whatever N: the file keeps the name `%` -> 0.
+                if a.int(i + 1)? <= 0 {
+                    return Err(illegal(i + 1));
+                }
+                i += 2;
+            }
+            "maxfiles" => {
+                if i + 1 >= end {
+                    return Err(illegal(i));
+                }
+                if !d.file.contains('*') {
+                    return Err(DeckError::illegal("Cannot use dump_modify maxfiles without * in dump file name").at_word(i));
+                }
+                let n = a.int(i + 1)?;
+                if n == 0 {
+                    return Err(illegal(i + 1));
+                }
+                // A negative count keeps every file; a new count forgets the files counted so far.
+                d.set_maxfiles((n > 0).then_some(n as usize));
+                i += 2;
+            }
+            "pbc" => {
+                d.pbc = yes_no(i + 1)?;
+                i += 2;
+            }
+            "label" if d.style == Style::Local => {
+                if i + 1 >= end {
+                    return Err(illegal(i));
+                }
+                d.label = a.word(i + 1).to_string();
+                i += 2;
+            }
+            "refresh" if d.style == Style::Custom => {
+                if i + 1 >= end {
+                    return Err(illegal(i));
+                }
+                // `c_ID` without brackets; LAMMPS finds the compute at each init and calls its `refresh` after
+                // each snapshot. Only compute displace/atom does anything there, and sablier has not that compute,
+                // so for the computes it has this is LAMMPS's no-op, the ID checked as LAMMPS checks it.
+                let id = a.word(i + 1).strip_prefix("c_").filter(|id| !id.is_empty() && !id.contains('[')).ok_or_else(|| illegal(i + 1))?;
+                if d.refresh.is_some() {
+                    return Err(DeckError::illegal("Dump_modify can only have one refresh").at_word(i));
+                }
+                d.refresh = Some(id.to_string());
+                i += 2;
+            }
             other => {
                 let mut e = illegal(i);
-                if !DUMP_MODIFY_OURS.contains(&other) {
-                    if let Some(h) = crate::interpreter::error::did_you_mean(other, DUMP_MODIFY_OURS.iter().chain(DUMP_MODIFY_ELSEWHERE).copied()) {
+                if let Some((_, style)) = DUMP_MODIFY_OTHER_STYLES.iter().find(|(k, _)| *k == other) {
+                    e = e.with_help(format!("dump_modify {} is for dump {}, which sablier does not have", other, style)).lammps_too();
+                } else if !DUMP_MODIFY_OURS.contains(&other) {
+                    if let Some(h) = crate::interpreter::error::did_you_mean(other, DUMP_MODIFY_OURS.iter().copied()) {
                         e = e.with_help(h);
                     }
                 } else {
