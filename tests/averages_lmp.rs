@@ -248,3 +248,44 @@ fn per_atom_fixes_in_atom_variables_agree_with_lmp() {
         ],
     );
 }
+
+/// A fix's per-atom values read by a reduction and by a chunk average: `compute reduce` of `f_ID`, `f_ID[N]` and
+/// `f_ID[*]` (fix ave/atom, fix store/state; sum, max, ave) in thermo at %.17g, and `f_ID` of fix ave/atom as a
+/// fix ave/chunk value over height bins. The reductions add the stored averages in atom order as LAMMPS does, so
+/// the rows and the file must be lmp's bytes; then LAMMPS's refusals of fixes that give no per-atom values.
+#[test]
+fn fix_per_atom_values_in_reduce_and_ave_chunk_agree_with_lmp() {
+    let deck = format!(
+        "{BOX}fix aa all ave/atom 10 5 100 vz c_ka z\nfix s0 all store/state 0 z\nfix v1 all ave/atom 100 1 100 vx\n\
+         compute r1 all reduce sum f_aa[2] f_s0\ncompute r2 all reduce max f_aa[*]\ncompute r3 all reduce ave f_v1\n\
+         variable dz equal c_r2[3]-c_r1[2]/count(all)\n\
+         compute ch all chunk/atom bin/1d z lower 1.0 units box\n\
+         fix pc all ave/chunk 100 1 100 ch f_v1 f_aa[1] file pc.txt format \" %.17g\"\n\
+         thermo_style custom step c_r1[1] c_r1[2] c_r2[1] c_r2[2] c_r2[3] c_r3 v_dz\nthermo_modify format float %.17g\n\
+         thermo 100\nrun 600\n"
+    );
+    let runs = run_both(&[], &deck, &[]);
+    assert_same_thermo(&runs, 8);
+    let pc = runs.same_text("pc.txt");
+    // The inputs move: the reduced kinetic energy average is not zero after the first epoch, and the chunk file
+    // holds blocks with atoms in them.
+    let rows = thermo_rows(&runs.sablier_output);
+    assert!(rows.iter().skip(2).any(|r| r.split_whitespace().nth(1).is_some_and(|v| v.parse::<f64>().unwrap() != 0.0)), "{rows:?}");
+    assert!(pc.lines().filter(|l| !l.starts_with('#')).count() > 6, "{pc}");
+    common::assert_refused_like_lmp(
+        BOX,
+        &[
+            ("compute r all reduce sum f_nope\n", "Fix ID for compute reduce does not exist"),
+            ("fix a all ave/time 10 1 10 c_t\ncompute r all reduce sum f_a\n", "Compute reduce fix calculates global values"),
+            ("fix a all ave/atom 10 1 10 x y\ncompute r all reduce sum f_a\n", "Compute reduce fix does not calculate a per-atom vector"),
+            ("fix a all ave/atom 10 1 10 x\ncompute r all reduce sum f_a[1]\n", "Compute reduce fix does not calculate a per-atom array"),
+            ("fix a all ave/atom 10 1 10 x y\ncompute r all reduce sum f_a[3]\n", "Compute reduce fix array is accessed out-of-range"),
+            ("fix a all ave/atom 10 1 100 x\ncompute r all reduce sum f_a\nthermo_style custom step c_r\nthermo 10\nrun 10\n", "Fix used in compute reduce not computed at compatible time"),
+            ("compute ch all chunk/atom bin/1d z lower 1.0\nfix c all ave/chunk 10 1 10 ch f_nope\n", "Fix ID for fix ave/chunk does not exist"),
+            ("compute ch all chunk/atom bin/1d z lower 1.0\nfix a all ave/time 10 1 10 c_t\nfix c all ave/chunk 10 1 10 ch f_a\n", "Fix ave/chunk fix does not calculate per-atom values"),
+            ("compute ch all chunk/atom bin/1d z lower 1.0\nfix a all ave/atom 10 1 10 x y\nfix c all ave/chunk 10 1 10 ch f_a\n", "Fix ave/chunk fix does not calculate a per-atom vector"),
+            ("compute ch all chunk/atom bin/1d z lower 1.0\nfix a all ave/atom 10 1 10 x\nfix c all ave/chunk 10 1 10 ch f_a[1]\n", "Fix ave/chunk fix does not calculate a per-atom array"),
+            ("compute ch all chunk/atom bin/1d z lower 1.0\nfix a all ave/atom 100 1 100 x\nfix c all ave/chunk 10 1 10 ch f_a\nrun 1\n", "Fix for fix ave/chunk not computed at compatible time"),
+        ],
+    );
+}

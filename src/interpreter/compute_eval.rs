@@ -221,6 +221,14 @@ impl Env<'_> {
             inputs.push(match input {
                 ReduceInput::Attr(attr) => (0..a.len()).map(|i| attr.value(a, i)).collect(),
                 ReduceInput::Compute { id, col } => self.peratom_column(id, *col)?,
+                ReduceInput::Fix { id, col } => {
+                    // `ComputeReduce::compute_one`: a fix's per-atom values are current only on its own steps.
+                    let freq = super::output_fixes::find(self.fixes, id).map(|(_, o)| o.peratom_freq).ok_or_else(|| EvalError::new("Fix ID for compute reduce does not exist"))?;
+                    if freq > 0 && sys.step % freq != 0 {
+                        return Err(EvalError::new("Fix used in compute reduce not computed at compatible time"));
+                    }
+                    self.fix_peratom(id, *col)?
+                }
                 ReduceInput::Variable(name) => self.atom_values(name, c.groupbit)?,
             });
         }

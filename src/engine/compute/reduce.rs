@@ -43,6 +43,8 @@ impl ReduceMode {
 pub enum ReduceInput {
     Attr(super::AtomAttr),
     Compute { id: String, col: Option<usize> },
+    /// `f_ID` / `f_ID[N]`: a fix's per-atom vector or column (fix ave/atom, store/state), read as it last stored it.
+    Fix { id: String, col: Option<usize> },
     Variable(String),
 }
 

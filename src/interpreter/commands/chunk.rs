@@ -314,6 +314,29 @@ fn check_source(it: &Interpreter, w: &str, what: &str, k: usize) -> Result<(), D
     Err(DeckError::illegal(msg).at_word(k))
 }
 
+/// `f_ID` / `f_ID[N]` as a fix ave/chunk value: `FixAveChunk`'s constructor checks, and its `init`'s check of
+/// the fix's period against `nevery` (made here, where the fix already exists; LAMMPS makes it at the run).
+fn check_fix_source(it: &Interpreter, w: &str, nevery: i64, k: usize) -> Result<(), DeckError> {
+    let Some(crate::interpreter::compute_eval::AtomSource::Fix { id, col }) = crate::interpreter::compute_eval::AtomSource::parse(w) else {
+        return Err(DeckError::illegal("Illegal fix ave/chunk command").at_word(k));
+    };
+    let Some((_, o)) = crate::interpreter::output_fixes::find(&it.output_fixes, &id) else {
+        return Err(DeckError::illegal("Fix ID for fix ave/chunk does not exist").at_word(k));
+    };
+    let msg = match (o.peratom, col) {
+        (None, _) => Some("Fix ave/chunk fix does not calculate per-atom values"),
+        (Some(n), None) if n > 0 => Some("Fix ave/chunk fix does not calculate a per-atom vector"),
+        (Some(0), Some(_)) => Some("Fix ave/chunk fix does not calculate a per-atom array"),
+        (Some(n), Some(c)) if c == 0 || c > n => Some("Fix ave/chunk fix vector is accessed out-of-range"),
+        _ if o.peratom_freq > 0 && nevery > 0 && nevery % o.peratom_freq != 0 => Some("Fix for fix ave/chunk not computed at compatible time"),
+        _ => None,
+    };
+    match msg {
+        Some(m) => Err(DeckError::illegal(m).at_word(k)),
+        None => Ok(()),
+    }
+}
+
 fn capital(s: &str) -> String {
     let mut c = s.chars();
     c.next().map(|f| f.to_uppercase().collect::<String>() + c.as_str()).unwrap_or_default()
@@ -385,7 +408,10 @@ pub fn ave_chunk(it: &mut Interpreter, a: &Args, id: String, group: String, grou
                 check_source(it, w, "fix ave/chunk", origin[i])?;
                 ChunkValue::PerAtom(w.to_string())
             }
-            _ if w.starts_with("f_") => return Err(DeckError::unsupported("fix ave/chunk of a fix's per-atom values").at_word(origin[i])),
+            _ if w.starts_with("f_") => {
+                check_fix_source(it, w, nevery, origin[i])?;
+                ChunkValue::PerAtom(w.to_string())
+            }
             _ => break,
         };
         values.push(v);

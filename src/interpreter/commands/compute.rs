@@ -394,7 +394,13 @@ fn reduce(it: &Interpreter, a: &Args) -> Result<ComputeKind, DeckError> {
     let mut at = Vec::new();
     let mut k = first + 1;
     while k < a.len() && a.word(k) != "replace" {
-        let e = expand_star(&[a.word(k).to_string()], &it.computes);
+        let mut e = expand_star(&[a.word(k).to_string()], &it.computes);
+        // `f_ID[*]` of a fix's per-atom array, as `utils::expand_args` expands it.
+        if let Some(id) = a.word(k).strip_prefix("f_").and_then(|r| r.strip_suffix("[*]")) {
+            if let Some(n) = crate::interpreter::output_fixes::find(&it.output_fixes, id).and_then(|(_, o)| o.peratom).filter(|&n| n > 0) {
+                e = (1..=n).map(|j| format!("f_{}[{}]", id, j)).collect();
+            }
+        }
         at.extend(std::iter::repeat_n(k, e.len()));
         words.extend(e);
         k += 1;
@@ -429,7 +435,23 @@ fn reduce(it: &Interpreter, a: &Args) -> Result<ComputeKind, DeckError> {
                 }
                 inputs.push(ReduceInput::Variable(name));
             }
-            Some(crate::interpreter::compute_eval::AtomSource::Fix { .. }) => return Err(DeckError::unsupported("compute reduce of a fix's per-atom values").at_word(pos)),
+            Some(crate::interpreter::compute_eval::AtomSource::Fix { id, col }) => {
+                // `ComputeReduce`'s constructor checks, in its words (sablier's fixes have no local values).
+                let Some((_, o)) = crate::interpreter::output_fixes::find(&it.output_fixes, &id) else {
+                    return Err(DeckError::illegal("Fix ID for compute reduce does not exist").at_word(pos));
+                };
+                let msg = match (o.peratom, col) {
+                    (None, _) => Some("Compute reduce fix calculates global values"),
+                    (Some(n), None) if n > 0 => Some("Compute reduce fix does not calculate a per-atom vector"),
+                    (Some(0), Some(_)) => Some("Compute reduce fix does not calculate a per-atom array"),
+                    (Some(n), Some(k)) if k == 0 || k > n => Some("Compute reduce fix array is accessed out-of-range"),
+                    _ => None,
+                };
+                if let Some(m) = msg {
+                    return Err(DeckError::illegal(m).at_word(pos));
+                }
+                inputs.push(ReduceInput::Fix { id, col });
+            }
             None => return Err(DeckError::illegal("Illegal compute reduce command").at_word(pos)),
         }
     }
