@@ -289,3 +289,25 @@ fn fix_per_atom_values_in_reduce_and_ave_chunk_agree_with_lmp() {
         ],
     );
 }
+
+/// `fix store/state ... com yes`: the unwrapped coordinates relative to the group's centre of mass, stored at
+/// the definition and every 100 steps, for all atoms and for a group (whose other atoms store 0), beside the
+/// same without `com`. Group::xcm's sums in atom order, then one subtraction: the dump must be lmp's bytes.
+#[test]
+fn store_state_com_yes_agrees_with_lmp() {
+    let deck = format!(
+        "{BOX}group small type 2\nfix c0 all store/state 0 xu yu zu x com yes\nfix c1 small store/state 100 xu zu vz com yes\n\
+         fix c2 small store/state 100 xu zu com no\n\
+         dump d all custom 100 d.txt id f_c0[*] f_c1[*] f_c2[*]\ndump_modify d format float %.17g sort id\nrun 400\n"
+    );
+    let runs = run_both(&[], &deck, &[]);
+    let snaps = runs.agree("d.txt", Tolerance::Bytes);
+    assert_eq!(snaps.len(), 5);
+    // The centre of mass is taken away: the relative heights of the group differ from the absolute ones, and
+    // the all-atom relative x (f_c0[1]) differs from x (f_c0[4]).
+    let last = snaps.last().unwrap();
+    let (rel, abs) = (last.column("f_c1[2]").unwrap(), last.column("f_c2[2]").unwrap());
+    assert!(rel.iter().zip(abs).any(|(r, a)| *a != 0.0 && r != a), "com yes changed nothing");
+    let (xu, x) = (last.column("f_c0[1]").unwrap(), last.column("f_c0[4]").unwrap());
+    assert!(xu.iter().zip(x).all(|(u, x)| u != x));
+}

@@ -37,6 +37,8 @@ pub struct AveAtomFix {
 pub struct StoreStateFix {
     pub group: String,
     pub inputs: Vec<Input>,
+    /// `com yes`: `xu`, `yu`, `zu` are stored relative to the group's centre of mass at that step.
+    pub com: bool,
     pub store: StoreState,
 }
 
@@ -177,23 +179,24 @@ pub fn parse_store_state(it: &mut Interpreter, a: &Args, id: &str) -> Result<Out
         at.push(i);
     }
     let mut i = end;
+    let mut com = false;
     while i < a.len() {
         if a.word(i) != "com" || !a.has(i + 1) {
             return Err(illegal(i));
         }
-        match a.word(i + 1) {
-            "no" => {}
-            "yes" => return Err(DeckError::unsupported("fix store/state com yes").at_word(i + 1)),
+        com = match a.word(i + 1) {
+            "no" => false,
+            "yes" => true,
             _ => return Err(illegal(i + 1)),
-        }
+        };
         i += 2;
     }
     for (inp, &i) in inputs.iter().zip(&at) {
         check(it, inp, "store/state", nevery).map_err(|m| DeckError::illegal(m).at_word(i))?;
     }
     let group = a.word(2).to_string();
-    let stored = store_columns(it, &inputs, &group, false)?;
-    let mut f = StoreStateFix { group, store: StoreState::new(nevery, inputs.len()), inputs };
+    let stored = store_columns(it, &inputs, &group, false, com)?;
+    let mut f = StoreStateFix { group, store: StoreState::new(nevery, inputs.len()), inputs, com };
     store(&mut f, stored);
     Ok(OutputFix { id: id.to_string(), kind: OutputKind::StoreState(f) })
 }
@@ -226,13 +229,41 @@ fn atoms_of(it: &Interpreter, group: &str) -> (Vec<i64>, Vec<bool>, u32) {
 
 /// `FixStoreState::end_of_step`'s values: the attributes (`cfv` false: only them, at the definition) and, from
 /// the first run's setup on, the computes, fixes and variables.
-fn store_columns(it: &mut Interpreter, inputs: &[Input], group: &str, cfv: bool) -> Result<Stored, DeckError> {
+/// With `com`, the unwrapped coordinates are taken relative to the group's centre of mass (`pack_xu`'s
+/// `vbuf[n] -= cm[0]`), which `end_of_step` computes first, as `Group::xcm` does.
+fn store_columns(it: &mut Interpreter, inputs: &[Input], group: &str, cfv: bool, com: bool) -> Result<Stored, DeckError> {
     let (tags, selected, bit) = atoms_of(it, group);
+    let cm = if com { it.sys.as_ref().map(|s| group_xcm(s, bit)) } else { None };
     let mut cols = Vec::with_capacity(inputs.len());
     for inp in inputs {
-        cols.push(if inp.cfv() && !cfv { None } else { Some(column(it, inp, bit)?) });
+        let mut c = if inp.cfv() && !cfv { None } else { Some(column(it, inp, bit)?) };
+        if let (Some(cm), Some(c), Input::Attr(Property::Xu(k))) = (cm, c.as_mut(), inp) {
+            for (v, _) in c.iter_mut().zip(&selected).filter(|(_, &s)| s) {
+                *v -= cm[*k];
+            }
+        }
+        cols.push(c);
     }
     Ok(Stored { tags, selected, cols })
+}
+
+/// `Group::xcm` after `Group::mass`: the mass-weighted sum of the unwrapped positions over the group, in atom
+/// order, divided by the group's mass (left as the sum, 0, for a group without mass, as LAMMPS leaves it).
+fn group_xcm(sys: &crate::engine::system::System, bit: u32) -> [f64; 3] {
+    let a = &sys.atoms;
+    let members = || (0..a.len()).filter(|&i| a.mask[i] & bit != 0);
+    let masstotal: f64 = members().map(|i| a.rmass[i]).sum();
+    let mut cm = [0.0; 3];
+    for i in members() {
+        let u = sys.domain.unmap(&a.x[i], &a.image[i]);
+        for k in 0..3 {
+            cm[k] += u[k] * a.rmass[i];
+        }
+    }
+    if masstotal > 0.0 {
+        cm.iter_mut().for_each(|c| *c /= masstotal);
+    }
+    cm
 }
 
 struct Stored {
@@ -280,8 +311,8 @@ pub fn end_of_step(it: &mut Interpreter, k: usize, setup: bool) -> Result<(), De
             a.avg.end_sample(step);
         }
         OutputKind::StoreState(s) if (setup && s.store.first) || (!setup && s.store.due(step)) => {
-            let (inputs, group) = (s.inputs.clone(), s.group.clone());
-            let stored = store_columns(it, &inputs, &group, true)?;
+            let (inputs, group, com) = (s.inputs.clone(), s.group.clone(), s.com);
+            let stored = store_columns(it, &inputs, &group, true, com)?;
             let OutputKind::StoreState(f) = &mut it.output_fixes[k].kind else { return Ok(()) };
             store(f, stored);
             f.store.first = false;
