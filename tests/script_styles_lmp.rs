@@ -190,12 +190,12 @@ fn next_must_list_every_universe_variable() {
     assert!(t.contains("Next command must list all universe and uloop variables") && t.contains("bad.in:3:"), "{t}");
 }
 
-/// What sablier does not implement is a located error naming the word, never silence: python variables and
-/// run_style respa.
+/// What sablier does not implement is a located error naming the word, never silence: python and vector
+/// variables (both LAMMPS 29Sep2021 styles) and run_style respa.
 #[test]
 fn unsupported_forms_are_located() {
     let dir = tempfile::tempdir().unwrap();
-    for (body, word) in [("variable p python f\n", "Variable style python"), ("region b block 0 4 0 4 0 4\ncreate_box 1 b\nrun_style respa 2 2\n", "run_style respa")] {
+    for (body, word) in [("variable p python f\n", "Variable style python"), ("variable v vector c_thermo_press*2\n", "Variable style vector"), ("region b block 0 4 0 4 0 4\ncreate_box 1 b\nrun_style respa 2 2\n", "run_style respa")] {
         std::fs::write(dir.path().join("bad.in"), format!("units lj\natom_style sphere\n{body}")).unwrap();
         let o = common::run_in(common::sablier(), dir.path(), "bad.in", &[]);
         let t = common::text(&o);

@@ -157,6 +157,11 @@ pub fn variable(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
         "python" => {
             return Err(DeckError::unsupported("Variable style python").at_word(2).with_help("sablier embeds no Python interpreter; compute the value in the deck or pass it with -var"));
         }
+        "vector" => {
+            return Err(DeckError::unsupported("Variable style vector").at_word(2).with_help(
+                "sablier has no vector-style formulas yet: give the vector's elements to fix ave/time as c_ID[I] or f_ID[I], or the whole vector of a compute or fix with mode vector",
+            ));
+        }
         // LAMMPS 29Sep2021 knows no other style (`timer` came later): its own error.
         _ => return Err(DeckError::illegal("Illegal variable command").at_word(2)),
     }
