@@ -9,6 +9,8 @@ use crate::engine::fixes::halt::{Attribute, Halt, OnHalt, Operator};
 use crate::engine::fixes::values::{Element, FixValues, Outputs};
 use crate::formats::cfmt;
 
+use super::ave_keywords::{AveFix, AveKeywords};
+
 use super::args::Args;
 use super::error::DeckError;
 use super::Interpreter;
@@ -44,13 +46,13 @@ impl OutputFix {
             OutputKind::AveTime(a) => {
                 let words: Vec<&str> = a.inputs.iter().map(|i| i.word.as_str()).collect();
                 let file = a.file.as_ref().map(|f| format!(" -> {}", f.path)).unwrap_or_default();
-                format!("fix {id} ave/time: {} averaged over {} samples {} steps apart, every {} steps ({:?}){file}", words.join(" "), a.avg.nrepeat, a.avg.nevery, a.avg.nfreq, a.avg.ave)
+                format!("fix {id} ave/time: {} averaged over {} samples {} steps apart, every {} steps ({:?}){file}", words.join(" "), a.avg.clock.nrepeat, a.avg.clock.nevery, a.avg.clock.nfreq, a.avg.ave)
             }
             OutputKind::Halt(h) => format!("fix {id} halt every {} steps: stops when {:?} {:?} {} (error {:?})", h.nevery, h.attribute, h.op, h.value, h.on_halt),
-            OutputKind::AveAtom(a) => format!("fix {id} {} ave/atom: {} per-atom values, {} samples {} steps apart, every {} steps", a.group, a.inputs.len(), a.avg.nrepeat, a.avg.nevery, a.avg.nfreq),
+            OutputKind::AveAtom(a) => format!("fix {id} {} ave/atom: {} per-atom values, {} samples {} steps apart, every {} steps", a.group, a.inputs.len(), a.avg.clock.nrepeat, a.avg.clock.nevery, a.avg.clock.nfreq),
             OutputKind::StoreState(s) if s.store.nevery == 0 => format!("fix {id} {} store/state: {} per-atom values stored once", s.group, s.inputs.len()),
             OutputKind::StoreState(s) => format!("fix {id} {} store/state: {} per-atom values stored every {} steps", s.group, s.inputs.len(), s.store.nevery),
-            OutputKind::AveHisto(h) => format!("fix {id} {} ave/histo: {} inputs into {} bins, {} samples {} steps apart, every {} steps", h.group, h.inputs.len(), h.histo.nbins(), h.histo.nrepeat, h.histo.nevery, h.histo.nfreq),
+            OutputKind::AveHisto(h) => format!("fix {id} {} ave/histo: {} inputs into {} bins, {} samples {} steps apart, every {} steps", h.group, h.inputs.len(), h.histo.nbins(), h.histo.clock.nrepeat, h.histo.clock.nevery, h.histo.clock.nfreq),
         }
     }
 
@@ -113,74 +115,25 @@ pub fn parse_ave_time(it: &mut Interpreter, a: &Args, id: &str) -> Result<Output
     if values_end == 7 {
         return Err(DeckError::illegal("No values in fix ave/time command").at_word(7));
     }
-    let (mut file, mut ave, mut start, mut vector_mode, mut offlist, mut overwrite) = (None, Ave::One, 0, false, Vec::new(), false);
-    let (mut format, mut titles) = (" %g".to_string(), [None, None, None]);
+    let mut kw = AveKeywords::default();
+    let mut offlist = Vec::new();
     while i < a.len() {
-        let need = |n: usize| if a.has(i + n) { Ok(()) } else { Err(illegal(a, i)) };
+        if let Some(n) = kw.parse(AveFix::Time, a, i)? {
+            i += n;
+            continue;
+        }
         match a.word(i) {
-            "file" => {
-                need(1)?;
-                file = Some((a.word(i + 1).to_string(), i + 1));
-                i += 2;
-            }
-            "ave" => {
-                need(1)?;
-                ave = match a.word(i + 1) {
-                    "one" => Ave::One,
-                    "running" => Ave::Running,
-                    "window" => {
-                        need(2)?;
-                        let n = a.int(i + 2)?;
-                        if n <= 0 {
-                            return Err(illegal(a, i + 2));
-                        }
-                        i += 1;
-                        Ave::Window(n as usize)
-                    }
-                    _ => return Err(illegal(a, i + 1)),
-                };
-                i += 2;
-            }
-            "start" => {
-                need(1)?;
-                start = a.int(i + 1)?;
-                i += 2;
-            }
-            "mode" => {
-                need(1)?;
-                vector_mode = match a.word(i + 1) {
-                    "scalar" => false,
-                    "vector" => true,
-                    _ => return Err(illegal(a, i + 1)),
-                };
-                i += 2;
-            }
             "off" => {
-                need(1)?;
-                offlist.push((a.int(i + 1)?, i + 1));
-                i += 2;
-            }
-            "overwrite" => {
-                overwrite = true;
-                i += 1;
-            }
-            "format" => {
-                need(1)?;
-                format = a.word(i + 1).to_string();
-                i += 2;
-            }
-            "title1" | "title2" | "title3" => {
-                // LAMMPS's message names the fix it was copied from.
                 if !a.has(i + 1) {
-                    return Err(DeckError::illegal("Illegal fix ave/spatial command").at_word(i));
+                    return Err(illegal(a, i));
                 }
-                let k = (a.word(i).as_bytes()[5] - b'1') as usize;
-                titles[k] = Some(a.word(i + 1).to_string());
+                offlist.push((a.int(i + 1)?, i + 1));
                 i += 2;
             }
             _ => return Err(illegal(a, i)),
         }
     }
+    let AveKeywords { ave, start, vector_mode, file, overwrite, format, titles } = kw;
     let inputs = expand_inputs(it, a, 7, values_end, vector_mode)?;
     let nvalues = inputs.len();
     let mut off = vec![false; nvalues];
@@ -396,10 +349,10 @@ pub fn init(it: &mut Interpreter) -> Result<(), DeckError> {
     let step = it.sys.as_ref().map(|s| s.step).unwrap_or(0);
     for f in &mut it.output_fixes {
         match &mut f.kind {
-            OutputKind::AveTime(a) => a.avg.init(step),
-            OutputKind::AveAtom(a) => a.avg.init(step),
+            OutputKind::AveTime(a) => a.avg.clock.init(step),
+            OutputKind::AveAtom(a) => a.avg.clock.init(step),
             OutputKind::StoreState(_) => {}
-            OutputKind::AveHisto(h) => h.histo.init(step),
+            OutputKind::AveHisto(h) => h.histo.clock.init(step),
             OutputKind::Halt(h) => {
                 if let Attribute::Variable(name) = &h.attribute {
                     match it.vars.get(name) {
@@ -441,9 +394,9 @@ pub fn init(it: &mut Interpreter) -> Result<(), DeckError> {
 /// pressure) find their tallies (LAMMPS's `Modify::addstep_compute` of their next step).
 pub fn may_invoke_at(it: &Interpreter, step: i64) -> bool {
     it.output_fixes.iter().any(|f| match &f.kind {
-        OutputKind::AveTime(a) => a.avg.nvalid == step,
+        OutputKind::AveTime(a) => a.avg.clock.nvalid == step,
         OutputKind::Halt(h) => halt_due(h, step),
-        OutputKind::AveHisto(h) => h.histo.nvalid == step,
+        OutputKind::AveHisto(h) => h.histo.clock.nvalid == step,
         k => super::peratom_fixes::may_invoke_at(k, step),
     })
 }
@@ -459,7 +412,7 @@ pub fn end_of_step(it: &mut Interpreter, k: usize, setup: bool) -> Result<(), De
     let step = it.sys.as_ref().map(|s| s.step).unwrap_or(0);
     match &it.output_fixes[k].kind {
         OutputKind::AveTime(a) => {
-            match a.avg.due(step) {
+            match a.avg.clock.due(step) {
                 Err(_) => return Err(DeckError::runtime("Invalid timestep reset for fix ave/time")),
                 Ok(false) => return Ok(()),
                 Ok(true) => {}
