@@ -220,3 +220,23 @@ fn group_by_logical_operators_matches_lmp() {
     assert_eq!(l.len(), 9, "{l:?}");
     assert_eq!(counts(sablier()), l);
 }
+
+/// `set region` with a moving region (`move` and `rotate` by equal-style variables of the step): LAMMPS's
+/// `Set::selection` poses the region first (`Region::prematch`), so it selects where the variables put it at the
+/// current step, here after 1000 steps (shifted by 2, turned by 1 rad). write_dump's id and type, byte for byte,
+/// and checked against where the region started (the selection must differ from the unmoved one).
+#[test]
+fn set_region_selects_where_a_moving_region_is_now() {
+    let deck = "units lj\natom_style sphere\nboundary p p p\nregion box block 0 8 0 8 0 2 units box\ncreate_box 3 box\n\
+        lattice sc 1.0\ncreate_atoms 1 box\nvariable dx equal 0.002*step\nvariable th equal 0.001*step\n\
+        region m block 0 3 0 3 0 2 units box move v_dx NULL NULL\n\
+        region r block 4 7 3.5 4.5 0 2 units box rotate v_th 4 4 0 0 0 1\n\
+        set region m type 2\nset region r type 3\nwrite_dump all custom before.txt id type modify sort id\n\
+        set type 2*3 type 1\nrun 1000\nset region m type 2\nset region r type 3\n\
+        write_dump all custom after.txt id type modify sort id\n";
+    let runs = differential::run_both(&[], deck, &[]);
+    let (before, after) = (runs.same_text("before.txt"), runs.same_text("after.txt"));
+    assert_ne!(before, after, "the regions did not move");
+    let count = |t: &str, ty: &str| t.lines().filter(|l| l.split_whitespace().nth(1) == Some(ty)).count();
+    assert!(count(&after, "2") > 0 && count(&after, "3") > 0, "{after}");
+}

@@ -69,10 +69,13 @@ pub fn set(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
             (0..n).map(|i| sys.atoms.mask[i] & bit != 0).collect()
         }
         "region" => {
-            let r = it.regions.iter().find(|r| r.id == a.word(2)).ok_or_else(|| DeckError::illegal("Set region ID does not exist").at_word(2))?;
-            if r.dynamic() {
-                return Err(DeckError::unsupported("set region with a moving region").at_word(2));
+            if !it.regions.iter().any(|r| r.id == a.word(2)) {
+                return Err(DeckError::illegal("Set region ID does not exist").at_word(2));
             }
+            // `Set::selection` calls `Region::prematch`: a moving region is where its variables put it now.
+            it.pose_region(a.word(2)).map_err(|e| e.at_word(2))?;
+            let sys = it.sys.as_ref().ok_or_else(|| a.illegal(0))?;
+            let r = it.regions.iter().find(|r| r.id == a.word(2)).ok_or_else(|| a.illegal(2))?;
             (0..n).map(|i| r.matches(&sys.atoms.x[i])).collect()
         }
         "mol" => return Err(DeckError::unsupported("set mol (atom_style sphere has no molecule IDs)").at_word(1)),
