@@ -258,3 +258,26 @@ fn thermo_computes_by_id_are_lmps() {
     assert!(bad("thermo_style custom step c_thermo_pe[1]").contains("Thermo compute does not compute vector"));
     assert!(bad("thermo_style custom step c_thermo_press[7]").contains("Thermo compute vector is accessed out-of-range"));
 }
+
+/// The same computes as `fix ave/time` inputs, scalars and elements and (`mode vector`) whole, with their
+/// files byte for byte lmp's.
+#[test]
+fn thermo_computes_feed_ave_time_as_in_lmp() {
+    let deck = format!(
+        "{HEAD}fix a all ave/time 10 5 100 c_thermo_temp c_thermo_press c_thermo_press[2] c_thermo_temp[3] c_thermo_pe file at.txt\n\
+         fix v all ave/time 100 1 100 c_thermo_press mode vector file av.txt\nfix k all ave/time 100 1 100 c_thermo_temp mode vector file ak.txt\n\
+         thermo_style custom step temp f_a[1] f_a[2]\nthermo_modify format float %.17g\nthermo 100\nrun 300\n"
+    );
+    let runs = common::differential::run_both(&[], &deck, &[]);
+    let scalars = runs.same_text("at.txt");
+    assert!(scalars.lines().filter(|l| !l.starts_with('#')).count() == 3, "{scalars}");
+    let vectors = runs.same_text("av.txt");
+    assert!(vectors.lines().filter(|l| !l.starts_with('#')).count() >= 3 * 7, "{vectors}");
+    runs.same_text("ak.txt");
+    // Mixing the intensive pressure tensor with the extensive kinetic one is LAMMPS's error too.
+    let bad = format!("{HEAD}fix v all ave/time 100 1 100 c_thermo_press c_thermo_temp mode vector\nrun 0\n");
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("deck.in"), bad).unwrap();
+    assert!(text(&run_in(sablier(), dir.path(), "deck.in", &[])).contains("Fix ave/time cannot set output array intensive/extensive from these inputs"));
+    common::differential::assert_same_thermo(&runs, 5);
+}

@@ -107,6 +107,15 @@ impl Invoked {
         }
     }
 
+    /// `f` with every thermo compute usable: a `c_thermo_*` reference reads the compute LAMMPS always defines,
+    /// whether or not the thermo style's keywords initialised it.
+    fn by_id<T>(&self, f: impl FnOnce() -> T) -> T {
+        let ready = self.ready.replace([true; 3]);
+        let out = f();
+        self.ready.set(ready);
+        out
+    }
+
     pub(crate) fn record(&self, c: ThermoCompute, step: i64, value: f64, dof: f64) {
         let mut t = self.thermo.get();
         t[c as usize] = Some((step, value, dof));
@@ -300,7 +309,8 @@ impl<'a> Env<'a> {
             Err(e) => return Some(Err(e)),
         };
         let own_press = self.thermo_press.take();
-        let r = match (id, index) {
+        let invoked = self.invoked;
+        let r = invoked.by_id(|| match (id, index) {
             ("thermo_pe", None) => self.thermo_keyword("pe", sys),
             ("thermo_pe", Some(_)) => Err(err("Mismatched compute in variable formula")),
             (_, Some(i)) if i == 0 || i > 6 => Err(err("Variable formula compute vector is accessed out-of-range")),
@@ -309,7 +319,7 @@ impl<'a> Env<'a> {
             ("thermo_temp", Some(i)) => self.ke_tensor_of("thermo_temp").map(|t| t[i - 1]),
             (_, None) => self.thermo_keyword("press", sys),
             (_, Some(i)) => self.thermo_keyword(TENSOR[i - 1], sys),
-        };
+        });
         self.thermo_press = own_press;
         Some(r)
     }

@@ -205,6 +205,21 @@ fn expand_inputs(it: &Interpreter, a: &Args, from: usize, to: usize, vector_mode
 /// The constructor's checks of one input, in LAMMPS's words: whether it is extensive, and (`mode vector`) its
 /// length.
 fn check_input(it: &Interpreter, inp: &Input, vector_mode: bool, nevery: i64) -> Result<(bool, usize), String> {
+    let builtin = inp.kind == 'c' && !it.computes.iter().any(|c| c.id == inp.id) && crate::interpreter::env::THERMO_COMPUTES.contains(&inp.id.as_str());
+    if builtin {
+        // thermo_temp and thermo_press: a scalar and a 6-vector (temp's tensor extensive, `extvector = 1`);
+        // thermo_pe: an extensive scalar.
+        let pe = inp.id == "thermo_pe";
+        return match (vector_mode, inp.index) {
+            (false, None) => Ok((pe, 1)),
+            (false, Some(_)) if pe => Err("Fix ave/time compute does not calculate a vector".into()),
+            (false, Some(k)) if k > 6 => Err("Fix ave/time compute vector is accessed out-of-range".into()),
+            (false, Some(_)) => Ok((inp.id == "thermo_temp", 1)),
+            (true, None) if pe => Err("Fix ave/time compute does not calculate a vector".into()),
+            (true, None) => Ok((inp.id == "thermo_temp", 6)),
+            (true, Some(_)) => Err("Fix ave/time compute does not calculate an array".into()),
+        };
+    }
     match (inp.kind, vector_mode) {
         ('c', false) => {
             let c = it.computes.iter().find(|c| c.id == inp.id).ok_or("Compute ID for fix ave/time does not exist")?;
@@ -440,6 +455,15 @@ fn sample_inputs(it: &mut Interpreter, k: usize) -> Result<Vec<f64>, DeckError> 
     let runtime = |e: crate::script::eval::EvalError| DeckError::runtime(e.to_string());
     for (j, inp) in inputs.iter().enumerate() {
         let column: Vec<f64> = match inp.kind {
+            'c' if !it.computes.iter().any(|c| c.id == inp.id) && crate::interpreter::env::THERMO_COMPUTES.contains(&inp.id.as_str()) => {
+                let mut env = it.env();
+                let one = |env: &mut crate::interpreter::env::Env, i: Option<usize>| env.thermo_compute(&inp.id, i).unwrap_or_else(|| Err(crate::script::eval::EvalError::new("Compute ID for fix ave/time does not exist")));
+                if vector_mode {
+                    (1..=6).map(|i| one(&mut env, Some(i))).collect::<Result<Vec<f64>, _>>().map_err(runtime)?
+                } else {
+                    vec![one(&mut env, inp.index).map_err(runtime)?]
+                }
+            }
             'c' => {
                 let mut env = it.env();
                 let c = env.computes.iter().find(|c| c.id == inp.id).ok_or_else(|| DeckError::runtime("Compute ID for fix ave/time does not exist"))?;
