@@ -132,7 +132,7 @@ compute c all rdf 10
 fix 1 all nve/sphere
 fix w all wall/lj93 zlo EDGE 1.0 1.0 2.5
 fix t all temp/berendsen 1 1 1
-fix m all move rotate 0 0 0 0 0 1 10
+fix l all langevin 1 1 1 48279
 run 10
 ";
 
@@ -149,7 +149,7 @@ fn check_lists_every_unsupported_command_at_once() {
         (8, 15, "rdf", "compute style rdf (not supported by sablier)"),
         (10, 11, "wall/lj93", "fix style wall/lj93 (not supported by sablier)"),
         (11, 11, "temp/berendsen", "fix style temp/berendsen (not supported by sablier)"),
-        (12, 16, "rotate", "fix move rotate (not supported by sablier)"),
+        (12, 11, "langevin", "fix style langevin (not supported by sablier)"),
     ];
 
     let o = check(dir.path(), &["deck.in"]);
