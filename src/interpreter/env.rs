@@ -157,6 +157,14 @@ impl Invoked {
 /// The computes LAMMPS defines with every box (`Output::Output`); `Env::thermo_compute` evaluates them.
 pub const THERMO_COMPUTES: [&str; 3] = ["thermo_temp", "thermo_press", "thermo_pe"];
 
+/// Thermo's pressure-tensor keywords, in the order of `thermo_press`'s vector.
+pub const PRESS_TENSOR: [&str; 6] = ["pxx", "pyy", "pzz", "pxy", "pxz", "pyz"];
+
+/// Whether `id` names one of LAMMPS's thermo computes and no user compute (a user one of that ID shadows it).
+pub fn is_thermo_compute(computes: &[Compute], id: &str) -> bool {
+    THERMO_COMPUTES.contains(&id) && !computes.iter().any(|c| c.id == id)
+}
+
 pub struct Env<'a> {
     pub vars: &'a Variables,
     pub computes: &'a [Compute],
@@ -248,7 +256,7 @@ impl<'a> Env<'a> {
                 pe + ke(temp(self)?)
             }
             "pxx" | "pyy" | "pzz" | "pxy" | "pxz" | "pyz" => {
-                let k = ["pxx", "pyy", "pzz", "pxy", "pxz", "pyz"].iter().position(|w| *w == word).unwrap_or(0);
+                let k = PRESS_TENSOR.iter().position(|w| *w == word).unwrap_or(0);
                 invoked.press_vector(running, step, || self.thermo_press_vector(sys))?[k]
             }
             "press" => {
@@ -300,7 +308,6 @@ impl<'a> Env<'a> {
     /// keywords are. None for any other ID. `thermo_modify temp` changes the temperature of thermo_press (LAMMPS
     /// resets it there too) but not thermo_temp itself; `thermo_modify press` does not change thermo_press.
     pub fn thermo_compute(&mut self, id: &str, index: Option<usize>) -> Option<Result<f64, EvalError>> {
-        const TENSOR: [&str; 6] = ["pxx", "pyy", "pzz", "pxy", "pxz", "pyz"];
         if !THERMO_COMPUTES.contains(&id) {
             return None;
         }
@@ -318,7 +325,7 @@ impl<'a> Env<'a> {
             ("thermo_temp", None) => self.thermo_keyword("temp", sys),
             ("thermo_temp", Some(i)) => self.ke_tensor_of("thermo_temp").map(|t| t[i - 1]),
             (_, None) => self.thermo_keyword("press", sys),
-            (_, Some(i)) => self.thermo_keyword(TENSOR[i - 1], sys),
+            (_, Some(i)) => self.thermo_keyword(PRESS_TENSOR[i - 1], sys),
         });
         self.thermo_press = own_press;
         Some(r)

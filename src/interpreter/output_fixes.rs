@@ -205,7 +205,7 @@ fn expand_inputs(it: &Interpreter, a: &Args, from: usize, to: usize, vector_mode
 /// The constructor's checks of one input, in LAMMPS's words: whether it is extensive, and (`mode vector`) its
 /// length.
 fn check_input(it: &Interpreter, inp: &Input, vector_mode: bool, nevery: i64) -> Result<(bool, usize), String> {
-    let builtin = inp.kind == 'c' && !it.computes.iter().any(|c| c.id == inp.id) && crate::interpreter::env::THERMO_COMPUTES.contains(&inp.id.as_str());
+    let builtin = inp.kind == 'c' && crate::interpreter::env::is_thermo_compute(&it.computes, &inp.id);
     if builtin {
         // thermo_temp and thermo_press: a scalar and a 6-vector (temp's tensor extensive, `extvector = 1`);
         // thermo_pe: an extensive scalar.
@@ -455,7 +455,7 @@ fn sample_inputs(it: &mut Interpreter, k: usize) -> Result<Vec<f64>, DeckError> 
     let runtime = |e: crate::script::eval::EvalError| DeckError::runtime(e.to_string());
     for (j, inp) in inputs.iter().enumerate() {
         let column: Vec<f64> = match inp.kind {
-            'c' if !it.computes.iter().any(|c| c.id == inp.id) && crate::interpreter::env::THERMO_COMPUTES.contains(&inp.id.as_str()) => {
+            'c' if crate::interpreter::env::is_thermo_compute(&it.computes, &inp.id) => {
                 let mut env = it.env();
                 let one = |env: &mut crate::interpreter::env::Env, i: Option<usize>| env.thermo_compute(&inp.id, i).unwrap_or_else(|| Err(crate::script::eval::EvalError::new("Compute ID for fix ave/time does not exist")));
                 if vector_mode {

@@ -944,7 +944,7 @@ fn thermo_line(it: &mut Interpreter) -> Result<(), DeckError> {
             let (cid, tail) = rest.split_once('[').unwrap_or((rest, ""));
             let tail = tail.trim_end_matches(']');
             let mut env = it.env();
-            let builtin = if env.computes.iter().any(|k| k.id == cid) { None } else { env.thermo_compute(cid, tail.parse::<usize>().ok()) };
+            let builtin = if super::env::is_thermo_compute(env.computes, cid) { env.thermo_compute(cid, tail.parse::<usize>().ok()) } else { None };
             let x = if let Some(x) = builtin {
                 x
             } else {

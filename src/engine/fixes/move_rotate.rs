@@ -43,7 +43,8 @@ impl MoveRotate {
         let arg = self.omega * delta;
         let (cosine, sine) = (arg.cos(), arg.sin());
         let (r, w, p) = (self.runit, self.omega, self.point);
-        let shift = self.translate.map(|v| [v[0] * delta, v[1] * delta, v[2] * delta]);
+        // trans/rot: the axis point's displacement and velocity, added to the rotation's.
+        let carried = self.translate.map(|v| (Vec3::new(v[0] * delta, v[1] * delta, v[2] * delta), Vec3::new(v[0], v[1], v[2])));
         let spin = [w * r[0], w * r[1], w * r[2]];
         for i in 0..atoms.len() {
             if atoms.mask[i] & groupbit == 0 {
@@ -59,9 +60,9 @@ impl MoveRotate {
             let disp = [a[0] * cosine + b[0] * sine, a[1] * cosine + b[1] * sine, a[2] * cosine + b[2] * sine];
             let mut x = Vec3::new(p[0] + c[0] + disp[0], p[1] + c[1] + disp[1], p[2] + c[2] + disp[2]);
             let mut v = Vec3::new(w * (r[1] * disp[2] - r[2] * disp[1]), w * (r[2] * disp[0] - r[0] * disp[2]), w * (r[0] * disp[1] - r[1] * disp[0]));
-            if let (Some(s), Some(vp)) = (shift, self.translate) {
-                x += Vec3::new(s[0], s[1], s[2]);
-                v += Vec3::new(vp[0], vp[1], vp[2]);
+            if let Some((shift, vp)) = carried {
+                x += shift;
+                v += vp;
             }
             atoms.x[i] = x;
             atoms.v[i] = v;

@@ -661,7 +661,6 @@ fn thermo_compute_column(it: &Interpreter, word: &str, rest: &str) -> Result<the
         // `press`, `c_thermo_press[i]` and pxx ... pyz, `c_thermo_pe` and `pe` (`Thermo::add_compute` finds the
         // same ID and kind), so these columns are those keywords, `thermo_modify temp|press` included; only
         // `c_thermo_temp[i]` reads thermo_temp's own kinetic energy tensor.
-        const TENSOR: [&str; 6] = ["pxx", "pyy", "pzz", "pxy", "pxz", "pyz"];
         let keyword = match (id, index, index2) {
             (_, Some(_), Some(_)) => return Err("Thermo compute does not compute array".into()),
             ("thermo_pe", Some(_), None) => return Err("Thermo compute does not compute vector".into()),
@@ -671,7 +670,7 @@ fn thermo_compute_column(it: &Interpreter, word: &str, rest: &str) -> Result<the
             ("thermo_temp", None, _) => "temp",
             ("thermo_pe", None, _) => "pe",
             (_, None, _) => "press",
-            (_, Some(n), None) => TENSOR[n - 1],
+            (_, Some(n), None) => crate::interpreter::env::PRESS_TENSOR[n - 1],
         };
         let shared = thermo::column(keyword).ok_or("Could not find thermo custom compute ID")?;
         return Ok(thermo::Column { keyword: keyword.to_string(), header: word.to_string(), ..shared });
