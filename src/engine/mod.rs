@@ -6,6 +6,7 @@ pub mod alloc;
 pub mod atoms;
 pub mod compute;
 pub mod comm;
+pub mod comparison;
 pub mod contact;
 pub mod create_atoms;
 pub mod domain;

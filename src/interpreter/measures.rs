@@ -5,7 +5,7 @@
 
 use crate::engine::compute::{Compute, ComputeKind};
 use crate::engine::fixes::{FixKind, Hooks};
-use crate::outputs::dump::{DumpCustom, Reference, Sort, Style, ThreshOp};
+use crate::outputs::dump::{DumpCustom, Reference, Sort, Style};
 
 use super::Interpreter;
 
@@ -47,15 +47,7 @@ pub fn dump_line(d: &DumpCustom) -> String {
         notes.push(format!("only atoms in region {}", r));
     }
     for t in &d.thresh {
-        let op = match t.op {
-            ThreshOp::Lt => "<",
-            ThreshOp::Le => "<=",
-            ThreshOp::Gt => ">",
-            ThreshOp::Ge => ">=",
-            ThreshOp::Eq => "==",
-            ThreshOp::Ne => "!=",
-            ThreshOp::Xor => "|^",
-        };
+        let op = t.op.symbol();
         let r = match &t.reference {
             Reference::Value(v) => v.to_string(),
             Reference::Last { .. } => "its value at the previous snapshot".to_string(),

@@ -5,7 +5,8 @@
 use std::io::{Seek, Write};
 
 use crate::engine::fixes::ave_time::{Ave, AveTime};
-use crate::engine::fixes::halt::{Attribute, Halt, OnHalt, Operator};
+use crate::engine::comparison::Comparison;
+use crate::engine::fixes::halt::{Attribute, Halt, OnHalt};
 use crate::engine::fixes::values::{Element, FixValues, Outputs};
 use crate::formats::cfmt;
 
@@ -320,7 +321,7 @@ pub fn parse_halt(it: &Interpreter, a: &Args, id: &str) -> Result<OutputFix, Dec
             Attribute::Variable(name.to_string())
         }
     };
-    let op = Operator::parse(a.word(6)).ok_or_else(|| DeckError::illegal("Invalid fix halt operator").at_word(6))?;
+    let op = Comparison::parse(a.word(6)).ok_or_else(|| DeckError::illegal("Invalid fix halt operator").at_word(6))?;
     let value = a.num(7)?;
     let mut h = Halt::new(nevery, attribute, op, value);
     let mut i = 8;

@@ -2,6 +2,7 @@
 //! `dump_local.cpp`, `src/dump.cpp`): `*` per-step files, `.gz` files, `%d`/`%g` defaults, the `dump_modify`
 //! settings (`format`, `sort`, `thresh`, `header`, `units`, `time`, `delay`, `append`), box bounds `%-1.16e`.
 
+use crate::engine::comparison::Comparison;
 use crate::engine::atoms::Atoms;
 use std::fs::File;
 use std::io::{BufWriter, Write};
@@ -139,44 +140,17 @@ pub enum Sort {
     Column { col: usize, descending: bool },
 }
 
-/// The operators of `dump_modify thresh`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum ThreshOp {
-    Lt,
-    Le,
-    Gt,
-    Ge,
-    Eq,
-    Ne,
-    Xor,
-}
-
-impl ThreshOp {
-    pub fn parse(w: &str) -> Option<ThreshOp> {
-        Some(match w {
-            "<" => ThreshOp::Lt,
-            "<=" => ThreshOp::Le,
-            ">" => ThreshOp::Gt,
-            ">=" => ThreshOp::Ge,
-            "==" => ThreshOp::Eq,
-            "!=" => ThreshOp::Ne,
-            "|^" => ThreshOp::Xor,
-            _ => return None,
-        })
-    }
-
-    /// Whether an atom with value `v` stays, against `r`: the negation of the test by which `DumpCustom::count`
-    /// un-chooses one, so a NaN stays or goes as it does there.
-    fn keeps(self, v: f64, r: f64) -> bool {
-        !match self {
-            ThreshOp::Lt => v >= r,
-            ThreshOp::Le => v > r,
-            ThreshOp::Gt => v <= r,
-            ThreshOp::Ge => v < r,
-            ThreshOp::Eq => v != r,
-            ThreshOp::Ne => v == r,
-            ThreshOp::Xor => (v == 0.0 && r == 0.0) || (v != 0.0 && r != 0.0),
-        }
+/// Whether an atom with value `v` stays, against `r`: the negation of the test by which `DumpCustom::count`
+/// un-chooses one, so a NaN stays or goes as it does there (not `Comparison::holds`, false for a NaN).
+fn keeps(op: Comparison, v: f64, r: f64) -> bool {
+    !match op {
+        Comparison::Lt => v >= r,
+        Comparison::Le => v > r,
+        Comparison::Gt => v <= r,
+        Comparison::Ge => v < r,
+        Comparison::Eq => v != r,
+        Comparison::Ne => v == r,
+        Comparison::Xor => (v == 0.0 && r == 0.0) || (v != 0.0 && r != 0.0),
     }
 }
 
@@ -193,7 +167,7 @@ pub enum Reference {
 pub struct Thresh {
     pub field: Field,
     pub word: String,
-    pub op: ThreshOp,
+    pub op: Comparison,
     pub reference: Reference,
 }
 
@@ -606,7 +580,7 @@ impl DumpCustom {
             match &mut t.reference {
                 Reference::Value(r) => {
                     for i in 0..a.len() {
-                        keep[i] = keep[i] && t.op.keeps(vals[i], *r);
+                        keep[i] = keep[i] && keeps(t.op, vals[i], *r);
                     }
                 }
                 // The first comparison is with the values themselves; every comparison then stores them.
@@ -618,7 +592,7 @@ impl DumpCustom {
                     }
                     for i in 0..a.len() {
                         let r = values.get(&a.tag[i]).copied().unwrap_or(0.0);
-                        keep[i] = keep[i] && t.op.keeps(vals[i], r);
+                        keep[i] = keep[i] && keeps(t.op, vals[i], r);
                     }
                     values.extend((0..a.len()).map(|i| (a.tag[i], vals[i])));
                 }

@@ -2,45 +2,7 @@
 //! holds, the run stops after this step (LAMMPS forces its timer's timeout), or the program stops (`error hard`).
 //! The interpreter evaluates the attribute; this is the comparison and the policy.
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Operator {
-    Lt,
-    Le,
-    Gt,
-    Ge,
-    Eq,
-    Ne,
-    /// `|^`: exactly one of the two is non-zero.
-    Xor,
-}
-
-impl Operator {
-    pub fn parse(w: &str) -> Option<Operator> {
-        Some(match w {
-            "<" => Operator::Lt,
-            "<=" => Operator::Le,
-            ">" => Operator::Gt,
-            ">=" => Operator::Ge,
-            "==" => Operator::Eq,
-            "!=" => Operator::Ne,
-            "|^" => Operator::Xor,
-            _ => return None,
-        })
-    }
-
-    /// Whether `x op value` holds (`FixHalt::end_of_step`'s tests, each the negation of its early return).
-    pub fn holds(self, x: f64, value: f64) -> bool {
-        match self {
-            Operator::Lt => x < value,
-            Operator::Le => x <= value,
-            Operator::Gt => x > value,
-            Operator::Ge => x >= value,
-            Operator::Eq => x == value,
-            Operator::Ne => x != value,
-            Operator::Xor => (x == 0.0) != (value == 0.0),
-        }
-    }
-}
+use crate::engine::comparison::Comparison;
 
 /// `error hard|soft|continue`: stop the program, stop this run and skip the later ones, or stop this run only.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -65,7 +27,7 @@ pub enum Attribute {
 pub struct Halt {
     pub nevery: i64,
     pub attribute: Attribute,
-    pub op: Operator,
+    pub op: Comparison,
     pub value: f64,
     pub on_halt: OnHalt,
     pub message: bool,
@@ -76,7 +38,7 @@ pub struct Halt {
 }
 
 impl Halt {
-    pub fn new(nevery: i64, attribute: Attribute, op: Operator, value: f64) -> Halt {
+    pub fn new(nevery: i64, attribute: Attribute, op: Comparison, value: f64) -> Halt {
         Halt { nevery, attribute, op, value, on_halt: OnHalt::Soft, message: true, path: ".".into(), nextstep: 0, tratio: 0.5 }
     }
 
@@ -103,17 +65,5 @@ impl Halt {
     /// The line LAMMPS prints (or stops with) when the condition holds.
     pub fn message(&self, id: &str, step: i64, x: f64) -> String {
         format!("Fix halt condition for fix-id {} met on step {} with value {}", id, step, crate::formats::cfmt::shortest(x))
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn xor_holds_when_exactly_one_side_is_zero() {
-        assert!(Operator::Xor.holds(0.0, 1.0));
-        assert!(!Operator::Xor.holds(2.0, 1.0));
-        assert!(!Operator::Xor.holds(0.0, 0.0));
     }
 }

@@ -236,7 +236,8 @@ pub fn dump_modify(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
 /// The `dump_modify` keywords from word `from` to `end` (`Dump::modify_params`, then the style's
 /// `modify_param`: a keyword the style does not take is "Illegal dump_modify command", as there).
 fn modify_dump(it: &Interpreter, d: &mut DumpCustom, a: &Args, from: usize, end: usize) -> Result<(), DeckError> {
-    use crate::outputs::dump::{Reference, Sort, Style, Thresh, ThreshOp};
+    use crate::engine::comparison::Comparison;
+    use crate::outputs::dump::{Reference, Sort, Style, Thresh};
     let illegal = |i: usize| DeckError::illegal("Illegal dump_modify command").at_word(i.min(a.len().saturating_sub(1)));
     let yes_no = |i: usize| -> Result<bool, DeckError> {
         match (i < end).then(|| a.word(i)) {
@@ -425,7 +426,7 @@ fn modify_dump(it: &Interpreter, d: &mut DumpCustom, a: &Args, from: usize, end:
                         _ => return Err(DeckError::illegal("Invalid attribute in dump modify command").at_word(i + 1)),
                     },
                 };
-                let op = ThreshOp::parse(a.word(i + 2)).ok_or_else(|| DeckError::illegal("Invalid dump_modify thresh operator").at_word(i + 2))?;
+                let op = Comparison::parse(a.word(i + 2)).ok_or_else(|| DeckError::illegal("Invalid dump_modify thresh operator").at_word(i + 2))?;
                 let reference = if a.word(i + 3) == "LAST" {
                     // LAMMPS 29Sep2021 files a LAST threshold's store under the index of the count of LAST
                     // thresholds (`thresh_last[nthreshlast]`), not under its own: after a threshold on a number,
