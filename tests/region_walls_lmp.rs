@@ -99,6 +99,21 @@ fn funnel_of_an_open_cone_and_an_open_cylinder() {
     );
 }
 
+/// The funnel again with a thin skin and `delay 10`: the list's check does not bound how far a grain moves between
+/// builds, so the wall's own check of that bound (`Reach::Tracked`) culls its atoms again within a build interval.
+#[test]
+fn funnel_with_a_thin_skin_and_a_delay() {
+    check(
+        "-1.0 1.0 -1.0 1.0 0.2 2.9",
+        "neighbor 0.02 bin\nneigh_modify delay 10 every 1 check yes\n\
+         region cy cylinder z 0 0 1.0 -4 -2 side in units box open 2\n\
+         region co cone z 0 0 1.0 3.5 -2 3.5 side in units box open 1 open 2\n\
+         region h union 2 co cy\n\
+         fix w all wall/gran/region hertz/history 200000 NULL 50 NULL 0.5 1 region h",
+        RUN,
+    );
+}
+
 #[test]
 fn mixer_of_turning_blades_in_a_cylinder() {
     let r = check(

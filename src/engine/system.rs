@@ -6,6 +6,7 @@ use super::atoms::Atoms;
 use super::contact::granular::{MixedPair, PairInitError, PairScratch};
 use super::contact::PairGranular;
 use super::domain::Domain;
+use super::fixes::wall_gran_region::Reach;
 use super::fixes::{Fix, FixKind, Hooks};
 use super::neighbor::{Collections, MultiPlan, Neighbor};
 use super::sort::{self, SpatialSort};
@@ -585,9 +586,10 @@ impl System {
         stamp(Some(Section::Comm));
         self.neighbor.build(&self.atoms, &self.domain);
         // Walls test only the atoms that can reach them before the next build: an atom moves at most half the
-        // skin between builds when the list is checked at every step (LAMMPS's rebuild rule).
+        // skin between builds when the list is checked at every step (LAMMPS's rebuild rule); otherwise the wall
+        // checks that bound itself.
         let s = &self.neighbor.settings;
-        let reach = (s.check && s.every == 1 && s.delay == 0).then_some(0.5 * s.skin);
+        let reach = if s.check && s.every == 1 && s.delay == 0 { Reach::Bounded(0.5 * s.skin) } else { Reach::Tracked(0.5 * s.skin) };
         for f in &mut self.fixes {
             if let FixKind::WallGranRegion(w) = &mut f.kind {
                 w.cull(&self.atoms, f.groupbit, reach);

@@ -28,6 +28,23 @@ pub struct WallGranRegion {
     /// The atoms that can reach the wall before the next neighbor build, in storage order (`cull`); `None`:
     /// every atom is tested at every step, as LAMMPS does.
     near: Option<Vec<u32>>,
+    /// When the neighbor list's own check does not bound how far atoms move between builds (`delay`, `every`,
+    /// `check no`): the largest displacement the cull allowed and the positions it was made from, checked at each
+    /// step (`Reach::Tracked`).
+    tracked: Option<(f64, Vec<Vec3>)>,
+}
+
+/// How far an atom may move between two culls of the wall's atoms (`WallGranRegion::cull`).
+#[derive(Clone, Copy, Debug)]
+pub enum Reach {
+    /// Every atom is tested at every step.
+    None,
+    /// The neighbor list is checked at every step and rebuilt when an atom has moved half the skin: this is that
+    /// bound, which nothing else need check.
+    Bounded(f64),
+    /// The same distance, which the wall checks itself at each step, culling again from where the atoms are once
+    /// one has moved farther.
+    Tracked(f64),
 }
 
 /// Culled atoms per task of the parallel wall pass: small enough to even out the threads, large enough that taking
@@ -48,7 +65,7 @@ impl WallGranRegion {
     pub fn new(law: WallLaw, region: Region, natoms: usize) -> Self {
         let tmax = region.tmax();
         let scratch = region.scratch();
-        WallGranRegion { law, region, tmax, ncontact: vec![0; natoms], walls: vec![0; natoms * tmax], history: vec![[0.0; 9]; natoms * tmax], scratch, near: None }
+        WallGranRegion { law, region, tmax, ncontact: vec![0; natoms], walls: vec![0; natoms * tmax], history: vec![[0.0; 9]; natoms * tmax], scratch, near: None, tracked: None }
     }
 
     /// New atoms (create_atoms after the fix) start with no wall contact.
@@ -79,12 +96,20 @@ impl WallGranRegion {
     /// `None` keeps every atom). An atom is left out when it is inside the region and farther than its radius
     /// plus `reach` from every face; LAMMPS finds no contact for it at any step until the next build (each
     /// face's distance changes by at most the atom's displacement) and so clears its contact count, which is
-    /// done here once. Only for closed regions that stay still or turn onto themselves (`turns_in_place`): with
-    /// open faces the contact buffer carries slots from one atom's query to the next (`Region::surface`), so every
-    /// atom keeps its query, and any other moving region can come to any atom.
-    pub fn cull(&mut self, atoms: &Atoms, groupbit: u32, reach: Option<f64>) {
+    /// done here once. Only for regions that stay still or turn onto themselves (`turns_in_place`): any other
+    /// moving region can come to any atom. With open faces the contact buffer carries slots from one atom's query
+    /// to the next (`Region::surface`): an atom is then left out only when no face of any part, from either side,
+    /// comes within its reach (`far_from_every_face`), so the kept atoms' queries see the buffers LAMMPS's do, and
+    /// they run in storage order through the one buffer (never in parallel).
+    pub fn cull(&mut self, atoms: &Atoms, groupbit: u32, reach: Reach) {
+        self.tracked = None;
         let reach = match reach {
-            Some(r) if !self.region.carries_slots() && (!self.region.dynamic() || self.region.turns_in_place()) => r,
+            Reach::Bounded(r) | Reach::Tracked(r) if !self.region.dynamic() || self.region.turns_in_place() => {
+                if matches!(reach, Reach::Tracked(_)) {
+                    self.tracked = Some((r, atoms.x.clone()));
+                }
+                r
+            }
             _ => {
                 self.near = None;
                 return;
@@ -94,12 +119,22 @@ impl WallGranRegion {
         let reach = reach * (1.0 + 1e-6);
         let mut near = Vec::new();
         let mut s = self.region.scratch();
+        let carries = self.region.carries_slots();
         for i in 0..atoms.len() {
             if atoms.mask[i] & groupbit == 0 {
                 continue;
             }
             let x = atoms.x[i];
-            if self.region.match_surface(&x, self.law.reach(atoms.radius[i]) + reach, &mut s) != Some(0) {
+            let cutoff = self.law.reach(atoms.radius[i]) + reach;
+            if carries {
+                // A point far from every face cannot start or stop matching before the next build (that needs a
+                // face crossed); LAMMPS clears the count of a matching one and leaves a non-matching one's.
+                if !self.region.far_from_every_face(&x, cutoff, &mut s) {
+                    near.push(i as u32);
+                } else if self.region.matches(&x) {
+                    self.ncontact[i] = 0;
+                }
+            } else if self.region.match_surface(&x, cutoff, &mut s) != Some(0) {
                 near.push(i as u32);
             } else {
                 self.ncontact[i] = 0;
@@ -149,13 +184,24 @@ impl WallGranRegion {
         if self.region.dynamic() {
             self.region.set_velocity(step, dt);
         }
+        if let Some((reach, from)) = &self.tracked {
+            let limit = reach * reach;
+            let moved = |i: usize| {
+                let d = atoms.x[i] - from[i];
+                atoms.mask[i] & groupbit != 0 && d.norm_squared() > limit
+            };
+            if (0..atoms.len()).any(moved) {
+                let reach = Reach::Tracked(*reach);
+                self.cull(atoms, groupbit, reach);
+            }
+        }
         let near = self.near.take();
         // The per-atom state leaves `self` for the loop, which reads the law and the region from it.
         let mut state = (std::mem::take(&mut self.ncontact), std::mem::take(&mut self.walls), std::mem::take(&mut self.history));
         let result = match near.as_deref() {
             // Culled atoms of a closed region: each atom's query writes the contact slots it reads, so threads
             // may each have their own buffer (`cull`).
-            Some(near) if near.len() >= PARALLEL_MIN_NEAR && crate::engine::pool::pool().threads() > 1 => self.post_force_parallel(atoms, groupbit, dt, history_update, near, &mut state),
+            Some(near) if near.len() >= PARALLEL_MIN_NEAR && crate::engine::pool::pool().threads() > 1 && !self.region.carries_slots() => self.post_force_parallel(atoms, groupbit, dt, history_update, near, &mut state),
             _ => {
                 let mut scratch = std::mem::replace(&mut self.scratch, Scratch::empty());
                 let n = atoms.len();

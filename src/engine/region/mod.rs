@@ -301,6 +301,18 @@ impl Region {
         self.matches_in_frame(self.interior, &xn).then(|| self.surface_from(self.interior, x, &xn, cutoff, s))
     }
 
+    /// Whether no query of this region or of any of its parts, from either side, finds a face within `cutoff` of
+    /// `x`. Such a point's `surface` writes no slot of any contact buffer (each face's query writes only the
+    /// contacts it finds), so leaving it out of a pass changes nothing another point's query reads, even where the
+    /// buffers carry slots from one query to the next (`carries_slots`).
+    pub fn far_from_every_face(&self, x: &Vec3, cutoff: f64, s: &mut Scratch) -> bool {
+        let xn = self.to_region_frame(x);
+        match &self.shape {
+            Shape::Union(subs) | Shape::Intersect(subs) => subs.iter().zip(s.subs.iter_mut()).all(|(r, rs)| r.far_from_every_face(&xn, cutoff, rs)),
+            _ => self.surface_exterior(&xn, cutoff, s) == 0 && self.surface_interior(&xn, cutoff, s) == 0,
+        }
+    }
+
     /// `surface_as` of `x`, whose image in the region's frame is `xn`.
     fn surface_from(&self, interior: bool, x: &Vec3, xn: &Vec3, cutoff: f64, s: &mut Scratch) -> usize {
         let xn = *xn;
@@ -817,5 +829,42 @@ mod tests {
         assert!((buf[0].del - Vec3::new(0.0, 0.0, 0.1)).norm() < 1e-12);
         assert_eq!(buf[0].iwall, 3);
         assert_eq!(mix.tmax(), 3);
+    }
+
+    /// The cull of `fix wall/gran/region` leaves out a point that is `far_from_every_face` at `cutoff + reach`: no
+    /// point within `reach` of it may then find a face within `cutoff`, nor match differently. Checked on a funnel
+    /// (an open cone over an open cylinder, as granregion.funnel's), an open block and a closed sphere, from both
+    /// sides, at random points and displacements.
+    #[test]
+    fn a_point_far_from_every_face_stays_so_within_its_reach() {
+        use crate::engine::random_park::RanPark;
+        let open_block = Region { open: [true, false, false, false, false, true], ..Region::new("b".into(), Shape::Block { lo: Vec3::repeat(-2.5), hi: Vec3::repeat(2.5) }, 0) };
+        let cy = Region { open: [false, false, true, false, false, false], ..Region::new("cy".into(), Shape::Cylinder { axis: 2, c1: 0.0, c2: 0.0, radius: 1.0, lo: -4.0, hi: -2.0 }, 0) };
+        let co = Region { open: [true, true, false, false, false, false], ..Region::new("co".into(), Shape::Cone(Cone { axis: 2, c1: 0.0, c2: 0.0, rlo: 1.0, rhi: 3.5, lo: -2.0, hi: 3.5 }), 0) };
+        let funnel = Region::new("h".into(), Shape::Union(vec![co, cy]), 0);
+        let ball = Region::new("s".into(), Shape::Sphere { centre: Vec3::zeros(), radius: 2.0 }, 0);
+        let mut rng = RanPark::new(90210);
+        for base in [funnel, open_block, ball] {
+            for interior in [true, false] {
+                let r = Region { interior, ..base.clone() };
+                let mut s = r.scratch();
+                let (mut far, mut near) = (0, 0);
+                for _ in 0..20000 {
+                    let x = Vec3::new(8.0 * rng.uniform() - 4.0, 8.0 * rng.uniform() - 4.0, 9.0 * rng.uniform() - 5.0);
+                    let (cutoff, reach) = (0.5 * rng.uniform(), 0.3 * rng.uniform());
+                    if !r.far_from_every_face(&x, cutoff + reach, &mut s) {
+                        near += 1;
+                        continue;
+                    }
+                    far += 1;
+                    let d = Vec3::new(rng.uniform() - 0.5, rng.uniform() - 0.5, rng.uniform() - 0.5);
+                    let y = x + d * (reach * rng.uniform() / d.norm());
+                    assert!(r.far_from_every_face(&y, cutoff, &mut s), "{} {x:?} -> {y:?}", r.id);
+                    assert_eq!(r.surface(&y, cutoff, &mut s), 0, "{} {y:?}", r.id);
+                    assert_eq!(r.matches(&x), r.matches(&y), "{} {x:?} -> {y:?}", r.id);
+                }
+                assert!(far > 2000 && near > 1000, "{}: {far} far, {near} near", r.id);
+            }
+        }
     }
 }
