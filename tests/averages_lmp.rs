@@ -217,6 +217,25 @@ fn ave_histo_files_and_columns_agree_with_lmp() {
     assert_same_thermo(&runs, 9);
 }
 
+/// c_thermo_temp, c_thermo_press and c_thermo_pe (the computes LAMMPS defines with the box) as fix ave/histo
+/// inputs: scalars, vector elements, `[*]` expanded to the six elements, and whole vectors in `mode vector`.
+/// The same values counted in the same bins: lmp's bytes.
+#[test]
+fn thermo_computes_in_histograms_agree_with_lmp() {
+    let deck = format!(
+        "{BOX}fix h1 all ave/histo 10 5 100 0 1 5 c_thermo_temp c_thermo_press[2] c_thermo_pe file h1.txt\n\
+         fix h2 all ave/histo 10 5 100 -1 1 5 c_thermo_press c_thermo_temp mode vector file h2.txt\n\
+         fix h3 all ave/histo 10 5 100 -1 1 5 c_thermo_press[*] ave running file h3.txt\n\
+         run 300\n"
+    );
+    let runs = run_both(&[], &deck, &[]);
+    for (f, counts) in [("h1.txt", "100 5 13 2 "), ("h2.txt", "100 5 33 27 "), ("h3.txt", "100 5 27 3 ")] {
+        let text = runs.same_text(f);
+        // 3, 12 and 6 values in each of 5 samples: the totals prove every input was read.
+        assert!(text.lines().any(|l| l.starts_with(counts)), "{f}:\n{text}");
+    }
+}
+
 #[test]
 fn bad_histograms_are_refused_like_lmp() {
     common::assert_refused_like_lmp(
@@ -228,6 +247,11 @@ fn bad_histograms_are_refused_like_lmp() {
             ("fix h all ave/histo 10 5 100 0 1 5 z v_k mode vector\nrun 1\n", "Fix ave/histo input kind is invalid"),
             ("fix h all ave/histo 10 5 100 0 1 5 c_nope\nrun 1\n", "Fix ave/histo input is invalid compute"),
             ("fix h all ave/histo 10 5 100 0 1 5 c_ts[9]\nrun 1\n", "Fix ave/histo compute vector is accessed out-of-range"),
+            ("fix h all ave/histo 10 5 100 0 1 5 c_thermo_pe[1]\nrun 1\n", "Fix ave/histo compute does not calculate a global vector"),
+            ("fix h all ave/histo 10 5 100 0 1 5 c_thermo_press[7]\nrun 1\n", "Fix ave/histo compute vector is accessed out-of-range"),
+            ("fix h all ave/histo 10 5 100 0 1 5 c_thermo_temp kind peratom\nrun 1\n", "Fix ave/histo input kind is invalid"),
+            ("fix h all ave/histo 10 5 100 0 1 5 c_thermo_press[*7]\nrun 1\n", "Numeric index 7 is out of bounds (1-6)"),
+            ("compute cc all chunk/atom bin/1d z lower 0.5\nfix c all ave/chunk 10 5 100 cc c_thermo_temp\nrun 1\n", "Fix ave/chunk compute does not calculate per-atom values"),
         ],
     );
 }

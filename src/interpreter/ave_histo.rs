@@ -13,6 +13,8 @@ use super::args::Args;
 use super::ave_keywords::{AveFix, AveKeywords};
 use super::error::DeckError;
 use super::output_fixes::{find, OutputFix, OutputKind};
+use super::env::compute_shape;
+use super::wildcards::{self, Mode};
 use super::Interpreter;
 
 /// One input: an atom attribute, or `c_` / `f_` / `v_` with an optional index (from 1).
@@ -108,8 +110,7 @@ pub fn parse(it: &Interpreter, a: &Args, id: &str) -> Result<OutputFix, DeckErro
         let (global, peratom, local) = match (inp.attr, inp.kind) {
             (Some(_), _) => (false, true, false),
             (None, 'c') => {
-                let c = it.computes.iter().find(|c| c.id == inp.id).ok_or_else(|| DeckError::illegal("Fix ave/histo input is invalid compute").at_word(w))?;
-                let s = c.shape();
+                let s = compute_shape(&it.computes, &inp.id).ok_or_else(|| DeckError::illegal("Fix ave/histo input is invalid compute").at_word(w))?;
                 (s.scalar || s.vector > 0, s.peratom.is_some(), s.local.is_some())
             }
             (None, 'f') => {
@@ -158,35 +159,17 @@ pub fn parse(it: &Interpreter, a: &Args, id: &str) -> Result<OutputFix, DeckErro
     Ok(OutputFix { id: id.to_string(), kind: OutputKind::AveHisto(AveHistoFix { group: a.word(2).to_string(), inputs, kind, vector_mode, histo, file }) })
 }
 
-/// The inputs with `c_ID[*]` / `f_ID[*]` expanded (`utils::expand_args`: a global vector's elements in scalar
-/// mode, a per-atom array's columns), each with its word's index.
+/// The inputs with their wildcards expanded (`wildcards::expand`), each with its word's index.
 fn expand(it: &Interpreter, a: &Args, from: usize, to: usize, vector_mode: bool) -> Result<Vec<(Input, usize)>, DeckError> {
+    let mode = if vector_mode { Mode::Vector } else { Mode::Scalar };
     let mut out = Vec::new();
-    for i in from..to {
-        let w = a.word(i);
-        if ATTRS.contains(&w) {
-            out.push((Input { attr: Property::from_name(w), kind: 'a', id: String::new(), index: None }, i));
+    for (w, i) in wildcards::expand_words(it, a, from, to, mode)? {
+        if ATTRS.contains(&w.as_str()) {
+            out.push((Input { attr: Property::from_name(&w), kind: 'a', id: String::new(), index: None }, i));
             continue;
         }
         let kind = w.as_bytes()[0] as char;
         let rest = &w[2..];
-        if let Some(id) = rest.strip_suffix("[*]").filter(|_| kind != 'v') {
-            let n = match kind {
-                'c' => it.computes.iter().find(|c| c.id == id).and_then(|c| {
-                    let s = c.shape();
-                    if !vector_mode && s.vector > 0 {
-                        Some(s.vector)
-                    } else {
-                        s.peratom
-                    }
-                }),
-                _ => find(&it.output_fixes, id).and_then(|(_, o)| if !vector_mode && o.vector > 0 { Some(o.vector) } else if vector_mode && o.array.0 > 0 { Some(o.array.1) } else { o.peratom }),
-            };
-            if let Some(n) = n.filter(|&n| n > 0) {
-                out.extend((1..=n).map(|k| (Input { attr: None, kind, id: id.to_string(), index: Some(k) }, i)));
-                continue;
-            }
-        }
         let (id, index) = match rest.split_once('[') {
             Some((id, tail)) => {
                 let k = tail.strip_suffix(']').and_then(|k| k.parse::<usize>().ok()).filter(|&k| k > 0);
@@ -206,7 +189,7 @@ fn check(it: &Interpreter, inp: &Input, kind: Kind, vector_mode: bool, nevery: i
     }
     match (inp.kind, kind, vector_mode) {
         ('c', Kind::Global, false) => {
-            let s = it.computes.iter().find(|c| c.id == inp.id).ok_or("Compute ID for fix ave/histo does not exist")?.shape();
+            let s = compute_shape(&it.computes, &inp.id).ok_or("Compute ID for fix ave/histo does not exist")?;
             match inp.index {
                 None if !s.scalar => Err("Fix ave/histo compute does not calculate a global scalar".into()),
                 Some(_) if s.vector == 0 => Err("Fix ave/histo compute does not calculate a global vector".into()),
@@ -215,7 +198,7 @@ fn check(it: &Interpreter, inp: &Input, kind: Kind, vector_mode: bool, nevery: i
             }
         }
         ('c', Kind::Global, true) => {
-            let s = it.computes.iter().find(|c| c.id == inp.id).ok_or("Compute ID for fix ave/histo does not exist")?.shape();
+            let s = compute_shape(&it.computes, &inp.id).ok_or("Compute ID for fix ave/histo does not exist")?;
             match inp.index {
                 None if s.vector == 0 => Err("Fix ave/histo compute does not calculate a global vector".into()),
                 Some(_) => Err("Fix ave/histo compute does not calculate a global array".into()),
@@ -223,7 +206,7 @@ fn check(it: &Interpreter, inp: &Input, kind: Kind, vector_mode: bool, nevery: i
             }
         }
         ('c', Kind::PerAtom, _) => {
-            let s = it.computes.iter().find(|c| c.id == inp.id).ok_or("Compute ID for fix ave/histo does not exist")?.shape();
+            let s = compute_shape(&it.computes, &inp.id).ok_or("Compute ID for fix ave/histo does not exist")?;
             match (s.peratom, inp.index) {
                 (None, _) => Err("Fix ave/histo compute does not calculate per-atom values".into()),
                 (Some(n), None) if n != 0 => Err("Fix ave/histo compute does not calculate a per-atom vector".into()),
@@ -310,12 +293,14 @@ fn values(it: &mut Interpreter, inputs: &[Input], kind: Kind, vector_mode: bool,
         }
         match inp.kind {
             'c' => {
+                if compute_shape(&it.computes, &inp.id).is_none() {
+                    return Err(DeckError::runtime("Compute ID for fix ave/histo does not exist"));
+                }
                 let mut env = it.env();
-                let c = env.computes.iter().find(|c| c.id == inp.id).ok_or_else(|| DeckError::runtime("Compute ID for fix ave/histo does not exist"))?;
                 if vector_mode {
-                    out.extend(env.compute_vector(c).map_err(runtime)?);
+                    out.extend(env.compute_vector_by_id(&inp.id).map_err(runtime)?);
                 } else {
-                    out.push(env.compute_reference(c, inp.index).map_err(runtime)?);
+                    out.push(env.compute_by_id(&inp.id, inp.index).map_err(runtime)?);
                 }
             }
             'f' => {

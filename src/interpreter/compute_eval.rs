@@ -67,6 +67,24 @@ impl Env<'_> {
         })
     }
 
+    /// `c_ID` / `c_ID[i]` of a fix's input (ave/time, ave/histo): the user's compute of that ID, else a thermo
+    /// compute (`Env::thermo_compute`).
+    pub fn compute_by_id(&mut self, id: &str, index: Option<usize>) -> Result<f64, EvalError> {
+        if let Some(c) = self.computes.iter().find(|c| c.id == id) {
+            return self.compute_reference(c, index);
+        }
+        self.thermo_compute(id, index).unwrap_or_else(|| Err(EvalError::new(format!("Could not find compute ID {}", id))))
+    }
+
+    /// The global vector of compute `id` as a `mode vector` input reads it: the user's compute of that ID, else
+    /// thermo_temp's or thermo_press's six elements.
+    pub fn compute_vector_by_id(&mut self, id: &str) -> Result<Vec<f64>, EvalError> {
+        if let Some(c) = self.computes.iter().find(|c| c.id == id) {
+            return self.compute_vector(c);
+        }
+        (1..=6).map(|i| self.compute_by_id(id, Some(i))).collect()
+    }
+
     /// `c_ID[i][j]` (1-based) of a global array, computed during a run, the last invocation's array between runs
     /// if it was at this step (any element of it: LAMMPS's `invoked_array` is the compute's, not the element's);
     /// a row beyond the array's current rows is 0 (arrays whose rows vary with the step, as LAMMPS reads them
@@ -305,8 +323,9 @@ pub enum PeratomProblem {
 }
 
 pub fn peratom_problem(computes: &[Compute], id: &str, col: Option<usize>) -> Option<PeratomProblem> {
-    let Some(c) = computes.iter().find(|c| c.id == id) else { return Some(PeratomProblem::Missing) };
-    match (c.shape().peratom, col) {
+    // The thermo computes exist for LAMMPS too: they are there, but not per-atom.
+    let Some(shape) = super::env::compute_shape(computes, id) else { return Some(PeratomProblem::Missing) };
+    match (shape.peratom, col) {
         (None, _) => Some(PeratomProblem::NotPeratom),
         (Some(0), Some(_)) => Some(PeratomProblem::NotArray),
         (Some(n), None) if n > 0 => Some(PeratomProblem::NotVector),

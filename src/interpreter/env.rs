@@ -1,7 +1,7 @@
 //! The bridge from formulas to the simulation: `v_` references (with LAMMPS's `%.15g` round
 //! trip), thermo keywords (`Thermo::evaluate_keyword`) and group functions (`Group::count` ...).
 
-use crate::engine::compute::Compute;
+use crate::engine::compute::{Compute, Shape};
 use crate::engine::fixes::values::Element;
 use crate::engine::region::Region;
 use crate::engine::system::System;
@@ -163,6 +163,15 @@ pub const PRESS_TENSOR: [&str; 6] = ["pxx", "pyy", "pzz", "pxy", "pxz", "pyz"];
 /// Whether `id` names one of LAMMPS's thermo computes and no user compute (a user one of that ID shadows it).
 pub fn is_thermo_compute(computes: &[Compute], id: &str) -> bool {
     THERMO_COMPUTES.contains(&id) && !computes.iter().any(|c| c.id == id)
+}
+
+/// What compute `id` produces as a fix's input sees it: the user's compute of that ID, else one of the thermo
+/// computes (thermo_temp and thermo_press a scalar and a 6-vector, thermo_pe a scalar); None for neither.
+pub fn compute_shape(computes: &[Compute], id: &str) -> Option<Shape> {
+    if let Some(c) = computes.iter().find(|c| c.id == id) {
+        return Some(c.shape());
+    }
+    THERMO_COMPUTES.contains(&id).then(|| Shape { scalar: true, vector: if id == "thermo_pe" { 0 } else { 6 }, peratom: None, local: None, array: 0 })
 }
 
 pub struct Env<'a> {

@@ -25,6 +25,7 @@ pub mod signals;
 pub mod universe;
 pub mod variables;
 pub mod warning_cap;
+pub mod wildcards;
 
 pub use warning_cap::WarningCap;
 

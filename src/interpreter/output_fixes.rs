@@ -174,25 +174,14 @@ pub fn parse_ave_time(it: &mut Interpreter, a: &Args, id: &str) -> Result<Output
     Ok(OutputFix { id: id.to_string(), kind: OutputKind::AveTime(AveTimeFix { avg, inputs, file }) })
 }
 
-/// The inputs, with `c_ID[*]` and `f_ID[*]` expanded to every element (`utils::expand_args`).
+/// The inputs, with their wildcards expanded (`wildcards::expand`).
 fn expand_inputs(it: &Interpreter, a: &Args, from: usize, to: usize, vector_mode: bool) -> Result<Vec<Input>, DeckError> {
+    let mode = if vector_mode { super::wildcards::Mode::Vector } else { super::wildcards::Mode::Scalar };
     let mut out = Vec::new();
-    for i in from..to {
-        let w = a.word(i);
+    for (w, i) in super::wildcards::expand_words(it, a, from, to, mode)? {
         let kind = w.as_bytes()[0] as char;
-        let rest = &w[2..];
-        if let Some(id) = rest.strip_suffix("[*]").filter(|_| !vector_mode && kind != 'v') {
-            let n = match kind {
-                'c' => it.computes.iter().find(|c| c.id == id).map(|c| c.shape().vector),
-                _ => find(&it.output_fixes, id).map(|(_, o)| o.vector),
-            };
-            if let Some(n) = n.filter(|&n| n > 0) {
-                out.extend((1..=n).map(|k| Input { word: format!("{}_{}[{}]", kind, id, k), kind, id: id.to_string(), index: Some(k) }));
-                continue;
-            }
-        }
         let invalid = || DeckError::illegal("Invalid fix ave/time command").at_word(i);
-        let (id, el) = Element::parse(rest).ok_or_else(invalid)?;
+        let (id, el) = Element::parse(&w[2..]).ok_or_else(invalid)?;
         let index = match el {
             Element::Scalar => None,
             Element::Vector(k) => Some(k),
@@ -456,22 +445,15 @@ fn sample_inputs(it: &mut Interpreter, k: usize) -> Result<Vec<f64>, DeckError> 
     let runtime = |e: crate::script::eval::EvalError| DeckError::runtime(e.to_string());
     for (j, inp) in inputs.iter().enumerate() {
         let column: Vec<f64> = match inp.kind {
-            'c' if crate::interpreter::env::is_thermo_compute(&it.computes, &inp.id) => {
-                let mut env = it.env();
-                let one = |env: &mut crate::interpreter::env::Env, i: Option<usize>| env.thermo_compute(&inp.id, i).unwrap_or_else(|| Err(crate::script::eval::EvalError::new("Compute ID for fix ave/time does not exist")));
-                if vector_mode {
-                    (1..=6).map(|i| one(&mut env, Some(i))).collect::<Result<Vec<f64>, _>>().map_err(runtime)?
-                } else {
-                    vec![one(&mut env, inp.index).map_err(runtime)?]
-                }
-            }
             'c' => {
+                if crate::interpreter::env::compute_shape(&it.computes, &inp.id).is_none() {
+                    return Err(DeckError::runtime("Compute ID for fix ave/time does not exist"));
+                }
                 let mut env = it.env();
-                let c = env.computes.iter().find(|c| c.id == inp.id).ok_or_else(|| DeckError::runtime("Compute ID for fix ave/time does not exist"))?;
                 if vector_mode {
-                    env.compute_vector(c).map_err(runtime)?
+                    env.compute_vector_by_id(&inp.id).map_err(runtime)?
                 } else {
-                    vec![env.compute_reference(c, inp.index).map_err(runtime)?]
+                    vec![env.compute_by_id(&inp.id, inp.index).map_err(runtime)?]
                 }
             }
             'f' => {
