@@ -314,6 +314,31 @@ fn fix_per_atom_values_in_reduce_and_ave_chunk_agree_with_lmp() {
     );
 }
 
+/// `f_ID[*]` and `f_ID[i*]` as fix ave/chunk values, expanded to the fix's per-atom columns as
+/// `utils::expand_args` does (the header names each column), then LAMMPS's refusals of a range beyond the columns
+/// and of a fix whose `[*]` spans global-array columns. The chunk sums of the same values in the same order:
+/// lmp's bytes.
+#[test]
+fn fix_wildcards_in_ave_chunk_agree_with_lmp() {
+    let deck = format!(
+        "{BOX}fix aa all ave/atom 10 5 100 vz c_ka z\nfix s2 all store/state 0 x y z\n\
+         compute ch all chunk/atom bin/1d z lower 1.0 units box\n\
+         fix pc all ave/chunk 100 1 100 ch f_aa[*] f_s2[2*] file pc.txt format \" %.17g\"\nrun 300\n"
+    );
+    let runs = run_both(&[], &deck, &[]);
+    let pc = runs.same_text("pc.txt");
+    assert!(pc.contains("f_aa[1] f_aa[2] f_aa[3] f_s2[2] f_s2[3]"), "{pc}");
+    // After the first epoch the averaged kinetic energies (second column) are not all zero.
+    assert!(pc.lines().filter(|l| l.split_whitespace().count() == 8).any(|l| l.split_whitespace().nth(4).is_some_and(|v| v.parse::<f64>().unwrap() != 0.0)), "{pc}");
+    common::assert_refused_like_lmp(
+        BOX,
+        &[
+            ("compute ch all chunk/atom bin/1d z lower 1.0\nfix s2 all store/state 0 x y z\nfix c all ave/chunk 100 1 100 ch f_s2[2*4]\n", "Numeric index 4 is out of bounds (1-3)"),
+            ("compute ch all chunk/atom bin/1d z lower 1.0\nfix h all ave/histo 10 5 100 0 1 5 c_ka mode vector\nfix c all ave/chunk 100 1 100 ch f_h[*]\n", "Fix ave/chunk fix does not calculate per-atom values"),
+        ],
+    );
+}
+
 /// `fix store/state ... com yes`: the unwrapped coordinates relative to the group's centre of mass, stored at
 /// the definition and every 100 steps, for all atoms and for a group (whose other atoms store 0), beside the
 /// same without `com`. Group::xcm's sums in atom order, then one subtraction: the dump must be lmp's bytes.

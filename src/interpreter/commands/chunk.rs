@@ -9,7 +9,7 @@ use crate::interpreter::ave_keywords::{AveFix, AveKeywords};
 use crate::engine::fixes::ave_chunk::{Ave, AveChunkSpec, AveChunkState, ChunkValue, Norm};
 use crate::interpreter::args::Args;
 use crate::interpreter::chunks::AveChunk;
-use crate::interpreter::compute_eval::{expand_star, peratom_problem, PeratomProblem};
+use crate::interpreter::compute_eval::{peratom_problem, PeratomProblem};
 use crate::interpreter::error::DeckError;
 use crate::interpreter::Interpreter;
 
@@ -381,17 +381,9 @@ pub fn ave_chunk(it: &mut Interpreter, a: &Args, id: String, group: String, grou
     }
     let (nevery, nrepeat, nfreq) = (a.int(4)?, a.int(5)?, a.int(6)?);
     let chunk = a.word(7).to_string();
-    let words: Vec<String> = (8..a.len()).map(|k| a.word(k).to_string()).collect();
-    let expanded = expand_star(&words, &it.computes);
-    // Words after `[*]` expansion keep pointing at the word they came from.
-    let origin: Vec<usize> = {
-        let mut v = Vec::new();
-        for (k, w) in words.iter().enumerate() {
-            let n = expand_star(std::slice::from_ref(w), &it.computes).len();
-            v.extend(std::iter::repeat_n(8 + k, n));
-        }
-        v
-    };
+    // `utils::expand_args` in mode 1 over all the words after the chunk ID, keywords included, as LAMMPS does;
+    // each word after expansion keeps pointing at the word it came from.
+    let (expanded, origin): (Vec<String>, Vec<usize>) = crate::interpreter::wildcards::expand_words(it, a, 8, a.len(), crate::interpreter::wildcards::Mode::Vector)?.into_iter().unzip();
     let mut values = Vec::new();
     let mut names = Vec::new();
     let mut i = 0;
