@@ -236,6 +236,62 @@ fn thermo_computes_in_histograms_agree_with_lmp() {
     }
 }
 
+/// fix ave/histo/weight: per-atom values weighted by a per-atom compute, by a velocity (which LAMMPS also counts
+/// on its own with weight one), an atom-style variable by another (LAMMPS's shared scratch vector makes the
+/// value its own weight), global scalars weighted by a compute or an equal-style variable, a column of a
+/// property/atom by another, a global vector by itself; `ave running | window`, `beyond end | extra`, a group.
+/// Weighted sums added in the same order: the files at %g and the fix's columns at %.17g must be lmp's bytes.
+#[test]
+fn weighted_histograms_agree_with_lmp() {
+    let deck = format!(
+        "{BOX}compute pr all property/atom vz radius\ncompute k all ke\nvariable h atom z*2\nvariable q atom vx\ngroup small type 2\n\
+         fix w1 all ave/histo/weight 10 5 100 0 6 12 z c_ka mode vector file w1.txt\n\
+         fix w2 small ave/histo/weight 20 2 100 -3 3 10 vz vx mode vector ave running beyond end file w2.txt\n\
+         fix w3 all ave/histo/weight 10 5 100 0 6 6 v_h v_q mode vector beyond extra file w3.txt\n\
+         fix w4 all ave/histo/weight 10 10 100 0 150 6 c_k v_k file w4.txt\n\
+         fix w5 all ave/histo/weight 10 5 100 0 3 6 v_zm v_k ave window 2 file w5.txt\n\
+         fix w6 all ave/histo/weight 10 5 100 0 3 6 c_pr[1] c_pr[2] mode vector file w6.txt\n\
+         fix w7 all ave/histo/weight 10 5 100 -1 1 6 c_t c_t mode vector file w7.txt\n\
+         fix w8 all ave/histo/weight 10 5 100 0 6 6 z v_q mode vector file w8.txt\n\
+         thermo 100\nthermo_style custom step ke f_w1[1] f_w1[2] f_w2[3][2] f_w4[2] f_w5[1]\nthermo_modify format float %.17g\nrun 300\n"
+    );
+    let runs = run_both(&[], &deck, &[]);
+    for f in ["w1.txt", "w2.txt", "w3.txt", "w4.txt", "w5.txt", "w6.txt", "w7.txt", "w8.txt"] {
+        let text = runs.same_text(f);
+        // Weighted totals are sums of weights, not counts: some output's total is neither 0 nor a whole number.
+        let totals: Vec<f64> = text.lines().filter(|l| !l.starts_with('#') && l.split_whitespace().count() == 6).map(|l| l.split_whitespace().nth(2).unwrap().parse().unwrap()).collect();
+        assert!(totals.len() == 3 && totals.iter().any(|t| *t != 0.0 && t.fract() != 0.0), "{f}:\n{text}");
+    }
+    assert_same_thermo(&runs, 5);
+}
+
+/// Local inputs (`kind local`, or a local compute's own kind): compute pair/local columns (the distance alone,
+/// and the force from the pair style's `single()`), property/local's atom IDs expanded by `[*]`, a weighted
+/// histogram of distances by forces; then the same in a box periodic in x and y, where the pairs across the
+/// boundary read the ghosts' velocities of the step's communication as a dump local does. Counts of the same
+/// values: lmp's bytes.
+#[test]
+fn local_histograms_agree_with_lmp() {
+    let fixes = "compute pl all pair/local dist force p4\ncompute pd all pair/local dist\ncompute pp all property/local patom1 patom2\n\
+         fix l1 all ave/histo 10 5 100 0.5 1.0 10 c_pd mode vector file l1.txt\n\
+         fix l2 all ave/histo 10 5 100 0 50 10 c_pl[2] c_pl[1] kind local mode vector ave running file l2.txt\n\
+         fix l3 all ave/histo 10 5 100 0 80 8 c_pp[*] mode vector beyond extra file l3.txt\n\
+         fix l4 all ave/histo/weight 10 5 100 0.5 1.0 5 c_pl[1] c_pl[2] mode vector file l4.txt\n\
+         fix l5 all ave/histo 10 5 100 0 1 5 c_pl[*] mode vector file l5.txt\n\
+         thermo 100\nthermo_style custom step ke f_l1[1] f_l2[2][2] f_l4[1]\nthermo_modify format float %.17g\nrun 300\n";
+    let periodic: String = BOX.replace("boundary f f fm", "boundary p p fm").lines().filter(|l| !l.contains("xplane") && !l.contains("yplane")).map(|l| format!("{l}\n")).collect();
+    for head in [BOX.to_string(), periodic] {
+        let runs = run_both(&[], &format!("{head}{fixes}"), &[]);
+        for f in ["l1.txt", "l2.txt", "l3.txt", "l4.txt", "l5.txt"] {
+            let text = runs.same_text(f);
+            // Pairs in contact at every output: no output's total is 0.
+            let totals: Vec<f64> = text.lines().filter(|l| !l.starts_with('#') && l.split_whitespace().count() == 6).map(|l| l.split_whitespace().nth(2).unwrap().parse().unwrap()).collect();
+            assert!(totals.len() == 3 && totals.iter().all(|t| *t > 0.0), "{f}:\n{text}");
+        }
+        assert_same_thermo(&runs, 5);
+    }
+}
+
 #[test]
 fn bad_histograms_are_refused_like_lmp() {
     common::assert_refused_like_lmp(
@@ -247,6 +303,14 @@ fn bad_histograms_are_refused_like_lmp() {
             ("fix h all ave/histo 10 5 100 0 1 5 z v_k mode vector\nrun 1\n", "Fix ave/histo input kind is invalid"),
             ("fix h all ave/histo 10 5 100 0 1 5 c_nope\nrun 1\n", "Fix ave/histo input is invalid compute"),
             ("fix h all ave/histo 10 5 100 0 1 5 c_ts[9]\nrun 1\n", "Fix ave/histo compute vector is accessed out-of-range"),
+            ("fix hw all ave/histo/weight 10 5 100 0 1 5 c_t v_k\nrun 1\n", "Fix ave/histo/weight value and weight vector lengths do not match"),
+            ("fix hw all ave/histo/weight 10 5 100 0 1 5 c_t[*] v_k\nrun 1\n", "Illegal fix ave/histo/weight command"),
+            ("fix a all ave/time 10 1 10 c_t mode vector\nfix hw all ave/histo/weight 10 1 10 0 1 5 f_a f_a mode vector\nrun 1\n", "Fix ave/histo/weight option not yet supported"),
+            ("compute pd all pair/local dist\nfix h all ave/histo 10 5 100 0 1 5 c_pd\nrun 1\n", "Fix ave/histo cannot input local values in scalar mode"),
+            ("compute pl all pair/local dist force\nfix h all ave/histo 10 5 100 0 1 5 c_pl mode vector\nrun 1\n", "Fix ave/histo compute does not calculate a local vector"),
+            ("compute pd all pair/local dist\nfix h all ave/histo 10 5 100 0 1 5 c_pd[1] mode vector\nrun 1\n", "Fix ave/histo compute does not calculate a local array"),
+            ("compute pl all pair/local dist force\nfix h all ave/histo 10 5 100 0 1 5 c_pl[3] mode vector\nrun 1\n", "Fix ave/histo compute array is accessed out-of-range"),
+            ("fix h all ave/histo 10 5 100 0 1 5 z kind local mode vector\nrun 1\n", "Fix ave/histo input kind is invalid"),
             ("fix h all ave/histo 10 5 100 0 1 5 c_thermo_pe[1]\nrun 1\n", "Fix ave/histo compute does not calculate a global vector"),
             ("fix h all ave/histo 10 5 100 0 1 5 c_thermo_press[7]\nrun 1\n", "Fix ave/histo compute vector is accessed out-of-range"),
             ("fix h all ave/histo 10 5 100 0 1 5 c_thermo_temp kind peratom\nrun 1\n", "Fix ave/histo input kind is invalid"),

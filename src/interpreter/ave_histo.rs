@@ -1,6 +1,7 @@
-//! `fix ave/histo` (`src/fix_ave_histo.cpp`) in the interpreter: parsing with LAMMPS's checks and words, the
-//! inputs evaluated at each sample (global scalars, global vectors in `mode vector`, per-atom values of the
-//! group), and the file. Local inputs (`kind local`) are a located error.
+//! `fix ave/histo` and `fix ave/histo/weight` (`src/fix_ave_histo.cpp`, `src/fix_ave_histo_weight.cpp`) in the
+//! interpreter: parsing with LAMMPS's checks and words, the inputs evaluated at each sample (global scalars,
+//! global vectors in `mode vector`, per-atom values of the group, the rows of a local compute), the weighted
+//! pairing of a value with its weight, and the file.
 
 use std::io::{Seek, Write};
 
@@ -30,6 +31,18 @@ pub struct Input {
 pub enum Kind {
     Global,
     PerAtom,
+    Local,
+}
+
+impl Kind {
+    /// The word of `kind` for this kind, as `check`'s plan says it.
+    pub fn word(self) -> &'static str {
+        match self {
+            Kind::Global => "global",
+            Kind::PerAtom => "peratom",
+            Kind::Local => "local",
+        }
+    }
 }
 
 pub struct AveHistoFix {
@@ -37,6 +50,8 @@ pub struct AveHistoFix {
     pub inputs: Vec<Input>,
     pub kind: Kind,
     pub vector_mode: bool,
+    /// `fix ave/histo/weight`: the first input's values counted with the second's as weights.
+    pub weighted: bool,
     pub histo: AveHisto,
     pub file: Option<File>,
 }
@@ -50,8 +65,9 @@ pub struct File {
 
 const ATTRS: &[&str] = &["x", "y", "z", "vx", "vy", "vz", "fx", "fy", "fz"];
 
-/// `fix ID group ave/histo Nevery Nrepeat Nfreq lo hi Nbins value ... keyword args ...`.
-pub fn parse(it: &Interpreter, a: &Args, id: &str) -> Result<OutputFix, DeckError> {
+/// `fix ID group ave/histo Nevery Nrepeat Nfreq lo hi Nbins value ... keyword args ...`, and
+/// `ave/histo/weight` (`weighted`) with exactly a value and its weight.
+pub fn parse(it: &Interpreter, a: &Args, id: &str, weighted: bool) -> Result<OutputFix, DeckError> {
     let illegal = |i: usize| DeckError::illegal("Illegal fix ave/histo command").at_word(i.min(a.len().saturating_sub(1)));
     if a.len() < 11 {
         return Err(illegal(a.len()));
@@ -79,7 +95,7 @@ pub fn parse(it: &Interpreter, a: &Args, id: &str) -> Result<OutputFix, DeckErro
                 kind = Some(match a.word(i + 1) {
                     "global" => Kind::Global,
                     "peratom" => Kind::PerAtom,
-                    "local" => return Err(DeckError::unsupported("fix ave/histo kind local").at_word(i + 1)),
+                    "local" => Kind::Local,
                     _ => return Err(illegal(i + 1)),
                 });
                 i += 2;
@@ -129,13 +145,17 @@ pub fn parse(it: &Interpreter, a: &Args, id: &str) -> Result<OutputFix, DeckErro
                 if global as u8 + peratom as u8 + local as u8 > 1 {
                     return Err(DeckError::illegal("Fix ave/histo input kind is ambiguous").at_word(w));
                 }
-                if local {
-                    return Err(DeckError::unsupported("fix ave/histo of local values").at_word(w));
-                }
-                kind = Some(if peratom { Kind::PerAtom } else { Kind::Global });
+                kind = Some(if local {
+                    Kind::Local
+                } else if peratom {
+                    Kind::PerAtom
+                } else {
+                    Kind::Global
+                });
             }
             Some(Kind::Global) if !global => return Err(DeckError::illegal("Fix ave/histo input kind is invalid").at_word(w)),
             Some(Kind::PerAtom) if !peratom => return Err(DeckError::illegal("Fix ave/histo input kind is invalid").at_word(w)),
+            Some(Kind::Local) if !local => return Err(DeckError::illegal("Fix ave/histo input kind is invalid").at_word(w)),
             _ => {}
         }
     }
@@ -143,11 +163,17 @@ pub fn parse(it: &Interpreter, a: &Args, id: &str) -> Result<OutputFix, DeckErro
     if kind == Kind::PerAtom && !vector_mode {
         return Err(DeckError::illegal("Fix ave/histo cannot input per-atom values in scalar mode").at_word(10));
     }
+    if kind == Kind::Local && !vector_mode {
+        return Err(DeckError::illegal("Fix ave/histo cannot input local values in scalar mode").at_word(10));
+    }
     for &(ref inp, w) in &inputs {
         check(it, inp, kind, vector_mode, nevery).map_err(|m| DeckError::illegal(m).at_word(w))?;
     }
     if nbins <= 0 {
         return Err(illegal(9));
+    }
+    if weighted {
+        check_weight(it, &inputs, kind, vector_mode)?;
     }
     let step = it.sys.as_ref().map(|s| s.step).unwrap_or(0);
     let histo = AveHisto::new(nevery, nrepeat, nfreq, lo, hi, nbins as usize, ave, start, beyond, step);
@@ -156,7 +182,7 @@ pub fn parse(it: &Interpreter, a: &Args, id: &str) -> Result<OutputFix, DeckErro
         _ => None,
     };
     let inputs = inputs.into_iter().map(|(inp, _)| inp).collect();
-    Ok(OutputFix { id: id.to_string(), kind: OutputKind::AveHisto(AveHistoFix { group: a.word(2).to_string(), inputs, kind, vector_mode, histo, file }) })
+    Ok(OutputFix { id: id.to_string(), kind: OutputKind::AveHisto(AveHistoFix { group: a.word(2).to_string(), inputs, kind, vector_mode, weighted, histo, file }) })
 }
 
 /// The inputs with their wildcards expanded (`wildcards::expand`), each with its word's index.
@@ -215,6 +241,18 @@ fn check(it: &Interpreter, inp: &Input, kind: Kind, vector_mode: bool, nevery: i
                 _ => Ok(()),
             }
         }
+        ('c', Kind::Local, _) => {
+            let s = compute_shape(&it.computes, &inp.id).ok_or("Compute ID for fix ave/histo does not exist")?;
+            match (s.local, inp.index) {
+                (None, _) => Err("Fix ave/histo compute does not calculate local values".into()),
+                (Some(n), None) if n != 0 => Err("Fix ave/histo compute does not calculate a local vector".into()),
+                (Some(0), Some(_)) => Err("Fix ave/histo compute does not calculate a local array".into()),
+                (Some(n), Some(k)) if k > n => Err("Fix ave/histo compute array is accessed out-of-range".into()),
+                _ => Ok(()),
+            }
+        }
+        // No fix of sablier's has local values (LAMMPS's kind check refuses them before this one would).
+        ('f', Kind::Local, _) => Err("Fix ave/histo fix does not calculate local values".into()),
         ('f', _, _) => {
             let (_, o) = find(&it.output_fixes, &inp.id).ok_or("Fix ID for fix ave/histo does not exist")?;
             let (r, freq) = match (kind, vector_mode, inp.index) {
@@ -250,6 +288,7 @@ fn check(it: &Interpreter, inp: &Input, kind: Kind, vector_mode: bool, nevery: i
             None => Err("Variable name for fix ave/histo does not exist".into()),
             Some(_) => Err("Fix ave/histo variable is not vector-style variable".into()),
         },
+        (_, Kind::Local, _) => Ok(()),
         (_, Kind::PerAtom, _) => match it.vars.get(&inp.id) {
             None => Err("Variable name for fix ave/histo does not exist".into()),
             Some(_) if inp.index.is_some() => Err("Fix ave/histo variable cannot be indexed".into()),
@@ -272,54 +311,91 @@ fn open(id: &str, path: &str, word: usize, titles: [Option<String>; 3], overwrit
     Ok(File { fh, path: path.to_string(), overwrite: overwrite.then_some(head.len() as u64) })
 }
 
-/// This sample's values, in LAMMPS's order (inputs in turn; a vector's elements, the group's atoms in storage
-/// order).
-fn values(it: &mut Interpreter, inputs: &[Input], kind: Kind, vector_mode: bool, group: &str) -> Result<Vec<f64>, DeckError> {
+/// One input's values at a sample, laid out as LAMMPS pairs them with weights.
+enum Sample {
+    /// A global scalar.
+    One(f64),
+    /// A global vector or a local column: element i pairs with weight i.
+    Many(Vec<f64>),
+    /// A per-atom column over every atom in storage order; only the group's atoms are counted, atom i with
+    /// weight i (`bin_atoms_weights` walks all owned atoms).
+    Atoms(Vec<f64>),
+}
+
+/// One input's values at this sample (`FixAveHisto::end_of_step`'s cases). `weighted`: a fix's global array
+/// column in `mode vector` spans the fix's vector length, as `FixAveHistoWeight` loops over `size_vector`.
+fn sample(it: &mut Interpreter, inp: &Input, f: &Spec, setup: bool, weighted: bool) -> Result<Sample, DeckError> {
     let runtime = |e: crate::script::eval::EvalError| DeckError::runtime(e.to_string());
-    let mut out = Vec::new();
-    let bit = it.sys.as_ref().and_then(|s| s.group_bit(group)).unwrap_or(0);
-    for inp in inputs {
-        if kind == Kind::PerAtom {
+    let bit = it.sys.as_ref().and_then(|s| s.group_bit(&f.group)).unwrap_or(0);
+    match f.kind {
+        Kind::PerAtom => {
             let src = match (inp.attr, inp.kind) {
                 (Some(p), _) => super::peratom_fixes::Input::Attr(p),
                 (None, 'c') => super::peratom_fixes::Input::Compute { id: inp.id.clone(), col: inp.index },
                 (None, 'f') => super::peratom_fixes::Input::Fix { id: inp.id.clone(), col: inp.index },
                 _ => super::peratom_fixes::Input::Variable(inp.id.clone()),
             };
-            let col = super::peratom_fixes::column(it, &src, bit)?;
-            let Some(sys) = it.sys.as_ref() else { continue };
-            out.extend(col.iter().zip(&sys.atoms.mask).filter(|(_, m)| *m & bit != 0).map(|(v, _)| *v));
-            continue;
+            return Ok(Sample::Atoms(super::peratom_fixes::column(it, &src, bit)?));
         }
-        match inp.kind {
-            'c' => {
-                if compute_shape(&it.computes, &inp.id).is_none() {
-                    return Err(DeckError::runtime("Compute ID for fix ave/histo does not exist"));
-                }
-                let mut env = it.env();
-                if vector_mode {
-                    out.extend(env.compute_vector_by_id(&inp.id).map_err(runtime)?);
-                } else {
-                    out.push(env.compute_by_id(&inp.id, inp.index).map_err(runtime)?);
-                }
-            }
-            'f' => {
-                let (fix, o) = find(&it.output_fixes, &inp.id).ok_or_else(|| DeckError::runtime("Fix ID for fix ave/histo does not exist"))?;
-                match (vector_mode, inp.index) {
-                    (false, None) => out.push(fix.scalar()),
-                    (false, Some(k)) => out.push(fix.vector(k - 1)),
-                    (true, None) => out.extend((0..o.vector).map(|i| fix.vector(i))),
-                    (true, Some(k)) => out.extend((0..o.array.0).map(|i| fix.array(i, k - 1))),
-                }
-            }
-            _ => out.push(it.eval_variable(&inp.id)?),
-        }
+        Kind::Local => return local_column(it, inp, setup).map(Sample::Many),
+        Kind::Global => {}
     }
-    Ok(out)
+    Ok(match inp.kind {
+        'c' => {
+            if compute_shape(&it.computes, &inp.id).is_none() {
+                return Err(DeckError::runtime("Compute ID for fix ave/histo does not exist"));
+            }
+            let mut env = it.env();
+            if f.vector_mode {
+                Sample::Many(env.compute_vector_by_id(&inp.id).map_err(runtime)?)
+            } else {
+                Sample::One(env.compute_by_id(&inp.id, inp.index).map_err(runtime)?)
+            }
+        }
+        'f' => {
+            let (fix, o) = find(&it.output_fixes, &inp.id).ok_or_else(|| DeckError::runtime("Fix ID for fix ave/histo does not exist"))?;
+            let rows = if weighted { o.vector } else { o.array.0 };
+            match (f.vector_mode, inp.index) {
+                (false, None) => Sample::One(fix.scalar()),
+                (false, Some(k)) => Sample::One(fix.vector(k - 1)),
+                (true, None) => Sample::Many((0..o.vector).map(|i| fix.vector(i)).collect()),
+                (true, Some(k)) => Sample::Many((0..rows).map(|i| fix.array(i, k - 1)).collect()),
+            }
+        }
+        _ => Sample::One(it.eval_variable(&inp.id)?),
+    })
+}
+
+/// A local compute's column for this sample: its rows now, computed once per step for all readers
+/// (`Compute::INVOKED_LOCAL`), with the ghosts' velocities of this step's communication as a dump local sees
+/// them (`GhostVelocities`), current at a run's setup.
+fn local_column(it: &mut Interpreter, inp: &Input, setup: bool) -> Result<Vec<f64>, DeckError> {
+    let Some(sys) = it.sys.as_ref() else { return Ok(Vec::new()) };
+    let c = it.computes.iter().find(|c| c.id == inp.id).ok_or_else(|| DeckError::runtime("Compute ID for fix ave/histo does not exist"))?;
+    let ghost = it.ghost_velocities.as_ref().filter(|g| g.step == sys.step && it.clock.running && !setup);
+    let rows = super::compute_eval::local_rows(sys, c, ghost, &mut it.local_lists).unwrap_or_default();
+    let k = inp.index.map_or(0, |n| n - 1);
+    Ok(rows.iter().map(|r| r.get(k).copied().unwrap_or(0.0)).collect())
+}
+
+/// Whether a histogram of local values samples at `step` (`None`: at any step), so the run keeps the ghosts'
+/// velocities of this step's communication for its pair/local columns, as for a dump local.
+pub fn samples_local(it: &Interpreter, step: Option<i64>) -> bool {
+    it.output_fixes.iter().any(|o| matches!(&o.kind, OutputKind::AveHisto(h) if h.kind == Kind::Local && step.is_none_or(|s| h.histo.clock.due(s) == Ok(true))))
+}
+
+/// What a sample reads, apart from the counts it adds to.
+#[derive(Clone)]
+struct Spec {
+    group: String,
+    inputs: Vec<Input>,
+    kind: Kind,
+    vector_mode: bool,
+    weighted: bool,
 }
 
 /// Fix `k`'s setup and end_of_step (the same: `FixAveHisto::setup` calls `end_of_step`).
-pub fn end_of_step(it: &mut Interpreter, k: usize) -> Result<(), DeckError> {
+pub fn end_of_step(it: &mut Interpreter, k: usize, setup: bool) -> Result<(), DeckError> {
     let step = it.sys.as_ref().map(|s| s.step).unwrap_or(0);
     let OutputKind::AveHisto(f) = &it.output_fixes[k].kind else { return Ok(()) };
     match f.histo.clock.due(step) {
@@ -327,13 +403,89 @@ pub fn end_of_step(it: &mut Interpreter, k: usize) -> Result<(), DeckError> {
         Ok(false) => return Ok(()),
         Ok(true) => {}
     }
-    let (inputs, kind, vector_mode, group) = (f.inputs.clone(), f.kind, f.vector_mode, f.group.clone());
-    let vals = values(it, &inputs, kind, vector_mode, &group)?;
+    let spec = Spec { group: f.group.clone(), inputs: f.inputs.clone(), kind: f.kind, vector_mode: f.vector_mode, weighted: f.weighted };
+    let counted = counts(it, &spec, setup)?;
     let OutputKind::AveHisto(f) = &mut it.output_fixes[k].kind else { return Ok(()) };
     f.histo.begin_sample();
-    vals.iter().for_each(|&v| f.histo.add(v));
+    counted.iter().for_each(|&(v, w)| f.histo.add_weighted(v, w));
     if f.histo.end_sample(step) {
         write(f, step)?;
+    }
+    Ok(())
+}
+
+/// This sample's (value, weight) pairs in LAMMPS's order: without weights each input's values in turn (a
+/// vector's elements, the group's atoms in storage order) with weight one; with `ave/histo/weight` the value's
+/// paired with the weight's.
+fn counts(it: &mut Interpreter, f: &Spec, setup: bool) -> Result<Vec<(f64, f64)>, DeckError> {
+    let mask = |it: &Interpreter| {
+        let bit = it.sys.as_ref().and_then(|s| s.group_bit(&f.group)).unwrap_or(0);
+        it.sys.as_ref().map(|s| s.atoms.mask.iter().map(|m| m & bit != 0).collect::<Vec<bool>>()).unwrap_or_default()
+    };
+    let mut out = Vec::new();
+    if !f.weighted {
+        for inp in &f.inputs {
+            match sample(it, inp, f, setup, false)? {
+                Sample::One(v) => out.push((v, 1.0)),
+                Sample::Many(vs) => out.extend(vs.iter().map(|&v| (v, 1.0))),
+                Sample::Atoms(vs) => out.extend(vs.iter().zip(mask(it)).filter(|(_, m)| *m).map(|(&v, _)| (v, 1.0))),
+            }
+        }
+        return Ok(out);
+    }
+    let (value, weight) = (&f.inputs[0], &f.inputs[1]);
+    if weight.kind == 'f' && weight.attr.is_none() && f.kind == Kind::Global && f.vector_mode {
+        return Err(DeckError::runtime("Fix ave/histo/weight option not yet supported"));
+    }
+    // The weights first, then the values (LAMMPS's order of invocation).
+    let mut weights = sample(it, weight, f, setup, true)?;
+    // A velocity as the weight is also counted on its own, with weight one (`FixAveHistoWeight::end_of_step`
+    // calls `bin_atoms` on it before binning the values): a LAMMPS quirk reproduced on purpose.
+    if let (Some(Property::V(_)), Sample::Atoms(ws)) = (weight.attr, &weights) {
+        out.extend(ws.iter().zip(mask(it)).filter(|(_, m)| *m).map(|(&w, _)| (w, 1.0)));
+    }
+    let values = sample(it, value, f, setup, true)?;
+    // Two atom-style variables share LAMMPS's one scratch vector: the values overwrite the weights, so each
+    // value is counted with itself as its weight (reproduced on purpose).
+    let atom_variable = |i: &Input| i.attr.is_none() && i.kind == 'v';
+    if f.kind == Kind::PerAtom && atom_variable(value) && atom_variable(weight) {
+        if let Sample::Atoms(vs) = &values {
+            weights = Sample::Atoms(vs.clone());
+        }
+    }
+    let w_at = |i: usize| match &weights {
+        Sample::One(w) => *w,
+        Sample::Many(ws) | Sample::Atoms(ws) => ws.get(i).copied().unwrap_or(0.0),
+    };
+    match values {
+        Sample::One(v) => out.push((v, w_at(0))),
+        Sample::Many(vs) => out.extend(vs.iter().enumerate().map(|(i, &v)| (v, w_at(i)))),
+        Sample::Atoms(vs) => {
+            let m = mask(it);
+            out.extend(vs.iter().enumerate().filter(|(i, _)| m.get(*i).copied().unwrap_or(false)).map(|(i, &v)| (v, w_at(i))));
+        }
+    }
+    Ok(out)
+}
+
+/// `FixAveHistoWeight`'s constructor: two inputs, and "lengths" that match as LAMMPS measures them at the
+/// definition (a global compute or fix by its vector length even when read as a scalar, a global array by its
+/// rows, per-atom inputs by the atom count, local ones by their rows before any invocation: none).
+fn check_weight(it: &Interpreter, inputs: &[(Input, usize)], kind: Kind, vector_mode: bool) -> Result<(), DeckError> {
+    if inputs.len() != 2 {
+        return Err(DeckError::illegal("Illegal fix ave/histo/weight command").at_word(10));
+    }
+    let size = |inp: &Input| -> usize {
+        match (inp.attr, inp.kind, kind) {
+            (_, _, Kind::PerAtom) => usize::MAX,
+            (Some(_), _, _) | (_, _, Kind::Local) | (_, 'v', _) => 0,
+            (None, 'c', _) if vector_mode => 0,
+            (None, 'c', _) => compute_shape(&it.computes, &inp.id).map_or(0, |s| s.vector),
+            (None, _, _) => find(&it.output_fixes, &inp.id).map_or(0, |(_, o)| if vector_mode { o.array.0 } else { o.vector }),
+        }
+    };
+    if size(&inputs[0].0) != size(&inputs[1].0) {
+        return Err(DeckError::illegal("Fix ave/histo/weight value and weight vector lengths do not match").at_word(inputs[1].1));
     }
     Ok(())
 }

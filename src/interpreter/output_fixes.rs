@@ -31,11 +31,12 @@ pub enum OutputKind {
 
 impl OutputFix {
     pub fn style(&self) -> &'static str {
-        match self.kind {
+        match &self.kind {
             OutputKind::AveTime(_) => "ave/time",
             OutputKind::Halt(_) => "halt",
             OutputKind::AveAtom(_) => "ave/atom",
             OutputKind::StoreState(_) => "store/state",
+            OutputKind::AveHisto(h) if h.weighted => "ave/histo/weight",
             OutputKind::AveHisto(_) => "ave/histo",
         }
     }
@@ -53,7 +54,8 @@ impl OutputFix {
             OutputKind::AveAtom(a) => format!("fix {id} {} ave/atom: {} per-atom values, {} samples {} steps apart, every {} steps", a.group, a.inputs.len(), a.avg.clock.nrepeat, a.avg.clock.nevery, a.avg.clock.nfreq),
             OutputKind::StoreState(s) if s.store.nevery == 0 => format!("fix {id} {} store/state: {} per-atom values stored once", s.group, s.inputs.len()),
             OutputKind::StoreState(s) => format!("fix {id} {} store/state: {} per-atom values stored every {} steps", s.group, s.inputs.len(), s.store.nevery),
-            OutputKind::AveHisto(h) => format!("fix {id} {} ave/histo: {} inputs into {} bins, {} samples {} steps apart, every {} steps", h.group, h.inputs.len(), h.histo.nbins(), h.histo.clock.nrepeat, h.histo.clock.nevery, h.histo.clock.nfreq),
+            OutputKind::AveHisto(h) if h.weighted => format!("fix {id} {} ave/histo/weight: a {} value and its weight into {} bins, {} samples {} steps apart, every {} steps", h.group, h.kind.word(), h.histo.nbins(), h.histo.clock.nrepeat, h.histo.clock.nevery, h.histo.clock.nfreq),
+            OutputKind::AveHisto(h) => format!("fix {id} {} ave/histo: {} {} inputs into {} bins, {} samples {} steps apart, every {} steps", h.group, h.inputs.len(), h.kind.word(), h.histo.nbins(), h.histo.clock.nrepeat, h.histo.clock.nevery, h.histo.clock.nfreq),
         }
     }
 
@@ -431,7 +433,7 @@ pub fn end_of_step(it: &mut Interpreter, k: usize, setup: bool) -> Result<(), De
         OutputKind::Halt(h) if !setup && halt_due(h, step) => halt_check(it, k, step)?,
         OutputKind::Halt(_) => {}
         OutputKind::AveAtom(_) | OutputKind::StoreState(_) => super::peratom_fixes::end_of_step(it, k, setup)?,
-        OutputKind::AveHisto(_) => super::ave_histo::end_of_step(it, k)?,
+        OutputKind::AveHisto(_) => super::ave_histo::end_of_step(it, k, setup)?,
     }
     Ok(())
 }

@@ -399,7 +399,7 @@ fn run_steps(it: &mut Interpreter, n: i64, start: Option<i64>, stop: Option<i64>
     // Engine fixes with an end_of_step (fix deform), by index: when there are some, they and the fix prints run in
     // definition order (Modify::end_of_step), since a print may read the box a deform just changed.
     let end_of_step_fixes: Vec<usize> = it.sys.as_ref().map(|s| (0..s.fixes.len()).filter(|&k| s.fixes[k].kind.setmask().has(crate::engine::fixes::Hooks::END_OF_STEP)).collect()).unwrap_or_default();
-    let local_pair_dumps = it.dumps.iter().any(|d| d.local) && it.computes.iter().any(|c| matches!(&c.kind, crate::engine::compute::ComputeKind::PairLocal(p) if p.needs_single()));
+    let local_pair_dumps = (it.dumps.iter().any(|d| d.local) || super::ave_histo::samples_local(it, None)) && it.computes.iter().any(|c| matches!(&c.kind, crate::engine::compute::ComputeKind::PairLocal(p) if p.needs_single()));
     it.ghost_velocities = None;
     // A barostat reads the pressure at every step (`FixNH`'s `pressure->addstep(ntimestep+1)`).
     let barostat = it.sys.as_ref().is_some_and(|s| s.fixes.iter().any(|f| matches!(f.kind, FixKind::NphSphere(_))));
@@ -869,12 +869,12 @@ fn write_dump_now_with(it: &mut Interpreter, d: &mut crate::outputs::dump::DumpC
     d.write(sys, bit, &extra, inside.as_deref())
 }
 
-/// Before the pair pass of a step whose end writes a `dump local` of pair/local: the velocities the ghost atoms
-/// now hold (`GhostVelocities`).
+/// Before the pair pass of a step whose end writes a `dump local` of pair/local or samples a histogram of local
+/// values: the velocities the ghost atoms now hold (`GhostVelocities`).
 fn keep_ghost_velocities(it: &mut Interpreter) {
     let Some(sys) = it.sys.as_ref() else { return };
     let step = sys.step;
-    if !it.dumps.iter().any(|d| d.local && d.due(step, false)) {
+    if !it.dumps.iter().any(|d| d.local && d.due(step, false)) && !super::ave_histo::samples_local(it, Some(step)) {
         return;
     }
     let g = it.ghost_velocities.get_or_insert_with(Default::default);

@@ -88,21 +88,27 @@ impl AveHisto {
 
     /// `FixAveHisto::bin_one`: counts one value.
     pub fn add(&mut self, value: f64) {
+        self.add_weighted(value, 1.0);
+    }
+
+    /// `FixAveHistoWeight::bin_one_weights`: counts one value with its weight (`bin_one` is this with weight 1:
+    /// the same additions).
+    pub fn add_weighted(&mut self, value: f64, weight: f64) {
         self.stats[2] = self.stats[2].min(value);
         self.stats[3] = self.stats[3].max(value);
         let n = self.bin.len();
         if value < self.lo {
             if self.beyond == Beyond::Ignore {
-                self.stats[1] += 1.0;
+                self.stats[1] += weight;
                 return;
             }
-            self.bin[0] += 1.0;
+            self.bin[0] += weight;
         } else if value > self.hi {
             if self.beyond == Beyond::Ignore {
-                self.stats[1] += 1.0;
+                self.stats[1] += weight;
                 return;
             }
-            self.bin[n - 1] += 1.0;
+            self.bin[n - 1] += weight;
         } else {
             // LAMMPS truncates toward zero and clamps to the last bin, extra bins included: with `beyond extra`
             // the value hi itself lands in the upper extra bin.
@@ -110,9 +116,11 @@ impl AveHisto {
             if self.beyond == Beyond::Extra {
                 ibin += 1;
             }
-            self.bin[ibin] += 1.0;
+            // Only a rounding of (hi - lo) / binsize above nbins could step past the last bin (LAMMPS would write
+            // beyond its array): keep it in.
+            self.bin[ibin.min(n - 1)] += weight;
         }
-        self.stats[0] += 1.0;
+        self.stats[0] += weight;
     }
 
     /// Ends a sample; true when the epoch ends here and the totals are new.

@@ -9,7 +9,7 @@ use crate::interpreter::error::DeckError;
 use crate::interpreter::{FixPrint, Interpreter};
 
 /// Fix styles sablier implements (for "Unrecognized fix style" help).
-pub const FIX_STYLES: &[&str] = &["ave/atom", "ave/chunk", "ave/histo", "ave/time", "aveforce", "balance", "deform", "enforce2d", "freeze", "gravity", "halt", "move", "nph/sphere", "nve/limit", "nve/sphere", "pour", "print", "setforce", "store/state", "viscous", "wall/gran", "wall/gran/region"];
+pub const FIX_STYLES: &[&str] = &["ave/atom", "ave/chunk", "ave/histo", "ave/histo/weight", "ave/time", "aveforce", "balance", "deform", "enforce2d", "freeze", "gravity", "halt", "move", "nph/sphere", "nve/limit", "nve/sphere", "pour", "print", "setforce", "store/state", "viscous", "wall/gran", "wall/gran/region"];
 
 pub fn fix(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     a.require(4)?;
@@ -75,11 +75,12 @@ pub fn fix(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
     if existing_output.is_some_and(|k| it.output_fixes[k].style() != style) {
         return Err(DeckError::illegal("Replacing a fix, but new style != old style").at_word(3));
     }
-    if matches!(style, "ave/time" | "halt" | "ave/atom" | "store/state" | "ave/histo") {
+    if matches!(style, "ave/time" | "halt" | "ave/atom" | "store/state" | "ave/histo" | "ave/histo/weight") {
         let f = match style {
             "halt" => crate::interpreter::output_fixes::parse_halt(it, a, &id)?,
             "ave/atom" => crate::interpreter::peratom_fixes::parse_ave_atom(it, a, &id)?,
-            "ave/histo" => crate::interpreter::ave_histo::parse(it, a, &id)?,
+            "ave/histo" => crate::interpreter::ave_histo::parse(it, a, &id, false)?,
+            "ave/histo/weight" => crate::interpreter::ave_histo::parse(it, a, &id, true)?,
             "store/state" => crate::interpreter::peratom_fixes::parse_store_state(it, a, &id)?,
             _ => crate::interpreter::output_fixes::parse_ave_time(it, a, &id)?,
         };
