@@ -292,6 +292,24 @@ fn local_histograms_agree_with_lmp() {
     }
 }
 
+/// A fix's global vector or array column in fix ave/histo `mode vector`: LAMMPS reads `size_vector` values even
+/// for an array column (fix ave/histo's 4, not its bins), and its loop over them reuses the inputs' counter, so
+/// the inputs after it are skipped. Both quirks reproduced: the files are lmp's bytes, and the first totals
+/// count only the fix's values (4 and 6 here, where reading every input would give 14 and 18).
+#[test]
+fn fix_vectors_in_histograms_follow_lmp() {
+    let deck = format!(
+        "{BOX}fix h1 all ave/histo 10 1 10 0 1 8 c_ka mode vector\nfix ha all ave/time 10 1 10 c_t mode vector\n\
+         fix h2 all ave/histo 10 1 100 -1 10 5 f_h1[2] c_t mode vector file q2.txt\n\
+         fix h3 all ave/histo 10 1 100 -1 10 5 f_ha c_t c_t mode vector file q3.txt\nrun 100\n"
+    );
+    let runs = run_both(&[], &deck, &[]);
+    for (f, head) in [("q2.txt", "0 5 4 0 "), ("q3.txt", "0 5 2 4 ")] {
+        let text = runs.same_text(f);
+        assert!(text.lines().nth(3).is_some_and(|l| l.starts_with(head)), "{f}:\n{text}");
+    }
+}
+
 #[test]
 fn bad_histograms_are_refused_like_lmp() {
     common::assert_refused_like_lmp(

@@ -322,9 +322,10 @@ enum Sample {
     Atoms(Vec<f64>),
 }
 
-/// One input's values at this sample (`FixAveHisto::end_of_step`'s cases). `weighted`: a fix's global array
-/// column in `mode vector` spans the fix's vector length, as `FixAveHistoWeight` loops over `size_vector`.
-fn sample(it: &mut Interpreter, inp: &Input, f: &Spec, setup: bool, weighted: bool) -> Result<Sample, DeckError> {
+/// One input's values at this sample (`FixAveHisto::end_of_step`'s cases). A fix's global array column in
+/// `mode vector` spans the fix's vector length, not its rows: both fixes loop over `size_vector` there
+/// (reproduced on purpose).
+fn sample(it: &mut Interpreter, inp: &Input, f: &Spec, setup: bool) -> Result<Sample, DeckError> {
     let runtime = |e: crate::script::eval::EvalError| DeckError::runtime(e.to_string());
     let bit = it.sys.as_ref().and_then(|s| s.group_bit(&f.group)).unwrap_or(0);
     match f.kind {
@@ -354,12 +355,11 @@ fn sample(it: &mut Interpreter, inp: &Input, f: &Spec, setup: bool, weighted: bo
         }
         'f' => {
             let (fix, o) = find(&it.output_fixes, &inp.id).ok_or_else(|| DeckError::runtime("Fix ID for fix ave/histo does not exist"))?;
-            let rows = if weighted { o.vector } else { o.array.0 };
             match (f.vector_mode, inp.index) {
                 (false, None) => Sample::One(fix.scalar()),
                 (false, Some(k)) => Sample::One(fix.vector(k - 1)),
                 (true, None) => Sample::Many((0..o.vector).map(|i| fix.vector(i)).collect()),
-                (true, Some(k)) => Sample::Many((0..rows).map(|i| fix.array(i, k - 1)).collect()),
+                (true, Some(k)) => Sample::Many((0..o.vector).map(|i| fix.array(i, k - 1)).collect()),
             }
         }
         _ => Sample::One(it.eval_variable(&inp.id)?),
@@ -424,12 +424,21 @@ fn counts(it: &mut Interpreter, f: &Spec, setup: bool) -> Result<Vec<(f64, f64)>
     };
     let mut out = Vec::new();
     if !f.weighted {
-        for inp in &f.inputs {
-            match sample(it, inp, f, setup, false)? {
+        let mut i = 0;
+        while i < f.inputs.len() {
+            let inp = &f.inputs[i];
+            match sample(it, inp, f, setup)? {
                 Sample::One(v) => out.push((v, 1.0)),
                 Sample::Many(vs) => out.extend(vs.iter().map(|&v| (v, 1.0))),
                 Sample::Atoms(vs) => out.extend(vs.iter().zip(mask(it)).filter(|(_, m)| *m).map(|(&v, _)| (v, 1.0))),
             }
+            // LAMMPS's loop over a fix's vector in `mode vector` reuses the inputs' loop counter: after it the
+            // inputs resume at the vector's length plus one (reproduced on purpose). A vector shorter than this
+            // input's index would send LAMMPS back to it forever; sablier goes on instead.
+            if inp.attr.is_none() && inp.kind == 'f' && f.kind == Kind::Global && f.vector_mode {
+                i = find(&it.output_fixes, &inp.id).map_or(i, |(_, o)| o.vector.max(i));
+            }
+            i += 1;
         }
         return Ok(out);
     }
@@ -438,13 +447,13 @@ fn counts(it: &mut Interpreter, f: &Spec, setup: bool) -> Result<Vec<(f64, f64)>
         return Err(DeckError::runtime("Fix ave/histo/weight option not yet supported"));
     }
     // The weights first, then the values (LAMMPS's order of invocation).
-    let mut weights = sample(it, weight, f, setup, true)?;
+    let mut weights = sample(it, weight, f, setup)?;
     // A velocity as the weight is also counted on its own, with weight one (`FixAveHistoWeight::end_of_step`
     // calls `bin_atoms` on it before binning the values): a LAMMPS quirk reproduced on purpose.
     if let (Some(Property::V(_)), Sample::Atoms(ws)) = (weight.attr, &weights) {
         out.extend(ws.iter().zip(mask(it)).filter(|(_, m)| *m).map(|(&w, _)| (w, 1.0)));
     }
-    let values = sample(it, value, f, setup, true)?;
+    let values = sample(it, value, f, setup)?;
     // Two atom-style variables share LAMMPS's one scratch vector: the values overwrite the weights, so each
     // value is counted with itself as its weight (reproduced on purpose).
     let atom_variable = |i: &Input| i.attr.is_none() && i.kind == 'v';
