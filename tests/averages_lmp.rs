@@ -217,6 +217,99 @@ fn ave_histo_files_and_columns_agree_with_lmp() {
     assert_same_thermo(&runs, 9);
 }
 
+/// c_thermo_temp, c_thermo_press and c_thermo_pe (the computes LAMMPS defines with the box) as fix ave/histo
+/// inputs: scalars, vector elements, `[*]` expanded to the six elements, and whole vectors in `mode vector`.
+/// The same values counted in the same bins: lmp's bytes.
+#[test]
+fn thermo_computes_in_histograms_agree_with_lmp() {
+    let deck = format!(
+        "{BOX}fix h1 all ave/histo 10 5 100 0 1 5 c_thermo_temp c_thermo_press[2] c_thermo_pe file h1.txt\n\
+         fix h2 all ave/histo 10 5 100 -1 1 5 c_thermo_press c_thermo_temp mode vector file h2.txt\n\
+         fix h3 all ave/histo 10 5 100 -1 1 5 c_thermo_press[*] ave running file h3.txt\n\
+         run 300\n"
+    );
+    let runs = run_both(&[], &deck, &[]);
+    for (f, counts) in [("h1.txt", "100 5 13 2 "), ("h2.txt", "100 5 33 27 "), ("h3.txt", "100 5 27 3 ")] {
+        let text = runs.same_text(f);
+        // 3, 12 and 6 values in each of 5 samples: the totals prove every input was read.
+        assert!(text.lines().any(|l| l.starts_with(counts)), "{f}:\n{text}");
+    }
+}
+
+/// fix ave/histo/weight: per-atom values weighted by a per-atom compute, by a velocity (which LAMMPS also counts
+/// on its own with weight one), an atom-style variable by another (LAMMPS's shared scratch vector makes the
+/// value its own weight), global scalars weighted by a compute or an equal-style variable, a column of a
+/// property/atom by another, a global vector by itself; `ave running | window`, `beyond end | extra`, a group.
+/// Weighted sums added in the same order: the files at %g and the fix's columns at %.17g must be lmp's bytes.
+#[test]
+fn weighted_histograms_agree_with_lmp() {
+    let deck = format!(
+        "{BOX}compute pr all property/atom vz radius\ncompute k all ke\nvariable h atom z*2\nvariable q atom vx\ngroup small type 2\n\
+         fix w1 all ave/histo/weight 10 5 100 0 6 12 z c_ka mode vector file w1.txt\n\
+         fix w2 small ave/histo/weight 20 2 100 -3 3 10 vz vx mode vector ave running beyond end file w2.txt\n\
+         fix w3 all ave/histo/weight 10 5 100 0 6 6 v_h v_q mode vector beyond extra file w3.txt\n\
+         fix w4 all ave/histo/weight 10 10 100 0 150 6 c_k v_k file w4.txt\n\
+         fix w5 all ave/histo/weight 10 5 100 0 3 6 v_zm v_k ave window 2 file w5.txt\n\
+         fix w6 all ave/histo/weight 10 5 100 0 3 6 c_pr[1] c_pr[2] mode vector file w6.txt\n\
+         fix w7 all ave/histo/weight 10 5 100 -1 1 6 c_t c_t mode vector file w7.txt\n\
+         fix w8 all ave/histo/weight 10 5 100 0 6 6 z v_q mode vector file w8.txt\n\
+         thermo 100\nthermo_style custom step ke f_w1[1] f_w1[2] f_w2[3][2] f_w4[2] f_w5[1]\nthermo_modify format float %.17g\nrun 300\n"
+    );
+    let runs = run_both(&[], &deck, &[]);
+    for f in ["w1.txt", "w2.txt", "w3.txt", "w4.txt", "w5.txt", "w6.txt", "w7.txt", "w8.txt"] {
+        let text = runs.same_text(f);
+        // Weighted totals are sums of weights, not counts: some output's total is neither 0 nor a whole number.
+        let totals: Vec<f64> = text.lines().filter(|l| !l.starts_with('#') && l.split_whitespace().count() == 6).map(|l| l.split_whitespace().nth(2).unwrap().parse().unwrap()).collect();
+        assert!(totals.len() == 3 && totals.iter().any(|t| *t != 0.0 && t.fract() != 0.0), "{f}:\n{text}");
+    }
+    assert_same_thermo(&runs, 5);
+}
+
+/// Local inputs (`kind local`, or a local compute's own kind): compute pair/local columns (the distance alone,
+/// and the force from the pair style's `single()`), property/local's atom IDs expanded by `[*]`, a weighted
+/// histogram of distances by forces; then the same in a box periodic in x and y, where the pairs across the
+/// boundary read the ghosts' velocities of the step's communication as a dump local does. Counts of the same
+/// values: lmp's bytes.
+#[test]
+fn local_histograms_agree_with_lmp() {
+    let fixes = "compute pl all pair/local dist force p4\ncompute pd all pair/local dist\ncompute pp all property/local patom1 patom2\n\
+         fix l1 all ave/histo 10 5 100 0.5 1.0 10 c_pd mode vector file l1.txt\n\
+         fix l2 all ave/histo 10 5 100 0 50 10 c_pl[2] c_pl[1] kind local mode vector ave running file l2.txt\n\
+         fix l3 all ave/histo 10 5 100 0 80 8 c_pp[*] mode vector beyond extra file l3.txt\n\
+         fix l4 all ave/histo/weight 10 5 100 0.5 1.0 5 c_pl[1] c_pl[2] mode vector file l4.txt\n\
+         fix l5 all ave/histo 10 5 100 0 1 5 c_pl[*] mode vector file l5.txt\n\
+         thermo 100\nthermo_style custom step ke f_l1[1] f_l2[2][2] f_l4[1]\nthermo_modify format float %.17g\nrun 300\n";
+    let periodic: String = BOX.replace("boundary f f fm", "boundary p p fm").lines().filter(|l| !l.contains("xplane") && !l.contains("yplane")).map(|l| format!("{l}\n")).collect();
+    for head in [BOX.to_string(), periodic] {
+        let runs = run_both(&[], &format!("{head}{fixes}"), &[]);
+        for f in ["l1.txt", "l2.txt", "l3.txt", "l4.txt", "l5.txt"] {
+            let text = runs.same_text(f);
+            // Pairs in contact at every output: no output's total is 0.
+            let totals: Vec<f64> = text.lines().filter(|l| !l.starts_with('#') && l.split_whitespace().count() == 6).map(|l| l.split_whitespace().nth(2).unwrap().parse().unwrap()).collect();
+            assert!(totals.len() == 3 && totals.iter().all(|t| *t > 0.0), "{f}:\n{text}");
+        }
+        assert_same_thermo(&runs, 5);
+    }
+}
+
+/// A fix's global vector or array column in fix ave/histo `mode vector`: LAMMPS reads `size_vector` values even
+/// for an array column (fix ave/histo's 4, not its bins), and its loop over them reuses the inputs' counter, so
+/// the inputs after it are skipped. Both quirks reproduced: the files are lmp's bytes, and the first totals
+/// count only the fix's values (4 and 6 here, where reading every input would give 14 and 18).
+#[test]
+fn fix_vectors_in_histograms_follow_lmp() {
+    let deck = format!(
+        "{BOX}fix h1 all ave/histo 10 1 10 0 1 8 c_ka mode vector\nfix ha all ave/time 10 1 10 c_t mode vector\n\
+         fix h2 all ave/histo 10 1 100 -1 10 5 f_h1[2] c_t mode vector file q2.txt\n\
+         fix h3 all ave/histo 10 1 100 -1 10 5 f_ha c_t c_t mode vector file q3.txt\nrun 100\n"
+    );
+    let runs = run_both(&[], &deck, &[]);
+    for (f, head) in [("q2.txt", "0 5 4 0 "), ("q3.txt", "0 5 2 4 ")] {
+        let text = runs.same_text(f);
+        assert!(text.lines().nth(3).is_some_and(|l| l.starts_with(head)), "{f}:\n{text}");
+    }
+}
+
 #[test]
 fn bad_histograms_are_refused_like_lmp() {
     common::assert_refused_like_lmp(
@@ -228,6 +321,19 @@ fn bad_histograms_are_refused_like_lmp() {
             ("fix h all ave/histo 10 5 100 0 1 5 z v_k mode vector\nrun 1\n", "Fix ave/histo input kind is invalid"),
             ("fix h all ave/histo 10 5 100 0 1 5 c_nope\nrun 1\n", "Fix ave/histo input is invalid compute"),
             ("fix h all ave/histo 10 5 100 0 1 5 c_ts[9]\nrun 1\n", "Fix ave/histo compute vector is accessed out-of-range"),
+            ("fix hw all ave/histo/weight 10 5 100 0 1 5 c_t v_k\nrun 1\n", "Fix ave/histo/weight value and weight vector lengths do not match"),
+            ("fix hw all ave/histo/weight 10 5 100 0 1 5 c_t[*] v_k\nrun 1\n", "Illegal fix ave/histo/weight command"),
+            ("fix a all ave/time 10 1 10 c_t mode vector\nfix hw all ave/histo/weight 10 1 10 0 1 5 f_a f_a mode vector\nrun 1\n", "Fix ave/histo/weight option not yet supported"),
+            ("compute pd all pair/local dist\nfix h all ave/histo 10 5 100 0 1 5 c_pd\nrun 1\n", "Fix ave/histo cannot input local values in scalar mode"),
+            ("compute pl all pair/local dist force\nfix h all ave/histo 10 5 100 0 1 5 c_pl mode vector\nrun 1\n", "Fix ave/histo compute does not calculate a local vector"),
+            ("compute pd all pair/local dist\nfix h all ave/histo 10 5 100 0 1 5 c_pd[1] mode vector\nrun 1\n", "Fix ave/histo compute does not calculate a local array"),
+            ("compute pl all pair/local dist force\nfix h all ave/histo 10 5 100 0 1 5 c_pl[3] mode vector\nrun 1\n", "Fix ave/histo compute array is accessed out-of-range"),
+            ("fix h all ave/histo 10 5 100 0 1 5 z kind local mode vector\nrun 1\n", "Fix ave/histo input kind is invalid"),
+            ("fix h all ave/histo 10 5 100 0 1 5 c_thermo_pe[1]\nrun 1\n", "Fix ave/histo compute does not calculate a global vector"),
+            ("fix h all ave/histo 10 5 100 0 1 5 c_thermo_press[7]\nrun 1\n", "Fix ave/histo compute vector is accessed out-of-range"),
+            ("fix h all ave/histo 10 5 100 0 1 5 c_thermo_temp kind peratom\nrun 1\n", "Fix ave/histo input kind is invalid"),
+            ("fix h all ave/histo 10 5 100 0 1 5 c_thermo_press[*7]\nrun 1\n", "Numeric index 7 is out of bounds (1-6)"),
+            ("compute cc all chunk/atom bin/1d z lower 0.5\nfix c all ave/chunk 10 5 100 cc c_thermo_temp\nrun 1\n", "Fix ave/chunk compute does not calculate per-atom values"),
         ],
     );
 }
@@ -286,6 +392,31 @@ fn fix_per_atom_values_in_reduce_and_ave_chunk_agree_with_lmp() {
             ("compute ch all chunk/atom bin/1d z lower 1.0\nfix a all ave/atom 10 1 10 x y\nfix c all ave/chunk 10 1 10 ch f_a\n", "Fix ave/chunk fix does not calculate a per-atom vector"),
             ("compute ch all chunk/atom bin/1d z lower 1.0\nfix a all ave/atom 10 1 10 x\nfix c all ave/chunk 10 1 10 ch f_a[1]\n", "Fix ave/chunk fix does not calculate a per-atom array"),
             ("compute ch all chunk/atom bin/1d z lower 1.0\nfix a all ave/atom 100 1 100 x\nfix c all ave/chunk 10 1 10 ch f_a\nrun 1\n", "Fix for fix ave/chunk not computed at compatible time"),
+        ],
+    );
+}
+
+/// `f_ID[*]` and `f_ID[i*]` as fix ave/chunk values, expanded to the fix's per-atom columns as
+/// `utils::expand_args` does (the header names each column), then LAMMPS's refusals of a range beyond the columns
+/// and of a fix whose `[*]` spans global-array columns. The chunk sums of the same values in the same order:
+/// lmp's bytes.
+#[test]
+fn fix_wildcards_in_ave_chunk_agree_with_lmp() {
+    let deck = format!(
+        "{BOX}fix aa all ave/atom 10 5 100 vz c_ka z\nfix s2 all store/state 0 x y z\n\
+         compute ch all chunk/atom bin/1d z lower 1.0 units box\n\
+         fix pc all ave/chunk 100 1 100 ch f_aa[*] f_s2[2*] file pc.txt format \" %.17g\"\nrun 300\n"
+    );
+    let runs = run_both(&[], &deck, &[]);
+    let pc = runs.same_text("pc.txt");
+    assert!(pc.contains("f_aa[1] f_aa[2] f_aa[3] f_s2[2] f_s2[3]"), "{pc}");
+    // After the first epoch the averaged kinetic energies (second column) are not all zero.
+    assert!(pc.lines().filter(|l| l.split_whitespace().count() == 8).any(|l| l.split_whitespace().nth(4).is_some_and(|v| v.parse::<f64>().unwrap() != 0.0)), "{pc}");
+    common::assert_refused_like_lmp(
+        BOX,
+        &[
+            ("compute ch all chunk/atom bin/1d z lower 1.0\nfix s2 all store/state 0 x y z\nfix c all ave/chunk 100 1 100 ch f_s2[2*4]\n", "Numeric index 4 is out of bounds (1-3)"),
+            ("compute ch all chunk/atom bin/1d z lower 1.0\nfix h all ave/histo 10 5 100 0 1 5 c_ka mode vector\nfix c all ave/chunk 100 1 100 ch f_h[*]\n", "Fix ave/chunk fix does not calculate per-atom values"),
         ],
     );
 }
