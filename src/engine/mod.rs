@@ -19,6 +19,7 @@ pub mod neighbor;
 pub mod overlap;
 pub mod parallel;
 pub mod pool;
+pub mod proximity;
 pub mod random_park;
 pub mod region;
 pub mod replicate;

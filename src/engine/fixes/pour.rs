@@ -11,6 +11,7 @@
 
 use crate::engine::atoms::Atoms;
 use crate::engine::domain::Domain;
+use crate::engine::proximity::ProximityGrid;
 use crate::engine::random_park::RanPark;
 use crate::engine::Vec3;
 
@@ -24,6 +25,14 @@ pub enum PourRegion {
 }
 
 impl PourRegion {
+    /// The region's bounding box (a 2-D block's z range is 0).
+    fn bounds(&self) -> (Vec3, Vec3) {
+        match *self {
+            PourRegion::Block { xlo, xhi, ylo, yhi, zlo, zhi } => (Vec3::new(xlo, ylo, zlo), Vec3::new(xhi, yhi, zhi)),
+            PourRegion::Cylinder { xc, yc, rc, zlo, zhi } => (Vec3::new(xc - rc, yc - rc, zlo), Vec3::new(xc + rc, yc + rc, zhi)),
+        }
+    }
+
     /// The range along the fall axis: z in 3-D, y in 2-D (only a block pours in 2-D).
     fn fall_range(&self, dimension: usize) -> (f64, f64) {
         match *self {
@@ -224,6 +233,21 @@ impl Pour {
         let mut nsuccess = 0;
         let mut created = 0;
         let prd = domain.prd();
+        // LAMMPS tests each trial position against every near particle; the grid offers the ones within the
+        // largest radius sum, on which the same test runs, so the same positions are accepted.
+        let reach = radius_max + near.iter().fold(radius_max, |m, n| m.max(n[3]));
+        let (mut lo, mut hi) = s.region.bounds();
+        let fall = if two_d { 1 } else { 2 };
+        (lo[fall], hi[fall]) = (lo_current, hi_current);
+        for k in 0..3 {
+            if domain.periodic(k) {
+                (lo[k], hi[k]) = (domain.lo[k], domain.hi[k]);
+            }
+        }
+        let mut grid = ProximityGrid::new(lo, hi, [0, 1, 2].map(|k| domain.periodic(k)), reach, nprevious + nnew.max(0) as usize);
+        for n in &near {
+            grid.insert(&[n[0], n[1], n[2]]);
+        }
         while nsuccess < nnew {
             let rn = self.random.uniform();
             let h = hi_current - rn * rn * (hi_current - lo_current);
@@ -232,12 +256,13 @@ impl Pour {
             while attempt < maxiter {
                 attempt += 1;
                 let c = self.xyz_random(h);
-                let clear = near.iter().all(|n| {
+                let clear = !grid.any_near(&c, |k| {
+                    let n = &near[k];
                     let mut d = [c[0] - n[0], c[1] - n[1], c[2] - n[2]];
                     minimum_image(&mut d, domain, &prd);
                     let rsq = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
                     let radsum = radtmp + n[3];
-                    rsq > radsum * radsum
+                    rsq <= radsum * radsum
                 });
                 if clear {
                     placed = Some(c);
@@ -247,6 +272,7 @@ impl Pour {
             let Some(c) = placed else { break };
             nsuccess += 1;
             near.push([c[0], c[1], c[2], radtmp]);
+            grid.insert(&c);
             let s = &self.settings;
             let [vxlo, vxhi, vylo, vyhi, vz] = s.vel;
             let vnew = if two_d {
