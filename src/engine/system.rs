@@ -37,6 +37,8 @@ pub enum EngineError {
     /// `FixPour::init`'s refusals, in LAMMPS's words.
     #[error("{0}")]
     PourInit(&'static str),
+    #[error(transparent)]
+    LateAtom(#[from] super::fixes::move_origin::LateAtom),
     #[error("More than one fix freeze")]
     MoreThanOneFreeze,
     /// `neighbor ... multi` collections that cannot be set up, in LAMMPS's words where it has them.
@@ -541,7 +543,7 @@ impl System {
         };
         // Verlet::run times the pre_exchange fixes in Modify (only when there are some: `n_pre_exchange`).
         if !setup && self.fixes.iter().any(|f| f.kind.setmask().has(Hooks::PRE_EXCHANGE)) {
-            self.pre_exchange();
+            self.pre_exchange()?;
             stamp(Some(Section::Modify));
         }
         if self.atoms.x.iter().any(|x| !(x[0].is_finite() && x[1].is_finite() && x[2].is_finite())) {
@@ -621,7 +623,7 @@ impl System {
 
     /// The pre_exchange fixes in definition order (`Modify::pre_exchange`, at a re-neighboring step before the
     /// atoms are wrapped): fix pour appends its atoms, which then go through the exchange and sort as any other.
-    fn pre_exchange(&mut self) {
+    fn pre_exchange(&mut self) -> Result<(), EngineError> {
         let (step, dt) = (self.step, self.dt);
         for k in 0..self.fixes.len() {
             if !self.fixes[k].kind.setmask().has(Hooks::PRE_EXCHANGE) {
@@ -649,8 +651,9 @@ impl System {
             if ins.short {
                 self.warnings.push("Less insertions than requested".to_string());
             }
-            self.atoms_appended(before);
+            self.atoms_appended(before)?;
         }
+        Ok(())
     }
 
     /// Moves atom `order[k]` to slot k (dropping the others) with everything kept per atom slot: the one path for
@@ -669,16 +672,17 @@ impl System {
     /// After atoms were appended to the storage (`create_atoms`, `fix pour`): the fixes' per-atom state grows
     /// for them, and the contact history is taken by tags for the next build (the list does not index the new
     /// atoms, whose history is empty).
-    pub fn atoms_appended(&mut self, before: usize) {
+    pub fn atoms_appended(&mut self, before: usize) -> Result<(), EngineError> {
         let n = self.atoms.len();
         if n != before {
             // The list still indexes the first `before` atoms: take the history before it goes stale.
             self.neighbor.stash_history_of(&self.atoms.tag[..before.min(n)]);
         }
         for f in &mut self.fixes {
-            f.kind.grow(n);
+            f.kind.grow(&self.atoms, &self.domain, f.groupbit, before, self.step, self.dt)?;
         }
         self.layout_changed();
+        Ok(())
     }
 
     /// Tells the fixes that keep per-slot copies of per-atom data (half-kick factors, fix move origins) that

@@ -48,6 +48,10 @@ pub use viscous::Viscous;
 pub use wall_gran::WallGran;
 pub use wall_gran_region::{WallGranRegion, WallModel};
 
+use crate::engine::atoms::Atoms;
+use crate::engine::domain::Domain;
+use move_origin::LateAtom;
+
 /// The hooks of a timestep a fix takes part in: LAMMPS's `Fix::setmask` bits (`FixConst`), called in this order
 /// within a step (`Verlet::run`), each in the fixes' definition order.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -136,14 +140,20 @@ impl FixKind {
         }
     }
 
-    /// Gives atoms appended after the first `natoms - added` their per-atom state (LAMMPS's `Fix::grow_arrays`
-    /// and `Modify::create_attribute`: a new atom starts with no wall contact).
-    pub fn grow(&mut self, natoms: usize) {
+    /// Gives the atoms appended from slot `first` their per-atom state (LAMMPS's `Fix::grow_arrays` and
+    /// `Fix::set_arrays`, called through `Modify::create_attribute`): a new atom starts with no wall contact, and
+    /// a fix move gives it the origin its motion would have started it from (`move_origin.rs`).
+    pub fn grow(&mut self, atoms: &Atoms, domain: &Domain, groupbit: u32, first: usize, step: i64, dt: f64) -> Result<(), LateAtom> {
         match self {
-            FixKind::WallGranRegion(w) => w.grow(natoms),
-            FixKind::WallGran(w) => w.grow(natoms),
-            FixKind::NveSphere(_) | FixKind::Gravity(_) | FixKind::MoveVariable(_) | FixKind::MoveLinear(_) | FixKind::MoveWiggle(_) | FixKind::MoveRotate(_) | FixKind::Viscous(_) | FixKind::Pour(_) | FixKind::GroupDynamic(_) | FixKind::Enforce2d | FixKind::Deform(_) | FixKind::SetForce(_) | FixKind::NveLimit(_) | FixKind::Freeze(_) | FixKind::Balance(_) | FixKind::NphSphere(_) => {}
+            FixKind::WallGranRegion(w) => w.grow(atoms.len()),
+            FixKind::WallGran(w) => w.grow(atoms.len()),
+            FixKind::MoveLinear(m) => move_origin::adopt(m, atoms, domain, groupbit, first, step, dt)?,
+            FixKind::MoveWiggle(m) => move_origin::adopt(m, atoms, domain, groupbit, first, step, dt)?,
+            FixKind::MoveRotate(m) => move_origin::adopt(m, atoms, domain, groupbit, first, step, dt)?,
+            FixKind::MoveVariable(m) => move_origin::adopt(m, atoms, domain, groupbit, first, step, dt)?,
+            FixKind::NveSphere(_) | FixKind::Gravity(_) | FixKind::Viscous(_) | FixKind::Pour(_) | FixKind::GroupDynamic(_) | FixKind::Enforce2d | FixKind::Deform(_) | FixKind::SetForce(_) | FixKind::NveLimit(_) | FixKind::Freeze(_) | FixKind::Balance(_) | FixKind::NphSphere(_) => {}
         }
+        Ok(())
     }
 
     pub fn style(&self) -> &'static str {

@@ -3,9 +3,10 @@
 //! Lattice scaling is 1 (no `lattice` command exists in sablier), so `units box|lattice` agree.
 
 use super::move_free;
-use super::move_origin::MoveOrigin;
+use super::move_origin::{Backtrack, MoveOrigin};
 use crate::engine::atoms::Atoms;
 use crate::engine::domain::Domain;
+use crate::engine::Vec3;
 
 #[derive(Clone, Debug)]
 pub struct MoveLinear {
@@ -28,7 +29,7 @@ impl MoveLinear {
                 continue;
             }
             let xold = atoms.x[i];
-            let x0 = self.origin.x0_at(atoms, i, xold);
+            let x0 = self.origin.x0_at(atoms, i);
             for k in 0..3 {
                 match self.velocity[k] {
                     Some(vk) => {
@@ -44,5 +45,22 @@ impl MoveLinear {
 
     pub fn final_integrate(&self, atoms: &mut Atoms, groupbit: u32, dt: f64) {
         move_free::final_integrate(atoms, groupbit, dt, self.velocity.map(|v| v.is_none()));
+    }
+}
+
+impl Backtrack for MoveLinear {
+    fn origin_mut(&mut self) -> &mut MoveOrigin {
+        &mut self.origin
+    }
+
+    /// `FixMove::set_arrays`: the unwrapped position less V delta in each prescribed component.
+    fn back_to_origin(&self, _: &Vec3, unwrapped: Vec3, delta: f64) -> Option<Vec3> {
+        let mut x0 = unwrapped;
+        for k in 0..3 {
+            if let Some(vk) = self.velocity[k] {
+                x0[k] -= vk * delta;
+            }
+        }
+        Some(x0)
     }
 }

@@ -7,7 +7,7 @@
 //! `trans/rot Vx Vy Vz Px Py Pz Rx Ry Rz period` (LAMMPS after 29Sep2021, which the oracle lacks) is
 //! the same rotation about an axis whose point P moves at V: x gains V t and v gains V.
 
-use super::move_origin::MoveOrigin;
+use super::move_origin::{Backtrack, MoveOrigin};
 use crate::engine::atoms::Atoms;
 use crate::engine::domain::Domain;
 use crate::engine::Vec3;
@@ -42,7 +42,7 @@ impl MoveRotate {
         let delta = self.origin.elapsed(step, dt);
         let arg = self.omega * delta;
         let (cosine, sine) = (arg.cos(), arg.sin());
-        let (r, w, p) = (self.runit, self.omega, self.point);
+        let (r, w) = (self.runit, self.omega);
         // trans/rot: the axis point's displacement and velocity, added to the rotation's.
         let carried = self.translate.map(|v| (Vec3::new(v[0] * delta, v[1] * delta, v[2] * delta), Vec3::new(v[0], v[1], v[2])));
         let spin = [w * r[0], w * r[1], w * r[2]];
@@ -51,14 +51,7 @@ impl MoveRotate {
                 continue;
             }
             let xold = atoms.x[i];
-            let x0 = self.origin.x0_at(atoms, i, xold);
-            let d = [x0[0] - p[0], x0[1] - p[1], x0[2] - p[2]];
-            let ddotr = d[0] * r[0] + d[1] * r[1] + d[2] * r[2];
-            let c = [ddotr * r[0], ddotr * r[1], ddotr * r[2]];
-            let a = [d[0] - c[0], d[1] - c[1], d[2] - c[2]];
-            let b = [r[1] * a[2] - r[2] * a[1], r[2] * a[0] - r[0] * a[2], r[0] * a[1] - r[1] * a[0]];
-            let disp = [a[0] * cosine + b[0] * sine, a[1] * cosine + b[1] * sine, a[2] * cosine + b[2] * sine];
-            let mut x = Vec3::new(p[0] + c[0] + disp[0], p[1] + c[1] + disp[1], p[2] + c[2] + disp[2]);
+            let (mut x, disp) = self.turn(&self.origin.x0_at(atoms, i), cosine, sine);
             let mut v = Vec3::new(w * (r[1] * disp[2] - r[2] * disp[1]), w * (r[2] * disp[0] - r[0] * disp[2]), w * (r[0] * disp[1] - r[1] * disp[0]));
             if let Some((shift, vp)) = carried {
                 x += shift;
@@ -74,8 +67,41 @@ impl MoveRotate {
         }
     }
 
+    /// The position of `x0` turned by the angle of `cosine` and `sine` about the axis, and its displacement from
+    /// the axis (the lever arm of the velocity): `FixMove`'s arithmetic in its order, shared by the motion and by
+    /// `Backtrack::back_to_origin`.
+    fn turn(&self, x0: &Vec3, cosine: f64, sine: f64) -> (Vec3, [f64; 3]) {
+        let (r, p) = (self.runit, self.point);
+        let d = [x0[0] - p[0], x0[1] - p[1], x0[2] - p[2]];
+        let ddotr = d[0] * r[0] + d[1] * r[1] + d[2] * r[2];
+        let c = [ddotr * r[0], ddotr * r[1], ddotr * r[2]];
+        let a = [d[0] - c[0], d[1] - c[1], d[2] - c[2]];
+        let b = [r[1] * a[2] - r[2] * a[1], r[2] * a[0] - r[0] * a[2], r[0] * a[1] - r[1] * a[0]];
+        let disp = [a[0] * cosine + b[0] * sine, a[1] * cosine + b[1] * sine, a[2] * cosine + b[2] * sine];
+        (Vec3::new(p[0] + c[0] + disp[0], p[1] + c[1] + disp[1], p[2] + c[2] + disp[2]), disp)
+    }
+
     /// The unit axis the rotation turns about.
     pub fn unit_axis(&self) -> [f64; 3] {
         self.runit
+    }
+}
+
+impl Backtrack for MoveRotate {
+    fn origin_mut(&mut self) -> &mut MoveOrigin {
+        &mut self.origin
+    }
+
+    /// `FixMove::set_arrays`: the position turned back by w delta. LAMMPS turns the wrapped position `x`, not the
+    /// unwrapped one (the same in a box without periodic sides); we follow it. trans/rot first takes back the
+    /// axis point's travel V delta (29Sep2021 has no trans/rot to compare with: this inverts the motion above).
+    fn back_to_origin(&self, x: &Vec3, _: Vec3, delta: f64) -> Option<Vec3> {
+        let arg = -self.omega * delta;
+        let (cosine, sine) = (arg.cos(), arg.sin());
+        let x = match self.translate {
+            Some(v) => Vec3::new(x[0] - v[0] * delta, x[1] - v[1] * delta, x[2] - v[2] * delta),
+            None => *x,
+        };
+        Some(self.turn(&x, cosine, sine).0)
     }
 }

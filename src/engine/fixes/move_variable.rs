@@ -4,7 +4,7 @@
 //! torque are never touched, as in LAMMPS.
 
 use super::move_free;
-use super::move_origin::MoveOrigin;
+use super::move_origin::{Backtrack, MoveOrigin};
 use crate::engine::atoms::Atoms;
 use crate::engine::domain::Domain;
 use crate::engine::Vec3;
@@ -44,7 +44,7 @@ impl MoveVariable {
         // same bits.
         let one = |i: usize, x: &mut Vec3, v: &mut Vec3| {
             let xold = *x;
-            let x0 = x0.get(i, xold);
+            let x0 = x0.get(i);
             for d in 0..3 {
                 let (dg, vg) = (self.given[d], self.given[d + 3]);
                 if dg && vg {
@@ -92,5 +92,17 @@ impl MoveVariable {
     pub fn final_integrate(&self, atoms: &mut Atoms, groupbit: u32, dt: f64) {
         let free = [0, 1, 2].map(|k| !self.given[k] && !self.given[k + 3]);
         move_free::final_integrate(atoms, groupbit, dt, free);
+    }
+}
+
+impl Backtrack for MoveVariable {
+    fn origin_mut(&mut self) -> &mut MoveOrigin {
+        &mut self.origin
+    }
+
+    /// The variables' past values are not kept, so an atom cannot be taken back along them (`FixMove::set_arrays`
+    /// stops the run: "Cannot add atoms to fix move variable").
+    fn back_to_origin(&self, _: &Vec3, _: Vec3, _: f64) -> Option<Vec3> {
+        None
     }
 }

@@ -4,9 +4,10 @@
 //! the run's start (unlike `swiggle()` in a variable, which restarts each run).
 
 use super::move_free;
-use super::move_origin::MoveOrigin;
+use super::move_origin::{Backtrack, MoveOrigin};
 use crate::engine::atoms::Atoms;
 use crate::engine::domain::Domain;
+use crate::engine::Vec3;
 
 #[derive(Clone, Debug)]
 pub struct MoveWiggle {
@@ -33,7 +34,7 @@ impl MoveWiggle {
                 continue;
             }
             let xold = atoms.x[i];
-            let x0 = self.origin.x0_at(atoms, i, xold);
+            let x0 = self.origin.x0_at(atoms, i);
             for k in 0..3 {
                 match self.amplitude[k] {
                     Some(a) => {
@@ -50,5 +51,23 @@ impl MoveWiggle {
 
     pub fn final_integrate(&self, atoms: &mut Atoms, groupbit: u32, dt: f64) {
         move_free::final_integrate(atoms, groupbit, dt, self.amplitude.map(|a| a.is_none()));
+    }
+}
+
+impl Backtrack for MoveWiggle {
+    fn origin_mut(&mut self) -> &mut MoveOrigin {
+        &mut self.origin
+    }
+
+    /// `FixMove::set_arrays`: the unwrapped position less A sin(w delta) in each prescribed component.
+    fn back_to_origin(&self, _: &Vec3, unwrapped: Vec3, delta: f64) -> Option<Vec3> {
+        let sine = (self.omega * delta).sin();
+        let mut x0 = unwrapped;
+        for k in 0..3 {
+            if let Some(a) = self.amplitude[k] {
+                x0[k] -= a * sine;
+            }
+        }
+        Some(x0)
     }
 }

@@ -341,7 +341,8 @@ pub fn create_atoms(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
         next_tag += 1;
     }
     sys.natoms_read = sys.atoms.len();
-    sys.atoms_appended(before);
+    // LAMMPS's own verdict (`FixMove::set_arrays`): a fix move variable cannot take atoms after its step.
+    sys.atoms_appended(before).map_err(|e| DeckError::runtime(e.to_string()).lammps_too())?;
     let units = if scale_lattice { "lattice" } else { "box" };
     let used = super::change_box::print_box(&format!("  using {} units in ", units), &sys.domain);
     let (lo, hi) = (sys.domain.lo, sys.domain.hi);
