@@ -111,6 +111,14 @@ fn refused_like_lmp() {
             ("fix 1 all nph/sphere aniso 0 0 1 couple xyz x 0 1 1\n", "Invalid fix nvt/npt/nph pressure settings"),
             ("fix 1 all nph/sphere iso 0 0 1\nrun 1\n", "Current temperature too close to zero, consider using ptemp setting"),
             ("velocity all create 1.0 4928\nfix 1 all nph/sphere x 0 0 1\nfix 2 all deform 1 x scale 0.9\nrun 1\n", "Must not have multiple fixes change box parameter x"),
+            // FixNH::modify_param's and init's checks of the computes fix_modify names.
+            ("fix 1 all nph/sphere iso 0 0 1\nfix_modify 1 temp nosuch\n", "Could not find fix_modify temperature ID"),
+            ("fix 1 all nph/sphere iso 0 0 1\nfix_modify 1 temp thermo_press\n", "Fix_modify temperature ID does not compute temperature"),
+            ("fix 1 all nph/sphere iso 0 0 1\ncompute p all pressure thermo_temp\nfix_modify 1 temp p\n", "Fix_modify temperature ID does not compute temperature"),
+            ("fix 1 all nph/sphere iso 0 0 1\nfix_modify 1 press nosuch\n", "Could not find fix_modify pressure ID"),
+            ("fix 1 all nph/sphere iso 0 0 1\nfix_modify 1 press thermo_temp\n", "Fix_modify pressure ID does not compute pressure"),
+            ("fix 1 all nph/sphere iso 0 0 1\nfix_modify 1 temp\n", "Illegal fix_modify command"),
+            ("velocity all create 1.0 4928\nfix 1 all nph/sphere iso 0 0 1\ncompute t all temp\nfix_modify 1 temp t\nuncompute t\nrun 1\n", "Could not find compute pressure temperature ID"),
         ],
     );
     let two_d = "units lj\natom_style sphere\ndimension 2\nlattice sq 1.0\nregion box block 0 3 0 3 -0.5 0.5\ncreate_box 1 box\ncreate_atoms 1 box\n";
@@ -118,15 +126,17 @@ fn refused_like_lmp() {
 }
 
 /// What sablier does not have, each a located error naming the word: `update dipole` (point dipoles, which its
-/// atoms do not carry), fix_modify temp/press on the barostat (it reads only its own temp/sphere and pressure),
-/// fix box/relax and minimize (no energy minimization).
+/// atoms do not carry), fix_modify temp with a velocity-biased temperature (FixNH would take the bias off around
+/// its half-kicks), a fix_modify press whose temperature is not the barostat's (LAMMPS's pressure then reuses
+/// whatever that temperature last computed at the step, which hangs on the outputs' order), fix box/relax and
+/// minimize (no energy minimization).
 #[test]
 fn unsupported_settings_are_located_errors() {
     let head = "units lj\natom_style sphere\nlattice sc 1.0\nregion box block 0 3 0 3 0 3\ncreate_box 1 box\ncreate_atoms 1 box\n";
     for (line, at, words) in [
         ("fix 1 all nph/sphere iso 0 0 1 update dipole\n", "in.deck:7:39", "update dipole"),
-        ("fix 1 all nph/sphere iso 0 0 1\ncompute t all temp\nfix_modify 1 temp t\n", "in.deck:9:14", "fix_modify temp of fix nph/sphere"),
-        ("fix 1 all nph/sphere iso 0 0 1\ncompute p all pressure thermo_temp\nfix_modify 1 press p\n", "in.deck:9:14", "fix_modify press of fix nph/sphere"),
+        ("fix 1 all nph/sphere iso 0 0 1\nregion r block 0 2 0 2 0 2\ncompute t all temp/region r\nfix_modify 1 temp t\n", "in.deck:10:19", "a temperature with a velocity bias"),
+        ("velocity all create 1.0 4928\nfix 1 all nph/sphere iso 0 0 1\ncompute p all pressure thermo_temp\nfix_modify 1 press p\nrun 1\n", "in.deck:11:1", "is not the barostat's (1_temp)"),
         ("fix 1 all box/relax iso 0.0\n", "in.deck:7:11", "no energy minimization"),
         ("minimize 0 0 10 10\n", "in.deck:7:1", "no energy minimization"),
     ] {
@@ -136,6 +146,41 @@ fn unsupported_settings_are_located_errors() {
         let t = common::text(&o);
         assert_eq!(o.status.code(), Some(1), "{t}");
         assert!(t.contains(words) && t.contains(at) && !t.contains("panicked"), "{line}: {t}");
+    }
+}
+
+/// `fix_modify 1 temp|press` (FixNH::modify_param): the barostat reads the named computes, on the 3-D box (iso and
+/// aniso) and on the sheared 2-D one. A temp/sphere on group all is the fix's own temperature (the same bytes as
+/// without fix_modify); compute temp (no spin), a temperature on half the grains (LAMMPS's group warning, which
+/// sablier prints too), extra/dof 0, dynamic/dof, a pressure of the virial alone, and thermo's own computes each
+/// move the box otherwise, so a barostat that ignored fix_modify would fail.
+#[test]
+fn fix_modify_temp_and_press() {
+    let d3 = deck("periodic3d.in").replace("run 400", "run 200");
+    let vol = |screen: &str| last_row(screen)[3];
+    for spec in ["iso 0.0 1.0 10.0 drag 1.0", "aniso 0.0 1.0 10.0 drag 1.0"] {
+        let own = vol(&same_rows(&with(&d3, spec, ""), 5));
+        let same_as_own = vol(&same_rows(&with(&d3, spec, "compute t all temp/sphere\nfix_modify 1 temp t"), 5));
+        assert_eq!(same_as_own, own, "{spec}: temp/sphere on all is the barostat's own temperature");
+        for lines in [
+            "compute t all temp\nfix_modify 1 temp t",
+            "group low id <= 32\ncompute t low temp/sphere\nfix_modify 1 temp t",
+            "compute t all temp\ncompute_modify t extra/dof 0\ncompute p all pressure t\nfix_modify 1 temp t press p",
+            "compute t all temp\ncompute p all pressure t virial\nfix_modify 1 press p temp t",
+            "fix_modify 1 temp thermo_temp press thermo_press",
+        ] {
+            let ours = same_rows(&with(&d3, spec, lines), 5);
+            assert_ne!(vol(&ours), own, "{spec} with {lines}: the volume did not change");
+            assert_eq!(ours.contains("Temperature for fix modify is not for group all"), lines.contains("low"), "{lines}: {ours}");
+        }
+    }
+    let d2 = deck("plane2d.in").replace("run 400", "run 200");
+    for (spec, deform, lines) in [
+        ("iso 0.0 1.0 10.0 drag 1.0", "fix 3 all deform 1 xy erate 1e-3", "compute t all temp\ncompute p all pressure t\nfix_modify 1 temp t press p"),
+        ("tri 0.2 0.2 1.0 disc", "", "compute t all temp\nfix_modify 1 temp t"),
+        ("aniso 0.2 0.2 1.0", "", "compute t all temp/sphere\ncompute_modify t dynamic/dof yes\nfix_modify 1 temp t"),
+    ] {
+        same_rows(&d2.replace("DEFORM", deform).replace("nph/sphere BAROSTAT", &format!("nph/sphere {spec}\n{lines}")), 5);
     }
 }
 

@@ -307,6 +307,7 @@ fn run_steps(it: &mut Interpreter, n: i64, start: Option<i64>, stop: Option<i64>
     if let Some(s) = it.sys.as_mut() {
         s.init_deform(span).map_err(|e| DeckError::runtime(e.to_string()))?;
     }
+    super::commands::resolve_barostat_measures(it)?;
     // FixSetForce::setup runs post_force in the setup's force pass: its variables are evaluated first.
     force_values(it)?;
     init_region_walls(it)?;

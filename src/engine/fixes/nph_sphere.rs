@@ -3,13 +3,15 @@
 //! towards a target pressure, with nve/sphere's half-kicks of velocity and spin between its half-steps. The box
 //! changes in `initial_integrate` (two half-step remaps around the drift), as LAMMPS's `FixNH::remap`, so the
 //! neighbor check and the ghosts' shifts see it as they see fix deform's. Its temperature is a `temp/sphere` on
-//! group all (LAMMPS's `ID_temp`), its pressure a `compute pressure` on that temperature (`ID_press`); the
-//! operations follow LAMMPS's expressions one by one, so the run matches `lmp` to the bit.
+//! group all (LAMMPS's `ID_temp`), its pressure a `compute pressure` on that temperature (`ID_press`), or the
+//! computes `fix_modify temp|press` named (`Measures`, `FixNH::modify_param`); the operations follow LAMMPS's
+//! expressions one by one, so the run matches `lmp` to the bit.
 
 use crate::engine::atoms::Atoms;
-use crate::engine::compute::Pressure;
+use crate::engine::compute::{Compute, ComputeKind, Ctx, Pressure, Temp, TempStyle};
 use crate::engine::domain::Domain;
 use crate::engine::fixes::deform::RunSpan;
+use crate::engine::neighbor::PairList;
 use crate::engine::Vec3;
 
 /// Which diagonal components share one pressure (`couple`, and `iso` = xyz).
@@ -87,8 +89,11 @@ impl Barostat {
 }
 
 /// FixNH's refusals, in LAMMPS's words.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 pub enum NhError {
+    /// The temperature compute's own failure (`Temperature compute degrees of freedom < 0`).
+    #[error("{0}")]
+    Temperature(String),
     #[error("Pressure control must be used with fix nph/sphere")]
     NoPressure,
     #[error("Invalid fix nvt/npt/nph command for a 2d simulation")]
@@ -125,8 +130,29 @@ pub enum NhError {
 const DELTAFLIP: f64 = 0.1;
 const TILTMAX: f64 = 1.5;
 const EPSILON: f64 = 1.0e-6;
-/// compute temp/sphere's own prefactor (it ignores `disc`, as in LAMMPS).
-const TEMP_INERTIA: f64 = 0.4;
+
+/// The computes the barostat reads (FixNH's `temperature` and `pressure`): by default its own temp/sphere on group
+/// all and a pressure of every part on it; `fix_modify temp|press` names others, which the interpreter resolves
+/// into `temperature` and `pressure` at each run's setup (`FixNH::init` finds them by ID there).
+#[derive(Clone, Debug)]
+pub struct Measures {
+    /// The IDs `fix_modify` gave (None: the fix's own).
+    pub temp_id: Option<String>,
+    pub press_id: Option<String>,
+    /// A temperature without a velocity bias (temp or temp/sphere): the fix's half-kicks never remove one.
+    pub temperature: Compute,
+    /// The pressure's parts; its kinetic part is always `temperature`'s.
+    pub pressure: Pressure,
+}
+
+impl Measures {
+    /// FixNPHSphere's own computes: `ID_temp all temp/sphere` and `ID_press all pressure ID_temp`.
+    pub fn own(fix_id: &str, dimension: usize) -> Measures {
+        let temp = Temp::new(TempStyle::Sphere { rotate: false, bias: None }, dimension);
+        let temperature = Compute { id: format!("{fix_id}_temp"), group: "all".into(), groupbit: 1, kind: ComputeKind::Temp(temp) };
+        Measures { temp_id: None, press_id: None, temperature, pressure: Pressure::THERMO }
+    }
+}
 
 #[derive(Clone, Debug)]
 pub struct NphSphere {
@@ -168,11 +194,14 @@ pub struct NphSphere {
     mtk_term2: f64,
     t_target: f64,
     t_current: f64,
-    /// temp/sphere's degrees of freedom, counted at each run's setup.
+    /// The temperature's degrees of freedom as the fix last read them (`tdof`, at the setup and each
+    /// final_integrate: the MTK term's), and as the temperature last counted them (its `dof`: the pressure's).
     tdof: f64,
-    /// temp/sphere's last scalar and kinetic energy tensor (its `scalar`, `vector`).
+    t_dof: f64,
+    /// The temperature's last scalar and kinetic energy tensor (its `scalar`, `vector`).
     t_scalar: f64,
     t_vector: [f64; 6],
+    pub measures: Measures,
 }
 
 /// What FixNH keeps in a restart file (`pack_restart_data`): the cell's variables, the reference volume and
@@ -189,8 +218,9 @@ pub struct BarostatState {
 }
 
 impl NphSphere {
-    /// FixNH's constructor after the keywords: the checks, the pressure style and the frequencies.
-    pub fn new(set: Barostat, domain: &Domain) -> Result<NphSphere, NhError> {
+    /// FixNH's constructor after the keywords: the checks, the pressure style and the frequencies. `id`: the fix's,
+    /// which names its own temperature (`ID_temp`).
+    pub fn new(set: Barostat, domain: &Domain, id: &str) -> Result<NphSphere, NhError> {
         let dim = domain.dimension;
         let f = &set.p_flag;
         if !f.iter().any(|&b| b) {
@@ -285,8 +315,10 @@ impl NphSphere {
             t_target: 0.0,
             t_current: 0.0,
             tdof: 0.0,
+            t_dof: 0.0,
             t_scalar: 0.0,
             t_vector: [0.0; 6],
+            measures: Measures::own(id, dim),
             set,
         })
     }
@@ -379,13 +411,22 @@ impl NphSphere {
     /// `FixNH::setup` after the setup's forces: the temperature that sets the barostat's masses (once), the
     /// pressure and the masses. `virial`: the pair style's, tallied at the setup.
     pub fn setup(&mut self, atoms: &Atoms, domain: &Domain, virial: Option<&[f64; 6]>, boltz: f64, step: i64) -> Result<(), NhError> {
-        self.tdof = sphere_dof(atoms, domain.dimension);
-        self.t_current = self.temperature(atoms, boltz);
+        // `Modify::setup` counts the temperatures' dof before the fixes' setup.
+        let list = PairList::default();
+        let ctx = measuring(atoms, domain, boltz, &list, step);
+        let c = &self.measures.temperature;
+        if let ComputeKind::Temp(t) = &c.kind {
+            let mut t = t.clone();
+            t.setup(c, &ctx, None).map_err(|e| NhError::Temperature(e.0))?;
+            self.measures.temperature.kind = ComputeKind::Temp(t);
+        }
+        self.t_current = self.temperature(atoms, domain, boltz)?;
+        self.tdof = self.t_dof;
         if self.t0 == 0.0 {
             self.t0 = match self.set.p_temp {
                 Some(t) => t,
                 None => {
-                    let t = self.temperature(atoms, boltz);
+                    let t = self.temperature(atoms, domain, boltz)?;
                     if t < EPSILON {
                         return Err(NhError::ColdStart);
                     }
@@ -396,7 +437,7 @@ impl NphSphere {
         self.t_target = self.t0;
         self.compute_press_target(domain, step);
         if self.pstyle != PStyle::Iso {
-            self.t_vector = sphere_tensor(atoms);
+            self.t_vector = self.tensor(atoms, domain)?;
         }
         self.couple(domain, virial, boltz)?;
         let kt = boltz * self.t_target;
@@ -429,9 +470,9 @@ impl NphSphere {
         }
         // The temperature is recomputed for the pressure, but `t_current` (the MTK term's) stays last step's.
         if self.pstyle == PStyle::Iso {
-            self.t_scalar = self.temperature(atoms, boltz);
+            self.temperature(atoms, domain, boltz)?;
         } else {
-            self.t_vector = sphere_tensor(atoms);
+            self.t_vector = self.tensor(atoms, domain)?;
         }
         self.couple(domain, virial, boltz)?;
         self.compute_press_target(domain, step);
@@ -456,9 +497,10 @@ impl NphSphere {
     pub fn final_integrate(&mut self, atoms: &mut Atoms, domain: &Domain, virial: Option<&[f64; 6]>, boltz: f64, groupbit: u32) -> Result<(), NhError> {
         self.nve_v(atoms, groupbit);
         self.nh_v_press(atoms, groupbit);
-        self.t_current = self.temperature(atoms, boltz);
+        self.t_current = self.temperature(atoms, domain, boltz)?;
+        self.tdof = self.t_dof;
         if self.pstyle != PStyle::Iso {
-            self.t_vector = sphere_tensor(atoms);
+            self.t_vector = self.tensor(atoms, domain)?;
         }
         self.couple(domain, virial, boltz)?;
         self.nh_omega_dot(domain, boltz, atoms.len());
@@ -468,27 +510,35 @@ impl NphSphere {
         Ok(())
     }
 
-    /// compute temp/sphere on group all: Σ m v² + 0.4 m r² ω², times 1 / (dof k_B); stored as its `scalar`.
-    fn temperature(&mut self, atoms: &Atoms, boltz: f64) -> f64 {
-        let mut t = 0.0;
-        for i in 0..atoms.len() {
-            let (v, w) = (&atoms.v[i], &atoms.omega[i]);
-            t += (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]) * atoms.rmass[i];
-            t += (w[0] * w[0] + w[1] * w[1] + w[2] * w[2]) * TEMP_INERTIA * atoms.rmass[i] * atoms.radius[i] * atoms.radius[i];
-        }
-        let tfactor = if self.tdof > 0.0 { 1.0 / (self.tdof * boltz) } else { 0.0 };
-        self.t_scalar = t * tfactor;
-        self.t_scalar
+    /// The temperature's `compute_scalar`: stored as its `scalar`, with the dof it used.
+    fn temperature(&mut self, atoms: &Atoms, domain: &Domain, boltz: f64) -> Result<f64, NhError> {
+        let list = PairList::default();
+        let ctx = measuring(atoms, domain, boltz, &list, 0);
+        let c = &self.measures.temperature;
+        let ComputeKind::Temp(t) = &c.kind else { return Ok(0.0) };
+        let (scalar, dof) = t.scalar(c, &ctx, None).map_err(|e| NhError::Temperature(e.0))?;
+        self.t_scalar = scalar;
+        self.t_dof = dof;
+        Ok(scalar)
+    }
+
+    /// The temperature's kinetic energy tensor (`compute_vector`).
+    fn tensor(&self, atoms: &Atoms, domain: &Domain) -> Result<[f64; 6], NhError> {
+        let list = PairList::default();
+        let ctx = measuring(atoms, domain, 1.0, &list, 0);
+        let c = &self.measures.temperature;
+        let ComputeKind::Temp(t) = &c.kind else { return Ok([0.0; 6]) };
+        t.vector(c, &ctx, None).map_err(|e| NhError::Temperature(e.0))
     }
 
     /// The fix's compute pressure (scalar for iso, else the tensor) on its temperature's last values, coupled
     /// into `p_current` (`FixNH::couple`).
     fn couple(&mut self, domain: &Domain, virial: Option<&[f64; 6]>, boltz: f64) -> Result<(), NhError> {
-        let press = Pressure { temp: None, ke: true, pair: true, fix: true };
+        let press = &self.measures.pressure;
         let pc = &mut self.p_current;
         let mut tensor = [0.0; 6];
         if self.pstyle == PStyle::Iso {
-            let p = press.scalar(virial, Some((self.t_scalar, self.tdof)), boltz, domain);
+            let p = press.scalar(virial, Some((self.t_scalar, self.t_dof)), boltz, domain);
             pc[0] = p;
             pc[1] = p;
             pc[2] = p;
@@ -926,22 +976,8 @@ impl NphSphere {
     }
 }
 
-/// temp/sphere's degrees of freedom on group all (`ComputeTempSphere::dof_compute`): 6 per sphere in 3-D, 3 in 2-D
-/// (3 and 2 for a point particle), less the dimension (`extra/dof`).
-fn sphere_dof(atoms: &Atoms, dimension: usize) -> f64 {
-    let (full, point) = if dimension == 3 { (6, 3) } else { (3, 2) };
-    let count: usize = atoms.radius.iter().map(|&r| if r == 0.0 { point } else { full }).sum();
-    count as f64 - dimension as f64
-}
-
-/// temp/sphere's kinetic energy tensor on group all (`compute_vector`): per atom its m v v terms, then its
-/// I ω ω terms.
-fn sphere_tensor(atoms: &Atoms) -> [f64; 6] {
-    let mut t = [0.0; 6];
-    for i in 0..atoms.len() {
-        crate::engine::compute::temp::add_mvv(&mut t, atoms.rmass[i], &atoms.v[i]);
-        let inertia = TEMP_INERTIA * atoms.rmass[i] * atoms.radius[i] * atoms.radius[i];
-        crate::engine::compute::temp::add_mvv(&mut t, inertia, &atoms.omega[i]);
-    }
-    t
+/// What the temperature computes read: the atoms and the box (a temperature without a bias reads no region nor
+/// pair list). The units' mvv2e is 1 in the unit styles sablier runs, as in `compute_eval::ctx`.
+fn measuring<'a>(atoms: &'a Atoms, domain: &'a Domain, boltz: f64, list: &'a PairList, step: i64) -> Ctx<'a> {
+    Ctx { atoms, domain, regions: &[], list, dimension: domain.dimension, boltz, mvv2e: 1.0, virial_atom: (&[], None), step }
 }

@@ -51,10 +51,9 @@ pub fn fix_modify(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
                     return Err(illegal(i));
                 }
             }
-            // FixNH::modify_param takes them; sablier's barostat reads only its own temp/sphere and pressure.
-            w @ ("temp" | "press") if style == "nph/sphere" => {
-                return Err(DeckError::unsupported(format!("fix_modify {} of fix nph/sphere (its own temp/sphere and pressure on group all are what it reads)", w)).at_word(i));
-            }
+            // FixNH::modify_param.
+            "temp" if style == "nph/sphere" => super::nph::modify_temp(it, id, a, i + 1)?,
+            "press" if style == "nph/sphere" => super::nph::modify_press(it, id, a, i + 1)?,
             _ => return Err(illegal(i)),
         }
         i += 2;

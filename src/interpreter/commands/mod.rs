@@ -20,6 +20,7 @@ mod fix;
 mod fix_modify;
 
 pub use setup::apply_pending;
+pub use nph::resolve_measures as resolve_barostat_measures;
 
 pub mod list;
 
