@@ -54,6 +54,7 @@ impl MoveOrigin {
     /// along the motion to where it would have been at `time_origin` (`back(x, unwrapped x, elapsed time)`), so it
     /// moves in step with the others. A new atom outside the group gets no origin (LAMMPS stores 0 0 0: see
     /// `x0`). `back` gives None for `fix move variable`, which cannot take atoms after its step.
+    #[allow(clippy::too_many_arguments)]
     fn adopt(&mut self, atoms: &Atoms, domain: &Domain, groupbit: u32, first: usize, step: i64, dt: f64, back: impl Fn(&Vec3, Vec3, f64) -> Option<Vec3>) -> Result<(), LateAtom> {
         let delta = self.elapsed(step, dt);
         for i in first..atoms.len() {
