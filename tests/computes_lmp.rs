@@ -2,7 +2,7 @@
 //! `dof rotate` and a temp/region bias, temp/region), `thermo_modify temp` (temp, ke and press from a user
 //! temperature), the per-atom computes (ke/atom, erotate/sphere/atom, pe/atom, every property/atom attribute,
 //! contact/atom, coord/atom with type ranges) in dump columns next to atom-style variables (which read per-atom computes too), and reduce /
-//! reduce/region over any mix of them (several inputs, `[*]`, `replace`). Two types of spheres, 108, falling
+//! reduce/region over any mix of them (several inputs, `[*]` and the ranges `[i*j]`, `replace`). Two types of spheres, 108, falling
 //! onto a granular floor in a box periodic across, 1000 steps: thermo rows at %.17g and dumps at %.17g must be the
 //! same bytes. Then the shipped granregion.box example's first run (temp, c_1, c_2, press with poured atoms and
 //! dynamic dof), and gran/hooke's F·r pressure under `newton on` through periodic images.
@@ -27,6 +27,7 @@ compute r1 all property/atom radius\ncompute ca all contact/atom\ncompute co all
 compute co1 all coord/atom cutoff 0.85\ncompute s1 all reduce sum c_ka c_ea c_ca c_co[1] c_co[2] c_co[3] v_vz2\n\
 compute s2 all reduce max c_ka z vz replace 2 1 replace 3 1\ncompute s3 all reduce/region mid ave c_pr[6] c_pr[7] c_pr[8]\n\
 compute s4 all reduce min c_co1\ncompute s5 all reduce sumsq c_pr[*]\ncompute s6 all reduce avesq vx\n\
+compute s7 all reduce max c_pr[6*8] c_co[*2] c_pr[27*]\n\
 variable tv equal c_t+c_ts[2]\nvariable zr atom z+c_r1*c_pr[4]+c_ka\n";
 
 #[test]
@@ -34,9 +35,9 @@ fn temperatures_per_atom_computes_and_reductions_agree_with_lmp() {
     let deck = format!(
         "{PACKING}{COMPUTES}thermo 100\n\
          thermo_style custom step atoms temp c_t c_ts c_tr c_treg c_tsb c_ts[1] c_ts[4] c_t[3] c_s1[1] c_s1[2] c_s1[3] c_s1[4] c_s1[5] c_s1[6] c_s1[7] \
-         c_s2[1] c_s2[2] c_s2[3] c_s3[1] c_s3[3] c_s4 c_s5[6] c_s5[20] c_s6 v_tv press ke\n\
+         c_s2[1] c_s2[2] c_s2[3] c_s3[1] c_s3[3] c_s4 c_s5[6] c_s5[20] c_s6 c_s7[1] c_s7[3] c_s7[5] c_s7[6] v_tv press ke\n\
          thermo_modify format float %.17g temp ts\n\
-         dump d all custom 200 d.txt id c_ka c_ea c_pa c_pr[*] c_r1 c_ca c_co[*] c_co1 v_vz2 v_zr\ndump_modify d format float %.17g sort id\nrun 1000\n"
+         dump d all custom 200 d.txt id c_ka c_ea c_pa c_pr[*] c_r1 c_ca c_co[*] c_co1 v_vz2 v_zr c_pr[6*8] c_co[2*] c_co[*1]\ndump_modify d format float %.17g sort id\nrun 1000\n"
     );
     let runs = run_both(&[], &deck, &[]);
     assert_same_thermo(&runs, 12);
@@ -45,6 +46,17 @@ fn temperatures_per_atom_computes_and_reductions_agree_with_lmp() {
     let total = |name: &str| snaps.iter().map(|s| s.column(name).unwrap().iter().sum::<f64>()).sum::<f64>();
     assert!(total("c_ca") > 20.0, "too few contacts to test contact/atom");
     assert!(total("c_co[3]") > 100.0, "too few neighbours to test coord/atom");
+    // The ranges of `utils::expand_args` (compute reduce and dump custom expand them, thermo names columns):
+    // out of bounds or empty, in LAMMPS's words.
+    common::assert_refused_like_lmp(
+        &format!("{PACKING}{COMPUTES}"),
+        &[
+            ("compute r all reduce sum c_co[*4]\n", "Numeric index 4 is out of bounds (1-3)"),
+            ("compute r all reduce sum c_co[3*2]\n", "Numeric index 3 is out of bounds (1-2)"),
+            ("dump d all custom 10 d.txt id c_pr[0*]\n", "Invalid range string: 0*"),
+            ("dump d all custom 10 d.txt id c_co[2*9]\n", "Numeric index 9 is out of bounds (1-3)"),
+        ],
+    );
 }
 
 /// LAMMPS's own example, cut to its first run (1500 of its 5000 steps): fix pour adds atoms, so temp (thermo_temp

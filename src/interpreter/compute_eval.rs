@@ -296,22 +296,6 @@ impl AtomSource {
     }
 }
 
-/// Expands `c_ID[*]` into `c_ID[1]` … `c_ID[n]` for a per-atom array of n columns (`utils::expand_args`); other
-/// words are kept.
-pub fn expand_star(words: &[String], computes: &[Compute]) -> Vec<String> {
-    let mut out = Vec::new();
-    for w in words {
-        if let Some(id) = w.strip_prefix("c_").and_then(|r| r.strip_suffix("[*]")) {
-            if let Some(n) = computes.iter().find(|c| c.id == id).and_then(|c| c.shape().peratom).filter(|&n| n > 0) {
-                out.extend((1..=n).map(|k| format!("c_{}[{}]", id, k)));
-                continue;
-            }
-        }
-        out.push(w.clone());
-    }
-    out
-}
-
 /// What is wrong with a per-atom reference `c_ID` / `c_ID[N]`, if anything; the callers word it as LAMMPS does.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum PeratomProblem {

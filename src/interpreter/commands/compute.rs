@@ -3,7 +3,7 @@
 
 use crate::engine::compute::{AtomAttr, Compute, ComputeKind, Coord, CutStyle, PairLocal, PairProp, PairValue, Pressure, Property, PropertyLocal, Reduce, ReduceInput, ReduceMode, StressAtom, Temp, TempStyle};
 use crate::interpreter::args::Args;
-use crate::interpreter::compute_eval::{expand_star, peratom_problem, PeratomProblem};
+use crate::interpreter::compute_eval::{peratom_problem, PeratomProblem};
 use crate::interpreter::error::DeckError;
 use crate::interpreter::Interpreter;
 
@@ -389,22 +389,13 @@ fn reduce(it: &Interpreter, a: &Args) -> Result<ComputeKind, DeckError> {
         None
     };
     let mode = ReduceMode::from_name(a.word(first)).ok_or_else(|| DeckError::illegal("Illegal compute reduce command").at_word(first))?;
-    // The word of each input, with `c_ID[*]` expanded; `at[k]`: the word of the deck it came from.
-    let mut words = Vec::new();
-    let mut at = Vec::new();
+    // The word of each input, with `c_ID[*]`, `f_ID[*]` and the ranges `[i*j]` expanded (`utils::expand_args`,
+    // mode 1); `at[k]`: the word of the deck it came from. The inputs end at `replace`.
     let mut k = first + 1;
     while k < a.len() && a.word(k) != "replace" {
-        let mut e = expand_star(&[a.word(k).to_string()], &it.computes);
-        // `f_ID[*]` of a fix's per-atom array, as `utils::expand_args` expands it.
-        if let Some(id) = a.word(k).strip_prefix("f_").and_then(|r| r.strip_suffix("[*]")) {
-            if let Some(n) = crate::interpreter::output_fixes::find(&it.output_fixes, id).and_then(|(_, o)| o.peratom).filter(|&n| n > 0) {
-                e = (1..=n).map(|j| format!("f_{}[{}]", id, j)).collect();
-            }
-        }
-        at.extend(std::iter::repeat_n(k, e.len()));
-        words.extend(e);
         k += 1;
     }
+    let (words, at): (Vec<String>, Vec<usize>) = crate::interpreter::wildcards::expand_words(it, a, first + 1, k, crate::interpreter::wildcards::Mode::Vector)?.into_iter().unzip();
     let mut inputs = Vec::new();
     for (w, &pos) in words.iter().zip(&at) {
         if let Some(attr) = AtomAttr::from_name(w) {

@@ -86,7 +86,7 @@ fn new_dump(it: &Interpreter, a: &Args, id: String, at: Layout) -> Result<DumpCu
 const NOT_IN_SPHERE: &[&str] = &["mol", "q", "mux", "muy", "muz", "mu", "angmomx", "angmomy", "angmomz"];
 
 /// `dump ID group custom N file field ...` (`DumpCustom::parse_fields`): the per-atom attributes, `c_ID`,
-/// `c_ID[N]` (`[*]` expanded) and `v_name` of atom-style variables.
+/// `c_ID[N]` (wildcards expanded) and `v_name` of atom-style variables.
 #[allow(clippy::too_many_arguments)]
 fn dump_custom(it: &Interpreter, a: &Args, id: String, group: String, every: i64, file: String, from: usize, end: usize) -> Result<DumpCustom, DeckError> {
     if end <= from {
@@ -95,36 +95,24 @@ fn dump_custom(it: &Interpreter, a: &Args, id: String, group: String, every: i64
     let mut fields = Vec::new();
     let mut extra = Vec::new();
     let mut words = Vec::new();
-    for i in from..end {
-        for w in crate::interpreter::compute_eval::expand_star(&[a.word(i).to_string()], &it.computes) {
-            // `f_ID[*]`: every column of a per-atom fix.
-            let star = w.strip_prefix("f_").and_then(|r| r.strip_suffix("[*]"));
-            if let Some(n) = star.and_then(|id| crate::interpreter::output_fixes::find(&it.output_fixes, id)).and_then(|(_, o)| o.peratom).filter(|&n| n > 0) {
-                for k in 1..=n {
-                    let w = format!("{}[{}]", &w[..w.len() - 3], k);
-                    fields.push(Field::Extra(extra.len()));
-                    extra.push(w.clone());
-                    words.push(w);
-                }
-                continue;
+    // `DumpCustom`'s constructor expands `c_ID[*]`, `f_ID[*]` and the ranges `[i*j]` (`utils::expand_args`, mode 1).
+    for (w, i) in crate::interpreter::wildcards::expand_words(it, a, from, end, crate::interpreter::wildcards::Mode::Vector)? {
+        if let Some(f) = Field::parse(&w) {
+            fields.push(f);
+        } else if NOT_IN_SPHERE.contains(&w.as_str()) {
+            return Err(DeckError::illegal("Dumping an atom property that isn't allocated").at_word(i).with_help(format!("atom_style sphere stores no {}", w)));
+        } else if let Some(src) = crate::interpreter::compute_eval::AtomSource::parse(&w) {
+            dump_source_check(it, &src).map_err(|m| DeckError::illegal(m).at_word(i))?;
+            fields.push(Field::Extra(extra.len()));
+            extra.push(w.clone());
+        } else {
+            let mut e = DeckError::illegal(format!("Invalid attribute {} in dump custom command", a.word(i))).at_word(i);
+            if let Some(h) = crate::interpreter::error::did_you_mean(a.word(i), Field::NAMES.iter().copied()) {
+                e = e.with_help(h);
             }
-            if let Some(f) = Field::parse(&w) {
-                fields.push(f);
-            } else if NOT_IN_SPHERE.contains(&w.as_str()) {
-                return Err(DeckError::illegal("Dumping an atom property that isn't allocated").at_word(i).with_help(format!("atom_style sphere stores no {}", w)));
-            } else if let Some(src) = crate::interpreter::compute_eval::AtomSource::parse(&w) {
-                dump_source_check(it, &src).map_err(|m| DeckError::illegal(m).at_word(i))?;
-                fields.push(Field::Extra(extra.len()));
-                extra.push(w.clone());
-            } else {
-                let mut e = DeckError::illegal(format!("Invalid attribute {} in dump custom command", a.word(i))).at_word(i);
-                if let Some(h) = crate::interpreter::error::did_you_mean(a.word(i), Field::NAMES.iter().copied()) {
-                    e = e.with_help(h);
-                }
-                return Err(e);
-            }
-            words.push(w);
+            return Err(e);
         }
+        words.push(w);
     }
     let mut d = DumpCustom::new(id, group, every, file, fields, words.join(" "));
     d.extra = extra;
