@@ -35,7 +35,7 @@ fn temperatures_per_atom_computes_and_reductions_agree_with_lmp() {
     let deck = format!(
         "{PACKING}{COMPUTES}thermo 100\n\
          thermo_style custom step atoms temp c_t c_ts c_tr c_treg c_tsb c_ts[1] c_ts[4] c_t[3] c_s1[1] c_s1[2] c_s1[3] c_s1[4] c_s1[5] c_s1[6] c_s1[7] \
-         c_s2[1] c_s2[2] c_s2[3] c_s3[1] c_s3[3] c_s4 c_s5[6] c_s5[20] c_s6 c_s7[1] c_s7[3] c_s7[5] c_s7[6] v_tv press ke\n\
+         c_s2[1] c_s2[2] c_s2[3] c_s3[1] c_s3[3] c_s4 c_s5[6] c_s5[20] c_s6 c_s7[1] c_s7[3] c_s7[5] c_s7[6] c_s7[2*4] c_t[*] v_tv press ke\n\
          thermo_modify format float %.17g temp ts\n\
          dump d all custom 200 d.txt id c_ka c_ea c_pa c_pr[*] c_r1 c_ca c_co[*] c_co1 v_vz2 v_zr c_pr[6*8] c_co[2*] c_co[*1]\ndump_modify d format float %.17g sort id\nrun 1000\n"
     );
@@ -46,7 +46,7 @@ fn temperatures_per_atom_computes_and_reductions_agree_with_lmp() {
     let total = |name: &str| snaps.iter().map(|s| s.column(name).unwrap().iter().sum::<f64>()).sum::<f64>();
     assert!(total("c_ca") > 20.0, "too few contacts to test contact/atom");
     assert!(total("c_co[3]") > 100.0, "too few neighbours to test coord/atom");
-    // The ranges of `utils::expand_args` (compute reduce and dump custom expand them, thermo names columns):
+    // The ranges of `utils::expand_args` (compute reduce, dump custom and thermo_style custom expand them):
     // out of bounds or empty, in LAMMPS's words.
     common::assert_refused_like_lmp(
         &format!("{PACKING}{COMPUTES}"),
@@ -55,6 +55,7 @@ fn temperatures_per_atom_computes_and_reductions_agree_with_lmp() {
             ("compute r all reduce sum c_co[3*2]\n", "Numeric index 3 is out of bounds (1-2)"),
             ("dump d all custom 10 d.txt id c_pr[0*]\n", "Invalid range string: 0*"),
             ("dump d all custom 10 d.txt id c_co[2*9]\n", "Numeric index 9 is out of bounds (1-3)"),
+            ("thermo_style custom step c_t[*7]\n", "Numeric index 7 is out of bounds (1-6)"),
         ],
     );
 }

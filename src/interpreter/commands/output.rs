@@ -581,11 +581,13 @@ pub fn thermo_style(it: &mut Interpreter, a: &Args) -> Result<(), DeckError> {
         "custom" => {
             a.require(3)?;
             let mut cols = Vec::new();
-            for i in 2..a.len() {
-                match column(a.word(i)) {
+            // `Thermo`'s constructor expands `c_ID[*]`, `f_ID[*]` and the ranges `[i*j]` (`utils::expand_args`,
+            // mode 0: a global vector's elements before an array's columns).
+            for (w, i) in crate::interpreter::wildcards::expand_words(it, a, 2, a.len(), crate::interpreter::wildcards::Mode::Scalar)? {
+                let w = w.as_str();
+                match column(w) {
                     Some(c) => cols.push(c),
                     None => {
-                        let w = a.word(i);
                         if let Some(rest) = w.strip_prefix("c_") {
                             cols.push(thermo_compute_column(it, w, rest).map_err(|m| DeckError::illegal(m).at_word(i))?);
                             continue;
