@@ -24,6 +24,7 @@ fn deck(pair: &str, newton: &str, extra: &str, floor: &str, steps: u32) -> Strin
          dump d all local 250 d.txt index c_pr[*] c_pl[*]\ndump_modify d format float %.17g\n\
          dump n all local 250 n.txt c_pn[*]\n\
          dump c all local 250 c.txt c_pc[2] index c_pc[1]\ndump_modify c format float %.17g\n\
+         dump r all local 250 r.txt c_pl[2*4] index c_pr[*2] c_pl[9*]\ndump_modify r format float %.17g\n\
          run {steps}\n"
     )
 }
@@ -38,6 +39,9 @@ fn check(pair: &str, newton: &str, extra: &str, floor: &str, steps: u32, min_con
     let d = runs.same_text("d.txt");
     runs.same_text("n.txt");
     runs.same_text("c.txt");
+    // Ranges of columns (`utils::expand_args`): the header names each column as lmp's does.
+    let r = runs.same_text("r.txt");
+    assert!(r.contains("c_pl[2] c_pl[3] c_pl[4] index c_pr[1] c_pr[2] c_pl[9]"), "{}", r.lines().take(9).collect::<Vec<_>>().join("\n"));
     // Columns: index, 4 of property/local, then dist eng force fx fy fz p1.. : p4 is the 14th.
     let contacts = d.lines().filter(|l| l.split_whitespace().count() > 10 && l.split_whitespace().nth(13) != Some("0")).count();
     assert!(contacts >= min_contacts, "{pair} newton {newton}: only {contacts} touching rows");
@@ -86,6 +90,7 @@ fn refusals_are_lammps_words() {
             ("compute p all property/local patom1 natom2\n", "Compute property/local cannot use these inputs together"),
             ("compute k all ke/atom\ndump d all local 1 d.txt c_k\n", "Dump local compute does not compute local info"),
             ("compute p all pair/local dist force\ndump d all local 1 d.txt c_p\n", "Dump local compute does not calculate local vector"),
+            ("compute p all property/local patom1 patom2\ndump d all local 1 d.txt c_p[2*3]\n", "Numeric index 3 is out of bounds (1-2)"),
         ],
     );
 }

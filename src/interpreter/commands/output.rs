@@ -120,47 +120,40 @@ fn dump_custom(it: &Interpreter, a: &Args, id: String, group: String, every: i64
 }
 
 /// `dump ID group local N file value ...` (`DumpLocal::parse_fields`): `index` and the columns of local computes,
-/// `c_ID` of a local vector or `c_ID[N]` of an array's column (`[*]` expanded).
+/// `c_ID` of a local vector or `c_ID[N]` of an array's column (wildcards `[*]`, `[i*]`, `[*j]`, `[i*j]` expanded).
 #[allow(clippy::too_many_arguments)]
 fn dump_local(it: &Interpreter, a: &Args, id: String, group: String, every: i64, file: String, from: usize, end: usize) -> Result<DumpCustom, DeckError> {
     if end <= from {
         return Err(DeckError::illegal("No dump local arguments specified").at_word(from - 1));
     }
     let (mut fields, mut extra, mut words) = (Vec::new(), Vec::new(), Vec::new());
-    for i in from..end {
-        let expanded = match a.word(i).strip_prefix("c_").and_then(|r| r.strip_suffix("[*]")) {
-            Some(cid) => match it.computes.iter().find(|c| c.id == cid).and_then(|c| c.shape().local).filter(|&n| n > 0) {
-                Some(n) => (1..=n).map(|k| format!("c_{}[{}]", cid, k)).collect(),
-                None => vec![a.word(i).to_string()],
-            },
-            None => vec![a.word(i).to_string()],
-        };
-        for w in expanded {
-            if w == "index" {
-                fields.push(Field::Index);
-            } else if w.starts_with("f_") {
-                return Err(DeckError::unsupported(format!("dump local column {} (no sablier fix has local values)", w)).at_word(i));
-            } else if let Some(crate::interpreter::compute_eval::AtomSource::Compute { id: cid, col }) = crate::interpreter::compute_eval::AtomSource::parse(&w) {
-                let Some(c) = it.computes.iter().find(|c| c.id == cid) else {
-                    return Err(DeckError::illegal("Could not find dump local compute ID").at_word(i));
-                };
-                let msg = match (c.shape().local, col) {
-                    (None, _) => Some("Dump local compute does not compute local info"),
-                    (Some(n), None) if n > 0 => Some("Dump local compute does not calculate local vector"),
-                    (Some(0), Some(_)) => Some("Dump local compute does not calculate local array"),
-                    (Some(n), Some(k)) if k == 0 || k > n => Some("Dump local compute vector is accessed out-of-range"),
-                    _ => None,
-                };
-                if let Some(m) = msg {
-                    return Err(DeckError::illegal(m).at_word(i));
-                }
-                fields.push(Field::Extra(extra.len()));
-                extra.push(w.clone());
-            } else {
-                return Err(DeckError::illegal("Invalid attribute in dump local command").at_word(i));
+    // DumpLocal's constructor expands wildcards as the per-atom commands do (`utils::expand_args`, mode 1).
+    let expanded = crate::interpreter::wildcards::expand_words(it, a, from, end, crate::interpreter::wildcards::Mode::Vector)?;
+    for (w, i) in expanded {
+        if w == "index" {
+            fields.push(Field::Index);
+        } else if w.starts_with("f_") {
+            return Err(DeckError::unsupported(format!("dump local column {} (no sablier fix has local values)", w)).at_word(i));
+        } else if let Some(crate::interpreter::compute_eval::AtomSource::Compute { id: cid, col }) = crate::interpreter::compute_eval::AtomSource::parse(&w) {
+            let Some(c) = it.computes.iter().find(|c| c.id == cid) else {
+                return Err(DeckError::illegal("Could not find dump local compute ID").at_word(i));
+            };
+            let msg = match (c.shape().local, col) {
+                (None, _) => Some("Dump local compute does not compute local info"),
+                (Some(n), None) if n > 0 => Some("Dump local compute does not calculate local vector"),
+                (Some(0), Some(_)) => Some("Dump local compute does not calculate local array"),
+                (Some(n), Some(k)) if k == 0 || k > n => Some("Dump local compute vector is accessed out-of-range"),
+                _ => None,
+            };
+            if let Some(m) = msg {
+                return Err(DeckError::illegal(m).at_word(i));
             }
-            words.push(w);
+            fields.push(Field::Extra(extra.len()));
+            extra.push(w.clone());
+        } else {
+            return Err(DeckError::illegal("Invalid attribute in dump local command").at_word(i));
         }
+        words.push(w);
     }
     if extra.is_empty() {
         return Err(DeckError::illegal("Dump local attributes contain no compute or fix").at_word(from));
