@@ -70,6 +70,8 @@ impl WallGranRegion {
 
     /// New atoms (create_atoms after the fix) start with no wall contact.
     pub fn grow(&mut self, natoms: usize) {
+        // The cull knows only the atoms it saw: every atom is tested until the next build culls again.
+        self.forget_cull();
         self.ncontact.resize(natoms, 0);
         self.walls.resize(natoms * self.tmax, 0);
         self.history.resize(natoms * self.tmax, [0.0; 9]);
@@ -83,7 +85,7 @@ impl WallGranRegion {
         let before = (self.region.style(), self.region.parts());
         self.region.refresh(table)?;
         self.scratch = self.region.scratch();
-        self.near = None;
+        self.forget_cull();
         if before != (self.region.style(), self.region.parts()) {
             self.region.reset_velocity();
             return Ok(Some(format!("Region properties for region {} changed between runs, resetting its motion", self.region.id)));
@@ -143,9 +145,15 @@ impl WallGranRegion {
         self.near = Some(near);
     }
 
+    /// Drops the cull (its atom indices and positions), so every atom is tested until the next one.
+    fn forget_cull(&mut self) {
+        self.near = None;
+        self.tracked = None;
+    }
+
     /// Keeps per-atom history aligned with the atoms after a reorder or removal.
     pub fn permute(&mut self, order: &[usize]) {
-        self.near = None;
+        self.forget_cull();
         let t = self.tmax;
         self.ncontact = order.iter().map(|&i| self.ncontact[i]).collect();
         self.walls = order.iter().flat_map(|&i| self.walls[i * t..(i + 1) * t].iter().copied()).collect();
