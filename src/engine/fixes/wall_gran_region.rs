@@ -37,8 +37,6 @@ pub struct WallGranRegion {
 /// How far an atom may move between two culls of the wall's atoms (`WallGranRegion::cull`).
 #[derive(Clone, Copy, Debug)]
 pub enum Reach {
-    /// Every atom is tested at every step.
-    None,
     /// The neighbor list is checked at every step and rebuilt when an atom has moved half the skin: this is that
     /// bound, which nothing else need check.
     Bounded(f64),
@@ -94,8 +92,8 @@ impl WallGranRegion {
     }
 
     /// After a neighbor build: keeps the group atoms that may touch the wall before the next build, given
-    /// that none moves more than `reach` until then (`Some(skin / 2)` when the list is checked at every step;
-    /// `None` keeps every atom). An atom is left out when it is inside the region and farther than its radius
+    /// that none moves more than `reach` until then (half the skin: `Reach::Bounded` when the list is checked at
+    /// every step, else `Reach::Tracked`, checked by `post_force`). An atom is left out when it is inside the region and farther than its radius
     /// plus `reach` from every face; LAMMPS finds no contact for it at any step until the next build (each
     /// face's distance changes by at most the atom's displacement) and so clears its contact count, which is
     /// done here once. Only for regions that stay still or turn onto themselves (`turns_in_place`): any other
@@ -104,17 +102,15 @@ impl WallGranRegion {
     /// comes within its reach (`far_from_every_face`), so the kept atoms' queries see the buffers LAMMPS's do, and
     /// they run in storage order through the one buffer (never in parallel).
     pub fn cull(&mut self, atoms: &Atoms, groupbit: u32, reach: Reach) {
-        self.tracked = None;
+        self.forget_cull();
+        if self.region.dynamic() && !self.region.turns_in_place() {
+            return;
+        }
         let reach = match reach {
-            Reach::Bounded(r) | Reach::Tracked(r) if !self.region.dynamic() || self.region.turns_in_place() => {
-                if matches!(reach, Reach::Tracked(_)) {
-                    self.tracked = Some((r, atoms.x.clone()));
-                }
+            Reach::Bounded(r) => r,
+            Reach::Tracked(r) => {
+                self.tracked = Some((r, atoms.x.clone()));
                 r
-            }
-            _ => {
-                self.near = None;
-                return;
             }
         };
         // A little beyond the displacement bound, against rounding in the distances.
